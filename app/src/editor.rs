@@ -1,0 +1,192 @@
+//! The editor window: an eframe app on the wgpu backend, with the panels in a side bar and
+//! the renderer's picture filling the rest ([`crate::viewport`]). `lookdev [FILE]` calls
+//! [`run`]; tests build an [`EditorApp`] in an egui_kittest harness the same way.
+
+use std::sync::Arc;
+
+use anyhow::{Context, anyhow};
+
+use crate::state::EditorState;
+use crate::ui;
+use crate::viewport::Viewport;
+
+/// The window's title.
+pub const TITLE: &str = "lookdev";
+
+/// How eframe should create the wgpu device: egui's defaults plus the features the renderer
+/// uses when the adapter has them (timestamps for the timing panel, depth clamping for
+/// light volumes).
+pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
+    let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    setup.device_descriptor = Arc::new(|adapter: &wgpu::Adapter| {
+        let base = if adapter.get_info().backend == wgpu::Backend::Gl {
+            wgpu::Limits::downlevel_webgl2_defaults()
+        } else {
+            wgpu::Limits::default()
+        };
+        wgpu::DeviceDescriptor {
+            label: Some("lookdev editor"),
+            required_features: lookdev_renderer::gpu::wanted_features(adapter),
+            required_limits: wgpu::Limits {
+                max_texture_dimension_2d: 8192,
+                ..base
+            }
+            .using_resolution(adapter.limits()),
+            ..Default::default()
+        }
+    });
+    egui_wgpu::WgpuSetup::CreateNew(setup)
+}
+
+/// Open the editor window on `file` (game, story, a .gltf/.glb path; the default scene when
+/// None) and run until it is closed. A scene that cannot be loaded is reported before any
+/// window opens.
+pub fn run(file: Option<&str>) -> anyhow::Result<()> {
+    let state = EditorState::new(file)?;
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title(TITLE)
+            .with_inner_size([1600.0, 900.0])
+            .with_min_inner_size([640.0, 360.0]),
+        renderer: eframe::Renderer::Wgpu,
+        wgpu_options: egui_wgpu::WgpuConfiguration {
+            wgpu_setup: wgpu_setup(),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    eframe::run_native(
+        TITLE,
+        options,
+        Box::new(move |cc| Ok(Box::new(EditorApp::with_state(cc, state)?))),
+    )
+    .map_err(|e| anyhow!("the editor window failed: {e}"))
+}
+
+/// The editor: what the user edits ([`EditorState`]) and the viewport that draws it.
+pub struct EditorApp {
+    pub state: EditorState,
+    viewport: Viewport,
+    render_state: egui_wgpu::RenderState,
+}
+
+impl EditorApp {
+    /// The editor on `file` (see [`run`]), drawing with `cc`'s wgpu device.
+    pub fn new(cc: &eframe::CreationContext, file: Option<&str>) -> anyhow::Result<EditorApp> {
+        EditorApp::with_state(cc, EditorState::new(file)?)
+    }
+
+    pub fn with_state(
+        cc: &eframe::CreationContext,
+        mut state: EditorState,
+    ) -> anyhow::Result<EditorApp> {
+        let render_state = cc
+            .wgpu_render_state
+            .clone()
+            .ok_or_else(|| anyhow!("the editor needs eframe's wgpu renderer, and it has none"))?;
+        lookdev_renderer::gpu::install_error_handler(&render_state.device);
+        let viewport =
+            Viewport::new(&render_state, &mut state).context("cannot start the renderer")?;
+        Ok(EditorApp {
+            state,
+            viewport,
+            render_state,
+        })
+    }
+
+    /// The viewport's last rendered picture as sRGB RGBA8 (top row first), with its size.
+    pub fn viewport_pixels(&self) -> Option<Vec<u8>> {
+        self.viewport.pixels()
+    }
+
+    /// The renderer's output size in pixels.
+    pub fn viewport_size(&self) -> (u32, u32) {
+        self.viewport.renderer().size()
+    }
+
+    /// Where the viewport was painted last frame, in points.
+    pub fn viewport_rect(&self) -> Option<egui::Rect> {
+        self.viewport.rect()
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        // A text field (or a number being typed) keeps its own Ctrl+Z.
+        if ctx.text_edit_focused() {
+            return;
+        }
+        let redo = egui::KeyboardShortcut::new(
+            egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+            egui::Key::Z,
+        );
+        let redo_y = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Y);
+        let undo = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Z);
+        // The longer shortcut first, or Ctrl+Z would swallow Ctrl+Shift+Z.
+        if ctx.input_mut(|i| i.consume_shortcut(&redo) || i.consume_shortcut(&redo_y)) {
+            self.state.redo();
+        } else if ctx.input_mut(|i| i.consume_shortcut(&undo)) {
+            self.state.undo();
+        }
+    }
+
+    fn top_bar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.strong(TITLE);
+            ui.separator();
+            if ui
+                .add_enabled(self.state.can_undo(), egui::Button::new("Undo"))
+                .on_hover_text("Undo the last look change (Ctrl+Z)")
+                .clicked()
+            {
+                self.state.undo();
+            }
+            if ui
+                .add_enabled(self.state.can_redo(), egui::Button::new("Redo"))
+                .on_hover_text("Redo (Ctrl+Shift+Z)")
+                .clicked()
+            {
+                self.state.redo();
+            }
+            ui.separator();
+            let mode = self.state.controller.mode;
+            if ui
+                .button(format!("Camera: {}", mode.label()))
+                .on_hover_text("Switch between orbiting a target and flying (F in the viewport)")
+                .clicked()
+            {
+                self.state.controller.mode = mode.toggled();
+            }
+            ui.separator();
+            ui.weak(format!(
+                "{} · {}×{} px",
+                self.state.scene_name,
+                self.viewport_size().0,
+                self.viewport_size().1
+            ));
+        });
+    }
+}
+
+impl eframe::App for EditorApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.shortcuts(&ctx);
+        egui::Panel::top("lookdev top bar").show(ui, |ui| self.top_bar(ui));
+        egui::Panel::left("lookdev side bar")
+            .default_size(340.0)
+            .min_size(260.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .auto_shrink([false, false])
+                    .show(ui, |ui| {
+                        if ui::side_bar(ui, &mut self.state) {
+                            self.state.mark_changed();
+                        }
+                    });
+            });
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            self.viewport.show(ui, &mut self.state, &self.render_state);
+        });
+        let gesture = ctx.input(|i| i.pointer.any_down());
+        self.state.end_frame(gesture);
+    }
+}

@@ -1,0 +1,8 @@
+//! lookdev: the editor (eframe/egui over lookdev-renderer) and the command line.
+//! The arrow goes one way: this crate uses the renderer, never the other way round.
+
+pub mod cli;
+pub mod editor;
+pub mod state;
+pub mod ui;
+pub mod viewport;

@@ -1,0 +1,573 @@
+//! What the user edits in the editor, kept apart from drawing: the scene and where it came
+//! from, the camera and its controller, the look, the debug view, the undo history of the
+//! look, and the last GPU timings.
+//!
+//! Nothing here knows about wgpu or egui widgets; the panels (`ui/`) change this state and
+//! the viewport (`viewport.rs`) turns it into pixels. A [`EditorState::revision`] counter
+//! goes up whenever anything that affects the picture changes, so the viewport renders a new
+//! frame only when it has to: no work is redone when nothing changed.
+
+use glam::{Quat, Vec2, Vec3};
+use lookdev_renderer::{Camera, DebugView, LookSettings, PassTime, Scene};
+
+use crate::cli;
+
+/// The built-in scene the editor opens when no file is given.
+pub const DEFAULT_SCENE: &str = "game";
+
+/// How the mouse and keyboard move the camera.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CameraMode {
+    /// Turn around a target point: left drag orbits, right/middle drag pans, wheel dollies.
+    #[default]
+    Orbit,
+    /// First-person: hold the right mouse button to look around and move with WASD + QE.
+    Fly,
+}
+
+impl CameraMode {
+    pub fn label(self) -> &'static str {
+        match self {
+            CameraMode::Orbit => "Orbit",
+            CameraMode::Fly => "Fly",
+        }
+    }
+
+    /// The one-line hint the viewport shows for this mode.
+    pub fn hint(self) -> &'static str {
+        match self {
+            CameraMode::Orbit => {
+                "LMB orbit · RMB/MMB pan · wheel dolly · F fly mode · Home frame scene"
+            }
+            CameraMode::Fly => {
+                "hold RMB: mouse look + WASD move, Q/E down/up, Shift fast · MMB pan · wheel forward · F orbit mode"
+            }
+        }
+    }
+
+    pub fn toggled(self) -> CameraMode {
+        match self {
+            CameraMode::Orbit => CameraMode::Fly,
+            CameraMode::Fly => CameraMode::Orbit,
+        }
+    }
+}
+
+/// One frame's fly-mode input: movement axes in [-1, 1] and the elapsed time.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FlyInput {
+    /// +1 forward (W), -1 back (S).
+    pub forward: f32,
+    /// +1 right (D), -1 left (A).
+    pub right: f32,
+    /// +1 up (E), -1 down (Q), along the world up axis.
+    pub up: f32,
+    /// Move faster (Shift).
+    pub fast: bool,
+    /// Seconds since the last frame.
+    pub dt: f32,
+}
+
+/// Turns mouse and keyboard gestures into camera moves. It holds no pose of its own: every
+/// move reads the camera it is given, so a camera set from elsewhere (scene load, reset,
+/// later a timeline) is picked up without any syncing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CameraController {
+    pub mode: CameraMode,
+    /// Radians of orbit (or mouse look) per point of mouse movement.
+    pub rotate_speed: f32,
+    /// Radius of the scene's bounding sphere, metres: scales fly speed and clip planes.
+    pub scene_radius: f32,
+    /// Centre of the scene's bounds (where the clip planes are measured from).
+    pub scene_center: Vec3,
+}
+
+impl CameraController {
+    /// Smallest orbit distance, as a fraction of the scene radius.
+    const MIN_DISTANCE_FRACTION: f32 = 0.01;
+    /// Closest the view direction may come to straight up or down, radians.
+    const POLE_MARGIN_RAD: f32 = 0.02;
+
+    pub fn new(scene: &Scene) -> CameraController {
+        let (lo, hi) = scene.bounds();
+        CameraController {
+            mode: CameraMode::Orbit,
+            rotate_speed: 0.008,
+            scene_radius: ((hi - lo).length() * 0.5).max(0.01),
+            scene_center: (lo + hi) * 0.5,
+        }
+    }
+
+    /// Orbit the eye around the target by a mouse movement of `delta` points (x right, y down):
+    /// the scene turns with the mouse, dragging down raises the eye.
+    pub fn orbit(&self, camera: &mut Camera, delta: Vec2) {
+        let offset = camera.eye - camera.target;
+        let distance = offset.length().max(1e-4);
+        let up = camera.up.normalize_or(Vec3::Y);
+        let offset = Quat::from_axis_angle(up, -delta.x * self.rotate_speed) * offset;
+        let offset = self.tilt_towards_up(offset, up, delta.y * self.rotate_speed);
+        camera.eye = camera.target + offset.normalize_or(Vec3::Z) * distance;
+        self.update_clip_planes(camera);
+    }
+
+    /// Mouse look: turn the view direction around the eye (the target moves, the eye stays).
+    /// Moving the mouse down looks down.
+    pub fn look(&self, camera: &mut Camera, delta: Vec2) {
+        let forward = camera.target - camera.eye;
+        let distance = forward.length().max(1e-4);
+        let up = camera.up.normalize_or(Vec3::Y);
+        let forward = Quat::from_axis_angle(up, -delta.x * self.rotate_speed) * forward;
+        // Looking down is raising the backward vector.
+        let forward = -self.tilt_towards_up(-forward, up, delta.y * self.rotate_speed);
+        camera.target = camera.eye + forward.normalize_or(-Vec3::Z) * distance;
+        self.update_clip_planes(camera);
+    }
+
+    /// `v` turned towards `up` by `angle` radians (away from it when negative), stopping
+    /// short of the poles.
+    fn tilt_towards_up(&self, v: Vec3, up: Vec3, angle: f32) -> Vec3 {
+        let from_up = v.normalize_or(Vec3::Z).dot(up).clamp(-1.0, 1.0).acos();
+        let lo = Self::POLE_MARGIN_RAD;
+        let hi = std::f32::consts::PI - Self::POLE_MARGIN_RAD;
+        let angle = from_up - (from_up - angle).clamp(lo, hi.max(lo));
+        let axis = v.cross(up);
+        if axis.length_squared() < 1e-12 {
+            return v;
+        }
+        Quat::from_axis_angle(axis.normalize(), angle) * v
+    }
+
+    /// Move eye and target together across the view plane by `delta` points, so the point
+    /// under the cursor at the target's depth follows the cursor. `viewport_height` is in
+    /// points.
+    pub fn pan(&self, camera: &mut Camera, delta: Vec2, viewport_height: f32) {
+        let forward = camera.target - camera.eye;
+        let distance = forward.length().max(1e-4);
+        let up = camera.up.normalize_or(Vec3::Y);
+        let right = forward.cross(up).normalize_or(Vec3::X);
+        let screen_up = right.cross(forward).normalize_or(up);
+        let metres_per_point =
+            2.0 * distance * (camera.fov_y_rad * 0.5).tan() / viewport_height.max(1.0);
+        let shift = (-right * delta.x + screen_up * delta.y) * metres_per_point;
+        camera.eye += shift;
+        camera.target += shift;
+        self.update_clip_planes(camera);
+    }
+
+    /// Move the eye towards (`steps` > 0) or away from the target; one step is about 10%.
+    pub fn dolly(&self, camera: &mut Camera, steps: f32) {
+        let offset = camera.eye - camera.target;
+        let distance = offset.length().max(1e-4);
+        let min = self.scene_radius * Self::MIN_DISTANCE_FRACTION;
+        let max = self.scene_radius * 100.0;
+        let new_distance = (distance * (-steps * 0.1).exp()).clamp(min, max.max(min));
+        camera.eye = camera.target + offset / distance * new_distance;
+        self.update_clip_planes(camera);
+    }
+
+    /// Move forward along the view direction by `steps` wheel steps (fly mode's wheel).
+    pub fn push(&self, camera: &mut Camera, steps: f32) {
+        let forward = (camera.target - camera.eye).normalize_or(-Vec3::Z);
+        let shift = forward * steps * self.scene_radius * 0.05;
+        camera.eye += shift;
+        camera.target += shift;
+        self.update_clip_planes(camera);
+    }
+
+    /// Fly: move eye and target together. Returns whether the camera moved.
+    pub fn fly(&self, camera: &mut Camera, input: FlyInput) -> bool {
+        let axes = Vec3::new(input.right, input.up, input.forward);
+        if axes == Vec3::ZERO || input.dt <= 0.0 {
+            return false;
+        }
+        let forward = (camera.target - camera.eye).normalize_or(-Vec3::Z);
+        let up = camera.up.normalize_or(Vec3::Y);
+        let right = forward.cross(up).normalize_or(Vec3::X);
+        // Cross the scene in about four seconds; Shift is four times faster.
+        let speed = self.scene_radius * 0.5 * if input.fast { 4.0 } else { 1.0 };
+        let dir = forward * axes.z + right * axes.x + up * axes.y;
+        let shift = dir.normalize_or_zero() * speed * input.dt.min(0.1);
+        camera.eye += shift;
+        camera.target += shift;
+        self.update_clip_planes(camera);
+        true
+    }
+
+    /// Near and far planes that enclose the scene from where the eye is now.
+    pub fn update_clip_planes(&self, camera: &mut Camera) {
+        let r = self.scene_radius;
+        let d = (camera.eye - self.scene_center).length();
+        let far = (d + r) * 1.5;
+        let near_floor = (r * 0.001).max(0.01);
+        camera.near_m = ((d - r) * 0.5).max(near_floor).min(far * 0.5);
+        camera.far_m = far.max(camera.near_m * 2.0);
+    }
+}
+
+/// Snapshots of the look for undo and redo. Edits are grouped into one step per gesture:
+/// the change is committed when the pointer is released.
+#[derive(Clone, Debug)]
+pub struct LookHistory {
+    undo: Vec<LookSettings>,
+    redo: Vec<LookSettings>,
+    /// The look as of the last commit.
+    committed: LookSettings,
+}
+
+impl LookHistory {
+    /// How many undo steps are kept.
+    pub const MAX_STEPS: usize = 200;
+
+    pub fn new(look: &LookSettings) -> LookHistory {
+        LookHistory {
+            undo: Vec::new(),
+            redo: Vec::new(),
+            committed: look.clone(),
+        }
+    }
+
+    /// Record `look` as an undo step if it differs from the last committed one.
+    pub fn commit(&mut self, look: &LookSettings) -> bool {
+        if *look == self.committed {
+            return false;
+        }
+        let previous = std::mem::replace(&mut self.committed, look.clone());
+        self.undo.push(previous);
+        if self.undo.len() > Self::MAX_STEPS {
+            self.undo.remove(0);
+        }
+        self.redo.clear();
+        true
+    }
+
+    /// Step back; `look` becomes the previous snapshot. Returns whether anything changed.
+    pub fn undo(&mut self, look: &mut LookSettings) -> bool {
+        self.commit(look);
+        match self.undo.pop() {
+            Some(previous) => {
+                self.redo.push(std::mem::replace(look, previous));
+                self.committed = look.clone();
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Step forward again after an undo.
+    pub fn redo(&mut self, look: &mut LookSettings) -> bool {
+        self.commit(look);
+        match self.redo.pop() {
+            Some(next) => {
+                self.undo.push(std::mem::replace(look, next));
+                self.committed = look.clone();
+                true
+            }
+            None => false,
+        }
+    }
+
+    pub fn can_undo(&self, look: &LookSettings) -> bool {
+        !self.undo.is_empty() || *look != self.committed
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+}
+
+/// GPU pass timing: whether and how often to measure (timestamp read-back blocks the CPU,
+/// so it happens only every few rendered frames or when asked) and the last result.
+#[derive(Clone, Debug)]
+pub struct Profiling {
+    /// The renderer's device has timestamp queries (set by the viewport).
+    pub available: bool,
+    /// Measure every `every_n_frames`-th rendered frame.
+    pub continuous: bool,
+    pub every_n_frames: u32,
+    /// Measure the next frame, rendering one even when nothing changed.
+    pub measure_now: bool,
+    /// Pass times of the last measured frame, and which render it was.
+    pub last: Vec<PassTime>,
+    pub last_frame: Option<u64>,
+}
+
+impl Default for Profiling {
+    fn default() -> Self {
+        Profiling {
+            available: false,
+            continuous: false,
+            every_n_frames: 30,
+            measure_now: false,
+            last: Vec::new(),
+            last_frame: None,
+        }
+    }
+}
+
+impl Profiling {
+    /// Whether render number `frame` (counting from 0) should be measured.
+    pub fn wants(&self, frame: u64) -> bool {
+        self.available
+            && (self.measure_now
+                || (self.continuous && frame.is_multiple_of(u64::from(self.every_n_frames.max(1)))))
+    }
+}
+
+/// Everything the user edits, separate from drawing.
+pub struct EditorState {
+    /// "game", "story", or the path of the glTF file the scene came from.
+    pub scene_name: String,
+    pub scene: Scene,
+    scene_revision: u64,
+    pub camera: Camera,
+    pub controller: CameraController,
+    pub look: LookSettings,
+    pub view: DebugView,
+    /// The "Open glTF…" text field.
+    pub gltf_path: String,
+    /// The last scene-loading error, one sentence.
+    pub scene_error: Option<String>,
+    pub profiling: Profiling,
+    /// How many frames the viewport has rendered (for tests and the timing panel).
+    pub frames_rendered: u64,
+    history: LookHistory,
+    revision: u64,
+    /// What the revision counter last saw, to catch changes made without `mark_changed`.
+    seen: (Camera, LookSettings, DebugView),
+}
+
+impl EditorState {
+    /// The state for a built-in scene name or a glTF path (`None`: [`DEFAULT_SCENE`]).
+    pub fn new(scene: Option<&str>) -> anyhow::Result<EditorState> {
+        let name = scene.unwrap_or(DEFAULT_SCENE);
+        let scene = cli::load_scene(name)?;
+        Ok(EditorState::with_scene(name, scene))
+    }
+
+    pub fn with_scene(name: &str, scene: Scene) -> EditorState {
+        let look = LookSettings::default();
+        let controller = CameraController::new(&scene);
+        let camera = scene.default_camera();
+        EditorState {
+            scene_name: name.to_string(),
+            scene_revision: 0,
+            controller,
+            camera,
+            history: LookHistory::new(&look),
+            seen: (camera, look.clone(), DebugView::Final),
+            look,
+            view: DebugView::Final,
+            gltf_path: String::new(),
+            scene_error: None,
+            profiling: Profiling::default(),
+            frames_rendered: 0,
+            scene,
+            revision: 0,
+        }
+    }
+
+    /// Replace the scene with a built-in one or a glTF file. On failure the current scene
+    /// stays and the error (one sentence) is kept in [`EditorState::scene_error`].
+    pub fn load_scene(&mut self, name_or_path: &str) -> Result<(), String> {
+        let name_or_path = name_or_path.trim();
+        match cli::load_scene(name_or_path) {
+            Ok(scene) => {
+                self.set_scene(name_or_path, scene);
+                Ok(())
+            }
+            Err(error) => {
+                let message = format!("{error:#}");
+                self.scene_error = Some(message.clone());
+                Err(message)
+            }
+        }
+    }
+
+    /// Use `scene` (already loaded) and frame it with its own camera.
+    pub fn set_scene(&mut self, name: &str, scene: Scene) {
+        self.scene_name = name.to_string();
+        self.controller = CameraController {
+            mode: self.controller.mode,
+            ..CameraController::new(&scene)
+        };
+        self.camera = scene.default_camera();
+        self.scene = scene;
+        self.scene_error = None;
+        self.scene_revision += 1;
+        self.mark_changed();
+    }
+
+    /// Counts scene replacements; the viewport uploads the scene when it changes.
+    pub fn scene_revision(&self) -> u64 {
+        self.scene_revision
+    }
+
+    /// Put the camera back to the scene's own (or a framing one).
+    pub fn reset_camera(&mut self) {
+        self.camera = self.scene.default_camera();
+        self.mark_changed();
+    }
+
+    /// Something that affects the picture changed.
+    pub fn mark_changed(&mut self) {
+        self.revision += 1;
+    }
+
+    /// Goes up whenever the picture must be redrawn. Also picks up changes to the camera,
+    /// look or view made without [`EditorState::mark_changed`].
+    pub fn revision(&mut self) -> u64 {
+        if self.seen.0 != self.camera || self.seen.1 != self.look || self.seen.2 != self.view {
+            self.seen = (self.camera, self.look.clone(), self.view);
+            self.revision += 1;
+        }
+        self.revision
+    }
+
+    /// Call once per frame: records finished look edits as undo steps. `gesture_active`
+    /// (a mouse button held) keeps one drag of a slider as one step.
+    pub fn end_frame(&mut self, gesture_active: bool) {
+        if !gesture_active {
+            self.history.commit(&self.look);
+        }
+    }
+
+    pub fn undo(&mut self) -> bool {
+        let changed = self.history.undo(&mut self.look);
+        if changed {
+            self.mark_changed();
+        }
+        changed
+    }
+
+    pub fn redo(&mut self) -> bool {
+        let changed = self.history.redo(&mut self.look);
+        if changed {
+            self.mark_changed();
+        }
+        changed
+    }
+
+    pub fn can_undo(&self) -> bool {
+        self.history.can_undo(&self.look)
+    }
+
+    pub fn can_redo(&self) -> bool {
+        self.history.can_redo()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lookdev_renderer::scene::builtin;
+
+    fn state() -> EditorState {
+        EditorState::with_scene("story", builtin::by_name("story").unwrap())
+    }
+
+    #[test]
+    fn revision_moves_only_on_change() {
+        let mut s = state();
+        let r0 = s.revision();
+        assert_eq!(s.revision(), r0, "nothing changed");
+        s.look.tonemap.exposure_ev = 1.0;
+        let r1 = s.revision();
+        assert!(r1 > r0, "a look change without mark_changed is still seen");
+        assert_eq!(s.revision(), r1);
+        s.mark_changed();
+        assert!(s.revision() > r1);
+    }
+
+    #[test]
+    fn undo_redo_groups_gestures() {
+        let mut s = state();
+        s.look.tonemap.exposure_ev = 1.0;
+        s.end_frame(true);
+        s.look.tonemap.exposure_ev = 2.0;
+        s.end_frame(false);
+        s.look.grading.saturation = 0.5;
+        s.end_frame(false);
+        assert!(s.undo());
+        assert_eq!(s.look.grading.saturation, 1.0);
+        assert_eq!(s.look.tonemap.exposure_ev, 2.0);
+        assert!(s.undo());
+        assert_eq!(
+            s.look.tonemap.exposure_ev, 0.0,
+            "the drag from 0 to 2 was one step"
+        );
+        assert!(!s.undo());
+        assert!(s.redo());
+        assert_eq!(s.look.tonemap.exposure_ev, 2.0);
+        // A new edit clears the redo stack.
+        s.look.lighting.sun_intensity = 3.0;
+        s.end_frame(false);
+        assert!(!s.redo());
+    }
+
+    #[test]
+    fn orbit_keeps_distance_and_avoids_poles() {
+        let s = state();
+        let mut camera = s.camera;
+        let d0 = (camera.eye - camera.target).length();
+        s.controller.orbit(&mut camera, Vec2::new(40.0, 10000.0));
+        let offset = camera.eye - camera.target;
+        assert!((offset.length() - d0).abs() < d0 * 1e-4);
+        assert!(
+            offset.normalize().dot(Vec3::Y).abs() < 0.9999,
+            "never exactly over the pole"
+        );
+        assert!(camera.near_m > 0.0 && camera.far_m > camera.near_m);
+        // Dragging down raises the eye; dragging right moves it to the camera's left.
+        let mut camera = s.camera;
+        let before = camera;
+        s.controller.orbit(&mut camera, Vec2::new(0.0, 20.0));
+        assert!(camera.eye.y > before.eye.y);
+        let mut camera = before;
+        let right = (before.target - before.eye).cross(Vec3::Y);
+        s.controller.orbit(&mut camera, Vec2::new(20.0, 0.0));
+        assert!((camera.eye - before.eye).dot(right) < 0.0);
+    }
+
+    #[test]
+    fn dolly_and_pan() {
+        let s = state();
+        let mut camera = s.camera;
+        let d0 = (camera.eye - camera.target).length();
+        s.controller.dolly(&mut camera, 1.0);
+        assert!((camera.eye - camera.target).length() < d0);
+        let before = camera;
+        s.controller.pan(&mut camera, Vec2::new(10.0, 0.0), 500.0);
+        assert!(((camera.eye - camera.target) - (before.eye - before.target)).length() < 1e-4);
+        assert!((camera.eye - before.eye).length() > 0.0);
+    }
+
+    #[test]
+    fn fly_moves_forward() {
+        let s = state();
+        let mut camera = s.camera;
+        let forward = (camera.target - camera.eye).normalize();
+        let eye0 = camera.eye;
+        assert!(s.controller.fly(
+            &mut camera,
+            FlyInput {
+                forward: 1.0,
+                dt: 0.05,
+                ..Default::default()
+            }
+        ));
+        assert!((camera.eye - eye0).dot(forward) > 0.0);
+        let mut looked = camera;
+        s.controller.look(&mut looked, Vec2::new(30.0, 0.0));
+        assert_eq!(looked.eye, camera.eye, "mouse look keeps the eye");
+        assert_ne!(looked.target, camera.target);
+    }
+
+    #[test]
+    fn bad_gltf_path_is_one_sentence() {
+        let mut s = state();
+        let err = s.load_scene("/nonexistent/thing.gltf").unwrap_err();
+        assert!(!err.contains('\n'), "{err}");
+        assert_eq!(s.scene_error.as_deref(), Some(err.as_str()));
+        assert_eq!(s.scene_name, "story", "the old scene stays");
+    }
+}

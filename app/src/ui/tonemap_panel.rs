@@ -1,0 +1,59 @@
+//! The tone-mapping panel: tone curve, exposure and white point, then colour grading
+//! (white balance, saturation, contrast, lift / gamma / gain). Each section has a Reset.
+
+use lookdev_renderer::settings::{GradingSettings, ToneMapSettings, ToneOperator};
+
+use crate::state::EditorState;
+use crate::ui::{float_slider, float3, section_header};
+
+pub fn tonemap_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+    let mut changed = false;
+
+    if section_header(
+        ui,
+        "Tone mapping",
+        "Reset exposure and tone curve to their defaults",
+    ) {
+        state.look.tonemap = ToneMapSettings::default();
+        changed = true;
+    }
+    let tonemap = &mut state.look.tonemap;
+    egui::ComboBox::from_label("Operator")
+        .selected_text(tonemap.operator.label())
+        .show_ui(ui, |ui| {
+            for op in ToneOperator::ALL {
+                changed |= ui
+                    .selectable_value(&mut tonemap.operator, op, op.label())
+                    .on_hover_text(op.help())
+                    .changed();
+            }
+        })
+        .response
+        .on_hover_text(tonemap.operator.help());
+    changed |= float_slider(ui, &mut tonemap.exposure_ev, &ToneMapSettings::EXPOSURE_EV);
+    let uses_white = tonemap.operator.uses_white_point();
+    ui.add_enabled_ui(uses_white, |ui| {
+        changed |= float_slider(
+            ui,
+            &mut tonemap.filmic_white_point,
+            &ToneMapSettings::FILMIC_WHITE_POINT,
+        );
+    })
+    .response
+    .on_disabled_hover_text("Only the Reinhard and Filmic operators use a white point");
+
+    ui.separator();
+    if section_header(ui, "Colour grading", "Reset all grading to neutral") {
+        state.look.grading = GradingSettings::default();
+        changed = true;
+    }
+    let grading = &mut state.look.grading;
+    changed |= float_slider(ui, &mut grading.temperature, &GradingSettings::TEMPERATURE);
+    changed |= float_slider(ui, &mut grading.tint, &GradingSettings::TINT);
+    changed |= float_slider(ui, &mut grading.saturation, &GradingSettings::SATURATION);
+    changed |= float_slider(ui, &mut grading.contrast, &GradingSettings::CONTRAST);
+    changed |= float3(ui, &mut grading.lift, &GradingSettings::LIFT, false);
+    changed |= float3(ui, &mut grading.gamma, &GradingSettings::GAMMA, false);
+    changed |= float3(ui, &mut grading.gain, &GradingSettings::GAIN, false);
+    changed
+}

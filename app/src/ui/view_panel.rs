@@ -1,0 +1,42 @@
+//! The view panel: which debug view the viewport shows (final image, G-buffer channels,
+//! light-overlap heatmap, shadows, ...) with a line on what it shows, and the heatmap's
+//! light budget.
+
+use lookdev_renderer::DebugView;
+use lookdev_renderer::settings::HeatmapSettings;
+
+use crate::state::EditorState;
+use crate::ui::{section_header, uint_slider};
+
+pub fn view_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+    let mut changed = false;
+    egui::ComboBox::from_label("Debug view")
+        .selected_text(state.view.name())
+        .show_ui(ui, |ui| {
+            for view in DebugView::ALL {
+                changed |= ui
+                    .selectable_value(&mut state.view, view, view.name())
+                    .on_hover_text(view.description())
+                    .changed();
+            }
+        })
+        .response
+        .on_hover_text("What the viewport shows; the names are the command line's --view names");
+    ui.weak(state.view.description());
+
+    ui.separator();
+    if section_header(
+        ui,
+        "Heatmap",
+        "Reset the heatmap settings to their defaults",
+    ) {
+        state.look.heatmap = HeatmapSettings::default();
+        changed = true;
+    }
+    let heatmap = &mut state.look.heatmap;
+    changed |= uint_slider(ui, &mut heatmap.budget, &HeatmapSettings::BUDGET);
+    if state.view != DebugView::Heatmap {
+        ui.weak("Shown in the heatmap view.");
+    }
+    changed
+}

@@ -1,0 +1,106 @@
+// common.wgsl — shared by every pass: the frame uniforms, position reconstruction from the
+// G-buffer's linear depth, and the fullscreen triangle. Each pass's WGSL file is appended to
+// this one at build time (see renderer/src/shader.rs).
+
+struct Frame {
+    view_from_world: mat4x4<f32>,
+    world_from_view: mat4x4<f32>,
+    clip_from_view: mat4x4<f32>,
+    view_from_clip: mat4x4<f32>,
+    clip_from_world: mat4x4<f32>,
+    // Sun shadow map: light clip space from world space.
+    shadow_clip_from_world: mat4x4<f32>,
+    // xy: size in pixels, zw: 1 / size.
+    viewport: vec4<f32>,
+    // x: 1 / clip_from_view[0][0], y: 1 / clip_from_view[1][1], z: near (m), w: far (m).
+    projection: vec4<f32>,
+    // xyz: unit vector towards the sun in view space; w: 1 when there is a sun.
+    sun_dir_view: vec4<f32>,
+    // rgb: sun colour x illuminance (lux) x intensity multiplier.
+    sun_color: vec4<f32>,
+    // rgb: ambient colour x intensity.
+    ambient: vec4<f32>,
+    // x: depth bias (shadow clip units), y: PCF radius (texels), z: map size (texels), w: 1 = shadows on.
+    shadow: vec4<f32>,
+    // x: heatmap budget (lights), y: local light multiplier, z: 1 = lighting-only (white albedo),
+    // w: shadow map texel size in metres.
+    misc: vec4<f32>,
+    // x: debug view id, y: tone operator id.
+    view: vec4<u32>,
+    // x: exposure scale 2^EV, y: white point, z: saturation, w: contrast.
+    tone: vec4<f32>,
+    // Rows of the white balance matrix (applied to linear Rec.709 RGB).
+    wb_row0: vec4<f32>,
+    wb_row1: vec4<f32>,
+    wb_row2: vec4<f32>,
+    lift: vec4<f32>,
+    inv_gamma: vec4<f32>,
+    gain: vec4<f32>,
+    // x: 1 = AO also darkens sun and local lights, y: 1 = the blurred AO is in the raw
+    // target (no blur passes), z: 1 = SSAO on.
+    ao: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+
+// The talk's "Position Reconstruction": the pixel's coordinates normalised to [-1..1],
+// multiplied by the sampled linear depth, through the inverse projection. View space looks
+// along -Z, so a surface at depth d has z = -d.
+fn view_position_from_depth(uv: vec2<f32>, depth: f32) -> vec3<f32> {
+    let ndc = vec2<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0);
+    return vec3<f32>(ndc * frame.projection.xy * depth, -depth);
+}
+
+// The same position through the full inverse projection of the hardware depth buffer;
+// only the position-error debug view uses it, to check the fast path above.
+fn view_position_from_hardware_depth(uv: vec2<f32>, z_ndc: f32) -> vec3<f32> {
+    let ndc = vec2<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0);
+    let p = frame.view_from_clip * vec4<f32>(ndc, z_ndc, 1.0);
+    return p.xyz / p.w;
+}
+
+// Depth written for pixels no geometry covers (sky).
+fn is_sky(depth: f32) -> bool {
+    return depth >= frame.projection.w;
+}
+
+struct FullscreenOut {
+    @builtin(position) position: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+};
+
+// One triangle covering the screen; uv (0,0) is the top-left pixel corner.
+@vertex
+fn fullscreen_vs(@builtin(vertex_index) index: u32) -> FullscreenOut {
+    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    var out: FullscreenOut;
+    out.position = vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 0.0, 1.0);
+    out.uv = uv;
+    return out;
+}
+
+const PI: f32 = 3.14159265358979;
+
+// Blinn-Phong with the normalisation (n + 8) / (8 pi); gloss 0..1 maps to exponent 2..2048.
+fn specular_exponent(gloss: f32) -> f32 {
+    return exp2(1.0 + gloss * 10.0);
+}
+
+fn shade(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, illuminance: vec3<f32>, albedo: vec3<f32>,
+         spec_color: vec3<f32>, gloss: f32) -> vec3<f32> {
+    let n_dot_l = max(dot(n, l), 0.0);
+    if (n_dot_l <= 0.0) {
+        return vec3<f32>(0.0);
+    }
+    let h = normalize(l + v);
+    let exponent = specular_exponent(gloss);
+    let spec = spec_color * ((exponent + 8.0) / (8.0 * PI)) * pow(max(dot(n, h), 0.0), exponent);
+    return (albedo / PI + spec) * illuminance * n_dot_l;
+}
+
+// KHR_lights_punctual's recommended range window times inverse-square falloff.
+fn distance_attenuation(distance: f32, range: f32) -> f32 {
+    let ratio = distance / range;
+    let window = clamp(1.0 - ratio * ratio * ratio * ratio, 0.0, 1.0);
+    return window * window / max(distance * distance, 1e-4);
+}

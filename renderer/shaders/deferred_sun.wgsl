@@ -1,0 +1,26 @@
+// deferred_sun.wgsl — the first lighting layer, a fullscreen pass into the HDR target:
+// ambient (times the AO term in albedo alpha), the sun with its shadow test, emissive, and
+// the sky where no geometry was drawn. Local lights are added on top by lights.wgsl.
+
+@fragment
+fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    let pixel = vec2<i32>(in.position.xy);
+    let depth = textureLoad(gbuf_depth, pixel, 0).r;
+    if (is_sky(depth)) {
+        let dir = normalize(view_position_from_depth(in.uv, 1.0));
+        let up = (frame.world_from_view * vec4<f32>(dir, 0.0)).y;
+        let horizon = vec3<f32>(0.55, 0.62, 0.72);
+        let zenith = vec3<f32>(0.18, 0.30, 0.55);
+        return vec4<f32>(mix(horizon, zenith, clamp(up, 0.0, 1.0)) * frame.ambient.a * 2.5, 1.0);
+    }
+    let s = load_surface(pixel);
+    let v = normalize(-s.view_position);
+    var color = s.albedo * frame.ambient.rgb * s.ao;
+    color += s.albedo * s.emissive;
+    if (frame.sun_dir_view.w > 0.5) {
+        let visibility = sun_visibility(s.view_position, s.normal) * select(1.0, s.ao, frame.ao.x > 0.5);
+        color += visibility * shade(s.normal, v, frame.sun_dir_view.xyz, frame.sun_color.rgb,
+                                    s.albedo, s.specular, s.gloss);
+    }
+    return vec4<f32>(color, 1.0);
+}

@@ -1,0 +1,96 @@
+// lights.wgsl — the talk's "Applying Lighting": each point light is drawn as a sphere and
+// each spot light as a cone. Only back faces are rasterised, with a greater-equal depth test,
+// so a pixel is touched when the surface lies in front of the shape's far side; this stays
+// correct with the camera inside the volume. The fragment rebuilds the surface from the
+// G-buffer, rejects points outside the exact volume (range, cone angle), and adds the light's
+// contribution to HDR plus 1 to the light-overlap count (both blended additively).
+
+struct LightInstance {
+    // xyz: world position (m), w: range (m).
+    @location(3) position_range: vec4<f32>,
+    // rgb: linear colour x intensity (cd) x multiplier.
+    @location(4) color: vec4<f32>,
+    // xyz: world unit direction, w: cos(outer cone angle); point lights: w = -2.
+    @location(5) direction_cos_outer: vec4<f32>,
+    // x: cos(inner cone angle), y: tan(outer cone angle).
+    @location(6) spot: vec4<f32>,
+};
+
+struct LightVaryings {
+    @builtin(position) position: vec4<f32>,
+    @location(0) @interpolate(flat) light_view_position: vec3<f32>,
+    @location(1) @interpolate(flat) range: f32,
+    @location(2) @interpolate(flat) color: vec3<f32>,
+    @location(3) @interpolate(flat) direction_view: vec3<f32>,
+    @location(4) @interpolate(flat) cos_outer: f32,
+    @location(5) @interpolate(flat) cos_inner: f32,
+};
+
+fn basis_from_direction(d: vec3<f32>) -> mat3x3<f32> {
+    let helper = select(vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), abs(d.y) > 0.9);
+    let x = normalize(cross(helper, d));
+    let y = cross(d, x);
+    return mat3x3<f32>(x, y, d);
+}
+
+// Unit shapes: the sphere has radius 1 (circumscribed), the cone runs from its apex at the
+// origin along +Z to a base of radius 1 (circumscribed) at z = 1.
+@vertex
+fn light_vs(@location(0) unit_position: vec3<f32>, light: LightInstance) -> LightVaryings {
+    let range = light.position_range.w;
+    var world: vec3<f32>;
+    if (light.direction_cos_outer.w < -1.5) {
+        world = light.position_range.xyz + unit_position * range;
+    } else {
+        let basis = basis_from_direction(light.direction_cos_outer.xyz);
+        let radius = range * light.spot.y;
+        let local = vec3<f32>(unit_position.xy * radius, unit_position.z * range);
+        world = light.position_range.xyz + basis * local;
+    }
+    var out: LightVaryings;
+    out.position = frame.clip_from_world * vec4<f32>(world, 1.0);
+    out.light_view_position = (frame.view_from_world * vec4<f32>(light.position_range.xyz, 1.0)).xyz;
+    out.range = range;
+    out.color = light.color.rgb;
+    out.direction_view = normalize((frame.view_from_world * vec4<f32>(light.direction_cos_outer.xyz, 0.0)).xyz);
+    out.cos_outer = light.direction_cos_outer.w;
+    out.cos_inner = light.spot.x;
+    return out;
+}
+
+struct LightTargets {
+    @location(0) color: vec4<f32>,
+    @location(1) count: f32,
+};
+
+@fragment
+fn light_fs(in: LightVaryings) -> LightTargets {
+    let pixel = vec2<i32>(in.position.xy);
+    let depth = textureLoad(gbuf_depth, pixel, 0).r;
+    if (is_sky(depth)) {
+        discard;
+    }
+    let s = load_surface(pixel);
+    let to_light = in.light_view_position - s.view_position;
+    let distance = length(to_light);
+    if (distance >= in.range) {
+        discard;
+    }
+    let l = to_light / max(distance, 1e-6);
+    var cone = 1.0;
+    if (in.cos_outer > -1.5) {
+        let cos_angle = dot(-l, in.direction_view);
+        if (cos_angle <= in.cos_outer) {
+            discard;
+        }
+        let t = clamp((cos_angle - in.cos_outer) / max(in.cos_inner - in.cos_outer, 1e-4), 0.0, 1.0);
+        cone = t * t;
+    }
+    let ao = select(1.0, s.ao, frame.ao.x > 0.5);
+    let illuminance = in.color * (distance_attenuation(distance, in.range) * cone * frame.misc.y * ao);
+    let v = normalize(-s.view_position);
+    var out: LightTargets;
+    out.color = vec4<f32>(shade(s.normal, v, l, illuminance, s.albedo, s.specular, s.gloss), 0.0);
+    out.count = 1.0;
+    return out;
+}

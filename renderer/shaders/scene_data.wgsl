@@ -1,0 +1,30 @@
+// scene_data.wgsl — per-object and per-material data in storage buffers, read by every pass
+// that draws scene geometry (G-buffer, shadow maps). The draw's instance index is the object.
+
+struct ObjectData {
+    world_from_object: mat4x4<f32>,
+    // Inverse transpose of world_from_object (for normals).
+    normal_from_object: mat4x4<f32>,
+    // x: material index.
+    material: vec4<u32>,
+};
+
+struct MaterialData {
+    // Linear diffuse albedo and alpha.
+    base_color: vec4<f32>,
+    // rgb: specular colour, a: gloss 0..1.
+    specular_gloss: vec4<f32>,
+    // x: emissive strength (multiplies albedo), y: alpha cutoff, z: 1 = alpha-tested.
+    params: vec4<f32>,
+};
+
+@group(1) @binding(0) var<storage, read> objects: array<ObjectData>;
+@group(1) @binding(1) var<storage, read> materials: array<MaterialData>;
+@group(2) @binding(0) var base_color_texture: texture_2d<f32>;
+@group(2) @binding(1) var material_sampler: sampler;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+};

@@ -1,0 +1,275 @@
+// ssao.wgsl — the talk's screen-space ambient occlusion, in five entry points:
+//   ssao_downsample_fs  G-buffer depth + normal -> AO-size depth + normal (the talk's
+//                       reduced-size depth buffer: the closest of each 2x2 at quarter size)
+//   ssao_fs             N offset vectors per pixel in a wide and a tight set, reflected by a
+//                       tiled random vector, flipped into the normal's hemisphere, limited in
+//                       screen extent, projected back to the depth map and compared
+//   ssao_reference_fs   brute force: hundreds of samples per pixel at full size, no limiter
+//   ssao_blur_fs        edge-preserving Gaussian (one axis per pipeline)
+//   ssao_upsample_fs    depth/normal-aware upsampling into the albedo target's alpha,
+//                       where the lighting passes read the AO term
+// The CPU reference for the occlusion function, limiter and blur weights is
+// renderer/src/reference/ssao.rs.
+
+struct Ssao {
+    // xyz: unit-ball offset; w: 0 = wide set, 1 = tight set. The first `wide` are wide.
+    kernel: array<vec4<f32>, 32>,
+    // x: samples, y: wide samples, z: wide radius (m), w: tight radius (m)
+    counts_radii: vec4<f32>,
+    // x: wide strength, y: tight strength, z: falloff scale (x radius), w: falloff exponent
+    strength_falloff: vec4<f32>,
+    // x: limiter (AO-target pixels), y: AO-target pixels per metre at 1 m depth,
+    // z: blur depth threshold (x depth), w: blur normal threshold (cosine)
+    limits: vec4<f32>,
+    // x: strength, y: reference samples, z: full-size / AO-size ratio
+    output: vec4<f32>,
+    // xy: AO-target size, zw: 1 / size
+    ao_viewport: vec4<f32>,
+};
+
+@group(1) @binding(0) var full_depth: texture_2d<f32>;
+@group(1) @binding(1) var full_normal: texture_2d<f32>;
+@group(1) @binding(2) var ao_depth: texture_2d<f32>;
+@group(1) @binding(3) var ao_normal: texture_2d<f32>;
+@group(1) @binding(4) var noise: texture_2d<f32>;
+@group(1) @binding(5) var ao_input: texture_2d<f32>;
+@group(1) @binding(6) var<uniform> ssao: Ssao;
+
+// --- reduced-size depth -------------------------------------------------------------------
+
+struct DownsampleOut {
+    @location(0) depth: f32,
+    @location(1) normal: vec4<f32>,
+};
+
+@fragment
+fn ssao_downsample_fs(in: FullscreenOut) -> DownsampleOut {
+    let ratio = i32(ssao.output.z);
+    let base = vec2<i32>(in.position.xy) * ratio;
+    let size = vec2<i32>(textureDimensions(full_depth));
+    var best = min(base, size - 1);
+    var best_depth = textureLoad(full_depth, best, 0).r;
+    for (var j = 0; j < ratio; j++) {
+        for (var i = 0; i < ratio; i++) {
+            let p = min(base + vec2<i32>(i, j), size - 1);
+            let d = textureLoad(full_depth, p, 0).r;
+            if (d < best_depth) {
+                best_depth = d;
+                best = p;
+            }
+        }
+    }
+    var out: DownsampleOut;
+    out.depth = best_depth;
+    out.normal = vec4<f32>(textureLoad(full_normal, best, 0).xyz, 1.0);
+    return out;
+}
+
+// --- the occlusion estimate --------------------------------------------------------------
+
+// reference/ssao.rs `occlusion`.
+fn occlusion(delta: f32, radius: f32) -> f32 {
+    let bias = 0.02 * radius;
+    if (delta <= bias) {
+        return 0.0;
+    }
+    let falloff = max(ssao.strength_falloff.z * radius, 1e-6);
+    let t = clamp(1.0 - (delta - bias) / falloff, 0.0, 1.0);
+    return pow(t, ssao.strength_falloff.w);
+}
+
+// reference/ssao.rs `limited_radius`, in AO-target pixels.
+fn limited_radius(radius: f32, depth: f32) -> f32 {
+    let extent = radius * ssao.limits.y / max(depth, 1e-6);
+    return select(radius, radius * ssao.limits.x / extent, extent > ssao.limits.x);
+}
+
+// Occlusion of one offset from `p` (view space); `depth_map` is read at the projected point.
+// Off-screen points never occlude (the talk's far-depth border colour).
+fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, radius: f32, use_full: bool) -> f32 {
+    let q = p + offset;
+    let clip = frame.clip_from_view * vec4<f32>(q, 1.0);
+    if (clip.w <= 0.0) {
+        return 0.0;
+    }
+    let ndc = clip.xy / clip.w;
+    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    if (any(uv < vec2<f32>(0.0)) || any(uv >= vec2<f32>(1.0))) {
+        return 0.0;
+    }
+    var stored: f32;
+    if (use_full) {
+        stored = textureLoad(full_depth, vec2<i32>(uv * frame.viewport.xy), 0).r;
+    } else {
+        stored = textureLoad(ao_depth, vec2<i32>(uv * ssao.ao_viewport.xy), 0).r;
+    }
+    if (is_sky(stored)) {
+        return 0.0;
+    }
+    // How far the stored surface lies in front of the offset point.
+    return occlusion(-q.z - stored, radius);
+}
+
+// Into the normal's hemisphere (no self-occlusion), lifted slightly off the tangent plane.
+fn hemisphere(v: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    let flipped = select(v, -v, dot(v, n) < 0.0);
+    return flipped + n * (0.1 * length(v));
+}
+
+@fragment
+fn ssao_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    let pixel = vec2<i32>(in.position.xy);
+    let depth = textureLoad(ao_depth, pixel, 0).r;
+    if (is_sky(depth)) {
+        return vec4<f32>(1.0);
+    }
+    let uv = (vec2<f32>(pixel) + 0.5) * ssao.ao_viewport.zw;
+    let p = view_position_from_depth(uv, depth);
+    let n = normalize(textureLoad(ao_normal, pixel, 0).xyz);
+    let random = normalize(textureLoad(noise, pixel % vec2<i32>(4), 0).xyz * 2.0 - 1.0);
+    let samples = u32(ssao.counts_radii.x);
+    let wide = u32(ssao.counts_radii.y);
+    let wide_radius = limited_radius(ssao.counts_radii.z, depth);
+    let tight_radius = limited_radius(ssao.counts_radii.w, depth);
+    var wide_sum = 0.0;
+    var tight_sum = 0.0;
+    for (var i = 0u; i < samples; i++) {
+        let k = ssao.kernel[i];
+        let radius = select(tight_radius, wide_radius, i < wide);
+        let offset = hemisphere(reflect(k.xyz, random), n) * radius;
+        let o = sample_occlusion(p, offset, radius, false);
+        if (i < wide) { wide_sum += o; } else { tight_sum += o; }
+    }
+    let wide_ao = clamp(1.0 - ssao.strength_falloff.x * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);
+    let tight_ao = clamp(1.0 - ssao.strength_falloff.y * tight_sum / max(f32(samples - wide), 1.0), 0.0, 1.0);
+    return vec4<f32>(wide_ao * tight_ao, wide_ao, tight_ao, 1.0);
+}
+
+fn hash(v: u32) -> u32 {
+    var x = v;
+    x ^= x >> 16u; x *= 0x7feb352du; x ^= x >> 15u; x *= 0x846ca68bu; x ^= x >> 16u;
+    return x;
+}
+
+fn hash_float(v: u32) -> f32 {
+    return f32(hash(v) >> 8u) / 16777216.0;
+}
+
+// Brute force over the full-size depth buffer: `reference_samples` stratified directions over
+// the hemisphere per set, lengths uniform in volume, no limiter, no blur.
+@fragment
+fn ssao_reference_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    let pixel = vec2<i32>(in.position.xy);
+    let depth = textureLoad(full_depth, pixel, 0).r;
+    if (is_sky(depth)) {
+        return vec4<f32>(1.0);
+    }
+    let p = view_position_from_depth(in.uv, depth);
+    let n = normalize(textureLoad(full_normal, pixel, 0).xyz);
+    let total = u32(ssao.output.y);
+    let wide = u32(round(f32(total) * ssao.counts_radii.y / max(ssao.counts_radii.x, 1.0)));
+    let seed = hash(u32(pixel.x) * 1973u + u32(pixel.y) * 9277u);
+    var wide_sum = 0.0;
+    var tight_sum = 0.0;
+    for (var i = 0u; i < total; i++) {
+        let u1 = fract(f32(i) * 0.7548776662 + hash_float(seed));
+        let u2 = fract(f32(i) * 0.5698402910 + hash_float(seed + 1u));
+        let u3 = hash_float(seed ^ (i * 2654435761u));
+        let z = 1.0 - 2.0 * u1;
+        let r = sqrt(max(1.0 - z * z, 0.0));
+        let phi = u2 * 6.2831853;
+        let dir = vec3<f32>(r * cos(phi), r * sin(phi), z);
+        let length = 0.15 + 0.85 * pow(u3, 1.0 / 3.0);
+        let is_wide = i < wide;
+        let radius = select(ssao.counts_radii.w, ssao.counts_radii.z, is_wide);
+        let o = sample_occlusion(p, hemisphere(dir * length, n) * radius, radius, true);
+        if (is_wide) { wide_sum += o; } else { tight_sum += o; }
+    }
+    let wide_ao = clamp(1.0 - ssao.strength_falloff.x * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);
+    let tight_ao = clamp(1.0 - ssao.strength_falloff.y * tight_sum / max(f32(total - wide), 1.0), 0.0, 1.0);
+    return vec4<f32>(wide_ao * tight_ao, wide_ao, tight_ao, 1.0);
+}
+
+// --- edge-preserving blur ----------------------------------------------------------------
+
+override BLUR_AXIS: u32 = 0u;
+
+@fragment
+fn ssao_blur_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    let pixel = vec2<i32>(in.position.xy);
+    let size = vec2<i32>(ssao.ao_viewport.xy);
+    let centre_depth = textureLoad(ao_depth, pixel, 0).r;
+    let centre = textureLoad(ao_input, pixel, 0);
+    if (is_sky(centre_depth)) {
+        return centre;
+    }
+    let centre_normal = textureLoad(ao_normal, pixel, 0).xyz;
+    let axis = select(vec2<i32>(1, 0), vec2<i32>(0, 1), BLUR_AXIS == 1u);
+    var sum = vec4<f32>(0.0);
+    var weight_sum = 0.0;
+    for (var i = -4; i <= 4; i++) {
+        let p = clamp(pixel + axis * i, vec2<i32>(0), size - 1);
+        let d = textureLoad(ao_depth, p, 0).r;
+        let nrm = textureLoad(ao_normal, p, 0).xyz;
+        // reference/ssao.rs `bilateral_weight` with sigma 2.
+        var w = exp(-f32(i * i) / 8.0);
+        if (abs(d - centre_depth) > ssao.limits.z * centre_depth || dot(nrm, centre_normal) < ssao.limits.w) {
+            w = 0.0;
+        }
+        sum += textureLoad(ao_input, p, 0) * w;
+        weight_sum += w;
+    }
+    return sum / max(weight_sum, 1e-6);
+}
+
+// --- upsampling into the G-buffer --------------------------------------------------------
+
+// Bilinear weights of the four nearest AO texels times depth and normal similarity, so AO
+// never bleeds across a depth edge (no halos); falls back to the most similar texel.
+fn upsampled_ao(pixel: vec2<i32>) -> vec4<f32> {
+    let depth = textureLoad(full_depth, pixel, 0).r;
+    let normal = textureLoad(full_normal, pixel, 0).xyz;
+    let size = vec2<i32>(ssao.ao_viewport.xy);
+    let pos = (vec2<f32>(pixel) + 0.5) / ssao.output.z - 0.5;
+    let base = vec2<i32>(floor(pos));
+    let f = pos - floor(pos);
+    var sum = vec4<f32>(0.0);
+    var weight_sum = 0.0;
+    var best = vec4<f32>(1.0);
+    var best_score = -1.0;
+    for (var j = 0; j < 2; j++) {
+        for (var i = 0; i < 2; i++) {
+            let p = clamp(base + vec2<i32>(i, j), vec2<i32>(0), size - 1);
+            let d = textureLoad(ao_depth, p, 0).r;
+            let n = textureLoad(ao_normal, p, 0).xyz;
+            let bilinear = select(1.0 - f.x, f.x, i == 1) * select(1.0 - f.y, f.y, j == 1);
+            let depth_weight = 1.0 / (1e-4 + abs(d - depth) / max(depth, 1e-6) * 100.0);
+            let normal_weight = pow(max(dot(n, normal), 0.0), 8.0);
+            let similarity = depth_weight * normal_weight;
+            let w = bilinear * similarity;
+            let ao = textureLoad(ao_input, p, 0);
+            sum += ao * w;
+            weight_sum += w;
+            if (similarity > best_score) {
+                best_score = similarity;
+                best = ao;
+            }
+        }
+    }
+    if (weight_sum < 1e-3) {
+        return best;
+    }
+    return sum / weight_sum;
+}
+
+@fragment
+fn ssao_upsample_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    let pixel = vec2<i32>(in.position.xy);
+    let depth = textureLoad(full_depth, pixel, 0).r;
+    var ao = 1.0;
+    if (!is_sky(depth)) {
+        ao = mix(1.0, upsampled_ao(pixel).r, ssao.output.x);
+    }
+    // Only alpha is written (colour write mask), keeping the albedo.
+    return vec4<f32>(0.0, 0.0, 0.0, ao);
+}

@@ -1,0 +1,164 @@
+//! Headless device bootstrap, error handling and read-back helpers.
+//!
+//! [`Gpu::new_headless`] prefers a real GPU and falls back to any adapter (Mesa's lavapipe on a
+//! machine without one); with no adapter at all it returns an error that says what to install.
+//! The default wgpu uncaptured-error handler panics; we install one that logs instead, and
+//! wrap pipeline creation in error scopes ([`capture_errors`]) so that shader and pipeline
+//! errors come back as Rust errors carrying wgpu's message.
+
+use std::sync::Arc;
+
+/// What went wrong while talking to the GPU.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    #[error(
+        "no graphics adapter found: install a Vulkan driver (on a machine without a GPU: apt-get install mesa-vulkan-drivers libvulkan1)"
+    )]
+    NoAdapter,
+    #[error("the graphics adapter refused to create a device: {0}")]
+    Device(String),
+    #[error("{what} failed: {message}")]
+    Validation { what: String, message: String },
+    #[error("reading back from the GPU failed: {0}")]
+    Readback(String),
+}
+
+/// A device and queue with the adapter they came from.
+pub struct Gpu {
+    pub instance: wgpu::Instance,
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+}
+
+/// Features the renderer uses when the adapter has them: GPU timestamps for `lookdev bench`,
+/// and depth clamping so light volumes past the far plane are not clipped.
+pub fn wanted_features(adapter: &wgpu::Adapter) -> wgpu::Features {
+    adapter.features() & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::DEPTH_CLIP_CONTROL)
+}
+
+impl Gpu {
+    /// A device with no window: a real GPU when there is one, any adapter otherwise.
+    pub fn new_headless() -> Result<Gpu, GpuError> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            apply_limit_buckets: false,
+        }))
+        .or_else(|_| {
+            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::None,
+                force_fallback_adapter: true,
+                compatible_surface: None,
+                apply_limit_buckets: false,
+            }))
+        })
+        .map_err(|_| GpuError::NoAdapter)?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("lookdev"),
+            required_features: wanted_features(&adapter),
+            required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|e| GpuError::Device(e.to_string()))?;
+        install_error_handler(&device);
+        Ok(Gpu { instance, adapter, device, queue })
+    }
+
+    /// "NVIDIA ... (Vulkan)" or "llvmpipe (LLVM ...) (Vulkan)".
+    pub fn adapter_description(&self) -> String {
+        let info = self.adapter.get_info();
+        format!("{} ({:?})", info.name, info.backend)
+    }
+}
+
+/// Replace wgpu's panicking default with a handler that logs uncaptured errors.
+pub fn install_error_handler(device: &wgpu::Device) {
+    device.on_uncaptured_error(Arc::new(|error: wgpu::Error| {
+        log::error!("wgpu error: {error}");
+        eprintln!("lookdev: wgpu error: {error}");
+    }));
+}
+
+/// Run `f` inside validation and out-of-memory error scopes; an error in either comes back
+/// as [`GpuError::Validation`] naming `what`.
+pub fn capture_errors<T>(device: &wgpu::Device, what: &str, f: impl FnOnce() -> T) -> Result<T, GpuError> {
+    let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let value = f();
+    let validation_error = pollster::block_on(validation.pop());
+    let oom_error = pollster::block_on(oom.pop());
+    match validation_error.or(oom_error) {
+        Some(error) => Err(GpuError::Validation { what: what.to_string(), message: error.to_string() }),
+        None => Ok(value),
+    }
+}
+
+/// Bytes per texel for the formats we read back.
+fn bytes_per_texel(format: wgpu::TextureFormat) -> u32 {
+    format.block_copy_size(None).expect("colour format with a fixed texel size")
+}
+
+/// Copy a 2D texture (mip 0, layer 0) to the CPU, tightly packed rows, top row first.
+pub fn read_texture(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture) -> Result<Vec<u8>, GpuError> {
+    let width = texture.width();
+    let height = texture.height();
+    let texel = bytes_per_texel(texture.format());
+    let unpadded = width * texel;
+    let padded = unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: (padded * height) as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(height) },
+        },
+        wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+    );
+    queue.submit([encoder.finish()]);
+    let bytes = map_buffer(device, &buffer)?;
+    let mut out = Vec::with_capacity((unpadded * height) as usize);
+    for row in 0..height as usize {
+        let start = row * padded as usize;
+        out.extend_from_slice(&bytes[start..start + unpadded as usize]);
+    }
+    Ok(out)
+}
+
+/// Map a MAP_READ buffer and copy its contents out.
+pub fn map_buffer(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
+    let slice = buffer.slice(..);
+    let (sender, receiver) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |result| {
+        let _ = sender.send(result);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| GpuError::Readback(e.to_string()))?;
+    receiver
+        .recv()
+        .map_err(|e| GpuError::Readback(e.to_string()))?
+        .map_err(|e| GpuError::Readback(e.to_string()))?;
+    let data = slice.get_mapped_range().map_err(|e| GpuError::Readback(e.to_string()))?.to_vec();
+    buffer.unmap();
+    Ok(data)
+}
+
+/// Read back an RGBA32Float texture as floats.
+pub fn read_texture_f32(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture) -> Result<Vec<f32>, GpuError> {
+    let bytes = read_texture(device, queue, texture)?;
+    Ok(bytemuck::pod_collect_to_vec(&bytes))
+}

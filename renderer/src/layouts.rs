@@ -1,0 +1,115 @@
+//! Bind group layouts shared between passes. Group 0 is always the frame uniforms; geometry
+//! passes use [`Layouts::scene`] (objects + materials) and [`Layouts::material`] (texture);
+//! screen-space passes use [`Layouts::gbuffer_read`].
+
+pub struct Layouts {
+    pub frame: wgpu::BindGroupLayout,
+    pub scene: wgpu::BindGroupLayout,
+    pub material: wgpu::BindGroupLayout,
+    pub gbuffer_read: wgpu::BindGroupLayout,
+    pub hdr_input: wgpu::BindGroupLayout,
+    pub debug: wgpu::BindGroupLayout,
+}
+
+const VF: wgpu::ShaderStages = wgpu::ShaderStages::VERTEX_FRAGMENT;
+const F: wgpu::ShaderStages = wgpu::ShaderStages::FRAGMENT;
+
+fn entry(binding: u32, visibility: wgpu::ShaderStages, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry { binding, visibility, ty, count: None }
+}
+
+/// A texture read with textureLoad (float, not filtered).
+pub fn unfiltered_texture() -> wgpu::BindingType {
+    wgpu::BindingType::Texture {
+        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+        view_dimension: wgpu::TextureViewDimension::D2,
+        multisampled: false,
+    }
+}
+
+pub fn depth_texture() -> wgpu::BindingType {
+    wgpu::BindingType::Texture {
+        sample_type: wgpu::TextureSampleType::Depth,
+        view_dimension: wgpu::TextureViewDimension::D2,
+        multisampled: false,
+    }
+}
+
+fn storage() -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Storage { read_only: true },
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    }
+}
+
+impl Layouts {
+    pub fn new(device: &wgpu::Device) -> Layouts {
+        let layout = |label: &str, entries: &[wgpu::BindGroupLayoutEntry]| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries })
+        };
+        Layouts {
+            frame: layout(
+                "frame",
+                &[entry(
+                    0,
+                    VF,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                )],
+            ),
+            scene: layout("scene", &[entry(0, VF, storage()), entry(1, VF, storage())]),
+            material: layout(
+                "material",
+                &[
+                    entry(
+                        0,
+                        F,
+                        wgpu::BindingType::Texture {
+                            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                            view_dimension: wgpu::TextureViewDimension::D2,
+                            multisampled: false,
+                        },
+                    ),
+                    entry(1, F, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
+                ],
+            ),
+            gbuffer_read: layout(
+                "gbuffer read",
+                &[
+                    entry(0, F, unfiltered_texture()),
+                    entry(1, F, unfiltered_texture()),
+                    entry(2, F, unfiltered_texture()),
+                    entry(3, F, unfiltered_texture()),
+                    entry(4, F, depth_texture()),
+                    entry(5, F, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison)),
+                ],
+            ),
+            hdr_input: layout("hdr input", &[entry(0, F, unfiltered_texture())]),
+            debug: layout(
+                "debug view inputs",
+                &[
+                    entry(0, F, unfiltered_texture()),
+                    entry(1, F, unfiltered_texture()),
+                    entry(2, F, depth_texture()),
+                    entry(3, F, unfiltered_texture()),
+                    entry(4, F, unfiltered_texture()),
+                    entry(5, F, unfiltered_texture()),
+                ],
+            ),
+        }
+    }
+
+    /// A pipeline layout over these groups, in order.
+    pub fn pipeline_layout(device: &wgpu::Device, label: &str, groups: &[&wgpu::BindGroupLayout]) -> wgpu::PipelineLayout {
+        let groups: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().map(|g| Some(*g)).collect();
+        device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(label),
+            bind_group_layouts: &groups,
+            immediate_size: 0,
+        })
+    }
+}

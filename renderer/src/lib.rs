@@ -1,0 +1,409 @@
+//! lookdev-renderer: a deferred renderer built on "StarCraft II: Effects & Techniques"
+//! (Filion & McNaughton, SIGGRAPH 2008). It knows nothing of the UI: a game, a test or a
+//! batch job drives it with a [`scene::Scene`], a [`scene::Camera`] and a
+//! [`settings::LookSettings`].
+//!
+//! One frame ([`Renderer::render`]): sun shadow map (cached while nothing changes) ->
+//! G-buffer MRT -> ambient + sun (fullscreen) -> light volumes (spheres, cones; additive, with
+//! the overlap count) -> tone map + grade into the sRGB output, or a debug view instead.
+
+pub mod gpu;
+pub mod gpu_scene;
+pub mod layouts;
+pub mod passes;
+pub mod reference;
+pub mod scene;
+pub mod settings;
+pub mod shader;
+pub mod targets;
+pub mod timing;
+pub mod uniforms;
+pub mod views;
+
+pub use gpu::{Gpu, GpuError};
+pub use scene::{Camera, Scene};
+pub use settings::LookSettings;
+pub use timing::PassTime;
+pub use views::DebugView;
+
+use gpu_scene::GpuScene;
+use layouts::Layouts;
+use targets::{ScreenTargets, Target};
+use uniforms::{FrameParams, FrameUniforms};
+
+/// What one frame needs besides the scene.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameInput<'a> {
+    pub camera: &'a Camera,
+    pub look: &'a LookSettings,
+    pub view: DebugView,
+}
+
+/// A debug view's raw float values: `width * height` RGBA texels, top row first.
+#[derive(Clone, Debug)]
+pub struct ViewData {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<f32>,
+}
+
+impl ViewData {
+    pub fn at(&self, x: u32, y: u32) -> [f32; 4] {
+        let i = ((y * self.width + x) * 4) as usize;
+        [self.rgba[i], self.rgba[i + 1], self.rgba[i + 2], self.rgba[i + 3]]
+    }
+}
+
+struct Passes {
+    shadow: passes::shadow::ShadowPass,
+    gbuffer: passes::gbuffer::GbufferPass,
+    sun: passes::deferred_sun::DeferredSunPass,
+    lights: passes::lights::LightsPass,
+    ssao: passes::ssao::SsaoPass,
+    tonemap: passes::tonemap::TonemapPass,
+    debug: passes::debug_view::DebugViewPass,
+}
+
+struct ScreenBindGroups {
+    gbuffer: wgpu::BindGroup,
+    hdr: wgpu::BindGroup,
+    debug: wgpu::BindGroup,
+}
+
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    layouts: Layouts,
+    passes: Passes,
+    frame_buffer: wgpu::Buffer,
+    frame_bind_group: wgpu::BindGroup,
+    targets: ScreenTargets,
+    bind_groups: ScreenBindGroups,
+    shadow_map: Target,
+    shadow_sampler: wgpu::Sampler,
+    /// The shadow map holds the current scene's sun depth.
+    shadow_valid: bool,
+    scene: Scene,
+    gpu_scene: GpuScene,
+    timer: Option<timing::GpuTimer>,
+    profiling: bool,
+    last_timings: Vec<PassTime>,
+}
+
+impl Renderer {
+    /// Pipelines and targets for a `width` x `height` output, with an empty scene.
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, width: u32, height: u32) -> Result<Renderer, GpuError> {
+        let layouts = Layouts::new(device);
+        let depth_clamp = device.features().contains(wgpu::Features::DEPTH_CLIP_CONTROL);
+        let targets = ScreenTargets::new(device, width.max(1), height.max(1));
+        let passes = Passes {
+            ssao: passes::ssao::SsaoPass::new(device, queue, &layouts, &targets)?,
+            shadow: passes::shadow::ShadowPass::new(device, &layouts)?,
+            gbuffer: passes::gbuffer::GbufferPass::new(device, &layouts)?,
+            sun: passes::deferred_sun::DeferredSunPass::new(device, &layouts)?,
+            lights: passes::lights::LightsPass::new(device, &layouts, depth_clamp)?,
+            tonemap: passes::tonemap::TonemapPass::new(device, &layouts, targets::OUTPUT_FORMAT)?,
+            debug: passes::debug_view::DebugViewPass::new(device, &layouts)?,
+        };
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame uniforms"),
+            size: std::mem::size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &layouts.frame,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
+        });
+        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow compare"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
+        let shadow_map = targets::shadow_map(device, LookSettings::default().lighting.shadow_map_size);
+        let bind_groups = Self::screen_bind_groups(device, &layouts, &targets, &passes.ssao, &shadow_map, &shadow_sampler);
+        let scene = Scene::default();
+        let gpu_scene = GpuScene::new(device, queue, &layouts, &scene);
+        Ok(Renderer {
+            device: device.clone(),
+            queue: queue.clone(),
+            timer: timing::GpuTimer::new(device, queue),
+            layouts,
+            passes,
+            frame_buffer,
+            frame_bind_group,
+            targets,
+            bind_groups,
+            shadow_map,
+            shadow_sampler,
+            shadow_valid: false,
+            scene,
+            gpu_scene,
+            profiling: false,
+            last_timings: Vec::new(),
+        })
+    }
+
+    fn screen_bind_groups(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        targets: &ScreenTargets,
+        ssao: &passes::ssao::SsaoPass,
+        shadow_map: &Target,
+        shadow_sampler: &wgpu::Sampler,
+    ) -> ScreenBindGroups {
+        fn entries<'a>(views: &[&'a wgpu::TextureView]) -> Vec<wgpu::BindGroupEntry<'a>> {
+            views
+                .iter()
+                .enumerate()
+                .map(|(i, v)| wgpu::BindGroupEntry { binding: i as u32, resource: wgpu::BindingResource::TextureView(v) })
+                .collect()
+        }
+        let mut gbuffer_entries = entries(&[
+            &targets.gbuf_depth.view,
+            &targets.gbuf_normal.view,
+            &targets.gbuf_albedo.view,
+            &targets.gbuf_specular.view,
+            &shadow_map.view,
+        ]);
+        gbuffer_entries.push(wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(shadow_sampler) });
+        ScreenBindGroups {
+            gbuffer: device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("gbuffer read"),
+                layout: &layouts.gbuffer_read,
+                entries: &gbuffer_entries,
+            }),
+            hdr: device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("hdr input"),
+                layout: &layouts.hdr_input,
+                entries: &entries(&[&targets.hdr.view]),
+            }),
+            debug: device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("debug inputs"),
+                layout: &layouts.debug,
+                entries: &entries(&[
+                    &targets.light_count.view,
+                    &targets.hdr.view,
+                    &targets.depth.view,
+                    &ssao.targets.raw.view,
+                    &ssao.targets.pong.view,
+                    &ssao.targets.reference.view,
+                ]),
+            }),
+        }
+    }
+
+    fn rebuild_bind_groups(&mut self) {
+        self.bind_groups = Self::screen_bind_groups(
+            &self.device,
+            &self.layouts,
+            &self.targets,
+            &self.passes.ssao,
+            &self.shadow_map,
+            &self.shadow_sampler,
+        );
+    }
+
+    /// Upload a new scene (meshes, materials, textures, lights).
+    pub fn set_scene(&mut self, scene: &Scene) {
+        self.gpu_scene = GpuScene::new(&self.device, &self.queue, &self.layouts, scene);
+        self.scene = scene.clone();
+        self.shadow_valid = false;
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Rebuild the screen-sized targets (no-op when the size is unchanged).
+    pub fn resize(&mut self, width: u32, height: u32) {
+        let (width, height) = (width.max(1), height.max(1));
+        if (width, height) == self.size() {
+            return;
+        }
+        self.targets = ScreenTargets::new(&self.device, width, height);
+        let full_resolution = self.passes.ssao.targets.ratio == 1;
+        if !self.passes.ssao.resize(&self.device, &self.targets, full_resolution) {
+            self.passes.ssao.rebuild(&self.device, &self.targets);
+        }
+        self.rebuild_bind_groups();
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        (self.targets.width, self.targets.height)
+    }
+
+    /// The sRGB output the last [`Renderer::render`] wrote.
+    pub fn output_texture(&self) -> &wgpu::Texture {
+        &self.targets.output.texture
+    }
+
+    pub fn output_view(&self) -> &wgpu::TextureView {
+        &self.targets.output.view
+    }
+
+    /// Measure every pass with GPU timestamps (when the adapter can).
+    pub fn set_profiling(&mut self, on: bool) {
+        self.profiling = on && self.timer.is_some();
+    }
+
+    pub fn can_profile(&self) -> bool {
+        self.timer.is_some()
+    }
+
+    /// Pass times of the last rendered frame (with profiling on).
+    pub fn last_timings(&self) -> &[PassTime] {
+        &self.last_timings
+    }
+
+    /// Force the shadow map to be redrawn next frame (the bench measures it every frame).
+    pub fn invalidate_shadows(&mut self) {
+        self.shadow_valid = false;
+    }
+
+    fn write_uniforms(&mut self, input: &FrameInput) {
+        let size = input.look.lighting.shadow_map_size.clamp(256, 8192);
+        if size != self.shadow_map.texture.width() {
+            self.shadow_map = targets::shadow_map(&self.device, size);
+            self.shadow_valid = false;
+            self.rebuild_bind_groups();
+        }
+        let (_, full_resolution, _) = input.look.ssao.effective();
+        if self.passes.ssao.resize(&self.device, &self.targets, full_resolution) {
+            self.rebuild_bind_groups();
+        }
+        self.passes.ssao.prepare(&self.queue, &input.look.ssao, input.camera.fov_y_rad);
+        let uniforms = FrameUniforms::new(&FrameParams {
+            camera: input.camera,
+            width: self.targets.width,
+            height: self.targets.height,
+            scene: &self.scene,
+            scene_bounds: self.gpu_scene.bounds,
+            look: input.look,
+            view: input.view,
+            shadow_map_size: size,
+        });
+        self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
+    }
+
+    /// Record the frame's lighting passes (everything before the output pass).
+    fn record_scene_passes(&mut self, encoder: &mut wgpu::CommandEncoder, input: &FrameInput) {
+        let timer = if self.profiling { self.timer.as_mut() } else { None };
+        let mut slots = [None; 4];
+        let mut ssao_slots = passes::ssao::SsaoTimestamps::default();
+        let need_shadow = self.scene.sun.is_some() && input.look.lighting.shadows_enabled && !self.shadow_valid;
+        let ssao = &input.look.ssao;
+        let (_, _, blur_passes) = ssao.effective();
+        if let Some(timer) = timer {
+            timer.begin_frame();
+            if need_shadow {
+                slots[0] = timer.slot("shadow map");
+            }
+            slots[1] = timer.slot("g-buffer");
+            if ssao.enabled {
+                ssao_slots.downsample = timer.slot("ssao downsample");
+                ssao_slots.ssao = timer.slot("ssao");
+                if blur_passes > 0 {
+                    ssao_slots.blur = timer.slot("ssao blur");
+                }
+                ssao_slots.upsample = timer.slot("ssao upsample");
+            }
+            slots[2] = timer.slot("ambient + sun");
+            slots[3] = timer.slot("light volumes");
+        }
+        let timer = self.timer.as_ref().filter(|_| self.profiling);
+        let writes = |i: usize| timer.and_then(|t| t.writes(slots[i]));
+        if need_shadow {
+            self.passes.shadow.record(encoder, &self.frame_bind_group, &self.gpu_scene, &self.shadow_map.view, writes(0));
+            self.shadow_valid = true;
+        }
+        self.passes.gbuffer.record(encoder, &self.frame_bind_group, &self.gpu_scene, &self.targets, input.camera.far_m, writes(1));
+        if ssao.enabled {
+            self.passes.ssao.record(encoder, &self.frame_bind_group, &self.targets, blur_passes, timer, ssao_slots);
+        }
+        if input.view == DebugView::SsaoReference {
+            self.passes.ssao.record_reference(encoder, &self.frame_bind_group);
+        }
+        self.passes.sun.record(encoder, &self.frame_bind_group, &self.bind_groups.gbuffer, &self.targets.hdr.view, writes(2));
+        self.passes.lights.record(
+            encoder,
+            &self.frame_bind_group,
+            &self.bind_groups.gbuffer,
+            &self.gpu_scene,
+            &self.targets,
+            writes(3),
+        );
+    }
+
+    /// Render one frame into the output texture and submit it.
+    pub fn render(&mut self, input: &FrameInput) {
+        self.write_uniforms(input);
+        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        self.record_scene_passes(&mut encoder, input);
+        let slot = match (self.profiling, self.timer.as_mut()) {
+            (true, Some(timer)) => timer.slot(if input.view.is_tonemapped() { "tonemap" } else { "debug view" }),
+            _ => None,
+        };
+        let timer = self.timer.as_ref().filter(|_| self.profiling);
+        let writes = timer.and_then(|t| t.writes(slot));
+        if input.view.is_tonemapped() {
+            self.passes.tonemap.record(&mut encoder, &self.frame_bind_group, &self.bind_groups.hdr, &self.targets.output.view, writes);
+        } else {
+            self.passes.debug.record(
+                &mut encoder,
+                &self.frame_bind_group,
+                &self.bind_groups.gbuffer,
+                &self.bind_groups.debug,
+                &self.targets.output.view,
+                false,
+                writes,
+            );
+        }
+        if let Some(timer) = timer {
+            timer.resolve(&mut encoder);
+        }
+        self.queue.submit([encoder.finish()]);
+        self.last_timings = match timer {
+            Some(timer) => timer.read(&self.device).unwrap_or_default(),
+            None => Vec::new(),
+        };
+    }
+
+    /// Render and read back the output as sRGB RGBA8 bytes.
+    pub fn render_rgba8(&mut self, input: &FrameInput) -> Result<Vec<u8>, GpuError> {
+        self.render(input);
+        gpu::read_texture(&self.device, &self.queue, &self.targets.output.texture)
+    }
+
+    /// Render the frame and read back the view's raw values (see [`DebugView::data_description`]).
+    pub fn render_view_data(&mut self, input: &FrameInput) -> Result<ViewData, GpuError> {
+        self.write_uniforms(input);
+        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("view data") });
+        self.record_scene_passes(&mut encoder, input);
+        self.passes.debug.record(
+            &mut encoder,
+            &self.frame_bind_group,
+            &self.bind_groups.gbuffer,
+            &self.bind_groups.debug,
+            &self.targets.view_data.view,
+            true,
+            None,
+        );
+        self.queue.submit([encoder.finish()]);
+        let rgba = gpu::read_texture_f32(&self.device, &self.queue, &self.targets.view_data.texture)?;
+        Ok(ViewData { width: self.targets.width, height: self.targets.height, rgba })
+    }
+
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+}

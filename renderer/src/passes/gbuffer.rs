@@ -1,0 +1,90 @@
+//! G-buffer pass (the talk's "Deferred MRTs"): opaque objects write four targets at once —
+//! linear view depth (R32Float), view-space normal (+ emissive), diffuse albedo (+ AO slot)
+//! and specular colour + gloss — plus the hardware z-buffer. Sky pixels keep the clear
+//! values: depth = far plane, so later passes can tell them apart.
+
+use crate::gpu::{GpuError, capture_errors};
+use crate::gpu_scene::{GpuScene, vertex_layout};
+use crate::layouts::Layouts;
+use crate::passes::color_attachment;
+use crate::shader;
+use crate::targets::*;
+
+pub struct GbufferPass {
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl GbufferPass {
+    pub fn new(device: &wgpu::Device, layouts: &Layouts) -> Result<GbufferPass, GpuError> {
+        let module = shader::module(device, "gbuffer", &[shader::SCENE_DATA, include_str!("../../shaders/gbuffer.wgsl")])?;
+        let layout = Layouts::pipeline_layout(device, "gbuffer", &[&layouts.frame, &layouts.scene, &layouts.material]);
+        let pipeline = capture_errors(device, "creating the G-buffer pipeline", || {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("gbuffer"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("gbuffer_vs"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(vertex_layout())],
+                },
+                // Double-sided by default: imported files often have open or flipped meshes.
+                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("gbuffer_fs"),
+                    compilation_options: Default::default(),
+                    targets: &[
+                        Some(GBUF_DEPTH_FORMAT.into()),
+                        Some(GBUF_NORMAL_FORMAT.into()),
+                        Some(GBUF_ALBEDO_FORMAT.into()),
+                        Some(GBUF_SPECULAR_FORMAT.into()),
+                    ],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })?;
+        Ok(GbufferPass { pipeline })
+    }
+
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &wgpu::BindGroup,
+        scene: &GpuScene,
+        targets: &ScreenTargets,
+        far_m: f32,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let far = far_m as f64;
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("gbuffer"),
+            color_attachments: &[
+                color_attachment(&targets.gbuf_depth.view, Some(wgpu::Color { r: far, g: far, b: far, a: 1.0 })),
+                color_attachment(&targets.gbuf_normal.view, Some(wgpu::Color { r: 0.0, g: 0.0, b: 1.0, a: 0.0 })),
+                color_attachment(&targets.gbuf_albedo.view, Some(wgpu::Color { r: 0.0, g: 0.0, b: 0.0, a: 1.0 })),
+                color_attachment(&targets.gbuf_specular.view, Some(wgpu::Color::TRANSPARENT)),
+            ],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth.view,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, frame, &[]);
+        scene.draw_objects(&mut pass, false);
+    }
+}

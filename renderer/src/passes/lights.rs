@@ -1,0 +1,221 @@
+//! Light volume pass (the talk's "Applying Lighting"): every point light is drawn as an
+//! instanced sphere and every spot light as an instanced cone, over the G-buffer. Only back
+//! faces are rasterised, depth-tested greater-or-equal against the read-only z-buffer, so a
+//! pixel is shaded exactly once per light whose shape's far side lies behind its surface —
+//! correct with the camera inside the volume too. Depth clamping (when the adapter has it)
+//! keeps volumes that cross the far plane whole. The fragment shader rejects points outside
+//! the exact volume (range, cone angle) and blends additively into HDR and, as +1, into the
+//! light-overlap count that the heatmap shows.
+//!
+//! The unit shapes are built to circumscribe the true sphere / cone, so the low-poly mesh
+//! never cuts off lit pixels.
+
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+use crate::gpu::{GpuError, capture_errors};
+use crate::gpu_scene::{GpuScene, LightInstance};
+use crate::layouts::Layouts;
+use crate::shader;
+use crate::targets::*;
+
+struct UnitMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+pub struct LightsPass {
+    pipeline: wgpu::RenderPipeline,
+    sphere: UnitMesh,
+    cone: UnitMesh,
+}
+
+/// Orient every triangle counter-clockwise seen from outside (`inside` is an interior point).
+fn orient_outward(positions: &[Vec3], indices: &mut [u32], inside: Vec3) {
+    for tri in indices.chunks_mut(3) {
+        let (a, b, c) = (positions[tri[0] as usize], positions[tri[1] as usize], positions[tri[2] as usize]);
+        let normal = (b - a).cross(c - a);
+        if normal.dot((a + b + c) / 3.0 - inside) < 0.0 {
+            tri.swap(1, 2);
+        }
+    }
+}
+
+/// An icosphere whose faces all lie at distance >= 1 from the centre.
+pub fn unit_sphere(subdivisions: u32) -> (Vec<Vec3>, Vec<u32>) {
+    let t = (1.0 + 5f32.sqrt()) / 2.0;
+    let mut positions: Vec<Vec3> = [
+        (-1.0, t, 0.0), (1.0, t, 0.0), (-1.0, -t, 0.0), (1.0, -t, 0.0),
+        (0.0, -1.0, t), (0.0, 1.0, t), (0.0, -1.0, -t), (0.0, 1.0, -t),
+        (t, 0.0, -1.0), (t, 0.0, 1.0), (-t, 0.0, -1.0), (-t, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
+    .collect();
+    let mut indices: Vec<u32> = vec![
+        0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
+        3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1,
+    ];
+    for _ in 0..subdivisions {
+        let mut midpoints = std::collections::HashMap::new();
+        let mut next = Vec::with_capacity(indices.len() * 4);
+        let mut midpoint = |a: u32, b: u32, positions: &mut Vec<Vec3>| -> u32 {
+            *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                positions.push(((positions[a as usize] + positions[b as usize]) * 0.5).normalize());
+                positions.len() as u32 - 1
+            })
+        };
+        for tri in indices.chunks(3) {
+            let (a, b, c) = (tri[0], tri[1], tri[2]);
+            let ab = midpoint(a, b, &mut positions);
+            let bc = midpoint(b, c, &mut positions);
+            let ca = midpoint(c, a, &mut positions);
+            next.extend_from_slice(&[a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca]);
+        }
+        indices = next;
+    }
+    orient_outward(&positions, &mut indices, Vec3::ZERO);
+    let min_plane_distance = indices
+        .chunks(3)
+        .map(|t| {
+            let (a, b, c) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
+            (b - a).cross(c - a).normalize().dot(a)
+        })
+        .fold(f32::INFINITY, f32::min);
+    let scale = 1.0 / min_plane_distance * 1.001;
+    (positions.iter().map(|p| *p * scale).collect(), indices)
+}
+
+/// A cone from the apex (origin) along +Z to a base at z = 1 whose polygon circumscribes the
+/// unit circle.
+pub fn unit_cone(segments: u32) -> (Vec<Vec3>, Vec<u32>) {
+    let ring_radius = 1.0 / (std::f32::consts::PI / segments as f32).cos() * 1.001;
+    let mut positions = vec![Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0)];
+    for i in 0..segments {
+        let a = i as f32 / segments as f32 * std::f32::consts::TAU;
+        positions.push(Vec3::new(a.cos() * ring_radius, a.sin() * ring_radius, 1.0));
+    }
+    let mut indices = Vec::new();
+    for i in 0..segments {
+        let a = 2 + i;
+        let b = 2 + (i + 1) % segments;
+        indices.extend_from_slice(&[0, a, b, 1, b, a]);
+    }
+    orient_outward(&positions, &mut indices, Vec3::new(0.0, 0.0, 0.6));
+    (positions, indices)
+}
+
+fn upload(device: &wgpu::Device, label: &str, (positions, indices): (Vec<Vec3>, Vec<u32>)) -> UnitMesh {
+    UnitMesh {
+        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents: bytemuck::cast_slice(&positions),
+            usage: wgpu::BufferUsages::VERTEX,
+        }),
+        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents: bytemuck::cast_slice(&indices),
+            usage: wgpu::BufferUsages::INDEX,
+        }),
+        index_count: indices.len() as u32,
+    }
+}
+
+impl LightsPass {
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, depth_clamp: bool) -> Result<LightsPass, GpuError> {
+        let module = shader::module(device, "lights", &[shader::GBUFFER_READ, include_str!("../../shaders/lights.wgsl")])?;
+        let layout = Layouts::pipeline_layout(device, "lights", &[&layouts.frame, &layouts.gbuffer_read]);
+        let additive = wgpu::BlendState {
+            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
+            alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
+        };
+        let target = |format: wgpu::TextureFormat| Some(wgpu::ColorTargetState { format, blend: Some(additive), write_mask: wgpu::ColorWrites::ALL });
+        let pipeline = capture_errors(device, "creating the light volume pipeline", || {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("light volumes"),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("light_vs"),
+                    compilation_options: Default::default(),
+                    buffers: &[
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: 12,
+                            step_mode: wgpu::VertexStepMode::Vertex,
+                            attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+                        }),
+                        Some(wgpu::VertexBufferLayout {
+                            array_stride: std::mem::size_of::<LightInstance>() as u64,
+                            step_mode: wgpu::VertexStepMode::Instance,
+                            attributes: &LightInstance::ATTRIBUTES,
+                        }),
+                    ],
+                },
+                primitive: wgpu::PrimitiveState {
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: Some(wgpu::Face::Front),
+                    unclipped_depth: depth_clamp,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("light_fs"),
+                    compilation_options: Default::default(),
+                    targets: &[target(HDR_FORMAT), target(LIGHT_COUNT_FORMAT)],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })?;
+        Ok(LightsPass { pipeline, sphere: upload(device, "unit sphere", unit_sphere(1)), cone: upload(device, "unit cone", unit_cone(24)) })
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &wgpu::BindGroup,
+        gbuffer: &wgpu::BindGroup,
+        scene: &GpuScene,
+        targets: &ScreenTargets,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("light volumes"),
+            color_attachments: &[
+                super::color_attachment(&targets.hdr.view, None),
+                super::color_attachment(&targets.light_count.view, Some(wgpu::Color::TRANSPARENT)),
+            ],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth.view,
+                depth_ops: None,
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, frame, &[]);
+        pass.set_bind_group(1, gbuffer, &[]);
+        for (mesh, instances, count) in [
+            (&self.sphere, &scene.point_lights, scene.point_light_count),
+            (&self.cone, &scene.spot_lights, scene.spot_light_count),
+        ] {
+            let Some(instances) = instances else { continue };
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, instances.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.index_count, 0, 0..count);
+        }
+    }
+}

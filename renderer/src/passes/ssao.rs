@@ -1,0 +1,394 @@
+//! Screen-space ambient occlusion (the talk's "Screen-Space Ambient Occlusion" through
+//! "Screen-Space Global Illumination"): reduced-size depth + normals -> SSAO with a wide and a
+//! tight sample set, a tiled random reflection vector, hemisphere flip, the limiter and
+//! off-screen samples that never occlude -> edge-preserving bilateral blur, N passes (each
+//! horizontal then vertical) -> depth-aware upsample into the albedo target's alpha, where the
+//! lighting reads it. A brute-force reference (hundreds of samples per pixel at full size)
+//! runs only for the `ssao-reference` view. See shaders/ssao.wgsl and reference/ssao.rs.
+
+use glam::Vec4;
+use wgpu::util::DeviceExt;
+
+use crate::gpu::{GpuError, capture_errors};
+use crate::layouts::{Layouts, unfiltered_texture};
+use crate::passes::color_attachment;
+use crate::reference::ssao as reference;
+use crate::settings::SsaoSettings;
+use crate::shader;
+use crate::targets::{GBUF_ALBEDO_FORMAT, ScreenTargets, Target};
+use crate::timing::GpuTimer;
+
+const AO_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+const AO_NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// r: combined AO, g: wide-set term, b: tight-set term (1 = unoccluded).
+pub const AO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct SsaoUniforms {
+    kernel: [[f32; 4]; reference::MAX_SAMPLES],
+    counts_radii: Vec4,
+    strength_falloff: Vec4,
+    limits: Vec4,
+    output: Vec4,
+    ao_viewport: Vec4,
+}
+
+/// The AO-size and reference targets.
+pub struct SsaoTargets {
+    /// Full size / AO size (1 or 2).
+    pub ratio: u32,
+    pub depth: Target,
+    pub normal: Target,
+    pub raw: Target,
+    pub ping: Target,
+    pub pong: Target,
+    pub reference: Target,
+}
+
+impl SsaoTargets {
+    fn new(device: &wgpu::Device, full: (u32, u32), ratio: u32) -> SsaoTargets {
+        use wgpu::TextureUsages as U;
+        let usage = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
+        let (w, h) = (full.0.div_ceil(ratio), full.1.div_ceil(ratio));
+        SsaoTargets {
+            ratio,
+            depth: Target::new(device, "ao depth", w, h, AO_DEPTH_FORMAT, usage),
+            normal: Target::new(device, "ao normal", w, h, AO_NORMAL_FORMAT, usage),
+            raw: Target::new(device, "ao raw", w, h, AO_FORMAT, usage),
+            ping: Target::new(device, "ao ping", w, h, AO_FORMAT, usage),
+            pong: Target::new(device, "ao pong", w, h, AO_FORMAT, usage),
+            reference: Target::new(device, "ao reference", full.0, full.1, AO_FORMAT, usage),
+        }
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        (self.raw.texture.width(), self.raw.texture.height())
+    }
+}
+
+struct BindGroups {
+    downsample: wgpu::BindGroup,
+    ssao: wgpu::BindGroup,
+    blur_from_raw: wgpu::BindGroup,
+    blur_from_ping: wgpu::BindGroup,
+    blur_from_pong: wgpu::BindGroup,
+}
+
+pub struct SsaoPass {
+    layout: wgpu::BindGroupLayout,
+    downsample: wgpu::RenderPipeline,
+    ssao: wgpu::RenderPipeline,
+    reference: wgpu::RenderPipeline,
+    blur: [wgpu::RenderPipeline; 2],
+    upsample: wgpu::RenderPipeline,
+    uniforms: wgpu::Buffer,
+    noise: wgpu::TextureView,
+    dummy_r32: wgpu::TextureView,
+    dummy_rgba16: wgpu::TextureView,
+    pub targets: SsaoTargets,
+    bind_groups: BindGroups,
+    /// Where the last frame's blurred AO ended up (raw, ping or pong).
+    result: Result_,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Result_ {
+    Raw,
+    Pong,
+}
+
+/// Timestamp slots for the SSAO passes (see timing.rs).
+#[derive(Clone, Copy, Default)]
+pub struct SsaoTimestamps {
+    pub downsample: Option<u32>,
+    pub ssao: Option<u32>,
+    pub blur: Option<u32>,
+    pub upsample: Option<u32>,
+}
+
+fn small_texture(device: &wgpu::Device, queue: &wgpu::Queue, label: &str, format: wgpu::TextureFormat, size: u32, data: &[u8]) -> wgpu::TextureView {
+    device
+        .create_texture_with_data(
+            queue,
+            &wgpu::TextureDescriptor {
+                label: Some(label),
+                size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            data,
+        )
+        .create_view(&Default::default())
+}
+
+impl SsaoPass {
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, layouts: &Layouts, screen: &ScreenTargets) -> Result<SsaoPass, GpuError> {
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry { binding, visibility: wgpu::ShaderStages::FRAGMENT, ty, count: None };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("ssao inputs"),
+            entries: &[
+                entry(0, unfiltered_texture()),
+                entry(1, unfiltered_texture()),
+                entry(2, unfiltered_texture()),
+                entry(3, unfiltered_texture()),
+                entry(4, unfiltered_texture()),
+                entry(5, unfiltered_texture()),
+                entry(
+                    6,
+                    wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                ),
+            ],
+        });
+        let module = shader::module(device, "ssao", &[include_str!("../../shaders/ssao.wgsl")])?;
+        let pipeline_layout = Layouts::pipeline_layout(device, "ssao", &[&layouts.frame, &layout]);
+        let pipeline = |label: &str, entry: &str, targets: &[Option<wgpu::ColorTargetState>], constants: &[(&str, f64)]| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("fullscreen_vs"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
+                    targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let (downsample, ssao, reference_pipeline, blur, upsample) = capture_errors(device, "creating the SSAO pipelines", || {
+            (
+                pipeline("ssao downsample", "ssao_downsample_fs", &[Some(AO_DEPTH_FORMAT.into()), Some(AO_NORMAL_FORMAT.into())], &[]),
+                pipeline("ssao", "ssao_fs", &[Some(AO_FORMAT.into())], &[]),
+                pipeline("ssao reference", "ssao_reference_fs", &[Some(AO_FORMAT.into())], &[]),
+                [
+                    pipeline("ssao blur x", "ssao_blur_fs", &[Some(AO_FORMAT.into())], &[("BLUR_AXIS", 0.0)]),
+                    pipeline("ssao blur y", "ssao_blur_fs", &[Some(AO_FORMAT.into())], &[("BLUR_AXIS", 1.0)]),
+                ],
+                pipeline(
+                    "ssao upsample",
+                    "ssao_upsample_fs",
+                    &[Some(wgpu::ColorTargetState { format: GBUF_ALBEDO_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALPHA })],
+                    &[],
+                ),
+            )
+        })?;
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("ssao uniforms"),
+            size: std::mem::size_of::<SsaoUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let noise = small_texture(device, queue, "ssao noise", wgpu::TextureFormat::Rgba8Unorm, 4, &reference::noise_texture());
+        let dummy_r32 = small_texture(device, queue, "dummy r32", wgpu::TextureFormat::R32Float, 1, &[0; 4]);
+        let dummy_rgba16 = small_texture(device, queue, "dummy rgba16", wgpu::TextureFormat::Rgba16Float, 1, &[0; 8]);
+        let targets = SsaoTargets::new(device, (screen.width, screen.height), 2);
+        let bind_groups = Self::bind_groups(device, &layout, screen, &targets, &uniforms, &noise, &dummy_r32, &dummy_rgba16);
+        Ok(SsaoPass {
+            layout,
+            downsample,
+            ssao,
+            reference: reference_pipeline,
+            blur,
+            upsample,
+            uniforms,
+            noise,
+            dummy_r32,
+            dummy_rgba16,
+            targets,
+            bind_groups,
+            result: Result_::Raw,
+        })
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn bind_groups(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        screen: &ScreenTargets,
+        t: &SsaoTargets,
+        uniforms: &wgpu::Buffer,
+        noise: &wgpu::TextureView,
+        dummy_r32: &wgpu::TextureView,
+        dummy_rgba16: &wgpu::TextureView,
+    ) -> BindGroups {
+        let group = |label: &str, ao_depth: &wgpu::TextureView, ao_normal: &wgpu::TextureView, input: &wgpu::TextureView| {
+            let views = [&screen.gbuf_depth.view, &screen.gbuf_normal.view, ao_depth, ao_normal, noise, input];
+            let mut entries: Vec<wgpu::BindGroupEntry> = views
+                .iter()
+                .enumerate()
+                .map(|(i, v)| wgpu::BindGroupEntry { binding: i as u32, resource: wgpu::BindingResource::TextureView(v) })
+                .collect();
+            entries.push(wgpu::BindGroupEntry { binding: 6, resource: uniforms.as_entire_binding() });
+            device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
+        };
+        BindGroups {
+            downsample: group("ssao downsample", dummy_r32, dummy_rgba16, dummy_rgba16),
+            ssao: group("ssao", &t.depth.view, &t.normal.view, dummy_rgba16),
+            blur_from_raw: group("ssao from raw", &t.depth.view, &t.normal.view, &t.raw.view),
+            blur_from_ping: group("ssao from ping", &t.depth.view, &t.normal.view, &t.ping.view),
+            blur_from_pong: group("ssao from pong", &t.depth.view, &t.normal.view, &t.pong.view),
+        }
+    }
+
+    /// Rebuild the AO targets for a new screen size or resolution setting; true when rebuilt.
+    pub fn resize(&mut self, device: &wgpu::Device, screen: &ScreenTargets, full_resolution: bool) -> bool {
+        let ratio = if full_resolution { 1 } else { 2 };
+        let full = (screen.width, screen.height);
+        if self.targets.ratio == ratio && self.targets.reference.texture.width() == full.0 && self.targets.reference.texture.height() == full.1
+        {
+            return false;
+        }
+        self.targets = SsaoTargets::new(device, full, ratio);
+        self.rebuild(device, screen);
+        true
+    }
+
+    /// Rebuild bind groups (after the screen targets changed).
+    pub fn rebuild(&mut self, device: &wgpu::Device, screen: &ScreenTargets) {
+        self.bind_groups =
+            Self::bind_groups(device, &self.layout, screen, &self.targets, &self.uniforms, &self.noise, &self.dummy_r32, &self.dummy_rgba16);
+    }
+
+    /// Upload this frame's SSAO parameters. `fov_y_rad` is the camera's vertical field of view.
+    pub fn prepare(&self, queue: &wgpu::Queue, settings: &SsaoSettings, fov_y_rad: f32) {
+        let (samples, _, _) = settings.effective();
+        let wide = settings.wide_count(samples);
+        let mut kernel = [[0.0; 4]; reference::MAX_SAMPLES];
+        for (slot, k) in kernel.iter_mut().zip(reference::kernel(samples, wide)) {
+            *slot = k;
+        }
+        let (w, h) = self.targets.size();
+        let ratio = self.targets.ratio as f32;
+        let pixels_per_m = h as f32 / (2.0 * (fov_y_rad * 0.5).tan());
+        let uniforms = SsaoUniforms {
+            kernel,
+            counts_radii: Vec4::new(samples as f32, wide as f32, settings.wide_radius_m, settings.tight_radius_m),
+            strength_falloff: Vec4::new(settings.wide_strength, settings.tight_strength, settings.falloff_scale, settings.falloff_exponent),
+            // The limiter is given in output pixels; the shader works in AO-target pixels.
+            limits: Vec4::new(
+                settings.max_screen_radius_px / ratio,
+                pixels_per_m,
+                settings.blur_depth_threshold,
+                settings.blur_normal_threshold,
+            ),
+            output: Vec4::new(settings.strength, settings.reference_samples as f32, ratio, 0.0),
+            ao_viewport: Vec4::new(w as f32, h as f32, 1.0 / w as f32, 1.0 / h as f32),
+        };
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+    }
+
+    fn fullscreen(
+        encoder: &mut wgpu::CommandEncoder,
+        label: &str,
+        pipeline: &wgpu::RenderPipeline,
+        frame: &wgpu::BindGroup,
+        group: &wgpu::BindGroup,
+        targets: &[Option<wgpu::RenderPassColorAttachment<'_>>],
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: targets,
+            depth_stencil_attachment: None,
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, frame, &[]);
+        pass.set_bind_group(1, group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+
+    /// Record downsample, SSAO, blur passes and the upsample into `screen.gbuf_albedo`'s alpha.
+    pub fn record(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &wgpu::BindGroup,
+        screen: &ScreenTargets,
+        blur_passes: u32,
+        timer: Option<&GpuTimer>,
+        slots: SsaoTimestamps,
+    ) {
+        let writes = |slot: Option<u32>| timer.and_then(|t| t.writes(slot));
+        let t = &self.targets;
+        let g = &self.bind_groups;
+        Self::fullscreen(
+            encoder,
+            "ssao downsample",
+            &self.downsample,
+            frame,
+            &g.downsample,
+            &[color_attachment(&t.depth.view, None), color_attachment(&t.normal.view, None)],
+            writes(slots.downsample),
+        );
+        Self::fullscreen(encoder, "ssao", &self.ssao, frame, &g.ssao, &[color_attachment(&t.raw.view, None)], writes(slots.ssao));
+        let mut from = &g.blur_from_raw;
+        for pass in 0..blur_passes {
+            // All blur passes are timed as one span: start of the first, end of the last.
+            let begin = if pass == 0 { timer.and_then(|t| t.writes_begin(slots.blur)) } else { None };
+            let end = if pass + 1 == blur_passes { timer.and_then(|t| t.writes_end(slots.blur)) } else { None };
+            Self::fullscreen(encoder, "ssao blur x", &self.blur[0], frame, from, &[color_attachment(&t.ping.view, None)], begin);
+            Self::fullscreen(encoder, "ssao blur y", &self.blur[1], frame, &g.blur_from_ping, &[color_attachment(&t.pong.view, None)], end);
+            from = &g.blur_from_pong;
+        }
+        self.result = if blur_passes == 0 { Result_::Raw } else { Result_::Pong };
+        let upsample_group = match self.result {
+            Result_::Raw => &self.bind_groups.blur_from_raw,
+            Result_::Pong => &self.bind_groups.blur_from_pong,
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("ssao upsample"),
+            color_attachments: &[color_attachment(&screen.gbuf_albedo.view, None)],
+            depth_stencil_attachment: None,
+            timestamp_writes: writes(slots.upsample),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.upsample);
+        pass.set_bind_group(0, frame, &[]);
+        pass.set_bind_group(1, upsample_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+
+    /// Whether the last frame's result is the raw target (no blur passes) or pong.
+    pub fn result_is_raw(&self) -> bool {
+        self.result == Result_::Raw
+    }
+
+    /// The blurred (or, with 0 passes, raw) AO-size result.
+    pub fn result_view(&self) -> &wgpu::TextureView {
+        match self.result {
+            Result_::Raw => &self.targets.raw.view,
+            Result_::Pong => &self.targets.pong.view,
+        }
+    }
+
+    /// The brute-force reference into `targets.reference` (slow; only for its debug view).
+    pub fn record_reference(&self, encoder: &mut wgpu::CommandEncoder, frame: &wgpu::BindGroup) {
+        Self::fullscreen(
+            encoder,
+            "ssao reference",
+            &self.reference,
+            frame,
+            &self.bind_groups.ssao,
+            &[color_attachment(&self.targets.reference.view, None)],
+            None,
+        );
+    }
+}

@@ -1,0 +1,1450 @@
+//! glTF 2.0 import (.gltf with external or embedded `data:` buffers, and .glb) into a
+//! [`Scene`].
+//!
+//! What is read: the default scene's node hierarchy (world matrices), every triangle-list
+//! primitive of its meshes (POSITION, NORMAL, TEXCOORD_0, indices; other primitive modes are
+//! skipped with a warning), materials, base colour textures (PNG or JPEG, decoded here with
+//! the `image` crate into sRGB RGBA8), KHR_lights_punctual lights and the first perspective
+//! camera. Missing normals are generated with [`shapes::generate_normals`]; missing indices
+//! are generated as 0, 1, 2, ...
+//!
+//! Materials are converted from glTF's metallic/roughness model to the renderer's
+//! specular/gloss one: `specular_color = lerp(0.04, base_color.rgb, metallic)`, diffuse
+//! albedo `base_color.rgb * (1 - metallic)`, `gloss = 1 - roughness` (the factors only; the
+//! metallic-roughness, normal, occlusion and emissive textures are not read).
+//!
+//! Lights: point and spot lights take their position from the node's world transform and
+//! their direction from its -Z axis; a light without `range` gets
+//! [`LocalLight::default_range_m`]. The first directional light becomes [`Scene::sun`], with
+//! `direction_to_sun` the node's +Z axis (the light travels along -Z). The camera looks along
+//! its node's -Z with the node's +Y up; an infinite `zfar` becomes 1000 m.
+//!
+//! Bad input never panics: every accessor, buffer view and index is bounds-checked, and
+//! every failure is a [`SceneError`] whose message is one sentence naming the file.
+
+use std::borrow::Cow;
+use std::collections::HashMap;
+use std::f32::consts::{FRAC_PI_2, PI};
+use std::path::Path;
+
+use glam::{Mat4, Vec3};
+use gltf::accessor::{DataType, Dimensions};
+use gltf::khr_lights_punctual::Kind as LightKind;
+use gltf::mesh::{Mode, Semantic};
+
+use super::{
+    AlphaMode, Camera, LocalLight, LocalLightKind, Material, Mesh, Object, Scene, Sun, Texture,
+    Vertex, shapes,
+};
+
+/// Why a glTF file could not be loaded. Display is one sentence that starts with the file.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("{file}: the file does not exist")]
+    NotFound { file: String },
+    #[error("{file}: cannot read the file: {message}")]
+    Read { file: String, message: String },
+    #[error("{file}: not a valid glTF file: {message}")]
+    Parse { file: String, message: String },
+    /// The file parses but its content is unusable (missing data, out-of-range values).
+    #[error("{file}: {message}")]
+    Invalid { file: String, message: String },
+}
+
+impl SceneError {
+    /// The file (or label) the error is about.
+    pub fn file(&self) -> &str {
+        match self {
+            SceneError::NotFound { file }
+            | SceneError::Read { file, .. }
+            | SceneError::Parse { file, .. }
+            | SceneError::Invalid { file, .. } => file,
+        }
+    }
+}
+
+/// Accessors with more elements than this are refused (a guard against absurd counts).
+const MAX_ELEMENTS: usize = 1 << 24;
+
+/// Loads a .gltf or .glb file; external buffers and images are found relative to it. The
+/// scene is named after the file's stem.
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    let file = path.display().to_string();
+    let bytes = match std::fs::read(path) {
+        Ok(bytes) => bytes,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(SceneError::NotFound { file });
+        }
+        Err(e) => {
+            return Err(SceneError::Read {
+                file,
+                message: io_message(&e),
+            });
+        }
+    };
+    load_from_slice(&bytes, &file, path.parent())
+}
+
+/// Loads glTF JSON or GLB bytes. `label` names the source in errors and gives the scene its
+/// name (its file stem); external files are looked up in `base_dir`, and refused without it.
+pub fn load_from_slice(
+    bytes: &[u8],
+    label: &str,
+    base_dir: Option<&Path>,
+) -> Result<Scene, SceneError> {
+    let parse_error = |message: String| SceneError::Parse {
+        file: label.to_string(),
+        message,
+    };
+    if bytes.starts_with(b"glTF") {
+        check_glb_header(bytes).map_err(parse_error)?;
+    }
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| gltf_error(&e, bytes, label))?;
+    let gltf::Gltf { document, blob } = gltf;
+    let name = Path::new(label)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| label.to_string());
+    let invalid = |message: String| SceneError::Invalid {
+        file: label.to_string(),
+        message,
+    };
+    let buffers = load_buffers(&document, blob, base_dir).map_err(invalid)?;
+    let mut importer = Importer {
+        label,
+        base_dir,
+        buffers,
+        scene: Scene {
+            name,
+            ..Default::default()
+        },
+        meshes: HashMap::new(),
+        materials: HashMap::new(),
+        default_material: None,
+        images: HashMap::new(),
+    };
+    importer.run(&document).map_err(invalid)?;
+    Ok(importer.scene)
+}
+
+/// `std::io::Error`'s message without the "(os error N)" suffix.
+fn io_message(e: &std::io::Error) -> String {
+    let s = e.to_string();
+    match s.find(" (os error ") {
+        Some(i) if s.ends_with(')') => s[..i].to_string(),
+        _ => s,
+    }
+}
+
+/// The checks gltf's GLB reader relies on but does not make itself.
+fn check_glb_header(bytes: &[u8]) -> Result<(), String> {
+    if bytes.len() < 20 {
+        return Err("the GLB file is truncated".into());
+    }
+    let length = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize;
+    if length < 20 {
+        return Err(format!(
+            "the GLB header's length ({length} bytes) is too small"
+        ));
+    }
+    Ok(())
+}
+
+/// A parse or validation failure as a [`SceneError`].
+fn gltf_error(e: &gltf::Error, bytes: &[u8], label: &str) -> SceneError {
+    let parse = |message: String| SceneError::Parse {
+        file: label.to_string(),
+        message,
+    };
+    let gltf::Error::Validation(errors) = e else {
+        return match e {
+            gltf::Error::Binary(e) => parse(format!("bad GLB container: {e}")),
+            other => parse(other.to_string()),
+        };
+    };
+    use gltf::json::validation::Error as V;
+    let unchecked = gltf::Gltf::from_slice_without_validation(bytes).ok();
+    if let Some(g) = &unchecked {
+        let json = g.as_json();
+        let unsupported: Vec<String> = json
+            .extensions_required
+            .iter()
+            .filter(|x| !gltf::json::extensions::ENABLED_EXTENSIONS.contains(&x.as_str()))
+            .map(|x| format!("\"{x}\""))
+            .collect();
+        if !unsupported.is_empty() {
+            return SceneError::Invalid {
+                file: label.to_string(),
+                message: format!(
+                    "it requires the unsupported glTF extension {}",
+                    unsupported.join(", ")
+                ),
+            };
+        }
+        // The common, understandable case: a primitive without positions.
+        for (path, error) in errors {
+            let Some(rest) = path.as_str().strip_prefix("meshes[") else {
+                continue;
+            };
+            let Some((mesh, rest)) = rest.split_once("].primitives[") else {
+                continue;
+            };
+            let Some(primitive) = rest.strip_suffix("].attributes[\"POSITION\"]") else {
+                continue;
+            };
+            if *error != V::Missing {
+                continue;
+            }
+            let (Ok(m), Ok(p)) = (mesh.parse::<usize>(), primitive.parse::<usize>()) else {
+                continue;
+            };
+            let mesh_name = match json.meshes.get(m).and_then(|m| m.name.as_deref()) {
+                Some(name) => format!("mesh \"{name}\""),
+                None => format!("mesh {m}"),
+            };
+            return SceneError::Invalid {
+                file: label.to_string(),
+                message: format!("{mesh_name} primitive {p} has no POSITION attribute"),
+            };
+        }
+    }
+    let shown: Vec<String> = errors
+        .iter()
+        .take(3)
+        .map(|(path, error)| format!("{path}: {error}"))
+        .collect();
+    let more = if errors.len() > 3 {
+        format!(" (and {} more problems)", errors.len() - 3)
+    } else {
+        String::new()
+    };
+    parse(format!("{}{more}", shown.join("; ")))
+}
+
+/// How a buffer or image is named in messages: its uri, or its index when embedded.
+fn describe(kind: &str, index: usize, uri: Option<&str>, name: Option<&str>) -> String {
+    match (uri, name) {
+        (Some(uri), _) if !uri.starts_with("data:") => format!("{kind} \"{uri}\""),
+        (_, Some(name)) => format!("{kind} \"{name}\""),
+        _ => format!("{kind} {index}"),
+    }
+}
+
+fn load_buffers(
+    document: &gltf::Document,
+    mut blob: Option<Vec<u8>>,
+    base_dir: Option<&Path>,
+) -> Result<Vec<Vec<u8>>, String> {
+    let mut buffers = Vec::new();
+    for buffer in document.buffers() {
+        let (data, what) = match buffer.source() {
+            gltf::buffer::Source::Bin => {
+                let what = describe("buffer", buffer.index(), None, buffer.name());
+                let data = blob.take().ok_or_else(|| {
+                    format!("{what} refers to the GLB binary chunk, which is missing")
+                })?;
+                (data, what)
+            }
+            gltf::buffer::Source::Uri(uri) => {
+                let what = describe("buffer", buffer.index(), Some(uri), buffer.name());
+                let data =
+                    read_uri(uri, base_dir).map_err(|e| format!("cannot read {what}: {e}"))?;
+                (data, what)
+            }
+        };
+        if data.len() < buffer.length() {
+            return Err(format!(
+                "{what} has {} bytes but the file says it has {}",
+                data.len(),
+                buffer.length()
+            ));
+        }
+        buffers.push(data);
+    }
+    Ok(buffers)
+}
+
+/// Reads a `data:` URI or a file relative to `base_dir`.
+fn read_uri(uri: &str, base_dir: Option<&Path>) -> Result<Vec<u8>, String> {
+    if let Some(rest) = uri.strip_prefix("data:") {
+        let comma = rest
+            .find(',')
+            .ok_or_else(|| "the data: URI has no ',' before its data".to_string())?;
+        let (header, data) = (&rest[..comma], &rest[comma + 1..]);
+        return if header.ends_with(";base64") {
+            decode_base64(data)
+        } else {
+            Ok(percent_decode(data))
+        };
+    }
+    let path = if let Some(rest) = uri
+        .strip_prefix("file://")
+        .or_else(|| uri.strip_prefix("file:"))
+    {
+        std::path::PathBuf::from(String::from_utf8_lossy(&percent_decode(rest)).into_owned())
+    } else {
+        let scheme_end = uri.find(':');
+        let slash = uri.find('/').unwrap_or(uri.len());
+        if let Some(colon) = scheme_end
+            && colon < slash
+            && colon > 1
+        {
+            return Err(format!(
+                "the URI scheme \"{}\" is not supported (only relative paths and data: URIs)",
+                &uri[..colon]
+            ));
+        }
+        let Some(base) = base_dir else {
+            return Err("external files cannot be read when loading from memory".into());
+        };
+        base.join(String::from_utf8_lossy(&percent_decode(uri)).into_owned())
+    };
+    std::fs::read(&path).map_err(|e| io_message(&e))
+}
+
+fn percent_decode(s: &str) -> Vec<u8> {
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' && i + 2 < bytes.len() {
+            let hex = std::str::from_utf8(&bytes[i + 1..i + 3])
+                .ok()
+                .and_then(|h| u8::from_str_radix(h, 16).ok());
+            if let Some(b) = hex {
+                out.push(b);
+                i += 3;
+                continue;
+            }
+        }
+        out.push(bytes[i]);
+        i += 1;
+    }
+    out
+}
+
+/// Standard or URL-safe base64, padding optional, whitespace ignored.
+fn decode_base64(s: &str) -> Result<Vec<u8>, String> {
+    let mut out = Vec::with_capacity(s.len() / 4 * 3 + 3);
+    let (mut acc, mut bits) = (0u32, 0u32);
+    for (i, c) in s.bytes().enumerate() {
+        let v = match c {
+            b'A'..=b'Z' => c - b'A',
+            b'a'..=b'z' => c - b'a' + 26,
+            b'0'..=b'9' => c - b'0' + 52,
+            b'+' | b'-' => 62,
+            b'/' | b'_' => 63,
+            b'=' => break,
+            b' ' | b'\n' | b'\r' | b'\t' => continue,
+            _ => {
+                return Err(format!(
+                    "the base64 data has an invalid character at position {i}"
+                ));
+            }
+        };
+        acc = (acc << 6) | v as u32;
+        bits += 6;
+        if bits >= 8 {
+            bits -= 8;
+            out.push((acc >> bits) as u8);
+            acc &= (1 << bits) - 1;
+        }
+    }
+    Ok(out)
+}
+
+/// The bytes of a buffer view, bounds-checked.
+fn view_bytes<'b>(buffers: &'b [Vec<u8>], view: &gltf::buffer::View) -> Result<&'b [u8], String> {
+    let data = buffers
+        .get(view.buffer().index())
+        .ok_or_else(|| format!("buffer view {} refers to a missing buffer", view.index()))?;
+    view.offset()
+        .checked_add(view.length())
+        .and_then(|end| data.get(view.offset()..end))
+        .ok_or_else(|| {
+            format!(
+                "buffer view {} (bytes {}..{}) runs past the end of its {}-byte buffer",
+                view.index(),
+                view.offset(),
+                view.offset().saturating_add(view.length()),
+                data.len()
+            )
+        })
+}
+
+/// Calls `f(element, bytes)` for every element of `accessor` that has data (elements with
+/// neither a buffer view nor a sparse value are zero), after checking every range.
+fn for_each_element(
+    buffers: &[Vec<u8>],
+    accessor: &gltf::Accessor,
+    f: &mut dyn FnMut(usize, &[u8]),
+) -> Result<(), String> {
+    let elem_size = accessor.data_type().size() * accessor.dimensions().multiplicity();
+    let count = accessor.count();
+    check_count(accessor)?;
+    if let Some(view) = accessor.view() {
+        let data = view_bytes(buffers, &view)?;
+        let stride = view.stride().unwrap_or(elem_size);
+        if stride < elem_size {
+            return Err(format!(
+                "its byte stride ({stride}) is smaller than its elements ({elem_size} bytes)"
+            ));
+        }
+        if count > 0 {
+            let needed = stride
+                .checked_mul(count - 1)
+                .and_then(|n| n.checked_add(elem_size))
+                .and_then(|n| n.checked_add(accessor.offset()));
+            if needed.is_none_or(|n| n > data.len()) {
+                return Err(format!(
+                    "its {count} elements run past the end of buffer view {} ({} bytes)",
+                    view.index(),
+                    data.len()
+                ));
+            }
+        }
+        for i in 0..count {
+            let at = accessor.offset() + i * stride;
+            f(i, &data[at..at + elem_size]);
+        }
+    }
+    if let Some(sparse) = accessor.sparse() {
+        let n = sparse.count();
+        if n > count {
+            return Err(format!(
+                "it has more sparse values ({n}) than elements ({count})"
+            ));
+        }
+        let indices = sparse.indices();
+        let index_size = indices.index_type().size();
+        let index_data = view_bytes(buffers, &indices.view())?;
+        let index_end = n
+            .checked_mul(index_size)
+            .and_then(|b| b.checked_add(indices.offset()));
+        let values = sparse.values();
+        let value_data = view_bytes(buffers, &values.view())?;
+        let value_end = n
+            .checked_mul(elem_size)
+            .and_then(|b| b.checked_add(values.offset()));
+        if index_end.is_none_or(|e| e > index_data.len())
+            || value_end.is_none_or(|e| e > value_data.len())
+        {
+            return Err(format!(
+                "its {n} sparse values run past the end of their buffer views"
+            ));
+        }
+        for k in 0..n {
+            let at = indices.offset() + k * index_size;
+            let b = &index_data[at..at + index_size];
+            let index = match index_size {
+                1 => b[0] as usize,
+                2 => u16::from_le_bytes([b[0], b[1]]) as usize,
+                _ => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize,
+            };
+            if index >= count {
+                return Err(format!(
+                    "sparse index {index} is out of range ({count} elements)"
+                ));
+            }
+            let at = values.offset() + k * elem_size;
+            f(index, &value_data[at..at + elem_size]);
+        }
+    }
+    Ok(())
+}
+
+/// Refuses absurd element counts before anything is allocated for them.
+fn check_count(accessor: &gltf::Accessor) -> Result<(), String> {
+    match accessor.count() {
+        count if count > MAX_ELEMENTS => Err(format!("it has too many elements ({count})")),
+        _ => Ok(()),
+    }
+}
+
+fn dims_name(d: usize) -> &'static str {
+    match d {
+        1 => "SCALAR",
+        2 => "VEC2",
+        3 => "VEC3",
+        _ => "VEC4",
+    }
+}
+
+/// Reads a float vector accessor (any component type, normalised per glTF when flagged).
+fn read_floats(
+    buffers: &[Vec<u8>],
+    accessor: &gltf::Accessor,
+    dims: usize,
+) -> Result<Vec<f32>, String> {
+    let expected = match dims {
+        1 => Dimensions::Scalar,
+        2 => Dimensions::Vec2,
+        3 => Dimensions::Vec3,
+        _ => Dimensions::Vec4,
+    };
+    if accessor.dimensions() != expected {
+        return Err(format!(
+            "its type is {:?}, not {}",
+            accessor.dimensions(),
+            dims_name(dims)
+        ));
+    }
+    check_count(accessor)?;
+    let ty = accessor.data_type();
+    let normalized = accessor.normalized();
+    let size = ty.size();
+    let mut out = vec![0.0f32; accessor.count() * dims];
+    for_each_element(buffers, accessor, &mut |i, bytes| {
+        for c in 0..dims {
+            let b = &bytes[c * size..(c + 1) * size];
+            out[i * dims + c] = component(b, ty, normalized);
+        }
+    })?;
+    Ok(out)
+}
+
+fn component(b: &[u8], ty: DataType, normalized: bool) -> f32 {
+    match ty {
+        DataType::F32 => f32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+        DataType::U8 if normalized => b[0] as f32 / 255.0,
+        DataType::U8 => b[0] as f32,
+        DataType::I8 if normalized => (b[0] as i8 as f32 / 127.0).max(-1.0),
+        DataType::I8 => b[0] as i8 as f32,
+        DataType::U16 if normalized => u16::from_le_bytes([b[0], b[1]]) as f32 / 65535.0,
+        DataType::U16 => u16::from_le_bytes([b[0], b[1]]) as f32,
+        DataType::I16 if normalized => {
+            (i16::from_le_bytes([b[0], b[1]]) as f32 / 32767.0).max(-1.0)
+        }
+        DataType::I16 => i16::from_le_bytes([b[0], b[1]]) as f32,
+        DataType::U32 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f32,
+    }
+}
+
+fn read_indices(buffers: &[Vec<u8>], accessor: &gltf::Accessor) -> Result<Vec<u32>, String> {
+    if accessor.dimensions() != Dimensions::Scalar {
+        return Err(format!(
+            "its type is {:?}, not SCALAR",
+            accessor.dimensions()
+        ));
+    }
+    check_count(accessor)?;
+    let ty = accessor.data_type();
+    if !matches!(ty, DataType::U8 | DataType::U16 | DataType::U32) {
+        return Err(format!(
+            "its component type is {ty:?}, not an unsigned integer"
+        ));
+    }
+    let mut out = vec![0u32; accessor.count()];
+    for_each_element(buffers, accessor, &mut |i, b| {
+        out[i] = match ty {
+            DataType::U8 => b[0] as u32,
+            DataType::U16 => u16::from_le_bytes([b[0], b[1]]) as u32,
+            _ => u32::from_le_bytes([b[0], b[1], b[2], b[3]]),
+        };
+    })?;
+    Ok(out)
+}
+
+struct Importer<'a> {
+    label: &'a str,
+    base_dir: Option<&'a Path>,
+    buffers: Vec<Vec<u8>>,
+    scene: Scene,
+    /// glTF mesh index -> (scene mesh, scene material) per imported primitive.
+    meshes: HashMap<usize, Vec<(usize, usize)>>,
+    /// glTF material index -> scene material.
+    materials: HashMap<usize, usize>,
+    default_material: Option<usize>,
+    /// glTF image index -> scene texture.
+    images: HashMap<usize, usize>,
+}
+
+impl Importer<'_> {
+    fn run(&mut self, document: &gltf::Document) -> Result<(), String> {
+        let node_count = document.nodes().count();
+        let roots: Vec<gltf::Node> = match document
+            .default_scene()
+            .or_else(|| document.scenes().next())
+        {
+            Some(scene) => scene.nodes().collect(),
+            None => {
+                // No scene: every node that is nobody's child is a root.
+                let mut is_child = vec![false; node_count];
+                for node in document.nodes() {
+                    for child in node.children() {
+                        is_child[child.index()] = true;
+                    }
+                }
+                document.nodes().filter(|n| !is_child[n.index()]).collect()
+            }
+        };
+        let mut visited = vec![false; node_count];
+        // Depth first, in document order, without recursion (deep hierarchies are fine).
+        let mut stack: Vec<(gltf::Node, Mat4)> = roots
+            .into_iter()
+            .rev()
+            .map(|n| (n, Mat4::IDENTITY))
+            .collect();
+        while let Some((node, parent)) = stack.pop() {
+            if std::mem::replace(&mut visited[node.index()], true) {
+                return Err(format!(
+                    "{} appears more than once in the node hierarchy",
+                    node_name(&node)
+                ));
+            }
+            let local = Mat4::from_cols_array_2d(&node.transform().matrix());
+            let world = parent * local;
+            if !world.is_finite() {
+                return Err(format!("{} has a non-finite transform", node_name(&node)));
+            }
+            self.node(&node, world)?;
+            let children: Vec<gltf::Node> = node.children().collect();
+            for child in children.into_iter().rev() {
+                stack.push((child, world));
+            }
+        }
+        Ok(())
+    }
+
+    fn node(&mut self, node: &gltf::Node, world: Mat4) -> Result<(), String> {
+        if let Some(mesh) = node.mesh() {
+            let parts = self.mesh(&mesh)?;
+            let base = node
+                .name()
+                .or(mesh.name())
+                .map(str::to_string)
+                .unwrap_or_else(|| format!("node {}", node.index()));
+            for (k, &(mesh, material)) in parts.iter().enumerate() {
+                let name = if parts.len() > 1 {
+                    format!("{base} {k}")
+                } else {
+                    base.clone()
+                };
+                self.scene.objects.push(Object {
+                    name,
+                    mesh,
+                    material,
+                    world_from_object: world,
+                });
+            }
+        }
+        if let Some(light) = node.light() {
+            self.light(node, &light, world)?;
+        }
+        if let Some(camera) = node.camera() {
+            self.camera(node, &camera, world);
+        }
+        Ok(())
+    }
+
+    fn light(
+        &mut self,
+        node: &gltf::Node,
+        light: &gltf::khr_lights_punctual::Light,
+        world: Mat4,
+    ) -> Result<(), String> {
+        let name = light
+            .name()
+            .or(node.name())
+            .map(str::to_string)
+            .unwrap_or_else(|| format!("light {}", light.index()));
+        let color = Vec3::from(light.color());
+        let intensity = light.intensity();
+        if !color.is_finite() || !intensity.is_finite() {
+            return Err(format!(
+                "light \"{name}\" has a non-finite colour or intensity"
+            ));
+        }
+        let intensity = intensity.max(0.0);
+        let direction = world
+            .transform_vector3(Vec3::NEG_Z)
+            .normalize_or(Vec3::NEG_Z);
+        let kind = match light.kind() {
+            LightKind::Directional => {
+                if self.scene.sun.is_some() {
+                    log::warn!(
+                        "{}: only the first directional light is used; \"{name}\" is ignored",
+                        self.label
+                    );
+                } else {
+                    self.scene.sun = Some(Sun {
+                        direction_to_sun: world.transform_vector3(Vec3::Z).normalize_or(Vec3::Y),
+                        color,
+                        illuminance_lux: intensity,
+                    });
+                }
+                return Ok(());
+            }
+            LightKind::Point => LocalLightKind::Point,
+            LightKind::Spot {
+                inner_cone_angle,
+                outer_cone_angle,
+            } => {
+                let outer = if outer_cone_angle.is_finite() {
+                    outer_cone_angle.clamp(1e-3, FRAC_PI_2 - 1e-3)
+                } else {
+                    PI / 4.0
+                };
+                let inner = if inner_cone_angle.is_finite() {
+                    inner_cone_angle.clamp(0.0, outer)
+                } else {
+                    0.0
+                };
+                LocalLightKind::Spot {
+                    inner_cone_rad: inner,
+                    outer_cone_rad: outer,
+                }
+            }
+        };
+        let range = light
+            .range()
+            .filter(|r| r.is_finite() && *r > 0.0)
+            .unwrap_or_else(|| LocalLight::default_range_m(intensity));
+        self.scene.lights.push(LocalLight {
+            name,
+            kind,
+            position: world.transform_point3(Vec3::ZERO),
+            direction,
+            color,
+            intensity_cd: intensity,
+            range_m: range,
+        });
+        Ok(())
+    }
+
+    fn camera(&mut self, node: &gltf::Node, camera: &gltf::Camera, world: Mat4) {
+        if self.scene.camera.is_some() {
+            return;
+        }
+        let gltf::camera::Projection::Perspective(p) = camera.projection() else {
+            log::warn!(
+                "{}: orthographic camera on {} is ignored",
+                self.label,
+                node_name(node)
+            );
+            return;
+        };
+        let eye = world.transform_point3(Vec3::ZERO);
+        let forward = world
+            .transform_vector3(Vec3::NEG_Z)
+            .normalize_or(Vec3::NEG_Z);
+        let mut up = world.transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
+        if up.cross(forward).length_squared() < 1e-8 {
+            up = forward.any_orthonormal_vector();
+        }
+        let fov = p.yfov();
+        let fov = if fov.is_finite() && fov > 1e-3 && fov < PI - 1e-3 {
+            fov
+        } else {
+            log::warn!(
+                "{}: camera yfov {fov} is invalid; using 45 degrees",
+                self.label
+            );
+            PI / 4.0
+        };
+        let near = p.znear();
+        let near = if near.is_finite() && near > 0.0 {
+            near
+        } else {
+            0.01
+        };
+        let far = match p.zfar() {
+            Some(f) if f.is_finite() && f > near => f,
+            _ => 1000f32.max(near * 10.0),
+        };
+        self.scene.camera = Some(Camera {
+            eye,
+            target: eye + forward,
+            up,
+            fov_y_rad: fov,
+            near_m: near,
+            far_m: far,
+        });
+    }
+
+    fn mesh(&mut self, mesh: &gltf::Mesh) -> Result<Vec<(usize, usize)>, String> {
+        if let Some(parts) = self.meshes.get(&mesh.index()) {
+            return Ok(parts.clone());
+        }
+        let mesh_name = match mesh.name() {
+            Some(name) => format!("mesh \"{name}\""),
+            None => format!("mesh {}", mesh.index()),
+        };
+        let mut parts = Vec::new();
+        for primitive in mesh.primitives() {
+            let what = format!("{mesh_name} primitive {}", primitive.index());
+            if primitive.mode() != Mode::Triangles {
+                log::warn!(
+                    "{}: {what} is {:?}, not a triangle list; it is skipped",
+                    self.label,
+                    primitive.mode()
+                );
+                continue;
+            }
+            let Some(mut imported) = self.primitive(&primitive, &what)? else {
+                continue;
+            };
+            imported.name = match (mesh.name(), mesh.primitives().len()) {
+                (Some(name), 1) => name.to_string(),
+                (Some(name), _) => format!("{name} {}", primitive.index()),
+                (None, _) => format!("mesh {} {}", mesh.index(), primitive.index()),
+            };
+            let material = self.material(&primitive.material())?;
+            self.scene.meshes.push(imported);
+            parts.push((self.scene.meshes.len() - 1, material));
+        }
+        self.meshes.insert(mesh.index(), parts.clone());
+        Ok(parts)
+    }
+
+    /// One triangle-list primitive as a mesh; `None` (with a warning) when it is empty.
+    fn primitive(&self, primitive: &gltf::Primitive, what: &str) -> Result<Option<Mesh>, String> {
+        let attribute = |semantic: Semantic, name: &str, dims: usize| {
+            primitive
+                .get(&semantic)
+                .map(|accessor| {
+                    read_floats(&self.buffers, &accessor, dims)
+                        .map_err(|e| format!("{what} {name} accessor {}: {e}", accessor.index()))
+                })
+                .transpose()
+        };
+        let positions = attribute(Semantic::Positions, "POSITION", 3)?
+            .ok_or_else(|| format!("{what} has no POSITION attribute"))?;
+        let n = positions.len() / 3;
+        if positions.iter().any(|c| !c.is_finite()) {
+            return Err(format!("{what} has non-finite POSITION values"));
+        }
+        let normals = attribute(Semantic::Normals, "NORMAL", 3)?;
+        let uvs = attribute(Semantic::TexCoords(0), "TEXCOORD_0", 2)?;
+        for (name, values, dims) in [("NORMAL", &normals, 3), ("TEXCOORD_0", &uvs, 2)] {
+            if let Some(values) = values
+                && values.len() / dims != n
+            {
+                return Err(format!(
+                    "{what} has {} {name} values for {n} positions",
+                    values.len() / dims
+                ));
+            }
+        }
+        let indices = match primitive.indices() {
+            Some(accessor) => {
+                let indices = read_indices(&self.buffers, &accessor)
+                    .map_err(|e| format!("{what} index accessor {}: {e}", accessor.index()))?;
+                if let Some(&bad) = indices.iter().find(|&&i| i as usize >= n) {
+                    return Err(format!(
+                        "{what} has index {bad}, out of range for its {n} vertices"
+                    ));
+                }
+                indices
+            }
+            None => (0..n as u32).collect(),
+        };
+        if indices.len() % 3 != 0 {
+            return Err(format!(
+                "{what} has {} indices, which is not a whole number of triangles",
+                indices.len()
+            ));
+        }
+        if indices.is_empty() {
+            log::warn!("{}: {what} has no triangles; it is skipped", self.label);
+            return Ok(None);
+        }
+        let vertices = (0..n)
+            .map(|i| {
+                let normal = normals.as_ref().map_or(Vec3::Y, |v| {
+                    let n = Vec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+                    if n.is_finite() {
+                        n.normalize_or(Vec3::Y)
+                    } else {
+                        Vec3::Y
+                    }
+                });
+                let uv = uvs.as_ref().map_or([0.0; 2], |v| {
+                    let uv = [v[2 * i], v[2 * i + 1]];
+                    if uv.iter().all(|c| c.is_finite()) {
+                        uv
+                    } else {
+                        [0.0; 2]
+                    }
+                });
+                Vertex {
+                    position: [positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]],
+                    normal: normal.to_array(),
+                    uv,
+                }
+            })
+            .collect();
+        let mut mesh = Mesh {
+            name: String::new(),
+            vertices,
+            indices,
+        };
+        if normals.is_none() {
+            shapes::generate_normals(&mut mesh);
+        }
+        Ok(Some(mesh))
+    }
+
+    fn material(&mut self, material: &gltf::Material) -> Result<usize, String> {
+        let Some(index) = material.index() else {
+            return Ok(*self.default_material.get_or_insert_with(|| {
+                self.scene.materials.push(Material {
+                    name: "default".into(),
+                    ..Default::default()
+                });
+                self.scene.materials.len() - 1
+            }));
+        };
+        if let Some(&m) = self.materials.get(&index) {
+            return Ok(m);
+        }
+        let name = material
+            .name()
+            .map(str::to_string)
+            .unwrap_or_else(|| format!("material {index}"));
+        let pbr = material.pbr_metallic_roughness();
+        let finite01 = |x: f32, default: f32| {
+            if x.is_finite() {
+                x.clamp(0.0, 1.0)
+            } else {
+                default
+            }
+        };
+        let base = pbr.base_color_factor().map(|c| finite01(c, 1.0));
+        let metallic = finite01(pbr.metallic_factor(), 1.0);
+        let roughness = finite01(pbr.roughness_factor(), 1.0);
+        let rgb = Vec3::new(base[0], base[1], base[2]);
+        let specular = Vec3::splat(0.04).lerp(rgb, metallic);
+        let albedo = rgb * (1.0 - metallic);
+        let base_color_texture = match pbr.base_color_texture() {
+            Some(info) => {
+                if info.tex_coord() != 0 {
+                    log::warn!(
+                        "{}: material \"{name}\" uses TEXCOORD_{} for its base colour; TEXCOORD_0 is used",
+                        self.label,
+                        info.tex_coord()
+                    );
+                }
+                Some(self.texture(&info.texture())?)
+            }
+            None => None,
+        };
+        let emissive = material
+            .emissive_factor()
+            .map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
+        let cutoff = material.alpha_cutoff().unwrap_or(0.5);
+        let converted = Material {
+            name,
+            base_color: [albedo.x, albedo.y, albedo.z, base[3]],
+            base_color_texture,
+            specular_color: specular.to_array(),
+            gloss: 1.0 - roughness,
+            emissive,
+            alpha_mode: match material.alpha_mode() {
+                gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+                gltf::material::AlphaMode::Mask => AlphaMode::Mask,
+                gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+            },
+            alpha_cutoff: if cutoff.is_finite() {
+                cutoff.max(0.0)
+            } else {
+                0.5
+            },
+            double_sided: material.double_sided(),
+        };
+        self.scene.materials.push(converted);
+        let m = self.scene.materials.len() - 1;
+        self.materials.insert(index, m);
+        Ok(m)
+    }
+
+    fn texture(&mut self, texture: &gltf::Texture) -> Result<usize, String> {
+        let image = texture.source();
+        if let Some(&t) = self.images.get(&image.index()) {
+            return Ok(t);
+        }
+        let (bytes, what): (Cow<[u8]>, String) = match image.source() {
+            gltf::image::Source::View { view, .. } => (
+                Cow::Borrowed(view_bytes(&self.buffers, &view)?),
+                describe("image", image.index(), None, image.name()),
+            ),
+            gltf::image::Source::Uri { uri, .. } => {
+                let what = describe("image", image.index(), Some(uri), image.name());
+                let bytes =
+                    read_uri(uri, self.base_dir).map_err(|e| format!("cannot read {what}: {e}"))?;
+                (Cow::Owned(bytes), what)
+            }
+        };
+        let decoded = image::load_from_memory(&bytes)
+            .map_err(|e| format!("cannot decode {what}: {e}"))?
+            .to_rgba8();
+        let name = image
+            .name()
+            .map(str::to_string)
+            .unwrap_or_else(|| format!("image {}", image.index()));
+        self.scene.textures.push(Texture {
+            name,
+            width: decoded.width(),
+            height: decoded.height(),
+            rgba8: decoded.into_raw(),
+        });
+        let t = self.scene.textures.len() - 1;
+        self.images.insert(image.index(), t);
+        Ok(t)
+    }
+}
+
+fn node_name(node: &gltf::Node) -> String {
+    match node.name() {
+        Some(name) => format!("node \"{name}\""),
+        None => format!("node {}", node.index()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn encode_base64(data: &[u8]) -> String {
+        const ALPHABET: &[u8; 64] =
+            b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        let mut out = String::new();
+        for chunk in data.chunks(3) {
+            let b = [
+                chunk[0],
+                *chunk.get(1).unwrap_or(&0),
+                *chunk.get(2).unwrap_or(&0),
+            ];
+            let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
+            for k in 0..4 {
+                if k <= chunk.len() {
+                    out.push(ALPHABET[(n >> (18 - 6 * k) & 63) as usize] as char);
+                } else {
+                    out.push('=');
+                }
+            }
+        }
+        out
+    }
+
+    /// A triangle in the XY plane (CCW seen from +Z) with u16 indices `indices`, a point
+    /// light at (0, 5, 0) and a camera at (0, 1, 10); `buffer` is the buffer JSON object.
+    fn triangle_gltf(indices: [u16; 3], buffer: &str) -> String {
+        format!(
+            r#"{{
+  "asset": {{"version": "2.0"}},
+  "extensionsUsed": ["KHR_lights_punctual"],
+  "extensions": {{"KHR_lights_punctual": {{"lights": [
+    {{"type": "point", "color": [1, 0.5, 0.25], "intensity": 20, "name": "bulb"}}
+  ]}}}},
+  "scene": 0,
+  "scenes": [{{"nodes": [0, 1, 2]}}],
+  "nodes": [
+    {{"name": "tri", "mesh": 0, "translation": [1, 2, 3]}},
+    {{"name": "lamp", "translation": [0, 5, 0],
+      "extensions": {{"KHR_lights_punctual": {{"light": 0}}}}}},
+    {{"name": "cam", "camera": 0, "translation": [0, 1, 10]}}
+  ],
+  "cameras": [{{"type": "perspective",
+    "perspective": {{"yfov": 0.8, "znear": 0.1, "aspectRatio": 1.5}}}}],
+  "meshes": [{{"name": "Tri", "primitives": [
+    {{"attributes": {{"POSITION": 0}}, "indices": 1, "material": 0}}]}}],
+  "materials": [{{"name": "gold", "pbrMetallicRoughness": {{
+    "baseColorFactor": [1, 0.5, 0, 1], "metallicFactor": 1, "roughnessFactor": 0.25}}}}],
+  "accessors": [
+    {{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+      "min": [0, 0, 0], "max": [1, 1, 0]}},
+    {{"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}}
+  ],
+  "bufferViews": [
+    {{"buffer": 0, "byteOffset": 0, "byteLength": 36}},
+    {{"buffer": 0, "byteOffset": 36, "byteLength": 6}}
+  ],
+  "buffers": [{buffer}]
+}}"#,
+            buffer = buffer.replace("INDICES", &format!("{indices:?}"))
+        )
+    }
+
+    fn triangle_bytes(indices: [u16; 3]) -> Vec<u8> {
+        let mut data = Vec::new();
+        for p in [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+            for c in p {
+                data.extend(c.to_le_bytes());
+            }
+        }
+        for i in indices {
+            data.extend(i.to_le_bytes());
+        }
+        data.extend([0, 0]);
+        data
+    }
+
+    fn embedded_triangle(indices: [u16; 3]) -> String {
+        let data = triangle_bytes(indices);
+        let buffer = format!(
+            r#"{{"byteLength": {}, "uri": "data:application/octet-stream;base64,{}"}}"#,
+            data.len(),
+            encode_base64(&data)
+        );
+        triangle_gltf(indices, &buffer)
+    }
+
+    fn glb(json: &str, bin: &[u8]) -> Vec<u8> {
+        let mut json = json.as_bytes().to_vec();
+        while !json.len().is_multiple_of(4) {
+            json.push(b' ');
+        }
+        let mut bin = bin.to_vec();
+        while !bin.len().is_multiple_of(4) {
+            bin.push(0);
+        }
+        let total = 12 + 8 + json.len() + 8 + bin.len();
+        let mut out = Vec::new();
+        out.extend(b"glTF");
+        out.extend(2u32.to_le_bytes());
+        out.extend((total as u32).to_le_bytes());
+        out.extend((json.len() as u32).to_le_bytes());
+        out.extend(b"JSON");
+        out.extend(json);
+        out.extend((bin.len() as u32).to_le_bytes());
+        out.extend(b"BIN\0");
+        out.extend(bin);
+        out
+    }
+
+    fn check_triangle_scene(scene: &Scene) {
+        assert_eq!(scene.objects.len(), 1);
+        assert_eq!(scene.meshes.len(), 1);
+        let object = &scene.objects[0];
+        assert_eq!(object.name, "tri");
+        assert_eq!(
+            object.world_from_object.transform_point3(Vec3::ZERO),
+            Vec3::new(1.0, 2.0, 3.0)
+        );
+        let mesh = &scene.meshes[object.mesh];
+        assert_eq!(mesh.indices, vec![0, 1, 2]);
+        // Normals were missing: generated from the counter-clockwise winding, +Z.
+        for v in &mesh.vertices {
+            assert_eq!(v.normal, [0.0, 0.0, 1.0]);
+        }
+        assert_eq!(scene.lights.len(), 1);
+        let light = &scene.lights[0];
+        assert_eq!(light.name, "bulb");
+        assert_eq!(light.kind, LocalLightKind::Point);
+        assert_eq!(light.position, Vec3::new(0.0, 5.0, 0.0));
+        assert_eq!(light.intensity_cd, 20.0);
+        assert_eq!(light.color, Vec3::new(1.0, 0.5, 0.25));
+        assert_eq!(light.range_m, LocalLight::default_range_m(20.0));
+        let camera = scene.camera.expect("camera");
+        assert_eq!(camera.eye, Vec3::new(0.0, 1.0, 10.0));
+        assert_eq!(camera.target, Vec3::new(0.0, 1.0, 9.0));
+        assert_eq!(camera.up, Vec3::Y);
+        assert_eq!(camera.fov_y_rad, 0.8);
+        assert_eq!(camera.near_m, 0.1);
+        assert_eq!(camera.far_m, 1000.0);
+        // Metallic/roughness -> specular/gloss.
+        let m = &scene.materials[object.material];
+        assert_eq!(m.name, "gold");
+        assert_eq!(m.specular_color, [1.0, 0.5, 0.0]);
+        assert_eq!(&m.base_color[..3], &[0.0, 0.0, 0.0]);
+        assert_eq!(m.gloss, 0.75);
+    }
+
+    #[test]
+    fn embedded_triangle_loads() {
+        let json = embedded_triangle([0, 1, 2]);
+        let scene = load_from_slice(json.as_bytes(), "mem/tri.gltf", None).unwrap();
+        assert_eq!(scene.name, "tri");
+        check_triangle_scene(&scene);
+        assert!(scene.sun.is_none());
+    }
+
+    #[test]
+    fn glb_loads() {
+        let data = triangle_bytes([0, 1, 2]);
+        let json = triangle_gltf([0, 1, 2], &format!(r#"{{"byteLength": {}}}"#, data.len()));
+        let bytes = glb(&json, &data);
+        let scene = load_from_slice(&bytes, "tri.glb", None).unwrap();
+        check_triangle_scene(&scene);
+        // Every truncation is an error, never a panic.
+        for len in (0..bytes.len()).step_by(7) {
+            assert!(
+                load_from_slice(&bytes[..len], "cut.glb", None).is_err(),
+                "{len}"
+            );
+        }
+        let mut tiny = bytes.clone();
+        tiny[8..12].copy_from_slice(&3u32.to_le_bytes());
+        assert!(load_from_slice(&tiny, "tiny.glb", None).is_err());
+    }
+
+    #[test]
+    fn malformed_json_is_an_error_naming_the_file() {
+        let e = load_from_slice(b"{ not json", "assets/broken.gltf", None).unwrap_err();
+        let message = e.to_string();
+        assert!(
+            message.starts_with("assets/broken.gltf: not a valid glTF file: "),
+            "{message}"
+        );
+        assert!(!message.contains('\n'));
+        let e = load_from_slice(b"", "empty.gltf", None).unwrap_err();
+        assert!(e.to_string().starts_with("empty.gltf: "), "{e}");
+        let e = load_from_slice(
+            br#"{"asset": {"version": "2.0"}, "nodes": [{"mesh": 4}]}"#,
+            "idx.gltf",
+            None,
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("idx.gltf: not a valid glTF file: "),
+            "{e}"
+        );
+        let e = load_from_slice(
+            br#"{"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_draco_mesh_compression"]}"#,
+            "draco.gltf",
+            None,
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("KHR_draco_mesh_compression"), "{e}");
+    }
+
+    #[test]
+    fn index_out_of_range_is_an_error() {
+        let json = embedded_triangle([0, 1, 7]);
+        let e = load_from_slice(json.as_bytes(), "x.gltf", None).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "x.gltf: mesh \"Tri\" primitive 0 has index 7, out of range for its 3 vertices"
+        );
+    }
+
+    #[test]
+    fn missing_position_and_short_buffers_are_errors() {
+        let json = embedded_triangle([0, 1, 2]).replace(r#""POSITION": 0"#, r#""TEXCOORD_0": 0"#);
+        let e = load_from_slice(json.as_bytes(), "x.glb", None).unwrap_err();
+        assert!(
+            e.to_string().contains("x.glb: mesh \"Tri\" primitive 0"),
+            "{e}"
+        );
+        let json = embedded_triangle([0, 1, 2])
+            .replace(r#""POSITION": 0"#, r#""POSITION": 0, "NORMAL": 1"#);
+        assert!(load_from_slice(json.as_bytes(), "x.gltf", None).is_err());
+        let json = embedded_triangle([0, 1, 2])
+            .replace(r#""attributes": {"POSITION": 0}"#, r#""attributes": {}"#);
+        let e = load_from_slice(json.as_bytes(), "x.glb", None).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "x.glb: mesh \"Tri\" primitive 0 has no POSITION attribute"
+        );
+        let json = embedded_triangle([0, 1, 2]).replace(
+            r#""count": 3, "type": "VEC3""#,
+            r#""count": 30, "type": "VEC3""#,
+        );
+        let e = load_from_slice(json.as_bytes(), "x.gltf", None).unwrap_err();
+        assert!(e.to_string().contains("run past the end"), "{e}");
+        let json = embedded_triangle([0, 1, 2]).replace(
+            r#""count": 3, "type": "VEC3""#,
+            r#""count": 0, "type": "VEC3""#,
+        );
+        assert!(load_from_slice(json.as_bytes(), "x.gltf", None).is_err());
+    }
+
+    #[test]
+    fn external_buffers() {
+        let dir = std::env::temp_dir().join(format!("lookdev-gltf-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let data = triangle_bytes([0, 1, 2]);
+        let json = triangle_gltf(
+            [0, 1, 2],
+            &format!(
+                r#"{{"byteLength": {}, "uri": "tri%20data.bin"}}"#,
+                data.len()
+            ),
+        );
+        let path = dir.join("tri.gltf");
+        std::fs::write(&path, &json).unwrap();
+        let e = load(&path).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "{}: cannot read buffer \"tri%20data.bin\": No such file or directory",
+                path.display()
+            )
+        );
+        std::fs::write(dir.join("tri data.bin"), &data).unwrap();
+        check_triangle_scene(&load(&path).unwrap());
+        // From memory there is no folder to look in.
+        let e = load_from_slice(json.as_bytes(), "tri.gltf", None).unwrap_err();
+        assert!(
+            e.to_string().starts_with("tri.gltf: cannot read buffer"),
+            "{e}"
+        );
+        std::fs::write(dir.join("tri data.bin"), &data[..20]).unwrap();
+        assert!(load(&path).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn nonexistent_path_is_an_error_naming_it() {
+        let path = Path::new("no/such/dir/missing.gltf");
+        let e = load(path).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "no/such/dir/missing.gltf: the file does not exist"
+        );
+        assert_eq!(e.file(), "no/such/dir/missing.gltf");
+    }
+
+    #[test]
+    fn base64_round_trip() {
+        for len in 0..20 {
+            let data: Vec<u8> = (0..len).map(|i| (i * 37 + 11) as u8).collect();
+            assert_eq!(decode_base64(&encode_base64(&data)).unwrap(), data);
+        }
+        assert!(decode_base64("ab*c").is_err());
+        assert_eq!(percent_decode("a%20b%2"), b"a b%2");
+    }
+
+    #[test]
+    fn embedded_png_texture() {
+        let mut png = Vec::new();
+        let pixels: Vec<u8> = (0..16).map(|i| i as u8 * 16).collect();
+        image::RgbaImage::from_raw(2, 2, pixels.clone())
+            .unwrap()
+            .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+            .unwrap();
+        let json = embedded_triangle([0, 1, 2])
+            .replace(
+                r#""metallicFactor": 1,"#,
+                r#""metallicFactor": 0, "baseColorTexture": {"index": 0},"#,
+            )
+            .replace(
+                r#""accessors""#,
+                &format!(
+                    r#""textures": [{{"source": 0}}],
+  "images": [{{"name": "checker", "uri": "data:image/png;base64,{}"}}],
+  "accessors""#,
+                    encode_base64(&png)
+                ),
+            );
+        let scene = load_from_slice(json.as_bytes(), "tex.gltf", None).unwrap();
+        assert_eq!(scene.textures.len(), 1);
+        let t = &scene.textures[0];
+        assert_eq!((t.width, t.height), (2, 2));
+        assert_eq!(t.rgba8, pixels);
+        let m = &scene.materials[0];
+        assert_eq!(m.base_color_texture, Some(0));
+        assert_eq!(m.base_color, [1.0, 0.5, 0.0, 1.0]);
+        assert!((m.specular_color[0] - 0.04).abs() < 1e-6);
+        // A broken image is an error naming it.
+        let broken = json.replace("data:image/png;base64,", "data:image/png;base64,AAAA");
+        let e = load_from_slice(broken.as_bytes(), "tex.gltf", None).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("tex.gltf: cannot decode image \"checker\""),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn hierarchy_cycles_are_errors() {
+        let json = embedded_triangle([0, 1, 2]).replace(
+            r#"{"name": "tri", "mesh": 0, "translation": [1, 2, 3]}"#,
+            r#"{"name": "tri", "mesh": 0, "translation": [1, 2, 3], "children": [0]}"#,
+        );
+        let e = load_from_slice(json.as_bytes(), "cycle.gltf", None).unwrap_err();
+        assert!(e.to_string().contains("more than once"), "{e}");
+    }
+
+    const SHAPES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/shapes.gltf");
+
+    #[test]
+    fn shapes_asset_loads() {
+        let scene = load(Path::new(SHAPES)).unwrap();
+        assert_eq!(scene.name, "shapes");
+        assert!(scene.objects.len() >= 3, "{} objects", scene.objects.len());
+        assert!(scene.meshes.len() >= 3);
+        for o in &scene.objects {
+            assert!(o.mesh < scene.meshes.len() && o.material < scene.materials.len());
+        }
+        for mesh in &scene.meshes {
+            assert!(
+                mesh.indices
+                    .iter()
+                    .all(|&i| (i as usize) < mesh.vertices.len())
+            );
+            for v in &mesh.vertices {
+                assert!((Vec3::from(v.normal).length() - 1.0).abs() < 1e-3);
+            }
+        }
+        assert!(
+            scene
+                .materials
+                .iter()
+                .any(|m| m.base_color != Material::default().base_color)
+        );
+        let points = scene
+            .lights
+            .iter()
+            .filter(|l| l.kind == LocalLightKind::Point)
+            .count();
+        let spots: Vec<_> = scene
+            .lights
+            .iter()
+            .filter(|l| matches!(l.kind, LocalLightKind::Spot { .. }))
+            .collect();
+        assert_eq!((points, spots.len()), (1, 1));
+        // The spot light is aimed at the box at the origin.
+        let spot = spots[0];
+        let to_box = (Vec3::new(0.0, 0.5, 0.0) - spot.position).normalize();
+        assert!(spot.direction.dot(to_box) > 0.99, "{}", spot.direction);
+        let sun = scene.sun.as_ref().expect("sun");
+        assert!(
+            sun.direction_to_sun.y > 0.5,
+            "the sun is above: {}",
+            sun.direction_to_sun
+        );
+        let camera = scene.camera.expect("camera");
+        let forward = (camera.target - camera.eye).normalize();
+        assert!(
+            forward.dot(-camera.eye.normalize()) > 0.98,
+            "the camera looks at the origin"
+        );
+        let (lo, hi) = scene.bounds();
+        assert!(lo.is_finite() && hi.is_finite());
+    }
+
+    /// Deterministic mutations of the asset (digits changed, bytes dropped): errors or
+    /// scenes, never panics.
+    #[test]
+    fn mutated_files_do_not_panic() {
+        let original = std::fs::read(SHAPES).unwrap();
+        let mut state = 0x1234_5678_9abc_def0u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let digits: Vec<usize> = original
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.is_ascii_digit())
+            .map(|(i, _)| i)
+            .collect();
+        for _ in 0..300 {
+            let mut bytes = original.clone();
+            for _ in 0..1 + next() % 3 {
+                let at = digits[(next() % digits.len() as u64) as usize];
+                bytes[at] = b'0' + (next() % 10) as u8;
+            }
+            let _ = load_from_slice(&bytes, "mutated.gltf", None);
+        }
+        for _ in 0..50 {
+            let cut = (next() % original.len() as u64) as usize;
+            assert!(load_from_slice(&original[..cut], "cut.gltf", None).is_err());
+        }
+    }
+}

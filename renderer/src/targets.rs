@@ -1,0 +1,91 @@
+//! Every render target, with its format and why (ARCHITECTURE.md repeats this table).
+//! Screen-sized targets are rebuilt on resize; the shadow map when its size setting changes.
+//!
+//! | target        | format        | why |
+//! |---------------|---------------|-----|
+//! | depth buffer  | Depth32Float  | z-test for the G-buffer; read-only for light volumes |
+//! | gbuf depth    | R32Float      | linear view depth in metres: ~0.06 mm steps at 1 km, SSAO-grade |
+//! | gbuf normal   | Rgba16Float   | view-space normal xyz; w = emissive strength |
+//! | gbuf albedo   | Rgba8UnormSrgb| diffuse colour; alpha = AO term (1 = unoccluded) |
+//! | gbuf specular | Rgba8Unorm    | specular colour; alpha = gloss |
+//! | hdr           | Rgba16Float   | lighting accumulation, additive blending (the talk's FP16) |
+//! | light count   | R16Float      | light-overlap count, additive (exact integers up to 2048) |
+//! | output        | Rgba8UnormSrgb| what the viewport shows and PNGs hold |
+//! | view data     | Rgba32Float   | a debug view's raw values for EXR export and tests |
+//! | shadow map    | Depth32Float  | the sun's opaque shadow depth, comparison-sampled (PCF) |
+
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+pub const GBUF_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
+pub const GBUF_NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+pub const GBUF_ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub const GBUF_SPECULAR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+pub const LIGHT_COUNT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub const VIEW_DATA_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// A texture with its default view.
+pub struct Target {
+    pub texture: wgpu::Texture,
+    pub view: wgpu::TextureView,
+}
+
+impl Target {
+    pub fn new(device: &wgpu::Device, label: &str, width: u32, height: u32, format: wgpu::TextureFormat, usage: wgpu::TextureUsages) -> Target {
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d { width: width.max(1), height: height.max(1), depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        Target { texture, view }
+    }
+}
+
+/// The screen-sized targets.
+pub struct ScreenTargets {
+    pub width: u32,
+    pub height: u32,
+    pub depth: Target,
+    pub gbuf_depth: Target,
+    pub gbuf_normal: Target,
+    pub gbuf_albedo: Target,
+    pub gbuf_specular: Target,
+    pub hdr: Target,
+    pub light_count: Target,
+    pub output: Target,
+    pub view_data: Target,
+}
+
+impl ScreenTargets {
+    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> ScreenTargets {
+        use wgpu::TextureUsages as U;
+        let rt = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
+        let t = |label, format| Target::new(device, label, width, height, format, rt);
+        ScreenTargets {
+            width,
+            height,
+            depth: t("depth buffer", DEPTH_FORMAT),
+            gbuf_depth: t("gbuf depth", GBUF_DEPTH_FORMAT),
+            gbuf_normal: t("gbuf normal", GBUF_NORMAL_FORMAT),
+            gbuf_albedo: t("gbuf albedo", GBUF_ALBEDO_FORMAT),
+            gbuf_specular: t("gbuf specular", GBUF_SPECULAR_FORMAT),
+            hdr: t("hdr", HDR_FORMAT),
+            light_count: t("light count", LIGHT_COUNT_FORMAT),
+            output: t("output", OUTPUT_FORMAT),
+            view_data: t("view data", VIEW_DATA_FORMAT),
+        }
+    }
+}
+
+/// The sun's shadow map.
+pub fn shadow_map(device: &wgpu::Device, size: u32) -> Target {
+    use wgpu::TextureUsages as U;
+    Target::new(device, "sun shadow map", size, size, SHADOW_FORMAT, U::RENDER_ATTACHMENT | U::TEXTURE_BINDING)
+}

@@ -1,0 +1,136 @@
+//! The debug views: stable lower-case names (the command line's `--view`), what each shows
+//! as a picture, and what its raw data (EXR, tests) holds.
+
+/// One way of looking at a frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum DebugView {
+    /// The tone-mapped, graded image.
+    #[default]
+    Final,
+    Depth,
+    Normals,
+    Albedo,
+    Specular,
+    /// Lighting only: every surface's albedo replaced by white, tone-mapped.
+    Lighting,
+    PositionError,
+    Heatmap,
+    Shadow,
+    ShadowMap,
+    Position,
+    /// The final AO term the lighting reads (after blur, upsample and strength).
+    Ssao,
+    /// AO at its own resolution before the blur.
+    SsaoRaw,
+    /// The wide sample set's term alone (blurred).
+    SsaoWide,
+    /// The tight sample set's term alone (blurred).
+    SsaoTight,
+    /// The brute-force reference AO (slow).
+    SsaoReference,
+}
+
+impl DebugView {
+    pub const ALL: [DebugView; 16] = [
+        DebugView::Final,
+        DebugView::Depth,
+        DebugView::Normals,
+        DebugView::Albedo,
+        DebugView::Specular,
+        DebugView::Lighting,
+        DebugView::PositionError,
+        DebugView::Heatmap,
+        DebugView::Shadow,
+        DebugView::ShadowMap,
+        DebugView::Position,
+        DebugView::Ssao,
+        DebugView::SsaoRaw,
+        DebugView::SsaoWide,
+        DebugView::SsaoTight,
+        DebugView::SsaoReference,
+    ];
+
+    /// The id the shaders switch on (debug_view.wgsl's VIEW_* constants).
+    pub fn shader_id(self) -> u32 {
+        DebugView::ALL.iter().position(|v| *v == self).unwrap() as u32
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            DebugView::Final => "final",
+            DebugView::Depth => "depth",
+            DebugView::Normals => "normals",
+            DebugView::Albedo => "albedo",
+            DebugView::Specular => "specular",
+            DebugView::Lighting => "lighting",
+            DebugView::PositionError => "position-error",
+            DebugView::Heatmap => "heatmap",
+            DebugView::Shadow => "shadow",
+            DebugView::ShadowMap => "shadow-map",
+            DebugView::Position => "position",
+            DebugView::Ssao => "ssao",
+            DebugView::SsaoRaw => "ssao-raw",
+            DebugView::SsaoWide => "ssao-wide",
+            DebugView::SsaoTight => "ssao-tight",
+            DebugView::SsaoReference => "ssao-reference",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<DebugView> {
+        DebugView::ALL.iter().copied().find(|v| v.name() == name)
+    }
+
+    /// What the picture shows.
+    pub fn description(self) -> &'static str {
+        match self {
+            DebugView::Final => "the tone-mapped, colour-graded image",
+            DebugView::Depth => "linear view depth, white near to black far (log scale)",
+            DebugView::Normals => "view-space normals as colour (x, y, z mapped to 0..1)",
+            DebugView::Albedo => "diffuse albedo from the G-buffer",
+            DebugView::Specular => "specular colour from the G-buffer",
+            DebugView::Lighting => "lighting only: albedo replaced by white",
+            DebugView::PositionError => "position rebuilt from linear depth vs the z-buffer: black exact, red 1 mm, yellow 1 cm",
+            DebugView::Heatmap => "light-overlap count: red at or above the budget; legend bottom left",
+            DebugView::Shadow => "sun shadow term: white lit, black shadowed",
+            DebugView::ShadowMap => "the sun's shadow map depth",
+            DebugView::Position => "world position rebuilt from depth (fractional metres as colour)",
+            DebugView::Ssao => "ambient occlusion as the lighting applies it: white open, dark occluded",
+            DebugView::SsaoRaw => "ambient occlusion before the edge-preserving blur (shows the random-rotation noise)",
+            DebugView::SsaoWide => "the wide sample set alone: broad, quasi-GI darkening",
+            DebugView::SsaoTight => "the tight sample set alone: contact shadows and edges",
+            DebugView::SsaoReference => "brute-force reference AO, hundreds of samples per pixel (slow)",
+        }
+    }
+
+    /// What an EXR of this view holds.
+    pub fn data_description(self) -> &'static str {
+        match self {
+            DebugView::Final | DebugView::Lighting => "RGB scene-linear HDR radiance before exposure and tone mapping",
+            DebugView::Depth => "linear view depth in metres (all channels)",
+            DebugView::Normals => "view-space unit normal xyz (0 on sky)",
+            DebugView::Albedo => "linear diffuse albedo RGB",
+            DebugView::Specular => "linear specular RGB, gloss in alpha",
+            DebugView::PositionError => "R: error in metres, G: error relative to depth",
+            DebugView::Heatmap => "exact number of light volumes shading the pixel (all channels)",
+            DebugView::Shadow => "sun visibility in [0, 1]",
+            DebugView::ShadowMap => "shadow map depth in [0, 1] (light clip space)",
+            DebugView::Position => "world-space position xyz in metres (0 on sky)",
+            DebugView::Ssao
+            | DebugView::SsaoRaw
+            | DebugView::SsaoWide
+            | DebugView::SsaoTight
+            | DebugView::SsaoReference => "AO term in [0, 1], 1 = unoccluded (all channels)",
+        }
+    }
+
+    /// Views that are the tone-mapped HDR image rather than a debug visualisation.
+    pub fn is_tonemapped(self) -> bool {
+        matches!(self, DebugView::Final | DebugView::Lighting)
+    }
+}
+
+impl std::fmt::Display for DebugView {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}

@@ -1,0 +1,258 @@
+//! The deferred core, checked with numbers read back from GPU targets: position rebuilt from
+//! depth, additive light volumes, the light-overlap count (camera outside and inside volumes),
+//! and the tone curves against the CPU reference.
+
+use glam::{Mat4, Vec3};
+use lookdev_renderer::reference::tonemap::{srgb_encode, tonemap_pixel};
+use lookdev_renderer::scene::{Camera, LocalLight, LocalLightKind, Scene};
+use lookdev_renderer::settings::{LookSettings, ToneOperator};
+use lookdev_renderer::{DebugView, FrameInput, ViewData};
+use lookdev_tests::*;
+
+const W: u32 = 256;
+const H: u32 = 192;
+
+fn camera(eye: Vec3, target: Vec3) -> Camera {
+    Camera { eye, target, up: Vec3::Y, fov_y_rad: 50f32.to_radians(), near_m: 0.05, far_m: 200.0 }
+}
+
+fn data(scene: &Scene, camera: &Camera, look: &LookSettings, view: DebugView) -> ViewData {
+    let gpu = gpu();
+    let mut r = renderer(&gpu, scene, W, H);
+    r.render_view_data(&FrameInput { camera, look, view }).expect("render")
+}
+
+fn point_light(position: Vec3, range_m: f32, intensity_cd: f32) -> LocalLight {
+    LocalLight {
+        name: String::new(),
+        kind: LocalLightKind::Point,
+        position,
+        direction: Vec3::NEG_Y,
+        color: Vec3::ONE,
+        intensity_cd,
+        range_m,
+    }
+}
+
+fn no_ambient() -> LookSettings {
+    let mut look = LookSettings::default();
+    look.lighting.ambient_intensity = 0.0;
+    look
+}
+
+#[test]
+fn position_rebuilt_from_depth_lies_on_the_known_plane() {
+    // A 40 m floor at y = 0 seen from several angles, plus a tilted plane through a known point.
+    let mut scene = floor_scene(40.0);
+    let tilt = Mat4::from_translation(vec3(0.0, 1.0, -3.0)) * Mat4::from_rotation_x(0.6);
+    scene.meshes.push(quad_mesh(3.0));
+    scene.objects.push(object_at(1, 0, tilt));
+    let tilted_normal = tilt.transform_vector3(Vec3::Y).normalize();
+    let tilted_point = tilt.transform_point3(Vec3::ZERO);
+    let mut worst: f32 = 0.0;
+    for eye in [vec3(3.0, 4.0, 6.0), vec3(-8.0, 1.5, 2.0), vec3(0.5, 12.0, 0.5)] {
+        let cam = camera(eye, vec3(0.0, 0.0, -1.0));
+        let positions = data(&scene, &cam, &LookSettings::default(), DebugView::Position);
+        let depth = data(&scene, &cam, &LookSettings::default(), DebugView::Depth);
+        let mut covered = 0;
+        for y in 0..H {
+            for x in 0..W {
+                let p = positions.at(x, y);
+                if p[3] == 0.0 {
+                    continue;
+                }
+                covered += 1;
+                let p = Vec3::new(p[0], p[1], p[2]);
+                let d = depth.at(x, y)[0];
+                let on_floor = p.y.abs();
+                let on_tilted = (p - tilted_point).dot(tilted_normal).abs();
+                // Distance to the nearer of the two planes, relative to depth.
+                let error = on_floor.min(on_tilted);
+                assert!(error < 2e-4 * d.max(1.0), "pixel {x},{y}: {p} is {error} m off both planes at depth {d}");
+                worst = worst.max(error / d.max(1.0));
+            }
+        }
+        assert!(covered > (W * H / 3) as usize, "the floor covers only {covered} pixels");
+    }
+    println!("worst position error relative to depth: {worst:e}");
+}
+
+#[test]
+fn position_error_view_agrees_with_the_z_buffer() {
+    let scene = floor_scene(40.0);
+    let cam = camera(vec3(3.0, 4.0, 6.0), Vec3::ZERO);
+    let errors = data(&scene, &cam, &LookSettings::default(), DebugView::PositionError);
+    let worst = errors.rgba.chunks(4).map(|p| p[1]).fold(0.0f32, f32::max);
+    // Relative error of the fast path vs the full inverse projection of the 32-bit z-buffer.
+    assert!(worst < 1e-3, "relative position error {worst}");
+}
+
+#[test]
+fn two_overlapping_lights_add_up() {
+    let mut scene = floor_scene(20.0);
+    let a = point_light(vec3(-0.7, 1.0, 0.0), 4.0, 3.0);
+    let b = point_light(vec3(0.8, 1.2, 0.3), 4.0, 2.0);
+    let cam = camera(vec3(0.0, 5.0, 5.0), Vec3::ZERO);
+    let look = no_ambient();
+    let mut render = |lights: Vec<LocalLight>| {
+        scene.lights = lights;
+        data(&scene, &cam, &look, DebugView::Final)
+    };
+    let only_a = render(vec![a.clone()]);
+    let only_b = render(vec![b.clone()]);
+    let both = render(vec![a, b]);
+    let mut overlap_pixels = 0;
+    for i in (0..both.rgba.len()).step_by(4) {
+        for c in 0..3 {
+            let sum = only_a.rgba[i + c] + only_b.rgba[i + c];
+            let got = both.rgba[i + c];
+            // FP16 accumulation: relative 2^-10 per add.
+            assert!((got - sum).abs() <= 2e-3 * sum + 1e-5, "texel {}: both = {got}, a + b = {sum}", i / 4);
+        }
+        if only_a.rgba[i] > 1e-3 && only_b.rgba[i] > 1e-3 {
+            overlap_pixels += 1;
+        }
+    }
+    assert!(overlap_pixels > 1000, "the lights overlap on only {overlap_pixels} pixels");
+}
+
+/// The exact number of light volumes containing `p`.
+fn analytic_count(lights: &[LocalLight], p: Vec3, margin: f32) -> Option<u32> {
+    let mut count = 0;
+    for light in lights {
+        let to_p = p - light.position;
+        let d = to_p.length();
+        if (d - light.range_m).abs() < margin {
+            return None; // too close to the boundary to call
+        }
+        let mut inside = d < light.range_m;
+        if let LocalLightKind::Spot { outer_cone_rad, .. } = light.kind {
+            let angle = to_p.normalize().dot(light.direction).clamp(-1.0, 1.0).acos();
+            if (angle - outer_cone_rad).abs() < 0.01 {
+                return None;
+            }
+            inside &= angle < outer_cone_rad;
+        }
+        count += inside as u32;
+    }
+    Some(count)
+}
+
+fn check_heatmap(scene: &Scene, cam: &Camera) -> (usize, u32) {
+    let look = LookSettings::default();
+    let counts = data(scene, cam, &look, DebugView::Heatmap);
+    let positions = data(scene, cam, &look, DebugView::Position);
+    let (mut checked, mut max_count) = (0, 0);
+    for y in 0..H {
+        for x in 0..W {
+            let p = positions.at(x, y);
+            if p[3] == 0.0 {
+                continue;
+            }
+            let Some(expected) = analytic_count(&scene.lights, Vec3::new(p[0], p[1], p[2]), 0.02) else { continue };
+            let got = counts.at(x, y)[0];
+            assert_eq!(got, expected as f32, "pixel {x},{y} at {:?}: heatmap {got}, analytic {expected}", p);
+            checked += 1;
+            max_count = max_count.max(expected);
+        }
+    }
+    (checked, max_count)
+}
+
+fn overlap_scene() -> Scene {
+    let mut scene = floor_scene(30.0);
+    let mut rng = 12345u32;
+    let mut next = || {
+        rng = rng.wrapping_mul(1664525).wrapping_add(1013904223);
+        (rng >> 8) as f32 / (1 << 24) as f32
+    };
+    for _ in 0..14 {
+        let p = vec3(next() * 8.0 - 4.0, next() * 1.5 + 0.2, next() * 8.0 - 4.0);
+        scene.lights.push(point_light(p, 1.5 + next() * 3.0, 2.0));
+    }
+    scene.lights.push(LocalLight {
+        name: "spot".into(),
+        kind: LocalLightKind::Spot { inner_cone_rad: 0.3, outer_cone_rad: 0.5 },
+        position: vec3(1.0, 4.0, 0.0),
+        direction: vec3(0.2, -1.0, 0.1).normalize(),
+        color: Vec3::ONE,
+        intensity_cd: 10.0,
+        range_m: 7.0,
+    });
+    scene
+}
+
+#[test]
+fn heatmap_counts_equal_the_analytic_overlap() {
+    let scene = overlap_scene();
+    let (checked, max_count) = check_heatmap(&scene, &camera(vec3(0.0, 9.0, 9.0), Vec3::ZERO));
+    assert!(checked > 20000, "only {checked} pixels checked");
+    assert!(max_count >= 4, "the test scene should overlap at least 4 lights somewhere (max {max_count})");
+}
+
+#[test]
+fn heatmap_counts_stay_exact_with_the_camera_inside_volumes() {
+    let mut scene = overlap_scene();
+    // A big light around the camera, and the camera inside a spot cone.
+    let eye = vec3(0.5, 1.2, 2.0);
+    scene.lights.push(point_light(eye + vec3(0.3, 0.2, 0.0), 6.0, 2.0));
+    scene.lights.push(LocalLight {
+        name: "spot around camera".into(),
+        kind: LocalLightKind::Spot { inner_cone_rad: 0.5, outer_cone_rad: 0.8 },
+        position: eye + vec3(0.0, 1.0, 1.0),
+        direction: vec3(0.0, -0.6, -1.0).normalize(),
+        color: Vec3::ONE,
+        intensity_cd: 5.0,
+        range_m: 9.0,
+    });
+    let cam = camera(eye, vec3(0.0, 0.0, -2.0));
+    for light in &scene.lights[scene.lights.len() - 2..] {
+        assert!(analytic_count(std::slice::from_ref(light), eye, 0.0) == Some(1), "camera must be inside {}", light.name);
+    }
+    let (checked, max_count) = check_heatmap(&scene, &cam);
+    assert!(checked > 20000, "only {checked} pixels checked");
+    assert!(max_count >= 3);
+}
+
+#[test]
+fn gpu_tone_curves_match_the_cpu_reference_within_one_step() {
+    let gpu = gpu();
+    let scene = lookdev_renderer::scene::builtin::story();
+    let cam = scene.default_camera();
+    let mut r = renderer(&gpu, &scene, 128, 128);
+    let mut looks = Vec::new();
+    for operator in [ToneOperator::AcesFitted, ToneOperator::Reinhard, ToneOperator::Filmic, ToneOperator::Linear] {
+        let mut look = LookSettings::default();
+        look.tonemap.operator = operator;
+        look.tonemap.exposure_ev = 1.5;
+        looks.push(look);
+    }
+    let mut graded = LookSettings::default();
+    graded.tonemap.exposure_ev = 2.0;
+    graded.grading.temperature = 30.0;
+    graded.grading.tint = -15.0;
+    graded.grading.saturation = 1.4;
+    graded.grading.contrast = 1.2;
+    graded.grading.lift = [0.02, 0.0, -0.02];
+    graded.grading.gamma = [1.1, 1.0, 0.9];
+    graded.grading.gain = [1.0, 0.95, 1.1];
+    looks.push(graded);
+    for look in &looks {
+        let input = FrameInput { camera: &cam, look, view: DebugView::Final };
+        let hdr = r.render_view_data(&input).unwrap();
+        let rgba = r.render_rgba8(&input).unwrap();
+        let mut worst = 0.0f32;
+        let mut brightest = 0.0f32;
+        for (i, px) in rgba.chunks(4).enumerate() {
+            let h = [hdr.rgba[i * 4], hdr.rgba[i * 4 + 1], hdr.rgba[i * 4 + 2]];
+            brightest = brightest.max(h[0].max(h[1]).max(h[2]));
+            let expected = tonemap_pixel(h, &look.tonemap, &look.grading);
+            for c in 0..3 {
+                let e = srgb_encode(expected[c]) * 255.0;
+                worst = worst.max((px[c] as f32 - e).abs());
+            }
+        }
+        assert!(worst <= 1.0, "{:?}: GPU differs from the CPU reference by {worst}/255", look.tonemap.operator);
+        assert!(brightest * 2f32.powf(look.tonemap.exposure_ev) > 1.0, "the test frame should reach highlights");
+    }
+}
