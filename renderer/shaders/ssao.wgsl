@@ -35,6 +35,12 @@ struct Ssao {
 @group(1) @binding(5) var ao_input: texture_2d<f32>;
 @group(1) @binding(6) var<uniform> ssao: Ssao;
 
+// Fraction of the per-texel depth slope added to the occlusion bias, and how far offsets are
+// lifted off the tangent plane (times their length): together they keep grazing planes
+// unoccluded at the nearest-texel lookup's precision.
+const SLOPE_BIAS_SCALE: f32 = 0.25;
+const HEMISPHERE_LIFT: f32 = 0.3;
+
 // --- reduced-size depth -------------------------------------------------------------------
 
 struct DownsampleOut {
@@ -67,9 +73,11 @@ fn ssao_downsample_fs(in: FullscreenOut) -> DownsampleOut {
 
 // --- the occlusion estimate --------------------------------------------------------------
 
-// reference/ssao.rs `occlusion`.
-fn occlusion(delta: f32, radius: f32) -> f32 {
-    let bias = 0.02 * radius;
+// reference/ssao.rs `occlusion`. `slope_bias` (metres) absorbs the depth map's sampling:
+// the stored depth is read at the nearest texel, which on a steep (grazing) surface differs
+// from the depth at the exact sample position by up to half a texel's worth of slope.
+fn occlusion(delta: f32, radius: f32, slope_bias: f32) -> f32 {
+    let bias = 0.02 * radius + slope_bias;
     if (delta <= bias) {
         return 0.0;
     }
@@ -86,7 +94,7 @@ fn limited_radius(radius: f32, depth: f32) -> f32 {
 
 // Occlusion of one offset from `p` (view space); `depth_map` is read at the projected point.
 // Off-screen points never occlude (the talk's far-depth border colour).
-fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, radius: f32, use_full: bool) -> f32 {
+fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, radius: f32, slope_bias: f32, use_full: bool) -> f32 {
     let q = p + offset;
     let clip = frame.clip_from_view * vec4<f32>(q, 1.0);
     if (clip.w <= 0.0) {
@@ -107,13 +115,36 @@ fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, radius: f32, use_full: bool
         return 0.0;
     }
     // How far the stored surface lies in front of the offset point.
-    return occlusion(-q.z - stored, radius);
+    return occlusion(-q.z - stored, radius, slope_bias);
+}
+
+// One-sided depth difference towards `offset`; "none" (a huge value) off the map or across
+// the sky, so the other side is used at borders and silhouettes.
+fn depth_step(map: texture_2d<f32>, pixel: vec2<i32>, offset: vec2<i32>, depth: f32) -> f32 {
+    let size = vec2<i32>(textureDimensions(map));
+    let p = pixel + offset;
+    if (any(p < vec2<i32>(0)) || any(p >= size)) {
+        return 1e30;
+    }
+    let d = textureLoad(map, p, 0).r;
+    return select(abs(d - depth), 1e30, is_sky(d));
+}
+
+// Half a texel's worth of depth change along x plus along y (the smaller one-sided
+// difference per axis, so a depth edge beside the pixel doesn't count): the most a
+// nearest-texel lookup can be off on this surface.
+fn depth_slope(map: texture_2d<f32>, pixel: vec2<i32>, depth: f32) -> f32 {
+    var sx = min(depth_step(map, pixel, vec2<i32>(1, 0), depth), depth_step(map, pixel, vec2<i32>(-1, 0), depth));
+    var sy = min(depth_step(map, pixel, vec2<i32>(0, 1), depth), depth_step(map, pixel, vec2<i32>(0, -1), depth));
+    sx = select(sx, 0.0, sx > 1e29);
+    sy = select(sy, 0.0, sy > 1e29);
+    return SLOPE_BIAS_SCALE * (sx + sy);
 }
 
 // Into the normal's hemisphere (no self-occlusion), lifted slightly off the tangent plane.
 fn hemisphere(v: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     let flipped = select(v, -v, dot(v, n) < 0.0);
-    return flipped + n * (0.1 * length(v));
+    return flipped + n * (HEMISPHERE_LIFT * length(v));
 }
 
 @fragment
@@ -127,6 +158,7 @@ fn ssao_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let p = view_position_from_depth(uv, depth);
     let n = normalize(textureLoad(ao_normal, pixel, 0).xyz);
     let random = normalize(textureLoad(noise, pixel % vec2<i32>(4), 0).xyz * 2.0 - 1.0);
+    let slope_bias = depth_slope(ao_depth, pixel, depth);
     let samples = u32(ssao.counts_radii.x);
     let wide = u32(ssao.counts_radii.y);
     let wide_radius = limited_radius(ssao.counts_radii.z, depth);
@@ -137,7 +169,7 @@ fn ssao_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         let k = ssao.kernel[i];
         let radius = select(tight_radius, wide_radius, i < wide);
         let offset = hemisphere(reflect(k.xyz, random), n) * radius;
-        let o = sample_occlusion(p, offset, radius, false);
+        let o = sample_occlusion(p, offset, radius, slope_bias, false);
         if (i < wide) { wide_sum += o; } else { tight_sum += o; }
     }
     let wide_ao = clamp(1.0 - ssao.strength_falloff.x * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);
@@ -169,6 +201,7 @@ fn ssao_reference_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let total = u32(ssao.output.y);
     let wide = u32(round(f32(total) * ssao.counts_radii.y / max(ssao.counts_radii.x, 1.0)));
     let seed = hash(u32(pixel.x) * 1973u + u32(pixel.y) * 9277u);
+    let slope_bias = depth_slope(full_depth, pixel, depth);
     var wide_sum = 0.0;
     var tight_sum = 0.0;
     for (var i = 0u; i < total; i++) {
@@ -182,7 +215,7 @@ fn ssao_reference_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         let length = 0.15 + 0.85 * pow(u3, 1.0 / 3.0);
         let is_wide = i < wide;
         let radius = select(ssao.counts_radii.w, ssao.counts_radii.z, is_wide);
-        let o = sample_occlusion(p, hemisphere(dir * length, n) * radius, radius, true);
+        let o = sample_occlusion(p, hemisphere(dir * length, n) * radius, radius, slope_bias, true);
         if (is_wide) { wide_sum += o; } else { tight_sum += o; }
     }
     let wide_ao = clamp(1.0 - ssao.strength_falloff.x * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);

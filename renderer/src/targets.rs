@@ -33,6 +33,20 @@ pub struct Target {
 
 impl Target {
     pub fn new(device: &wgpu::Device, label: &str, width: u32, height: u32, format: wgpu::TextureFormat, usage: wgpu::TextureUsages) -> Target {
+        Self::with_view_formats(device, label, width, height, format, usage, &[])
+    }
+
+    /// A target whose texture may also be viewed in `view_formats` (e.g. the sRGB output
+    /// viewed as plain Rgba8Unorm by a UI that samples raw bytes).
+    pub fn with_view_formats(
+        device: &wgpu::Device,
+        label: &str,
+        width: u32,
+        height: u32,
+        format: wgpu::TextureFormat,
+        usage: wgpu::TextureUsages,
+        view_formats: &[wgpu::TextureFormat],
+    ) -> Target {
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some(label),
             size: wgpu::Extent3d { width: width.max(1), height: height.max(1), depth_or_array_layers: 1 },
@@ -41,7 +55,7 @@ impl Target {
             dimension: wgpu::TextureDimension::D2,
             format,
             usage,
-            view_formats: &[],
+            view_formats,
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         Target { texture, view }
@@ -78,7 +92,7 @@ impl ScreenTargets {
             gbuf_specular: t("gbuf specular", GBUF_SPECULAR_FORMAT),
             hdr: t("hdr", HDR_FORMAT),
             light_count: t("light count", LIGHT_COUNT_FORMAT),
-            output: t("output", OUTPUT_FORMAT),
+            output: Target::with_view_formats(device, "output", width, height, OUTPUT_FORMAT, rt, &[wgpu::TextureFormat::Rgba8Unorm]),
             view_data: t("view data", VIEW_DATA_FORMAT),
         }
     }

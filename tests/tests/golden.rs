@@ -26,10 +26,10 @@ fn golden_scene(name: &str, views: &[DebugView]) {
 
 #[test]
 fn game_scene_matches_its_goldens() {
-    golden_scene("game", &[DebugView::Final, DebugView::Heatmap, DebugView::Normals]);
+    golden_scene("game", &[DebugView::Final, DebugView::Heatmap, DebugView::Normals, DebugView::Ssao]);
 }
 
 #[test]
 fn story_scene_matches_its_goldens() {
-    golden_scene("story", &[DebugView::Final, DebugView::Heatmap, DebugView::Depth]);
+    golden_scene("story", &[DebugView::Final, DebugView::Heatmap, DebugView::Depth, DebugView::Ssao]);
 }

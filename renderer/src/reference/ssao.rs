@@ -70,7 +70,7 @@ fn radical_inverse(mut i: u32, base: u32) -> f32 {
 
 /// One set of `count` offsets inside the unit ball, spread over all directions (the shader
 /// reflects each by a per-pixel random vector and flips it into the normal's hemisphere).
-/// Lengths grow from 0.15 to 1 so that more samples sit close to the surface point.
+/// Lengths grow linearly from 0.2 to 1, so that short and long offsets are both covered.
 fn sample_set(count: u32, seed: u32) -> Vec<[f32; 3]> {
     (0..count)
         .map(|i| {
@@ -80,7 +80,7 @@ fn sample_set(count: u32, seed: u32) -> Vec<[f32; 3]> {
             let r = (1.0 - z * z).max(0.0).sqrt();
             let phi = v * std::f32::consts::TAU;
             let t = (i as f32 + 0.5) / count as f32;
-            let length = 0.15 + 0.85 * t * t;
+            let length = 0.2 + 0.8 * t;
             [r * phi.cos() * length, r * phi.sin() * length, z * length]
         })
         .collect()
