@@ -27,11 +27,7 @@ pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
         wgpu::DeviceDescriptor {
             label: Some("lookdev editor"),
             required_features: lookdev_renderer::gpu::wanted_features(adapter),
-            required_limits: wgpu::Limits {
-                max_texture_dimension_2d: 8192,
-                ..base
-            }
-            .using_resolution(adapter.limits()),
+            required_limits: lookdev_renderer::gpu::wanted_limits(adapter, wgpu::Limits { max_texture_dimension_2d: 8192, ..base }),
             ..Default::default()
         }
     });

@@ -276,30 +276,51 @@ impl LookHistory {
 }
 
 /// GPU pass timing: whether and how often to measure (timestamp read-back blocks the CPU,
-/// so it happens only every few rendered frames or when asked) and the last result.
+/// so it happens only every few rendered frames, when asked, or once after a change) and
+/// the last result.
 #[derive(Clone, Debug)]
 pub struct Profiling {
     /// The renderer's device has timestamp queries (set by the viewport).
     pub available: bool,
+    /// The device is a software rasteriser (a CPU adapter such as lavapipe), so heavy views
+    /// like `ssao-reference` take seconds per frame (set by the viewport).
+    pub software_adapter: bool,
     /// Measure every `every_n_frames`-th rendered frame.
     pub continuous: bool,
     pub every_n_frames: u32,
+    /// Measure again once the look, debug view or render size differ from the last measured
+    /// frame's and no mouse button is held (so one drag is measured once, when it ends).
+    pub auto: bool,
     /// Measure the next frame, rendering one even when nothing changed.
     pub measure_now: bool,
     /// Pass times of the last measured frame, and which render it was.
     pub last: Vec<PassTime>,
     pub last_frame: Option<u64>,
+    /// What the last measured frame was rendered with.
+    pub measured: Option<Measured>,
+}
+
+/// The inputs of a measured frame that change its pass times.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measured {
+    pub look: LookSettings,
+    pub view: DebugView,
+    /// Render size in pixels.
+    pub size: (u32, u32),
 }
 
 impl Default for Profiling {
     fn default() -> Self {
         Profiling {
             available: false,
+            software_adapter: false,
             continuous: false,
             every_n_frames: 30,
+            auto: true,
             measure_now: false,
             last: Vec::new(),
             last_frame: None,
+            measured: None,
         }
     }
 }
@@ -310,6 +331,17 @@ impl Profiling {
         self.available
             && (self.measure_now
                 || (self.continuous && frame.is_multiple_of(u64::from(self.every_n_frames.max(1)))))
+    }
+
+    /// Whether [`Profiling::auto`] asks for a measurement of a frame rendered from `look`,
+    /// `view` at `size`: nothing measured yet, or something that changes the times differs.
+    pub fn auto_wants(&self, look: &LookSettings, view: DebugView, size: (u32, u32)) -> bool {
+        self.available
+            && self.auto
+            && self
+                .measured
+                .as_ref()
+                .is_none_or(|m| m.view != view || m.size != size || m.look != *look)
     }
 }
 

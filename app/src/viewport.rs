@@ -6,14 +6,15 @@
 //! camera hint line).
 //!
 //! egui-wgpu samples native textures as gamma-encoded `Rgba8Unorm`, while the renderer's
-//! output is `Rgba8UnormSrgb` (sampling it would decode to linear and the picture would show
-//! too dark). After each render the output's bytes are copied (a GPU copy between the two
-//! copy-compatible formats) into a display texture of the format egui expects.
+//! output is `Rgba8UnormSrgb` (sampling it through its own view would decode to linear and
+//! the picture would show too dark). The output texture allows an `Rgba8Unorm` view of the
+//! same bytes, so egui is given that view: nothing is copied. The renderer rebuilds its
+//! output on resize; the viewport then registers the new texture's view under the same id.
 
 use egui::{Align2, Color32, FontId, Key, PointerButton, Pos2, Rect, Sense, Vec2};
 use lookdev_renderer::{DebugView, FrameInput, GpuError, Renderer};
 
-use crate::state::{CameraMode, EditorState, FlyInput};
+use crate::state::{CameraMode, EditorState, FlyInput, Measured};
 
 /// Smallest render size, pixels per side.
 pub const MIN_SIZE_PX: u32 = 64;
@@ -31,8 +32,10 @@ struct Rendered {
     size: (u32, u32),
 }
 
-/// The texture egui shows: the renderer's output bytes, as `Rgba8Unorm`.
+/// What egui shows: an `Rgba8Unorm` view of the renderer's output texture (the sRGB bytes
+/// read as they are, which is what egui-wgpu expects of a native texture).
 struct Display {
+    /// The output texture the view belongs to (a handle; compared to notice a rebuild).
     texture: wgpu::Texture,
     view: wgpu::TextureView,
 }
@@ -40,27 +43,16 @@ struct Display {
 impl Display {
     const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
-    fn new(device: &wgpu::Device, (width, height): (u32, u32)) -> Display {
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("viewport display"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: Self::FORMAT,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
+    fn new(output: &wgpu::Texture) -> Display {
+        let view = output.create_view(&wgpu::TextureViewDescriptor {
+            label: Some("viewport display (output as Rgba8Unorm)"),
+            format: Some(Self::FORMAT),
+            ..Default::default()
         });
-        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        Display { texture, view }
-    }
-
-    fn size(&self) -> (u32, u32) {
-        (self.texture.width(), self.texture.height())
+        Display {
+            texture: output.clone(),
+            view,
+        }
     }
 }
 
@@ -84,7 +76,9 @@ impl Viewport {
         let mut renderer = Renderer::new(device, &render_state.queue, MIN_SIZE_PX, MIN_SIZE_PX)?;
         renderer.set_scene(&state.scene);
         state.profiling.available = renderer.can_profile();
-        let display = Display::new(device, renderer.size());
+        state.profiling.software_adapter =
+            render_state.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        let display = Display::new(renderer.output_texture());
         let texture_id = render_state.renderer.write().register_native_texture(
             device,
             &display.view,
@@ -142,6 +136,11 @@ impl Viewport {
         self.handle_input(ui, &response, state);
 
         let size = Self::size_px(rect, ui.ctx().pixels_per_point());
+        // One measurement per finished gesture: not while a mouse button is held.
+        let gesture = ui.input(|i| i.pointer.any_down());
+        if !gesture && state.profiling.auto_wants(&state.look, state.view, size) {
+            state.profiling.measure_now = true;
+        }
         if self.render_if_needed(state, size) {
             self.update_display(render_state);
         }
@@ -196,43 +195,34 @@ impl Viewport {
             self.renderer.set_profiling(false);
             state.profiling.last = self.renderer.last_timings().to_vec();
             state.profiling.last_frame = Some(state.frames_rendered);
-            state.profiling.measure_now = false;
+            state.profiling.measured = Some(Measured {
+                look: state.look.clone(),
+                view: state.view,
+                size,
+            });
         }
+        state.profiling.measure_now = false;
         state.frames_rendered += 1;
         self.rendered = Some(want);
         true
     }
 
-    /// Copy the new output into the texture egui shows, rebuilding (and re-registering) that
-    /// texture when the size changed.
+    /// Point egui at the renderer's output again when the renderer rebuilt it (on resize).
     fn update_display(&mut self, render_state: &egui_wgpu::RenderState) {
-        let device = &render_state.device;
-        let size = self.renderer.size();
-        if self.display.size() != size {
-            self.display = Display::new(device, size);
-            render_state
-                .renderer
-                .write()
-                .update_egui_texture_from_wgpu_texture(
-                    device,
-                    &self.display.view,
-                    wgpu::FilterMode::Linear,
-                    self.texture_id,
-                );
+        let output = self.renderer.output_texture();
+        if self.display.texture == *output {
+            return;
         }
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("viewport display copy"),
-        });
-        encoder.copy_texture_to_texture(
-            self.renderer.output_texture().as_image_copy(),
-            self.display.texture.as_image_copy(),
-            wgpu::Extent3d {
-                width: size.0,
-                height: size.1,
-                depth_or_array_layers: 1,
-            },
-        );
-        render_state.queue.submit([encoder.finish()]);
+        self.display = Display::new(output);
+        render_state
+            .renderer
+            .write()
+            .update_egui_texture_from_wgpu_texture(
+                &render_state.device,
+                &self.display.view,
+                wgpu::FilterMode::Linear,
+                self.texture_id,
+            );
     }
 
     /// Mouse and keyboard to camera moves.

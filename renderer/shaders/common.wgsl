@@ -39,6 +39,14 @@ struct Frame {
     // x: 1 = AO also darkens sun and local lights, y: 1 = the blurred AO is in the raw
     // target (no blur passes), z: 1 = SSAO on.
     ao: vec4<f32>,
+    // x: 1 = depth of field on (the DoF targets hold this frame's CoC and image).
+    dof: vec4<f32>,
+    // The shadowed spot light's shadow projection (light clip from world).
+    spot_clip_from_world: mat4x4<f32>,
+    // x: depth bias (NDC), y: PCF radius (texels), z: texel size at 1 m (m), w: 1 = shadowed spot exists.
+    spot_shadow: vec4<f32>,
+    // x: 1 = translucent shadows on.
+    flags: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;

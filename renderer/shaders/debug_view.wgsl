@@ -10,6 +10,11 @@
 @group(2) @binding(3) var ao_raw: texture_2d<f32>;
 @group(2) @binding(4) var ao_blurred: texture_2d<f32>;
 @group(2) @binding(5) var ao_reference: texture_2d<f32>;
+// Depth of field (passes/dof.rs): signed CoC map, quarter-size blurred CoC (r) + depth (g),
+// and the image with depth of field.
+@group(2) @binding(6) var dof_coc: texture_2d<f32>;
+@group(2) @binding(7) var dof_blurred: texture_2d<f32>;
+@group(2) @binding(8) var dof_hdr: texture_2d<f32>;
 
 const VIEW_FINAL: u32 = 0u;
 const VIEW_DEPTH: u32 = 1u;
@@ -27,6 +32,16 @@ const VIEW_SSAO_RAW: u32 = 12u;
 const VIEW_SSAO_WIDE: u32 = 13u;
 const VIEW_SSAO_TIGHT: u32 = 14u;
 const VIEW_SSAO_REFERENCE: u32 = 15u;
+// Continues after the depth-of-field views (16..19).
+const VIEW_TRANSLUCENT_SHADOW: u32 = 20u;
+const VIEW_COC: u32 = 16u;
+const VIEW_COC_BLURRED: u32 = 17u;
+const VIEW_DEPTH_BLURRED: u32 = 18u;
+const VIEW_DOF_LEVELS: u32 = 19u;
+
+fn dof_on() -> bool {
+    return frame.dof.x > 0.5;
+}
 
 // An AO-size texture at this output pixel (nearest texel).
 fn load_reduced(t: texture_2d<f32>, uv: vec2<f32>) -> vec4<f32> {
@@ -81,9 +96,14 @@ fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
             let v = sun_visibility(s.view_position, s.normal);
             return vec4<f32>(v, v, v, 1.0);
         }
+        case VIEW_TRANSLUCENT_SHADOW: {
+            if (sky) { return vec4<f32>(1.0); }
+            let s = load_surface(pixel);
+            return vec4<f32>(sun_translucent(s.view_position, s.normal) * spot_translucent(s.view_position, s.normal), 1.0);
+        }
         case VIEW_SHADOW_MAP: {
-            let size = vec2<f32>(textureDimensions(shadow_map));
-            let d = textureLoad(shadow_map, vec2<i32>(uv * size), 0);
+            let size = vec2<f32>(textureDimensions(sun_shadow_map));
+            let d = textureLoad(sun_shadow_map, vec2<i32>(uv * size), 0);
             return vec4<f32>(d, d, d, 1.0);
         }
         case VIEW_POSITION: {
@@ -111,8 +131,33 @@ fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
             let ao = textureLoad(ao_reference, pixel, 0).r;
             return vec4<f32>(ao, ao, ao, 1.0);
         }
+        case VIEW_COC: {
+            // Signed in alpha (negative in the near field) for the picture; rgb is |CoC|.
+            let c = select(0.0, textureLoad(dof_coc, pixel, 0).r, dof_on());
+            return vec4<f32>(abs(c), abs(c), abs(c), select(1.0, -1.0, c < 0.0));
+        }
+        case VIEW_COC_BLURRED: {
+            let c = select(0.0, dof_bilinear(dof_blurred, pixel, 4.0).r, dof_on());
+            return vec4<f32>(c, c, c, 1.0);
+        }
+        case VIEW_DEPTH_BLURRED: {
+            let d = select(0.0, dof_bilinear(dof_blurred, pixel, 4.0).g, dof_on());
+            return vec4<f32>(d, d, d, 1.0);
+        }
+        case VIEW_DOF_LEVELS: {
+            if (!dof_on()) { return vec4<f32>(0.0, 0.0, 0.0, 1.0); }
+            let own = abs(textureLoad(dof_coc, pixel, 0).r);
+            let blurred = dof_bilinear(dof_blurred, pixel, 4.0);
+            let e = dof_effective_coc(own, depth, blurred.r, blurred.g);
+            let c = saturate(e.x);
+            return vec4<f32>(c * 3.0, c, e.y, 1.0);
+        }
         default: {
-            // final, lighting: the scene-linear HDR radiance before exposure and tone mapping.
+            // final, lighting: the scene-linear HDR radiance (after depth of field) before
+            // exposure and tone mapping.
+            if (dof_on()) {
+                return vec4<f32>(textureLoad(dof_hdr, pixel, 0).rgb, 1.0);
+            }
             return vec4<f32>(textureLoad(hdr_texture, pixel, 0).rgb, 1.0);
         }
     }
@@ -159,7 +204,7 @@ fn debug_display_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         case VIEW_NORMALS: {
             color = srgb_to_linear(data.xyz * 0.5 + 0.5);
         }
-        case VIEW_ALBEDO, VIEW_SPECULAR: {
+        case VIEW_ALBEDO, VIEW_SPECULAR, VIEW_TRANSLUCENT_SHADOW: {
             color = data.rgb;
         }
         case VIEW_POSITION_ERROR: {
@@ -189,6 +234,33 @@ fn debug_display_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         }
         case VIEW_POSITION: {
             color = srgb_to_linear(fract(data.xyz));
+        }
+        case VIEW_COC: {
+            // Far field orange, near field blue, brightness = CoC.
+            let tint = select(vec3<f32>(1.0, 0.45, 0.08), vec3<f32>(0.15, 0.45, 1.0), data.a < 0.0);
+            color = srgb_to_linear(tint * data.r);
+        }
+        case VIEW_COC_BLURRED: {
+            color = srgb_to_linear(vec3<f32>(data.r));
+        }
+        case VIEW_DEPTH_BLURRED: {
+            let t = log(max(data.r, frame.projection.z) / frame.projection.z) / log(frame.projection.w / frame.projection.z);
+            color = srgb_to_linear(vec3<f32>(1.0 - clamp(t, 0.0, 1.0)));
+        }
+        case VIEW_DOF_LEVELS: {
+            // Grey sharp -> blue level 1 -> green level 2 -> red level 3.
+            let stops = array<vec3<f32>, 4>(vec3<f32>(0.25), vec3<f32>(0.1, 0.35, 1.0),
+                                            vec3<f32>(0.1, 0.85, 0.2), vec3<f32>(1.0, 0.15, 0.1));
+            let p = clamp(data.r, 0.0, 3.0);
+            let i = min(u32(floor(p)), 2u);
+            color = srgb_to_linear(mix(stops[i], stops[i + 1u], p - f32(i)));
+            // Hatch the pixels that took the blurred CoC (behind their neighbourhood) where
+            // it made them blurrier than their own CoC.
+            let own = abs(textureLoad(dof_coc, pixel, 0).r);
+            let hatch = ((pixel.x + pixel.y) & 7) < 2;
+            if (data.b > 0.5 && data.g > own + 0.004 && hatch) {
+                color = mix(color, vec3<f32>(1.0), 0.6);
+            }
         }
         default: {
             color = data.rgb;

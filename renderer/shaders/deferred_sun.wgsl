@@ -1,5 +1,6 @@
 // deferred_sun.wgsl — the first lighting layer, a fullscreen pass into the HDR target:
-// ambient (times the AO term in albedo alpha), the sun with its shadow test, emissive, and
+// ambient (times the AO term in albedo alpha), the sun through its opaque and translucent
+// shadow maps (shadow_read.wgsl), emissive, and
 // the sky where no geometry was drawn. Local lights are added on top by lights.wgsl.
 
 @fragment
@@ -18,7 +19,7 @@ fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     var color = s.albedo * frame.ambient.rgb * s.ao;
     color += s.albedo * s.emissive;
     if (frame.sun_dir_view.w > 0.5) {
-        let visibility = sun_visibility(s.view_position, s.normal) * select(1.0, s.ao, frame.ao.x > 0.5);
+        let visibility = sun_shadow(s.view_position, s.normal) * select(1.0, s.ao, frame.ao.x > 0.5);
         color += visibility * shade(s.normal, v, frame.sun_dir_view.xyz, frame.sun_color.rgb,
                                     s.albedo, s.specular, s.gloss);
     }

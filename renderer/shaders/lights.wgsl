@@ -12,7 +12,7 @@ struct LightInstance {
     @location(4) color: vec4<f32>,
     // xyz: world unit direction, w: cos(outer cone angle); point lights: w = -2.
     @location(5) direction_cos_outer: vec4<f32>,
-    // x: cos(inner cone angle), y: tan(outer cone angle).
+    // x: cos(inner cone angle), y: tan(outer cone angle), z: 1 = uses the spot shadow maps.
     @location(6) spot: vec4<f32>,
 };
 
@@ -24,6 +24,7 @@ struct LightVaryings {
     @location(3) @interpolate(flat) direction_view: vec3<f32>,
     @location(4) @interpolate(flat) cos_outer: f32,
     @location(5) @interpolate(flat) cos_inner: f32,
+    @location(6) @interpolate(flat) shadowed: f32,
 };
 
 fn basis_from_direction(d: vec3<f32>) -> mat3x3<f32> {
@@ -55,6 +56,7 @@ fn light_vs(@location(0) unit_position: vec3<f32>, light: LightInstance) -> Ligh
     out.direction_view = normalize((frame.view_from_world * vec4<f32>(light.direction_cos_outer.xyz, 0.0)).xyz);
     out.cos_outer = light.direction_cos_outer.w;
     out.cos_inner = light.spot.x;
+    out.shadowed = light.spot.z;
     return out;
 }
 
@@ -70,8 +72,9 @@ fn light_fs(in: LightVaryings) -> LightTargets {
     if (is_sky(depth)) {
         discard;
     }
-    let s = load_surface(pixel);
-    let to_light = in.light_view_position - s.view_position;
+    // Reject pixels outside the exact volume before reading the rest of the G-buffer.
+    let view_position = view_position_from_depth(pixel_uv(pixel), depth);
+    let to_light = in.light_view_position - view_position;
     let distance = length(to_light);
     if (distance >= in.range) {
         discard;
@@ -86,8 +89,12 @@ fn light_fs(in: LightVaryings) -> LightTargets {
         let t = clamp((cos_angle - in.cos_outer) / max(in.cos_inner - in.cos_outer, 1e-4), 0.0, 1.0);
         cone = t * t;
     }
+    let s = load_surface(pixel);
     let ao = select(1.0, s.ao, frame.ao.x > 0.5);
-    let illuminance = in.color * (distance_attenuation(distance, in.range) * cone * frame.misc.y * ao);
+    var illuminance = in.color * (distance_attenuation(distance, in.range) * cone * frame.misc.y * ao);
+    if (in.shadowed > 0.5 && frame.spot_shadow.w > 0.5) {
+        illuminance *= spot_shadow(s.view_position, s.normal, l, distance);
+    }
     let v = normalize(-s.view_position);
     var out: LightTargets;
     out.color = vec4<f32>(shade(s.normal, v, l, illuminance, s.albedo, s.specular, s.gloss), 0.0);

@@ -16,10 +16,23 @@ struct MaterialData {
     specular_gloss: vec4<f32>,
     // x: emissive strength (multiplies albedo), y: alpha cutoff, z: 1 = alpha-tested.
     params: vec4<f32>,
+    // rgb: filter colour for translucent shadows, lerp(1, base colour, alpha).
+    filter_color: vec4<f32>,
+};
+
+// One local light (lights.wgsl's LightInstance), for the forward-lit transparent pass.
+struct LightData {
+    position_range: vec4<f32>,
+    color: vec4<f32>,
+    direction_cos_outer: vec4<f32>,
+    spot: vec4<f32>,
 };
 
 @group(1) @binding(0) var<storage, read> objects: array<ObjectData>;
 @group(1) @binding(1) var<storage, read> materials: array<MaterialData>;
+@group(1) @binding(2) var<storage, read> scene_lights: array<LightData>;
+// Per object: up to four indices into scene_lights (0xffffffff = none).
+@group(1) @binding(3) var<storage, read> object_lights: array<vec4<u32>>;
 @group(2) @binding(0) var base_color_texture: texture_2d<f32>;
 @group(2) @binding(1) var material_sampler: sampler;
 

@@ -1,4 +1,17 @@
-// shadow.wgsl — the sun's opaque shadow map: depth only, from the sun's orthographic view.
+// shadow.wgsl — shadow maps for the sun and the shadowed spot light (the light's clip space
+// comes from group 3). Three uses, one vertex shader:
+//   shadow_fs             depth only: opaque casters (alpha-tested for Mask materials) into
+//                         the opaque map, and shadow-casting transparencies into the
+//                         translucent depth map (z-write on, no alpha test, less-equal)
+//   translucent_color_fs  the transparencies again, front to back, over the opaque map as a
+//                         read-only z-buffer, each multiplying the white-cleared colour buffer
+//                         by its filter colour lerp(1, base colour, alpha)
+
+struct ShadowView {
+    clip_from_world: mat4x4<f32>,
+};
+
+@group(3) @binding(0) var<uniform> shadow_view: ShadowView;
 
 struct ShadowVaryings {
     @builtin(position) position: vec4<f32>,
@@ -10,7 +23,7 @@ struct ShadowVaryings {
 fn shadow_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> ShadowVaryings {
     let object = objects[object_index];
     var out: ShadowVaryings;
-    out.position = frame.shadow_clip_from_world * (object.world_from_object * vec4<f32>(v.position, 1.0));
+    out.position = shadow_view.clip_from_world * (object.world_from_object * vec4<f32>(v.position, 1.0));
     out.uv = v.uv;
     out.material = object.material.x;
     return out;
@@ -25,4 +38,12 @@ fn shadow_fs(in: ShadowVaryings) {
             discard;
         }
     }
+}
+
+@fragment
+fn translucent_color_fs(in: ShadowVaryings) -> @location(0) vec4<f32> {
+    let material = materials[in.material];
+    let c = material.base_color * textureSample(base_color_texture, material_sampler, in.uv);
+    let alpha = clamp(c.a, 0.0, 1.0);
+    return vec4<f32>(mix(vec3<f32>(1.0), c.rgb, alpha), 1.0);
 }

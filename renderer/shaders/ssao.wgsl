@@ -29,8 +29,8 @@ struct Ssao {
 
 @group(1) @binding(0) var full_depth: texture_2d<f32>;
 @group(1) @binding(1) var full_normal: texture_2d<f32>;
-@group(1) @binding(2) var ao_depth: texture_2d<f32>;
-@group(1) @binding(3) var ao_normal: texture_2d<f32>;
+// AO-size geometry: xyz view normal, w linear depth (one fetch per tap).
+@group(1) @binding(2) var ao_geometry: texture_2d<f32>;
 @group(1) @binding(4) var noise: texture_2d<f32>;
 @group(1) @binding(5) var ao_input: texture_2d<f32>;
 @group(1) @binding(6) var<uniform> ssao: Ssao;
@@ -43,13 +43,8 @@ const HEMISPHERE_LIFT: f32 = 0.3;
 
 // --- reduced-size depth -------------------------------------------------------------------
 
-struct DownsampleOut {
-    @location(0) depth: f32,
-    @location(1) normal: vec4<f32>,
-};
-
 @fragment
-fn ssao_downsample_fs(in: FullscreenOut) -> DownsampleOut {
+fn ssao_downsample_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let ratio = i32(ssao.output.z);
     let base = vec2<i32>(in.position.xy) * ratio;
     let size = vec2<i32>(textureDimensions(full_depth));
@@ -65,10 +60,7 @@ fn ssao_downsample_fs(in: FullscreenOut) -> DownsampleOut {
             }
         }
     }
-    var out: DownsampleOut;
-    out.depth = best_depth;
-    out.normal = vec4<f32>(textureLoad(full_normal, best, 0).xyz, 1.0);
-    return out;
+    return vec4<f32>(textureLoad(full_normal, best, 0).xyz, best_depth);
 }
 
 // --- the occlusion estimate --------------------------------------------------------------
@@ -109,7 +101,7 @@ fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, radius: f32, slope_bias: f3
     if (use_full) {
         stored = textureLoad(full_depth, vec2<i32>(uv * frame.viewport.xy), 0).r;
     } else {
-        stored = textureLoad(ao_depth, vec2<i32>(uv * ssao.ao_viewport.xy), 0).r;
+        stored = textureLoad(ao_geometry, vec2<i32>(uv * ssao.ao_viewport.xy), 0).w;
     }
     if (is_sky(stored)) {
         return 0.0;
@@ -120,22 +112,22 @@ fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, radius: f32, slope_bias: f3
 
 // One-sided depth difference towards `offset`; "none" (a huge value) off the map or across
 // the sky, so the other side is used at borders and silhouettes.
-fn depth_step(map: texture_2d<f32>, pixel: vec2<i32>, offset: vec2<i32>, depth: f32) -> f32 {
+fn depth_step(map: texture_2d<f32>, channel: u32, pixel: vec2<i32>, offset: vec2<i32>, depth: f32) -> f32 {
     let size = vec2<i32>(textureDimensions(map));
     let p = pixel + offset;
     if (any(p < vec2<i32>(0)) || any(p >= size)) {
         return 1e30;
     }
-    let d = textureLoad(map, p, 0).r;
+    let d = textureLoad(map, p, 0)[channel];
     return select(abs(d - depth), 1e30, is_sky(d));
 }
 
 // Half a texel's worth of depth change along x plus along y (the smaller one-sided
 // difference per axis, so a depth edge beside the pixel doesn't count): the most a
 // nearest-texel lookup can be off on this surface.
-fn depth_slope(map: texture_2d<f32>, pixel: vec2<i32>, depth: f32) -> f32 {
-    var sx = min(depth_step(map, pixel, vec2<i32>(1, 0), depth), depth_step(map, pixel, vec2<i32>(-1, 0), depth));
-    var sy = min(depth_step(map, pixel, vec2<i32>(0, 1), depth), depth_step(map, pixel, vec2<i32>(0, -1), depth));
+fn depth_slope(map: texture_2d<f32>, channel: u32, pixel: vec2<i32>, depth: f32) -> f32 {
+    var sx = min(depth_step(map, channel, pixel, vec2<i32>(1, 0), depth), depth_step(map, channel, pixel, vec2<i32>(-1, 0), depth));
+    var sy = min(depth_step(map, channel, pixel, vec2<i32>(0, 1), depth), depth_step(map, channel, pixel, vec2<i32>(0, -1), depth));
     sx = select(sx, 0.0, sx > 1e29);
     sy = select(sy, 0.0, sy > 1e29);
     return SLOPE_BIAS_SCALE * (sx + sy);
@@ -150,15 +142,16 @@ fn hemisphere(v: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
 @fragment
 fn ssao_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(in.position.xy);
-    let depth = textureLoad(ao_depth, pixel, 0).r;
+    let geometry = textureLoad(ao_geometry, pixel, 0);
+    let depth = geometry.w;
     if (is_sky(depth)) {
         return vec4<f32>(1.0);
     }
     let uv = (vec2<f32>(pixel) + 0.5) * ssao.ao_viewport.zw;
     let p = view_position_from_depth(uv, depth);
-    let n = normalize(textureLoad(ao_normal, pixel, 0).xyz);
+    let n = normalize(geometry.xyz);
     let random = normalize(textureLoad(noise, pixel % vec2<i32>(4), 0).xyz * 2.0 - 1.0);
-    let slope_bias = depth_slope(ao_depth, pixel, depth);
+    let slope_bias = depth_slope(ao_geometry, 3u, pixel, depth);
     let samples = u32(ssao.counts_radii.x);
     let wide = u32(ssao.counts_radii.y);
     let wide_radius = limited_radius(ssao.counts_radii.z, depth);
@@ -201,7 +194,7 @@ fn ssao_reference_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let total = u32(ssao.output.y);
     let wide = u32(round(f32(total) * ssao.counts_radii.y / max(ssao.counts_radii.x, 1.0)));
     let seed = hash(u32(pixel.x) * 1973u + u32(pixel.y) * 9277u);
-    let slope_bias = depth_slope(full_depth, pixel, depth);
+    let slope_bias = depth_slope(full_depth, 0u, pixel, depth);
     var wide_sum = 0.0;
     var tight_sum = 0.0;
     for (var i = 0u; i < total; i++) {
@@ -231,19 +224,21 @@ override BLUR_AXIS: u32 = 0u;
 fn ssao_blur_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(in.position.xy);
     let size = vec2<i32>(ssao.ao_viewport.xy);
-    let centre_depth = textureLoad(ao_depth, pixel, 0).r;
+    let centre_geometry = textureLoad(ao_geometry, pixel, 0);
+    let centre_depth = centre_geometry.w;
     let centre = textureLoad(ao_input, pixel, 0);
     if (is_sky(centre_depth)) {
         return centre;
     }
-    let centre_normal = textureLoad(ao_normal, pixel, 0).xyz;
+    let centre_normal = centre_geometry.xyz;
     let axis = select(vec2<i32>(1, 0), vec2<i32>(0, 1), BLUR_AXIS == 1u);
     var sum = vec4<f32>(0.0);
     var weight_sum = 0.0;
     for (var i = -4; i <= 4; i++) {
         let p = clamp(pixel + axis * i, vec2<i32>(0), size - 1);
-        let d = textureLoad(ao_depth, p, 0).r;
-        let nrm = textureLoad(ao_normal, p, 0).xyz;
+        let g = textureLoad(ao_geometry, p, 0);
+        let d = g.w;
+        let nrm = g.xyz;
         // reference/ssao.rs `bilateral_weight` with sigma 2.
         var w = exp(-f32(i * i) / 8.0);
         if (abs(d - centre_depth) > ssao.limits.z * centre_depth || dot(nrm, centre_normal) < ssao.limits.w) {
@@ -273,8 +268,9 @@ fn upsampled_ao(pixel: vec2<i32>) -> vec4<f32> {
     for (var j = 0; j < 2; j++) {
         for (var i = 0; i < 2; i++) {
             let p = clamp(base + vec2<i32>(i, j), vec2<i32>(0), size - 1);
-            let d = textureLoad(ao_depth, p, 0).r;
-            let n = textureLoad(ao_normal, p, 0).xyz;
+            let g = textureLoad(ao_geometry, p, 0);
+            let d = g.w;
+            let n = g.xyz;
             let bilinear = select(1.0 - f.x, f.x, i == 1) * select(1.0 - f.y, f.y, j == 1);
             let depth_weight = 1.0 / (1e-4 + abs(d - depth) / max(depth, 1e-6) * 100.0);
             let normal_weight = pow(max(dot(n, normal), 0.0), 8.0);

@@ -37,6 +37,17 @@ pub fn wanted_features(adapter: &wgpu::Adapter) -> wgpu::Features {
     adapter.features() & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::DEPTH_CLIP_CONTROL)
 }
 
+/// Limits the renderer asks for: the defaults at the adapter's resolution, plus more sampled
+/// textures per stage than the default 16 (the debug views read the G-buffer, SSAO, DoF and
+/// both lights' shadow maps at once).
+pub fn wanted_limits(adapter: &wgpu::Adapter, base: wgpu::Limits) -> wgpu::Limits {
+    let available = adapter.limits();
+    wgpu::Limits {
+        max_sampled_textures_per_shader_stage: available.max_sampled_textures_per_shader_stage.clamp(base.max_sampled_textures_per_shader_stage, 32),
+        ..base.using_resolution(available)
+    }
+}
+
 impl Gpu {
     /// A device with no window: a real GPU when there is one, any adapter otherwise.
     pub fn new_headless() -> Result<Gpu, GpuError> {
@@ -59,7 +70,7 @@ impl Gpu {
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("lookdev"),
             required_features: wanted_features(&adapter),
-            required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
+            required_limits: wanted_limits(&adapter, wgpu::Limits::default()),
             ..Default::default()
         }))
         .map_err(|e| GpuError::Device(e.to_string()))?;
@@ -155,6 +166,28 @@ pub fn map_buffer(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8
     let data = slice.get_mapped_range().map_err(|e| GpuError::Readback(e.to_string()))?.to_vec();
     buffer.unmap();
     Ok(data)
+}
+
+/// Read back one texel (`x`, `y`) of a single-channel 32-bit float texture (R32Float).
+pub fn read_texel_f32(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture, x: u32, y: u32) -> Result<f32, GpuError> {
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("texel readback"),
+        size: wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("texel readback") });
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo { texture, mip_level: 0, origin: wgpu::Origin3d { x, y, z: 0 }, aspect: wgpu::TextureAspect::All },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT), rows_per_image: Some(1) },
+        },
+        wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+    );
+    queue.submit([encoder.finish()]);
+    let bytes = map_buffer(device, &buffer)?;
+    Ok(f32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]))
 }
 
 /// Read back an RGBA32Float texture as floats.

@@ -22,7 +22,12 @@ struct MaterialData {
     base_color: [f32; 4],
     specular_gloss: [f32; 4],
     params: [f32; 4],
+    /// rgb: filter colour (translucent shadows), a: unused.
+    filter: [f32; 4],
 }
+
+/// Local lights a transparent object is forward-lit with.
+pub const TRANSPARENT_LIGHTS: usize = 4;
 
 /// One light volume instance (lights.wgsl's `LightInstance`).
 #[repr(C)]
@@ -47,13 +52,29 @@ pub struct Draw {
     pub base_vertex: i32,
     pub object: u32,
     pub material: usize,
+    /// Alpha-blended (drawn after lighting, not into the G-buffer or opaque shadow map).
+    pub transparent: bool,
     pub casts_shadow: bool,
+    pub writes_depth_map: bool,
+    /// World-space centre of the object's bounds (for sorting).
+    pub center: Vec3,
+}
+
+/// Which draws a pass wants.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DrawSet {
+    /// Opaque and alpha-tested objects (G-buffer).
+    Opaque,
+    /// Opaque objects that cast shadows (opaque shadow map).
+    OpaqueCasters,
 }
 
 pub struct GpuScene {
     pub vertex_buffer: wgpu::Buffer,
     pub index_buffer: wgpu::Buffer,
     pub draws: Vec<Draw>,
+    /// Indices into `draws` of the alpha-blended objects.
+    pub transparent: Vec<usize>,
     pub scene_bind_group: wgpu::BindGroup,
     pub material_bind_groups: Vec<wgpu::BindGroup>,
     pub point_lights: Option<wgpu::Buffer>,
@@ -113,18 +134,26 @@ impl GpuScene {
 
         let mut objects = Vec::new();
         let mut draws = Vec::new();
+        let mut object_lights = Vec::new();
+        let default_material = crate::scene::Material::default();
         for object in &scene.objects {
             let Some(&(first_index, index_count, base_vertex)) = mesh_ranges.get(object.mesh) else { continue };
             let material_index = object.material.min(scene.materials.len().saturating_sub(1));
-            let opaque_caster = scene.materials.get(material_index).is_none_or(|m| m.alpha_mode != AlphaMode::Blend);
+            let material = scene.materials.get(material_index).unwrap_or(&default_material);
+            let transparent = material.alpha_mode == AlphaMode::Blend;
+            let (center, radius) = world_bounds(&scene.meshes[object.mesh], object.world_from_object);
             draws.push(Draw {
                 first_index,
                 index_count,
                 base_vertex,
                 object: objects.len() as u32,
                 material: material_index,
-                casts_shadow: opaque_caster,
+                transparent,
+                casts_shadow: material.casts_shadow,
+                writes_depth_map: transparent && material.writes_depth_map,
+                center,
             });
+            object_lights.push(if transparent { lights_that_matter(scene, center, radius) } else { [u32::MAX; 4] });
             objects.push(ObjectData {
                 world_from_object: object.world_from_object,
                 normal_from_object: object.world_from_object.inverse().transpose(),
@@ -133,24 +162,34 @@ impl GpuScene {
         }
         // Fewer material switches: group draws by material.
         draws.sort_by_key(|d| d.material);
+        let transparent: Vec<usize> = (0..draws.len()).filter(|&i| draws[i].transparent).collect();
         if objects.is_empty() {
             objects.push(ObjectData { world_from_object: Mat4::IDENTITY, normal_from_object: Mat4::IDENTITY, material: [0; 4] });
+            object_lights.push([u32::MAX; 4]);
         }
         let mut materials: Vec<MaterialData> = scene
             .materials
             .iter()
             .map(|m| {
                 let emissive = luminance(m.emissive) / luminance([m.base_color[0], m.base_color[1], m.base_color[2]]).max(1e-3);
+                let filter = m.filter_color();
                 MaterialData {
                     base_color: m.base_color,
                     specular_gloss: [m.specular_color[0], m.specular_color[1], m.specular_color[2], m.gloss],
                     params: [emissive, m.alpha_cutoff, if m.alpha_mode == AlphaMode::Mask { 1.0 } else { 0.0 }, 0.0],
+                    filter: [filter[0], filter[1], filter[2], 0.0],
                 }
             })
             .collect();
         if materials.is_empty() {
-            materials.push(MaterialData { base_color: [0.8, 0.8, 0.8, 1.0], specular_gloss: [0.04, 0.04, 0.04, 0.3], params: [0.0; 4] });
+            materials.push(MaterialData {
+                base_color: [0.8, 0.8, 0.8, 1.0],
+                specular_gloss: [0.04, 0.04, 0.04, 0.3],
+                params: [0.0; 4],
+                filter: [1.0; 4],
+            });
         }
+        let (points, spots) = light_instances(scene);
         let object_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("objects"),
             contents: bytemuck::cast_slice(&objects),
@@ -161,12 +200,28 @@ impl GpuScene {
             contents: bytemuck::cast_slice(&materials),
             usage: wgpu::BufferUsages::STORAGE,
         });
+        let mut all_lights: Vec<LightInstance> = points.iter().chain(spots.iter()).copied().collect();
+        if all_lights.is_empty() {
+            all_lights.push(LightInstance { position_range: Vec4::ZERO, color: Vec4::ZERO, direction_cos_outer: Vec4::ZERO, spot: Vec4::ZERO });
+        }
+        let light_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("lights"),
+            contents: bytemuck::cast_slice(&all_lights),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
+        let object_light_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("object lights"),
+            contents: bytemuck::cast_slice(&object_lights),
+            usage: wgpu::BufferUsages::STORAGE,
+        });
         let scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("scene"),
             layout: &layouts.scene,
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: object_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: material_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: light_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 3, resource: object_light_buffer.as_entire_binding() },
             ],
         });
 
@@ -207,30 +262,6 @@ impl GpuScene {
             })
             .collect();
 
-        let mut points = Vec::new();
-        let mut spots = Vec::new();
-        for light in &scene.lights {
-            let color = (light.color * light.intensity_cd).extend(0.0);
-            let position_range = light.position.extend(light.range_m.max(0.01));
-            match light.kind {
-                LocalLightKind::Point => points.push(LightInstance {
-                    position_range,
-                    color,
-                    direction_cos_outer: Vec4::new(0.0, -1.0, 0.0, -2.0),
-                    spot: Vec4::ZERO,
-                }),
-                LocalLightKind::Spot { inner_cone_rad, outer_cone_rad } => {
-                    let outer = outer_cone_rad.clamp(0.001, 1.55);
-                    let inner = inner_cone_rad.clamp(0.0, outer);
-                    spots.push(LightInstance {
-                        position_range,
-                        color,
-                        direction_cos_outer: light.direction.normalize_or(Vec3::NEG_Y).extend(outer.cos()),
-                        spot: Vec4::new(inner.cos(), outer.tan(), 0.0, 0.0),
-                    })
-                }
-            }
-        }
         let instance_buffer = |label: &str, data: &[LightInstance]| {
             (!data.is_empty()).then(|| {
                 device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -251,17 +282,53 @@ impl GpuScene {
             spot_lights: instance_buffer("spot lights", &spots),
             spot_light_count: spots.len() as u32,
             bounds: scene.bounds(),
+            transparent,
         }
     }
 
-    /// Record every (opaque-caster, when `shadow_casters_only`) draw; groups 1 and 2 are set here.
-    pub fn draw_objects(&self, pass: &mut wgpu::RenderPass<'_>, shadow_casters_only: bool) {
+    /// The transparent draws, farthest from `eye` first (the order they blend in).
+    pub fn transparent_back_to_front(&self, eye: Vec3) -> Vec<usize> {
+        let mut order = self.transparent.clone();
+        order.sort_by(|&a, &b| {
+            let da = self.draws[a].center.distance_squared(eye);
+            let db = self.draws[b].center.distance_squared(eye);
+            db.total_cmp(&da)
+        });
+        order
+    }
+
+    /// Shadow-casting transparent draws, nearest to the light first along `towards_light`
+    /// (a unit vector from the scene towards the light; the talk's "sort front to back").
+    pub fn translucent_casters_front_to_back(&self, towards_light: Vec3) -> Vec<usize> {
+        let mut order: Vec<usize> = self.transparent.iter().copied().filter(|&i| self.draws[i].casts_shadow).collect();
+        order.sort_by(|&a, &b| self.draws[b].center.dot(towards_light).total_cmp(&self.draws[a].center.dot(towards_light)));
+        order
+    }
+
+    /// Record the given draws in order; groups 1 and 2 are set here.
+    pub fn draw_list(&self, pass: &mut wgpu::RenderPass<'_>, list: &[usize]) {
+        pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
+        pass.set_index_buffer(self.index_buffer.slice(..), wgpu::IndexFormat::Uint32);
+        pass.set_bind_group(1, &self.scene_bind_group, &[]);
+        let mut bound_material = usize::MAX;
+        for &i in list {
+            let draw = &self.draws[i];
+            if draw.material != bound_material {
+                pass.set_bind_group(2, &self.material_bind_groups[draw.material], &[]);
+                bound_material = draw.material;
+            }
+            pass.draw_indexed(draw.first_index..draw.first_index + draw.index_count, draw.base_vertex, draw.object..draw.object + 1);
+        }
+    }
+
+    /// Record every draw of `set`; groups 1 and 2 are set here.
+    pub fn draw_objects(&self, pass: &mut wgpu::RenderPass<'_>, set: DrawSet) {
         pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
         pass.set_index_buffer(self.index_buffer.slice(..), wgpu::IndexFormat::Uint32);
         pass.set_bind_group(1, &self.scene_bind_group, &[]);
         let mut bound_material = usize::MAX;
         for draw in &self.draws {
-            if shadow_casters_only && !draw.casts_shadow {
+            if draw.transparent || (set == DrawSet::OpaqueCasters && !draw.casts_shadow) {
                 continue;
             }
             if draw.material != bound_material {
@@ -281,4 +348,82 @@ pub fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
         step_mode: wgpu::VertexStepMode::Vertex,
         attributes: &ATTRIBUTES,
     }
+}
+
+/// Centre and radius of a mesh's bounding sphere in world space.
+fn world_bounds(mesh: &crate::scene::Mesh, world_from_object: Mat4) -> (Vec3, f32) {
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    for v in &mesh.vertices {
+        let p = world_from_object.transform_point3(Vec3::from(v.position));
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    if lo.x > hi.x {
+        return (world_from_object.transform_point3(Vec3::ZERO), 0.0);
+    }
+    ((lo + hi) * 0.5, (hi - lo).length() * 0.5)
+}
+
+/// Per-instance data of every point light, then every spot light (the light volume pass
+/// draws them in this order; the transparent pass indexes the same list).
+pub fn light_instances(scene: &Scene) -> (Vec<LightInstance>, Vec<LightInstance>) {
+    let mut points = Vec::new();
+    let mut spots = Vec::new();
+    let shadowed_spot = scene.lights.iter().position(|l| l.casts_shadows && matches!(l.kind, LocalLightKind::Spot { .. }));
+    for (index, light) in scene.lights.iter().enumerate() {
+        let color = (light.color * light.intensity_cd).extend(0.0);
+        let position_range = light.position.extend(light.range_m.max(0.01));
+        match light.kind {
+            LocalLightKind::Point => points.push(LightInstance {
+                position_range,
+                color,
+                direction_cos_outer: Vec4::new(0.0, -1.0, 0.0, -2.0),
+                spot: Vec4::ZERO,
+            }),
+            LocalLightKind::Spot { inner_cone_rad, outer_cone_rad } => {
+                let outer = outer_cone_rad.clamp(0.001, 1.55);
+                let inner = inner_cone_rad.clamp(0.0, outer);
+                spots.push(LightInstance {
+                    position_range,
+                    color,
+                    direction_cos_outer: light.direction.normalize_or(Vec3::NEG_Y).extend(outer.cos()),
+                    // z: 1 = this spot light has the spot shadow maps.
+                    spot: Vec4::new(inner.cos(), outer.tan(), if shadowed_spot == Some(index) { 1.0 } else { 0.0 }, 0.0),
+                })
+            }
+        }
+    }
+    (points, spots)
+}
+
+/// The transparent pass's smaller light set: the (at most four) local lights whose volume
+/// reaches the object's bounding sphere, ranked by the illuminance they would give at its
+/// centre (intensity / distance², distance clamped to the sphere's surface, times the range
+/// window). Indices into the points-then-spots list of [`light_instances`]; `u32::MAX` = none.
+pub fn lights_that_matter(scene: &Scene, center: Vec3, radius: f32) -> [u32; TRANSPARENT_LIGHTS] {
+    let (points, spots) = light_instances(scene);
+    let mut ranked: Vec<(f32, u32)> = points
+        .iter()
+        .chain(spots.iter())
+        .enumerate()
+        .filter_map(|(i, l)| {
+            let range = l.position_range.w;
+            let d = l.position_range.truncate().distance(center);
+            if d - radius >= range {
+                return None;
+            }
+            let surface = (d - radius).max(0.1);
+            let ratio = (surface / range).min(1.0);
+            let window = (1.0 - ratio.powi(4)).max(0.0).powi(2);
+            let brightness = l.color.truncate().length() * window / (surface * surface);
+            Some((brightness, i as u32))
+        })
+        .collect();
+    ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut out = [u32::MAX; TRANSPARENT_LIGHTS];
+    for (slot, (_, i)) in out.iter_mut().zip(ranked) {
+        *slot = i;
+    }
+    out
 }

@@ -61,7 +61,7 @@ impl Layouts {
                     },
                 )],
             ),
-            scene: layout("scene", &[entry(0, VF, storage()), entry(1, VF, storage())]),
+            scene: layout("scene", &[entry(0, VF, storage()), entry(1, VF, storage()), entry(2, VF, storage()), entry(3, VF, storage())]),
             material: layout(
                 "material",
                 &[
@@ -84,8 +84,6 @@ impl Layouts {
                     entry(1, F, unfiltered_texture()),
                     entry(2, F, unfiltered_texture()),
                     entry(3, F, unfiltered_texture()),
-                    entry(4, F, depth_texture()),
-                    entry(5, F, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison)),
                 ],
             ),
             hdr_input: layout("hdr input", &[entry(0, F, unfiltered_texture())]),
@@ -98,6 +96,10 @@ impl Layouts {
                     entry(3, F, unfiltered_texture()),
                     entry(4, F, unfiltered_texture()),
                     entry(5, F, unfiltered_texture()),
+                    // Depth of field: CoC map, blurred CoC / depth maps, the DoF image.
+                    entry(6, F, unfiltered_texture()),
+                    entry(7, F, unfiltered_texture()),
+                    entry(8, F, unfiltered_texture()),
                 ],
             ),
         }
@@ -106,10 +108,11 @@ impl Layouts {
     /// A pipeline layout over these groups, in order.
     pub fn pipeline_layout(device: &wgpu::Device, label: &str, groups: &[&wgpu::BindGroupLayout]) -> wgpu::PipelineLayout {
         let groups: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().map(|g| Some(*g)).collect();
-        device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some(label),
-            bind_group_layouts: &groups,
-            immediate_size: 0,
-        })
+        Self::pipeline_layout_with_gaps(device, label, &groups)
+    }
+
+    /// A pipeline layout where some group indices are unused (None).
+    pub fn pipeline_layout_with_gaps(device: &wgpu::Device, label: &str, groups: &[Option<&wgpu::BindGroupLayout>]) -> wgpu::PipelineLayout {
+        device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some(label), bind_group_layouts: groups, immediate_size: 0 })
     }
 }

@@ -5,7 +5,9 @@
 //!
 //! One frame ([`Renderer::render`]): sun shadow map (cached while nothing changes) ->
 //! G-buffer MRT -> ambient + sun (fullscreen) -> light volumes (spheres, cones; additive, with
-//! the overlap count) -> tone map + grade into the sRGB output, or a debug view instead.
+//! the overlap count) -> depth of field on the HDR image (CoC map, blurred CoC and depth maps,
+//! three Gaussian levels, depth-ordering test, four-way blend) -> tone map + grade into the
+//! sRGB output, or a debug view instead.
 
 pub mod gpu;
 pub mod gpu_scene;
@@ -28,7 +30,7 @@ pub use views::DebugView;
 
 use gpu_scene::GpuScene;
 use layouts::Layouts;
-use targets::{ScreenTargets, Target};
+use targets::ScreenTargets;
 use uniforms::{FrameParams, FrameUniforms};
 
 /// What one frame needs besides the scene.
@@ -60,13 +62,17 @@ struct Passes {
     sun: passes::deferred_sun::DeferredSunPass,
     lights: passes::lights::LightsPass,
     ssao: passes::ssao::SsaoPass,
+    dof: passes::dof::DofPass,
     tonemap: passes::tonemap::TonemapPass,
     debug: passes::debug_view::DebugViewPass,
+    transparent: passes::transparent::TransparentPass,
 }
 
 struct ScreenBindGroups {
     gbuffer: wgpu::BindGroup,
     hdr: wgpu::BindGroup,
+    /// The tone-mapping input when depth of field is on: the DoF image.
+    hdr_dof: wgpu::BindGroup,
     debug: wgpu::BindGroup,
 }
 
@@ -79,15 +85,16 @@ pub struct Renderer {
     frame_bind_group: wgpu::BindGroup,
     targets: ScreenTargets,
     bind_groups: ScreenBindGroups,
-    shadow_map: Target,
-    shadow_sampler: wgpu::Sampler,
-    /// The shadow map holds the current scene's sun depth.
+    /// The shadow maps hold the current scene's sun and spot-light depths.
     shadow_valid: bool,
     scene: Scene,
     gpu_scene: GpuScene,
     timer: Option<timing::GpuTimer>,
     profiling: bool,
     last_timings: Vec<PassTime>,
+    /// The far plane of the last rendered frame (the G-buffer's sky depth); infinite before
+    /// the first frame.
+    last_far_m: f32,
 }
 
 impl Renderer {
@@ -96,14 +103,18 @@ impl Renderer {
         let layouts = Layouts::new(device);
         let depth_clamp = device.features().contains(wgpu::Features::DEPTH_CLIP_CONTROL);
         let targets = ScreenTargets::new(device, width.max(1), height.max(1));
+        let shadow = passes::shadow::ShadowPass::new(device, &layouts, LookSettings::default().lighting.shadow_map_size)?;
+        let shadow_read = shadow.read_layout();
         let passes = Passes {
             ssao: passes::ssao::SsaoPass::new(device, queue, &layouts, &targets)?,
-            shadow: passes::shadow::ShadowPass::new(device, &layouts)?,
+            dof: passes::dof::DofPass::new(device, queue, &layouts, &targets)?,
             gbuffer: passes::gbuffer::GbufferPass::new(device, &layouts)?,
-            sun: passes::deferred_sun::DeferredSunPass::new(device, &layouts)?,
-            lights: passes::lights::LightsPass::new(device, &layouts, depth_clamp)?,
+            sun: passes::deferred_sun::DeferredSunPass::new(device, &layouts, shadow_read)?,
+            lights: passes::lights::LightsPass::new(device, &layouts, shadow_read, depth_clamp)?,
             tonemap: passes::tonemap::TonemapPass::new(device, &layouts, targets::OUTPUT_FORMAT)?,
-            debug: passes::debug_view::DebugViewPass::new(device, &layouts)?,
+            debug: passes::debug_view::DebugViewPass::new(device, &layouts, shadow_read)?,
+            transparent: passes::transparent::TransparentPass::new(device, &layouts, shadow_read)?,
+            shadow,
         };
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame uniforms"),
@@ -116,17 +127,7 @@ impl Renderer {
             layout: &layouts.frame,
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
         });
-        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("shadow compare"),
-            address_mode_u: wgpu::AddressMode::ClampToEdge,
-            address_mode_v: wgpu::AddressMode::ClampToEdge,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            compare: Some(wgpu::CompareFunction::LessEqual),
-            ..Default::default()
-        });
-        let shadow_map = targets::shadow_map(device, LookSettings::default().lighting.shadow_map_size);
-        let bind_groups = Self::screen_bind_groups(device, &layouts, &targets, &passes.ssao, &shadow_map, &shadow_sampler);
+        let bind_groups = Self::screen_bind_groups(device, &layouts, &targets, &passes.ssao, &passes.dof);
         let scene = Scene::default();
         let gpu_scene = GpuScene::new(device, queue, &layouts, &scene);
         Ok(Renderer {
@@ -139,13 +140,12 @@ impl Renderer {
             frame_bind_group,
             targets,
             bind_groups,
-            shadow_map,
-            shadow_sampler,
             shadow_valid: false,
             scene,
             gpu_scene,
             profiling: false,
             last_timings: Vec::new(),
+            last_far_m: f32::INFINITY,
         })
     }
 
@@ -154,8 +154,7 @@ impl Renderer {
         layouts: &Layouts,
         targets: &ScreenTargets,
         ssao: &passes::ssao::SsaoPass,
-        shadow_map: &Target,
-        shadow_sampler: &wgpu::Sampler,
+        dof: &passes::dof::DofPass,
     ) -> ScreenBindGroups {
         fn entries<'a>(views: &[&'a wgpu::TextureView]) -> Vec<wgpu::BindGroupEntry<'a>> {
             views
@@ -164,14 +163,8 @@ impl Renderer {
                 .map(|(i, v)| wgpu::BindGroupEntry { binding: i as u32, resource: wgpu::BindingResource::TextureView(v) })
                 .collect()
         }
-        let mut gbuffer_entries = entries(&[
-            &targets.gbuf_depth.view,
-            &targets.gbuf_normal.view,
-            &targets.gbuf_albedo.view,
-            &targets.gbuf_specular.view,
-            &shadow_map.view,
-        ]);
-        gbuffer_entries.push(wgpu::BindGroupEntry { binding: 5, resource: wgpu::BindingResource::Sampler(shadow_sampler) });
+        let gbuffer_entries =
+            entries(&[&targets.gbuf_depth.view, &targets.gbuf_normal.view, &targets.gbuf_albedo.view, &targets.gbuf_specular.view]);
         ScreenBindGroups {
             gbuffer: device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("gbuffer read"),
@@ -183,6 +176,11 @@ impl Renderer {
                 layout: &layouts.hdr_input,
                 entries: &entries(&[&targets.hdr.view]),
             }),
+            hdr_dof: device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("hdr input (depth of field)"),
+                layout: &layouts.hdr_input,
+                entries: &entries(&[&dof.targets.output.view]),
+            }),
             debug: device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("debug inputs"),
                 layout: &layouts.debug,
@@ -193,6 +191,9 @@ impl Renderer {
                     &ssao.targets.raw.view,
                     &ssao.targets.pong.view,
                     &ssao.targets.reference.view,
+                    &dof.targets.coc.view,
+                    &dof.targets.blurred_coc_depth.view,
+                    &dof.targets.output.view,
                 ]),
             }),
         }
@@ -204,8 +205,7 @@ impl Renderer {
             &self.layouts,
             &self.targets,
             &self.passes.ssao,
-            &self.shadow_map,
-            &self.shadow_sampler,
+            &self.passes.dof,
         );
     }
 
@@ -231,6 +231,7 @@ impl Renderer {
         if !self.passes.ssao.resize(&self.device, &self.targets, full_resolution) {
             self.passes.ssao.rebuild(&self.device, &self.targets);
         }
+        self.passes.dof.resize(&self.device, &self.targets);
         self.rebuild_bind_groups();
     }
 
@@ -268,16 +269,21 @@ impl Renderer {
 
     fn write_uniforms(&mut self, input: &FrameInput) {
         let size = input.look.lighting.shadow_map_size.clamp(256, 8192);
-        if size != self.shadow_map.texture.width() {
-            self.shadow_map = targets::shadow_map(&self.device, size);
+        if self.passes.shadow.set_sun_size(&self.device, size) {
             self.shadow_valid = false;
-            self.rebuild_bind_groups();
         }
+        let spot = passes::shadow::shadowed_spot(&self.scene);
+        let sun_clip = self.scene.sun.as_ref().map_or(glam::Mat4::IDENTITY, |sun| {
+            uniforms::sun_shadow_clip_from_world(self.gpu_scene.bounds, sun.direction_to_sun)
+        });
+        self.passes.shadow.prepare(&self.queue, sun_clip, spot.map(|s| s.1));
         let (_, full_resolution, _) = input.look.ssao.effective();
         if self.passes.ssao.resize(&self.device, &self.targets, full_resolution) {
             self.rebuild_bind_groups();
         }
         self.passes.ssao.prepare(&self.queue, &input.look.ssao, input.camera.fov_y_rad);
+        self.passes.dof.prepare(&self.queue, &input.look.dof, self.targets.height);
+        self.last_far_m = input.camera.far_m;
         let uniforms = FrameUniforms::new(&FrameParams {
             camera: input.camera,
             width: self.targets.width,
@@ -287,6 +293,7 @@ impl Renderer {
             look: input.look,
             view: input.view,
             shadow_map_size: size,
+            spot_shadow: spot.map(|(_, clip, texel_at_1m)| (clip, texel_at_1m)),
         });
         self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
     }
@@ -296,13 +303,25 @@ impl Renderer {
         let timer = if self.profiling { self.timer.as_mut() } else { None };
         let mut slots = [None; 4];
         let mut ssao_slots = passes::ssao::SsaoTimestamps::default();
-        let need_shadow = self.scene.sun.is_some() && input.look.lighting.shadows_enabled && !self.shadow_valid;
+        let mut dof_slots = passes::dof::DofTimestamps::default();
+        let dof = Self::runs_dof(input);
+        let need_shadow = input.look.lighting.shadows_enabled && !self.shadow_valid;
+        let sun_shadow = need_shadow && self.scene.sun.is_some();
+        let spot_shadow = if need_shadow { passes::shadow::shadowed_spot(&self.scene) } else { None };
+        let mut shadow_slots = [None; 4];
+        let mut transparent_slot = None;
+        let has_transparent = !self.gpu_scene.transparent.is_empty();
         let ssao = &input.look.ssao;
         let (_, _, blur_passes) = ssao.effective();
         if let Some(timer) = timer {
             timer.begin_frame();
-            if need_shadow {
-                slots[0] = timer.slot("shadow map");
+            if sun_shadow {
+                shadow_slots[0] = timer.slot("shadow map");
+                shadow_slots[1] = timer.slot("translucent shadows");
+            }
+            if spot_shadow.is_some() {
+                shadow_slots[2] = timer.slot("spot shadow map");
+                shadow_slots[3] = timer.slot("spot translucent shadows");
             }
             slots[1] = timer.slot("g-buffer");
             if ssao.enabled {
@@ -315,11 +334,45 @@ impl Renderer {
             }
             slots[2] = timer.slot("ambient + sun");
             slots[3] = timer.slot("light volumes");
+            if has_transparent {
+                transparent_slot = timer.slot("transparent");
+            }
+            if dof {
+                dof_slots.coc = timer.slot("dof coc");
+                dof_slots.downsample = timer.slot("dof downsample");
+                dof_slots.blur = timer.slot("dof blur");
+                dof_slots.composite = timer.slot("dof composite");
+            }
         }
         let timer = self.timer.as_ref().filter(|_| self.profiling);
         let writes = |i: usize| timer.and_then(|t| t.writes(slots[i]));
         if need_shadow {
-            self.passes.shadow.record(encoder, &self.frame_bind_group, &self.gpu_scene, &self.shadow_map.view, writes(0));
+            let begin_end = |i: usize| {
+                (timer.and_then(|t| t.writes_begin(shadow_slots[i])), timer.and_then(|t| t.writes_end(shadow_slots[i])))
+            };
+            if let Some(sun) = &self.scene.sun {
+                self.passes.shadow.record(
+                    encoder,
+                    &self.frame_bind_group,
+                    &self.gpu_scene,
+                    false,
+                    sun.direction_to_sun,
+                    timer.and_then(|t| t.writes(shadow_slots[0])),
+                    begin_end(1),
+                );
+            }
+            if let Some((index, _, _)) = spot_shadow {
+                let towards_light = -self.scene.lights[index].direction;
+                self.passes.shadow.record(
+                    encoder,
+                    &self.frame_bind_group,
+                    &self.gpu_scene,
+                    true,
+                    towards_light,
+                    timer.and_then(|t| t.writes(shadow_slots[2])),
+                    begin_end(3),
+                );
+            }
             self.shadow_valid = true;
         }
         self.passes.gbuffer.record(encoder, &self.frame_bind_group, &self.gpu_scene, &self.targets, input.camera.far_m, writes(1));
@@ -329,15 +382,36 @@ impl Renderer {
         if input.view == DebugView::SsaoReference {
             self.passes.ssao.record_reference(encoder, &self.frame_bind_group);
         }
-        self.passes.sun.record(encoder, &self.frame_bind_group, &self.bind_groups.gbuffer, &self.targets.hdr.view, writes(2));
+        let shadow_read = &self.passes.shadow.read_bind_group;
+        self.passes.sun.record(encoder, &self.frame_bind_group, &self.bind_groups.gbuffer, shadow_read, &self.targets.hdr.view, writes(2));
         self.passes.lights.record(
             encoder,
             &self.frame_bind_group,
             &self.bind_groups.gbuffer,
+            shadow_read,
             &self.gpu_scene,
             &self.targets,
             writes(3),
         );
+        if has_transparent {
+            self.passes.transparent.record(
+                encoder,
+                &self.frame_bind_group,
+                shadow_read,
+                &self.gpu_scene,
+                &self.targets,
+                input.camera.eye,
+                timer.and_then(|t| t.writes(transparent_slot)),
+            );
+        }
+        if dof {
+            self.passes.dof.record(encoder, &self.frame_bind_group, timer, dof_slots);
+        }
+    }
+
+    /// Whether this frame runs the depth-of-field passes: DoF is on and the view shows them.
+    fn runs_dof(input: &FrameInput) -> bool {
+        input.look.dof.enabled && input.view.uses_dof()
     }
 
     /// Render one frame into the output texture and submit it.
@@ -352,13 +426,15 @@ impl Renderer {
         let timer = self.timer.as_ref().filter(|_| self.profiling);
         let writes = timer.and_then(|t| t.writes(slot));
         if input.view.is_tonemapped() {
-            self.passes.tonemap.record(&mut encoder, &self.frame_bind_group, &self.bind_groups.hdr, &self.targets.output.view, writes);
+            let hdr = if Self::runs_dof(input) { &self.bind_groups.hdr_dof } else { &self.bind_groups.hdr };
+            self.passes.tonemap.record(&mut encoder, &self.frame_bind_group, hdr, &self.targets.output.view, writes);
         } else {
             self.passes.debug.record(
                 &mut encoder,
                 &self.frame_bind_group,
                 &self.bind_groups.gbuffer,
                 &self.bind_groups.debug,
+                &self.passes.shadow.read_bind_group,
                 &self.targets.output.view,
                 false,
                 writes,
@@ -390,6 +466,7 @@ impl Renderer {
             &self.frame_bind_group,
             &self.bind_groups.gbuffer,
             &self.bind_groups.debug,
+            &self.passes.shadow.read_bind_group,
             &self.targets.view_data.view,
             true,
             None,
@@ -399,6 +476,33 @@ impl Renderer {
         Ok(ViewData { width: self.targets.width, height: self.targets.height, rgba })
     }
 
+    /// The linear depth (metres along the view axis) of the last rendered frame at output
+    /// pixel (`x`, `y`), read back from the G-buffer: one texel, only when asked (the
+    /// editor's focus tools). None outside the image, where no geometry was drawn (sky), or
+    /// before the first frame.
+    pub fn depth_at_pixel(&self, x: u32, y: u32) -> Result<Option<f32>, GpuError> {
+        if x >= self.targets.width || y >= self.targets.height || !self.last_far_m.is_finite() {
+            return Ok(None);
+        }
+        let depth = gpu::read_texel_f32(&self.device, &self.queue, &self.targets.gbuf_depth.texture, x, y)?;
+        Ok((depth < self.last_far_m).then_some(depth))
+    }
+
+    /// The last frame's whole linear depth map (metres, `width * height`, top row first;
+    /// sky pixels hold the camera's far distance). A full read-back: call it when needed,
+    /// not every frame.
+    pub fn read_depth(&self) -> Result<Vec<f32>, GpuError> {
+        let bytes = gpu::read_texture(&self.device, &self.queue, &self.targets.gbuf_depth.texture)?;
+        Ok(bytemuck::pod_collect_to_vec(&bytes))
+    }
+
+    /// How many of the last frame's pixels fall in each of `bins` equal depth bins over
+    /// [0, `max_depth_m`) (what the editor draws the CoC curve over); sky pixels and depths
+    /// at or beyond `max_depth_m` are not counted.
+    pub fn depth_histogram(&self, bins: usize, max_depth_m: f32) -> Result<Vec<u32>, GpuError> {
+        Ok(histogram(&self.read_depth()?, bins, max_depth_m, self.last_far_m))
+    }
+
     pub fn device(&self) -> &wgpu::Device {
         &self.device
     }
@@ -406,4 +510,20 @@ impl Renderer {
     pub fn queue(&self) -> &wgpu::Queue {
         &self.queue
     }
+}
+
+/// Counts of `depths` in `bins` equal bins over [0, `max_depth_m`), skipping sky (`>= far_m`).
+fn histogram(depths: &[f32], bins: usize, max_depth_m: f32, far_m: f32) -> Vec<u32> {
+    let mut counts = vec![0u32; bins];
+    if bins == 0 || max_depth_m.is_nan() || max_depth_m <= 0.0 {
+        return counts;
+    }
+    for &d in depths {
+        if d.is_nan() || d < 0.0 || d >= far_m || d >= max_depth_m {
+            continue;
+        }
+        let bin = ((d / max_depth_m) * bins as f32) as usize;
+        counts[bin.min(bins - 1)] += 1;
+    }
+    counts
 }

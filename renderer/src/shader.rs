@@ -8,6 +8,7 @@ use crate::gpu::{GpuError, capture_errors};
 const COMMON: &str = include_str!("../shaders/common.wgsl");
 pub const SCENE_DATA: &str = include_str!("../shaders/scene_data.wgsl");
 pub const GBUFFER_READ: &str = include_str!("../shaders/gbuffer_read.wgsl");
+pub const SHADOW_READ: &str = include_str!("../shaders/shadow_read.wgsl");
 
 /// Compile `parts` (after common.wgsl) as one module labelled `label`.
 pub fn module(device: &wgpu::Device, label: &str, parts: &[&str]) -> Result<wgpu::ShaderModule, GpuError> {

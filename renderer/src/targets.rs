@@ -1,5 +1,6 @@
 //! Every render target, with its format and why (ARCHITECTURE.md repeats this table).
-//! Screen-sized targets are rebuilt on resize; the shadow map when its size setting changes.
+//! Screen-sized targets are rebuilt on resize. SSAO, DoF and shadow passes own their own
+//! targets (see ARCHITECTURE.md for the full table).
 //!
 //! | target        | format        | why |
 //! |---------------|---------------|-----|
@@ -12,7 +13,7 @@
 //! | light count   | R16Float      | light-overlap count, additive (exact integers up to 2048) |
 //! | output        | Rgba8UnormSrgb| what the viewport shows and PNGs hold |
 //! | view data     | Rgba32Float   | a debug view's raw values for EXR export and tests |
-//! | shadow map    | Depth32Float  | the sun's opaque shadow depth, comparison-sampled (PCF) |
+//! | shadow maps   | Depth32Float  | opaque + translucent shadow depth (passes/shadow.rs owns them) |
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 pub const GBUF_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
@@ -96,10 +97,4 @@ impl ScreenTargets {
             view_data: t("view data", VIEW_DATA_FORMAT),
         }
     }
-}
-
-/// The sun's shadow map.
-pub fn shadow_map(device: &wgpu::Device, size: u32) -> Target {
-    use wgpu::TextureUsages as U;
-    Target::new(device, "sun shadow map", size, size, SHADOW_FORMAT, U::RENDER_ATTACHMENT | U::TEXTURE_BINDING)
 }

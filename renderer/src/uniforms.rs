@@ -35,6 +35,10 @@ pub struct FrameUniforms {
     pub inv_gamma: Vec4,
     pub gain: Vec4,
     pub ao: Vec4,
+    pub dof: Vec4,
+    pub spot_clip_from_world: Mat4,
+    pub spot_shadow: Vec4,
+    pub flags: Vec4,
 }
 
 /// The id tonemap.wgsl switches on.
@@ -74,6 +78,8 @@ pub struct FrameParams<'a> {
     pub view: DebugView,
     /// Shadow map side in texels actually allocated.
     pub shadow_map_size: u32,
+    /// The shadowed spot light's projection and its texel size at 1 m, if there is one.
+    pub spot_shadow: Option<(Mat4, f32)>,
 }
 
 impl FrameUniforms {
@@ -145,6 +151,15 @@ impl FrameUniforms {
                 if look.ssao.enabled { 1.0 } else { 0.0 },
                 0.0,
             ),
+            dof: Vec4::new(if look.dof.enabled { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0),
+            spot_clip_from_world: p.spot_shadow.map_or(Mat4::IDENTITY, |s| s.0),
+            spot_shadow: Vec4::new(
+                0.0005 * lighting.shadow_bias_texels,
+                lighting.shadow_pcf_radius_texels,
+                p.spot_shadow.map_or(0.0, |s| s.1),
+                if lighting.shadows_enabled && p.spot_shadow.is_some() { 1.0 } else { 0.0 },
+            ),
+            flags: Vec4::new(if lighting.translucent_shadows { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0),
         }
     }
 }

@@ -28,10 +28,20 @@ pub enum DebugView {
     SsaoTight,
     /// The brute-force reference AO (slow).
     SsaoReference,
+    /// Depth of field: the circle of confusion per pixel, from depth.
+    Coc,
+    /// The blurred CoC map (quarter size per side): how far blurry regions spread halos.
+    CocBlurred,
+    /// The blurred depth map (quarter size per side) of the depth-ordering test.
+    DepthBlurred,
+    /// Which blend of the four DoF levels each pixel uses.
+    DofLevels,
+    /// The sun's translucent-shadow filter colour at each surface (white = unfiltered).
+    TranslucentShadow,
 }
 
 impl DebugView {
-    pub const ALL: [DebugView; 16] = [
+    pub const ALL: [DebugView; 21] = [
         DebugView::Final,
         DebugView::Depth,
         DebugView::Normals,
@@ -48,6 +58,11 @@ impl DebugView {
         DebugView::SsaoWide,
         DebugView::SsaoTight,
         DebugView::SsaoReference,
+        DebugView::Coc,
+        DebugView::CocBlurred,
+        DebugView::DepthBlurred,
+        DebugView::DofLevels,
+        DebugView::TranslucentShadow,
     ];
 
     /// The id the shaders switch on (debug_view.wgsl's VIEW_* constants).
@@ -73,6 +88,11 @@ impl DebugView {
             DebugView::SsaoWide => "ssao-wide",
             DebugView::SsaoTight => "ssao-tight",
             DebugView::SsaoReference => "ssao-reference",
+            DebugView::Coc => "coc",
+            DebugView::CocBlurred => "coc-blurred",
+            DebugView::DepthBlurred => "depth-blurred",
+            DebugView::DofLevels => "dof-levels",
+            DebugView::TranslucentShadow => "translucent-shadow",
         }
     }
 
@@ -99,13 +119,18 @@ impl DebugView {
             DebugView::SsaoWide => "the wide sample set alone: broad, quasi-GI darkening",
             DebugView::SsaoTight => "the tight sample set alone: contact shadows and edges",
             DebugView::SsaoReference => "brute-force reference AO, hundreds of samples per pixel (slow)",
+            DebugView::Coc => "circle of confusion: black sharp, orange blurred behind the focus, blue blurred in front",
+            DebugView::CocBlurred => "the blurred CoC map (quarter size): white where a pixel may take a neighbour's halo",
+            DebugView::DepthBlurred => "the blurred depth map (quarter size) of the depth-ordering test, white near to black far",
+            DebugView::DofLevels => "DoF blend: grey sharp, blue level 1, green level 2, red level 3 (widest); hatched where the pixel takes the blurred CoC",
+            DebugView::TranslucentShadow => "light filter colour from shadow-casting transparencies (sun x shadowed spot): white where none is in front",
         }
     }
 
     /// What an EXR of this view holds.
     pub fn data_description(self) -> &'static str {
         match self {
-            DebugView::Final | DebugView::Lighting => "RGB scene-linear HDR radiance before exposure and tone mapping",
+            DebugView::Final | DebugView::Lighting => "RGB scene-linear HDR radiance (with depth of field) before exposure and tone mapping",
             DebugView::Depth => "linear view depth in metres (all channels)",
             DebugView::Normals => "view-space unit normal xyz (0 on sky)",
             DebugView::Albedo => "linear diffuse albedo RGB",
@@ -120,7 +145,19 @@ impl DebugView {
             | DebugView::SsaoWide
             | DebugView::SsaoTight
             | DebugView::SsaoReference => "AO term in [0, 1], 1 = unoccluded (all channels)",
+            DebugView::Coc => "RGB: CoC in [0, 1] (0 with DoF off); A: -1 in the near field (in front of the focus), else 1",
+            DebugView::CocBlurred => "blurred CoC in [0, 1] as the composite reads it (all channels; 0 with DoF off)",
+            DebugView::DepthBlurred => "blurred depth in metres as the composite reads it (all channels; 0 with DoF off)",
+            DebugView::DofLevels => {
+                "R: blend position in [0, 3] (0 sharp, 1..3 the blur levels; 3 x the CoC used), G: the CoC used, B: 1 where the pixel is behind its neighbourhood (depth-ordering test), else 0"
+            }
+            DebugView::TranslucentShadow => "RGB filter colour in [0, 1]: the sun's times the shadowed spot light's at the surface (1 = unfiltered)",
         }
+    }
+
+    /// Views that read the depth-of-field passes' results (they run only for these).
+    pub fn uses_dof(self) -> bool {
+        self.is_tonemapped() || matches!(self, DebugView::Coc | DebugView::CocBlurred | DebugView::DepthBlurred | DebugView::DofLevels)
     }
 
     /// Views that are the tone-mapped HDR image rather than a debug visualisation.

@@ -31,6 +31,7 @@ fn point_light(position: Vec3, range_m: f32, intensity_cd: f32) -> LocalLight {
         color: Vec3::ONE,
         intensity_cd,
         range_m,
+        casts_shadows: false,
     }
 }
 
@@ -178,6 +179,7 @@ fn overlap_scene() -> Scene {
         color: Vec3::ONE,
         intensity_cd: 10.0,
         range_m: 7.0,
+        casts_shadows: false,
     });
     scene
 }
@@ -204,6 +206,7 @@ fn heatmap_counts_stay_exact_with_the_camera_inside_volumes() {
         color: Vec3::ONE,
         intensity_cd: 5.0,
         range_m: 9.0,
+        casts_shadows: false,
     });
     let cam = camera(eye, vec3(0.0, 0.0, -2.0));
     for light in &scene.lights[scene.lights.len() - 2..] {

@@ -56,6 +56,7 @@ pub fn lighting_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         &LightingSettings::SHADOWS_ENABLED,
     );
     ui.add_enabled_ui(lighting.shadows_enabled, |ui| {
+        changed |= checkbox(ui, &mut lighting.translucent_shadows, &LightingSettings::TRANSLUCENT_SHADOWS);
         changed |= float_slider(
             ui,
             &mut lighting.shadow_bias_texels,

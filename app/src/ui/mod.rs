@@ -9,6 +9,7 @@
 
 pub mod lighting_panel;
 pub mod scene_panel;
+pub mod ssao_panel;
 pub mod timing_panel;
 pub mod tonemap_panel;
 pub mod view_panel;
@@ -49,6 +50,11 @@ pub const PANELS: &[Panel] = &[
         open: true,
     },
     Panel {
+        title: "Ambient occlusion (SSAO)",
+        show: ssao_panel::ssao_ui,
+        open: true,
+    },
+    Panel {
         title: "GPU timing",
         show: timing_panel::timing_ui,
         open: false,
@@ -66,6 +72,9 @@ pub fn unit_suffix(unit: &str) -> String {
         "multiplier" | "factor" => "×".to_string(),
         "texels" | "shadow-map texels" | "texels per side" => " texels".to_string(),
         "lights per pixel" => " lights".to_string(),
+        "per pixel" => " /px".to_string(),
+        "× set radius" => "× radius".to_string(),
+        "cosine" => String::new(),
         other => format!(" {other}"),
     }
 }
@@ -81,10 +90,59 @@ pub fn float_slider(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam) -> b
     .changed()
 }
 
+/// [`float_slider`] on a logarithmic rail, for ranges spanning orders of magnitude (radii,
+/// thresholds, pixel limits).
+pub fn float_slider_log(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam) -> bool {
+    ui.add(
+        egui::Slider::new(value, param.range())
+            .logarithmic(true)
+            .text(param.label)
+            .suffix(unit_suffix(param.unit)),
+    )
+    .on_hover_text(param.tooltip())
+    .changed()
+}
+
+/// A slider for a float descriptor whose value is a fraction (of a sample count, of a
+/// depth), shown as a percentage; `logarithmic` for ranges spanning orders of magnitude (it
+/// then shows one decimal).
+pub fn percent_slider(
+    ui: &mut egui::Ui,
+    value: &mut f32,
+    param: &FloatParam,
+    logarithmic: bool,
+) -> bool {
+    let decimals = usize::from(logarithmic);
+    ui.add(
+        egui::Slider::new(value, param.range())
+            .logarithmic(logarithmic)
+            .text(param.label)
+            .custom_formatter(move |v, _| format!("{:.*} %", decimals, v * 100.0))
+            .custom_parser(|s| {
+                let s = s.trim().trim_end_matches('%').trim();
+                s.parse::<f64>().ok().map(|v| v / 100.0)
+            }),
+    )
+    .on_hover_text(param.tooltip())
+    .changed()
+}
+
 /// A slider for an integer descriptor (one with no list of allowed values).
 pub fn uint_slider(ui: &mut egui::Ui, value: &mut u32, param: &UIntParam) -> bool {
     ui.add(
         egui::Slider::new(value, param.range())
+            .text(param.label)
+            .suffix(unit_suffix(param.unit)),
+    )
+    .on_hover_text(param.tooltip())
+    .changed()
+}
+
+/// [`uint_slider`] on a logarithmic rail.
+pub fn uint_slider_log(ui: &mut egui::Ui, value: &mut u32, param: &UIntParam) -> bool {
+    ui.add(
+        egui::Slider::new(value, param.range())
+            .logarithmic(true)
             .text(param.label)
             .suffix(unit_suffix(param.unit)),
     )

@@ -1,6 +1,8 @@
 //! The GPU timing panel: per-pass times from the renderer's timestamp queries. Reading the
 //! timestamps back blocks until the GPU is done, so frames are measured only when asked
-//! ("Measure now") or every N rendered frames, never every frame by default.
+//! ("Measure now"), every N rendered frames, or once after each finished change ("Re-measure
+//! after changes", on by default; shared with the SSAO panel's cost readout), never every
+//! frame by default.
 
 use crate::state::EditorState;
 
@@ -21,6 +23,9 @@ pub fn timing_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         ui.add_enabled(profiling.continuous, egui::DragValue::new(&mut profiling.every_n_frames).range(1..=600).suffix(" frames"))
             .on_hover_text("How many rendered frames between measurements");
     });
+    ui.checkbox(&mut profiling.auto, "Re-measure after changes").on_hover_text(
+        "Measure one frame after each finished edit of the look, the view or the viewport size",
+    );
 
     if profiling.last.is_empty() {
         ui.weak("No frame measured yet.");

@@ -15,9 +15,13 @@ pub struct DebugViewPass {
 }
 
 impl DebugViewPass {
-    pub fn new(device: &wgpu::Device, layouts: &Layouts) -> Result<DebugViewPass, GpuError> {
-        let module = shader::module(device, "debug view", &[shader::GBUFFER_READ, include_str!("../../shaders/debug_view.wgsl")])?;
-        let layout = Layouts::pipeline_layout(device, "debug view", &[&layouts.frame, &layouts.gbuffer_read, &layouts.debug]);
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, shadow_read: &wgpu::BindGroupLayout) -> Result<DebugViewPass, GpuError> {
+        let module = shader::module(
+            device,
+            "debug view",
+            &[shader::GBUFFER_READ, shader::SHADOW_READ, crate::passes::dof::SHARED_WGSL, include_str!("../../shaders/debug_view.wgsl")],
+        )?;
+        let layout = Layouts::pipeline_layout(device, "debug view", &[&layouts.frame, &layouts.gbuffer_read, &layouts.debug, shadow_read]);
         let (display, data) = capture_errors(device, "creating the debug view pipelines", || {
             (
                 fullscreen_pipeline(device, "debug display", &layout, &module, "debug_display_fs", OUTPUT_FORMAT),
@@ -35,6 +39,7 @@ impl DebugViewPass {
         frame: &wgpu::BindGroup,
         gbuffer: &wgpu::BindGroup,
         inputs: &wgpu::BindGroup,
+        shadow_read: &wgpu::BindGroup,
         target: &wgpu::TextureView,
         raw_data: bool,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
@@ -51,6 +56,7 @@ impl DebugViewPass {
         pass.set_bind_group(0, frame, &[]);
         pass.set_bind_group(1, gbuffer, &[]);
         pass.set_bind_group(2, inputs, &[]);
+        pass.set_bind_group(3, shadow_read, &[]);
         pass.draw(0..3, 0..1);
     }
 }

@@ -13,9 +13,17 @@ pub struct DeferredSunPass {
 }
 
 impl DeferredSunPass {
-    pub fn new(device: &wgpu::Device, layouts: &Layouts) -> Result<DeferredSunPass, GpuError> {
-        let module = shader::module(device, "deferred sun", &[shader::GBUFFER_READ, include_str!("../../shaders/deferred_sun.wgsl")])?;
-        let layout = Layouts::pipeline_layout(device, "deferred sun", &[&layouts.frame, &layouts.gbuffer_read]);
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, shadow_read: &wgpu::BindGroupLayout) -> Result<DeferredSunPass, GpuError> {
+        let module = shader::module(
+            device,
+            "deferred sun",
+            &[shader::GBUFFER_READ, shader::SHADOW_READ, include_str!("../../shaders/deferred_sun.wgsl")],
+        )?;
+        let layout = Layouts::pipeline_layout_with_gaps(
+            device,
+            "deferred sun",
+            &[Some(&layouts.frame), Some(&layouts.gbuffer_read), None, Some(shadow_read)],
+        );
         let pipeline = capture_errors(device, "creating the sun pipeline", || {
             fullscreen_pipeline(device, "deferred sun", &layout, &module, "deferred_sun_fs", HDR_FORMAT)
         })?;
@@ -27,6 +35,7 @@ impl DeferredSunPass {
         encoder: &mut wgpu::CommandEncoder,
         frame: &wgpu::BindGroup,
         gbuffer: &wgpu::BindGroup,
+        shadow_read: &wgpu::BindGroup,
         hdr: &wgpu::TextureView,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
@@ -41,6 +50,7 @@ impl DeferredSunPass {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame, &[]);
         pass.set_bind_group(1, gbuffer, &[]);
+        pass.set_bind_group(3, shadow_read, &[]);
         pass.draw(0..3, 0..1);
     }
 }

@@ -85,6 +85,6 @@ impl GbufferPass {
         });
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame, &[]);
-        scene.draw_objects(&mut pass, false);
+        scene.draw_objects(&mut pass, crate::gpu_scene::DrawSet::Opaque);
     }
 }

@@ -123,9 +123,11 @@ fn upload(device: &wgpu::Device, label: &str, (positions, indices): (Vec<Vec3>, 
 }
 
 impl LightsPass {
-    pub fn new(device: &wgpu::Device, layouts: &Layouts, depth_clamp: bool) -> Result<LightsPass, GpuError> {
-        let module = shader::module(device, "lights", &[shader::GBUFFER_READ, include_str!("../../shaders/lights.wgsl")])?;
-        let layout = Layouts::pipeline_layout(device, "lights", &[&layouts.frame, &layouts.gbuffer_read]);
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, shadow_read: &wgpu::BindGroupLayout, depth_clamp: bool) -> Result<LightsPass, GpuError> {
+        let module =
+            shader::module(device, "lights", &[shader::GBUFFER_READ, shader::SHADOW_READ, include_str!("../../shaders/lights.wgsl")])?;
+        let layout =
+            Layouts::pipeline_layout_with_gaps(device, "lights", &[Some(&layouts.frame), Some(&layouts.gbuffer_read), None, Some(shadow_read)]);
         let additive = wgpu::BlendState {
             color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
             alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
@@ -185,6 +187,7 @@ impl LightsPass {
         encoder: &mut wgpu::CommandEncoder,
         frame: &wgpu::BindGroup,
         gbuffer: &wgpu::BindGroup,
+        shadow_read: &wgpu::BindGroup,
         scene: &GpuScene,
         targets: &ScreenTargets,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
@@ -207,6 +210,7 @@ impl LightsPass {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame, &[]);
         pass.set_bind_group(1, gbuffer, &[]);
+        pass.set_bind_group(3, shadow_read, &[]);
         for (mesh, instances, count) in [
             (&self.sphere, &scene.point_lights, scene.point_light_count),
             (&self.cone, &scene.spot_lights, scene.spot_light_count),

@@ -4,11 +4,13 @@
 
 pub mod debug_view;
 pub mod deferred_sun;
+pub mod dof;
 pub mod gbuffer;
 pub mod lights;
 pub mod shadow;
 pub mod ssao;
 pub mod tonemap;
+pub mod transparent;
 
 /// Colour attachment that clears to `clear` or loads.
 pub fn color_attachment(view: &wgpu::TextureView, clear: Option<wgpu::Color>) -> Option<wgpu::RenderPassColorAttachment<'_>> {

@@ -1,25 +1,119 @@
-//! Sun shadow map pass: every opaque caster drawn depth-only from the sun's orthographic
-//! view (fitted around the scene's bounding sphere, see `uniforms::sun_shadow_clip_from_world`).
-//! The lighting passes compare against it with a comparison sampler and PCF.
-//! The map is re-rendered only when the scene, the sun or the shadow settings change.
+//! Shadow maps (the talk's "Translucent Shadows"), for the sun and for one shadowed spot
+//! light. For each light:
+//! 1. the opaque shadow map: opaque casters, depth only, as usual;
+//! 2. the translucent shadow map: shadow-casting transparencies, z-write on, no alpha test,
+//!    less-equal — the depth of the closest transparency;
+//! 3. its colour buffer, cleared to white: the transparencies again, sorted front to back
+//!    (they are filters), over the OPAQUE map as a read-only z-buffer (less-equal, no
+//!    z-write), each multiplying in its filter colour `lerp(1, base colour, alpha)`.
+//!
+//! The lighting tests both (shaders/shadow_read.wgsl): where the translucent test fails the
+//! light is modulated by the colour buffer, then by the opaque test (PCF).
+//! The sun's map is an orthographic fit around the scene's bounding sphere; the spot light's
+//! a perspective frustum over its cone. Maps are redrawn only when the scene or sizes change.
+
+use glam::{Mat4, Vec3};
 
 use crate::gpu::{GpuError, capture_errors};
-use crate::gpu_scene::{GpuScene, vertex_layout};
-use crate::layouts::Layouts;
+use crate::gpu_scene::{DrawSet, GpuScene, vertex_layout};
+use crate::layouts::{Layouts, depth_texture};
+use crate::passes::color_attachment;
+use crate::scene::{LocalLightKind, Scene};
 use crate::shader;
-use crate::targets::SHADOW_FORMAT;
+use crate::targets::{SHADOW_FORMAT, Target};
+
+/// Colour buffer format: 8-bit filter colours are plenty and blend (multiply) everywhere.
+pub const TRANSLUCENT_COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Side of the spot light's shadow maps, texels.
+pub const SPOT_SHADOW_SIZE: u32 = 1024;
+
+/// The three maps of one light.
+pub struct ShadowMaps {
+    pub opaque: Target,
+    pub translucent_depth: Target,
+    pub translucent_color: Target,
+}
+
+impl ShadowMaps {
+    fn new(device: &wgpu::Device, label: &str, size: u32) -> ShadowMaps {
+        use wgpu::TextureUsages as U;
+        let usage = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING;
+        ShadowMaps {
+            opaque: Target::new(device, &format!("{label} opaque shadow map"), size, size, SHADOW_FORMAT, usage),
+            translucent_depth: Target::new(device, &format!("{label} translucent shadow map"), size, size, SHADOW_FORMAT, usage),
+            translucent_color: Target::new(device, &format!("{label} translucent colour"), size, size, TRANSLUCENT_COLOR_FORMAT, usage),
+        }
+    }
+
+    pub fn size(&self) -> u32 {
+        self.opaque.texture.width()
+    }
+}
+
+struct ShadowView {
+    buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
 
 pub struct ShadowPass {
-    pipeline: wgpu::RenderPipeline,
+    depth_pipeline: wgpu::RenderPipeline,
+    color_pipeline: wgpu::RenderPipeline,
+    sun_view: ShadowView,
+    spot_view: ShadowView,
+    pub sun: ShadowMaps,
+    pub spot: ShadowMaps,
+    read_layout: wgpu::BindGroupLayout,
+    /// Group 3 of every lighting pass (shadow_read.wgsl).
+    pub read_bind_group: wgpu::BindGroup,
+    compare_sampler: wgpu::Sampler,
+    linear_sampler: wgpu::Sampler,
+}
+
+/// Timestamp slots for the shadow passes.
+#[derive(Clone, Copy, Default)]
+pub struct ShadowTimestamps {
+    pub opaque: Option<u32>,
+    pub translucent: Option<u32>,
+}
+
+/// The shadowed spot light's projection: a square frustum over its outer cone, from 1% of
+/// its range to its range.
+pub fn spot_shadow_clip_from_world(position: Vec3, direction: Vec3, outer_cone_rad: f32, range_m: f32) -> Mat4 {
+    let dir = direction.normalize_or(Vec3::NEG_Y);
+    let up = if dir.y.abs() > 0.95 { Vec3::Z } else { Vec3::Y };
+    let view = glam::camera::rh::view::look_at_mat4(position, position + dir, up);
+    let fov = (outer_cone_rad * 2.0 + 0.1).min(3.0);
+    glam::camera::rh::proj::directx::perspective(fov, 1.0, (range_m * 0.01).max(0.02), range_m.max(0.1)) * view
+}
+
+/// The first spot light asking for shadows: (index, clip_from_world, texel size at 1 m).
+pub fn shadowed_spot(scene: &Scene) -> Option<(usize, Mat4, f32)> {
+    scene.lights.iter().enumerate().find_map(|(i, l)| match l.kind {
+        LocalLightKind::Spot { outer_cone_rad, .. } if l.casts_shadows => {
+            let fov = (outer_cone_rad * 2.0 + 0.1).min(3.0);
+            let texel_at_1m = 2.0 * (fov * 0.5).tan() / SPOT_SHADOW_SIZE as f32;
+            Some((i, spot_shadow_clip_from_world(l.position, l.direction, outer_cone_rad, l.range_m), texel_at_1m))
+        }
+        _ => None,
+    })
 }
 
 impl ShadowPass {
-    pub fn new(device: &wgpu::Device, layouts: &Layouts) -> Result<ShadowPass, GpuError> {
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, sun_size: u32) -> Result<ShadowPass, GpuError> {
         let module = shader::module(device, "shadow", &[shader::SCENE_DATA, include_str!("../../shaders/shadow.wgsl")])?;
-        let layout = Layouts::pipeline_layout(device, "shadow", &[&layouts.frame, &layouts.scene, &layouts.material]);
-        let pipeline = capture_errors(device, "creating the shadow pipeline", || {
+        let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow view"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                count: None,
+            }],
+        });
+        let layout = Layouts::pipeline_layout(device, "shadow", &[&layouts.frame, &layouts.scene, &layouts.material, &view_layout]);
+        let pipeline = |label: &str, fragment: &str, depth_write: bool, targets: &[Option<wgpu::ColorTargetState>]| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("shadow"),
+                label: Some(label),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
                     module: &module,
@@ -30,7 +124,7 @@ impl ShadowPass {
                 primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: SHADOW_FORMAT,
-                    depth_write_enabled: Some(true),
+                    depth_write_enabled: Some(depth_write),
                     depth_compare: Some(wgpu::CompareFunction::LessEqual),
                     stencil: Default::default(),
                     bias: Default::default(),
@@ -38,39 +132,210 @@ impl ShadowPass {
                 multisample: Default::default(),
                 fragment: Some(wgpu::FragmentState {
                     module: &module,
-                    entry_point: Some("shadow_fs"),
+                    entry_point: Some(fragment),
                     compilation_options: Default::default(),
-                    targets: &[],
+                    targets,
                 }),
                 multiview_mask: None,
                 cache: None,
             })
+        };
+        let multiply = wgpu::BlendState {
+            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::Zero, dst_factor: wgpu::BlendFactor::Src, operation: wgpu::BlendOperation::Add },
+            alpha: wgpu::BlendComponent::REPLACE,
+        };
+        let (depth_pipeline, color_pipeline) = capture_errors(device, "creating the shadow pipelines", || {
+            (
+                pipeline("shadow depth", "shadow_fs", true, &[]),
+                pipeline(
+                    "translucent shadow colour",
+                    "translucent_color_fs",
+                    false,
+                    &[Some(wgpu::ColorTargetState { format: TRANSLUCENT_COLOR_FORMAT, blend: Some(multiply), write_mask: wgpu::ColorWrites::ALL })],
+                ),
+            )
         })?;
-        Ok(ShadowPass { pipeline })
+        let view = |label: &str| {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: 64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout: &view_layout,
+                entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
+            });
+            ShadowView { buffer, bind_group }
+        };
+        let f = wgpu::ShaderStages::FRAGMENT;
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry { binding, visibility: f, ty, count: None };
+        let color = wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        };
+        let read_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow read"),
+            entries: &[
+                entry(0, depth_texture()),
+                entry(1, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison)),
+                entry(2, depth_texture()),
+                entry(3, color),
+                entry(4, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
+                entry(5, depth_texture()),
+                entry(6, depth_texture()),
+                entry(7, color),
+            ],
+        });
+        let compare_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow compare"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
+        });
+        let linear_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow colour"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let sun = ShadowMaps::new(device, "sun", sun_size);
+        let spot = ShadowMaps::new(device, "spot", SPOT_SHADOW_SIZE);
+        let read_bind_group = Self::read_group(device, &read_layout, &sun, &spot, &compare_sampler, &linear_sampler);
+        Ok(ShadowPass {
+            depth_pipeline,
+            color_pipeline,
+            sun_view: view("sun shadow view"),
+            spot_view: view("spot shadow view"),
+            sun,
+            spot,
+            read_layout,
+            read_bind_group,
+            compare_sampler,
+            linear_sampler,
+        })
     }
 
-    pub fn record(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        scene: &GpuScene,
-        shadow_map: &wgpu::TextureView,
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("shadow"),
+    pub fn read_layout(&self) -> &wgpu::BindGroupLayout {
+        &self.read_layout
+    }
+
+    fn read_group(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        sun: &ShadowMaps,
+        spot: &ShadowMaps,
+        compare: &wgpu::Sampler,
+        linear: &wgpu::Sampler,
+    ) -> wgpu::BindGroup {
+        fn tv(t: &Target) -> wgpu::BindingResource<'_> {
+            wgpu::BindingResource::TextureView(&t.view)
+        }
+        let resources = [
+            tv(&sun.opaque),
+            wgpu::BindingResource::Sampler(compare),
+            tv(&sun.translucent_depth),
+            tv(&sun.translucent_color),
+            wgpu::BindingResource::Sampler(linear),
+            tv(&spot.opaque),
+            tv(&spot.translucent_depth),
+            tv(&spot.translucent_color),
+        ];
+        let entries: Vec<wgpu::BindGroupEntry> =
+            resources.into_iter().enumerate().map(|(i, resource)| wgpu::BindGroupEntry { binding: i as u32, resource }).collect();
+        device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("shadow read"), layout, entries: &entries })
+    }
+
+    /// Reallocate the sun's maps for a new size; true when they changed (redraw needed).
+    pub fn set_sun_size(&mut self, device: &wgpu::Device, size: u32) -> bool {
+        if self.sun.size() == size {
+            return false;
+        }
+        self.sun = ShadowMaps::new(device, "sun", size);
+        self.read_bind_group =
+            Self::read_group(device, &self.read_layout, &self.sun, &self.spot, &self.compare_sampler, &self.linear_sampler);
+        true
+    }
+
+    /// Upload the lights' shadow projections.
+    pub fn prepare(&self, queue: &wgpu::Queue, sun_clip_from_world: Mat4, spot_clip_from_world: Option<Mat4>) {
+        queue.write_buffer(&self.sun_view.buffer, 0, bytemuck::bytes_of(&sun_clip_from_world));
+        if let Some(spot) = spot_clip_from_world {
+            queue.write_buffer(&self.spot_view.buffer, 0, bytemuck::bytes_of(&spot));
+        }
+    }
+
+    fn depth_only<'a>(
+        encoder: &'a mut wgpu::CommandEncoder,
+        label: &str,
+        target: &'a wgpu::TextureView,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'a>>,
+    ) -> wgpu::RenderPass<'a> {
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
             color_attachments: &[],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: shadow_map,
+                view: target,
                 depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
                 stencil_ops: None,
             }),
             timestamp_writes: timestamps,
             occlusion_query_set: None,
             multiview_mask: None,
+        })
+    }
+
+    /// Record all three maps of the sun (`spot = false`) or of the shadowed spot light.
+    /// `towards_light`: unit vector from the scene towards the light, for the front-to-back sort.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &wgpu::BindGroup,
+        scene: &GpuScene,
+        spot: bool,
+        towards_light: Vec3,
+        opaque_timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        translucent_timestamps: (Option<wgpu::RenderPassTimestampWrites<'_>>, Option<wgpu::RenderPassTimestampWrites<'_>>),
+    ) {
+        let (maps, view) = if spot { (&self.spot, &self.spot_view) } else { (&self.sun, &self.sun_view) };
+        {
+            let mut pass = Self::depth_only(encoder, "opaque shadow map", &maps.opaque.view, opaque_timestamps);
+            pass.set_pipeline(&self.depth_pipeline);
+            pass.set_bind_group(0, frame, &[]);
+            pass.set_bind_group(3, &view.bind_group, &[]);
+            scene.draw_objects(&mut pass, DrawSet::OpaqueCasters);
+        }
+        let casters = scene.translucent_casters_front_to_back(towards_light);
+        {
+            let mut pass = Self::depth_only(encoder, "translucent shadow map", &maps.translucent_depth.view, translucent_timestamps.0);
+            pass.set_pipeline(&self.depth_pipeline);
+            pass.set_bind_group(0, frame, &[]);
+            pass.set_bind_group(3, &view.bind_group, &[]);
+            scene.draw_list(&mut pass, &casters);
+        }
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("translucent shadow colour"),
+            color_attachments: &[color_attachment(&maps.translucent_color.view, Some(wgpu::Color::WHITE))],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &maps.opaque.view,
+                depth_ops: None,
+                stencil_ops: None,
+            }),
+            timestamp_writes: translucent_timestamps.1,
+            occlusion_query_set: None,
+            multiview_mask: None,
         });
-        pass.set_pipeline(&self.pipeline);
+        pass.set_pipeline(&self.color_pipeline);
         pass.set_bind_group(0, frame, &[]);
-        scene.draw_objects(&mut pass, true);
+        pass.set_bind_group(3, &view.bind_group, &[]);
+        scene.draw_list(&mut pass, &casters);
     }
 }

@@ -18,8 +18,9 @@ use crate::shader;
 use crate::targets::{GBUF_ALBEDO_FORMAT, ScreenTargets, Target};
 use crate::timing::GpuTimer;
 
-const AO_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
-const AO_NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// AO-size geometry: xyz view normal, w linear depth (float32 for depth precision), so each
+/// SSAO, blur and upsample tap is one fetch.
+const AO_GEOMETRY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 /// r: combined AO, g: wide-set term, b: tight-set term (1 = unoccluded).
 pub const AO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
@@ -38,8 +39,7 @@ struct SsaoUniforms {
 pub struct SsaoTargets {
     /// Full size / AO size (1 or 2).
     pub ratio: u32,
-    pub depth: Target,
-    pub normal: Target,
+    pub geometry: Target,
     pub raw: Target,
     pub ping: Target,
     pub pong: Target,
@@ -53,8 +53,7 @@ impl SsaoTargets {
         let (w, h) = (full.0.div_ceil(ratio), full.1.div_ceil(ratio));
         SsaoTargets {
             ratio,
-            depth: Target::new(device, "ao depth", w, h, AO_DEPTH_FORMAT, usage),
-            normal: Target::new(device, "ao normal", w, h, AO_NORMAL_FORMAT, usage),
+            geometry: Target::new(device, "ao geometry", w, h, AO_GEOMETRY_FORMAT, usage),
             raw: Target::new(device, "ao raw", w, h, AO_FORMAT, usage),
             ping: Target::new(device, "ao ping", w, h, AO_FORMAT, usage),
             pong: Target::new(device, "ao pong", w, h, AO_FORMAT, usage),
@@ -84,7 +83,7 @@ pub struct SsaoPass {
     upsample: wgpu::RenderPipeline,
     uniforms: wgpu::Buffer,
     noise: wgpu::TextureView,
-    dummy_r32: wgpu::TextureView,
+    dummy_rgba32: wgpu::TextureView,
     dummy_rgba16: wgpu::TextureView,
     pub targets: SsaoTargets,
     bind_groups: BindGroups,
@@ -136,7 +135,6 @@ impl SsaoPass {
                 entry(0, unfiltered_texture()),
                 entry(1, unfiltered_texture()),
                 entry(2, unfiltered_texture()),
-                entry(3, unfiltered_texture()),
                 entry(4, unfiltered_texture()),
                 entry(5, unfiltered_texture()),
                 entry(
@@ -172,7 +170,7 @@ impl SsaoPass {
         };
         let (downsample, ssao, reference_pipeline, blur, upsample) = capture_errors(device, "creating the SSAO pipelines", || {
             (
-                pipeline("ssao downsample", "ssao_downsample_fs", &[Some(AO_DEPTH_FORMAT.into()), Some(AO_NORMAL_FORMAT.into())], &[]),
+                pipeline("ssao downsample", "ssao_downsample_fs", &[Some(AO_GEOMETRY_FORMAT.into())], &[]),
                 pipeline("ssao", "ssao_fs", &[Some(AO_FORMAT.into())], &[]),
                 pipeline("ssao reference", "ssao_reference_fs", &[Some(AO_FORMAT.into())], &[]),
                 [
@@ -194,10 +192,10 @@ impl SsaoPass {
             mapped_at_creation: false,
         });
         let noise = small_texture(device, queue, "ssao noise", wgpu::TextureFormat::Rgba8Unorm, 4, &reference::noise_texture());
-        let dummy_r32 = small_texture(device, queue, "dummy r32", wgpu::TextureFormat::R32Float, 1, &[0; 4]);
+        let dummy_rgba32 = small_texture(device, queue, "dummy rgba32", wgpu::TextureFormat::Rgba32Float, 1, &[0; 16]);
         let dummy_rgba16 = small_texture(device, queue, "dummy rgba16", wgpu::TextureFormat::Rgba16Float, 1, &[0; 8]);
         let targets = SsaoTargets::new(device, (screen.width, screen.height), 2);
-        let bind_groups = Self::bind_groups(device, &layout, screen, &targets, &uniforms, &noise, &dummy_r32, &dummy_rgba16);
+        let bind_groups = Self::bind_groups(device, &layout, screen, &targets, &uniforms, &noise, &dummy_rgba32, &dummy_rgba16);
         Ok(SsaoPass {
             layout,
             downsample,
@@ -207,7 +205,7 @@ impl SsaoPass {
             upsample,
             uniforms,
             noise,
-            dummy_r32,
+            dummy_rgba32,
             dummy_rgba16,
             targets,
             bind_groups,
@@ -223,25 +221,24 @@ impl SsaoPass {
         t: &SsaoTargets,
         uniforms: &wgpu::Buffer,
         noise: &wgpu::TextureView,
-        dummy_r32: &wgpu::TextureView,
+        dummy_rgba32: &wgpu::TextureView,
         dummy_rgba16: &wgpu::TextureView,
     ) -> BindGroups {
-        let group = |label: &str, ao_depth: &wgpu::TextureView, ao_normal: &wgpu::TextureView, input: &wgpu::TextureView| {
-            let views = [&screen.gbuf_depth.view, &screen.gbuf_normal.view, ao_depth, ao_normal, noise, input];
+        let group = |label: &str, ao_geometry: &wgpu::TextureView, input: &wgpu::TextureView| {
+            let views = [(0, &screen.gbuf_depth.view), (1, &screen.gbuf_normal.view), (2, ao_geometry), (4, noise), (5, input)];
             let mut entries: Vec<wgpu::BindGroupEntry> = views
                 .iter()
-                .enumerate()
-                .map(|(i, v)| wgpu::BindGroupEntry { binding: i as u32, resource: wgpu::BindingResource::TextureView(v) })
+                .map(|(i, v)| wgpu::BindGroupEntry { binding: *i, resource: wgpu::BindingResource::TextureView(v) })
                 .collect();
             entries.push(wgpu::BindGroupEntry { binding: 6, resource: uniforms.as_entire_binding() });
             device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
         };
         BindGroups {
-            downsample: group("ssao downsample", dummy_r32, dummy_rgba16, dummy_rgba16),
-            ssao: group("ssao", &t.depth.view, &t.normal.view, dummy_rgba16),
-            blur_from_raw: group("ssao from raw", &t.depth.view, &t.normal.view, &t.raw.view),
-            blur_from_ping: group("ssao from ping", &t.depth.view, &t.normal.view, &t.ping.view),
-            blur_from_pong: group("ssao from pong", &t.depth.view, &t.normal.view, &t.pong.view),
+            downsample: group("ssao downsample", dummy_rgba32, dummy_rgba16),
+            ssao: group("ssao", &t.geometry.view, dummy_rgba16),
+            blur_from_raw: group("ssao from raw", &t.geometry.view, &t.raw.view),
+            blur_from_ping: group("ssao from ping", &t.geometry.view, &t.ping.view),
+            blur_from_pong: group("ssao from pong", &t.geometry.view, &t.pong.view),
         }
     }
 
@@ -261,7 +258,7 @@ impl SsaoPass {
     /// Rebuild bind groups (after the screen targets changed).
     pub fn rebuild(&mut self, device: &wgpu::Device, screen: &ScreenTargets) {
         self.bind_groups =
-            Self::bind_groups(device, &self.layout, screen, &self.targets, &self.uniforms, &self.noise, &self.dummy_r32, &self.dummy_rgba16);
+            Self::bind_groups(device, &self.layout, screen, &self.targets, &self.uniforms, &self.noise, &self.dummy_rgba32, &self.dummy_rgba16);
     }
 
     /// Upload this frame's SSAO parameters. `fov_y_rad` is the camera's vertical field of view.
@@ -334,7 +331,7 @@ impl SsaoPass {
             &self.downsample,
             frame,
             &g.downsample,
-            &[color_attachment(&t.depth.view, None), color_attachment(&t.normal.view, None)],
+            &[color_attachment(&t.geometry.view, None)],
             writes(slots.downsample),
         );
         Self::fullscreen(encoder, "ssao", &self.ssao, frame, &g.ssao, &[color_attachment(&t.raw.view, None)], writes(slots.ssao));

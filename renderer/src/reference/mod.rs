@@ -6,5 +6,6 @@
 //! compare them with these functions, so a module's doc states its formulas precisely
 //! and the shader must implement exactly the same steps in the same order.
 
+pub mod dof;
 pub mod ssao;
 pub mod tonemap;

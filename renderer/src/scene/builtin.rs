@@ -18,7 +18,7 @@ use std::f32::consts::{FRAC_PI_2, TAU};
 
 use glam::{Mat4, Quat, Vec2, Vec3};
 
-use super::{Camera, LocalLight, LocalLightKind, Material, Mesh, Object, Scene, Sun, shapes};
+use super::{AlphaMode, Camera, LocalLight, LocalLightKind, Material, Mesh, Object, Scene, Sun, Texture, shapes};
 
 /// The built-in scenes' names, as `--scene` takes them.
 pub const NAMES: &[&str] = &["game", "story"];
@@ -144,6 +144,7 @@ impl Builder {
             color,
             intensity_cd: cd,
             range_m: range,
+            casts_shadows: false,
         });
     }
     #[allow(clippy::too_many_arguments)]
@@ -169,6 +170,7 @@ impl Builder {
             color,
             intensity_cd: cd,
             range_m: range,
+            casts_shadows: false,
         });
     }
 }
@@ -592,6 +594,8 @@ pub fn game() -> Scene {
         );
     }
 
+    add_game_transparencies(&mut b, &mut rng, unit_box, unit_sphere);
+
     b.scene.sun = Some(Sun {
         direction_to_sun: Vec3::new(0.4, 0.8, 0.3).normalize(),
         color: Vec3::new(1.0, 0.9, 0.76),
@@ -609,6 +613,93 @@ pub fn game() -> Scene {
         far_m: 300.0,
     });
     b.scene
+}
+
+/// The talk's translucent shadows in game mode: tinted glass canopies over three spots of the
+/// battlefield and a particle cloud (smoke/fire) drifting above the middle, all shadow-casting
+/// transparencies that colour the sun's light on the ground.
+fn add_game_transparencies(b: &mut Builder, rng: &mut Rng, unit_box: usize, unit_sphere: usize) {
+    let glass = [
+        ("cyan glass", [0.2, 0.85, 0.95], Vec2::new(-6.0, 4.0)),
+        ("amber glass", [1.0, 0.65, 0.15], Vec2::new(5.0, -3.0)),
+        ("violet glass", [0.7, 0.3, 1.0], Vec2::new(9.0, 7.0)),
+    ];
+    for (name, rgb, at) in glass {
+        let m = b.material(Material {
+            alpha_mode: AlphaMode::Blend,
+            base_color: [rgb[0], rgb[1], rgb[2], 0.55],
+            double_sided: true,
+            ..material(name, rgb, 0.3, 0.9)
+        });
+        let base = ground(at);
+        // A force-field canopy, 3.2 m square, hovering at 2.6 m.
+        b.object(format!("{name} canopy"), unit_box, m, box_between(base + Vec3::new(-1.6, 2.55, -1.6), base + Vec3::new(1.6, 2.6, 1.6)));
+    }
+    let smoke = b.material(Material {
+        alpha_mode: AlphaMode::Blend,
+        base_color: [1.0, 0.45, 0.12, 0.3],
+        emissive: [0.35, 0.12, 0.02],
+        double_sided: true,
+        ..material("fire smoke", [1.0, 0.45, 0.12], 0.0, 0.0)
+    });
+    let centre = ground(Vec2::new(0.5, 1.0));
+    for k in 0..48 {
+        let offset = Vec3::new(rng.range(-2.2, 2.2), rng.range(1.5, 5.5), rng.range(-2.2, 2.2));
+        let size = rng.range(0.35, 0.9);
+        b.object(format!("particle {k}"), unit_sphere, smoke, Mat4::from_scale_rotation_translation(Vec3::splat(size), Quat::IDENTITY, centre + offset));
+    }
+}
+
+/// A 64 x 64 "video frame" for the hologram: a cyan bust-like silhouette with scan lines,
+/// mostly opaque inside the figure and faint outside.
+fn hologram_texture() -> Texture {
+    let size = 64u32;
+    let mut rgba8 = Vec::with_capacity((size * size * 4) as usize);
+    for y in 0..size {
+        for x in 0..size {
+            let u = x as f32 / size as f32 * 2.0 - 1.0;
+            let v = y as f32 / size as f32 * 2.0 - 1.0;
+            let head = (u * u + (v + 0.35) * (v + 0.35)) < 0.12;
+            let shoulders = v > 0.2 && (u * u) / 0.5 + (v - 0.9) * (v - 0.9) / 0.6 < 1.0;
+            let scan = if y % 4 < 2 { 1.0 } else { 0.6 };
+            let (rgb, alpha) = if head || shoulders { ([0.15, 0.95, 1.0], 0.85) } else { ([0.2, 0.5, 0.9], 0.25) };
+            for c in rgb {
+                rgba8.push((c * scan * 255.0) as u8);
+            }
+            rgba8.push((alpha * 255.0) as u8);
+        }
+    }
+    Texture { name: "hologram frame".into(), width: size, height: size, rgba8 }
+}
+
+/// The talk's holograph projector: a shadow-casting spot light shining through a blend mesh
+/// with a video-like texture, throwing the coloured image onto the back wall.
+fn add_hologram_projector(b: &mut Builder, unit_box: usize) {
+    b.scene.textures.push(hologram_texture());
+    let texture = b.scene.textures.len() - 1;
+    let m_holo = b.material(Material {
+        alpha_mode: AlphaMode::Blend,
+        base_color: [1.0, 1.0, 1.0, 1.0],
+        base_color_texture: Some(texture),
+        emissive: [0.05, 0.25, 0.3],
+        double_sided: true,
+        ..material("hologram", [1.0, 1.0, 1.0], 0.0, 0.0)
+    });
+    let m_device = b.material(material("projector", [0.08, 0.08, 0.09], 0.3, 0.6));
+    let projector = Vec3::new(1.25, 0.55, -0.9);
+    let wall_target = Vec3::new(0.45, 1.35, -3.0);
+    b.object("projector", unit_box, m_device, box_between(projector + Vec3::new(-0.12, -0.1, -0.05), projector + Vec3::new(0.12, 0.08, 0.25)));
+    b.object("projector stand", unit_box, m_device, box_between(Vec3::new(projector.x - 0.03, 0.0, projector.z + 0.07), Vec3::new(projector.x + 0.03, projector.y - 0.1, projector.z + 0.13)));
+    // The blend mesh: a 0.5 x 0.5 m screen a third of the way to the wall, facing the light.
+    let quad = b.mesh("hologram screen", shapes::plane(0.5, 0.5, 1));
+    let screen_at = projector.lerp(wall_target, 0.3);
+    let facing = (projector - screen_at).normalize();
+    let rotation = Quat::from_rotation_arc(Vec3::Y, facing);
+    b.object("hologram screen", quad, m_holo, Mat4::from_rotation_translation(rotation, screen_at));
+    b.spot("hologram projector", projector, wall_target, Vec3::new(0.8, 0.95, 1.0), 30.0, 8.0, 0.12, 0.2);
+    if let Some(light) = b.scene.lights.last_mut() {
+        light.casts_shadows = true;
+    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -816,6 +907,8 @@ pub fn story() -> Scene {
         0.3,
         0.5,
     );
+    add_hologram_projector(&mut b, unit_box);
+
     // A dim sun coming in through the window in the left wall.
     b.scene.sun = Some(Sun {
         direction_to_sun: Vec3::new(-0.75, 0.45, 0.2).normalize(),

@@ -708,6 +708,7 @@ impl Importer<'_> {
             color,
             intensity_cd: intensity,
             range_m: range,
+            casts_shadows: false,
         });
         Ok(())
     }
@@ -951,6 +952,7 @@ impl Importer<'_> {
                 0.5
             },
             double_sided: material.double_sided(),
+            ..Default::default()
         };
         self.scene.materials.push(converted);
         let m = self.scene.materials.len() - 1;

@@ -57,6 +57,23 @@ pub struct Material {
     pub alpha_mode: AlphaMode,
     pub alpha_cutoff: f32,
     pub double_sided: bool,
+    /// Casts a shadow: opaque materials into the opaque shadow map, Blend materials into the
+    /// translucent shadow map, filtering light by [`Material::filter_color`].
+    pub casts_shadow: bool,
+    /// Blend materials only: also write the depth map (not the z-buffer) so that depth of
+    /// field treats the surface as solid (the talk's compromise for slightly transparent
+    /// objects). Off by default.
+    pub writes_depth_map: bool,
+}
+
+impl Material {
+    /// The colour light keeps after passing through this material: white blended towards the
+    /// base colour by its opacity, `lerp(1, base_color.rgb, alpha)`.
+    pub fn filter_color(&self) -> [f32; 3] {
+        let a = self.base_color[3].clamp(0.0, 1.0);
+        let c = self.base_color;
+        [1.0 + (c[0] - 1.0) * a, 1.0 + (c[1] - 1.0) * a, 1.0 + (c[2] - 1.0) * a]
+    }
 }
 
 impl Default for Material {
@@ -71,6 +88,8 @@ impl Default for Material {
             alpha_mode: AlphaMode::Opaque,
             alpha_cutoff: 0.5,
             double_sided: false,
+            casts_shadow: true,
+            writes_depth_map: false,
         }
     }
 }
@@ -123,6 +142,9 @@ pub struct LocalLight {
     pub intensity_cd: f32,
     /// Where the light's volume ends, metres (always set; see [`LIGHT_CUTOFF_LUX`]).
     pub range_m: f32,
+    /// Spot lights only: render a shadow map (opaque + translucent) for this light. The
+    /// renderer shadows the first spot light that asks; others stay unshadowed.
+    pub casts_shadows: bool,
 }
 
 impl LocalLight {

@@ -33,6 +33,8 @@ pub const LOOK_VERSION: u32 = 1;
 
 mod ssao;
 pub use ssao::{AoApply, SsaoQuality, SsaoSettings};
+mod dof;
+pub use dof::DofSettings;
 
 // ---------------------------------------------------------------------------------------
 // Descriptors
@@ -362,6 +364,8 @@ pub struct LookSettings {
     pub grading: GradingSettings,
     /// Screen-space ambient occlusion.
     pub ssao: SsaoSettings,
+    /// Depth of field.
+    pub dof: DofSettings,
 }
 
 impl Default for LookSettings {
@@ -373,6 +377,7 @@ impl Default for LookSettings {
             tonemap: ToneMapSettings::default(),
             grading: GradingSettings::default(),
             ssao: SsaoSettings::default(),
+            dof: DofSettings::default(),
         }
     }
 }
@@ -391,6 +396,8 @@ pub struct LightingSettings {
     pub local_light_intensity: f32,
     /// See [`LightingSettings::SHADOWS_ENABLED`].
     pub shadows_enabled: bool,
+    /// See [`LightingSettings::TRANSLUCENT_SHADOWS`].
+    pub translucent_shadows: bool,
     /// See [`LightingSettings::SHADOW_BIAS_TEXELS`].
     pub shadow_bias_texels: f32,
     /// See [`LightingSettings::SHADOW_PCF_RADIUS_TEXELS`].
@@ -443,7 +450,13 @@ impl LightingSettings {
         key: "shadows_enabled",
         label: "Shadows",
         default: true,
-        help: "Whether the sun casts shadows",
+        help: "Whether the sun and the shadowed spot light cast shadows",
+    };
+    pub const TRANSLUCENT_SHADOWS: BoolParam = BoolParam {
+        key: "translucent_shadows",
+        label: "Translucent shadows",
+        default: true,
+        help: "Shadow-casting transparencies filter the light through their colour (a second shadow map and colour buffer); off: they cast no shadow",
     };
     pub const SHADOW_BIAS_TEXELS: FloatParam = FloatParam {
         key: "shadow_bias_texels",
@@ -483,6 +496,7 @@ impl Default for LightingSettings {
             sun_intensity: Self::SUN_INTENSITY.default,
             local_light_intensity: Self::LOCAL_LIGHT_INTENSITY.default,
             shadows_enabled: Self::SHADOWS_ENABLED.default,
+            translucent_shadows: Self::TRANSLUCENT_SHADOWS.default,
             shadow_bias_texels: Self::SHADOW_BIAS_TEXELS.default,
             shadow_pcf_radius_texels: Self::SHADOW_PCF_RADIUS_TEXELS.default,
             shadow_map_size: Self::SHADOW_MAP_SIZE.default,
@@ -1087,6 +1101,7 @@ impl LookSettings {
         G::GAMMA.check(p(s, G::GAMMA.key), g.gamma, &mut issues);
         G::GAIN.check(p(s, G::GAIN.key), g.gain, &mut issues);
         self.ssao.check(&mut issues);
+        self.dof.check(&mut issues);
         issues
     }
 
@@ -1109,6 +1124,7 @@ impl LookSettings {
                 sun_intensity: L::SUN_INTENSITY.clamp(l.sun_intensity),
                 local_light_intensity: L::LOCAL_LIGHT_INTENSITY.clamp(l.local_light_intensity),
                 shadows_enabled: l.shadows_enabled,
+                translucent_shadows: l.translucent_shadows,
                 shadow_bias_texels: L::SHADOW_BIAS_TEXELS.clamp(l.shadow_bias_texels),
                 shadow_pcf_radius_texels: L::SHADOW_PCF_RADIUS_TEXELS
                     .clamp(l.shadow_pcf_radius_texels),
@@ -1132,6 +1148,7 @@ impl LookSettings {
                 gain: G::GAIN.clamp(g.gain),
             },
             ssao: self.ssao.clamped(),
+            dof: self.dof.clamped(),
         }
     }
 }

@@ -1,0 +1,341 @@
+//! The SSAO panel: every `SsaoSettings` field live (on/off, the quality tier or custom
+//! samples / resolution / blur passes, how the term is applied, the wide and tight sample
+//! sets, the falloff and limiter, the edge-preserving blur, the reference view's ray count),
+//! buttons that switch the viewport to the AO debug views, and the GPU cost of the SSAO
+//! passes from the renderer's timestamp queries. Reset restores the defaults; edits are look
+//! changes, so undo covers them like every other panel's.
+
+use lookdev_renderer::DebugView;
+use lookdev_renderer::settings::{AoApply, SsaoQuality, SsaoSettings};
+
+use crate::state::EditorState;
+use crate::ui::{
+    checkbox, float_slider, float_slider_log, percent_slider, section_header, uint_slider,
+    uint_slider_log,
+};
+
+/// The renderer's timestamp labels for the SSAO passes, in frame order
+/// (`Renderer::last_timings`).
+pub const PASS_LABELS: [&str; 4] = ["ssao downsample", "ssao", "ssao blur", "ssao upsample"];
+
+/// What each timed pass does, for its tooltip.
+const PASS_HELP: [&str; 4] = [
+    "Depth and normals reduced to the AO resolution (skipped work at full resolution)",
+    "The occlusion function over the wide and tight sample sets",
+    "The edge-preserving (bilateral) blur passes, horizontal then vertical",
+    "Back to full size, edge-aware, with strength applied",
+];
+
+/// The debug views the panel can jump to, with their button text (the tooltip has the
+/// full `--view` name).
+pub const VIEWS: [(DebugView, &str); 6] = [
+    (DebugView::Final, "final"),
+    (DebugView::Ssao, "ssao"),
+    (DebugView::SsaoRaw, "raw"),
+    (DebugView::SsaoWide, "wide"),
+    (DebugView::SsaoTight, "tight"),
+    (DebugView::SsaoReference, "reference"),
+];
+
+/// The text the cost grid shows for a pass that has not been measured.
+pub const NOT_MEASURED: &str = "—";
+
+const APPLY_MODES: [AoApply; 2] = [AoApply::AmbientOnly, AoApply::AmbientAndLights];
+
+fn apply_label(mode: AoApply) -> &'static str {
+    match mode {
+        AoApply::AmbientOnly => "Ambient only",
+        AoApply::AmbientAndLights => "Ambient + lights",
+    }
+}
+
+fn apply_help(mode: AoApply) -> &'static str {
+    match mode {
+        AoApply::AmbientOnly => "AO darkens only the ambient term (the talk's usual choice)",
+        AoApply::AmbientAndLights => "AO darkens ambient, sun and local lights alike",
+    }
+}
+
+/// "16 samples/px at quarter resolution, 2 blur passes".
+fn tier_summary(samples: u32, full_resolution: bool, blur_passes: u32) -> String {
+    format!(
+        "{samples} samples/px at {} resolution, {blur_passes} blur pass{}",
+        if full_resolution { "full" } else { "quarter" },
+        if blur_passes == 1 { "" } else { "es" }
+    )
+}
+
+pub fn ssao_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+    let mut changed = false;
+    if section_header(
+        ui,
+        "Ambient occlusion",
+        "Reset every SSAO setting to its default",
+    ) {
+        state.look.ssao = SsaoSettings::default();
+        changed = true;
+    }
+    let ssao = &mut state.look.ssao;
+    changed |= checkbox(ui, &mut ssao.enabled, &SsaoSettings::ENABLED);
+    let enabled = ssao.enabled;
+    ui.add_enabled_ui(enabled, |ui| {
+        changed |= quality_ui(ui, ssao);
+        changed |= apply_ui(ui, ssao);
+        changed |= float_slider(ui, &mut ssao.strength, &SsaoSettings::STRENGTH);
+
+        ui.separator();
+        ui.strong("Sample sets");
+        changed |= percent_slider(
+            ui,
+            &mut ssao.wide_fraction,
+            &SsaoSettings::WIDE_FRACTION,
+            false,
+        );
+        changed |= float_slider_log(ui, &mut ssao.wide_radius_m, &SsaoSettings::WIDE_RADIUS_M);
+        changed |= float_slider(ui, &mut ssao.wide_strength, &SsaoSettings::WIDE_STRENGTH);
+        changed |= float_slider_log(ui, &mut ssao.tight_radius_m, &SsaoSettings::TIGHT_RADIUS_M);
+        changed |= float_slider(ui, &mut ssao.tight_strength, &SsaoSettings::TIGHT_STRENGTH);
+        let (samples, _, _) = ssao.effective();
+        let wide = ssao.wide_count(samples);
+        ui.weak(format!(
+            "{wide} wide + {} tight of {samples} samples",
+            samples - wide
+        ));
+
+        ui.separator();
+        ui.strong("Falloff & limiter");
+        changed |= float_slider(ui, &mut ssao.falloff_scale, &SsaoSettings::FALLOFF_SCALE);
+        changed |= float_slider(
+            ui,
+            &mut ssao.falloff_exponent,
+            &SsaoSettings::FALLOFF_EXPONENT,
+        );
+        changed |= float_slider_log(
+            ui,
+            &mut ssao.max_screen_radius_px,
+            &SsaoSettings::MAX_SCREEN_RADIUS_PX,
+        );
+
+        ui.separator();
+        ui.strong("Blur");
+        changed |= percent_slider(
+            ui,
+            &mut ssao.blur_depth_threshold,
+            &SsaoSettings::BLUR_DEPTH_THRESHOLD,
+            true,
+        );
+        changed |= float_slider(
+            ui,
+            &mut ssao.blur_normal_threshold,
+            &SsaoSettings::BLUR_NORMAL_THRESHOLD,
+        );
+    });
+
+    ui.separator();
+    changed |= views_ui(ui, state);
+    changed |= cost_ui(ui, state);
+    changed
+}
+
+/// The quality tier and the three settings it picks. Under a tier the custom widgets show
+/// the tier's values, disabled; choosing Custom starts from the tier that was active, so the
+/// picture does not jump.
+fn quality_ui(ui: &mut egui::Ui, ssao: &mut SsaoSettings) -> bool {
+    let mut changed = false;
+    let before = ssao.quality;
+    egui::ComboBox::from_label("Quality")
+        .selected_text(ssao.quality.label())
+        .show_ui(ui, |ui| {
+            for tier in SsaoQuality::ALL {
+                let help = match tier.preset() {
+                    Some((s, f, b)) => tier_summary(s, f, b),
+                    None => "samples, resolution and blur passes as set below".to_string(),
+                };
+                changed |= ui
+                    .selectable_value(&mut ssao.quality, tier, tier.label())
+                    .on_hover_text(help)
+                    .changed();
+            }
+        })
+        .response
+        .on_hover_text(
+            "One setting for sample count, AO resolution and blur passes; Custom sets them one by one",
+        );
+    if ssao.quality == SsaoQuality::Custom
+        && let Some((samples, full_resolution, blur_passes)) = before.preset()
+    {
+        ssao.sample_count = samples;
+        ssao.full_resolution = full_resolution;
+        ssao.blur_passes = blur_passes;
+    }
+
+    let custom = ssao.quality == SsaoQuality::Custom;
+    ui.indent("ssao custom quality", |ui| {
+        if custom {
+            changed |= uint_slider(ui, &mut ssao.sample_count, &SsaoSettings::SAMPLE_COUNT);
+            changed |= checkbox(
+                ui,
+                &mut ssao.full_resolution,
+                &SsaoSettings::FULL_RESOLUTION,
+            );
+            changed |= uint_slider(ui, &mut ssao.blur_passes, &SsaoSettings::BLUR_PASSES);
+        } else {
+            // The tier's values, read-only.
+            let (mut samples, mut full_resolution, mut blur_passes) = ssao.effective();
+            ui.add_enabled_ui(false, |ui| {
+                uint_slider(ui, &mut samples, &SsaoSettings::SAMPLE_COUNT);
+                checkbox(ui, &mut full_resolution, &SsaoSettings::FULL_RESOLUTION);
+                uint_slider(ui, &mut blur_passes, &SsaoSettings::BLUR_PASSES);
+            });
+            ui.weak(format!(
+                "Set by the {} tier; choose Custom to edit them.",
+                ssao.quality.label()
+            ));
+        }
+    });
+    changed
+}
+
+fn apply_ui(ui: &mut egui::Ui, ssao: &mut SsaoSettings) -> bool {
+    let mut changed = false;
+    egui::ComboBox::from_label("Applies to")
+        .selected_text(apply_label(ssao.apply))
+        .show_ui(ui, |ui| {
+            for mode in APPLY_MODES {
+                changed |= ui
+                    .selectable_value(&mut ssao.apply, mode, apply_label(mode))
+                    .on_hover_text(apply_help(mode))
+                    .changed();
+            }
+        })
+        .response
+        .on_hover_text("Which lighting the AO term darkens");
+    changed
+}
+
+/// Buttons that switch the viewport to the AO debug views (and back to the final image),
+/// and the reference view's ray count.
+fn views_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+    let mut changed = false;
+    ui.strong("Views");
+    ui.horizontal_wrapped(|ui| {
+        for (view, text) in VIEWS {
+            let mut help = format!("The {} view: {}", view.name(), view.description());
+            if view == DebugView::SsaoReference {
+                help.push_str(". Not in the GPU cost below; seconds per frame on a software GPU");
+            }
+            let response = ui
+                .selectable_label(state.view == view, text)
+                .on_hover_text(help);
+            if response.clicked() && state.view != view {
+                state.view = view;
+                changed = true;
+            }
+        }
+    });
+    changed |= uint_slider_log(
+        ui,
+        &mut state.look.ssao.reference_samples,
+        &SsaoSettings::REFERENCE_SAMPLES,
+    );
+    if state.profiling.software_adapter {
+        ui.weak("reference takes seconds per frame on this software GPU.");
+    } else if state.view == DebugView::SsaoReference {
+        ui.weak("reference is slow (brute force); its pass is not in the cost below.");
+    }
+    changed
+}
+
+/// The SSAO passes' GPU times from the last measured frame, per pass and in total, with the
+/// measurement controls (the same `Profiling` the timing panel uses).
+fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+    let mut changed = false;
+    ui.separator();
+    ui.strong("GPU cost");
+    let enabled = state.look.ssao.enabled;
+    let profiling = &mut state.profiling;
+    if !profiling.available {
+        ui.weak("This graphics adapter has no GPU timestamp queries, so the SSAO passes cannot be timed.");
+        return false;
+    }
+    let times = PASS_LABELS.map(|label| {
+        profiling
+            .last
+            .iter()
+            .filter(|t| t.label == label)
+            .map(|t| t.ms)
+            .reduce(|a, b| a + b)
+    });
+    let measured_any = times.iter().any(Option::is_some);
+    let total: f64 = times.iter().flatten().sum();
+    let widest = times.iter().flatten().copied().fold(0.0, f64::max);
+    let frame_total: f64 = profiling.last.iter().map(|t| t.ms).sum();
+    let stale = profiling
+        .measured
+        .as_ref()
+        .is_some_and(|m| m.look.ssao != state.look.ssao || m.view != state.view);
+
+    let ms =
+        |t: Option<f64>| t.map_or_else(|| format!("{NOT_MEASURED:>8}"), |t| format!("{t:>8.3} ms"));
+    egui::Grid::new("ssao pass times")
+        .num_columns(3)
+        .striped(true)
+        .show(ui, |ui| {
+            for ((label, help), t) in PASS_LABELS.iter().zip(PASS_HELP).zip(times) {
+                ui.label(*label).on_hover_text(help);
+                ui.monospace(ms(t));
+                if let Some(t) = t {
+                    // Bars relative to the slowest pass; the tooltip has the share.
+                    let share = (t / total.max(1e-9)) as f32;
+                    ui.add(
+                        egui::ProgressBar::new((t / widest.max(1e-9)) as f32)
+                            .desired_width(90.0)
+                            .desired_height(8.0)
+                            .corner_radius(2.0),
+                    )
+                    .on_hover_text(format!("{:.0} % of the SSAO passes", share * 100.0));
+                }
+                ui.end_row();
+            }
+            ui.strong("SSAO total");
+            ui.monospace(ms(measured_any.then_some(total)));
+            ui.end_row();
+        });
+
+    let note = if profiling.measured.is_none() {
+        "Not measured yet.".to_string()
+    } else if !measured_any {
+        if enabled {
+            "SSAO was off in the measured frame.".to_string()
+        } else {
+            "SSAO is off: none of its passes run.".to_string()
+        }
+    } else {
+        let share = if frame_total > 0.0 {
+            100.0 * total / frame_total
+        } else {
+            0.0
+        };
+        format!("{share:.0} % of the frame's {frame_total:.2} ms on the GPU")
+    };
+    ui.weak(note);
+    if stale && measured_any {
+        ui.weak("Measured before the last SSAO or view change.");
+    }
+
+    ui.horizontal(|ui| {
+        if ui
+            .button("Measure")
+            .on_hover_text("Render one frame with GPU timestamps and show the SSAO passes' times")
+            .clicked()
+        {
+            profiling.measure_now = true;
+            changed = true;
+        }
+        ui.checkbox(&mut profiling.auto, "Re-measure after changes")
+            .on_hover_text(
+                "Measure one frame after each finished edit of the look, the view or the viewport size (reading timestamps back stalls the CPU for a moment)",
+            );
+    });
+    changed
+}

@@ -1,0 +1,196 @@
+// dof.wgsl — the talk's depth of field, on the HDR image before tone mapping, in six entry
+// points (renderer/src/passes/dof.rs runs them in this order):
+//   dof_coc_fs               full size: circle of confusion per pixel from the linear depth
+//                            (signed: negative in the near field) -> R16Float CoC map
+//   dof_downsample_half_fs   half size: HDR colour premultiplied by each pixel's CoC weight,
+//                            (sum w*rgb, sum w) / 4 over each 2x2 block
+//   dof_downsample_quarter_fs quarter size (MRT): the same for 2x2 half-size texels, plus
+//                            the CoC map's 4x4 maximum (so blurry pixels spread) and the
+//                            depth map's 4x4 mean
+//   dof_blur_half_fs         one Gaussian axis at half size: level 1
+//   dof_blur_quarter_fs      one Gaussian axis at quarter size (MRT): levels 2 and 3, and
+//                            the blurred CoC map + blurred depth map
+//   dof_composite_fs         full size: depth-ordering test, then the two levels the
+//                            effective CoC falls between, blended
+// Weighting each tap by its pixel's CoC (w = max(|CoC|, DOF_MIN_WEIGHT)) and dividing by the
+// summed weights at the end is the talk's "avoid sharp halos": sharp pixels do not smear
+// into blurry ones. Carrying w in alpha (premultiplied) makes the separable passes and the
+// bilinear upsample exactly that renormalised, CoC-weighted Gaussian. The CPU reference is
+// renderer/src/reference/dof.rs.
+
+struct Dof {
+    // x: DofAmount, y: focal depth (m), z: no-blur range (m), w: max-blur range (m)
+    far: vec4<f32>,
+    // x: near amount (0 with the near field off), y: near no-blur range, z: near max-blur range
+    near: vec4<f32>,
+    // Gaussian standard deviations in texels of the target they run on:
+    // x: level 1 (half size), y: level 2, z: level 3, w: CoC and depth maps (quarter size)
+    sigma: vec4<f32>,
+};
+
+@group(1) @binding(0) var gbuf_depth: texture_2d<f32>;
+@group(1) @binding(1) var hdr_texture: texture_2d<f32>;
+@group(1) @binding(2) var coc_map: texture_2d<f32>;
+// Pass-dependent inputs (see passes/dof.rs `bind_groups`).
+@group(1) @binding(3) var input_a: texture_2d<f32>;
+@group(1) @binding(4) var input_b: texture_2d<f32>;
+@group(1) @binding(5) var input_c: texture_2d<f32>;
+@group(1) @binding(6) var input_d: texture_2d<f32>;
+@group(1) @binding(7) var<uniform> dof: Dof;
+
+// Tap weight of a sharp pixel: small, so that an all-sharp footprint still renormalises to
+// a plain Gaussian instead of dividing by zero (no black seams), yet sharp pixels barely
+// reach into blurry ones.
+const DOF_MIN_WEIGHT: f32 = 0.001;
+// Gaussian taps per side, at most.
+const DOF_MAX_TAPS: i32 = 64;
+
+// --- circle of confusion ------------------------------------------------------------------
+
+// reference/dof.rs `far_coc` / `near_coc` / `coc`, signed: negative in the near field.
+fn signed_coc(depth: f32) -> f32 {
+    let far_ramp = max(dof.far.w - dof.far.z, 1e-4);
+    let far = saturate(dof.far.x * max(0.0, depth - dof.far.y - dof.far.z) / far_ramp);
+    let near_ramp = max(dof.near.z - dof.near.y, 1e-4);
+    let near = saturate(dof.near.x * max(0.0, dof.far.y - depth - dof.near.y) / near_ramp);
+    return select(far, -near, near > far);
+}
+
+@fragment
+fn dof_coc_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    let depth = textureLoad(gbuf_depth, vec2<i32>(in.position.xy), 0).r;
+    return vec4<f32>(signed_coc(depth), 0.0, 0.0, 1.0);
+}
+
+// --- downsampling -------------------------------------------------------------------------
+
+fn premultiplied(pixel: vec2<i32>) -> vec4<f32> {
+    let size = vec2<i32>(textureDimensions(hdr_texture));
+    let p = min(pixel, size - 1);
+    let w = max(abs(textureLoad(coc_map, p, 0).r), DOF_MIN_WEIGHT);
+    return vec4<f32>(textureLoad(hdr_texture, p, 0).rgb * w, w);
+}
+
+@fragment
+fn dof_downsample_half_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    let base = vec2<i32>(in.position.xy) * 2;
+    return (premultiplied(base) + premultiplied(base + vec2<i32>(1, 0))
+        + premultiplied(base + vec2<i32>(0, 1)) + premultiplied(base + vec2<i32>(1, 1))) * 0.25;
+}
+
+struct QuarterOut {
+    // Premultiplied colour (input of levels 2 and 3).
+    @location(0) color: vec4<f32>,
+    // x: the 4x4 block's largest |CoC|, y: its mean depth (m).
+    @location(1) coc_depth: vec4<f32>,
+};
+
+@fragment
+fn dof_downsample_quarter_fs(in: FullscreenOut) -> QuarterOut {
+    let q = vec2<i32>(in.position.xy);
+    // input_a: the half-size premultiplied colour.
+    let half_size = vec2<i32>(textureDimensions(input_a));
+    var color = vec4<f32>(0.0);
+    for (var j = 0; j < 2; j++) {
+        for (var i = 0; i < 2; i++) {
+            color += textureLoad(input_a, min(q * 2 + vec2<i32>(i, j), half_size - 1), 0);
+        }
+    }
+    let full_size = vec2<i32>(textureDimensions(gbuf_depth));
+    var max_coc = 0.0;
+    var depth_sum = 0.0;
+    for (var j = 0; j < 4; j++) {
+        for (var i = 0; i < 4; i++) {
+            let p = min(q * 4 + vec2<i32>(i, j), full_size - 1);
+            max_coc = max(max_coc, abs(textureLoad(coc_map, p, 0).r));
+            depth_sum += textureLoad(gbuf_depth, p, 0).r;
+        }
+    }
+    var out: QuarterOut;
+    out.color = color * 0.25;
+    out.coc_depth = vec4<f32>(max_coc, depth_sum / 16.0, 0.0, 1.0);
+    return out;
+}
+
+// --- separable Gaussian blurs -------------------------------------------------------------
+
+override BLUR_AXIS: u32 = 0u;
+
+// Normalised Gaussian along BLUR_AXIS (reference/dof.rs `gaussian_taps`); edges clamp.
+fn gaussian(t: texture_2d<f32>, pixel: vec2<i32>, sigma: f32) -> vec4<f32> {
+    if (sigma < 0.05) {
+        return textureLoad(t, pixel, 0);
+    }
+    let size = vec2<i32>(textureDimensions(t));
+    let axis = select(vec2<i32>(1, 0), vec2<i32>(0, 1), BLUR_AXIS == 1u);
+    let r = min(i32(ceil(3.0 * sigma)), DOF_MAX_TAPS);
+    let k = -0.5 / (sigma * sigma);
+    var sum = vec4<f32>(0.0);
+    var weight_sum = 0.0;
+    for (var i = -r; i <= r; i++) {
+        let w = exp(f32(i * i) * k);
+        sum += textureLoad(t, clamp(pixel + axis * i, vec2<i32>(0), size - 1), 0) * w;
+        weight_sum += w;
+    }
+    return sum / weight_sum;
+}
+
+@fragment
+fn dof_blur_half_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    return gaussian(input_a, vec2<i32>(in.position.xy), dof.sigma.x);
+}
+
+struct QuarterBlurOut {
+    @location(0) level2: vec4<f32>,
+    @location(1) level3: vec4<f32>,
+    @location(2) coc_depth: vec4<f32>,
+};
+
+@fragment
+fn dof_blur_quarter_fs(in: FullscreenOut) -> QuarterBlurOut {
+    let pixel = vec2<i32>(in.position.xy);
+    var out: QuarterBlurOut;
+    out.level2 = gaussian(input_a, pixel, dof.sigma.y);
+    out.level3 = gaussian(input_c, pixel, dof.sigma.z);
+    out.coc_depth = gaussian(input_b, pixel, dof.sigma.w);
+    return out;
+}
+
+// --- composite ----------------------------------------------------------------------------
+
+// Level k (1..3) at a full-size pixel: bilinear over the premultiplied texels, then divided
+// by the summed CoC weights (the renormalisation).
+fn dof_level(k: u32, pixel: vec2<i32>) -> vec3<f32> {
+    var v: vec4<f32>;
+    if (k == 1u) {
+        v = dof_bilinear(input_a, pixel, 2.0);
+    } else if (k == 2u) {
+        v = dof_bilinear(input_b, pixel, 4.0);
+    } else {
+        v = dof_bilinear(input_c, pixel, 4.0);
+    }
+    return v.rgb / max(v.a, 1e-12);
+}
+
+@fragment
+fn dof_composite_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    let pixel = vec2<i32>(in.position.xy);
+    let sharp = textureLoad(hdr_texture, pixel, 0);
+    let own = abs(textureLoad(coc_map, pixel, 0).r);
+    let depth = textureLoad(gbuf_depth, pixel, 0).r;
+    let blurred = dof_bilinear(input_d, pixel, 4.0);
+    let coc = dof_effective_coc(own, depth, blurred.x, blurred.y).x;
+    // reference/dof.rs `blend_weights`: level 0 is the sharp source.
+    let p = saturate(coc) * 3.0;
+    if (p <= 0.0) {
+        return sharp;
+    }
+    let i = min(u32(floor(p)), 2u);
+    let t = p - f32(i);
+    var lo = sharp.rgb;
+    if (i > 0u) {
+        lo = dof_level(i, pixel);
+    }
+    let hi = dof_level(i + 1u, pixel);
+    return vec4<f32>(mix(lo, hi, t), sharp.a);
+}

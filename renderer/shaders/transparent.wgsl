@@ -1,0 +1,86 @@
+// transparent.wgsl — alpha-blended objects, after deferred lighting, sorted back to front,
+// forward-lit with the talk's "alternate, simpler set of lights": ambient, the sun (with its
+// opaque and translucent shadow tests) and at most four local lights chosen per object on the
+// CPU (gpu_scene.rs `lights_that_matter`). Output is premultiplied colour over the HDR
+// target. The depth-writing variant also writes the surface's linear depth into the G-buffer's
+// depth map (not the z-buffer), so depth of field treats it as solid.
+
+struct TransparentVaryings {
+    @builtin(position) position: vec4<f32>,
+    @location(0) view_position: vec3<f32>,
+    @location(1) view_normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @location(3) @interpolate(flat) material: u32,
+    @location(4) @interpolate(flat) object: u32,
+};
+
+@vertex
+fn transparent_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> TransparentVaryings {
+    let object = objects[object_index];
+    let world = object.world_from_object * vec4<f32>(v.position, 1.0);
+    let view = frame.view_from_world * world;
+    let world_normal = (object.normal_from_object * vec4<f32>(v.normal, 0.0)).xyz;
+    var out: TransparentVaryings;
+    out.position = frame.clip_from_view * view;
+    out.view_position = view.xyz;
+    out.view_normal = (frame.view_from_world * vec4<f32>(world_normal, 0.0)).xyz;
+    out.uv = v.uv;
+    out.material = object.material.x;
+    out.object = object_index;
+    return out;
+}
+
+struct TransparentTargets {
+    @location(0) color: vec4<f32>,
+    @location(1) depth: f32,
+};
+
+@fragment
+fn transparent_fs(in: TransparentVaryings, @builtin(front_facing) front_facing: bool) -> TransparentTargets {
+    let material = materials[in.material];
+    let base = material.base_color * textureSample(base_color_texture, material_sampler, in.uv);
+    var n = normalize(in.view_normal);
+    if (!front_facing) {
+        n = -n;
+    }
+    let p = in.view_position;
+    let v = normalize(-p);
+    let albedo = select(base.rgb, vec3<f32>(1.0), frame.misc.z > 0.5);
+    let spec = material.specular_gloss.rgb;
+    let gloss = material.specular_gloss.a;
+    var color = albedo * frame.ambient.rgb + albedo * material.params.x;
+    if (frame.sun_dir_view.w > 0.5) {
+        let sun = sun_shadow(p, n);
+        color += sun * shade(n, v, frame.sun_dir_view.xyz, frame.sun_color.rgb, albedo, spec, gloss);
+    }
+    let chosen = object_lights[in.object];
+    for (var i = 0u; i < 4u; i++) {
+        let index = chosen[i];
+        if (index == 0xffffffffu) {
+            break;
+        }
+        let light = scene_lights[index];
+        let light_view = (frame.view_from_world * vec4<f32>(light.position_range.xyz, 1.0)).xyz;
+        let to_light = light_view - p;
+        let distance = length(to_light);
+        let range = light.position_range.w;
+        if (distance >= range) {
+            continue;
+        }
+        let l = to_light / max(distance, 1e-6);
+        var cone = 1.0;
+        if (light.direction_cos_outer.w > -1.5) {
+            let direction_view = normalize((frame.view_from_world * vec4<f32>(light.direction_cos_outer.xyz, 0.0)).xyz);
+            let cos_angle = dot(-l, direction_view);
+            let t = clamp((cos_angle - light.direction_cos_outer.w) / max(light.spot.x - light.direction_cos_outer.w, 1e-4), 0.0, 1.0);
+            cone = t * t;
+        }
+        let illuminance = light.color.rgb * (distance_attenuation(distance, range) * cone * frame.misc.y);
+        color += shade(n, v, l, illuminance, albedo, spec, gloss);
+    }
+    var out: TransparentTargets;
+    let alpha = clamp(base.a, 0.0, 1.0);
+    out.color = vec4<f32>(color * alpha, alpha);
+    out.depth = -p.z;
+    return out;
+}

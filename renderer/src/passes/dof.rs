@@ -1,0 +1,538 @@
+//! Depth of field (the talk's "Depth of Field" slides), on the HDR image after the light
+//! volumes and before tone mapping:
+//!
+//! 1. `dof coc` (full size): CoC per pixel from the linear depth -> R16Float CoC map.
+//! 2. `dof downsample`: HDR colour premultiplied by each pixel's CoC weight at half size,
+//!    then at quarter size together with the CoC map's 4x4 maximum and the depth map's
+//!    4x4 mean (the talk's "image a quarter size per side").
+//! 3. `dof blur`: separable Gaussians (horizontal then vertical). Level 1 at half size;
+//!    levels 2 and 3 and the blurred CoC / depth maps at quarter size, in one pair of MRT
+//!    passes. Widths scale with the output height, and the box downsample and bilinear
+//!    upsample are subtracted from each level's kernel, so the look is the same at every size.
+//! 4. `dof composite` (full size): the depth-ordering test picks the pixel's own or the
+//!    blurred CoC, which selects two neighbouring levels among {sharp, 1, 2, 3} and their
+//!    blend; written to [`DofTargets::output`], which the tone-mapping pass then reads.
+//!
+//! The WGSL is shaders/dof.wgsl (+ dof_shared.wgsl, which the debug views share); the CPU
+//! reference for every formula is `reference::dof`. Formats: the CoC map is R16Float (its
+//! 2^-11 steps are far below the 1/255 the tests allow); colour levels are Rgba16Float
+//! like the HDR target (premultiplied: rgb * w, w); the CoC / depth maps are Rg32Float,
+//! because the depth-ordering test compares depths to 0.2 %.
+
+use glam::Vec4;
+use wgpu::util::DeviceExt;
+
+use crate::gpu::{GpuError, capture_errors};
+use crate::layouts::{Layouts, unfiltered_texture};
+use crate::passes::color_attachment;
+use crate::reference::dof as reference;
+use crate::settings::DofSettings;
+use crate::shader;
+use crate::targets::{HDR_FORMAT, ScreenTargets, Target};
+use crate::timing::GpuTimer;
+
+/// Signed CoC per pixel (negative in the near field).
+pub const COC_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
+/// Premultiplied colour levels: rgb * w, w (w = the CoC weight).
+pub const LEVEL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// r: CoC, g: depth in metres (quarter size: downsampled, then blurred).
+pub const COC_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
+
+/// The shared WGSL (bilinear reads of reduced targets, the depth-ordering rule) that the
+/// debug views include too.
+pub const SHARED_WGSL: &str = include_str!("../../shaders/dof_shared.wgsl");
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct DofUniforms {
+    far: Vec4,
+    near: Vec4,
+    sigma: Vec4,
+}
+
+/// The DoF's own targets, rebuilt on resize.
+pub struct DofTargets {
+    /// Full size: signed CoC.
+    pub coc: Target,
+    /// Half size: premultiplied colour, its horizontal blur, and level 1.
+    pub half: Target,
+    pub half_ping: Target,
+    pub level1: Target,
+    /// Quarter size: premultiplied colour and the CoC max / depth mean.
+    pub quarter: Target,
+    pub quarter_coc_depth: Target,
+    /// Quarter size: horizontal blurs of levels 2, 3 and of the CoC / depth maps.
+    pub ping2: Target,
+    pub ping3: Target,
+    pub ping_coc_depth: Target,
+    /// Quarter size: levels 2 and 3, and the blurred CoC map (r) + blurred depth map (g).
+    pub level2: Target,
+    pub level3: Target,
+    pub blurred_coc_depth: Target,
+    /// Full size: the image with depth of field (HDR, before tone mapping).
+    pub output: Target,
+}
+
+impl DofTargets {
+    fn new(device: &wgpu::Device, (w, h): (u32, u32)) -> DofTargets {
+        use wgpu::TextureUsages as U;
+        let usage = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
+        let (hw, hh) = (w.div_ceil(2), h.div_ceil(2));
+        let (qw, qh) = (w.div_ceil(4), h.div_ceil(4));
+        let half = |label| Target::new(device, label, hw, hh, LEVEL_FORMAT, usage);
+        let quarter = |label, format| Target::new(device, label, qw, qh, format, usage);
+        DofTargets {
+            coc: Target::new(device, "dof coc", w, h, COC_FORMAT, usage),
+            half: half("dof half"),
+            half_ping: half("dof half ping"),
+            level1: half("dof level 1"),
+            quarter: quarter("dof quarter", LEVEL_FORMAT),
+            quarter_coc_depth: quarter("dof quarter coc depth", COC_DEPTH_FORMAT),
+            ping2: quarter("dof ping 2", LEVEL_FORMAT),
+            ping3: quarter("dof ping 3", LEVEL_FORMAT),
+            ping_coc_depth: quarter("dof ping coc depth", COC_DEPTH_FORMAT),
+            level2: quarter("dof level 2", LEVEL_FORMAT),
+            level3: quarter("dof level 3", LEVEL_FORMAT),
+            blurred_coc_depth: quarter("dof blurred coc depth", COC_DEPTH_FORMAT),
+            output: Target::new(device, "dof output", w, h, HDR_FORMAT, usage),
+        }
+    }
+
+    fn size(&self) -> (u32, u32) {
+        (self.coc.texture.width(), self.coc.texture.height())
+    }
+}
+
+struct BindGroups {
+    coc: wgpu::BindGroup,
+    downsample_half: wgpu::BindGroup,
+    downsample_quarter: wgpu::BindGroup,
+    blur_half_x: wgpu::BindGroup,
+    blur_half_y: wgpu::BindGroup,
+    blur_quarter_x: wgpu::BindGroup,
+    blur_quarter_y: wgpu::BindGroup,
+    composite: wgpu::BindGroup,
+}
+
+struct Pipelines {
+    coc: wgpu::RenderPipeline,
+    downsample_half: wgpu::RenderPipeline,
+    downsample_quarter: wgpu::RenderPipeline,
+    blur_half: [wgpu::RenderPipeline; 2],
+    blur_quarter: [wgpu::RenderPipeline; 2],
+    composite: wgpu::RenderPipeline,
+}
+
+/// Timestamp slots for the DoF pass groups (see timing.rs).
+#[derive(Clone, Copy, Default)]
+pub struct DofTimestamps {
+    pub coc: Option<u32>,
+    pub downsample: Option<u32>,
+    pub blur: Option<u32>,
+    pub composite: Option<u32>,
+}
+
+pub struct DofPass {
+    layout: wgpu::BindGroupLayout,
+    pipelines: Pipelines,
+    uniforms: wgpu::Buffer,
+    dummy: wgpu::TextureView,
+    pub targets: DofTargets,
+    bind_groups: BindGroups,
+}
+
+impl DofPass {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        screen: &ScreenTargets,
+    ) -> Result<DofPass, GpuError> {
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty,
+            count: None,
+        };
+        let mut entries: Vec<_> = (0..7).map(|i| entry(i, unfiltered_texture())).collect();
+        entries.push(entry(
+            7,
+            wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+        ));
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("dof inputs"),
+            entries: &entries,
+        });
+        let module = shader::module(
+            device,
+            "dof",
+            &[SHARED_WGSL, include_str!("../../shaders/dof.wgsl")],
+        )?;
+        let pipeline_layout = Layouts::pipeline_layout(device, "dof", &[&layouts.frame, &layout]);
+        let pipeline = |label: &str,
+                        entry: &str,
+                        formats: &[wgpu::TextureFormat],
+                        constants: &[(&str, f64)]| {
+            let targets: Vec<Option<wgpu::ColorTargetState>> =
+                formats.iter().map(|f| Some((*f).into())).collect();
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("fullscreen_vs"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants,
+                        ..Default::default()
+                    },
+                    targets: &targets,
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let quarter_formats = [LEVEL_FORMAT, LEVEL_FORMAT, COC_DEPTH_FORMAT];
+        let pipelines = capture_errors(device, "creating the depth-of-field pipelines", || {
+            Pipelines {
+                coc: pipeline("dof coc", "dof_coc_fs", &[COC_FORMAT], &[]),
+                downsample_half: pipeline(
+                    "dof downsample half",
+                    "dof_downsample_half_fs",
+                    &[LEVEL_FORMAT],
+                    &[],
+                ),
+                downsample_quarter: pipeline(
+                    "dof downsample quarter",
+                    "dof_downsample_quarter_fs",
+                    &[LEVEL_FORMAT, COC_DEPTH_FORMAT],
+                    &[],
+                ),
+                blur_half: [
+                    pipeline(
+                        "dof blur half x",
+                        "dof_blur_half_fs",
+                        &[LEVEL_FORMAT],
+                        &[("BLUR_AXIS", 0.0)],
+                    ),
+                    pipeline(
+                        "dof blur half y",
+                        "dof_blur_half_fs",
+                        &[LEVEL_FORMAT],
+                        &[("BLUR_AXIS", 1.0)],
+                    ),
+                ],
+                blur_quarter: [
+                    pipeline(
+                        "dof blur quarter x",
+                        "dof_blur_quarter_fs",
+                        &quarter_formats,
+                        &[("BLUR_AXIS", 0.0)],
+                    ),
+                    pipeline(
+                        "dof blur quarter y",
+                        "dof_blur_quarter_fs",
+                        &quarter_formats,
+                        &[("BLUR_AXIS", 1.0)],
+                    ),
+                ],
+                composite: pipeline("dof composite", "dof_composite_fs", &[HDR_FORMAT], &[]),
+            }
+        })?;
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("dof uniforms"),
+            size: std::mem::size_of::<DofUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let dummy = device
+            .create_texture_with_data(
+                queue,
+                &wgpu::TextureDescriptor {
+                    label: Some("dof dummy"),
+                    size: wgpu::Extent3d {
+                        width: 1,
+                        height: 1,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: wgpu::TextureFormat::Rgba16Float,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                },
+                wgpu::util::TextureDataOrder::LayerMajor,
+                &[0; 8],
+            )
+            .create_view(&Default::default());
+        let targets = DofTargets::new(device, (screen.width, screen.height));
+        let bind_groups = Self::bind_groups(device, &layout, screen, &targets, &uniforms, &dummy);
+        Ok(DofPass {
+            layout,
+            pipelines,
+            uniforms,
+            dummy,
+            targets,
+            bind_groups,
+        })
+    }
+
+    fn bind_groups(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        screen: &ScreenTargets,
+        t: &DofTargets,
+        uniforms: &wgpu::Buffer,
+        dummy: &wgpu::TextureView,
+    ) -> BindGroups {
+        // (coc map, a, b, c, d); the G-buffer depth and the HDR image are always bound.
+        let group = |label: &str, coc: &wgpu::TextureView, inputs: [&wgpu::TextureView; 4]| {
+            let views = [
+                &screen.gbuf_depth.view,
+                &screen.hdr.view,
+                coc,
+                inputs[0],
+                inputs[1],
+                inputs[2],
+                inputs[3],
+            ];
+            let mut entries: Vec<wgpu::BindGroupEntry> = views
+                .iter()
+                .enumerate()
+                .map(|(i, v)| wgpu::BindGroupEntry {
+                    binding: i as u32,
+                    resource: wgpu::BindingResource::TextureView(v),
+                })
+                .collect();
+            entries.push(wgpu::BindGroupEntry {
+                binding: 7,
+                resource: uniforms.as_entire_binding(),
+            });
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout,
+                entries: &entries,
+            })
+        };
+        let d = dummy;
+        let coc = &t.coc.view;
+        BindGroups {
+            coc: group("dof coc", d, [d, d, d, d]),
+            downsample_half: group("dof downsample half", coc, [d, d, d, d]),
+            downsample_quarter: group("dof downsample quarter", coc, [&t.half.view, d, d, d]),
+            blur_half_x: group("dof blur half x", coc, [&t.half.view, d, d, d]),
+            blur_half_y: group("dof blur half y", coc, [&t.half_ping.view, d, d, d]),
+            blur_quarter_x: group(
+                "dof blur quarter x",
+                coc,
+                [
+                    &t.quarter.view,
+                    &t.quarter_coc_depth.view,
+                    &t.quarter.view,
+                    d,
+                ],
+            ),
+            blur_quarter_y: group(
+                "dof blur quarter y",
+                coc,
+                [&t.ping2.view, &t.ping_coc_depth.view, &t.ping3.view, d],
+            ),
+            composite: group(
+                "dof composite",
+                coc,
+                [
+                    &t.level1.view,
+                    &t.level2.view,
+                    &t.level3.view,
+                    &t.blurred_coc_depth.view,
+                ],
+            ),
+        }
+    }
+
+    /// Rebuild the targets for the screen's size and the bind groups over the (new) screen
+    /// targets; call whenever the screen targets were rebuilt.
+    pub fn resize(&mut self, device: &wgpu::Device, screen: &ScreenTargets) {
+        if self.targets.size() != (screen.width, screen.height) {
+            self.targets = DofTargets::new(device, (screen.width, screen.height));
+        }
+        self.bind_groups = Self::bind_groups(
+            device,
+            &self.layout,
+            screen,
+            &self.targets,
+            &self.uniforms,
+            &self.dummy,
+        );
+    }
+
+    /// Upload this frame's parameters. `height` is the output height in pixels.
+    pub fn prepare(&self, queue: &wgpu::Queue, settings: &DofSettings, height: u32) {
+        // Invalid values (which validation reports) are made safe here, never divided by.
+        let s = settings.clamped();
+        let sigmas = reference::level_sigmas_px(&s, height);
+        let uniforms = DofUniforms {
+            far: Vec4::new(
+                s.dof_amount,
+                s.focal_depth_m,
+                s.no_blur_range_m,
+                s.max_blur_range_m,
+            ),
+            near: Vec4::new(
+                if s.near_enabled { s.near_amount } else { 0.0 },
+                s.near_no_blur_range_m,
+                s.near_max_blur_range_m,
+                0.0,
+            ),
+            sigma: Vec4::new(
+                reference::working_sigma(sigmas[0], 2),
+                reference::working_sigma(sigmas[1], 4),
+                reference::working_sigma(sigmas[2], 4),
+                // The CoC and depth maps spread as far as the widest level.
+                reference::working_sigma(sigmas[2], 4),
+            ),
+        };
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn fullscreen(
+        encoder: &mut wgpu::CommandEncoder,
+        label: &str,
+        pipeline: &wgpu::RenderPipeline,
+        frame: &wgpu::BindGroup,
+        group: &wgpu::BindGroup,
+        targets: &[Option<wgpu::RenderPassColorAttachment<'_>>],
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: targets,
+            depth_stencil_attachment: None,
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, frame, &[]);
+        pass.set_bind_group(1, group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
+
+/// One colour attachment that loads (every DoF pass overwrites its whole target).
+fn one(target: &Target) -> [Option<wgpu::RenderPassColorAttachment<'_>>; 1] {
+    [color_attachment(&target.view, None)]
+}
+
+impl DofPass {
+    /// Record every DoF pass; the result is in `targets.output`.
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &wgpu::BindGroup,
+        timer: Option<&GpuTimer>,
+        slots: DofTimestamps,
+    ) {
+        let whole = |slot: Option<u32>| timer.and_then(|t| t.writes(slot));
+        let begin = |slot: Option<u32>| timer.and_then(|t| t.writes_begin(slot));
+        let end = |slot: Option<u32>| timer.and_then(|t| t.writes_end(slot));
+        let (t, g, p) = (&self.targets, &self.bind_groups, &self.pipelines);
+        Self::fullscreen(
+            encoder,
+            "dof coc",
+            &p.coc,
+            frame,
+            &g.coc,
+            &one(&t.coc),
+            whole(slots.coc),
+        );
+        Self::fullscreen(
+            encoder,
+            "dof downsample half",
+            &p.downsample_half,
+            frame,
+            &g.downsample_half,
+            &one(&t.half),
+            begin(slots.downsample),
+        );
+        Self::fullscreen(
+            encoder,
+            "dof downsample quarter",
+            &p.downsample_quarter,
+            frame,
+            &g.downsample_quarter,
+            &[
+                color_attachment(&t.quarter.view, None),
+                color_attachment(&t.quarter_coc_depth.view, None),
+            ],
+            end(slots.downsample),
+        );
+        Self::fullscreen(
+            encoder,
+            "dof blur half x",
+            &p.blur_half[0],
+            frame,
+            &g.blur_half_x,
+            &one(&t.half_ping),
+            begin(slots.blur),
+        );
+        Self::fullscreen(
+            encoder,
+            "dof blur half y",
+            &p.blur_half[1],
+            frame,
+            &g.blur_half_y,
+            &one(&t.level1),
+            None,
+        );
+        Self::fullscreen(
+            encoder,
+            "dof blur quarter x",
+            &p.blur_quarter[0],
+            frame,
+            &g.blur_quarter_x,
+            &[
+                color_attachment(&t.ping2.view, None),
+                color_attachment(&t.ping3.view, None),
+                color_attachment(&t.ping_coc_depth.view, None),
+            ],
+            None,
+        );
+        Self::fullscreen(
+            encoder,
+            "dof blur quarter y",
+            &p.blur_quarter[1],
+            frame,
+            &g.blur_quarter_y,
+            &[
+                color_attachment(&t.level2.view, None),
+                color_attachment(&t.level3.view, None),
+                color_attachment(&t.blurred_coc_depth.view, None),
+            ],
+            end(slots.blur),
+        );
+        Self::fullscreen(
+            encoder,
+            "dof composite",
+            &p.composite,
+            frame,
+            &g.composite,
+            &one(&t.output),
+            whole(slots.composite),
+        );
+    }
+}

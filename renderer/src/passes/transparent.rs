@@ -1,0 +1,111 @@
+//! Transparent pass (the talk's "Transparencies"): alpha-blended objects drawn after the
+//! deferred lighting into the HDR target, sorted back to front by the distance of their
+//! bounds' centre from the eye, z-tested against the opaque z-buffer without writing it, and
+//! forward-lit with a smaller light set — ambient, the sun through its shadow maps, and at
+//! most four local lights per object: those whose volume reaches the object, ranked by the
+//! illuminance they give at its centre (gpu_scene.rs `lights_that_matter`).
+//!
+//! Materials with `writes_depth_map` use a second pipeline that also writes their linear
+//! depth into the G-buffer's depth map (not the z-buffer): there is still one depth per
+//! pixel, but depth of field then blurs a slightly transparent object by its own depth.
+
+use crate::gpu::{GpuError, capture_errors};
+use crate::gpu_scene::{GpuScene, vertex_layout};
+use crate::layouts::Layouts;
+use crate::passes::color_attachment;
+use crate::shader;
+use crate::targets::{DEPTH_FORMAT, GBUF_DEPTH_FORMAT, HDR_FORMAT, ScreenTargets};
+
+pub struct TransparentPass {
+    /// [without depth-map write, with].
+    pipelines: [wgpu::RenderPipeline; 2],
+}
+
+impl TransparentPass {
+    pub fn new(device: &wgpu::Device, layouts: &Layouts, shadow_read: &wgpu::BindGroupLayout) -> Result<TransparentPass, GpuError> {
+        let module = shader::module(
+            device,
+            "transparent",
+            &[shader::SCENE_DATA, shader::SHADOW_READ, include_str!("../../shaders/transparent.wgsl")],
+        )?;
+        let layout = Layouts::pipeline_layout(device, "transparent", &[&layouts.frame, &layouts.scene, &layouts.material, shadow_read]);
+        let premultiplied = wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING;
+        let pipeline = |label: &str, writes_depth: bool| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("transparent_vs"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(vertex_layout())],
+                },
+                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(false),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("transparent_fs"),
+                    compilation_options: Default::default(),
+                    targets: &[
+                        Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(premultiplied), write_mask: wgpu::ColorWrites::ALL }),
+                        Some(wgpu::ColorTargetState {
+                            format: GBUF_DEPTH_FORMAT,
+                            blend: None,
+                            write_mask: if writes_depth { wgpu::ColorWrites::RED } else { wgpu::ColorWrites::empty() },
+                        }),
+                    ],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let pipelines = capture_errors(device, "creating the transparent pipelines", || {
+            [pipeline("transparent", false), pipeline("transparent + depth map", true)]
+        })?;
+        Ok(TransparentPass { pipelines })
+    }
+
+    /// Draw the scene's transparent objects back to front from `eye`.
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &wgpu::BindGroup,
+        shadow_read: &wgpu::BindGroup,
+        scene: &GpuScene,
+        targets: &ScreenTargets,
+        eye: glam::Vec3,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let order = scene.transparent_back_to_front(eye);
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("transparent"),
+            color_attachments: &[color_attachment(&targets.hdr.view, None), color_attachment(&targets.gbuf_depth.view, None)],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth.view,
+                depth_ops: None,
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, frame, &[]);
+        pass.set_bind_group(3, shadow_read, &[]);
+        // Runs of equal depth-map mode keep the back-to-front order.
+        let mut start = 0;
+        while start < order.len() {
+            let writes = scene.draws[order[start]].writes_depth_map;
+            let end = (start..order.len()).find(|&i| scene.draws[order[i]].writes_depth_map != writes).unwrap_or(order.len());
+            pass.set_pipeline(&self.pipelines[writes as usize]);
+            scene.draw_list(&mut pass, &order[start..end]);
+            start = end;
+        }
+    }
+}
