@@ -345,6 +345,77 @@ impl Profiling {
     }
 }
 
+/// The talk's depth-of-field focus tools ("Real-time editing in-game": target depth on the
+/// mouse wheel, lock once, lock live), as the viewport applies them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FocusTools {
+    /// Focus tool mode (T): the mouse wheel sets the target depth (the focal depth) instead
+    /// of moving the camera.
+    pub wheel_sets_focus: bool,
+    /// Lock live (X1 + middle button, Shift+L): every rendered frame sets the focal depth to
+    /// the depth under [`FocusTools::pin`].
+    pub lock_live: bool,
+    /// Where lock live reads the depth: the cursor's position at the last lock, as a fraction
+    /// of the viewport (0..1, top left first), so it survives a resize.
+    pub pin: Option<[f32; 2]>,
+    /// What the last lock did, for the hint line ("locked 4.21 m", "sky: focus unchanged").
+    pub last_lock: Option<String>,
+}
+
+impl FocusTools {
+    /// Target depth changes by this factor per wheel notch or bracket key.
+    pub const STEP_FACTOR: f32 = 1.1;
+    /// Smallest step, metres (so a focal depth of 0 can move).
+    pub const MIN_STEP_M: f32 = 0.05;
+
+    /// The viewport's focus-tool hint line.
+    pub fn hint(&self) -> &'static str {
+        if self.wheel_sets_focus {
+            "FOCUS TOOL: wheel target depth · [ ] nearer/farther · X1 or L lock once · X1+MMB or Shift+L lock live · T camera wheel"
+        } else {
+            "Focus: T focus tool (wheel = target depth) · [ ] nearer/farther · X1 or L lock once · X1+MMB or Shift+L lock live"
+        }
+    }
+}
+
+/// A draggable line of the DoF panel's CoC plot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DofHandle {
+    Focal,
+    NoBlur,
+    MaxBlur,
+    NearNoBlur,
+    NearMaxBlur,
+}
+
+/// How many depth bins the DoF plot's histogram has.
+pub const DEPTH_HISTOGRAM_BINS: usize = 96;
+
+/// A histogram of a rendered frame's depths, and what it was read from (so it is read again
+/// only when the depth map can have changed: camera, scene, render size or range).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DepthHistogram {
+    /// Bins cover [0, range_m) in equal steps; sky is not counted.
+    pub range_m: f32,
+    pub counts: Vec<u32>,
+    pub camera: Camera,
+    pub scene_revision: u64,
+    pub size: (u32, u32),
+}
+
+/// The DoF panel's plot state: the depth range it wants a histogram over (set each frame the
+/// panel is drawn, taken by the viewport), the last histogram, and the handle being dragged.
+#[derive(Clone, Debug, Default)]
+pub struct DofPlot {
+    pub wanted_range_m: Option<f32>,
+    pub histogram: Option<DepthHistogram>,
+    /// The handle being dragged and the plot's depth range when the drag began (kept for the
+    /// whole drag, so the axis does not move under the pointer).
+    pub dragging: Option<(DofHandle, f32)>,
+    /// Where each handle was drawn last frame, in points (for tests and hit testing).
+    pub handles_on_screen: Vec<(DofHandle, [f32; 2])>,
+}
+
 /// Everything the user edits, separate from drawing.
 pub struct EditorState {
     /// "game", "story", or the path of the glTF file the scene came from.
@@ -362,6 +433,10 @@ pub struct EditorState {
     pub profiling: Profiling,
     /// How many frames the viewport has rendered (for tests and the timing panel).
     pub frames_rendered: u64,
+    /// The depth-of-field focus tools (wheel target depth, lock once, lock live).
+    pub focus: FocusTools,
+    /// The DoF panel's CoC plot and depth histogram.
+    pub dof_plot: DofPlot,
     history: LookHistory,
     revision: u64,
     /// What the revision counter last saw, to catch changes made without `mark_changed`.
@@ -393,6 +468,8 @@ impl EditorState {
             scene_error: None,
             profiling: Profiling::default(),
             frames_rendered: 0,
+            focus: FocusTools::default(),
+            dof_plot: DofPlot::default(),
             scene,
             revision: 0,
         }
@@ -438,6 +515,34 @@ impl EditorState {
     pub fn reset_camera(&mut self) {
         self.camera = self.scene.default_camera();
         self.mark_changed();
+    }
+
+    /// Set the focal depth (clamped to its range). Returns whether the value changed; only
+    /// then is the state marked changed.
+    pub fn set_focal_depth(&mut self, depth_m: f32) -> bool {
+        use lookdev_renderer::settings::DofSettings;
+        let depth_m = DofSettings::FOCAL_DEPTH_M.clamp(depth_m);
+        if depth_m == self.look.dof.focal_depth_m {
+            return false;
+        }
+        self.look.dof.focal_depth_m = depth_m;
+        self.mark_changed();
+        true
+    }
+
+    /// The talk's "target depth": move the focal depth `steps` notches farther (negative:
+    /// nearer), each [`FocusTools::STEP_FACTOR`] of the depth and at least
+    /// [`FocusTools::MIN_STEP_M`].
+    pub fn nudge_focal_depth(&mut self, steps: f32) -> bool {
+        let d = self.look.dof.focal_depth_m;
+        let scaled = d * FocusTools::STEP_FACTOR.powf(steps);
+        let min_move = FocusTools::MIN_STEP_M * steps.abs();
+        let next = if steps > 0.0 {
+            scaled.max(d + min_move)
+        } else {
+            scaled.min(d - min_move)
+        };
+        self.set_focal_depth(next)
     }
 
     /// Something that affects the picture changed.
@@ -534,6 +639,33 @@ mod tests {
         s.look.lighting.sun_intensity = 3.0;
         s.end_frame(false);
         assert!(!s.redo());
+    }
+
+    #[test]
+    fn auto_measures_once_per_change() {
+        let mut s = state();
+        let size = (640, 480);
+        assert!(
+            !s.profiling.auto_wants(&s.look, s.view, size),
+            "no timestamps, no measuring"
+        );
+        s.profiling.available = true;
+        assert!(
+            s.profiling.auto_wants(&s.look, s.view, size),
+            "nothing measured yet"
+        );
+        s.profiling.measured = Some(Measured {
+            look: s.look.clone(),
+            view: s.view,
+            size,
+        });
+        assert!(!s.profiling.auto_wants(&s.look, s.view, size));
+        assert!(s.profiling.auto_wants(&s.look, s.view, (640, 400)));
+        assert!(s.profiling.auto_wants(&s.look, DebugView::SsaoRaw, size));
+        s.look.ssao.wide_strength = 0.0;
+        assert!(s.profiling.auto_wants(&s.look, s.view, size));
+        s.profiling.auto = false;
+        assert!(!s.profiling.auto_wants(&s.look, s.view, size));
     }
 
     #[test]

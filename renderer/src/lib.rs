@@ -377,7 +377,16 @@ impl Renderer {
         }
         self.passes.gbuffer.record(encoder, &self.frame_bind_group, &self.gpu_scene, &self.targets, input.camera.far_m, writes(1));
         if ssao.enabled {
-            self.passes.ssao.record(encoder, &self.frame_bind_group, &self.targets, blur_passes, timer, ssao_slots);
+            self.passes.ssao.record(
+                encoder,
+                &self.frame_bind_group,
+                &self.targets,
+                &self.gpu_scene,
+                input.camera.eye,
+                blur_passes,
+                timer,
+                ssao_slots,
+            );
         }
         if input.view == DebugView::SsaoReference {
             self.passes.ssao.record_reference(encoder, &self.frame_bind_group);

@@ -320,3 +320,46 @@ fn a_shadowed_spot_light_projects_through_a_blend_mesh() {
     assert!(mean(&blocked, 1) < 0.02 * g, "the opaque block shadows the spot light");
     assert!((mean(&open, 0) - mean(&open, 1)).abs() < 1e-3 * mean(&open, 1) + 1e-4, "open floor in the cone stays white");
 }
+
+#[test]
+fn a_transparency_that_writes_the_depth_map_takes_part_in_ssao() {
+    // A slightly transparent slab hovering 3 cm over the floor: with the depth-map write, the
+    // floor around its edges is occluded as it would be by a solid slab; without, SSAO does
+    // not see it at all.
+    let mut scene = floor_scene(20.0);
+    scene.meshes.push(shapes::cuboid(vec3(1.5, 0.3, 1.5)));
+    scene.materials.push(glass("frosted", [0.9, 0.9, 0.95], 0.85));
+    scene.objects.push(object_at(1, 1, Mat4::from_translation(vec3(0.0, 0.18, 0.0))));
+    let cam = camera(vec3(0.0, 2.5, 3.0), vec3(0.0, 0.0, 0.0));
+    let mut look = LookSettings::default();
+    look.dof.enabled = false;
+    let ring_mean = |writes: bool, opaque: bool| -> f32 {
+        let mut scene = scene.clone();
+        scene.materials[1].writes_depth_map = writes;
+        if opaque {
+            scene.materials[1].alpha_mode = AlphaMode::Opaque;
+        }
+        let ao = render(&scene, &cam, &look, DebugView::Ssao);
+        let pos = render(&scene, &cam, &look, DebugView::Position);
+        let (mut sum, mut n) = (0.0, 0);
+        for y in 0..H {
+            for x in 0..W {
+                let p = pos.at(x, y);
+                // Opaque floor pixels within 0.25 m outside the slab's footprint.
+                let outside = p[0].abs().max(p[2].abs());
+                if p[3] == 0.0 || p[1].abs() > 1e-3 || !(0.78..1.0).contains(&outside) {
+                    continue;
+                }
+                sum += ao.at(x, y)[0];
+                n += 1;
+            }
+        }
+        assert!(n > 100, "{n} ring pixels");
+        sum / n as f32
+    };
+    let (without, with, solid) = (ring_mean(false, false), ring_mean(true, false), ring_mean(false, true));
+    println!("AO around the slab: without depth-map write {without:.4}, with {with:.4}, as an opaque slab {solid:.4}");
+    assert!(without > 0.995, "without the depth-map write SSAO ignores the transparency ({without})");
+    assert!(with < without - 0.01, "with it the slab occludes the floor around it ({with} vs {without})");
+    assert!((with - solid).abs() < 0.01, "and as much as a solid slab would ({with} vs {solid})");
+}

@@ -258,14 +258,25 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         ui.weak("This graphics adapter has no GPU timestamp queries, so the SSAO passes cannot be timed.");
         return false;
     }
-    let times = PASS_LABELS.map(|label| {
-        profiling
-            .last
-            .iter()
-            .filter(|t| t.label == label)
-            .map(|t| t.ms)
-            .reduce(|a, b| a + b)
-    });
+    // The known passes always have a row ("—" until measured); any other "ssao …" pass the
+    // renderer timed gets one too.
+    let mut rows: Vec<(&str, &str)> = PASS_LABELS.iter().copied().zip(PASS_HELP).collect();
+    for t in &profiling.last {
+        if t.label.starts_with("ssao") && !rows.iter().any(|(label, _)| *label == t.label) {
+            rows.push((t.label, "An SSAO pass"));
+        }
+    }
+    let times: Vec<Option<f64>> = rows
+        .iter()
+        .map(|(label, _)| {
+            profiling
+                .last
+                .iter()
+                .filter(|t| t.label == *label)
+                .map(|t| t.ms)
+                .reduce(|a, b| a + b)
+        })
+        .collect();
     let measured_any = times.iter().any(Option::is_some);
     let total: f64 = times.iter().flatten().sum();
     let widest = times.iter().flatten().copied().fold(0.0, f64::max);
@@ -281,8 +292,8 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         .num_columns(3)
         .striped(true)
         .show(ui, |ui| {
-            for ((label, help), t) in PASS_LABELS.iter().zip(PASS_HELP).zip(times) {
-                ui.label(*label).on_hover_text(help);
+            for (&(label, help), &t) in rows.iter().zip(&times) {
+                ui.label(label).on_hover_text(help);
                 ui.monospace(ms(t));
                 if let Some(t) = t {
                     // Bars relative to the slowest pass; the tooltip has the share.
@@ -310,6 +321,8 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         } else {
             "SSAO is off: none of its passes run.".to_string()
         }
+    } else if stale {
+        "Measured before the last SSAO or view change.".to_string()
     } else {
         let share = if frame_total > 0.0 {
             100.0 * total / frame_total
@@ -318,10 +331,8 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         };
         format!("{share:.0} % of the frame's {frame_total:.2} ms on the GPU")
     };
+    // One line in every case, so the panel does not jump while a measurement is pending.
     ui.weak(note);
-    if stale && measured_any {
-        ui.weak("Measured before the last SSAO or view change.");
-    }
 
     ui.horizontal(|ui| {
         if ui

@@ -3,7 +3,9 @@
 //! tight sample set, a tiled random reflection vector, hemisphere flip, the limiter and
 //! off-screen samples that never occlude -> edge-preserving bilateral blur, N passes (each
 //! horizontal then vertical) -> depth-aware upsample into the albedo target's alpha, where the
-//! lighting reads it. A brute-force reference (hundreds of samples per pixel at full size)
+//! lighting reads it. Transparencies with `writes_depth_map` are drawn into the reduced-size
+//! geometry after the downsample, so they occlude like the solid surfaces they stand for.
+//! A brute-force reference (hundreds of samples per pixel at full size)
 //! runs only for the `ssao-reference` view. See shaders/ssao.wgsl and reference/ssao.rs.
 
 use glam::Vec4;
@@ -40,6 +42,8 @@ pub struct SsaoTargets {
     /// Full size / AO size (1 or 2).
     pub ratio: u32,
     pub geometry: Target,
+    /// AO-size z-buffer for the depth-map-writing transparencies (nearest wins).
+    pub transparent_depth: Target,
     pub raw: Target,
     pub ping: Target,
     pub pong: Target,
@@ -54,6 +58,7 @@ impl SsaoTargets {
         SsaoTargets {
             ratio,
             geometry: Target::new(device, "ao geometry", w, h, AO_GEOMETRY_FORMAT, usage),
+            transparent_depth: Target::new(device, "ao transparent depth", w, h, crate::targets::DEPTH_FORMAT, U::RENDER_ATTACHMENT),
             raw: Target::new(device, "ao raw", w, h, AO_FORMAT, usage),
             ping: Target::new(device, "ao ping", w, h, AO_FORMAT, usage),
             pong: Target::new(device, "ao pong", w, h, AO_FORMAT, usage),
@@ -81,6 +86,8 @@ pub struct SsaoPass {
     reference: wgpu::RenderPipeline,
     blur: [wgpu::RenderPipeline; 2],
     upsample: wgpu::RenderPipeline,
+    /// Depth-map-writing transparencies into the AO-size geometry.
+    transparent: wgpu::RenderPipeline,
     uniforms: wgpu::Buffer,
     noise: wgpu::TextureView,
     dummy_rgba32: wgpu::TextureView,
@@ -185,6 +192,42 @@ impl SsaoPass {
                 ),
             )
         })?;
+        let transparent_module = shader::module(
+            device,
+            "ssao transparent",
+            &[shader::SCENE_DATA, include_str!("../../shaders/ssao_transparent.wgsl")],
+        )?;
+        let transparent_layout =
+            Layouts::pipeline_layout(device, "ssao transparent", &[&layouts.frame, &layouts.scene, &layouts.material, &layout]);
+        let transparent = capture_errors(device, "creating the SSAO transparency pipeline", || {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("ssao transparent"),
+                layout: Some(&transparent_layout),
+                vertex: wgpu::VertexState {
+                    module: &transparent_module,
+                    entry_point: Some("ao_transparent_vs"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(crate::gpu_scene::vertex_layout())],
+                },
+                primitive: Default::default(),
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: crate::targets::DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &transparent_module,
+                    entry_point: Some("ao_transparent_fs"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(AO_GEOMETRY_FORMAT.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })?;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("ssao uniforms"),
             size: std::mem::size_of::<SsaoUniforms>() as u64,
@@ -203,6 +246,7 @@ impl SsaoPass {
             reference: reference_pipeline,
             blur,
             upsample,
+            transparent,
             uniforms,
             noise,
             dummy_rgba32,
@@ -318,6 +362,8 @@ impl SsaoPass {
         encoder: &mut wgpu::CommandEncoder,
         frame: &wgpu::BindGroup,
         screen: &ScreenTargets,
+        scene: &crate::gpu_scene::GpuScene,
+        eye: glam::Vec3,
         blur_passes: u32,
         timer: Option<&GpuTimer>,
         slots: SsaoTimestamps,
@@ -334,6 +380,26 @@ impl SsaoPass {
             &[color_attachment(&t.geometry.view, None)],
             writes(slots.downsample),
         );
+        let depth_writers: Vec<usize> =
+            scene.transparent_back_to_front(eye).into_iter().filter(|&i| scene.draws[i].writes_depth_map).collect();
+        if !depth_writers.is_empty() {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("ssao transparent geometry"),
+                color_attachments: &[color_attachment(&t.geometry.view, None)],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &t.transparent_depth.view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.transparent);
+            pass.set_bind_group(0, frame, &[]);
+            pass.set_bind_group(3, &g.downsample, &[]);
+            scene.draw_list(&mut pass, &depth_writers);
+        }
         Self::fullscreen(encoder, "ssao", &self.ssao, frame, &g.ssao, &[color_attachment(&t.raw.view, None)], writes(slots.ssao));
         let mut from = &g.blur_from_raw;
         for pass in 0..blur_passes {

@@ -7,7 +7,9 @@
 //!
 //! Materials with `writes_depth_map` use a second pipeline that also writes their linear
 //! depth into the G-buffer's depth map (not the z-buffer): there is still one depth per
-//! pixel, but depth of field then blurs a slightly transparent object by its own depth.
+//! pixel, but depth of field then blurs a slightly transparent object by its own depth. The
+//! same objects are drawn into SSAO's reduced-size geometry before the occlusion pass
+//! (passes/ssao.rs), so they take part in SSAO too.
 
 use crate::gpu::{GpuError, capture_errors};
 use crate::gpu_scene::{GpuScene, vertex_layout};

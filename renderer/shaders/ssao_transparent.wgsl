@@ -1,0 +1,54 @@
+// ssao_transparent.wgsl — transparencies that write the depth map take part in SSAO: drawn
+// into the AO-size geometry target (view normal, linear depth) after the downsample, over an
+// AO-size z-buffer of their own (the nearest transparency wins), each fragment also tested
+// by hand against the opaque G-buffer depth (the main z-buffer is full size and cannot be
+// attached at AO size).
+
+// The SSAO pass's uniform block (ssao.wgsl `Ssao`); only `output.z`, the full-size / AO-size
+// ratio, is read here.
+struct SsaoBlock {
+    kernel: array<vec4<f32>, 32>,
+    counts_radii: vec4<f32>,
+    strength_falloff: vec4<f32>,
+    limits: vec4<f32>,
+    output: vec4<f32>,
+    ao_viewport: vec4<f32>,
+};
+
+@group(3) @binding(0) var opaque_depth: texture_2d<f32>;
+@group(3) @binding(6) var<uniform> ssao_block: SsaoBlock;
+
+struct AoGeometryVaryings {
+    @builtin(position) position: vec4<f32>,
+    @location(0) view_position: vec3<f32>,
+    @location(1) view_normal: vec3<f32>,
+};
+
+@vertex
+fn ao_transparent_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> AoGeometryVaryings {
+    let object = objects[object_index];
+    let view = frame.view_from_world * (object.world_from_object * vec4<f32>(v.position, 1.0));
+    let world_normal = (object.normal_from_object * vec4<f32>(v.normal, 0.0)).xyz;
+    var out: AoGeometryVaryings;
+    out.position = frame.clip_from_view * view;
+    out.view_position = view.xyz;
+    out.view_normal = (frame.view_from_world * vec4<f32>(world_normal, 0.0)).xyz;
+    return out;
+}
+
+@fragment
+fn ao_transparent_fs(in: AoGeometryVaryings, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+    let depth = -in.view_position.z;
+    let size = vec2<f32>(textureDimensions(opaque_depth));
+    // The AO-size pixel covers ratio x ratio full pixels; test against its first one.
+    let full_pixel = min(floor(in.position.xy) * ssao_block.output.z, size - 1.0);
+    let opaque = textureLoad(opaque_depth, vec2<i32>(full_pixel), 0).r;
+    if (depth > opaque * 1.001) {
+        discard;
+    }
+    var n = normalize(in.view_normal);
+    if (!front_facing) {
+        n = -n;
+    }
+    return vec4<f32>(n, depth);
+}
