@@ -105,6 +105,12 @@ impl EditorApp {
         self.viewport.rect()
     }
 
+    /// The renderer's linear depth (m) at output pixel (`x`, `y`) of the frame on screen;
+    /// None for sky, outside the picture or when it cannot be read.
+    pub fn depth_at_pixel(&self, x: u32, y: u32) -> Option<f32> {
+        self.viewport.renderer().depth_at_pixel(x, y).ok().flatten()
+    }
+
     fn shortcuts(&mut self, ctx: &egui::Context) {
         // A text field (or a number being typed) keeps its own Ctrl+Z.
         if ctx.text_edit_focused() {

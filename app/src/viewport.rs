@@ -3,7 +3,15 @@
 //! central panel, sizes the renderer to it in physical pixels, turns pointer and keyboard
 //! input into camera moves, renders a new frame only when the state's revision, the scene or
 //! the size changed, and paints the picture with the overlays (heatmap legend labels, the
-//! camera hint line).
+//! camera and focus-tool hint lines, the LOCK LIVE badge).
+//!
+//! The depth-of-field focus tools of the talk's "Real-time editing in-game" live here too:
+//! "target depth" on the mouse wheel (in focus-tool mode, T) or [ / ]; "lock once" (mouse
+//! button X1, or L) sets the focal depth to the depth under the cursor, read back from the
+//! last rendered frame one texel at a time; "lock live" (X1 + middle button, or Shift+L)
+//! does that again on every rendered frame at the pinned point. The sky leaves the focus
+//! unchanged. For the DoF panel's plot the viewport also reads the depth histogram, only
+//! when the depth map can have changed.
 //!
 //! egui-wgpu samples native textures as gamma-encoded `Rgba8Unorm`, while the renderer's
 //! output is `Rgba8UnormSrgb` (sampling it through its own view would decode to linear and
@@ -14,7 +22,9 @@
 use egui::{Align2, Color32, FontId, Key, PointerButton, Pos2, Rect, Sense, Vec2};
 use lookdev_renderer::{DebugView, FrameInput, GpuError, Renderer};
 
-use crate::state::{CameraMode, EditorState, FlyInput, Measured};
+use crate::state::{
+    CameraMode, DEPTH_HISTOGRAM_BINS, DepthHistogram, EditorState, FlyInput, Measured,
+};
 
 /// Smallest render size, pixels per side.
 pub const MIN_SIZE_PX: u32 = 64;
@@ -64,6 +74,28 @@ pub struct Viewport {
     rendered: Option<Rendered>,
     /// The rectangle the picture was last painted in, points.
     rect: Option<Rect>,
+    /// What lock live last read: (render count, output pixel), so a pixel is read once per
+    /// rendered frame.
+    live_read: Option<(u64, (u32, u32))>,
+    /// When (egui time, s) the depth histogram was last read back.
+    histogram_time: f64,
+}
+
+/// The output pixel under `pos` (points) of a picture `size` pixels large stretched over
+/// `rect` (points): the picture is rendered at `pixels_per_point`, so this is where the
+/// pointer is in the renderer's pixels. None outside the picture.
+pub fn pixel_at(rect: Rect, size: (u32, u32), pos: Pos2) -> Option<(u32, u32)> {
+    if !rect.contains(pos) || rect.width() <= 0.0 || rect.height() <= 0.0 {
+        return None;
+    }
+    let uv = (pos - rect.min) / rect.size();
+    Some(pixel_of_uv([uv.x, uv.y], size))
+}
+
+/// The output pixel at a fraction `uv` (0..1, top left first) of a picture of `size` pixels.
+pub fn pixel_of_uv(uv: [f32; 2], size: (u32, u32)) -> (u32, u32) {
+    let px = |u: f32, n: u32| ((u * n as f32).floor().max(0.0) as u32).min(n.saturating_sub(1));
+    (px(uv[0], size.0), px(uv[1], size.1))
 }
 
 impl Viewport {
@@ -91,6 +123,8 @@ impl Viewport {
             scene_revision: state.scene_revision(),
             rendered: None,
             rect: None,
+            live_read: None,
+            histogram_time: f64::NEG_INFINITY,
         })
     }
 
@@ -144,6 +178,8 @@ impl Viewport {
         if self.render_if_needed(state, size) {
             self.update_display(render_state);
         }
+        self.lock_live(ui, state);
+        self.update_histogram(ui, state);
 
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 0.0, Color32::from_gray(20));
@@ -160,6 +196,24 @@ impl Viewport {
             Align2::LEFT_TOP,
             state.controller.mode.hint(),
         );
+        let focus_hint = if state.focus.wheel_sets_focus {
+            format!(
+                "{} · focus {:.2} m",
+                state.focus.hint(),
+                state.look.dof.focal_depth_m
+            )
+        } else {
+            state.focus.hint().to_string()
+        };
+        overlay_text(
+            &painter,
+            rect.left_top() + Vec2::new(8.0, 22.0),
+            Align2::LEFT_TOP,
+            &focus_hint,
+        );
+        if state.focus.lock_live {
+            self.lock_live_badge(&painter, rect, state);
+        }
         let mode = format!("{} · {}", state.controller.mode.label(), state.view.name());
         overlay_text(
             &painter,
@@ -226,7 +280,7 @@ impl Viewport {
     }
 
     /// Mouse and keyboard to camera moves.
-    fn handle_input(&self, ui: &egui::Ui, response: &egui::Response, state: &mut EditorState) {
+    fn handle_input(&mut self, ui: &egui::Ui, response: &egui::Response, state: &mut EditorState) {
         let height = response.rect.height();
         let controller = state.controller.clone();
         let camera = &mut state.camera;
@@ -260,10 +314,31 @@ impl Viewport {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y + (i.zoom_delta() - 1.0) * 200.0);
             if scroll != 0.0 {
                 let steps = scroll / 50.0;
-                match mode {
-                    CameraMode::Orbit => controller.dolly(camera, steps),
-                    CameraMode::Fly => controller.push(camera, steps),
+                if state.focus.wheel_sets_focus {
+                    // The talk's "target depth" on the wheel: up pushes the focus away.
+                    state.nudge_focal_depth(steps);
+                } else {
+                    match mode {
+                        CameraMode::Orbit => controller.dolly(&mut state.camera, steps),
+                        CameraMode::Fly => controller.push(&mut state.camera, steps),
+                    }
                 }
+            }
+            // The talk's bindings: X1 locks once; X1 with the middle button held (either
+            // pressed second) toggles lock live.
+            let (x1_pressed, x1_down, middle_pressed, middle_down, pos) = ui.input(|i| {
+                (
+                    i.pointer.button_pressed(PointerButton::Extra1),
+                    i.pointer.button_down(PointerButton::Extra1),
+                    i.pointer.button_pressed(PointerButton::Middle),
+                    i.pointer.button_down(PointerButton::Middle),
+                    i.pointer.interact_pos().or(i.pointer.hover_pos()),
+                )
+            });
+            if (x1_pressed && middle_down) || (middle_pressed && x1_down) {
+                self.toggle_lock_live(state, pos);
+            } else if x1_pressed {
+                self.lock_once(state, pos);
             }
         }
 
@@ -278,6 +353,38 @@ impl Viewport {
         let (toggle, home) = ui.input(|i| (i.key_pressed(Key::F), i.key_pressed(Key::Home)));
         if toggle {
             state.controller.mode = mode.toggled();
+        }
+        // Keyboard alternatives of the focus tools: T wheel mode, L lock once, Shift+L lock
+        // live, [ / ] target depth nearer / farther.
+        // L's own event says whether Shift was down: in a slow frame the key can be pressed
+        // and Shift released again before the frame reads the modifiers.
+        let (tool, lock, lock_shift, nearer, farther, pos) = ui.input(|i| {
+            let l_presses = |shift: bool| {
+                i.events.iter().any(|e| {
+                    matches!(e, egui::Event::Key { key: Key::L, pressed: true, repeat: false, modifiers, .. }
+                        if modifiers.shift == shift)
+                })
+            };
+            (
+                i.key_pressed(Key::T),
+                l_presses(false),
+                l_presses(true),
+                i.num_presses(Key::OpenBracket),
+                i.num_presses(Key::CloseBracket),
+                i.pointer.hover_pos(),
+            )
+        });
+        if tool {
+            state.focus.wheel_sets_focus = !state.focus.wheel_sets_focus;
+        }
+        if lock_shift {
+            self.toggle_lock_live(state, pos);
+        } else if lock {
+            self.lock_once(state, pos);
+        }
+        let steps = farther as f32 - nearer as f32;
+        if steps != 0.0 {
+            state.nudge_focal_depth(steps);
         }
         if home {
             state.reset_camera();
@@ -304,6 +411,147 @@ impl Viewport {
                 // Keep moving while the keys are held.
                 ui.ctx().request_repaint();
             }
+        }
+    }
+
+    /// Where `pos` (points) is on the picture, as a fraction of it; None off the picture or
+    /// before the first frame.
+    fn uv_at(&self, pos: Option<Pos2>) -> Option<[f32; 2]> {
+        let rect = self.rect?;
+        let pos = pos.filter(|p| rect.contains(*p))?;
+        let uv = (pos - rect.min) / rect.size();
+        Some([uv.x, uv.y])
+    }
+
+    /// Focal depth := the depth under `uv` of the last rendered frame (sky: unchanged).
+    /// Returns the depth read.
+    fn lock_at(&self, state: &mut EditorState, uv: [f32; 2]) -> Option<f32> {
+        let rendered = self.rendered?;
+        let (x, y) = pixel_of_uv(uv, rendered.size);
+        match self.renderer.depth_at_pixel(x, y) {
+            Ok(Some(depth)) => {
+                state.set_focal_depth(depth);
+                state.focus.last_lock =
+                    Some(format!("Locked focus at {depth:.2} m (pixel {x}, {y})."));
+                Some(depth)
+            }
+            Ok(None) => {
+                state.focus.last_lock = Some("Sky under the cursor: focus unchanged.".to_string());
+                None
+            }
+            Err(e) => {
+                log::warn!("cannot read the depth under the cursor: {e}");
+                None
+            }
+        }
+    }
+
+    /// Lock once at `pos` (the cursor; the view's centre when it is off the picture). While
+    /// lock live is on this also moves its pin there.
+    fn lock_once(&self, state: &mut EditorState, pos: Option<Pos2>) {
+        let uv = self.uv_at(pos).unwrap_or([0.5, 0.5]);
+        if state.focus.lock_live {
+            state.focus.pin = Some(uv);
+        }
+        self.lock_at(state, uv);
+    }
+
+    /// Lock live on (pinned at `pos`, or the view's centre) or off.
+    fn toggle_lock_live(&mut self, state: &mut EditorState, pos: Option<Pos2>) {
+        let focus = &mut state.focus;
+        focus.lock_live = !focus.lock_live;
+        if focus.lock_live {
+            focus.pin = Some(self.uv_at(pos).unwrap_or([0.5, 0.5]));
+            self.live_read = None;
+        }
+    }
+
+    /// Lock live: once per rendered frame (or when the pin moved), focus on the depth under
+    /// the pin. One texel is read back; the look changes only when the depth differs.
+    fn lock_live(&mut self, ui: &egui::Ui, state: &mut EditorState) {
+        if !state.focus.lock_live {
+            self.live_read = None;
+            return;
+        }
+        let (Some(rendered), Some(pin)) = (self.rendered, state.focus.pin) else {
+            return;
+        };
+        let pixel = pixel_of_uv(pin, rendered.size);
+        let key = (state.frames_rendered, pixel);
+        if self.live_read == Some(key) {
+            return;
+        }
+        self.live_read = Some(key);
+        let before = state.look.dof.focal_depth_m;
+        self.lock_at(state, pin);
+        if state.look.dof.focal_depth_m != before {
+            // Render the new focus.
+            ui.ctx().request_repaint();
+        }
+    }
+
+    /// Read the depth histogram the DoF panel asked for, when the depth map or the range
+    /// changed since the last one (a full read-back: never on frames that render nothing
+    /// new, and at most four a second while a mouse button is held).
+    fn update_histogram(&mut self, ui: &egui::Ui, state: &mut EditorState) {
+        let Some(range_m) = state.dof_plot.wanted_range_m.take() else {
+            return;
+        };
+        let Some(rendered) = self.rendered else {
+            return;
+        };
+        let current = state.dof_plot.histogram.as_ref().is_some_and(|h| {
+            h.range_m == range_m
+                && h.camera == state.camera
+                && h.scene_revision == self.scene_revision
+                && h.size == rendered.size
+        });
+        if current {
+            return;
+        }
+        let (now, held) = ui.input(|i| (i.time, i.pointer.any_down()));
+        if held && now - self.histogram_time < 0.25 {
+            ui.ctx()
+                .request_repaint_after(std::time::Duration::from_millis(250));
+            return;
+        }
+        self.histogram_time = now;
+        match self.renderer.depth_histogram(DEPTH_HISTOGRAM_BINS, range_m) {
+            Ok(counts) => {
+                state.dof_plot.histogram = Some(DepthHistogram {
+                    range_m,
+                    counts,
+                    camera: state.camera,
+                    scene_revision: self.scene_revision,
+                    size: rendered.size,
+                });
+                // The panel was drawn before this frame's histogram: show it.
+                ui.ctx().request_repaint();
+            }
+            Err(e) => log::warn!("cannot read the depth histogram: {e}"),
+        }
+    }
+
+    /// The LOCK LIVE badge at the top centre and a marker on the pinned point.
+    fn lock_live_badge(&self, painter: &egui::Painter, rect: Rect, state: &EditorState) {
+        let text = format!(
+            "LOCK LIVE · focus {:.2} m · X1+MMB or Shift+L to stop",
+            state.look.dof.focal_depth_m
+        );
+        let font = FontId::proportional(13.0);
+        let galley = painter.layout_no_wrap(text, font, Color32::BLACK);
+        let center = Pos2::new(rect.center().x, rect.top() + 46.0);
+        let badge = Rect::from_center_size(center, galley.size() + Vec2::new(16.0, 6.0));
+        painter.rect_filled(badge, 4.0, Color32::from_rgb(255, 170, 40));
+        painter.galley(badge.min + Vec2::new(8.0, 3.0), galley, Color32::BLACK);
+        if let Some(pin) = state.focus.pin {
+            let p = rect.min + Vec2::new(pin[0], pin[1]) * rect.size();
+            let stroke = egui::Stroke::new(1.5, Color32::from_rgb(255, 170, 40));
+            painter.circle_stroke(p, 7.0, stroke);
+            painter.line_segment([p - Vec2::X * 11.0, p - Vec2::X * 4.0], stroke);
+            painter.line_segment([p + Vec2::X * 4.0, p + Vec2::X * 11.0], stroke);
+            painter.line_segment([p - Vec2::Y * 11.0, p - Vec2::Y * 4.0], stroke);
+            painter.line_segment([p + Vec2::Y * 4.0, p + Vec2::Y * 11.0], stroke);
         }
     }
 
@@ -362,4 +610,30 @@ fn overlay_text(painter: &egui::Painter, pos: Pos2, align: Align2, text: &str) {
         Color32::from_black_alpha(200),
     );
     painter.text(pos, align, text, font, Color32::from_gray(235));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pointer_maps_to_output_pixels_at_any_pixels_per_point() {
+        // A 400 x 300 point rect rendered at 2 pixels per point: 800 x 600 pixels.
+        let rect = Rect::from_min_size(Pos2::new(100.0, 50.0), Vec2::new(400.0, 300.0));
+        let size = Viewport::size_px(rect, 2.0);
+        assert_eq!(size, (800, 600));
+        assert_eq!(pixel_at(rect, size, Pos2::new(100.0, 50.0)), Some((0, 0)));
+        assert_eq!(
+            pixel_at(rect, size, Pos2::new(300.25, 200.0)),
+            Some((400, 300))
+        );
+        assert_eq!(
+            pixel_at(rect, size, Pos2::new(500.0, 350.0)),
+            Some((799, 599))
+        );
+        assert_eq!(pixel_at(rect, size, Pos2::new(99.0, 60.0)), None);
+        // At one pixel per point a point is a pixel.
+        let size = Viewport::size_px(rect, 1.0);
+        assert_eq!(pixel_at(rect, size, Pos2::new(110.5, 60.5)), Some((10, 10)));
+    }
 }

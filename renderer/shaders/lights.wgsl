@@ -92,9 +92,7 @@ fn light_fs(in: LightVaryings) -> LightTargets {
     let s = load_surface(pixel);
     let ao = select(1.0, s.ao, frame.ao.x > 0.5);
     var illuminance = in.color * (distance_attenuation(distance, in.range) * cone * frame.misc.y * ao);
-    if (in.shadowed > 0.5 && frame.spot_shadow.w > 0.5) {
-        illuminance *= spot_shadow(s.view_position, s.normal, l, distance);
-    }
+    illuminance *= spot_light_shadow(s.view_position, s.normal, l, distance);
     let v = normalize(-s.view_position);
     var out: LightTargets;
     out.color = vec4<f32>(shade(s.normal, v, l, illuminance, s.albedo, s.specular, s.gloss), 0.0);

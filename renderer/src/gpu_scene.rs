@@ -56,8 +56,9 @@ pub struct Draw {
     pub transparent: bool,
     pub casts_shadow: bool,
     pub writes_depth_map: bool,
-    /// World-space centre of the object's bounds (for sorting).
+    /// World-space centre and radius of the object's bounding sphere (for sorting).
     pub center: Vec3,
+    pub radius: f32,
 }
 
 /// Which draws a pass wants.
@@ -79,8 +80,11 @@ pub struct GpuScene {
     pub material_bind_groups: Vec<wgpu::BindGroup>,
     pub point_lights: Option<wgpu::Buffer>,
     pub point_light_count: u32,
+    /// Spot lights without shadow maps.
     pub spot_lights: Option<wgpu::Buffer>,
     pub spot_light_count: u32,
+    /// The one spot light with shadow maps, drawn with its own pipeline.
+    pub shadowed_spot: Option<wgpu::Buffer>,
     pub bounds: (Vec3, Vec3),
 }
 
@@ -152,6 +156,7 @@ impl GpuScene {
                 casts_shadow: material.casts_shadow,
                 writes_depth_map: transparent && material.writes_depth_map,
                 center,
+                radius,
             });
             object_lights.push(if transparent { lights_that_matter(scene, center, radius) } else { [u32::MAX; 4] });
             objects.push(ObjectData {
@@ -262,6 +267,8 @@ impl GpuScene {
             })
             .collect();
 
+        let (shadowed_spot, unshadowed_spots): (Vec<LightInstance>, Vec<LightInstance>) =
+            spots.iter().partition(|l| l.spot.z > 0.5);
         let instance_buffer = |label: &str, data: &[LightInstance]| {
             (!data.is_empty()).then(|| {
                 device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -279,11 +286,22 @@ impl GpuScene {
             material_bind_groups,
             point_lights: instance_buffer("point lights", &points),
             point_light_count: points.len() as u32,
-            spot_lights: instance_buffer("spot lights", &spots),
-            spot_light_count: spots.len() as u32,
+            spot_lights: instance_buffer("spot lights", &unshadowed_spots),
+            spot_light_count: unshadowed_spots.len() as u32,
+            shadowed_spot: instance_buffer("shadowed spot light", &shadowed_spot),
             bounds: scene.bounds(),
             transparent,
         }
+    }
+
+    /// The opaque draws roughly front to back from `eye` (distance to the bounding sphere's
+    /// centre plus its radius, so large objects such as terrain come last), so that early
+    /// depth testing skips the G-buffer work of hidden surfaces.
+    pub fn opaque_front_to_back(&self, eye: Vec3) -> Vec<usize> {
+        let mut order: Vec<usize> = (0..self.draws.len()).filter(|&i| !self.draws[i].transparent).collect();
+        let key = |i: usize| self.draws[i].center.distance(eye) + self.draws[i].radius;
+        order.sort_by(|&a, &b| key(a).total_cmp(&key(b)));
+        order
     }
 
     /// The transparent draws, farthest from `eye` first (the order they blend in).

@@ -375,7 +375,15 @@ impl Renderer {
             }
             self.shadow_valid = true;
         }
-        self.passes.gbuffer.record(encoder, &self.frame_bind_group, &self.gpu_scene, &self.targets, input.camera.far_m, writes(1));
+        self.passes.gbuffer.record(
+            encoder,
+            &self.frame_bind_group,
+            &self.gpu_scene,
+            &self.targets,
+            input.camera.far_m,
+            input.camera.eye,
+            writes(1),
+        );
         if ssao.enabled {
             self.passes.ssao.record(
                 encoder,

@@ -13,7 +13,7 @@
 
 use egui::{Key, Modifiers, Role, Vec2};
 use egui_kittest::Harness;
-use egui_kittest::kittest::{NodeT, Queryable};
+use egui_kittest::kittest::{AccessKitNode, NodeT, Queryable};
 use lookdev::editor::EditorApp;
 use lookdev::state::EditorState;
 use lookdev::ui::ssao_panel::{NOT_MEASURED, PASS_LABELS};
@@ -100,22 +100,76 @@ fn brighter_darker(before: &[u8], after: &[u8]) -> (f64, f64) {
     (up as f64 / n, down as f64 / n)
 }
 
-/// The cost readout's figures ("1.234 ms") in the side bar, in order: the SSAO passes
-/// then the total. (The timing panel, which shows ms too, starts collapsed.)
-fn cost_figures(harness: &Harness<'_, EditorApp>) -> Vec<f64> {
+/// The side bar's vertical span of the SSAO panel, in accesskit coordinates: from its header
+/// to the next panel's header. Other panels (depth of field) have widgets with the same
+/// labels ("final", "—", ms figures), so every query below stays inside this span.
+fn ssao_span(harness: &Harness<'_, EditorApp>) -> (f64, f64) {
+    let panels = lookdev::ui::PANELS;
+    let i = panels
+        .iter()
+        .position(|p| p.title.contains("SSAO"))
+        .expect("the SSAO panel is in the side bar");
+    let top_of = |title: &str| {
+        harness
+            .query_all_by_label(title)
+            .filter_map(|n| n.accesskit_node().bounding_box())
+            .map(|r| r.y0)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let top = top_of(panels[i].title);
+    assert!(top.is_finite(), "the SSAO panel's header is shown");
+    let bottom = panels.get(i + 1).map_or(f64::INFINITY, |p| top_of(p.title));
+    (top, bottom)
+}
+
+fn in_span(node: &AccessKitNode<'_>, (top, bottom): (f64, f64)) -> bool {
+    node.bounding_box()
+        .is_some_and(|r| (r.y0 + r.y1) * 0.5 > top && (r.y0 + r.y1) * 0.5 < bottom)
+}
+
+/// The SSAO panel's labels whose text satisfies `keep`, top to bottom.
+fn panel_labels(harness: &Harness<'_, EditorApp>, keep: impl Fn(&str) -> bool) -> Vec<String> {
+    let span = ssao_span(harness);
     harness
-        .query_all_by(|node| {
-            node.role() == Role::Label && node.value().is_some_and(|v| v.ends_with(" ms"))
-        })
-        .filter_map(|node| node.value()?.strip_suffix(" ms")?.trim().parse().ok())
+        .query_all_by(|node| node.role() == Role::Label && in_span(node, span))
+        .filter_map(|node| node.value())
+        .filter(|v| keep(v))
         .collect()
 }
 
-/// Bring a side-bar widget into view and click it with the mouse.
+/// The cost readout's figures ("1.234 ms"), in order: the SSAO passes then the total.
+fn cost_figures(harness: &Harness<'_, EditorApp>) -> Vec<f64> {
+    panel_labels(harness, |v| v.ends_with(" ms"))
+        .iter()
+        .filter_map(|v| v.strip_suffix(" ms")?.trim().parse().ok())
+        .collect()
+}
+
+/// The SSAO panel's widget with `role` and `label`.
+fn widget<'h>(
+    harness: &'h Harness<'_, EditorApp>,
+    role: Role,
+    label: &'h str,
+) -> egui_kittest::Node<'h> {
+    let span = ssao_span(harness);
+    let mut found = harness
+        .query_all_by_role_and_label(role, label)
+        .filter(|n| in_span(&n.accesskit_node(), span));
+    let node = found
+        .next()
+        .unwrap_or_else(|| panic!("the SSAO panel has a {role:?} {label:?}"));
+    assert!(
+        found.next().is_none(),
+        "one {role:?} {label:?} in the SSAO panel"
+    );
+    node
+}
+
+/// Bring an SSAO-panel widget into view and click it with the mouse.
 fn click(harness: &mut Harness<'_, EditorApp>, role: Role, label: &str) {
-    harness.get_by_role_and_label(role, label).scroll_to_me();
+    widget(harness, role, label).scroll_to_me();
     harness.run();
-    harness.get_by_role_and_label(role, label).click();
+    widget(harness, role, label).click();
     harness.run();
 }
 
@@ -147,11 +201,7 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
         cost_figures(&harness).is_empty(),
         "no ms figure before a measurement"
     );
-    let dashes = harness
-        .query_all_by(|node| {
-            node.role() == Role::Label && node.value().is_some_and(|v| v.trim() == NOT_MEASURED)
-        })
-        .count();
+    let dashes = panel_labels(&harness, |v| v.trim() == NOT_MEASURED).len();
     assert!(
         dashes >= PASS_LABELS.len() + 1,
         "the cost grid shows {NOT_MEASURED} for each pass and the total, found {dashes}"
@@ -235,9 +285,7 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
     );
 
     // "Wide strength" to 0: the broad darkening goes, the picture brightens.
-    harness
-        .get_by_role_and_label(Role::Slider, "Wide strength")
-        .set_value_accesskit(0.0);
+    widget(&harness, Role::Slider, "Wide strength").set_value_accesskit(0.0);
     harness.run();
     assert_eq!(harness.state().state.look.ssao.wide_strength, 0.0);
     let no_wide = mean_rgb(&pixels(&harness));
@@ -245,18 +293,17 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
         no_wide > mean_on + 0.2 && no_wide < mean_off + 0.05,
         "without the wide set the picture is between full AO and none: {mean_on:.2} < {no_wide:.2} <= {mean_off:.2}"
     );
-    assert!(
-        harness
-            .query_all_by_label_contains("Measured before the last")
-            .next()
-            .is_some(),
+    assert_eq!(
+        panel_labels(&harness, |v| v.starts_with("Measured before the last")).len(),
+        1,
         "the readout says its figures predate the change"
     );
 
     // Under a quality tier the custom widgets are read-only; Custom starts from the tier.
-    let samples = harness.get_by_role_and_label(Role::Slider, "Samples");
     assert!(
-        samples.accesskit_node().is_disabled(),
+        widget(&harness, Role::Slider, "Samples")
+            .accesskit_node()
+            .is_disabled(),
         "Samples is disabled under the Medium tier"
     );
     click(&mut harness, Role::ComboBox, "Quality");
@@ -270,8 +317,7 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
         "Custom starts from the tier that was active"
     );
     assert!(
-        !harness
-            .get_by_role_and_label(Role::Slider, "Samples")
+        !widget(&harness, Role::Slider, "Samples")
             .accesskit_node()
             .is_disabled(),
         "Samples is editable under Custom"

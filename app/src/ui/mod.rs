@@ -7,6 +7,7 @@
 //! Every slider takes its range, unit and tooltip from the look settings' descriptors
 //! (`lookdev_renderer::settings`), so the UI cannot drift from the file format.
 
+pub mod dof_panel;
 pub mod lighting_panel;
 pub mod scene_panel;
 pub mod ssao_panel;
@@ -52,6 +53,11 @@ pub const PANELS: &[Panel] = &[
     Panel {
         title: "Ambient occlusion (SSAO)",
         show: ssao_panel::ssao_ui,
+        open: true,
+    },
+    Panel {
+        title: "Depth of field",
+        show: dof_panel::dof_ui,
         open: true,
     },
     Panel {

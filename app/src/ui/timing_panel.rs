@@ -23,9 +23,10 @@ pub fn timing_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         ui.add_enabled(profiling.continuous, egui::DragValue::new(&mut profiling.every_n_frames).range(1..=600).suffix(" frames"))
             .on_hover_text("How many rendered frames between measurements");
     });
-    ui.checkbox(&mut profiling.auto, "Re-measure after changes").on_hover_text(
-        "Measure one frame after each finished edit of the look, the view or the viewport size",
-    );
+    ui.checkbox(&mut profiling.auto, "Re-measure after changes")
+        .on_hover_text(
+            "Measure one frame after each finished edit of the look, the view or the viewport size",
+        );
 
     if profiling.last.is_empty() {
         ui.weak("No frame measured yet.");

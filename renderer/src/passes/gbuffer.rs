@@ -63,6 +63,7 @@ impl GbufferPass {
         scene: &GpuScene,
         targets: &ScreenTargets,
         far_m: f32,
+        eye: glam::Vec3,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let far = far_m as f64;
@@ -85,6 +86,6 @@ impl GbufferPass {
         });
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame, &[]);
-        scene.draw_objects(&mut pass, crate::gpu_scene::DrawSet::Opaque);
+        scene.draw_list(&mut pass, &scene.opaque_front_to_back(eye));
     }
 }

@@ -19,6 +19,14 @@ use crate::layouts::Layouts;
 use crate::shader;
 use crate::targets::*;
 
+/// `spot_light_shadow` for lights without shadow maps.
+const LIGHT_UNSHADOWED: &str = "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, d: f32) -> vec3<f32> { return vec3<f32>(1.0); }";
+/// `spot_light_shadow` for the shadowed spot light: its opaque and translucent shadow maps.
+const LIGHT_SHADOWED: &str = "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, d: f32) -> vec3<f32> {
+    if (frame.spot_shadow.w < 0.5) { return vec3<f32>(1.0); }
+    return spot_shadow(p, n, l, d);
+}";
+
 struct UnitMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
@@ -27,6 +35,9 @@ struct UnitMesh {
 
 pub struct LightsPass {
     pipeline: wgpu::RenderPipeline,
+    /// The same for the shadowed spot light: its shadow lookups are compiled in only here,
+    /// so the other lights don't pay for them.
+    shadowed_pipeline: wgpu::RenderPipeline,
     sphere: UnitMesh,
     cone: UnitMesh,
 }
@@ -124,8 +135,18 @@ fn upload(device: &wgpu::Device, label: &str, (positions, indices): (Vec<Vec3>, 
 
 impl LightsPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts, shadow_read: &wgpu::BindGroupLayout, depth_clamp: bool) -> Result<LightsPass, GpuError> {
-        let module =
-            shader::module(device, "lights", &[shader::GBUFFER_READ, shader::SHADOW_READ, include_str!("../../shaders/lights.wgsl")])?;
+        // Two modules: only the shadowed spot light's includes the shadow lookups (a branch
+        // that is never taken still costs on software rasterisers).
+        let module = shader::module(
+            device,
+            "lights",
+            &[shader::GBUFFER_READ, include_str!("../../shaders/lights.wgsl"), LIGHT_UNSHADOWED],
+        )?;
+        let shadowed_module = shader::module(
+            device,
+            "shadowed spot light",
+            &[shader::GBUFFER_READ, shader::SHADOW_READ, include_str!("../../shaders/lights.wgsl"), LIGHT_SHADOWED],
+        )?;
         let layout =
             Layouts::pipeline_layout_with_gaps(device, "lights", &[Some(&layouts.frame), Some(&layouts.gbuffer_read), None, Some(shadow_read)]);
         let additive = wgpu::BlendState {
@@ -133,12 +154,12 @@ impl LightsPass {
             alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
         };
         let target = |format: wgpu::TextureFormat| Some(wgpu::ColorTargetState { format, blend: Some(additive), write_mask: wgpu::ColorWrites::ALL });
-        let pipeline = capture_errors(device, "creating the light volume pipeline", || {
+        let pipeline = |label: &str, module: &wgpu::ShaderModule| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("light volumes"),
+                label: Some(label),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
-                    module: &module,
+                    module,
                     entry_point: Some("light_vs"),
                     compilation_options: Default::default(),
                     buffers: &[
@@ -169,7 +190,7 @@ impl LightsPass {
                 }),
                 multisample: Default::default(),
                 fragment: Some(wgpu::FragmentState {
-                    module: &module,
+                    module,
                     entry_point: Some("light_fs"),
                     compilation_options: Default::default(),
                     targets: &[target(HDR_FORMAT), target(LIGHT_COUNT_FORMAT)],
@@ -177,8 +198,11 @@ impl LightsPass {
                 multiview_mask: None,
                 cache: None,
             })
+        };
+        let (pipeline, shadowed_pipeline) = capture_errors(device, "creating the light volume pipelines", || {
+            (pipeline("light volumes", &module), pipeline("shadowed spot light volume", &shadowed_module))
         })?;
-        Ok(LightsPass { pipeline, sphere: upload(device, "unit sphere", unit_sphere(1)), cone: upload(device, "unit cone", unit_cone(24)) })
+        Ok(LightsPass { pipeline, shadowed_pipeline, sphere: upload(device, "unit sphere", unit_sphere(1)), cone: upload(device, "unit cone", unit_cone(24)) })
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -207,15 +231,16 @@ impl LightsPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame, &[]);
         pass.set_bind_group(1, gbuffer, &[]);
         pass.set_bind_group(3, shadow_read, &[]);
-        for (mesh, instances, count) in [
-            (&self.sphere, &scene.point_lights, scene.point_light_count),
-            (&self.cone, &scene.spot_lights, scene.spot_light_count),
+        for (pipeline, mesh, instances, count) in [
+            (&self.pipeline, &self.sphere, &scene.point_lights, scene.point_light_count),
+            (&self.pipeline, &self.cone, &scene.spot_lights, scene.spot_light_count),
+            (&self.shadowed_pipeline, &self.cone, &scene.shadowed_spot, 1),
         ] {
             let Some(instances) = instances else { continue };
+            pass.set_pipeline(pipeline);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_vertex_buffer(1, instances.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
