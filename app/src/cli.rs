@@ -9,7 +9,11 @@ use glam::Vec3;
 use lookdev_renderer::{Camera, DebugView, FrameInput, Gpu, LookSettings, Renderer, Scene, scene};
 
 #[derive(Parser, Debug)]
-#[command(name = "lookdev", version, about = "lookdev: a look-development editor over a deferred renderer (StarCraft II: Effects & Techniques)")]
+#[command(
+    name = "lookdev",
+    version,
+    about = "lookdev: a look-development editor over a deferred renderer (StarCraft II: Effects & Techniques)"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -83,7 +87,11 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
 }
 
 pub fn parse_vec3(text: &str) -> Result<Vec3, String> {
-    let parts: Vec<f32> = text.split(',').map(|p| p.trim().parse::<f32>()).collect::<Result<_, _>>().map_err(|_| format!("\"{text}\" is not X,Y,Z"))?;
+    let parts: Vec<f32> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("\"{text}\" is not X,Y,Z"))?;
     match parts.as_slice() {
         [x, y, z] if parts.iter().all(|v| v.is_finite()) => Ok(Vec3::new(*x, *y, *z)),
         _ => Err(format!("\"{text}\" is not three numbers X,Y,Z")),
@@ -96,7 +104,10 @@ pub fn load_scene(name_or_path: &str) -> Result<Scene> {
         return Ok(scene);
     }
     let path = Path::new(name_or_path);
-    let is_gltf = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
+    let is_gltf = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
     if !is_gltf && !path.exists() {
         bail!("unknown scene \"{name_or_path}\": use game, story, or a .gltf/.glb file");
     }
@@ -157,7 +168,8 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Res
     let name = path.file_name().ok_or_else(|| anyhow!("{} is not a file path", path.display()))?;
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("tmp");
     let tmp = dir.join(format!(".{}.{}.partial.{ext}", name.to_string_lossy(), std::process::id()));
-    let result = write(&tmp).and_then(|_| std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display())));
+    let result = write(&tmp)
+        .and_then(|_| std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display())));
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
@@ -183,7 +195,8 @@ pub fn render(args: &RenderArgs) -> Result<()> {
     let input = FrameInput { camera: &camera, look: &look, view };
     if exr {
         let data = renderer.render_view_data(&input)?;
-        let image = image::Rgba32FImage::from_raw(width, height, data.rgba).ok_or_else(|| anyhow!("the GPU returned the wrong amount of data"))?;
+        let image = image::Rgba32FImage::from_raw(width, height, data.rgba)
+            .ok_or_else(|| anyhow!("the GPU returned the wrong amount of data"))?;
         write_atomic(&args.out, |tmp| {
             image::DynamicImage::ImageRgba32F(image)
                 .save_with_format(tmp, image::ImageFormat::OpenExr)
@@ -191,9 +204,12 @@ pub fn render(args: &RenderArgs) -> Result<()> {
         })
     } else {
         let rgba = renderer.render_rgba8(&input)?;
-        let image = image::RgbaImage::from_raw(width, height, rgba).ok_or_else(|| anyhow!("the GPU returned the wrong amount of data"))?;
+        let image = image::RgbaImage::from_raw(width, height, rgba)
+            .ok_or_else(|| anyhow!("the GPU returned the wrong amount of data"))?;
         write_atomic(&args.out, |tmp| {
-            image.save_with_format(tmp, image::ImageFormat::Png).with_context(|| format!("cannot write {}", args.out.display()))
+            image
+                .save_with_format(tmp, image::ImageFormat::Png)
+                .with_context(|| format!("cannot write {}", args.out.display()))
         })
     }
 }
@@ -279,7 +295,9 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
     };
     if let Some(path) = &args.json {
         let text = serde_json_string(&report);
-        write_atomic(path, |tmp| std::fs::write(tmp, text).with_context(|| format!("cannot write {}", path.display())))?;
+        write_atomic(path, |tmp| {
+            std::fs::write(tmp, text).with_context(|| format!("cannot write {}", path.display()))
+        })?;
     }
     Ok(report)
 }
@@ -298,7 +316,9 @@ pub fn format_report(report: &BenchReport) -> String {
 
 /// A tiny JSON writer for the bench report (keeps serde_json out of the dependency tree).
 fn serde_json_string(report: &BenchReport) -> String {
-    let pass = |p: &PassStats| format!("{{\"pass\": \"{}\", \"median_ms\": {:.6}, \"p95_ms\": {:.6}}}", p.pass, p.median_ms, p.p95_ms);
+    let pass = |p: &PassStats| {
+        format!("{{\"pass\": \"{}\", \"median_ms\": {:.6}, \"p95_ms\": {:.6}}}", p.pass, p.median_ms, p.p95_ms)
+    };
     let passes: Vec<String> = report.passes.iter().map(|p| format!("    {}", pass(p))).collect();
     format!(
         "{{\n  \"scene\": \"{}\",\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": \"{}\",\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}\n}}\n",

@@ -27,7 +27,10 @@ pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
         wgpu::DeviceDescriptor {
             label: Some("lookdev editor"),
             required_features: lookdev_renderer::gpu::wanted_features(adapter),
-            required_limits: lookdev_renderer::gpu::wanted_limits(adapter, wgpu::Limits { max_texture_dimension_2d: 8192, ..base }),
+            required_limits: lookdev_renderer::gpu::wanted_limits(
+                adapter,
+                wgpu::Limits { max_texture_dimension_2d: 8192, ..base },
+            ),
             ..Default::default()
         }
     });
@@ -45,18 +48,11 @@ pub fn run(file: Option<&str>) -> anyhow::Result<()> {
             .with_inner_size([1600.0, 900.0])
             .with_min_inner_size([640.0, 360.0]),
         renderer: eframe::Renderer::Wgpu,
-        wgpu_options: egui_wgpu::WgpuConfiguration {
-            wgpu_setup: wgpu_setup(),
-            ..Default::default()
-        },
+        wgpu_options: egui_wgpu::WgpuConfiguration { wgpu_setup: wgpu_setup(), ..Default::default() },
         ..Default::default()
     };
-    eframe::run_native(
-        TITLE,
-        options,
-        Box::new(move |cc| Ok(Box::new(EditorApp::with_state(cc, state)?))),
-    )
-    .map_err(|e| anyhow!("the editor window failed: {e}"))
+    eframe::run_native(TITLE, options, Box::new(move |cc| Ok(Box::new(EditorApp::with_state(cc, state)?))))
+        .map_err(|e| anyhow!("the editor window failed: {e}"))
 }
 
 /// The editor: what the user edits ([`EditorState`]) and the viewport that draws it.
@@ -72,22 +68,14 @@ impl EditorApp {
         EditorApp::with_state(cc, EditorState::new(file)?)
     }
 
-    pub fn with_state(
-        cc: &eframe::CreationContext,
-        mut state: EditorState,
-    ) -> anyhow::Result<EditorApp> {
+    pub fn with_state(cc: &eframe::CreationContext, mut state: EditorState) -> anyhow::Result<EditorApp> {
         let render_state = cc
             .wgpu_render_state
             .clone()
             .ok_or_else(|| anyhow!("the editor needs eframe's wgpu renderer, and it has none"))?;
         lookdev_renderer::gpu::install_error_handler(&render_state.device);
-        let viewport =
-            Viewport::new(&render_state, &mut state).context("cannot start the renderer")?;
-        Ok(EditorApp {
-            state,
-            viewport,
-            render_state,
-        })
+        let viewport = Viewport::new(&render_state, &mut state).context("cannot start the renderer")?;
+        Ok(EditorApp { state, viewport, render_state })
     }
 
     /// The viewport's last rendered picture as sRGB RGBA8 (top row first), with its size.
@@ -116,10 +104,7 @@ impl EditorApp {
         if ctx.text_edit_focused() {
             return;
         }
-        let redo = egui::KeyboardShortcut::new(
-            egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
-            egui::Key::Z,
-        );
+        let redo = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
         let redo_y = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Y);
         let undo = egui::KeyboardShortcut::new(egui::Modifiers::COMMAND, egui::Key::Z);
         // The longer shortcut first, or Ctrl+Z would swallow Ctrl+Shift+Z.
@@ -158,12 +143,7 @@ impl EditorApp {
                 self.state.controller.mode = mode.toggled();
             }
             ui.separator();
-            ui.weak(format!(
-                "{} · {}×{} px",
-                self.state.scene_name,
-                self.viewport_size().0,
-                self.viewport_size().1
-            ));
+            ui.weak(format!("{} · {}×{} px", self.state.scene_name, self.viewport_size().0, self.viewport_size().1));
         });
     }
 }
@@ -173,18 +153,13 @@ impl eframe::App for EditorApp {
         let ctx = ui.ctx().clone();
         self.shortcuts(&ctx);
         egui::Panel::top("lookdev top bar").show(ui, |ui| self.top_bar(ui));
-        egui::Panel::left("lookdev side bar")
-            .default_size(340.0)
-            .min_size(260.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical()
-                    .auto_shrink([false, false])
-                    .show(ui, |ui| {
-                        if ui::side_bar(ui, &mut self.state) {
-                            self.state.mark_changed();
-                        }
-                    });
+        egui::Panel::left("lookdev side bar").default_size(340.0).min_size(260.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
+                if ui::side_bar(ui, &mut self.state) {
+                    self.state.mark_changed();
+                }
             });
+        });
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.viewport.show(ui, &mut self.state, &self.render_state);
         });

@@ -36,9 +36,7 @@ impl CameraMode {
     /// The one-line hint the viewport shows for this mode.
     pub fn hint(self) -> &'static str {
         match self {
-            CameraMode::Orbit => {
-                "LMB orbit · RMB/MMB pan · wheel dolly · F fly mode · Home frame scene"
-            }
+            CameraMode::Orbit => "LMB orbit · RMB/MMB pan · wheel dolly · F fly mode · Home frame scene",
             CameraMode::Fly => {
                 "hold RMB: mouse look + WASD move, Q/E down/up, Shift fast · MMB pan · wheel forward · F orbit mode"
             }
@@ -146,8 +144,7 @@ impl CameraController {
         let up = camera.up.normalize_or(Vec3::Y);
         let right = forward.cross(up).normalize_or(Vec3::X);
         let screen_up = right.cross(forward).normalize_or(up);
-        let metres_per_point =
-            2.0 * distance * (camera.fov_y_rad * 0.5).tan() / viewport_height.max(1.0);
+        let metres_per_point = 2.0 * distance * (camera.fov_y_rad * 0.5).tan() / viewport_height.max(1.0);
         let shift = (-right * delta.x + screen_up * delta.y) * metres_per_point;
         camera.eye += shift;
         camera.target += shift;
@@ -219,11 +216,7 @@ impl LookHistory {
     pub const MAX_STEPS: usize = 200;
 
     pub fn new(look: &LookSettings) -> LookHistory {
-        LookHistory {
-            undo: Vec::new(),
-            redo: Vec::new(),
-            committed: look.clone(),
-        }
+        LookHistory { undo: Vec::new(), redo: Vec::new(), committed: look.clone() }
     }
 
     /// Record `look` as an undo step if it differs from the last committed one.
@@ -329,8 +322,7 @@ impl Profiling {
     /// Whether render number `frame` (counting from 0) should be measured.
     pub fn wants(&self, frame: u64) -> bool {
         self.available
-            && (self.measure_now
-                || (self.continuous && frame.is_multiple_of(u64::from(self.every_n_frames.max(1)))))
+            && (self.measure_now || (self.continuous && frame.is_multiple_of(u64::from(self.every_n_frames.max(1)))))
     }
 
     /// Whether [`Profiling::auto`] asks for a measurement of a frame rendered from `look`,
@@ -338,10 +330,7 @@ impl Profiling {
     pub fn auto_wants(&self, look: &LookSettings, view: DebugView, size: (u32, u32)) -> bool {
         self.available
             && self.auto
-            && self
-                .measured
-                .as_ref()
-                .is_none_or(|m| m.view != view || m.size != size || m.look != *look)
+            && self.measured.as_ref().is_none_or(|m| m.view != view || m.size != size || m.look != *look)
     }
 }
 
@@ -495,10 +484,7 @@ impl EditorState {
     /// Use `scene` (already loaded) and frame it with its own camera.
     pub fn set_scene(&mut self, name: &str, scene: Scene) {
         self.scene_name = name.to_string();
-        self.controller = CameraController {
-            mode: self.controller.mode,
-            ..CameraController::new(&scene)
-        };
+        self.controller = CameraController { mode: self.controller.mode, ..CameraController::new(&scene) };
         self.camera = scene.default_camera();
         self.scene = scene;
         self.scene_error = None;
@@ -537,11 +523,7 @@ impl EditorState {
         let d = self.look.dof.focal_depth_m;
         let scaled = d * FocusTools::STEP_FACTOR.powf(steps);
         let min_move = FocusTools::MIN_STEP_M * steps.abs();
-        let next = if steps > 0.0 {
-            scaled.max(d + min_move)
-        } else {
-            scaled.min(d - min_move)
-        };
+        let next = if steps > 0.0 { scaled.max(d + min_move) } else { scaled.min(d - min_move) };
         self.set_focal_depth(next)
     }
 
@@ -628,10 +610,7 @@ mod tests {
         assert_eq!(s.look.grading.saturation, 1.0);
         assert_eq!(s.look.tonemap.exposure_ev, 2.0);
         assert!(s.undo());
-        assert_eq!(
-            s.look.tonemap.exposure_ev, 0.0,
-            "the drag from 0 to 2 was one step"
-        );
+        assert_eq!(s.look.tonemap.exposure_ev, 0.0, "the drag from 0 to 2 was one step");
         assert!(!s.undo());
         assert!(s.redo());
         assert_eq!(s.look.tonemap.exposure_ev, 2.0);
@@ -645,20 +624,10 @@ mod tests {
     fn auto_measures_once_per_change() {
         let mut s = state();
         let size = (640, 480);
-        assert!(
-            !s.profiling.auto_wants(&s.look, s.view, size),
-            "no timestamps, no measuring"
-        );
+        assert!(!s.profiling.auto_wants(&s.look, s.view, size), "no timestamps, no measuring");
         s.profiling.available = true;
-        assert!(
-            s.profiling.auto_wants(&s.look, s.view, size),
-            "nothing measured yet"
-        );
-        s.profiling.measured = Some(Measured {
-            look: s.look.clone(),
-            view: s.view,
-            size,
-        });
+        assert!(s.profiling.auto_wants(&s.look, s.view, size), "nothing measured yet");
+        s.profiling.measured = Some(Measured { look: s.look.clone(), view: s.view, size });
         assert!(!s.profiling.auto_wants(&s.look, s.view, size));
         assert!(s.profiling.auto_wants(&s.look, s.view, (640, 400)));
         assert!(s.profiling.auto_wants(&s.look, DebugView::SsaoRaw, size));
@@ -676,10 +645,7 @@ mod tests {
         s.controller.orbit(&mut camera, Vec2::new(40.0, 10000.0));
         let offset = camera.eye - camera.target;
         assert!((offset.length() - d0).abs() < d0 * 1e-4);
-        assert!(
-            offset.normalize().dot(Vec3::Y).abs() < 0.9999,
-            "never exactly over the pole"
-        );
+        assert!(offset.normalize().dot(Vec3::Y).abs() < 0.9999, "never exactly over the pole");
         assert!(camera.near_m > 0.0 && camera.far_m > camera.near_m);
         // Dragging down raises the eye; dragging right moves it to the camera's left.
         let mut camera = s.camera;
@@ -711,14 +677,7 @@ mod tests {
         let mut camera = s.camera;
         let forward = (camera.target - camera.eye).normalize();
         let eye0 = camera.eye;
-        assert!(s.controller.fly(
-            &mut camera,
-            FlyInput {
-                forward: 1.0,
-                dt: 0.05,
-                ..Default::default()
-            }
-        ));
+        assert!(s.controller.fly(&mut camera, FlyInput { forward: 1.0, dt: 0.05, ..Default::default() }));
         assert!((camera.eye - eye0).dot(forward) > 0.0);
         let mut looked = camera;
         s.controller.look(&mut looked, Vec2::new(30.0, 0.0));

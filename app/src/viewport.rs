@@ -22,9 +22,7 @@
 use egui::{Align2, Color32, FontId, Key, PointerButton, Pos2, Rect, Sense, Vec2};
 use lookdev_renderer::{DebugView, FrameInput, GpuError, Renderer};
 
-use crate::state::{
-    CameraMode, DEPTH_HISTOGRAM_BINS, DepthHistogram, EditorState, FlyInput, Measured,
-};
+use crate::state::{CameraMode, DEPTH_HISTOGRAM_BINS, DepthHistogram, EditorState, FlyInput, Measured};
 
 /// Smallest render size, pixels per side.
 pub const MIN_SIZE_PX: u32 = 64;
@@ -59,10 +57,7 @@ impl Display {
             format: Some(Self::FORMAT),
             ..Default::default()
         });
-        Display {
-            texture: output.clone(),
-            view,
-        }
+        Display { texture: output.clone(), view }
     }
 }
 
@@ -100,22 +95,15 @@ pub fn pixel_of_uv(uv: [f32; 2], size: (u32, u32)) -> (u32, u32) {
 
 impl Viewport {
     /// A renderer on egui's device with `state`'s scene, its output registered with egui.
-    pub fn new(
-        render_state: &egui_wgpu::RenderState,
-        state: &mut EditorState,
-    ) -> Result<Viewport, GpuError> {
+    pub fn new(render_state: &egui_wgpu::RenderState, state: &mut EditorState) -> Result<Viewport, GpuError> {
         let device = &render_state.device;
         let mut renderer = Renderer::new(device, &render_state.queue, MIN_SIZE_PX, MIN_SIZE_PX)?;
         renderer.set_scene(&state.scene);
         state.profiling.available = renderer.can_profile();
-        state.profiling.software_adapter =
-            render_state.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        state.profiling.software_adapter = render_state.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
         let display = Display::new(renderer.output_texture());
-        let texture_id = render_state.renderer.write().register_native_texture(
-            device,
-            &display.view,
-            wgpu::FilterMode::Linear,
-        );
+        let texture_id =
+            render_state.renderer.write().register_native_texture(device, &display.view, wgpu::FilterMode::Linear);
         Ok(Viewport {
             renderer,
             display,
@@ -156,12 +144,7 @@ impl Viewport {
     }
 
     /// Fill the rest of `ui` with the rendered view.
-    pub fn show(
-        &mut self,
-        ui: &mut egui::Ui,
-        state: &mut EditorState,
-        render_state: &egui_wgpu::RenderState,
-    ) {
+    pub fn show(&mut self, ui: &mut egui::Ui, state: &mut EditorState, render_state: &egui_wgpu::RenderState) {
         let rect = ui.available_rect_before_wrap();
         let response = ui.allocate_rect(rect, Sense::click_and_drag());
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, "Viewport"));
@@ -190,37 +173,18 @@ impl Viewport {
         if state.view == DebugView::Heatmap {
             self.heatmap_legend(&painter, rect, state.look.heatmap.budget);
         }
-        overlay_text(
-            &painter,
-            rect.left_top() + Vec2::new(8.0, 6.0),
-            Align2::LEFT_TOP,
-            state.controller.mode.hint(),
-        );
+        overlay_text(&painter, rect.left_top() + Vec2::new(8.0, 6.0), Align2::LEFT_TOP, state.controller.mode.hint());
         let focus_hint = if state.focus.wheel_sets_focus {
-            format!(
-                "{} · focus {:.2} m",
-                state.focus.hint(),
-                state.look.dof.focal_depth_m
-            )
+            format!("{} · focus {:.2} m", state.focus.hint(), state.look.dof.focal_depth_m)
         } else {
             state.focus.hint().to_string()
         };
-        overlay_text(
-            &painter,
-            rect.left_top() + Vec2::new(8.0, 22.0),
-            Align2::LEFT_TOP,
-            &focus_hint,
-        );
+        overlay_text(&painter, rect.left_top() + Vec2::new(8.0, 22.0), Align2::LEFT_TOP, &focus_hint);
         if state.focus.lock_live {
             self.lock_live_badge(&painter, rect, state);
         }
         let mode = format!("{} · {}", state.controller.mode.label(), state.view.name());
-        overlay_text(
-            &painter,
-            rect.right_top() + Vec2::new(-8.0, 6.0),
-            Align2::RIGHT_TOP,
-            &mode,
-        );
+        overlay_text(&painter, rect.right_top() + Vec2::new(-8.0, 6.0), Align2::RIGHT_TOP, &mode);
     }
 
     /// Render when the picture is out of date; returns whether it rendered.
@@ -229,31 +193,19 @@ impl Viewport {
             self.renderer.set_scene(&state.scene);
             self.scene_revision = state.scene_revision();
         }
-        let want = Rendered {
-            revision: state.revision(),
-            scene_revision: self.scene_revision,
-            size,
-        };
+        let want = Rendered { revision: state.revision(), scene_revision: self.scene_revision, size };
         let measure = state.profiling.wants(state.frames_rendered);
         if self.rendered == Some(want) && !state.profiling.measure_now {
             return false;
         }
         self.renderer.resize(size.0, size.1);
         self.renderer.set_profiling(measure);
-        self.renderer.render(&FrameInput {
-            camera: &state.camera,
-            look: &state.look,
-            view: state.view,
-        });
+        self.renderer.render(&FrameInput { camera: &state.camera, look: &state.look, view: state.view });
         if measure {
             self.renderer.set_profiling(false);
             state.profiling.last = self.renderer.last_timings().to_vec();
             state.profiling.last_frame = Some(state.frames_rendered);
-            state.profiling.measured = Some(Measured {
-                look: state.look.clone(),
-                view: state.view,
-                size,
-            });
+            state.profiling.measured = Some(Measured { look: state.look.clone(), view: state.view, size });
         }
         state.profiling.measure_now = false;
         state.frames_rendered += 1;
@@ -268,15 +220,12 @@ impl Viewport {
             return;
         }
         self.display = Display::new(output);
-        render_state
-            .renderer
-            .write()
-            .update_egui_texture_from_wgpu_texture(
-                &render_state.device,
-                &self.display.view,
-                wgpu::FilterMode::Linear,
-                self.texture_id,
-            );
+        render_state.renderer.write().update_egui_texture_from_wgpu_texture(
+            &render_state.device,
+            &self.display.view,
+            wgpu::FilterMode::Linear,
+            self.texture_id,
+        );
     }
 
     /// Mouse and keyboard to camera moves.
@@ -294,16 +243,12 @@ impl Viewport {
             CameraMode::Orbit => {
                 if response.dragged_by(PointerButton::Primary) {
                     controller.orbit(camera, glam::Vec2::new(delta.x, delta.y));
-                } else if response.dragged_by(PointerButton::Secondary)
-                    || response.dragged_by(PointerButton::Middle)
-                {
+                } else if response.dragged_by(PointerButton::Secondary) || response.dragged_by(PointerButton::Middle) {
                     controller.pan(camera, glam::Vec2::new(delta.x, delta.y), height);
                 }
             }
             CameraMode::Fly => {
-                if response.dragged_by(PointerButton::Secondary)
-                    || response.dragged_by(PointerButton::Primary)
-                {
+                if response.dragged_by(PointerButton::Secondary) || response.dragged_by(PointerButton::Primary) {
                     controller.look(camera, glam::Vec2::new(delta.x, delta.y));
                 } else if response.dragged_by(PointerButton::Middle) {
                     controller.pan(camera, glam::Vec2::new(delta.x, delta.y), height);
@@ -345,8 +290,7 @@ impl Viewport {
         // Keys reach the camera while the pointer is over the view or the view has focus,
         // and no other widget (a text field, a slider) holds the keyboard.
         let focus = ui.memory(|m| m.focused());
-        let keyboard_ours = focus.is_none_or(|id| id == response.id)
-            && (response.hovered() || response.has_focus());
+        let keyboard_ours = focus.is_none_or(|id| id == response.id) && (response.hovered() || response.has_focus());
         if !keyboard_ours {
             return;
         }
@@ -396,9 +340,8 @@ impl Viewport {
             && ui.input(|i| i.pointer.button_down(PointerButton::Secondary));
         if flying {
             let input = ui.input(|i| {
-                let axis = |pos: Key, neg: Key| {
-                    f32::from(u8::from(i.key_down(pos))) - f32::from(u8::from(i.key_down(neg)))
-                };
+                let axis =
+                    |pos: Key, neg: Key| f32::from(u8::from(i.key_down(pos))) - f32::from(u8::from(i.key_down(neg)));
                 FlyInput {
                     forward: axis(Key::W, Key::S),
                     right: axis(Key::D, Key::A),
@@ -431,8 +374,7 @@ impl Viewport {
         match self.renderer.depth_at_pixel(x, y) {
             Ok(Some(depth)) => {
                 state.set_focal_depth(depth);
-                state.focus.last_lock =
-                    Some(format!("Locked focus at {depth:.2} m (pixel {x}, {y})."));
+                state.focus.last_lock = Some(format!("Locked focus at {depth:.2} m (pixel {x}, {y})."));
                 Some(depth)
             }
             Ok(None) => {
@@ -511,8 +453,7 @@ impl Viewport {
         }
         let (now, held) = ui.input(|i| (i.time, i.pointer.any_down()));
         if held && now - self.histogram_time < 0.25 {
-            ui.ctx()
-                .request_repaint_after(std::time::Duration::from_millis(250));
+            ui.ctx().request_repaint_after(std::time::Duration::from_millis(250));
             return;
         }
         self.histogram_time = now;
@@ -534,10 +475,7 @@ impl Viewport {
 
     /// The LOCK LIVE badge at the top centre and a marker on the pinned point.
     fn lock_live_badge(&self, painter: &egui::Painter, rect: Rect, state: &EditorState) {
-        let text = format!(
-            "LOCK LIVE · focus {:.2} m · X1+MMB or Shift+L to stop",
-            state.look.dof.focal_depth_m
-        );
+        let text = format!("LOCK LIVE · focus {:.2} m · X1+MMB or Shift+L to stop", state.look.dof.focal_depth_m);
         let font = FontId::proportional(13.0);
         let galley = painter.layout_no_wrap(text, font, Color32::BLACK);
         let center = Pos2::new(rect.center().x, rect.top() + 46.0);
@@ -562,10 +500,7 @@ impl Viewport {
             return;
         };
         // The picture is stretched over `rect`: output pixels to points.
-        let scale = Vec2::new(
-            rect.width() / rendered.size.0 as f32,
-            rect.height() / rendered.size.1 as f32,
-        );
+        let scale = Vec2::new(rect.width() / rendered.size.0 as f32, rect.height() / rendered.size.1 as f32);
         let cell = LEGEND_CELL_PX * scale.x;
         let text_w = 7.0 * (budget.to_string().len() as f32 + 1.0);
         let every = ((text_w / cell.max(1e-3)).ceil() as u32).max(1);
@@ -576,23 +511,14 @@ impl Viewport {
             if !last && (i % every != 0 || budget - i < every) {
                 continue;
             }
-            let text = if last {
-                format!("{budget}+")
-            } else {
-                i.to_string()
-            };
+            let text = if last { format!("{budget}+") } else { i.to_string() };
             let x = rect.left() + (LEGEND_MARGIN_PX + LEGEND_CELL_PX * (i as f32 + 0.5)) * scale.x;
             overlay_text(painter, Pos2::new(x, top), Align2::CENTER_BOTTOM, &text);
         }
-        let caption_x = rect.left()
-            + (LEGEND_MARGIN_PX + LEGEND_CELL_PX * (budget as f32 + 1.0)) * scale.x
-            + 8.0;
+        let caption_x = rect.left() + (LEGEND_MARGIN_PX + LEGEND_CELL_PX * (budget as f32 + 1.0)) * scale.x + 8.0;
         overlay_text(
             painter,
-            Pos2::new(
-                caption_x,
-                rect.bottom() - (LEGEND_MARGIN_PX + LEGEND_CELL_PX * 0.5) * scale.y,
-            ),
+            Pos2::new(caption_x, rect.bottom() - (LEGEND_MARGIN_PX + LEGEND_CELL_PX * 0.5) * scale.y),
             Align2::LEFT_CENTER,
             "lights per pixel",
         );
@@ -602,13 +528,7 @@ impl Viewport {
 /// Text with a dark shadow, readable over any picture.
 fn overlay_text(painter: &egui::Painter, pos: Pos2, align: Align2, text: &str) {
     let font = FontId::proportional(12.0);
-    painter.text(
-        pos + Vec2::new(1.0, 1.0),
-        align,
-        text,
-        font.clone(),
-        Color32::from_black_alpha(200),
-    );
+    painter.text(pos + Vec2::new(1.0, 1.0), align, text, font.clone(), Color32::from_black_alpha(200));
     painter.text(pos, align, text, font, Color32::from_gray(235));
 }
 
@@ -623,14 +543,8 @@ mod tests {
         let size = Viewport::size_px(rect, 2.0);
         assert_eq!(size, (800, 600));
         assert_eq!(pixel_at(rect, size, Pos2::new(100.0, 50.0)), Some((0, 0)));
-        assert_eq!(
-            pixel_at(rect, size, Pos2::new(300.25, 200.0)),
-            Some((400, 300))
-        );
-        assert_eq!(
-            pixel_at(rect, size, Pos2::new(500.0, 350.0)),
-            Some((799, 599))
-        );
+        assert_eq!(pixel_at(rect, size, Pos2::new(300.25, 200.0)), Some((400, 300)));
+        assert_eq!(pixel_at(rect, size, Pos2::new(500.0, 350.0)), Some((799, 599)));
         assert_eq!(pixel_at(rect, size, Pos2::new(99.0, 60.0)), None);
         // At one pixel per point a point is a pixel.
         let size = Viewport::size_px(rect, 1.0);

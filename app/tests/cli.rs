@@ -57,7 +57,10 @@ fn render_png_and_exr() {
     let exr = dir.join("depth.exr");
     run_ok(
         lookdev()
-            .args(["render", "--scene", "story", "--size", "128x96", "--view", "depth", "--eye", "0,2,5", "--target", "0,0,0", "--fov", "40", "--out"])
+            .args([
+                "render", "--scene", "story", "--size", "128x96", "--view", "depth", "--eye", "0,2,5", "--target",
+                "0,0,0", "--fov", "40", "--out",
+            ])
             .arg(&exr),
     );
     let depth = image::open(&exr).expect("an EXR was written").to_rgba32f();
@@ -67,7 +70,10 @@ fn render_png_and_exr() {
     let pos = dir.join("position.exr");
     run_ok(
         lookdev()
-            .args(["render", "--scene", "story", "--size", "128x96", "--view", "position", "--eye", "0,2,5", "--target", "0,0,0", "--fov", "40", "--out"])
+            .args([
+                "render", "--scene", "story", "--size", "128x96", "--view", "position", "--eye", "0,2,5", "--target",
+                "0,0,0", "--fov", "40", "--out",
+            ])
             .arg(&pos),
     );
     let pos = image::open(&pos).unwrap().to_rgba32f();
@@ -91,14 +97,29 @@ fn render_png_and_exr() {
     let max = heat.pixels().map(|p| p[0]).fold(0.0f32, f32::max);
     assert!(max >= 2.0 && max.fract() == 0.0, "heatmap EXR holds whole counts (max {max})");
     // No partial files left behind.
-    let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).filter(|e| e.file_name().to_string_lossy().contains("partial")).collect();
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains("partial"))
+        .collect();
     assert!(leftovers.is_empty());
 }
 
 #[test]
 fn views_lists_every_view() {
     let text = run_ok(lookdev().arg("views"));
-    for name in ["final", "depth", "normals", "albedo", "specular", "lighting", "position-error", "heatmap", "shadow", "shadow-map"] {
+    for name in [
+        "final",
+        "depth",
+        "normals",
+        "albedo",
+        "specular",
+        "lighting",
+        "position-error",
+        "heatmap",
+        "shadow",
+        "shadow-map",
+    ] {
         assert!(text.lines().any(|l| l.starts_with(name)), "`lookdev views` is missing {name}");
     }
 }
@@ -128,14 +149,21 @@ fn a_malformed_look_names_file_line_and_column() {
     text = text.replacen("exposure_ev: 0.0", "exposure_ev: 14.0", 1);
     assert!(text.contains("14.0"), "{text}");
     std::fs::write(&look, text).unwrap();
-    let line = run_err(lookdev().args(["render", "--scene", "story", "--size", "64x64", "--look"]).arg(&look).arg("--out").arg(dir.join("x.png")));
+    let line = run_err(
+        lookdev()
+            .args(["render", "--scene", "story", "--size", "64x64", "--look"])
+            .arg(&look)
+            .arg("--out")
+            .arg(dir.join("x.png")),
+    );
     assert!(line.contains("bad.look.ron:") && line.contains("exposure_ev"), "{line}");
 }
 
 #[test]
 fn bad_arguments_are_reported() {
     let dir = out_dir("args");
-    let line = run_err(lookdev().args(["render", "--scene", "story", "--view", "nope", "--out"]).arg(dir.join("x.png")));
+    let line =
+        run_err(lookdev().args(["render", "--scene", "story", "--view", "nope", "--out"]).arg(dir.join("x.png")));
     assert!(line.contains("unknown view"), "{line}");
     let line = run_err(lookdev().args(["render", "--scene", "story", "--out"]).arg(dir.join("x.jpg")));
     assert!(line.contains(".png or .exr"), "{line}");
@@ -145,7 +173,8 @@ fn bad_arguments_are_reported() {
 fn bench_reports_every_pass() {
     let dir = out_dir("bench");
     let json = dir.join("bench.json");
-    let table = run_ok(lookdev().args(["bench", "--scene", "story", "--size", "128x64", "--frames", "3", "--json"]).arg(&json));
+    let table =
+        run_ok(lookdev().args(["bench", "--scene", "story", "--size", "128x64", "--frames", "3", "--json"]).arg(&json));
     for pass in ["shadow map", "g-buffer", "ambient + sun", "light volumes", "tonemap", "frame"] {
         assert!(table.contains(pass), "bench table lacks {pass}:\n{table}");
     }

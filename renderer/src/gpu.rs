@@ -43,7 +43,9 @@ pub fn wanted_features(adapter: &wgpu::Adapter) -> wgpu::Features {
 pub fn wanted_limits(adapter: &wgpu::Adapter, base: wgpu::Limits) -> wgpu::Limits {
     let available = adapter.limits();
     wgpu::Limits {
-        max_sampled_textures_per_shader_stage: available.max_sampled_textures_per_shader_stage.clamp(base.max_sampled_textures_per_shader_stage, 32),
+        max_sampled_textures_per_shader_stage: available
+            .max_sampled_textures_per_shader_stage
+            .clamp(base.max_sampled_textures_per_shader_stage, 32),
         ..base.using_resolution(available)
     }
 }
@@ -135,7 +137,11 @@ pub fn read_texture(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::
         },
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(height) },
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(height),
+            },
         },
         wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
     );
@@ -156,20 +162,21 @@ pub fn map_buffer(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8
     slice.map_async(wgpu::MapMode::Read, move |result| {
         let _ = sender.send(result);
     });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| GpuError::Readback(e.to_string()))?;
-    receiver
-        .recv()
-        .map_err(|e| GpuError::Readback(e.to_string()))?
-        .map_err(|e| GpuError::Readback(e.to_string()))?;
+    device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| GpuError::Readback(e.to_string()))?;
+    receiver.recv().map_err(|e| GpuError::Readback(e.to_string()))?.map_err(|e| GpuError::Readback(e.to_string()))?;
     let data = slice.get_mapped_range().map_err(|e| GpuError::Readback(e.to_string()))?.to_vec();
     buffer.unmap();
     Ok(data)
 }
 
 /// Read back one texel (`x`, `y`) of a single-channel 32-bit float texture (R32Float).
-pub fn read_texel_f32(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture, x: u32, y: u32) -> Result<f32, GpuError> {
+pub fn read_texel_f32(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    x: u32,
+    y: u32,
+) -> Result<f32, GpuError> {
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("texel readback"),
         size: wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as u64,
@@ -178,10 +185,19 @@ pub fn read_texel_f32(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu
     });
     let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("texel readback") });
     encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo { texture, mip_level: 0, origin: wgpu::Origin3d { x, y, z: 0 }, aspect: wgpu::TextureAspect::All },
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d { x, y, z: 0 },
+            aspect: wgpu::TextureAspect::All,
+        },
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT), rows_per_image: Some(1) },
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT),
+                rows_per_image: Some(1),
+            },
         },
         wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
     );
@@ -191,7 +207,11 @@ pub fn read_texel_f32(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu
 }
 
 /// Read back an RGBA32Float texture as floats.
-pub fn read_texture_f32(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture) -> Result<Vec<f32>, GpuError> {
+pub fn read_texture_f32(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Result<Vec<f32>, GpuError> {
     let bytes = read_texture(device, queue, texture)?;
     Ok(bytemuck::pod_collect_to_vec(&bytes))
 }

@@ -88,7 +88,14 @@ pub struct GpuScene {
     pub bounds: (Vec3, Vec3),
 }
 
-fn upload_texture(device: &wgpu::Device, queue: &wgpu::Queue, label: &str, width: u32, height: u32, rgba8: &[u8]) -> wgpu::TextureView {
+fn upload_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    width: u32,
+    height: u32,
+    rgba8: &[u8],
+) -> wgpu::TextureView {
     let texture = device.create_texture_with_data(
         queue,
         &wgpu::TextureDescriptor {
@@ -169,14 +176,19 @@ impl GpuScene {
         draws.sort_by_key(|d| d.material);
         let transparent: Vec<usize> = (0..draws.len()).filter(|&i| draws[i].transparent).collect();
         if objects.is_empty() {
-            objects.push(ObjectData { world_from_object: Mat4::IDENTITY, normal_from_object: Mat4::IDENTITY, material: [0; 4] });
+            objects.push(ObjectData {
+                world_from_object: Mat4::IDENTITY,
+                normal_from_object: Mat4::IDENTITY,
+                material: [0; 4],
+            });
             object_lights.push([u32::MAX; 4]);
         }
         let mut materials: Vec<MaterialData> = scene
             .materials
             .iter()
             .map(|m| {
-                let emissive = luminance(m.emissive) / luminance([m.base_color[0], m.base_color[1], m.base_color[2]]).max(1e-3);
+                let emissive =
+                    luminance(m.emissive) / luminance([m.base_color[0], m.base_color[1], m.base_color[2]]).max(1e-3);
                 let filter = m.filter_color();
                 MaterialData {
                     base_color: m.base_color,
@@ -207,7 +219,12 @@ impl GpuScene {
         });
         let mut all_lights: Vec<LightInstance> = points.iter().chain(spots.iter()).copied().collect();
         if all_lights.is_empty() {
-            all_lights.push(LightInstance { position_range: Vec4::ZERO, color: Vec4::ZERO, direction_cos_outer: Vec4::ZERO, spot: Vec4::ZERO });
+            all_lights.push(LightInstance {
+                position_range: Vec4::ZERO,
+                color: Vec4::ZERO,
+                direction_cos_outer: Vec4::ZERO,
+                spot: Vec4::ZERO,
+            });
         }
         let light_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("lights"),
@@ -319,7 +336,9 @@ impl GpuScene {
     /// (a unit vector from the scene towards the light; the talk's "sort front to back").
     pub fn translucent_casters_front_to_back(&self, towards_light: Vec3) -> Vec<usize> {
         let mut order: Vec<usize> = self.transparent.iter().copied().filter(|&i| self.draws[i].casts_shadow).collect();
-        order.sort_by(|&a, &b| self.draws[b].center.dot(towards_light).total_cmp(&self.draws[a].center.dot(towards_light)));
+        order.sort_by(|&a, &b| {
+            self.draws[b].center.dot(towards_light).total_cmp(&self.draws[a].center.dot(towards_light))
+        });
         order
     }
 
@@ -335,7 +354,11 @@ impl GpuScene {
                 pass.set_bind_group(2, &self.material_bind_groups[draw.material], &[]);
                 bound_material = draw.material;
             }
-            pass.draw_indexed(draw.first_index..draw.first_index + draw.index_count, draw.base_vertex, draw.object..draw.object + 1);
+            pass.draw_indexed(
+                draw.first_index..draw.first_index + draw.index_count,
+                draw.base_vertex,
+                draw.object..draw.object + 1,
+            );
         }
     }
 
@@ -353,14 +376,19 @@ impl GpuScene {
                 pass.set_bind_group(2, &self.material_bind_groups[draw.material], &[]);
                 bound_material = draw.material;
             }
-            pass.draw_indexed(draw.first_index..draw.first_index + draw.index_count, draw.base_vertex, draw.object..draw.object + 1);
+            pass.draw_indexed(
+                draw.first_index..draw.first_index + draw.index_count,
+                draw.base_vertex,
+                draw.object..draw.object + 1,
+            );
         }
     }
 }
 
 /// The vertex layout every geometry pass reads (scene::Vertex).
 pub fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
-    const ATTRIBUTES: [wgpu::VertexAttribute; 3] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
+    const ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
     wgpu::VertexBufferLayout {
         array_stride: std::mem::size_of::<crate::scene::Vertex>() as u64,
         step_mode: wgpu::VertexStepMode::Vertex,
@@ -388,7 +416,8 @@ fn world_bounds(mesh: &crate::scene::Mesh, world_from_object: Mat4) -> (Vec3, f3
 pub fn light_instances(scene: &Scene) -> (Vec<LightInstance>, Vec<LightInstance>) {
     let mut points = Vec::new();
     let mut spots = Vec::new();
-    let shadowed_spot = scene.lights.iter().position(|l| l.casts_shadows && matches!(l.kind, LocalLightKind::Spot { .. }));
+    let shadowed_spot =
+        scene.lights.iter().position(|l| l.casts_shadows && matches!(l.kind, LocalLightKind::Spot { .. }));
     for (index, light) in scene.lights.iter().enumerate() {
         let color = (light.color * light.intensity_cd).extend(0.0);
         let position_range = light.position.extend(light.range_m.max(0.01));
@@ -407,7 +436,12 @@ pub fn light_instances(scene: &Scene) -> (Vec<LightInstance>, Vec<LightInstance>
                     color,
                     direction_cos_outer: light.direction.normalize_or(Vec3::NEG_Y).extend(outer.cos()),
                     // z: 1 = this spot light has the spot shadow maps.
-                    spot: Vec4::new(inner.cos(), outer.tan(), if shadowed_spot == Some(index) { 1.0 } else { 0.0 }, 0.0),
+                    spot: Vec4::new(
+                        inner.cos(),
+                        outer.tan(),
+                        if shadowed_spot == Some(index) { 1.0 } else { 0.0 },
+                        0.0,
+                    ),
                 })
             }
         }

@@ -61,7 +61,10 @@ impl Layouts {
                     },
                 )],
             ),
-            scene: layout("scene", &[entry(0, VF, storage()), entry(1, VF, storage()), entry(2, VF, storage()), entry(3, VF, storage())]),
+            scene: layout(
+                "scene",
+                &[entry(0, VF, storage()), entry(1, VF, storage()), entry(2, VF, storage()), entry(3, VF, storage())],
+            ),
             material: layout(
                 "material",
                 &[
@@ -106,13 +109,25 @@ impl Layouts {
     }
 
     /// A pipeline layout over these groups, in order.
-    pub fn pipeline_layout(device: &wgpu::Device, label: &str, groups: &[&wgpu::BindGroupLayout]) -> wgpu::PipelineLayout {
+    pub fn pipeline_layout(
+        device: &wgpu::Device,
+        label: &str,
+        groups: &[&wgpu::BindGroupLayout],
+    ) -> wgpu::PipelineLayout {
         let groups: Vec<Option<&wgpu::BindGroupLayout>> = groups.iter().map(|g| Some(*g)).collect();
         Self::pipeline_layout_with_gaps(device, label, &groups)
     }
 
     /// A pipeline layout where some group indices are unused (None).
-    pub fn pipeline_layout_with_gaps(device: &wgpu::Device, label: &str, groups: &[Option<&wgpu::BindGroupLayout>]) -> wgpu::PipelineLayout {
-        device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some(label), bind_group_layouts: groups, immediate_size: 0 })
+    pub fn pipeline_layout_with_gaps(
+        device: &wgpu::Device,
+        label: &str,
+        groups: &[Option<&wgpu::BindGroupLayout>],
+    ) -> wgpu::PipelineLayout {
+        device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(label),
+            bind_group_layouts: groups,
+            immediate_size: 0,
+        })
     }
 }

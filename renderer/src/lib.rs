@@ -103,7 +103,8 @@ impl Renderer {
         let layouts = Layouts::new(device);
         let depth_clamp = device.features().contains(wgpu::Features::DEPTH_CLIP_CONTROL);
         let targets = ScreenTargets::new(device, width.max(1), height.max(1));
-        let shadow = passes::shadow::ShadowPass::new(device, &layouts, LookSettings::default().lighting.shadow_map_size)?;
+        let shadow =
+            passes::shadow::ShadowPass::new(device, &layouts, LookSettings::default().lighting.shadow_map_size)?;
         let shadow_read = shadow.read_layout();
         let passes = Passes {
             ssao: passes::ssao::SsaoPass::new(device, queue, &layouts, &targets)?,
@@ -160,11 +161,18 @@ impl Renderer {
             views
                 .iter()
                 .enumerate()
-                .map(|(i, v)| wgpu::BindGroupEntry { binding: i as u32, resource: wgpu::BindingResource::TextureView(v) })
+                .map(|(i, v)| wgpu::BindGroupEntry {
+                    binding: i as u32,
+                    resource: wgpu::BindingResource::TextureView(v),
+                })
                 .collect()
         }
-        let gbuffer_entries =
-            entries(&[&targets.gbuf_depth.view, &targets.gbuf_normal.view, &targets.gbuf_albedo.view, &targets.gbuf_specular.view]);
+        let gbuffer_entries = entries(&[
+            &targets.gbuf_depth.view,
+            &targets.gbuf_normal.view,
+            &targets.gbuf_albedo.view,
+            &targets.gbuf_specular.view,
+        ]);
         ScreenBindGroups {
             gbuffer: device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("gbuffer read"),
@@ -200,13 +208,8 @@ impl Renderer {
     }
 
     fn rebuild_bind_groups(&mut self) {
-        self.bind_groups = Self::screen_bind_groups(
-            &self.device,
-            &self.layouts,
-            &self.targets,
-            &self.passes.ssao,
-            &self.passes.dof,
-        );
+        self.bind_groups =
+            Self::screen_bind_groups(&self.device, &self.layouts, &self.targets, &self.passes.ssao, &self.passes.dof);
     }
 
     /// Upload a new scene (meshes, materials, textures, lights).
@@ -400,7 +403,14 @@ impl Renderer {
             self.passes.ssao.record_reference(encoder, &self.frame_bind_group);
         }
         let shadow_read = &self.passes.shadow.read_bind_group;
-        self.passes.sun.record(encoder, &self.frame_bind_group, &self.bind_groups.gbuffer, shadow_read, &self.targets.hdr.view, writes(2));
+        self.passes.sun.record(
+            encoder,
+            &self.frame_bind_group,
+            &self.bind_groups.gbuffer,
+            shadow_read,
+            &self.targets.hdr.view,
+            writes(2),
+        );
         self.passes.lights.record(
             encoder,
             &self.frame_bind_group,
@@ -476,7 +486,8 @@ impl Renderer {
     /// Render the frame and read back the view's raw values (see [`DebugView::data_description`]).
     pub fn render_view_data(&mut self, input: &FrameInput) -> Result<ViewData, GpuError> {
         self.write_uniforms(input);
-        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("view data") });
+        let mut encoder =
+            self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("view data") });
         self.record_scene_passes(&mut encoder, input);
         self.passes.debug.record(
             &mut encoder,

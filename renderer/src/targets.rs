@@ -33,7 +33,14 @@ pub struct Target {
 }
 
 impl Target {
-    pub fn new(device: &wgpu::Device, label: &str, width: u32, height: u32, format: wgpu::TextureFormat, usage: wgpu::TextureUsages) -> Target {
+    pub fn new(
+        device: &wgpu::Device,
+        label: &str,
+        width: u32,
+        height: u32,
+        format: wgpu::TextureFormat,
+        usage: wgpu::TextureUsages,
+    ) -> Target {
         Self::with_view_formats(device, label, width, height, format, usage, &[])
     }
 
@@ -93,7 +100,15 @@ impl ScreenTargets {
             gbuf_specular: t("gbuf specular", GBUF_SPECULAR_FORMAT),
             hdr: t("hdr", HDR_FORMAT),
             light_count: t("light count", LIGHT_COUNT_FORMAT),
-            output: Target::with_view_formats(device, "output", width, height, OUTPUT_FORMAT, rt, &[wgpu::TextureFormat::Rgba8Unorm]),
+            output: Target::with_view_formats(
+                device,
+                "output",
+                width,
+                height,
+                OUTPUT_FORMAT,
+                rt,
+                &[wgpu::TextureFormat::Rgba8Unorm],
+            ),
             view_data: t("view data", VIEW_DATA_FORMAT),
         }
     }

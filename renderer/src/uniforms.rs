@@ -58,7 +58,8 @@ pub fn sun_shadow_clip_from_world(bounds: (Vec3, Vec3), direction_to_sun: Vec3) 
     let dir = direction_to_sun.normalize_or(Vec3::Y);
     let up = if dir.y.abs() > 0.95 { Vec3::Z } else { Vec3::Y };
     let light_view = glam::camera::rh::view::look_at_mat4(center + dir * radius * 2.0, center, up);
-    let projection = glam::camera::rh::proj::directx::orthographic(-radius, radius, -radius, radius, radius * 0.5, radius * 3.5);
+    let projection =
+        glam::camera::rh::proj::directx::orthographic(-radius, radius, -radius, radius, radius * 0.5, radius * 3.5);
     projection * light_view
 }
 

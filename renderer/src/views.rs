@@ -109,7 +109,9 @@ impl DebugView {
             DebugView::Albedo => "diffuse albedo from the G-buffer",
             DebugView::Specular => "specular colour from the G-buffer",
             DebugView::Lighting => "lighting only: albedo replaced by white",
-            DebugView::PositionError => "position rebuilt from linear depth vs the z-buffer: black exact, red 1 mm, yellow 1 cm",
+            DebugView::PositionError => {
+                "position rebuilt from linear depth vs the z-buffer: black exact, red 1 mm, yellow 1 cm"
+            }
             DebugView::Heatmap => "light-overlap count: red at or above the budget; legend bottom left",
             DebugView::Shadow => "sun shadow term: white lit, black shadowed",
             DebugView::ShadowMap => "the sun's shadow map depth",
@@ -119,18 +121,30 @@ impl DebugView {
             DebugView::SsaoWide => "the wide sample set alone: broad, quasi-GI darkening",
             DebugView::SsaoTight => "the tight sample set alone: contact shadows and edges",
             DebugView::SsaoReference => "brute-force reference AO, hundreds of samples per pixel (slow)",
-            DebugView::Coc => "circle of confusion: black sharp, orange blurred behind the focus, blue blurred in front",
-            DebugView::CocBlurred => "the blurred CoC map (quarter size): white where a pixel may take a neighbour's halo",
-            DebugView::DepthBlurred => "the blurred depth map (quarter size) of the depth-ordering test, white near to black far",
-            DebugView::DofLevels => "DoF blend: grey sharp, blue level 1, green level 2, red level 3 (widest); hatched where the pixel takes the blurred CoC",
-            DebugView::TranslucentShadow => "light filter colour from shadow-casting transparencies (sun x shadowed spot): white where none is in front",
+            DebugView::Coc => {
+                "circle of confusion: black sharp, orange blurred behind the focus, blue blurred in front"
+            }
+            DebugView::CocBlurred => {
+                "the blurred CoC map (quarter size): white where a pixel may take a neighbour's halo"
+            }
+            DebugView::DepthBlurred => {
+                "the blurred depth map (quarter size) of the depth-ordering test, white near to black far"
+            }
+            DebugView::DofLevels => {
+                "DoF blend: grey sharp, blue level 1, green level 2, red level 3 (widest); hatched where the pixel takes the blurred CoC"
+            }
+            DebugView::TranslucentShadow => {
+                "light filter colour from shadow-casting transparencies (sun x shadowed spot): white where none is in front"
+            }
         }
     }
 
     /// What an EXR of this view holds.
     pub fn data_description(self) -> &'static str {
         match self {
-            DebugView::Final | DebugView::Lighting => "RGB scene-linear HDR radiance (with depth of field) before exposure and tone mapping",
+            DebugView::Final | DebugView::Lighting => {
+                "RGB scene-linear HDR radiance (with depth of field) before exposure and tone mapping"
+            }
             DebugView::Depth => "linear view depth in metres (all channels)",
             DebugView::Normals => "view-space unit normal xyz (0 on sky)",
             DebugView::Albedo => "linear diffuse albedo RGB",
@@ -145,19 +159,26 @@ impl DebugView {
             | DebugView::SsaoWide
             | DebugView::SsaoTight
             | DebugView::SsaoReference => "AO term in [0, 1], 1 = unoccluded (all channels)",
-            DebugView::Coc => "RGB: CoC in [0, 1] (0 with DoF off); A: -1 in the near field (in front of the focus), else 1",
+            DebugView::Coc => {
+                "RGB: CoC in [0, 1] (0 with DoF off); A: -1 in the near field (in front of the focus), else 1"
+            }
             DebugView::CocBlurred => "blurred CoC in [0, 1] as the composite reads it (all channels; 0 with DoF off)",
-            DebugView::DepthBlurred => "blurred depth in metres as the composite reads it (all channels; 0 with DoF off)",
+            DebugView::DepthBlurred => {
+                "blurred depth in metres as the composite reads it (all channels; 0 with DoF off)"
+            }
             DebugView::DofLevels => {
                 "R: blend position in [0, 3] (0 sharp, 1..3 the blur levels; 3 x the CoC used), G: the CoC used, B: 1 where the pixel is behind its neighbourhood (depth-ordering test), else 0"
             }
-            DebugView::TranslucentShadow => "RGB filter colour in [0, 1]: the sun's times the shadowed spot light's at the surface (1 = unfiltered)",
+            DebugView::TranslucentShadow => {
+                "RGB filter colour in [0, 1]: the sun's times the shadowed spot light's at the surface (1 = unfiltered)"
+            }
         }
     }
 
     /// Views that read the depth-of-field passes' results (they run only for these).
     pub fn uses_dof(self) -> bool {
-        self.is_tonemapped() || matches!(self, DebugView::Coc | DebugView::CocBlurred | DebugView::DepthBlurred | DebugView::DofLevels)
+        self.is_tonemapped()
+            || matches!(self, DebugView::Coc | DebugView::CocBlurred | DebugView::DepthBlurred | DebugView::DofLevels)
     }
 
     /// Views that are the tone-mapped HDR image rather than a debug visualisation.

@@ -97,7 +97,10 @@ pub fn check_golden(name: &str, width: u32, height: u32, rgba: &[u8], pixel_tole
         Ok(img) => img.to_rgba8(),
         Err(e) => {
             actual.save(dir.join(format!("{name}-actual.png"))).unwrap();
-            panic!("golden image {} cannot be read ({e}); bless it with LOOKDEV_BLESS=1 after checking {name}-actual.png", golden_path.display());
+            panic!(
+                "golden image {} cannot be read ({e}); bless it with LOOKDEV_BLESS=1 after checking {name}-actual.png",
+                golden_path.display()
+            );
         }
     };
     assert_eq!(golden.dimensions(), (width, height), "golden {} has a different size", golden_path.display());
@@ -117,7 +120,11 @@ pub fn check_golden(name: &str, width: u32, height: u32, rgba: &[u8], pixel_tole
 }
 
 /// Per-pixel comparison; the diff image shows differing pixels in red over a dimmed golden.
-pub fn compare(golden: &image::RgbaImage, actual: &image::RgbaImage, pixel_tolerance: u8) -> (ImageDiff, image::RgbaImage) {
+pub fn compare(
+    golden: &image::RgbaImage,
+    actual: &image::RgbaImage,
+    pixel_tolerance: u8,
+) -> (ImageDiff, image::RgbaImage) {
     let mut diff_image = image::RgbaImage::new(golden.width(), golden.height());
     let (mut max, mut over, mut sum) = (0u8, 0usize, 0u64);
     for ((g, a), d) in golden.pixels().zip(actual.pixels()).zip(diff_image.pixels_mut()) {
@@ -132,5 +139,8 @@ pub fn compare(golden: &image::RgbaImage, actual: &image::RgbaImage, pixel_toler
         }
     }
     let n = (golden.width() * golden.height()) as f64;
-    (ImageDiff { max_channel_diff: max, fraction_over: over as f64 / n, mean_abs_diff: sum as f64 / (n * 3.0) }, diff_image)
+    (
+        ImageDiff { max_channel_diff: max, fraction_over: over as f64 / n, mean_abs_diff: sum as f64 / (n * 3.0) },
+        diff_image,
+    )
 }

@@ -210,7 +210,11 @@ fn heatmap_counts_stay_exact_with_the_camera_inside_volumes() {
     });
     let cam = camera(eye, vec3(0.0, 0.0, -2.0));
     for light in &scene.lights[scene.lights.len() - 2..] {
-        assert!(analytic_count(std::slice::from_ref(light), eye, 0.0) == Some(1), "camera must be inside {}", light.name);
+        assert!(
+            analytic_count(std::slice::from_ref(light), eye, 0.0) == Some(1),
+            "camera must be inside {}",
+            light.name
+        );
     }
     let (checked, max_count) = check_heatmap(&scene, &cam);
     assert!(checked > 20000, "only {checked} pixels checked");

@@ -52,12 +52,7 @@ fn facing_quad(width: f32, height: f32, repeats: f32) -> Mesh {
     };
     Mesh {
         name: "facing quad".into(),
-        vertices: vec![
-            v(-w, -h, 0.0, 1.0),
-            v(w, -h, 1.0, 1.0),
-            v(w, h, 1.0, 0.0),
-            v(-w, h, 0.0, 0.0),
-        ],
+        vertices: vec![v(-w, -h, 0.0, 1.0), v(w, -h, 1.0, 1.0), v(w, h, 1.0, 0.0), v(-w, h, 0.0, 0.0)],
         indices: vec![0, 1, 2, 0, 2, 3],
     }
 }
@@ -80,53 +75,26 @@ fn checker_texture() -> Texture {
     for y in 0..32 {
         for x in 0..32 {
             let red = ((x / 16) + (y / 16)) % 2 == 0;
-            rgba8.extend_from_slice(if red {
-                &[230, 40, 0, 255]
-            } else {
-                &[40, 200, 0, 255]
-            });
+            rgba8.extend_from_slice(if red { &[230, 40, 0, 255] } else { &[40, 200, 0, 255] });
         }
     }
-    Texture {
-        name: "checker".into(),
-        width: 32,
-        height: 32,
-        rgba8,
-    }
+    Texture { name: "checker".into(), width: 32, height: 32, rgba8 }
 }
 
 /// A checkerboard wall at `wall_depth` (1 m checks) and, when `quad_depth` is set, a blue
 /// quad at that depth covering the middle of the view (its left edge at screen x ~ 0.3 W).
 fn edge_scene(wall_depth: f32, quad_depth: Option<f32>) -> Scene {
-    let mut scene = Scene {
-        name: "dof edge".into(),
-        textures: vec![checker_texture()],
-        ..Default::default()
-    };
+    let mut scene = Scene { name: "dof edge".into(), textures: vec![checker_texture()], ..Default::default() };
     scene.meshes.push(facing_quad(60.0, 60.0, 30.0));
-    scene
-        .materials
-        .push(emissive("checker", [1.0, 1.0, 1.0], Some(0)));
-    scene.objects.push(object_at(
-        0,
-        0,
-        Mat4::from_translation(vec3(0.0, 0.0, -wall_depth)),
-    ));
+    scene.materials.push(emissive("checker", [1.0, 1.0, 1.0], Some(0)));
+    scene.objects.push(object_at(0, 0, Mat4::from_translation(vec3(0.0, 0.0, -wall_depth))));
     if let Some(d) = quad_depth {
         // Screen half-width at depth d is d * tan(20 deg) * aspect; the quad spans -0.4..+1.0 of it.
         let half_w = d * 20f32.to_radians().tan() * W as f32 / H as f32;
         let half_h = d * 20f32.to_radians().tan();
-        scene
-            .meshes
-            .push(facing_quad(1.4 * half_w, 1.0 * half_h, 1.0));
-        scene
-            .materials
-            .push(emissive("blue", [0.0, 0.0, 1.0], None));
-        scene.objects.push(object_at(
-            1,
-            1,
-            Mat4::from_translation(vec3(0.3 * half_w, 0.0, -d)),
-        ));
+        scene.meshes.push(facing_quad(1.4 * half_w, 1.0 * half_h, 1.0));
+        scene.materials.push(emissive("blue", [0.0, 0.0, 1.0], None));
+        scene.objects.push(object_at(1, 1, Mat4::from_translation(vec3(0.3 * half_w, 0.0, -d))));
     }
     scene
 }
@@ -142,12 +110,7 @@ fn dark_look(dof: DofSettings) -> LookSettings {
 
 fn render(r: &mut Renderer, look: &LookSettings, view: DebugView) -> ViewData {
     let cam = camera();
-    r.render_view_data(&FrameInput {
-        camera: &cam,
-        look,
-        view,
-    })
-    .expect("render")
+    r.render_view_data(&FrameInput { camera: &cam, look, view }).expect("render")
 }
 
 /// Focus on `focal` with a short ramp: the far side is fully blurred 5 m behind it.
@@ -165,10 +128,7 @@ fn focus(focal: f32) -> DofSettings {
 }
 
 fn off() -> DofSettings {
-    DofSettings {
-        enabled: false,
-        ..Default::default()
-    }
+    DofSettings { enabled: false, ..Default::default() }
 }
 
 /// A renderer over `scene` and its image with DoF off (scene-linear HDR).
@@ -183,11 +143,7 @@ fn gpu_coc_equals_the_formula_from_the_depth_map_at_every_pixel() {
     let gpu = gpu();
     // A floor seen at a grazing angle covers depths from ~1 m to the 200 m far plane (sky).
     let scene = floor_scene(400.0);
-    let cam = Camera {
-        eye: vec3(0.0, 1.5, 0.0),
-        target: vec3(0.0, 0.6, -10.0),
-        ..camera()
-    };
+    let cam = Camera { eye: vec3(0.0, 1.5, 0.0), target: vec3(0.0, 0.6, -10.0), ..camera() };
     let mut r = renderer(&gpu, &scene, W, H);
     let far_only = DofSettings {
         focal_depth_m: 6.0,
@@ -210,17 +166,9 @@ fn gpu_coc_equals_the_formula_from_the_depth_map_at_every_pixel() {
         dof_amount: 4.0,
         ..far_only.clone()
     };
-    for (name, dof) in [
-        ("far only", far_only),
-        ("near + far", with_near),
-        ("steep", steep),
-    ] {
+    for (name, dof) in [("far only", far_only), ("near + far", with_near), ("steep", steep)] {
         let look = dark_look(dof.clone());
-        let input = |view| FrameInput {
-            camera: &cam,
-            look: &look,
-            view,
-        };
+        let input = |view| FrameInput { camera: &cam, look: &look, view };
         let depth = r.render_view_data(&input(DebugView::Depth)).unwrap();
         let coc = r.render_view_data(&input(DebugView::Coc)).unwrap();
         let (mut worst, mut near_pixels, mut far_pixels, mut sharp_pixels) = (0.0f32, 0, 0, 0);
@@ -237,11 +185,7 @@ fn gpu_coc_equals_the_formula_from_the_depth_map_at_every_pixel() {
                 );
                 worst = worst.max(error);
                 let near = reference::near_coc(d, &dof) > reference::far_coc(d, &dof);
-                assert_eq!(
-                    got[3] < 0.0,
-                    near && expected > 0.0,
-                    "{name}: pixel {x},{y}: near-field flag"
-                );
+                assert_eq!(got[3] < 0.0, near && expected > 0.0, "{name}: pixel {x},{y}: near-field flag");
                 match (expected > 0.0, near) {
                     (false, _) => sharp_pixels += 1,
                     (true, true) => near_pixels += 1,
@@ -253,10 +197,7 @@ fn gpu_coc_equals_the_formula_from_the_depth_map_at_every_pixel() {
             "{name}: max |GPU CoC - formula| = {worst:.2e} over {} pixels ({sharp_pixels} sharp, {far_pixels} far, {near_pixels} near)",
             W * H
         );
-        assert!(
-            far_pixels > 1000 && sharp_pixels > 1000,
-            "{name}: the frame should hold sharp and blurred pixels"
-        );
+        assert!(far_pixels > 1000 && sharp_pixels > 1000, "{name}: the frame should hold sharp and blurred pixels");
     }
 }
 
@@ -295,20 +236,13 @@ fn sharp_pixels_in_a_sharp_neighbourhood_equal_the_image_without_dof() {
             checked += 1;
         }
     }
-    println!(
-        "{checked} sharp pixels in sharp neighbourhoods; max difference from the no-DoF image {worst:e}"
-    );
-    assert!(
-        checked > (W * H / 10) as usize,
-        "only {checked} pixels were sharp with a sharp neighbourhood"
-    );
+    println!("{checked} sharp pixels in sharp neighbourhoods; max difference from the no-DoF image {worst:e}");
+    assert!(checked > (W * H / 10) as usize, "only {checked} pixels were sharp with a sharp neighbourhood");
 }
 
 /// The quad's left edge on row `y`: the first x whose blue exceeds half in the no-DoF image.
 fn left_edge(img: &ViewData, y: u32) -> u32 {
-    (0..W)
-        .find(|&x| img.at(x, y)[2] > 0.5)
-        .expect("the quad crosses the row")
+    (0..W).find(|&x| img.at(x, y)[2] > 0.5).expect("the quad crosses the row")
 }
 
 /// Red + green (the checker's signal).
@@ -337,9 +271,8 @@ fn a_sharp_object_over_a_blurred_background_keeps_a_sharp_edge() {
             }
         }
         // Edge width: pixels whose blue is between 10 % and 90 % of the quad's.
-        let width = (edge.saturating_sub(20)..edge + 20)
-            .filter(|&x| (0.1..0.9).contains(&dof.at(x, y)[2]))
-            .count() as u32;
+        let width =
+            (edge.saturating_sub(20)..edge + 20).filter(|&x| (0.1..0.9).contains(&dof.at(x, y)[2])).count() as u32;
         widest_edge = widest_edge.max(width);
         // Sharp halo: the quad's blue leaking into the blurred wall next to it.
         for x in edge.saturating_sub(30)..edge {
@@ -348,10 +281,8 @@ fn a_sharp_object_over_a_blurred_background_keeps_a_sharp_edge() {
     }
     // The wall is really blurred: the checker's contrast away from the quad drops.
     let contrast = |img: &ViewData| {
-        let v: Vec<f32> = (2..40)
-            .flat_map(|x| (10..H - 10).map(move |y| (x, y)))
-            .map(|(x, y)| img.at(x, y)[0])
-            .collect();
+        let v: Vec<f32> =
+            (2..40).flat_map(|x| (10..H - 10).map(move |y| (x, y))).map(|(x, y)| img.at(x, y)[0]).collect();
         let mean = v.iter().sum::<f32>() / v.len() as f32;
         (v.iter().map(|a| (a - mean) * (a - mean)).sum::<f32>() / v.len() as f32).sqrt()
     };
@@ -361,23 +292,14 @@ fn a_sharp_object_over_a_blurred_background_keeps_a_sharp_edge() {
          quad blue leaking onto the wall <= {:.3} % of the quad, wall checker std dev {c_sharp:.3} -> {c_dof:.3}",
         worst_leak * 100.0
     );
-    assert!(
-        bleed_inside <= 1e-6,
-        "the blurred background bleeds {bleed_inside} over the sharp quad"
-    );
-    assert_eq!(
-        widest_edge, 0,
-        "the sharp edge spreads over {widest_edge} px"
-    );
+    assert!(bleed_inside <= 1e-6, "the blurred background bleeds {bleed_inside} over the sharp quad");
+    assert_eq!(widest_edge, 0, "the sharp edge spreads over {widest_edge} px");
     assert!(
         worst_leak < 0.01,
         "the sharp quad leaks {:.2} % of its colour onto the blurred wall (a sharp halo)",
         worst_leak * 100.0
     );
-    assert!(
-        c_dof < 0.5 * c_sharp,
-        "the wall should be blurred: checker std dev {c_sharp} -> {c_dof}"
-    );
+    assert!(c_dof < 0.5 * c_sharp, "the wall should be blurred: checker std dev {c_sharp} -> {c_dof}");
 }
 
 #[test]
@@ -408,18 +330,11 @@ fn a_blurred_near_object_spreads_a_halo_over_the_sharp_region_behind_it() {
         let mut previous = f32::INFINITY;
         for x in (0..edge).rev() {
             let blue = image.at(x, y)[2];
-            assert!(
-                blue <= previous + 1e-3,
-                "row {y}: the halo is not monotonic at x = {x} ({blue} after {previous})"
-            );
+            assert!(blue <= previous + 1e-3, "row {y}: the halo is not monotonic at x = {x} ({blue} after {previous})");
             previous = blue;
             if blue > 0.05 {
                 width += 1;
-                assert_eq!(
-                    levels.at(x, y)[2],
-                    1.0,
-                    "halo pixel {x},{y} should be behind its neighbourhood"
-                );
+                assert_eq!(levels.at(x, y)[2], 1.0, "halo pixel {x},{y} should be behind its neighbourhood");
             }
         }
         widths.push(width);
@@ -444,10 +359,7 @@ fn a_blurred_near_object_spreads_a_halo_over_the_sharp_region_behind_it() {
         }
     }
     println!("blurred wall behind a sharp quad: wall colour over the quad {over_quad:e}");
-    assert_eq!(
-        over_quad, 0.0,
-        "the blurred wall behind spreads over the sharp quad"
-    );
+    assert_eq!(over_quad, 0.0, "the blurred wall behind spreads over the sharp quad");
 }
 
 #[test]
@@ -457,12 +369,7 @@ fn a_blurred_near_object_over_a_blurred_background_has_a_soft_edge() {
     let gpu = gpu();
     let scene = edge_scene(20.0, Some(5.0));
     let (mut r, sharp) = setup(&gpu, &scene);
-    let dof = DofSettings {
-        near_enabled: true,
-        near_no_blur_range_m: 1.0,
-        near_max_blur_range_m: 4.0,
-        ..focus(10.0)
-    };
+    let dof = DofSettings { near_enabled: true, near_no_blur_range_m: 1.0, near_max_blur_range_m: 4.0, ..focus(10.0) };
     let look = dark_look(dof.clone());
     let image = render(&mut r, &look, DebugView::Final);
     let coc = render(&mut r, &look, DebugView::Coc);
@@ -473,19 +380,15 @@ fn a_blurred_near_object_over_a_blurred_background_has_a_soft_edge() {
     for y in (H / 4 + 8)..(3 * H / 4 - 8) {
         let edge = left_edge(&sharp, y);
         // Transition width: pixels whose blue is between 10 % and 90 % of the quad's.
-        let width = (edge.saturating_sub(40)..edge + 40)
-            .filter(|&x| (0.1..0.9).contains(&image.at(x, y)[2]))
-            .count() as u32;
+        let width =
+            (edge.saturating_sub(40)..edge + 40).filter(|&x| (0.1..0.9).contains(&image.at(x, y)[2])).count() as u32;
         widths.push(width);
     }
     let (min, max) = (*widths.iter().min().unwrap(), *widths.iter().max().unwrap());
     println!(
         "blurred near quad over a blurred wall: edge width (10-90 %) {min}..{max} px (0 without DoF; widest level sigma {sigma3:.1} px)"
     );
-    assert!(
-        min as f32 >= 1.5 * sigma3,
-        "the near quad keeps a hard edge ({min} px) over the blurred wall"
-    );
+    assert!(min as f32 >= 1.5 * sigma3, "the near quad keeps a hard edge ({min} px) over the blurred wall");
 }
 
 /// Separable min and max of each channel over a (2r+1)^2 window.
@@ -519,29 +422,11 @@ fn dof_never_leaves_the_local_range_of_the_source_so_no_dark_seams() {
     let gpu = gpu();
     let scene = edge_scene(20.0, Some(5.0));
     let (mut r, sharp) = setup(&gpu, &scene);
-    let near = DofSettings {
-        near_enabled: true,
-        near_no_blur_range_m: 2.0,
-        near_max_blur_range_m: 8.0,
-        ..focus(20.0)
-    };
-    let partly = DofSettings {
-        max_blur_range_m: 40.0,
-        ..focus(5.0)
-    };
+    let near = DofSettings { near_enabled: true, near_no_blur_range_m: 2.0, near_max_blur_range_m: 8.0, ..focus(20.0) };
+    let partly = DofSettings { max_blur_range_m: 40.0, ..focus(5.0) };
     // Focus between the two: both blurred, the quad by the near field.
-    let both = DofSettings {
-        near_enabled: true,
-        near_no_blur_range_m: 1.0,
-        near_max_blur_range_m: 4.0,
-        ..focus(10.0)
-    };
-    for (name, dof) in [
-        ("far", focus(5.0)),
-        ("near", near),
-        ("gentle far", partly),
-        ("near over far", both),
-    ] {
+    let both = DofSettings { near_enabled: true, near_no_blur_range_m: 1.0, near_max_blur_range_m: 4.0, ..focus(10.0) };
+    for (name, dof) in [("far", focus(5.0)), ("near", near), ("gentle far", partly), ("near over far", both)] {
         let look = dark_look(dof.clone());
         let image = render(&mut r, &look, DebugView::Final);
         let sigma3 = reference::level_sigmas_px(&dof, H)[2];
@@ -559,10 +444,7 @@ fn dof_never_leaves_the_local_range_of_the_source_so_no_dark_seams() {
         }
         println!("{name}: the DoF image leaves the local source range by at most {worst:e}");
         // FP16 rounding of the premultiplied levels.
-        assert!(
-            worst <= 2e-3,
-            "{name}: a pixel leaves its neighbourhood's range by {worst} (a dark or bright seam)"
-        );
+        assert!(worst <= 2e-3, "{name}: a pixel leaves its neighbourhood's range by {worst} (a dark or bright seam)");
     }
 }
 
@@ -589,12 +471,7 @@ fn the_look_is_the_same_at_two_output_sizes() {
     no_dof.dof.enabled = false;
     let frame = |w: u32, h: u32, look: &LookSettings| {
         let mut r = renderer(&gpu, &scene, w, h);
-        r.render_view_data(&FrameInput {
-            camera: &cam,
-            look,
-            view: DebugView::Final,
-        })
-        .unwrap()
+        r.render_view_data(&FrameInput { camera: &cam, look, view: DebugView::Final }).unwrap()
     };
     // The DoF's effect (image with DoF minus image without) at both sizes, the large one
     // box-filtered down; their mean absolute difference relative to the effect's size.
@@ -630,10 +507,7 @@ fn the_look_is_the_same_at_two_output_sizes() {
         same * 100.0,
         control * 100.0
     );
-    assert!(
-        same < 0.5 * control,
-        "DoF looks different at another size: {same} (control {control})"
-    );
+    assert!(same < 0.5 * control, "DoF looks different at another size: {same} (control {control})");
 }
 
 #[test]
@@ -661,63 +535,25 @@ fn each_parameter_moves_the_curve_as_documented() {
     // amount): raising it lowers the CoC before that point and, unsaturated, raises it beyond.
     let all = 0.0..=f32::INFINITY;
     let cases: [(&str, DofSettings, f32, std::ops::RangeInclusive<f32>); 8] = [
-        (
-            "dof_amount up",
-            up(|s| s.dof_amount = 1.5),
-            1.0,
-            all.clone(),
-        ),
-        (
-            "near_amount up",
-            up(|s| s.near_amount = 1.0),
-            1.0,
-            all.clone(),
-        ),
-        (
-            "max_blur_range_m up",
-            up(|s| s.max_blur_range_m = 12.0),
-            -1.0,
-            all.clone(),
-        ),
-        (
-            "near_max_blur_range_m up",
-            up(|s| s.near_max_blur_range_m = 6.0),
-            -1.0,
-            all.clone(),
-        ),
-        (
-            "no_blur_range_m up, before max-blur",
-            up(|s| s.no_blur_range_m = 3.0),
-            -1.0,
-            0.0..=18.0,
-        ),
-        (
-            "no_blur_range_m up, beyond max-blur",
-            up(|s| s.no_blur_range_m = 3.0),
-            1.0,
-            18.0..=f32::INFINITY,
-        ),
+        ("dof_amount up", up(|s| s.dof_amount = 1.5), 1.0, all.clone()),
+        ("near_amount up", up(|s| s.near_amount = 1.0), 1.0, all.clone()),
+        ("max_blur_range_m up", up(|s| s.max_blur_range_m = 12.0), -1.0, all.clone()),
+        ("near_max_blur_range_m up", up(|s| s.near_max_blur_range_m = 6.0), -1.0, all.clone()),
+        ("no_blur_range_m up, before max-blur", up(|s| s.no_blur_range_m = 3.0), -1.0, 0.0..=18.0),
+        ("no_blur_range_m up, beyond max-blur", up(|s| s.no_blur_range_m = 3.0), 1.0, 18.0..=f32::INFINITY),
         (
             "near_no_blur_range_m up, behind near max-blur",
             up(|s| s.near_no_blur_range_m = 2.0),
             -1.0,
             6.0..=f32::INFINITY,
         ),
-        (
-            "near_no_blur_range_m up, in front of it",
-            up(|s| s.near_no_blur_range_m = 2.0),
-            1.0,
-            0.0..=6.0,
-        ),
+        ("near_no_blur_range_m up, in front of it", up(|s| s.near_no_blur_range_m = 2.0), 1.0, 0.0..=6.0),
     ];
     for (name, after, sign, range) in &cases {
         let mut moved = 0;
         for &d in depths.iter().filter(|d| range.contains(d)) {
             let delta = after.coc(d) - base.coc(d);
-            assert!(
-                delta * sign >= -1e-6,
-                "{name}: CoC at {d} m changed by {delta}"
-            );
+            assert!(delta * sign >= -1e-6, "{name}: CoC at {d} m changed by {delta}");
             moved += (delta.abs() > 1e-6) as u32;
         }
         assert!(moved > 0, "{name}: the curve did not move");
@@ -727,29 +563,14 @@ fn each_parameter_moves_the_curve_as_documented() {
     assert!((s.coc(18.0) - base.coc(18.0)).abs() < 1e-6);
     let s = up(|s| s.near_no_blur_range_m = 2.0);
     assert!((s.coc(6.0) - base.coc(6.0)).abs() < 1e-6);
-    let farther = DofSettings {
-        focal_depth_m: 12.0,
-        ..base.clone()
-    };
+    let farther = DofSettings { focal_depth_m: 12.0, ..base.clone() };
     // A farther focus moves both curves away from the camera: the far curve gives less blur
     // at every depth, the near curve more.
     for &d in &depths {
-        let (far_before, far_after) = (
-            reference::far_coc(d, &base),
-            reference::far_coc(d, &farther),
-        );
-        let (near_before, near_after) = (
-            reference::near_coc(d, &base),
-            reference::near_coc(d, &farther),
-        );
-        assert!(
-            far_after <= far_before + 1e-6,
-            "a farther focus blurs more behind at {d} m"
-        );
-        assert!(
-            near_after >= near_before - 1e-6,
-            "a farther focus blurs less in front at {d} m"
-        );
+        let (far_before, far_after) = (reference::far_coc(d, &base), reference::far_coc(d, &farther));
+        let (near_before, near_after) = (reference::near_coc(d, &base), reference::near_coc(d, &farther));
+        assert!(far_after <= far_before + 1e-6, "a farther focus blurs more behind at {d} m");
+        assert!(near_after >= near_before - 1e-6, "a farther focus blurs less in front at {d} m");
         assert_eq!(farther.coc(d), far_after.max(near_after));
     }
     // Documented points: sharp up to focal + no-blur, DofAmount at focal + max-blur, 1 beyond
@@ -761,11 +582,7 @@ fn each_parameter_moves_the_curve_as_documented() {
     assert!((s.coc(s.focal_depth_m - s.near_max_blur_range_m) - s.near_amount).abs() < 1e-6);
     assert_eq!(s.coc(s.focal_depth_m), 0.0);
     assert_eq!(
-        DofSettings {
-            near_enabled: false,
-            ..base.clone()
-        }
-        .coc(1.0),
+        DofSettings { near_enabled: false, ..base.clone() }.coc(1.0),
         0.0,
         "the talk's formula never blurs in front"
     );
@@ -775,11 +592,7 @@ fn each_parameter_moves_the_curve_as_documented() {
 fn raising_dof_amount_never_lowers_any_pixels_coc() {
     let gpu = gpu();
     let scene = floor_scene(400.0);
-    let cam = Camera {
-        eye: vec3(0.0, 1.5, 0.0),
-        target: vec3(0.0, 0.6, -10.0),
-        ..camera()
-    };
+    let cam = Camera { eye: vec3(0.0, 1.5, 0.0), target: vec3(0.0, 0.6, -10.0), ..camera() };
     let mut r = renderer(&gpu, &scene, W, H);
     let mut previous: Option<ViewData> = None;
     let mut raised = 0;
@@ -796,28 +609,14 @@ fn raising_dof_amount_never_lowers_any_pixels_coc() {
             ..Default::default()
         };
         let look = dark_look(dof);
-        let coc = r
-            .render_view_data(&FrameInput {
-                camera: &cam,
-                look: &look,
-                view: DebugView::Coc,
-            })
-            .unwrap();
+        let coc = r.render_view_data(&FrameInput { camera: &cam, look: &look, view: DebugView::Coc }).unwrap();
         if let Some(prev) = &previous {
             for (i, (a, b)) in prev.rgba.chunks(4).zip(coc.rgba.chunks(4)).enumerate() {
-                assert!(
-                    b[0] >= a[0],
-                    "pixel {i}: CoC fell from {} to {} when DofAmount rose to {amount}",
-                    a[0],
-                    b[0]
-                );
+                assert!(b[0] >= a[0], "pixel {i}: CoC fell from {} to {} when DofAmount rose to {amount}", a[0], b[0]);
                 raised += (b[0] > a[0]) as usize;
             }
         } else {
-            assert!(
-                coc.rgba.chunks(4).all(|p| p[0] == 0.0),
-                "DofAmount 0 blurs nothing"
-            );
+            assert!(coc.rgba.chunks(4).all(|p| p[0] == 0.0), "DofAmount 0 blurs nothing");
         }
         previous = Some(coc);
     }
@@ -838,11 +637,7 @@ fn bad_dof_values_in_a_preset_file_name_the_field() {
     let err = LookSettings::load(&path).unwrap_err();
     let msg = err.to_string();
     println!("{msg}");
-    let line = text
-        .lines()
-        .position(|l| l.contains("max_blur_range_m: 2.0") && !l.contains("near"))
-        .unwrap()
-        + 1;
+    let line = text.lines().position(|l| l.contains("max_blur_range_m: 2.0") && !l.contains("near")).unwrap() + 1;
     let col = text.lines().nth(line - 1).unwrap().find("2.0").unwrap() + 1;
     assert_eq!(
         msg,
@@ -863,15 +658,9 @@ fn bad_dof_values_in_a_preset_file_name_the_field() {
                 .replace("dof_amount: 1.0", "dof_amount: NaN"),
             "dof.dof_amount = NaN is outside its range",
         ),
+        (text.replace("near_enabled:", "near_enable:"), "unknown field \"near_enable\" in DofSettings"),
         (
-            text.replace("near_enabled:", "near_enable:"),
-            "unknown field \"near_enable\" in DofSettings",
-        ),
-        (
-            text.lines()
-                .filter(|l| !l.contains("max_blur_radius_px"))
-                .map(|l| format!("{l}\n"))
-                .collect::<String>(),
+            text.lines().filter(|l| !l.contains("max_blur_radius_px")).map(|l| format!("{l}\n")).collect::<String>(),
             "missing field \"max_blur_radius_px\" in DofSettings",
         ),
     ];
@@ -904,53 +693,23 @@ fn debug_views_hold_the_documented_data() {
     for y in 0..H {
         for x in 0..W {
             let d = depth.at(x, y)[0];
-            let (c, bc, bd, l) = (
-                coc.at(x, y)[0],
-                coc_blurred.at(x, y)[0],
-                depth_blurred.at(x, y)[0],
-                levels.at(x, y),
-            );
+            let (c, bc, bd, l) = (coc.at(x, y)[0], coc_blurred.at(x, y)[0], depth_blurred.at(x, y)[0], levels.at(x, y));
             assert!((0.0..=1.0).contains(&bc), "coc-blurred {bc} at {x},{y}");
-            assert!(
-                (4.9..=20.1).contains(&bd),
-                "depth-blurred {bd} m at {x},{y} lies between the two surfaces"
-            );
+            assert!((4.9..=20.1).contains(&bd), "depth-blurred {bd} m at {x},{y} lies between the two surfaces");
             // dof-levels = the reference depth-ordering rule over the other views' data.
             let behind = reference::is_behind(d, bd);
             let expected = reference::effective_coc(c, d, bc, bd);
-            assert_eq!(
-                l[2],
-                if behind { 1.0 } else { 0.0 },
-                "behind flag at {x},{y}"
-            );
-            assert!(
-                (l[1] - expected).abs() < 1e-6,
-                "effective CoC at {x},{y}: {} vs {expected}",
-                l[1]
-            );
-            assert!(
-                (l[0] - 3.0 * expected).abs() < 1e-5,
-                "blend position at {x},{y}"
-            );
+            assert_eq!(l[2], if behind { 1.0 } else { 0.0 }, "behind flag at {x},{y}");
+            assert!((l[1] - expected).abs() < 1e-6, "effective CoC at {x},{y}: {} vs {expected}", l[1]);
+            assert!((l[0] - 3.0 * expected).abs() < 1e-5, "blend position at {x},{y}");
             followed += (l[0] > 0.0) as u32;
         }
     }
     assert!(followed > 1000);
     // Off: the DoF views are 0, and `final` is the plain HDR image.
     let look = dark_look(off());
-    for view in [
-        DebugView::Coc,
-        DebugView::CocBlurred,
-        DebugView::DepthBlurred,
-        DebugView::DofLevels,
-    ] {
-        assert!(
-            render(&mut r, &look, view)
-                .rgba
-                .chunks(4)
-                .all(|p| p[0] == 0.0),
-            "{view} with DoF off"
-        );
+    for view in [DebugView::Coc, DebugView::CocBlurred, DebugView::DepthBlurred, DebugView::DofLevels] {
+        assert!(render(&mut r, &look, view).rgba.chunks(4).all(|p| p[0] == 0.0), "{view} with DoF off");
     }
 }
 
@@ -961,51 +720,27 @@ fn focus_tools_read_back_the_depth_under_a_pixel_and_a_histogram() {
     let (mut r, _) = setup(&gpu, &scene);
     let depth = render(&mut r, &dark_look(off()), DebugView::Depth);
     for (x, y) in [(W / 2, H / 2), (4, 4), (W - 1, H - 1), (0, H / 2)] {
-        assert_eq!(
-            r.depth_at_pixel(x, y).unwrap(),
-            Some(depth.at(x, y)[0]),
-            "pixel {x},{y}"
-        );
+        assert_eq!(r.depth_at_pixel(x, y).unwrap(), Some(depth.at(x, y)[0]), "pixel {x},{y}");
     }
     assert_eq!(r.depth_at_pixel(W, 0).unwrap(), None);
     let quad = r.depth_at_pixel(W / 2, H / 2).unwrap().unwrap();
     assert!((quad - 5.0).abs() < 1e-3, "{quad}");
     let histogram = r.depth_histogram(40, 40.0).unwrap();
-    assert_eq!(
-        histogram.iter().sum::<u32>(),
-        W * H,
-        "every pixel is the quad or the wall"
-    );
+    assert_eq!(histogram.iter().sum::<u32>(), W * H, "every pixel is the quad or the wall");
     let mut expected = vec![0u32; 40];
     for p in depth.rgba.chunks(4) {
         expected[((p[0] / 40.0 * 40.0) as usize).min(39)] += 1;
     }
     assert_eq!(histogram, expected);
-    assert_eq!(
-        histogram.iter().filter(|&&n| n > 0).count(),
-        2,
-        "two surfaces: {histogram:?}"
-    );
+    assert_eq!(histogram.iter().filter(|&&n| n > 0).count(), 2, "two surfaces: {histogram:?}");
     // Sky does not count.
     let mut sky = renderer(&gpu, &edge_scene(20.0, None), W, H);
     assert_eq!(sky.depth_at_pixel(0, 0).unwrap(), None, "no frame yet");
-    let up = Camera {
-        target: vec3(0.0, 10.0, 0.0),
-        up: Vec3::Z,
-        ..camera()
-    };
+    let up = Camera { target: vec3(0.0, 10.0, 0.0), up: Vec3::Z, ..camera() };
     let look = dark_look(off());
-    sky.render_view_data(&FrameInput {
-        camera: &up,
-        look: &look,
-        view: DebugView::Depth,
-    })
-    .unwrap();
+    sky.render_view_data(&FrameInput { camera: &up, look: &look, view: DebugView::Depth }).unwrap();
     assert_eq!(sky.depth_at_pixel(W / 2, H / 2).unwrap(), None);
-    assert_eq!(
-        sky.depth_histogram(8, 1000.0).unwrap().iter().sum::<u32>(),
-        0
-    );
+    assert_eq!(sky.depth_histogram(8, 1000.0).unwrap().iter().sum::<u32>(), 0);
     assert_eq!(sky.read_depth().unwrap().len(), (W * H) as usize);
 }
 
@@ -1014,19 +749,11 @@ fn the_bench_times_the_dof_passes_separately() {
     let gpu = gpu();
     let scene = edge_scene(20.0, Some(5.0));
     let mut r = renderer(&gpu, &scene, W, H);
-    assert!(
-        r.can_profile(),
-        "the test adapter ({}) has no timestamp queries",
-        gpu.adapter_description()
-    );
+    assert!(r.can_profile(), "the test adapter ({}) has no timestamp queries", gpu.adapter_description());
     r.set_profiling(true);
     let cam = camera();
     let look = dark_look(focus(5.0));
-    r.render(&FrameInput {
-        camera: &cam,
-        look: &look,
-        view: DebugView::Final,
-    });
+    r.render(&FrameInput { camera: &cam, look: &look, view: DebugView::Final });
     let labels: Vec<&str> = r.last_timings().iter().map(|t| t.label).collect();
     println!("{:?}", r.last_timings());
     for label in ["dof coc", "dof downsample", "dof blur", "dof composite"] {
@@ -1040,13 +767,6 @@ fn the_bench_times_the_dof_passes_separately() {
         "DoF runs after the light volumes and before tone mapping: {labels:?}"
     );
     let look = dark_look(off());
-    r.render(&FrameInput {
-        camera: &cam,
-        look: &look,
-        view: DebugView::Final,
-    });
-    assert!(
-        r.last_timings().iter().all(|t| !t.label.starts_with("dof")),
-        "DoF off runs no DoF pass"
-    );
+    r.render(&FrameInput { camera: &cam, look: &look, view: DebugView::Final });
+    assert!(r.last_timings().iter().all(|t| !t.label.starts_with("dof")), "DoF off runs no DoF pass");
 }

@@ -20,34 +20,21 @@ use lookdev::state::{DofHandle, EditorState};
 use lookdev::ui::dof_panel::{NOT_MEASURED, PASS_LABELS, PLOT_LABEL};
 
 fn pixels(harness: &Harness<'_, EditorApp>) -> Vec<u8> {
-    harness
-        .state()
-        .viewport_pixels()
-        .expect("the viewport has rendered a frame and it reads back")
+    harness.state().viewport_pixels().expect("the viewport has rendered a frame and it reads back")
 }
 
 /// Fraction of pixels whose RGB differs by more than 6/255 in some channel.
 fn changed_fraction(a: &[u8], b: &[u8]) -> f64 {
-    let changed = a
-        .chunks_exact(4)
-        .zip(b.chunks_exact(4))
-        .filter(|(p, q)| (0..3).any(|c| p[c].abs_diff(q[c]) > 6))
-        .count();
+    let changed =
+        a.chunks_exact(4).zip(b.chunks_exact(4)).filter(|(p, q)| (0..3).any(|c| p[c].abs_diff(q[c]) > 6)).count();
     changed as f64 / (a.len() / 4) as f64
 }
 
 /// The point (in the window) at the centre of output pixel (`x`, `y`).
 fn point_of_pixel(harness: &Harness<'_, EditorApp>, x: u32, y: u32) -> Pos2 {
-    let rect = harness
-        .state()
-        .viewport_rect()
-        .expect("the viewport was painted");
+    let rect = harness.state().viewport_rect().expect("the viewport was painted");
     let (w, h) = harness.state().viewport_size();
-    rect.min
-        + Vec2::new(
-            (x as f32 + 0.5) / w as f32 * rect.width(),
-            (y as f32 + 0.5) / h as f32 * rect.height(),
-        )
+    rect.min + Vec2::new((x as f32 + 0.5) / w as f32 * rect.width(), (y as f32 + 0.5) / h as f32 * rect.height())
 }
 
 /// The renderer's depth at an output pixel (the frame on screen); panics on sky.
@@ -73,12 +60,7 @@ fn dof_cost_figures(harness: &Harness<'_, EditorApp>) -> Vec<String> {
 
 fn press_button(harness: &mut Harness<'_, EditorApp>, button: PointerButton, pos: Pos2) {
     for pressed in [true, false] {
-        harness.event(egui::Event::PointerButton {
-            pos,
-            button,
-            pressed,
-            modifiers: Modifiers::NONE,
-        });
+        harness.event(egui::Event::PointerButton { pos, button, pressed, modifiers: Modifiers::NONE });
     }
     harness.run();
 }
@@ -99,29 +81,16 @@ fn dof_panel_and_focus_tools_drive_the_look() {
 
     // The panel is there: its checkbox, sliders and plot, and the depth histogram behind
     // the plot was read from the rendered frame.
-    assert!(
-        harness.state().state.look.dof.enabled,
-        "DoF is on by default"
-    );
+    assert!(harness.state().state.look.dof.enabled, "DoF is on by default");
     harness.get_by_role_and_label(Role::CheckBox, "Depth of field");
     harness.get_by_role_and_label(Role::Slider, "Max-blur range");
     harness.get_by_role_and_label(Role::Image, PLOT_LABEL);
     let (w, h) = harness.state().viewport_size();
     {
-        let hist = harness
-            .state()
-            .state
-            .dof_plot
-            .histogram
-            .clone()
-            .expect("the plot has a histogram of the frame's depths");
+        let hist =
+            harness.state().state.dof_plot.histogram.clone().expect("the plot has a histogram of the frame's depths");
         let counted: u64 = hist.counts.iter().map(|&c| u64::from(c)).sum();
-        println!(
-            "histogram: {} bins over 0..{} m, {counted} of {} pixels",
-            hist.counts.len(),
-            hist.range_m,
-            w * h
-        );
+        println!("histogram: {} bins over 0..{} m, {counted} of {} pixels", hist.counts.len(), hist.range_m, w * h);
         assert!(
             counted > u64::from(w * h) / 2,
             "most of the story scene's pixels are geometry within the plot's range ({counted} of {})",
@@ -134,46 +103,28 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     assert_eq!(harness.state().state.frames_rendered, rendered);
 
     // The GPU cost of the DoF passes, after Measure DoF.
-    assert!(
-        dof_cost_figures(&harness)
-            .iter()
-            .all(|f| f.trim() == NOT_MEASURED),
-        "nothing measured yet"
-    );
-    harness
-        .get_by_role_and_label(Role::Button, "Measure DoF")
-        .scroll_to_me();
+    assert!(dof_cost_figures(&harness).iter().all(|f| f.trim() == NOT_MEASURED), "nothing measured yet");
+    harness.get_by_role_and_label(Role::Button, "Measure DoF").scroll_to_me();
     harness.run();
-    harness
-        .get_by_role_and_label(Role::Button, "Measure DoF")
-        .click();
+    harness.get_by_role_and_label(Role::Button, "Measure DoF").click();
     harness.run();
-    let figures: Vec<f64> = dof_cost_figures(&harness)
-        .iter()
-        .filter_map(|f| f.strip_suffix(" ms")?.trim().parse().ok())
-        .collect();
+    let figures: Vec<f64> =
+        dof_cost_figures(&harness).iter().filter_map(|f| f.strip_suffix(" ms")?.trim().parse().ok()).collect();
     println!("DoF GPU cost (ms): {figures:?}");
     assert_eq!(figures.len(), PASS_LABELS.len() + 1, "{figures:?}");
     let sum: f64 = figures[..PASS_LABELS.len()].iter().sum();
     assert!(figures[PASS_LABELS.len()] > 0.0, "{figures:?}");
-    assert!(
-        (sum - figures[PASS_LABELS.len()]).abs() < 0.01,
-        "{figures:?}"
-    );
+    assert!((sum - figures[PASS_LABELS.len()]).abs() < 0.01, "{figures:?}");
 
     // (a) The focal-depth slider, through the keyboard: the look and the pixels change. A
     // short blur ramp first (the default one, 36 m long, is made for the game scene), so the
     // few-metre room shows the change clearly; at the default 36 m focus it is all sharp.
-    harness
-        .get_by_role_and_label(Role::Slider, "Max-blur range")
-        .set_value_accesskit(6.0);
+    harness.get_by_role_and_label(Role::Slider, "Max-blur range").set_value_accesskit(6.0);
     harness.run();
     assert_eq!(harness.state().state.look.dof.max_blur_range_m, 6.0);
     let before_px = pixels(&harness);
     let focal0 = focal(&harness);
-    harness
-        .get_by_role_and_label(Role::Slider, "Focal depth")
-        .focus();
+    harness.get_by_role_and_label(Role::Slider, "Focal depth").focus();
     harness.run();
     for _ in 0..30 {
         if focal(&harness) < 1.0 {
@@ -186,16 +137,10 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     }
     let focal1 = focal(&harness);
     println!("focal depth slider: {focal0} -> {focal1} m");
-    assert!(
-        focal1 < 1.0 && focal1 < focal0,
-        "arrow keys lower the focal depth ({focal0} -> {focal1})"
-    );
+    assert!(focal1 < 1.0 && focal1 < focal0, "arrow keys lower the focal depth ({focal0} -> {focal1})");
     let after_px = pixels(&harness);
     let changed = changed_fraction(&before_px, &after_px);
-    println!(
-        "focal {focal0} -> {focal1} m changed {:.1}% of the viewport's pixels",
-        changed * 100.0
-    );
+    println!("focal {focal0} -> {focal1} m changed {:.1}% of the viewport's pixels", changed * 100.0);
     assert!(
         changed > 0.05,
         "focusing near the camera blurs the room behind: {:.1}% of pixels changed",
@@ -203,9 +148,7 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     );
 
     // Dragging the plot's focal line: the focal depth follows, one drag is one undo step.
-    harness
-        .get_by_role_and_label(Role::Image, PLOT_LABEL)
-        .scroll_to_me();
+    harness.get_by_role_and_label(Role::Image, PLOT_LABEL).scroll_to_me();
     harness.run();
     let handle = |harness: &Harness<'_, EditorApp>, which: DofHandle| {
         let [x, y] = harness
@@ -220,9 +163,7 @@ fn dof_panel_and_focus_tools_drive_the_look() {
         Pos2::new(x, y)
     };
     let start = handle(&harness, DofHandle::Focal);
-    let plot_rect = harness
-        .get_by_role_and_label(Role::Image, PLOT_LABEL)
-        .rect();
+    let plot_rect = harness.get_by_role_and_label(Role::Image, PLOT_LABEL).rect();
     let before_drag = focal(&harness);
     harness.drag_at(start);
     harness.run();
@@ -233,9 +174,7 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     harness.drop_at(start + Vec2::new(60.0, 0.0));
     harness.run();
     let after_drag = focal(&harness);
-    println!(
-        "plot drag of the focal line by 60 points: {before_drag} -> {after_drag} m (plot {plot_rect:?})"
-    );
+    println!("plot drag of the focal line by 60 points: {before_drag} -> {after_drag} m (plot {plot_rect:?})");
     assert!(
         after_drag > before_drag + 0.1,
         "dragging the focal line right moves the focus farther ({before_drag} -> {after_drag})"
@@ -253,11 +192,7 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     }
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     harness.run();
-    assert_eq!(
-        focal(&harness),
-        before_drag,
-        "one Ctrl+Z takes back the whole drag"
-    );
+    assert_eq!(focal(&harness), before_drag, "one Ctrl+Z takes back the whole drag");
 
     // (b) Lock once with mouse button X1 over a known pixel: the focal depth becomes the
     // renderer's depth there.
@@ -283,22 +218,13 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     harness.run();
     let locked2 = focal(&harness);
     println!("L lock once at pixel ({x2}, {y2}): depth {target2} m, focal {locked2} m");
-    assert!(
-        (locked2 - target2).abs() < 0.01,
-        "L locks like X1: {locked2} vs {target2}"
-    );
-    assert!(
-        (target2 - target).abs() > 0.05,
-        "two different depths were picked"
-    );
+    assert!((locked2 - target2).abs() < 0.01, "L locks like X1: {locked2} vs {target2}");
+    assert!((target2 - target).abs() > 0.05, "two different depths were picked");
 
     // (c) Lock live (Shift+L) pins the cursor's point and follows it when the camera moves.
     harness.key_press_modifiers(Modifiers::SHIFT, Key::L);
     harness.run();
-    assert!(
-        harness.state().state.focus.lock_live,
-        "Shift+L turns lock live on"
-    );
+    assert!(harness.state().state.focus.lock_live, "Shift+L turns lock live on");
     let live0 = focal(&harness);
     assert!((live0 - depth_at(&harness, x2, y2)).abs() < 0.01);
     {
@@ -309,13 +235,8 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     harness.run();
     let moved_depth = depth_at(&harness, x2, y2);
     let live1 = focal(&harness);
-    println!(
-        "lock live: camera dollied in, focus {live0} -> {live1} m (depth at pin {moved_depth} m)"
-    );
-    assert!(
-        (live0 - moved_depth).abs() > 0.1,
-        "the dolly changed the depth under the pin ({live0} -> {moved_depth})"
-    );
+    println!("lock live: camera dollied in, focus {live0} -> {live1} m (depth at pin {moved_depth} m)");
+    assert!((live0 - moved_depth).abs() > 0.1, "the dolly changed the depth under the pin ({live0} -> {moved_depth})");
     assert!(
         (live1 - moved_depth).abs() < 0.01,
         "lock live re-locked to the new depth under the pin: {live1} vs {moved_depth}"
@@ -338,11 +259,7 @@ fn dof_panel_and_focus_tools_drive_the_look() {
         controller.dolly(&mut state.camera, -3.0);
     }
     harness.run();
-    assert_eq!(
-        focal(&harness),
-        live1,
-        "without lock live the focus stays put"
-    );
+    assert_eq!(focal(&harness), live1, "without lock live the focus stays put");
 
     // Focus-tool mode (T): the wheel sets the target depth and leaves the camera alone.
     harness.hover_at(pos2);
@@ -363,11 +280,7 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     let after_wheel = focal(&harness);
     println!("wheel up two notches in focus-tool mode: focus {before_wheel} -> {after_wheel} m");
     assert!(after_wheel > before_wheel, "wheel up pushes the focus away");
-    assert_eq!(
-        harness.state().state.camera,
-        camera,
-        "the camera did not dolly"
-    );
+    assert_eq!(harness.state().state.camera, camera, "the camera did not dolly");
     // [ brings it nearer again.
     harness.key_press(Key::OpenBracket);
     harness.run();
@@ -386,9 +299,5 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     harness.run();
     harness.run();
     assert_eq!(focal(&harness), before);
-    assert_ne!(
-        harness.state().state.camera,
-        camera,
-        "the wheel dollies the camera"
-    );
+    assert_ne!(harness.state().state.camera, camera, "the wheel dollies the camera");
 }

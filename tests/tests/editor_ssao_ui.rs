@@ -22,31 +22,20 @@ use lookdev_renderer::settings::SsaoQuality;
 
 /// Mean of the RGB channels of tightly packed RGBA8 pixels, 0..255.
 fn mean_rgb(rgba: &[u8]) -> f64 {
-    let sum: u64 = rgba
-        .chunks_exact(4)
-        .map(|p| u64::from(p[0]) + u64::from(p[1]) + u64::from(p[2]))
-        .sum();
+    let sum: u64 = rgba.chunks_exact(4).map(|p| u64::from(p[0]) + u64::from(p[1]) + u64::from(p[2])).sum();
     sum as f64 / (rgba.len() / 4 * 3) as f64
 }
 
 fn pixels(harness: &Harness<'_, EditorApp>) -> Vec<u8> {
-    harness
-        .state()
-        .viewport_pixels()
-        .expect("the viewport has rendered a frame and it reads back")
+    harness.state().viewport_pixels().expect("the viewport has rendered a frame and it reads back")
 }
 
 /// Mean brightness of the viewport's area in the frame egui drew, below the overlay text.
 /// Also checks that this area shows the renderer's output bytes as they are: the same region
 /// of the output has the same mean (a second sRGB decode would make the window far darker).
 fn screen_mean(harness: &mut Harness<'_, EditorApp>) -> f64 {
-    let rect = harness
-        .state()
-        .viewport_rect()
-        .expect("the viewport was painted");
-    let image = harness
-        .render()
-        .expect("the harness renders the egui frame with wgpu");
+    let rect = harness.state().viewport_rect().expect("the viewport was painted");
+    let image = harness.render().expect("the harness renders the egui frame with wgpu");
     if let Ok(dir) = std::env::var("LOOKDEV_UI_DUMP") {
         let n = std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(0);
         image.save(format!("{dir}/ssao-screen-{n}.png")).unwrap();
@@ -64,18 +53,8 @@ fn screen_mean(harness: &mut Harness<'_, EditorApp>) -> f64 {
         "the renderer is sized to the viewport in pixels"
     );
     let output = image::RgbaImage::from_raw(w, h, pixels(harness)).unwrap();
-    let (ox, oy) = (
-        x0 - rect.left().floor() as u32,
-        y0 - rect.top().floor() as u32,
-    );
-    let same = image::imageops::crop_imm(
-        &output,
-        ox,
-        oy,
-        (x1 - x0).min(w - ox),
-        (y1 - y0).min(h - oy),
-    )
-    .to_image();
+    let (ox, oy) = (x0 - rect.left().floor() as u32, y0 - rect.top().floor() as u32);
+    let same = image::imageops::crop_imm(&output, ox, oy, (x1 - x0).min(w - ox), (y1 - y0).min(h - oy)).to_image();
     let output_mean = mean_rgb(same.as_raw());
     assert!(
         (screen - output_mean).abs() < 1.5,
@@ -105,10 +84,7 @@ fn brighter_darker(before: &[u8], after: &[u8]) -> (f64, f64) {
 /// labels ("final", "—", ms figures), so every query below stays inside this span.
 fn ssao_span(harness: &Harness<'_, EditorApp>) -> (f64, f64) {
     let panels = lookdev::ui::PANELS;
-    let i = panels
-        .iter()
-        .position(|p| p.title.contains("SSAO"))
-        .expect("the SSAO panel is in the side bar");
+    let i = panels.iter().position(|p| p.title.contains("SSAO")).expect("the SSAO panel is in the side bar");
     let top_of = |title: &str| {
         harness
             .query_all_by_label(title)
@@ -123,8 +99,7 @@ fn ssao_span(harness: &Harness<'_, EditorApp>) -> (f64, f64) {
 }
 
 fn in_span(node: &AccessKitNode<'_>, (top, bottom): (f64, f64)) -> bool {
-    node.bounding_box()
-        .is_some_and(|r| (r.y0 + r.y1) * 0.5 > top && (r.y0 + r.y1) * 0.5 < bottom)
+    node.bounding_box().is_some_and(|r| (r.y0 + r.y1) * 0.5 > top && (r.y0 + r.y1) * 0.5 < bottom)
 }
 
 /// The SSAO panel's labels whose text satisfies `keep`, top to bottom.
@@ -146,22 +121,11 @@ fn cost_figures(harness: &Harness<'_, EditorApp>) -> Vec<f64> {
 }
 
 /// The SSAO panel's widget with `role` and `label`.
-fn widget<'h>(
-    harness: &'h Harness<'_, EditorApp>,
-    role: Role,
-    label: &'h str,
-) -> egui_kittest::Node<'h> {
+fn widget<'h>(harness: &'h Harness<'_, EditorApp>, role: Role, label: &'h str) -> egui_kittest::Node<'h> {
     let span = ssao_span(harness);
-    let mut found = harness
-        .query_all_by_role_and_label(role, label)
-        .filter(|n| in_span(&n.accesskit_node(), span));
-    let node = found
-        .next()
-        .unwrap_or_else(|| panic!("the SSAO panel has a {role:?} {label:?}"));
-    assert!(
-        found.next().is_none(),
-        "one {role:?} {label:?} in the SSAO panel"
-    );
+    let mut found = harness.query_all_by_role_and_label(role, label).filter(|n| in_span(&n.accesskit_node(), span));
+    let node = found.next().unwrap_or_else(|| panic!("the SSAO panel has a {role:?} {label:?}"));
+    assert!(found.next().is_none(), "one {role:?} {label:?} in the SSAO panel");
     node
 }
 
@@ -186,21 +150,12 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
         .wgpu_setup(lookdev::editor::wgpu_setup())
         .build_eframe(|cc| EditorApp::with_state(cc, state).expect("the editor opens"));
     harness.run();
-    assert!(
-        harness.state().state.profiling.available,
-        "the adapter has GPU timestamp queries (lavapipe does)"
-    );
-    assert!(
-        harness.state().state.look.ssao.enabled,
-        "SSAO is on by default"
-    );
+    assert!(harness.state().state.profiling.available, "the adapter has GPU timestamp queries (lavapipe does)");
+    assert!(harness.state().state.look.ssao.enabled, "SSAO is on by default");
 
     // Nothing measured yet: every figure is a dash.
     assert!(harness.state().state.profiling.last.is_empty());
-    assert!(
-        cost_figures(&harness).is_empty(),
-        "no ms figure before a measurement"
-    );
+    assert!(cost_figures(&harness).is_empty(), "no ms figure before a measurement");
     let dashes = panel_labels(&harness, |v| v.trim() == NOT_MEASURED).len();
     assert!(
         dashes >= PASS_LABELS.len() + 1,
@@ -210,39 +165,24 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
     // Measure: the panel shows each pass's time and their total.
     let rendered = harness.state().state.frames_rendered;
     click(&mut harness, Role::Button, "Measure");
-    assert!(
-        harness.state().state.frames_rendered > rendered,
-        "Measure renders a frame"
-    );
+    assert!(harness.state().state.frames_rendered > rendered, "Measure renders a frame");
     let timings = harness.state().state.profiling.last.clone();
     for label in PASS_LABELS {
-        assert!(
-            timings.iter().any(|t| t.label == label),
-            "the measured frame has the {label:?} pass: {timings:?}"
-        );
+        assert!(timings.iter().any(|t| t.label == label), "the measured frame has the {label:?} pass: {timings:?}");
     }
     let figures = cost_figures(&harness);
-    assert!(
-        figures.len() > PASS_LABELS.len(),
-        "a figure per pass and the total: {figures:?}"
-    );
+    assert!(figures.len() > PASS_LABELS.len(), "a figure per pass and the total: {figures:?}");
     let (passes, total) = figures.split_at(figures.len() - 1);
     let sum: f64 = passes.iter().sum();
     assert!(total[0] > 0.0, "the SSAO passes take GPU time: {figures:?}");
-    assert!(
-        (sum - total[0]).abs() < 0.01,
-        "the total is the passes' sum: {figures:?}"
-    );
+    assert!((sum - total[0]).abs() < 0.01, "the total is the passes' sum: {figures:?}");
     println!("SSAO GPU cost (ms): {figures:?}");
 
     // Turn SSAO off with its checkbox: occluded areas brighten, nothing gets darker.
     let on = pixels(&harness);
     let on_screen = screen_mean(&mut harness);
     click(&mut harness, Role::CheckBox, "SSAO");
-    assert!(
-        !harness.state().state.look.ssao.enabled,
-        "the checkbox turned SSAO off"
-    );
+    assert!(!harness.state().state.look.ssao.enabled, "the checkbox turned SSAO off");
     let off = pixels(&harness);
     let (mean_on, mean_off) = (mean_rgb(&on), mean_rgb(&off));
     let (up, down) = brighter_darker(&on, &off);
@@ -251,38 +191,18 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
         up * 100.0,
         down * 100.0
     );
-    assert!(
-        mean_off > mean_on + 0.5,
-        "turning SSAO off brightens the viewport: mean {mean_on:.2} -> {mean_off:.2}"
-    );
-    assert!(
-        up > 0.05,
-        "the occluded areas brighten ({:.1}% of pixels)",
-        up * 100.0
-    );
-    assert!(
-        down < 0.002,
-        "AO only darkens, so no pixel may get darker without it ({:.2}%)",
-        down * 100.0
-    );
+    assert!(mean_off > mean_on + 0.5, "turning SSAO off brightens the viewport: mean {mean_on:.2} -> {mean_off:.2}");
+    assert!(up > 0.05, "the occluded areas brighten ({:.1}% of pixels)", up * 100.0);
+    assert!(down < 0.002, "AO only darkens, so no pixel may get darker without it ({:.2}%)", down * 100.0);
     let off_screen = screen_mean(&mut harness);
-    assert!(
-        off_screen > on_screen + 0.5,
-        "...and the window shows it: {on_screen:.2} -> {off_screen:.2}"
-    );
+    assert!(off_screen > on_screen + 0.5, "...and the window shows it: {on_screen:.2} -> {off_screen:.2}");
 
     // Undo covers the panel's edits: Ctrl+Z turns SSAO back on, the same picture returns.
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     harness.run();
-    assert!(
-        harness.state().state.look.ssao.enabled,
-        "Ctrl+Z undid the checkbox"
-    );
+    assert!(harness.state().state.look.ssao.enabled, "Ctrl+Z undid the checkbox");
     let undone = mean_rgb(&pixels(&harness));
-    assert!(
-        (undone - mean_on).abs() < 0.05,
-        "the undone look renders as before: {mean_on:.2} vs {undone:.2}"
-    );
+    assert!((undone - mean_on).abs() < 0.05, "the undone look renders as before: {mean_on:.2} vs {undone:.2}");
 
     // "Wide strength" to 0: the broad darkening goes, the picture brightens.
     widget(&harness, Role::Slider, "Wide strength").set_value_accesskit(0.0);
@@ -301,9 +221,7 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
 
     // Under a quality tier the custom widgets are read-only; Custom starts from the tier.
     assert!(
-        widget(&harness, Role::Slider, "Samples")
-            .accesskit_node()
-            .is_disabled(),
+        widget(&harness, Role::Slider, "Samples").accesskit_node().is_disabled(),
         "Samples is disabled under the Medium tier"
     );
     click(&mut harness, Role::ComboBox, "Quality");
@@ -317,9 +235,7 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
         "Custom starts from the tier that was active"
     );
     assert!(
-        !widget(&harness, Role::Slider, "Samples")
-            .accesskit_node()
-            .is_disabled(),
+        !widget(&harness, Role::Slider, "Samples").accesskit_node().is_disabled(),
         "Samples is editable under Custom"
     );
 

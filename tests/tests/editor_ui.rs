@@ -17,18 +17,12 @@ use lookdev::editor::EditorApp;
 
 /// Mean of the RGB channels of tightly packed RGBA8 pixels, 0..255.
 fn mean_rgb(rgba: &[u8]) -> f64 {
-    let sum: u64 = rgba
-        .chunks_exact(4)
-        .map(|p| u64::from(p[0]) + u64::from(p[1]) + u64::from(p[2]))
-        .sum();
+    let sum: u64 = rgba.chunks_exact(4).map(|p| u64::from(p[0]) + u64::from(p[1]) + u64::from(p[2])).sum();
     sum as f64 / (rgba.len() / 4 * 3) as f64
 }
 
 fn viewport_mean(harness: &Harness<'_, EditorApp>) -> f64 {
-    let pixels = harness
-        .state()
-        .viewport_pixels()
-        .expect("the viewport has rendered a frame and it reads back");
+    let pixels = harness.state().viewport_pixels().expect("the viewport has rendered a frame and it reads back");
     let (w, h) = harness.state().viewport_size();
     assert_eq!(pixels.len(), (w * h * 4) as usize);
     mean_rgb(&pixels)
@@ -37,27 +31,18 @@ fn viewport_mean(harness: &Harness<'_, EditorApp>) -> f64 {
 /// Mean brightness of the viewport's area in the frame egui drew (what the user sees),
 /// leaving out the overlay text along the top edge.
 fn screen_mean(harness: &mut Harness<'_, EditorApp>) -> f64 {
-    let rect = harness
-        .state()
-        .viewport_rect()
-        .expect("the viewport was painted");
-    let image = harness
-        .render()
-        .expect("the harness renders the egui frame with wgpu");
+    let rect = harness.state().viewport_rect().expect("the viewport was painted");
+    let image = harness.render().expect("the harness renders the egui frame with wgpu");
     if let Ok(dir) = std::env::var("LOOKDEV_UI_DUMP") {
         let n = std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(0);
         image.save(format!("{dir}/screen-{n}.png")).unwrap();
         let (w, h) = harness.state().viewport_size();
-        let out =
-            image::RgbaImage::from_raw(w, h, harness.state().viewport_pixels().unwrap()).unwrap();
+        let out = image::RgbaImage::from_raw(w, h, harness.state().viewport_pixels().unwrap()).unwrap();
         out.save(format!("{dir}/output-{n}.png")).unwrap();
     }
     let (x0, y0) = (rect.left().ceil() as u32, rect.top().ceil() as u32 + 30);
     let (x1, y1) = (rect.right().floor() as u32, rect.bottom().floor() as u32);
-    assert!(
-        x1 > x0 + 64 && y1 > y0 + 64,
-        "the viewport is too small: {rect:?}"
-    );
+    assert!(x1 > x0 + 64 && y1 > y0 + 64, "the viewport is too small: {rect:?}");
     let crop = image::imageops::crop_imm(&image, x0, y0, x1 - x0, y1 - y0).to_image();
     mean_rgb(crop.as_raw())
 }
@@ -78,28 +63,17 @@ fn exposure_slider_changes_viewport_brightness() {
     let mut harness = Harness::builder()
         .with_size(Vec2::new(1100.0, 800.0))
         .wgpu_setup(lookdev::editor::wgpu_setup())
-        .build_eframe(|cc| {
-            EditorApp::new(cc, Some("story")).expect("the editor opens on the story scene")
-        });
+        .build_eframe(|cc| EditorApp::new(cc, Some("story")).expect("the editor opens on the story scene"));
     harness.run();
 
     assert_eq!(harness.state().state.scene_name, "story");
-    assert!(
-        harness.state().state.frames_rendered >= 1,
-        "the viewport rendered the scene"
-    );
+    assert!(harness.state().state.frames_rendered >= 1, "the viewport rendered the scene");
     let (w, h) = harness.state().viewport_size();
-    assert!(
-        w >= 400 && h >= 400,
-        "the renderer is sized to the viewport's area, got {w}x{h}"
-    );
+    assert!(w >= 400 && h >= 400, "the renderer is sized to the viewport's area, got {w}x{h}");
     let exposure0 = harness.state().state.look.tonemap.exposure_ev;
     let before = viewport_mean(&harness);
     let before_screen = screen_mean(&mut harness);
-    assert!(
-        before > 5.0 && before < 250.0,
-        "the story scene is neither black nor white at 0 EV (mean {before:.1})"
-    );
+    assert!(before > 5.0 && before < 250.0, "the story scene is neither black nor white at 0 EV (mean {before:.1})");
     assert!(
         (before_screen - before).abs() < 40.0,
         "the egui frame shows the renderer's picture: screen mean {before_screen:.1}, output mean {before:.1}"
@@ -108,16 +82,10 @@ fn exposure_slider_changes_viewport_brightness() {
     // Nothing changes: no new render.
     let rendered = harness.state().state.frames_rendered;
     harness.run_steps(5);
-    assert_eq!(
-        harness.state().state.frames_rendered,
-        rendered,
-        "idle frames must not re-render the viewport"
-    );
+    assert_eq!(harness.state().state.frames_rendered, rendered, "idle frames must not re-render the viewport");
 
     // Raise exposure with the keyboard on the slider found by its accessible label.
-    harness
-        .get_by_role_and_label(Role::Slider, "Exposure")
-        .focus();
+    harness.get_by_role_and_label(Role::Slider, "Exposure").focus();
     harness.run();
     press(&mut harness, Key::ArrowRight, 12);
     let exposure1 = harness.state().state.look.tonemap.exposure_ev;
@@ -125,10 +93,7 @@ fn exposure_slider_changes_viewport_brightness() {
         exposure1 > exposure0 + 0.5,
         "12 arrow presses raise the exposure slider (from {exposure0} to {exposure1})"
     );
-    assert!(
-        harness.state().state.frames_rendered > rendered,
-        "the change re-rendered the viewport"
-    );
+    assert!(harness.state().state.frames_rendered > rendered, "the change re-rendered the viewport");
     let brighter = viewport_mean(&harness);
     let brighter_screen = screen_mean(&mut harness);
     assert!(
@@ -143,30 +108,18 @@ fn exposure_slider_changes_viewport_brightness() {
     // Lower it below where it started: darker than at first.
     press(&mut harness, Key::ArrowLeft, 24);
     let exposure2 = harness.state().state.look.tonemap.exposure_ev;
-    assert!(
-        exposure2 < exposure0 - 0.5,
-        "arrow-left lowers exposure (now {exposure2})"
-    );
+    assert!(exposure2 < exposure0 - 0.5, "arrow-left lowers exposure (now {exposure2})");
     let darker = viewport_mean(&harness);
     assert!(
         darker < before - 5.0,
         "lowering exposure to {exposure2} EV darkens the viewport: mean {before:.1} -> {darker:.1}"
     );
-    assert!(
-        screen_mean(&mut harness) < before_screen - 5.0,
-        "...in the window too"
-    );
+    assert!(screen_mean(&mut harness) < before_screen - 5.0, "...in the window too");
 
     // Ctrl+Z takes back the last arrow press (one undo step each): a little brighter again.
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     harness.run();
     let exposure3 = harness.state().state.look.tonemap.exposure_ev;
-    assert!(
-        exposure3 > exposure2,
-        "Ctrl+Z undoes the last exposure step ({exposure2} -> {exposure3})"
-    );
-    assert!(
-        viewport_mean(&harness) > darker,
-        "the undone look is what the viewport shows"
-    );
+    assert!(exposure3 > exposure2, "Ctrl+Z undoes the last exposure step ({exposure2} -> {exposure3})");
+    assert!(viewport_mean(&harness) > darker, "the undone look is what the viewport shows");
 }

@@ -40,7 +40,8 @@ fn a_look_survives_an_atomic_save() {
     look.heatmap.budget = 12;
     look.save_atomic(&path).unwrap();
     assert_eq!(LookSettings::load(&path).unwrap(), look);
-    let names: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     assert_eq!(names, vec!["x.look.ron".to_string()], "no temporary files are left");
 }
 

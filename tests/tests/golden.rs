@@ -33,13 +33,23 @@ fn golden_scene_with(name: &str, prefix: &str, look: &LookSettings, views: &[Deb
 fn game_scene_matches_its_goldens() {
     golden_scene(
         "game",
-        &[DebugView::Final, DebugView::Heatmap, DebugView::Normals, DebugView::Ssao, DebugView::Coc, DebugView::TranslucentShadow],
+        &[
+            DebugView::Final,
+            DebugView::Heatmap,
+            DebugView::Normals,
+            DebugView::Ssao,
+            DebugView::Coc,
+            DebugView::TranslucentShadow,
+        ],
     );
 }
 
 #[test]
 fn story_scene_matches_its_goldens() {
-    golden_scene("story", &[DebugView::Final, DebugView::Heatmap, DebugView::Depth, DebugView::Ssao, DebugView::TranslucentShadow]);
+    golden_scene(
+        "story",
+        &[DebugView::Final, DebugView::Heatmap, DebugView::Depth, DebugView::Ssao, DebugView::TranslucentShadow],
+    );
 }
 
 /// The default look keeps the story room sharp (its focus suits the game scene), so its

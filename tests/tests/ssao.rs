@@ -60,7 +60,10 @@ fn a_flat_plane_is_unoccluded_up_to_the_screen_edges() {
                     }
                     let a = ao.at(x, y)[0];
                     worst = worst.min(a);
-                    assert!(a >= 0.97, "{view} at pixel {x},{y} from eye {eye}: AO {a}, a flat plane must stay unoccluded");
+                    assert!(
+                        a >= 0.97,
+                        "{view} at pixel {x},{y} from eye {eye}: AO {a}, a flat plane must stay unoccluded"
+                    );
                 }
             }
         }
@@ -127,7 +130,9 @@ fn the_wide_and_tight_sets_do_what_they_are_for() {
     let open = [(2.6, 3.2)];
     let wide_open = profile_towards_crease(&wide, &pos, &open)[0];
     let tight_open = profile_towards_crease(&tight, &pos, &open)[0];
-    println!("wide at 0.5 m: {wide_band}, tight at 0.5 m: {tight_band}, tight at the crease: {tight_near}, open: {wide_open} / {tight_open}");
+    println!(
+        "wide at 0.5 m: {wide_band}, tight at 0.5 m: {tight_band}, tight at the crease: {tight_near}, open: {wide_open} / {tight_open}"
+    );
     assert!(tight_band > 0.98, "the tight set alone must leave the open area 0.5 m out unoccluded ({tight_band})");
     assert!(tight_band > wide_band + 0.05, "at 0.5 m the wide set must be clearly darker than the tight set");
     assert!(wide_band < 0.95, "the wide set must darken the broad concavity 0.5 m out ({wide_band})");
@@ -160,7 +165,10 @@ fn the_limiter_caps_the_screen_extent_in_close_ups() {
                 if p[3] == 0.0 || p[1] > 0.01 || ao.at(x, y)[0] > 0.99 {
                     continue;
                 }
-                let d = pole.iter().map(|&(px, py)| ((px - x as f32).powi(2) + (py - y as f32).powi(2)).sqrt()).fold(f32::INFINITY, f32::min);
+                let d = pole
+                    .iter()
+                    .map(|&(px, py)| ((px - x as f32).powi(2) + (py - y as f32).powi(2)).sqrt())
+                    .fold(f32::INFINITY, f32::min);
                 reach = reach.max(d);
             }
         }
@@ -232,14 +240,27 @@ fn the_blur_keeps_a_depth_step_sharp_and_removes_noise_at_every_tier() {
                 }
             }
         }
-        assert!(top_raw.len() > 200 && floor_raw.len() > 200, "{quality:?}: {} / {} pixels", top_raw.len(), floor_raw.len());
+        assert!(
+            top_raw.len() > 200 && floor_raw.len() > 200,
+            "{quality:?}: {} / {} pixels",
+            top_raw.len(),
+            floor_raw.len()
+        );
         let (tr, trv) = mean_var(&top_raw);
         let (tb, tbv) = mean_var(&top_blur);
         let (fr, frv) = mean_var(&floor_raw);
         let (fb, fbv) = mean_var(&floor_blur);
         let (_, nr) = mean_var(&noise_raw);
         let (_, nb) = mean_var(&noise_blur);
-        println!("{quality:?}: slab top raw {tr:.4}±{:.4} blurred {tb:.4}±{:.4}; floor raw {fr:.4}±{:.4} blurred {fb:.4}±{:.4}; neighbour noise raw {:.4} blurred {:.4}", trv.sqrt(), tbv.sqrt(), frv.sqrt(), fbv.sqrt(), nr.sqrt(), nb.sqrt());
+        println!(
+            "{quality:?}: slab top raw {tr:.4}±{:.4} blurred {tb:.4}±{:.4}; floor raw {fr:.4}±{:.4} blurred {fb:.4}±{:.4}; neighbour noise raw {:.4} blurred {:.4}",
+            trv.sqrt(),
+            tbv.sqrt(),
+            frv.sqrt(),
+            fbv.sqrt(),
+            nr.sqrt(),
+            nb.sqrt()
+        );
         assert!((tb - tr).abs() < 0.02, "{quality:?}: the slab top's blurred mean {tb} left its own raw mean {tr}");
         assert!((fb - fr).abs() < 0.02, "{quality:?}: the floor's blurred mean {fb} left its own raw mean {fr}");
         assert!(nr > 1e-4, "{quality:?}: the floor strip should carry rotation noise before blurring ({nr})");
@@ -270,7 +291,11 @@ fn the_fast_ao_agrees_with_the_brute_force_reference_on_the_story_scene() {
         }
     }
     let mae = sum_abs / n as f64;
-    println!("story: mean |fast - reference| = {mae:.4} over {n} pixels; means {:.4} vs {:.4}", fast_mean / n as f64, ref_mean / n as f64);
+    println!(
+        "story: mean |fast - reference| = {mae:.4} over {n} pixels; means {:.4} vs {:.4}",
+        fast_mean / n as f64,
+        ref_mean / n as f64
+    );
     assert!(mae < 0.035, "fast SSAO differs from the reference by {mae} on average");
     assert!((fast_mean - ref_mean).abs() / (n as f64) < 0.03, "overall darkening differs");
 }

@@ -48,7 +48,11 @@ fn pane_scene(panes: &[(Vec3, f32, Material)], box_at: Option<Vec3>) -> Scene {
     for (centre, size, material) in panes {
         scene.meshes.push(quad_mesh(*size));
         scene.materials.push(material.clone());
-        scene.objects.push(object_at(scene.meshes.len() - 1, scene.materials.len() - 1, Mat4::from_translation(*centre)));
+        scene.objects.push(object_at(
+            scene.meshes.len() - 1,
+            scene.materials.len() - 1,
+            Mat4::from_translation(*centre),
+        ));
     }
     if let Some(p) = box_at {
         scene.meshes.push(shapes::cuboid(vec3(0.4, 1.5, 0.4)));
@@ -118,7 +122,13 @@ fn the_sun_through_red_glass_tints_the_floor_and_opaque_shadows_stay_dark() {
             }
         }
     }
-    assert!(tinted.len() > 300 && open.len() > 300 && boxed.len() > 30, "{} / {} / {}", tinted.len(), open.len(), boxed.len());
+    assert!(
+        tinted.len() > 300 && open.len() > 300 && boxed.len() > 30,
+        "{} / {} / {}",
+        tinted.len(),
+        open.len(),
+        boxed.len()
+    );
     let mean = |set: &[(u32, u32)], data: &ViewData| -> [f32; 3] {
         let mut s = [0.0f32; 3];
         for &(x, y) in set {
@@ -136,10 +146,16 @@ fn the_sun_through_red_glass_tints_the_floor_and_opaque_shadows_stay_dark() {
     let lit = mean(&tinted, &hdr);
     let white = mean(&open, &hdr);
     let ratio = lit[1] / lit[0];
-    println!("under red glass: filter {f:?}, HDR {lit:?} (G/R {ratio:.3}, expected {:.3}); open floor {white:?}", expected[1]);
+    println!(
+        "under red glass: filter {f:?}, HDR {lit:?} (G/R {ratio:.3}, expected {:.3}); open floor {white:?}",
+        expected[1]
+    );
     assert!((ratio - expected[1]).abs() < 0.02, "G/R under the glass {ratio}, expected {}", expected[1]);
     assert!((lit[0] - white[0]).abs() < 0.02 * white[0], "red passes the red glass unchanged");
-    assert!((white[0] - white[1]).abs() < 1e-3 && (white[1] - white[2]).abs() < 1e-3, "open floor stays white: {white:?}");
+    assert!(
+        (white[0] - white[1]).abs() < 1e-3 && (white[1] - white[2]).abs() < 1e-3,
+        "open floor stays white: {white:?}"
+    );
     assert!(mean(&open, &filter).iter().all(|&c| c > 0.999), "no filter on the open floor");
     // With translucent shadows off the pane casts no shadow at all.
     let mut off = look.clone();
@@ -205,7 +221,12 @@ fn layered_scene() -> (Scene, [f32; 3], [f32; 3], f32) {
     let (red, blue, alpha) = ([0.9, 0.1, 0.1], [0.1, 0.2, 0.9], 0.6);
     scene.materials.push(glass("red", red, alpha));
     scene.materials.push(glass("blue", blue, alpha));
-    scene.materials.push(Material { base_color: [1.0, 1.0, 1.0, 1.0], specular_color: [0.0; 3], double_sided: true, ..Default::default() });
+    scene.materials.push(Material {
+        base_color: [1.0, 1.0, 1.0, 1.0],
+        specular_color: [0.0; 3],
+        double_sided: true,
+        ..Default::default()
+    });
     scene.objects.push(object_at(0, 0, Mat4::from_translation(vec3(0.0, 0.0, 0.0)) * upright));
     scene.objects.push(object_at(0, 1, Mat4::from_translation(vec3(0.0, 0.0, -1.0)) * upright));
     scene.objects.push(object_at(1, 2, Mat4::from_translation(vec3(0.0, 0.0, -4.0)) * upright));
@@ -235,7 +256,10 @@ fn two_transparent_layers_composite_in_order_from_either_side() {
         let behind = Vec3::from_slice(&render(&bare, &cam, &look, DebugView::Final).at(x, y)[..3]);
         let expected = over(front, back, behind);
         println!("eye {eye}: got {got}, expected {expected}");
-        assert!((got - expected).abs().max_element() < 0.01 * expected.max_element() + 2e-3, "eye {eye}: {got} vs {expected}");
+        assert!(
+            (got - expected).abs().max_element() < 0.01 * expected.max_element() + 2e-3,
+            "eye {eye}: {got} vs {expected}"
+        );
         let wrong = over(back, front, behind);
         assert!((got - wrong).length() > 5.0 * (got - expected).length(), "order must matter and be right");
     }
@@ -245,7 +269,11 @@ fn two_transparent_layers_composite_in_order_from_either_side() {
 fn a_transparency_that_writes_the_depth_map_gets_its_own_depth_of_field() {
     let (mut scene, ..) = layered_scene();
     scene.objects.truncate(1);
-    scene.objects.push(object_at(1, 2, Mat4::from_translation(vec3(0.0, 0.0, -6.0)) * Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2)));
+    scene.objects.push(object_at(
+        1,
+        2,
+        Mat4::from_translation(vec3(0.0, 0.0, -6.0)) * Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2),
+    ));
     let cam = camera(vec3(0.0, 0.0, 4.0), vec3(0.0, 0.0, 0.0));
     let mut look = LookSettings::default();
     look.ssao.enabled = false;
@@ -262,7 +290,10 @@ fn a_transparency_that_writes_the_depth_map_gets_its_own_depth_of_field() {
         let expected_depth = if writes { 4.0 } else { 10.0 };
         println!("writes depth map {writes}: depth {depth} m, CoC {c}");
         assert!((depth - expected_depth).abs() < 0.01, "depth map holds {depth}, expected {expected_depth}");
-        assert!((c - coc(expected_depth, &look.dof)).abs() < 1.0 / 255.0, "CoC {c} is not the CoC of depth {expected_depth}");
+        assert!(
+            (c - coc(expected_depth, &look.dof)).abs() < 1.0 / 255.0,
+            "CoC {c} is not the CoC of depth {expected_depth}"
+        );
     }
 }
 
@@ -312,13 +343,29 @@ fn a_shadowed_spot_light_projects_through_a_blend_mesh() {
             }
         }
     }
-    assert!(tinted.len() > 100 && blocked.len() > 50 && open.len() > 20, "{} {} {}", tinted.len(), blocked.len(), open.len());
+    assert!(
+        tinted.len() > 100 && blocked.len() > 50 && open.len() > 20,
+        "{} {} {}",
+        tinted.len(),
+        blocked.len(),
+        open.len()
+    );
     let mean = |set: &[[f32; 4]], c: usize| set.iter().map(|v| v[c]).sum::<f32>() / set.len() as f32;
     let (r, g) = (mean(&tinted, 0), mean(&tinted, 1));
-    println!("spot through green pane: R/G {:.3} (expected {:.3}); blocked {:.4}; open {:.4}/{:.4}", r / g, expected[0] / expected[1], mean(&blocked, 1), mean(&open, 0), mean(&open, 1));
+    println!(
+        "spot through green pane: R/G {:.3} (expected {:.3}); blocked {:.4}; open {:.4}/{:.4}",
+        r / g,
+        expected[0] / expected[1],
+        mean(&blocked, 1),
+        mean(&open, 0),
+        mean(&open, 1)
+    );
     assert!(((r / g) - expected[0] / expected[1]).abs() < 0.03, "the floor under the pane takes its filter colour");
     assert!(mean(&blocked, 1) < 0.02 * g, "the opaque block shadows the spot light");
-    assert!((mean(&open, 0) - mean(&open, 1)).abs() < 1e-3 * mean(&open, 1) + 1e-4, "open floor in the cone stays white");
+    assert!(
+        (mean(&open, 0) - mean(&open, 1)).abs() < 1e-3 * mean(&open, 1) + 1e-4,
+        "open floor in the cone stays white"
+    );
 }
 
 #[test]

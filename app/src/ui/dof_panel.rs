@@ -10,9 +10,7 @@
 //! its no-blur range ([`DofSettings::clamped`]), and the plot's lines are limited likewise.
 
 use egui::{Color32, CursorIcon, Pos2, Stroke};
-use egui_plot::{
-    AxisHints, Bar, BarChart, HoverPosition, Line, LineStyle, Plot, PlotBounds, PlotPoints, VLine,
-};
+use egui_plot::{AxisHints, Bar, BarChart, HoverPosition, Line, LineStyle, Plot, PlotBounds, PlotPoints, VLine};
 use lookdev_renderer::DebugView;
 use lookdev_renderer::reference::dof::{far_coc, near_coc};
 use lookdev_renderer::settings::DofSettings;
@@ -62,11 +60,7 @@ const NEAR_CURVE_COLOR: Color32 = Color32::from_rgb(100, 160, 255);
 
 pub fn dof_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
-    if section_header(
-        ui,
-        "Depth of field",
-        "Reset every depth-of-field setting to its default",
-    ) {
+    if section_header(ui, "Depth of field", "Reset every depth-of-field setting to its default") {
         state.look.dof = DofSettings::default();
         changed = true;
     }
@@ -76,33 +70,16 @@ pub fn dof_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         ui.add_enabled_ui(dof.enabled, |ui| {
             changed |= float_slider(ui, &mut dof.dof_amount, &DofSettings::DOF_AMOUNT);
             changed |= float_slider_log(ui, &mut dof.focal_depth_m, &DofSettings::FOCAL_DEPTH_M);
-            changed |=
-                float_slider_log(ui, &mut dof.no_blur_range_m, &DofSettings::NO_BLUR_RANGE_M);
-            changed |= float_slider_log(
-                ui,
-                &mut dof.max_blur_range_m,
-                &DofSettings::MAX_BLUR_RANGE_M,
-            );
-            changed |= float_slider(
-                ui,
-                &mut dof.max_blur_radius_px,
-                &DofSettings::MAX_BLUR_RADIUS_PX,
-            );
+            changed |= float_slider_log(ui, &mut dof.no_blur_range_m, &DofSettings::NO_BLUR_RANGE_M);
+            changed |= float_slider_log(ui, &mut dof.max_blur_range_m, &DofSettings::MAX_BLUR_RANGE_M);
+            changed |= float_slider(ui, &mut dof.max_blur_radius_px, &DofSettings::MAX_BLUR_RADIUS_PX);
 
             ui.separator();
             changed |= checkbox(ui, &mut dof.near_enabled, &DofSettings::NEAR_ENABLED);
             ui.add_enabled_ui(dof.near_enabled, |ui| {
                 changed |= float_slider(ui, &mut dof.near_amount, &DofSettings::NEAR_AMOUNT);
-                changed |= float_slider_log(
-                    ui,
-                    &mut dof.near_no_blur_range_m,
-                    &DofSettings::NEAR_NO_BLUR_RANGE_M,
-                );
-                changed |= float_slider_log(
-                    ui,
-                    &mut dof.near_max_blur_range_m,
-                    &DofSettings::NEAR_MAX_BLUR_RANGE_M,
-                );
+                changed |= float_slider_log(ui, &mut dof.near_no_blur_range_m, &DofSettings::NEAR_NO_BLUR_RANGE_M);
+                changed |= float_slider_log(ui, &mut dof.near_max_blur_range_m, &DofSettings::NEAR_MAX_BLUR_RANGE_M);
             });
         });
     }
@@ -137,11 +114,7 @@ fn keep_valid(dof: &mut DofSettings) -> bool {
 fn nice_ceil(v: f32) -> f32 {
     let v = v.max(0.1);
     let p = 10f32.powf(v.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|m| m * p)
-        .find(|&n| n >= v * 0.9999)
-        .unwrap_or(10.0 * p)
+    [1.0, 2.0, 5.0, 10.0].into_iter().map(|m| m * p).find(|&n| n >= v * 0.9999).unwrap_or(10.0 * p)
 }
 
 /// The plot's depth range: the whole scene from the camera, and the blur ramps with room to
@@ -149,9 +122,7 @@ fn nice_ceil(v: f32) -> f32 {
 pub fn plot_range_m(state: &EditorState) -> f32 {
     let dof = &state.look.dof;
     let c = &state.controller;
-    let scene_far = ((state.camera.eye - c.scene_center).length() + c.scene_radius)
-        .min(state.camera.far_m)
-        .max(0.1);
+    let scene_far = ((state.camera.eye - c.scene_center).length() + c.scene_radius).min(state.camera.far_m).max(0.1);
     let ramp_end = dof.focal_depth_m + dof.max_blur_range_m;
     nice_ceil(scene_far.max(ramp_end * 1.1))
 }
@@ -175,22 +146,16 @@ pub fn drag_handle(dof: &mut DofSettings, handle: DofHandle, depth_m: f32) {
     let range_max = DofSettings::MAX_BLUR_RANGE_M.max;
     match handle {
         DofHandle::Focal => dof.focal_depth_m = DofSettings::FOCAL_DEPTH_M.clamp(depth_m),
-        DofHandle::NoBlur => {
-            dof.no_blur_range_m = (depth_m - focal).clamp(0.0, dof.max_blur_range_m - MIN_GAP_M)
-        }
+        DofHandle::NoBlur => dof.no_blur_range_m = (depth_m - focal).clamp(0.0, dof.max_blur_range_m - MIN_GAP_M),
         DofHandle::MaxBlur => {
-            dof.max_blur_range_m =
-                (depth_m - focal).clamp(dof.no_blur_range_m + MIN_GAP_M, range_max)
+            dof.max_blur_range_m = (depth_m - focal).clamp(dof.no_blur_range_m + MIN_GAP_M, range_max)
         }
         DofHandle::NearNoBlur => {
-            dof.near_no_blur_range_m =
-                (focal - depth_m).clamp(0.0, dof.near_max_blur_range_m - MIN_GAP_M)
+            dof.near_no_blur_range_m = (focal - depth_m).clamp(0.0, dof.near_max_blur_range_m - MIN_GAP_M)
         }
         DofHandle::NearMaxBlur => {
-            dof.near_max_blur_range_m = (focal - depth_m).clamp(
-                dof.near_no_blur_range_m + MIN_GAP_M,
-                DofSettings::NEAR_MAX_BLUR_RANGE_M.max,
-            )
+            dof.near_max_blur_range_m =
+                (focal - depth_m).clamp(dof.near_no_blur_range_m + MIN_GAP_M, DofSettings::NEAR_MAX_BLUR_RANGE_M.max)
         }
     }
 }
@@ -199,16 +164,9 @@ pub fn drag_handle(dof: &mut DofSettings, handle: DofHandle, depth_m: f32) {
 fn curve(range: f32, corners: &[f32], f: impl Fn(f32) -> f32) -> Vec<[f64; 2]> {
     let n = 256;
     let mut xs: Vec<f32> = (0..=n).map(|i| range * i as f32 / n as f32).collect();
-    xs.extend(
-        corners
-            .iter()
-            .copied()
-            .filter(|&x| (0.0..=range).contains(&x)),
-    );
+    xs.extend(corners.iter().copied().filter(|&x| (0.0..=range).contains(&x)));
     xs.sort_by(f32::total_cmp);
-    xs.into_iter()
-        .map(|x| [f64::from(x), f64::from(f(x))])
-        .collect()
+    xs.into_iter().map(|x| [f64::from(x), f64::from(f(x))]).collect()
 }
 
 /// The CoC curve over the depth histogram, with draggable lines for the focal depth and the
@@ -234,28 +192,23 @@ fn plot_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     };
 
     // Histogram bars, tallest bin = the plot's full height.
-    let bars = state
-        .dof_plot
-        .histogram
-        .as_ref()
-        .filter(|h| h.range_m > 0.0 && !h.counts.is_empty())
-        .map(|h| {
-            let peak = h.counts.iter().copied().max().unwrap_or(0).max(1) as f64;
-            let width = f64::from(h.range_m) / h.counts.len() as f64;
-            let bars: Vec<Bar> = h
-                .counts
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| **c > 0)
-                .map(|(i, &c)| {
-                    Bar::new((i as f64 + 0.5) * width, f64::from(c) / peak)
-                        .width(width)
-                        .fill(Color32::from_gray(110).gamma_multiply(0.6))
-                        .stroke(Stroke::NONE)
-                })
-                .collect();
-            BarChart::new("depths", bars).allow_hover(false)
-        });
+    let bars = state.dof_plot.histogram.as_ref().filter(|h| h.range_m > 0.0 && !h.counts.is_empty()).map(|h| {
+        let peak = h.counts.iter().copied().max().unwrap_or(0).max(1) as f64;
+        let width = f64::from(h.range_m) / h.counts.len() as f64;
+        let bars: Vec<Bar> = h
+            .counts
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| **c > 0)
+            .map(|(i, &c)| {
+                Bar::new((i as f64 + 0.5) * width, f64::from(c) / peak)
+                    .width(width)
+                    .fill(Color32::from_gray(110).gamma_multiply(0.6))
+                    .stroke(Stroke::NONE)
+            })
+            .collect();
+        BarChart::new("depths", bars).allow_hover(false)
+    });
 
     let far_corners = [
         dof.focal_depth_m + dof.no_blur_range_m,
@@ -269,8 +222,7 @@ fn plot_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             dof.focal_depth_m - dof.near_no_blur_range_m,
             dof.focal_depth_m
                 - dof.near_no_blur_range_m
-                - (dof.near_max_blur_range_m - dof.near_no_blur_range_m)
-                    / dof.near_amount.max(1e-3),
+                - (dof.near_max_blur_range_m - dof.near_no_blur_range_m) / dof.near_amount.max(1e-3),
         ];
         curve(range, &corners, |d| near_coc(d, &dof))
     });
@@ -286,11 +238,7 @@ fn plot_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         .show_grid([true, true])
         // Labels closer together than egui_plot's default: a metre every ~35 points in a
         // side-bar-wide plot of a room.
-        .custom_x_axes(vec![
-            AxisHints::new_x()
-                .label("depth (m)")
-                .label_spacing(22.0..=36.0),
-        ])
+        .custom_x_axes(vec![AxisHints::new_x().label("depth (m)").label_spacing(22.0..=36.0)])
         .y_axis_label("CoC")
         .label_formatter(|hover| {
             let p = match hover {
@@ -300,31 +248,16 @@ fn plot_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             Some(format!("{:.2} m\nCoC {:.2}", p.x, p.y))
         })
         .show(ui, |pui| {
-            pui.set_plot_bounds(PlotBounds::from_min_max(
-                [0.0, 0.0],
-                [f64::from(range), 1.08],
-            ));
+            pui.set_plot_bounds(PlotBounds::from_min_max([0.0, 0.0], [f64::from(range), 1.08]));
             if let Some(bars) = bars {
                 pui.bar_chart(bars);
             }
             if let Some(near) = near {
-                pui.line(
-                    Line::new("near CoC", PlotPoints::from(near))
-                        .color(NEAR_CURVE_COLOR)
-                        .width(2.0),
-                );
+                pui.line(Line::new("near CoC", PlotPoints::from(near)).color(NEAR_CURVE_COLOR).width(2.0));
             }
-            pui.line(
-                Line::new("far CoC", PlotPoints::from(far))
-                    .color(FAR_CURVE_COLOR)
-                    .width(2.0),
-            );
+            pui.line(Line::new("far CoC", PlotPoints::from(far)).color(FAR_CURVE_COLOR).width(2.0));
             for &h in &handles {
-                let style = if h == DofHandle::Focal {
-                    LineStyle::Solid
-                } else {
-                    LineStyle::dashed_dense()
-                };
+                let style = if h == DofHandle::Focal { LineStyle::Solid } else { LineStyle::dashed_dense() };
                 pui.vline(
                     VLine::new(format!("{h:?}"), f64::from(handle_depth(h, &dof)))
                         .color(color(h))
@@ -337,16 +270,9 @@ fn plot_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let plot = response.response;
     plot.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, PLOT_LABEL));
     let transform = response.transform;
-    let screen_x = |d: f32| {
-        transform
-            .position_from_point(&egui_plot::PlotPoint::new(f64::from(d), 0.0))
-            .x
-    };
+    let screen_x = |d: f32| transform.position_from_point(&egui_plot::PlotPoint::new(f64::from(d), 0.0)).x;
     let top = plot.rect.top() + plot.rect.height() * 0.5;
-    state.dof_plot.handles_on_screen = handles
-        .iter()
-        .map(|&h| (h, [screen_x(handle_depth(h, &dof)), top]))
-        .collect();
+    state.dof_plot.handles_on_screen = handles.iter().map(|&h| (h, [screen_x(handle_depth(h, &dof)), top])).collect();
 
     // The line nearest the pointer, if close enough to grab (the focal line wins ties).
     let nearest = |pos: Pos2| {
@@ -431,9 +357,7 @@ fn views_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     ui.horizontal_wrapped(|ui| {
         for (view, text) in VIEWS {
             let help = format!("The {} view: {}", view.name(), view.description());
-            let response = ui
-                .selectable_label(state.view == view, text)
-                .on_hover_text(help);
+            let response = ui.selectable_label(state.view == view, text).on_hover_text(help);
             if response.clicked() && state.view != view {
                 state.view = view;
                 changed = true;
@@ -455,50 +379,31 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         ui.weak("This graphics adapter has no GPU timestamp queries, so the DoF passes cannot be timed.");
         return false;
     }
-    let times = PASS_LABELS.map(|label| {
-        profiling
-            .last
-            .iter()
-            .filter(|t| t.label == label)
-            .map(|t| t.ms)
-            .reduce(|a, b| a + b)
-    });
+    let times =
+        PASS_LABELS.map(|label| profiling.last.iter().filter(|t| t.label == label).map(|t| t.ms).reduce(|a, b| a + b));
     let measured_any = times.iter().any(Option::is_some);
     let total: f64 = times.iter().flatten().sum();
     let frame_total: f64 = profiling.last.iter().map(|t| t.ms).sum();
-    let stale = profiling
-        .measured
-        .as_ref()
-        .is_some_and(|m| m.look.dof != state.look.dof || m.view != state.view);
+    let stale = profiling.measured.as_ref().is_some_and(|m| m.look.dof != state.look.dof || m.view != state.view);
 
     // Each pass as a bar of its share of the DoF total with its time written in it (the
     // figures are the bars' accessible labels, "0.123 ms" or "—").
-    let text =
-        |t: Option<f64>| t.map_or_else(|| NOT_MEASURED.to_string(), |t| format!("{t:.3} ms"));
+    let text = |t: Option<f64>| t.map_or_else(|| NOT_MEASURED.to_string(), |t| format!("{t:.3} ms"));
     let bar = |ui: &mut egui::Ui, fraction: f32, t: Option<f64>| {
-        ui.add(
-            egui::ProgressBar::new(fraction)
-                .desired_width(170.0)
-                .text(text(t))
-                .corner_radius(2.0),
-        )
+        ui.add(egui::ProgressBar::new(fraction).desired_width(170.0).text(text(t)).corner_radius(2.0))
     };
-    egui::Grid::new("dof pass times")
-        .num_columns(2)
-        .striped(true)
-        .show(ui, |ui| {
-            for ((label, help), t) in PASS_LABELS.iter().zip(PASS_HELP).zip(times) {
-                ui.label(*label).on_hover_text(help);
-                let share = t.map_or(0.0, |t| (t / total.max(1e-9)) as f32);
-                bar(ui, share, t)
-                    .on_hover_text(format!("{help}; {:.0} % of the DoF passes", share * 100.0));
-                ui.end_row();
-            }
-            ui.strong("DoF total");
-            let total = measured_any.then_some(total);
-            bar(ui, if measured_any { 1.0 } else { 0.0 }, total);
+    egui::Grid::new("dof pass times").num_columns(2).striped(true).show(ui, |ui| {
+        for ((label, help), t) in PASS_LABELS.iter().zip(PASS_HELP).zip(times) {
+            ui.label(*label).on_hover_text(help);
+            let share = t.map_or(0.0, |t| (t / total.max(1e-9)) as f32);
+            bar(ui, share, t).on_hover_text(format!("{help}; {:.0} % of the DoF passes", share * 100.0));
             ui.end_row();
-        });
+        }
+        ui.strong("DoF total");
+        let total = measured_any.then_some(total);
+        bar(ui, if measured_any { 1.0 } else { 0.0 }, total);
+        ui.end_row();
+    });
 
     let note = if profiling.measured.is_none() {
         "Not measured yet.".to_string()
@@ -509,11 +414,7 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             "DoF is off: none of its passes run.".to_string()
         }
     } else {
-        let share = if frame_total > 0.0 {
-            100.0 * total / frame_total
-        } else {
-            0.0
-        };
+        let share = if frame_total > 0.0 { 100.0 * total / frame_total } else { 0.0 };
         format!("{share:.0} % of the frame's {frame_total:.2} ms on the GPU")
     };
     ui.weak(note);
@@ -563,10 +464,7 @@ mod tests {
         let mut dof = DofSettings::default();
         drag_handle(&mut dof, DofHandle::Focal, 10.0);
         assert_eq!(dof.focal_depth_m, 10.0);
-        assert_eq!(
-            handle_depth(DofHandle::NoBlur, &dof),
-            10.0 + dof.no_blur_range_m
-        );
+        assert_eq!(handle_depth(DofHandle::NoBlur, &dof), 10.0 + dof.no_blur_range_m);
         // Near pair likewise.
         dof.near_enabled = true;
         drag_handle(&mut dof, DofHandle::NearMaxBlur, 9.99);
@@ -594,10 +492,7 @@ mod tests {
     struct LookValid;
     impl LookValid {
         fn ok(dof: &DofSettings) -> bool {
-            let look = lookdev_renderer::LookSettings {
-                dof: dof.clone(),
-                ..Default::default()
-            };
+            let look = lookdev_renderer::LookSettings { dof: dof.clone(), ..Default::default() };
             look.validate().is_empty()
         }
     }

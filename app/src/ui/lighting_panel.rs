@@ -8,11 +8,7 @@ use crate::ui::{checkbox, float_slider, float3, section_header, uint_choice};
 
 pub fn lighting_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
-    if section_header(
-        ui,
-        "Lighting",
-        "Reset ambient, sun, local lights and shadows to their defaults",
-    ) {
+    if section_header(ui, "Lighting", "Reset ambient, sun, local lights and shadows to their defaults") {
         state.look.lighting = LightingSettings::default();
         changed = true;
     }
@@ -20,27 +16,10 @@ pub fn lighting_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let light_count = state.scene.lights.len();
     let lighting = &mut state.look.lighting;
 
-    changed |= float3(
-        ui,
-        &mut lighting.ambient_color,
-        &LightingSettings::AMBIENT_COLOR,
-        true,
-    );
-    changed |= float_slider(
-        ui,
-        &mut lighting.ambient_intensity,
-        &LightingSettings::AMBIENT_INTENSITY,
-    );
-    changed |= float_slider(
-        ui,
-        &mut lighting.sun_intensity,
-        &LightingSettings::SUN_INTENSITY,
-    );
-    changed |= float_slider(
-        ui,
-        &mut lighting.local_light_intensity,
-        &LightingSettings::LOCAL_LIGHT_INTENSITY,
-    );
+    changed |= float3(ui, &mut lighting.ambient_color, &LightingSettings::AMBIENT_COLOR, true);
+    changed |= float_slider(ui, &mut lighting.ambient_intensity, &LightingSettings::AMBIENT_INTENSITY);
+    changed |= float_slider(ui, &mut lighting.sun_intensity, &LightingSettings::SUN_INTENSITY);
+    changed |= float_slider(ui, &mut lighting.local_light_intensity, &LightingSettings::LOCAL_LIGHT_INTENSITY);
     if !has_sun {
         ui.weak("This scene has no sun.");
     }
@@ -50,28 +29,13 @@ pub fn lighting_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
 
     ui.separator();
     ui.strong("Shadows");
-    changed |= checkbox(
-        ui,
-        &mut lighting.shadows_enabled,
-        &LightingSettings::SHADOWS_ENABLED,
-    );
+    changed |= checkbox(ui, &mut lighting.shadows_enabled, &LightingSettings::SHADOWS_ENABLED);
     ui.add_enabled_ui(lighting.shadows_enabled, |ui| {
         changed |= checkbox(ui, &mut lighting.translucent_shadows, &LightingSettings::TRANSLUCENT_SHADOWS);
-        changed |= float_slider(
-            ui,
-            &mut lighting.shadow_bias_texels,
-            &LightingSettings::SHADOW_BIAS_TEXELS,
-        );
-        changed |= float_slider(
-            ui,
-            &mut lighting.shadow_pcf_radius_texels,
-            &LightingSettings::SHADOW_PCF_RADIUS_TEXELS,
-        );
-        changed |= uint_choice(
-            ui,
-            &mut lighting.shadow_map_size,
-            &LightingSettings::SHADOW_MAP_SIZE,
-        );
+        changed |= float_slider(ui, &mut lighting.shadow_bias_texels, &LightingSettings::SHADOW_BIAS_TEXELS);
+        changed |=
+            float_slider(ui, &mut lighting.shadow_pcf_radius_texels, &LightingSettings::SHADOW_PCF_RADIUS_TEXELS);
+        changed |= uint_choice(ui, &mut lighting.shadow_map_size, &LightingSettings::SHADOW_MAP_SIZE);
     });
     changed
 }

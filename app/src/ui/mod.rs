@@ -30,41 +30,13 @@ pub struct Panel {
 
 /// Every panel, in the side bar's order.
 pub const PANELS: &[Panel] = &[
-    Panel {
-        title: "Scene",
-        show: scene_panel::scene_ui,
-        open: true,
-    },
-    Panel {
-        title: "View",
-        show: view_panel::view_ui,
-        open: true,
-    },
-    Panel {
-        title: "Tone mapping & grading",
-        show: tonemap_panel::tonemap_ui,
-        open: true,
-    },
-    Panel {
-        title: "Lighting & shadows",
-        show: lighting_panel::lighting_ui,
-        open: true,
-    },
-    Panel {
-        title: "Ambient occlusion (SSAO)",
-        show: ssao_panel::ssao_ui,
-        open: true,
-    },
-    Panel {
-        title: "Depth of field",
-        show: dof_panel::dof_ui,
-        open: true,
-    },
-    Panel {
-        title: "GPU timing",
-        show: timing_panel::timing_ui,
-        open: false,
-    },
+    Panel { title: "Scene", show: scene_panel::scene_ui, open: true },
+    Panel { title: "View", show: view_panel::view_ui, open: true },
+    Panel { title: "Tone mapping & grading", show: tonemap_panel::tonemap_ui, open: true },
+    Panel { title: "Lighting & shadows", show: lighting_panel::lighting_ui, open: true },
+    Panel { title: "Ambient occlusion (SSAO)", show: ssao_panel::ssao_ui, open: true },
+    Panel { title: "Depth of field", show: dof_panel::dof_ui, open: true },
+    Panel { title: "GPU timing", show: timing_panel::timing_ui, open: false },
 ];
 
 /// Width of the sliders' rails, points.
@@ -87,37 +59,23 @@ pub fn unit_suffix(unit: &str) -> String {
 
 /// A slider for a float descriptor: range, unit suffix, label and tooltip from `param`.
 pub fn float_slider(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam) -> bool {
-    ui.add(
-        egui::Slider::new(value, param.range())
-            .text(param.label)
-            .suffix(unit_suffix(param.unit)),
-    )
-    .on_hover_text(param.tooltip())
-    .changed()
+    ui.add(egui::Slider::new(value, param.range()).text(param.label).suffix(unit_suffix(param.unit)))
+        .on_hover_text(param.tooltip())
+        .changed()
 }
 
 /// [`float_slider`] on a logarithmic rail, for ranges spanning orders of magnitude (radii,
 /// thresholds, pixel limits).
 pub fn float_slider_log(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam) -> bool {
-    ui.add(
-        egui::Slider::new(value, param.range())
-            .logarithmic(true)
-            .text(param.label)
-            .suffix(unit_suffix(param.unit)),
-    )
-    .on_hover_text(param.tooltip())
-    .changed()
+    ui.add(egui::Slider::new(value, param.range()).logarithmic(true).text(param.label).suffix(unit_suffix(param.unit)))
+        .on_hover_text(param.tooltip())
+        .changed()
 }
 
 /// A slider for a float descriptor whose value is a fraction (of a sample count, of a
 /// depth), shown as a percentage; `logarithmic` for ranges spanning orders of magnitude (it
 /// then shows one decimal).
-pub fn percent_slider(
-    ui: &mut egui::Ui,
-    value: &mut f32,
-    param: &FloatParam,
-    logarithmic: bool,
-) -> bool {
+pub fn percent_slider(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam, logarithmic: bool) -> bool {
     let decimals = usize::from(logarithmic);
     ui.add(
         egui::Slider::new(value, param.range())
@@ -135,25 +93,16 @@ pub fn percent_slider(
 
 /// A slider for an integer descriptor (one with no list of allowed values).
 pub fn uint_slider(ui: &mut egui::Ui, value: &mut u32, param: &UIntParam) -> bool {
-    ui.add(
-        egui::Slider::new(value, param.range())
-            .text(param.label)
-            .suffix(unit_suffix(param.unit)),
-    )
-    .on_hover_text(param.tooltip())
-    .changed()
+    ui.add(egui::Slider::new(value, param.range()).text(param.label).suffix(unit_suffix(param.unit)))
+        .on_hover_text(param.tooltip())
+        .changed()
 }
 
 /// [`uint_slider`] on a logarithmic rail.
 pub fn uint_slider_log(ui: &mut egui::Ui, value: &mut u32, param: &UIntParam) -> bool {
-    ui.add(
-        egui::Slider::new(value, param.range())
-            .logarithmic(true)
-            .text(param.label)
-            .suffix(unit_suffix(param.unit)),
-    )
-    .on_hover_text(param.tooltip())
-    .changed()
+    ui.add(egui::Slider::new(value, param.range()).logarithmic(true).text(param.label).suffix(unit_suffix(param.unit)))
+        .on_hover_text(param.tooltip())
+        .changed()
 }
 
 /// A combo box for an integer descriptor with a list of allowed values.
@@ -164,9 +113,7 @@ pub fn uint_choice(ui: &mut egui::Ui, value: &mut u32, param: &UIntParam) -> boo
         .selected_text(format!("{value}{suffix}"))
         .show_ui(ui, |ui| {
             for &choice in param.allowed {
-                changed |= ui
-                    .selectable_value(value, choice, format!("{choice}{suffix}"))
-                    .changed();
+                changed |= ui.selectable_value(value, choice, format!("{choice}{suffix}")).changed();
             }
         })
         .response
@@ -175,9 +122,7 @@ pub fn uint_choice(ui: &mut egui::Ui, value: &mut u32, param: &UIntParam) -> boo
 }
 
 pub fn checkbox(ui: &mut egui::Ui, value: &mut bool, param: &BoolParam) -> bool {
-    ui.checkbox(value, param.label)
-        .on_hover_text(param.tooltip())
-        .changed()
+    ui.checkbox(value, param.label).on_hover_text(param.tooltip()).changed()
 }
 
 /// Three number fields (R, G, B) for a per-channel descriptor, with an optional colour
@@ -189,11 +134,7 @@ pub fn float3(ui: &mut egui::Ui, value: &mut [f32; 3], param: &Float3Param, swat
     ui.horizontal(|ui| {
         let label = ui.label(param.label).on_hover_text(&tooltip);
         if swatch {
-            changed |= ui
-                .color_edit_button_rgb(value)
-                .labelled_by(label.id)
-                .on_hover_text(&tooltip)
-                .changed();
+            changed |= ui.color_edit_button_rgb(value).labelled_by(label.id).on_hover_text(&tooltip).changed();
         }
         for (channel, name) in value.iter_mut().zip(["R", "G", "B"]) {
             changed |= ui
@@ -234,11 +175,9 @@ pub fn side_bar(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
     ui.spacing_mut().slider_width = SLIDER_WIDTH;
     for panel in PANELS {
-        egui::CollapsingHeader::new(panel.title)
-            .default_open(panel.open)
-            .show(ui, |ui| {
-                changed |= (panel.show)(ui, state);
-            });
+        egui::CollapsingHeader::new(panel.title).default_open(panel.open).show(ui, |ui| {
+            changed |= (panel.show)(ui, state);
+        });
     }
     changed
 }

@@ -13,11 +13,7 @@ pub fn scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         .selected_text(scene_label(&state.scene_name))
         .show_ui(ui, |ui| {
             for &name in builtin::NAMES {
-                if ui
-                    .selectable_label(state.scene_name == name, name)
-                    .clicked()
-                    && state.scene_name != name
-                {
+                if ui.selectable_label(state.scene_name == name, name).clicked() && state.scene_name != name {
                     pick = Some(name.to_string());
                 }
             }
@@ -28,27 +24,20 @@ pub fn scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     // Right to left: the button first, then the field takes exactly what is left (sizing
     // the field from the panel's width would widen the panel a little every frame).
     let row = egui::vec2(ui.available_width(), ui.spacing().interact_size.y);
-    ui.allocate_ui_with_layout(
-        row,
-        egui::Layout::right_to_left(egui::Align::Center),
-        |ui| {
-            let open = ui
-                .add_enabled(
-                    !state.gltf_path.trim().is_empty(),
-                    egui::Button::new("Open glTF…"),
-                )
-                .on_hover_text("Load the .gltf or .glb file named in the field");
-            let field = ui.add(
-                egui::TextEdit::singleline(&mut state.gltf_path)
-                    .hint_text("path/to/scene.gltf or .glb")
-                    .desired_width(ui.available_width()),
-            );
-            let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-            if (open.clicked() || enter) && !state.gltf_path.trim().is_empty() {
-                pick = Some(state.gltf_path.trim().to_string());
-            }
-        },
-    );
+    ui.allocate_ui_with_layout(row, egui::Layout::right_to_left(egui::Align::Center), |ui| {
+        let open = ui
+            .add_enabled(!state.gltf_path.trim().is_empty(), egui::Button::new("Open glTF…"))
+            .on_hover_text("Load the .gltf or .glb file named in the field");
+        let field = ui.add(
+            egui::TextEdit::singleline(&mut state.gltf_path)
+                .hint_text("path/to/scene.gltf or .glb")
+                .desired_width(ui.available_width()),
+        );
+        let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if (open.clicked() || enter) && !state.gltf_path.trim().is_empty() {
+            pick = Some(state.gltf_path.trim().to_string());
+        }
+    });
 
     if let Some(name) = pick {
         // On failure the error is kept in the state and shown below.
@@ -63,11 +52,7 @@ pub fn scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             "{} objects · {} lights{}",
             state.scene.objects.len(),
             state.scene.lights.len(),
-            if state.scene.sun.is_some() {
-                " · sun"
-            } else {
-                ""
-            }
+            if state.scene.sun.is_some() { " · sun" } else { "" }
         );
         ui.weak(stats);
         ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
@@ -86,8 +71,5 @@ pub fn scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
 
 /// The combo box's text: the built-in name, or a file's name without its folders.
 fn scene_label(name: &str) -> String {
-    std::path::Path::new(name)
-        .file_name()
-        .map(|f| f.to_string_lossy().into_owned())
-        .unwrap_or_else(|| name.to_string())
+    std::path::Path::new(name).file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| name.to_string())
 }

@@ -10,8 +10,7 @@ use lookdev_renderer::settings::{AoApply, SsaoQuality, SsaoSettings};
 
 use crate::state::EditorState;
 use crate::ui::{
-    checkbox, float_slider, float_slider_log, percent_slider, section_header, uint_slider,
-    uint_slider_log,
+    checkbox, float_slider, float_slider_log, percent_slider, section_header, uint_slider, uint_slider_log,
 };
 
 /// The renderer's timestamp labels for the SSAO passes, in frame order
@@ -67,11 +66,7 @@ fn tier_summary(samples: u32, full_resolution: bool, blur_passes: u32) -> String
 
 pub fn ssao_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
-    if section_header(
-        ui,
-        "Ambient occlusion",
-        "Reset every SSAO setting to its default",
-    ) {
+    if section_header(ui, "Ambient occlusion", "Reset every SSAO setting to its default") {
         state.look.ssao = SsaoSettings::default();
         changed = true;
     }
@@ -85,50 +80,25 @@ pub fn ssao_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
 
         ui.separator();
         ui.strong("Sample sets");
-        changed |= percent_slider(
-            ui,
-            &mut ssao.wide_fraction,
-            &SsaoSettings::WIDE_FRACTION,
-            false,
-        );
+        changed |= percent_slider(ui, &mut ssao.wide_fraction, &SsaoSettings::WIDE_FRACTION, false);
         changed |= float_slider_log(ui, &mut ssao.wide_radius_m, &SsaoSettings::WIDE_RADIUS_M);
         changed |= float_slider(ui, &mut ssao.wide_strength, &SsaoSettings::WIDE_STRENGTH);
         changed |= float_slider_log(ui, &mut ssao.tight_radius_m, &SsaoSettings::TIGHT_RADIUS_M);
         changed |= float_slider(ui, &mut ssao.tight_strength, &SsaoSettings::TIGHT_STRENGTH);
         let (samples, _, _) = ssao.effective();
         let wide = ssao.wide_count(samples);
-        ui.weak(format!(
-            "{wide} wide + {} tight of {samples} samples",
-            samples - wide
-        ));
+        ui.weak(format!("{wide} wide + {} tight of {samples} samples", samples - wide));
 
         ui.separator();
         ui.strong("Falloff & limiter");
         changed |= float_slider(ui, &mut ssao.falloff_scale, &SsaoSettings::FALLOFF_SCALE);
-        changed |= float_slider(
-            ui,
-            &mut ssao.falloff_exponent,
-            &SsaoSettings::FALLOFF_EXPONENT,
-        );
-        changed |= float_slider_log(
-            ui,
-            &mut ssao.max_screen_radius_px,
-            &SsaoSettings::MAX_SCREEN_RADIUS_PX,
-        );
+        changed |= float_slider(ui, &mut ssao.falloff_exponent, &SsaoSettings::FALLOFF_EXPONENT);
+        changed |= float_slider_log(ui, &mut ssao.max_screen_radius_px, &SsaoSettings::MAX_SCREEN_RADIUS_PX);
 
         ui.separator();
         ui.strong("Blur");
-        changed |= percent_slider(
-            ui,
-            &mut ssao.blur_depth_threshold,
-            &SsaoSettings::BLUR_DEPTH_THRESHOLD,
-            true,
-        );
-        changed |= float_slider(
-            ui,
-            &mut ssao.blur_normal_threshold,
-            &SsaoSettings::BLUR_NORMAL_THRESHOLD,
-        );
+        changed |= percent_slider(ui, &mut ssao.blur_depth_threshold, &SsaoSettings::BLUR_DEPTH_THRESHOLD, true);
+        changed |= float_slider(ui, &mut ssao.blur_normal_threshold, &SsaoSettings::BLUR_NORMAL_THRESHOLD);
     });
 
     ui.separator();
@@ -151,16 +121,11 @@ fn quality_ui(ui: &mut egui::Ui, ssao: &mut SsaoSettings) -> bool {
                     Some((s, f, b)) => tier_summary(s, f, b),
                     None => "samples, resolution and blur passes as set below".to_string(),
                 };
-                changed |= ui
-                    .selectable_value(&mut ssao.quality, tier, tier.label())
-                    .on_hover_text(help)
-                    .changed();
+                changed |= ui.selectable_value(&mut ssao.quality, tier, tier.label()).on_hover_text(help).changed();
             }
         })
         .response
-        .on_hover_text(
-            "One setting for sample count, AO resolution and blur passes; Custom sets them one by one",
-        );
+        .on_hover_text("One setting for sample count, AO resolution and blur passes; Custom sets them one by one");
     if ssao.quality == SsaoQuality::Custom
         && let Some((samples, full_resolution, blur_passes)) = before.preset()
     {
@@ -173,11 +138,7 @@ fn quality_ui(ui: &mut egui::Ui, ssao: &mut SsaoSettings) -> bool {
     ui.indent("ssao custom quality", |ui| {
         if custom {
             changed |= uint_slider(ui, &mut ssao.sample_count, &SsaoSettings::SAMPLE_COUNT);
-            changed |= checkbox(
-                ui,
-                &mut ssao.full_resolution,
-                &SsaoSettings::FULL_RESOLUTION,
-            );
+            changed |= checkbox(ui, &mut ssao.full_resolution, &SsaoSettings::FULL_RESOLUTION);
             changed |= uint_slider(ui, &mut ssao.blur_passes, &SsaoSettings::BLUR_PASSES);
         } else {
             // The tier's values, read-only.
@@ -187,10 +148,7 @@ fn quality_ui(ui: &mut egui::Ui, ssao: &mut SsaoSettings) -> bool {
                 checkbox(ui, &mut full_resolution, &SsaoSettings::FULL_RESOLUTION);
                 uint_slider(ui, &mut blur_passes, &SsaoSettings::BLUR_PASSES);
             });
-            ui.weak(format!(
-                "Set by the {} tier; choose Custom to edit them.",
-                ssao.quality.label()
-            ));
+            ui.weak(format!("Set by the {} tier; choose Custom to edit them.", ssao.quality.label()));
         }
     });
     changed
@@ -224,20 +182,14 @@ fn views_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             if view == DebugView::SsaoReference {
                 help.push_str(". Not in the GPU cost below; seconds per frame on a software GPU");
             }
-            let response = ui
-                .selectable_label(state.view == view, text)
-                .on_hover_text(help);
+            let response = ui.selectable_label(state.view == view, text).on_hover_text(help);
             if response.clicked() && state.view != view {
                 state.view = view;
                 changed = true;
             }
         }
     });
-    changed |= uint_slider_log(
-        ui,
-        &mut state.look.ssao.reference_samples,
-        &SsaoSettings::REFERENCE_SAMPLES,
-    );
+    changed |= uint_slider_log(ui, &mut state.look.ssao.reference_samples, &SsaoSettings::REFERENCE_SAMPLES);
     if state.profiling.software_adapter {
         ui.weak("reference takes seconds per frame on this software GPU.");
     } else if state.view == DebugView::SsaoReference {
@@ -268,50 +220,36 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     }
     let times: Vec<Option<f64>> = rows
         .iter()
-        .map(|(label, _)| {
-            profiling
-                .last
-                .iter()
-                .filter(|t| t.label == *label)
-                .map(|t| t.ms)
-                .reduce(|a, b| a + b)
-        })
+        .map(|(label, _)| profiling.last.iter().filter(|t| t.label == *label).map(|t| t.ms).reduce(|a, b| a + b))
         .collect();
     let measured_any = times.iter().any(Option::is_some);
     let total: f64 = times.iter().flatten().sum();
     let widest = times.iter().flatten().copied().fold(0.0, f64::max);
     let frame_total: f64 = profiling.last.iter().map(|t| t.ms).sum();
-    let stale = profiling
-        .measured
-        .as_ref()
-        .is_some_and(|m| m.look.ssao != state.look.ssao || m.view != state.view);
+    let stale = profiling.measured.as_ref().is_some_and(|m| m.look.ssao != state.look.ssao || m.view != state.view);
 
-    let ms =
-        |t: Option<f64>| t.map_or_else(|| format!("{NOT_MEASURED:>8}"), |t| format!("{t:>8.3} ms"));
-    egui::Grid::new("ssao pass times")
-        .num_columns(3)
-        .striped(true)
-        .show(ui, |ui| {
-            for (&(label, help), &t) in rows.iter().zip(&times) {
-                ui.label(label).on_hover_text(help);
-                ui.monospace(ms(t));
-                if let Some(t) = t {
-                    // Bars relative to the slowest pass; the tooltip has the share.
-                    let share = (t / total.max(1e-9)) as f32;
-                    ui.add(
-                        egui::ProgressBar::new((t / widest.max(1e-9)) as f32)
-                            .desired_width(90.0)
-                            .desired_height(8.0)
-                            .corner_radius(2.0),
-                    )
-                    .on_hover_text(format!("{:.0} % of the SSAO passes", share * 100.0));
-                }
-                ui.end_row();
+    let ms = |t: Option<f64>| t.map_or_else(|| format!("{NOT_MEASURED:>8}"), |t| format!("{t:>8.3} ms"));
+    egui::Grid::new("ssao pass times").num_columns(3).striped(true).show(ui, |ui| {
+        for (&(label, help), &t) in rows.iter().zip(&times) {
+            ui.label(label).on_hover_text(help);
+            ui.monospace(ms(t));
+            if let Some(t) = t {
+                // Bars relative to the slowest pass; the tooltip has the share.
+                let share = (t / total.max(1e-9)) as f32;
+                ui.add(
+                    egui::ProgressBar::new((t / widest.max(1e-9)) as f32)
+                        .desired_width(90.0)
+                        .desired_height(8.0)
+                        .corner_radius(2.0),
+                )
+                .on_hover_text(format!("{:.0} % of the SSAO passes", share * 100.0));
             }
-            ui.strong("SSAO total");
-            ui.monospace(ms(measured_any.then_some(total)));
             ui.end_row();
-        });
+        }
+        ui.strong("SSAO total");
+        ui.monospace(ms(measured_any.then_some(total)));
+        ui.end_row();
+    });
 
     let note = if profiling.measured.is_none() {
         "Not measured yet.".to_string()
@@ -324,11 +262,7 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     } else if stale {
         "Measured before the last SSAO or view change.".to_string()
     } else {
-        let share = if frame_total > 0.0 {
-            100.0 * total / frame_total
-        } else {
-            0.0
-        };
+        let share = if frame_total > 0.0 { 100.0 * total / frame_total } else { 0.0 };
         format!("{share:.0} % of the frame's {frame_total:.2} ms on the GPU")
     };
     // One line in every case, so the panel does not jump while a measurement is pending.

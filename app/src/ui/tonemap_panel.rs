@@ -9,11 +9,7 @@ use crate::ui::{float_slider, float3, section_header};
 pub fn tonemap_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
 
-    if section_header(
-        ui,
-        "Tone mapping",
-        "Reset exposure and tone curve to their defaults",
-    ) {
+    if section_header(ui, "Tone mapping", "Reset exposure and tone curve to their defaults") {
         state.look.tonemap = ToneMapSettings::default();
         changed = true;
     }
@@ -22,10 +18,8 @@ pub fn tonemap_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         .selected_text(tonemap.operator.label())
         .show_ui(ui, |ui| {
             for op in ToneOperator::ALL {
-                changed |= ui
-                    .selectable_value(&mut tonemap.operator, op, op.label())
-                    .on_hover_text(op.help())
-                    .changed();
+                changed |=
+                    ui.selectable_value(&mut tonemap.operator, op, op.label()).on_hover_text(op.help()).changed();
             }
         })
         .response
@@ -33,11 +27,7 @@ pub fn tonemap_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     changed |= float_slider(ui, &mut tonemap.exposure_ev, &ToneMapSettings::EXPOSURE_EV);
     let uses_white = tonemap.operator.uses_white_point();
     ui.add_enabled_ui(uses_white, |ui| {
-        changed |= float_slider(
-            ui,
-            &mut tonemap.filmic_white_point,
-            &ToneMapSettings::FILMIC_WHITE_POINT,
-        );
+        changed |= float_slider(ui, &mut tonemap.filmic_white_point, &ToneMapSettings::FILMIC_WHITE_POINT);
     })
     .response
     .on_disabled_hover_text("Only the Reinhard and Filmic operators use a white point");

@@ -14,10 +14,8 @@ pub fn view_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         .selected_text(state.view.name())
         .show_ui(ui, |ui| {
             for view in DebugView::ALL {
-                changed |= ui
-                    .selectable_value(&mut state.view, view, view.name())
-                    .on_hover_text(view.description())
-                    .changed();
+                changed |=
+                    ui.selectable_value(&mut state.view, view, view.name()).on_hover_text(view.description()).changed();
             }
         })
         .response
@@ -25,11 +23,7 @@ pub fn view_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     ui.weak(state.view.description());
 
     ui.separator();
-    if section_header(
-        ui,
-        "Heatmap",
-        "Reset the heatmap settings to their defaults",
-    ) {
+    if section_header(ui, "Heatmap", "Reset the heatmap settings to their defaults") {
         state.look.heatmap = HeatmapSettings::default();
         changed = true;
     }

@@ -15,13 +15,26 @@ pub struct DebugViewPass {
 }
 
 impl DebugViewPass {
-    pub fn new(device: &wgpu::Device, layouts: &Layouts, shadow_read: &wgpu::BindGroupLayout) -> Result<DebugViewPass, GpuError> {
+    pub fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        shadow_read: &wgpu::BindGroupLayout,
+    ) -> Result<DebugViewPass, GpuError> {
         let module = shader::module(
             device,
             "debug view",
-            &[shader::GBUFFER_READ, shader::SHADOW_READ, crate::passes::dof::SHARED_WGSL, include_str!("../../shaders/debug_view.wgsl")],
+            &[
+                shader::GBUFFER_READ,
+                shader::SHADOW_READ,
+                crate::passes::dof::SHARED_WGSL,
+                include_str!("../../shaders/debug_view.wgsl"),
+            ],
         )?;
-        let layout = Layouts::pipeline_layout(device, "debug view", &[&layouts.frame, &layouts.gbuffer_read, &layouts.debug, shadow_read]);
+        let layout = Layouts::pipeline_layout(
+            device,
+            "debug view",
+            &[&layouts.frame, &layouts.gbuffer_read, &layouts.debug, shadow_read],
+        );
         let (display, data) = capture_errors(device, "creating the debug view pipelines", || {
             (
                 fullscreen_pipeline(device, "debug display", &layout, &module, "debug_display_fs", OUTPUT_FORMAT),

@@ -13,7 +13,11 @@ pub struct DeferredSunPass {
 }
 
 impl DeferredSunPass {
-    pub fn new(device: &wgpu::Device, layouts: &Layouts, shadow_read: &wgpu::BindGroupLayout) -> Result<DeferredSunPass, GpuError> {
+    pub fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        shadow_read: &wgpu::BindGroupLayout,
+    ) -> Result<DeferredSunPass, GpuError> {
         let module = shader::module(
             device,
             "deferred sun",

@@ -167,18 +167,10 @@ impl DofPass {
             label: Some("dof inputs"),
             entries: &entries,
         });
-        let module = shader::module(
-            device,
-            "dof",
-            &[SHARED_WGSL, include_str!("../../shaders/dof.wgsl")],
-        )?;
+        let module = shader::module(device, "dof", &[SHARED_WGSL, include_str!("../../shaders/dof.wgsl")])?;
         let pipeline_layout = Layouts::pipeline_layout(device, "dof", &[&layouts.frame, &layout]);
-        let pipeline = |label: &str,
-                        entry: &str,
-                        formats: &[wgpu::TextureFormat],
-                        constants: &[(&str, f64)]| {
-            let targets: Vec<Option<wgpu::ColorTargetState>> =
-                formats.iter().map(|f| Some((*f).into())).collect();
+        let pipeline = |label: &str, entry: &str, formats: &[wgpu::TextureFormat], constants: &[(&str, f64)]| {
+            let targets: Vec<Option<wgpu::ColorTargetState>> = formats.iter().map(|f| Some((*f).into())).collect();
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&pipeline_layout),
@@ -194,10 +186,7 @@ impl DofPass {
                 fragment: Some(wgpu::FragmentState {
                     module: &module,
                     entry_point: Some(entry),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants,
-                        ..Default::default()
-                    },
+                    compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
                     targets: &targets,
                 }),
                 multiview_mask: None,
@@ -205,51 +194,24 @@ impl DofPass {
             })
         };
         let quarter_formats = [LEVEL_FORMAT, LEVEL_FORMAT, COC_DEPTH_FORMAT];
-        let pipelines = capture_errors(device, "creating the depth-of-field pipelines", || {
-            Pipelines {
-                coc: pipeline("dof coc", "dof_coc_fs", &[COC_FORMAT], &[]),
-                downsample_half: pipeline(
-                    "dof downsample half",
-                    "dof_downsample_half_fs",
-                    &[LEVEL_FORMAT],
-                    &[],
-                ),
-                downsample_quarter: pipeline(
-                    "dof downsample quarter",
-                    "dof_downsample_quarter_fs",
-                    &[LEVEL_FORMAT, COC_DEPTH_FORMAT],
-                    &[],
-                ),
-                blur_half: [
-                    pipeline(
-                        "dof blur half x",
-                        "dof_blur_half_fs",
-                        &[LEVEL_FORMAT],
-                        &[("BLUR_AXIS", 0.0)],
-                    ),
-                    pipeline(
-                        "dof blur half y",
-                        "dof_blur_half_fs",
-                        &[LEVEL_FORMAT],
-                        &[("BLUR_AXIS", 1.0)],
-                    ),
-                ],
-                blur_quarter: [
-                    pipeline(
-                        "dof blur quarter x",
-                        "dof_blur_quarter_fs",
-                        &quarter_formats,
-                        &[("BLUR_AXIS", 0.0)],
-                    ),
-                    pipeline(
-                        "dof blur quarter y",
-                        "dof_blur_quarter_fs",
-                        &quarter_formats,
-                        &[("BLUR_AXIS", 1.0)],
-                    ),
-                ],
-                composite: pipeline("dof composite", "dof_composite_fs", &[HDR_FORMAT], &[]),
-            }
+        let pipelines = capture_errors(device, "creating the depth-of-field pipelines", || Pipelines {
+            coc: pipeline("dof coc", "dof_coc_fs", &[COC_FORMAT], &[]),
+            downsample_half: pipeline("dof downsample half", "dof_downsample_half_fs", &[LEVEL_FORMAT], &[]),
+            downsample_quarter: pipeline(
+                "dof downsample quarter",
+                "dof_downsample_quarter_fs",
+                &[LEVEL_FORMAT, COC_DEPTH_FORMAT],
+                &[],
+            ),
+            blur_half: [
+                pipeline("dof blur half x", "dof_blur_half_fs", &[LEVEL_FORMAT], &[("BLUR_AXIS", 0.0)]),
+                pipeline("dof blur half y", "dof_blur_half_fs", &[LEVEL_FORMAT], &[("BLUR_AXIS", 1.0)]),
+            ],
+            blur_quarter: [
+                pipeline("dof blur quarter x", "dof_blur_quarter_fs", &quarter_formats, &[("BLUR_AXIS", 0.0)]),
+                pipeline("dof blur quarter y", "dof_blur_quarter_fs", &quarter_formats, &[("BLUR_AXIS", 1.0)]),
+            ],
+            composite: pipeline("dof composite", "dof_composite_fs", &[HDR_FORMAT], &[]),
         })?;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("dof uniforms"),
@@ -262,11 +224,7 @@ impl DofPass {
                 queue,
                 &wgpu::TextureDescriptor {
                     label: Some("dof dummy"),
-                    size: wgpu::Extent3d {
-                        width: 1,
-                        height: 1,
-                        depth_or_array_layers: 1,
-                    },
+                    size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
                     mip_level_count: 1,
                     sample_count: 1,
                     dimension: wgpu::TextureDimension::D2,
@@ -280,14 +238,7 @@ impl DofPass {
             .create_view(&Default::default());
         let targets = DofTargets::new(device, (screen.width, screen.height));
         let bind_groups = Self::bind_groups(device, &layout, screen, &targets, &uniforms, &dummy);
-        Ok(DofPass {
-            layout,
-            pipelines,
-            uniforms,
-            dummy,
-            targets,
-            bind_groups,
-        })
+        Ok(DofPass { layout, pipelines, uniforms, dummy, targets, bind_groups })
     }
 
     fn bind_groups(
@@ -300,15 +251,7 @@ impl DofPass {
     ) -> BindGroups {
         // (coc map, a, b, c, d); the G-buffer depth and the HDR image are always bound.
         let group = |label: &str, coc: &wgpu::TextureView, inputs: [&wgpu::TextureView; 4]| {
-            let views = [
-                &screen.gbuf_depth.view,
-                &screen.hdr.view,
-                coc,
-                inputs[0],
-                inputs[1],
-                inputs[2],
-                inputs[3],
-            ];
+            let views = [&screen.gbuf_depth.view, &screen.hdr.view, coc, inputs[0], inputs[1], inputs[2], inputs[3]];
             let mut entries: Vec<wgpu::BindGroupEntry> = views
                 .iter()
                 .enumerate()
@@ -317,15 +260,8 @@ impl DofPass {
                     resource: wgpu::BindingResource::TextureView(v),
                 })
                 .collect();
-            entries.push(wgpu::BindGroupEntry {
-                binding: 7,
-                resource: uniforms.as_entire_binding(),
-            });
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(label),
-                layout,
-                entries: &entries,
-            })
+            entries.push(wgpu::BindGroupEntry { binding: 7, resource: uniforms.as_entire_binding() });
+            device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
         };
         let d = dummy;
         let coc = &t.coc.view;
@@ -338,27 +274,13 @@ impl DofPass {
             blur_quarter_x: group(
                 "dof blur quarter x",
                 coc,
-                [
-                    &t.quarter.view,
-                    &t.quarter_coc_depth.view,
-                    &t.quarter.view,
-                    d,
-                ],
+                [&t.quarter.view, &t.quarter_coc_depth.view, &t.quarter.view, d],
             ),
-            blur_quarter_y: group(
-                "dof blur quarter y",
-                coc,
-                [&t.ping2.view, &t.ping_coc_depth.view, &t.ping3.view, d],
-            ),
+            blur_quarter_y: group("dof blur quarter y", coc, [&t.ping2.view, &t.ping_coc_depth.view, &t.ping3.view, d]),
             composite: group(
                 "dof composite",
                 coc,
-                [
-                    &t.level1.view,
-                    &t.level2.view,
-                    &t.level3.view,
-                    &t.blurred_coc_depth.view,
-                ],
+                [&t.level1.view, &t.level2.view, &t.level3.view, &t.blurred_coc_depth.view],
             ),
         }
     }
@@ -369,14 +291,7 @@ impl DofPass {
         if self.targets.size() != (screen.width, screen.height) {
             self.targets = DofTargets::new(device, (screen.width, screen.height));
         }
-        self.bind_groups = Self::bind_groups(
-            device,
-            &self.layout,
-            screen,
-            &self.targets,
-            &self.uniforms,
-            &self.dummy,
-        );
+        self.bind_groups = Self::bind_groups(device, &self.layout, screen, &self.targets, &self.uniforms, &self.dummy);
     }
 
     /// Upload this frame's parameters. `height` is the output height in pixels.
@@ -385,12 +300,7 @@ impl DofPass {
         let s = settings.clamped();
         let sigmas = reference::level_sigmas_px(&s, height);
         let uniforms = DofUniforms {
-            far: Vec4::new(
-                s.dof_amount,
-                s.focal_depth_m,
-                s.no_blur_range_m,
-                s.max_blur_range_m,
-            ),
+            far: Vec4::new(s.dof_amount, s.focal_depth_m, s.no_blur_range_m, s.max_blur_range_m),
             near: Vec4::new(
                 if s.near_enabled { s.near_amount } else { 0.0 },
                 s.near_no_blur_range_m,
@@ -451,15 +361,7 @@ impl DofPass {
         let begin = |slot: Option<u32>| timer.and_then(|t| t.writes_begin(slot));
         let end = |slot: Option<u32>| timer.and_then(|t| t.writes_end(slot));
         let (t, g, p) = (&self.targets, &self.bind_groups, &self.pipelines);
-        Self::fullscreen(
-            encoder,
-            "dof coc",
-            &p.coc,
-            frame,
-            &g.coc,
-            &one(&t.coc),
-            whole(slots.coc),
-        );
+        Self::fullscreen(encoder, "dof coc", &p.coc, frame, &g.coc, &one(&t.coc), whole(slots.coc));
         Self::fullscreen(
             encoder,
             "dof downsample half",
@@ -475,10 +377,7 @@ impl DofPass {
             &p.downsample_quarter,
             frame,
             &g.downsample_quarter,
-            &[
-                color_attachment(&t.quarter.view, None),
-                color_attachment(&t.quarter_coc_depth.view, None),
-            ],
+            &[color_attachment(&t.quarter.view, None), color_attachment(&t.quarter_coc_depth.view, None)],
             end(slots.downsample),
         );
         Self::fullscreen(
@@ -490,15 +389,7 @@ impl DofPass {
             &one(&t.half_ping),
             begin(slots.blur),
         );
-        Self::fullscreen(
-            encoder,
-            "dof blur half y",
-            &p.blur_half[1],
-            frame,
-            &g.blur_half_y,
-            &one(&t.level1),
-            None,
-        );
+        Self::fullscreen(encoder, "dof blur half y", &p.blur_half[1], frame, &g.blur_half_y, &one(&t.level1), None);
         Self::fullscreen(
             encoder,
             "dof blur quarter x",

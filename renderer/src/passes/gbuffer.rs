@@ -16,7 +16,8 @@ pub struct GbufferPass {
 
 impl GbufferPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts) -> Result<GbufferPass, GpuError> {
-        let module = shader::module(device, "gbuffer", &[shader::SCENE_DATA, include_str!("../../shaders/gbuffer.wgsl")])?;
+        let module =
+            shader::module(device, "gbuffer", &[shader::SCENE_DATA, include_str!("../../shaders/gbuffer.wgsl")])?;
         let layout = Layouts::pipeline_layout(device, "gbuffer", &[&layouts.frame, &layouts.scene, &layouts.material]);
         let pipeline = capture_errors(device, "creating the G-buffer pipeline", || {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {

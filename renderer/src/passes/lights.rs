@@ -20,7 +20,8 @@ use crate::shader;
 use crate::targets::*;
 
 /// `spot_light_shadow` for lights without shadow maps.
-const LIGHT_UNSHADOWED: &str = "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, d: f32) -> vec3<f32> { return vec3<f32>(1.0); }";
+const LIGHT_UNSHADOWED: &str =
+    "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, d: f32) -> vec3<f32> { return vec3<f32>(1.0); }";
 /// `spot_light_shadow` for the shadowed spot light: its opaque and translucent shadow maps.
 const LIGHT_SHADOWED: &str = "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, d: f32) -> vec3<f32> {
     if (frame.spot_shadow.w < 0.5) { return vec3<f32>(1.0); }
@@ -57,16 +58,25 @@ fn orient_outward(positions: &[Vec3], indices: &mut [u32], inside: Vec3) {
 pub fn unit_sphere(subdivisions: u32) -> (Vec<Vec3>, Vec<u32>) {
     let t = (1.0 + 5f32.sqrt()) / 2.0;
     let mut positions: Vec<Vec3> = [
-        (-1.0, t, 0.0), (1.0, t, 0.0), (-1.0, -t, 0.0), (1.0, -t, 0.0),
-        (0.0, -1.0, t), (0.0, 1.0, t), (0.0, -1.0, -t), (0.0, 1.0, -t),
-        (t, 0.0, -1.0), (t, 0.0, 1.0), (-t, 0.0, -1.0), (-t, 0.0, 1.0),
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
     ]
     .iter()
     .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
     .collect();
     let mut indices: Vec<u32> = vec![
-        0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
-        3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1,
+        0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3, 9, 4, 3,
+        4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1,
     ];
     for _ in 0..subdivisions {
         let mut midpoints = std::collections::HashMap::new();
@@ -134,7 +144,12 @@ fn upload(device: &wgpu::Device, label: &str, (positions, indices): (Vec<Vec3>, 
 }
 
 impl LightsPass {
-    pub fn new(device: &wgpu::Device, layouts: &Layouts, shadow_read: &wgpu::BindGroupLayout, depth_clamp: bool) -> Result<LightsPass, GpuError> {
+    pub fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        shadow_read: &wgpu::BindGroupLayout,
+        depth_clamp: bool,
+    ) -> Result<LightsPass, GpuError> {
         // Two modules: only the shadowed spot light's includes the shadow lookups (a branch
         // that is never taken still costs on software rasterisers).
         let module = shader::module(
@@ -147,13 +162,26 @@ impl LightsPass {
             "shadowed spot light",
             &[shader::GBUFFER_READ, shader::SHADOW_READ, include_str!("../../shaders/lights.wgsl"), LIGHT_SHADOWED],
         )?;
-        let layout =
-            Layouts::pipeline_layout_with_gaps(device, "lights", &[Some(&layouts.frame), Some(&layouts.gbuffer_read), None, Some(shadow_read)]);
+        let layout = Layouts::pipeline_layout_with_gaps(
+            device,
+            "lights",
+            &[Some(&layouts.frame), Some(&layouts.gbuffer_read), None, Some(shadow_read)],
+        );
         let additive = wgpu::BlendState {
-            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
-            alpha: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::One, dst_factor: wgpu::BlendFactor::One, operation: wgpu::BlendOperation::Add },
+            color: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::One,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::Add,
+            },
+            alpha: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::One,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::Add,
+            },
         };
-        let target = |format: wgpu::TextureFormat| Some(wgpu::ColorTargetState { format, blend: Some(additive), write_mask: wgpu::ColorWrites::ALL });
+        let target = |format: wgpu::TextureFormat| {
+            Some(wgpu::ColorTargetState { format, blend: Some(additive), write_mask: wgpu::ColorWrites::ALL })
+        };
         let pipeline = |label: &str, module: &wgpu::ShaderModule| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
@@ -202,7 +230,12 @@ impl LightsPass {
         let (pipeline, shadowed_pipeline) = capture_errors(device, "creating the light volume pipelines", || {
             (pipeline("light volumes", &module), pipeline("shadowed spot light volume", &shadowed_module))
         })?;
-        Ok(LightsPass { pipeline, shadowed_pipeline, sphere: upload(device, "unit sphere", unit_sphere(1)), cone: upload(device, "unit cone", unit_cone(24)) })
+        Ok(LightsPass {
+            pipeline,
+            shadowed_pipeline,
+            sphere: upload(device, "unit sphere", unit_sphere(1)),
+            cone: upload(device, "unit cone", unit_cone(24)),
+        })
     }
 
     #[allow(clippy::too_many_arguments)]

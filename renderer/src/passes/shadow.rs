@@ -40,8 +40,22 @@ impl ShadowMaps {
         let usage = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING;
         ShadowMaps {
             opaque: Target::new(device, &format!("{label} opaque shadow map"), size, size, SHADOW_FORMAT, usage),
-            translucent_depth: Target::new(device, &format!("{label} translucent shadow map"), size, size, SHADOW_FORMAT, usage),
-            translucent_color: Target::new(device, &format!("{label} translucent colour"), size, size, TRANSLUCENT_COLOR_FORMAT, usage),
+            translucent_depth: Target::new(
+                device,
+                &format!("{label} translucent shadow map"),
+                size,
+                size,
+                SHADOW_FORMAT,
+                usage,
+            ),
+            translucent_color: Target::new(
+                device,
+                &format!("{label} translucent colour"),
+                size,
+                size,
+                TRANSLUCENT_COLOR_FORMAT,
+                usage,
+            ),
         }
     }
 
@@ -100,17 +114,26 @@ pub fn shadowed_spot(scene: &Scene) -> Option<(usize, Mat4, f32)> {
 
 impl ShadowPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts, sun_size: u32) -> Result<ShadowPass, GpuError> {
-        let module = shader::module(device, "shadow", &[shader::SCENE_DATA, include_str!("../../shaders/shadow.wgsl")])?;
+        let module =
+            shader::module(device, "shadow", &[shader::SCENE_DATA, include_str!("../../shaders/shadow.wgsl")])?;
         let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow view"),
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
                 visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
                 count: None,
             }],
         });
-        let layout = Layouts::pipeline_layout(device, "shadow", &[&layouts.frame, &layouts.scene, &layouts.material, &view_layout]);
+        let layout = Layouts::pipeline_layout(
+            device,
+            "shadow",
+            &[&layouts.frame, &layouts.scene, &layouts.material, &view_layout],
+        );
         let pipeline = |label: &str, fragment: &str, depth_write: bool, targets: &[Option<wgpu::ColorTargetState>]| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
@@ -141,7 +164,11 @@ impl ShadowPass {
             })
         };
         let multiply = wgpu::BlendState {
-            color: wgpu::BlendComponent { src_factor: wgpu::BlendFactor::Zero, dst_factor: wgpu::BlendFactor::Src, operation: wgpu::BlendOperation::Add },
+            color: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::Zero,
+                dst_factor: wgpu::BlendFactor::Src,
+                operation: wgpu::BlendOperation::Add,
+            },
             alpha: wgpu::BlendComponent::REPLACE,
         };
         let (depth_pipeline, color_pipeline) = capture_errors(device, "creating the shadow pipelines", || {
@@ -151,7 +178,11 @@ impl ShadowPass {
                     "translucent shadow colour",
                     "translucent_color_fs",
                     false,
-                    &[Some(wgpu::ColorTargetState { format: TRANSLUCENT_COLOR_FORMAT, blend: Some(multiply), write_mask: wgpu::ColorWrites::ALL })],
+                    &[Some(wgpu::ColorTargetState {
+                        format: TRANSLUCENT_COLOR_FORMAT,
+                        blend: Some(multiply),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
                 ),
             )
         })?;
@@ -248,8 +279,11 @@ impl ShadowPass {
             tv(&spot.translucent_depth),
             tv(&spot.translucent_color),
         ];
-        let entries: Vec<wgpu::BindGroupEntry> =
-            resources.into_iter().enumerate().map(|(i, resource)| wgpu::BindGroupEntry { binding: i as u32, resource }).collect();
+        let entries: Vec<wgpu::BindGroupEntry> = resources
+            .into_iter()
+            .enumerate()
+            .map(|(i, resource)| wgpu::BindGroupEntry { binding: i as u32, resource })
+            .collect();
         device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("shadow read"), layout, entries: &entries })
     }
 
@@ -259,8 +293,14 @@ impl ShadowPass {
             return false;
         }
         self.sun = ShadowMaps::new(device, "sun", size);
-        self.read_bind_group =
-            Self::read_group(device, &self.read_layout, &self.sun, &self.spot, &self.compare_sampler, &self.linear_sampler);
+        self.read_bind_group = Self::read_group(
+            device,
+            &self.read_layout,
+            &self.sun,
+            &self.spot,
+            &self.compare_sampler,
+            &self.linear_sampler,
+        );
         true
     }
 
@@ -303,7 +343,10 @@ impl ShadowPass {
         spot: bool,
         towards_light: Vec3,
         opaque_timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-        translucent_timestamps: (Option<wgpu::RenderPassTimestampWrites<'_>>, Option<wgpu::RenderPassTimestampWrites<'_>>),
+        translucent_timestamps: (
+            Option<wgpu::RenderPassTimestampWrites<'_>>,
+            Option<wgpu::RenderPassTimestampWrites<'_>>,
+        ),
     ) {
         let (maps, view) = if spot { (&self.spot, &self.spot_view) } else { (&self.sun, &self.sun_view) };
         {
@@ -315,7 +358,12 @@ impl ShadowPass {
         }
         let casters = scene.translucent_casters_front_to_back(towards_light);
         {
-            let mut pass = Self::depth_only(encoder, "translucent shadow map", &maps.translucent_depth.view, translucent_timestamps.0);
+            let mut pass = Self::depth_only(
+                encoder,
+                "translucent shadow map",
+                &maps.translucent_depth.view,
+                translucent_timestamps.0,
+            );
             pass.set_pipeline(&self.depth_pipeline);
             pass.set_bind_group(0, frame, &[]);
             pass.set_bind_group(3, &view.bind_group, &[]);

@@ -58,7 +58,14 @@ impl SsaoTargets {
         SsaoTargets {
             ratio,
             geometry: Target::new(device, "ao geometry", w, h, AO_GEOMETRY_FORMAT, usage),
-            transparent_depth: Target::new(device, "ao transparent depth", w, h, crate::targets::DEPTH_FORMAT, U::RENDER_ATTACHMENT),
+            transparent_depth: Target::new(
+                device,
+                "ao transparent depth",
+                w,
+                h,
+                crate::targets::DEPTH_FORMAT,
+                U::RENDER_ATTACHMENT,
+            ),
             raw: Target::new(device, "ao raw", w, h, AO_FORMAT, usage),
             ping: Target::new(device, "ao ping", w, h, AO_FORMAT, usage),
             pong: Target::new(device, "ao pong", w, h, AO_FORMAT, usage),
@@ -113,7 +120,14 @@ pub struct SsaoTimestamps {
     pub upsample: Option<u32>,
 }
 
-fn small_texture(device: &wgpu::Device, queue: &wgpu::Queue, label: &str, format: wgpu::TextureFormat, size: u32, data: &[u8]) -> wgpu::TextureView {
+fn small_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    label: &str,
+    format: wgpu::TextureFormat,
+    size: u32,
+    data: &[u8],
+) -> wgpu::TextureView {
     device
         .create_texture_with_data(
             queue,
@@ -134,8 +148,18 @@ fn small_texture(device: &wgpu::Device, queue: &wgpu::Queue, label: &str, format
 }
 
 impl SsaoPass {
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, layouts: &Layouts, screen: &ScreenTargets) -> Result<SsaoPass, GpuError> {
-        let entry = |binding, ty| wgpu::BindGroupLayoutEntry { binding, visibility: wgpu::ShaderStages::FRAGMENT, ty, count: None };
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        screen: &ScreenTargets,
+    ) -> Result<SsaoPass, GpuError> {
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty,
+            count: None,
+        };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ssao inputs"),
             entries: &[
@@ -146,59 +170,72 @@ impl SsaoPass {
                 entry(5, unfiltered_texture()),
                 entry(
                     6,
-                    wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
                 ),
             ],
         });
         let module = shader::module(device, "ssao", &[include_str!("../../shaders/ssao.wgsl")])?;
         let pipeline_layout = Layouts::pipeline_layout(device, "ssao", &[&layouts.frame, &layout]);
-        let pipeline = |label: &str, entry: &str, targets: &[Option<wgpu::ColorTargetState>], constants: &[(&str, f64)]| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("fullscreen_vs"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: Default::default(),
-                depth_stencil: None,
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(entry),
-                    compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
-                    targets,
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        let (downsample, ssao, reference_pipeline, blur, upsample) = capture_errors(device, "creating the SSAO pipelines", || {
-            (
-                pipeline("ssao downsample", "ssao_downsample_fs", &[Some(AO_GEOMETRY_FORMAT.into())], &[]),
-                pipeline("ssao", "ssao_fs", &[Some(AO_FORMAT.into())], &[]),
-                pipeline("ssao reference", "ssao_reference_fs", &[Some(AO_FORMAT.into())], &[]),
-                [
-                    pipeline("ssao blur x", "ssao_blur_fs", &[Some(AO_FORMAT.into())], &[("BLUR_AXIS", 0.0)]),
-                    pipeline("ssao blur y", "ssao_blur_fs", &[Some(AO_FORMAT.into())], &[("BLUR_AXIS", 1.0)]),
-                ],
-                pipeline(
-                    "ssao upsample",
-                    "ssao_upsample_fs",
-                    &[Some(wgpu::ColorTargetState { format: GBUF_ALBEDO_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALPHA })],
-                    &[],
-                ),
-            )
-        })?;
+        let pipeline =
+            |label: &str, entry: &str, targets: &[Option<wgpu::ColorTargetState>], constants: &[(&str, f64)]| {
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(&pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some("fullscreen_vs"),
+                        compilation_options: Default::default(),
+                        buffers: &[],
+                    },
+                    primitive: Default::default(),
+                    depth_stencil: None,
+                    multisample: Default::default(),
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some(entry),
+                        compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
+                        targets,
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            };
+        let (downsample, ssao, reference_pipeline, blur, upsample) =
+            capture_errors(device, "creating the SSAO pipelines", || {
+                (
+                    pipeline("ssao downsample", "ssao_downsample_fs", &[Some(AO_GEOMETRY_FORMAT.into())], &[]),
+                    pipeline("ssao", "ssao_fs", &[Some(AO_FORMAT.into())], &[]),
+                    pipeline("ssao reference", "ssao_reference_fs", &[Some(AO_FORMAT.into())], &[]),
+                    [
+                        pipeline("ssao blur x", "ssao_blur_fs", &[Some(AO_FORMAT.into())], &[("BLUR_AXIS", 0.0)]),
+                        pipeline("ssao blur y", "ssao_blur_fs", &[Some(AO_FORMAT.into())], &[("BLUR_AXIS", 1.0)]),
+                    ],
+                    pipeline(
+                        "ssao upsample",
+                        "ssao_upsample_fs",
+                        &[Some(wgpu::ColorTargetState {
+                            format: GBUF_ALBEDO_FORMAT,
+                            blend: None,
+                            write_mask: wgpu::ColorWrites::ALPHA,
+                        })],
+                        &[],
+                    ),
+                )
+            })?;
         let transparent_module = shader::module(
             device,
             "ssao transparent",
             &[shader::SCENE_DATA, include_str!("../../shaders/ssao_transparent.wgsl")],
         )?;
-        let transparent_layout =
-            Layouts::pipeline_layout(device, "ssao transparent", &[&layouts.frame, &layouts.scene, &layouts.material, &layout]);
+        let transparent_layout = Layouts::pipeline_layout(
+            device,
+            "ssao transparent",
+            &[&layouts.frame, &layouts.scene, &layouts.material, &layout],
+        );
         let transparent = capture_errors(device, "creating the SSAO transparency pipeline", || {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("ssao transparent"),
@@ -234,11 +271,13 @@ impl SsaoPass {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let noise = small_texture(device, queue, "ssao noise", wgpu::TextureFormat::Rgba8Unorm, 4, &reference::noise_texture());
+        let noise =
+            small_texture(device, queue, "ssao noise", wgpu::TextureFormat::Rgba8Unorm, 4, &reference::noise_texture());
         let dummy_rgba32 = small_texture(device, queue, "dummy rgba32", wgpu::TextureFormat::Rgba32Float, 1, &[0; 16]);
         let dummy_rgba16 = small_texture(device, queue, "dummy rgba16", wgpu::TextureFormat::Rgba16Float, 1, &[0; 8]);
         let targets = SsaoTargets::new(device, (screen.width, screen.height), 2);
-        let bind_groups = Self::bind_groups(device, &layout, screen, &targets, &uniforms, &noise, &dummy_rgba32, &dummy_rgba16);
+        let bind_groups =
+            Self::bind_groups(device, &layout, screen, &targets, &uniforms, &noise, &dummy_rgba32, &dummy_rgba16);
         Ok(SsaoPass {
             layout,
             downsample,
@@ -269,7 +308,8 @@ impl SsaoPass {
         dummy_rgba16: &wgpu::TextureView,
     ) -> BindGroups {
         let group = |label: &str, ao_geometry: &wgpu::TextureView, input: &wgpu::TextureView| {
-            let views = [(0, &screen.gbuf_depth.view), (1, &screen.gbuf_normal.view), (2, ao_geometry), (4, noise), (5, input)];
+            let views =
+                [(0, &screen.gbuf_depth.view), (1, &screen.gbuf_normal.view), (2, ao_geometry), (4, noise), (5, input)];
             let mut entries: Vec<wgpu::BindGroupEntry> = views
                 .iter()
                 .map(|(i, v)| wgpu::BindGroupEntry { binding: *i, resource: wgpu::BindingResource::TextureView(v) })
@@ -290,7 +330,9 @@ impl SsaoPass {
     pub fn resize(&mut self, device: &wgpu::Device, screen: &ScreenTargets, full_resolution: bool) -> bool {
         let ratio = if full_resolution { 1 } else { 2 };
         let full = (screen.width, screen.height);
-        if self.targets.ratio == ratio && self.targets.reference.texture.width() == full.0 && self.targets.reference.texture.height() == full.1
+        if self.targets.ratio == ratio
+            && self.targets.reference.texture.width() == full.0
+            && self.targets.reference.texture.height() == full.1
         {
             return false;
         }
@@ -301,8 +343,16 @@ impl SsaoPass {
 
     /// Rebuild bind groups (after the screen targets changed).
     pub fn rebuild(&mut self, device: &wgpu::Device, screen: &ScreenTargets) {
-        self.bind_groups =
-            Self::bind_groups(device, &self.layout, screen, &self.targets, &self.uniforms, &self.noise, &self.dummy_rgba32, &self.dummy_rgba16);
+        self.bind_groups = Self::bind_groups(
+            device,
+            &self.layout,
+            screen,
+            &self.targets,
+            &self.uniforms,
+            &self.noise,
+            &self.dummy_rgba32,
+            &self.dummy_rgba16,
+        );
     }
 
     /// Upload this frame's SSAO parameters. `fov_y_rad` is the camera's vertical field of view.
@@ -319,7 +369,12 @@ impl SsaoPass {
         let uniforms = SsaoUniforms {
             kernel,
             counts_radii: Vec4::new(samples as f32, wide as f32, settings.wide_radius_m, settings.tight_radius_m),
-            strength_falloff: Vec4::new(settings.wide_strength, settings.tight_strength, settings.falloff_scale, settings.falloff_exponent),
+            strength_falloff: Vec4::new(
+                settings.wide_strength,
+                settings.tight_strength,
+                settings.falloff_scale,
+                settings.falloff_exponent,
+            ),
             // The limiter is given in output pixels; the shader works in AO-target pixels.
             limits: Vec4::new(
                 settings.max_screen_radius_px / ratio,
@@ -400,14 +455,38 @@ impl SsaoPass {
             pass.set_bind_group(3, &g.downsample, &[]);
             scene.draw_list(&mut pass, &depth_writers);
         }
-        Self::fullscreen(encoder, "ssao", &self.ssao, frame, &g.ssao, &[color_attachment(&t.raw.view, None)], writes(slots.ssao));
+        Self::fullscreen(
+            encoder,
+            "ssao",
+            &self.ssao,
+            frame,
+            &g.ssao,
+            &[color_attachment(&t.raw.view, None)],
+            writes(slots.ssao),
+        );
         let mut from = &g.blur_from_raw;
         for pass in 0..blur_passes {
             // All blur passes are timed as one span: start of the first, end of the last.
             let begin = if pass == 0 { timer.and_then(|t| t.writes_begin(slots.blur)) } else { None };
             let end = if pass + 1 == blur_passes { timer.and_then(|t| t.writes_end(slots.blur)) } else { None };
-            Self::fullscreen(encoder, "ssao blur x", &self.blur[0], frame, from, &[color_attachment(&t.ping.view, None)], begin);
-            Self::fullscreen(encoder, "ssao blur y", &self.blur[1], frame, &g.blur_from_ping, &[color_attachment(&t.pong.view, None)], end);
+            Self::fullscreen(
+                encoder,
+                "ssao blur x",
+                &self.blur[0],
+                frame,
+                from,
+                &[color_attachment(&t.ping.view, None)],
+                begin,
+            );
+            Self::fullscreen(
+                encoder,
+                "ssao blur y",
+                &self.blur[1],
+                frame,
+                &g.blur_from_ping,
+                &[color_attachment(&t.pong.view, None)],
+                end,
+            );
             from = &g.blur_from_pong;
         }
         self.result = if blur_passes == 0 { Result_::Raw } else { Result_::Pong };

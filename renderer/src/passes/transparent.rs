@@ -24,13 +24,21 @@ pub struct TransparentPass {
 }
 
 impl TransparentPass {
-    pub fn new(device: &wgpu::Device, layouts: &Layouts, shadow_read: &wgpu::BindGroupLayout) -> Result<TransparentPass, GpuError> {
+    pub fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        shadow_read: &wgpu::BindGroupLayout,
+    ) -> Result<TransparentPass, GpuError> {
         let module = shader::module(
             device,
             "transparent",
             &[shader::SCENE_DATA, shader::SHADOW_READ, include_str!("../../shaders/transparent.wgsl")],
         )?;
-        let layout = Layouts::pipeline_layout(device, "transparent", &[&layouts.frame, &layouts.scene, &layouts.material, shadow_read]);
+        let layout = Layouts::pipeline_layout(
+            device,
+            "transparent",
+            &[&layouts.frame, &layouts.scene, &layouts.material, shadow_read],
+        );
         let premultiplied = wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING;
         let pipeline = |label: &str, writes_depth: bool| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -56,7 +64,11 @@ impl TransparentPass {
                     entry_point: Some("transparent_fs"),
                     compilation_options: Default::default(),
                     targets: &[
-                        Some(wgpu::ColorTargetState { format: HDR_FORMAT, blend: Some(premultiplied), write_mask: wgpu::ColorWrites::ALL }),
+                        Some(wgpu::ColorTargetState {
+                            format: HDR_FORMAT,
+                            blend: Some(premultiplied),
+                            write_mask: wgpu::ColorWrites::ALL,
+                        }),
                         Some(wgpu::ColorTargetState {
                             format: GBUF_DEPTH_FORMAT,
                             blend: None,
@@ -88,7 +100,10 @@ impl TransparentPass {
         let order = scene.transparent_back_to_front(eye);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("transparent"),
-            color_attachments: &[color_attachment(&targets.hdr.view, None), color_attachment(&targets.gbuf_depth.view, None)],
+            color_attachments: &[
+                color_attachment(&targets.hdr.view, None),
+                color_attachment(&targets.gbuf_depth.view, None),
+            ],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &targets.depth.view,
                 depth_ops: None,
@@ -104,7 +119,8 @@ impl TransparentPass {
         let mut start = 0;
         while start < order.len() {
             let writes = scene.draws[order[start]].writes_depth_map;
-            let end = (start..order.len()).find(|&i| scene.draws[order[i]].writes_depth_map != writes).unwrap_or(order.len());
+            let end =
+                (start..order.len()).find(|&i| scene.draws[order[i]].writes_depth_map != writes).unwrap_or(order.len());
             pass.set_pipeline(&self.pipelines[writes as usize]);
             scene.draw_list(&mut pass, &order[start..end]);
             start = end;

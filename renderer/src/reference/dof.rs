@@ -100,11 +100,7 @@ pub fn is_behind(depth_m: f32, blurred_depth_m: f32) -> bool {
 /// The CoC the blend uses: the blurred CoC map's value where the pixel is behind its
 /// neighbours (but never less than its own), its own CoC otherwise.
 pub fn effective_coc(own_coc: f32, depth_m: f32, blurred_coc: f32, blurred_depth_m: f32) -> f32 {
-    if is_behind(depth_m, blurred_depth_m) {
-        own_coc.max(blurred_coc)
-    } else {
-        own_coc
-    }
+    if is_behind(depth_m, blurred_depth_m) { own_coc.max(blurred_coc) } else { own_coc }
 }
 
 /// Standard deviation, in texels of a target `ratio` times smaller per side, of the Gaussian
@@ -125,9 +121,7 @@ pub fn gaussian_taps(sigma: f32, max_radius: u32) -> Vec<f32> {
         return vec![1.0];
     }
     let r = ((3.0 * sigma).ceil() as u32).min(max_radius) as i32;
-    let w: Vec<f32> = (-r..=r)
-        .map(|i| (-(i * i) as f32 / (2.0 * sigma * sigma)).exp())
-        .collect();
+    let w: Vec<f32> = (-r..=r).map(|i| (-(i * i) as f32 / (2.0 * sigma * sigma)).exp()).collect();
     let sum: f32 = w.iter().sum();
     w.into_iter().map(|x| x / sum).collect()
 }
@@ -152,19 +146,13 @@ mod tests {
 
     #[test]
     fn the_talk_curve_at_known_depths() {
-        let s = DofSettings {
-            near_enabled: false,
-            ..settings()
-        };
+        let s = DofSettings { near_enabled: false, ..settings() };
         assert_eq!(coc(5.0, &s), 0.0);
         assert_eq!(coc(12.0, &s), 0.0);
         assert!((coc(13.0, &s) - 0.25).abs() < 1e-6);
         assert!((coc(16.0, &s) - 1.0).abs() < 1e-6);
         assert_eq!(coc(100.0, &s), 1.0);
-        let off = DofSettings {
-            enabled: false,
-            ..s
-        };
+        let off = DofSettings { enabled: false, ..s };
         assert_eq!(coc(100.0, &off), 0.0);
     }
 
@@ -181,11 +169,7 @@ mod tests {
 
     #[test]
     fn a_degenerate_ramp_never_divides_by_zero() {
-        let s = DofSettings {
-            no_blur_range_m: 3.0,
-            max_blur_range_m: 3.0,
-            ..settings()
-        };
+        let s = DofSettings { no_blur_range_m: 3.0, max_blur_range_m: 3.0, ..settings() };
         assert!(coc(20.0, &s).is_finite());
         assert_eq!(coc(20.0, &s), 1.0);
         assert_eq!(coc(12.0, &s), 0.0);
@@ -213,10 +197,7 @@ mod tests {
 
     #[test]
     fn level_sigmas_scale_with_height() {
-        let s = DofSettings {
-            max_blur_radius_px: 24.0,
-            ..Default::default()
-        };
+        let s = DofSettings { max_blur_radius_px: 24.0, ..Default::default() };
         assert_eq!(level_sigmas_px(&s, 720), [4.0, 8.0, 12.0]);
         assert_eq!(level_sigmas_px(&s, 360), [2.0, 4.0, 6.0]);
         let taps = gaussian_taps(2.0, 64);

@@ -46,25 +46,15 @@ const RGB709_TO_XYZ: [[f64; 3]; 3] = [
 ];
 
 /// CIECAM02 chromatic-adaptation matrix (XYZ to LMS).
-const CAT02: [[f64; 3]; 3] = [
-    [0.7328, 0.4296, -0.1624],
-    [-0.7036, 1.6975, 0.0061],
-    [0.0030, 0.0136, 0.9834],
-];
+const CAT02: [[f64; 3]; 3] = [[0.7328, 0.4296, -0.1624], [-0.7036, 1.6975, 0.0061], [0.0030, 0.0136, 0.9834]];
 
 /// Stephen Hill's sRGB => ACES input matrix (includes the RRT saturation step).
-pub const ACES_INPUT_MAT: [[f32; 3]; 3] = [
-    [0.59719, 0.35458, 0.04823],
-    [0.07600, 0.90834, 0.01566],
-    [0.02840, 0.13383, 0.83777],
-];
+pub const ACES_INPUT_MAT: [[f32; 3]; 3] =
+    [[0.59719, 0.35458, 0.04823], [0.07600, 0.90834, 0.01566], [0.02840, 0.13383, 0.83777]];
 
 /// Stephen Hill's ODT => sRGB output matrix.
-pub const ACES_OUTPUT_MAT: [[f32; 3]; 3] = [
-    [1.60475, -0.53108, -0.07367],
-    [-0.10208, 1.10813, -0.00605],
-    [-0.00327, -0.07276, 1.07602],
-];
+pub const ACES_OUTPUT_MAT: [[f32; 3]; 3] =
+    [[1.60475, -0.53108, -0.07367], [-0.10208, 1.10813, -0.00605], [-0.00327, -0.07276, 1.07602]];
 
 /// Hable (Uncharted 2) curve constants: shoulder strength, linear strength, linear angle,
 /// toe strength, toe numerator, toe denominator.
@@ -103,11 +93,7 @@ pub fn spow(x: f32, y: f32) -> f32 {
 /// Exact piecewise sRGB encoding (IEC 61966-2-1) of one linear value in [0, 1]:
 /// `x <= 0.0031308 ? 12.92 x : 1.055 x^(1/2.4) - 0.055`.
 pub fn srgb_encode(linear: f32) -> f32 {
-    if linear <= 0.003_130_8 {
-        12.92 * linear
-    } else {
-        1.055 * linear.powf(1.0 / 2.4) - 0.055
-    }
+    if linear <= 0.003_130_8 { 12.92 * linear } else { 1.055 * linear.powf(1.0 / 2.4) - 0.055 }
 }
 
 /// y of the CIE standard-illuminant (daylight) series at chromaticity x, as Unity's
@@ -151,8 +137,7 @@ pub fn white_balance_matrix(temperature: f32, tint: f32) -> [[f32; 3]; 3] {
 
     let m = mul_mat3_f64(&CAT02, &RGB709_TO_XYZ);
     let m_inv = inverse_f64(&m);
-    let scaled_m: [[f64; 3]; 3] =
-        std::array::from_fn(|i| std::array::from_fn(|j| scale[i] * m[i][j]));
+    let scaled_m: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| scale[i] * m[i][j]));
     let w = mul_mat3_f64(&m_inv, &scaled_m);
     std::array::from_fn(|i| std::array::from_fn(|j| w[i][j] as f32))
 }
@@ -221,11 +206,7 @@ pub fn grade(c: [f32; 3], grading: &GradingSettings) -> [f32; 3] {
 
 /// The whole chain (see the module doc) for one pixel: HDR linear Rec. 709 in, linear
 /// display RGB in [0, 1] out (before sRGB encoding).
-pub fn tonemap_pixel(
-    hdr_linear_rgb: [f32; 3],
-    tonemap: &ToneMapSettings,
-    grading: &GradingSettings,
-) -> [f32; 3] {
+pub fn tonemap_pixel(hdr_linear_rgb: [f32; 3], tonemap: &ToneMapSettings, grading: &GradingSettings) -> [f32; 3] {
     let wb = white_balance_matrix(grading.temperature, grading.tint);
     tonemap_pixel_with_white_balance(hdr_linear_rgb, tonemap, grading, &wb)
 }
@@ -255,10 +236,7 @@ mod tests {
     use super::*;
 
     fn linear_settings() -> ToneMapSettings {
-        ToneMapSettings {
-            operator: ToneOperator::Linear,
-            ..ToneMapSettings::default()
-        }
+        ToneMapSettings { operator: ToneOperator::Linear, ..ToneMapSettings::default() }
     }
 
     fn grid() -> impl Iterator<Item = f32> {
@@ -281,15 +259,9 @@ mod tests {
         }
         // Every operator keeps grey neutral and maps mid-grey to a mid-dark grey.
         for op in ToneOperator::ALL {
-            let t = ToneMapSettings {
-                operator: op,
-                ..ToneMapSettings::default()
-            };
+            let t = ToneMapSettings { operator: op, ..ToneMapSettings::default() };
             let out = tonemap_pixel([0.18; 3], &t, &g);
-            assert!(
-                (out[0] - out[1]).abs() < 1e-3 && (out[1] - out[2]).abs() < 1e-3,
-                "{op:?} {out:?}"
-            );
+            assert!((out[0] - out[1]).abs() < 1e-3 && (out[1] - out[2]).abs() < 1e-3, "{op:?} {out:?}");
             assert!(out[1] > 0.05 && out[1] < 0.3, "{op:?} {out:?}");
             // Display brightness of mid-grey is a sensible ~0.3..0.6 in sRGB.
             let s = srgb_encode(out[1]);
@@ -302,15 +274,9 @@ mod tests {
         let w = ToneMapSettings::FILMIC_WHITE_POINT.default;
         let curves: [(&str, Box<dyn Fn(f32) -> f32>); 4] = [
             ("aces", Box::new(|x| aces_fitted([x; 3])[1])),
-            (
-                "reinhard",
-                Box::new(move |x| reinhard_extended([x; 3], w)[1]),
-            ),
+            ("reinhard", Box::new(move |x| reinhard_extended([x; 3], w)[1])),
             ("filmic", Box::new(move |x| filmic_hable([x; 3], w)[1])),
-            (
-                "linear",
-                Box::new(|x| tone_curve([x; 3], ToneOperator::Linear, w)[1]),
-            ),
+            ("linear", Box::new(|x| tone_curve([x; 3], ToneOperator::Linear, w)[1])),
         ];
         for (name, f) in &curves {
             let mut prev = f(0.0);
@@ -334,10 +300,7 @@ mod tests {
         let hi = aces_fitted([100.0; 3]);
         assert!(hi.iter().all(|&c| c > 0.99), "{hi:?}");
         let very_hi = aces_fitted([1.0e4; 3]);
-        assert!(
-            very_hi.iter().all(|&c| c > 0.999 && c <= 1.0),
-            "{very_hi:?}"
-        );
+        assert!(very_hi.iter().all(|&c| c > 0.999 && c <= 1.0), "{very_hi:?}");
     }
 
     #[test]
@@ -405,10 +368,7 @@ mod tests {
         g.gamma = [2.0; 3];
         assert!((tonemap_pixel([0.25; 3], &t, &g)[0] - 0.5).abs() < 1e-6);
         // Exposure: +1 EV doubles.
-        let t1 = ToneMapSettings {
-            exposure_ev: 1.0,
-            ..linear_settings()
-        };
+        let t1 = ToneMapSettings { exposure_ev: 1.0, ..linear_settings() };
         assert!((tonemap_pixel([0.2; 3], &t1, &GradingSettings::default())[0] - 0.4).abs() < 1e-6);
         // Output is always in [0, 1], even for extreme input and settings.
         let mut g = GradingSettings::default();
@@ -417,17 +377,10 @@ mod tests {
         g.lift = [-0.5; 3];
         g.temperature = 100.0;
         for op in ToneOperator::ALL {
-            let t = ToneMapSettings {
-                operator: op,
-                exposure_ev: 10.0,
-                filmic_white_point: 1.0,
-            };
+            let t = ToneMapSettings { operator: op, exposure_ev: 10.0, filmic_white_point: 1.0 };
             for hdr in [[0.0, 0.0, 0.0], [1e4, 0.0, 0.0], [-1.0, 5.0, 0.1]] {
                 let out = tonemap_pixel(hdr, &t, &g);
-                assert!(
-                    out.iter().all(|c| (0.0..=1.0).contains(c)),
-                    "{op:?} {out:?}"
-                );
+                assert!(out.iter().all(|c| (0.0..=1.0).contains(c)), "{op:?} {out:?}");
             }
         }
     }

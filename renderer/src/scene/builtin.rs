@@ -109,18 +109,10 @@ struct Builder {
 
 impl Builder {
     fn new(name: &str) -> Builder {
-        Builder {
-            scene: Scene {
-                name: name.into(),
-                ..Default::default()
-            },
-        }
+        Builder { scene: Scene { name: name.into(), ..Default::default() } }
     }
     fn mesh(&mut self, name: &str, mesh: Mesh) -> usize {
-        self.scene.meshes.push(Mesh {
-            name: name.into(),
-            ..mesh
-        });
+        self.scene.meshes.push(Mesh { name: name.into(), ..mesh });
         self.scene.meshes.len() - 1
     }
     fn material(&mut self, material: Material) -> usize {
@@ -128,12 +120,7 @@ impl Builder {
         self.scene.materials.len() - 1
     }
     fn object(&mut self, name: impl Into<String>, mesh: usize, material: usize, transform: Mat4) {
-        self.scene.objects.push(Object {
-            name: name.into(),
-            mesh,
-            material,
-            world_from_object: transform,
-        });
+        self.scene.objects.push(Object { name: name.into(), mesh, material, world_from_object: transform });
     }
     fn point(&mut self, name: impl Into<String>, position: Vec3, color: Vec3, cd: f32, range: f32) {
         self.scene.lights.push(LocalLight {
@@ -161,10 +148,7 @@ impl Builder {
     ) {
         self.scene.lights.push(LocalLight {
             name: name.into(),
-            kind: LocalLightKind::Spot {
-                inner_cone_rad: inner,
-                outer_cone_rad: outer,
-            },
+            kind: LocalLightKind::Spot { inner_cone_rad: inner, outer_cone_rad: outer },
             position,
             direction: (target - position).normalize(),
             color,
@@ -183,11 +167,8 @@ impl Builder {
 const MAP_SIZE: f32 = 80.0;
 
 /// Raised plateaus: centre x, centre z, radius, height above the lowland.
-const PLATEAUS: [(f32, f32, f32, f32); 3] = [
-    (-24.0, -20.0, 11.0, 3.0),
-    (24.0, 20.0, 10.0, 2.5),
-    (-22.0, 25.0, 8.0, 4.0),
-];
+const PLATEAUS: [(f32, f32, f32, f32); 3] =
+    [(-24.0, -20.0, 11.0, 3.0), (24.0, 20.0, 10.0, 2.5), (-22.0, 25.0, 8.0, 4.0)];
 
 /// Ramps down from a plateau: plateau index, direction (x, z) away from its centre, width.
 const RAMPS: [(usize, f32, f32, f32); 2] = [(0, 1.0, 1.0, 5.0), (1, -1.0, -1.0, 5.0)];
@@ -246,27 +227,19 @@ pub fn game() -> Scene {
     let mut b = Builder::new("game");
 
     // Shared meshes: every prop is one of these under a transform.
-    let terrain = b.mesh(
-        "terrain",
-        shapes::heightfield_terrain(MAP_SIZE, 160, game_terrain_height),
-    );
+    let terrain = b.mesh("terrain", shapes::heightfield_terrain(MAP_SIZE, 160, game_terrain_height));
     let unit_box = b.mesh("box", shapes::cuboid(Vec3::ONE));
     let unit_cylinder = b.mesh("cylinder", shapes::cylinder(0.5, 1.0, 20));
     let unit_sphere = b.mesh("sphere", shapes::uv_sphere(0.5, 24, 12));
     let cone = b.mesh("cone", shapes::cone(0.5, 1.0, 16));
     let crystal = b.mesh("crystal", shapes::crystal(0.25, 1.0, 6));
-    let rock = b.mesh(
-        "rock",
-        shapes::rounded_box(Vec3::new(1.0, 0.7, 0.8), 0.2, 2),
-    );
+    let rock = b.mesh("rock", shapes::rounded_box(Vec3::new(1.0, 0.7, 0.8), 0.2, 2));
     let ring = b.mesh("ring", shapes::torus(0.5, 0.08, 32, 8));
 
     let m_terrain = b.material(material("terrain", [0.26, 0.27, 0.13], 0.03, 0.15));
     let m_stone = b.material(material("stone", [0.42, 0.40, 0.37], 0.04, 0.25));
-    let m_metal = b.material(Material {
-        specular_color: [0.62, 0.62, 0.65],
-        ..material("metal", [0.12, 0.12, 0.13], 0.0, 0.75)
-    });
+    let m_metal =
+        b.material(Material { specular_color: [0.62, 0.62, 0.65], ..material("metal", [0.12, 0.12, 0.13], 0.0, 0.75) });
     let m_red = b.material(material("team red", [0.65, 0.07, 0.05], 0.08, 0.55));
     let m_blue = b.material(material("team blue", [0.05, 0.14, 0.65], 0.08, 0.55));
     let m_crystal = b.material(Material {
@@ -286,10 +259,7 @@ pub fn game() -> Scene {
     for k in 0..4 {
         let a = k as f32 * TAU / 4.0 + 0.4;
         buildings.push((Vec2::new(ra.0, ra.1) + Vec2::from_angle(a) * 5.5, m_red));
-        buildings.push((
-            Vec2::new(rb.0, rb.1) + Vec2::from_angle(a + 0.8) * 5.0,
-            m_blue,
-        ));
+        buildings.push((Vec2::new(rb.0, rb.1) + Vec2::from_angle(a + 0.8) * 5.0, m_blue));
     }
     let pc = PLATEAUS[2];
     buildings.push((Vec2::new(pc.0, pc.1), m_stone));
@@ -303,56 +273,31 @@ pub fn game() -> Scene {
         let name = |part: &str| format!("building {i} {part}");
         if i % 2 == 0 {
             // Barracks: a block with a roof slab, a chimney and a banner.
-            let (w, h, d) = (
-                rng.range(2.6, 3.2),
-                rng.range(1.4, 1.9),
-                rng.range(2.2, 2.8),
-            );
-            b.object(
-                name("block"),
-                unit_box,
-                m_stone,
-                trs(Vec3::new(w, h, d), yaw, place(Vec3::Y * (h * 0.5))),
-            );
+            let (w, h, d) = (rng.range(2.6, 3.2), rng.range(1.4, 1.9), rng.range(2.2, 2.8));
+            b.object(name("block"), unit_box, m_stone, trs(Vec3::new(w, h, d), yaw, place(Vec3::Y * (h * 0.5))));
             b.object(
                 name("roof"),
                 unit_box,
                 m_metal,
-                trs(
-                    Vec3::new(w + 0.3, 0.25, d + 0.3),
-                    yaw,
-                    place(Vec3::Y * (h + 0.125)),
-                ),
+                trs(Vec3::new(w + 0.3, 0.25, d + 0.3), yaw, place(Vec3::Y * (h + 0.125))),
             );
             b.object(
                 name("chimney"),
                 unit_cylinder,
                 m_metal,
-                trs(
-                    Vec3::new(0.5, 1.1, 0.5),
-                    yaw,
-                    place(Vec3::new(w * 0.3, h + 0.8, -d * 0.25)),
-                ),
+                trs(Vec3::new(0.5, 1.1, 0.5), yaw, place(Vec3::new(w * 0.3, h + 0.8, -d * 0.25))),
             );
             b.object(
                 name("banner"),
                 unit_box,
                 team,
-                trs(
-                    Vec3::new(0.08, 1.0, 0.7),
-                    yaw,
-                    place(Vec3::new(w * 0.5 + 0.04, h * 0.55, 0.0)),
-                ),
+                trs(Vec3::new(0.08, 1.0, 0.7), yaw, place(Vec3::new(w * 0.5 + 0.04, h * 0.55, 0.0))),
             );
             b.object(
                 name("door"),
                 unit_box,
                 m_wood,
-                trs(
-                    Vec3::new(0.9, 1.1, 0.1),
-                    yaw,
-                    place(Vec3::new(0.0, 0.55, d * 0.5 + 0.05)),
-                ),
+                trs(Vec3::new(0.9, 1.1, 0.1), yaw, place(Vec3::new(0.0, 0.55, d * 0.5 + 0.05))),
             );
         } else {
             // Tower: a column with a coloured band, a ring and a conical roof.
@@ -369,32 +314,14 @@ pub fn game() -> Scene {
                 team,
                 trs(Vec3::new(1.7, 0.35, 1.7), yaw, place(Vec3::Y * (h * 0.7))),
             );
-            b.object(
-                name("ring"),
-                ring,
-                m_metal,
-                trs(Vec3::splat(1.9), yaw, place(Vec3::Y * (h * 0.3))),
-            );
-            b.object(
-                name("roof"),
-                cone,
-                team,
-                trs(Vec3::splat(2.2), yaw, place(Vec3::Y * (h + 1.1))),
-            );
-            b.object(
-                name("plinth"),
-                unit_box,
-                m_stone,
-                trs(Vec3::new(2.4, 0.4, 2.4), yaw, place(Vec3::Y * 0.2)),
-            );
+            b.object(name("ring"), ring, m_metal, trs(Vec3::splat(1.9), yaw, place(Vec3::Y * (h * 0.3))));
+            b.object(name("roof"), cone, team, trs(Vec3::splat(2.2), yaw, place(Vec3::Y * (h + 1.1))));
+            b.object(name("plinth"), unit_box, m_stone, trs(Vec3::new(2.4, 0.4, 2.4), yaw, place(Vec3::Y * 0.2)));
         }
     }
 
     // Two armies meeting in the middle of the map.
-    let armies = [
-        (Vec2::new(-4.5, -3.0), m_red),
-        (Vec2::new(4.5, 3.0), m_blue),
-    ];
+    let armies = [(Vec2::new(-4.5, -3.0), m_red), (Vec2::new(4.5, 3.0), m_blue)];
     for (army, &(center, team)) in armies.iter().enumerate() {
         let facing = (-center).to_angle();
         for u in 0..50 {
@@ -415,21 +342,12 @@ pub fn game() -> Scene {
                         name("turret"),
                         unit_cylinder,
                         m_metal,
-                        trs(
-                            Vec3::new(0.8, 0.35, 0.8) * s,
-                            yaw,
-                            g + Vec3::Y * (0.675 * s),
-                        ),
+                        trs(Vec3::new(0.8, 0.35, 0.8) * s, yaw, g + Vec3::Y * (0.675 * s)),
                     );
                 }
                 1 => {
                     let d = rng.range(0.6, 1.0);
-                    b.object(
-                        name("orb"),
-                        unit_sphere,
-                        team,
-                        trs(Vec3::splat(d), yaw, g + Vec3::Y * (d * 0.5)),
-                    );
+                    b.object(name("orb"), unit_sphere, team, trs(Vec3::splat(d), yaw, g + Vec3::Y * (d * 0.5)));
                 }
                 _ => {
                     let h = rng.range(0.9, 1.4);
@@ -439,42 +357,22 @@ pub fn game() -> Scene {
                         team,
                         trs(Vec3::new(0.55, h, 0.55), yaw, g + Vec3::Y * (h * 0.5)),
                     );
-                    b.object(
-                        name("head"),
-                        unit_sphere,
-                        m_metal,
-                        trs(Vec3::splat(0.5), yaw, g + Vec3::Y * (h + 0.2)),
-                    );
+                    b.object(name("head"), unit_sphere, m_metal, trs(Vec3::splat(0.5), yaw, g + Vec3::Y * (h + 0.2)));
                 }
             }
         }
     }
 
     // Crystal fields.
-    let fields = [
-        Vec2::new(-6.0, 20.0),
-        Vec2::new(14.0, -14.0),
-        Vec2::new(-31.0, 2.0),
-        Vec2::new(33.0, -2.0),
-    ];
+    let fields = [Vec2::new(-6.0, 20.0), Vec2::new(14.0, -14.0), Vec2::new(-31.0, 2.0), Vec2::new(33.0, -2.0)];
     for (f, &center) in fields.iter().enumerate() {
         for c in 0..12 {
             let at = rng.in_disc(center, 3.5);
             let size = rng.range(0.8, 2.6);
-            let tilt = Quat::from_rotation_x(rng.range(-0.35, 0.35))
-                * Quat::from_rotation_z(rng.range(-0.35, 0.35));
+            let tilt = Quat::from_rotation_x(rng.range(-0.35, 0.35)) * Quat::from_rotation_z(rng.range(-0.35, 0.35));
             let rot = Quat::from_rotation_y(rng.range(0.0, TAU)) * tilt;
-            let t = Mat4::from_scale_rotation_translation(
-                Vec3::splat(size),
-                rot,
-                ground(at) + Vec3::Y * (size * 0.4),
-            );
-            b.object(
-                format!("crystal field {f} crystal {c}"),
-                crystal,
-                m_crystal,
-                t,
-            );
+            let t = Mat4::from_scale_rotation_translation(Vec3::splat(size), rot, ground(at) + Vec3::Y * (size * 0.4));
+            b.object(format!("crystal field {f} crystal {c}"), crystal, m_crystal, t);
         }
     }
 
@@ -488,18 +386,9 @@ pub fn game() -> Scene {
     for r in 0..40 {
         let at = scatter(&mut rng, 12.0);
         let size = rng.range(0.5, 2.2);
-        let rot = Quat::from_rotation_y(rng.range(0.0, TAU))
-            * Quat::from_rotation_x(rng.range(-0.3, 0.3));
-        let (mesh, y) = if r % 3 == 0 {
-            (unit_sphere, 0.3)
-        } else {
-            (rock, 0.25)
-        };
-        let t = Mat4::from_scale_rotation_translation(
-            Vec3::splat(size),
-            rot,
-            ground(at) + Vec3::Y * (y * size),
-        );
+        let rot = Quat::from_rotation_y(rng.range(0.0, TAU)) * Quat::from_rotation_x(rng.range(-0.3, 0.3));
+        let (mesh, y) = if r % 3 == 0 { (unit_sphere, 0.3) } else { (rock, 0.25) };
+        let t = Mat4::from_scale_rotation_translation(Vec3::splat(size), rot, ground(at) + Vec3::Y * (y * size));
         b.object(format!("rock {r}"), mesh, m_stone, t);
     }
     for t in 0..30 {
@@ -517,11 +406,7 @@ pub fn game() -> Scene {
             format!("tree {t} crown"),
             cone,
             m_foliage,
-            trs(
-                Vec3::splat(crown),
-                rng.range(0.0, TAU),
-                g + Vec3::Y * (h + crown * 0.45),
-            ),
+            trs(Vec3::splat(crown), rng.range(0.0, TAU), g + Vec3::Y * (h + crown * 0.45)),
         );
     }
 
@@ -562,8 +447,7 @@ pub fn game() -> Scene {
     while b.scene.lights.len() < 120 {
         let object = &b.scene.objects[1 + rng.below(props - 1)];
         let at = object.world_from_object.w_axis.truncate();
-        let at =
-            Vec2::new(at.x, at.z) + Vec2::from_angle(rng.range(0.0, TAU)) * rng.range(0.5, 2.0);
+        let at = Vec2::new(at.x, at.z) + Vec2::from_angle(rng.range(0.0, TAU)) * rng.range(0.5, 2.0);
         if at.abs().max_element() > MAP_SIZE * 0.5 - 1.0 {
             continue;
         }
@@ -574,24 +458,13 @@ pub fn game() -> Scene {
         k += 1;
     }
     // Searchlights from the two team bases onto the battle.
-    for (i, (&(cx, cz, _, _), color)) in PLATEAUS[..2]
-        .iter()
-        .zip([Vec3::new(1.0, 0.6, 0.5), Vec3::new(0.6, 0.75, 1.0)])
-        .enumerate()
+    for (i, (&(cx, cz, _, _), color)) in
+        PLATEAUS[..2].iter().zip([Vec3::new(1.0, 0.6, 0.5), Vec3::new(0.6, 0.75, 1.0)]).enumerate()
     {
         let base = Vec2::new(cx, cz) * 0.72;
         let p = ground(base) + Vec3::Y * 7.0;
         let target = ground(Vec2::new(cx, cz) * 0.2);
-        b.spot(
-            format!("searchlight {i}"),
-            p,
-            target,
-            color,
-            40.0,
-            25.0,
-            0.2,
-            0.35,
-        );
+        b.spot(format!("searchlight {i}"), p, target, color, 40.0, 25.0, 0.2, 0.35);
     }
 
     add_game_transparencies(&mut b, &mut rng, unit_box, unit_sphere);
@@ -633,7 +506,12 @@ fn add_game_transparencies(b: &mut Builder, rng: &mut Rng, unit_box: usize, unit
         });
         let base = ground(at);
         // A force-field canopy, 3.2 m square, hovering at 2.6 m.
-        b.object(format!("{name} canopy"), unit_box, m, box_between(base + Vec3::new(-1.6, 2.55, -1.6), base + Vec3::new(1.6, 2.6, 1.6)));
+        b.object(
+            format!("{name} canopy"),
+            unit_box,
+            m,
+            box_between(base + Vec3::new(-1.6, 2.55, -1.6), base + Vec3::new(1.6, 2.6, 1.6)),
+        );
     }
     let smoke = b.material(Material {
         alpha_mode: AlphaMode::Blend,
@@ -646,7 +524,12 @@ fn add_game_transparencies(b: &mut Builder, rng: &mut Rng, unit_box: usize, unit
     for k in 0..48 {
         let offset = Vec3::new(rng.range(-2.2, 2.2), rng.range(1.5, 5.5), rng.range(-2.2, 2.2));
         let size = rng.range(0.35, 0.9);
-        b.object(format!("particle {k}"), unit_sphere, smoke, Mat4::from_scale_rotation_translation(Vec3::splat(size), Quat::IDENTITY, centre + offset));
+        b.object(
+            format!("particle {k}"),
+            unit_sphere,
+            smoke,
+            Mat4::from_scale_rotation_translation(Vec3::splat(size), Quat::IDENTITY, centre + offset),
+        );
     }
 }
 
@@ -688,8 +571,21 @@ fn add_hologram_projector(b: &mut Builder, unit_box: usize) {
     let m_device = b.material(material("projector", [0.08, 0.08, 0.09], 0.3, 0.6));
     let projector = Vec3::new(1.25, 0.55, -0.9);
     let wall_target = Vec3::new(0.45, 1.35, -3.0);
-    b.object("projector", unit_box, m_device, box_between(projector + Vec3::new(-0.12, -0.1, -0.05), projector + Vec3::new(0.12, 0.08, 0.25)));
-    b.object("projector stand", unit_box, m_device, box_between(Vec3::new(projector.x - 0.03, 0.0, projector.z + 0.07), Vec3::new(projector.x + 0.03, projector.y - 0.1, projector.z + 0.13)));
+    b.object(
+        "projector",
+        unit_box,
+        m_device,
+        box_between(projector + Vec3::new(-0.12, -0.1, -0.05), projector + Vec3::new(0.12, 0.08, 0.25)),
+    );
+    b.object(
+        "projector stand",
+        unit_box,
+        m_device,
+        box_between(
+            Vec3::new(projector.x - 0.03, 0.0, projector.z + 0.07),
+            Vec3::new(projector.x + 0.03, projector.y - 0.1, projector.z + 0.13),
+        ),
+    );
     // The blend mesh: a 0.5 x 0.5 m screen a third of the way to the wall, facing the light.
     let quad = b.mesh("hologram screen", shapes::plane(0.5, 0.5, 1));
     let screen_at = projector.lerp(wall_target, 0.3);
@@ -720,10 +616,8 @@ pub fn story() -> Scene {
     let m_floor = b.material(material("wood floor", [0.42, 0.30, 0.19], 0.04, 0.45));
     let m_wall = b.material(material("plaster", [0.72, 0.70, 0.65], 0.03, 0.12));
     let m_marble = b.material(material("marble", [0.82, 0.81, 0.78], 0.05, 0.7));
-    let m_gold = b.material(Material {
-        specular_color: [0.9, 0.7, 0.35],
-        ..material("gold", [0.08, 0.06, 0.03], 0.0, 0.8)
-    });
+    let m_gold =
+        b.material(Material { specular_color: [0.9, 0.7, 0.35], ..material("gold", [0.08, 0.06, 0.03], 0.0, 0.8) });
     let m_cardboard = b.material(material("cardboard", [0.55, 0.40, 0.25], 0.03, 0.1));
     let m_plastic = b.material(material("red plastic", [0.70, 0.09, 0.07], 0.05, 0.85));
     let m_concrete = b.material(material("concrete", [0.48, 0.48, 0.47], 0.03, 0.2));
@@ -733,25 +627,10 @@ pub fn story() -> Scene {
     // x = -3 with a window in it (z 0.2..1.6, y 1.0..2.2).
     b.object("floor", floor, m_floor, Mat4::IDENTITY);
     let t = 0.1;
-    b.object(
-        "back wall",
-        unit_box,
-        m_wall,
-        box_between(
-            Vec3::new(-3.0 - t, 0.0, -3.0 - t),
-            Vec3::new(3.0, 3.0, -3.0),
-        ),
-    );
-    let left = |z0: f32, z1: f32, y0: f32, y1: f32| {
-        box_between(Vec3::new(-3.0 - t, y0, z0), Vec3::new(-3.0, y1, z1))
-    };
+    b.object("back wall", unit_box, m_wall, box_between(Vec3::new(-3.0 - t, 0.0, -3.0 - t), Vec3::new(3.0, 3.0, -3.0)));
+    let left = |z0: f32, z1: f32, y0: f32, y1: f32| box_between(Vec3::new(-3.0 - t, y0, z0), Vec3::new(-3.0, y1, z1));
     b.object("left wall", unit_box, m_wall, left(-3.0, 0.2, 0.0, 3.0));
-    b.object(
-        "left wall front",
-        unit_box,
-        m_wall,
-        left(1.6, 3.0, 0.0, 3.0),
-    );
+    b.object("left wall front", unit_box, m_wall, left(1.6, 3.0, 0.0, 3.0));
     b.object("window sill", unit_box, m_wall, left(0.2, 1.6, 0.0, 1.0));
     b.object("window lintel", unit_box, m_wall, left(0.2, 1.6, 2.2, 3.0));
 
@@ -775,128 +654,48 @@ pub fn story() -> Scene {
         "pedestal base",
         unit_box,
         m_marble,
-        box_between(
-            pedestal + Vec3::new(-0.4, 0.0, -0.4),
-            pedestal + Vec3::new(0.4, 0.15, 0.4),
-        ),
+        box_between(pedestal + Vec3::new(-0.4, 0.0, -0.4), pedestal + Vec3::new(0.4, 0.15, 0.4)),
     );
-    b.object(
-        "pedestal column",
-        column,
-        m_marble,
-        Mat4::from_translation(pedestal + Vec3::Y * 0.6),
-    );
+    b.object("pedestal column", column, m_marble, Mat4::from_translation(pedestal + Vec3::Y * 0.6));
     b.object(
         "pedestal top",
         unit_box,
         m_marble,
-        box_between(
-            pedestal + Vec3::new(-0.3, 1.05, -0.3),
-            pedestal + Vec3::new(0.3, 1.15, 0.3),
-        ),
+        box_between(pedestal + Vec3::new(-0.3, 1.05, -0.3), pedestal + Vec3::new(0.3, 1.15, 0.3)),
     );
     b.object(
         "pedestal ball",
         sphere,
         m_ceramic,
-        Mat4::from_scale_rotation_translation(
-            Vec3::splat(0.22),
-            Quat::IDENTITY,
-            pedestal + Vec3::Y * 1.37,
-        ),
+        Mat4::from_scale_rotation_translation(Vec3::splat(0.22), Quat::IDENTITY, pedestal + Vec3::Y * 1.37),
     );
 
     // A stack of boxes against the back wall.
-    b.object(
-        "box large",
-        unit_box,
-        m_cardboard,
-        box_between(Vec3::new(0.7, 0.0, -3.0), Vec3::new(1.5, 0.8, -2.2)),
-    );
-    b.object(
-        "box small",
-        unit_box,
-        m_cardboard,
-        box_between(Vec3::new(1.5, 0.0, -3.0), Vec3::new(2.1, 0.6, -2.4)),
-    );
-    b.object(
-        "box top",
-        unit_box,
-        m_cardboard,
-        trs(
-            Vec3::splat(0.5),
-            20f32.to_radians(),
-            Vec3::new(1.1, 1.05, -2.6),
-        ),
-    );
+    b.object("box large", unit_box, m_cardboard, box_between(Vec3::new(0.7, 0.0, -3.0), Vec3::new(1.5, 0.8, -2.2)));
+    b.object("box small", unit_box, m_cardboard, box_between(Vec3::new(1.5, 0.0, -3.0), Vec3::new(2.1, 0.6, -2.4)));
+    b.object("box top", unit_box, m_cardboard, trs(Vec3::splat(0.5), 20f32.to_radians(), Vec3::new(1.1, 1.05, -2.6)));
 
     // Things resting on the floor.
-    b.object(
-        "torus",
-        torus,
-        m_gold,
-        Mat4::from_translation(Vec3::new(0.6, 0.15, 0.4)),
-    );
+    b.object("torus", torus, m_gold, Mat4::from_translation(Vec3::new(0.6, 0.15, 0.4)));
     b.object(
         "ball in torus",
         sphere,
         m_ceramic,
-        Mat4::from_scale_rotation_translation(
-            Vec3::splat(0.2),
-            Quat::IDENTITY,
-            Vec3::new(0.6, 0.2, 0.4),
-        ),
+        Mat4::from_scale_rotation_translation(Vec3::splat(0.2), Quat::IDENTITY, Vec3::new(0.6, 0.2, 0.4)),
     );
     b.object(
         "red ball",
         sphere,
         m_plastic,
-        Mat4::from_scale_rotation_translation(
-            Vec3::splat(0.4),
-            Quat::IDENTITY,
-            Vec3::new(-1.3, 0.4, 0.5),
-        ),
+        Mat4::from_scale_rotation_translation(Vec3::splat(0.4), Quat::IDENTITY, Vec3::new(-1.3, 0.4, 0.5)),
     );
-    b.object(
-        "rounded block",
-        rounded,
-        m_marble,
-        trs(
-            Vec3::splat(0.6),
-            30f32.to_radians(),
-            Vec3::new(1.9, 0.3, 0.9),
-        ),
-    );
+    b.object("rounded block", rounded, m_marble, trs(Vec3::splat(0.6), 30f32.to_radians(), Vec3::new(1.9, 0.3, 0.9)));
 
     // Lights: warm lamp, cool fill, key, a low accent and a ceiling spot on the pedestal.
-    b.point(
-        "lamp",
-        Vec3::new(-0.5, 2.3, -0.6),
-        Vec3::new(1.0, 0.78, 0.55),
-        6.0,
-        8.0,
-    );
-    b.point(
-        "fill",
-        Vec3::new(2.3, 1.7, -1.0),
-        Vec3::new(0.55, 0.7, 1.0),
-        3.5,
-        6.0,
-    );
-    b.point(
-        "key",
-        Vec3::new(1.6, 2.6, 1.8),
-        Vec3::new(1.0, 0.95, 0.9),
-        5.0,
-        10.0,
-    );
-    b.point(
-        "accent",
-        Vec3::new(-0.2, 0.45, 1.3),
-        Vec3::new(1.0, 0.5, 0.2),
-        1.2,
-        4.0,
-    );
+    b.point("lamp", Vec3::new(-0.5, 2.3, -0.6), Vec3::new(1.0, 0.78, 0.55), 6.0, 8.0);
+    b.point("fill", Vec3::new(2.3, 1.7, -1.0), Vec3::new(0.55, 0.7, 1.0), 3.5, 6.0);
+    b.point("key", Vec3::new(1.6, 2.6, 1.8), Vec3::new(1.0, 0.95, 0.9), 5.0, 10.0);
+    b.point("accent", Vec3::new(-0.2, 0.45, 1.3), Vec3::new(1.0, 0.5, 0.2), 1.2, 4.0);
     b.spot(
         "ceiling spot",
         Vec3::new(0.3, 2.95, -0.4),
@@ -935,36 +734,21 @@ mod tests {
             assert!(o.mesh < scene.meshes.len(), "{}: mesh {}", o.name, o.mesh);
             assert!(o.material < scene.materials.len(), "{}: material", o.name);
             assert!(o.world_from_object.is_finite(), "{}", o.name);
-            assert!(
-                o.world_from_object.determinant() > 0.0,
-                "{}: mirrored",
-                o.name
-            );
+            assert!(o.world_from_object.determinant() > 0.0, "{}: mirrored", o.name);
         }
         for m in &scene.materials {
-            assert!(
-                m.base_color_texture
-                    .is_none_or(|t| t < scene.textures.len())
-            );
+            assert!(m.base_color_texture.is_none_or(|t| t < scene.textures.len()));
             assert!((0.0..=1.0).contains(&m.gloss));
         }
         for mesh in &scene.meshes {
-            assert!(
-                mesh.indices
-                    .iter()
-                    .all(|&i| (i as usize) < mesh.vertices.len())
-            );
+            assert!(mesh.indices.iter().all(|&i| (i as usize) < mesh.vertices.len()));
         }
         for l in &scene.lights {
             assert!(l.position.is_finite() && l.color.is_finite(), "{}", l.name);
             assert!(l.range_m.is_finite() && l.range_m > 0.0, "{}", l.name);
             assert!(l.intensity_cd > 0.0, "{}", l.name);
             assert!((l.direction.length() - 1.0).abs() < 1e-4, "{}", l.name);
-            if let LocalLightKind::Spot {
-                inner_cone_rad,
-                outer_cone_rad,
-            } = l.kind
-            {
+            if let LocalLightKind::Spot { inner_cone_rad, outer_cone_rad } = l.kind {
                 assert!(0.0 <= inner_cone_rad && inner_cone_rad <= outer_cone_rad);
                 assert!(outer_cone_rad < FRAC_PI_2);
             }
@@ -984,13 +768,7 @@ mod tests {
             scene.lights.len(),
             scene.meshes.len(),
             scene.objects[0].world_from_object.w_axis.truncate(),
-            scene
-                .objects
-                .last()
-                .unwrap()
-                .world_from_object
-                .w_axis
-                .truncate(),
+            scene.objects.last().unwrap().world_from_object.w_axis.truncate(),
             scene.lights[0].position,
             scene.lights.last().unwrap().position,
         )
@@ -1016,11 +794,7 @@ mod tests {
         let scene = game();
         check_valid(&scene);
         assert!(scene.lights.len() >= 100, "{} lights", scene.lights.len());
-        assert!(
-            scene.objects.len() >= 200,
-            "{} objects",
-            scene.objects.len()
-        );
+        assert!(scene.objects.len() >= 200, "{} objects", scene.objects.len());
         assert!(scene.meshes.len() <= 10, "props share meshes");
         let (lo, hi) = scene.bounds();
         assert!((hi.x - lo.x - MAP_SIZE).abs() < 0.01 && (hi.z - lo.z - MAP_SIZE).abs() < 0.01);
@@ -1035,11 +809,7 @@ mod tests {
             .flat_map(|i| (0..=40).map(move |j| Vec2::new(i as f32 - 20.0, j as f32 - 20.0)))
             .map(|p| {
                 let p = ground(p);
-                scene
-                    .lights
-                    .iter()
-                    .filter(|l| l.position.distance(p) < l.range_m)
-                    .count()
+                scene.lights.iter().filter(|l| l.position.distance(p) < l.range_m).count()
             })
             .max()
             .unwrap();
@@ -1066,12 +836,7 @@ mod tests {
         let scene = story();
         check_valid(&scene);
         assert!((3..=6).contains(&scene.lights.len()));
-        assert!(
-            scene
-                .lights
-                .iter()
-                .any(|l| matches!(l.kind, LocalLightKind::Spot { .. }))
-        );
+        assert!(scene.lights.iter().any(|l| matches!(l.kind, LocalLightKind::Spot { .. })));
         let (lo, hi) = scene.bounds();
         assert!((hi - lo).max_element() < 8.0, "a few metres across");
         let camera = scene.camera.unwrap();

@@ -33,8 +33,7 @@ use gltf::khr_lights_punctual::Kind as LightKind;
 use gltf::mesh::{Mode, Semantic};
 
 use super::{
-    AlphaMode, Camera, LocalLight, LocalLightKind, Material, Mesh, Object, Scene, Sun, Texture,
-    Vertex, shapes,
+    AlphaMode, Camera, LocalLight, LocalLightKind, Material, Mesh, Object, Scene, Sun, Texture, Vertex, shapes,
 };
 
 /// Why a glTF file could not be loaded. Display is one sentence that starts with the file.
@@ -76,10 +75,7 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
             return Err(SceneError::NotFound { file });
         }
         Err(e) => {
-            return Err(SceneError::Read {
-                file,
-                message: io_message(&e),
-            });
+            return Err(SceneError::Read { file, message: io_message(&e) });
         }
     };
     load_from_slice(&bytes, &file, path.parent())
@@ -87,37 +83,22 @@ pub fn load(path: &Path) -> Result<Scene, SceneError> {
 
 /// Loads glTF JSON or GLB bytes. `label` names the source in errors and gives the scene its
 /// name (its file stem); external files are looked up in `base_dir`, and refused without it.
-pub fn load_from_slice(
-    bytes: &[u8],
-    label: &str,
-    base_dir: Option<&Path>,
-) -> Result<Scene, SceneError> {
-    let parse_error = |message: String| SceneError::Parse {
-        file: label.to_string(),
-        message,
-    };
+pub fn load_from_slice(bytes: &[u8], label: &str, base_dir: Option<&Path>) -> Result<Scene, SceneError> {
+    let parse_error = |message: String| SceneError::Parse { file: label.to_string(), message };
     if bytes.starts_with(b"glTF") {
         check_glb_header(bytes).map_err(parse_error)?;
     }
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| gltf_error(&e, bytes, label))?;
     let gltf::Gltf { document, blob } = gltf;
-    let name = Path::new(label)
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| label.to_string());
-    let invalid = |message: String| SceneError::Invalid {
-        file: label.to_string(),
-        message,
-    };
+    let name =
+        Path::new(label).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| label.to_string());
+    let invalid = |message: String| SceneError::Invalid { file: label.to_string(), message };
     let buffers = load_buffers(&document, blob, base_dir).map_err(invalid)?;
     let mut importer = Importer {
         label,
         base_dir,
         buffers,
-        scene: Scene {
-            name,
-            ..Default::default()
-        },
+        scene: Scene { name, ..Default::default() },
         meshes: HashMap::new(),
         materials: HashMap::new(),
         default_material: None,
@@ -143,19 +124,14 @@ fn check_glb_header(bytes: &[u8]) -> Result<(), String> {
     }
     let length = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize;
     if length < 20 {
-        return Err(format!(
-            "the GLB header's length ({length} bytes) is too small"
-        ));
+        return Err(format!("the GLB header's length ({length} bytes) is too small"));
     }
     Ok(())
 }
 
 /// A parse or validation failure as a [`SceneError`].
 fn gltf_error(e: &gltf::Error, bytes: &[u8], label: &str) -> SceneError {
-    let parse = |message: String| SceneError::Parse {
-        file: label.to_string(),
-        message,
-    };
+    let parse = |message: String| SceneError::Parse { file: label.to_string(), message };
     let gltf::Error::Validation(errors) = e else {
         return match e {
             gltf::Error::Binary(e) => parse(format!("bad GLB container: {e}")),
@@ -175,10 +151,7 @@ fn gltf_error(e: &gltf::Error, bytes: &[u8], label: &str) -> SceneError {
         if !unsupported.is_empty() {
             return SceneError::Invalid {
                 file: label.to_string(),
-                message: format!(
-                    "it requires the unsupported glTF extension {}",
-                    unsupported.join(", ")
-                ),
+                message: format!("it requires the unsupported glTF extension {}", unsupported.join(", ")),
             };
         }
         // The common, understandable case: a primitive without positions.
@@ -208,16 +181,8 @@ fn gltf_error(e: &gltf::Error, bytes: &[u8], label: &str) -> SceneError {
             };
         }
     }
-    let shown: Vec<String> = errors
-        .iter()
-        .take(3)
-        .map(|(path, error)| format!("{path}: {error}"))
-        .collect();
-    let more = if errors.len() > 3 {
-        format!(" (and {} more problems)", errors.len() - 3)
-    } else {
-        String::new()
-    };
+    let shown: Vec<String> = errors.iter().take(3).map(|(path, error)| format!("{path}: {error}")).collect();
+    let more = if errors.len() > 3 { format!(" (and {} more problems)", errors.len() - 3) } else { String::new() };
     parse(format!("{}{more}", shown.join("; ")))
 }
 
@@ -240,24 +205,18 @@ fn load_buffers(
         let (data, what) = match buffer.source() {
             gltf::buffer::Source::Bin => {
                 let what = describe("buffer", buffer.index(), None, buffer.name());
-                let data = blob.take().ok_or_else(|| {
-                    format!("{what} refers to the GLB binary chunk, which is missing")
-                })?;
+                let data =
+                    blob.take().ok_or_else(|| format!("{what} refers to the GLB binary chunk, which is missing"))?;
                 (data, what)
             }
             gltf::buffer::Source::Uri(uri) => {
                 let what = describe("buffer", buffer.index(), Some(uri), buffer.name());
-                let data =
-                    read_uri(uri, base_dir).map_err(|e| format!("cannot read {what}: {e}"))?;
+                let data = read_uri(uri, base_dir).map_err(|e| format!("cannot read {what}: {e}"))?;
                 (data, what)
             }
         };
         if data.len() < buffer.length() {
-            return Err(format!(
-                "{what} has {} bytes but the file says it has {}",
-                data.len(),
-                buffer.length()
-            ));
+            return Err(format!("{what} has {} bytes but the file says it has {}", data.len(), buffer.length()));
         }
         buffers.push(data);
     }
@@ -267,20 +226,11 @@ fn load_buffers(
 /// Reads a `data:` URI or a file relative to `base_dir`.
 fn read_uri(uri: &str, base_dir: Option<&Path>) -> Result<Vec<u8>, String> {
     if let Some(rest) = uri.strip_prefix("data:") {
-        let comma = rest
-            .find(',')
-            .ok_or_else(|| "the data: URI has no ',' before its data".to_string())?;
+        let comma = rest.find(',').ok_or_else(|| "the data: URI has no ',' before its data".to_string())?;
         let (header, data) = (&rest[..comma], &rest[comma + 1..]);
-        return if header.ends_with(";base64") {
-            decode_base64(data)
-        } else {
-            Ok(percent_decode(data))
-        };
+        return if header.ends_with(";base64") { decode_base64(data) } else { Ok(percent_decode(data)) };
     }
-    let path = if let Some(rest) = uri
-        .strip_prefix("file://")
-        .or_else(|| uri.strip_prefix("file:"))
-    {
+    let path = if let Some(rest) = uri.strip_prefix("file://").or_else(|| uri.strip_prefix("file:")) {
         std::path::PathBuf::from(String::from_utf8_lossy(&percent_decode(rest)).into_owned())
     } else {
         let scheme_end = uri.find(':');
@@ -308,9 +258,7 @@ fn percent_decode(s: &str) -> Vec<u8> {
     let mut i = 0;
     while i < bytes.len() {
         if bytes[i] == b'%' && i + 2 < bytes.len() {
-            let hex = std::str::from_utf8(&bytes[i + 1..i + 3])
-                .ok()
-                .and_then(|h| u8::from_str_radix(h, 16).ok());
+            let hex = std::str::from_utf8(&bytes[i + 1..i + 3]).ok().and_then(|h| u8::from_str_radix(h, 16).ok());
             if let Some(b) = hex {
                 out.push(b);
                 i += 3;
@@ -337,9 +285,7 @@ fn decode_base64(s: &str) -> Result<Vec<u8>, String> {
             b'=' => break,
             b' ' | b'\n' | b'\r' | b'\t' => continue,
             _ => {
-                return Err(format!(
-                    "the base64 data has an invalid character at position {i}"
-                ));
+                return Err(format!("the base64 data has an invalid character at position {i}"));
             }
         };
         acc = (acc << 6) | v as u32;
@@ -358,18 +304,15 @@ fn view_bytes<'b>(buffers: &'b [Vec<u8>], view: &gltf::buffer::View) -> Result<&
     let data = buffers
         .get(view.buffer().index())
         .ok_or_else(|| format!("buffer view {} refers to a missing buffer", view.index()))?;
-    view.offset()
-        .checked_add(view.length())
-        .and_then(|end| data.get(view.offset()..end))
-        .ok_or_else(|| {
-            format!(
-                "buffer view {} (bytes {}..{}) runs past the end of its {}-byte buffer",
-                view.index(),
-                view.offset(),
-                view.offset().saturating_add(view.length()),
-                data.len()
-            )
-        })
+    view.offset().checked_add(view.length()).and_then(|end| data.get(view.offset()..end)).ok_or_else(|| {
+        format!(
+            "buffer view {} (bytes {}..{}) runs past the end of its {}-byte buffer",
+            view.index(),
+            view.offset(),
+            view.offset().saturating_add(view.length()),
+            data.len()
+        )
+    })
 }
 
 /// Calls `f(element, bytes)` for every element of `accessor` that has data (elements with
@@ -386,9 +329,7 @@ fn for_each_element(
         let data = view_bytes(buffers, &view)?;
         let stride = view.stride().unwrap_or(elem_size);
         if stride < elem_size {
-            return Err(format!(
-                "its byte stride ({stride}) is smaller than its elements ({elem_size} bytes)"
-            ));
+            return Err(format!("its byte stride ({stride}) is smaller than its elements ({elem_size} bytes)"));
         }
         if count > 0 {
             let needed = stride
@@ -411,27 +352,17 @@ fn for_each_element(
     if let Some(sparse) = accessor.sparse() {
         let n = sparse.count();
         if n > count {
-            return Err(format!(
-                "it has more sparse values ({n}) than elements ({count})"
-            ));
+            return Err(format!("it has more sparse values ({n}) than elements ({count})"));
         }
         let indices = sparse.indices();
         let index_size = indices.index_type().size();
         let index_data = view_bytes(buffers, &indices.view())?;
-        let index_end = n
-            .checked_mul(index_size)
-            .and_then(|b| b.checked_add(indices.offset()));
+        let index_end = n.checked_mul(index_size).and_then(|b| b.checked_add(indices.offset()));
         let values = sparse.values();
         let value_data = view_bytes(buffers, &values.view())?;
-        let value_end = n
-            .checked_mul(elem_size)
-            .and_then(|b| b.checked_add(values.offset()));
-        if index_end.is_none_or(|e| e > index_data.len())
-            || value_end.is_none_or(|e| e > value_data.len())
-        {
-            return Err(format!(
-                "its {n} sparse values run past the end of their buffer views"
-            ));
+        let value_end = n.checked_mul(elem_size).and_then(|b| b.checked_add(values.offset()));
+        if index_end.is_none_or(|e| e > index_data.len()) || value_end.is_none_or(|e| e > value_data.len()) {
+            return Err(format!("its {n} sparse values run past the end of their buffer views"));
         }
         for k in 0..n {
             let at = indices.offset() + k * index_size;
@@ -442,9 +373,7 @@ fn for_each_element(
                 _ => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize,
             };
             if index >= count {
-                return Err(format!(
-                    "sparse index {index} is out of range ({count} elements)"
-                ));
+                return Err(format!("sparse index {index} is out of range ({count} elements)"));
             }
             let at = values.offset() + k * elem_size;
             f(index, &value_data[at..at + elem_size]);
@@ -471,11 +400,7 @@ fn dims_name(d: usize) -> &'static str {
 }
 
 /// Reads a float vector accessor (any component type, normalised per glTF when flagged).
-fn read_floats(
-    buffers: &[Vec<u8>],
-    accessor: &gltf::Accessor,
-    dims: usize,
-) -> Result<Vec<f32>, String> {
+fn read_floats(buffers: &[Vec<u8>], accessor: &gltf::Accessor, dims: usize) -> Result<Vec<f32>, String> {
     let expected = match dims {
         1 => Dimensions::Scalar,
         2 => Dimensions::Vec2,
@@ -483,11 +408,7 @@ fn read_floats(
         _ => Dimensions::Vec4,
     };
     if accessor.dimensions() != expected {
-        return Err(format!(
-            "its type is {:?}, not {}",
-            accessor.dimensions(),
-            dims_name(dims)
-        ));
+        return Err(format!("its type is {:?}, not {}", accessor.dimensions(), dims_name(dims)));
     }
     check_count(accessor)?;
     let ty = accessor.data_type();
@@ -512,9 +433,7 @@ fn component(b: &[u8], ty: DataType, normalized: bool) -> f32 {
         DataType::I8 => b[0] as i8 as f32,
         DataType::U16 if normalized => u16::from_le_bytes([b[0], b[1]]) as f32 / 65535.0,
         DataType::U16 => u16::from_le_bytes([b[0], b[1]]) as f32,
-        DataType::I16 if normalized => {
-            (i16::from_le_bytes([b[0], b[1]]) as f32 / 32767.0).max(-1.0)
-        }
+        DataType::I16 if normalized => (i16::from_le_bytes([b[0], b[1]]) as f32 / 32767.0).max(-1.0),
         DataType::I16 => i16::from_le_bytes([b[0], b[1]]) as f32,
         DataType::U32 => u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f32,
     }
@@ -522,17 +441,12 @@ fn component(b: &[u8], ty: DataType, normalized: bool) -> f32 {
 
 fn read_indices(buffers: &[Vec<u8>], accessor: &gltf::Accessor) -> Result<Vec<u32>, String> {
     if accessor.dimensions() != Dimensions::Scalar {
-        return Err(format!(
-            "its type is {:?}, not SCALAR",
-            accessor.dimensions()
-        ));
+        return Err(format!("its type is {:?}, not SCALAR", accessor.dimensions()));
     }
     check_count(accessor)?;
     let ty = accessor.data_type();
     if !matches!(ty, DataType::U8 | DataType::U16 | DataType::U32) {
-        return Err(format!(
-            "its component type is {ty:?}, not an unsigned integer"
-        ));
+        return Err(format!("its component type is {ty:?}, not an unsigned integer"));
     }
     let mut out = vec![0u32; accessor.count()];
     for_each_element(buffers, accessor, &mut |i, b| {
@@ -562,10 +476,7 @@ struct Importer<'a> {
 impl Importer<'_> {
     fn run(&mut self, document: &gltf::Document) -> Result<(), String> {
         let node_count = document.nodes().count();
-        let roots: Vec<gltf::Node> = match document
-            .default_scene()
-            .or_else(|| document.scenes().next())
-        {
+        let roots: Vec<gltf::Node> = match document.default_scene().or_else(|| document.scenes().next()) {
             Some(scene) => scene.nodes().collect(),
             None => {
                 // No scene: every node that is nobody's child is a root.
@@ -580,17 +491,10 @@ impl Importer<'_> {
         };
         let mut visited = vec![false; node_count];
         // Depth first, in document order, without recursion (deep hierarchies are fine).
-        let mut stack: Vec<(gltf::Node, Mat4)> = roots
-            .into_iter()
-            .rev()
-            .map(|n| (n, Mat4::IDENTITY))
-            .collect();
+        let mut stack: Vec<(gltf::Node, Mat4)> = roots.into_iter().rev().map(|n| (n, Mat4::IDENTITY)).collect();
         while let Some((node, parent)) = stack.pop() {
             if std::mem::replace(&mut visited[node.index()], true) {
-                return Err(format!(
-                    "{} appears more than once in the node hierarchy",
-                    node_name(&node)
-                ));
+                return Err(format!("{} appears more than once in the node hierarchy", node_name(&node)));
             }
             let local = Mat4::from_cols_array_2d(&node.transform().matrix());
             let world = parent * local;
@@ -609,23 +513,11 @@ impl Importer<'_> {
     fn node(&mut self, node: &gltf::Node, world: Mat4) -> Result<(), String> {
         if let Some(mesh) = node.mesh() {
             let parts = self.mesh(&mesh)?;
-            let base = node
-                .name()
-                .or(mesh.name())
-                .map(str::to_string)
-                .unwrap_or_else(|| format!("node {}", node.index()));
+            let base =
+                node.name().or(mesh.name()).map(str::to_string).unwrap_or_else(|| format!("node {}", node.index()));
             for (k, &(mesh, material)) in parts.iter().enumerate() {
-                let name = if parts.len() > 1 {
-                    format!("{base} {k}")
-                } else {
-                    base.clone()
-                };
-                self.scene.objects.push(Object {
-                    name,
-                    mesh,
-                    material,
-                    world_from_object: world,
-                });
+                let name = if parts.len() > 1 { format!("{base} {k}") } else { base.clone() };
+                self.scene.objects.push(Object { name, mesh, material, world_from_object: world });
             }
         }
         if let Some(light) = node.light() {
@@ -643,29 +535,19 @@ impl Importer<'_> {
         light: &gltf::khr_lights_punctual::Light,
         world: Mat4,
     ) -> Result<(), String> {
-        let name = light
-            .name()
-            .or(node.name())
-            .map(str::to_string)
-            .unwrap_or_else(|| format!("light {}", light.index()));
+        let name =
+            light.name().or(node.name()).map(str::to_string).unwrap_or_else(|| format!("light {}", light.index()));
         let color = Vec3::from(light.color());
         let intensity = light.intensity();
         if !color.is_finite() || !intensity.is_finite() {
-            return Err(format!(
-                "light \"{name}\" has a non-finite colour or intensity"
-            ));
+            return Err(format!("light \"{name}\" has a non-finite colour or intensity"));
         }
         let intensity = intensity.max(0.0);
-        let direction = world
-            .transform_vector3(Vec3::NEG_Z)
-            .normalize_or(Vec3::NEG_Z);
+        let direction = world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z);
         let kind = match light.kind() {
             LightKind::Directional => {
                 if self.scene.sun.is_some() {
-                    log::warn!(
-                        "{}: only the first directional light is used; \"{name}\" is ignored",
-                        self.label
-                    );
+                    log::warn!("{}: only the first directional light is used; \"{name}\" is ignored", self.label);
                 } else {
                     self.scene.sun = Some(Sun {
                         direction_to_sun: world.transform_vector3(Vec3::Z).normalize_or(Vec3::Y),
@@ -676,24 +558,14 @@ impl Importer<'_> {
                 return Ok(());
             }
             LightKind::Point => LocalLightKind::Point,
-            LightKind::Spot {
-                inner_cone_angle,
-                outer_cone_angle,
-            } => {
+            LightKind::Spot { inner_cone_angle, outer_cone_angle } => {
                 let outer = if outer_cone_angle.is_finite() {
                     outer_cone_angle.clamp(1e-3, FRAC_PI_2 - 1e-3)
                 } else {
                     PI / 4.0
                 };
-                let inner = if inner_cone_angle.is_finite() {
-                    inner_cone_angle.clamp(0.0, outer)
-                } else {
-                    0.0
-                };
-                LocalLightKind::Spot {
-                    inner_cone_rad: inner,
-                    outer_cone_rad: outer,
-                }
+                let inner = if inner_cone_angle.is_finite() { inner_cone_angle.clamp(0.0, outer) } else { 0.0 };
+                LocalLightKind::Spot { inner_cone_rad: inner, outer_cone_rad: outer }
             }
         };
         let range = light
@@ -718,17 +590,11 @@ impl Importer<'_> {
             return;
         }
         let gltf::camera::Projection::Perspective(p) = camera.projection() else {
-            log::warn!(
-                "{}: orthographic camera on {} is ignored",
-                self.label,
-                node_name(node)
-            );
+            log::warn!("{}: orthographic camera on {} is ignored", self.label, node_name(node));
             return;
         };
         let eye = world.transform_point3(Vec3::ZERO);
-        let forward = world
-            .transform_vector3(Vec3::NEG_Z)
-            .normalize_or(Vec3::NEG_Z);
+        let forward = world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z);
         let mut up = world.transform_vector3(Vec3::Y).normalize_or(Vec3::Y);
         if up.cross(forward).length_squared() < 1e-8 {
             up = forward.any_orthonormal_vector();
@@ -737,30 +603,16 @@ impl Importer<'_> {
         let fov = if fov.is_finite() && fov > 1e-3 && fov < PI - 1e-3 {
             fov
         } else {
-            log::warn!(
-                "{}: camera yfov {fov} is invalid; using 45 degrees",
-                self.label
-            );
+            log::warn!("{}: camera yfov {fov} is invalid; using 45 degrees", self.label);
             PI / 4.0
         };
         let near = p.znear();
-        let near = if near.is_finite() && near > 0.0 {
-            near
-        } else {
-            0.01
-        };
+        let near = if near.is_finite() && near > 0.0 { near } else { 0.01 };
         let far = match p.zfar() {
             Some(f) if f.is_finite() && f > near => f,
             _ => 1000f32.max(near * 10.0),
         };
-        self.scene.camera = Some(Camera {
-            eye,
-            target: eye + forward,
-            up,
-            fov_y_rad: fov,
-            near_m: near,
-            far_m: far,
-        });
+        self.scene.camera = Some(Camera { eye, target: eye + forward, up, fov_y_rad: fov, near_m: near, far_m: far });
     }
 
     fn mesh(&mut self, mesh: &gltf::Mesh) -> Result<Vec<(usize, usize)>, String> {
@@ -775,11 +627,7 @@ impl Importer<'_> {
         for primitive in mesh.primitives() {
             let what = format!("{mesh_name} primitive {}", primitive.index());
             if primitive.mode() != Mode::Triangles {
-                log::warn!(
-                    "{}: {what} is {:?}, not a triangle list; it is skipped",
-                    self.label,
-                    primitive.mode()
-                );
+                log::warn!("{}: {what} is {:?}, not a triangle list; it is skipped", self.label, primitive.mode());
                 continue;
             }
             let Some(mut imported) = self.primitive(&primitive, &what)? else {
@@ -821,10 +669,7 @@ impl Importer<'_> {
             if let Some(values) = values
                 && values.len() / dims != n
             {
-                return Err(format!(
-                    "{what} has {} {name} values for {n} positions",
-                    values.len() / dims
-                ));
+                return Err(format!("{what} has {} {name} values for {n} positions", values.len() / dims));
             }
         }
         let indices = match primitive.indices() {
@@ -832,19 +677,14 @@ impl Importer<'_> {
                 let indices = read_indices(&self.buffers, &accessor)
                     .map_err(|e| format!("{what} index accessor {}: {e}", accessor.index()))?;
                 if let Some(&bad) = indices.iter().find(|&&i| i as usize >= n) {
-                    return Err(format!(
-                        "{what} has index {bad}, out of range for its {n} vertices"
-                    ));
+                    return Err(format!("{what} has index {bad}, out of range for its {n} vertices"));
                 }
                 indices
             }
             None => (0..n as u32).collect(),
         };
         if indices.len() % 3 != 0 {
-            return Err(format!(
-                "{what} has {} indices, which is not a whole number of triangles",
-                indices.len()
-            ));
+            return Err(format!("{what} has {} indices, which is not a whole number of triangles", indices.len()));
         }
         if indices.is_empty() {
             log::warn!("{}: {what} has no triangles; it is skipped", self.label);
@@ -854,19 +694,11 @@ impl Importer<'_> {
             .map(|i| {
                 let normal = normals.as_ref().map_or(Vec3::Y, |v| {
                     let n = Vec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-                    if n.is_finite() {
-                        n.normalize_or(Vec3::Y)
-                    } else {
-                        Vec3::Y
-                    }
+                    if n.is_finite() { n.normalize_or(Vec3::Y) } else { Vec3::Y }
                 });
                 let uv = uvs.as_ref().map_or([0.0; 2], |v| {
                     let uv = [v[2 * i], v[2 * i + 1]];
-                    if uv.iter().all(|c| c.is_finite()) {
-                        uv
-                    } else {
-                        [0.0; 2]
-                    }
+                    if uv.iter().all(|c| c.is_finite()) { uv } else { [0.0; 2] }
                 });
                 Vertex {
                     position: [positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]],
@@ -875,11 +707,7 @@ impl Importer<'_> {
                 }
             })
             .collect();
-        let mut mesh = Mesh {
-            name: String::new(),
-            vertices,
-            indices,
-        };
+        let mut mesh = Mesh { name: String::new(), vertices, indices };
         if normals.is_none() {
             shapes::generate_normals(&mut mesh);
         }
@@ -889,27 +717,17 @@ impl Importer<'_> {
     fn material(&mut self, material: &gltf::Material) -> Result<usize, String> {
         let Some(index) = material.index() else {
             return Ok(*self.default_material.get_or_insert_with(|| {
-                self.scene.materials.push(Material {
-                    name: "default".into(),
-                    ..Default::default()
-                });
+                self.scene.materials.push(Material { name: "default".into(), ..Default::default() });
                 self.scene.materials.len() - 1
             }));
         };
         if let Some(&m) = self.materials.get(&index) {
             return Ok(m);
         }
-        let name = material
-            .name()
-            .map(str::to_string)
-            .unwrap_or_else(|| format!("material {index}"));
+        let name = material.name().map(str::to_string).unwrap_or_else(|| format!("material {index}"));
         let pbr = material.pbr_metallic_roughness();
         let finite01 = |x: f32, default: f32| {
-            if x.is_finite() {
-                x.clamp(0.0, 1.0)
-            } else {
-                default
-            }
+            if x.is_finite() { x.clamp(0.0, 1.0) } else { default }
         };
         let base = pbr.base_color_factor().map(|c| finite01(c, 1.0));
         let metallic = finite01(pbr.metallic_factor(), 1.0);
@@ -930,9 +748,7 @@ impl Importer<'_> {
             }
             None => None,
         };
-        let emissive = material
-            .emissive_factor()
-            .map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
+        let emissive = material.emissive_factor().map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
         let cutoff = material.alpha_cutoff().unwrap_or(0.5);
         let converted = Material {
             name,
@@ -946,11 +762,7 @@ impl Importer<'_> {
                 gltf::material::AlphaMode::Mask => AlphaMode::Mask,
                 gltf::material::AlphaMode::Blend => AlphaMode::Blend,
             },
-            alpha_cutoff: if cutoff.is_finite() {
-                cutoff.max(0.0)
-            } else {
-                0.5
-            },
+            alpha_cutoff: if cutoff.is_finite() { cutoff.max(0.0) } else { 0.5 },
             double_sided: material.double_sided(),
             ..Default::default()
         };
@@ -966,24 +778,17 @@ impl Importer<'_> {
             return Ok(t);
         }
         let (bytes, what): (Cow<[u8]>, String) = match image.source() {
-            gltf::image::Source::View { view, .. } => (
-                Cow::Borrowed(view_bytes(&self.buffers, &view)?),
-                describe("image", image.index(), None, image.name()),
-            ),
+            gltf::image::Source::View { view, .. } => {
+                (Cow::Borrowed(view_bytes(&self.buffers, &view)?), describe("image", image.index(), None, image.name()))
+            }
             gltf::image::Source::Uri { uri, .. } => {
                 let what = describe("image", image.index(), Some(uri), image.name());
-                let bytes =
-                    read_uri(uri, self.base_dir).map_err(|e| format!("cannot read {what}: {e}"))?;
+                let bytes = read_uri(uri, self.base_dir).map_err(|e| format!("cannot read {what}: {e}"))?;
                 (Cow::Owned(bytes), what)
             }
         };
-        let decoded = image::load_from_memory(&bytes)
-            .map_err(|e| format!("cannot decode {what}: {e}"))?
-            .to_rgba8();
-        let name = image
-            .name()
-            .map(str::to_string)
-            .unwrap_or_else(|| format!("image {}", image.index()));
+        let decoded = image::load_from_memory(&bytes).map_err(|e| format!("cannot decode {what}: {e}"))?.to_rgba8();
+        let name = image.name().map(str::to_string).unwrap_or_else(|| format!("image {}", image.index()));
         self.scene.textures.push(Texture {
             name,
             width: decoded.width(),
@@ -1008,15 +813,10 @@ mod tests {
     use super::*;
 
     fn encode_base64(data: &[u8]) -> String {
-        const ALPHABET: &[u8; 64] =
-            b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
         let mut out = String::new();
         for chunk in data.chunks(3) {
-            let b = [
-                chunk[0],
-                *chunk.get(1).unwrap_or(&0),
-                *chunk.get(2).unwrap_or(&0),
-            ];
+            let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
             let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
             for k in 0..4 {
                 if k <= chunk.len() {
@@ -1120,10 +920,7 @@ mod tests {
         assert_eq!(scene.meshes.len(), 1);
         let object = &scene.objects[0];
         assert_eq!(object.name, "tri");
-        assert_eq!(
-            object.world_from_object.transform_point3(Vec3::ZERO),
-            Vec3::new(1.0, 2.0, 3.0)
-        );
+        assert_eq!(object.world_from_object.transform_point3(Vec3::ZERO), Vec3::new(1.0, 2.0, 3.0));
         let mesh = &scene.meshes[object.mesh];
         assert_eq!(mesh.indices, vec![0, 1, 2]);
         // Normals were missing: generated from the counter-clockwise winding, +Z.
@@ -1171,10 +968,7 @@ mod tests {
         check_triangle_scene(&scene);
         // Every truncation is an error, never a panic.
         for len in (0..bytes.len()).step_by(7) {
-            assert!(
-                load_from_slice(&bytes[..len], "cut.glb", None).is_err(),
-                "{len}"
-            );
+            assert!(load_from_slice(&bytes[..len], "cut.glb", None).is_err(), "{len}");
         }
         let mut tiny = bytes.clone();
         tiny[8..12].copy_from_slice(&3u32.to_le_bytes());
@@ -1185,24 +979,13 @@ mod tests {
     fn malformed_json_is_an_error_naming_the_file() {
         let e = load_from_slice(b"{ not json", "assets/broken.gltf", None).unwrap_err();
         let message = e.to_string();
-        assert!(
-            message.starts_with("assets/broken.gltf: not a valid glTF file: "),
-            "{message}"
-        );
+        assert!(message.starts_with("assets/broken.gltf: not a valid glTF file: "), "{message}");
         assert!(!message.contains('\n'));
         let e = load_from_slice(b"", "empty.gltf", None).unwrap_err();
         assert!(e.to_string().starts_with("empty.gltf: "), "{e}");
-        let e = load_from_slice(
-            br#"{"asset": {"version": "2.0"}, "nodes": [{"mesh": 4}]}"#,
-            "idx.gltf",
-            None,
-        )
-        .unwrap_err();
-        assert!(
-            e.to_string()
-                .starts_with("idx.gltf: not a valid glTF file: "),
-            "{e}"
-        );
+        let e =
+            load_from_slice(br#"{"asset": {"version": "2.0"}, "nodes": [{"mesh": 4}]}"#, "idx.gltf", None).unwrap_err();
+        assert!(e.to_string().starts_with("idx.gltf: not a valid glTF file: "), "{e}");
         let e = load_from_slice(
             br#"{"asset": {"version": "2.0"}, "extensionsRequired": ["KHR_draco_mesh_compression"]}"#,
             "draco.gltf",
@@ -1216,40 +999,25 @@ mod tests {
     fn index_out_of_range_is_an_error() {
         let json = embedded_triangle([0, 1, 7]);
         let e = load_from_slice(json.as_bytes(), "x.gltf", None).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "x.gltf: mesh \"Tri\" primitive 0 has index 7, out of range for its 3 vertices"
-        );
+        assert_eq!(e.to_string(), "x.gltf: mesh \"Tri\" primitive 0 has index 7, out of range for its 3 vertices");
     }
 
     #[test]
     fn missing_position_and_short_buffers_are_errors() {
         let json = embedded_triangle([0, 1, 2]).replace(r#""POSITION": 0"#, r#""TEXCOORD_0": 0"#);
         let e = load_from_slice(json.as_bytes(), "x.glb", None).unwrap_err();
-        assert!(
-            e.to_string().contains("x.glb: mesh \"Tri\" primitive 0"),
-            "{e}"
-        );
-        let json = embedded_triangle([0, 1, 2])
-            .replace(r#""POSITION": 0"#, r#""POSITION": 0, "NORMAL": 1"#);
+        assert!(e.to_string().contains("x.glb: mesh \"Tri\" primitive 0"), "{e}");
+        let json = embedded_triangle([0, 1, 2]).replace(r#""POSITION": 0"#, r#""POSITION": 0, "NORMAL": 1"#);
         assert!(load_from_slice(json.as_bytes(), "x.gltf", None).is_err());
-        let json = embedded_triangle([0, 1, 2])
-            .replace(r#""attributes": {"POSITION": 0}"#, r#""attributes": {}"#);
+        let json = embedded_triangle([0, 1, 2]).replace(r#""attributes": {"POSITION": 0}"#, r#""attributes": {}"#);
         let e = load_from_slice(json.as_bytes(), "x.glb", None).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "x.glb: mesh \"Tri\" primitive 0 has no POSITION attribute"
-        );
-        let json = embedded_triangle([0, 1, 2]).replace(
-            r#""count": 3, "type": "VEC3""#,
-            r#""count": 30, "type": "VEC3""#,
-        );
+        assert_eq!(e.to_string(), "x.glb: mesh \"Tri\" primitive 0 has no POSITION attribute");
+        let json =
+            embedded_triangle([0, 1, 2]).replace(r#""count": 3, "type": "VEC3""#, r#""count": 30, "type": "VEC3""#);
         let e = load_from_slice(json.as_bytes(), "x.gltf", None).unwrap_err();
         assert!(e.to_string().contains("run past the end"), "{e}");
-        let json = embedded_triangle([0, 1, 2]).replace(
-            r#""count": 3, "type": "VEC3""#,
-            r#""count": 0, "type": "VEC3""#,
-        );
+        let json =
+            embedded_triangle([0, 1, 2]).replace(r#""count": 3, "type": "VEC3""#, r#""count": 0, "type": "VEC3""#);
         assert!(load_from_slice(json.as_bytes(), "x.gltf", None).is_err());
     }
 
@@ -1258,31 +1026,19 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("lookdev-gltf-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let data = triangle_bytes([0, 1, 2]);
-        let json = triangle_gltf(
-            [0, 1, 2],
-            &format!(
-                r#"{{"byteLength": {}, "uri": "tri%20data.bin"}}"#,
-                data.len()
-            ),
-        );
+        let json = triangle_gltf([0, 1, 2], &format!(r#"{{"byteLength": {}, "uri": "tri%20data.bin"}}"#, data.len()));
         let path = dir.join("tri.gltf");
         std::fs::write(&path, &json).unwrap();
         let e = load(&path).unwrap_err();
         assert_eq!(
             e.to_string(),
-            format!(
-                "{}: cannot read buffer \"tri%20data.bin\": No such file or directory",
-                path.display()
-            )
+            format!("{}: cannot read buffer \"tri%20data.bin\": No such file or directory", path.display())
         );
         std::fs::write(dir.join("tri data.bin"), &data).unwrap();
         check_triangle_scene(&load(&path).unwrap());
         // From memory there is no folder to look in.
         let e = load_from_slice(json.as_bytes(), "tri.gltf", None).unwrap_err();
-        assert!(
-            e.to_string().starts_with("tri.gltf: cannot read buffer"),
-            "{e}"
-        );
+        assert!(e.to_string().starts_with("tri.gltf: cannot read buffer"), "{e}");
         std::fs::write(dir.join("tri data.bin"), &data[..20]).unwrap();
         assert!(load(&path).is_err());
         std::fs::remove_dir_all(&dir).unwrap();
@@ -1292,10 +1048,7 @@ mod tests {
     fn nonexistent_path_is_an_error_naming_it() {
         let path = Path::new("no/such/dir/missing.gltf");
         let e = load(path).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "no/such/dir/missing.gltf: the file does not exist"
-        );
+        assert_eq!(e.to_string(), "no/such/dir/missing.gltf: the file does not exist");
         assert_eq!(e.file(), "no/such/dir/missing.gltf");
     }
 
@@ -1318,10 +1071,7 @@ mod tests {
             .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
             .unwrap();
         let json = embedded_triangle([0, 1, 2])
-            .replace(
-                r#""metallicFactor": 1,"#,
-                r#""metallicFactor": 0, "baseColorTexture": {"index": 0},"#,
-            )
+            .replace(r#""metallicFactor": 1,"#, r#""metallicFactor": 0, "baseColorTexture": {"index": 0},"#)
             .replace(
                 r#""accessors""#,
                 &format!(
@@ -1343,11 +1093,7 @@ mod tests {
         // A broken image is an error naming it.
         let broken = json.replace("data:image/png;base64,", "data:image/png;base64,AAAA");
         let e = load_from_slice(broken.as_bytes(), "tex.gltf", None).unwrap_err();
-        assert!(
-            e.to_string()
-                .starts_with("tex.gltf: cannot decode image \"checker\""),
-            "{e}"
-        );
+        assert!(e.to_string().starts_with("tex.gltf: cannot decode image \"checker\""), "{e}");
     }
 
     #[test]
@@ -1372,48 +1118,24 @@ mod tests {
             assert!(o.mesh < scene.meshes.len() && o.material < scene.materials.len());
         }
         for mesh in &scene.meshes {
-            assert!(
-                mesh.indices
-                    .iter()
-                    .all(|&i| (i as usize) < mesh.vertices.len())
-            );
+            assert!(mesh.indices.iter().all(|&i| (i as usize) < mesh.vertices.len()));
             for v in &mesh.vertices {
                 assert!((Vec3::from(v.normal).length() - 1.0).abs() < 1e-3);
             }
         }
-        assert!(
-            scene
-                .materials
-                .iter()
-                .any(|m| m.base_color != Material::default().base_color)
-        );
-        let points = scene
-            .lights
-            .iter()
-            .filter(|l| l.kind == LocalLightKind::Point)
-            .count();
-        let spots: Vec<_> = scene
-            .lights
-            .iter()
-            .filter(|l| matches!(l.kind, LocalLightKind::Spot { .. }))
-            .collect();
+        assert!(scene.materials.iter().any(|m| m.base_color != Material::default().base_color));
+        let points = scene.lights.iter().filter(|l| l.kind == LocalLightKind::Point).count();
+        let spots: Vec<_> = scene.lights.iter().filter(|l| matches!(l.kind, LocalLightKind::Spot { .. })).collect();
         assert_eq!((points, spots.len()), (1, 1));
         // The spot light is aimed at the box at the origin.
         let spot = spots[0];
         let to_box = (Vec3::new(0.0, 0.5, 0.0) - spot.position).normalize();
         assert!(spot.direction.dot(to_box) > 0.99, "{}", spot.direction);
         let sun = scene.sun.as_ref().expect("sun");
-        assert!(
-            sun.direction_to_sun.y > 0.5,
-            "the sun is above: {}",
-            sun.direction_to_sun
-        );
+        assert!(sun.direction_to_sun.y > 0.5, "the sun is above: {}", sun.direction_to_sun);
         let camera = scene.camera.expect("camera");
         let forward = (camera.target - camera.eye).normalize();
-        assert!(
-            forward.dot(-camera.eye.normalize()) > 0.98,
-            "the camera looks at the origin"
-        );
+        assert!(forward.dot(-camera.eye.normalize()) > 0.98, "the camera looks at the origin");
         let (lo, hi) = scene.bounds();
         assert!(lo.is_finite() && hi.is_finite());
     }
@@ -1430,12 +1152,8 @@ mod tests {
             state ^= state << 17;
             state
         };
-        let digits: Vec<usize> = original
-            .iter()
-            .enumerate()
-            .filter(|(_, b)| b.is_ascii_digit())
-            .map(|(i, _)| i)
-            .collect();
+        let digits: Vec<usize> =
+            original.iter().enumerate().filter(|(_, b)| b.is_ascii_digit()).map(|(i, _)| i).collect();
         for _ in 0..300 {
             let mut bytes = original.clone();
             for _ in 0..1 + next() % 3 {

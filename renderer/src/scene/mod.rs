@@ -228,16 +228,11 @@ impl Scene {
                 hi = hi.max(p);
             }
         }
-        if lo.x > hi.x {
-            (Vec3::splat(-1.0), Vec3::splat(1.0))
-        } else {
-            (lo, hi)
-        }
+        if lo.x > hi.x { (Vec3::splat(-1.0), Vec3::splat(1.0)) } else { (lo, hi) }
     }
 
     /// The scene's own camera, or one that frames its bounds.
     pub fn default_camera(&self) -> Camera {
-        self.camera
-            .unwrap_or_else(|| Camera::framing(self.bounds(), 45f32.to_radians()))
+        self.camera.unwrap_or_else(|| Camera::framing(self.bounds(), 45f32.to_radians()))
     }
 }

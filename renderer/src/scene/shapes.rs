@@ -20,28 +20,17 @@ use glam::{Mat4, Vec2, Vec3};
 use super::{Mesh, Vertex};
 
 fn vertex(position: Vec3, normal: Vec3, uv: Vec2) -> Vertex {
-    Vertex {
-        position: position.to_array(),
-        normal: normal.normalize_or(Vec3::Y).to_array(),
-        uv: uv.to_array(),
-    }
+    Vertex { position: position.to_array(), normal: normal.normalize_or(Vec3::Y).to_array(), uv: uv.to_array() }
 }
 
 /// Appends `src` to `dst`, transformed by `transform` (normals by its inverse transpose).
 pub fn append(dst: &mut Mesh, src: &Mesh, transform: Mat4) {
     let normal_matrix = transform.inverse().transpose();
     let base = dst.vertices.len() as u32;
-    dst.vertices.extend(src.vertices.iter().map(|v| {
-        Vertex {
-            position: transform
-                .transform_point3(Vec3::from(v.position))
-                .to_array(),
-            normal: normal_matrix
-                .transform_vector3(Vec3::from(v.normal))
-                .normalize_or(Vec3::Y)
-                .to_array(),
-            uv: v.uv,
-        }
+    dst.vertices.extend(src.vertices.iter().map(|v| Vertex {
+        position: transform.transform_point3(Vec3::from(v.position)).to_array(),
+        normal: normal_matrix.transform_vector3(Vec3::from(v.normal)).normalize_or(Vec3::Y).to_array(),
+        uv: v.uv,
     }));
     dst.indices.extend(src.indices.iter().map(|i| i + base));
 }
@@ -49,10 +38,7 @@ pub fn append(dst: &mut Mesh, src: &Mesh, transform: Mat4) {
 /// A box of the given full size, centred on the origin, with one flat quad per face.
 pub fn cuboid(size: Vec3) -> Mesh {
     let half = size * 0.5;
-    let mut mesh = Mesh {
-        name: "cuboid".into(),
-        ..Default::default()
-    };
+    let mut mesh = Mesh { name: "cuboid".into(), ..Default::default() };
     let faces = [
         (Vec3::X, Vec3::Y),
         (Vec3::NEG_X, Vec3::Y),
@@ -74,8 +60,7 @@ pub fn cuboid(size: Vec3) -> Mesh {
             let p = (n + u * s + v * t) * half;
             mesh.vertices.push(vertex(p, n, uv));
         }
-        mesh.indices
-            .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+        mesh.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
     }
     mesh
 }
@@ -105,10 +90,7 @@ pub fn rounded_box(size: Vec3, radius: f32, segments: u32) -> Mesh {
         }
         c
     };
-    let mut mesh = Mesh {
-        name: "rounded box".into(),
-        ..Default::default()
-    };
+    let mut mesh = Mesh { name: "rounded box".into(), ..Default::default() };
     let faces = [
         (Vec3::X, Vec3::Y),
         (Vec3::NEG_X, Vec3::Y),
@@ -129,10 +111,7 @@ pub fn rounded_box(size: Vec3, radius: f32, segments: u32) -> Mesh {
                 let p = n * hn + u * s + v * t;
                 let core = p.clamp(-inner, inner);
                 let dir = (p - core).normalize_or(n);
-                let uv = Vec2::new(
-                    i as f32 / (cu.len() - 1) as f32,
-                    1.0 - j as f32 / (cv.len() - 1) as f32,
-                );
+                let uv = Vec2::new(i as f32 / (cu.len() - 1) as f32, 1.0 - j as f32 / (cv.len() - 1) as f32);
                 mesh.vertices.push(vertex(core + dir * radius, dir, uv));
             }
         }
@@ -155,10 +134,7 @@ pub fn rounded_box(size: Vec3, radius: f32, segments: u32) -> Mesh {
 pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
     let segments = segments.max(3);
     let rings = rings.max(2);
-    let mut mesh = Mesh {
-        name: "sphere".into(),
-        ..Default::default()
-    };
+    let mut mesh = Mesh { name: "sphere".into(), ..Default::default() };
     for r in 0..=rings {
         let phi = PI * r as f32 / rings as f32;
         for s in 0..=segments {
@@ -192,10 +168,7 @@ pub fn frustum(bottom_radius: f32, top_radius: f32, height: f32, segments: u32) 
     let segments = segments.max(3);
     let (rb, rt) = (bottom_radius.max(0.0), top_radius.max(0.0));
     let h2 = height * 0.5;
-    let mut mesh = Mesh {
-        name: "frustum".into(),
-        ..Default::default()
-    };
+    let mut mesh = Mesh { name: "frustum".into(), ..Default::default() };
     let ring = |theta: f32| Vec3::new(theta.cos(), 0.0, -theta.sin());
     // Side: two rows, top first. The apex of a cone gets one vertex per segment, at the
     // segment's middle angle, so that its normal is the average of the segment's edges.
@@ -208,8 +181,7 @@ pub fn frustum(bottom_radius: f32, top_radius: f32, height: f32, segments: u32) 
             let radial = ring(theta);
             let normal = radial * height + Vec3::Y * (rb - rt);
             let uv = Vec2::new(s as f32 / segments as f32, row as f32);
-            mesh.vertices
-                .push(vertex(radial * radius + Vec3::Y * y, normal, uv));
+            mesh.vertices.push(vertex(radial * radius + Vec3::Y * y, normal, uv));
         }
     }
     let row = segments + 1;
@@ -229,13 +201,11 @@ pub fn frustum(bottom_radius: f32, top_radius: f32, height: f32, segments: u32) 
             continue;
         }
         let center = mesh.vertices.len() as u32;
-        mesh.vertices
-            .push(vertex(Vec3::Y * y, n, Vec2::new(0.5, 0.5)));
+        mesh.vertices.push(vertex(Vec3::Y * y, n, Vec2::new(0.5, 0.5)));
         for s in 0..=segments {
             let radial = ring(TAU * s as f32 / segments as f32);
             let uv = Vec2::new(0.5 + 0.5 * radial.x, 0.5 + 0.5 * radial.z * n.y);
-            mesh.vertices
-                .push(vertex(radial * radius + Vec3::Y * y, n, uv));
+            mesh.vertices.push(vertex(radial * radius + Vec3::Y * y, n, uv));
         }
         for s in 0..segments {
             let (p, q) = (center + 1 + s, center + 2 + s);
@@ -251,34 +221,20 @@ pub fn frustum(bottom_radius: f32, top_radius: f32, height: f32, segments: u32) 
 
 /// A capped cylinder along Y, centred on the origin.
 pub fn cylinder(radius: f32, height: f32, segments: u32) -> Mesh {
-    Mesh {
-        name: "cylinder".into(),
-        ..frustum(radius, radius, height, segments)
-    }
+    Mesh { name: "cylinder".into(), ..frustum(radius, radius, height, segments) }
 }
 
 /// A cone along Y with its base (capped) at y = -height/2 and its apex at y = +height/2.
 pub fn cone(radius: f32, height: f32, segments: u32) -> Mesh {
-    Mesh {
-        name: "cone".into(),
-        ..frustum(radius, 0.0, height, segments)
-    }
+    Mesh { name: "cone".into(), ..frustum(radius, 0.0, height, segments) }
 }
 
 /// A torus around the Y axis (lying flat on the XZ plane): `major_radius` to the tube's
 /// centre, `minor_radius` the tube's; `major_segments` around Y, `minor_segments` around
 /// the tube.
-pub fn torus(
-    major_radius: f32,
-    minor_radius: f32,
-    major_segments: u32,
-    minor_segments: u32,
-) -> Mesh {
+pub fn torus(major_radius: f32, minor_radius: f32, major_segments: u32, minor_segments: u32) -> Mesh {
     let (ms, ns) = (major_segments.max(3), minor_segments.max(3));
-    let mut mesh = Mesh {
-        name: "torus".into(),
-        ..Default::default()
-    };
+    let mut mesh = Mesh { name: "torus".into(), ..Default::default() };
     for i in 0..=ms {
         let theta = TAU * i as f32 / ms as f32;
         let radial = Vec3::new(theta.cos(), 0.0, -theta.sin());
@@ -307,10 +263,7 @@ pub fn torus(
 /// widest (`radius`) at 30% of its height from the bottom tip.
 pub fn crystal(radius: f32, height: f32, sides: u32) -> Mesh {
     let sides = sides.max(3);
-    let mut mesh = Mesh {
-        name: "crystal".into(),
-        ..Default::default()
-    };
+    let mut mesh = Mesh { name: "crystal".into(), ..Default::default() };
     let top = Vec3::Y * (height * 0.5);
     let bottom = Vec3::Y * (-height * 0.5);
     let waist_y = -height * 0.5 + height * 0.3;
@@ -341,11 +294,7 @@ fn grid(size_x: f32, size_z: f32, nx: u32, nz: u32, height: impl Fn(f32, f32) ->
             let (u, v) = (i as f32 / nx as f32, j as f32 / nz as f32);
             let x = (u - 0.5) * size_x;
             let z = (v - 0.5) * size_z;
-            mesh.vertices.push(vertex(
-                Vec3::new(x, height(x, z), z),
-                Vec3::Y,
-                Vec2::new(u, v),
-            ));
+            mesh.vertices.push(vertex(Vec3::new(x, height(x, z), z), Vec3::Y, Vec2::new(u, v)));
         }
     }
     let row = nz + 1;
@@ -364,23 +313,13 @@ fn grid(size_x: f32, size_z: f32, nx: u32, nz: u32, height: impl Fn(f32, f32) ->
 /// A flat rectangle at y = 0 facing +Y, centred on the origin, split into
 /// `subdivisions` x `subdivisions` quads; u runs along +X, v along +Z.
 pub fn plane(size_x: f32, size_z: f32, subdivisions: u32) -> Mesh {
-    Mesh {
-        name: "plane".into(),
-        ..grid(size_x, size_z, subdivisions, subdivisions, |_, _| 0.0)
-    }
+    Mesh { name: "plane".into(), ..grid(size_x, size_z, subdivisions, subdivisions, |_, _| 0.0) }
 }
 
 /// A square terrain `size` metres on a side centred on the origin, with
 /// `resolution` x `resolution` quads and heights `height_fn(x, z)`; smooth normals.
-pub fn heightfield_terrain(
-    size: f32,
-    resolution: u32,
-    height_fn: impl Fn(f32, f32) -> f32,
-) -> Mesh {
-    let mut mesh = Mesh {
-        name: "terrain".into(),
-        ..grid(size, size, resolution, resolution, height_fn)
-    };
+pub fn heightfield_terrain(size: f32, resolution: u32, height_fn: impl Fn(f32, f32) -> f32) -> Mesh {
+    let mut mesh = Mesh { name: "terrain".into(), ..grid(size, size, resolution, resolution, height_fn) };
     generate_normals(&mut mesh);
     mesh
 }
@@ -429,27 +368,15 @@ mod tests {
         }
         for (t, tri) in mesh.indices.chunks_exact(3).enumerate() {
             for &i in tri {
-                assert!(
-                    (i as usize) < mesh.vertices.len(),
-                    "{}: index {i}",
-                    mesh.name
-                );
+                assert!((i as usize) < mesh.vertices.len(), "{}: index {i}", mesh.name);
             }
             let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| mesh.vertices[i as usize]);
             let face = (Vec3::from(b.position) - Vec3::from(a.position))
                 .cross(Vec3::from(c.position) - Vec3::from(a.position));
-            assert!(
-                face.length() > 1e-9,
-                "{}: triangle {t} is degenerate",
-                mesh.name
-            );
+            assert!(face.length() > 1e-9, "{}: triangle {t} is degenerate", mesh.name);
             let face = face.normalize();
             for v in [a, b, c] {
-                assert!(
-                    Vec3::from(v.normal).dot(face) > 0.0,
-                    "{}: triangle {t} winds against its normal",
-                    mesh.name
-                );
+                assert!(Vec3::from(v.normal).dot(face) > 0.0, "{}: triangle {t} winds against its normal", mesh.name);
             }
         }
     }
@@ -457,15 +384,10 @@ mod tests {
     /// For a convex solid around the origin, face normals point away from the centre.
     fn check_outward(mesh: &Mesh) {
         for tri in mesh.indices.chunks_exact(3) {
-            let [a, b, c] =
-                [tri[0], tri[1], tri[2]].map(|i| Vec3::from(mesh.vertices[i as usize].position));
+            let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| Vec3::from(mesh.vertices[i as usize].position));
             let face = (b - a).cross(c - a);
             let centroid = (a + b + c) / 3.0;
-            assert!(
-                face.dot(centroid) > 0.0,
-                "{}: face points inwards",
-                mesh.name
-            );
+            assert!(face.dot(centroid) > 0.0, "{}: face points inwards", mesh.name);
         }
     }
 
@@ -474,8 +396,7 @@ mod tests {
         mesh.indices
             .chunks_exact(3)
             .map(|t| {
-                let [a, b, c] =
-                    [t[0], t[1], t[2]].map(|i| Vec3::from(mesh.vertices[i as usize].position));
+                let [a, b, c] = [t[0], t[1], t[2]].map(|i| Vec3::from(mesh.vertices[i as usize].position));
                 a.dot(b.cross(c)) / 6.0
             })
             .sum()
@@ -510,39 +431,23 @@ mod tests {
         assert!(close(volume(&uv_sphere(1.0, 64, 32)), 4.0 / 3.0 * PI, 0.01));
         assert!(close(volume(&cylinder(1.0, 2.0, 64)), TAU, 0.01));
         assert!(close(volume(&cone(1.0, 3.0, 64)), PI, 0.01));
-        assert!(close(
-            volume(&torus(2.0, 0.5, 64, 32)),
-            2.0 * PI * PI * 2.0 * 0.25,
-            0.01
-        ));
+        assert!(close(volume(&torus(2.0, 0.5, 64, 32)), 2.0 * PI * PI * 2.0 * 0.25, 0.01));
         // A fully rounded unit box is a sphere.
-        assert!(close(
-            volume(&rounded_box(Vec3::splat(2.0), 1.0, 16)),
-            4.0 / 3.0 * PI,
-            0.02
-        ));
+        assert!(close(volume(&rounded_box(Vec3::splat(2.0), 1.0, 16)), 4.0 / 3.0 * PI, 0.02));
     }
 
     #[test]
     fn solids_are_centred() {
-        for mesh in [
-            cuboid(Vec3::ONE),
-            uv_sphere(1.0, 8, 6),
-            cylinder(1.0, 1.0, 8),
-            cone(1.0, 2.0, 8),
-            crystal(0.5, 2.0, 6),
-        ] {
+        for mesh in
+            [cuboid(Vec3::ONE), uv_sphere(1.0, 8, 6), cylinder(1.0, 1.0, 8), cone(1.0, 2.0, 8), crystal(0.5, 2.0, 6)]
+        {
             let mut lo = Vec3::splat(f32::MAX);
             let mut hi = Vec3::splat(f32::MIN);
             for v in &mesh.vertices {
                 lo = lo.min(Vec3::from(v.position));
                 hi = hi.max(Vec3::from(v.position));
             }
-            assert!(
-                ((lo + hi) * 0.5).abs().max_element() < 1e-5,
-                "{}",
-                mesh.name
-            );
+            assert!(((lo + hi) * 0.5).abs().max_element() < 1e-5, "{}", mesh.name);
         }
     }
 
@@ -588,11 +493,7 @@ mod tests {
             assert!(Vec3::from(v.normal).distance(Vec3::from(n)) < 1e-6);
         }
         // Bad indices and unused vertices do not panic.
-        let mut broken = Mesh {
-            name: "broken".into(),
-            vertices: vec![Vertex::default(); 4],
-            indices: vec![0, 1, 9],
-        };
+        let mut broken = Mesh { name: "broken".into(), vertices: vec![Vertex::default(); 4], indices: vec![0, 1, 9] };
         generate_normals(&mut broken);
         assert!(broken.vertices.iter().all(|v| v.normal == [0.0, 1.0, 0.0]));
     }

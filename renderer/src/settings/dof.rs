@@ -169,12 +169,7 @@ impl DofSettings {
         // The talk's formula divides by MaxBlurRange - NoBlurRange: a max-blur range at or
         // in front of the no-blur range has no meaning (the blur would never ramp up).
         let pairs = [
-            (
-                Self::NO_BLUR_RANGE_M,
-                self.no_blur_range_m,
-                Self::MAX_BLUR_RANGE_M,
-                self.max_blur_range_m,
-            ),
+            (Self::NO_BLUR_RANGE_M, self.no_blur_range_m, Self::MAX_BLUR_RANGE_M, self.max_blur_range_m),
             (
                 Self::NEAR_NO_BLUR_RANGE_M,
                 self.near_no_blur_range_m,
@@ -184,10 +179,7 @@ impl DofSettings {
         ];
         for (no_blur, no_blur_v, max_blur, max_blur_v) in pairs {
             // Only when both are in range (out-of-range or NaN values are reported above).
-            if no_blur.contains(no_blur_v)
-                && max_blur.contains(max_blur_v)
-                && max_blur_v <= no_blur_v
-            {
+            if no_blur.contains(no_blur_v) && max_blur.contains(max_blur_v) && max_blur_v <= no_blur_v {
                 let path = p(max_blur.key);
                 issues.push(RangeIssue {
                     message: format!(
@@ -280,9 +272,7 @@ mod tests {
         assert_eq!(issues.len(), 1, "{issues:?}");
         assert_eq!(issues[0].path, "dof.max_blur_range_m");
         assert!(
-            issues[0].message.starts_with(
-                "dof.max_blur_range_m = 2 must be greater than dof.no_blur_range_m = 3"
-            ),
+            issues[0].message.starts_with("dof.max_blur_range_m = 2 must be greater than dof.no_blur_range_m = 3"),
             "{}",
             issues[0].message
         );
@@ -296,11 +286,7 @@ mod tests {
         let issues = look.validate();
         assert_eq!(issues.len(), 1, "{issues:?}");
         assert_eq!(issues[0].path, "dof.near_max_blur_range_m");
-        assert!(
-            issues[0].message.contains("dof.near_no_blur_range_m = 5"),
-            "{}",
-            issues[0].message
-        );
+        assert!(issues[0].message.contains("dof.near_no_blur_range_m = 5"), "{}", issues[0].message);
     }
 
     #[test]
@@ -310,9 +296,7 @@ mod tests {
         look.dof.max_blur_range_m = 2.0;
         let text = look.to_ron_string();
         let err = LookSettings::from_ron_str(&text, "shot.look.ron").unwrap_err();
-        let SettingsError::Invalid { issues } = &err else {
-            panic!("{err}")
-        };
+        let SettingsError::Invalid { issues } = &err else { panic!("{err}") };
         let pos = issues[0].location.pos.expect("located");
         let line = text.lines().nth(pos.line - 1).unwrap();
         assert!(line.trim_start().starts_with("max_blur_range_m:"), "{line}");
@@ -329,30 +313,17 @@ mod tests {
 
     #[test]
     fn out_of_range_dof_values_are_located() {
-        let text = LookSettings::default()
-            .to_ron_string()
-            .replace("dof_amount: 1.0", "dof_amount: 9.0");
+        let text = LookSettings::default().to_ron_string().replace("dof_amount: 1.0", "dof_amount: 9.0");
         let err = LookSettings::from_ron_str(&text, "a.look.ron").unwrap_err();
         let msg = err.to_string();
-        let line = text
-            .lines()
-            .position(|l| l.contains("dof_amount: 9.0"))
-            .unwrap()
-            + 1;
+        let line = text.lines().position(|l| l.contains("dof_amount: 9.0")).unwrap() + 1;
         assert!(msg.starts_with(&format!("a.look.ron:{line}:")), "{msg}");
-        assert!(
-            msg.contains("dof.dof_amount = 9 is outside its range 0 to 4 (factor)"),
-            "{msg}"
-        );
+        assert!(msg.contains("dof.dof_amount = 9 is outside its range 0 to 4 (factor)"), "{msg}");
     }
 
     #[test]
     fn clamped_repairs_ranges_and_pairs() {
-        let mut d = DofSettings {
-            dof_amount: f32::NAN,
-            max_blur_radius_px: 1000.0,
-            ..Default::default()
-        };
+        let mut d = DofSettings { dof_amount: f32::NAN, max_blur_radius_px: 1000.0, ..Default::default() };
         d.no_blur_range_m = 7.0;
         d.max_blur_range_m = 7.0;
         d.near_no_blur_range_m = 10000.0;

@@ -67,11 +67,7 @@ fn tooltip_text(help: &str, unit: &str, range: &str, default: &str) -> String {
 
 /// " (unit)" or "" when the unit is empty.
 fn unit_suffix(unit: &str) -> String {
-    if unit.is_empty() {
-        String::new()
-    } else {
-        format!(" ({unit})")
-    }
+    if unit.is_empty() { String::new() } else { format!(" ({unit})") }
 }
 
 /// Describes one scalar `f32` field: its key in the file, UI label, unit, inclusive
@@ -97,12 +93,7 @@ pub struct FloatParam {
 impl FloatParam {
     /// Tooltip text: "help. Unit: X. Range: a–b. Default: d."
     pub fn tooltip(&self) -> String {
-        tooltip_text(
-            self.help,
-            self.unit,
-            &format!("{}–{}", self.min, self.max),
-            &self.default.to_string(),
-        )
+        tooltip_text(self.help, self.unit, &format!("{}–{}", self.min, self.max), &self.default.to_string())
     }
 
     /// The allowed range, for a UI slider.
@@ -117,11 +108,7 @@ impl FloatParam {
 
     /// `v` clamped into the range; NaN becomes the default.
     pub fn clamp(&self, v: f32) -> f32 {
-        if v.is_nan() {
-            self.default
-        } else {
-            v.clamp(self.min, self.max)
-        }
+        if v.is_nan() { self.default } else { v.clamp(self.min, self.max) }
     }
 
     fn check(&self, path: String, v: f32, issues: &mut Vec<RangeIssue>) {
@@ -163,17 +150,9 @@ impl Float3Param {
     /// Tooltip text: "help. Unit: X. Range: a–b (each component). Default: (r, g, b)."
     pub fn tooltip(&self) -> String {
         let d = self.default;
-        let default = if d[0] == d[1] && d[1] == d[2] {
-            d[0].to_string()
-        } else {
-            format!("({}, {}, {})", d[0], d[1], d[2])
-        };
-        tooltip_text(
-            self.help,
-            self.unit,
-            &format!("{}–{} per component", self.min, self.max),
-            &default,
-        )
+        let default =
+            if d[0] == d[1] && d[1] == d[2] { d[0].to_string() } else { format!("({}, {}, {})", d[0], d[1], d[2]) };
+        tooltip_text(self.help, self.unit, &format!("{}–{} per component", self.min, self.max), &default)
     }
 
     /// The allowed range of each component, for a UI slider.
@@ -188,13 +167,7 @@ impl Float3Param {
 
     /// Every component clamped into the range; a NaN component becomes its default.
     pub fn clamp(&self, v: [f32; 3]) -> [f32; 3] {
-        std::array::from_fn(|i| {
-            if v[i].is_nan() {
-                self.default[i]
-            } else {
-                v[i].clamp(self.min, self.max)
-            }
-        })
+        std::array::from_fn(|i| if v[i].is_nan() { self.default[i] } else { v[i].clamp(self.min, self.max) })
     }
 
     fn check(&self, path: String, v: [f32; 3], issues: &mut Vec<RangeIssue>) {
@@ -276,11 +249,7 @@ impl UIntParam {
     }
 
     fn allowed_list(&self) -> String {
-        self.allowed
-            .iter()
-            .map(|a| a.to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
+        self.allowed.iter().map(|a| a.to_string()).collect::<Vec<_>>().join(", ")
     }
 
     fn check(&self, path: String, v: u32, issues: &mut Vec<RangeIssue>) {
@@ -296,11 +265,7 @@ impl UIntParam {
             });
         } else if !self.contains(v) {
             issues.push(RangeIssue {
-                message: format!(
-                    "{path} = {v} is not one of {}{}",
-                    self.allowed_list(),
-                    unit_suffix(self.unit)
-                ),
+                message: format!("{path} = {v} is not one of {}{}", self.allowed_list(), unit_suffix(self.unit)),
                 path,
             });
         }
@@ -530,9 +495,7 @@ impl HeatmapSettings {
 
 impl Default for HeatmapSettings {
     fn default() -> Self {
-        HeatmapSettings {
-            budget: Self::BUDGET.default,
-        }
+        HeatmapSettings { budget: Self::BUDGET.default }
     }
 }
 
@@ -552,12 +515,8 @@ pub enum ToneOperator {
 
 impl ToneOperator {
     /// Every operator, in UI order.
-    pub const ALL: [ToneOperator; 4] = [
-        ToneOperator::AcesFitted,
-        ToneOperator::Reinhard,
-        ToneOperator::Filmic,
-        ToneOperator::Linear,
-    ];
+    pub const ALL: [ToneOperator; 4] =
+        [ToneOperator::AcesFitted, ToneOperator::Reinhard, ToneOperator::Filmic, ToneOperator::Linear];
 
     /// Human-readable name for a UI.
     pub fn label(self) -> &'static str {
@@ -576,12 +535,8 @@ impl ToneOperator {
                 "Stephen Hill's fit of the ACES reference rendering and sRGB output transforms: \
                  filmic contrast and a gentle highlight roll-off"
             }
-            ToneOperator::Reinhard => {
-                "Extended Reinhard per channel: soft, low-contrast; the white point maps to 1"
-            }
-            ToneOperator::Filmic => {
-                "John Hable's Uncharted 2 curve, normalised so the white point maps to 1"
-            }
+            ToneOperator::Reinhard => "Extended Reinhard per channel: soft, low-contrast; the white point maps to 1",
+            ToneOperator::Filmic => "John Hable's Uncharted 2 curve, normalised so the white point maps to 1",
             ToneOperator::Linear => "No tone curve: values above 1 clip to white",
         }
     }
@@ -809,11 +764,9 @@ fn display_issues(issues: &[LocatedIssue]) -> String {
     match issues {
         [] => "invalid look settings".to_string(),
         [one] => one.to_string(),
-        [first, rest @ ..] => format!(
-            "{first} (and {} more invalid value{})",
-            rest.len(),
-            if rest.len() == 1 { "" } else { "s" }
-        ),
+        [first, rest @ ..] => {
+            format!("{first} (and {} more invalid value{})", rest.len(), if rest.len() == 1 { "" } else { "s" })
+        }
     }
 }
 
@@ -833,52 +786,25 @@ fn describe_ron_error(code: &ron::Error) -> String {
     use ron::Error as E;
     let list = |xs: &[&str]| xs.join(", ");
     match code {
-        E::NoSuchStructField {
-            expected,
-            found,
-            outer,
-        } => {
-            let within = outer
-                .as_ref()
-                .map(|o| format!(" in {o}"))
-                .unwrap_or_default();
-            format!(
-                "unknown field \"{found}\"{within} (expected one of: {})",
-                list(expected)
-            )
+        E::NoSuchStructField { expected, found, outer } => {
+            let within = outer.as_ref().map(|o| format!(" in {o}")).unwrap_or_default();
+            format!("unknown field \"{found}\"{within} (expected one of: {})", list(expected))
         }
         E::MissingStructField { field, outer } => {
-            let within = outer
-                .as_ref()
-                .map(|o| format!(" in {o}"))
-                .unwrap_or_default();
+            let within = outer.as_ref().map(|o| format!(" in {o}")).unwrap_or_default();
             format!("missing field \"{field}\"{within} (every field of a look must be present)")
         }
         E::DuplicateStructField { field, outer } => {
-            let within = outer
-                .as_ref()
-                .map(|o| format!(" in {o}"))
-                .unwrap_or_default();
+            let within = outer.as_ref().map(|o| format!(" in {o}")).unwrap_or_default();
             format!("field \"{field}\" appears more than once{within}")
         }
-        E::NoSuchEnumVariant {
-            expected,
-            found,
-            outer,
-        } => {
-            let within = outer
-                .as_ref()
-                .map(|o| format!(" for {o}"))
-                .unwrap_or_default();
-            format!(
-                "unknown value \"{found}\"{within} (expected one of: {})",
-                list(expected)
-            )
+        E::NoSuchEnumVariant { expected, found, outer } => {
+            let within = outer.as_ref().map(|o| format!(" for {o}")).unwrap_or_default();
+            format!("unknown value \"{found}\"{within} (expected one of: {})", list(expected))
         }
         E::Eof => "the file ends unexpectedly (is it truncated?)".to_string(),
         E::IntegerOutOfBounds => {
-            "this number does not fit the field (it must be a whole number from 0 to 4294967295)"
-                .to_string()
+            "this number does not fit the field (it must be a whole number from 0 to 4294967295)".to_string()
         }
         other => {
             let s = other.to_string();
@@ -913,10 +839,7 @@ impl LookSettings {
             let issue = version_issue(probe.version);
             return Err(SettingsError::Invalid {
                 issues: vec![LocatedIssue {
-                    location: Location {
-                        file: file_label.to_string(),
-                        pos: locate_path(text, "version"),
-                    },
+                    location: Location { file: file_label.to_string(), pos: locate_path(text, "version") },
                     issue,
                 }],
             });
@@ -924,10 +847,7 @@ impl LookSettings {
         let settings: LookSettings = ron::from_str(text).map_err(|e| SettingsError::Parse {
             location: Location {
                 file: file_label.to_string(),
-                pos: Some(TextPos {
-                    line: e.span.start.line,
-                    column: e.span.start.col,
-                }),
+                pos: Some(TextPos { line: e.span.start.line, column: e.span.start.col }),
             },
             message: describe_ron_error(&e.code),
         })?;
@@ -940,10 +860,7 @@ impl LookSettings {
             issues: issues
                 .into_iter()
                 .map(|issue| LocatedIssue {
-                    location: Location {
-                        file: file_label.to_string(),
-                        pos: find_position(&paths, &issue.path),
-                    },
+                    location: Location { file: file_label.to_string(), pos: find_position(&paths, &issue.path) },
                     issue,
                 })
                 .collect(),
@@ -953,19 +870,10 @@ impl LookSettings {
     /// Reads, parses and validates a look file.
     pub fn load(path: &Path) -> Result<LookSettings, SettingsError> {
         let file = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|error| SettingsError::Read {
-            file: file.clone(),
-            error,
-        })?;
+        let bytes = std::fs::read(path).map_err(|error| SettingsError::Read { file: file.clone(), error })?;
         let text = String::from_utf8(bytes).map_err(|e| SettingsError::Parse {
-            location: Location {
-                file: file.clone(),
-                pos: None,
-            },
-            message: format!(
-                "the file is not UTF-8 text (invalid byte at offset {})",
-                e.utf8_error().valid_up_to()
-            ),
+            location: Location { file: file.clone(), pos: None },
+            message: format!("the file is not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
         })?;
         LookSettings::from_ron_str(&text, &file)
     }
@@ -974,8 +882,7 @@ impl LookSettings {
     /// equal value. Colours and per-channel values stay on one line.
     pub fn to_ron_string(&self) -> String {
         let config = ron::ser::PrettyConfig::new().depth_limit(2);
-        let mut s = ron::ser::to_string_pretty(self, config)
-            .expect("LookSettings always serialises to RON");
+        let mut s = ron::ser::to_string_pretty(self, config).expect("LookSettings always serialises to RON");
         s.push('\n');
         s
     }
@@ -987,15 +894,9 @@ impl LookSettings {
     pub fn save_atomic(&self, path: &Path) -> Result<(), SettingsError> {
         static COUNTER: AtomicU64 = AtomicU64::new(0);
         let file = path.display().to_string();
-        let write_err = |error| SettingsError::Write {
-            file: file.clone(),
-            error,
-        };
+        let write_err = |error| SettingsError::Write { file: file.clone(), error };
         let name = path.file_name().ok_or_else(|| {
-            write_err(std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                "the path has no file name",
-            ))
+            write_err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path has no file name"))
         })?;
         let dir = match path.parent() {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -1003,18 +904,11 @@ impl LookSettings {
         };
         let mut tmp_name = std::ffi::OsString::from(".");
         tmp_name.push(name);
-        tmp_name.push(format!(
-            ".tmp-{}-{}",
-            std::process::id(),
-            COUNTER.fetch_add(1, Ordering::Relaxed)
-        ));
+        tmp_name.push(format!(".tmp-{}-{}", std::process::id(), COUNTER.fetch_add(1, Ordering::Relaxed)));
         let tmp = dir.join(tmp_name);
         let text = self.to_ron_string();
         let result = (|| -> std::io::Result<()> {
-            let mut f = std::fs::OpenOptions::new()
-                .write(true)
-                .create_new(true)
-                .open(&tmp)?;
+            let mut f = std::fs::OpenOptions::new().write(true).create_new(true).open(&tmp)?;
             f.write_all(text.as_bytes())?;
             f.flush()?;
             f.sync_all()?;
@@ -1047,22 +941,10 @@ impl LookSettings {
         let l = &self.lighting;
         let s = L::SECTION;
         L::AMBIENT_COLOR.check(p(s, L::AMBIENT_COLOR.key), l.ambient_color, &mut issues);
-        L::AMBIENT_INTENSITY.check(
-            p(s, L::AMBIENT_INTENSITY.key),
-            l.ambient_intensity,
-            &mut issues,
-        );
+        L::AMBIENT_INTENSITY.check(p(s, L::AMBIENT_INTENSITY.key), l.ambient_intensity, &mut issues);
         L::SUN_INTENSITY.check(p(s, L::SUN_INTENSITY.key), l.sun_intensity, &mut issues);
-        L::LOCAL_LIGHT_INTENSITY.check(
-            p(s, L::LOCAL_LIGHT_INTENSITY.key),
-            l.local_light_intensity,
-            &mut issues,
-        );
-        L::SHADOW_BIAS_TEXELS.check(
-            p(s, L::SHADOW_BIAS_TEXELS.key),
-            l.shadow_bias_texels,
-            &mut issues,
-        );
+        L::LOCAL_LIGHT_INTENSITY.check(p(s, L::LOCAL_LIGHT_INTENSITY.key), l.local_light_intensity, &mut issues);
+        L::SHADOW_BIAS_TEXELS.check(p(s, L::SHADOW_BIAS_TEXELS.key), l.shadow_bias_texels, &mut issues);
         L::SHADOW_PCF_RADIUS_TEXELS.check(
             p(s, L::SHADOW_PCF_RADIUS_TEXELS.key),
             l.shadow_pcf_radius_texels,
@@ -1071,24 +953,12 @@ impl LookSettings {
         L::SHADOW_MAP_SIZE.check(p(s, L::SHADOW_MAP_SIZE.key), l.shadow_map_size, &mut issues);
 
         type H = HeatmapSettings;
-        H::BUDGET.check(
-            p(H::SECTION, H::BUDGET.key),
-            self.heatmap.budget,
-            &mut issues,
-        );
+        H::BUDGET.check(p(H::SECTION, H::BUDGET.key), self.heatmap.budget, &mut issues);
 
         type T = ToneMapSettings;
         let t = &self.tonemap;
-        T::EXPOSURE_EV.check(
-            p(T::SECTION, T::EXPOSURE_EV.key),
-            t.exposure_ev,
-            &mut issues,
-        );
-        T::FILMIC_WHITE_POINT.check(
-            p(T::SECTION, T::FILMIC_WHITE_POINT.key),
-            t.filmic_white_point,
-            &mut issues,
-        );
+        T::EXPOSURE_EV.check(p(T::SECTION, T::EXPOSURE_EV.key), t.exposure_ev, &mut issues);
+        T::FILMIC_WHITE_POINT.check(p(T::SECTION, T::FILMIC_WHITE_POINT.key), t.filmic_white_point, &mut issues);
 
         type G = GradingSettings;
         let g = &self.grading;
@@ -1126,13 +996,10 @@ impl LookSettings {
                 shadows_enabled: l.shadows_enabled,
                 translucent_shadows: l.translucent_shadows,
                 shadow_bias_texels: L::SHADOW_BIAS_TEXELS.clamp(l.shadow_bias_texels),
-                shadow_pcf_radius_texels: L::SHADOW_PCF_RADIUS_TEXELS
-                    .clamp(l.shadow_pcf_radius_texels),
+                shadow_pcf_radius_texels: L::SHADOW_PCF_RADIUS_TEXELS.clamp(l.shadow_pcf_radius_texels),
                 shadow_map_size: L::SHADOW_MAP_SIZE.clamp(l.shadow_map_size),
             },
-            heatmap: HeatmapSettings {
-                budget: H::BUDGET.clamp(self.heatmap.budget),
-            },
+            heatmap: HeatmapSettings { budget: H::BUDGET.clamp(self.heatmap.budget) },
             tonemap: ToneMapSettings {
                 operator: t.operator,
                 exposure_ev: T::EXPOSURE_EV.clamp(t.exposure_ev),
@@ -1160,14 +1027,9 @@ fn version_issue(version: u32) -> RangeIssue {
              ({LOOK_VERSION}); open the file with a newer lookdev"
         )
     } else {
-        format!(
-            "version = {version} is not a known look version (this build reads version {LOOK_VERSION})"
-        )
+        format!("version = {version} is not a known look version (this build reads version {LOOK_VERSION})")
     };
-    RangeIssue {
-        path: "version".to_string(),
-        message,
-    }
+    RangeIssue { path: "version".to_string(), message }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1255,11 +1117,7 @@ fn value_positions(text: &str) -> Vec<(String, TextPos)> {
     };
 
     let join = |parent: &str, key: &str| {
-        if parent.is_empty() {
-            key.to_string()
-        } else {
-            format!("{parent}.{key}")
-        }
+        if parent.is_empty() { key.to_string() } else { format!("{parent}.{key}") }
     };
 
     // Path of a value starting now in `frame`, if any.
@@ -1296,12 +1154,7 @@ fn value_positions(text: &str) -> Vec<(String, TextPos)> {
                     }
                     None => String::new(),
                 };
-                stack.push(Frame {
-                    path,
-                    index: 0,
-                    expect_element: true,
-                    pending_key: None,
-                });
+                stack.push(Frame { path, index: 0, expect_element: true, pending_key: None });
                 i += 1;
             }
             ')' | ']' | '}' => {
@@ -1360,9 +1213,7 @@ fn value_positions(text: &str) -> Vec<(String, TextPos)> {
                     if j < chars.len() && chars[j] == '"' {
                         j += 1;
                         'scan: while j < chars.len() {
-                            if chars[j] == '"'
-                                && (0..hashes).all(|h| chars.get(j + 1 + h) == Some(&'#'))
-                            {
+                            if chars[j] == '"' && (0..hashes).all(|h| chars.get(j + 1 + h) == Some(&'#')) {
                                 j += 1 + hashes;
                                 break 'scan;
                             }
@@ -1379,10 +1230,7 @@ fn value_positions(text: &str) -> Vec<(String, TextPos)> {
                     }
                 }
                 // Identifier or number (or any other run of word characters).
-                while i < chars.len()
-                    && !chars[i].is_whitespace()
-                    && !"()[]{},:\"'#!/".contains(chars[i])
-                {
+                while i < chars.len() && !chars[i].is_whitespace() && !"()[]{},:\"'#!/".contains(chars[i]) {
                     i += 1;
                 }
                 if i == start {
@@ -1390,10 +1238,7 @@ fn value_positions(text: &str) -> Vec<(String, TextPos)> {
                     i += 1;
                 }
                 let word: String = chars[start..i].iter().collect();
-                let is_ident = word
-                    .chars()
-                    .next()
-                    .is_some_and(|f| f.is_alphabetic() || f == '_');
+                let is_ident = word.chars().next().is_some_and(|f| f.is_alphabetic() || f == '_');
                 let next = skip_trivia(i);
                 let next_c = chars.get(next).copied();
                 if let Some(top) = stack.last_mut() {
@@ -1429,10 +1274,7 @@ mod tests {
 
     /// Line (1-based) of the first line containing `needle`.
     fn line_of(text: &str, needle: &str) -> usize {
-        text.lines()
-            .position(|l| l.contains(needle))
-            .expect("needle present")
-            + 1
+        text.lines().position(|l| l.contains(needle)).expect("needle present") + 1
     }
 
     #[test]
@@ -1462,10 +1304,7 @@ mod tests {
         let d = default_text();
         assert!(d.contains("exposure_ev: 0.0"), "{d}");
         assert!(d.contains("operator: AcesFitted"), "{d}");
-        assert_eq!(
-            LookSettings::from_ron_str(&d, "d").unwrap(),
-            LookSettings::default()
-        );
+        assert_eq!(LookSettings::from_ron_str(&d, "d").unwrap(), LookSettings::default());
     }
 
     #[test]
@@ -1477,29 +1316,17 @@ mod tests {
         assert!(matches!(err, SettingsError::Parse { .. }), "{msg}");
         assert!(msg.contains("\"exposur\""), "{msg}");
         assert!(msg.contains("ToneMapSettings"), "{msg}");
-        assert!(
-            msg.contains("expected one of: operator, exposure_ev, filmic_white_point"),
-            "{msg}"
-        );
-        assert!(
-            msg.starts_with(&format!("presets/x.look.ron:{line}:")),
-            "{msg}"
-        );
+        assert!(msg.contains("expected one of: operator, exposure_ev, filmic_white_point"), "{msg}");
+        assert!(msg.starts_with(&format!("presets/x.look.ron:{line}:")), "{msg}");
     }
 
     #[test]
     fn missing_field_is_named() {
-        let text: String = default_text()
-            .lines()
-            .filter(|l| !l.contains("filmic_white_point"))
-            .map(|l| format!("{l}\n"))
-            .collect();
+        let text: String =
+            default_text().lines().filter(|l| !l.contains("filmic_white_point")).map(|l| format!("{l}\n")).collect();
         let err = LookSettings::from_ron_str(&text, "m.look.ron").unwrap_err();
         let msg = err.to_string();
-        assert!(
-            msg.contains("missing field \"filmic_white_point\""),
-            "{msg}"
-        );
+        assert!(msg.contains("missing field \"filmic_white_point\""), "{msg}");
         assert!(msg.contains("ToneMapSettings"), "{msg}");
         assert!(msg.starts_with("m.look.ron:"), "{msg}");
         assert!(err.location().unwrap().pos.is_some());
@@ -1514,9 +1341,7 @@ mod tests {
         let msg = err.to_string();
         assert_eq!(
             msg,
-            format!(
-                "presets/x.look.ron:{line}:{col}: tonemap.exposure_ev = 14 is outside its range -10 to 10 (EV)"
-            )
+            format!("presets/x.look.ron:{line}:{col}: tonemap.exposure_ev = 14 is outside its range -10 to 10 (EV)")
         );
     }
 
@@ -1527,9 +1352,7 @@ mod tests {
         s.heatmap.budget = 0;
         let text = s.to_ron_string();
         let err = LookSettings::from_ron_str(&text, "g.look.ron").unwrap_err();
-        let SettingsError::Invalid { issues } = &err else {
-            panic!("{err}")
-        };
+        let SettingsError::Invalid { issues } = &err else { panic!("{err}") };
         assert_eq!(issues.len(), 2);
         assert_eq!(issues[0].issue.path, "heatmap.budget");
         assert_eq!(issues[1].issue.path, "grading.gain[1]");
@@ -1547,38 +1370,25 @@ mod tests {
         s.lighting.shadow_map_size = 1000;
         let issues = s.validate();
         assert_eq!(issues.len(), 1);
-        assert!(
-            issues[0]
-                .message
-                .contains("not one of 512, 1024, 2048, 4096")
-        );
+        assert!(issues[0].message.contains("not one of 512, 1024, 2048, 4096"));
         assert_eq!(s.clamped().lighting.shadow_map_size, 1024);
     }
 
     #[test]
     fn newer_version_is_reported() {
-        let text = default_text()
-            .replace("version: 1", "version: 2")
-            .replace("budget: 8", "budget: 8, future_thing: 3");
+        let text =
+            default_text().replace("version: 1", "version: 2").replace("budget: 8", "budget: 8, future_thing: 3");
         let err = LookSettings::from_ron_str(&text, "new.look.ron").unwrap_err();
         let msg = err.to_string();
         assert!(msg.contains("newer"), "{msg}");
-        assert!(
-            msg.starts_with(&format!("new.look.ron:{}:", line_of(&text, "version"))),
-            "{msg}"
-        );
+        assert!(msg.starts_with(&format!("new.look.ron:{}:", line_of(&text, "version"))), "{msg}");
         // Also when the file names its struct types.
         let named = format!("LookSettings{text}");
-        let msg = LookSettings::from_ron_str(&named, "n")
-            .unwrap_err()
-            .to_string();
+        let msg = LookSettings::from_ron_str(&named, "n").unwrap_err().to_string();
         assert!(msg.contains("newer"), "{msg}");
         // And a named struct with the right version loads.
         let ok = format!("LookSettings{}", default_text());
-        assert_eq!(
-            LookSettings::from_ron_str(&ok, "n").unwrap(),
-            LookSettings::default()
-        );
+        assert_eq!(LookSettings::from_ron_str(&ok, "n").unwrap(), LookSettings::default());
     }
 
     #[test]
@@ -1589,17 +1399,14 @@ mod tests {
             let msg = err.to_string();
             assert!(msg.starts_with("t.look.ron"), "{msg}");
         }
-        let msg = LookSettings::from_ron_str("(version: 1, lighting: (", "t")
-            .unwrap_err()
-            .to_string();
+        let msg = LookSettings::from_ron_str("(version: 1, lighting: (", "t").unwrap_err().to_string();
         assert!(msg.contains("truncated"), "{msg}");
         assert!(LookSettings::from_ron_str("}}}]]) ::: \"", "t").is_err());
     }
 
     #[test]
     fn save_atomic_then_load() {
-        let dir =
-            std::env::temp_dir().join(format!("lookdev-settings-test-{}", std::process::id()));
+        let dir = std::env::temp_dir().join(format!("lookdev-settings-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("a.look.ron");
         let mut s = LookSettings::default();
@@ -1611,10 +1418,7 @@ mod tests {
         s.save_atomic(&path).unwrap();
         assert_eq!(LookSettings::load(&path).unwrap(), s);
         // No temporary files left behind.
-        let names: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
+        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(names.len(), 1, "{names:?}");
         std::fs::remove_dir_all(&dir).unwrap();
         // Missing file is a Read error naming the file.
@@ -1671,11 +1475,7 @@ mod tests {
         assert!(t.contains("Default: (0.55, 0.62, 0.75)."), "{t}");
         let t = GradingSettings::TEMPERATURE.tooltip();
         assert!(!t.contains("Unit:"), "{t}");
-        assert!(
-            LightingSettings::SHADOWS_ENABLED
-                .tooltip()
-                .ends_with("Default: on.")
-        );
+        assert!(LightingSettings::SHADOWS_ENABLED.tooltip().ends_with("Default: on."));
     }
 
     #[test]
@@ -1695,12 +1495,8 @@ mod tests {
         ] {
             assert!(p.contains(p.default), "{}", p.key);
         }
-        for p in [
-            LightingSettings::AMBIENT_COLOR,
-            GradingSettings::LIFT,
-            GradingSettings::GAMMA,
-            GradingSettings::GAIN,
-        ] {
+        for p in [LightingSettings::AMBIENT_COLOR, GradingSettings::LIFT, GradingSettings::GAMMA, GradingSettings::GAIN]
+        {
             assert!(p.contains(p.default), "{}", p.key);
         }
         for p in [LightingSettings::SHADOW_MAP_SIZE, HeatmapSettings::BUDGET] {
@@ -1711,14 +1507,9 @@ mod tests {
     #[test]
     fn unknown_operator_is_reported() {
         let text = default_text().replace("AcesFitted", "Aces");
-        let msg = LookSettings::from_ron_str(&text, "o")
-            .unwrap_err()
-            .to_string();
+        let msg = LookSettings::from_ron_str(&text, "o").unwrap_err().to_string();
         assert!(msg.contains("\"Aces\""), "{msg}");
-        assert!(
-            msg.contains("AcesFitted, Reinhard, Filmic, Linear"),
-            "{msg}"
-        );
+        assert!(msg.contains("AcesFitted, Reinhard, Filmic, Linear"), "{msg}");
     }
 
     #[test]
@@ -1726,41 +1517,11 @@ mod tests {
         let text = "// header\n#![enable(implicit_some)]\nLookSettings( /* c ( */\n  tonemap: ToneMapSettings(\n    exposure_ev: \"(\" , filmic_white_point: 3,\n  ),\n  grading: ( lift: (1, 2, 3) ),\n)";
         let pos = value_positions(text);
         let get = |p: &str| find_position(&pos, p).unwrap();
-        assert_eq!(
-            get("tonemap"),
-            TextPos {
-                line: 4,
-                column: 12
-            }
-        );
-        assert_eq!(
-            get("tonemap.exposure_ev"),
-            TextPos {
-                line: 5,
-                column: 18
-            }
-        );
-        assert_eq!(
-            get("tonemap.filmic_white_point"),
-            TextPos {
-                line: 5,
-                column: 44
-            }
-        );
-        assert_eq!(
-            get("grading.lift[2]"),
-            TextPos {
-                line: 7,
-                column: 27
-            }
-        );
+        assert_eq!(get("tonemap"), TextPos { line: 4, column: 12 });
+        assert_eq!(get("tonemap.exposure_ev"), TextPos { line: 5, column: 18 });
+        assert_eq!(get("tonemap.filmic_white_point"), TextPos { line: 5, column: 44 });
+        assert_eq!(get("grading.lift[2]"), TextPos { line: 7, column: 27 });
         // Unknown leaf falls back to its section.
-        assert_eq!(
-            get("tonemap.nothing"),
-            TextPos {
-                line: 4,
-                column: 12
-            }
-        );
+        assert_eq!(get("tonemap.nothing"), TextPos { line: 4, column: 12 });
     }
 }
