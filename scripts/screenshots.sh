@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Regenerates every picture in screenshots/: each built-in scene (final and heatmap) through
-# `lookdev render`, and the editor window under Xvfb.
-#   needs: mesa-vulkan-drivers (lavapipe) and, for the editor shot, xvfb + imagemagick
+# `lookdev render`, and the editor window under Xvfb (the game scene as it opens, and the
+# story scene after the depth-of-field "lock once" focus tool was used on the torus).
+#   needs: mesa-vulkan-drivers (lavapipe); for the editor shots xvfb, xdotool, imagemagick
 #   usage: bash scripts/screenshots.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 chmod 700 "$XDG_RUNTIME_DIR"
 cargo build -q -p lookdev
-bin=target/debug/lookdev
+bin=$PWD/target/debug/lookdev
 mkdir -p screenshots
 for scene in game story; do
   for view in final heatmap; do
@@ -17,14 +18,25 @@ for scene in game story; do
   done
 done
 
-# The editor in a real window.
-if command -v xvfb-run >/dev/null && command -v import >/dev/null; then
-  xvfb-run -a -s "-screen 0 1600x900x24" bash -c "
-    $bin game & pid=\$!
-    sleep 25
-    import -window root screenshots/editor.png
-    kill \$pid"
-  echo screenshots/editor.png
-else
-  echo "skipping the editor screenshot: install xvfb and imagemagick" >&2
+if ! command -v xvfb-run >/dev/null || ! command -v import >/dev/null || ! command -v xdotool >/dev/null; then
+  echo "skipping the editor screenshots: install xvfb, xdotool and imagemagick" >&2
+  exit 0
 fi
+
+# One editor session under Xvfb: wait for the first frames (lavapipe is slow), then shoot.
+editor_shot() { # scene, output, extra commands run inside the X session
+  xvfb-run -a -s "-screen 0 1600x900x24" bash -c "
+    '$bin' $1 & pid=\$!
+    sleep 25
+    $3
+    import -window root '$2'
+    kill \$pid"
+  echo "$2"
+}
+editor_shot game screenshots/editor.png ""
+# Lock the focus on the torus with the keyboard alternative of the talk's 'lock once' (L).
+editor_shot "story --look presets/story-closeup.look.ron" screenshots/editor-dof.png "
+    wid=\$(xdotool search --name lookdev | head -n 1)
+    xdotool windowfocus --sync \$wid
+    xdotool mousemove 900 700 key l
+    sleep 12"

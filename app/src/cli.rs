@@ -19,6 +19,9 @@ pub struct Cli {
     pub command: Option<Command>,
     /// A scene to open in the editor: game, story, or a .gltf/.glb file.
     pub file: Option<String>,
+    /// A look preset (.look.ron) for the editor to start from.
+    #[arg(long)]
+    pub look: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]

@@ -38,10 +38,13 @@ pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
 }
 
 /// Open the editor window on `file` (game, story, a .gltf/.glb path; the default scene when
-/// None) and run until it is closed. A scene that cannot be loaded is reported before any
-/// window opens.
-pub fn run(file: Option<&str>) -> anyhow::Result<()> {
-    let state = EditorState::new(file)?;
+/// None), starting from the look preset `look` when given, and run until it is closed. A
+/// scene or look that cannot be loaded is reported before any window opens.
+pub fn run(file: Option<&str>, look: Option<&std::path::Path>) -> anyhow::Result<()> {
+    let mut state = EditorState::new(file)?;
+    if let Some(path) = look {
+        state = state.with_look(lookdev_renderer::LookSettings::load(path)?);
+    }
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title(TITLE)

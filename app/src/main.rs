@@ -12,7 +12,7 @@ fn main() {
             print!("{}", cli::views());
             Ok(())
         }
-        None => lookdev::editor::run(args.file.as_deref()),
+        None => lookdev::editor::run(args.file.as_deref(), args.look.as_deref()),
     };
     if let Err(error) = result {
         eprintln!("lookdev: {error:#}");

@@ -440,6 +440,14 @@ impl EditorState {
         Ok(EditorState::with_scene(name, scene))
     }
 
+    /// Start from `look` instead of the default look (the editor's `--look FILE`).
+    pub fn with_look(mut self, look: LookSettings) -> EditorState {
+        self.history = LookHistory::new(&look);
+        self.seen.1 = look.clone();
+        self.look = look;
+        self
+    }
+
     pub fn with_scene(name: &str, scene: Scene) -> EditorState {
         let look = LookSettings::default();
         let controller = CameraController::new(&scene);
