@@ -764,7 +764,8 @@ impl Importer<'_> {
             },
             alpha_cutoff: if cutoff.is_finite() { cutoff.max(0.0) } else { 0.5 },
             double_sided: material.double_sided(),
-            ..Default::default()
+            casts_shadow: extra_flag(material.extras(), "lookdev_casts_shadow").unwrap_or(true),
+            writes_depth_map: extra_flag(material.extras(), "lookdev_writes_depth_map").unwrap_or(false),
         };
         self.scene.materials.push(converted);
         let m = self.scene.materials.len() - 1;
@@ -948,6 +949,21 @@ mod tests {
         assert_eq!(m.specular_color, [1.0, 0.5, 0.0]);
         assert_eq!(&m.base_color[..3], &[0.0, 0.0, 0.0]);
         assert_eq!(m.gloss, 0.75);
+    }
+
+    #[test]
+    fn lookdev_material_options_come_from_extras() {
+        let json = embedded_triangle([0, 1, 2]).replacen(
+            r#""name": "gold","#,
+            r#""name": "gold", "alphaMode": "BLEND", "extras": {"lookdev_writes_depth_map": true, "lookdev_casts_shadow": false},"#,
+            1,
+        );
+        let scene = load_from_slice(json.as_bytes(), "mem/tri.gltf", None).unwrap();
+        let m = &scene.materials[0];
+        assert_eq!(m.alpha_mode, AlphaMode::Blend);
+        assert!(m.writes_depth_map && !m.casts_shadow);
+        let plain = load_from_slice(embedded_triangle([0, 1, 2]).as_bytes(), "mem/tri.gltf", None).unwrap();
+        assert!(!plain.materials[0].writes_depth_map && plain.materials[0].casts_shadow);
     }
 
     #[test]
@@ -1167,4 +1183,13 @@ mod tests {
             assert!(load_from_slice(&original[..cut], "cut.gltf", None).is_err());
         }
     }
+}
+
+/// A boolean from a glTF object's `extras`, e.g. a material's
+/// `"extras": { "lookdev_writes_depth_map": true }` (lookdev's per-material options that
+/// glTF has no field for: `lookdev_writes_depth_map`, `lookdev_casts_shadow`).
+fn extra_flag(extras: &gltf::json::Extras, key: &str) -> Option<bool> {
+    let raw = extras.as_ref()?;
+    let value: serde_json::Value = serde_json::from_str(raw.get()).ok()?;
+    value.get(key)?.as_bool()
 }
