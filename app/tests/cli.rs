@@ -175,7 +175,8 @@ fn bench_reports_every_pass() {
     let json = dir.join("bench.json");
     let table =
         run_ok(lookdev().args(["bench", "--scene", "story", "--size", "128x64", "--frames", "3", "--json"]).arg(&json));
-    for pass in ["shadow map", "g-buffer", "ambient + sun", "light volumes", "tonemap", "frame"] {
+    // The story look has depth of field on, so tone mapping is folded into its composite.
+    for pass in ["shadow map", "g-buffer", "ambient + sun", "light volumes", "dof composite", "frame"] {
         assert!(table.contains(pass), "bench table lacks {pass}:\n{table}");
     }
     let text = std::fs::read_to_string(&json).unwrap();

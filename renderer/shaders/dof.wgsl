@@ -174,6 +174,17 @@ fn dof_level(k: u32, pixel: vec2<i32>) -> vec3<f32> {
 
 @fragment
 fn dof_composite_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    return dof_composite(in);
+}
+
+// The composite tone-mapped straight into the sRGB output (the final and lighting views),
+// saving the separate tone-mapping pass.
+@fragment
+fn dof_composite_tonemapped_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(tonemap_color(dof_composite(in).rgb), 1.0);
+}
+
+fn dof_composite(in: FullscreenOut) -> vec4<f32> {
     let pixel = vec2<i32>(in.position.xy);
     let sharp = textureLoad(hdr_texture, pixel, 0);
     let own = abs(textureLoad(coc_map, pixel, 0).r);

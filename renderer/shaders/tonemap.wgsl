@@ -1,67 +1,7 @@
-// tonemap.wgsl — HDR to display: exposure, white balance, tone curve, then colour grading,
-// written to an sRGB target (the hardware encodes). The order and every formula match the
-// CPU reference in renderer/src/reference/tonemap.rs, which the tests compare against.
+// tonemap.wgsl — the tone-mapping pass: the HDR target through `tonemap_color`
+// (tonemap_curves.wgsl) into the sRGB output (the hardware encodes).
 
 @group(1) @binding(0) var hdr_texture: texture_2d<f32>;
-
-const OP_ACES_FITTED: u32 = 0u;
-const OP_REINHARD: u32 = 1u;
-const OP_FILMIC: u32 = 2u;
-
-fn aces_fitted(color: vec3<f32>) -> vec3<f32> {
-    // Stephen Hill's fit: sRGB -> ACES input, RRT + ODT rational fit, back to sRGB.
-    let aces_input = mat3x3<f32>(
-        vec3<f32>(0.59719, 0.07600, 0.02840),
-        vec3<f32>(0.35458, 0.90834, 0.13383),
-        vec3<f32>(0.04823, 0.01566, 0.83777));
-    let aces_output = mat3x3<f32>(
-        vec3<f32>(1.60475, -0.10208, -0.00327),
-        vec3<f32>(-0.53108, 1.10813, -0.07276),
-        vec3<f32>(-0.07367, -0.00605, 1.07602));
-    let v = aces_input * color;
-    let a = v * (v + 0.0245786) - 0.000090537;
-    let b = v * (0.983729 * v + 0.4329510) + 0.238081;
-    return clamp(aces_output * (a / b), vec3<f32>(0.0), vec3<f32>(1.0));
-}
-
-fn reinhard_extended(x: vec3<f32>, white: f32) -> vec3<f32> {
-    return x * (1.0 + x / (white * white)) / (1.0 + x);
-}
-
-fn hable_partial(x: vec3<f32>) -> vec3<f32> {
-    let a = 0.15; let b = 0.50; let c = 0.10; let d = 0.20; let e = 0.02; let f = 0.30;
-    return ((x * (a * x + c * b) + d * e) / (x * (a * x + b) + d * f)) - e / f;
-}
-
-fn filmic_hable(x: vec3<f32>, white: f32) -> vec3<f32> {
-    return hable_partial(x) / hable_partial(vec3<f32>(white));
-}
-
-// pow that is 0 for x <= 0 (WGSL leaves pow(0, y) undefined), as the CPU reference's spow.
-fn spow(x: vec3<f32>, y: vec3<f32>) -> vec3<f32> {
-    return select(vec3<f32>(0.0), pow(max(x, vec3<f32>(1e-30)), y), x > vec3<f32>(0.0));
-}
-
-fn tonemap_color(hdr: vec3<f32>) -> vec3<f32> {
-    var c = max(hdr, vec3<f32>(0.0)) * frame.tone.x;
-    c = vec3<f32>(dot(frame.wb_row0.xyz, c), dot(frame.wb_row1.xyz, c), dot(frame.wb_row2.xyz, c));
-    c = max(c, vec3<f32>(0.0));
-    let op = frame.view.y;
-    if (op == OP_ACES_FITTED) {
-        c = aces_fitted(c);
-    } else if (op == OP_REINHARD) {
-        c = reinhard_extended(c, frame.tone.y);
-    } else if (op == OP_FILMIC) {
-        c = filmic_hable(c, frame.tone.y);
-    }
-    c = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
-    let luma = dot(c, vec3<f32>(0.2126, 0.7152, 0.0722));
-    c = vec3<f32>(luma) + (c - vec3<f32>(luma)) * frame.tone.z;
-    c = 0.18 * spow(c / 0.18, vec3<f32>(frame.tone.w));
-    c = frame.gain.rgb * (c + frame.lift.rgb * (vec3<f32>(1.0) - c));
-    c = spow(c, frame.inv_gamma.rgb);
-    return clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
-}
 
 @fragment
 fn tonemap_fs(in: FullscreenOut) -> @location(0) vec4<f32> {

@@ -71,8 +71,6 @@ struct Passes {
 struct ScreenBindGroups {
     gbuffer: wgpu::BindGroup,
     hdr: wgpu::BindGroup,
-    /// The tone-mapping input when depth of field is on: the DoF image.
-    hdr_dof: wgpu::BindGroup,
     debug: wgpu::BindGroup,
 }
 
@@ -183,11 +181,6 @@ impl Renderer {
                 label: Some("hdr input"),
                 layout: &layouts.hdr_input,
                 entries: &entries(&[&targets.hdr.view]),
-            }),
-            hdr_dof: device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("hdr input (depth of field)"),
-                layout: &layouts.hdr_input,
-                entries: &entries(&[&dof.targets.output.view]),
             }),
             debug: device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("debug inputs"),
@@ -302,7 +295,8 @@ impl Renderer {
     }
 
     /// Record the frame's lighting passes (everything before the output pass).
-    fn record_scene_passes(&mut self, encoder: &mut wgpu::CommandEncoder, input: &FrameInput) {
+    /// With `dof_to_output`, depth of field writes the tone-mapped sRGB output itself.
+    fn record_scene_passes(&mut self, encoder: &mut wgpu::CommandEncoder, input: &FrameInput, dof_to_output: bool) {
         let timer = if self.profiling { self.timer.as_mut() } else { None };
         let mut slots = [None; 4];
         let mut ssao_slots = passes::ssao::SsaoTimestamps::default();
@@ -344,6 +338,7 @@ impl Renderer {
                 dof_slots.coc = timer.slot("dof coc");
                 dof_slots.downsample = timer.slot("dof downsample");
                 dof_slots.blur = timer.slot("dof blur");
+                // With `dof_to_output` this pass also tone-maps (no separate "tonemap" pass).
                 dof_slots.composite = timer.slot("dof composite");
             }
         }
@@ -432,7 +427,8 @@ impl Renderer {
             );
         }
         if dof {
-            self.passes.dof.record(encoder, &self.frame_bind_group, timer, dof_slots);
+            let output = dof_to_output.then_some(&self.targets.output.view);
+            self.passes.dof.record(encoder, &self.frame_bind_group, timer, dof_slots, output);
         }
     }
 
@@ -445,16 +441,25 @@ impl Renderer {
     pub fn render(&mut self, input: &FrameInput) {
         self.write_uniforms(input);
         let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        self.record_scene_passes(&mut encoder, input);
-        let slot = match (self.profiling, self.timer.as_mut()) {
-            (true, Some(timer)) => timer.slot(if input.view.is_tonemapped() { "tonemap" } else { "debug view" }),
+        // The DoF composite tone-maps into the output itself: one full-size pass fewer.
+        let fused = input.view.is_tonemapped() && Self::runs_dof(input);
+        self.record_scene_passes(&mut encoder, input, fused);
+        let slot = match (self.profiling, self.timer.as_mut(), fused) {
+            (true, Some(timer), false) => timer.slot(if input.view.is_tonemapped() { "tonemap" } else { "debug view" }),
             _ => None,
         };
         let timer = self.timer.as_ref().filter(|_| self.profiling);
         let writes = timer.and_then(|t| t.writes(slot));
-        if input.view.is_tonemapped() {
-            let hdr = if Self::runs_dof(input) { &self.bind_groups.hdr_dof } else { &self.bind_groups.hdr };
-            self.passes.tonemap.record(&mut encoder, &self.frame_bind_group, hdr, &self.targets.output.view, writes);
+        if fused {
+            // Already written by the DoF composite.
+        } else if input.view.is_tonemapped() {
+            self.passes.tonemap.record(
+                &mut encoder,
+                &self.frame_bind_group,
+                &self.bind_groups.hdr,
+                &self.targets.output.view,
+                writes,
+            );
         } else {
             self.passes.debug.record(
                 &mut encoder,
@@ -488,7 +493,7 @@ impl Renderer {
         self.write_uniforms(input);
         let mut encoder =
             self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("view data") });
-        self.record_scene_passes(&mut encoder, input);
+        self.record_scene_passes(&mut encoder, input, false);
         self.passes.debug.record(
             &mut encoder,
             &self.frame_bind_group,

@@ -9,6 +9,7 @@ const COMMON: &str = include_str!("../shaders/common.wgsl");
 pub const SCENE_DATA: &str = include_str!("../shaders/scene_data.wgsl");
 pub const GBUFFER_READ: &str = include_str!("../shaders/gbuffer_read.wgsl");
 pub const SHADOW_READ: &str = include_str!("../shaders/shadow_read.wgsl");
+pub const TONEMAP_CURVES: &str = include_str!("../shaders/tonemap_curves.wgsl");
 
 /// Compile `parts` (after common.wgsl) as one module labelled `label`.
 pub fn module(device: &wgpu::Device, label: &str, parts: &[&str]) -> Result<wgpu::ShaderModule, GpuError> {

@@ -759,13 +759,16 @@ fn the_bench_times_the_dof_passes_separately() {
     for label in ["dof coc", "dof downsample", "dof blur", "dof composite"] {
         assert!(labels.contains(&label), "{label} missing from {labels:?}");
     }
-    let tonemap = labels.iter().position(|l| *l == "tonemap").unwrap();
     let lights = labels.iter().position(|l| *l == "light volumes").unwrap();
     let composite = labels.iter().position(|l| *l == "dof composite").unwrap();
-    assert!(
-        lights < composite && composite < tonemap,
-        "DoF runs after the light volumes and before tone mapping: {labels:?}"
-    );
+    assert!(lights < composite, "DoF runs after the light volumes: {labels:?}");
+    // For the final image the composite tone-maps into the output itself: no separate pass.
+    assert!(!labels.contains(&"tonemap"), "the tone mapping is folded into the DoF composite: {labels:?}");
+    r.render(&FrameInput { camera: &cam, look: &look, view: DebugView::Coc });
+    let labels: Vec<&str> = r.last_timings().iter().map(|t| t.label).collect();
+    let composite = labels.iter().position(|l| *l == "dof composite").unwrap();
+    let debug = labels.iter().position(|l| *l == "debug view").unwrap();
+    assert!(composite < debug, "debug views read the DoF result: {labels:?}");
     let look = dark_look(off());
     r.render(&FrameInput { camera: &cam, look: &look, view: DebugView::Final });
     assert!(r.last_timings().iter().all(|t| !t.label.starts_with("dof")), "DoF off runs no DoF pass");

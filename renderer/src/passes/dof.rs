@@ -121,6 +121,7 @@ struct Pipelines {
     blur_half: [wgpu::RenderPipeline; 2],
     blur_quarter: [wgpu::RenderPipeline; 2],
     composite: wgpu::RenderPipeline,
+    composite_tonemapped: wgpu::RenderPipeline,
 }
 
 /// Timestamp slots for the DoF pass groups (see timing.rs).
@@ -167,7 +168,11 @@ impl DofPass {
             label: Some("dof inputs"),
             entries: &entries,
         });
-        let module = shader::module(device, "dof", &[SHARED_WGSL, include_str!("../../shaders/dof.wgsl")])?;
+        let module = shader::module(
+            device,
+            "dof",
+            &[SHARED_WGSL, shader::TONEMAP_CURVES, include_str!("../../shaders/dof.wgsl")],
+        )?;
         let pipeline_layout = Layouts::pipeline_layout(device, "dof", &[&layouts.frame, &layout]);
         let pipeline = |label: &str, entry: &str, formats: &[wgpu::TextureFormat], constants: &[(&str, f64)]| {
             let targets: Vec<Option<wgpu::ColorTargetState>> = formats.iter().map(|f| Some((*f).into())).collect();
@@ -212,6 +217,12 @@ impl DofPass {
                 pipeline("dof blur quarter y", "dof_blur_quarter_fs", &quarter_formats, &[("BLUR_AXIS", 1.0)]),
             ],
             composite: pipeline("dof composite", "dof_composite_fs", &[HDR_FORMAT], &[]),
+            composite_tonemapped: pipeline(
+                "dof composite + tonemap",
+                "dof_composite_tonemapped_fs",
+                &[crate::targets::OUTPUT_FORMAT],
+                &[],
+            ),
         })?;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("dof uniforms"),
@@ -349,13 +360,15 @@ fn one(target: &Target) -> [Option<wgpu::RenderPassColorAttachment<'_>>; 1] {
 }
 
 impl DofPass {
-    /// Record every DoF pass; the result is in `targets.output`.
+    /// Record every DoF pass; the result is in `targets.output`, or, with `tonemapped_output`,
+    /// tone-mapped straight into that sRGB view (then no tone-mapping pass is needed).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         frame: &wgpu::BindGroup,
         timer: Option<&GpuTimer>,
         slots: DofTimestamps,
+        tonemapped_output: Option<&wgpu::TextureView>,
     ) {
         let whole = |slot: Option<u32>| timer.and_then(|t| t.writes(slot));
         let begin = |slot: Option<u32>| timer.and_then(|t| t.writes_begin(slot));
@@ -416,13 +429,17 @@ impl DofPass {
             ],
             end(slots.blur),
         );
+        let (pipeline, target) = match tonemapped_output {
+            Some(view) => (&p.composite_tonemapped, view),
+            None => (&p.composite, &t.output.view),
+        };
         Self::fullscreen(
             encoder,
             "dof composite",
-            &p.composite,
+            pipeline,
             frame,
             &g.composite,
-            &one(&t.output),
+            &[color_attachment(target, None)],
             whole(slots.composite),
         );
     }
