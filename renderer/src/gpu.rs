@@ -1,7 +1,7 @@
 //! Headless device bootstrap, error handling and read-back helpers.
 //!
 //! [`Gpu::new_headless`] prefers a real GPU and falls back to any adapter (Mesa's lavapipe on a
-//! machine without one); with no adapter at all it returns an error that says what to install.
+//! machine without one); when there is none at all it fails with an error that says what to install.
 //! The default wgpu uncaptured-error handler panics; we install one that logs instead, and
 //! wrap pipeline creation in error scopes ([`capture_errors`]) so that shader and pipeline
 //! errors come back as Rust errors carrying wgpu's message.

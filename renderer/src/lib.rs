@@ -545,7 +545,7 @@ impl Renderer {
     }
 }
 
-/// Counts of `depths` in `bins` equal bins over [0, `max_depth_m`), skipping sky (`>= far_m`).
+/// Counts of `depths` in `bins` equal bins over [0, `max_depth_m`); sky (`>= far_m`) is not counted.
 fn histogram(depths: &[f32], bins: usize, max_depth_m: f32, far_m: f32) -> Vec<u32> {
     let mut counts = vec![0u32; bins];
     if bins == 0 || max_depth_m.is_nan() || max_depth_m <= 0.0 {

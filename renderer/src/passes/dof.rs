@@ -328,30 +328,6 @@ impl DofPass {
         };
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
     }
-
-    #[allow(clippy::too_many_arguments)]
-    fn fullscreen(
-        encoder: &mut wgpu::CommandEncoder,
-        label: &str,
-        pipeline: &wgpu::RenderPipeline,
-        frame: &wgpu::BindGroup,
-        group: &wgpu::BindGroup,
-        targets: &[Option<wgpu::RenderPassColorAttachment<'_>>],
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some(label),
-            color_attachments: targets,
-            depth_stencil_attachment: None,
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, group, &[]);
-        pass.draw(0..3, 0..1);
-    }
 }
 
 /// One colour attachment that loads (every DoF pass overwrites its whole target).
@@ -374,8 +350,8 @@ impl DofPass {
         let begin = |slot: Option<u32>| timer.and_then(|t| t.writes_begin(slot));
         let end = |slot: Option<u32>| timer.and_then(|t| t.writes_end(slot));
         let (t, g, p) = (&self.targets, &self.bind_groups, &self.pipelines);
-        Self::fullscreen(encoder, "dof coc", &p.coc, frame, &g.coc, &one(&t.coc), whole(slots.coc));
-        Self::fullscreen(
+        super::fullscreen_pass(encoder, "dof coc", &p.coc, frame, &g.coc, &one(&t.coc), whole(slots.coc));
+        super::fullscreen_pass(
             encoder,
             "dof downsample half",
             &p.downsample_half,
@@ -384,7 +360,7 @@ impl DofPass {
             &one(&t.half),
             begin(slots.downsample),
         );
-        Self::fullscreen(
+        super::fullscreen_pass(
             encoder,
             "dof downsample quarter",
             &p.downsample_quarter,
@@ -393,7 +369,7 @@ impl DofPass {
             &[color_attachment(&t.quarter.view, None), color_attachment(&t.quarter_coc_depth.view, None)],
             end(slots.downsample),
         );
-        Self::fullscreen(
+        super::fullscreen_pass(
             encoder,
             "dof blur half x",
             &p.blur_half[0],
@@ -402,8 +378,16 @@ impl DofPass {
             &one(&t.half_ping),
             begin(slots.blur),
         );
-        Self::fullscreen(encoder, "dof blur half y", &p.blur_half[1], frame, &g.blur_half_y, &one(&t.level1), None);
-        Self::fullscreen(
+        super::fullscreen_pass(
+            encoder,
+            "dof blur half y",
+            &p.blur_half[1],
+            frame,
+            &g.blur_half_y,
+            &one(&t.level1),
+            None,
+        );
+        super::fullscreen_pass(
             encoder,
             "dof blur quarter x",
             &p.blur_quarter[0],
@@ -416,7 +400,7 @@ impl DofPass {
             ],
             None,
         );
-        Self::fullscreen(
+        super::fullscreen_pass(
             encoder,
             "dof blur quarter y",
             &p.blur_quarter[1],
@@ -433,7 +417,7 @@ impl DofPass {
             Some(view) => (&p.composite_tonemapped, view),
             None => (&p.composite, &t.output.view),
         };
-        Self::fullscreen(
+        super::fullscreen_pass(
             encoder,
             "dof composite",
             pipeline,

@@ -388,29 +388,6 @@ impl SsaoPass {
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
     }
 
-    fn fullscreen(
-        encoder: &mut wgpu::CommandEncoder,
-        label: &str,
-        pipeline: &wgpu::RenderPipeline,
-        frame: &wgpu::BindGroup,
-        group: &wgpu::BindGroup,
-        targets: &[Option<wgpu::RenderPassColorAttachment<'_>>],
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some(label),
-            color_attachments: targets,
-            depth_stencil_attachment: None,
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(pipeline);
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, group, &[]);
-        pass.draw(0..3, 0..1);
-    }
-
     /// Record downsample, SSAO, blur passes and the upsample into `screen.gbuf_albedo`'s alpha.
     pub fn record(
         &mut self,
@@ -426,7 +403,7 @@ impl SsaoPass {
         let writes = |slot: Option<u32>| timer.and_then(|t| t.writes(slot));
         let t = &self.targets;
         let g = &self.bind_groups;
-        Self::fullscreen(
+        super::fullscreen_pass(
             encoder,
             "ssao downsample",
             &self.downsample,
@@ -455,7 +432,7 @@ impl SsaoPass {
             pass.set_bind_group(3, &g.downsample, &[]);
             scene.draw_list(&mut pass, &depth_writers);
         }
-        Self::fullscreen(
+        super::fullscreen_pass(
             encoder,
             "ssao",
             &self.ssao,
@@ -469,7 +446,7 @@ impl SsaoPass {
             // All blur passes are timed as one span: start of the first, end of the last.
             let begin = if pass == 0 { timer.and_then(|t| t.writes_begin(slots.blur)) } else { None };
             let end = if pass + 1 == blur_passes { timer.and_then(|t| t.writes_end(slots.blur)) } else { None };
-            Self::fullscreen(
+            super::fullscreen_pass(
                 encoder,
                 "ssao blur x",
                 &self.blur[0],
@@ -478,7 +455,7 @@ impl SsaoPass {
                 &[color_attachment(&t.ping.view, None)],
                 begin,
             );
-            Self::fullscreen(
+            super::fullscreen_pass(
                 encoder,
                 "ssao blur y",
                 &self.blur[1],
@@ -523,7 +500,7 @@ impl SsaoPass {
 
     /// The brute-force reference into `targets.reference` (slow; only for its debug view).
     pub fn record_reference(&self, encoder: &mut wgpu::CommandEncoder, frame: &wgpu::BindGroup) {
-        Self::fullscreen(
+        super::fullscreen_pass(
             encoder,
             "ssao reference",
             &self.reference,
