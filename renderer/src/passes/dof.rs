@@ -176,27 +176,7 @@ impl DofPass {
         let pipeline_layout = Layouts::pipeline_layout(device, "dof", &[&layouts.frame, &layout]);
         let pipeline = |label: &str, entry: &str, formats: &[wgpu::TextureFormat], constants: &[(&str, f64)]| {
             let targets: Vec<Option<wgpu::ColorTargetState>> = formats.iter().map(|f| Some((*f).into())).collect();
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("fullscreen_vs"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: Default::default(),
-                depth_stencil: None,
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(entry),
-                    compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
-                    targets: &targets,
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            super::fullscreen_pipeline_with(device, label, &pipeline_layout, &module, entry, &targets, constants)
         };
         let quarter_formats = [LEVEL_FORMAT, LEVEL_FORMAT, COC_DEPTH_FORMAT];
         let pipelines = capture_errors(device, "creating the depth-of-field pipelines", || Pipelines {

@@ -37,6 +37,19 @@ pub fn fullscreen_pipeline(
     fragment_entry: &str,
     format: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
+    fullscreen_pipeline_with(device, label, layout, module, fragment_entry, &[Some(format.into())], &[])
+}
+
+/// A fullscreen-triangle pipeline with any colour targets and pipeline-overridable constants.
+pub fn fullscreen_pipeline_with(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    fragment_entry: &str,
+    targets: &[Option<wgpu::ColorTargetState>],
+    constants: &[(&str, f64)],
+) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
@@ -52,8 +65,8 @@ pub fn fullscreen_pipeline(
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some(fragment_entry),
-            compilation_options: Default::default(),
-            targets: &[Some(format.into())],
+            compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
+            targets,
         }),
         multiview_mask: None,
         cache: None,

@@ -182,27 +182,7 @@ impl SsaoPass {
         let pipeline_layout = Layouts::pipeline_layout(device, "ssao", &[&layouts.frame, &layout]);
         let pipeline =
             |label: &str, entry: &str, targets: &[Option<wgpu::ColorTargetState>], constants: &[(&str, f64)]| {
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some(label),
-                    layout: Some(&pipeline_layout),
-                    vertex: wgpu::VertexState {
-                        module: &module,
-                        entry_point: Some("fullscreen_vs"),
-                        compilation_options: Default::default(),
-                        buffers: &[],
-                    },
-                    primitive: Default::default(),
-                    depth_stencil: None,
-                    multisample: Default::default(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &module,
-                        entry_point: Some(entry),
-                        compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
-                        targets,
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
+                super::fullscreen_pipeline_with(device, label, &pipeline_layout, &module, entry, targets, constants)
             };
         let (downsample, ssao, reference_pipeline, blur, upsample) =
             capture_errors(device, "creating the SSAO pipelines", || {
