@@ -1,5 +1,5 @@
 //! The command line (DESIGN.md's contract): `lookdev [FILE]`, `lookdev render`, `lookdev bench`,
-//! `lookdev views`. Errors come back as one sentence; `main` prints it to stderr and exits 1.
+//! `lookdev views`, `lookdev params`, `lookdev diff`, `lookdev export`. Errors come back as one sentence; `main` prints it to stderr and exits 1.
 
 use std::path::{Path, PathBuf};
 
@@ -7,6 +7,8 @@ use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
 use glam::Vec3;
 use lookdev_renderer::{Camera, DebugView, FrameInput, Gpu, LookSettings, Renderer, Scene, scene};
+
+use crate::document::files;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -32,6 +34,27 @@ pub enum Command {
     Bench(BenchArgs),
     /// List the debug view names for --view.
     Views,
+    /// Every look parameter: path, unit, range, default (`--markdown`: the reference page).
+    Params(ParamsArgs),
+    /// The parameters that differ between two looks (exit 1 when any differ).
+    Diff(DiffArgs),
+    /// Write a look (or a shot) resolved for a game runtime (`*.game.ron`).
+    Export(crate::export::ExportArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct ParamsArgs {
+    /// Print the Markdown reference (`docs/parameters.md`) instead of the table.
+    #[arg(long)]
+    pub markdown: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct DiffArgs {
+    /// The first look (.look.ron).
+    pub a: PathBuf,
+    /// The second look (.look.ron).
+    pub b: PathBuf,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -117,11 +140,35 @@ pub fn load_scene(name_or_path: &str) -> Result<Scene> {
     Ok(scene::gltf_import::load(path)?)
 }
 
+/// The look at `path` (the defaults when None); the reader's warnings go to stderr.
 pub fn load_look(path: Option<&Path>) -> Result<LookSettings> {
     match path {
-        Some(path) => Ok(LookSettings::load(path)?),
+        Some(path) => {
+            let loaded = LookSettings::read(path)?;
+            for warning in &loaded.warnings {
+                eprintln!("lookdev: warning: {warning}");
+            }
+            Ok(loaded.value)
+        }
         None => Ok(LookSettings::default()),
     }
+}
+
+/// `lookdev diff A B`: each parameter that differs, with its unit and both values, in path
+/// order. Returns the text and whether anything differs.
+pub fn diff(args: &DiffArgs) -> Result<(String, bool)> {
+    let a = load_look(Some(&args.a))?;
+    let b = load_look(Some(&args.b))?;
+    let diffs = a.diff(&b);
+    let mut out = String::new();
+    for d in &diffs {
+        let unit = if d.param.unit.is_empty() { String::new() } else { format!(" {}", d.param.unit) };
+        out.push_str(&format!("{}: {}{unit} -> {}{unit}\n", d.param.path, d.mine, d.theirs));
+    }
+    if diffs.is_empty() {
+        out.push_str(&format!("{} and {} are the same look\n", args.a.display(), args.b.display()));
+    }
+    Ok((out, !diffs.is_empty()))
 }
 
 /// The camera: --eye/--target when given, else the scene's own, else one framing its bounds.
@@ -162,21 +209,9 @@ fn headless_renderer(scene: &Scene, (width, height): (u32, u32)) -> Result<(Gpu,
     Ok((gpu, renderer))
 }
 
-/// Write `bytes` next to `path` and rename over it, so no half-written file is ever left.
+/// Write an output file atomically (never half-written; no `.bak` for renders).
 pub fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    if !dir.exists() {
-        bail!("cannot write {}: the folder {} does not exist", path.display(), dir.display());
-    }
-    let name = path.file_name().ok_or_else(|| anyhow!("{} is not a file path", path.display()))?;
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("tmp");
-    let tmp = dir.join(format!(".{}.{}.partial.{ext}", name.to_string_lossy(), std::process::id()));
-    let result = write(&tmp)
-        .and_then(|_| std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display())));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    files::write_atomic_with(path, false, write)
 }
 
 pub fn render(args: &RenderArgs) -> Result<()> {
@@ -190,6 +225,7 @@ pub fn render(args: &RenderArgs) -> Result<()> {
         Some("exr") => true,
         _ => bail!("--out {} must end in .png or .exr", args.out.display()),
     };
+    files::check_writable(&args.out)?;
     let scene = load_scene(&args.scene.scene)?;
     let look = load_look(args.scene.look.as_deref())?;
     let camera = camera_for(&args.scene, &scene)?;
@@ -255,6 +291,9 @@ fn stats(name: &str, mut samples: Vec<f64>) -> PassStats {
 pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
     if args.frames == 0 {
         bail!("--frames must be at least 1");
+    }
+    if let Some(path) = &args.json {
+        files::check_writable(path)?;
     }
     let scene = load_scene(&args.scene.scene)?;
     let look = load_look(args.scene.look.as_deref())?;

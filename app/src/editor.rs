@@ -6,8 +6,10 @@ use std::sync::Arc;
 
 use anyhow::{Context, anyhow};
 
+use crate::document::files;
 use crate::state::EditorState;
 use crate::ui;
+use crate::ui::file_ui::FileUi;
 use crate::viewport::Viewport;
 
 /// The window's title.
@@ -41,10 +43,26 @@ pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
 /// None), starting from the look preset `look` when given, and run until it is closed. A
 /// scene or look that cannot be loaded is reported before any window opens.
 pub fn run(file: Option<&str>, look: Option<&std::path::Path>) -> anyhow::Result<()> {
-    let mut state = EditorState::new(file)?;
+    // `lookdev FILE.look.ron` opens the look on the default scene.
+    let (scene, look) = match file {
+        Some(f) if f.ends_with(".ron") && look.is_none() => (None, Some(std::path::Path::new(f))),
+        _ => (file, look),
+    };
+    let mut state = EditorState::new(scene)?;
     if let Some(path) = look {
-        state = state.with_look(lookdev_renderer::LookSettings::load(path)?);
+        let loaded = lookdev_renderer::LookSettings::read(path)?;
+        for warning in &loaded.warnings {
+            eprintln!("lookdev: warning: {warning}");
+        }
+        state = state.with_look(loaded.value, Some(path));
     }
+    if std::env::var_os("DISPLAY").is_none()
+        && std::env::var_os("WAYLAND_DISPLAY").is_none()
+        && cfg!(target_os = "linux")
+    {
+        anyhow::bail!("no display: set DISPLAY (or WAYLAND_DISPLAY) to open the editor, or use `lookdev render`");
+    }
+    crate::document::recovery::install_panic_hook();
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_title(TITLE)
@@ -58,9 +76,11 @@ pub fn run(file: Option<&str>, look: Option<&std::path::Path>) -> anyhow::Result
         .map_err(|e| anyhow!("the editor window failed: {e}"))
 }
 
-/// The editor: what the user edits ([`EditorState`]) and the viewport that draws it.
+/// The editor: what the user edits ([`EditorState`]), the viewport that draws it and the
+/// File UI that keeps it.
 pub struct EditorApp {
     pub state: EditorState,
+    pub files: FileUi,
     viewport: Viewport,
     render_state: egui_wgpu::RenderState,
 }
@@ -71,14 +91,24 @@ impl EditorApp {
         EditorApp::with_state(cc, EditorState::new(file)?)
     }
 
-    pub fn with_state(cc: &eframe::CreationContext, mut state: EditorState) -> anyhow::Result<EditorApp> {
+    pub fn with_state(cc: &eframe::CreationContext, state: EditorState) -> anyhow::Result<EditorApp> {
+        EditorApp::with_state_dir(cc, state, files::state_dir())
+    }
+
+    /// [`EditorApp::with_state`] keeping the recovery file and the recent list in
+    /// `state_dir` (tests use a folder of their own).
+    pub fn with_state_dir(
+        cc: &eframe::CreationContext,
+        mut state: EditorState,
+        state_dir: std::path::PathBuf,
+    ) -> anyhow::Result<EditorApp> {
         let render_state = cc
             .wgpu_render_state
             .clone()
             .ok_or_else(|| anyhow!("the editor needs eframe's wgpu renderer, and it has none"))?;
         lookdev_renderer::gpu::install_error_handler(&render_state.device);
         let viewport = Viewport::new(&render_state, &mut state).context("cannot start the renderer")?;
-        Ok(EditorApp { state, viewport, render_state })
+        Ok(EditorApp { state, files: FileUi::new(state_dir), viewport, render_state })
     }
 
     /// The viewport's last rendered picture as sRGB RGBA8 (top row first), with its size.
@@ -119,23 +149,8 @@ impl EditorApp {
     }
 
     fn top_bar(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
-            ui.strong(TITLE);
-            ui.separator();
-            if ui
-                .add_enabled(self.state.can_undo(), egui::Button::new("Undo"))
-                .on_hover_text("Undo the last look change (Ctrl+Z)")
-                .clicked()
-            {
-                self.state.undo();
-            }
-            if ui
-                .add_enabled(self.state.can_redo(), egui::Button::new("Redo"))
-                .on_hover_text("Redo (Ctrl+Shift+Z)")
-                .clicked()
-            {
-                self.state.redo();
-            }
+        egui::MenuBar::new().ui(ui, |ui| {
+            self.files.menus_ui(ui, &mut self.state);
             ui.separator();
             let mode = self.state.controller.mode;
             if ui
@@ -146,7 +161,9 @@ impl EditorApp {
                 self.state.controller.mode = mode.toggled();
             }
             ui.separator();
-            ui.weak(format!("{} · {}×{} px", self.state.scene_name, self.viewport_size().0, self.viewport_size().1));
+            let dirty = if self.state.session.is_dirty() { "*" } else { "" };
+            ui.strong(format!("{}{dirty}", self.state.session.display_name()));
+            ui.weak(format!("{} · {}×{} px", self.state.scene_name(), self.viewport_size().0, self.viewport_size().1));
         });
     }
 }
@@ -154,8 +171,10 @@ impl EditorApp {
 impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        self.files.frame(&ctx, &mut self.state);
         self.shortcuts(&ctx);
         egui::Panel::top("lookdev top bar").show(ui, |ui| self.top_bar(ui));
+        egui::Panel::bottom("lookdev status").show(ui, |ui| self.files.status_ui(ui));
         egui::Panel::left("lookdev side bar").default_size(340.0).min_size(260.0).show(ui, |ui| {
             egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
                 if ui::side_bar(ui, &mut self.state) {
@@ -166,7 +185,13 @@ impl eframe::App for EditorApp {
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.viewport.show(ui, &mut self.state, &self.render_state);
         });
-        let gesture = ctx.input(|i| i.pointer.any_down());
+        self.files.modals_ui(&ctx, &mut self.state);
+        // A held button or a wheel still scrolling is one gesture: one undo step.
+        let gesture = ctx.input(|i| i.pointer.any_down() || i.smooth_scroll_delta != egui::Vec2::ZERO);
         self.state.end_frame(gesture);
+    }
+
+    fn on_exit(&mut self) {
+        self.files.clean_exit();
     }
 }

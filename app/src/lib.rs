@@ -2,7 +2,9 @@
 //! The arrow goes one way: this crate uses the renderer, never the other way round.
 
 pub mod cli;
+pub mod document;
 pub mod editor;
+pub mod export;
 pub mod state;
 pub mod ui;
 pub mod viewport;

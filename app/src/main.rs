@@ -12,10 +12,28 @@ fn main() {
             print!("{}", cli::views());
             Ok(())
         }
+        Some(Command::Params(params)) => {
+            if params.markdown {
+                print!("{}", lookdev_renderer::settings::parameters_markdown());
+            } else {
+                print!("{}", lookdev_renderer::settings::parameters_table());
+            }
+            Ok(())
+        }
+        Some(Command::Diff(diff)) => match cli::diff(diff) {
+            Ok((text, differ)) => {
+                print!("{text}");
+                std::process::exit(i32::from(differ));
+            }
+            Err(e) => Err(e),
+        },
+        Some(Command::Export(export)) => lookdev::export::export_command(export),
         None => lookdev::editor::run(args.file.as_deref(), args.look.as_deref()),
     };
     if let Err(error) = result {
         eprintln!("lookdev: {error:#}");
-        std::process::exit(1);
+        // 1 is `diff`'s "they differ"; errors exit 2 there, 1 everywhere else as before.
+        let code = if matches!(args.command, Some(Command::Diff(_))) { 2 } else { 1 };
+        std::process::exit(code);
     }
 }

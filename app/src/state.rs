@@ -1,16 +1,19 @@
-//! What the user edits in the editor, kept apart from drawing: the scene and where it came
-//! from, the camera and its controller, the look, the debug view, the undo history of the
-//! look, and the last GPU timings.
+//! The editor's state, kept apart from drawing: the document session (scene reference,
+//! look, camera, undo; see [`crate::document`]) and the UI state around it: the loaded
+//! scene, the camera controller, the debug view, the focus tools, the DoF plot and the
+//! last GPU timings.
 //!
-//! Nothing here knows about wgpu or egui widgets; the panels (`ui/`) change this state and
-//! the viewport (`viewport.rs`) turns it into pixels. A [`EditorState::revision`] counter
-//! goes up whenever anything that affects the picture changes, so the viewport renders a new
-//! frame only when it has to: no work is redone when nothing changed.
+//! Nothing here knows about wgpu or egui widgets; the panels (`ui/`) edit the document
+//! through the session's funnel and the viewport (`viewport.rs`) turns it into pixels. A
+//! [`EditorState::revision`] counter goes up whenever anything that affects the picture
+//! changes, so the viewport renders a new frame only when it has to.
 
 use glam::{Quat, Vec2, Vec3};
+use lookdev_renderer::settings::{DofSettings, ParamValue};
 use lookdev_renderer::{Camera, DebugView, LookSettings, PassTime, Scene};
 
 use crate::cli;
+use crate::document::{Document, Session};
 
 /// The built-in scene the editor opens when no file is given.
 pub const DEFAULT_SCENE: &str = "game";
@@ -201,73 +204,6 @@ impl CameraController {
     }
 }
 
-/// Snapshots of the look for undo and redo. Edits are grouped into one step per gesture:
-/// the change is committed when the pointer is released.
-#[derive(Clone, Debug)]
-pub struct LookHistory {
-    undo: Vec<LookSettings>,
-    redo: Vec<LookSettings>,
-    /// The look as of the last commit.
-    committed: LookSettings,
-}
-
-impl LookHistory {
-    /// How many undo steps are kept.
-    pub const MAX_STEPS: usize = 200;
-
-    pub fn new(look: &LookSettings) -> LookHistory {
-        LookHistory { undo: Vec::new(), redo: Vec::new(), committed: look.clone() }
-    }
-
-    /// Record `look` as an undo step if it differs from the last committed one.
-    pub fn commit(&mut self, look: &LookSettings) -> bool {
-        if *look == self.committed {
-            return false;
-        }
-        let previous = std::mem::replace(&mut self.committed, look.clone());
-        self.undo.push(previous);
-        if self.undo.len() > Self::MAX_STEPS {
-            self.undo.remove(0);
-        }
-        self.redo.clear();
-        true
-    }
-
-    /// Step back; `look` becomes the previous snapshot. Returns whether anything changed.
-    pub fn undo(&mut self, look: &mut LookSettings) -> bool {
-        self.commit(look);
-        match self.undo.pop() {
-            Some(previous) => {
-                self.redo.push(std::mem::replace(look, previous));
-                self.committed = look.clone();
-                true
-            }
-            None => false,
-        }
-    }
-
-    /// Step forward again after an undo.
-    pub fn redo(&mut self, look: &mut LookSettings) -> bool {
-        self.commit(look);
-        match self.redo.pop() {
-            Some(next) => {
-                self.undo.push(std::mem::replace(look, next));
-                self.committed = look.clone();
-                true
-            }
-            None => false,
-        }
-    }
-
-    pub fn can_undo(&self, look: &LookSettings) -> bool {
-        !self.undo.is_empty() || *look != self.committed
-    }
-
-    pub fn can_redo(&self) -> bool {
-        !self.redo.is_empty()
-    }
-}
-
 /// GPU pass timing: whether and how often to measure (timestamp read-back blocks the CPU,
 /// so it happens only every few rendered frames, when asked, or once after a change) and
 /// the last result.
@@ -405,15 +341,15 @@ pub struct DofPlot {
     pub handles_on_screen: Vec<(DofHandle, [f32; 2])>,
 }
 
-/// Everything the user edits, separate from drawing.
+/// The editor's state: the document session (what the user owns; every edit goes through
+/// its funnel) and the UI state around it (scene data, camera controller, debug view, focus
+/// tools, plots, telemetry), which is never saved with the document.
 pub struct EditorState {
-    /// "game", "story", or the path of the glTF file the scene came from.
-    pub scene_name: String,
+    /// The document, its history and its file.
+    pub session: Session,
     pub scene: Scene,
     scene_revision: u64,
-    pub camera: Camera,
     pub controller: CameraController,
-    pub look: LookSettings,
     pub view: DebugView,
     /// The "Open glTF…" text field.
     pub gltf_path: String,
@@ -426,10 +362,9 @@ pub struct EditorState {
     pub focus: FocusTools,
     /// The DoF panel's CoC plot and depth histogram.
     pub dof_plot: DofPlot,
-    history: LookHistory,
-    revision: u64,
-    /// What the revision counter last saw, to catch changes made without `mark_changed`.
-    seen: (Camera, LookSettings, DebugView),
+    /// Counts changes of what is drawn besides the document (the debug view).
+    view_revision: u64,
+    seen_view: DebugView,
 }
 
 impl EditorState {
@@ -440,26 +375,22 @@ impl EditorState {
         Ok(EditorState::with_scene(name, scene))
     }
 
-    /// Start from `look` instead of the default look (the editor's `--look FILE`).
-    pub fn with_look(mut self, look: LookSettings) -> EditorState {
-        self.history = LookHistory::new(&look);
-        self.seen.1 = look.clone();
-        self.look = look;
+    /// Start from `look` instead of the default look, as opened from `path` when given
+    /// (the editor's `--look FILE`).
+    pub fn with_look(mut self, look: LookSettings, path: Option<&std::path::Path>) -> EditorState {
+        let document = Document { look: look.clone(), ..self.session.document().clone() };
+        self.session = Session::new(document);
+        self.session.file.path = path.map(|p| p.to_path_buf());
         self
     }
 
     pub fn with_scene(name: &str, scene: Scene) -> EditorState {
-        let look = LookSettings::default();
         let controller = CameraController::new(&scene);
         let camera = scene.default_camera();
         EditorState {
-            scene_name: name.to_string(),
+            session: Session::new(Document { scene: name.to_string(), look: LookSettings::default(), camera }),
             scene_revision: 0,
             controller,
-            camera,
-            history: LookHistory::new(&look),
-            seen: (camera, look.clone(), DebugView::Final),
-            look,
             view: DebugView::Final,
             gltf_path: String::new(),
             scene_error: None,
@@ -468,8 +399,34 @@ impl EditorState {
             focus: FocusTools::default(),
             dof_plot: DofPlot::default(),
             scene,
-            revision: 0,
+            view_revision: 0,
+            seen_view: DebugView::Final,
         }
+    }
+
+    /// The look being edited.
+    pub fn look(&self) -> &LookSettings {
+        self.session.look()
+    }
+
+    /// The camera being looked through.
+    pub fn camera(&self) -> &Camera {
+        self.session.camera()
+    }
+
+    /// "game", "story", or the path of the glTF file the scene came from.
+    pub fn scene_name(&self) -> &str {
+        &self.session.document().scene
+    }
+
+    /// Replace the look (an undo step named after what changed).
+    pub fn set_look(&mut self, look: LookSettings) -> bool {
+        self.session.set_look(look)
+    }
+
+    /// Move the camera (an undo step; one per gesture).
+    pub fn set_camera(&mut self, camera: Camera, name: &str) -> bool {
+        self.session.set_camera(camera, name)
     }
 
     /// Replace the scene with a built-in one or a glTF file. On failure the current scene
@@ -491,13 +448,11 @@ impl EditorState {
 
     /// Use `scene` (already loaded) and frame it with its own camera.
     pub fn set_scene(&mut self, name: &str, scene: Scene) {
-        self.scene_name = name.to_string();
         self.controller = CameraController { mode: self.controller.mode, ..CameraController::new(&scene) };
-        self.camera = scene.default_camera();
+        self.session.replace_scene(name, scene.default_camera());
         self.scene = scene;
         self.scene_error = None;
         self.scene_revision += 1;
-        self.mark_changed();
     }
 
     /// Counts scene replacements; the viewport uploads the scene when it changes.
@@ -507,79 +462,66 @@ impl EditorState {
 
     /// Put the camera back to the scene's own (or a framing one).
     pub fn reset_camera(&mut self) {
-        self.camera = self.scene.default_camera();
-        self.mark_changed();
+        let camera = self.scene.default_camera();
+        self.session.end_gesture();
+        self.set_camera(camera, "Reset camera");
+        self.session.end_gesture();
     }
 
-    /// Set the focal depth (clamped to its range). Returns whether the value changed; only
-    /// then is the state marked changed.
+    /// Set the focal depth (clamped to its range). Returns whether the value changed.
     pub fn set_focal_depth(&mut self, depth_m: f32) -> bool {
-        use lookdev_renderer::settings::DofSettings;
-        let depth_m = DofSettings::FOCAL_DEPTH_M.clamp(depth_m);
-        if depth_m == self.look.dof.focal_depth_m {
-            return false;
-        }
-        self.look.dof.focal_depth_m = depth_m;
-        self.mark_changed();
-        true
+        self.session.set_param(DofSettings::FOCAL_DEPTH_M.path, ParamValue::Float(depth_m))
     }
 
     /// The talk's "target depth": move the focal depth `steps` notches farther (negative:
     /// nearer), each [`FocusTools::STEP_FACTOR`] of the depth and at least
     /// [`FocusTools::MIN_STEP_M`].
     pub fn nudge_focal_depth(&mut self, steps: f32) -> bool {
-        let d = self.look.dof.focal_depth_m;
+        let d = self.look().dof.focal_depth_m;
         let scaled = d * FocusTools::STEP_FACTOR.powf(steps);
         let min_move = FocusTools::MIN_STEP_M * steps.abs();
         let next = if steps > 0.0 { scaled.max(d + min_move) } else { scaled.min(d - min_move) };
         self.set_focal_depth(next)
     }
 
-    /// Something that affects the picture changed.
+    /// Something drawn besides the document changed (forces a re-render).
     pub fn mark_changed(&mut self) {
-        self.revision += 1;
+        self.view_revision += 1;
     }
 
-    /// Goes up whenever the picture must be redrawn. Also picks up changes to the camera,
-    /// look or view made without [`EditorState::mark_changed`].
+    /// Goes up whenever the picture must be redrawn: any document change, a view change.
     pub fn revision(&mut self) -> u64 {
-        if self.seen.0 != self.camera || self.seen.1 != self.look || self.seen.2 != self.view {
-            self.seen = (self.camera, self.look.clone(), self.view);
-            self.revision += 1;
+        if self.seen_view != self.view {
+            self.seen_view = self.view;
+            self.view_revision += 1;
         }
-        self.revision
+        self.session.revision() + self.view_revision + self.scene_revision
     }
 
-    /// Call once per frame: records finished look edits as undo steps. `gesture_active`
-    /// (a mouse button held) keeps one drag of a slider as one step.
+    /// Call once per frame: `gesture_active` (a mouse button held) keeps one drag as one
+    /// undo step; when it ends, the next edit starts a new step.
     pub fn end_frame(&mut self, gesture_active: bool) {
         if !gesture_active {
-            self.history.commit(&self.look);
+            self.session.end_gesture();
         }
     }
 
-    pub fn undo(&mut self) -> bool {
-        let changed = self.history.undo(&mut self.look);
-        if changed {
-            self.mark_changed();
-        }
-        changed
+    /// Undo the last step; returns its name.
+    pub fn undo(&mut self) -> Option<String> {
+        self.session.undo()
     }
 
-    pub fn redo(&mut self) -> bool {
-        let changed = self.history.redo(&mut self.look);
-        if changed {
-            self.mark_changed();
-        }
-        changed
+    /// Redo the last undone step; returns its name.
+    pub fn redo(&mut self) -> Option<String> {
+        self.session.redo()
     }
 
     pub fn can_undo(&self) -> bool {
-        self.history.can_undo(&self.look)
+        self.session.can_undo()
     }
 
     pub fn can_redo(&self) -> bool {
-        self.history.can_redo()
+        self.session.can_redo()
     }
 }
 
@@ -597,58 +539,66 @@ mod tests {
         let mut s = state();
         let r0 = s.revision();
         assert_eq!(s.revision(), r0, "nothing changed");
-        s.look.tonemap.exposure_ev = 1.0;
+        let mut look = s.look().clone();
+        look.tonemap.exposure_ev = 1.0;
+        assert!(s.set_look(look.clone()));
         let r1 = s.revision();
-        assert!(r1 > r0, "a look change without mark_changed is still seen");
+        assert!(r1 > r0, "an edit through the funnel moves the revision");
+        assert!(!s.set_look(look), "the same look again is no change");
         assert_eq!(s.revision(), r1);
-        s.mark_changed();
-        assert!(s.revision() > r1);
+        s.view = DebugView::Depth;
+        assert!(s.revision() > r1, "a view switch re-renders");
     }
 
     #[test]
     fn undo_redo_groups_gestures() {
         let mut s = state();
-        s.look.tonemap.exposure_ev = 1.0;
+        let edit = |s: &mut EditorState, f: &dyn Fn(&mut LookSettings)| {
+            let mut look = s.look().clone();
+            f(&mut look);
+            s.set_look(look);
+        };
+        edit(&mut s, &|l| l.tonemap.exposure_ev = 1.0);
         s.end_frame(true);
-        s.look.tonemap.exposure_ev = 2.0;
+        edit(&mut s, &|l| l.tonemap.exposure_ev = 2.0);
         s.end_frame(false);
-        s.look.grading.saturation = 0.5;
+        edit(&mut s, &|l| l.grading.saturation = 0.5);
         s.end_frame(false);
-        assert!(s.undo());
-        assert_eq!(s.look.grading.saturation, 1.0);
-        assert_eq!(s.look.tonemap.exposure_ev, 2.0);
-        assert!(s.undo());
-        assert_eq!(s.look.tonemap.exposure_ev, 0.0, "the drag from 0 to 2 was one step");
-        assert!(!s.undo());
-        assert!(s.redo());
-        assert_eq!(s.look.tonemap.exposure_ev, 2.0);
-        // A new edit clears the redo stack.
-        s.look.lighting.sun_intensity = 3.0;
+        assert_eq!(s.undo().as_deref(), Some("Grading saturation"));
+        assert_eq!(s.look().grading.saturation, 1.0);
+        assert_eq!(s.look().tonemap.exposure_ev, 2.0);
+        assert_eq!(s.undo().as_deref(), Some("Tone mapping exposure"));
+        assert_eq!(s.look().tonemap.exposure_ev, 0.0, "the drag from 0 to 2 was one step");
+        assert!(s.undo().is_none());
+        assert!(s.redo().is_some());
+        assert_eq!(s.look().tonemap.exposure_ev, 2.0);
+        edit(&mut s, &|l| l.lighting.sun_intensity = 3.0);
         s.end_frame(false);
-        assert!(!s.redo());
+        assert!(s.redo().is_none(), "a new edit clears the redo stack");
     }
 
     #[test]
     fn auto_measures_once_per_change() {
         let mut s = state();
         let size = (640, 480);
-        assert!(!s.profiling.auto_wants(&s.look, s.view, size), "no timestamps, no measuring");
+        let mut look = s.look().clone();
+        assert!(!s.profiling.auto_wants(&look, s.view, size), "no timestamps, no measuring");
         s.profiling.available = true;
-        assert!(s.profiling.auto_wants(&s.look, s.view, size), "nothing measured yet");
-        s.profiling.measured = Some(Measured { look: s.look.clone(), view: s.view, size });
-        assert!(!s.profiling.auto_wants(&s.look, s.view, size));
-        assert!(s.profiling.auto_wants(&s.look, s.view, (640, 400)));
-        assert!(s.profiling.auto_wants(&s.look, DebugView::SsaoRaw, size));
-        s.look.ssao.wide_strength = 0.0;
-        assert!(s.profiling.auto_wants(&s.look, s.view, size));
+        assert!(s.profiling.auto_wants(&look, s.view, size), "nothing measured yet");
+        s.profiling.measured = Some(Measured { look: look.clone(), view: s.view, size });
+        assert!(!s.profiling.auto_wants(&look, s.view, size));
+        assert!(s.profiling.auto_wants(&look, s.view, (640, 400)));
+        assert!(s.profiling.auto_wants(&look, DebugView::SsaoRaw, size));
+        look.ssao.wide_strength = 0.0;
+        assert!(s.profiling.auto_wants(&look, s.view, size));
         s.profiling.auto = false;
-        assert!(!s.profiling.auto_wants(&s.look, s.view, size));
+        assert!(!s.profiling.auto_wants(&look, s.view, size));
     }
 
     #[test]
     fn orbit_keeps_distance_and_avoids_poles() {
         let s = state();
-        let mut camera = s.camera;
+        let mut camera = *s.camera();
         let d0 = (camera.eye - camera.target).length();
         s.controller.orbit(&mut camera, Vec2::new(40.0, 10000.0));
         let offset = camera.eye - camera.target;
@@ -656,7 +606,7 @@ mod tests {
         assert!(offset.normalize().dot(Vec3::Y).abs() < 0.9999, "never exactly over the pole");
         assert!(camera.near_m > 0.0 && camera.far_m > camera.near_m);
         // Dragging down raises the eye; dragging right moves it to the camera's left.
-        let mut camera = s.camera;
+        let mut camera = *s.camera();
         let before = camera;
         s.controller.orbit(&mut camera, Vec2::new(0.0, 20.0));
         assert!(camera.eye.y > before.eye.y);
@@ -669,7 +619,7 @@ mod tests {
     #[test]
     fn dolly_and_pan() {
         let s = state();
-        let mut camera = s.camera;
+        let mut camera = *s.camera();
         let d0 = (camera.eye - camera.target).length();
         s.controller.dolly(&mut camera, 1.0);
         assert!((camera.eye - camera.target).length() < d0);
@@ -682,7 +632,7 @@ mod tests {
     #[test]
     fn fly_moves_forward() {
         let s = state();
-        let mut camera = s.camera;
+        let mut camera = *s.camera();
         let forward = (camera.target - camera.eye).normalize();
         let eye0 = camera.eye;
         assert!(s.controller.fly(&mut camera, FlyInput { forward: 1.0, dt: 0.05, ..Default::default() }));
@@ -699,6 +649,6 @@ mod tests {
         let err = s.load_scene("/nonexistent/thing.gltf").unwrap_err();
         assert!(!err.contains('\n'), "{err}");
         assert_eq!(s.scene_error.as_deref(), Some(err.as_str()));
-        assert_eq!(s.scene_name, "story", "the old scene stays");
+        assert_eq!(s.scene_name(), "story", "the old scene stays");
     }
 }

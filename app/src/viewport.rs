@@ -155,7 +155,7 @@ impl Viewport {
         let size = Self::size_px(rect, ui.ctx().pixels_per_point());
         // One measurement per finished gesture: not while a mouse button is held.
         let gesture = ui.input(|i| i.pointer.any_down());
-        if !gesture && state.profiling.auto_wants(&state.look, state.view, size) {
+        if !gesture && state.profiling.auto_wants(state.look(), state.view, size) {
             state.profiling.measure_now = true;
         }
         if self.render_if_needed(state, size) {
@@ -171,11 +171,11 @@ impl Viewport {
             painter.image(self.texture_id, rect, uv, Color32::WHITE);
         }
         if state.view == DebugView::Heatmap {
-            self.heatmap_legend(&painter, rect, state.look.heatmap.budget);
+            self.heatmap_legend(&painter, rect, state.look().heatmap.budget);
         }
         overlay_text(&painter, rect.left_top() + Vec2::new(8.0, 6.0), Align2::LEFT_TOP, state.controller.mode.hint());
         let focus_hint = if state.focus.wheel_sets_focus {
-            format!("{} · focus {:.2} m", state.focus.hint(), state.look.dof.focal_depth_m)
+            format!("{} · focus {:.2} m", state.focus.hint(), state.look().dof.focal_depth_m)
         } else {
             state.focus.hint().to_string()
         };
@@ -200,12 +200,12 @@ impl Viewport {
         }
         self.renderer.resize(size.0, size.1);
         self.renderer.set_profiling(measure);
-        self.renderer.render(&FrameInput { camera: &state.camera, look: &state.look, view: state.view });
+        self.renderer.render(&FrameInput { camera: state.camera(), look: state.look(), view: state.view });
         if measure {
             self.renderer.set_profiling(false);
             state.profiling.last = self.renderer.last_timings().to_vec();
             state.profiling.last_frame = Some(state.frames_rendered);
-            state.profiling.measured = Some(Measured { look: state.look.clone(), view: state.view, size });
+            state.profiling.measured = Some(Measured { look: state.look().clone(), view: state.view, size });
         }
         state.profiling.measure_now = false;
         state.frames_rendered += 1;
@@ -232,7 +232,10 @@ impl Viewport {
     fn handle_input(&mut self, ui: &egui::Ui, response: &egui::Response, state: &mut EditorState) {
         let height = response.rect.height();
         let controller = state.controller.clone();
-        let camera = &mut state.camera;
+        // The camera is edited on a copy and handed to the document's funnel once per
+        // frame, named after the gesture (one drag = one undo step).
+        let mut camera = *state.camera();
+        let mut step = None;
         let mode = controller.mode;
         let delta = response.drag_delta();
         if response.drag_started() || response.clicked() {
@@ -242,16 +245,20 @@ impl Viewport {
         match mode {
             CameraMode::Orbit => {
                 if response.dragged_by(PointerButton::Primary) {
-                    controller.orbit(camera, glam::Vec2::new(delta.x, delta.y));
+                    controller.orbit(&mut camera, glam::Vec2::new(delta.x, delta.y));
+                    step = Some("Orbit camera");
                 } else if response.dragged_by(PointerButton::Secondary) || response.dragged_by(PointerButton::Middle) {
-                    controller.pan(camera, glam::Vec2::new(delta.x, delta.y), height);
+                    controller.pan(&mut camera, glam::Vec2::new(delta.x, delta.y), height);
+                    step = Some("Pan camera");
                 }
             }
             CameraMode::Fly => {
                 if response.dragged_by(PointerButton::Secondary) || response.dragged_by(PointerButton::Primary) {
-                    controller.look(camera, glam::Vec2::new(delta.x, delta.y));
+                    controller.look(&mut camera, glam::Vec2::new(delta.x, delta.y));
+                    step = Some("Look around");
                 } else if response.dragged_by(PointerButton::Middle) {
-                    controller.pan(camera, glam::Vec2::new(delta.x, delta.y), height);
+                    controller.pan(&mut camera, glam::Vec2::new(delta.x, delta.y), height);
+                    step = Some("Pan camera");
                 }
             }
         }
@@ -264,9 +271,10 @@ impl Viewport {
                     state.nudge_focal_depth(steps);
                 } else {
                     match mode {
-                        CameraMode::Orbit => controller.dolly(&mut state.camera, steps),
-                        CameraMode::Fly => controller.push(&mut state.camera, steps),
+                        CameraMode::Orbit => controller.dolly(&mut camera, steps),
+                        CameraMode::Fly => controller.push(&mut camera, steps),
                     }
+                    step = Some("Dolly camera");
                 }
             }
             // The talk's bindings: X1 locks once; X1 with the middle button held (either
@@ -285,6 +293,10 @@ impl Viewport {
             } else if x1_pressed {
                 self.lock_once(state, pos);
             }
+        }
+
+        if let Some(name) = step {
+            state.set_camera(camera, name);
         }
 
         // Keys reach the camera while the pointer is over the view or the view has focus,
@@ -350,7 +362,9 @@ impl Viewport {
                     dt: i.stable_dt,
                 }
             });
-            if controller.fly(&mut state.camera, input) {
+            let mut camera = *state.camera();
+            if controller.fly(&mut camera, input) {
+                state.set_camera(camera, "Fly camera");
                 // Keep moving while the keys are held.
                 ui.ctx().request_repaint();
             }
@@ -424,9 +438,9 @@ impl Viewport {
             return;
         }
         self.live_read = Some(key);
-        let before = state.look.dof.focal_depth_m;
+        let before = state.look().dof.focal_depth_m;
         self.lock_at(state, pin);
-        if state.look.dof.focal_depth_m != before {
+        if state.look().dof.focal_depth_m != before {
             // Render the new focus.
             ui.ctx().request_repaint();
         }
@@ -444,7 +458,7 @@ impl Viewport {
         };
         let current = state.dof_plot.histogram.as_ref().is_some_and(|h| {
             h.range_m == range_m
-                && h.camera == state.camera
+                && h.camera == *state.camera()
                 && h.scene_revision == self.scene_revision
                 && h.size == rendered.size
         });
@@ -462,7 +476,7 @@ impl Viewport {
                 state.dof_plot.histogram = Some(DepthHistogram {
                     range_m,
                     counts,
-                    camera: state.camera,
+                    camera: *state.camera(),
                     scene_revision: self.scene_revision,
                     size: rendered.size,
                 });
@@ -475,7 +489,7 @@ impl Viewport {
 
     /// The LOCK LIVE badge at the top centre and a marker on the pinned point.
     fn lock_live_badge(&self, painter: &egui::Painter, rect: Rect, state: &EditorState) {
-        let text = format!("LOCK LIVE · focus {:.2} m · X1+MMB or Shift+L to stop", state.look.dof.focal_depth_m);
+        let text = format!("LOCK LIVE · focus {:.2} m · X1+MMB or Shift+L to stop", state.look().dof.focal_depth_m);
         let font = FontId::proportional(13.0);
         let galley = painter.layout_no_wrap(text, font, Color32::BLACK);
         let center = Pos2::new(rect.center().x, rect.top() + 46.0);

@@ -658,10 +658,9 @@ fn bad_dof_values_in_a_preset_file_name_the_field() {
                 .replace("dof_amount: 1.0", "dof_amount: NaN"),
             "dof.dof_amount = NaN is outside its range",
         ),
-        (text.replace("near_enabled:", "near_enable:"), "unknown field \"near_enable\" in DofSettings"),
         (
-            text.lines().filter(|l| !l.contains("max_blur_radius_px")).map(|l| format!("{l}\n")).collect::<String>(),
-            "missing field \"max_blur_radius_px\" in DofSettings",
+            text.replace("near_enabled:", "near_enable:"),
+            "unknown field `near_enable` in `dof`; did you mean `near_enabled`?",
         ),
     ];
     for (text, expected) in cases {
@@ -675,6 +674,17 @@ fn bad_dof_values_in_a_preset_file_name_the_field() {
             assert!(issues[0].issue.path.starts_with("dof."), "{msg}");
         }
     }
+    // A missing field takes its default, with a warning naming it.
+    let fixed = text.replace("max_blur_range_m: 2.0", "max_blur_range_m: 9.0");
+    let missing: String =
+        fixed.lines().filter(|l| !l.contains("max_blur_radius_px")).map(|l| format!("{l}\n")).collect();
+    let loaded = LookSettings::parse(&missing, "bad.look.ron").unwrap();
+    assert_eq!(loaded.value.dof.max_blur_radius_px, DofSettings::MAX_BLUR_RADIUS_PX.default);
+    assert!(
+        loaded.warnings[0].contains("`dof.max_blur_radius_px` is missing; it takes its default 20"),
+        "{:?}",
+        loaded.warnings
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -46,7 +46,7 @@ fn depth_at(harness: &Harness<'_, EditorApp>, x: u32, y: u32) -> f32 {
 }
 
 fn focal(harness: &Harness<'_, EditorApp>) -> f32 {
-    harness.state().state.look.dof.focal_depth_m
+    harness.state().state.look().dof.focal_depth_m
 }
 
 /// The DoF cost bars' figures in the side bar, in order: the four passes then the total.
@@ -81,7 +81,7 @@ fn dof_panel_and_focus_tools_drive_the_look() {
 
     // The panel is there: its checkbox, sliders and plot, and the depth histogram behind
     // the plot was read from the rendered frame.
-    assert!(harness.state().state.look.dof.enabled, "DoF is on by default");
+    assert!(harness.state().state.look().dof.enabled, "DoF is on by default");
     harness.get_by_role_and_label(Role::CheckBox, "Depth of field");
     harness.get_by_role_and_label(Role::Slider, "Max-blur range");
     harness.get_by_role_and_label(Role::Image, PLOT_LABEL);
@@ -121,7 +121,7 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     // few-metre room shows the change clearly; at the default 36 m focus it is all sharp.
     harness.get_by_role_and_label(Role::Slider, "Max-blur range").set_value_accesskit(6.0);
     harness.run();
-    assert_eq!(harness.state().state.look.dof.max_blur_range_m, 6.0);
+    assert_eq!(harness.state().state.look().dof.max_blur_range_m, 6.0);
     let before_px = pixels(&harness);
     let focal0 = focal(&harness);
     harness.get_by_role_and_label(Role::Slider, "Focal depth").focus();
@@ -230,7 +230,9 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     {
         let state = &mut harness.state_mut().state;
         let controller = state.controller.clone();
-        controller.dolly(&mut state.camera, 3.0);
+        let mut camera = *state.camera();
+        controller.dolly(&mut camera, 3.0);
+        state.set_camera(camera, "Dolly camera");
     }
     harness.run();
     let moved_depth = depth_at(&harness, x2, y2);
@@ -256,7 +258,9 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     {
         let state = &mut harness.state_mut().state;
         let controller = state.controller.clone();
-        controller.dolly(&mut state.camera, -3.0);
+        let mut camera = *state.camera();
+        controller.dolly(&mut camera, -3.0);
+        state.set_camera(camera, "Dolly camera");
     }
     harness.run();
     assert_eq!(focal(&harness), live1, "without lock live the focus stays put");
@@ -266,7 +270,7 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     harness.key_press(Key::T);
     harness.run();
     assert!(harness.state().state.focus.wheel_sets_focus);
-    let camera = harness.state().state.camera;
+    let camera = *harness.state().state.camera();
     let before_wheel = focal(&harness);
     harness.event(egui::Event::MouseWheel {
         unit: MouseWheelUnit::Line,
@@ -280,7 +284,7 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     let after_wheel = focal(&harness);
     println!("wheel up two notches in focus-tool mode: focus {before_wheel} -> {after_wheel} m");
     assert!(after_wheel > before_wheel, "wheel up pushes the focus away");
-    assert_eq!(harness.state().state.camera, camera, "the camera did not dolly");
+    assert_eq!(*harness.state().state.camera(), camera, "the camera did not dolly");
     // [ brings it nearer again.
     harness.key_press(Key::OpenBracket);
     harness.run();
@@ -299,5 +303,5 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     harness.run();
     harness.run();
     assert_eq!(focal(&harness), before);
-    assert_ne!(harness.state().state.camera, camera, "the wheel dollies the camera");
+    assert_ne!(*harness.state().state.camera(), camera, "the wheel dollies the camera");
 }

@@ -151,7 +151,7 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
         .build_eframe(|cc| EditorApp::with_state(cc, state).expect("the editor opens"));
     harness.run();
     assert!(harness.state().state.profiling.available, "the adapter has GPU timestamp queries (lavapipe does)");
-    assert!(harness.state().state.look.ssao.enabled, "SSAO is on by default");
+    assert!(harness.state().state.look().ssao.enabled, "SSAO is on by default");
 
     // Nothing measured yet: every figure is a dash.
     assert!(harness.state().state.profiling.last.is_empty());
@@ -182,7 +182,7 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
     let on = pixels(&harness);
     let on_screen = screen_mean(&mut harness);
     click(&mut harness, Role::CheckBox, "SSAO");
-    assert!(!harness.state().state.look.ssao.enabled, "the checkbox turned SSAO off");
+    assert!(!harness.state().state.look().ssao.enabled, "the checkbox turned SSAO off");
     let off = pixels(&harness);
     let (mean_on, mean_off) = (mean_rgb(&on), mean_rgb(&off));
     let (up, down) = brighter_darker(&on, &off);
@@ -200,14 +200,14 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
     // Undo covers the panel's edits: Ctrl+Z turns SSAO back on, the same picture returns.
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     harness.run();
-    assert!(harness.state().state.look.ssao.enabled, "Ctrl+Z undid the checkbox");
+    assert!(harness.state().state.look().ssao.enabled, "Ctrl+Z undid the checkbox");
     let undone = mean_rgb(&pixels(&harness));
     assert!((undone - mean_on).abs() < 0.05, "the undone look renders as before: {mean_on:.2} vs {undone:.2}");
 
     // "Wide strength" to 0: the broad darkening goes, the picture brightens.
     widget(&harness, Role::Slider, "Wide strength").set_value_accesskit(0.0);
     harness.run();
-    assert_eq!(harness.state().state.look.ssao.wide_strength, 0.0);
+    assert_eq!(harness.state().state.look().ssao.wide_strength, 0.0);
     let no_wide = mean_rgb(&pixels(&harness));
     assert!(
         no_wide > mean_on + 0.2 && no_wide < mean_off + 0.05,
@@ -227,7 +227,7 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
     click(&mut harness, Role::ComboBox, "Quality");
     harness.get_by_label("Custom").click();
     harness.run();
-    let ssao = harness.state().state.look.ssao.clone();
+    let ssao = harness.state().state.look().ssao.clone();
     assert_eq!(ssao.quality, SsaoQuality::Custom);
     assert_eq!(
         (ssao.sample_count, ssao.full_resolution, ssao.blur_passes),

@@ -66,11 +66,11 @@ fn exposure_slider_changes_viewport_brightness() {
         .build_eframe(|cc| EditorApp::new(cc, Some("story")).expect("the editor opens on the story scene"));
     harness.run();
 
-    assert_eq!(harness.state().state.scene_name, "story");
+    assert_eq!(harness.state().state.scene_name(), "story");
     assert!(harness.state().state.frames_rendered >= 1, "the viewport rendered the scene");
     let (w, h) = harness.state().viewport_size();
     assert!(w >= 400 && h >= 400, "the renderer is sized to the viewport's area, got {w}x{h}");
-    let exposure0 = harness.state().state.look.tonemap.exposure_ev;
+    let exposure0 = harness.state().state.look().tonemap.exposure_ev;
     let before = viewport_mean(&harness);
     let before_screen = screen_mean(&mut harness);
     assert!(before > 5.0 && before < 250.0, "the story scene is neither black nor white at 0 EV (mean {before:.1})");
@@ -88,7 +88,7 @@ fn exposure_slider_changes_viewport_brightness() {
     harness.get_by_role_and_label(Role::Slider, "Exposure").focus();
     harness.run();
     press(&mut harness, Key::ArrowRight, 12);
-    let exposure1 = harness.state().state.look.tonemap.exposure_ev;
+    let exposure1 = harness.state().state.look().tonemap.exposure_ev;
     assert!(
         exposure1 > exposure0 + 0.5,
         "12 arrow presses raise the exposure slider (from {exposure0} to {exposure1})"
@@ -107,7 +107,7 @@ fn exposure_slider_changes_viewport_brightness() {
 
     // Lower it below where it started: darker than at first.
     press(&mut harness, Key::ArrowLeft, 24);
-    let exposure2 = harness.state().state.look.tonemap.exposure_ev;
+    let exposure2 = harness.state().state.look().tonemap.exposure_ev;
     assert!(exposure2 < exposure0 - 0.5, "arrow-left lowers exposure (now {exposure2})");
     let darker = viewport_mean(&harness);
     assert!(
@@ -119,7 +119,7 @@ fn exposure_slider_changes_viewport_brightness() {
     // Ctrl+Z takes back the last arrow press (one undo step each): a little brighter again.
     harness.key_press_modifiers(Modifiers::COMMAND, Key::Z);
     harness.run();
-    let exposure3 = harness.state().state.look.tonemap.exposure_ev;
+    let exposure3 = harness.state().state.look().tonemap.exposure_ev;
     assert!(exposure3 > exposure2, "Ctrl+Z undoes the last exposure step ({exposure2} -> {exposure3})");
     assert!(viewport_mean(&harness) > darker, "the undone look is what the viewport shows");
 }

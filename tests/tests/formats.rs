@@ -1,27 +1,53 @@
-//! Saved files: the shipped look presets load and validate, a look round-trips through an
-//! atomic save, and the shipped glTF asset imports.
+//! Saved files: the shipped look presets load, save and reload equal with stable bytes;
+//! version-1 fixtures (never rewritten) migrate; the parameter reference is not stale; the
+//! shipped glTF asset imports.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
+use lookdev::document::files;
 use lookdev_renderer::LookSettings;
 use lookdev_renderer::scene::gltf_import;
+use lookdev_renderer::settings::{LOOK_VERSION, SsaoQuality, parameters_markdown};
 
-fn repo(path: &str) -> std::path::PathBuf {
+fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(path)
 }
 
+fn looks_in(dir: &str) -> Vec<PathBuf> {
+    let mut out: Vec<PathBuf> = std::fs::read_dir(repo(dir))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.to_string_lossy().ends_with(".look.ron"))
+        .collect();
+    out.sort();
+    out
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lookdev-formats-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 #[test]
-fn shipped_presets_load_and_validate() {
-    let mut count = 0;
-    for entry in std::fs::read_dir(repo("presets")).unwrap() {
-        let path = entry.unwrap().path();
-        if path.to_string_lossy().ends_with(".look.ron") {
-            let look = LookSettings::load(&path).unwrap_or_else(|e| panic!("{e}"));
-            assert!(look.validate().is_empty(), "{}: {:?}", path.display(), look.validate());
-            count += 1;
-        }
+fn shipped_presets_round_trip_with_stable_bytes() {
+    let presets = looks_in("presets");
+    assert!(presets.len() >= 2, "presets/ should ship at least two looks");
+    let dir = temp_dir("round-trip");
+    for path in presets {
+        let loaded = LookSettings::read(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert!(loaded.warnings.is_empty(), "{}: {:?}", path.display(), loaded.warnings);
+        assert_eq!(loaded.migrated_from, None, "{} is not at version {LOOK_VERSION}", path.display());
+        let out = dir.join(path.file_name().unwrap());
+        files::write_atomic(&out, loaded.value.to_ron_string().as_bytes()).unwrap();
+        let first = std::fs::read(&out).unwrap();
+        assert_eq!(LookSettings::load(&out).unwrap(), loaded.value, "{}", path.display());
+        files::write_atomic(&out, LookSettings::load(&out).unwrap().to_ron_string().as_bytes()).unwrap();
+        assert_eq!(std::fs::read(&out).unwrap(), first, "{}: save twice, same bytes", path.display());
+        assert_eq!(first, std::fs::read(&path).unwrap(), "{}: the shipped file is what lookdev writes", path.display());
     }
-    assert!(count >= 2, "presets/ should ship at least two looks");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -31,18 +57,44 @@ fn the_default_preset_is_the_default_look() {
 }
 
 #[test]
-fn a_look_survives_an_atomic_save() {
-    let dir = std::env::temp_dir().join(format!("lookdev-formats-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("x.look.ron");
-    let mut look = LookSettings::default();
-    look.tonemap.exposure_ev = 1.25;
-    look.heatmap.budget = 12;
-    look.save_atomic(&path).unwrap();
-    assert_eq!(LookSettings::load(&path).unwrap(), look);
-    let names: Vec<String> =
-        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    assert_eq!(names, vec!["x.look.ron".to_string()], "no temporary files are left");
+fn version_1_fixtures_migrate() {
+    let fixtures = looks_in("tests/fixtures/look-v1");
+    assert!(fixtures.len() >= 5);
+    for path in &fixtures {
+        let text = std::fs::read_to_string(path).unwrap();
+        assert!(text.contains("version: 1,"), "{} must stay a version-1 file", path.display());
+        let loaded = LookSettings::read(path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(loaded.migrated_from, Some(1), "{}", path.display());
+        assert_eq!(loaded.value.version, LOOK_VERSION);
+        assert!(loaded.value.validate().is_empty());
+        // A migrated preset equals the shipped version-2 preset of the same name.
+        let shipped = repo("presets").join(path.file_name().unwrap());
+        if shipped.exists() {
+            assert_eq!(loaded.value, LookSettings::load(&shipped).unwrap(), "{}", path.display());
+            assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+        }
+    }
+    // Version 1 let the High tier override the fields; the migration keeps what rendered.
+    let loaded = LookSettings::read(&repo("tests/fixtures/look-v1/tier-overrides-fields.look.ron")).unwrap();
+    assert_eq!(loaded.value.ssao.quality, SsaoQuality::High);
+    assert_eq!(loaded.value.ssao.effective(), (32, false, 2));
+    assert_eq!(loaded.warnings.len(), 2, "{:?}", loaded.warnings);
+    assert!(loaded.warnings.iter().any(|w| w.contains("ssao.sample_count = 8 was overridden by quality High")));
+}
+
+#[test]
+fn the_parameter_reference_is_not_stale() {
+    let committed = std::fs::read_to_string(repo("docs/parameters.md")).unwrap_or_default();
+    let generated = parameters_markdown();
+    if std::env::var_os("LOOKDEV_BLESS").is_some() {
+        std::fs::create_dir_all(repo("docs")).unwrap();
+        std::fs::write(repo("docs/parameters.md"), &generated).unwrap();
+        return;
+    }
+    assert!(
+        committed == generated,
+        "docs/parameters.md is stale: run `cargo run -- params --markdown > docs/parameters.md` (or LOOKDEV_BLESS=1 cargo test)"
+    );
 }
 
 #[test]

@@ -16,7 +16,7 @@ use lookdev_renderer::reference::dof::{far_coc, near_coc};
 use lookdev_renderer::settings::DofSettings;
 
 use crate::state::{DofHandle, EditorState, Profiling};
-use crate::ui::{checkbox, float_slider, float_slider_log, section_header};
+use crate::ui::{checkbox, commit_look, float_slider, float_slider_log, section_header};
 
 /// The renderer's timestamp labels for the DoF passes, in frame order
 /// (`Renderer::last_timings`).
@@ -60,12 +60,14 @@ const NEAR_CURVE_COLOR: Color32 = Color32::from_rgb(100, 160, 255);
 
 pub fn dof_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
+    let mut look = state.look().clone();
+    let mut step = None;
     if section_header(ui, "Depth of field", "Reset every depth-of-field setting to its default") {
-        state.look.dof = DofSettings::default();
-        changed = true;
+        look.dof = DofSettings::default();
+        step = Some("Reset DoF");
     }
     {
-        let dof = &mut state.look.dof;
+        let dof = &mut look.dof;
         changed |= checkbox(ui, &mut dof.enabled, &DofSettings::ENABLED);
         ui.add_enabled_ui(dof.enabled, |ui| {
             changed |= float_slider(ui, &mut dof.dof_amount, &DofSettings::DOF_AMOUNT);
@@ -83,10 +85,11 @@ pub fn dof_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             });
         });
     }
-    changed |= keep_valid(&mut state.look.dof);
+    keep_valid(&mut look.dof);
+    changed |= commit_look(state, look, step);
 
     ui.separator();
-    ui.add_enabled_ui(state.look.dof.enabled, |ui| {
+    ui.add_enabled_ui(state.look().dof.enabled, |ui| {
         changed |= plot_ui(ui, state);
     });
 
@@ -120,9 +123,10 @@ fn nice_ceil(v: f32) -> f32 {
 /// The plot's depth range: the whole scene from the camera, and the blur ramps with room to
 /// spare, rounded to a nice number so small edits do not rescale it.
 pub fn plot_range_m(state: &EditorState) -> f32 {
-    let dof = &state.look.dof;
+    let dof = &state.look().dof;
     let c = &state.controller;
-    let scene_far = ((state.camera.eye - c.scene_center).length() + c.scene_radius).min(state.camera.far_m).max(0.1);
+    let scene_far =
+        ((state.camera().eye - c.scene_center).length() + c.scene_radius).min(state.camera().far_m).max(0.1);
     let ramp_end = dof.focal_depth_m + dof.max_blur_range_m;
     nice_ceil(scene_far.max(ramp_end * 1.1))
 }
@@ -180,7 +184,7 @@ fn plot_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     // or the range changed).
     state.dof_plot.wanted_range_m = Some(range);
 
-    let dof = state.look.dof.clone();
+    let dof = state.look().dof.clone();
     let mut handles = vec![DofHandle::Focal, DofHandle::NoBlur, DofHandle::MaxBlur];
     if dof.near_enabled {
         handles.extend([DofHandle::NearNoBlur, DofHandle::NearMaxBlur]);
@@ -302,9 +306,9 @@ fn plot_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             && let Some(pos) = plot.interact_pointer_pos()
         {
             let depth = transform.value_from_position(pos).x as f32;
-            let before = state.look.dof.clone();
-            drag_handle(&mut state.look.dof, h, depth.max(0.0));
-            changed |= state.look.dof != before;
+            let mut look = state.look().clone();
+            drag_handle(&mut look.dof, h, depth.max(0.0));
+            changed |= state.set_look(look);
         }
         if !plot.dragged() || plot.drag_stopped() {
             state.dof_plot.dragging = None;
@@ -373,7 +377,8 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
     ui.separator();
     ui.strong("GPU cost");
-    let enabled = state.look.dof.enabled;
+    let enabled = state.look().dof.enabled;
+    let current = state.look().dof.clone();
     let profiling: &mut Profiling = &mut state.profiling;
     if !profiling.available {
         ui.weak("This graphics adapter has no GPU timestamp queries, so the DoF passes cannot be timed.");
@@ -384,7 +389,7 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let measured_any = times.iter().any(Option::is_some);
     let total: f64 = times.iter().flatten().sum();
     let frame_total: f64 = profiling.last.iter().map(|t| t.ms).sum();
-    let stale = profiling.measured.as_ref().is_some_and(|m| m.look.dof != state.look.dof || m.view != state.view);
+    let stale = profiling.measured.as_ref().is_some_and(|m| m.look.dof != current || m.view != state.view);
 
     // Each pass as a bar of its share of the DoF total with its time written in it (the
     // figures are the bars' accessible labels, "0.123 ms" or "—").

@@ -4,17 +4,19 @@
 use lookdev_renderer::settings::LightingSettings;
 
 use crate::state::EditorState;
-use crate::ui::{checkbox, float_slider, float3, section_header, uint_choice};
+use crate::ui::{checkbox, commit_look, float_slider, float3, section_header, uint_choice};
 
 pub fn lighting_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
+    let mut look = state.look().clone();
+    let mut step = None;
     if section_header(ui, "Lighting", "Reset ambient, sun, local lights and shadows to their defaults") {
-        state.look.lighting = LightingSettings::default();
-        changed = true;
+        look.lighting = LightingSettings::default();
+        step = Some("Reset lighting");
     }
     let has_sun = state.scene.sun.is_some();
     let light_count = state.scene.lights.len();
-    let lighting = &mut state.look.lighting;
+    let lighting = &mut look.lighting;
 
     changed |= float3(ui, &mut lighting.ambient_color, &LightingSettings::AMBIENT_COLOR, true);
     changed |= float_slider(ui, &mut lighting.ambient_intensity, &LightingSettings::AMBIENT_INTENSITY);
@@ -37,5 +39,5 @@ pub fn lighting_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             float_slider(ui, &mut lighting.shadow_pcf_radius_texels, &LightingSettings::SHADOW_PCF_RADIUS_TEXELS);
         changed |= uint_choice(ui, &mut lighting.shadow_map_size, &LightingSettings::SHADOW_MAP_SIZE);
     });
-    changed
+    changed | commit_look(state, look, step)
 }

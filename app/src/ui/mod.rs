@@ -8,6 +8,7 @@
 //! (`lookdev_renderer::settings`), so the UI cannot drift from the file format.
 
 pub mod dof_panel;
+pub mod file_ui;
 pub mod lighting_panel;
 pub mod scene_panel;
 pub mod ssao_panel;
@@ -155,6 +156,15 @@ pub fn float3(ui: &mut egui::Ui, value: &mut [f32; 3], param: &Float3Param, swat
         *value = param.clamp(*value);
     }
     changed
+}
+
+/// Hand a panel's edited copy of the look to the document's funnel: one undo step named
+/// `step` (a Reset) or after what changed. Returns whether the look changed.
+pub fn commit_look(state: &mut EditorState, look: lookdev_renderer::LookSettings, step: Option<&str>) -> bool {
+    match step {
+        Some(name) => state.session.set_look_named(name, look),
+        None => state.set_look(look),
+    }
 }
 
 /// A section heading with a "Reset" button on the right; returns whether Reset was clicked.

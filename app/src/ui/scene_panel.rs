@@ -10,10 +10,10 @@ pub fn scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
     let mut pick: Option<String> = None;
     egui::ComboBox::from_label("Scene")
-        .selected_text(scene_label(&state.scene_name))
+        .selected_text(scene_label(state.scene_name()))
         .show_ui(ui, |ui| {
             for &name in builtin::NAMES {
-                if ui.selectable_label(state.scene_name == name, name).clicked() && state.scene_name != name {
+                if ui.selectable_label(state.scene_name() == name, name).clicked() && state.scene_name() != name {
                     pick = Some(name.to_string());
                 }
             }

@@ -5,12 +5,12 @@
 //! passes from the renderer's timestamp queries. Reset restores the defaults; edits are look
 //! changes, so undo covers them like every other panel's.
 
-use lookdev_renderer::DebugView;
-use lookdev_renderer::settings::{AoApply, SsaoQuality, SsaoSettings};
+use lookdev_renderer::settings::{AoApply, Choice, SsaoQuality, SsaoSettings};
+use lookdev_renderer::{DebugView, LookSettings};
 
 use crate::state::EditorState;
 use crate::ui::{
-    checkbox, float_slider, float_slider_log, percent_slider, section_header, uint_slider, uint_slider_log,
+    checkbox, commit_look, float_slider, float_slider_log, percent_slider, section_header, uint_slider, uint_slider_log,
 };
 
 /// The renderer's timestamp labels for the SSAO passes, in frame order
@@ -66,11 +66,13 @@ fn tier_summary(samples: u32, full_resolution: bool, blur_passes: u32) -> String
 
 pub fn ssao_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
+    let mut look = state.look().clone();
+    let mut step = None;
     if section_header(ui, "Ambient occlusion", "Reset every SSAO setting to its default") {
-        state.look.ssao = SsaoSettings::default();
-        changed = true;
+        look.ssao = SsaoSettings::default();
+        step = Some("Reset SSAO");
     }
-    let ssao = &mut state.look.ssao;
+    let ssao = &mut look.ssao;
     changed |= checkbox(ui, &mut ssao.enabled, &SsaoSettings::ENABLED);
     let enabled = ssao.enabled;
     ui.add_enabled_ui(enabled, |ui| {
@@ -102,21 +104,21 @@ pub fn ssao_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     });
 
     ui.separator();
-    changed |= views_ui(ui, state);
+    changed |= views_ui(ui, state, &mut look);
+    changed |= commit_look(state, look, step);
     changed |= cost_ui(ui, state);
     changed
 }
 
 /// The quality tier and the three settings it picks. Under a tier the custom widgets show
-/// the tier's values, disabled; choosing Custom starts from the tier that was active, so the
-/// picture does not jump.
+/// the tier's values, disabled; choosing Custom keeps them, so the picture does not jump.
 fn quality_ui(ui: &mut egui::Ui, ssao: &mut SsaoSettings) -> bool {
     let mut changed = false;
     let before = ssao.quality;
     egui::ComboBox::from_label("Quality")
         .selected_text(ssao.quality.label())
         .show_ui(ui, |ui| {
-            for tier in SsaoQuality::ALL {
+            for tier in SsaoQuality::ALL.iter().copied() {
                 let help = match tier.preset() {
                     Some((s, f, b)) => tier_summary(s, f, b),
                     None => "samples, resolution and blur passes as set below".to_string(),
@@ -126,12 +128,11 @@ fn quality_ui(ui: &mut egui::Ui, ssao: &mut SsaoSettings) -> bool {
         })
         .response
         .on_hover_text("One setting for sample count, AO resolution and blur passes; Custom sets them one by one");
-    if ssao.quality == SsaoQuality::Custom
-        && let Some((samples, full_resolution, blur_passes)) = before.preset()
-    {
-        ssao.sample_count = samples;
-        ssao.full_resolution = full_resolution;
-        ssao.blur_passes = blur_passes;
+    if ssao.quality != before {
+        // A tier writes its values into the fields (Custom keeps them), so the picture
+        // does not jump and the file stores what renders.
+        let tier = ssao.quality;
+        ssao.set_quality(tier);
     }
 
     let custom = ssao.quality == SsaoQuality::Custom;
@@ -173,7 +174,7 @@ fn apply_ui(ui: &mut egui::Ui, ssao: &mut SsaoSettings) -> bool {
 
 /// Buttons that switch the viewport to the AO debug views (and back to the final image),
 /// and the reference view's ray count.
-fn views_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+fn views_ui(ui: &mut egui::Ui, state: &mut EditorState, look: &mut LookSettings) -> bool {
     let mut changed = false;
     ui.strong("Views");
     ui.horizontal_wrapped(|ui| {
@@ -189,7 +190,7 @@ fn views_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             }
         }
     });
-    changed |= uint_slider_log(ui, &mut state.look.ssao.reference_samples, &SsaoSettings::REFERENCE_SAMPLES);
+    changed |= uint_slider_log(ui, &mut look.ssao.reference_samples, &SsaoSettings::REFERENCE_SAMPLES);
     if state.profiling.software_adapter {
         ui.weak("reference takes seconds per frame on this software GPU.");
     } else if state.view == DebugView::SsaoReference {
@@ -204,7 +205,8 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
     ui.separator();
     ui.strong("GPU cost");
-    let enabled = state.look.ssao.enabled;
+    let enabled = state.look().ssao.enabled;
+    let current = state.look().ssao.clone();
     let profiling = &mut state.profiling;
     if !profiling.available {
         ui.weak("This graphics adapter has no GPU timestamp queries, so the SSAO passes cannot be timed.");
@@ -226,7 +228,7 @@ fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let total: f64 = times.iter().flatten().sum();
     let widest = times.iter().flatten().copied().fold(0.0, f64::max);
     let frame_total: f64 = profiling.last.iter().map(|t| t.ms).sum();
-    let stale = profiling.measured.as_ref().is_some_and(|m| m.look.ssao != state.look.ssao || m.view != state.view);
+    let stale = profiling.measured.as_ref().is_some_and(|m| m.look.ssao != current || m.view != state.view);
 
     let ms = |t: Option<f64>| t.map_or_else(|| format!("{NOT_MEASURED:>8}"), |t| format!("{t:>8.3} ms"));
     egui::Grid::new("ssao pass times").num_columns(3).striped(true).show(ui, |ui| {

@@ -1,49 +1,48 @@
 //! The tone-mapping panel: tone curve, exposure and white point, then colour grading
 //! (white balance, saturation, contrast, lift / gamma / gain). Each section has a Reset.
 
-use lookdev_renderer::settings::{GradingSettings, ToneMapSettings, ToneOperator};
+use lookdev_renderer::settings::{Choice, GradingSettings, ToneMapSettings, ToneOperator};
 
 use crate::state::EditorState;
-use crate::ui::{float_slider, float3, section_header};
+use crate::ui::{commit_look, float_slider, float3, section_header};
 
 pub fn tonemap_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
-    let mut changed = false;
-
+    let mut look = state.look().clone();
+    let mut step = None;
     if section_header(ui, "Tone mapping", "Reset exposure and tone curve to their defaults") {
-        state.look.tonemap = ToneMapSettings::default();
-        changed = true;
+        look.tonemap = ToneMapSettings::default();
+        step = Some("Reset tone mapping");
     }
-    let tonemap = &mut state.look.tonemap;
+    let tonemap = &mut look.tonemap;
     egui::ComboBox::from_label("Operator")
         .selected_text(tonemap.operator.label())
         .show_ui(ui, |ui| {
-            for op in ToneOperator::ALL {
-                changed |=
-                    ui.selectable_value(&mut tonemap.operator, op, op.label()).on_hover_text(op.help()).changed();
+            for op in ToneOperator::ALL.iter().copied() {
+                ui.selectable_value(&mut tonemap.operator, op, op.label()).on_hover_text(op.help()).changed();
             }
         })
         .response
         .on_hover_text(tonemap.operator.help());
-    changed |= float_slider(ui, &mut tonemap.exposure_ev, &ToneMapSettings::EXPOSURE_EV);
+    float_slider(ui, &mut tonemap.exposure_ev, &ToneMapSettings::EXPOSURE_EV);
     let uses_white = tonemap.operator.uses_white_point();
     ui.add_enabled_ui(uses_white, |ui| {
-        changed |= float_slider(ui, &mut tonemap.filmic_white_point, &ToneMapSettings::FILMIC_WHITE_POINT);
+        float_slider(ui, &mut tonemap.filmic_white_point, &ToneMapSettings::FILMIC_WHITE_POINT);
     })
     .response
     .on_disabled_hover_text("Only the Reinhard and Filmic operators use a white point");
 
     ui.separator();
     if section_header(ui, "Colour grading", "Reset all grading to neutral") {
-        state.look.grading = GradingSettings::default();
-        changed = true;
+        look.grading = GradingSettings::default();
+        step = Some("Reset grading");
     }
-    let grading = &mut state.look.grading;
-    changed |= float_slider(ui, &mut grading.temperature, &GradingSettings::TEMPERATURE);
-    changed |= float_slider(ui, &mut grading.tint, &GradingSettings::TINT);
-    changed |= float_slider(ui, &mut grading.saturation, &GradingSettings::SATURATION);
-    changed |= float_slider(ui, &mut grading.contrast, &GradingSettings::CONTRAST);
-    changed |= float3(ui, &mut grading.lift, &GradingSettings::LIFT, false);
-    changed |= float3(ui, &mut grading.gamma, &GradingSettings::GAMMA, false);
-    changed |= float3(ui, &mut grading.gain, &GradingSettings::GAIN, false);
-    changed
+    let grading = &mut look.grading;
+    float_slider(ui, &mut grading.temperature, &GradingSettings::TEMPERATURE);
+    float_slider(ui, &mut grading.tint, &GradingSettings::TINT);
+    float_slider(ui, &mut grading.saturation, &GradingSettings::SATURATION);
+    float_slider(ui, &mut grading.contrast, &GradingSettings::CONTRAST);
+    float3(ui, &mut grading.lift, &GradingSettings::LIFT, false);
+    float3(ui, &mut grading.gamma, &GradingSettings::GAMMA, false);
+    float3(ui, &mut grading.gain, &GradingSettings::GAIN, false);
+    commit_look(state, look, step)
 }

@@ -6,7 +6,7 @@ use lookdev_renderer::DebugView;
 use lookdev_renderer::settings::HeatmapSettings;
 
 use crate::state::EditorState;
-use crate::ui::{section_header, uint_slider};
+use crate::ui::{commit_look, section_header, uint_slider};
 
 pub fn view_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
@@ -23,12 +23,14 @@ pub fn view_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     ui.weak(state.view.description());
 
     ui.separator();
+    let mut look = state.look().clone();
+    let mut step = None;
     if section_header(ui, "Heatmap", "Reset the heatmap settings to their defaults") {
-        state.look.heatmap = HeatmapSettings::default();
-        changed = true;
+        look.heatmap = HeatmapSettings::default();
+        step = Some("Reset heatmap");
     }
-    let heatmap = &mut state.look.heatmap;
-    changed |= uint_slider(ui, &mut heatmap.budget, &HeatmapSettings::BUDGET);
+    uint_slider(ui, &mut look.heatmap.budget, &HeatmapSettings::BUDGET);
+    changed |= commit_look(state, look, step);
     if state.view != DebugView::Heatmap {
         ui.weak("Shown in the heatmap view.");
     }

@@ -234,6 +234,7 @@ pub fn tonemap_pixel_with_white_balance(
 #[allow(clippy::field_reassign_with_default, clippy::type_complexity)]
 mod tests {
     use super::*;
+    use crate::settings::Choice;
 
     fn linear_settings() -> ToneMapSettings {
         ToneMapSettings { operator: ToneOperator::Linear, ..ToneMapSettings::default() }
@@ -258,7 +259,7 @@ mod tests {
             assert!((o - e).abs() < 1e-5, "{out:?}");
         }
         // Every operator keeps grey neutral and maps mid-grey to a mid-dark grey.
-        for op in ToneOperator::ALL {
+        for op in ToneOperator::ALL.iter().copied() {
             let t = ToneMapSettings { operator: op, ..ToneMapSettings::default() };
             let out = tonemap_pixel([0.18; 3], &t, &g);
             assert!((out[0] - out[1]).abs() < 1e-3 && (out[1] - out[2]).abs() < 1e-3, "{op:?} {out:?}");
@@ -376,7 +377,7 @@ mod tests {
         g.gain = [4.0; 3];
         g.lift = [-0.5; 3];
         g.temperature = 100.0;
-        for op in ToneOperator::ALL {
+        for op in ToneOperator::ALL.iter().copied() {
             let t = ToneMapSettings { operator: op, exposure_ev: 10.0, filmic_white_point: 1.0 };
             for hdr in [[0.0, 0.0, 0.0], [1e4, 0.0, 0.0], [-1.0, 5.0, 0.1]] {
                 let out = tonemap_pixel(hdr, &t, &g);

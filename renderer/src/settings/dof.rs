@@ -20,33 +20,115 @@
 //! far part of its view gently blurred; a story shot sets its own focus (the editor's focus
 //! tools write `focal_depth_m`).
 
-use serde::{Deserialize, Serialize};
+use super::RangeIssue;
+use super::param::{Stage, look_section};
 
-use super::{BoolParam, FloatParam, RangeIssue};
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DofSettings {
-    /// See [`DofSettings::ENABLED`].
-    pub enabled: bool,
-    /// See [`DofSettings::DOF_AMOUNT`].
-    pub dof_amount: f32,
-    /// See [`DofSettings::FOCAL_DEPTH_M`].
-    pub focal_depth_m: f32,
-    /// See [`DofSettings::NO_BLUR_RANGE_M`].
-    pub no_blur_range_m: f32,
-    /// See [`DofSettings::MAX_BLUR_RANGE_M`].
-    pub max_blur_range_m: f32,
-    /// See [`DofSettings::NEAR_ENABLED`].
-    pub near_enabled: bool,
-    /// See [`DofSettings::NEAR_AMOUNT`].
-    pub near_amount: f32,
-    /// See [`DofSettings::NEAR_NO_BLUR_RANGE_M`].
-    pub near_no_blur_range_m: f32,
-    /// See [`DofSettings::NEAR_MAX_BLUR_RANGE_M`].
-    pub near_max_blur_range_m: f32,
-    /// See [`DofSettings::MAX_BLUR_RADIUS_PX`].
-    pub max_blur_radius_px: f32,
+look_section! {
+    /// Depth of field.
+    pub struct DofSettings in "dof" {
+        enabled: bool = ENABLED: BoolParam {
+            label: "Depth of field",
+            default: true,
+            keyable: false,
+            stage: Stage::Dof,
+            help: "Blur by circle of confusion from depth: three Gaussian levels blended with the sharp image",
+        },
+        dof_amount: f32 = DOF_AMOUNT: FloatParam {
+            label: "Amount",
+            unit: "factor",
+            min: 0.0,
+            max: 4.0,
+            default: 1.0,
+            logarithmic: false,
+            keyable: true,
+            stage: Stage::Dof,
+            help: "The talk's DofAmount: scales the circle of confusion before it is saturated to 1 (0 = no blur; above 1 the full blur is reached sooner)",
+        },
+        focal_depth_m: f32 = FOCAL_DEPTH_M: FloatParam {
+            label: "Focal depth",
+            unit: "m",
+            min: 0.0,
+            max: 10000.0,
+            default: 36.0,
+            logarithmic: true,
+            keyable: true,
+            stage: Stage::Dof,
+            help: "Depth (distance along the view axis) of the focal point",
+        },
+        no_blur_range_m: f32 = NO_BLUR_RANGE_M: FloatParam {
+            label: "No-blur range",
+            unit: "m",
+            min: 0.0,
+            max: 10000.0,
+            default: 4.0,
+            logarithmic: true,
+            keyable: true,
+            stage: Stage::Dof,
+            help: "Distance behind the focal depth that stays sharp",
+        },
+        max_blur_range_m: f32 = MAX_BLUR_RANGE_M: FloatParam {
+            label: "Max-blur range",
+            unit: "m",
+            min: 0.0,
+            max: 10000.0,
+            default: 40.0,
+            logarithmic: true,
+            keyable: true,
+            stage: Stage::Dof,
+            help: "Distance behind the focal depth where the blur reaches its maximum (times the amount); must be greater than the no-blur range",
+        },
+        near_enabled: bool = NEAR_ENABLED: BoolParam {
+            label: "Near blur",
+            default: false,
+            keyable: false,
+            stage: Stage::Dof,
+            help: "Also blur objects in front of the focal point, with their own ranges (an extension of the talk, which blurs only behind it)",
+        },
+        near_amount: f32 = NEAR_AMOUNT: FloatParam {
+            label: "Near amount",
+            unit: "factor",
+            min: 0.0,
+            max: 4.0,
+            default: 1.0,
+            logarithmic: false,
+            keyable: true,
+            stage: Stage::Dof,
+            help: "DofAmount for the near field: scales the near circle of confusion before it is saturated to 1",
+        },
+        near_no_blur_range_m: f32 = NEAR_NO_BLUR_RANGE_M: FloatParam {
+            label: "Near no-blur range",
+            unit: "m",
+            min: 0.0,
+            max: 10000.0,
+            default: 4.0,
+            logarithmic: true,
+            keyable: true,
+            stage: Stage::Dof,
+            help: "Distance in front of the focal depth that stays sharp",
+        },
+        near_max_blur_range_m: f32 = NEAR_MAX_BLUR_RANGE_M: FloatParam {
+            label: "Near max-blur range",
+            unit: "m",
+            min: 0.0,
+            max: 10000.0,
+            default: 20.0,
+            logarithmic: true,
+            keyable: true,
+            stage: Stage::Dof,
+            help: "Distance in front of the focal depth where the near blur reaches its maximum; must be greater than the near no-blur range",
+        },
+        max_blur_radius_px: f32 = MAX_BLUR_RADIUS_PX: FloatParam {
+            label: "Max blur radius",
+            unit: "px at 720 lines",
+            min: 1.0,
+            max: 64.0,
+            default: 20.0,
+            logarithmic: false,
+            keyable: true,
+            stage: Stage::Dof,
+            help: "Radius (two standard deviations) of the widest of the three Gaussian blur levels, in pixels of a 720-line image; it scales with the image height so the look is the same at every size",
+        },
+    }
 }
 
 /// Smallest gap [`DofSettings::clamped`] leaves between a no-blur range and its max-blur
@@ -54,120 +136,14 @@ pub struct DofSettings {
 const MIN_RANGE_GAP_M: f32 = 0.01;
 
 impl DofSettings {
-    /// Key of this section in the look file.
-    pub const SECTION: &'static str = "dof";
-
-    pub const ENABLED: BoolParam = BoolParam {
-        key: "enabled",
-        label: "Depth of field",
-        default: true,
-        help: "Blur by circle of confusion from depth: three Gaussian levels blended with the sharp image",
-    };
-    pub const DOF_AMOUNT: FloatParam = FloatParam {
-        key: "dof_amount",
-        label: "Amount",
-        unit: "factor",
-        min: 0.0,
-        max: 4.0,
-        default: 1.0,
-        help: "The talk's DofAmount: scales the circle of confusion before it is saturated to 1 (0 = no blur; above 1 the full blur is reached sooner)",
-    };
-    pub const FOCAL_DEPTH_M: FloatParam = FloatParam {
-        key: "focal_depth_m",
-        label: "Focal depth",
-        unit: "m",
-        min: 0.0,
-        max: 10000.0,
-        default: 36.0,
-        help: "Depth (distance along the view axis) of the focal point",
-    };
-    pub const NO_BLUR_RANGE_M: FloatParam = FloatParam {
-        key: "no_blur_range_m",
-        label: "No-blur range",
-        unit: "m",
-        min: 0.0,
-        max: 10000.0,
-        default: 4.0,
-        help: "Distance behind the focal depth that stays sharp",
-    };
-    pub const MAX_BLUR_RANGE_M: FloatParam = FloatParam {
-        key: "max_blur_range_m",
-        label: "Max-blur range",
-        unit: "m",
-        min: 0.0,
-        max: 10000.0,
-        default: 40.0,
-        help: "Distance behind the focal depth where the blur reaches its maximum (times the amount); must be greater than the no-blur range",
-    };
-    pub const NEAR_ENABLED: BoolParam = BoolParam {
-        key: "near_enabled",
-        label: "Near blur",
-        default: false,
-        help: "Also blur objects in front of the focal point, with their own ranges (an extension of the talk, which blurs only behind it)",
-    };
-    pub const NEAR_AMOUNT: FloatParam = FloatParam {
-        key: "near_amount",
-        label: "Near amount",
-        unit: "factor",
-        min: 0.0,
-        max: 4.0,
-        default: 1.0,
-        help: "DofAmount for the near field: scales the near circle of confusion before it is saturated to 1",
-    };
-    pub const NEAR_NO_BLUR_RANGE_M: FloatParam = FloatParam {
-        key: "near_no_blur_range_m",
-        label: "Near no-blur range",
-        unit: "m",
-        min: 0.0,
-        max: 10000.0,
-        default: 4.0,
-        help: "Distance in front of the focal depth that stays sharp",
-    };
-    pub const NEAR_MAX_BLUR_RANGE_M: FloatParam = FloatParam {
-        key: "near_max_blur_range_m",
-        label: "Near max-blur range",
-        unit: "m",
-        min: 0.0,
-        max: 10000.0,
-        default: 20.0,
-        help: "Distance in front of the focal depth where the near blur reaches its maximum; must be greater than the near no-blur range",
-    };
-    pub const MAX_BLUR_RADIUS_PX: FloatParam = FloatParam {
-        key: "max_blur_radius_px",
-        label: "Max blur radius",
-        unit: "px at 720 lines",
-        min: 1.0,
-        max: 64.0,
-        default: 20.0,
-        help: "Radius (two standard deviations) of the widest of the three Gaussian blur levels, in pixels of a 720-line image; it scales with the image height so the look is the same at every size",
-    };
-
-    /// Every float field with its descriptor, in file order.
-    pub fn floats(&self) -> [(FloatParam, f32); 8] {
-        [
-            (Self::DOF_AMOUNT, self.dof_amount),
-            (Self::FOCAL_DEPTH_M, self.focal_depth_m),
-            (Self::NO_BLUR_RANGE_M, self.no_blur_range_m),
-            (Self::MAX_BLUR_RANGE_M, self.max_blur_range_m),
-            (Self::NEAR_AMOUNT, self.near_amount),
-            (Self::NEAR_NO_BLUR_RANGE_M, self.near_no_blur_range_m),
-            (Self::NEAR_MAX_BLUR_RANGE_M, self.near_max_blur_range_m),
-            (Self::MAX_BLUR_RADIUS_PX, self.max_blur_radius_px),
-        ]
-    }
-
     /// The circle of confusion at `depth_m` (see [`crate::reference::dof::coc`]).
     pub fn coc(&self, depth_m: f32) -> f32 {
         crate::reference::dof::coc(depth_m, self)
     }
 
-    pub(super) fn check(&self, issues: &mut Vec<RangeIssue>) {
-        let p = |key: &str| format!("{}.{key}", Self::SECTION);
-        for (param, v) in self.floats() {
-            param.check(p(param.key), v, issues);
-        }
-        // The talk's formula divides by MaxBlurRange - NoBlurRange: a max-blur range at or
-        // in front of the no-blur range has no meaning (the blur would never ramp up).
+    /// The rule one field's range cannot say: each max-blur range must lie beyond its
+    /// no-blur range (the talk's formula divides by their difference).
+    pub(super) fn check_pairs(&self, issues: &mut Vec<RangeIssue>) {
         let pairs = [
             (Self::NO_BLUR_RANGE_M, self.no_blur_range_m, Self::MAX_BLUR_RANGE_M, self.max_blur_range_m),
             (
@@ -178,16 +154,15 @@ impl DofSettings {
             ),
         ];
         for (no_blur, no_blur_v, max_blur, max_blur_v) in pairs {
-            // Only when both are in range (out-of-range or NaN values are reported above).
+            // Only when both are in range (out-of-range or NaN values are reported already).
             if no_blur.contains(no_blur_v) && max_blur.contains(max_blur_v) && max_blur_v <= no_blur_v {
-                let path = p(max_blur.key);
-                issues.push(RangeIssue {
-                    message: format!(
-                        "{path} = {max_blur_v} must be greater than {} = {no_blur_v} (the blur ramps up between the two, from sharp to full)",
-                        p(no_blur.key)
+                issues.push(RangeIssue::new(
+                    max_blur.path,
+                    format!(
+                        "{} = {max_blur_v} must be greater than {} = {no_blur_v} (the blur ramps up between the two, from sharp to full)",
+                        max_blur.path, no_blur.path
                     ),
-                    path,
-                });
+                ));
             }
         }
     }
@@ -204,45 +179,12 @@ impl DofSettings {
                 (top - MIN_RANGE_GAP_M, top)
             }
         }
-        let (no_blur, max_blur) = pair(
-            Self::NO_BLUR_RANGE_M.clamp(self.no_blur_range_m),
-            Self::MAX_BLUR_RANGE_M.clamp(self.max_blur_range_m),
-            Self::MAX_BLUR_RANGE_M.max,
-        );
-        let (near_no_blur, near_max_blur) = pair(
-            Self::NEAR_NO_BLUR_RANGE_M.clamp(self.near_no_blur_range_m),
-            Self::NEAR_MAX_BLUR_RANGE_M.clamp(self.near_max_blur_range_m),
-            Self::NEAR_MAX_BLUR_RANGE_M.max,
-        );
-        DofSettings {
-            enabled: self.enabled,
-            dof_amount: Self::DOF_AMOUNT.clamp(self.dof_amount),
-            focal_depth_m: Self::FOCAL_DEPTH_M.clamp(self.focal_depth_m),
-            no_blur_range_m: no_blur,
-            max_blur_range_m: max_blur,
-            near_enabled: self.near_enabled,
-            near_amount: Self::NEAR_AMOUNT.clamp(self.near_amount),
-            near_no_blur_range_m: near_no_blur,
-            near_max_blur_range_m: near_max_blur,
-            max_blur_radius_px: Self::MAX_BLUR_RADIUS_PX.clamp(self.max_blur_radius_px),
-        }
-    }
-}
-
-impl Default for DofSettings {
-    fn default() -> Self {
-        DofSettings {
-            enabled: Self::ENABLED.default,
-            dof_amount: Self::DOF_AMOUNT.default,
-            focal_depth_m: Self::FOCAL_DEPTH_M.default,
-            no_blur_range_m: Self::NO_BLUR_RANGE_M.default,
-            max_blur_range_m: Self::MAX_BLUR_RANGE_M.default,
-            near_enabled: Self::NEAR_ENABLED.default,
-            near_amount: Self::NEAR_AMOUNT.default,
-            near_no_blur_range_m: Self::NEAR_NO_BLUR_RANGE_M.default,
-            near_max_blur_range_m: Self::NEAR_MAX_BLUR_RANGE_M.default,
-            max_blur_radius_px: Self::MAX_BLUR_RADIUS_PX.default,
-        }
+        let mut d = super::clamp_fields(self, Self::params(), Self::get, Self::set);
+        (d.no_blur_range_m, d.max_blur_range_m) =
+            pair(d.no_blur_range_m, d.max_blur_range_m, Self::MAX_BLUR_RANGE_M.max);
+        (d.near_no_blur_range_m, d.near_max_blur_range_m) =
+            pair(d.near_no_blur_range_m, d.near_max_blur_range_m, Self::NEAR_MAX_BLUR_RANGE_M.max);
+        d
     }
 }
 
@@ -254,12 +196,8 @@ mod tests {
     #[test]
     fn defaults_are_valid_and_in_range() {
         let d = DofSettings::default();
-        let mut issues = Vec::new();
-        d.check(&mut issues);
-        assert!(issues.is_empty(), "{issues:?}");
-        for (p, _) in d.floats() {
-            assert!(p.contains(p.default), "{}", p.key);
-        }
+        let look = LookSettings { dof: d.clone(), ..Default::default() };
+        assert!(look.validate().is_empty(), "{:?}", look.validate());
         assert!(!d.near_enabled, "the talk's far-only curve is the default");
     }
 
@@ -329,9 +267,8 @@ mod tests {
         d.near_no_blur_range_m = 10000.0;
         d.near_max_blur_range_m = 2.0;
         let c = d.clamped();
-        let mut issues = Vec::new();
-        c.check(&mut issues);
-        assert!(issues.is_empty(), "{issues:?}");
+        let look = LookSettings { dof: c.clone(), ..Default::default() };
+        assert!(look.validate().is_empty(), "{:?}", look.validate());
         assert_eq!(c.dof_amount, 1.0);
         assert_eq!(c.max_blur_radius_px, 64.0);
         assert!(c.max_blur_range_m > 7.0 && c.no_blur_range_m == 7.0);

@@ -1,0 +1,426 @@
+//! What the user owns: the [`Document`] (scene reference, look, camera), its undo history
+//! with named steps, and the files it is saved to ([`files`], [`recovery`]).
+//!
+//! Every edit goes through one funnel, [`Session::edit`] (and the helpers built on it:
+//! [`Session::set_look`], [`Session::set_param`], [`Session::set_camera`]), so undo, the
+//! dirty marker and autosave see each one. Panels never hold a `&mut` to the document: they
+//! read it, build the new value and hand it back. Edits made while a gesture is held (a
+//! slider drag, a camera orbit) are one undo step, named after what changed ("DoF focal
+//! depth", "Orbit camera").
+
+pub mod files;
+pub mod recovery;
+
+use std::path::{Path, PathBuf};
+
+use lookdev_renderer::settings::{ParamDesc, ParamValue};
+use lookdev_renderer::{Camera, LookSettings};
+
+/// What the user owns and saves.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Document {
+    /// The scene the look is tuned on: `game`, `story` or a glTF path.
+    pub scene: String,
+    pub look: LookSettings,
+    pub camera: Camera,
+}
+
+/// A display name for a look section key, as undo steps and panels name it.
+pub fn section_title(section: &str) -> &'static str {
+    match section {
+        "lighting" => "Lighting",
+        "heatmap" => "Heatmap",
+        "tonemap" => "Tone mapping",
+        "grading" => "Grading",
+        "ssao" => "SSAO",
+        "dof" => "DoF",
+        _ => "Look",
+    }
+}
+
+/// "DoF focal depth": the undo step's name for an edit of `param`.
+pub fn param_step_name(param: &ParamDesc) -> String {
+    let mut label = param.label.to_string();
+    // "Focal depth" -> "focal depth", but keep acronyms ("SSAO") as they are.
+    let starts_acronym = label.chars().take(2).all(|c| c.is_uppercase());
+    if !starts_acronym && let Some(first) = label.get(0..1) {
+        label = first.to_lowercase() + &label[1..];
+    }
+    format!("{} {label}", section_title(param.section))
+}
+
+/// The name of a look change, from what differs: one parameter names itself, several in
+/// one section name the section.
+pub fn look_change_name(before: &LookSettings, after: &LookSettings) -> String {
+    let diff = before.diff(after);
+    match diff.as_slice() {
+        [] => "Edit look".to_string(),
+        [one] => param_step_name(one.param),
+        [first, rest @ ..] if rest.iter().all(|d| d.param.section == first.param.section) => {
+            format!("Edit {}", section_title(first.param.section))
+        }
+        _ => "Edit look".to_string(),
+    }
+}
+
+/// One undo step: its name and the document as it was before it (or, on the redo stack,
+/// after it).
+#[derive(Clone, Debug)]
+struct Step {
+    name: String,
+    document: Document,
+}
+
+/// Undo and redo over the whole document, with one step per gesture.
+#[derive(Clone, Debug, Default)]
+pub struct History {
+    undo: Vec<Step>,
+    redo: Vec<Step>,
+    /// The name of the step a held gesture is still adding to.
+    open: Option<String>,
+}
+
+impl History {
+    /// How many undo steps are kept.
+    pub const MAX_STEPS: usize = 500;
+
+    pub fn undo_name(&self) -> Option<&str> {
+        self.undo.last().map(|s| s.name.as_str())
+    }
+    pub fn redo_name(&self) -> Option<&str> {
+        self.redo.last().map(|s| s.name.as_str())
+    }
+}
+
+/// Where the document is saved and what was saved there last.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LookFile {
+    /// The `.look.ron` file, once saved or opened.
+    pub path: Option<PathBuf>,
+    /// The look as last saved or opened (New: the defaults), for the dirty marker and the
+    /// changed markers.
+    pub saved: LookSettings,
+}
+
+/// The document being edited, its history and its file: the one funnel every edit goes
+/// through.
+#[derive(Clone, Debug)]
+pub struct Session {
+    document: Document,
+    history: History,
+    pub file: LookFile,
+    /// Goes up with every change of the document.
+    revision: u64,
+    /// [`Session::revision`] at the last autosave or save.
+    pub autosaved_revision: u64,
+}
+
+impl Session {
+    pub fn new(document: Document) -> Session {
+        let saved = document.look.clone();
+        Session {
+            document,
+            history: History::default(),
+            file: LookFile { path: None, saved },
+            revision: 0,
+            autosaved_revision: 0,
+        }
+    }
+
+    pub fn document(&self) -> &Document {
+        &self.document
+    }
+
+    pub fn look(&self) -> &LookSettings {
+        &self.document.look
+    }
+
+    pub fn camera(&self) -> &Camera {
+        &self.document.camera
+    }
+
+    pub fn history(&self) -> &History {
+        &self.history
+    }
+
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// The funnel: apply `change` to the document as the step `name`. Nothing is recorded
+    /// when the document ends up equal. While a gesture is open under the same name the
+    /// change joins that step. Returns whether the document changed.
+    pub fn edit(&mut self, name: &str, change: impl FnOnce(&mut Document)) -> bool {
+        let before = self.document.clone();
+        change(&mut self.document);
+        if self.document == before {
+            return false;
+        }
+        if self.history.open.as_deref() != Some(name) {
+            self.history.undo.push(Step { name: name.to_string(), document: before });
+            if self.history.undo.len() > History::MAX_STEPS {
+                self.history.undo.remove(0);
+            }
+            self.history.open = Some(name.to_string());
+        }
+        self.history.redo.clear();
+        self.revision += 1;
+        true
+    }
+
+    /// Replace the look, naming the step after what changed.
+    pub fn set_look(&mut self, look: LookSettings) -> bool {
+        if look == self.document.look {
+            return false;
+        }
+        let name = look_change_name(&self.document.look, &look);
+        self.edit(&name, |doc| doc.look = look)
+    }
+
+    /// Replace the look as the step `name` (e.g. "Reset DoF").
+    pub fn set_look_named(&mut self, name: &str, look: LookSettings) -> bool {
+        self.edit(name, |doc| doc.look = look)
+    }
+
+    /// Set one parameter by path, clamped into its range.
+    pub fn set_param(&mut self, path: &str, value: ParamValue) -> bool {
+        let Some(param) = LookSettings::param(path) else { return false };
+        let value = param.clamp(&value);
+        let name = param_step_name(param);
+        self.edit(&name, |doc| {
+            doc.look.set(path, &value);
+        })
+    }
+
+    /// Move the camera as the step `name` ("Orbit camera").
+    pub fn set_camera(&mut self, camera: Camera, name: &str) -> bool {
+        self.edit(name, |doc| doc.camera = camera)
+    }
+
+    /// Change the scene reference and camera (a scene was loaded). Not an undo step: the
+    /// scene's data is not kept by the history, so the history is cleared of camera poses
+    /// that belonged to the old scene.
+    pub fn replace_scene(&mut self, scene: &str, camera: Camera) {
+        self.document.scene = scene.to_string();
+        self.document.camera = camera;
+        self.history.open = None;
+        self.revision += 1;
+    }
+
+    /// The gesture that grouped edits into one step has ended (the pointer was released).
+    pub fn end_gesture(&mut self) {
+        self.history.open = None;
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.history.undo.is_empty()
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.history.redo.is_empty()
+    }
+
+    /// Step back. Returns the name of the step undone.
+    pub fn undo(&mut self) -> Option<String> {
+        let step = self.history.undo.pop()?;
+        let after = std::mem::replace(&mut self.document, step.document);
+        self.history.redo.push(Step { name: step.name.clone(), document: after });
+        self.history.open = None;
+        self.revision += 1;
+        Some(step.name)
+    }
+
+    /// Step forward again. Returns the name of the step redone.
+    pub fn redo(&mut self) -> Option<String> {
+        let step = self.history.redo.pop()?;
+        let before = std::mem::replace(&mut self.document, step.document);
+        self.history.undo.push(Step { name: step.name.clone(), document: before });
+        self.history.open = None;
+        self.revision += 1;
+        Some(step.name)
+    }
+
+    /// Whether the look differs from the one last saved or opened.
+    pub fn is_dirty(&self) -> bool {
+        self.document.look != self.file.saved
+    }
+
+    /// The document's name for the title bar: the file's name, or "untitled".
+    pub fn display_name(&self) -> String {
+        match &self.file.path {
+            Some(p) => {
+                p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| p.display().to_string())
+            }
+            None => "untitled.look.ron".to_string(),
+        }
+    }
+
+    /// The window title: "name* — lookdev" (the star while there are unsaved changes).
+    pub fn title(&self) -> String {
+        format!("{}{} — lookdev", self.display_name(), if self.is_dirty() { "*" } else { "" })
+    }
+
+    /// Start a new look with the defaults (an undo step, so New can be undone).
+    pub fn new_look(&mut self) {
+        self.set_look_named("New look", LookSettings::default());
+        self.file = LookFile { path: None, saved: LookSettings::default() };
+    }
+
+    /// The look was opened from `path` (an undo step, so Open can be undone).
+    pub fn opened(&mut self, path: &Path, look: LookSettings) {
+        self.set_look_named("Open look", look.clone());
+        self.file = LookFile { path: Some(path.to_path_buf()), saved: look };
+        self.autosaved_revision = self.revision;
+    }
+
+    /// The look was saved to `path`.
+    pub fn saved(&mut self, path: &Path) {
+        self.file = LookFile { path: Some(path.to_path_buf()), saved: self.document.look.clone() };
+        self.autosaved_revision = self.revision;
+    }
+
+    /// Save the look to `path` atomically (the previous file kept as `.bak`). On failure
+    /// the document and the old file are left as they were, and the error is one sentence.
+    pub fn save_to(&mut self, path: &Path) -> anyhow::Result<()> {
+        let path = with_look_extension(path);
+        files::write_atomic(&path, self.document.look.to_ron_string().as_bytes())?;
+        self.saved(&path);
+        Ok(())
+    }
+
+    /// Open the look file at `path`; returns the reader's warnings (defaults filled in,
+    /// migrations). On failure nothing changes.
+    pub fn open(&mut self, path: &Path) -> anyhow::Result<Vec<String>> {
+        let loaded = LookSettings::read(path)?;
+        self.opened(path, loaded.value);
+        Ok(loaded.warnings)
+    }
+
+    /// Go back to the file's look (an undo step). Err when there is no file yet.
+    pub fn revert(&mut self) -> anyhow::Result<Vec<String>> {
+        let path = self
+            .file
+            .path
+            .clone()
+            .ok_or_else(|| anyhow::anyhow!("the look has not been saved yet, so there is nothing to revert to"))?;
+        let loaded = LookSettings::read(&path)?;
+        self.set_look_named("Revert look", loaded.value.clone());
+        self.file.saved = loaded.value;
+        Ok(loaded.warnings)
+    }
+
+    /// Recover a crashed session's document (an undo step, and dirty until saved).
+    pub fn recover(&mut self, recovered: &recovery::Recovery) {
+        let document = recovered.document();
+        self.edit("Recover", |doc| *doc = document);
+        let saved = recovered.look_file.as_deref().and_then(|p| LookSettings::load(p).ok()).unwrap_or_default();
+        self.file = LookFile { path: recovered.look_file.clone(), saved };
+    }
+}
+
+/// `path` ending in `.look.ron` (a name typed without it gets it).
+pub fn with_look_extension(path: &Path) -> PathBuf {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    if name.ends_with(".ron") || name.is_empty() {
+        path.to_path_buf()
+    } else {
+        path.with_file_name(format!("{name}.look.ron"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lookdev_renderer::scene::builtin;
+
+    fn session() -> Session {
+        let scene = builtin::by_name("story").unwrap();
+        Session::new(Document { scene: "story".into(), look: LookSettings::default(), camera: scene.default_camera() })
+    }
+
+    #[test]
+    fn a_gesture_is_one_named_step() {
+        let mut s = session();
+        assert!(s.set_param("dof.focal_depth_m", ParamValue::Float(5.0)));
+        assert!(s.set_param("dof.focal_depth_m", ParamValue::Float(6.0)));
+        s.end_gesture();
+        assert!(s.set_param("tonemap.exposure_ev", ParamValue::Float(1.0)));
+        s.end_gesture();
+        assert_eq!(s.history().undo_name(), Some("Tone mapping exposure"));
+        assert_eq!(s.undo().as_deref(), Some("Tone mapping exposure"));
+        assert_eq!(s.undo().as_deref(), Some("DoF focal depth"));
+        assert_eq!(s.look().dof.focal_depth_m, 36.0, "the drag from 36 to 6 was one step");
+        assert!(s.undo().is_none());
+        assert_eq!(s.redo().as_deref(), Some("DoF focal depth"));
+        assert_eq!(s.look().dof.focal_depth_m, 6.0);
+        // A new edit clears the redo stack.
+        s.set_param("lighting.sun_intensity", ParamValue::Float(3.0));
+        assert!(!s.can_redo());
+    }
+
+    #[test]
+    fn camera_moves_are_undoable_and_do_not_dirty_the_look() {
+        let mut s = session();
+        let before = *s.camera();
+        let mut moved = before;
+        moved.eye.x += 1.0;
+        assert!(s.set_camera(moved, "Orbit camera"));
+        assert!(!s.is_dirty());
+        assert_eq!(s.undo().as_deref(), Some("Orbit camera"));
+        assert_eq!(*s.camera(), before);
+    }
+
+    #[test]
+    fn dirty_follows_the_saved_look() {
+        let mut s = session();
+        assert!(!s.is_dirty());
+        assert_eq!(s.title(), "untitled.look.ron — lookdev");
+        s.set_param("grading.saturation", ParamValue::Float(0.5));
+        assert!(s.is_dirty());
+        assert!(s.title().contains('*'));
+        s.saved(Path::new("/tmp/a.look.ron"));
+        assert!(!s.is_dirty());
+        assert_eq!(s.title(), "a.look.ron — lookdev");
+        s.undo();
+        assert!(s.is_dirty(), "undoing past the save is a change against the file");
+    }
+
+    #[test]
+    fn save_open_revert() {
+        let dir = std::env::temp_dir().join(format!("lookdev-doc-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut s = session();
+        s.set_param("tonemap.exposure_ev", ParamValue::Float(2.0));
+        s.save_to(&dir.join("mine")).unwrap();
+        let path = dir.join("mine.look.ron");
+        assert_eq!(s.file.path.as_deref(), Some(path.as_path()));
+        assert!(!s.is_dirty());
+        s.set_param("tonemap.exposure_ev", ParamValue::Float(3.0));
+        s.revert().unwrap();
+        assert_eq!(s.look().tonemap.exposure_ev, 2.0);
+        assert!(!s.is_dirty());
+        let mut other = session();
+        assert!(other.open(&path).unwrap().is_empty());
+        assert_eq!(other.look().tonemap.exposure_ev, 2.0);
+        // A failed save keeps the document and reports the path.
+        let err = other.save_to(&dir.join("none/x.look.ron")).unwrap_err().to_string();
+        assert!(err.contains("does not exist"), "{err}");
+        assert_eq!(other.file.path.as_deref(), Some(path.as_path()));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn values_are_clamped_and_steps_named_from_the_diff() {
+        let mut s = session();
+        s.set_param("dof.focal_depth_m", ParamValue::Float(-5.0));
+        assert_eq!(s.look().dof.focal_depth_m, 0.0);
+        let mut look = s.look().clone();
+        look.ssao.wide_radius_m = 2.0;
+        look.ssao.tight_radius_m = 0.5;
+        s.end_gesture();
+        s.set_look(look);
+        assert_eq!(s.history().undo_name(), Some("Edit SSAO"));
+        assert!(!s.set_look(s.look().clone()), "no change, no step");
+    }
+}

@@ -1,0 +1,668 @@
+//! The File and Edit menus and everything around keeping the artist's work: New, Open…,
+//! Save, Save As…, Revert, Open Recent, Export for Game…, drag-and-drop of files onto the
+//! window, the "unsaved changes" question before anything that would drop them, the
+//! recovery offer after a crash, autosave, the title bar, and a status line that says what
+//! happened.
+//!
+//! Paths are asked for in a modal with a text field that completes file names (Tab) and
+//! lists matches, so the editor works the same on every desktop, with or without a
+//! dialog service.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use egui::{Color32, Key, KeyboardShortcut, Modifiers};
+
+use crate::document::files::RecentFiles;
+use crate::document::recovery::{self, AUTOSAVE_INTERVAL_SECS, Recovery};
+use crate::state::EditorState;
+
+/// What a path dialog is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PathPurpose {
+    Open,
+    SaveAs,
+    ExportGame,
+}
+
+impl PathPurpose {
+    fn title(self) -> &'static str {
+        match self {
+            PathPurpose::Open => "Open look",
+            PathPurpose::SaveAs => "Save look as",
+            PathPurpose::ExportGame => "Export for game",
+        }
+    }
+    fn button(self) -> &'static str {
+        match self {
+            PathPurpose::Open => "Open",
+            PathPurpose::SaveAs => "Save",
+            PathPurpose::ExportGame => "Export",
+        }
+    }
+}
+
+/// The path dialog's state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PathDialog {
+    pub purpose: PathPurpose,
+    pub text: String,
+    pub error: Option<String>,
+}
+
+/// Something that would drop unsaved changes, waiting for Save / Discard / Cancel.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Pending {
+    New,
+    OpenDialog,
+    Open(PathBuf),
+    Quit,
+}
+
+/// How a status message reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StatusKind {
+    Info,
+    Warning,
+    Error,
+}
+
+/// The File UI's state (none of it is part of the document).
+pub struct FileUi {
+    pub recent: RecentFiles,
+    /// Where the recovery file and the recent list live.
+    pub state_dir: PathBuf,
+    pub dialog: Option<PathDialog>,
+    pub confirm: Option<Pending>,
+    /// A recovery file found at start, offered until recovered or discarded.
+    pub recovery_offer: Option<Recovery>,
+    /// The last thing that happened, one sentence.
+    pub status: Option<(StatusKind, String)>,
+    /// Every status message so far (newest last).
+    pub log: Vec<(StatusKind, String)>,
+    /// Quit was confirmed: let the window close.
+    pub allow_close: bool,
+    /// When the oldest change not yet in the recovery file was made.
+    unsaved_since: Option<Instant>,
+    remembered_revision: Option<u64>,
+    title: String,
+}
+
+impl FileUi {
+    /// The File UI over the state folder `state_dir`; a recovery file left there by a crash
+    /// is offered.
+    pub fn new(state_dir: PathBuf) -> FileUi {
+        let recovery_offer = match Recovery::read(&recovery::recovery_path(&state_dir)) {
+            Ok(found) => found,
+            Err(e) => {
+                log::warn!("{e:#}");
+                None
+            }
+        };
+        FileUi {
+            recent: RecentFiles::load(&state_dir),
+            state_dir,
+            dialog: None,
+            confirm: None,
+            recovery_offer,
+            status: None,
+            log: Vec::new(),
+            allow_close: false,
+            unsaved_since: None,
+            remembered_revision: None,
+            title: String::new(),
+        }
+    }
+
+    pub fn recovery_path(&self) -> PathBuf {
+        recovery::recovery_path(&self.state_dir)
+    }
+
+    pub fn say(&mut self, kind: StatusKind, message: impl Into<String>) {
+        let message = message.into();
+        match kind {
+            StatusKind::Error => log::error!("{message}"),
+            StatusKind::Warning => log::warn!("{message}"),
+            StatusKind::Info => log::info!("{message}"),
+        }
+        self.log.push((kind, message.clone()));
+        self.status = Some((kind, message));
+    }
+
+    /// Open `path` (a look, or a glTF scene), reporting the result.
+    pub fn open_path(&mut self, state: &mut EditorState, path: &Path) -> bool {
+        let name = path.to_string_lossy().to_ascii_lowercase();
+        if name.ends_with(".gltf") || name.ends_with(".glb") {
+            return match state.load_scene(&path.to_string_lossy()) {
+                Ok(()) => {
+                    self.say(StatusKind::Info, format!("Opened the scene {}.", path.display()));
+                    true
+                }
+                Err(e) => {
+                    self.say(StatusKind::Error, e);
+                    false
+                }
+            };
+        }
+        if name.ends_with(".shot.ron") {
+            self.say(
+                StatusKind::Error,
+                format!("{}: shots open with story mode, which this build does not have yet.", path.display()),
+            );
+            return false;
+        }
+        match state.session.open(path) {
+            Ok(warnings) => {
+                self.recent.add(path);
+                if warnings.is_empty() {
+                    self.say(StatusKind::Info, format!("Opened {}.", path.display()));
+                } else {
+                    for w in &warnings {
+                        self.say(StatusKind::Warning, w.clone());
+                    }
+                    self.say(
+                        StatusKind::Warning,
+                        format!("Opened {} with {} warning(s) (see the log).", path.display(), warnings.len()),
+                    );
+                }
+                true
+            }
+            Err(e) => {
+                self.say(StatusKind::Error, format!("{e:#}"));
+                false
+            }
+        }
+    }
+
+    /// Save to `path`; on failure the document and the old file stay as they were.
+    pub fn save_to(&mut self, state: &mut EditorState, path: &Path) -> Result<(), String> {
+        match state.session.save_to(path) {
+            Ok(()) => {
+                let saved = state.session.file.path.clone().unwrap_or_else(|| path.to_path_buf());
+                self.recent.add(&saved);
+                self.say(StatusKind::Info, format!("Saved {}.", saved.display()));
+                Ok(())
+            }
+            Err(e) => {
+                let message = format!("{e:#}");
+                self.say(StatusKind::Error, message.clone());
+                Err(message)
+            }
+        }
+    }
+
+    /// Save to the document's file, or ask for one. Returns whether it saved.
+    pub fn save(&mut self, state: &mut EditorState) -> bool {
+        match state.session.file.path.clone() {
+            Some(path) => self.save_to(state, &path).is_ok(),
+            None => {
+                self.ask_path(state, PathPurpose::SaveAs);
+                false
+            }
+        }
+    }
+
+    /// Export the look for a game runtime to `path`.
+    pub fn export_to(&mut self, state: &EditorState, path: &Path) -> Result<(), String> {
+        match crate::export::write_look_export(state.look(), path) {
+            Ok(()) => {
+                self.say(StatusKind::Info, format!("Exported {}.", path.display()));
+                Ok(())
+            }
+            Err(e) => {
+                let message = format!("{e:#}");
+                self.say(StatusKind::Error, message.clone());
+                Err(message)
+            }
+        }
+    }
+
+    /// Open the path dialog for `purpose`, starting from the document's folder.
+    pub fn ask_path(&mut self, state: &EditorState, purpose: PathPurpose) {
+        let file = state.session.file.path.clone();
+        let text = match (purpose, &file) {
+            (PathPurpose::SaveAs, Some(p)) => p.display().to_string(),
+            (PathPurpose::ExportGame, Some(p)) => {
+                let name =
+                    p.file_name().map(|n| n.to_string_lossy().replace(".look.ron", ".game.ron")).unwrap_or_default();
+                p.with_file_name(name).display().to_string()
+            }
+            (_, Some(p)) => p.parent().map(|d| format!("{}/", d.display())).unwrap_or_default(),
+            (_, None) => std::env::current_dir().map(|d| format!("{}/", d.display())).unwrap_or_default(),
+        };
+        self.dialog = Some(PathDialog { purpose, text, error: None });
+    }
+
+    /// Run `pending` now, or ask first when it would drop unsaved changes.
+    pub fn request(&mut self, ctx: &egui::Context, state: &mut EditorState, pending: Pending) {
+        if state.session.is_dirty() {
+            self.confirm = Some(pending);
+        } else {
+            self.run(ctx, state, pending);
+        }
+    }
+
+    fn run(&mut self, ctx: &egui::Context, state: &mut EditorState, pending: Pending) {
+        match pending {
+            Pending::New => {
+                state.session.new_look();
+                self.say(StatusKind::Info, "New look (the defaults).");
+            }
+            Pending::OpenDialog => self.ask_path(state, PathPurpose::Open),
+            Pending::Open(path) => {
+                self.open_path(state, &path);
+            }
+            Pending::Quit => {
+                self.allow_close = true;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+        }
+    }
+
+    /// The File and Edit menus (drawn in the top bar).
+    pub fn menus_ui(&mut self, ui: &mut egui::Ui, state: &mut EditorState) {
+        let ctx = ui.ctx().clone();
+        ui.menu_button("File", |ui| {
+            if ui
+                .add(egui::Button::new("New look").shortcut_text("Ctrl+N"))
+                .on_hover_text("Start from the default look")
+                .clicked()
+            {
+                self.request(&ctx, state, Pending::New);
+            }
+            if ui.add(egui::Button::new("Open…").shortcut_text("Ctrl+O")).clicked() {
+                self.request(&ctx, state, Pending::OpenDialog);
+            }
+            ui.menu_button("Open Recent", |ui| {
+                if self.recent.paths.is_empty() {
+                    ui.weak("No recent files");
+                }
+                for path in self.recent.paths.clone() {
+                    if ui.button(path.display().to_string()).clicked() {
+                        self.request(&ctx, state, Pending::Open(path));
+                    }
+                }
+            });
+            ui.separator();
+            if ui.add(egui::Button::new("Save").shortcut_text("Ctrl+S")).clicked() {
+                self.save(state);
+            }
+            if ui.add(egui::Button::new("Save As…").shortcut_text("Ctrl+Shift+S")).clicked() {
+                self.ask_path(state, PathPurpose::SaveAs);
+            }
+            let can_revert = state.session.file.path.is_some() && state.session.is_dirty();
+            if ui
+                .add_enabled(can_revert, egui::Button::new("Revert"))
+                .on_hover_text("Go back to the saved file (undoable)")
+                .clicked()
+            {
+                match state.session.revert() {
+                    Ok(_) => self.say(StatusKind::Info, "Reverted to the saved file."),
+                    Err(e) => self.say(StatusKind::Error, format!("{e:#}")),
+                }
+            }
+            ui.separator();
+            if ui
+                .button("Export for Game…")
+                .on_hover_text("Write the look resolved for a game runtime (.game.ron)")
+                .clicked()
+            {
+                self.ask_path(state, PathPurpose::ExportGame);
+            }
+            ui.separator();
+            if ui.add(egui::Button::new("Quit").shortcut_text("Ctrl+Q")).clicked() {
+                self.request(&ctx, state, Pending::Quit);
+            }
+        });
+        ui.menu_button("Edit", |ui| {
+            let undo = state.session.history().undo_name().map(|n| format!("Undo {n}"));
+            if ui
+                .add_enabled(
+                    undo.is_some(),
+                    egui::Button::new(undo.unwrap_or_else(|| "Undo".into())).shortcut_text("Ctrl+Z"),
+                )
+                .clicked()
+            {
+                state.undo();
+            }
+            let redo = state.session.history().redo_name().map(|n| format!("Redo {n}"));
+            if ui
+                .add_enabled(
+                    redo.is_some(),
+                    egui::Button::new(redo.unwrap_or_else(|| "Redo".into())).shortcut_text("Ctrl+Shift+Z"),
+                )
+                .clicked()
+            {
+                state.redo();
+            }
+        });
+    }
+
+    /// Keyboard shortcuts, dropped files, the close button, autosave and the title. Call
+    /// once per frame before the panels.
+    pub fn frame(&mut self, ctx: &egui::Context, state: &mut EditorState) {
+        if !ctx.text_edit_focused() && self.dialog.is_none() {
+            let cmd_shift = Modifiers::COMMAND | Modifiers::SHIFT;
+            let pressed = |m: Modifiers, k: Key| ctx.input_mut(|i| i.consume_shortcut(&KeyboardShortcut::new(m, k)));
+            // Longer shortcuts first, or Ctrl+S would swallow Ctrl+Shift+S.
+            if pressed(cmd_shift, Key::S) {
+                self.ask_path(state, PathPurpose::SaveAs);
+            } else if pressed(Modifiers::COMMAND, Key::S) {
+                self.save(state);
+            }
+            if pressed(Modifiers::COMMAND, Key::O) {
+                self.request(ctx, state, Pending::OpenDialog);
+            }
+            if pressed(Modifiers::COMMAND, Key::N) {
+                self.request(ctx, state, Pending::New);
+            }
+            if pressed(Modifiers::COMMAND, Key::Q) {
+                self.request(ctx, state, Pending::Quit);
+            }
+        }
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect()
+        });
+        for path in dropped {
+            let is_look = path.to_string_lossy().ends_with(".ron") && !path.to_string_lossy().ends_with(".shot.ron");
+            if is_look {
+                self.request(ctx, state, Pending::Open(path));
+            } else {
+                self.open_path(state, &path);
+            }
+        }
+        if ctx.input(|i| i.viewport().close_requested()) && !self.allow_close && state.session.is_dirty() {
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.confirm = Some(Pending::Quit);
+        }
+        self.autosave(state, Instant::now());
+        let title = state.session.title();
+        if title != self.title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
+    }
+
+    /// The window title last sent.
+    pub fn title(&self) -> &str {
+        &self.title
+    }
+
+    /// Keep the crash handler's copy current, and write the recovery file once edits have
+    /// waited [`AUTOSAVE_INTERVAL_SECS`].
+    pub fn autosave(&mut self, state: &mut EditorState, now: Instant) {
+        let revision = state.session.revision();
+        if self.remembered_revision != Some(revision) {
+            self.remembered_revision = Some(revision);
+            recovery::remember_for_crash(&self.recovery_path(), self.recovery_of(state));
+        }
+        if revision == state.session.autosaved_revision || !state.session.is_dirty() {
+            self.unsaved_since = None;
+            return;
+        }
+        let since = *self.unsaved_since.get_or_insert(now);
+        if now.duration_since(since).as_secs_f64() >= AUTOSAVE_INTERVAL_SECS {
+            self.autosave_now(state);
+        }
+    }
+
+    /// Write the recovery file now.
+    pub fn autosave_now(&mut self, state: &mut EditorState) {
+        match recovery::write(&self.recovery_path(), &self.recovery_of(state)) {
+            Ok(()) => state.session.autosaved_revision = state.session.revision(),
+            Err(e) => self.say(StatusKind::Error, format!("autosave failed: {e:#}")),
+        }
+        self.unsaved_since = None;
+    }
+
+    fn recovery_of(&self, state: &EditorState) -> Recovery {
+        Recovery::of(state.session.document(), state.session.file.path.as_deref())
+    }
+
+    /// A clean exit: nothing to recover next time.
+    pub fn clean_exit(&mut self) {
+        let _ = std::fs::remove_file(self.recovery_path());
+    }
+
+    /// The modals: path dialog, unsaved-changes question, recovery offer.
+    pub fn modals_ui(&mut self, ctx: &egui::Context, state: &mut EditorState) {
+        if let Some(recovered) = self.recovery_offer.clone() {
+            let mut choice = None;
+            egui::Modal::new(egui::Id::unique("lookdev recovery")).show(ctx, |ui| {
+                ui.heading("Recover unsaved work?");
+                ui.label("lookdev did not close cleanly last time. The recovery file holds:");
+                let what = recovered
+                    .look_file
+                    .as_ref()
+                    .map(|p| p.display().to_string())
+                    .unwrap_or_else(|| "an unsaved look".into());
+                ui.label(format!("{what} on the scene \"{}\".", recovered.scene));
+                let diffs = recovered.differences();
+                if diffs.is_empty() {
+                    ui.weak("The look equals the saved file (only the camera may differ).");
+                } else {
+                    ui.label(format!("{} parameter(s) differ from the saved file:", diffs.len()));
+                    egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
+                        for d in &diffs {
+                            ui.monospace(d);
+                        }
+                    });
+                }
+                ui.horizontal(|ui| {
+                    if ui.button("Recover").clicked() {
+                        choice = Some(true);
+                    }
+                    if ui.button("Discard").clicked() {
+                        choice = Some(false);
+                    }
+                });
+            });
+            match choice {
+                Some(true) => {
+                    if recovered.scene != state.scene_name()
+                        && let Err(e) = state.load_scene(&recovered.scene)
+                    {
+                        self.say(StatusKind::Error, e);
+                    }
+                    state.session.recover(&recovered);
+                    self.recovery_offer = None;
+                    self.say(StatusKind::Info, "Recovered the unsaved work; save it to keep it.");
+                }
+                Some(false) => {
+                    self.recovery_offer = None;
+                    self.clean_exit();
+                    self.say(StatusKind::Info, "Discarded the recovery file.");
+                }
+                None => {}
+            }
+            return;
+        }
+
+        if let Some(pending) = self.confirm.clone() {
+            let mut choice = None;
+            egui::Modal::new(egui::Id::unique("lookdev unsaved")).show(ctx, |ui| {
+                ui.heading("Unsaved changes");
+                ui.label(format!("Save the changes to {} first?", state.session.display_name()));
+                ui.horizontal(|ui| {
+                    if ui.button("Save").clicked() {
+                        choice = Some("save");
+                    }
+                    if ui.button("Discard").clicked() {
+                        choice = Some("discard");
+                    }
+                    if ui.button("Cancel").clicked() {
+                        choice = Some("cancel");
+                    }
+                });
+            });
+            match choice {
+                Some("save") => {
+                    self.confirm = None;
+                    if self.save(state) {
+                        self.run(ctx, state, pending);
+                    }
+                }
+                Some("discard") => {
+                    self.confirm = None;
+                    self.run(ctx, state, pending);
+                }
+                Some(_) => self.confirm = None,
+                None => {}
+            }
+            return;
+        }
+
+        let Some(mut dialog) = self.dialog.clone() else { return };
+        let mut action = None;
+        egui::Modal::new(egui::Id::unique("lookdev path dialog")).show(ctx, |ui| {
+            ui.heading(dialog.purpose.title());
+            ui.label("Path (Tab completes):");
+            let edit = ui.add(
+                egui::TextEdit::singleline(&mut dialog.text)
+                    .desired_width(420.0)
+                    .id(egui::Id::unique("lookdev path field")),
+            );
+            if !edit.has_focus() && !ui.memory(|m| m.focused().is_some()) {
+                edit.request_focus();
+            }
+            if edit.has_focus() && ui.input_mut(|i| i.consume_key(Modifiers::NONE, Key::Tab)) {
+                dialog.text = complete(&dialog.text);
+            }
+            let matches = completions(&dialog.text);
+            if !matches.is_empty() {
+                egui::ScrollArea::vertical().max_height(120.0).show(ui, |ui| {
+                    for m in matches.iter().take(8) {
+                        if ui.selectable_label(false, m).clicked() {
+                            dialog.text = m.clone();
+                        }
+                    }
+                });
+            }
+            if let Some(error) = &dialog.error {
+                ui.colored_label(Color32::from_rgb(255, 110, 90), error);
+            }
+            ui.horizontal(|ui| {
+                let enter = edit.lost_focus() && ui.input(|i| i.key_pressed(Key::Enter));
+                if ui.button(dialog.purpose.button()).clicked() || enter {
+                    action = Some(true);
+                }
+                if ui.button("Cancel").clicked() || ui.input(|i| i.key_pressed(Key::Escape)) {
+                    action = Some(false);
+                }
+            });
+        });
+        match action {
+            Some(true) => {
+                let path = PathBuf::from(dialog.text.trim());
+                let result = match dialog.purpose {
+                    PathPurpose::Open => {
+                        if self.open_path(state, &path) {
+                            Ok(())
+                        } else {
+                            Err(self.status.clone().map(|(_, m)| m).unwrap_or_default())
+                        }
+                    }
+                    PathPurpose::SaveAs => self.save_to(state, &path),
+                    PathPurpose::ExportGame => self.export_to(state, &path),
+                };
+                match result {
+                    Ok(()) => self.dialog = None,
+                    Err(e) => {
+                        dialog.error = Some(e);
+                        self.dialog = Some(dialog);
+                    }
+                }
+            }
+            Some(false) => self.dialog = None,
+            None => self.dialog = Some(dialog),
+        }
+    }
+
+    /// The status line at the bottom of the window.
+    pub fn status_ui(&self, ui: &mut egui::Ui) {
+        match &self.status {
+            Some((kind, message)) => {
+                let color = match kind {
+                    StatusKind::Info => ui.visuals().weak_text_color(),
+                    StatusKind::Warning => Color32::from_rgb(240, 190, 80),
+                    StatusKind::Error => Color32::from_rgb(255, 110, 90),
+                };
+                ui.colored_label(color, message);
+            }
+            None => {
+                ui.weak("Ctrl+S saves the look; Ctrl+O opens one; drop a .look.ron or .gltf on the window.");
+            }
+        }
+    }
+}
+
+/// The folder part and the file-name prefix of a typed path.
+fn split_typed(text: &str) -> (PathBuf, String) {
+    if text.ends_with('/') || text.is_empty() {
+        return (PathBuf::from(if text.is_empty() { "." } else { text }), String::new());
+    }
+    let path = Path::new(text);
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
+    (dir, path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default())
+}
+
+/// Entries of the typed folder whose names start with the typed prefix (folders end in
+/// `/`), sorted; hidden files only when the prefix starts with a dot.
+pub fn completions(text: &str) -> Vec<String> {
+    let (dir, prefix) = split_typed(text);
+    let Ok(entries) = std::fs::read_dir(&dir) else { return Vec::new() };
+    let base = if text.ends_with('/') || text.is_empty() {
+        text.to_string()
+    } else {
+        text[..text.len() - prefix.len()].to_string()
+    };
+    let mut out: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .filter_map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if !name.starts_with(&prefix) || (name.starts_with('.') && !prefix.starts_with('.')) {
+                return None;
+            }
+            let folder = e.file_type().map(|t| t.is_dir()).unwrap_or(false);
+            Some(format!("{base}{name}{}", if folder { "/" } else { "" }))
+        })
+        .collect();
+    out.sort();
+    out.truncate(200);
+    out
+}
+
+/// The typed path extended by the longest prefix every completion shares.
+pub fn complete(text: &str) -> String {
+    let matches = completions(text);
+    let Some(first) = matches.first() else { return text.to_string() };
+    let mut common = first.clone();
+    for m in &matches[1..] {
+        let n = common.chars().zip(m.chars()).take_while(|(a, b)| a == b).count();
+        common = common.chars().take(n).collect();
+    }
+    if common.len() > text.len() { common } else { text.to_string() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tab_completes_the_common_prefix() {
+        let dir = std::env::temp_dir().join(format!("lookdev-complete-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("looks")).unwrap();
+        std::fs::write(dir.join("warm-dusk.look.ron"), "").unwrap();
+        std::fs::write(dir.join("warm-day.look.ron"), "").unwrap();
+        let base = format!("{}/", dir.display());
+        assert_eq!(complete(&format!("{base}wa")), format!("{base}warm-d"));
+        assert_eq!(complete(&format!("{base}lo")), format!("{base}looks/"));
+        assert_eq!(completions(&format!("{base}warm-d")).len(), 2);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
