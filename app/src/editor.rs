@@ -116,6 +116,11 @@ impl EditorApp {
         self.viewport.pixels()
     }
 
+    /// Look B's picture while the compare panel's A/B wipe is shown (sRGB RGBA8).
+    pub fn wipe_pixels(&self) -> Option<Vec<u8>> {
+        self.viewport.wipe_pixels()
+    }
+
     /// The renderer's output size in pixels.
     pub fn viewport_size(&self) -> (u32, u32) {
         self.viewport.renderer().size()

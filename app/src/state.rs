@@ -362,6 +362,8 @@ pub struct EditorState {
     pub focus: FocusTools,
     /// The DoF panel's CoC plot and depth histogram.
     pub dof_plot: DofPlot,
+    /// The look compared with (A/B), if any.
+    pub compare: crate::ui::compare_panel::Compare,
     /// Counts changes of what is drawn besides the document (the debug view).
     view_revision: u64,
     seen_view: DebugView,
@@ -398,6 +400,7 @@ impl EditorState {
             frames_rendered: 0,
             focus: FocusTools::default(),
             dof_plot: DofPlot::default(),
+            compare: Default::default(),
             scene,
             view_revision: 0,
             seen_view: DebugView::Final,

@@ -20,7 +20,7 @@
 //! output on resize; the viewport then registers the new texture's view under the same id.
 
 use egui::{Align2, Color32, FontId, Key, PointerButton, Pos2, Rect, Sense, Vec2};
-use lookdev_renderer::{DebugView, FrameInput, GpuError, Renderer};
+use lookdev_renderer::{DebugView, FrameInput, GpuError, LookSettings, Renderer};
 
 use crate::state::{CameraMode, DEPTH_HISTOGRAM_BINS, DepthHistogram, EditorState, FlyInput, Measured};
 
@@ -61,10 +61,21 @@ impl Display {
     }
 }
 
+/// Look B of an A/B wipe: a copy of the output rendered with B's look, shown right of the
+/// line.
+struct WipeTexture {
+    texture: wgpu::Texture,
+    display: Display,
+    texture_id: egui::TextureId,
+    /// The look it was rendered with, at the revision of the picture beside it.
+    rendered: Option<(LookSettings, Rendered)>,
+}
+
 pub struct Viewport {
     renderer: Renderer,
     display: Display,
     texture_id: egui::TextureId,
+    wipe: Option<WipeTexture>,
     scene_revision: u64,
     rendered: Option<Rendered>,
     /// The rectangle the picture was last painted in, points.
@@ -108,6 +119,7 @@ impl Viewport {
             renderer,
             display,
             texture_id,
+            wipe: None,
             scene_revision: state.scene_revision(),
             rendered: None,
             rect: None,
@@ -158,7 +170,7 @@ impl Viewport {
         if !gesture && state.profiling.auto_wants(state.look(), state.view, size) {
             state.profiling.measure_now = true;
         }
-        if self.render_if_needed(state, size) {
+        if self.render_if_needed(state, size, render_state) {
             self.update_display(render_state);
         }
         self.lock_live(ui, state);
@@ -166,7 +178,7 @@ impl Viewport {
 
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 0.0, Color32::from_gray(20));
-        if self.rendered.is_some() {
+        if self.rendered.is_some() && !self.paint_wipe(ui, &painter, rect, state) {
             let uv = Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0));
             painter.image(self.texture_id, rect, uv, Color32::WHITE);
         }
@@ -188,17 +200,37 @@ impl Viewport {
     }
 
     /// Render when the picture is out of date; returns whether it rendered.
-    fn render_if_needed(&mut self, state: &mut EditorState, size: (u32, u32)) -> bool {
+    fn render_if_needed(
+        &mut self,
+        state: &mut EditorState,
+        size: (u32, u32),
+        render_state: &egui_wgpu::RenderState,
+    ) -> bool {
         if state.scene_revision() != self.scene_revision {
             self.renderer.set_scene(&state.scene);
             self.scene_revision = state.scene_revision();
         }
         let want = Rendered { revision: state.revision(), scene_revision: self.scene_revision, size };
         let measure = state.profiling.wants(state.frames_rendered);
-        if self.rendered == Some(want) && !state.profiling.measure_now {
+        let wipe_look = state.compare.active.as_ref().filter(|c| c.wipe).map(|c| c.theirs.clone());
+        let wipe_stale = wipe_look
+            .as_ref()
+            .is_some_and(|look| self.wipe.as_ref().and_then(|w| w.rendered.as_ref()) != Some(&(look.clone(), want)));
+        if self.rendered == Some(want) && !state.profiling.measure_now && !wipe_stale {
             return false;
         }
         self.renderer.resize(size.0, size.1);
+        if let Some(theirs) = wipe_look
+            && wipe_stale
+        {
+            // B first, copied aside; then A, so the output (and every read-back) is the
+            // document's look.
+            self.renderer.render(&FrameInput { camera: state.camera(), look: &theirs, view: state.view });
+            self.copy_output_to_wipe(render_state, size);
+            if let Some(w) = self.wipe.as_mut() {
+                w.rendered = Some((theirs, want));
+            }
+        }
         self.renderer.set_profiling(measure);
         self.renderer.render(&FrameInput { camera: state.camera(), look: state.look(), view: state.view });
         if measure {
@@ -210,6 +242,91 @@ impl Viewport {
         state.profiling.measure_now = false;
         state.frames_rendered += 1;
         self.rendered = Some(want);
+        true
+    }
+
+    /// Copy the renderer's output (look B) into the wipe texture, (re)creating it at `size`.
+    fn copy_output_to_wipe(&mut self, render_state: &egui_wgpu::RenderState, size: (u32, u32)) {
+        let device = self.renderer.device();
+        let output = self.renderer.output_texture();
+        let fits = self.wipe.as_ref().is_some_and(|w| (w.texture.width(), w.texture.height()) == size);
+        if !fits {
+            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("viewport wipe (look B)"),
+                size: output.size(),
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: output.format(),
+                usage: wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::COPY_DST
+                    | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[Display::FORMAT],
+            });
+            let display = Display::new(&texture);
+            let mut egui_renderer = render_state.renderer.write();
+            let texture_id = match &self.wipe {
+                Some(old) => {
+                    egui_renderer.update_egui_texture_from_wgpu_texture(
+                        device,
+                        &display.view,
+                        wgpu::FilterMode::Linear,
+                        old.texture_id,
+                    );
+                    old.texture_id
+                }
+                None => egui_renderer.register_native_texture(device, &display.view, wgpu::FilterMode::Linear),
+            };
+            self.wipe = Some(WipeTexture { texture, display, texture_id, rendered: None });
+        }
+        let Some(wipe) = &self.wipe else { return };
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("wipe copy") });
+        encoder.copy_texture_to_texture(output.as_image_copy(), wipe.texture.as_image_copy(), output.size());
+        self.renderer.queue().submit([encoder.finish()]);
+    }
+
+    /// Look B's picture as sRGB RGBA8 bytes while an A/B wipe is shown.
+    pub fn wipe_pixels(&self) -> Option<Vec<u8>> {
+        let wipe = self.wipe.as_ref()?;
+        wipe.rendered.as_ref()?;
+        lookdev_renderer::gpu::read_texture(self.renderer.device(), self.renderer.queue(), &wipe.texture).ok()
+    }
+
+    /// Paint A left and B right of the wipe line, and let the line be dragged.
+    fn paint_wipe(&self, ui: &egui::Ui, painter: &egui::Painter, rect: Rect, state: &mut EditorState) -> bool {
+        let (Some(wipe), Some(compare)) = (&self.wipe, state.compare.active.as_mut()) else { return false };
+        if !compare.wipe || wipe.rendered.is_none() {
+            return false;
+        }
+        let split = compare.split.clamp(0.0, 1.0);
+        let x = rect.left() + rect.width() * split;
+        let uv = |a: f32, b: f32| Rect::from_min_max(Pos2::new(a, 0.0), Pos2::new(b, 1.0));
+        painter.image(
+            self.texture_id,
+            Rect::from_min_max(rect.min, Pos2::new(x, rect.bottom())),
+            uv(0.0, split),
+            Color32::WHITE,
+        );
+        painter.image(
+            wipe.texture_id,
+            Rect::from_min_max(Pos2::new(x, rect.top()), rect.max),
+            uv(split, 1.0),
+            Color32::WHITE,
+        );
+        let handle = Rect::from_min_max(Pos2::new(x - 6.0, rect.top()), Pos2::new(x + 6.0, rect.bottom()));
+        let response = ui
+            .interact(handle, ui.id().with("wipe line"), Sense::drag())
+            .on_hover_cursor(egui::CursorIcon::ResizeHorizontal);
+        if response.dragged()
+            && let Some(pos) = response.interact_pointer_pos()
+        {
+            compare.split = ((pos.x - rect.left()) / rect.width()).clamp(0.0, 1.0);
+        }
+        painter.line_segment([Pos2::new(x, rect.top()), Pos2::new(x, rect.bottom())], (2.0, Color32::WHITE));
+        painter.circle_filled(Pos2::new(x, rect.center().y), 7.0, Color32::WHITE);
+        let bottom = rect.bottom() - 8.0;
+        overlay_text(painter, Pos2::new(x - 8.0, bottom), Align2::RIGHT_BOTTOM, "A: this look");
+        overlay_text(painter, Pos2::new(x + 8.0, bottom), Align2::LEFT_BOTTOM, &format!("B: {}", compare.name()));
         true
     }
 

@@ -4,9 +4,10 @@
 //! recovery offer after a crash, autosave, the title bar, and a status line that says what
 //! happened.
 //!
-//! Paths are asked for in a modal with a text field that completes file names (Tab) and
-//! lists matches, so the editor works the same on every desktop, with or without a
-//! dialog service.
+//! Paths come from the desktop's native file dialog (rfd: the XDG desktop portal, or
+//! zenity) where the desktop has a dialog service; elsewhere, or when the native dialog
+//! fails, from a modal with a path field that completes file names (Tab) and lists matches.
+//! `LOOKDEV_NO_NATIVE_DIALOGS=1` always uses the modal.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -17,12 +18,16 @@ use crate::document::files::RecentFiles;
 use crate::document::recovery::{self, AUTOSAVE_INTERVAL_SECS, Recovery};
 use crate::state::EditorState;
 
+/// The path field's label (tests find the field by it).
+pub const PATH_FIELD_LABEL: &str = "Path (Tab completes):";
+
 /// What a path dialog is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PathPurpose {
     Open,
     SaveAs,
     ExportGame,
+    Compare,
 }
 
 impl PathPurpose {
@@ -31,6 +36,7 @@ impl PathPurpose {
             PathPurpose::Open => "Open look",
             PathPurpose::SaveAs => "Save look as",
             PathPurpose::ExportGame => "Export for game",
+            PathPurpose::Compare => "Compare with look",
         }
     }
     fn button(self) -> &'static str {
@@ -38,6 +44,7 @@ impl PathPurpose {
             PathPurpose::Open => "Open",
             PathPurpose::SaveAs => "Save",
             PathPurpose::ExportGame => "Export",
+            PathPurpose::Compare => "Compare",
         }
     }
 }
@@ -82,10 +89,30 @@ pub struct FileUi {
     pub log: Vec<(StatusKind, String)>,
     /// Quit was confirmed: let the window close.
     pub allow_close: bool,
+    /// Ask for paths with the desktop's dialog (else the path modal); starts as
+    /// [`native_dialogs_available`].
+    pub native_dialogs: bool,
     /// When the oldest change not yet in the recovery file was made.
     unsaved_since: Option<Instant>,
     remembered_revision: Option<u64>,
     title: String,
+    /// A native dialog running on its own thread, and what its answer is for.
+    native: Option<(PathPurpose, std::sync::mpsc::Receiver<Option<PathBuf>>)>,
+}
+
+/// Whether the desktop can show a native file dialog: a D-Bus session (the XDG portal) or
+/// zenity, and not switched off with `LOOKDEV_NO_NATIVE_DIALOGS`.
+pub fn native_dialogs_available() -> bool {
+    if std::env::var_os("LOOKDEV_NO_NATIVE_DIALOGS").is_some() {
+        return false;
+    }
+    if cfg!(any(target_os = "windows", target_os = "macos")) {
+        return true;
+    }
+    let on_path = |exe: &str| {
+        std::env::var_os("PATH").is_some_and(|paths| std::env::split_paths(&paths).any(|d| d.join(exe).is_file()))
+    };
+    std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_some() || on_path("zenity")
 }
 
 impl FileUi {
@@ -108,9 +135,11 @@ impl FileUi {
             status: None,
             log: Vec::new(),
             allow_close: false,
+            native_dialogs: native_dialogs_available(),
             unsaved_since: None,
             remembered_revision: None,
             title: String::new(),
+            native: None,
         }
     }
 
@@ -217,6 +246,28 @@ impl FileUi {
         }
     }
 
+    /// Compare the document's look with the look file at `path` (A/B).
+    pub fn compare_with(&mut self, state: &mut EditorState, path: &Path) -> Result<(), String> {
+        match lookdev_renderer::LookSettings::read(path) {
+            Ok(loaded) => {
+                for w in &loaded.warnings {
+                    self.say(StatusKind::Warning, w.clone());
+                }
+                let n = state.look().diff(&loaded.value).len();
+                state.compare.active =
+                    Some(crate::ui::compare_panel::CompareState::new(path.to_path_buf(), loaded.value));
+                state.mark_changed();
+                self.say(StatusKind::Info, format!("Comparing with {}: {n} parameter(s) differ.", path.display()));
+                Ok(())
+            }
+            Err(e) => {
+                let message = format!("{e:#}");
+                self.say(StatusKind::Error, message.clone());
+                Err(message)
+            }
+        }
+    }
+
     /// Open the path dialog for `purpose`, starting from the document's folder.
     pub fn ask_path(&mut self, state: &EditorState, purpose: PathPurpose) {
         let file = state.session.file.path.clone();
@@ -230,7 +281,52 @@ impl FileUi {
             (_, Some(p)) => p.parent().map(|d| format!("{}/", d.display())).unwrap_or_default(),
             (_, None) => std::env::current_dir().map(|d| format!("{}/", d.display())).unwrap_or_default(),
         };
-        self.dialog = Some(PathDialog { purpose, text, error: None });
+        if self.native_dialogs && self.native.is_none() {
+            self.native = Some((purpose, spawn_native_dialog(purpose, &text)));
+        } else {
+            self.dialog = Some(PathDialog { purpose, text, error: None });
+        }
+    }
+
+    /// Do what a chosen path was asked for.
+    pub fn perform(&mut self, state: &mut EditorState, purpose: PathPurpose, path: &Path) -> Result<(), String> {
+        match purpose {
+            PathPurpose::Open => {
+                if self.open_path(state, path) {
+                    Ok(())
+                } else {
+                    Err(self.status.clone().map(|(_, m)| m).unwrap_or_default())
+                }
+            }
+            PathPurpose::SaveAs => self.save_to(state, path),
+            PathPurpose::ExportGame => self.export_to(state, path),
+            PathPurpose::Compare => self.compare_with(state, path),
+        }
+    }
+
+    /// The native dialog's answer, when it has one.
+    fn poll_native(&mut self, state: &mut EditorState) {
+        let Some((purpose, rx)) = &self.native else { return };
+        let purpose = *purpose;
+        match rx.try_recv() {
+            Ok(Some(path)) => {
+                self.native = None;
+                if let Err(e) = self.perform(state, purpose, &path) {
+                    // Keep the answer in the modal, where it can be corrected.
+                    self.dialog = Some(PathDialog { purpose, text: path.display().to_string(), error: Some(e) });
+                }
+            }
+            Ok(None) => self.native = None,
+            Err(std::sync::mpsc::TryRecvError::Empty) => {}
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                self.native = None;
+                self.dialog = Some(PathDialog {
+                    purpose,
+                    text: String::new(),
+                    error: Some("The desktop's file dialog failed; type the path instead.".into()),
+                });
+            }
+        }
     }
 
     /// Run `pending` now, or ask first when it would drop unsaved changes.
@@ -309,6 +405,13 @@ impl FileUi {
             {
                 self.ask_path(state, PathPurpose::ExportGame);
             }
+            if ui
+                .button("Compare with…")
+                .on_hover_text("Compare this look (A) with another (B): the differences and an A/B wipe")
+                .clicked()
+            {
+                self.ask_path(state, PathPurpose::Compare);
+            }
             ui.separator();
             if ui.add(egui::Button::new("Quit").shortcut_text("Ctrl+Q")).clicked() {
                 self.request(&ctx, state, Pending::Quit);
@@ -359,6 +462,14 @@ impl FileUi {
             if pressed(Modifiers::COMMAND, Key::Q) {
                 self.request(ctx, state, Pending::Quit);
             }
+        }
+        self.poll_native(state);
+        if self.native.is_some() {
+            // Keep polling the dialog's thread.
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
+        }
+        if std::mem::take(&mut state.compare.wants_path) {
+            self.ask_path(state, PathPurpose::Compare);
         }
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect()
@@ -516,12 +627,16 @@ impl FileUi {
         let mut action = None;
         egui::Modal::new(egui::Id::unique("lookdev path dialog")).show(ctx, |ui| {
             ui.heading(dialog.purpose.title());
-            ui.label("Path (Tab completes):");
-            let edit = ui.add(
-                egui::TextEdit::singleline(&mut dialog.text)
-                    .desired_width(420.0)
-                    .id(egui::Id::unique("lookdev path field")),
-            );
+            // Enter confirms (taken before the text field sees it, so it keeps the focus).
+            let enter = ui.input_mut(|i| i.consume_key(Modifiers::NONE, Key::Enter));
+            let label = ui.label(PATH_FIELD_LABEL);
+            let edit = ui
+                .add(
+                    egui::TextEdit::singleline(&mut dialog.text)
+                        .desired_width(420.0)
+                        .id(egui::Id::unique("lookdev path field")),
+                )
+                .labelled_by(label.id);
             if !edit.has_focus() && !ui.memory(|m| m.focused().is_some()) {
                 edit.request_focus();
             }
@@ -542,7 +657,6 @@ impl FileUi {
                 ui.colored_label(Color32::from_rgb(255, 110, 90), error);
             }
             ui.horizontal(|ui| {
-                let enter = edit.lost_focus() && ui.input(|i| i.key_pressed(Key::Enter));
                 if ui.button(dialog.purpose.button()).clicked() || enter {
                     action = Some(true);
                 }
@@ -554,17 +668,7 @@ impl FileUi {
         match action {
             Some(true) => {
                 let path = PathBuf::from(dialog.text.trim());
-                let result = match dialog.purpose {
-                    PathPurpose::Open => {
-                        if self.open_path(state, &path) {
-                            Ok(())
-                        } else {
-                            Err(self.status.clone().map(|(_, m)| m).unwrap_or_default())
-                        }
-                    }
-                    PathPurpose::SaveAs => self.save_to(state, &path),
-                    PathPurpose::ExportGame => self.export_to(state, &path),
-                };
+                let result = self.perform(state, dialog.purpose, &path);
                 match result {
                     Ok(()) => self.dialog = None,
                     Err(e) => {
@@ -594,6 +698,46 @@ impl FileUi {
             }
         }
     }
+}
+
+/// Show the native dialog for `purpose` on its own thread (the UI keeps drawing); the
+/// answer (None: cancelled) arrives on the channel.
+fn spawn_native_dialog(purpose: PathPurpose, start: &str) -> std::sync::mpsc::Receiver<Option<PathBuf>> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    let start = PathBuf::from(start);
+    let (dir, name) = if start.is_dir() {
+        (start.clone(), None)
+    } else {
+        (
+            start.parent().map(Path::to_path_buf).unwrap_or_default(),
+            start.file_name().map(|n| n.to_string_lossy().into_owned()),
+        )
+    };
+    let show = move || {
+        let mut dialog = rfd::FileDialog::new().set_title(purpose.title());
+        if dir.is_dir() {
+            dialog = dialog.set_directory(&dir);
+        }
+        dialog = match purpose {
+            PathPurpose::ExportGame => dialog.add_filter("Game export", &["ron"]),
+            _ => dialog.add_filter("Look preset", &["ron"]).add_filter("glTF scene", &["gltf", "glb"]),
+        };
+        if let Some(name) = &name {
+            dialog = dialog.set_file_name(name);
+        }
+        let answer = match purpose {
+            PathPurpose::SaveAs | PathPurpose::ExportGame => dialog.save_file(),
+            PathPurpose::Open | PathPurpose::Compare => dialog.pick_file(),
+        };
+        let _ = tx.send(answer);
+    };
+    if cfg!(target_os = "macos") {
+        // macOS dialogs must run on the main thread.
+        show();
+    } else {
+        std::thread::spawn(show);
+    }
+    rx
 }
 
 /// The folder part and the file-name prefix of a typed path.

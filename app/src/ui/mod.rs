@@ -7,6 +7,7 @@
 //! Every slider takes its range, unit and tooltip from the look settings' descriptors
 //! (`lookdev_renderer::settings`), so the UI cannot drift from the file format.
 
+pub mod compare_panel;
 pub mod dof_panel;
 pub mod file_ui;
 pub mod lighting_panel;
@@ -33,6 +34,7 @@ pub struct Panel {
 pub const PANELS: &[Panel] = &[
     Panel { title: "Scene", show: scene_panel::scene_ui, open: true },
     Panel { title: "View", show: view_panel::view_ui, open: true },
+    Panel { title: "Compare (A/B)", show: compare_panel::compare_ui, open: true },
     Panel { title: "Tone mapping & grading", show: tonemap_panel::tonemap_ui, open: true },
     Panel { title: "Lighting & shadows", show: lighting_panel::lighting_ui, open: true },
     Panel { title: "Ambient occlusion (SSAO)", show: ssao_panel::ssao_ui, open: true },

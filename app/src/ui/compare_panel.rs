@@ -1,0 +1,126 @@
+//! The compare panel: "Compare with…" picks a second look (B); the panel lists every
+//! parameter where the document's look (A, "mine") and B ("theirs") differ, each row with
+//! "take theirs" (one undo step through the document's funnel) and "keep mine" (the row is
+//! put aside). "A/B wipe" shows A left and B right of a draggable line in the viewport,
+//! both rendered from the same camera.
+
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+
+use lookdev_renderer::LookSettings;
+
+use crate::document::param_step_name;
+use crate::state::EditorState;
+
+/// The look being compared with, and how.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CompareState {
+    /// Where look B came from.
+    pub path: PathBuf,
+    pub theirs: LookSettings,
+    /// Paths the user chose to keep as they are ("keep mine"): not listed any more.
+    pub kept: BTreeSet<&'static str>,
+    /// Show the A/B wipe in the viewport.
+    pub wipe: bool,
+    /// Where the wipe's line is, as a fraction of the viewport's width (A left of it).
+    pub split: f32,
+}
+
+impl CompareState {
+    pub fn new(path: PathBuf, theirs: LookSettings) -> CompareState {
+        CompareState { path, theirs, kept: BTreeSet::new(), wipe: true, split: 0.5 }
+    }
+
+    /// B's name for labels: the file name.
+    pub fn name(&self) -> String {
+        self.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "B".into())
+    }
+}
+
+/// The compare panel's part of the editor state.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Compare {
+    pub active: Option<CompareState>,
+    /// "Compare with…" was clicked: the File UI asks for the path.
+    pub wants_path: bool,
+}
+
+/// Take B's value of `path` into the document (one undo step). Returns whether it changed.
+pub fn take_theirs(state: &mut EditorState, path: &str) -> bool {
+    let (Some(active), Some(param)) = (&state.compare.active, LookSettings::param(path)) else { return false };
+    let Some(value) = active.theirs.get(path) else { return false };
+    let name = format!("Take theirs: {}", param_step_name(param));
+    state.session.end_gesture();
+    let changed = state.session.edit(&name, |doc| {
+        doc.look.set(path, &value);
+    });
+    state.session.end_gesture();
+    changed
+}
+
+pub fn compare_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+    let Some(active) = state.compare.active.clone() else {
+        ui.horizontal(|ui| {
+            if ui.button("Compare with…").on_hover_text("Pick a second look to compare with this one").clicked() {
+                state.compare.wants_path = true;
+            }
+            ui.weak("(A = this look, B = the other)");
+        });
+        return false;
+    };
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.label(format!("B: {}", active.name())).on_hover_text(active.path.display().to_string());
+        if ui.small_button("Stop comparing").clicked() {
+            state.compare.active = None;
+            changed = true;
+        }
+    });
+    let Some(compare) = state.compare.active.as_mut() else { return true };
+    changed |= ui
+        .checkbox(&mut compare.wipe, "A/B wipe in the viewport")
+        .on_hover_text("A (this look) left of the line, B right; drag the line")
+        .changed();
+
+    let diffs: Vec<_> =
+        state.look().diff(&active.theirs).into_iter().filter(|d| !active.kept.contains(d.param.path)).collect();
+    if diffs.is_empty() {
+        ui.weak(if active.kept.is_empty() { "The looks are the same." } else { "No differences left to resolve." });
+        return changed;
+    }
+    ui.label(format!("{} parameter(s) differ:", diffs.len()));
+    let mut take = None;
+    let mut keep = None;
+    egui::Grid::new("lookdev compare rows").striped(true).num_columns(4).show(ui, |ui| {
+        ui.strong("parameter");
+        ui.strong("A (mine)");
+        ui.strong("B (theirs)");
+        ui.label("");
+        ui.end_row();
+        for d in &diffs {
+            let unit = if d.param.unit.is_empty() { String::new() } else { format!(" {}", d.param.unit) };
+            ui.label(d.param.path).on_hover_text(d.param.tooltip());
+            ui.label(format!("{}{unit}", d.mine));
+            ui.label(format!("{}{unit}", d.theirs));
+            ui.horizontal(|ui| {
+                if ui.small_button("take theirs").on_hover_text(format!("Set {} to B's value", d.param.path)).clicked()
+                {
+                    take = Some(d.param.path);
+                }
+                if ui.small_button("keep mine").on_hover_text("Keep A's value and hide the row").clicked() {
+                    keep = Some(d.param.path);
+                }
+            });
+            ui.end_row();
+        }
+    });
+    if let Some(path) = take {
+        changed |= take_theirs(state, path);
+    }
+    if let Some(path) = keep
+        && let Some(active) = state.compare.active.as_mut()
+    {
+        active.kept.insert(path);
+    }
+    changed
+}

@@ -1,0 +1,254 @@
+//! The editor keeps the artist's work, driven through egui_kittest on the real
+//! `EditorApp`: Save As and Open through the File menu with a typed path, the dirty marker
+//! in the title, undo of a camera drag by name, a failed Save As that keeps the document,
+//! the recovery offer after a crash, and the compare panel (take theirs as one undo step,
+//! the A/B wipe showing A left and B right of the line).
+//!
+//! A missing graphics adapter fails the test with what to install; it is never skipped.
+
+use std::path::{Path, PathBuf};
+
+use egui::{Key, Modifiers, Role, Vec2};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use lookdev::editor::EditorApp;
+use lookdev::state::EditorState;
+use lookdev::ui::file_ui::PATH_FIELD_LABEL;
+use lookdev_renderer::LookSettings;
+use lookdev_renderer::settings::ParamValue;
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lookdev-doc-ui-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The editor on the story scene, keeping its recovery file and recent list in `state_dir`,
+/// asking for paths with its own modal.
+fn editor(state_dir: &Path) -> Harness<'static, EditorApp> {
+    drop(lookdev_tests::gpu());
+    let state_dir = state_dir.to_path_buf();
+    let mut harness = Harness::builder()
+        .with_size(Vec2::new(1280.0, 800.0))
+        .wgpu_setup(lookdev::editor::wgpu_setup())
+        .build_eframe(move |cc| {
+            let state = EditorState::new(Some("story")).expect("the story scene loads");
+            let mut app = EditorApp::with_state_dir(cc, state, state_dir.clone()).expect("the editor opens");
+            app.files.native_dialogs = false;
+            app
+        });
+    harness.run();
+    harness
+}
+
+fn click_menu(harness: &mut Harness<'_, EditorApp>, menu: &str, item: &str) {
+    harness.get_by_label(menu).click();
+    harness.run();
+    // Menu items carry their shortcut in their label ("Save As… Ctrl+Shift+S").
+    harness.get_all_by_label_contains(item).next().unwrap_or_else(|| panic!("no menu item {item}")).click();
+    harness.run();
+}
+
+/// Replace the path field's text with `path` and confirm with Enter.
+fn type_path(harness: &mut Harness<'_, EditorApp>, path: &Path) {
+    harness.get_by_role_and_label(Role::TextInput, PATH_FIELD_LABEL).focus();
+    harness.run();
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    harness.get_by_role_and_label(Role::TextInput, PATH_FIELD_LABEL).type_text(&path.display().to_string());
+    harness.run();
+    harness.key_press(Key::Enter);
+    harness.run();
+    harness.run();
+}
+
+fn title(harness: &Harness<'_, EditorApp>) -> String {
+    harness.state().state.session.title()
+}
+
+fn set_exposure(harness: &mut Harness<'_, EditorApp>, ev: f32) {
+    let state = &mut harness.state_mut().state;
+    state.session.set_param("tonemap.exposure_ev", ParamValue::Float(ev));
+    state.session.end_gesture();
+    harness.run();
+}
+
+#[test]
+fn save_as_and_open_through_the_file_menu() {
+    let dir = temp_dir("save-open");
+    let mut harness = editor(&dir.join("state"));
+    assert!(!title(&harness).contains('*'), "a fresh look is clean: {}", title(&harness));
+    assert_eq!(harness.state().files.title(), title(&harness), "the window title follows the document");
+
+    set_exposure(&mut harness, 1.5);
+    assert!(title(&harness).starts_with("untitled.look.ron*"), "an edit marks it dirty: {}", title(&harness));
+
+    let path = dir.join("mine.look.ron");
+    click_menu(&mut harness, "File", "Save As…");
+    assert!(harness.state().files.dialog.is_some(), "Save As asks for a path");
+    type_path(&mut harness, &path);
+    assert!(harness.state().files.dialog.is_none(), "the dialog closed: {:?}", harness.state().files.status);
+    let saved = LookSettings::load(&path).expect("the file was written and reads back");
+    assert_eq!(saved.tonemap.exposure_ev, 1.5);
+    assert_eq!(title(&harness), "mine.look.ron — lookdev", "saved: no dirty marker");
+
+    // Change it, then open the saved file again (answering Discard to the question).
+    set_exposure(&mut harness, -2.0);
+    assert!(title(&harness).contains('*'));
+    click_menu(&mut harness, "File", "Open…");
+    assert!(harness.state().files.confirm.is_some(), "unsaved changes are asked about first");
+    harness.get_by_label("Discard").click();
+    harness.run();
+    type_path(&mut harness, &path);
+    assert_eq!(harness.state().state.look().tonemap.exposure_ev, 1.5, "the saved look is back");
+    assert!(!title(&harness).contains('*'));
+    assert_eq!(
+        harness.state().files.recent.paths.first().map(|p| p.file_name().unwrap().to_owned()),
+        Some("mine.look.ron".into())
+    );
+
+    // Ctrl+S saves over it, keeping the previous version as .bak.
+    set_exposure(&mut harness, 0.5);
+    harness.key_press_modifiers(Modifiers::COMMAND, Key::S);
+    harness.run();
+    assert_eq!(LookSettings::load(&path).unwrap().tonemap.exposure_ev, 0.5);
+    assert_eq!(LookSettings::load(&dir.join("mine.look.ron.bak")).unwrap().tonemap.exposure_ev, 1.5);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_failed_save_as_keeps_the_document_and_says_why() {
+    let dir = temp_dir("read-only");
+    let mut harness = editor(&dir.join("state"));
+    set_exposure(&mut harness, 2.0);
+    // A folder no one can write to, root included (sysfs refuses new files).
+    let target = if cfg!(target_os = "linux") {
+        PathBuf::from("/sys/lookdev-test.look.ron")
+    } else {
+        dir.join("missing/x.look.ron")
+    };
+    click_menu(&mut harness, "File", "Save As…");
+    type_path(&mut harness, &target);
+    let files = &harness.state().files;
+    let dialog = files.dialog.as_ref().expect("the dialog stays open with the error");
+    let error = dialog.error.clone().unwrap_or_default();
+    println!("save error: {error}");
+    assert!(error.contains("cannot write") && error.contains("lookdev-test.look.ron"), "{error}");
+    assert!(!error.contains('\n'), "one sentence: {error}");
+    assert_eq!(harness.state().state.look().tonemap.exposure_ev, 2.0, "the document is kept");
+    assert!(title(&harness).contains('*'), "still unsaved");
+    assert!(harness.query_all_by_label(&error).count() >= 1, "the error is shown in the dialog");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_camera_drag_is_one_named_undo_step() {
+    let dir = temp_dir("camera-undo");
+    let mut harness = editor(&dir.join("state"));
+    let before = *harness.state().state.camera();
+    let rect = harness.state().viewport_rect().expect("the viewport was painted");
+    let start = rect.center();
+    harness.drag_at(start);
+    harness.run();
+    for dx in [5.0, 20.0, 40.0, 60.0] {
+        harness.hover_at(start + Vec2::new(dx, 10.0));
+        harness.run();
+    }
+    harness.drop_at(start + Vec2::new(60.0, 10.0));
+    harness.run();
+    let after = *harness.state().state.camera();
+    assert_ne!(after.eye, before.eye, "the drag orbited the camera");
+    assert_eq!(harness.state().state.session.history().undo_name(), Some("Orbit camera"));
+    click_menu(&mut harness, "Edit", "Undo Orbit camera");
+    assert_eq!(*harness.state().state.camera(), before, "one undo takes the whole drag back");
+    assert!(!harness.state().state.can_undo());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn recovery_is_offered_after_a_crash() {
+    let dir = temp_dir("recovery");
+    let state_dir = dir.join("state");
+    {
+        let mut harness = editor(&state_dir);
+        set_exposure(&mut harness, 3.0);
+        let app = harness.state_mut();
+        app.files.autosave_now(&mut app.state);
+        // The process "crashes": the harness goes away without a clean exit.
+    }
+    assert!(state_dir.join("recovery.look-session.ron").exists(), "the autosave wrote the recovery file");
+    let mut harness = editor(&state_dir);
+    assert!(harness.state().files.recovery_offer.is_some());
+    assert!(harness.query_by_label("Recover unsaved work?").is_some(), "the offer is shown");
+    assert!(harness.query_by_label("tonemap.exposure_ev: 0 EV → 3 EV").is_some(), "it shows what differs");
+    assert_eq!(harness.state().state.look().tonemap.exposure_ev, 0.0);
+    harness.get_by_label("Recover").click();
+    harness.run();
+    assert_eq!(harness.state().state.look().tonemap.exposure_ev, 3.0, "the work is back");
+    assert!(title(&harness).contains('*'), "recovered work is unsaved until saved");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Mean of the RGB channels over the columns `x0..x1` of a screen image, rows `y0..y1`.
+fn mean_rgb(image: &image::RgbaImage, x0: u32, x1: u32, y0: u32, y1: u32) -> f64 {
+    let mut sum = 0u64;
+    let mut n = 0u64;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let p = image.get_pixel(x, y);
+            sum += u64::from(p[0]) + u64::from(p[1]) + u64::from(p[2]);
+            n += 3;
+        }
+    }
+    sum as f64 / n as f64
+}
+
+#[test]
+fn compare_take_theirs_and_the_wipe() {
+    let dir = temp_dir("compare");
+    let mut harness = editor(&dir.join("state"));
+    let mut theirs = LookSettings::default();
+    theirs.tonemap.exposure_ev = 2.5;
+    theirs.dof.focal_depth_m = 3.0;
+    let b = dir.join("bright.look.ron");
+    std::fs::write(&b, theirs.to_ron_string()).unwrap();
+
+    // The compare panel's button (the File menu has the same item).
+    harness.get_by_label("Compare with…").click();
+    harness.run();
+    type_path(&mut harness, &b);
+    harness.run();
+    harness.run();
+    assert!(harness.state().state.compare.active.is_some(), "{:?}", harness.state().files.status);
+    assert!(harness.query_by_label("tonemap.exposure_ev").is_some(), "the differing parameter is listed");
+    assert!(harness.query_by_label("dof.focal_depth_m").is_some());
+
+    // The wipe: A (0 EV) left of the line, B (+2.5 EV) right of it.
+    let rect = harness.state().viewport_rect().unwrap();
+    let screen = harness.render().expect("the frame renders");
+    let (y0, y1) = (rect.top() as u32 + 40, rect.bottom() as u32 - 30);
+    let mid = rect.center().x as u32;
+    let left = mean_rgb(&screen, rect.left() as u32 + 4, mid - 12, y0, y1);
+    let right = mean_rgb(&screen, mid + 12, rect.right() as u32 - 4, y0, y1);
+    let a_pixels = harness.state().viewport_pixels().unwrap();
+    let b_pixels = harness.state().wipe_pixels().expect("look B was rendered for the wipe");
+    let mean = |p: &[u8]| {
+        p.chunks_exact(4).map(|c| f64::from(c[0]) + f64::from(c[1]) + f64::from(c[2])).sum::<f64>()
+            / (p.len() / 4 * 3) as f64
+    };
+    println!("wipe: screen left {left:.1} right {right:.1}; output A {:.1} B {:.1}", mean(&a_pixels), mean(&b_pixels));
+    assert!(mean(&b_pixels) > mean(&a_pixels) + 20.0, "B is brighter than A");
+    assert!(right > left + 20.0, "the right of the line shows the brighter B ({left:.1} vs {right:.1})");
+
+    // Take theirs for the exposure: the look changes, as one undo step.
+    let rows = harness.query_all_by_label("take theirs").count();
+    assert_eq!(rows, 2);
+    harness.query_all_by_label("take theirs").last().unwrap().click();
+    harness.run();
+    assert_eq!(harness.state().state.look().tonemap.exposure_ev, 2.5);
+    assert_eq!(harness.state().state.look().dof.focal_depth_m, 36.0, "only that row was taken");
+    assert_eq!(harness.state().state.session.history().undo_name(), Some("Take theirs: Tone mapping exposure"));
+    assert!(harness.state_mut().state.undo().is_some());
+    assert_eq!(harness.state().state.look().tonemap.exposure_ev, 0.0, "one undo step");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
