@@ -182,3 +182,85 @@ fn bench_reports_every_pass() {
     let text = std::fs::read_to_string(&json).unwrap();
     assert!(text.contains("\"median_ms\"") && text.contains("\"p95_ms\""), "{text}");
 }
+
+fn repo(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(path)
+}
+
+#[test]
+fn params_lists_every_parameter_and_the_markdown_matches_the_docs() {
+    let table = run_ok(lookdev().arg("params"));
+    assert!(table.lines().any(|l| l.starts_with("dof.focal_depth_m") && l.contains(" m ") && l.contains("default 36")));
+    assert_eq!(table.lines().count(), lookdev_renderer::LookSettings::params().len());
+    let markdown = run_ok(lookdev().args(["params", "--markdown"]));
+    assert_eq!(markdown, std::fs::read_to_string(repo("docs/parameters.md")).unwrap());
+}
+
+#[test]
+fn diff_prints_what_differs_and_exits_1() {
+    let same = lookdev()
+        .args(["diff"])
+        .arg(repo("presets/default.look.ron"))
+        .arg(repo("presets/default.look.ron"))
+        .output()
+        .unwrap();
+    assert_eq!(same.status.code(), Some(0), "equal looks exit 0");
+    let out = lookdev()
+        .args(["diff"])
+        .arg(repo("presets/default.look.ron"))
+        .arg(repo("presets/warm-dusk.look.ron"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "different looks exit 1");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let paths: Vec<&str> = text.lines().map(|l| l.split(':').next().unwrap()).collect();
+    let mut sorted = paths.clone();
+    sorted.sort();
+    assert_eq!(paths, sorted, "in path order: {text}");
+    assert!(text.lines().any(|l| l.starts_with("tonemap.exposure_ev: 0 EV -> ")), "{text}");
+    // A missing file is an error (exit 2, one sentence), not "different".
+    let out =
+        lookdev().args(["diff", "/nonexistent/a.look.ron"]).arg(repo("presets/default.look.ron")).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn a_look_with_missing_fields_loads_with_warnings_and_typos_are_named() {
+    let dir = out_dir("warnings");
+    let text = std::fs::read_to_string(repo("presets/default.look.ron")).unwrap();
+    let partial: String = text.lines().filter(|l| !l.contains("focal_depth_m")).map(|l| format!("{l}\n")).collect();
+    let look = dir.join("partial.look.ron");
+    std::fs::write(&look, partial).unwrap();
+    let out_file = dir.join("partial.game.ron");
+    let out = lookdev().args(["export", "--look"]).arg(&look).arg("--out").arg(&out_file).output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("warning:") && stderr.contains("`dof.focal_depth_m` is missing; it takes its default 36 m"),
+        "{stderr}"
+    );
+    assert!(std::fs::read_to_string(&out_file).unwrap().contains("lookdev.game"));
+
+    let typo = dir.join("typo.look.ron");
+    std::fs::write(&typo, text.replace("focal_depth_m:", "foacl_depth_m:")).unwrap();
+    let line = text.lines().position(|l| l.contains("focal_depth_m:")).unwrap() + 1;
+    let err = run_err(lookdev().args(["export", "--look"]).arg(&typo).arg("--out").arg(dir.join("t.game.ron")));
+    assert!(err.contains(&format!("typo.look.ron:{line}:")), "{err}");
+    assert!(err.ends_with("unknown field `foacl_depth_m` in `dof`; did you mean `focal_depth_m`?"), "{err}");
+
+    let newer = dir.join("newer.look.ron");
+    std::fs::write(&newer, text.replace("version: 2", "version: 9")).unwrap();
+    let err = run_err(lookdev().args(["diff"]).arg(&newer).arg(&newer));
+    assert!(err.contains("version = 9 is newer than this build of lookdev, which reads look versions 1 to 2"), "{err}");
+}
+
+#[test]
+fn a_missing_output_folder_is_reported_before_any_work() {
+    let start = std::time::Instant::now();
+    let err = run_err(lookdev().args(["render", "--scene", "game", "--out", "/nonexistent-dir/x.png"]));
+    assert!(err.contains("the folder /nonexistent-dir does not exist"), "{err}");
+    let err =
+        run_err(lookdev().args(["bench", "--scene", "game", "--frames", "1", "--json", "/nonexistent-dir/b.json"]));
+    assert!(err.contains("does not exist"), "{err}");
+    assert!(start.elapsed().as_secs_f64() < 20.0, "checked before rendering");
+}
