@@ -40,3 +40,11 @@ editor_shot "story --look presets/story-closeup.look.ron" screenshots/editor-dof
     xdotool windowfocus --sync \$wid
     xdotool mousemove 900 700 key l
     sleep 12"
+# The File menu open over the game scene.
+editor_shot game screenshots/editor-file-menu.png "
+    wid=\$(xdotool search --name lookdev | head -n 1)
+    xdotool windowfocus --sync \$wid
+    xdotool mousemove 22 12 click 1
+    sleep 3"
+# The story close-up compared with the warm-dusk look: the compare panel and the A/B wipe.
+editor_shot "story --look presets/story-closeup.look.ron --compare presets/warm-dusk.look.ron" screenshots/editor-compare.png "sleep 20"

@@ -9,6 +9,7 @@ use glam::Vec3;
 use lookdev_renderer::{Camera, DebugView, FrameInput, Gpu, LookSettings, Renderer, Scene, scene};
 
 use crate::document::files;
+use crate::timeline::shot::Shot;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -24,6 +25,9 @@ pub struct Cli {
     /// A look preset (.look.ron) for the editor to start from.
     #[arg(long)]
     pub look: Option<PathBuf>,
+    /// A second look to compare with (the compare panel and the A/B wipe).
+    #[arg(long)]
+    pub compare: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -59,9 +63,9 @@ pub struct DiffArgs {
 
 #[derive(Args, Debug, Clone)]
 pub struct SceneArgs {
-    /// game, story, or a path to a .gltf/.glb file.
-    #[arg(long, default_value = "game")]
-    pub scene: String,
+    /// game, story, or a path to a .gltf/.glb file (default: the shot's scene, else game).
+    #[arg(long)]
+    pub scene: Option<String>,
     /// Output size in pixels, WxH.
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]
     pub size: (u32, u32),
@@ -83,12 +87,34 @@ pub struct SceneArgs {
 pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
+    /// A story-mode shot (.shot.ron): its scene, look and camera at --time.
+    #[arg(long)]
+    pub shot: Option<PathBuf>,
+    /// The time in the shot, seconds (default 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub time: Option<f32>,
+    /// Render frames A..B (inclusive) of the shot into the folder --out.
+    #[arg(long, value_parser = parse_frames)]
+    pub frames: Option<(u32, u32)>,
+    /// Frames per second of the sequence (default: the shot's frame rate).
+    #[arg(long)]
+    pub fps: Option<f32>,
     /// Debug view name (see `lookdev views`).
     #[arg(long, default_value = "final")]
     pub view: String,
-    /// Output file: .png for a picture, .exr for raw float data.
+    /// Output file: .png for a picture, .exr for raw float data (with --frames: a folder).
     #[arg(long)]
     pub out: PathBuf,
+}
+
+/// "A..B" (inclusive) as (A, B).
+pub fn parse_frames(text: &str) -> Result<(u32, u32), String> {
+    let (a, b) = text.split_once("..").ok_or_else(|| format!("frames \"{text}\" is not A..B, e.g. 0..47"))?;
+    match (a.trim().parse::<u32>(), b.trim().trim_start_matches('=').parse::<u32>()) {
+        (Ok(a), Ok(b)) if a <= b => Ok((a, b)),
+        (Ok(_), Ok(_)) => Err(format!("frames \"{text}\": the first frame comes after the last")),
+        _ => Err(format!("frames \"{text}\" needs two whole numbers, e.g. 0..47")),
+    }
 }
 
 #[derive(Args, Debug)]
@@ -214,11 +240,97 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Res
     files::write_atomic_with(path, false, write)
 }
 
-pub fn render(args: &RenderArgs) -> Result<()> {
-    let view = DebugView::from_name(&args.view).ok_or_else(|| {
+/// What a render starts from: the scene, the base look and the camera, with the shot
+/// when there is one.
+struct Setup {
+    scene: Scene,
+    look: LookSettings,
+    camera: Camera,
+    shot: Option<Shot>,
+}
+
+fn setup(args: &SceneArgs, shot_path: Option<&Path>) -> Result<Setup> {
+    let shot = match shot_path {
+        Some(p) => {
+            let loaded = Shot::read(p)?;
+            for w in &loaded.warnings {
+                eprintln!("lookdev: warning: {w}");
+            }
+            Some(loaded.value)
+        }
+        None => None,
+    };
+    let scene_name = match (&args.scene, &shot, shot_path) {
+        (Some(s), _, _) => s.clone(),
+        (None, Some(shot), Some(p)) => shot.scene_ref(p),
+        _ => "game".to_string(),
+    };
+    let scene = load_scene(&scene_name)?;
+    let look_path = match (&args.look, &shot, shot_path) {
+        (Some(l), _, _) => Some(l.clone()),
+        (None, Some(shot), Some(p)) => shot.look_path(p),
+        _ => None,
+    };
+    let look = load_look(look_path.as_deref())?;
+    let camera = camera_for(args, &scene)?;
+    Ok(Setup { scene, look, camera, shot })
+}
+
+/// The camera and look of `setup` at `time_s` (the shot's, unless --eye/--target fix the
+/// camera), with the keyed values.
+fn frame_at(setup: &Setup, args: &SceneArgs, time_s: f32) -> (Camera, LookSettings, Vec<(String, f32)>) {
+    match &setup.shot {
+        Some(shot) => {
+            let sample = shot.sample(time_s, &setup.look, &setup.camera);
+            let mut camera = if args.eye.is_some() { setup.camera } else { sample.camera };
+            if let Some(fov) = args.fov {
+                camera.fov_y_rad = fov.to_radians();
+            }
+            (camera, sample.look, sample.keyed)
+        }
+        None => (setup.camera, setup.look.clone(), Vec::new()),
+    }
+}
+
+fn view_named(name: &str) -> Result<DebugView> {
+    DebugView::from_name(name).ok_or_else(|| {
         let names: Vec<&str> = DebugView::ALL.iter().map(|v| v.name()).collect();
-        anyhow!("unknown view \"{}\": the views are {}", args.view, names.join(", "))
-    })?;
+        anyhow!("unknown view \"{name}\": the views are {}", names.join(", "))
+    })
+}
+
+/// Render `input` and write it to `out` (.png picture or .exr raw data) atomically.
+fn write_frame(renderer: &mut Renderer, input: &FrameInput, out: &Path, exr: bool) -> Result<()> {
+    let (width, height) = renderer.size();
+    if exr {
+        let data = renderer.render_view_data(input)?;
+        let image = image::Rgba32FImage::from_raw(width, height, data.rgba)
+            .ok_or_else(|| anyhow!("the GPU returned the wrong amount of data"))?;
+        write_atomic(out, |tmp| {
+            image::DynamicImage::ImageRgba32F(image)
+                .save_with_format(tmp, image::ImageFormat::OpenExr)
+                .with_context(|| format!("cannot write the EXR file {}", out.display()))
+        })
+    } else {
+        let rgba = renderer.render_rgba8(input)?;
+        let image = image::RgbaImage::from_raw(width, height, rgba)
+            .ok_or_else(|| anyhow!("the GPU returned the wrong amount of data"))?;
+        write_atomic(out, |tmp| {
+            image
+                .save_with_format(tmp, image::ImageFormat::Png)
+                .with_context(|| format!("cannot write the PNG file {}", out.display()))
+        })
+    }
+}
+
+pub fn render(args: &RenderArgs) -> Result<()> {
+    let view = view_named(&args.view)?;
+    if let Some(frames) = args.frames {
+        return render_sequence(args, view, frames);
+    }
+    if args.time.is_some() && args.shot.is_none() {
+        bail!("--time needs --shot: it is a time in a shot");
+    }
     let ext = args.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let exr = match ext.as_deref() {
         Some("png") => false,
@@ -226,31 +338,90 @@ pub fn render(args: &RenderArgs) -> Result<()> {
         _ => bail!("--out {} must end in .png or .exr", args.out.display()),
     };
     files::check_writable(&args.out)?;
-    let scene = load_scene(&args.scene.scene)?;
-    let look = load_look(args.scene.look.as_deref())?;
-    let camera = camera_for(&args.scene, &scene)?;
-    let (width, height) = args.scene.size;
-    let (_gpu, mut renderer) = headless_renderer(&scene, args.scene.size)?;
-    let input = FrameInput { camera: &camera, look: &look, view };
-    if exr {
-        let data = renderer.render_view_data(&input)?;
-        let image = image::Rgba32FImage::from_raw(width, height, data.rgba)
-            .ok_or_else(|| anyhow!("the GPU returned the wrong amount of data"))?;
-        write_atomic(&args.out, |tmp| {
-            image::DynamicImage::ImageRgba32F(image)
-                .save_with_format(tmp, image::ImageFormat::OpenExr)
-                .with_context(|| format!("cannot write {}", args.out.display()))
-        })
-    } else {
-        let rgba = renderer.render_rgba8(&input)?;
-        let image = image::RgbaImage::from_raw(width, height, rgba)
-            .ok_or_else(|| anyhow!("the GPU returned the wrong amount of data"))?;
-        write_atomic(&args.out, |tmp| {
-            image
-                .save_with_format(tmp, image::ImageFormat::Png)
-                .with_context(|| format!("cannot write {}", args.out.display()))
-        })
+    let setup = setup(&args.scene, args.shot.as_deref())?;
+    let (camera, look, _) = frame_at(&setup, &args.scene, args.time.unwrap_or(0.0));
+    let (_gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.size)?;
+    write_frame(&mut renderer, &FrameInput { camera: &camera, look: &look, view }, &args.out, exr)
+}
+
+/// `render --shot FILE --frames A..B --fps N --out DIR/`: frame N rendered at N/fps (the
+/// same time a single `--time` render of it uses) as `DIR/frame-0000N.png`, with
+/// `frames.jsonl` (each frame's time, camera and keyed values) and `timing.csv` (each
+/// pass's GPU time per frame), and a progress bar with the time left.
+fn render_sequence(args: &RenderArgs, view: DebugView, (first, last): (u32, u32)) -> Result<()> {
+    let Some(shot_path) = args.shot.as_deref() else { bail!("--frames needs --shot: it renders frames of a shot") };
+    if args.time.is_some() {
+        bail!("--time and --frames do not go together: --frames sets each frame's time");
     }
+    let dir = &args.out;
+    if dir.extension().is_some_and(|e| e == "png" || e == "exr") {
+        bail!("with --frames, --out is a folder (e.g. frames/), not {}", dir.display());
+    }
+    if !dir.is_dir() {
+        let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        if !parent.is_dir() {
+            bail!("cannot write into {}: the folder {} does not exist", dir.display(), parent.display());
+        }
+        std::fs::create_dir(dir).with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    }
+    let setup = setup(&args.scene, Some(shot_path))?;
+    let shot = setup.shot.as_ref().expect("a shot was given");
+    let fps = args.fps.unwrap_or(shot.frame_rate);
+    if !(fps > 0.0 && fps <= 1000.0) {
+        bail!("--fps {fps} must be more than 0 and at most 1000");
+    }
+    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.size)?;
+    renderer.set_profiling(renderer.can_profile());
+    let count = u64::from(last - first + 1);
+    let bar = indicatif::ProgressBar::new(count).with_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames, {elapsed} elapsed, ETA {eta}")
+            .expect("a valid progress template"),
+    );
+    let mut jsonl = String::new();
+    let mut timing_header: Vec<&'static str> = Vec::new();
+    let mut timing_rows = String::new();
+    for n in first..=last {
+        let time_s = n as f32 / fps;
+        let (camera, look, keyed) = frame_at(&setup, &args.scene, time_s);
+        let out = dir.join(format!("frame-{n:05}.png"));
+        write_frame(&mut renderer, &FrameInput { camera: &camera, look: &look, view }, &out, false)?;
+        let q = crate::timeline::shot::orientation_of(&camera);
+        let keyed: serde_json::Map<String, serde_json::Value> =
+            keyed.into_iter().map(|(p, v)| (p, serde_json::json!(v))).collect();
+        let line = serde_json::json!({
+            "frame": n,
+            "time_s": time_s,
+            "file": out.file_name().map(|f| f.to_string_lossy().into_owned()),
+            "camera": {
+                "position": [camera.eye.x, camera.eye.y, camera.eye.z],
+                "orientation": [q.x, q.y, q.z, q.w],
+                "fov_y_deg": camera.fov_y_rad.to_degrees(),
+            },
+            "keyed": keyed,
+        });
+        jsonl.push_str(&line.to_string());
+        jsonl.push('\n');
+        let timings = renderer.last_timings();
+        if timing_header.is_empty() {
+            timing_header = timings.iter().map(|t| t.label).collect();
+        }
+        let cells: Vec<String> = timing_header
+            .iter()
+            .map(|l| timings.iter().find(|t| t.label == *l).map_or(String::new(), |t| format!("{:.3}", t.ms)))
+            .collect();
+        timing_rows.push_str(&format!("{n},{time_s},{}\n", cells.join(",")));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    files::write_atomic(&dir.join("frames.jsonl"), jsonl.as_bytes())?;
+    let header = std::iter::once("frame".to_string())
+        .chain(std::iter::once("time_s".to_string()))
+        .chain(timing_header.iter().map(|l| format!("{l} ms")))
+        .collect::<Vec<_>>()
+        .join(",");
+    files::write_atomic(&dir.join("timing.csv"), format!("{header}\n{timing_rows}").as_bytes())?;
+    eprintln!("lookdev: wrote {count} frames to {} ({})", dir.display(), gpu.adapter_description());
+    Ok(())
 }
 
 /// One pass's statistics over the measured frames, in milliseconds.
@@ -295,9 +466,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
     if let Some(path) = &args.json {
         files::check_writable(path)?;
     }
-    let scene = load_scene(&args.scene.scene)?;
-    let look = load_look(args.scene.look.as_deref())?;
-    let camera = camera_for(&args.scene, &scene)?;
+    let Setup { scene, look, camera, .. } = setup(&args.scene, None)?;
     let (gpu, mut renderer) = headless_renderer(&scene, args.scene.size)?;
     if !renderer.can_profile() {
         bail!("this adapter ({}) has no GPU timestamp queries, so passes cannot be timed", gpu.adapter_description());
@@ -326,7 +495,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         }
     }
     let report = BenchReport {
-        scene: args.scene.scene.clone(),
+        scene: args.scene.scene.clone().unwrap_or_else(|| "game".into()),
         width: args.scene.size.0,
         height: args.scene.size.1,
         frames: args.frames,

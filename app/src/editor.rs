@@ -39,10 +39,15 @@ pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
     egui_wgpu::WgpuSetup::CreateNew(setup)
 }
 
-/// Open the editor window on `file` (game, story, a .gltf/.glb path; the default scene when
-/// None), starting from the look preset `look` when given, and run until it is closed. A
-/// scene or look that cannot be loaded is reported before any window opens.
-pub fn run(file: Option<&str>, look: Option<&std::path::Path>) -> anyhow::Result<()> {
+/// Open the editor window on `file` (game, story, a .gltf/.glb path or a .look.ron; the
+/// default scene when None), starting from the look preset `look` when given and comparing
+/// with `compare`, and run until it is closed. A scene or look that cannot be loaded is
+/// reported before any window opens.
+pub fn run(
+    file: Option<&str>,
+    look: Option<&std::path::Path>,
+    compare: Option<&std::path::Path>,
+) -> anyhow::Result<()> {
     // `lookdev FILE.look.ron` opens the look on the default scene.
     let (scene, look) = match file {
         Some(f) if f.ends_with(".ron") && look.is_none() => (None, Some(std::path::Path::new(f))),
@@ -55,6 +60,10 @@ pub fn run(file: Option<&str>, look: Option<&std::path::Path>) -> anyhow::Result
             eprintln!("lookdev: warning: {warning}");
         }
         state = state.with_look(loaded.value, Some(path));
+    }
+    if let Some(path) = compare {
+        let loaded = lookdev_renderer::LookSettings::read(path)?;
+        state.compare.active = Some(crate::ui::compare_panel::CompareState::new(path.to_path_buf(), loaded.value));
     }
     if std::env::var_os("DISPLAY").is_none()
         && std::env::var_os("WAYLAND_DISPLAY").is_none()

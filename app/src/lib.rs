@@ -6,5 +6,6 @@ pub mod document;
 pub mod editor;
 pub mod export;
 pub mod state;
+pub mod timeline;
 pub mod ui;
 pub mod viewport;

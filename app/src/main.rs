@@ -28,7 +28,7 @@ fn main() {
             Err(e) => Err(e),
         },
         Some(Command::Export(export)) => lookdev::export::export_command(export),
-        None => lookdev::editor::run(args.file.as_deref(), args.look.as_deref()),
+        None => lookdev::editor::run(args.file.as_deref(), args.look.as_deref(), args.compare.as_deref()),
     };
     if let Err(error) = result {
         eprintln!("lookdev: {error:#}");

@@ -65,7 +65,8 @@ impl Display {
 /// line.
 struct WipeTexture {
     texture: wgpu::Texture,
-    display: Display,
+    /// The view egui samples (kept with the texture it views).
+    _display: Display,
     texture_id: egui::TextureId,
     /// The look it was rendered with, at the revision of the picture beside it.
     rendered: Option<(LookSettings, Rendered)>,
@@ -277,7 +278,7 @@ impl Viewport {
                 }
                 None => egui_renderer.register_native_texture(device, &display.view, wgpu::FilterMode::Linear),
             };
-            self.wipe = Some(WipeTexture { texture, display, texture_id, rendered: None });
+            self.wipe = Some(WipeTexture { texture, _display: display, texture_id, rendered: None });
         }
         let Some(wipe) = &self.wipe else { return };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("wipe copy") });
@@ -315,7 +316,7 @@ impl Viewport {
         );
         let handle = Rect::from_min_max(Pos2::new(x - 6.0, rect.top()), Pos2::new(x + 6.0, rect.bottom()));
         let response = ui
-            .interact(handle, ui.id().with("wipe line"), Sense::drag())
+            .interact(handle, ui.scope_id().with("wipe line"), Sense::drag())
             .on_hover_cursor(egui::CursorIcon::ResizeHorizontal);
         if response.dragged()
             && let Some(pos) = response.interact_pointer_pos()

@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 
 pub mod file;
 pub mod param;
-mod ron_scan;
+pub mod ron_scan;
 
 mod dof;
 mod lighting;

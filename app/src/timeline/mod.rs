@@ -1,0 +1,6 @@
+//! Story mode's data: shots ([`shot`]) and their keyframe curves ([`curve`]), sampled by a
+//! pure function of time that the editor, the command line and the export share, and the
+//! timeline widget that edits them ([`widget`]).
+
+pub mod curve;
+pub mod shot;

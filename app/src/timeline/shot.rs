@@ -1,0 +1,587 @@
+//! Shots (`*.shot.ron`): a story-mode camera move and the look parameters keyed over time.
+//!
+//! A shot has a name, a duration and frame rate, the scene it belongs to, the look it starts
+//! from, one camera track (position, unit-quaternion orientation, vertical field of view)
+//! and any number of parameter tracks, each keyed by a keyable look parameter's path
+//! (`dof.focal_depth_m`, `tonemap.exposure_ev`, ...). [`Shot::sample`] is a pure function of
+//! time: the editor, `lookdev render --shot` and the game export all call it.
+//!
+//! Files are read like looks: strict about typos (an unknown field names the nearest one,
+//! with file:line:column), lenient about age (versions migrate), a newer version refused,
+//! keys checked (times inside the shot, paths that exist and are keyable, values in range).
+
+use std::path::{Path, PathBuf};
+
+use glam::{Quat, Vec3};
+use lookdev_renderer::settings::file::{
+    Loaded, Location, SettingsError, TextPos, describe_ron_error, echo, nearest, probe_version, read_text_file,
+};
+use lookdev_renderer::settings::ron_scan::{find_position, value_positions};
+use lookdev_renderer::settings::{LocatedIssue, ParamValue, RangeIssue};
+use lookdev_renderer::{Camera, LookSettings};
+use serde::{Deserialize, Serialize};
+
+use super::curve::{self, Interpolation, ScalarKey};
+
+/// The shot-file format version this build reads and writes.
+pub const SHOT_VERSION: u32 = 1;
+
+/// One key of the camera track.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraKey {
+    pub time_s: f32,
+    /// Eye position, metres.
+    pub position: [f32; 3],
+    /// Unit quaternion (x, y, z, w): the camera looks along its -Z, up along its +Y.
+    pub orientation: [f32; 4],
+    /// Vertical field of view, degrees.
+    pub fov_y_deg: f32,
+    #[serde(default)]
+    pub interpolation: Interpolation,
+}
+
+impl CameraKey {
+    /// A key at `time_s` that looks through `camera`.
+    pub fn from_camera(time_s: f32, camera: &Camera, interpolation: Interpolation) -> CameraKey {
+        CameraKey {
+            time_s,
+            position: camera.eye.into(),
+            orientation: orientation_of(camera).to_array(),
+            fov_y_deg: camera.fov_y_rad.to_degrees(),
+            interpolation,
+        }
+    }
+
+    pub fn quat(&self) -> Quat {
+        Quat::from_array(self.orientation).normalize()
+    }
+}
+
+/// The orientation of a camera (looking along -Z, up +Y) as a unit quaternion.
+pub fn orientation_of(camera: &Camera) -> Quat {
+    let forward = (camera.target - camera.eye).normalize_or(-Vec3::Z);
+    let right = forward.cross(camera.up.normalize_or(Vec3::Y)).normalize_or(Vec3::X);
+    let up = right.cross(forward);
+    Quat::from_mat3(&glam::Mat3::from_cols(right, up, -forward)).normalize()
+}
+
+/// The roll of an orientation around its view axis, degrees (0: the camera's right is
+/// level).
+pub fn roll_deg(q: Quat) -> f32 {
+    let forward = q * -Vec3::Z;
+    let right = q * Vec3::X;
+    let level_right = forward.cross(Vec3::Y).normalize_or(Vec3::X);
+    let level_up = level_right.cross(forward);
+    right.dot(level_up).atan2(right.dot(level_right)).to_degrees()
+}
+
+/// `q` with its roll set to `roll_deg`, keeping where it looks.
+pub fn with_roll(q: Quat, roll_deg_value: f32) -> Quat {
+    let delta = roll_deg_value - roll_deg(q);
+    (q * Quat::from_rotation_z(delta.to_radians())).normalize()
+}
+
+/// The camera track: keys plus the clip planes, which are not keyed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraTrack {
+    #[serde(default)]
+    pub keys: Vec<CameraKey>,
+    #[serde(default = "default_near")]
+    pub near_m: f32,
+    #[serde(default = "default_far")]
+    pub far_m: f32,
+}
+
+fn default_near() -> f32 {
+    0.05
+}
+fn default_far() -> f32 {
+    500.0
+}
+
+impl Default for CameraTrack {
+    fn default() -> Self {
+        CameraTrack { keys: Vec::new(), near_m: default_near(), far_m: default_far() }
+    }
+}
+
+/// One look parameter keyed over time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParamTrack {
+    /// The parameter's path, e.g. `dof.focal_depth_m`.
+    pub path: String,
+    #[serde(default)]
+    pub keys: Vec<ScalarKey>,
+}
+
+/// A story-mode shot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Shot {
+    pub version: u32,
+    pub name: String,
+    pub duration_s: f32,
+    pub frame_rate: f32,
+    /// `game`, `story` or a glTF path (relative to the shot file).
+    pub scene: String,
+    /// The look it starts from: a `.look.ron` path relative to the shot file; None: the
+    /// default look.
+    #[serde(default)]
+    pub look: Option<String>,
+    #[serde(default)]
+    pub camera: CameraTrack,
+    #[serde(default)]
+    pub tracks: Vec<ParamTrack>,
+}
+
+/// What a shot gives at one moment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShotSample {
+    pub camera: Camera,
+    pub look: LookSettings,
+    /// Each keyed parameter's value at that time, by path (for frames.jsonl).
+    pub keyed: Vec<(String, f32)>,
+}
+
+impl Shot {
+    /// An empty shot on `scene`.
+    pub fn new(name: &str, scene: &str, duration_s: f32, frame_rate: f32) -> Shot {
+        Shot {
+            version: SHOT_VERSION,
+            name: name.to_string(),
+            duration_s,
+            frame_rate,
+            scene: scene.to_string(),
+            look: None,
+            camera: CameraTrack::default(),
+            tracks: Vec::new(),
+        }
+    }
+
+    /// The time of frame `n`, seconds.
+    pub fn frame_time(&self, n: u32) -> f32 {
+        n as f32 / self.frame_rate
+    }
+
+    /// Frames in the shot, the last one at its end.
+    pub fn frame_count(&self) -> u32 {
+        (self.duration_s * self.frame_rate).round() as u32 + 1
+    }
+
+    /// The camera at `t` (clamped to the shot), or None when the track has no keys.
+    pub fn camera_at(&self, t: f32) -> Option<Camera> {
+        let keys = &self.camera.keys;
+        if keys.is_empty() {
+            return None;
+        }
+        let t = t.clamp(0.0, self.duration_s);
+        let axis = |i: usize| -> Vec<ScalarKey> {
+            keys.iter().map(|k| ScalarKey::new(k.time_s, k.position[i], k.interpolation)).collect()
+        };
+        let position = Vec3::new(
+            curve::sample_scalar(&axis(0), t)?,
+            curve::sample_scalar(&axis(1), t)?,
+            curve::sample_scalar(&axis(2), t)?,
+        );
+        let fov: Vec<ScalarKey> = keys.iter().map(|k| ScalarKey::new(k.time_s, k.fov_y_deg, k.interpolation)).collect();
+        let fov_deg = curve::sample_scalar(&fov, t)?;
+        let rotations: Vec<(f32, Quat, Interpolation)> =
+            keys.iter().map(|k| (k.time_s, k.quat(), k.interpolation)).collect();
+        let q = curve::sample_orientation(&rotations, t)?;
+        let forward = q * -Vec3::Z;
+        Some(Camera {
+            eye: position,
+            target: position + forward * 10.0,
+            up: q * Vec3::Y,
+            fov_y_rad: fov_deg.to_radians(),
+            near_m: self.camera.near_m,
+            far_m: self.camera.far_m,
+        })
+    }
+
+    /// The camera and look at `t`: `base` (the look the shot starts from) with every keyed
+    /// parameter set to its curve's value (clamped into the parameter's range), and the
+    /// camera track's pose (`fallback` when the track has no keys). Outside the shot the
+    /// ends hold.
+    pub fn sample(&self, t: f32, base: &LookSettings, fallback: &Camera) -> ShotSample {
+        let t = t.clamp(0.0, self.duration_s.max(0.0));
+        let mut look = base.clone();
+        let mut keyed = Vec::new();
+        for track in &self.tracks {
+            let (Some(param), Some(value)) = (LookSettings::param(&track.path), curve::sample_scalar(&track.keys, t))
+            else {
+                continue;
+            };
+            let value = param.clamp(&ParamValue::Float(value));
+            look.set(param.path, &value);
+            keyed.push((track.path.clone(), value.as_f32().unwrap_or_default()));
+        }
+        look.dof = look.dof.clamped();
+        ShotSample { camera: self.camera_at(t).unwrap_or(*fallback), look, keyed }
+    }
+
+    /// The track for `path`, if there is one.
+    pub fn track(&self, path: &str) -> Option<&ParamTrack> {
+        self.tracks.iter().find(|t| t.path == path)
+    }
+
+    /// Set (or add) a key of the parameter at `path` at `time_s`, keeping keys sorted; a
+    /// key within half a frame of `time_s` is replaced.
+    pub fn set_param_key(&mut self, path: &str, time_s: f32, value: f32) {
+        let half_frame = 0.5 / self.frame_rate.max(1.0);
+        let track = match self.tracks.iter().position(|t| t.path == path) {
+            Some(i) => &mut self.tracks[i],
+            None => {
+                self.tracks.push(ParamTrack { path: path.to_string(), keys: Vec::new() });
+                self.tracks.last_mut().expect("just pushed")
+            }
+        };
+        match track.keys.iter_mut().find(|k| (k.time_s - time_s).abs() <= half_frame) {
+            Some(k) => k.value = value,
+            None => {
+                track.keys.push(ScalarKey::new(time_s, value, Interpolation::Smooth));
+                track.keys.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+            }
+        }
+    }
+
+    /// Set (or add) a camera key at `time_s` from `camera`.
+    pub fn set_camera_key(&mut self, time_s: f32, camera: &Camera) {
+        let half_frame = 0.5 / self.frame_rate.max(1.0);
+        let keys = &mut self.camera.keys;
+        match keys.iter_mut().find(|k| (k.time_s - time_s).abs() <= half_frame) {
+            Some(k) => {
+                *k = CameraKey {
+                    time_s: k.time_s,
+                    interpolation: k.interpolation,
+                    ..CameraKey::from_camera(0.0, camera, k.interpolation)
+                }
+            }
+            None => {
+                keys.push(CameraKey::from_camera(time_s, camera, Interpolation::Smooth));
+                keys.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+            }
+        }
+        self.normalize();
+    }
+
+    /// Unit, sign-continuous orientations and time-sorted keys.
+    pub fn normalize(&mut self) {
+        self.camera.keys.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+        let mut qs: Vec<Quat> = self.camera.keys.iter().map(|k| Quat::from_array(k.orientation)).collect();
+        curve::make_sign_continuous(&mut qs);
+        for (k, q) in self.camera.keys.iter_mut().zip(qs) {
+            k.orientation = q.to_array();
+        }
+        for track in &mut self.tracks {
+            track.keys.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+        }
+    }
+
+    /// Every problem a parsed shot has (paths, times, values), as issues naming where.
+    pub fn validate(&self) -> Vec<RangeIssue> {
+        let mut issues = Vec::new();
+        if !(self.duration_s > 0.0 && self.duration_s <= 3600.0) {
+            issues.push(RangeIssue::new(
+                "duration_s",
+                format!("duration_s = {} must be more than 0 and at most 3600 s", self.duration_s),
+            ));
+        }
+        if !(self.frame_rate >= 1.0 && self.frame_rate <= 240.0) {
+            issues.push(RangeIssue::new(
+                "frame_rate",
+                format!("frame_rate = {} must be from 1 to 240 frames per second", self.frame_rate),
+            ));
+        }
+        let end = self.duration_s;
+        for (i, k) in self.camera.keys.iter().enumerate() {
+            let path = format!("camera.keys[{i}]");
+            if !(k.time_s >= 0.0 && k.time_s <= end) {
+                issues.push(RangeIssue {
+                    path: format!("{path}.time_s"),
+                    message: format!("{path}.time_s = {} is outside the shot (0 to {end} s)", k.time_s),
+                });
+            }
+            if !k.position.iter().all(|c| c.is_finite()) {
+                issues.push(RangeIssue {
+                    path: format!("{path}.position"),
+                    message: format!("{path}.position must be three finite numbers"),
+                });
+            }
+            let q = Quat::from_array(k.orientation);
+            if !(q.is_finite() && q.length() > 0.5 && q.length() < 1.5) {
+                issues.push(RangeIssue {
+                    path: format!("{path}.orientation"),
+                    message: format!(
+                        "{path}.orientation must be a unit quaternion (x, y, z, w); its length is {}",
+                        q.length()
+                    ),
+                });
+            }
+            if !(k.fov_y_deg >= 1.0 && k.fov_y_deg <= 170.0) {
+                issues.push(RangeIssue {
+                    path: format!("{path}.fov_y_deg"),
+                    message: format!("{path}.fov_y_deg = {} is outside 1 to 170 degrees", k.fov_y_deg),
+                });
+            }
+        }
+        if !(self.camera.near_m > 0.0 && self.camera.far_m > self.camera.near_m) {
+            issues.push(RangeIssue::new(
+                "camera.near_m",
+                format!(
+                    "camera.near_m = {} and far_m = {} must satisfy 0 < near < far",
+                    self.camera.near_m, self.camera.far_m
+                ),
+            ));
+        }
+        for (i, track) in self.tracks.iter().enumerate() {
+            let tpath = format!("tracks[{i}]");
+            let Some(param) = LookSettings::param(&track.path) else {
+                let keyable = LookSettings::params().iter().filter(|p| p.keyable).map(|p| p.path);
+                let hint = nearest(&track.path, keyable).map(|n| format!("; did you mean `{n}`?")).unwrap_or_default();
+                issues.push(RangeIssue {
+                    path: format!("{tpath}.path"),
+                    message: format!("{tpath}.path `{}` is not a look parameter{hint}", echo(&track.path)),
+                });
+                continue;
+            };
+            if !param.keyable {
+                issues.push(RangeIssue {
+                    path: format!("{tpath}.path"),
+                    message: format!("{tpath}.path `{}` cannot be keyed over time", track.path),
+                });
+            }
+            if tracks_before(&self.tracks, i, &track.path) {
+                issues.push(RangeIssue {
+                    path: format!("{tpath}.path"),
+                    message: format!("{tpath}.path `{}` has two tracks", track.path),
+                });
+            }
+            for (j, k) in track.keys.iter().enumerate() {
+                let kpath = format!("{tpath}.keys[{j}]");
+                if !(k.time_s >= 0.0 && k.time_s <= end) {
+                    issues.push(RangeIssue {
+                        path: format!("{kpath}.time_s"),
+                        message: format!("{kpath}.time_s = {} is outside the shot (0 to {end} s)", k.time_s),
+                    });
+                }
+                if !param.contains(&ParamValue::Float(k.value)) {
+                    issues.push(RangeIssue {
+                        path: format!("{kpath}.value"),
+                        message: format!(
+                            "{kpath}.value = {} is outside {}'s range {}{}",
+                            k.value,
+                            param.path,
+                            param.range_text(),
+                            if param.unit.is_empty() { String::new() } else { format!(" {}", param.unit) }
+                        ),
+                    });
+                }
+                if let Some((a, b)) = k.tangents
+                    && !(a.is_finite() && b.is_finite())
+                {
+                    issues.push(RangeIssue {
+                        path: format!("{kpath}.tangents"),
+                        message: format!("{kpath}.tangents must be finite"),
+                    });
+                }
+            }
+        }
+        issues
+    }
+
+    /// Parses, migrates and checks a shot from RON text; `file_label` names the file in
+    /// messages.
+    pub fn parse(text: &str, file_label: &str) -> Result<Loaded<Shot>, SettingsError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let at = |pos: Option<TextPos>| Location { file: file_label.to_string(), pos };
+        match probe_version(text) {
+            Some(Err(message)) => return Err(SettingsError::Parse { location: at(None), message }),
+            Some(Ok(v)) if v > SHOT_VERSION || v == 0 => {
+                let message = if v > SHOT_VERSION {
+                    format!(
+                        "version = {v} is newer than this build of lookdev, which reads shot versions 1 to {SHOT_VERSION}; open the file with a newer lookdev"
+                    )
+                } else {
+                    format!("version = {v} is not a known shot version (this build reads versions 1 to {SHOT_VERSION})")
+                };
+                return Err(SettingsError::Parse { location: at(None), message });
+            }
+            _ => {}
+        }
+        let section_of = |name: &str| -> Option<&'static str> {
+            match name {
+                "CameraTrack" => Some("camera"),
+                "CameraKey" => Some("camera key"),
+                "ParamTrack" => Some("track"),
+                "ScalarKey" => Some("key"),
+                _ => None,
+            }
+        };
+        let mut shot: Shot = ron::from_str(text).map_err(|e| SettingsError::Parse {
+            location: at(Some(TextPos { line: e.span.start.line, column: e.span.start.col })),
+            message: describe_ron_error(&e.code, &section_of),
+        })?;
+        shot.version = SHOT_VERSION;
+        let issues = shot.validate();
+        if !issues.is_empty() {
+            let present = value_positions(text);
+            return Err(SettingsError::Invalid {
+                issues: issues
+                    .into_iter()
+                    .map(|issue| LocatedIssue { location: at(find_position(&present, &issue.path)), issue })
+                    .collect(),
+            });
+        }
+        shot.normalize();
+        Ok(Loaded { value: shot, warnings: Vec::new(), migrated_from: None })
+    }
+
+    /// Reads a shot file.
+    pub fn read(path: &Path) -> Result<Loaded<Shot>, SettingsError> {
+        let text = read_text_file(path)?;
+        Shot::parse(&text, &path.display().to_string())
+    }
+
+    /// Pretty RON that [`Shot::parse`] reads back equal; the same shot gives the same bytes.
+    pub fn to_ron_string(&self) -> String {
+        let config = ron::ser::PrettyConfig::new().depth_limit(4);
+        let mut s = ron::ser::to_string_pretty(self, config).expect("a shot always serialises");
+        s.push('\n');
+        s
+    }
+
+    /// The look file a shot starts from, resolved against the shot's folder.
+    pub fn look_path(&self, shot_path: &Path) -> Option<PathBuf> {
+        let look = self.look.as_ref()?;
+        Some(shot_path.parent().unwrap_or(Path::new(".")).join(look))
+    }
+
+    /// The scene reference resolved against the shot's folder (built-in names stay).
+    pub fn scene_ref(&self, shot_path: &Path) -> String {
+        if lookdev_renderer::scene::builtin::by_name(&self.scene).is_some() {
+            return self.scene.clone();
+        }
+        shot_path.parent().unwrap_or(Path::new(".")).join(&self.scene).display().to_string()
+    }
+}
+
+fn tracks_before(tracks: &[ParamTrack], i: usize, path: &str) -> bool {
+    tracks[..i].iter().any(|t| t.path == path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use lookdev_renderer::scene::builtin;
+    use proptest::prelude::*;
+
+    fn story_camera() -> Camera {
+        builtin::by_name("story").unwrap().default_camera()
+    }
+
+    fn example() -> Shot {
+        let mut shot = Shot::new("dolly", "story", 4.0, 24.0);
+        let mut cam = story_camera();
+        shot.set_camera_key(0.0, &cam);
+        cam.eye += Vec3::new(1.0, 0.2, -1.0);
+        shot.set_camera_key(4.0, &cam);
+        shot.set_param_key("dof.focal_depth_m", 0.0, 2.0);
+        shot.set_param_key("dof.focal_depth_m", 4.0, 6.0);
+        shot
+    }
+
+    #[test]
+    fn sampling_follows_the_keys() {
+        let shot = example();
+        let base = LookSettings::default();
+        let s0 = shot.sample(0.0, &base, &story_camera());
+        assert_eq!(s0.look.dof.focal_depth_m, 2.0);
+        assert!((s0.camera.eye - story_camera().eye).length() < 1e-4);
+        let s1 = shot.sample(2.0, &base, &story_camera());
+        assert!(s1.look.dof.focal_depth_m > 2.0 && s1.look.dof.focal_depth_m < 6.0);
+        assert_eq!(s1.keyed, [("dof.focal_depth_m".to_string(), s1.look.dof.focal_depth_m)]);
+        let after = shot.sample(99.0, &base, &story_camera());
+        assert_eq!(after.look.dof.focal_depth_m, 6.0, "after the end the last key holds");
+        // The camera at a key looks where the key camera looked.
+        let c = shot.camera_at(0.0).unwrap();
+        let f0 = (story_camera().target - story_camera().eye).normalize();
+        assert!((c.target - c.eye).normalize().dot(f0) > 0.9999);
+    }
+
+    #[test]
+    fn round_trip_and_errors_with_positions() {
+        let shot = example();
+        let text = shot.to_ron_string();
+        let back = Shot::parse(&text, "a.shot.ron").unwrap().value;
+        assert_eq!(back, shot);
+        assert_eq!(back.to_ron_string(), text);
+        let bad = text.replace("fov_y_deg:", "fov_deg:");
+        let msg = Shot::parse(&bad, "a.shot.ron").unwrap_err().to_string();
+        assert!(
+            msg.starts_with("a.shot.ron:")
+                && msg.contains("unknown field `fov_deg`")
+                && msg.contains("did you mean `fov_y_deg`?"),
+            "{msg}"
+        );
+        let bad = text.replace("dof.focal_depth_m", "dof.focal_dept_m");
+        let msg = Shot::parse(&bad, "a.shot.ron").unwrap_err().to_string();
+        assert!(msg.contains("is not a look parameter; did you mean `dof.focal_depth_m`?"), "{msg}");
+        let bad = text.replace("dof.focal_depth_m", "lighting.shadow_map_size");
+        assert!(Shot::parse(&bad, "a").unwrap_err().to_string().contains("cannot be keyed"));
+        let newer = text.replace("version: 1", "version: 5");
+        assert!(Shot::parse(&newer, "a").unwrap_err().to_string().contains("newer than this build"));
+    }
+
+    #[test]
+    fn roll_is_editable_as_an_angle() {
+        let q = orientation_of(&story_camera());
+        assert!(roll_deg(q).abs() < 1e-3, "a level camera has no roll");
+        let rolled = with_roll(q, 15.0);
+        assert!((roll_deg(rolled) - 15.0).abs() < 1e-2);
+        assert!((rolled * -Vec3::Z).dot(q * -Vec3::Z) > 0.99999, "roll keeps the view direction");
+    }
+
+    proptest! {
+        #[test]
+        fn shots_round_trip_through_ron(
+            keys in prop::collection::vec((0.0f32..10.0, -50.0f32..50.0, -50.0f32..50.0, 5.0f32..100.0, 0usize..4), 0..6),
+            focal in prop::collection::vec((0.0f32..10.0, 0.0f32..200.0, 0usize..4), 0..6),
+        ) {
+            let mut shot = Shot::new("p", "story", 10.0, 30.0);
+            for (t, x, z, fov, i) in keys {
+                let cam = Camera { eye: Vec3::new(x, 2.0, z), target: Vec3::new(x + 1.0, 1.0, z - 3.0), up: Vec3::Y, fov_y_rad: fov.to_radians(), near_m: 0.1, far_m: 100.0 };
+                shot.set_camera_key(t, &cam);
+                if let Some(k) = shot.camera.keys.iter_mut().find(|k| k.time_s == t) { k.interpolation = Interpolation::ALL[i]; }
+            }
+            for (t, v, i) in focal {
+                shot.set_param_key("dof.focal_depth_m", t, v);
+                if let Some(k) = shot.tracks[0].keys.iter_mut().find(|k| k.time_s == t) { k.interpolation = Interpolation::ALL[i]; }
+            }
+            shot.normalize();
+            let text = shot.to_ron_string();
+            let back = Shot::parse(&text, "p.shot.ron").unwrap().value;
+            prop_assert_eq!(back, shot);
+        }
+
+        #[test]
+        fn truncated_or_mutated_shots_never_panic(cut in 0usize..2000, flip in 0usize..2000, byte in any::<u8>()) {
+            let text = example().to_ron_string();
+            let cut = cut.min(text.len());
+            let _ = Shot::parse(&text[..text.floor_char_boundary(cut)], "t.shot.ron");
+            let mut bytes = text.into_bytes();
+            let i = flip % bytes.len();
+            bytes[i] = byte;
+            if let Ok(s) = String::from_utf8(bytes) {
+                if let Err(e) = Shot::parse(&s, "m.shot.ron") {
+                    let msg = e.to_string();
+                    prop_assert!(msg.starts_with("m.shot.ron"), "{}", msg);
+                    prop_assert!(!msg.contains('\n'), "{}", msg);
+                }
+            }
+        }
+    }
+}
