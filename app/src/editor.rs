@@ -48,8 +48,10 @@ pub fn run(
     look: Option<&std::path::Path>,
     compare: Option<&std::path::Path>,
 ) -> anyhow::Result<()> {
-    // `lookdev FILE.look.ron` opens the look on the default scene.
+    // `lookdev FILE.look.ron` opens the look on the default scene; a shot opens on its own.
+    let shot = file.filter(|f| f.ends_with(".shot.ron")).map(std::path::PathBuf::from);
     let (scene, look) = match file {
+        Some(f) if f.ends_with(".shot.ron") => (None, look),
         Some(f) if f.ends_with(".ron") && look.is_none() => (None, Some(std::path::Path::new(f))),
         _ => (file, look),
     };
@@ -60,6 +62,12 @@ pub fn run(
             eprintln!("lookdev: warning: {warning}");
         }
         state = state.with_look(loaded.value, Some(path));
+    }
+    if let Some(path) = &shot {
+        let warnings = crate::ui::file_ui::open_shot(&mut state, path).map_err(|e| anyhow!(e))?;
+        for warning in &warnings {
+            eprintln!("lookdev: warning: {warning}");
+        }
     }
     if let Some(path) = compare {
         let loaded = lookdev_renderer::LookSettings::read(path)?;
@@ -187,8 +195,17 @@ impl eframe::App for EditorApp {
         let ctx = ui.ctx().clone();
         self.files.frame(&ctx, &mut self.state);
         self.shortcuts(&ctx);
+        crate::timeline::widget::shortcuts(&ctx, &mut self.state);
+        crate::timeline::widget::tick(&ctx, &mut self.state);
+        self.state.sync_shown();
+        ui::KeyButtons::publish(&ctx, &self.state);
         egui::Panel::top("lookdev top bar").show(ui, |ui| self.top_bar(ui));
         egui::Panel::bottom("lookdev status").show(ui, |ui| self.files.status_ui(ui));
+        egui::Panel::bottom("lookdev timeline").resizable(true).min_size(40.0).default_size(330.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().id_salt("timeline scroll").show(ui, |ui| {
+                crate::timeline::widget::timeline_ui(ui, &mut self.state);
+            });
+        });
         egui::Panel::left("lookdev side bar").default_size(340.0).min_size(260.0).show(ui, |ui| {
             egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
                 if ui::side_bar(ui, &mut self.state) {
@@ -196,6 +213,9 @@ impl eframe::App for EditorApp {
                 }
             });
         });
+        for path in ui::KeyButtons::take_clicked(&ctx) {
+            self.state.toggle_param_key(path);
+        }
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.viewport.show(ui, &mut self.state, &self.render_state);
         });

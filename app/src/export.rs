@@ -9,26 +9,35 @@
 //! [`dof::level_sigmas_px`]. The CoC curve is rewritten as `saturate(depth * scale + bias)`
 //! and tested against [`lookdev_renderer::settings::DofSettings::coc`].
 //!
+//! A shot export (`lookdev export --shot`, format version 2) adds the shot: its camera and
+//! keyed look parameters either as keys, each with the slopes it actually has (so that a
+//! runtime evaluates the curves with no clamping logic of its own), or baked at a fixed
+//! rate with [`Shot::sample`], the function `lookdev render --shot --time` renders with.
+//!
 //! Versioning: [`GAME_FORMAT_VERSION`] goes up with every change to the fields or to what a
-//! value means. A field added later (shots will be the first) carries `#[serde(default)]`, so
+//! value means. A field added later (`shots`, in version 2) carries `#[serde(default)]`, so
 //! that this build's reader keeps reading every older file; a file of a newer version is
 //! refused, naming both versions.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use lookdev_renderer::LookSettings;
+use glam::Quat;
 use lookdev_renderer::reference::{dof, ssao, tonemap};
-use lookdev_renderer::settings::Choice;
+use lookdev_renderer::settings::{Choice, ParamDesc, ParamKind};
+use lookdev_renderer::{Camera, LookSettings};
 use serde::{Deserialize, Serialize};
 
 use crate::document::files;
+use crate::timeline::curve::{self, Interpolation, ScalarKey};
+use crate::timeline::shot::{CameraKey, ParamTrack, Shot, orientation_of};
 
 /// The `format` field of every game export.
 pub const GAME_FORMAT: &str = "lookdev.game";
 
 /// The format version this build writes (and the newest it reads).
-pub const GAME_FORMAT_VERSION: u32 = 1;
+pub const GAME_FORMAT_VERSION: u32 = 2;
 
 /// How a game export's file name ends.
 pub const GAME_EXTENSION: &str = ".game.ron";
@@ -41,12 +50,15 @@ pub struct GameExport {
     pub format: String,
     /// [`GAME_FORMAT_VERSION`] when written by this build.
     pub format_version: u32,
-    /// The look's name: its file name without `.look.ron` (`warm-dusk`). Informative only.
+    /// The look's name: its file name without `.look.ron` (`warm-dusk`); for a shot export
+    /// the shot's file name without `.shot.ron`. Informative only.
     pub source: String,
-    /// The look, resolved for a runtime.
+    /// The look, resolved for a runtime (a shot export: the look the shot starts from).
     pub look: GameLook,
-    // Shots come later, as `#[serde(default)] pub shots: Vec<GameShot>` (format version 2),
-    // so that version-1 files still read.
+    /// The shots (version 2; absent in version 1, so empty there): none in a look export,
+    /// one in a shot export.
+    #[serde(default)]
+    pub shots: Vec<GameShot>,
 }
 
 /// A look resolved for a runtime.
@@ -215,6 +227,124 @@ impl GameDof {
     }
 }
 
+/// A story-mode shot resolved for a runtime (format version 2).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GameShot {
+    /// The shot's name, as the shot file gives it.
+    pub name: String,
+    /// Seconds; the shot runs from 0 to here, and both ends hold outside it.
+    pub duration_s: f32,
+    /// The shot's frame rate, frames per second (informative: keys are in seconds).
+    pub frame_rate: f32,
+    /// The scene as the shot file names it: `game`, `story`, or a glTF path relative to
+    /// the shot file.
+    pub scene: String,
+    /// Near clip plane, metres (not keyed).
+    pub near_m: f32,
+    /// Far clip plane, metres (not keyed).
+    pub far_m: f32,
+    /// The starting look's value of every keyable parameter, by path: the inputs `look`'s
+    /// derived fields come from, for a runtime that re-derives one when a track changes
+    /// one of its inputs.
+    pub base_values: BTreeMap<String, f32>,
+    /// The camera and the keyed parameters over time: keys or baked samples.
+    pub animation: GameAnimation,
+}
+
+/// A shot's camera and keyed parameters over time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum GameAnimation {
+    /// The keys as the shot stores them, each with the slopes it has on its curve.
+    Keys {
+        /// Time-sorted; at least one.
+        camera: Vec<GameCameraKey>,
+        /// One per keyed look parameter, in the shot's order.
+        tracks: Vec<GameTrack>,
+    },
+    /// The shot sampled at `fps` samples per second (`lookdev export --bake FPS`).
+    Baked {
+        /// Samples per second.
+        fps: f32,
+        /// The keyed parameters' paths, in the shot's order: every sample's `values` has
+        /// exactly these.
+        paths: Vec<String>,
+        /// At `n / fps` for n = 0..=floor(duration_s * fps), then at `duration_s` when that
+        /// is not on the grid.
+        samples: Vec<GameSample>,
+    },
+}
+
+/// One camera key with the slopes its curves have at it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GameCameraKey {
+    pub time_s: f32,
+    /// Eye position, metres.
+    pub position: [f32; 3],
+    /// Unit quaternion (x, y, z, w), sign-continuous with the key before (their dot
+    /// product is not negative): the camera looks along its -Z, up along its +Y.
+    pub orientation: [f32; 4],
+    /// Vertical field of view, degrees.
+    pub fov_y_deg: f32,
+    /// How the camera leaves this key: `Constant`, `Linear`, `Smooth` or `EaseInOut`.
+    pub interpolation: String,
+    /// Per axis, metres per second, arriving at the key (used when the key before is `Smooth`).
+    pub position_in_slope: [f32; 3],
+    /// Per axis, metres per second, leaving the key (used when this key is `Smooth`).
+    pub position_out_slope: [f32; 3],
+    /// Degrees per second, arriving at the key.
+    pub fov_in_slope: f32,
+    /// Degrees per second, leaving the key.
+    pub fov_out_slope: f32,
+}
+
+/// One look parameter keyed over time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GameTrack {
+    /// The look parameter's path, e.g. `dof.focal_depth_m` (see `lookdev params`).
+    pub path: String,
+    /// Its unit (`m`, `EV`; empty when dimensionless).
+    pub unit: String,
+    /// Its range: a curve's value is clamped into it (a no-op unless explicit slopes
+    /// overshoot).
+    pub min: f32,
+    pub max: f32,
+    /// Time-sorted; at least one.
+    pub keys: Vec<GameScalarKey>,
+}
+
+/// One key of a look parameter's curve, with its slopes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GameScalarKey {
+    pub time_s: f32,
+    pub value: f32,
+    /// How the curve leaves this key: `Constant`, `Linear`, `Smooth` or `EaseInOut`.
+    pub interpolation: String,
+    /// Units per second arriving at the key (used when the key before is `Smooth`).
+    pub in_slope: f32,
+    /// Units per second leaving the key (used when this key is `Smooth`).
+    pub out_slope: f32,
+}
+
+/// The shot at one time, as `lookdev render --shot FILE --time T` renders it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GameSample {
+    pub time_s: f32,
+    /// Eye position, metres.
+    pub position: [f32; 3],
+    /// Unit quaternion (x, y, z, w), sign-continuous with the sample before.
+    pub orientation: [f32; 4],
+    /// Vertical field of view, degrees.
+    pub fov_y_deg: f32,
+    /// Each keyed parameter's value, by path (clamped into its range, as rendered).
+    pub values: BTreeMap<String, f32>,
+}
+
 /// The renderer's guard on a ramp (`max - no_blur`) that validation rejects anyway.
 const MIN_RAMP_M: f64 = 1e-4;
 
@@ -317,7 +447,233 @@ pub fn look_export(look: &LookSettings, source: &str) -> GameExport {
         format_version: GAME_FORMAT_VERSION,
         source: source.to_string(),
         look: GameLook { lighting, tonemap, grading, ssao, dof },
+        shots: Vec::new(),
     }
+}
+
+/// A key's interpolation as the export names it.
+fn interpolation_name(interpolation: Interpolation) -> String {
+    match interpolation {
+        Interpolation::Constant => "Constant",
+        Interpolation::Linear => "Linear",
+        Interpolation::Smooth => "Smooth",
+        Interpolation::EaseInOut => "EaseInOut",
+    }
+    .to_string()
+}
+
+/// The camera track's curves, built exactly as [`Shot::camera_at`] builds them: one scalar
+/// curve per position axis and one for the FOV (degrees), each key with the camera key's
+/// interpolation and automatic tangents, and the orientations.
+struct CameraCurves {
+    axes: [Vec<ScalarKey>; 3],
+    fov: Vec<ScalarKey>,
+    rotations: Vec<(f32, Quat, Interpolation)>,
+}
+
+impl CameraCurves {
+    fn new(keys: &[CameraKey]) -> CameraCurves {
+        let axis = |i: usize| keys.iter().map(|k| ScalarKey::new(k.time_s, k.position[i], k.interpolation)).collect();
+        CameraCurves {
+            axes: [axis(0), axis(1), axis(2)],
+            fov: keys.iter().map(|k| ScalarKey::new(k.time_s, k.fov_y_deg, k.interpolation)).collect(),
+            rotations: keys.iter().map(|k| (k.time_s, k.quat(), k.interpolation)).collect(),
+        }
+    }
+}
+
+/// The camera keys a shot export animates: the shot's, or, when it has none, one `Constant`
+/// key holding `fallback` (the camera [`Shot::sample`] then gives), with the clip planes that
+/// go with them.
+fn camera_keys(shot: &Shot, fallback: &Camera) -> (Vec<CameraKey>, f32, f32) {
+    if shot.camera.keys.is_empty() {
+        (vec![CameraKey::from_camera(0.0, fallback, Interpolation::Constant)], fallback.near_m, fallback.far_m)
+    } else {
+        (shot.camera.keys.clone(), shot.camera.near_m, shot.camera.far_m)
+    }
+}
+
+/// The tracks [`Shot::sample`] applies (a known parameter, at least one key), with their
+/// parameters, in the shot's order.
+/// A track and its parameter.
+type SampledTrack<'a> = (&'a ParamTrack, &'static ParamDesc);
+
+fn sampled_tracks(shot: &Shot) -> Vec<SampledTrack<'_>> {
+    shot.tracks.iter().filter(|t| !t.keys.is_empty()).filter_map(|t| Some((t, LookSettings::param(&t.path)?))).collect()
+}
+
+/// The sample times of a bake at `fps`: `n / fps` (in f32, as `lookdev render --shot
+/// --frames` computes them) for n = 0..=floor(duration * fps), then the end when it is not
+/// on the grid.
+pub fn bake_times(duration_s: f32, fps: f32) -> Vec<f32> {
+    let duration_s = duration_s.max(0.0);
+    let last = (f64::from(duration_s) * f64::from(fps)).floor() as u64;
+    let mut times: Vec<f32> = (0..=last).map(|n| n as f32 / fps).filter(|&t| t <= duration_s).collect();
+    if times.last().is_none_or(|&t| t < duration_s) {
+        times.push(duration_s);
+    }
+    times
+}
+
+/// The most samples per second `--bake` takes.
+pub const MAX_BAKE_FPS: f32 = 1000.0;
+
+/// Checks a `--bake` rate; the error is one sentence.
+pub fn check_bake_fps(fps: f32) -> Result<()> {
+    if !(fps > 0.0 && fps <= MAX_BAKE_FPS) {
+        bail!("--bake {fps} must be more than 0 and at most {MAX_BAKE_FPS} samples per second");
+    }
+    Ok(())
+}
+
+/// A shot resolved for a runtime: its keys with the slopes they have, or, with `bake`
+/// (samples per second, see [`check_bake_fps`]), samples of [`Shot::sample`]. `base` is the
+/// look the shot starts from and `fallback` the camera it uses when it has no camera keys
+/// (the scene's, as `lookdev render --shot` uses).
+pub fn game_shot(shot: &Shot, base: &LookSettings, fallback: &Camera, bake: Option<f32>) -> GameShot {
+    let (keys, near_m, far_m) = camera_keys(shot, fallback);
+    let tracks = sampled_tracks(shot);
+    let animation = match bake {
+        None => keys_animation(&keys, &tracks),
+        Some(fps) => baked_animation(shot, &keys, &tracks, base, fallback, fps),
+    };
+    let base_values = LookSettings::params()
+        .iter()
+        .filter(|p| p.keyable)
+        .filter_map(|p| Some((p.path.to_string(), base.get(p.path)?.as_f32()?)))
+        .collect();
+    GameShot {
+        name: shot.name.clone(),
+        duration_s: shot.duration_s,
+        frame_rate: shot.frame_rate,
+        scene: shot.scene.clone(),
+        near_m,
+        far_m,
+        base_values,
+        animation,
+    }
+}
+
+fn keys_animation(keys: &[CameraKey], tracks: &[SampledTrack<'_>]) -> GameAnimation {
+    let curves = CameraCurves::new(keys);
+    let mut orientations: Vec<Quat> = keys.iter().map(CameraKey::quat).collect();
+    curve::make_sign_continuous(&mut orientations);
+    let camera = keys
+        .iter()
+        .enumerate()
+        .map(|(i, k)| {
+            let slopes = curves.axes.each_ref().map(|axis| curve::key_tangents(axis, i));
+            let (fov_in_slope, fov_out_slope) = curve::key_tangents(&curves.fov, i);
+            GameCameraKey {
+                time_s: k.time_s,
+                position: k.position,
+                orientation: orientations[i].to_array(),
+                fov_y_deg: k.fov_y_deg,
+                interpolation: interpolation_name(k.interpolation),
+                position_in_slope: slopes.map(|s| s.0),
+                position_out_slope: slopes.map(|s| s.1),
+                fov_in_slope,
+                fov_out_slope,
+            }
+        })
+        .collect();
+    let tracks = tracks
+        .iter()
+        .map(|(track, param)| {
+            let (min, max) = match param.kind {
+                ParamKind::Float { min, max, .. } => (min, max),
+                _ => (f32::NEG_INFINITY, f32::INFINITY),
+            };
+            let keys = track
+                .keys
+                .iter()
+                .enumerate()
+                .map(|(i, k)| {
+                    let (in_slope, out_slope) = curve::key_tangents(&track.keys, i);
+                    GameScalarKey {
+                        time_s: k.time_s,
+                        value: k.value,
+                        interpolation: interpolation_name(k.interpolation),
+                        in_slope,
+                        out_slope,
+                    }
+                })
+                .collect();
+            GameTrack { path: track.path.clone(), unit: param.unit.to_string(), min, max, keys }
+        })
+        .collect();
+    GameAnimation::Keys { camera, tracks }
+}
+
+fn baked_animation(
+    shot: &Shot,
+    keys: &[CameraKey],
+    tracks: &[SampledTrack<'_>],
+    base: &LookSettings,
+    fallback: &Camera,
+    fps: f32,
+) -> GameAnimation {
+    let curves = CameraCurves::new(keys);
+    let paths: Vec<String> = tracks.iter().map(|(t, _)| t.path.clone()).collect();
+    let mut previous: Option<Quat> = None;
+    let samples = bake_times(shot.duration_s, fps)
+        .into_iter()
+        .map(|time_s| {
+            let sample = shot.sample(time_s, base, fallback);
+            // The FOV in degrees and the orientation as `Shot::camera_at` computes them
+            // (its camera holds the FOV in radians and the orientation as a target and up).
+            let t = time_s.clamp(0.0, shot.duration_s.max(0.0));
+            let fov_y_deg = curve::sample_scalar(&curves.fov, t).unwrap_or(sample.camera.fov_y_rad.to_degrees());
+            let q = curve::sample_orientation(&curves.rotations, t).unwrap_or_else(|| orientation_of(&sample.camera));
+            let q = previous.map_or(q, |p| curve::same_hemisphere(q, p));
+            previous = Some(q);
+            let values = paths.iter().filter_map(|p| Some((p.clone(), sample.look.get(p)?.as_f32()?))).collect();
+            GameSample { time_s, position: sample.camera.eye.to_array(), orientation: q.to_array(), fov_y_deg, values }
+        })
+        .collect();
+    GameAnimation::Baked { fps, paths, samples }
+}
+
+/// A shot export: `base` (the look the shot starts from) resolved as its `look`, and the
+/// shot ([`game_shot`]).
+pub fn shot_export(shot: &Shot, base: &LookSettings, fallback: &Camera, source: &str, bake: Option<f32>) -> GameExport {
+    GameExport { shots: vec![game_shot(shot, base, fallback, bake)], ..look_export(base, source) }
+}
+
+/// The shot's name from its file name: `presets/game-flyover.shot.ron` gives `game-flyover`.
+pub fn shot_name(path: &Path) -> String {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    match name.strip_suffix(".shot.ron").or_else(|| name.strip_suffix(".ron")) {
+        Some(stem) if !stem.is_empty() => stem.to_string(),
+        _ => name,
+    }
+}
+
+/// Reads the shot at `shot_path` and what it starts from (its look, resolved against the
+/// shot file, else the defaults; its scene's camera when it has no camera keys) and
+/// resolves it for a runtime. Returns the export and the readers' warnings.
+pub fn read_shot_export(shot_path: &Path, bake: Option<f32>) -> Result<(GameExport, Vec<String>)> {
+    if let Some(fps) = bake {
+        check_bake_fps(fps)?;
+    }
+    let loaded = Shot::read(shot_path)?;
+    let mut warnings = loaded.warnings;
+    let shot = loaded.value;
+    let base = match shot.look_path(shot_path) {
+        Some(look_path) => {
+            let look = LookSettings::read(&look_path)?;
+            warnings.extend(look.warnings);
+            look.value
+        }
+        None => LookSettings::default(),
+    };
+    let fallback = if shot.camera.keys.is_empty() {
+        crate::cli::load_scene(&shot.scene_ref(shot_path))?.default_camera()
+    } else {
+        // Not used: the shot's own keys give the camera.
+        Camera::framing((glam::Vec3::splat(-1.0), glam::Vec3::splat(1.0)), 45f32.to_radians())
+    };
+    Ok((shot_export(&shot, &base, &fallback, &shot_name(shot_path), bake), warnings))
 }
 
 /// The SSAO pass's 4x4 reflection vectors as its shader reads them: each RGBA8 texel of
@@ -402,7 +758,8 @@ pub fn write_look_export_with_source(look: &LookSettings, source: &str, path: &P
     files::write_atomic(path, text.as_bytes())
 }
 
-/// `lookdev export`: a look (or, later, a shot) resolved for a game runtime.
+/// `lookdev export`: a look, or a shot and the look it starts from, resolved for a game
+/// runtime.
 #[derive(clap::Args, Debug)]
 pub struct ExportArgs {
     /// The look preset to export (.look.ron).
@@ -411,7 +768,8 @@ pub struct ExportArgs {
     /// The story-mode shot to export (.shot.ron).
     #[arg(long)]
     pub shot: Option<PathBuf>,
-    /// Bake a shot's tracks at this many samples per second instead of writing keys.
+    /// Bake a shot's camera and tracks at this many samples per second (more than 0, at
+    /// most 1000) instead of writing its keys.
     #[arg(long, value_name = "FPS")]
     pub bake: Option<f32>,
     /// Where to write the export (.game.ron).
@@ -419,12 +777,12 @@ pub struct ExportArgs {
     pub out: PathBuf,
 }
 
-/// Runs `lookdev export`; the look reader's warnings go to stderr.
+/// Runs `lookdev export`; the readers' warnings go to stderr.
 pub fn export_command(args: &ExportArgs) -> Result<()> {
     let look_path = match (&args.look, &args.shot) {
         (Some(_), Some(_)) => bail!("give either --look or --shot to export, not both"),
         (None, None) => bail!("give --look FILE.look.ron (or --shot FILE.shot.ron) to export"),
-        (None, Some(_)) => bail!("shot export needs story mode's shot files, which this build does not read yet"),
+        (None, Some(shot)) => return export_shot_command(shot, args.bake, &args.out),
         (Some(look), None) => look,
     };
     if args.bake.is_some() {
@@ -438,6 +796,21 @@ pub fn export_command(args: &ExportArgs) -> Result<()> {
     }
     write_look_export_with_source(&loaded.value, &look_name(look_path), &args.out)
         .with_context(|| format!("cannot export {}", look_path.display()))
+}
+
+/// `lookdev export --shot FILE [--bake FPS] --out FILE.game.ron`.
+fn export_shot_command(shot_path: &Path, bake: Option<f32>, out: &Path) -> Result<()> {
+    if let Some(fps) = bake {
+        check_bake_fps(fps)?;
+    }
+    check_export_path(out)?;
+    files::check_writable(out)?;
+    let (export, warnings) = read_shot_export(shot_path, bake)?;
+    for warning in &warnings {
+        eprintln!("lookdev: warning: {warning}");
+    }
+    files::write_atomic(out, to_ron_string(&export).as_bytes())
+        .with_context(|| format!("cannot export {}", shot_path.display()))
 }
 
 #[cfg(test)]
@@ -589,16 +962,28 @@ mod tests {
         assert_eq!(text, to_ron_string(&look_export(&look, "default")));
         assert!(text.starts_with("// lookdev game export"));
         assert!(text.contains("format: \"lookdev.game\""), "{text}");
-        assert!(text.contains("format_version: 1,"), "{text}");
+        assert!(text.contains("format_version: 2,"), "{text}");
+        assert!(text.contains("    shots: [],\n"), "{text}");
         assert_eq!(from_ron_str(&text, "x.game.ron").unwrap(), export);
+    }
+
+    #[test]
+    fn version_1_files_still_read() {
+        let export = look_export(&LookSettings::default(), "d");
+        let v2 = to_ron_string(&export);
+        let v1 = v2.replace("format_version: 2,", "format_version: 1,").replace("    shots: [],\n", "");
+        assert!(!v1.contains("shots"), "{v1}");
+        let read = from_ron_str(&v1, "old.game.ron").unwrap();
+        assert_eq!(read.format_version, 1);
+        assert_eq!(read, GameExport { format_version: 1, ..export });
     }
 
     #[test]
     fn reading_refuses_newer_versions_other_formats_and_unknown_fields() {
         let text = to_ron_string(&look_export(&LookSettings::default(), "d"));
-        let newer = text.replace("format_version: 1,", "format_version: 2,");
+        let newer = text.replace("format_version: 2,", "format_version: 3,");
         let err = from_ron_str(&newer, "x.game.ron").unwrap_err().to_string();
-        assert_eq!(err, "x.game.ron is lookdev.game version 2, and this build reads versions 1 to 1");
+        assert_eq!(err, "x.game.ron is lookdev.game version 3, and this build reads versions 1 to 2");
         let other = text.replace("\"lookdev.game\"", "\"other\"");
         assert!(from_ron_str(&other, "x").unwrap_err().to_string().contains("not \"lookdev.game\""));
         let typo = text.replace("sun_multiplier", "sun_multiplyer");
@@ -628,8 +1013,24 @@ mod tests {
                 stale.push(path.display().to_string());
             }
         }
+        // The shipped story shot, as keys and baked at 24 samples per second.
+        let shot = workspace().join("presets/story-dolly-rack-focus.shot.ron");
+        for (bake, file) in
+            [(None, "story-dolly-rack-focus.game.ron"), (Some(24.0), "story-dolly-rack-focus.baked-24.game.ron")]
+        {
+            let (export, warnings) = read_shot_export(&shot, bake).unwrap();
+            assert!(warnings.is_empty(), "{}: {warnings:?}", shot.display());
+            let text = to_ron_string(&export);
+            let path = dir.join(file);
+            expected_names.push(file.to_string());
+            if bless {
+                std::fs::write(&path, &text).unwrap();
+            } else if std::fs::read_to_string(&path).ok().as_deref() != Some(text.as_str()) {
+                stale.push(path.display().to_string());
+            }
+        }
         assert!(stale.is_empty(), "stale game exports (re-bless with LOOKDEV_BLESS=1): {stale:?}");
-        // And no export without its preset.
+        // And no export without its preset or shot.
         let mut found: Vec<String> = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -637,7 +1038,7 @@ mod tests {
             .collect();
         found.sort();
         expected_names.sort();
-        assert_eq!(found, expected_names, "presets/exports/ holds an export without a preset");
+        assert_eq!(found, expected_names, "presets/exports/ holds an export without a preset or shot");
     }
 
     #[test]
@@ -673,10 +1074,7 @@ mod tests {
         let shot = dir.join("a.shot.ron");
         let msg = |a: ExportArgs| export_command(&a).unwrap_err().to_string();
 
-        assert_eq!(
-            msg(args(None, Some(&shot), None, &out)),
-            "shot export needs story mode's shot files, which this build does not read yet"
-        );
+        assert!(msg(args(None, Some(&shot), None, &out)).contains("a.shot.ron"));
         assert!(msg(args(Some(&preset), Some(&shot), None, &out)).contains("not both"));
         assert!(msg(args(None, None, None, &out)).contains("--look"));
         assert!(msg(args(Some(&preset), None, Some(24.0), &out)).contains("--bake"));
@@ -700,5 +1098,449 @@ mod tests {
         assert_eq!(look_name(Path::new("presets/warm-dusk.look.ron")), "warm-dusk");
         assert_eq!(look_name(Path::new("a.ron")), "a");
         assert_eq!(look_name(Path::new("weird")), "weird");
+    }
+
+    // ---- shots ----
+
+    fn story_camera() -> Camera {
+        lookdev_renderer::scene::builtin::by_name("story").unwrap().default_camera()
+    }
+
+    fn q(axis: glam::Vec3, deg: f32) -> [f32; 4] {
+        Quat::from_axis_angle(axis.normalize(), deg.to_radians()).to_array()
+    }
+
+    /// A shot whose key times lie on a 24 (and 4) samples-per-second grid, with every
+    /// interpolation, a key stored with the opposite quaternion sign, and explicit tangents.
+    fn grid_shot() -> Shot {
+        use glam::Vec3;
+        let mut shot = Shot::new("grid", "story", 2.0, 24.0);
+        let key = |time_s, position, orientation, fov_y_deg, interpolation| CameraKey {
+            time_s,
+            position,
+            orientation,
+            fov_y_deg,
+            interpolation,
+        };
+        let flipped = q(Vec3::new(0.2, 1.0, 0.1), 70.0).map(|c| -c);
+        shot.camera.keys = vec![
+            key(0.0, [2.8, 2.3, 2.8], q(Vec3::new(-0.3, 1.0, 0.0), 35.0), 35.0, Interpolation::Smooth),
+            key(0.5, [2.2, 1.9, 2.1], q(Vec3::new(-0.2, 1.0, 0.05), 50.0), 33.0, Interpolation::Linear),
+            key(1.25, [1.0, 1.6, 1.5], flipped, 28.0, Interpolation::Smooth),
+            key(1.5, [0.4, 1.5, 1.2], q(Vec3::new(0.1, 1.0, 0.3), 95.0), 24.0, Interpolation::EaseInOut),
+            key(1.75, [0.0, 1.2, 1.0], q(Vec3::new(0.0, 1.0, 0.2), 100.0), 30.0, Interpolation::Constant),
+            key(2.0, [-0.5, 1.1, 0.8], q(Vec3::Y, 110.0), 40.0, Interpolation::Smooth),
+        ];
+        let k = ScalarKey::new;
+        shot.tracks = vec![
+            ParamTrack {
+                path: "dof.focal_depth_m".into(),
+                keys: vec![
+                    k(0.0, 5.5, Interpolation::Smooth),
+                    k(0.5, 4.6, Interpolation::EaseInOut),
+                    ScalarKey { tangents: Some((-2.0, 1.5)), ..k(1.25, 3.1, Interpolation::Smooth) },
+                    k(2.0, 3.3, Interpolation::Smooth),
+                ],
+            },
+            ParamTrack {
+                path: "tonemap.exposure_ev".into(),
+                keys: vec![
+                    k(0.25, 0.0, Interpolation::Linear),
+                    k(1.0, -1.0, Interpolation::Smooth),
+                    k(1.5, 0.5, Interpolation::Smooth),
+                ],
+            },
+            ParamTrack {
+                path: "grading.saturation".into(),
+                keys: vec![k(0.0, 1.0, Interpolation::Constant), k(1.0, 0.6, Interpolation::Constant)],
+            },
+        ];
+        shot
+    }
+
+    /// `q` and `-q` are the same rotation.
+    fn same_rotation(a: [f32; 4], b: [f32; 4], tolerance: f32) -> bool {
+        let close = |s: f32| (0..4).all(|i| (a[i] - s * b[i]).abs() <= tolerance);
+        close(1.0) || close(-1.0)
+    }
+
+    fn baked(export: &GameShot) -> (f32, &[String], &[GameSample]) {
+        match &export.animation {
+            GameAnimation::Baked { fps, paths, samples } => (*fps, paths, samples),
+            other => panic!("not baked: {other:?}"),
+        }
+    }
+
+    fn keyed(export: &GameShot) -> (&[GameCameraKey], &[GameTrack]) {
+        match &export.animation {
+            GameAnimation::Keys { camera, tracks } => (camera, tracks),
+            other => panic!("not keys: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn bake_times_cover_the_shot_on_the_grid_and_its_end() {
+        assert_eq!(bake_times(1.0, 4.0), [0.0, 0.25, 0.5, 0.75, 1.0]);
+        assert_eq!(bake_times(1.1, 2.0), [0.0, 0.5, 1.0, 1.1]);
+        assert_eq!(bake_times(6.0, 24.0).len(), 145);
+        assert_eq!(bake_times(6.0, 24.0)[60], 2.5);
+        assert_eq!(bake_times(0.1, 30.0), [0.0, 1.0 / 30.0, 2.0 / 30.0, 0.1]);
+        for (duration, fps) in [(6.0, 24.0), (0.7, 10.0), (8.0, 29.97), (1.0, 1000.0), (0.01, 0.5)] {
+            let times = bake_times(duration, fps);
+            assert_eq!(times[0], 0.0);
+            assert_eq!(*times.last().unwrap(), duration);
+            assert!(times.windows(2).all(|w| w[0] < w[1]), "{duration} at {fps}: {times:?}");
+        }
+    }
+
+    #[test]
+    fn bake_rates_are_checked_in_one_sentence() {
+        for bad in [0.0, -24.0, f32::NAN, 1000.5, f32::INFINITY] {
+            let msg = check_bake_fps(bad).unwrap_err().to_string();
+            assert!(msg.starts_with(&format!("--bake {bad} must be more than 0")), "{msg}");
+            assert!(!msg.contains('\n'));
+        }
+        check_bake_fps(1000.0).unwrap();
+        check_bake_fps(0.5).unwrap();
+    }
+
+    #[test]
+    fn baked_on_the_key_grid_gives_exactly_the_keys() {
+        let shot = grid_shot();
+        let base = LookSettings::default();
+        for fps in [4.0, 24.0] {
+            let export = game_shot(&shot, &base, &story_camera(), Some(fps));
+            let (rate, paths, samples) = baked(&export);
+            assert_eq!(rate, fps);
+            assert_eq!(paths, ["dof.focal_depth_m", "tonemap.exposure_ev", "grading.saturation"]);
+            assert_eq!(samples.len(), 2 * fps as usize + 1);
+            let at = |t: f32| samples.iter().find(|s| s.time_s == t).unwrap_or_else(|| panic!("no sample at {t}"));
+            for k in &shot.camera.keys {
+                let s = at(k.time_s);
+                assert_eq!(s.position, k.position, "position at {}", k.time_s);
+                assert_eq!(s.fov_y_deg, k.fov_y_deg, "fov at {}", k.time_s);
+                assert!(
+                    same_rotation(s.orientation, k.orientation, 1e-5),
+                    "{:?} vs {:?}",
+                    s.orientation,
+                    k.orientation
+                );
+            }
+            for track in &shot.tracks {
+                for k in &track.keys {
+                    assert_eq!(at(k.time_s).values[&track.path], k.value, "{} at {}", track.path, k.time_s);
+                }
+            }
+            // Unit and sign-continuous.
+            for w in samples.windows(2) {
+                let (a, b) = (Quat::from_array(w[0].orientation), Quat::from_array(w[1].orientation));
+                assert!((b.length() - 1.0).abs() < 1e-5 && a.dot(b) >= 0.0, "{a:?} {b:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn baked_samples_are_what_render_shot_renders() {
+        let check = |shot: &Shot, base: &LookSettings, fps: f32| {
+            let export = game_shot(shot, base, &story_camera(), Some(fps));
+            let (_, paths, samples) = baked(&export);
+            for s in samples {
+                let expected = shot.sample(s.time_s, base, &story_camera());
+                assert_eq!(s.position, expected.camera.eye.to_array());
+                assert_eq!(s.fov_y_deg.to_radians(), expected.camera.fov_y_rad);
+                let q = orientation_of(&expected.camera).to_array();
+                assert!(same_rotation(s.orientation, q, 1e-5), "at {}: {:?} vs {q:?}", s.time_s, s.orientation);
+                assert_eq!(s.values.len(), paths.len());
+                for (path, value) in &s.values {
+                    assert_eq!(Some(*value), expected.look.get(path).and_then(|v| v.as_f32()), "{path}");
+                }
+            }
+        };
+        check(&grid_shot(), &LookSettings::default(), 30.0);
+        let presets = workspace().join("presets");
+        for name in ["story-dolly-rack-focus", "game-flyover"] {
+            let path = presets.join(format!("{name}.shot.ron"));
+            let shot = Shot::read(&path).unwrap().value;
+            let base = shot.look_path(&path).map_or_else(LookSettings::default, |p| LookSettings::load(&p).unwrap());
+            check(&shot, &base, 24.0);
+            check(&shot, &base, 7.0);
+        }
+    }
+
+    #[test]
+    fn exported_slopes_are_the_keys_tangents() {
+        let shot = grid_shot();
+        let export = game_shot(&shot, &LookSettings::default(), &story_camera(), None);
+        let (camera, tracks) = keyed(&export);
+        let keys = &shot.camera.keys;
+        assert_eq!(camera.len(), keys.len());
+        for axis in 0..3 {
+            let curve: Vec<ScalarKey> =
+                keys.iter().map(|k| ScalarKey::new(k.time_s, k.position[axis], k.interpolation)).collect();
+            for (i, k) in camera.iter().enumerate() {
+                let (inn, out) = curve::key_tangents(&curve, i);
+                assert_eq!((k.position_in_slope[axis], k.position_out_slope[axis]), (inn, out));
+            }
+        }
+        let fov: Vec<ScalarKey> = keys.iter().map(|k| ScalarKey::new(k.time_s, k.fov_y_deg, k.interpolation)).collect();
+        for (i, k) in camera.iter().enumerate() {
+            assert_eq!((k.fov_in_slope, k.fov_out_slope), curve::key_tangents(&fov, i));
+            assert_eq!(k.position, keys[i].position);
+            assert_eq!(k.interpolation, format!("{:?}", keys[i].interpolation));
+        }
+        // Some slopes are not zero: the middle Smooth keys of the dolly.
+        assert!(camera[2].position_out_slope.iter().any(|s| *s != 0.0), "{:?}", camera[2]);
+        assert_eq!(tracks.len(), shot.tracks.len());
+        for (got, track) in tracks.iter().zip(&shot.tracks) {
+            assert_eq!(got.path, track.path);
+            for (i, k) in got.keys.iter().enumerate() {
+                assert_eq!((k.in_slope, k.out_slope), curve::key_tangents(&track.keys, i));
+                assert_eq!((k.time_s, k.value), (track.keys[i].time_s, track.keys[i].value));
+            }
+        }
+        // Explicit tangents come through as they are.
+        assert_eq!((tracks[0].keys[2].in_slope, tracks[0].keys[2].out_slope), (-2.0, 1.5));
+        assert_eq!((tracks[0].unit.as_str(), tracks[0].min, tracks[0].max), ("m", 0.0, 10000.0));
+        // Orientations are unit and sign-continuous (the third key was stored flipped).
+        for w in camera.windows(2) {
+            let (a, b) = (Quat::from_array(w[0].orientation), Quat::from_array(w[1].orientation));
+            assert!((a.length() - 1.0).abs() < 1e-6 && a.dot(b) >= 0.0);
+        }
+        assert!(same_rotation(camera[2].orientation, keys[2].orientation, 1e-6));
+        assert_ne!(camera[2].orientation, keys[2].orientation);
+    }
+
+    #[test]
+    fn shot_exports_round_trip_through_ron() {
+        let shot = grid_shot();
+        for bake in [None, Some(24.0)] {
+            let export = shot_export(&shot, &LookSettings::default(), &story_camera(), "grid", bake);
+            let text = to_ron_string(&export);
+            assert_eq!(
+                text,
+                to_ron_string(&shot_export(&shot, &LookSettings::default(), &story_camera(), "grid", bake))
+            );
+            assert!(text.contains(if bake.is_some() { "animation: Baked(" } else { "animation: Keys(" }), "{text}");
+            let back = from_ron_str(&text, "grid.game.ron").unwrap();
+            assert_eq!(back, export);
+            assert_eq!(back.look, look_export(&LookSettings::default(), "grid").look);
+            let typo = text.replace("fov_y_deg", "fov_deg");
+            assert!(from_ron_str(&typo, "x").is_err());
+        }
+    }
+
+    #[test]
+    fn a_shot_without_camera_keys_holds_the_scenes_camera() {
+        let mut shot = grid_shot();
+        shot.camera.keys.clear();
+        let fallback = story_camera();
+        let export = game_shot(&shot, &LookSettings::default(), &fallback, None);
+        let (camera, _) = keyed(&export);
+        assert_eq!(camera.len(), 1);
+        assert_eq!((camera[0].time_s, camera[0].interpolation.as_str()), (0.0, "Constant"));
+        assert_eq!(camera[0].position, fallback.eye.to_array());
+        assert_eq!((export.near_m, export.far_m), (fallback.near_m, fallback.far_m));
+        let export = game_shot(&shot, &LookSettings::default(), &fallback, Some(4.0));
+        for s in baked(&export).2 {
+            assert_eq!(s.position, fallback.eye.to_array());
+            assert!(same_rotation(s.orientation, orientation_of(&fallback).to_array(), 1e-6));
+            assert_eq!(s.fov_y_deg, fallback.fov_y_rad.to_degrees());
+        }
+    }
+
+    #[test]
+    fn base_values_are_the_starting_looks_keyable_values() {
+        let mut look = LookSettings::default();
+        look.dof.no_blur_range_m = 0.3;
+        let export = game_shot(&grid_shot(), &look, &story_camera(), None);
+        assert_eq!(export.base_values["dof.no_blur_range_m"], 0.3);
+        assert_eq!(export.base_values["tonemap.exposure_ev"], 0.0);
+        let keyable = LookSettings::params().iter().filter(|p| p.keyable).count();
+        assert_eq!(export.base_values.len(), keyable);
+        assert!(!export.base_values.contains_key("lighting.shadow_map_size"));
+    }
+
+    // A runtime's evaluation of the keys exactly as docs/game-export.md specifies it, with
+    // nothing from lookdev but the exported numbers.
+
+    fn smoothstep(u: f32) -> f32 {
+        u * u * (3.0 - 2.0 * u)
+    }
+
+    /// The segment containing `t`: Err(index to hold) outside the keys.
+    fn doc_segment(times: &[f32], t: f32) -> Result<(usize, f32), usize> {
+        let n = times.len();
+        if n == 1 || t <= times[0] {
+            return Err(0);
+        }
+        if t >= times[n - 1] {
+            return Err(n - 1);
+        }
+        let i = (0..n - 1).rev().find(|&i| times[i] <= t).unwrap();
+        Ok((i, (t - times[i]) / (times[i + 1] - times[i])))
+    }
+
+    fn doc_scalar(keys: &[(f32, f32, &str, f32, f32)], t: f32) -> f32 {
+        let times: Vec<f32> = keys.iter().map(|k| k.0).collect();
+        let (i, u) = match doc_segment(&times, t) {
+            Err(i) => return keys[i].1,
+            Ok(s) => s,
+        };
+        let ((t0, v0, interp, _, m0), (t1, v1, _, m1, _)) = (keys[i], keys[i + 1]);
+        let h = t1 - t0;
+        match interp {
+            "Constant" => v0,
+            "Linear" => v0 + (v1 - v0) * u,
+            "EaseInOut" => v0 + (v1 - v0) * smoothstep(u),
+            "Smooth" => {
+                let (u2, u3) = (u * u, u * u * u);
+                (2.0 * u3 - 3.0 * u2 + 1.0) * v0
+                    + (u3 - 2.0 * u2 + u) * h * m0
+                    + (-2.0 * u3 + 3.0 * u2) * v1
+                    + (u3 - u2) * h * m1
+            }
+            other => panic!("{other}"),
+        }
+    }
+
+    fn doc_slerp(a: Quat, b: Quat, u: f32) -> Quat {
+        let b = if a.dot(b) < 0.0 { -b } else { b };
+        a.slerp(b, u).normalize()
+    }
+
+    fn doc_log(q: Quat) -> glam::Vec3 {
+        let v = glam::Vec3::new(q.x, q.y, q.z);
+        if v.length() < 1e-7 { glam::Vec3::ZERO } else { v / v.length() * v.length().atan2(q.w) }
+    }
+
+    fn doc_exp(v: glam::Vec3) -> Quat {
+        let a = v.length();
+        if a < 1e-7 {
+            return Quat::IDENTITY;
+        }
+        let s = a.sin() / a;
+        Quat::from_xyzw(v.x * s, v.y * s, v.z * s, a.cos()).normalize()
+    }
+
+    fn doc_control(qs: &[Quat], i: usize) -> Quat {
+        if i == 0 || i + 1 == qs.len() {
+            return qs[i];
+        }
+        let inv = qs[i].inverse();
+        let (a, b) = (doc_log(inv * qs[i + 1]), doc_log(inv * qs[i - 1]));
+        (qs[i] * doc_exp(-(a + b) / 4.0)).normalize()
+    }
+
+    fn doc_orientation(keys: &[GameCameraKey], t: f32) -> Quat {
+        let times: Vec<f32> = keys.iter().map(|k| k.time_s).collect();
+        let qs: Vec<Quat> = keys.iter().map(|k| Quat::from_array(k.orientation)).collect();
+        let (i, u) = match doc_segment(&times, t) {
+            Err(i) => return qs[i],
+            Ok(s) => s,
+        };
+        match keys[i].interpolation.as_str() {
+            "Constant" => qs[i],
+            "Linear" => doc_slerp(qs[i], qs[i + 1], u),
+            "EaseInOut" => doc_slerp(qs[i], qs[i + 1], smoothstep(u)),
+            "Smooth" => {
+                let outer = doc_slerp(qs[i], qs[i + 1], u);
+                let inner = doc_slerp(doc_control(&qs, i), doc_control(&qs, i + 1), u);
+                doc_slerp(outer, inner, 2.0 * u * (1.0 - u))
+            }
+            other => panic!("{other}"),
+        }
+    }
+
+    #[test]
+    fn keys_evaluated_as_documented_match_the_shot() {
+        let presets = workspace().join("presets");
+        let shipped = ["story-dolly-rack-focus", "game-flyover"].map(|n| {
+            let path = presets.join(format!("{n}.shot.ron"));
+            Shot::read(&path).unwrap().value
+        });
+        for shot in [grid_shot()].iter().chain(&shipped) {
+            let base = LookSettings::default();
+            let export = game_shot(shot, &base, &story_camera(), None);
+            let (camera, tracks) = keyed(&export);
+            for n in 0..=400 {
+                let t = shot.duration_s * n as f32 / 400.0;
+                let expected = shot.sample(t, &base, &story_camera());
+                let axis = |a: usize| {
+                    let keys: Vec<_> = camera
+                        .iter()
+                        .map(|k| {
+                            (
+                                k.time_s,
+                                k.position[a],
+                                k.interpolation.as_str(),
+                                k.position_in_slope[a],
+                                k.position_out_slope[a],
+                            )
+                        })
+                        .collect();
+                    doc_scalar(&keys, t)
+                };
+                let eye = expected.camera.eye;
+                for (a, e) in [eye.x, eye.y, eye.z].into_iter().enumerate() {
+                    assert!(
+                        (axis(a) - e).abs() <= 1e-4 * (1.0 + e.abs()),
+                        "{} axis {a} at {t}: {} vs {e}",
+                        shot.name,
+                        axis(a)
+                    );
+                }
+                let fov: Vec<_> = camera
+                    .iter()
+                    .map(|k| (k.time_s, k.fov_y_deg, k.interpolation.as_str(), k.fov_in_slope, k.fov_out_slope))
+                    .collect();
+                let fov_deg = expected.camera.fov_y_rad.to_degrees();
+                assert!((doc_scalar(&fov, t) - fov_deg).abs() < 1e-3, "{} fov at {t}", shot.name);
+                let q = doc_orientation(camera, t);
+                let want = orientation_of(&expected.camera);
+                assert!(q.dot(want).abs() > 1.0 - 1e-6, "{} orientation at {t}: {q:?} vs {want:?}", shot.name);
+                for track in tracks {
+                    let keys: Vec<_> = track
+                        .keys
+                        .iter()
+                        .map(|k| (k.time_s, k.value, k.interpolation.as_str(), k.in_slope, k.out_slope))
+                        .collect();
+                    let v = doc_scalar(&keys, t).clamp(track.min, track.max);
+                    let e = expected.look.get(&track.path).unwrap().as_f32().unwrap();
+                    assert!((v - e).abs() <= 1e-5 * (1.0 + e.abs()), "{} {} at {t}: {v} vs {e}", shot.name, track.path);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn export_command_writes_shot_exports() {
+        let dir = scratch("shot-command");
+        let shot = workspace().join("presets/story-dolly-rack-focus.shot.ron");
+        let out = dir.join("dolly.game.ron");
+        let msg = |a: ExportArgs| export_command(&a).unwrap_err().to_string();
+        assert!(msg(args(None, Some(&shot), Some(0.0), &out)).starts_with("--bake 0 must be more than 0"));
+        assert!(msg(args(None, Some(&shot), None, &dir.join("x.ron"))).contains("must end in .game.ron"));
+        assert!(msg(args(None, Some(&shot), None, &dir.join("no").join("x.game.ron"))).contains("does not exist"));
+        assert!(!out.exists());
+        export_command(&args(None, Some(&shot), None, &out)).unwrap();
+        let export = from_ron_str(&std::fs::read_to_string(&out).unwrap(), "out").unwrap();
+        assert_eq!(export.source, "story-dolly-rack-focus");
+        assert_eq!(
+            export.look,
+            look_export(&LookSettings::load(&workspace().join("presets/story-closeup.look.ron")).unwrap(), "x").look
+        );
+        assert_eq!(export.shots.len(), 1);
+        assert_eq!(export.shots[0].name, "story dolly with a rack focus");
+        assert_eq!(export.shots[0].scene, "story");
+        export_command(&args(None, Some(&shot), Some(24.0), &out)).unwrap();
+        let export = from_ron_str(&std::fs::read_to_string(&out).unwrap(), "out").unwrap();
+        assert_eq!(baked(&export.shots[0]).2.len(), 145);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn shot_names() {
+        assert_eq!(shot_name(Path::new("presets/game-flyover.shot.ron")), "game-flyover");
+        assert_eq!(shot_name(Path::new("a.ron")), "a");
     }
 }

@@ -303,6 +303,15 @@ impl FocusTools {
     }
 }
 
+/// A keyable parameter's key button: not animated, keyed at the playhead, or animated
+/// (keys elsewhere).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KeyState {
+    NotAnimated,
+    KeyedHere,
+    Animated,
+}
+
 /// A draggable line of the DoF panel's CoC plot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DofHandle {
@@ -364,9 +373,15 @@ pub struct EditorState {
     pub dof_plot: DofPlot,
     /// The look compared with (A/B), if any.
     pub compare: crate::ui::compare_panel::Compare,
+    /// Story mode: the playhead, playback, key selection and the timeline's view.
+    pub timeline: crate::timeline::widget::TimelineUi,
+    /// What the viewport shows and the panels edit: the document's look and free camera,
+    /// or in story mode the shot sampled at the playhead (see [`EditorState::sync_shown`]).
+    shown: (LookSettings, Camera),
     /// Counts changes of what is drawn besides the document (the debug view).
     view_revision: u64,
     seen_view: DebugView,
+    seen_time: f32,
 }
 
 impl EditorState {
@@ -383,6 +398,7 @@ impl EditorState {
         let document = Document { look: look.clone(), ..self.session.document().clone() };
         self.session = Session::new(document);
         self.session.file.path = path.map(|p| p.to_path_buf());
+        self.sync_shown();
         self
     }
 
@@ -390,7 +406,7 @@ impl EditorState {
         let controller = CameraController::new(&scene);
         let camera = scene.default_camera();
         EditorState {
-            session: Session::new(Document { scene: name.to_string(), look: LookSettings::default(), camera }),
+            session: Session::new(Document::new(name, LookSettings::default(), camera)),
             scene_revision: 0,
             controller,
             view: DebugView::Final,
@@ -401,20 +417,31 @@ impl EditorState {
             focus: FocusTools::default(),
             dof_plot: DofPlot::default(),
             compare: Default::default(),
+            timeline: Default::default(),
+            shown: (LookSettings::default(), camera),
             scene,
             view_revision: 0,
             seen_view: DebugView::Final,
+            seen_time: 0.0,
         }
+        .synced()
     }
 
-    /// The look being edited.
+    fn synced(mut self) -> EditorState {
+        self.sync_shown();
+        self
+    }
+
+    /// The look the panels show and the viewport renders: the document's look, or in story
+    /// mode that look with the shot's keyed parameters at the playhead.
     pub fn look(&self) -> &LookSettings {
-        self.session.look()
+        &self.shown.0
     }
 
-    /// The camera being looked through.
+    /// The camera the viewport looks through: the free camera, or in story mode the shot's
+    /// camera at the playhead.
     pub fn camera(&self) -> &Camera {
-        self.session.camera()
+        &self.shown.1
     }
 
     /// "game", "story", or the path of the glTF file the scene came from.
@@ -422,14 +449,130 @@ impl EditorState {
         &self.session.document().scene
     }
 
-    /// Replace the look (an undo step named after what changed).
-    pub fn set_look(&mut self, look: LookSettings) -> bool {
-        self.session.set_look(look)
+    /// Whether the viewport looks through the shot's camera (story mode, a keyed camera
+    /// track, and not switched to the free camera).
+    pub fn through_shot_camera(&self) -> bool {
+        self.timeline.story_mode && self.timeline.through_shot_camera && !self.session.shot().camera.keys.is_empty()
     }
 
-    /// Move the camera (an undo step; one per gesture).
+    /// Recompute what is shown from the document and the playhead. Every edit calls it; the
+    /// editor also calls it once per frame (the session can be edited directly).
+    pub fn sync_shown(&mut self) {
+        let doc = self.session.document();
+        self.shown = if self.timeline.story_mode {
+            let sample = doc.shot.sample(self.timeline.time_s, &doc.look, &doc.camera);
+            let camera = if self.through_shot_camera() { sample.camera } else { doc.camera };
+            (sample.look, camera)
+        } else {
+            (doc.look.clone(), doc.camera)
+        };
+    }
+
+    /// Replace the shown look (an undo step named after what changed). In story mode a
+    /// keyable parameter that is animated (or any keyable one with auto-key on) gets a key
+    /// at the playhead; everything else edits the look the shot starts from.
+    pub fn set_look(&mut self, look: LookSettings) -> bool {
+        let shown = self.shown.0.clone();
+        let diffs = shown.diff(&look);
+        if diffs.is_empty() {
+            return false;
+        }
+        let changed = if self.timeline.story_mode {
+            let name = crate::document::look_change_name(&shown, &look);
+            let (t, auto) = (self.timeline.time_s, self.timeline.auto_key);
+            self.session.edit(&name, |doc| {
+                for d in &diffs {
+                    let animated = doc.shot.track(d.param.path).is_some();
+                    match d.theirs.as_f32() {
+                        Some(v) if d.param.keyable && (animated || auto) => doc.shot.set_param_key(d.param.path, t, v),
+                        _ => {
+                            doc.look.set(d.param.path, &d.theirs);
+                        }
+                    }
+                }
+            })
+        } else {
+            self.session.set_look(look)
+        };
+        self.sync_shown();
+        changed
+    }
+
+    /// Set one parameter (clamped into its range) as [`EditorState::set_look`] would.
+    pub fn set_param(&mut self, path: &str, value: ParamValue) -> bool {
+        let Some(param) = LookSettings::param(path) else { return false };
+        let mut look = self.shown.0.clone();
+        look.set(path, &param.clamp(&value));
+        self.set_look(look)
+    }
+
+    /// Move the camera (one undo step per gesture). Looking through the shot camera, this
+    /// edits the camera key at the playhead (adding one with auto-key); with no key there
+    /// it leaves the shot camera for the free camera.
     pub fn set_camera(&mut self, camera: Camera, name: &str) -> bool {
-        self.session.set_camera(camera, name)
+        let changed = if self.through_shot_camera() {
+            let t = self.timeline.time_s;
+            let half_frame = 0.5 / self.session.shot().frame_rate.max(1.0);
+            let keyed_here = self.session.shot().camera.keys.iter().any(|k| (k.time_s - t).abs() <= half_frame);
+            if keyed_here || self.timeline.auto_key {
+                self.session.edit_shot(name, |shot| shot.set_camera_key(t, &camera))
+            } else {
+                self.timeline.through_shot_camera = false;
+                self.session.set_camera(camera, name)
+            }
+        } else {
+            self.session.set_camera(camera, name)
+        };
+        self.sync_shown();
+        changed
+    }
+
+    /// K: key the camera at the playhead (story mode's camera track).
+    pub fn key_camera(&mut self) -> bool {
+        let (t, camera) = (self.timeline.time_s, self.shown.1);
+        self.session.end_gesture();
+        let changed = self.session.edit_shot("Key camera", |shot| shot.set_camera_key(t, &camera));
+        self.session.end_gesture();
+        self.timeline.story_mode = true;
+        self.timeline.through_shot_camera = true;
+        self.sync_shown();
+        changed
+    }
+
+    /// Add a key of `path` at the playhead with its shown value, or remove the key there.
+    pub fn toggle_param_key(&mut self, path: &str) -> bool {
+        let Some(value) = self.shown.0.get(path).and_then(|v| v.as_f32()) else { return false };
+        let t = self.timeline.time_s;
+        let half_frame = 0.5 / self.session.shot().frame_rate.max(1.0);
+        let name = LookSettings::param(path).map(crate::document::param_step_name).unwrap_or_default();
+        let keyed_here = self.key_state(path) == KeyState::KeyedHere;
+        self.session.end_gesture();
+        let changed = if keyed_here {
+            self.session.edit_shot(&format!("Delete key: {name}"), |shot| {
+                if let Some(track) = shot.tracks.iter_mut().find(|tr| tr.path == path) {
+                    track.keys.retain(|k| (k.time_s - t).abs() > half_frame);
+                }
+                shot.tracks.retain(|tr| !tr.keys.is_empty());
+            })
+        } else {
+            self.session.edit_shot(&format!("Key {name}"), |shot| shot.set_param_key(path, t, value))
+        };
+        self.session.end_gesture();
+        self.timeline.story_mode = true;
+        self.sync_shown();
+        changed
+    }
+
+    /// The key button's state for a parameter.
+    pub fn key_state(&self, path: &str) -> KeyState {
+        let shot = self.session.shot();
+        let Some(track) = shot.track(path) else { return KeyState::NotAnimated };
+        let half_frame = 0.5 / shot.frame_rate.max(1.0);
+        if track.keys.iter().any(|k| (k.time_s - self.timeline.time_s).abs() <= half_frame) {
+            KeyState::KeyedHere
+        } else {
+            KeyState::Animated
+        }
     }
 
     /// Replace the scene with a built-in one or a glTF file. On failure the current scene
@@ -453,6 +596,7 @@ impl EditorState {
     pub fn set_scene(&mut self, name: &str, scene: Scene) {
         self.controller = CameraController { mode: self.controller.mode, ..CameraController::new(&scene) };
         self.session.replace_scene(name, scene.default_camera());
+        self.sync_shown();
         self.scene = scene;
         self.scene_error = None;
         self.scene_revision += 1;
@@ -471,9 +615,18 @@ impl EditorState {
         self.session.end_gesture();
     }
 
-    /// Set the focal depth (clamped to its range). Returns whether the value changed.
+    /// Set the focal depth (clamped to its range). In story mode the talk's focus tools
+    /// write focal-depth keys at the playhead. Returns whether the value changed.
     pub fn set_focal_depth(&mut self, depth_m: f32) -> bool {
-        self.session.set_param(DofSettings::FOCAL_DEPTH_M.path, ParamValue::Float(depth_m))
+        let path = DofSettings::FOCAL_DEPTH_M.path;
+        if self.timeline.story_mode && self.key_state(path) == KeyState::NotAnimated {
+            let depth = DofSettings::FOCAL_DEPTH_M.clamp(depth_m);
+            let t = self.timeline.time_s;
+            let changed = self.session.edit_shot("Key DoF focal depth", |shot| shot.set_param_key(path, t, depth));
+            self.sync_shown();
+            return changed;
+        }
+        self.set_param(path, ParamValue::Float(depth_m))
     }
 
     /// The talk's "target depth": move the focal depth `steps` notches farther (negative:
@@ -494,8 +647,9 @@ impl EditorState {
 
     /// Goes up whenever the picture must be redrawn: any document change, a view change.
     pub fn revision(&mut self) -> u64 {
-        if self.seen_view != self.view {
+        if self.seen_view != self.view || self.seen_time != self.timeline.time_s {
             self.seen_view = self.view;
+            self.seen_time = self.timeline.time_s;
             self.view_revision += 1;
         }
         self.session.revision() + self.view_revision + self.scene_revision
@@ -511,12 +665,16 @@ impl EditorState {
 
     /// Undo the last step; returns its name.
     pub fn undo(&mut self) -> Option<String> {
-        self.session.undo()
+        let name = self.session.undo();
+        self.sync_shown();
+        name
     }
 
     /// Redo the last undone step; returns its name.
     pub fn redo(&mut self) -> Option<String> {
-        self.session.redo()
+        let name = self.session.redo();
+        self.sync_shown();
+        name
     }
 
     pub fn can_undo(&self) -> bool {

@@ -16,13 +16,27 @@ use std::path::{Path, PathBuf};
 use lookdev_renderer::settings::{ParamDesc, ParamValue};
 use lookdev_renderer::{Camera, LookSettings};
 
+use crate::timeline::shot::Shot;
+
 /// What the user owns and saves.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Document {
     /// The scene the look is tuned on: `game`, `story` or a glTF path.
     pub scene: String,
+    /// The look (in story mode: the look the shot starts from).
     pub look: LookSettings,
+    /// The free camera.
     pub camera: Camera,
+    /// The story-mode shot: camera and parameter keys over time.
+    pub shot: Shot,
+}
+
+impl Document {
+    /// A document on `scene` with an empty 10-second shot at 24 frames per second.
+    pub fn new(scene: &str, look: LookSettings, camera: Camera) -> Document {
+        let name = Path::new(scene).file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        Document { scene: scene.to_string(), look, camera, shot: Shot::new(&format!("{name} shot"), scene, 10.0, 24.0) }
+    }
 }
 
 /// A display name for a look section key, as undo steps and panels name it.
@@ -102,13 +116,21 @@ pub struct LookFile {
     pub saved: LookSettings,
 }
 
-/// The document being edited, its history and its file: the one funnel every edit goes
+/// Where the shot is saved and what was saved there last.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShotFile {
+    pub path: Option<PathBuf>,
+    pub saved: Shot,
+}
+
+/// The document being edited, its history and its files: the one funnel every edit goes
 /// through.
 #[derive(Clone, Debug)]
 pub struct Session {
     document: Document,
     history: History,
     pub file: LookFile,
+    pub shot_file: ShotFile,
     /// Goes up with every change of the document.
     revision: u64,
     /// [`Session::revision`] at the last autosave or save.
@@ -118,10 +140,12 @@ pub struct Session {
 impl Session {
     pub fn new(document: Document) -> Session {
         let saved = document.look.clone();
+        let shot_file = ShotFile { path: None, saved: document.shot.clone() };
         Session {
             document,
             history: History::default(),
             file: LookFile { path: None, saved },
+            shot_file,
             revision: 0,
             autosaved_revision: 0,
         }
@@ -240,9 +264,63 @@ impl Session {
         Some(step.name)
     }
 
-    /// Whether the look differs from the one last saved or opened.
+    /// Whether the look or the shot differs from the one last saved or opened.
     pub fn is_dirty(&self) -> bool {
+        self.look_dirty() || self.shot_dirty()
+    }
+
+    pub fn look_dirty(&self) -> bool {
         self.document.look != self.file.saved
+    }
+
+    pub fn shot_dirty(&self) -> bool {
+        self.document.shot != self.shot_file.saved
+    }
+
+    pub fn shot(&self) -> &Shot {
+        &self.document.shot
+    }
+
+    /// Edit the shot as the step `name` (one step per gesture).
+    pub fn edit_shot(&mut self, name: &str, change: impl FnOnce(&mut Shot)) -> bool {
+        self.edit(name, |doc| {
+            change(&mut doc.shot);
+            doc.shot.normalize();
+        })
+    }
+
+    /// Save the shot to `path` atomically (`.bak` kept).
+    pub fn save_shot_to(&mut self, path: &Path) -> anyhow::Result<()> {
+        let path = with_extension(path, ".shot.ron");
+        files::write_atomic(&path, self.document.shot.to_ron_string().as_bytes())?;
+        self.shot_file = ShotFile { path: Some(path), saved: self.document.shot.clone() };
+        Ok(())
+    }
+
+    /// Open the shot at `path` (an undo step) with the look it starts from; returns the
+    /// warnings and the scene the shot belongs to (resolved against its folder).
+    pub fn open_shot(&mut self, path: &Path) -> anyhow::Result<(Vec<String>, String)> {
+        let loaded = Shot::read(path)?;
+        let mut warnings = loaded.warnings;
+        let shot = loaded.value;
+        let look = match shot.look_path(path) {
+            Some(look_path) => {
+                let l = LookSettings::read(&look_path)?;
+                warnings.extend(l.warnings);
+                self.file = LookFile { path: Some(look_path), saved: l.value.clone() };
+                Some(l.value)
+            }
+            None => None,
+        };
+        let scene = shot.scene_ref(path);
+        self.edit("Open shot", |doc| {
+            doc.shot = shot.clone();
+            if let Some(look) = look {
+                doc.look = look;
+            }
+        });
+        self.shot_file = ShotFile { path: Some(path.to_path_buf()), saved: shot };
+        Ok((warnings, scene))
     }
 
     /// The document's name for the title bar: the file's name, or "untitled".
@@ -311,7 +389,10 @@ impl Session {
 
     /// Recover a crashed session's document (an undo step, and dirty until saved).
     pub fn recover(&mut self, recovered: &recovery::Recovery) {
-        let document = recovered.document();
+        let mut document = recovered.document();
+        if document.shot.camera.keys.is_empty() && document.shot.tracks.is_empty() {
+            document.shot = self.document.shot.clone();
+        }
         self.edit("Recover", |doc| *doc = document);
         let saved = recovered.look_file.as_deref().and_then(|p| LookSettings::load(p).ok()).unwrap_or_default();
         self.file = LookFile { path: recovered.look_file.clone(), saved };
@@ -320,11 +401,16 @@ impl Session {
 
 /// `path` ending in `.look.ron` (a name typed without it gets it).
 pub fn with_look_extension(path: &Path) -> PathBuf {
+    with_extension(path, ".look.ron")
+}
+
+/// `path` ending in `.ron`, else with `extension` (".look.ron", ".shot.ron") added.
+pub fn with_extension(path: &Path, extension: &str) -> PathBuf {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     if name.ends_with(".ron") || name.is_empty() {
         path.to_path_buf()
     } else {
-        path.with_file_name(format!("{name}.look.ron"))
+        path.with_file_name(format!("{name}{extension}"))
     }
 }
 
@@ -335,7 +421,7 @@ mod tests {
 
     fn session() -> Session {
         let scene = builtin::by_name("story").unwrap();
-        Session::new(Document { scene: "story".into(), look: LookSettings::default(), camera: scene.default_camera() })
+        Session::new(Document::new("story", LookSettings::default(), scene.default_camera()))
     }
 
     #[test]

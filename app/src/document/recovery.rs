@@ -12,6 +12,7 @@ use lookdev_renderer::{Camera, LookSettings};
 use serde::{Deserialize, Serialize};
 
 use super::{Document, files};
+use crate::timeline::shot::Shot;
 
 /// How long unsaved edits wait before they are written to the recovery file.
 pub const AUTOSAVE_INTERVAL_SECS: f64 = 30.0;
@@ -67,6 +68,9 @@ pub struct Recovery {
     pub look_file: Option<PathBuf>,
     pub camera: CameraPose,
     pub look: LookSettings,
+    /// The shot, when it has keys.
+    #[serde(default)]
+    pub shot: Option<Shot>,
 }
 
 impl Recovery {
@@ -77,11 +81,17 @@ impl Recovery {
             look_file: look_file.map(Path::to_path_buf),
             camera: CameraPose::from(&document.camera),
             look: document.look.clone(),
+            shot: (!document.shot.camera.keys.is_empty() || !document.shot.tracks.is_empty())
+                .then(|| document.shot.clone()),
         }
     }
 
     pub fn document(&self) -> Document {
-        Document { scene: self.scene.clone(), look: self.look.clone(), camera: Camera::from(&self.camera) }
+        let mut doc = Document::new(&self.scene, self.look.clone(), Camera::from(&self.camera));
+        if let Some(shot) = &self.shot {
+            doc.shot = shot.clone();
+        }
+        doc
     }
 
     pub fn to_ron_string(&self) -> String {
@@ -166,7 +176,7 @@ mod tests {
     #[test]
     fn a_recovery_round_trips_and_lists_its_differences() {
         let scene = builtin::by_name("story").unwrap();
-        let mut doc = Document { scene: "story".into(), look: LookSettings::default(), camera: scene.default_camera() };
+        let mut doc = Document::new("story", LookSettings::default(), scene.default_camera());
         doc.look.tonemap.exposure_ev = 1.5;
         let dir = std::env::temp_dir().join(format!("lookdev-recovery-{}", std::process::id()));
         let path = recovery_path(&dir);

@@ -3,4 +3,6 @@
 //! timeline widget that edits them ([`widget`]).
 
 pub mod curve;
+pub mod edit;
 pub mod shot;
+pub mod widget;

@@ -26,6 +26,7 @@ pub const PATH_FIELD_LABEL: &str = "Path (Tab completes):";
 pub enum PathPurpose {
     Open,
     SaveAs,
+    SaveShotAs,
     ExportGame,
     Compare,
 }
@@ -35,6 +36,7 @@ impl PathPurpose {
         match self {
             PathPurpose::Open => "Open look",
             PathPurpose::SaveAs => "Save look as",
+            PathPurpose::SaveShotAs => "Save shot as",
             PathPurpose::ExportGame => "Export for game",
             PathPurpose::Compare => "Compare with look",
         }
@@ -42,7 +44,7 @@ impl PathPurpose {
     fn button(self) -> &'static str {
         match self {
             PathPurpose::Open => "Open",
-            PathPurpose::SaveAs => "Save",
+            PathPurpose::SaveAs | PathPurpose::SaveShotAs => "Save",
             PathPurpose::ExportGame => "Export",
             PathPurpose::Compare => "Compare",
         }
@@ -220,8 +222,25 @@ impl FileUi {
         }
     }
 
-    /// Save to the document's file, or ask for one. Returns whether it saved.
+    /// Save to the document's files (the look, and the shot when it changed), or ask for
+    /// a path. Returns whether it saved.
     pub fn save(&mut self, state: &mut EditorState) -> bool {
+        if state.session.shot_dirty() {
+            match state.session.shot_file.path.clone() {
+                Some(path) => {
+                    if self.perform(state, PathPurpose::SaveShotAs, &path).is_err() {
+                        return false;
+                    }
+                }
+                None => {
+                    self.ask_path(state, PathPurpose::SaveShotAs);
+                    return false;
+                }
+            }
+            if !state.session.look_dirty() && state.session.file.path.is_some() {
+                return true;
+            }
+        }
         match state.session.file.path.clone() {
             Some(path) => self.save_to(state, &path).is_ok(),
             None => {
@@ -273,6 +292,9 @@ impl FileUi {
         let file = state.session.file.path.clone();
         let text = match (purpose, &file) {
             (PathPurpose::SaveAs, Some(p)) => p.display().to_string(),
+            (PathPurpose::SaveShotAs, _) if state.session.shot_file.path.is_some() => {
+                state.session.shot_file.path.as_ref().map(|p| p.display().to_string()).unwrap_or_default()
+            }
             (PathPurpose::ExportGame, Some(p)) => {
                 let name =
                     p.file_name().map(|n| n.to_string_lossy().replace(".look.ron", ".game.ron")).unwrap_or_default();
@@ -299,6 +321,19 @@ impl FileUi {
                 }
             }
             PathPurpose::SaveAs => self.save_to(state, path),
+            PathPurpose::SaveShotAs => match state.session.save_shot_to(path) {
+                Ok(()) => {
+                    let saved = state.session.shot_file.path.clone().unwrap_or_else(|| path.to_path_buf());
+                    self.recent.add(&saved);
+                    self.say(StatusKind::Info, format!("Saved the shot {}.", saved.display()));
+                    Ok(())
+                }
+                Err(e) => {
+                    let message = format!("{e:#}");
+                    self.say(StatusKind::Error, message.clone());
+                    Err(message)
+                }
+            },
             PathPurpose::ExportGame => self.export_to(state, path),
             PathPurpose::Compare => self.compare_with(state, path),
         }
@@ -385,6 +420,9 @@ impl FileUi {
             }
             if ui.add(egui::Button::new("Save As…").shortcut_text("Ctrl+Shift+S")).clicked() {
                 self.ask_path(state, PathPurpose::SaveAs);
+            }
+            if ui.button("Save Shot As…").on_hover_text("Save the story-mode shot (.shot.ron)").clicked() {
+                self.ask_path(state, PathPurpose::SaveShotAs);
             }
             let can_revert = state.session.file.path.is_some() && state.session.is_dirty();
             if ui
@@ -700,6 +738,20 @@ impl FileUi {
     }
 }
 
+/// Open a shot: its look, its scene, story mode at its start looking through its camera.
+pub fn open_shot(state: &mut EditorState, path: &Path) -> Result<Vec<String>, String> {
+    let (warnings, scene) = state.session.open_shot(path).map_err(|e| format!("{e:#}"))?;
+    if scene != state.scene_name() {
+        state.load_scene(&scene)?;
+    }
+    state.timeline.story_mode = true;
+    state.timeline.through_shot_camera = true;
+    state.timeline.time_s = 0.0;
+    state.timeline.selection.clear();
+    state.sync_shown();
+    Ok(warnings)
+}
+
 /// Show the native dialog for `purpose` on its own thread (the UI keeps drawing); the
 /// answer (None: cancelled) arrives on the channel.
 fn spawn_native_dialog(purpose: PathPurpose, start: &str) -> std::sync::mpsc::Receiver<Option<PathBuf>> {
@@ -726,7 +778,7 @@ fn spawn_native_dialog(purpose: PathPurpose, start: &str) -> std::sync::mpsc::Re
             dialog = dialog.set_file_name(name);
         }
         let answer = match purpose {
-            PathPurpose::SaveAs | PathPurpose::ExportGame => dialog.save_file(),
+            PathPurpose::SaveAs | PathPurpose::SaveShotAs | PathPurpose::ExportGame => dialog.save_file(),
             PathPurpose::Open | PathPurpose::Compare => dialog.pick_file(),
         };
         let _ = tx.send(answer);

@@ -19,7 +19,7 @@ pub mod view_panel;
 
 use lookdev_renderer::settings::{BoolParam, Float3Param, FloatParam, UIntParam};
 
-use crate::state::EditorState;
+use crate::state::{EditorState, KeyState};
 
 /// A panel: its title and the function that draws it.
 #[derive(Clone, Copy)]
@@ -60,19 +60,94 @@ pub fn unit_suffix(unit: &str) -> String {
     }
 }
 
-/// A slider for a float descriptor: range, unit suffix, label and tooltip from `param`.
-pub fn float_slider(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam) -> bool {
-    ui.add(egui::Slider::new(value, param.range()).text(param.label).suffix(unit_suffix(param.unit)))
-        .on_hover_text(param.tooltip())
-        .changed()
+/// The key buttons' states this frame and the ones clicked, kept in egui's memory so that
+/// every slider of a keyable parameter can draw its key button without the panels passing
+/// anything: the editor fills `states` before the panels run and takes `clicked` after.
+#[derive(Clone, Debug, Default)]
+pub struct KeyButtons {
+    pub states: std::collections::HashMap<&'static str, KeyState>,
+    pub clicked: Vec<&'static str>,
 }
 
-/// [`float_slider`] on a logarithmic rail, for ranges spanning orders of magnitude (radii,
-/// thresholds, pixel limits).
-pub fn float_slider_log(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam) -> bool {
-    ui.add(egui::Slider::new(value, param.range()).logarithmic(true).text(param.label).suffix(unit_suffix(param.unit)))
+impl KeyButtons {
+    fn id() -> egui::Id {
+        egui::Id::unique("lookdev key buttons")
+    }
+
+    /// Publish the key states of every keyable parameter for this frame's panels.
+    pub fn publish(ctx: &egui::Context, state: &EditorState) {
+        let states = lookdev_renderer::LookSettings::params()
+            .iter()
+            .filter(|p| p.keyable)
+            .map(|p| (p.path, state.key_state(p.path)))
+            .collect();
+        ctx.data_mut(|d| d.insert_temp(Self::id(), KeyButtons { states, clicked: Vec::new() }));
+    }
+
+    /// The parameters whose key buttons were clicked this frame.
+    pub fn take_clicked(ctx: &egui::Context) -> Vec<&'static str> {
+        ctx.data_mut(|d| d.get_temp_mut_or_default::<KeyButtons>(Self::id()).clicked.drain(..).collect())
+    }
+}
+
+/// The accessible label of a parameter's key button (tests find it by this).
+pub fn key_button_label(path: &str) -> String {
+    format!("key {path}")
+}
+
+/// A parameter's key button, drawn as Blender and Unreal do: an empty diamond when the
+/// parameter is not animated, a filled one when it has a key at the playhead, a dotted one
+/// when it has keys elsewhere. A click toggles the key at the playhead.
+pub fn key_button(ui: &mut egui::Ui, path: &'static str) {
+    let id = KeyButtons::id();
+    let key_state = ui.ctx().data(|d| d.get_temp::<KeyButtons>(id)).and_then(|k| k.states.get(path).copied());
+    let Some(key_state) = key_state else { return };
+    let (rect, response) = ui.allocate_exact_size(egui::Vec2::splat(14.0), egui::Sense::click());
+    response.widget_info(|| {
+        egui::WidgetInfo::selected(egui::Role::CheckBox, true, key_state == KeyState::KeyedHere, key_button_label(path))
+    });
+    let c = rect.center();
+    let d = 5.0;
+    let points = vec![c + egui::vec2(0.0, -d), c + egui::vec2(d, 0.0), c + egui::vec2(0.0, d), c + egui::vec2(-d, 0.0)];
+    let gold = egui::Color32::from_rgb(255, 200, 60);
+    let (fill, stroke) = match key_state {
+        KeyState::NotAnimated => (egui::Color32::TRANSPARENT, ui.visuals().weak_text_color()),
+        KeyState::KeyedHere => (gold, gold),
+        KeyState::Animated => (gold.gamma_multiply(0.25), gold),
+    };
+    ui.painter().add(egui::Shape::convex_polygon(points, fill, egui::Stroke::new(1.2, stroke)));
+    let tip = match key_state {
+        KeyState::NotAnimated => "Not animated: click to key it at the playhead",
+        KeyState::KeyedHere => "Keyed at the playhead: click to delete this key",
+        KeyState::Animated => "Animated (keys elsewhere): click to key it at the playhead",
+    };
+    if response.on_hover_text(tip).clicked() {
+        ui.ctx().data_mut(|d| d.get_temp_mut_or_default::<KeyButtons>(id).clicked.push(path));
+    }
+}
+
+/// A slider for a float descriptor: range, unit suffix, label and tooltip from `param`,
+/// with the key button of a keyable parameter before it.
+pub fn float_slider(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam) -> bool {
+    ui.horizontal(|ui| {
+        if param.keyable {
+            key_button(ui, param.path);
+        }
+        ui.add(
+            egui::Slider::new(value, param.range())
+                .logarithmic(param.logarithmic)
+                .text(param.label)
+                .suffix(unit_suffix(param.unit)),
+        )
         .on_hover_text(param.tooltip())
         .changed()
+    })
+    .inner
+}
+
+/// [`float_slider`] on a logarithmic rail whatever the descriptor says.
+pub fn float_slider_log(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam) -> bool {
+    float_slider(ui, value, &FloatParam { logarithmic: true, ..*param })
 }
 
 /// A slider for a float descriptor whose value is a fraction (of a sample count, of a

@@ -7,8 +7,11 @@
 //! ```
 //!
 //! It checks the `format` name and refuses a `format_version` newer than it knows (before
-//! the strict parse, so the message says why), then prints a summary.
+//! the strict parse, so the message says why), then prints a summary: the look, and each
+//! shot's length, keys or samples and camera path. It reads versions 1 (a look) and 2 (a
+//! look and, from a shot export, a shot).
 
+use std::collections::BTreeMap;
 use std::process::ExitCode;
 
 use serde::Deserialize;
@@ -17,7 +20,7 @@ use serde::Deserialize;
 const FORMAT: &str = "lookdev.game";
 
 /// The newest format version this reader understands.
-const FORMAT_VERSION: u32 = 1;
+const FORMAT_VERSION: u32 = 2;
 
 /// Just enough to check the format and version: every other field is ignored here.
 #[derive(Deserialize)]
@@ -34,6 +37,115 @@ struct GameExport {
     format_version: u32,
     source: String,
     look: Look,
+    /// Version 2; a version-1 file has none.
+    #[serde(default)]
+    shots: Vec<Shot>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)]
+struct Shot {
+    name: String,
+    duration_s: f32,
+    frame_rate: f32,
+    scene: String,
+    near_m: f32,
+    far_m: f32,
+    base_values: BTreeMap<String, f32>,
+    animation: Animation,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+enum Animation {
+    Keys { camera: Vec<CameraKey>, tracks: Vec<Track> },
+    Baked { fps: f32, paths: Vec<String>, samples: Vec<Sample> },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)]
+struct CameraKey {
+    time_s: f32,
+    position: [f32; 3],
+    orientation: [f32; 4],
+    fov_y_deg: f32,
+    interpolation: String,
+    position_in_slope: [f32; 3],
+    position_out_slope: [f32; 3],
+    fov_in_slope: f32,
+    fov_out_slope: f32,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)]
+struct Track {
+    path: String,
+    unit: String,
+    min: f32,
+    max: f32,
+    keys: Vec<ScalarKey>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)]
+struct ScalarKey {
+    time_s: f32,
+    value: f32,
+    interpolation: String,
+    in_slope: f32,
+    out_slope: f32,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)]
+struct Sample {
+    time_s: f32,
+    position: [f32; 3],
+    orientation: [f32; 4],
+    fov_y_deg: f32,
+    values: BTreeMap<String, f32>,
+}
+
+/// The interpolations a key may name.
+const INTERPOLATIONS: [&str; 4] = ["Constant", "Linear", "Smooth", "EaseInOut"];
+
+impl Shot {
+    /// The camera's first and last position (keys or samples).
+    fn camera_path(&self) -> Option<([f32; 3], [f32; 3])> {
+        match &self.animation {
+            Animation::Keys { camera, .. } => Some((camera.first()?.position, camera.last()?.position)),
+            Animation::Baked { samples, .. } => Some((samples.first()?.position, samples.last()?.position)),
+        }
+    }
+
+    /// A one-line description of what the shot holds.
+    fn contents(&self) -> String {
+        match &self.animation {
+            Animation::Keys { camera, tracks } => {
+                let keys: usize = tracks.iter().map(|t| t.keys.len()).sum();
+                let names: Vec<&str> = tracks.iter().map(|t| t.path.as_str()).collect();
+                format!(
+                    "keys: {} camera keys, {} tracks with {keys} keys ({})",
+                    camera.len(),
+                    tracks.len(),
+                    names.join(", ")
+                )
+            }
+            Animation::Baked { fps, paths, samples } => {
+                format!(
+                    "baked at {fps} samples/s: {} samples of the camera and {} values ({})",
+                    samples.len(),
+                    paths.len(),
+                    paths.join(", ")
+                )
+            }
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -187,7 +299,17 @@ fn summary(e: &GameExport) -> String {
         out.push_str(&s);
         out.push('\n');
     };
-    line(format!("{FORMAT} version {}: look \"{}\"", e.format_version, e.source));
+    if e.shots.is_empty() {
+        line(format!("{FORMAT} version {}: look \"{}\"", e.format_version, e.source));
+    } else {
+        line(format!(
+            "{FORMAT} version {}: shot export \"{}\" ({} shot{}, and the look it starts from)",
+            e.format_version,
+            e.source,
+            e.shots.len(),
+            if e.shots.len() == 1 { "" } else { "s" }
+        ));
+    }
     let li = &l.lighting;
     line(format!(
         "lighting: ambient {} (linear RGB), sun x{}, local lights x{}",
@@ -249,6 +371,16 @@ fn summary(e: &GameExport) -> String {
     } else {
         line("dof: off".to_string());
     }
+    for shot in &e.shots {
+        line(format!(
+            "shot \"{}\": {} s at {} fps on scene {}, clip {} to {} m",
+            shot.name, shot.duration_s, shot.frame_rate, shot.scene, shot.near_m, shot.far_m
+        ));
+        line(format!("  {}", shot.contents()));
+        if let Some((start, end)) = shot.camera_path() {
+            line(format!("  camera path: {} -> {}", fmt3(start), fmt3(end)));
+        }
+    }
     out
 }
 
@@ -267,6 +399,66 @@ fn check(e: &GameExport) -> Result<(), String> {
             s.tight_count,
             s.sample_count
         ));
+    }
+    for shot in &e.shots {
+        check_shot(shot).map_err(|m| format!("shot \"{}\": {m}", shot.name))?;
+    }
+    Ok(())
+}
+
+/// Checks a shot's keys or samples are what the format promises: sorted, inside the shot,
+/// known interpolations, unit orientations, every baked value present.
+fn check_shot(shot: &Shot) -> Result<(), String> {
+    let sorted = |times: &[f32]| times.windows(2).all(|w| w[0] <= w[1]);
+    let unit = |q: [f32; 4]| ((q.iter().map(|c| c * c).sum::<f32>()).sqrt() - 1.0).abs() < 1e-4;
+    let known = |i: &str| {
+        if INTERPOLATIONS.contains(&i) { Ok(()) } else { Err(format!("a key has the unknown interpolation \"{i}\"")) }
+    };
+    match &shot.animation {
+        Animation::Keys { camera, tracks } => {
+            if camera.is_empty() {
+                return Err("the camera has no keys".to_string());
+            }
+            let times: Vec<f32> = camera.iter().map(|k| k.time_s).collect();
+            if !sorted(&times) {
+                return Err("the camera keys are not sorted by time".to_string());
+            }
+            for k in camera {
+                known(&k.interpolation)?;
+                if !unit(k.orientation) {
+                    return Err(format!("the camera key at {} s has no unit orientation", k.time_s));
+                }
+            }
+            for t in tracks {
+                let times: Vec<f32> = t.keys.iter().map(|k| k.time_s).collect();
+                if t.keys.is_empty() || !sorted(&times) {
+                    return Err(format!("the track {} has no keys, or unsorted ones", t.path));
+                }
+                for k in &t.keys {
+                    known(&k.interpolation)?;
+                }
+            }
+        }
+        Animation::Baked { fps, paths, samples } => {
+            if fps.is_nan() || *fps <= 0.0 || samples.is_empty() {
+                return Err(format!("it is baked at {fps} samples/s into {} samples", samples.len()));
+            }
+            let times: Vec<f32> = samples.iter().map(|s| s.time_s).collect();
+            if !sorted(&times) || times.last() != Some(&shot.duration_s) {
+                return Err("its samples are not sorted, or do not end at the shot's end".to_string());
+            }
+            for s in samples {
+                if !unit(s.orientation)
+                    || paths.iter().any(|p| !s.values.contains_key(p))
+                    || s.values.len() != paths.len()
+                {
+                    return Err(format!(
+                        "the sample at {} s has no unit orientation, or not the listed values",
+                        s.time_s
+                    ));
+                }
+            }
+        }
     }
     Ok(())
 }

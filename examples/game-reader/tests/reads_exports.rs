@@ -1,5 +1,5 @@
-//! The reader reads every committed export (`presets/exports/*.game.ron`) and refuses what
-//! it must refuse.
+//! The reader reads every committed export (`presets/exports/*.game.ron`, looks and shots),
+//! a version-1 file, and refuses what it must refuse.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -30,14 +30,24 @@ fn scratch(name: &str, text: &str) -> PathBuf {
 #[test]
 fn reads_every_committed_export() {
     let files = exports();
-    assert!(files.len() >= 4, "expected the shipped presets' exports, found {files:?}");
+    assert!(files.len() >= 6, "expected the shipped presets' and story shot's exports, found {files:?}");
     for file in files {
         let out = reader(&file);
         let stdout = String::from_utf8_lossy(&out.stdout);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert!(out.status.success(), "{}: {}\n{stderr}", file.display(), out.status);
         let name = file.file_name().unwrap().to_string_lossy().trim_end_matches(".game.ron").to_string();
-        assert!(stdout.starts_with(&format!("lookdev.game version 1: look \"{name}\"\n")), "{stdout}");
+        let first = stdout.lines().next().unwrap_or_default();
+        let shot_export = first.starts_with("lookdev.game version 2: shot export \"");
+        if shot_export {
+            // The source is the shot's name; the file may add `.baked-24`.
+            let source = first.split('"').nth(1).unwrap();
+            assert!(name.starts_with(source), "{}: {first}", file.display());
+            assert!(stdout.contains("\nshot \"") && stdout.contains("  camera path: ("), "{stdout}");
+        } else {
+            assert_eq!(first, format!("lookdev.game version 2: look \"{name}\""), "{stdout}");
+            assert!(!stdout.contains("\nshot \""), "{stdout}");
+        }
         for expected in
             ["lighting: ambient (", "shadows: ", "tone mapping: ", "grading: white balance", "ssao: ", "dof: "]
         {
@@ -63,24 +73,68 @@ fn the_summary_shows_the_presets_values() {
 }
 
 #[test]
+fn the_summary_shows_the_story_shot() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
+    for (file, contents) in [
+        ("story-dolly-rack-focus.game.ron", "  keys: 3 camera keys, 3 tracks with 8 keys (dof.focal_depth_m, "),
+        (
+            "story-dolly-rack-focus.baked-24.game.ron",
+            "  baked at 24 samples/s: 145 samples of the camera and 3 values (",
+        ),
+    ] {
+        let out = reader(&dir.join(file));
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{file}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            stdout.starts_with("lookdev.game version 2: shot export \"story-dolly-rack-focus\" (1 shot, "),
+            "{stdout}"
+        );
+        // The look it starts from: story-closeup's.
+        assert!(stdout.contains("tone mapping: "), "{stdout}");
+        assert!(stdout.contains("shot \"story dolly with a rack focus\": 6 s at 24 fps on scene story"), "{stdout}");
+        assert!(stdout.contains(contents), "{file}: {stdout}");
+        assert!(stdout.contains("  camera path: (2.800, 2.300, 2.800) -> (1.700, 1.550, 1.500)"), "{stdout}");
+    }
+}
+
+#[test]
+fn reads_version_1_files() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
+    let text = std::fs::read_to_string(dir.join("default.game.ron")).unwrap();
+    assert!(text.contains("format_version: 2,") && text.contains("    shots: [],\n"));
+    // A version-1 file is a version-2 look export without `shots`.
+    let v1 = scratch(
+        "v1.game.ron",
+        &text.replace("format_version: 2,", "format_version: 1,").replace("    shots: [],\n", ""),
+    );
+    let out = reader(&v1);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.starts_with("lookdev.game version 1: look \"default\"\n"), "{stdout}");
+    assert!(stdout.contains("far blur from 40.00 m (full at 76.00 m)"), "{stdout}");
+}
+
+#[test]
 fn refuses_a_newer_version_and_another_format() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
     let text = std::fs::read_to_string(dir.join("default.game.ron")).unwrap();
 
-    let newer = scratch("newer.game.ron", &text.replace("format_version: 1,", "format_version: 7,"));
+    let newer = scratch("newer.game.ron", &text.replace("format_version: 2,", "format_version: 7,"));
     let out = reader(&newer);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    assert!(stderr.contains("is lookdev.game version 7, newer than the version 1 this reader knows"), "{stderr}");
+    assert!(stderr.contains("is lookdev.game version 7, newer than the version 2 this reader knows"), "{stderr}");
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
 
     // A newer file may have fields this reader does not know: still the version message.
     let newer_fields = scratch(
         "newer-fields.game.ron",
-        &text.replace("format_version: 1,", "format_version: 2,").replace("    look: (", "    shots: [],\n    look: ("),
+        &text
+            .replace("format_version: 2,", "format_version: 3,")
+            .replace("    look: (", "    lights: [],\n    look: ("),
     );
     let stderr = String::from_utf8_lossy(&reader(&newer_fields).stderr).into_owned();
-    assert!(stderr.contains("version 2, newer than"), "{stderr}");
+    assert!(stderr.contains("version 3, newer than"), "{stderr}");
 
     let other = scratch("other.game.ron", &text.replace("\"lookdev.game\"", "\"something.else\""));
     let out = reader(&other);
@@ -89,4 +143,11 @@ fn refuses_a_newer_version_and_another_format() {
 
     let typo = scratch("typo.game.ron", &text.replace("sun_multiplier", "sun_multiplyer"));
     assert!(!reader(&typo).status.success());
+
+    // A shot export with a typo in a key is refused too.
+    let shot = std::fs::read_to_string(dir.join("story-dolly-rack-focus.game.ron")).unwrap();
+    let typo = scratch("shot-typo.game.ron", &shot.replace("fov_in_slope", "fov_inslope"));
+    let out = reader(&typo);
+    assert!(!out.status.success());
+    assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
 }

@@ -12,7 +12,7 @@ fn main() {
     let scene = builtin::by_name("story").expect("the story scene");
     let mut look = LookSettings::default();
     look.grading.saturation = 0.25;
-    let document = Document { scene: "story".into(), look, camera: scene.default_camera() };
+    let document = Document::new("story", look, scene.default_camera());
     install_panic_hook();
     remember_for_crash(&path, Recovery::of(&document, None));
     panic!("a bug in a panel");
