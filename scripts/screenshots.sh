@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates every picture in screenshots/: each built-in scene (final and heatmap) through
-# `lookdev render`, and the editor window under Xvfb (the game scene as it opens, and the
-# story scene after the depth-of-field "lock once" focus tool was used on the torus).
+# `lookdev render`, a contact sheet of the shipped story shot, and the editor window under
+# Xvfb (the game scene as it opens, the story scene after the depth-of-field "lock once"
+# focus tool was used on the torus, the File menu, the compare panel with its A/B wipe, and
+# story mode with the timeline and the curve view).
 #   needs: mesa-vulkan-drivers (lavapipe); for the editor shots xvfb, xdotool, imagemagick
 #   usage: bash scripts/screenshots.sh
 set -euo pipefail
@@ -17,6 +19,15 @@ for scene in game story; do
     echo "screenshots/$scene-$view.png"
   done
 done
+
+# A contact sheet of the shipped story shot: 8 frames evenly over its 6 s (frame n at
+# n * 6/7 s), rendered as a sequence, tiled 4 x 2.
+sheet=$(mktemp -d)
+"$bin" render --shot presets/story-dolly-rack-focus.shot.ron --frames 0..7 --fps 1.1666666 --size 512x288 --out "$sheet"
+if command -v montage >/dev/null; then
+  montage "$sheet"/frame-0000[0-7].png -tile 4x2 -geometry +4+4 -background '#202020' screenshots/story-shot-contact-sheet.png
+  echo screenshots/story-shot-contact-sheet.png
+fi
 
 if ! command -v xvfb-run >/dev/null || ! command -v import >/dev/null || ! command -v xdotool >/dev/null; then
   echo "skipping the editor screenshots: install xvfb, xdotool and imagemagick" >&2
@@ -48,3 +59,12 @@ editor_shot game screenshots/editor-file-menu.png "
     sleep 3"
 # The story close-up compared with the warm-dusk look: the compare panel and the A/B wipe.
 editor_shot "story --look presets/story-closeup.look.ron --compare presets/warm-dusk.look.ron" screenshots/editor-compare.png "sleep 20"
+# Story mode: the shipped dolly with a rack focus, the playhead moved to its third key
+# (Up jumps to the next key), the timeline and the focal depth's curve below.
+editor_shot "presets/story-dolly-rack-focus.shot.ron" screenshots/editor-story.png "
+    wid=\$(xdotool search --name lookdev | head -n 1)
+    xdotool windowfocus --sync \$wid
+    xdotool mousemove 1000 300 key Up
+    sleep 8
+    xdotool key Up
+    sleep 12"

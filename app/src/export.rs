@@ -493,11 +493,11 @@ fn camera_keys(shot: &Shot, fallback: &Camera) -> (Vec<CameraKey>, f32, f32) {
     }
 }
 
-/// The tracks [`Shot::sample`] applies (a known parameter, at least one key), with their
-/// parameters, in the shot's order.
 /// A track and its parameter.
 type SampledTrack<'a> = (&'a ParamTrack, &'static ParamDesc);
 
+/// The tracks [`Shot::sample`] applies (a known parameter, at least one key), with their
+/// parameters, in the shot's order.
 fn sampled_tracks(shot: &Shot) -> Vec<SampledTrack<'_>> {
     shot.tracks.iter().filter(|t| !t.keys.is_empty()).filter_map(|t| Some((t, LookSettings::param(&t.path)?))).collect()
 }

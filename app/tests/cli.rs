@@ -264,3 +264,55 @@ fn a_missing_output_folder_is_reported_before_any_work() {
     assert!(err.contains("does not exist"), "{err}");
     assert!(start.elapsed().as_secs_f64() < 20.0, "checked before rendering");
 }
+
+#[test]
+fn a_sequence_frame_equals_the_single_render_at_its_time() {
+    let dir = out_dir("sequence");
+    let shot = repo("presets/story-dolly-rack-focus.shot.ron");
+    let seq = dir.join("frames");
+    run_ok(
+        lookdev()
+            .args(["render", "--shot"])
+            .arg(&shot)
+            .args(["--frames", "3..5", "--fps", "24", "--size", "128x64", "--out"])
+            .arg(&seq),
+    );
+    let names: Vec<String> = (3..=5).map(|n| format!("frame-{n:05}.png")).collect();
+    for name in &names {
+        assert!(seq.join(name).is_file(), "{name} was written");
+    }
+    // frames.jsonl: one line per frame with its time, camera and keyed values.
+    let jsonl = std::fs::read_to_string(seq.join("frames.jsonl")).unwrap();
+    let lines: Vec<&str> = jsonl.lines().collect();
+    assert_eq!(lines.len(), 3);
+    assert!(
+        lines[1].contains("\"frame\":4")
+            && lines[1].contains("\"orientation\"")
+            && lines[1].contains("dof.focal_depth_m"),
+        "{}",
+        lines[1]
+    );
+    let csv = std::fs::read_to_string(seq.join("timing.csv")).unwrap();
+    assert!(csv.starts_with("frame,time_s,") && csv.lines().count() == 4, "{csv}");
+    // Frame 4 at 24 fps is t = 4/24 s: the single render there is bit-equal.
+    let single = dir.join("single.png");
+    let t = 4f32 / 24.0;
+    run_ok(
+        lookdev()
+            .args(["render", "--shot"])
+            .arg(&shot)
+            .args(["--time", &t.to_string(), "--size", "128x64", "--out"])
+            .arg(&single),
+    );
+    let a = image::open(seq.join(&names[1])).unwrap().to_rgba8();
+    let b = image::open(&single).unwrap().to_rgba8();
+    assert!(a.as_raw() == b.as_raw(), "frame 4 of the sequence differs from the render at {t} s");
+    // And a different time gives a different picture (the shot moves).
+    let c = image::open(seq.join(&names[0])).unwrap().to_rgba8();
+    assert!(c.as_raw() != a.as_raw());
+    // A sequence without a shot, and --time without one, are one sentence each.
+    let err = run_err(lookdev().args(["render", "--frames", "0..2", "--out"]).arg(dir.join("x")));
+    assert!(err.contains("--frames needs --shot"), "{err}");
+    let err = run_err(lookdev().args(["render", "--time", "1", "--out"]).arg(dir.join("x.png")));
+    assert!(err.contains("--time needs --shot"), "{err}");
+}
