@@ -148,13 +148,19 @@ pub fn read_text_file(path: &Path) -> Result<String, SettingsError> {
     Ok(text.strip_prefix('\u{feff}').map(str::to_string).unwrap_or(text))
 }
 
-/// `text` cut to [`MAX_ECHO_CHARS`] characters (with "…" when cut), for echoing a file's
-/// own words in an error.
+/// `text` cut to [`MAX_ECHO_CHARS`] characters (with "…" when cut) and with control
+/// characters escaped, for echoing a file's own words in an error.
 pub fn echo(text: &str) -> String {
+    // Control characters (a newline inside a name) are escaped, so the message stays one line.
+    let escaped: String = text
+        .chars()
+        .take(MAX_ECHO_CHARS + 1)
+        .flat_map(|c| if c.is_control() { c.escape_default().collect::<Vec<_>>() } else { vec![c] })
+        .collect();
     if text.chars().count() <= MAX_ECHO_CHARS {
-        text.to_string()
+        escaped
     } else {
-        format!("{}…", text.chars().take(MAX_ECHO_CHARS).collect::<String>())
+        format!("{}…", escaped.chars().take(MAX_ECHO_CHARS).collect::<String>())
     }
 }
 
