@@ -323,13 +323,16 @@ impl Session {
         Ok((warnings, scene))
     }
 
-    /// The document's name for the title bar: the file's name, or "untitled".
+    /// The document's name for the title bar: the look file's name (or "untitled"), after
+    /// the shot's file when one is open.
     pub fn display_name(&self) -> String {
-        match &self.file.path {
-            Some(p) => {
-                p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| p.display().to_string())
-            }
-            None => "untitled.look.ron".to_string(),
+        let name = |p: &Path| {
+            p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| p.display().to_string())
+        };
+        let look = self.file.path.as_deref().map(name).unwrap_or_else(|| "untitled.look.ron".to_string());
+        match &self.shot_file.path {
+            Some(shot) => format!("{} · {look}", name(shot)),
+            None => look,
         }
     }
 
@@ -494,6 +497,19 @@ mod tests {
         assert!(err.contains("does not exist"), "{err}");
         assert_eq!(other.file.path.as_deref(), Some(path.as_path()));
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn opening_a_shot_opens_its_look_and_names_both() {
+        let mut s = session();
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets/story-dolly-rack-focus.shot.ron");
+        let (warnings, scene) = s.open_shot(&path).unwrap();
+        assert!(warnings.is_empty(), "{warnings:?}");
+        assert_eq!(scene, "story");
+        assert_eq!(s.display_name(), "story-dolly-rack-focus.shot.ron · story-closeup.look.ron");
+        assert!(!s.is_dirty());
+        assert_eq!(s.shot().camera.keys.len(), 3);
+        assert_eq!(s.history().undo_name(), Some("Open shot"));
     }
 
     #[test]
