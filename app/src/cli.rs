@@ -40,7 +40,7 @@ pub enum Command {
     Views,
     /// Every look parameter: path, unit, range, default (`--markdown`: the reference page).
     Params(ParamsArgs),
-    /// The parameters that differ between two looks (exit 1 when any differ).
+    /// The parameters (or shot keys) that differ between two looks or shots (exit 1 when any differ).
     Diff(DiffArgs),
     /// Write a look (or a shot) resolved for a game runtime (`*.game.ron`).
     Export(crate::export::ExportArgs),
@@ -183,6 +183,17 @@ pub fn load_look(path: Option<&Path>) -> Result<LookSettings> {
 /// `lookdev diff A B`: each parameter that differs, with its unit and both values, in path
 /// order. Returns the text and whether anything differs.
 pub fn diff(args: &DiffArgs) -> Result<(String, bool)> {
+    let is_shot = |p: &Path| p.to_string_lossy().ends_with(".shot.ron");
+    if is_shot(&args.a) || is_shot(&args.b) {
+        let a = Shot::read(&args.a)?.value;
+        let b = Shot::read(&args.b)?.value;
+        let diffs = a.diff(&b);
+        let mut out: String = diffs.iter().map(|d| format!("{d}\n")).collect();
+        if diffs.is_empty() {
+            out.push_str(&format!("{} and {} are the same shot\n", args.a.display(), args.b.display()));
+        }
+        return Ok((out, !diffs.is_empty()));
+    }
     let a = load_look(Some(&args.a))?;
     let b = load_look(Some(&args.b))?;
     let diffs = a.diff(&b);

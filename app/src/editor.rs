@@ -98,6 +98,8 @@ pub fn run(
 pub struct EditorApp {
     pub state: EditorState,
     pub files: FileUi,
+    /// The F1 cheat sheet is open.
+    pub cheat_sheet: bool,
     viewport: Viewport,
     render_state: egui_wgpu::RenderState,
 }
@@ -125,7 +127,7 @@ impl EditorApp {
             .ok_or_else(|| anyhow!("the editor needs eframe's wgpu renderer, and it has none"))?;
         lookdev_renderer::gpu::install_error_handler(&render_state.device);
         let viewport = Viewport::new(&render_state, &mut state).context("cannot start the renderer")?;
-        Ok(EditorApp { state, files: FileUi::new(state_dir), viewport, render_state })
+        Ok(EditorApp { state, files: FileUi::new(state_dir), cheat_sheet: false, viewport, render_state })
     }
 
     /// The viewport's last rendered picture as sRGB RGBA8 (top row first), with its size.
@@ -136,6 +138,11 @@ impl EditorApp {
     /// Look B's picture while the compare panel's A/B wipe is shown (sRGB RGBA8).
     pub fn wipe_pixels(&self) -> Option<Vec<u8>> {
         self.viewport.wipe_pixels()
+    }
+
+    /// Whether the last A/B wipe re-ran only B's post passes (DoF, tone map) over A's frame.
+    pub fn wipe_post_only(&self) -> bool {
+        self.viewport.wipe_post_only
     }
 
     /// The renderer's output size in pixels.
@@ -174,6 +181,14 @@ impl EditorApp {
         egui::MenuBar::new().ui(ui, |ui| {
             self.files.menus_ui(ui, &mut self.state);
             ui.separator();
+            let mut game = self.state.game_mode;
+            if ui
+                .toggle_value(&mut game, "Game mode")
+                .on_hover_text("The talk's game mode: the game's overhead camera (drag pans, wheel zooms, WASD); off: the free camera, or the shot in story mode")
+                .changed()
+            {
+                self.state.set_game_mode(game);
+            }
             let mode = self.state.controller.mode;
             if ui
                 .button(format!("Camera: {}", mode.label()))
@@ -219,6 +234,10 @@ impl eframe::App for EditorApp {
         egui::CentralPanel::no_frame().show(ui, |ui| {
             self.viewport.show(ui, &mut self.state, &self.render_state);
         });
+        if ctx.input(|i| i.key_pressed(egui::Key::F1)) {
+            self.cheat_sheet = !self.cheat_sheet;
+        }
+        crate::ui::bindings::cheat_sheet_ui(&ctx, &mut self.cheat_sheet);
         self.files.modals_ui(&ctx, &mut self.state);
         // A held button or a wheel still scrolling is one gesture: one undo step.
         let gesture = ctx.input(|i| i.pointer.any_down() || i.smooth_scroll_delta != egui::Vec2::ZERO);

@@ -39,9 +39,11 @@ impl CameraMode {
     /// The one-line hint the viewport shows for this mode.
     pub fn hint(self) -> &'static str {
         match self {
-            CameraMode::Orbit => "LMB orbit · RMB/MMB pan · wheel dolly · F fly mode · Home frame scene",
+            CameraMode::Orbit => {
+                "LMB/MMB orbit · RMB pan · wheel dolly · F fly mode · Home frame scene · F1 all bindings"
+            }
             CameraMode::Fly => {
-                "hold RMB: mouse look + WASD move, Q/E down/up, Shift fast · MMB pan · wheel forward · F orbit mode"
+                "hold RMB: mouse look + WASD move, Q/E down/up, Shift fast · MMB orbit · wheel forward · F orbit mode · F1 all bindings"
             }
         }
     }
@@ -81,6 +83,8 @@ pub struct CameraController {
     pub scene_radius: f32,
     /// Centre of the scene's bounds (where the clip planes are measured from).
     pub scene_center: Vec3,
+    /// The talk's angle mode: the plain camera drag turns the view around the eye.
+    pub angle_mode: bool,
 }
 
 impl CameraController {
@@ -96,6 +100,7 @@ impl CameraController {
             rotate_speed: 0.008,
             scene_radius: ((hi - lo).length() * 0.5).max(0.01),
             scene_center: (lo + hi) * 0.5,
+            angle_mode: false,
         }
     }
 
@@ -303,6 +308,69 @@ impl FocusTools {
     }
 }
 
+/// The game's overhead camera (the talk's game mode): a fixed pitch above a point on the
+/// ground, panned and zoomed like an RTS camera. UI state: it is not part of the document.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GameCamera {
+    /// The ground point looked at, metres.
+    pub target: Vec3,
+    /// Eye distance from the target along the pitched view, metres.
+    pub distance_m: f32,
+    pub pitch_deg: f32,
+    pub fov_y_deg: f32,
+}
+
+impl GameCamera {
+    pub const PITCH_DEG: f32 = 55.0;
+    pub const MIN_DISTANCE_M: f32 = 4.0;
+    pub const MAX_DISTANCE_M: f32 = 200.0;
+
+    /// Over the scene's own camera target (the `game` scene's is the game camera), else
+    /// over the middle of its bounds.
+    pub fn for_scene(scene: &Scene) -> GameCamera {
+        let camera = scene.default_camera();
+        let (lo, hi) = scene.bounds();
+        let radius = ((hi - lo).length() * 0.5).max(1.0);
+        let target = if scene.camera.is_some() {
+            camera.target
+        } else {
+            Vec3::new((lo.x + hi.x) * 0.5, lo.y, (lo.z + hi.z) * 0.5)
+        };
+        let distance_m = if scene.camera.is_some() { (camera.eye - camera.target).length() } else { radius * 1.5 };
+        GameCamera {
+            target,
+            distance_m: distance_m.clamp(Self::MIN_DISTANCE_M, Self::MAX_DISTANCE_M),
+            pitch_deg: Self::PITCH_DEG,
+            fov_y_deg: 40.0,
+        }
+    }
+
+    pub fn camera(&self) -> Camera {
+        let pitch = self.pitch_deg.to_radians();
+        let eye = self.target + Vec3::new(0.0, pitch.sin(), pitch.cos()) * self.distance_m;
+        Camera {
+            eye,
+            target: self.target,
+            up: Vec3::Y,
+            fov_y_rad: self.fov_y_deg.to_radians(),
+            near_m: (self.distance_m * 0.02).max(0.05),
+            far_m: self.distance_m * 10.0 + 100.0,
+        }
+    }
+
+    /// Pan by a drag of `delta` points in a view `height` points tall: the ground follows
+    /// the pointer.
+    pub fn pan(&mut self, delta: Vec2, height: f32) {
+        let metres_per_point = 2.0 * self.distance_m * (self.fov_y_deg.to_radians() * 0.5).tan() / height.max(1.0);
+        self.target += Vec3::new(-delta.x, 0.0, -delta.y) * metres_per_point;
+    }
+
+    /// Zoom by `steps` wheel notches (positive: closer).
+    pub fn zoom(&mut self, steps: f32) {
+        self.distance_m = (self.distance_m * (-steps * 0.1).exp()).clamp(Self::MIN_DISTANCE_M, Self::MAX_DISTANCE_M);
+    }
+}
+
 /// A keyable parameter's key button: not animated, keyed at the playhead, or animated
 /// (keys elsewhere).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -375,6 +443,9 @@ pub struct EditorState {
     pub compare: crate::ui::compare_panel::Compare,
     /// Story mode: the playhead, playback, key selection and the timeline's view.
     pub timeline: crate::timeline::widget::TimelineUi,
+    /// The talk's game mode: the viewport looks through the game's overhead camera.
+    pub game_mode: bool,
+    pub game_camera: GameCamera,
     /// What the viewport shows and the panels edit: the document's look and free camera,
     /// or in story mode the shot sampled at the playhead (see [`EditorState::sync_shown`]).
     shown: (LookSettings, Camera),
@@ -418,6 +489,8 @@ impl EditorState {
             dof_plot: DofPlot::default(),
             compare: Default::default(),
             timeline: Default::default(),
+            game_mode: false,
+            game_camera: GameCamera::for_scene(&scene),
             shown: (LookSettings::default(), camera),
             scene,
             view_revision: 0,
@@ -449,6 +522,28 @@ impl EditorState {
         &self.session.document().scene
     }
 
+    /// Switch between game mode (the overhead game camera), story mode (the shot) and
+    /// neither (the free camera): one switch, each mode keeps its camera.
+    pub fn set_game_mode(&mut self, on: bool) {
+        self.game_mode = on;
+        if on {
+            self.timeline.story_mode = false;
+            self.timeline.playing = false;
+        }
+        self.mark_changed();
+        self.sync_shown();
+    }
+
+    /// The talk's "set camera": the free camera back to the game camera (an undo step).
+    pub fn set_free_camera_to_game_camera(&mut self) -> bool {
+        let camera = self.game_camera.camera();
+        self.session.end_gesture();
+        let changed = self.session.set_camera(camera, "Set camera");
+        self.session.end_gesture();
+        self.sync_shown();
+        changed
+    }
+
     /// Whether the viewport looks through the shot's camera (story mode, a keyed camera
     /// track, and not switched to the free camera).
     pub fn through_shot_camera(&self) -> bool {
@@ -459,7 +554,9 @@ impl EditorState {
     /// editor also calls it once per frame (the session can be edited directly).
     pub fn sync_shown(&mut self) {
         let doc = self.session.document();
-        self.shown = if self.timeline.story_mode {
+        self.shown = if self.game_mode {
+            (doc.look.clone(), self.game_camera.camera())
+        } else if self.timeline.story_mode {
             let sample = doc.shot.sample(self.timeline.time_s, &doc.look, &doc.camera);
             let camera = if self.through_shot_camera() { sample.camera } else { doc.camera };
             (sample.look, camera)
@@ -534,6 +631,7 @@ impl EditorState {
         let changed = self.session.edit_shot("Key camera", |shot| shot.set_camera_key(t, &camera));
         self.session.end_gesture();
         self.timeline.story_mode = true;
+        self.game_mode = false;
         self.timeline.through_shot_camera = true;
         self.sync_shown();
         changed
@@ -596,6 +694,7 @@ impl EditorState {
     pub fn set_scene(&mut self, name: &str, scene: Scene) {
         self.controller = CameraController { mode: self.controller.mode, ..CameraController::new(&scene) };
         self.session.replace_scene(name, scene.default_camera());
+        self.game_camera = GameCamera::for_scene(&scene);
         self.sync_shown();
         self.scene = scene;
         self.scene_error = None;
@@ -802,6 +901,29 @@ mod tests {
         s.controller.look(&mut looked, Vec2::new(30.0, 0.0));
         assert_eq!(looked.eye, camera.eye, "mouse look keeps the eye");
         assert_ne!(looked.target, camera.target);
+    }
+
+    #[test]
+    fn the_game_camera_is_the_game_scenes_and_pans_and_zooms() {
+        let scene = builtin::by_name("game").unwrap();
+        let game = GameCamera::for_scene(&scene);
+        let c = game.camera();
+        let own = scene.default_camera();
+        assert!((c.eye - own.eye).length() < 1e-3 && (c.target - own.target).length() < 1e-3, "{c:?} vs {own:?}");
+        let mut moved = game;
+        moved.pan(Vec2::new(100.0, 0.0), 500.0);
+        assert_eq!(moved.target.y, game.target.y, "panning stays on the ground");
+        assert!(moved.target.x < game.target.x, "dragging right moves the view left (the ground follows)");
+        moved.zoom(100.0);
+        assert_eq!(moved.distance_m, GameCamera::MIN_DISTANCE_M);
+        let pitch = (moved.camera().eye - moved.camera().target).normalize().y.asin().to_degrees();
+        assert!((pitch - GameCamera::PITCH_DEG).abs() < 1e-3, "the pitch is fixed");
+        let mut s = EditorState::with_scene("game", scene);
+        s.set_game_mode(true);
+        assert_eq!(*s.camera(), game.camera());
+        s.set_game_mode(false);
+        assert!(s.set_free_camera_to_game_camera());
+        assert_eq!(*s.camera(), game.camera(), "set camera: the free camera is the game camera");
     }
 
     #[test]

@@ -23,6 +23,7 @@ use egui::{Align2, Color32, FontId, Key, PointerButton, Pos2, Rect, Sense, Vec2}
 use lookdev_renderer::{DebugView, FrameInput, GpuError, LookSettings, Renderer};
 
 use crate::state::{CameraMode, DEPTH_HISTOGRAM_BINS, DepthHistogram, EditorState, FlyInput, Measured};
+use crate::ui::bindings::{self, Gesture};
 
 /// Smallest render size, pixels per side.
 pub const MIN_SIZE_PX: u32 = 64;
@@ -86,6 +87,51 @@ pub struct Viewport {
     live_read: Option<(u64, (u32, u32))>,
     /// When (egui time, s) the depth histogram was last read back.
     histogram_time: f64,
+    /// Whether the last wipe reused A's scene passes for B (only post passes re-ran).
+    pub wipe_post_only: bool,
+    /// Set roll (Ctrl+X2) is held, and whether the pointer moved since it was pressed.
+    rolling: bool,
+    roll_moved: bool,
+}
+
+/// The shot's camera path drawn over the viewport while looking through the free camera:
+/// the path as a line, each key as a ring, the playhead's position as a dot.
+fn camera_path_gizmo(painter: &egui::Painter, rect: Rect, state: &EditorState) {
+    let shot = state.session.shot();
+    if shot.camera.keys.is_empty() {
+        return;
+    }
+    let camera = state.camera();
+    let clip_from_world = camera.clip_from_view(rect.width() / rect.height().max(1.0)) * camera.view_from_world();
+    let project = |p: glam::Vec3| -> Option<Pos2> {
+        let c = clip_from_world * p.extend(1.0);
+        (c.w > 1e-4).then(|| {
+            let ndc = c.truncate() / c.w;
+            Pos2::new(
+                rect.left() + (ndc.x + 1.0) * 0.5 * rect.width(),
+                rect.top() + (1.0 - ndc.y) * 0.5 * rect.height(),
+            )
+        })
+    };
+    let path_color = Color32::from_rgb(120, 200, 255);
+    let samples = 96;
+    let mut previous: Option<Pos2> = None;
+    for i in 0..=samples {
+        let t = shot.duration_s * i as f32 / samples as f32;
+        let point = shot.camera_at(t).and_then(|c| project(c.eye));
+        if let (Some(a), Some(b)) = (previous, point) {
+            painter.line_segment([a, b], egui::Stroke::new(2.0, path_color));
+        }
+        previous = point;
+    }
+    for key in &shot.camera.keys {
+        if let Some(p) = project(glam::Vec3::from(key.position)) {
+            painter.circle_stroke(p, 5.0, egui::Stroke::new(2.0, Color32::from_rgb(255, 200, 60)));
+        }
+    }
+    if let Some(p) = shot.camera_at(state.timeline.time_s).and_then(|c| project(c.eye)) {
+        painter.circle_filled(p, 4.0, Color32::from_rgb(255, 90, 70));
+    }
 }
 
 /// The output pixel under `pos` (points) of a picture `size` pixels large stretched over
@@ -126,6 +172,9 @@ impl Viewport {
             rect: None,
             live_read: None,
             histogram_time: f64::NEG_INFINITY,
+            wipe_post_only: false,
+            rolling: false,
+            roll_moved: false,
         })
     }
 
@@ -183,6 +232,9 @@ impl Viewport {
             let uv = Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0));
             painter.image(self.texture_id, rect, uv, Color32::WHITE);
         }
+        if state.timeline.story_mode && !state.through_shot_camera() {
+            camera_path_gizmo(&painter, rect, state);
+        }
         if state.view == DebugView::Heatmap {
             self.heatmap_legend(&painter, rect, state.look().heatmap.budget);
         }
@@ -221,24 +273,42 @@ impl Viewport {
             return false;
         }
         self.renderer.resize(size.0, size.1);
-        if let Some(theirs) = wipe_look
-            && wipe_stale
+        // Look B of an A/B wipe: when it differs from A only in depth of field, tone mapping
+        // or presentation, only those passes run again (A's scene passes are reused);
+        // otherwise B gets a frame of its own. Either way A is rendered last, so the output
+        // (and every read-back) is the document's look.
+        let wipe_look = wipe_look.filter(|_| wipe_stale);
+        let post_only = wipe_look.as_ref().is_some_and(|b| Renderer::post_reusable(state.look(), b));
+        if let Some(theirs) = &wipe_look
+            && !post_only
         {
-            // B first, copied aside; then A, so the output (and every read-back) is the
-            // document's look.
-            self.renderer.render(&FrameInput { camera: state.camera(), look: &theirs, view: state.view });
+            self.renderer.render(&FrameInput { camera: state.camera(), look: theirs, view: state.view });
             self.copy_output_to_wipe(render_state, size);
-            if let Some(w) = self.wipe.as_mut() {
-                w.rendered = Some((theirs, want));
-            }
         }
+        // A's targets are still the last frame's when only B changed.
+        let a_fresh = self.rendered == Some(want) && post_only && !measure && !state.profiling.measure_now;
         self.renderer.set_profiling(measure);
-        self.renderer.render(&FrameInput { camera: state.camera(), look: state.look(), view: state.view });
+        if !a_fresh {
+            self.renderer.render(&FrameInput { camera: state.camera(), look: state.look(), view: state.view });
+        }
         if measure {
             self.renderer.set_profiling(false);
             state.profiling.last = self.renderer.last_timings().to_vec();
             state.profiling.last_frame = Some(state.frames_rendered);
             state.profiling.measured = Some(Measured { look: state.look().clone(), view: state.view, size });
+        }
+        if let Some(theirs) = &wipe_look
+            && post_only
+        {
+            self.renderer.render_post(&FrameInput { camera: state.camera(), look: theirs, view: state.view });
+            self.copy_output_to_wipe(render_state, size);
+            self.renderer.render_post(&FrameInput { camera: state.camera(), look: state.look(), view: state.view });
+        }
+        if let Some(theirs) = wipe_look
+            && let Some(w) = self.wipe.as_mut()
+        {
+            w.rendered = Some((theirs, want));
+            self.wipe_post_only = post_only;
         }
         state.profiling.measure_now = false;
         state.frames_rendered += 1;
@@ -360,25 +430,63 @@ impl Viewport {
             // Take keyboard focus from the panels, so WASD and F reach the camera.
             response.request_focus();
         }
-        match mode {
-            CameraMode::Orbit => {
-                if response.dragged_by(PointerButton::Primary) {
-                    controller.orbit(&mut camera, glam::Vec2::new(delta.x, delta.y));
-                    step = Some("Orbit camera");
-                } else if response.dragged_by(PointerButton::Secondary) || response.dragged_by(PointerButton::Middle) {
-                    controller.pan(&mut camera, glam::Vec2::new(delta.x, delta.y), height);
-                    step = Some("Pan camera");
+        if state.game_mode {
+            Self::game_input(ui, response, state);
+            return;
+        }
+        let modifiers = ui.input(|i| i.modifiers);
+        let drag = glam::Vec2::new(delta.x, delta.y);
+        if response.dragged_by(PointerButton::Middle) {
+            // The talk's bindings: the middle button with modifiers (ui/bindings.rs).
+            let gesture = Gesture::for_middle_button(modifiers, controller.angle_mode);
+            gesture.apply(&controller, &mut camera, drag, height);
+            step = Some(gesture.step_name());
+        } else {
+            match mode {
+                CameraMode::Orbit => {
+                    if response.dragged_by(PointerButton::Primary) {
+                        controller.orbit(&mut camera, drag);
+                        step = Some("Orbit camera");
+                    } else if response.dragged_by(PointerButton::Secondary) {
+                        controller.pan(&mut camera, drag, height);
+                        step = Some("Pan camera");
+                    }
+                }
+                CameraMode::Fly => {
+                    if response.dragged_by(PointerButton::Secondary) || response.dragged_by(PointerButton::Primary) {
+                        controller.look(&mut camera, drag);
+                        step = Some("Look around");
+                    }
                 }
             }
-            CameraMode::Fly => {
-                if response.dragged_by(PointerButton::Secondary) || response.dragged_by(PointerButton::Primary) {
-                    controller.look(&mut camera, glam::Vec2::new(delta.x, delta.y));
-                    step = Some("Look around");
-                } else if response.dragged_by(PointerButton::Middle) {
-                    controller.pan(&mut camera, glam::Vec2::new(delta.x, delta.y), height);
-                    step = Some("Pan camera");
-                }
+        }
+        // Set roll (Ctrl+X2): sideways motion rolls while X2 is held; a click levels.
+        let (x2_down, x2_released, pointer_delta) = ui.input(|i| {
+            (
+                i.pointer.button_down(PointerButton::Extra2),
+                i.pointer.button_released(PointerButton::Extra2),
+                i.pointer.delta(),
+            )
+        });
+        let x2_pressed = ui.input(|i| i.pointer.button_pressed(PointerButton::Extra2));
+        if response.hovered() && x2_pressed && modifiers.ctrl && modifiers.alt {
+            camera = state.game_camera.camera();
+            step = Some("Set camera");
+        } else if response.hovered() && x2_pressed && modifiers.ctrl {
+            self.roll_moved = false;
+            self.rolling = true;
+        }
+        if self.rolling && x2_down && pointer_delta.x != 0.0 {
+            bindings::roll(&mut camera, pointer_delta.x * 0.3);
+            self.roll_moved = true;
+            step = Some("Set roll");
+        }
+        if self.rolling && x2_released {
+            if !self.roll_moved {
+                bindings::level(&mut camera);
+                step = Some("Set roll");
             }
+            self.rolling = false;
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y + (i.zoom_delta() - 1.0) * 200.0);
@@ -427,6 +535,18 @@ impl Viewport {
         let (toggle, home) = ui.input(|i| (i.key_pressed(Key::F), i.key_pressed(Key::Home)));
         if toggle {
             state.controller.mode = mode.toggled();
+        }
+        let (angle, level_roll) = ui.input(|i| {
+            let ctrl_alt = i.modifiers.ctrl && i.modifiers.alt;
+            (ctrl_alt && i.key_pressed(Key::A), i.modifiers.ctrl && !i.modifiers.alt && i.key_pressed(Key::R))
+        });
+        if angle {
+            state.controller.angle_mode = !state.controller.angle_mode;
+        }
+        if level_roll {
+            let mut camera = *state.camera();
+            bindings::level(&mut camera);
+            state.set_camera(camera, "Set roll");
         }
         // Keyboard alternatives of the focus tools: T wheel mode, L lock once, Shift+L lock
         // live, [ / ] target depth nearer / farther.
@@ -486,6 +606,46 @@ impl Viewport {
                 // Keep moving while the keys are held.
                 ui.ctx().request_repaint();
             }
+        }
+    }
+
+    /// Game mode: any drag pans the ground under the pointer, the wheel zooms, WASD or
+    /// the arrows pan; the pitch stays the game's.
+    fn game_input(ui: &egui::Ui, response: &egui::Response, state: &mut EditorState) {
+        let height = response.rect.height();
+        let before = state.game_camera;
+        if response.dragged() {
+            let d = response.drag_delta();
+            state.game_camera.pan(glam::Vec2::new(d.x, d.y), height);
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                state.game_camera.zoom(scroll / 50.0);
+            }
+        }
+        if response.hovered() || response.has_focus() {
+            let (x, y, dt) = ui.input(|i| {
+                let axis = |a: Key, b: Key, c: Key, d: Key| {
+                    f32::from(u8::from(i.key_down(a) || i.key_down(b)))
+                        - f32::from(u8::from(i.key_down(c) || i.key_down(d)))
+                };
+                (
+                    axis(Key::D, Key::ArrowRight, Key::A, Key::ArrowLeft),
+                    axis(Key::S, Key::ArrowDown, Key::W, Key::ArrowUp),
+                    i.stable_dt,
+                )
+            });
+            if x != 0.0 || y != 0.0 {
+                // Across the view in about two seconds.
+                let points_per_s = height * 0.5;
+                state.game_camera.pan(glam::Vec2::new(-x, -y) * points_per_s * dt.min(0.1), height);
+                ui.ctx().request_repaint();
+            }
+        }
+        if state.game_camera != before {
+            state.sync_shown();
+            state.mark_changed();
         }
     }
 

@@ -89,6 +89,8 @@ pub struct Renderer {
     gpu_scene: GpuScene,
     timer: Option<timing::GpuTimer>,
     profiling: bool,
+    /// Set by [`Renderer::render_post`] for the one frame it records.
+    post_only: bool,
     last_timings: Vec<PassTime>,
     /// The far plane of the last rendered frame (the G-buffer's sky depth); infinite before
     /// the first frame.
@@ -143,6 +145,7 @@ impl Renderer {
             scene,
             gpu_scene,
             profiling: false,
+            post_only: false,
             last_timings: Vec::new(),
             last_far_m: f32::INFINITY,
         })
@@ -344,87 +347,93 @@ impl Renderer {
         }
         let timer = self.timer.as_ref().filter(|_| self.profiling);
         let writes = |i: usize| timer.and_then(|t| t.writes(slots[i]));
-        if need_shadow {
-            let begin_end = |i: usize| {
-                (timer.and_then(|t| t.writes_begin(shadow_slots[i])), timer.and_then(|t| t.writes_end(shadow_slots[i])))
-            };
-            if let Some(sun) = &self.scene.sun {
-                self.passes.shadow.record(
-                    encoder,
-                    &self.frame_bind_group,
-                    &self.gpu_scene,
-                    false,
-                    sun.direction_to_sun,
-                    timer.and_then(|t| t.writes(shadow_slots[0])),
-                    begin_end(1),
-                );
+        // `post_only` (render_post): the scene passes' targets are kept from the last frame.
+        if !self.post_only {
+            if need_shadow {
+                let begin_end = |i: usize| {
+                    (
+                        timer.and_then(|t| t.writes_begin(shadow_slots[i])),
+                        timer.and_then(|t| t.writes_end(shadow_slots[i])),
+                    )
+                };
+                if let Some(sun) = &self.scene.sun {
+                    self.passes.shadow.record(
+                        encoder,
+                        &self.frame_bind_group,
+                        &self.gpu_scene,
+                        false,
+                        sun.direction_to_sun,
+                        timer.and_then(|t| t.writes(shadow_slots[0])),
+                        begin_end(1),
+                    );
+                }
+                if let Some((index, _, _)) = spot_shadow {
+                    let towards_light = -self.scene.lights[index].direction;
+                    self.passes.shadow.record(
+                        encoder,
+                        &self.frame_bind_group,
+                        &self.gpu_scene,
+                        true,
+                        towards_light,
+                        timer.and_then(|t| t.writes(shadow_slots[2])),
+                        begin_end(3),
+                    );
+                }
+                self.shadow_valid = true;
             }
-            if let Some((index, _, _)) = spot_shadow {
-                let towards_light = -self.scene.lights[index].direction;
-                self.passes.shadow.record(
-                    encoder,
-                    &self.frame_bind_group,
-                    &self.gpu_scene,
-                    true,
-                    towards_light,
-                    timer.and_then(|t| t.writes(shadow_slots[2])),
-                    begin_end(3),
-                );
-            }
-            self.shadow_valid = true;
-        }
-        self.passes.gbuffer.record(
-            encoder,
-            &self.frame_bind_group,
-            &self.gpu_scene,
-            &self.targets,
-            input.camera.far_m,
-            input.camera.eye,
-            writes(1),
-        );
-        if ssao.enabled {
-            self.passes.ssao.record(
+            self.passes.gbuffer.record(
                 encoder,
                 &self.frame_bind_group,
-                &self.targets,
                 &self.gpu_scene,
+                &self.targets,
+                input.camera.far_m,
                 input.camera.eye,
-                blur_passes,
-                timer,
-                ssao_slots,
+                writes(1),
             );
-        }
-        if input.view == DebugView::SsaoReference {
-            self.passes.ssao.record_reference(encoder, &self.frame_bind_group);
-        }
-        let shadow_read = &self.passes.shadow.read_bind_group;
-        self.passes.sun.record(
-            encoder,
-            &self.frame_bind_group,
-            &self.bind_groups.gbuffer,
-            shadow_read,
-            &self.targets.hdr.view,
-            writes(2),
-        );
-        self.passes.lights.record(
-            encoder,
-            &self.frame_bind_group,
-            &self.bind_groups.gbuffer,
-            shadow_read,
-            &self.gpu_scene,
-            &self.targets,
-            writes(3),
-        );
-        if has_transparent {
-            self.passes.transparent.record(
+            if ssao.enabled {
+                self.passes.ssao.record(
+                    encoder,
+                    &self.frame_bind_group,
+                    &self.targets,
+                    &self.gpu_scene,
+                    input.camera.eye,
+                    blur_passes,
+                    timer,
+                    ssao_slots,
+                );
+            }
+            if input.view == DebugView::SsaoReference {
+                self.passes.ssao.record_reference(encoder, &self.frame_bind_group);
+            }
+            let shadow_read = &self.passes.shadow.read_bind_group;
+            self.passes.sun.record(
                 encoder,
                 &self.frame_bind_group,
+                &self.bind_groups.gbuffer,
+                shadow_read,
+                &self.targets.hdr.view,
+                writes(2),
+            );
+            self.passes.lights.record(
+                encoder,
+                &self.frame_bind_group,
+                &self.bind_groups.gbuffer,
                 shadow_read,
                 &self.gpu_scene,
                 &self.targets,
-                input.camera.eye,
-                timer.and_then(|t| t.writes(transparent_slot)),
+                writes(3),
             );
+            if has_transparent {
+                self.passes.transparent.record(
+                    encoder,
+                    &self.frame_bind_group,
+                    shadow_read,
+                    &self.gpu_scene,
+                    &self.targets,
+                    input.camera.eye,
+                    timer.and_then(|t| t.writes(transparent_slot)),
+                );
+            }
         }
         if dof {
             let output = dof_to_output.then_some(&self.targets.output.view);
@@ -480,6 +489,25 @@ impl Renderer {
             Some(timer) => timer.read(&self.device).unwrap_or_default(),
             None => Vec::new(),
         };
+    }
+
+    /// Whether a frame of `b` can reuse every target up to depth of field from a frame of
+    /// `a` (same camera, scene and size): every parameter that differs affects only depth of
+    /// field, tone mapping or a debug view's presentation.
+    pub fn post_reusable(a: &LookSettings, b: &LookSettings) -> bool {
+        a.diff(b).iter().all(|d| d.param.stage >= settings::Stage::Dof)
+    }
+
+    /// Re-run only depth of field and the final pass (tone map or debug view) with
+    /// `input`'s look, over the HDR and depth targets the last [`Renderer::render`] left,
+    /// which must have had the same camera, scene, size and view, and a look that
+    /// [`Renderer::post_reusable`] says this one can follow. Not timed.
+    pub fn render_post(&mut self, input: &FrameInput) {
+        let profiling = std::mem::replace(&mut self.profiling, false);
+        self.post_only = true;
+        self.render(input);
+        self.post_only = false;
+        self.profiling = profiling;
     }
 
     /// Render and read back the output as sRGB RGBA8 bytes.

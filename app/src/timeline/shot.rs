@@ -469,6 +469,82 @@ impl Shot {
     }
 }
 
+impl Shot {
+    /// What differs from `other`, one line per difference ("camera.keys[1].time_s: 2 -> 3"),
+    /// in the order of the file.
+    pub fn diff(&self, other: &Shot) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut field = |path: String, a: String, b: String| {
+            if a != b {
+                out.push(format!("{path}: {a} -> {b}"));
+            }
+        };
+        field("name".into(), format!("{:?}", self.name), format!("{:?}", other.name));
+        field("duration_s".into(), self.duration_s.to_string(), other.duration_s.to_string());
+        field("frame_rate".into(), self.frame_rate.to_string(), other.frame_rate.to_string());
+        field("scene".into(), self.scene.clone(), other.scene.clone());
+        field("look".into(), format!("{:?}", self.look), format!("{:?}", other.look));
+        field("camera.near_m".into(), self.camera.near_m.to_string(), other.camera.near_m.to_string());
+        field("camera.far_m".into(), self.camera.far_m.to_string(), other.camera.far_m.to_string());
+        let (a, b) = (&self.camera.keys, &other.camera.keys);
+        for i in 0..a.len().max(b.len()) {
+            let p = format!("camera.keys[{i}]");
+            match (a.get(i), b.get(i)) {
+                (Some(x), Some(y)) => {
+                    field(format!("{p}.time_s"), x.time_s.to_string(), y.time_s.to_string());
+                    field(format!("{p}.position"), format!("{:?}", x.position), format!("{:?}", y.position));
+                    // q and -q are the same orientation.
+                    let same = x.quat().dot(y.quat()).abs() > 1.0 - 1e-6;
+                    if !same {
+                        field(
+                            format!("{p}.orientation"),
+                            format!("{:?}", x.orientation),
+                            format!("{:?}", y.orientation),
+                        );
+                    }
+                    field(format!("{p}.fov_y_deg"), x.fov_y_deg.to_string(), y.fov_y_deg.to_string());
+                    field(
+                        format!("{p}.interpolation"),
+                        format!("{:?}", x.interpolation),
+                        format!("{:?}", y.interpolation),
+                    );
+                }
+                (Some(x), None) => field(p, format!("key at {} s", x.time_s), "none".into()),
+                (None, Some(y)) => field(p, "none".into(), format!("key at {} s", y.time_s)),
+                (None, None) => {}
+            }
+        }
+        let mut paths: Vec<&str> = self.tracks.iter().chain(&other.tracks).map(|t| t.path.as_str()).collect();
+        paths.sort_unstable();
+        paths.dedup();
+        for path in paths {
+            let (ka, kb) = (
+                self.track(path).map(|t| t.keys.as_slice()).unwrap_or(&[]),
+                other.track(path).map(|t| t.keys.as_slice()).unwrap_or(&[]),
+            );
+            for i in 0..ka.len().max(kb.len()) {
+                let p = format!("tracks[{path}].keys[{i}]");
+                match (ka.get(i), kb.get(i)) {
+                    (Some(x), Some(y)) => {
+                        field(format!("{p}.time_s"), x.time_s.to_string(), y.time_s.to_string());
+                        field(format!("{p}.value"), x.value.to_string(), y.value.to_string());
+                        field(
+                            format!("{p}.interpolation"),
+                            format!("{:?}", x.interpolation),
+                            format!("{:?}", y.interpolation),
+                        );
+                        field(format!("{p}.tangents"), format!("{:?}", x.tangents), format!("{:?}", y.tangents));
+                    }
+                    (Some(x), None) => field(p, format!("{} at {} s", x.value, x.time_s), "none".into()),
+                    (None, Some(y)) => field(p, "none".into(), format!("{} at {} s", y.value, y.time_s)),
+                    (None, None) => {}
+                }
+            }
+        }
+        out
+    }
+}
+
 fn tracks_before(tracks: &[ParamTrack], i: usize, path: &str) -> bool {
     tracks[..i].iter().any(|t| t.path == path)
 }
@@ -534,6 +610,17 @@ mod tests {
         assert!(Shot::parse(&bad, "a").unwrap_err().to_string().contains("cannot be keyed"));
         let newer = text.replace("version: 1", "version: 5");
         assert!(Shot::parse(&newer, "a").unwrap_err().to_string().contains("newer than this build"));
+    }
+
+    #[test]
+    fn diff_names_each_difference() {
+        let a = example();
+        let mut b = a.clone();
+        assert!(a.diff(&b).is_empty());
+        b.camera.keys[1].time_s = 3.0;
+        b.tracks[0].keys[0].value = 2.5;
+        b.camera.keys[0].orientation = (-b.camera.keys[0].quat()).to_array();
+        assert_eq!(a.diff(&b), ["camera.keys[1].time_s: 4 -> 3", "tracks[dof.focal_depth_m].keys[0].value: 2 -> 2.5"]);
     }
 
     #[test]

@@ -260,6 +260,8 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         if !t.story_mode {
             return;
         }
+        // One switch: story mode leaves game mode.
+        state.game_mode = false;
         let shot = state.session.shot().clone();
         let fps = shot.frame_rate;
         if ui.button("|<").on_hover_text("To the start").clicked() {

@@ -7,6 +7,7 @@
 //! Every slider takes its range, unit and tooltip from the look settings' descriptors
 //! (`lookdev_renderer::settings`), so the UI cannot drift from the file format.
 
+pub mod bindings;
 pub mod compare_panel;
 pub mod dof_panel;
 pub mod file_ui;
