@@ -130,7 +130,7 @@ fn key_drag_snap_interpolate_delete_and_undo() {
     // Select it and delete it.
     let pos = diamond(&harness, &key);
     click_at(&mut harness, pos, PointerButton::Primary);
-    assert_eq!(harness.state().state.timeline.selection, [key.clone()]);
+    assert_eq!(harness.state().state.timeline.selection, std::slice::from_ref(&key));
     harness.key_press(Key::Delete);
     harness.run();
     assert_eq!(camera_keys(&harness), [0.0]);

@@ -662,12 +662,12 @@ mod tests {
             let mut bytes = text.into_bytes();
             let i = flip % bytes.len();
             bytes[i] = byte;
-            if let Ok(s) = String::from_utf8(bytes) {
-                if let Err(e) = Shot::parse(&s, "m.shot.ron") {
-                    let msg = e.to_string();
-                    prop_assert!(msg.starts_with("m.shot.ron"), "{}", msg);
-                    prop_assert!(!msg.contains('\n'), "{}", msg);
-                }
+            if let Ok(s) = String::from_utf8(bytes)
+                && let Err(e) = Shot::parse(&s, "m.shot.ron")
+            {
+                let msg = e.to_string();
+                prop_assert!(msg.starts_with("m.shot.ron"), "{}", msg);
+                prop_assert!(!msg.contains('\n'), "{}", msg);
             }
         }
     }
