@@ -1,48 +1,8 @@
 //! The command line end to end: the real `lookdev` binary renders PNG and EXR files, lists
 //! views, and fails with one sentence on stderr for a missing file or a malformed glTF.
 
-use std::path::PathBuf;
-use std::process::Command;
-
-fn lookdev() -> Command {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_lookdev"));
-    cmd.env("XDG_RUNTIME_DIR", runtime_dir());
-    cmd
-}
-
-fn runtime_dir() -> PathBuf {
-    let dir = std::env::temp_dir().join("lookdev-xdg");
-    std::fs::create_dir_all(&dir).unwrap();
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700)).unwrap();
-    }
-    dir
-}
-
-fn out_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lookdev-cli-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn run_ok(cmd: &mut Command) -> String {
-    let out = cmd.output().expect("run lookdev");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "lookdev failed ({}): {stderr}", out.status);
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-/// The one error line lookdev printed (driver noise from Mesa filtered out).
-fn run_err(cmd: &mut Command) -> String {
-    let out = cmd.output().expect("run lookdev");
-    assert!(!out.status.success(), "lookdev should have failed");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    let lines: Vec<&str> = stderr.lines().filter(|l| l.starts_with("lookdev:") || l.starts_with("error")).collect();
-    assert_eq!(lines.len(), 1, "expected one error sentence, got: {stderr}");
-    lines[0].to_string()
-}
+mod common;
+use common::*;
 
 #[test]
 fn render_png_and_exr() {
@@ -181,10 +141,6 @@ fn bench_reports_every_pass() {
     }
     let text = std::fs::read_to_string(&json).unwrap();
     assert!(text.contains("\"median_ms\"") && text.contains("\"p95_ms\""), "{text}");
-}
-
-fn repo(path: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(path)
 }
 
 #[test]

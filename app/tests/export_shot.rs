@@ -1,55 +1,16 @@
 //! `lookdev export --shot` end to end: the real binary exports the shipped story shot baked
 //! at 24 samples per second and as keys, and refuses bad arguments with one sentence.
 
+mod common;
+use common::*;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use lookdev::export::{GameAnimation, from_ron_str};
 use lookdev::timeline::shot::Shot;
 
-fn lookdev() -> Command {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_lookdev"));
-    cmd.env("XDG_RUNTIME_DIR", runtime_dir());
-    cmd
-}
-
-fn runtime_dir() -> PathBuf {
-    let dir = std::env::temp_dir().join("lookdev-xdg");
-    std::fs::create_dir_all(&dir).unwrap();
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&dir, std::fs::Permissions::from_mode(0o700)).unwrap();
-    }
-    dir
-}
-
-fn out_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lookdev-export-shot-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn story_shot() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets/story-dolly-rack-focus.shot.ron")
-}
-
-fn run_ok(cmd: &mut Command) -> String {
-    let out = cmd.output().expect("run lookdev");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "lookdev failed ({}): {stderr}", out.status);
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-/// The one error line lookdev printed (driver noise filtered out).
-fn run_err(cmd: &mut Command) -> String {
-    let out = cmd.output().expect("run lookdev");
-    assert!(!out.status.success(), "lookdev should have failed");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    let lines: Vec<&str> = stderr.lines().filter(|l| l.starts_with("lookdev:") || l.starts_with("error")).collect();
-    assert_eq!(lines.len(), 1, "expected one error sentence, got: {stderr}");
-    lines[0].to_string()
 }
 
 #[test]

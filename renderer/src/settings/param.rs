@@ -111,53 +111,26 @@ pub trait ParamField: Sized {
     fn from_value(value: &ParamValue) -> Option<Self>;
 }
 
-impl ParamField for f32 {
-    fn to_value(&self) -> ParamValue {
-        ParamValue::Float(*self)
-    }
-    fn from_value(value: &ParamValue) -> Option<Self> {
-        match value {
-            ParamValue::Float(v) => Some(*v),
-            _ => None,
+/// Implements [`ParamField`] for a plain field type and the [`ParamValue`] variant it is.
+macro_rules! plain_field {
+    ($ty:ty, $variant:ident) => {
+        impl ParamField for $ty {
+            fn to_value(&self) -> ParamValue {
+                ParamValue::$variant(*self)
+            }
+            fn from_value(value: &ParamValue) -> Option<Self> {
+                match value {
+                    ParamValue::$variant(v) => Some(*v),
+                    _ => None,
+                }
+            }
         }
-    }
+    };
 }
-
-impl ParamField for [f32; 3] {
-    fn to_value(&self) -> ParamValue {
-        ParamValue::Float3(*self)
-    }
-    fn from_value(value: &ParamValue) -> Option<Self> {
-        match value {
-            ParamValue::Float3(v) => Some(*v),
-            _ => None,
-        }
-    }
-}
-
-impl ParamField for u32 {
-    fn to_value(&self) -> ParamValue {
-        ParamValue::UInt(*self)
-    }
-    fn from_value(value: &ParamValue) -> Option<Self> {
-        match value {
-            ParamValue::UInt(v) => Some(*v),
-            _ => None,
-        }
-    }
-}
-
-impl ParamField for bool {
-    fn to_value(&self) -> ParamValue {
-        ParamValue::Bool(*self)
-    }
-    fn from_value(value: &ParamValue) -> Option<Self> {
-        match value {
-            ParamValue::Bool(v) => Some(*v),
-            _ => None,
-        }
-    }
-}
+plain_field!(f32, Float);
+plain_field!([f32; 3], Float3);
+plain_field!(u32, UInt);
+plain_field!(bool, Bool);
 
 /// Implements [`ParamField`] for a [`Choice`] enum.
 macro_rules! choice_field {
