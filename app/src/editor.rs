@@ -216,11 +216,16 @@ impl eframe::App for EditorApp {
         ui::KeyButtons::publish(&ctx, &self.state);
         egui::Panel::top("lookdev top bar").show(ui, |ui| self.top_bar(ui));
         egui::Panel::bottom("lookdev status").show(ui, |ui| self.files.status_ui(ui));
-        egui::Panel::bottom("lookdev timeline").resizable(true).min_size(40.0).default_size(330.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().id_salt("timeline scroll").show(ui, |ui| {
-                crate::timeline::widget::timeline_ui(ui, &mut self.state);
+        egui::Panel::bottom("lookdev timeline")
+            .resizable(true)
+            // Room for the ruler, a few tracks and the curve view once story mode is on.
+            .min_size(if self.state.timeline.story_mode { 300.0 } else { 40.0 })
+            .default_size(330.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().id_salt("timeline scroll").show(ui, |ui| {
+                    crate::timeline::widget::timeline_ui(ui, &mut self.state);
+                });
             });
-        });
         egui::Panel::left("lookdev side bar").default_size(340.0).min_size(260.0).show(ui, |ui| {
             egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
                 if ui::side_bar(ui, &mut self.state) {

@@ -71,6 +71,10 @@ fn key_drag_snap_interpolate_delete_and_undo() {
     harness.run();
     assert_eq!(camera_keys(&harness), [0.0]);
     assert_eq!(harness.state().state.session.history().undo_name(), Some("Key camera"));
+    harness.state_mut().state.undo();
+    assert!(camera_keys(&harness).is_empty(), "undo takes the key back");
+    harness.state_mut().state.redo();
+    assert_eq!(camera_keys(&harness), [0.0]);
 
     // Scrub to 2 s on the ruler, orbit the camera there and key it again.
     scrub(&mut harness, 2.0);

@@ -61,6 +61,8 @@ pub struct TimelineUi {
     pub time_s: f32,
     pub playing: bool,
     pub looping: bool,
+    /// The loop range (in, out), seconds; None: the whole shot.
+    pub loop_range: Option<(f32, f32)>,
     /// Record every edit as a key at the playhead.
     pub auto_key: bool,
     /// Look through the shot's camera (else the free camera).
@@ -92,6 +94,7 @@ impl Default for TimelineUi {
             time_s: 0.0,
             playing: false,
             looping: true,
+            loop_range: None,
             auto_key: false,
             through_shot_camera: true,
             view_start_s: -0.25,
@@ -135,13 +138,16 @@ pub fn tick(ctx: &egui::Context, state: &mut EditorState) {
     let (duration, fps) = (shot.duration_s, shot.frame_rate);
     let dt = timeline.last_tick.map_or(0.0, |last| (now - last) as f32);
     timeline.last_tick = Some(now);
+    let (start, end) = timeline.loop_range.filter(|_| timeline.looping).unwrap_or((0.0, duration));
     let mut t = timeline.time_s + dt.clamp(0.0, 0.5);
-    if t > duration {
+    if t > end || t < start {
         if timeline.looping {
-            t = t.rem_euclid(duration.max(1.0 / fps));
+            t = start + (t - start).rem_euclid((end - start).max(1.0 / fps));
         } else {
-            t = duration;
-            timeline.playing = false;
+            t = duration.min(t);
+            if t >= duration {
+                timeline.playing = false;
+            }
         }
     }
     timeline.time_s = t;
@@ -236,7 +242,10 @@ pub fn timeline_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     toolbar_ui(ui, state);
     if state.timeline.story_mode {
         canvas_ui(ui, state);
-        curve_view_ui(ui, state);
+        ui.columns(2, |cols| {
+            curve_view_ui(&mut cols[0], state);
+            key_inspector_ui(&mut cols[1], state);
+        });
     } else {
         ui.weak("Story mode is off: the viewport shows the free camera and the look. Turn it on to key the camera (K) and parameters over time.");
     }
@@ -298,7 +307,19 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         }
         ui.weak(format!("frame {frame} / {}", shot.frame_count().saturating_sub(1)));
         let t = &mut state.timeline;
-        ui.checkbox(&mut t.looping, "Loop").on_hover_text("Play the shot over and over");
+        ui.checkbox(&mut t.looping, "Loop").on_hover_text("Play the shot (or the loop range) over and over");
+        let now = t.time_s;
+        if ui.small_button("In").on_hover_text("Start the loop range at the playhead").clicked() {
+            let out = t.loop_range.map_or(shot.duration_s, |r| r.1).max(now + 1.0 / fps);
+            t.loop_range = Some((now, out.min(shot.duration_s)));
+        }
+        if ui.small_button("Out").on_hover_text("End the loop range at the playhead").clicked() {
+            let start = t.loop_range.map_or(0.0, |r| r.0).min(now - 1.0 / fps).max(0.0);
+            t.loop_range = Some((start, now));
+        }
+        if t.loop_range.is_some() && ui.small_button("Clear range").on_hover_text("Loop the whole shot").clicked() {
+            t.loop_range = None;
+        }
         ui.toggle_value(&mut t.auto_key, "Auto-key").on_hover_text("Record every edit as a key at the playhead");
         if ui.button("Key camera (K)").on_hover_text("Key the camera at the playhead").clicked() {
             state.key_camera();
@@ -312,8 +333,8 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         let selection = state.timeline.selection.clone();
         ui.add_enabled_ui(!selection.is_empty(), |ui| {
             let current = selection.first().and_then(|k| edit::key_interpolation(state.session.shot(), k));
-            egui::ComboBox::from_id_salt("timeline interpolation")
-                .selected_text(current.map(|i| i.label()).unwrap_or("Interpolation"))
+            egui::ComboBox::new("timeline interpolation", "Interpolation")
+                .selected_text(current.map(|i| i.label()).unwrap_or("-"))
                 .show_ui(ui, |ui| {
                     for interp in Interpolation::ALL {
                         if ui.selectable_label(current == Some(interp), interp.label()).clicked() {
@@ -423,6 +444,15 @@ fn canvas_ui(ui: &mut egui::Ui, state: &mut EditorState) {
                 Stroke::new(1.0, visuals.weak_text_color()),
             );
         }
+    }
+
+    // The loop range, as a band on the ruler.
+    if let Some((a, b)) = tl.loop_range {
+        let band = Rect::from_min_max(
+            Pos2::new(x_of(a).max(area.left()), ruler.top()),
+            Pos2::new(x_of(b).min(area.right()), ruler.bottom()),
+        );
+        painter.rect_filled(band, 0.0, Color32::from_rgb(90, 160, 255).gamma_multiply(0.35));
     }
 
     // Rows: names and diamonds.
@@ -738,4 +768,157 @@ fn curve_view_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         state.timeline.curve_drag = None;
         state.session.end_gesture();
     }
+}
+
+/// The selected key's fields: time, interpolation, and its value and tangents (a parameter
+/// key) or position, field of view and roll (a camera key). Each edit is one undo step.
+fn key_inspector_ui(ui: &mut egui::Ui, state: &mut EditorState) {
+    ui.strong("Key");
+    let [key] = state.timeline.selection.as_slice() else {
+        ui.weak(if state.timeline.selection.is_empty() {
+            "Select a key to edit it here."
+        } else {
+            "Several keys are selected."
+        });
+        return;
+    };
+    let key = key.clone();
+    let shot = state.session.shot().clone();
+    let Some(mut time) = edit::key_time(&shot, &key) else { return };
+    ui.label(key.track.label());
+    let mut edited: Option<Box<dyn FnOnce(&mut super::shot::Shot)>> = None;
+    let mut new_time = None;
+    egui::Grid::new("timeline key inspector").num_columns(2).show(ui, |ui| {
+        ui.label("Time");
+        if ui
+            .add(egui::DragValue::new(&mut time).range(0.0..=shot.duration_s).speed(1.0 / shot.frame_rate).suffix(" s"))
+            .changed()
+        {
+            new_time = Some(snap_to_frame(time, shot.frame_rate, shot.duration_s));
+        }
+        ui.end_row();
+        match &key.track {
+            TrackRef::Param(path) => {
+                let Some(k) = shot.track(path).and_then(|t| t.keys.get(key.index)).copied() else { return };
+                let param = lookdev_renderer::LookSettings::param(path);
+                ui.label("Value");
+                let mut v = k.value;
+                let (lo, hi) = match param.map(|p| p.kind) {
+                    Some(lookdev_renderer::settings::ParamKind::Float { min, max, .. }) => (min, max),
+                    _ => (f32::MIN, f32::MAX),
+                };
+                let unit = param.map(|p| p.unit).unwrap_or("");
+                if ui
+                    .add(
+                        egui::DragValue::new(&mut v)
+                            .range(lo..=hi)
+                            .speed(((hi - lo) / 1000.0).min(0.05))
+                            .suffix(format!(" {unit}")),
+                    )
+                    .changed()
+                {
+                    let (path, index) = (path.clone(), key.index);
+                    edited = Some(Box::new(move |s| {
+                        if let Some(k) =
+                            s.tracks.iter_mut().find(|t| t.path == path).and_then(|t| t.keys.get_mut(index))
+                        {
+                            k.value = v;
+                        }
+                    }));
+                }
+                ui.end_row();
+                ui.label("Tangents");
+                let mut explicit = k.tangents.is_some();
+                let (mut m_in, mut m_out) = k.tangents.unwrap_or_else(|| {
+                    curve::key_tangents(&shot.track(path).map(|t| t.keys.clone()).unwrap_or_default(), key.index)
+                });
+                ui.horizontal(|ui| {
+                    let c = ui
+                        .checkbox(&mut explicit, "explicit")
+                        .on_hover_text("Off: automatic, clamped so the curve never overshoots its keys");
+                    let a = ui.add_enabled(explicit, egui::DragValue::new(&mut m_in).speed(0.01).prefix("in "));
+                    let b = ui.add_enabled(explicit, egui::DragValue::new(&mut m_out).speed(0.01).prefix("out "));
+                    if c.changed() || a.changed() || b.changed() {
+                        let (path, index) = (path.clone(), key.index);
+                        let tangents = explicit.then_some((m_in, m_out));
+                        edited = Some(Box::new(move |s| {
+                            if let Some(k) =
+                                s.tracks.iter_mut().find(|t| t.path == path).and_then(|t| t.keys.get_mut(index))
+                            {
+                                k.tangents = tangents;
+                            }
+                        }));
+                    }
+                });
+                ui.end_row();
+            }
+            TrackRef::Camera => {
+                let Some(k) = shot.camera.keys.get(key.index).copied() else { return };
+                let index = key.index;
+                ui.label("Position (m)");
+                let mut p = k.position;
+                ui.horizontal(|ui| {
+                    let mut changed = false;
+                    for (c, name) in p.iter_mut().zip(["x ", "y ", "z "]) {
+                        changed |= ui.add(egui::DragValue::new(c).speed(0.01).prefix(name)).changed();
+                    }
+                    if changed {
+                        edited = Some(Box::new(move |s| {
+                            if let Some(k) = s.camera.keys.get_mut(index) {
+                                k.position = p;
+                            }
+                        }));
+                    }
+                });
+                ui.end_row();
+                ui.label("Field of view");
+                let mut fov = k.fov_y_deg;
+                if ui.add(egui::DragValue::new(&mut fov).range(1.0..=170.0).speed(0.1).suffix("°")).changed() {
+                    edited = Some(Box::new(move |s| {
+                        if let Some(k) = s.camera.keys.get_mut(index) {
+                            k.fov_y_deg = fov;
+                        }
+                    }));
+                }
+                ui.end_row();
+                ui.label("Roll");
+                let mut roll = super::shot::roll_deg(k.quat());
+                if ui
+                    .add(egui::DragValue::new(&mut roll).range(-180.0..=180.0).speed(0.2).suffix("°"))
+                    .on_hover_text("Rotation around the view axis; 0 keeps the horizon level")
+                    .changed()
+                {
+                    edited = Some(Box::new(move |s| {
+                        if let Some(k) = s.camera.keys.get_mut(index) {
+                            k.orientation = super::shot::with_roll(k.quat(), roll).to_array();
+                        }
+                    }));
+                }
+                ui.end_row();
+            }
+        }
+        ui.label("");
+        let current = edit::key_interpolation(&shot, &key).unwrap_or_default();
+        egui::ComboBox::new("inspector interpolation", "Interpolation").selected_text(current.label()).show_ui(
+            ui,
+            |ui| {
+                for interp in Interpolation::ALL {
+                    if ui.selectable_label(current == interp, interp.label()).clicked() {
+                        let k = key.clone();
+                        edited = Some(Box::new(move |s| edit::set_interpolation(s, &[k], interp)));
+                    }
+                }
+            },
+        );
+        ui.end_row();
+    });
+    if let Some(t) = new_time {
+        let mut moved = Vec::new();
+        state.session.edit_shot("Edit key", |s| moved = edit::set_key_times(s, &[(key.clone(), t)]));
+        state.timeline.selection = moved;
+    }
+    if let Some(change) = edited {
+        state.session.edit_shot("Edit key", change);
+    }
+    state.sync_shown();
 }
