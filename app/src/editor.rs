@@ -140,7 +140,7 @@ impl EditorApp {
         self.viewport.wipe_pixels()
     }
 
-    /// Whether the last A/B wipe re-ran only B's post passes (DoF, tone map) over A's frame.
+    /// Whether the last A/B wipe re-ran for B only the passes the two looks differ in.
     pub fn wipe_post_only(&self) -> bool {
         self.viewport.wipe_post_only
     }

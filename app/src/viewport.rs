@@ -87,7 +87,7 @@ pub struct Viewport {
     live_read: Option<(u64, (u32, u32))>,
     /// When (egui time, s) the depth histogram was last read back.
     histogram_time: f64,
-    /// Whether the last wipe reused A's scene passes for B (only post passes re-ran).
+    /// Whether the last wipe re-ran only the passes the two looks differ in for B.
     pub wipe_post_only: bool,
     /// Set roll (Ctrl+X2) is held, and whether the pointer moved since it was pressed.
     rolling: bool,
@@ -273,12 +273,13 @@ impl Viewport {
             return false;
         }
         self.renderer.resize(size.0, size.1);
-        // Look B of an A/B wipe: when it differs from A only in depth of field, tone mapping
-        // or presentation, only those passes run again (A's scene passes are reused);
-        // otherwise B gets a frame of its own. Either way A is rendered last, so the output
+        // Look B of an A/B wipe: only the passes from the earliest stage the two looks differ
+        // in run again for B (Renderer::resume_stage; A's earlier targets are reused);
+        // otherwise (shadow-map settings, SSAO on in one only) B gets a frame of its own. Either way A is rendered last, so the output
         // (and every read-back) is the document's look.
         let wipe_look = wipe_look.filter(|_| wipe_stale);
-        let post_only = wipe_look.as_ref().is_some_and(|b| Renderer::post_reusable(state.look(), b));
+        let resume = wipe_look.as_ref().and_then(|b| Renderer::resume_stage(state.look(), b));
+        let post_only = resume.is_some();
         if let Some(theirs) = &wipe_look
             && !post_only
         {
@@ -300,9 +301,11 @@ impl Viewport {
         if let Some(theirs) = &wipe_look
             && post_only
         {
-            self.renderer.render_post(&FrameInput { camera: state.camera(), look: theirs, view: state.view });
+            let stage = resume.expect("post_only means a resume stage");
+            self.renderer.render_from(stage, &FrameInput { camera: state.camera(), look: theirs, view: state.view });
             self.copy_output_to_wipe(render_state, size);
-            self.renderer.render_post(&FrameInput { camera: state.camera(), look: state.look(), view: state.view });
+            self.renderer
+                .render_from(stage, &FrameInput { camera: state.camera(), look: state.look(), view: state.view });
         }
         if let Some(theirs) = wipe_look
             && let Some(w) = self.wipe.as_mut()

@@ -30,6 +30,7 @@ pub use views::DebugView;
 
 use gpu_scene::GpuScene;
 use layouts::Layouts;
+use settings::Stage;
 use targets::ScreenTargets;
 use uniforms::{FrameParams, FrameUniforms};
 
@@ -89,8 +90,9 @@ pub struct Renderer {
     gpu_scene: GpuScene,
     timer: Option<timing::GpuTimer>,
     profiling: bool,
-    /// Set by [`Renderer::render_post`] for the one frame it records.
-    post_only: bool,
+    /// Set by [`Renderer::render_from`] for the one frame it records: the stage it resumes
+    /// at (the targets of the stages before it are kept from the last frame).
+    resume_from: Option<settings::Stage>,
     last_timings: Vec<PassTime>,
     /// The far plane of the last rendered frame (the G-buffer's sky depth); infinite before
     /// the first frame.
@@ -145,7 +147,7 @@ impl Renderer {
             scene,
             gpu_scene,
             profiling: false,
-            post_only: false,
+            resume_from: None,
             last_timings: Vec::new(),
             last_far_m: f32::INFINITY,
         })
@@ -347,9 +349,21 @@ impl Renderer {
         }
         let timer = self.timer.as_ref().filter(|_| self.profiling);
         let writes = |i: usize| timer.and_then(|t| t.writes(slots[i]));
-        // `post_only` (render_post): the scene passes' targets are kept from the last frame.
-        if !self.post_only {
-            if need_shadow {
+        // A resumed frame (render_from) keeps the targets of the stages before `resume`.
+        let resume = self.resume_from;
+        let runs = |stage: Stage| resume.is_none_or(|r| r <= stage);
+        let depth_writing = self.gpu_scene.transparent.iter().any(|&i| self.gpu_scene.draws[i].writes_depth_map);
+        if depth_writing && resume.is_some_and(|r| r <= Stage::Transparent) {
+            // Back to the opaque depth the last full frame had before its transparencies.
+            let t = &self.targets;
+            encoder.copy_texture_to_texture(
+                t.gbuf_depth_opaque.texture.as_image_copy(),
+                t.gbuf_depth.texture.as_image_copy(),
+                t.gbuf_depth.texture.size(),
+            );
+        }
+        {
+            if need_shadow && resume.is_none() {
                 let begin_end = |i: usize| {
                     (
                         timer.and_then(|t| t.writes_begin(shadow_slots[i])),
@@ -381,16 +395,18 @@ impl Renderer {
                 }
                 self.shadow_valid = true;
             }
-            self.passes.gbuffer.record(
-                encoder,
-                &self.frame_bind_group,
-                &self.gpu_scene,
-                &self.targets,
-                input.camera.far_m,
-                input.camera.eye,
-                writes(1),
-            );
-            if ssao.enabled {
+            if resume.is_none() {
+                self.passes.gbuffer.record(
+                    encoder,
+                    &self.frame_bind_group,
+                    &self.gpu_scene,
+                    &self.targets,
+                    input.camera.far_m,
+                    input.camera.eye,
+                    writes(1),
+                );
+            }
+            if ssao.enabled && runs(Stage::Ssao) {
                 self.passes.ssao.record(
                     encoder,
                     &self.frame_bind_group,
@@ -402,28 +418,38 @@ impl Renderer {
                     ssao_slots,
                 );
             }
-            if input.view == DebugView::SsaoReference {
+            if input.view == DebugView::SsaoReference && resume.is_none() {
                 self.passes.ssao.record_reference(encoder, &self.frame_bind_group);
             }
             let shadow_read = &self.passes.shadow.read_bind_group;
-            self.passes.sun.record(
-                encoder,
-                &self.frame_bind_group,
-                &self.bind_groups.gbuffer,
-                shadow_read,
-                &self.targets.hdr.view,
-                writes(2),
-            );
-            self.passes.lights.record(
-                encoder,
-                &self.frame_bind_group,
-                &self.bind_groups.gbuffer,
-                shadow_read,
-                &self.gpu_scene,
-                &self.targets,
-                writes(3),
-            );
-            if has_transparent {
+            if runs(Stage::Lighting) {
+                self.passes.sun.record(
+                    encoder,
+                    &self.frame_bind_group,
+                    &self.bind_groups.gbuffer,
+                    shadow_read,
+                    &self.targets.hdr.view,
+                    writes(2),
+                );
+                self.passes.lights.record(
+                    encoder,
+                    &self.frame_bind_group,
+                    &self.bind_groups.gbuffer,
+                    shadow_read,
+                    &self.gpu_scene,
+                    &self.targets,
+                    writes(3),
+                );
+            }
+            if has_transparent && depth_writing && resume.is_none() {
+                let t = &self.targets;
+                encoder.copy_texture_to_texture(
+                    t.gbuf_depth.texture.as_image_copy(),
+                    t.gbuf_depth_opaque.texture.as_image_copy(),
+                    t.gbuf_depth.texture.size(),
+                );
+            }
+            if has_transparent && runs(Stage::Transparent) {
                 self.passes.transparent.record(
                     encoder,
                     &self.frame_bind_group,
@@ -491,22 +517,25 @@ impl Renderer {
         };
     }
 
-    /// Whether a frame of `b` can reuse every target up to depth of field from a frame of
-    /// `a` (same camera, scene and size): every parameter that differs affects only depth of
-    /// field, tone mapping or a debug view's presentation.
-    pub fn post_reusable(a: &LookSettings, b: &LookSettings) -> bool {
-        a.diff(b).iter().all(|d| d.param.stage >= settings::Stage::Dof)
+    /// The stage a frame of look `b` can resume at over a frame of look `a` (same camera,
+    /// scene, size and view): the earliest stage any differing parameter affects, when that
+    /// is SSAO or later and both looks agree on whether SSAO runs (its term lives in the
+    /// G-buffer's albedo alpha). None: `b` needs a whole frame.
+    pub fn resume_stage(a: &LookSettings, b: &LookSettings) -> Option<settings::Stage> {
+        let diff = a.diff(b);
+        let earliest = diff.iter().map(|d| d.param.stage).min().unwrap_or(settings::Stage::View);
+        (earliest >= settings::Stage::Ssao && a.ssao.enabled == b.ssao.enabled).then_some(earliest)
     }
 
-    /// Re-run only depth of field and the final pass (tone map or debug view) with
-    /// `input`'s look, over the HDR and depth targets the last [`Renderer::render`] left,
-    /// which must have had the same camera, scene, size and view, and a look that
-    /// [`Renderer::post_reusable`] says this one can follow. Not timed.
-    pub fn render_post(&mut self, input: &FrameInput) {
+    /// Re-run the frame from `stage` on with `input`'s look, keeping the targets of the
+    /// earlier stages from the last [`Renderer::render`], which must have had the same
+    /// camera, scene, size and view, and a look that [`Renderer::resume_stage`] says this
+    /// one can resume at `stage` from. Gives the same pixels as a whole frame. Not timed.
+    pub fn render_from(&mut self, stage: settings::Stage, input: &FrameInput) {
         let profiling = std::mem::replace(&mut self.profiling, false);
-        self.post_only = true;
+        self.resume_from = Some(stage.max(settings::Stage::Ssao));
         self.render(input);
-        self.post_only = false;
+        self.resume_from = None;
         self.profiling = profiling;
     }
 

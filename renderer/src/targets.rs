@@ -83,6 +83,10 @@ pub struct ScreenTargets {
     pub light_count: Target,
     pub output: Target,
     pub view_data: Target,
+    /// The opaque linear depth, copied before depth-map-writing transparencies overwrite
+    /// `gbuf_depth`, so a frame resumed at SSAO or lighting starts from it
+    /// (`Renderer::render_from`).
+    pub gbuf_depth_opaque: Target,
 }
 
 impl ScreenTargets {
@@ -94,7 +98,15 @@ impl ScreenTargets {
             width,
             height,
             depth: t("depth buffer", DEPTH_FORMAT),
-            gbuf_depth: t("gbuf depth", GBUF_DEPTH_FORMAT),
+            gbuf_depth: Target::new(device, "gbuf depth", width, height, GBUF_DEPTH_FORMAT, rt | U::COPY_DST),
+            gbuf_depth_opaque: Target::new(
+                device,
+                "gbuf depth (opaque copy)",
+                width,
+                height,
+                GBUF_DEPTH_FORMAT,
+                U::COPY_SRC | U::COPY_DST,
+            ),
             gbuf_normal: t("gbuf normal", GBUF_NORMAL_FORMAT),
             gbuf_albedo: t("gbuf albedo", GBUF_ALBEDO_FORMAT),
             gbuf_specular: t("gbuf specular", GBUF_SPECULAR_FORMAT),
