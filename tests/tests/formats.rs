@@ -104,3 +104,37 @@ fn the_shipped_gltf_asset_imports() {
     assert!(scene.camera.is_some());
     assert!(!scene.lights.is_empty());
 }
+
+#[test]
+fn shipped_shots_and_version_1_shot_fixtures_load() {
+    use lookdev::timeline::shot::{SHOT_VERSION, Shot};
+    let mut n = 0;
+    for dir in ["presets", "tests/fixtures/shot-v1"] {
+        for entry in std::fs::read_dir(repo(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if !path.to_string_lossy().ends_with(".shot.ron") {
+                continue;
+            }
+            let loaded = Shot::read(&path).unwrap_or_else(|e| panic!("{e}"));
+            assert!(loaded.warnings.is_empty(), "{}: {:?}", path.display(), loaded.warnings);
+            let shot = loaded.value;
+            assert_eq!(shot.version, SHOT_VERSION);
+            assert!(shot.validate().is_empty());
+            assert!(!shot.camera.keys.is_empty(), "{} keys its camera", path.display());
+            if let Some(look) = shot.look_path(&path) {
+                LookSettings::load(&look).unwrap_or_else(|e| panic!("{}: its look: {e}", path.display()));
+            }
+            // A shot saved again reads back equal.
+            assert_eq!(Shot::parse(&shot.to_ron_string(), "again").unwrap().value, shot);
+            n += 1;
+        }
+    }
+    assert!(n >= 4, "two shipped shots and two fixtures");
+    // The shipped story shot racks focus from the pedestal (5.5 m) to the hologram (3.1 m).
+    let shot = Shot::read(&repo("presets/story-dolly-rack-focus.shot.ron")).unwrap().value;
+    let base = LookSettings::load(&repo("presets/story-closeup.look.ron")).unwrap();
+    let camera = lookdev_renderer::scene::builtin::by_name("story").unwrap().default_camera();
+    let start = shot.sample(0.0, &base, &camera).look.dof.focal_depth_m;
+    let end = shot.sample(shot.duration_s, &base, &camera).look.dof.focal_depth_m;
+    assert!(start > 5.0 && end < 3.5, "{start} -> {end}");
+}
