@@ -181,14 +181,29 @@ impl EditorApp {
         egui::MenuBar::new().ui(ui, |ui| {
             self.files.menus_ui(ui, &mut self.state);
             ui.separator();
-            let mut game = self.state.game_mode;
-            if ui
-                .toggle_value(&mut game, "Game mode")
-                .on_hover_text("The talk's game mode: the game's overhead camera (drag pans, wheel zooms, WASD); off: the free camera, or the shot in story mode")
-                .changed()
-            {
-                self.state.set_game_mode(game);
+            // The talk's dual mode, one switch: each mode keeps its own camera and look.
+            let current = if self.state.game_mode {
+                1
+            } else if self.state.timeline.story_mode {
+                2
+            } else {
+                0
+            };
+            let modes = [
+                ("Look-dev", "The free camera and the look"),
+                ("Game", "The game's overhead camera (drag pans, wheel zooms, WASD) and the look"),
+                ("Story", "The shot camera or the free camera, the timeline, and the story look the shot starts from"),
+            ];
+            for (i, (name, help)) in modes.iter().enumerate() {
+                if ui.selectable_label(current == i, *name).on_hover_text(*help).clicked() && current != i {
+                    self.state.set_game_mode(i == 1);
+                    self.state.timeline.story_mode = i == 2;
+                    self.state.timeline.playing = false;
+                    self.state.mark_changed();
+                    self.state.sync_shown();
+                }
             }
+            ui.separator();
             let mode = self.state.controller.mode;
             if ui
                 .button(format!("Camera: {}", mode.label()))

@@ -557,7 +557,7 @@ impl EditorState {
         self.shown = if self.game_mode {
             (doc.look.clone(), self.game_camera.camera())
         } else if self.timeline.story_mode {
-            let sample = doc.shot.sample(self.timeline.time_s, &doc.look, &doc.camera);
+            let sample = doc.shot.sample(self.timeline.time_s, &doc.story_look, &doc.camera);
             let camera = if self.through_shot_camera() { sample.camera } else { doc.camera };
             (sample.look, camera)
         } else {
@@ -583,7 +583,8 @@ impl EditorState {
                     match d.theirs.as_f32() {
                         Some(v) if d.param.keyable && (animated || auto) => doc.shot.set_param_key(d.param.path, t, v),
                         _ => {
-                            doc.look.set(d.param.path, &d.theirs);
+                            // Story mode has its own look (the one the shot starts from).
+                            doc.story_look.set(d.param.path, &d.theirs);
                         }
                     }
                 }
@@ -924,6 +925,25 @@ mod tests {
         s.set_game_mode(false);
         assert!(s.set_free_camera_to_game_camera());
         assert_eq!(*s.camera(), game.camera(), "set camera: the free camera is the game camera");
+    }
+
+    #[test]
+    fn each_mode_keeps_its_look() {
+        let mut s = state();
+        s.timeline.story_mode = true;
+        s.sync_shown();
+        assert!(s.set_param("tonemap.exposure_ev", ParamValue::Float(2.0)));
+        assert_eq!(s.session.document().story_look.tonemap.exposure_ev, 2.0, "story mode edits the story look");
+        assert_eq!(s.session.look().tonemap.exposure_ev, 0.0, "the look-dev/game look is untouched");
+        s.set_game_mode(true);
+        assert_eq!(s.look().tonemap.exposure_ev, 0.0, "game mode shows its own look");
+        assert!(s.set_param("grading.saturation", ParamValue::Float(0.5)));
+        assert_eq!(s.session.look().grading.saturation, 0.5);
+        s.set_game_mode(false);
+        s.timeline.story_mode = true;
+        s.sync_shown();
+        assert_eq!(s.look().tonemap.exposure_ev, 2.0, "back in story mode, its look is back");
+        assert_eq!(s.look().grading.saturation, 1.0);
     }
 
     #[test]

@@ -584,7 +584,12 @@ impl Viewport {
             state.nudge_focal_depth(steps);
         }
         if home {
-            state.reset_camera();
+            if ui.input(|i| i.modifiers.ctrl && i.modifiers.alt) {
+                // The keyboard alternative of the talk's set camera (Ctrl+Alt+X2).
+                state.set_free_camera_to_game_camera();
+            } else {
+                state.reset_camera();
+            }
             return;
         }
         // Holding the right button on the view is enough; it need not have moved yet.

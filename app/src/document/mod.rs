@@ -23,8 +23,10 @@ use crate::timeline::shot::Shot;
 pub struct Document {
     /// The scene the look is tuned on: `game`, `story` or a glTF path.
     pub scene: String,
-    /// The look (in story mode: the look the shot starts from).
+    /// The look of the look-dev and game modes (the `.look.ron` file).
     pub look: LookSettings,
+    /// Story mode's look: the look the shot starts from (the shot's own `.look.ron`).
+    pub story_look: LookSettings,
     /// The free camera.
     pub camera: Camera,
     /// The story-mode shot: camera and parameter keys over time.
@@ -35,7 +37,13 @@ impl Document {
     /// A document on `scene` with an empty 10-second shot at 24 frames per second.
     pub fn new(scene: &str, look: LookSettings, camera: Camera) -> Document {
         let name = Path::new(scene).file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        Document { scene: scene.to_string(), look, camera, shot: Shot::new(&format!("{name} shot"), scene, 10.0, 24.0) }
+        Document {
+            scene: scene.to_string(),
+            story_look: look.clone(),
+            look,
+            camera,
+            shot: Shot::new(&format!("{name} shot"), scene, 10.0, 24.0),
+        }
     }
 }
 
@@ -131,6 +139,8 @@ pub struct Session {
     history: History,
     pub file: LookFile,
     pub shot_file: ShotFile,
+    /// Where story mode's look is saved (beside the shot when it has no file yet).
+    pub story_look_file: LookFile,
     /// Goes up with every change of the document.
     revision: u64,
     /// [`Session::revision`] at the last autosave or save.
@@ -141,11 +151,13 @@ impl Session {
     pub fn new(document: Document) -> Session {
         let saved = document.look.clone();
         let shot_file = ShotFile { path: None, saved: document.shot.clone() };
+        let story_look_file = LookFile { path: None, saved: document.story_look.clone() };
         Session {
             document,
             history: History::default(),
             file: LookFile { path: None, saved },
             shot_file,
+            story_look_file,
             revision: 0,
             autosaved_revision: 0,
         }
@@ -266,7 +278,11 @@ impl Session {
 
     /// Whether the look or the shot differs from the one last saved or opened.
     pub fn is_dirty(&self) -> bool {
-        self.look_dirty() || self.shot_dirty()
+        self.look_dirty() || self.shot_dirty() || self.story_look_dirty()
+    }
+
+    pub fn story_look_dirty(&self) -> bool {
+        self.document.story_look != self.story_look_file.saved
     }
 
     pub fn look_dirty(&self) -> bool {
@@ -289,9 +305,29 @@ impl Session {
         })
     }
 
-    /// Save the shot to `path` atomically (`.bak` kept).
+    /// Save the shot to `path` atomically (`.bak` kept), with story mode's look: to its own
+    /// file, or beside the shot as `NAME.look.ron` when it has none yet; the shot refers to
+    /// it.
     pub fn save_shot_to(&mut self, path: &Path) -> anyhow::Result<()> {
         let path = with_extension(path, ".shot.ron");
+        let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let look_path = self.story_look_file.path.clone().unwrap_or_else(|| {
+            let stem = path
+                .file_name()
+                .map(|n| n.to_string_lossy().trim_end_matches(".shot.ron").to_string())
+                .unwrap_or_default();
+            folder.join(format!("{stem}.look.ron"))
+        });
+        if self.story_look_dirty() || !look_path.exists() {
+            files::write_atomic(&look_path, self.document.story_look.to_ron_string().as_bytes())?;
+        }
+        self.story_look_file = LookFile { path: Some(look_path.clone()), saved: self.document.story_look.clone() };
+        // The shot names its look relative to its own folder where it can.
+        let look_ref = match look_path.strip_prefix(&folder) {
+            Ok(rel) => rel.display().to_string(),
+            Err(_) => look_path.display().to_string(),
+        };
+        self.document.shot.look = Some(look_ref);
         files::write_atomic(&path, self.document.shot.to_ron_string().as_bytes())?;
         self.shot_file = ShotFile { path: Some(path), saved: self.document.shot.clone() };
         Ok(())
@@ -303,23 +339,21 @@ impl Session {
         let loaded = Shot::read(path)?;
         let mut warnings = loaded.warnings;
         let shot = loaded.value;
-        let look = match shot.look_path(path) {
+        let (story_look, look_path) = match shot.look_path(path) {
             Some(look_path) => {
                 let l = LookSettings::read(&look_path)?;
                 warnings.extend(l.warnings);
-                self.file = LookFile { path: Some(look_path), saved: l.value.clone() };
-                Some(l.value)
+                (l.value, Some(look_path))
             }
-            None => None,
+            None => (LookSettings::default(), None),
         };
         let scene = shot.scene_ref(path);
         self.edit("Open shot", |doc| {
             doc.shot = shot.clone();
-            if let Some(look) = look {
-                doc.look = look;
-            }
+            doc.story_look = story_look.clone();
         });
         self.shot_file = ShotFile { path: Some(path.to_path_buf()), saved: shot };
+        self.story_look_file = LookFile { path: look_path, saved: story_look };
         Ok((warnings, scene))
     }
 
@@ -331,7 +365,11 @@ impl Session {
         };
         let look = self.file.path.as_deref().map(name).unwrap_or_else(|| "untitled.look.ron".to_string());
         match &self.shot_file.path {
-            Some(shot) => format!("{} · {look}", name(shot)),
+            Some(shot) => {
+                let story =
+                    self.story_look_file.path.as_deref().map(name).unwrap_or_else(|| "untitled story look".into());
+                format!("{} · {story}", name(shot))
+            }
             None => look,
         }
     }
@@ -508,8 +546,31 @@ mod tests {
         assert_eq!(scene, "story");
         assert_eq!(s.display_name(), "story-dolly-rack-focus.shot.ron · story-closeup.look.ron");
         assert!(!s.is_dirty());
+        assert_eq!(s.document().story_look.dof.focal_depth_m, 3.6, "the shot's look is story mode's look");
+        assert_eq!(s.look(), &LookSettings::default(), "the look-dev look stays");
         assert_eq!(s.shot().camera.keys.len(), 3);
         assert_eq!(s.history().undo_name(), Some("Open shot"));
+    }
+
+    #[test]
+    fn saving_a_new_shot_writes_its_look_beside_it() {
+        let dir = std::env::temp_dir().join(format!("lookdev-shot-save-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut s = session();
+        let camera = *s.camera();
+        s.edit_shot("Key camera", |shot| shot.set_camera_key(0.0, &camera));
+        s.edit("Edit story look", |doc| doc.story_look.dof.focal_depth_m = 4.0);
+        assert!(s.is_dirty());
+        s.save_shot_to(&dir.join("pan")).unwrap();
+        assert!(!s.shot_dirty() && !s.story_look_dirty());
+        let shot = Shot::read(&dir.join("pan.shot.ron")).unwrap().value;
+        assert_eq!(shot.look.as_deref(), Some("pan.look.ron"));
+        assert_eq!(LookSettings::load(&dir.join("pan.look.ron")).unwrap().dof.focal_depth_m, 4.0);
+        let mut other = session();
+        other.open_shot(&dir.join("pan.shot.ron")).unwrap();
+        assert_eq!(other.document().story_look.dof.focal_depth_m, 4.0);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -71,6 +71,9 @@ pub struct Recovery {
     /// The shot, when it has keys.
     #[serde(default)]
     pub shot: Option<Shot>,
+    /// Story mode's look, when it differs from the look.
+    #[serde(default)]
+    pub story_look: Option<LookSettings>,
 }
 
 impl Recovery {
@@ -83,6 +86,7 @@ impl Recovery {
             look: document.look.clone(),
             shot: (!document.shot.camera.keys.is_empty() || !document.shot.tracks.is_empty())
                 .then(|| document.shot.clone()),
+            story_look: (document.story_look != document.look).then(|| document.story_look.clone()),
         }
     }
 
@@ -90,6 +94,9 @@ impl Recovery {
         let mut doc = Document::new(&self.scene, self.look.clone(), Camera::from(&self.camera));
         if let Some(shot) = &self.shot {
             doc.shot = shot.clone();
+        }
+        if let Some(story_look) = &self.story_look {
+            doc.story_look = story_look.clone();
         }
         doc
     }

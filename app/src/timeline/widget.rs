@@ -82,8 +82,8 @@ pub struct TimelineUi {
     pub ruler_rect: Option<Rect>,
     /// The shot as it was when a key drag began (the drag re-applies its offset to it).
     pub drag_origin_shot: Option<super::shot::Shot>,
-    /// The curve view's key being dragged.
-    pub curve_drag: Option<usize>,
+    /// The curve view's key being dragged: its track and index.
+    pub curve_drag: Option<(String, usize)>,
     last_tick: Option<f64>,
 }
 
@@ -151,14 +151,18 @@ pub fn tick(ctx: &egui::Context, state: &mut EditorState) {
         }
     }
     timeline.time_s = t;
+    // While playing the viewport shows the shot camera.
+    timeline.through_shot_camera = true;
     state.sync_shown();
     ctx.request_repaint();
 }
 
 /// Set the playhead.
+/// Set the playhead. Scrubbing (like playing) looks through the shot camera again.
 pub fn set_time(state: &mut EditorState, t: f32) {
     let duration = state.session.shot().duration_s;
     state.timeline.time_s = t.clamp(0.0, duration);
+    state.timeline.through_shot_camera = true;
     state.sync_shown();
 }
 
@@ -666,48 +670,69 @@ fn canvas_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     });
 }
 
-/// The curve view: the selected parameter track's values over time, its keys (drag them
-/// in time and value) and the tangents of its smooth keys.
+/// Colours of the curve view's tracks, in order.
+const CURVE_COLORS: [Color32; 4] = [
+    Color32::from_rgb(120, 190, 255),
+    Color32::from_rgb(255, 160, 90),
+    Color32::from_rgb(140, 230, 140),
+    Color32::from_rgb(230, 130, 230),
+];
+
+/// The curve view: the selected parameter tracks (those with a selected key; else the first
+/// track) over time, their keys (drag them in time and value) and the tangents of smooth
+/// keys, one colour per track.
 fn curve_view_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     let shot = state.session.shot().clone();
-    let path = state.timeline.selection.iter().find_map(|k| match &k.track {
-        TrackRef::Param(p) => Some(p.clone()),
-        TrackRef::Camera => None,
-    });
-    let Some(path) = path.or_else(|| shot.tracks.first().map(|t| t.path.clone())) else {
+    let mut paths: Vec<String> = state
+        .timeline
+        .selection
+        .iter()
+        .filter_map(|k| match &k.track {
+            TrackRef::Param(p) => Some(p.clone()),
+            TrackRef::Camera => None,
+        })
+        .collect();
+    paths.sort();
+    paths.dedup();
+    if paths.is_empty()
+        && let Some(first) = shot.tracks.first()
+    {
+        paths.push(first.path.clone());
+    }
+    let tracks: Vec<(String, Vec<curve::ScalarKey>, lookdev_renderer::settings::ParamDesc)> = paths
+        .iter()
+        .filter_map(|p| Some((p.clone(), shot.track(p)?.keys.clone(), *lookdev_renderer::LookSettings::param(p)?)))
+        .take(CURVE_COLORS.len())
+        .collect();
+    if tracks.is_empty() {
         ui.weak("Key a parameter (its key button, or auto-key) to see its curve here.");
         return;
-    };
-    let Some(track) = shot.track(&path) else { return };
-    let Some(param) = lookdev_renderer::LookSettings::param(&path) else { return };
-    let keys = track.keys.clone();
-    ui.label(format!("Curve: {path} ({})", if param.unit.is_empty() { "-" } else { param.unit }));
-    let (lo, hi) =
-        keys.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), k| (lo.min(k.value), hi.max(k.value)));
+    }
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Curves:");
+        for (i, (path, _, param)) in tracks.iter().enumerate() {
+            let unit = if param.unit.is_empty() { String::new() } else { format!(" ({})", param.unit) };
+            ui.colored_label(CURVE_COLORS[i], format!("{path}{unit}"));
+        }
+    });
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for (_, keys, _) in &tracks {
+        for k in keys {
+            lo = lo.min(k.value);
+            hi = hi.max(k.value);
+        }
+    }
     let pad = ((hi - lo) * 0.15).max(0.05 * hi.abs().max(1.0));
-    let line: Vec<[f64; 2]> = (0..=240)
-        .map(|i| {
-            let t = shot.duration_s * i as f32 / 240.0;
-            [f64::from(t), f64::from(curve::sample_scalar(&keys, t).unwrap_or_default())]
-        })
-        .collect();
-    let tangents: Vec<Vec<[f64; 2]>> = keys
+    let playhead = state.timeline.time_s;
+    // Every key shown, as (track, key index, time, value).
+    let points: Vec<(usize, usize, [f64; 2])> = tracks
         .iter()
         .enumerate()
-        .filter(|(_, k)| k.interpolation == Interpolation::Smooth)
-        .map(|(i, k)| {
-            let (m_in, m_out) = curve::key_tangents(&keys, i);
-            let h = f64::from(shot.duration_s) * 0.04;
-            vec![
-                [f64::from(k.time_s) - h, f64::from(k.value) - h * f64::from(m_in)],
-                [f64::from(k.time_s), f64::from(k.value)],
-                [f64::from(k.time_s) + h, f64::from(k.value) + h * f64::from(m_out)],
-            ]
+        .flat_map(|(ti, (_, keys, _))| {
+            keys.iter().enumerate().map(move |(ki, k)| (ti, ki, [f64::from(k.time_s), f64::from(k.value)]))
         })
         .collect();
-    let points: Vec<[f64; 2]> = keys.iter().map(|k| [f64::from(k.time_s), f64::from(k.value)]).collect();
-    let playhead = state.timeline.time_s;
-    let response = Plot::new(("timeline curve", path.clone()))
+    let response = Plot::new("timeline curves")
         .height(150.0)
         .allow_zoom(false)
         .allow_drag(false)
@@ -720,13 +745,29 @@ fn curve_view_ui(ui: &mut egui::Ui, state: &mut EditorState) {
                 [-0.1, f64::from(lo - pad)],
                 [f64::from(shot.duration_s) + 0.1, f64::from(hi + pad)],
             ));
-            pui.line(Line::new("curve", PlotPoints::from(line)).color(Color32::from_rgb(120, 190, 255)).width(2.0));
-            for (i, t) in tangents.into_iter().enumerate() {
-                pui.line(
-                    Line::new(format!("tangent {i}"), PlotPoints::from(t)).color(Color32::from_gray(150)).width(1.0),
-                );
+            for (ti, (path, keys, _)) in tracks.iter().enumerate() {
+                let color = CURVE_COLORS[ti];
+                let line: Vec<[f64; 2]> = (0..=240)
+                    .map(|i| {
+                        let t = shot.duration_s * i as f32 / 240.0;
+                        [f64::from(t), f64::from(curve::sample_scalar(keys, t).unwrap_or_default())]
+                    })
+                    .collect();
+                pui.line(Line::new(path.clone(), PlotPoints::from(line)).color(color).width(2.0));
+                for (i, k) in keys.iter().enumerate().filter(|(_, k)| k.interpolation == Interpolation::Smooth) {
+                    let (m_in, m_out) = curve::key_tangents(keys, i);
+                    let h = f64::from(shot.duration_s) * 0.04;
+                    let (t, v) = (f64::from(k.time_s), f64::from(k.value));
+                    let tangent = vec![[t - h, v - h * f64::from(m_in)], [t, v], [t + h, v + h * f64::from(m_out)]];
+                    pui.line(
+                        Line::new(format!("{path} tangent {i}"), PlotPoints::from(tangent))
+                            .color(Color32::from_gray(150))
+                            .width(1.0),
+                    );
+                }
+                let pts: Vec<[f64; 2]> = keys.iter().map(|k| [f64::from(k.time_s), f64::from(k.value)]).collect();
+                pui.points(Points::new(format!("{path} keys"), PlotPoints::from(pts)).radius(5.0).color(color));
             }
-            pui.points(Points::new("keys", PlotPoints::from(points.clone())).radius(5.0).color(SELECTED_COLOR));
             pui.vline(egui_plot::VLine::new("playhead", f64::from(playhead)).color(PLAYHEAD_COLOR));
         });
     let plot = response.response;
@@ -737,22 +778,21 @@ fn curve_view_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     {
         let nearest = points
             .iter()
-            .enumerate()
-            .map(|(i, k)| (i, screen(k).distance(p)))
+            .map(|(ti, ki, k)| ((*ti, *ki), screen(k).distance(p)))
             .filter(|(_, d)| *d <= 10.0)
             .min_by(|a, b| a.1.total_cmp(&b.1));
-        state.timeline.curve_drag = nearest.map(|(i, _)| i);
+        state.timeline.curve_drag = nearest.map(|((ti, ki), _)| (tracks[ti].0.clone(), ki));
         state.session.end_gesture();
     }
-    if let Some(i) = state.timeline.curve_drag
+    if let Some((path, i)) = state.timeline.curve_drag.clone()
         && plot.dragged()
         && let Some(p) = plot.interact_pointer_pos()
+        && let Some((_, _, param)) = tracks.iter().find(|(tp, _, _)| *tp == path)
     {
         let v = transform.value_from_position(p);
         let t = snap_to_frame(v.x as f32, shot.frame_rate, shot.duration_s);
         let value =
             param.clamp(&lookdev_renderer::settings::ParamValue::Float(v.y as f32)).as_f32().unwrap_or_default();
-        let path = path.clone();
         state.session.edit("Move key", |doc| {
             if let Some(track) = doc.shot.tracks.iter_mut().find(|tr| tr.path == path)
                 && let Some(k) = track.keys.get_mut(i)

@@ -225,7 +225,7 @@ impl FileUi {
     /// Save to the document's files (the look, and the shot when it changed), or ask for
     /// a path. Returns whether it saved.
     pub fn save(&mut self, state: &mut EditorState) -> bool {
-        if state.session.shot_dirty() {
+        if state.session.shot_dirty() || state.session.story_look_dirty() {
             match state.session.shot_file.path.clone() {
                 Some(path) => {
                     if self.perform(state, PathPurpose::SaveShotAs, &path).is_err() {
@@ -237,7 +237,7 @@ impl FileUi {
                     return false;
                 }
             }
-            if !state.session.look_dirty() && state.session.file.path.is_some() {
+            if !state.session.look_dirty() {
                 return true;
             }
         }
@@ -252,7 +252,7 @@ impl FileUi {
 
     /// Export the look for a game runtime to `path`.
     pub fn export_to(&mut self, state: &EditorState, path: &Path) -> Result<(), String> {
-        match crate::export::write_look_export(state.look(), path) {
+        match crate::export::write_look_export(state.session.look(), path) {
             Ok(()) => {
                 self.say(StatusKind::Info, format!("Exported {}.", path.display()));
                 Ok(())
