@@ -141,8 +141,8 @@ impl EditorApp {
     }
 
     /// Whether the last A/B wipe re-ran for B only the passes the two looks differ in.
-    pub fn wipe_post_only(&self) -> bool {
-        self.viewport.wipe_post_only
+    pub fn wipe_resumed(&self) -> bool {
+        self.viewport.wipe_resumed
     }
 
     /// The renderer's output size in pixels.

@@ -88,7 +88,7 @@ pub struct Viewport {
     /// When (egui time, s) the depth histogram was last read back.
     histogram_time: f64,
     /// Whether the last wipe re-ran only the passes the two looks differ in for B.
-    pub wipe_post_only: bool,
+    pub wipe_resumed: bool,
     /// Set roll (Ctrl+X2) is held, and whether the pointer moved since it was pressed.
     rolling: bool,
     roll_moved: bool,
@@ -172,7 +172,7 @@ impl Viewport {
             rect: None,
             live_read: None,
             histogram_time: f64::NEG_INFINITY,
-            wipe_post_only: false,
+            wipe_resumed: false,
             rolling: false,
             roll_moved: false,
         })
@@ -279,15 +279,15 @@ impl Viewport {
         // (and every read-back) is the document's look.
         let wipe_look = wipe_look.filter(|_| wipe_stale);
         let resume = wipe_look.as_ref().and_then(|b| Renderer::resume_stage(state.look(), b));
-        let post_only = resume.is_some();
+        let resumed = resume.is_some();
         if let Some(theirs) = &wipe_look
-            && !post_only
+            && !resumed
         {
             self.renderer.render(&FrameInput { camera: state.camera(), look: theirs, view: state.view });
             self.copy_output_to_wipe(render_state, size);
         }
         // A's targets are still the last frame's when only B changed.
-        let a_fresh = self.rendered == Some(want) && post_only && !measure && !state.profiling.measure_now;
+        let a_fresh = self.rendered == Some(want) && resumed && !measure && !state.profiling.measure_now;
         self.renderer.set_profiling(measure);
         if !a_fresh {
             self.renderer.render(&FrameInput { camera: state.camera(), look: state.look(), view: state.view });
@@ -299,9 +299,9 @@ impl Viewport {
             state.profiling.measured = Some(Measured { look: state.look().clone(), view: state.view, size });
         }
         if let Some(theirs) = &wipe_look
-            && post_only
+            && resumed
         {
-            let stage = resume.expect("post_only means a resume stage");
+            let stage = resume.expect("resumed means a resume stage");
             self.renderer.render_from(stage, &FrameInput { camera: state.camera(), look: theirs, view: state.view });
             self.copy_output_to_wipe(render_state, size);
             self.renderer
@@ -311,7 +311,7 @@ impl Viewport {
             && let Some(w) = self.wipe.as_mut()
         {
             w.rendered = Some((theirs, want));
-            self.wipe_post_only = post_only;
+            self.wipe_resumed = resumed;
         }
         state.profiling.measure_now = false;
         state.frames_rendered += 1;

@@ -239,7 +239,7 @@ fn compare_take_theirs_and_the_wipe() {
     println!("wipe: screen left {left:.1} right {right:.1}; output A {:.1} B {:.1}", mean(&a_pixels), mean(&b_pixels));
     assert!(mean(&b_pixels) > mean(&a_pixels) + 20.0, "B is brighter than A");
     assert!(
-        harness.state().wipe_post_only(),
+        harness.state().wipe_resumed(),
         "B differs in exposure and focus only: only DoF and tone mapping ran again for it"
     );
     assert!(right > left + 20.0, "the right of the line shows the brighter B ({left:.1} vs {right:.1})");
