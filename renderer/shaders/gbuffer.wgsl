@@ -35,6 +35,7 @@ struct GbufferTargets {
 fn gbuffer_fs(in: GbufferVaryings, @builtin(front_facing) front_facing: bool) -> GbufferTargets {
     let material = materials[in.material];
     let texel = textureSample(base_color_texture, material_sampler, in.uv);
+    let metal_rough = textureSample(metal_rough_texture, material_sampler, in.uv);
     let base = material.base_color * texel;
     if (material.params.z > 0.5 && base.a < material.params.y) {
         discard;
@@ -46,8 +47,9 @@ fn gbuffer_fs(in: GbufferVaryings, @builtin(front_facing) front_facing: bool) ->
     var out: GbufferTargets;
     out.depth = -in.view_position.z;
     out.normal = vec4<f32>(n, material.params.x);
+    let surface = material_surface(material, base, metal_rough);
     // Alpha is reserved for the ambient occlusion term (issue 3); 1 = unoccluded.
-    out.albedo = vec4<f32>(base.rgb, 1.0);
-    out.specular = material.specular_gloss;
+    out.albedo = vec4<f32>(surface.albedo, 1.0);
+    out.specular = vec4<f32>(surface.specular, surface.gloss);
     return out;
 }

@@ -39,15 +39,16 @@ struct TransparentTargets {
 fn transparent_fs(in: TransparentVaryings, @builtin(front_facing) front_facing: bool) -> TransparentTargets {
     let material = materials[in.material];
     let base = material.base_color * textureSample(base_color_texture, material_sampler, in.uv);
+    let surface = material_surface(material, base, textureSample(metal_rough_texture, material_sampler, in.uv));
     var n = normalize(in.view_normal);
     if (!front_facing) {
         n = -n;
     }
     let p = in.view_position;
     let v = normalize(-p);
-    let albedo = select(base.rgb, vec3<f32>(1.0), frame.misc.z > 0.5);
-    let spec = material.specular_gloss.rgb;
-    let gloss = material.specular_gloss.a;
+    let albedo = select(surface.albedo, vec3<f32>(1.0), frame.misc.z > 0.5);
+    let spec = surface.specular;
+    let gloss = surface.gloss;
     var color = albedo * frame.ambient.rgb + albedo * material.params.x;
     if (frame.sun_dir_view.w > 0.5) {
         let sun = sun_shadow(p, n);

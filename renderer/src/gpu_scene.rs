@@ -24,6 +24,9 @@ struct MaterialData {
     params: [f32; 4],
     /// rgb: filter colour (translucent shadows), a: unused.
     filter: [f32; 4],
+    /// x: metallic factor, y: roughness factor, z: 1 = glTF metallic-roughness model
+    /// (converted per pixel), w: unused.
+    metal_rough: [f32; 4],
 }
 
 /// Local lights a transparent object is forward-lit with.
@@ -95,7 +98,7 @@ fn upload_texture(
     width: u32,
     height: u32,
     rgba8: &[u8],
-) -> wgpu::TextureView {
+) -> TextureViews {
     let texture = device.create_texture_with_data(
         queue,
         &wgpu::TextureDescriptor {
@@ -104,14 +107,26 @@ fn upload_texture(
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            format: wgpu::TextureFormat::Rgba8Unorm,
             usage: wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
+            view_formats: &[wgpu::TextureFormat::Rgba8UnormSrgb],
         },
         wgpu::util::TextureDataOrder::LayerMajor,
         rgba8,
     );
-    texture.create_view(&wgpu::TextureViewDescriptor::default())
+    TextureViews {
+        srgb: texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(wgpu::TextureFormat::Rgba8UnormSrgb),
+            ..Default::default()
+        }),
+        linear: texture.create_view(&wgpu::TextureViewDescriptor::default()),
+    }
+}
+
+/// One uploaded image, viewed as a colour (sRGB decoded) or as data (linear).
+struct TextureViews {
+    srgb: wgpu::TextureView,
+    linear: wgpu::TextureView,
 }
 
 fn luminance(c: [f32; 3]) -> f32 {
@@ -190,11 +205,16 @@ impl GpuScene {
                 let emissive =
                     luminance(m.emissive) / luminance([m.base_color[0], m.base_color[1], m.base_color[2]]).max(1e-3);
                 let filter = m.filter_color();
+                let metal_rough = match m.metallic_roughness {
+                    Some(mr) => [mr.metallic, mr.roughness, 1.0, 0.0],
+                    None => [0.0; 4],
+                };
                 MaterialData {
                     base_color: m.base_color,
                     specular_gloss: [m.specular_color[0], m.specular_color[1], m.specular_color[2], m.gloss],
                     params: [emissive, m.alpha_cutoff, if m.alpha_mode == AlphaMode::Mask { 1.0 } else { 0.0 }, 0.0],
                     filter: [filter[0], filter[1], filter[2], 0.0],
+                    metal_rough,
                 }
             })
             .collect();
@@ -204,6 +224,7 @@ impl GpuScene {
                 specular_gloss: [0.04, 0.04, 0.04, 0.3],
                 params: [0.0; 4],
                 filter: [1.0; 4],
+                metal_rough: [0.0; 4],
             });
         }
         let (points, spots) = light_instances(scene);
@@ -256,7 +277,7 @@ impl GpuScene {
             ..Default::default()
         });
         let white = upload_texture(device, queue, "white", 1, 1, &[255, 255, 255, 255]);
-        let textures: Vec<Option<wgpu::TextureView>> = scene
+        let textures: Vec<Option<TextureViews>> = scene
             .textures
             .iter()
             .map(|t| {
@@ -267,18 +288,18 @@ impl GpuScene {
         let material_count = scene.materials.len().max(1);
         let material_bind_groups = (0..material_count)
             .map(|i| {
-                let view = scene
-                    .materials
-                    .get(i)
-                    .and_then(|m| m.base_color_texture)
-                    .and_then(|t| textures.get(t).and_then(|v| v.as_ref()))
-                    .unwrap_or(&white);
+                let material = scene.materials.get(i);
+                let view = |t: Option<usize>| t.and_then(|t| textures.get(t).and_then(|v| v.as_ref()));
+                let base = view(material.and_then(|m| m.base_color_texture)).map_or(&white.srgb, |v| &v.srgb);
+                let metal_rough = view(material.and_then(|m| m.metallic_roughness).and_then(|mr| mr.texture))
+                    .map_or(&white.linear, |v| &v.linear);
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("material"),
                     layout: &layouts.material,
                     entries: &[
-                        wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(view) },
+                        wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(base) },
                         wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&sampler) },
+                        wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(metal_rough) },
                     ],
                 })
             })

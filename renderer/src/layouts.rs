@@ -78,6 +78,16 @@ impl Layouts {
                         },
                     ),
                     entry(1, F, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
+                    // glTF's metallic-roughness texture (linear; B metal, G rough).
+                    entry(
+                        2,
+                        F,
+                        wgpu::BindingType::Texture {
+                            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                            view_dimension: wgpu::TextureViewDimension::D2,
+                            multisampled: false,
+                        },
+                    ),
                 ],
             ),
             gbuffer_read: layout(

@@ -8,10 +8,11 @@
 //! camera. Missing normals are generated with [`shapes::generate_normals`]; missing indices
 //! are generated as 0, 1, 2, ...
 //!
-//! Materials are converted from glTF's metallic/roughness model to the renderer's
-//! specular/gloss one: `specular_color = lerp(0.04, base_color.rgb, metallic)`, diffuse
-//! albedo `base_color.rgb * (1 - metallic)`, `gloss = 1 - roughness` (the factors only; the
-//! metallic-roughness, normal, occlusion and emissive textures are not read).
+//! Materials keep glTF's metallic/roughness model (`Material::metallic_roughness`: the
+//! factors and the metallic-roughness texture, B = metal, G = rough); the G-buffer converts
+//! it per pixel to the renderer's diffuse albedo `base * (1 - metal)`, specular colour
+//! `lerp(0.04, base, metal)` and gloss `1 - rough`, so a metalness kept in a texture works.
+//! (The normal, occlusion and emissive textures are not read yet.)
 //!
 //! Lights: point and spot lights take their position from the node's world transform and
 //! their direction from its -Z axis; a light without `range` gets
@@ -33,7 +34,8 @@ use gltf::khr_lights_punctual::Kind as LightKind;
 use gltf::mesh::{Mode, Semantic};
 
 use super::{
-    AlphaMode, Camera, LocalLight, LocalLightKind, Material, Mesh, Object, Scene, Sun, Texture, Vertex, shapes,
+    AlphaMode, Camera, LocalLight, LocalLightKind, Material, Mesh, MetallicRoughness, Object, Scene, Sun, Texture,
+    Vertex, shapes,
 };
 
 /// Why a glTF file could not be loaded. Display is one sentence that starts with the file.
@@ -734,7 +736,6 @@ impl Importer<'_> {
         let roughness = finite01(pbr.roughness_factor(), 1.0);
         let rgb = Vec3::new(base[0], base[1], base[2]);
         let specular = Vec3::splat(0.04).lerp(rgb, metallic);
-        let albedo = rgb * (1.0 - metallic);
         let base_color_texture = match pbr.base_color_texture() {
             Some(info) => {
                 if info.tex_coord() != 0 {
@@ -748,11 +749,26 @@ impl Importer<'_> {
             }
             None => None,
         };
+        let metal_rough_texture = match pbr.metallic_roughness_texture() {
+            Some(info) => {
+                if info.tex_coord() != 0 {
+                    log::warn!(
+                        "{}: material \"{name}\" uses TEXCOORD_{} for its metallic-roughness texture; TEXCOORD_0 is used",
+                        self.label,
+                        info.tex_coord()
+                    );
+                }
+                Some(self.texture(&info.texture())?)
+            }
+            None => None,
+        };
         let emissive = material.emissive_factor().map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 });
         let cutoff = material.alpha_cutoff().unwrap_or(0.5);
         let converted = Material {
             name,
-            base_color: [albedo.x, albedo.y, albedo.z, base[3]],
+            // glTF's base colour as it is: the G-buffer splits it into diffuse and specular
+            // per pixel, with the metalness of the texture (`metallic_roughness`).
+            base_color: base,
             base_color_texture,
             specular_color: specular.to_array(),
             gloss: 1.0 - roughness,
@@ -766,6 +782,7 @@ impl Importer<'_> {
             double_sided: material.double_sided(),
             casts_shadow: extra_flag(material.extras(), "lookdev_casts_shadow").unwrap_or(true),
             writes_depth_map: extra_flag(material.extras(), "lookdev_writes_depth_map").unwrap_or(false),
+            metallic_roughness: Some(MetallicRoughness { metallic, roughness, texture: metal_rough_texture }),
         };
         self.scene.materials.push(converted);
         let m = self.scene.materials.len() - 1;
@@ -947,8 +964,9 @@ mod tests {
         let m = &scene.materials[object.material];
         assert_eq!(m.name, "gold");
         assert_eq!(m.specular_color, [1.0, 0.5, 0.0]);
-        assert_eq!(&m.base_color[..3], &[0.0, 0.0, 0.0]);
+        assert_eq!(&m.base_color[..3], &[1.0, 0.5, 0.0], "glTF's base colour, split per pixel on the GPU");
         assert_eq!(m.gloss, 0.75);
+        assert_eq!(m.metallic_roughness, Some(MetallicRoughness { metallic: 1.0, roughness: 0.25, texture: None }));
     }
 
     #[test]

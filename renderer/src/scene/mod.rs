@@ -64,6 +64,21 @@ pub struct Material {
     /// field treats the surface as solid (the talk's compromise for slightly transparent
     /// objects). Off by default.
     pub writes_depth_map: bool,
+    /// glTF's metallic-roughness model, converted to the G-buffer's diffuse albedo,
+    /// specular colour and gloss per pixel (so a metalness kept in a texture works). With it,
+    /// `base_color` is glTF's base colour and `specular_color` / `gloss` are only the
+    /// factors' conversion (for CPU-side uses).
+    pub metallic_roughness: Option<MetallicRoughness>,
+}
+
+/// glTF's metallic-roughness parameters of a material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MetallicRoughness {
+    pub metallic: f32,
+    pub roughness: f32,
+    /// Index into [`Scene::textures`]: B = metalness, G = roughness, linear; multiplied by
+    /// the factors.
+    pub texture: Option<usize>,
 }
 
 impl Material {
@@ -90,11 +105,14 @@ impl Default for Material {
             double_sided: false,
             casts_shadow: true,
             writes_depth_map: false,
+            metallic_roughness: None,
         }
     }
 }
 
-/// An RGBA8 image, sRGB-encoded, rows top to bottom.
+/// An RGBA8 image, rows top to bottom: sRGB-encoded where it is a colour (base colour,
+/// emissive), linear where it is data (metallic-roughness); the GPU copy can be read as
+/// either.
 #[derive(Clone, Debug)]
 pub struct Texture {
     pub name: String,
