@@ -205,9 +205,9 @@ fn a_look_with_missing_fields_loads_with_warnings_and_typos_are_named() {
     assert!(err.ends_with("unknown field `foacl_depth_m` in `dof`; did you mean `focal_depth_m`?"), "{err}");
 
     let newer = dir.join("newer.look.ron");
-    std::fs::write(&newer, text.replace("version: 2", "version: 9")).unwrap();
+    std::fs::write(&newer, text.replace("version: 3", "version: 9")).unwrap();
     let err = run_err(lookdev().args(["diff"]).arg(&newer).arg(&newer));
-    assert!(err.contains("version = 9 is newer than this build of lookdev, which reads look versions 1 to 2"), "{err}");
+    assert!(err.contains("version = 9 is newer than this build of lookdev, which reads look versions 1 to 3"), "{err}");
 }
 
 #[test]

@@ -90,6 +90,8 @@ pub struct Renderer {
     gpu_scene: GpuScene,
     timer: Option<timing::GpuTimer>,
     profiling: bool,
+    /// The direction of the sun the shadow map was rendered for.
+    shadow_sun_direction: Option<glam::Vec3>,
     /// Set by [`Renderer::render_from`] for the one frame it records: the stage it resumes
     /// at (the targets of the stages before it are kept from the last frame).
     resume_from: Option<settings::Stage>,
@@ -148,6 +150,7 @@ impl Renderer {
             gpu_scene,
             profiling: false,
             resume_from: None,
+            shadow_sun_direction: None,
             last_timings: Vec::new(),
             last_far_m: f32::INFINITY,
         })
@@ -211,6 +214,16 @@ impl Renderer {
     }
 
     /// Upload a new scene (meshes, materials, textures, lights).
+    /// The sun that lights a frame: the scene's own, or, for a scene with no lights of its
+    /// own (no sun, point or spot light), the look's default sun.
+    pub fn frame_sun(&self, look: &LookSettings) -> Option<scene::Sun> {
+        match &self.scene.sun {
+            Some(sun) => Some(sun.clone()),
+            None if self.scene.lights.is_empty() => Some(look.lighting.default_sun()),
+            None => None,
+        }
+    }
+
     pub fn set_scene(&mut self, scene: &Scene) {
         self.gpu_scene = GpuScene::new(&self.device, &self.queue, &self.layouts, scene);
         self.scene = scene.clone();
@@ -274,7 +287,13 @@ impl Renderer {
             self.shadow_valid = false;
         }
         let spot = passes::shadow::shadowed_spot(&self.scene);
-        let sun_clip = self.scene.sun.as_ref().map_or(glam::Mat4::IDENTITY, |sun| {
+        let sun = self.frame_sun(input.look);
+        if sun.as_ref().map(|s| s.direction_to_sun) != self.shadow_sun_direction {
+            // The default sun moved (a look edit): its shadow map is out of date.
+            self.shadow_sun_direction = sun.as_ref().map(|s| s.direction_to_sun);
+            self.shadow_valid = false;
+        }
+        let sun_clip = sun.as_ref().map_or(glam::Mat4::IDENTITY, |sun| {
             uniforms::sun_shadow_clip_from_world(self.gpu_scene.bounds, sun.direction_to_sun)
         });
         self.passes.shadow.prepare(&self.queue, sun_clip, spot.map(|s| s.1));
@@ -290,6 +309,7 @@ impl Renderer {
             width: self.targets.width,
             height: self.targets.height,
             scene: &self.scene,
+            sun: sun.as_ref(),
             scene_bounds: self.gpu_scene.bounds,
             look: input.look,
             view: input.view,
@@ -302,13 +322,14 @@ impl Renderer {
     /// Record the frame's lighting passes (everything before the output pass).
     /// With `dof_to_output`, depth of field writes the tone-mapped sRGB output itself.
     fn record_scene_passes(&mut self, encoder: &mut wgpu::CommandEncoder, input: &FrameInput, dof_to_output: bool) {
+        let frame_sun = self.frame_sun(input.look);
         let timer = if self.profiling { self.timer.as_mut() } else { None };
         let mut slots = [None; 4];
         let mut ssao_slots = passes::ssao::SsaoTimestamps::default();
         let mut dof_slots = passes::dof::DofTimestamps::default();
         let dof = Self::runs_dof(input);
         let need_shadow = input.look.lighting.shadows_enabled && !self.shadow_valid;
-        let sun_shadow = need_shadow && self.scene.sun.is_some();
+        let sun_shadow = need_shadow && frame_sun.is_some();
         let spot_shadow = if need_shadow { passes::shadow::shadowed_spot(&self.scene) } else { None };
         let mut shadow_slots = [None; 4];
         let mut transparent_slot = None;
@@ -370,7 +391,7 @@ impl Renderer {
                         timer.and_then(|t| t.writes_end(shadow_slots[i])),
                     )
                 };
-                if let Some(sun) = &self.scene.sun {
+                if let Some(sun) = &frame_sun {
                     self.passes.shadow.record(
                         encoder,
                         &self.frame_bind_group,

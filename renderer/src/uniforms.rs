@@ -74,6 +74,9 @@ pub struct FrameParams<'a> {
     pub width: u32,
     pub height: u32,
     pub scene: &'a Scene,
+    /// The sun that lights the frame: the scene's, or the look's default sun for a scene
+    /// with no lights of its own.
+    pub sun: Option<&'a crate::scene::Sun>,
     pub scene_bounds: (Vec3, Vec3),
     pub look: &'a LookSettings,
     pub view: DebugView,
@@ -90,7 +93,7 @@ impl FrameUniforms {
         let clip_from_view = p.camera.clip_from_view(aspect);
         let look = p.look;
         let lighting = &look.lighting;
-        let (sun_dir_view, sun_color, shadow_clip_from_world) = match &p.scene.sun {
+        let (sun_dir_view, sun_color, shadow_clip_from_world) = match p.sun {
             Some(sun) => {
                 let d = view_from_world.transform_vector3(sun.direction_to_sun.normalize_or(Vec3::Y));
                 let color = sun.color * sun.illuminance_lux * lighting.sun_intensity;
@@ -100,7 +103,7 @@ impl FrameUniforms {
         };
         let ambient = Vec3::from(lighting.ambient_color) * lighting.ambient_intensity;
         let size = p.shadow_map_size as f32;
-        let shadows_on = lighting.shadows_enabled && p.scene.sun.is_some();
+        let shadows_on = lighting.shadows_enabled && p.sun.is_some();
         let wb = white_balance_matrix(look.grading.temperature, look.grading.tint);
         let g = &look.grading;
         let inv_gamma = Vec3::from(g.gamma).map(|x| 1.0 / x);

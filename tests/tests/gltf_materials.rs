@@ -142,3 +142,39 @@ fn a_metalness_of_one_in_the_texture_makes_a_metal() {
     assert!((specular - expected).abs().max_element() < 0.02, "a metal's F0 is its base colour: {specular}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_scene_without_lights_is_lit_by_the_looks_default_sun() {
+    let dir = temp_dir("default-sun");
+    let material = r#"{"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.8, 1], "metallicFactor": 0, "roughnessFactor": 0.8}}"#;
+    let path = write_quad(&dir, material, &[]);
+    let gpu = gpu();
+    let scene = gltf_import::load(&path).unwrap();
+    assert!(scene.sun.is_none() && scene.lights.is_empty(), "the asset has no lights of its own");
+    let camera = Camera {
+        eye: Vec3::new(0.0, 0.0, 3.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_rad: 40f32.to_radians(),
+        near_m: 0.1,
+        far_m: 20.0,
+    };
+    let mean = |look: &LookSettings| {
+        let mut r = renderer(&gpu, &scene, 128, 128);
+        assert!(r.frame_sun(look).is_some());
+        let rgba = r.render_rgba8(&FrameInput { camera: &camera, look, view: DebugView::Final }).unwrap();
+        rgba.chunks_exact(4).map(|p| f64::from(p[0]) + f64::from(p[1]) + f64::from(p[2])).sum::<f64>()
+            / (rgba.len() / 4 * 3) as f64
+    };
+    let mut no_sun = LookSettings::default();
+    no_sun.lighting.default_sun_illuminance = 0.0;
+    let mut facing = LookSettings::default();
+    // The sun straight behind the camera: the quad faces it.
+    facing.lighting.default_sun_elevation_deg = 1.0;
+    facing.lighting.default_sun_azimuth_deg = 0.0;
+    let (dark, lit, front) = (mean(&no_sun), mean(&LookSettings::default()), mean(&facing));
+    println!("quad without lights: ambient only {dark:.1}, default sun {lit:.1}, sun behind the camera {front:.1}");
+    assert!(lit > dark + 5.0, "the default sun lights the asset ({dark:.1} -> {lit:.1})");
+    assert!(front > lit, "its direction is a look parameter ({lit:.1} -> {front:.1})");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

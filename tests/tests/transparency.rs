@@ -239,6 +239,8 @@ fn two_transparent_layers_composite_in_order_from_either_side() {
     let mut look = LookSettings::default();
     look.ssao.enabled = false;
     look.dof.enabled = false;
+    // Ambient only: the scene has no lights, so the look's default sun would light it.
+    look.lighting.default_sun_illuminance = 0.0;
     let ambient = Vec3::from(look.lighting.ambient_color) * look.lighting.ambient_intensity;
     let over = |front: [f32; 3], back: [f32; 3], behind: Vec3| -> Vec3 {
         let lit = |c: [f32; 3]| Vec3::from(c) * ambient;

@@ -293,7 +293,28 @@ pub fn version_issue(version: u32) -> RangeIssue {
 pub type Migration = fn(&mut LookSettings, &mut Vec<String>);
 
 /// `MIGRATIONS[i]` migrates version `i + 1` to `i + 2`.
-pub const MIGRATIONS: &[Migration] = &[migrate_v1_to_v2];
+pub const MIGRATIONS: &[Migration] = &[migrate_v1_to_v2, migrate_v2_to_v3];
+
+/// The parameters each version added: an older file does not have them, and that is no
+/// cause for a warning (they take their defaults).
+pub const ADDED_IN_VERSION: &[(u32, &[&str])] = &[(
+    3,
+    &[
+        "lighting.default_sun_elevation_deg",
+        "lighting.default_sun_azimuth_deg",
+        "lighting.default_sun_color",
+        "lighting.default_sun_illuminance",
+    ],
+)];
+
+/// The version that added the parameter at `path` (1: the first format).
+fn added_in(path: &str) -> u32 {
+    ADDED_IN_VERSION.iter().find(|(_, paths)| paths.contains(&path)).map_or(1, |(v, _)| *v)
+}
+
+/// Version 3 added the look's default sun (for scenes with no lights of their own); an
+/// older look takes its defaults.
+fn migrate_v2_to_v3(_look: &mut LookSettings, _notes: &mut Vec<String>) {}
 
 /// Version 1 let a quality tier override `sample_count`, `full_resolution` and
 /// `blur_passes` whatever they said; version 2 renders the fields. The tier's values are
@@ -344,7 +365,10 @@ impl LookSettings {
                 warnings.push(format!("{file_label}: section `{section}` is missing; it takes its defaults"));
                 continue;
             }
-            for p in LookSettings::params().iter().filter(|p| p.section == section && !has(p.path)) {
+            for p in LookSettings::params()
+                .iter()
+                .filter(|p| p.section == section && !has(p.path) && added_in(p.path) <= version)
+            {
                 warnings.push(format!(
                     "{}: `{}` is missing; it takes its default {}{}",
                     at(find_position(&present, section)),
@@ -502,12 +526,12 @@ mod tests {
     #[test]
     fn newer_version_is_refused_naming_both() {
         let text =
-            default_text().replace("version: 2", "version: 3").replace("budget: 8", "budget: 8, future_thing: 3");
+            default_text().replace("version: 3", "version: 4").replace("budget: 8", "budget: 8, future_thing: 3");
         let err = LookSettings::from_ron_str(&text, "new.look.ron").unwrap_err();
         let msg = err.to_string();
         assert!(msg.starts_with(&format!("new.look.ron:{}:", line_of(&text, "version"))), "{msg}");
         assert!(
-            msg.contains("version = 3 is newer than this build of lookdev, which reads look versions 1 to 2"),
+            msg.contains("version = 4 is newer than this build of lookdev, which reads look versions 1 to 3"),
             "{msg}"
         );
         let named = format!("LookSettings{text}");
@@ -522,7 +546,7 @@ mod tests {
     fn version_1_migrates_the_ssao_tier_into_its_fields() {
         // Version 1 rendered Medium at quarter size whatever full_resolution said.
         let text = default_text()
-            .replace("version: 2", "version: 1")
+            .replace("version: 3", "version: 1")
             .replace("full_resolution: false", "full_resolution: true")
             .replace("sample_count: 16", "sample_count: 30");
         let loaded = LookSettings::parse(&text, "old.look.ron").unwrap();
@@ -533,7 +557,7 @@ mod tests {
         assert_eq!(loaded.warnings.len(), 2, "{:?}", loaded.warnings);
         assert!(loaded.warnings[1].contains("ssao.full_resolution = true was overridden by quality Medium"));
         // The same fields in a version-2 file are used, and the tier becomes Custom.
-        let text = text.replace("version: 1", "version: 2");
+        let text = text.replace("version: 1", "version: 3");
         let loaded = LookSettings::parse(&text, "new.look.ron").unwrap();
         assert_eq!(loaded.value.ssao.effective(), (30, true, 2));
         assert_eq!(loaded.value.ssao.quality, SsaoQuality::Custom);

@@ -96,6 +96,66 @@ look_section! {
             stage: Stage::Shadows,
             help: "Resolution of the sun's shadow map",
         },
+        default_sun_elevation_deg: f32 = DEFAULT_SUN_ELEVATION_DEG: FloatParam {
+            label: "Default sun elevation",
+            unit: "°",
+            min: 1.0,
+            max: 90.0,
+            default: 50.0,
+            logarithmic: false,
+            keyable: false,
+            stage: Stage::Shadows,
+            help: "A scene with no lights of its own (no sun, point or spot light) is lit by the look's default sun, as Filament's viewer and Blender's look-dev mode do: its height above the horizon",
+        },
+        default_sun_azimuth_deg: f32 = DEFAULT_SUN_AZIMUTH_DEG: FloatParam {
+            label: "Default sun azimuth",
+            unit: "°",
+            min: -180.0,
+            max: 180.0,
+            default: 35.0,
+            logarithmic: false,
+            keyable: false,
+            stage: Stage::Shadows,
+            help: "The default sun's direction around the vertical, from +Z (0°) towards +X (90°)",
+        },
+        default_sun_color: [f32; 3] = DEFAULT_SUN_COLOR: Float3Param {
+            label: "Default sun colour",
+            unit: "linear RGB",
+            min: 0.0,
+            max: 1.0,
+            default: [1.0, 0.95, 0.88],
+            keyable: false,
+            stage: Stage::Lighting,
+            help: "The default sun's colour (for a scene with no lights of its own)",
+        },
+        default_sun_illuminance: f32 = DEFAULT_SUN_ILLUMINANCE: FloatParam {
+            label: "Default sun strength",
+            unit: "scene illuminance",
+            min: 0.0,
+            max: 20.0,
+            default: 3.0,
+            logarithmic: false,
+            keyable: false,
+            stage: Stage::Lighting,
+            help: "The default sun's illuminance, on the built-in scenes' scale (their suns are 3); times the sun intensity",
+        },
+    }
+}
+
+impl LightingSettings {
+    /// The sun a scene with no lights of its own is lit by.
+    pub fn default_sun(&self) -> crate::scene::Sun {
+        let (elevation, azimuth) =
+            (self.default_sun_elevation_deg.to_radians(), self.default_sun_azimuth_deg.to_radians());
+        crate::scene::Sun {
+            direction_to_sun: glam::Vec3::new(
+                elevation.cos() * azimuth.sin(),
+                elevation.sin(),
+                elevation.cos() * azimuth.cos(),
+            ),
+            color: glam::Vec3::from(self.default_sun_color),
+            illuminance_lux: self.default_sun_illuminance,
+        }
     }
 }
 

@@ -14,7 +14,7 @@
 //!
 //! ```text
 //! (
-//!     version: 2,
+//!     version: 3,
 //!     lighting: ( ambient_color: (0.55, 0.62, 0.75), ambient_intensity: 0.35, ... ),
 //!     heatmap: ( budget: 8 ),
 //!     tonemap: ( operator: AcesFitted, exposure_ev: 0.0, filmic_white_point: 11.2 ),
@@ -49,7 +49,8 @@ pub use tonemap::{GradingSettings, ToneMapSettings, ToneOperator};
 
 /// The look-file format version this build reads and writes. Version 2: a quality tier's
 /// values are written into the SSAO fields (version 1 let the tier override them).
-pub const LOOK_VERSION: u32 = 2;
+/// Version 3: the default sun for scenes with no lights of their own.
+pub const LOOK_VERSION: u32 = 3;
 
 /// Everything a look preset holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
