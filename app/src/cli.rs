@@ -163,7 +163,11 @@ pub fn load_scene(name_or_path: &str) -> Result<Scene> {
     if !is_gltf && !path.exists() {
         bail!("unknown scene \"{name_or_path}\": use game, story, or a .gltf/.glb file");
     }
-    Ok(scene::gltf_import::load(path)?)
+    let scene = scene::gltf_import::load(path)?;
+    for warning in &scene.warnings {
+        eprintln!("lookdev: warning: {warning}");
+    }
+    Ok(scene)
 }
 
 /// The look at `path` (the defaults when None); the reader's warnings go to stderr.

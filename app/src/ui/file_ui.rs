@@ -166,6 +166,9 @@ impl FileUi {
         if name.ends_with(".gltf") || name.ends_with(".glb") {
             return match state.load_scene(&path.to_string_lossy()) {
                 Ok(()) => {
+                    for w in state.scene.warnings.clone() {
+                        self.say(StatusKind::Warning, w);
+                    }
                     self.say(StatusKind::Info, format!("Opened the scene {}.", path.display()));
                     true
                 }

@@ -107,8 +107,18 @@ pub fn load_from_slice(bytes: &[u8], label: &str, base_dir: Option<&Path>) -> Re
         images: HashMap::new(),
     };
     importer.run(&document).map_err(invalid)?;
+    // Optional extensions lookdev does not read: one warning each, never an error (a
+    // required one was refused above).
+    for extension in document.extensions_used() {
+        if !SUPPORTED_EXTENSIONS.contains(&extension) {
+            importer.warn(format!("{label}: the glTF extension {extension} is not supported; what it adds is ignored"));
+        }
+    }
     Ok(importer.scene)
 }
+
+/// The glTF extensions lookdev reads.
+pub const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual"];
 
 /// `std::io::Error`'s message without the "(os error N)" suffix.
 fn io_message(e: &std::io::Error) -> String {
@@ -461,6 +471,14 @@ fn read_indices(buffers: &[Vec<u8>], accessor: &gltf::Accessor) -> Result<Vec<u3
     Ok(out)
 }
 
+impl Importer<'_> {
+    /// Record what was ignored or repaired (also logged).
+    fn warn(&mut self, message: String) {
+        log::warn!("{message}");
+        self.scene.warnings.push(message);
+    }
+}
+
 struct Importer<'a> {
     label: &'a str,
     base_dir: Option<&'a Path>,
@@ -549,7 +567,10 @@ impl Importer<'_> {
         let kind = match light.kind() {
             LightKind::Directional => {
                 if self.scene.sun.is_some() {
-                    log::warn!("{}: only the first directional light is used; \"{name}\" is ignored", self.label);
+                    self.warn(format!(
+                        "{}: only the first directional light is used; \"{name}\" is ignored",
+                        self.label
+                    ));
                 } else {
                     self.scene.sun = Some(Sun {
                         direction_to_sun: world.transform_vector3(Vec3::Z).normalize_or(Vec3::Y),
@@ -592,7 +613,7 @@ impl Importer<'_> {
             return;
         }
         let gltf::camera::Projection::Perspective(p) = camera.projection() else {
-            log::warn!("{}: orthographic camera on {} is ignored", self.label, node_name(node));
+            self.warn(format!("{}: orthographic camera on {} is ignored", self.label, node_name(node)));
             return;
         };
         let eye = world.transform_point3(Vec3::ZERO);
@@ -605,7 +626,7 @@ impl Importer<'_> {
         let fov = if fov.is_finite() && fov > 1e-3 && fov < PI - 1e-3 {
             fov
         } else {
-            log::warn!("{}: camera yfov {fov} is invalid; using 45 degrees", self.label);
+            self.warn(format!("{}: camera yfov {fov} is invalid; using 45 degrees", self.label));
             PI / 4.0
         };
         let near = p.znear();
@@ -629,7 +650,11 @@ impl Importer<'_> {
         for primitive in mesh.primitives() {
             let what = format!("{mesh_name} primitive {}", primitive.index());
             if primitive.mode() != Mode::Triangles {
-                log::warn!("{}: {what} is {:?}, not a triangle list; it is skipped", self.label, primitive.mode());
+                self.warn(format!(
+                    "{}: {what} is {:?}, not a triangle list; it is skipped",
+                    self.label,
+                    primitive.mode()
+                ));
                 continue;
             }
             let Some(mut imported) = self.primitive(&primitive, &what)? else {
@@ -649,7 +674,7 @@ impl Importer<'_> {
     }
 
     /// One triangle-list primitive as a mesh; `None` (with a warning) when it is empty.
-    fn primitive(&self, primitive: &gltf::Primitive, what: &str) -> Result<Option<Mesh>, String> {
+    fn primitive(&mut self, primitive: &gltf::Primitive, what: &str) -> Result<Option<Mesh>, String> {
         let attribute = |semantic: Semantic, name: &str, dims: usize| {
             primitive
                 .get(&semantic)
@@ -689,7 +714,7 @@ impl Importer<'_> {
             return Err(format!("{what} has {} indices, which is not a whole number of triangles", indices.len()));
         }
         if indices.is_empty() {
-            log::warn!("{}: {what} has no triangles; it is skipped", self.label);
+            self.warn(format!("{}: {what} has no triangles; it is skipped", self.label));
             return Ok(None);
         }
         let vertices = (0..n)
@@ -739,11 +764,11 @@ impl Importer<'_> {
         let base_color_texture = match pbr.base_color_texture() {
             Some(info) => {
                 if info.tex_coord() != 0 {
-                    log::warn!(
+                    self.warn(format!(
                         "{}: material \"{name}\" uses TEXCOORD_{} for its base colour; TEXCOORD_0 is used",
                         self.label,
                         info.tex_coord()
-                    );
+                    ));
                 }
                 Some(self.texture(&info.texture())?)
             }
@@ -752,11 +777,11 @@ impl Importer<'_> {
         let metal_rough_texture = match pbr.metallic_roughness_texture() {
             Some(info) => {
                 if info.tex_coord() != 0 {
-                    log::warn!(
+                    self.warn(format!(
                         "{}: material \"{name}\" uses TEXCOORD_{} for its metallic-roughness texture; TEXCOORD_0 is used",
                         self.label,
                         info.tex_coord()
-                    );
+                    ));
                 }
                 Some(self.texture(&info.texture())?)
             }
@@ -982,6 +1007,19 @@ mod tests {
         assert!(m.writes_depth_map && !m.casts_shadow);
         let plain = load_from_slice(embedded_triangle([0, 1, 2]).as_bytes(), "mem/tri.gltf", None).unwrap();
         assert!(!plain.materials[0].writes_depth_map && plain.materials[0].casts_shadow);
+    }
+
+    #[test]
+    fn unsupported_optional_extensions_are_one_warning_each() {
+        let json = embedded_triangle([0, 1, 2]).replacen(
+            r#""extensionsUsed": ["KHR_lights_punctual"]"#,
+            r#""extensionsUsed": ["KHR_lights_punctual", "KHR_materials_clearcoat", "KHR_materials_sheen"]"#,
+            1,
+        );
+        let scene = load_from_slice(json.as_bytes(), "mem/tri.gltf", None).unwrap();
+        let about: Vec<&String> = scene.warnings.iter().filter(|w| w.contains("is not supported")).collect();
+        assert_eq!(about.len(), 2, "{:?}", scene.warnings);
+        assert!(about[0].starts_with("mem/tri.gltf: the glTF extension KHR_materials_clearcoat is not supported"));
     }
 
     #[test]

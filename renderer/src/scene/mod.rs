@@ -232,6 +232,9 @@ pub struct Scene {
     pub sun: Option<Sun>,
     /// The scene's own camera (a built-in scene's default, a glTF file's first camera).
     pub camera: Option<Camera>,
+    /// What the importer ignored or repaired, one sentence each naming the file (the
+    /// command line prints them, the editor shows them in its log).
+    pub warnings: Vec<String>,
 }
 
 impl Scene {
