@@ -38,12 +38,20 @@ pub enum Command {
     Bench(BenchArgs),
     /// List the debug view names for --view.
     Views,
+    /// List a scene file's cameras (index, name, position, vertical FOV) for --camera.
+    Cameras(CamerasArgs),
     /// Every look parameter: path, unit, range, default (`--markdown`: the reference page).
     Params(ParamsArgs),
     /// The parameters (or shot keys) that differ between two looks or shots (exit 1 when any differ).
     Diff(DiffArgs),
     /// Write a look (or a shot) resolved for a game runtime (`*.game.ron`).
     Export(crate::export::ExportArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct CamerasArgs {
+    /// A .gltf/.glb file (or game, story).
+    pub file: String,
 }
 
 #[derive(Args, Debug)]
@@ -79,8 +87,11 @@ pub struct SceneArgs {
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     pub target: Option<Vec3>,
     /// Vertical field of view in degrees.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub fov: Option<f32>,
+    /// One of the scene file's cameras, by name or index (see `lookdev cameras`).
+    #[arg(long)]
+    pub camera: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -214,7 +225,10 @@ pub fn diff(args: &DiffArgs) -> Result<(String, bool)> {
 
 /// The camera: --eye/--target when given, else the scene's own, else one framing its bounds.
 pub fn camera_for(args: &SceneArgs, scene: &Scene) -> Result<Camera> {
-    let mut camera = scene.default_camera();
+    let mut camera = match &args.camera {
+        Some(name) => scene.find_camera(name).map_err(|e| anyhow!(e))?.camera,
+        None => scene.default_camera(),
+    };
     match (args.eye, args.target) {
         (Some(eye), Some(target)) => {
             if (eye - target).length() < 1e-6 {
@@ -557,6 +571,32 @@ fn serde_json_string(report: &BenchReport) -> String {
         pass(&report.gpu_frame),
         pass(&report.wall_frame)
     )
+}
+
+/// `lookdev cameras FILE`: one line per camera.
+pub fn cameras(args: &CamerasArgs) -> Result<String> {
+    let scene = load_scene(&args.file)?;
+    if scene.cameras.is_empty() {
+        return Ok(format!("{} has no cameras of its own (the default camera frames its bounds)\n", args.file));
+    }
+    Ok(scene
+        .cameras
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let e = c.camera.eye;
+            format!(
+                "{i:<3} {:<24} eye ({:.3}, {:.3}, {:.3})  fov {:.1}°  near {} m  far {} m\n",
+                c.name,
+                e.x,
+                e.y,
+                e.z,
+                c.camera.fov_y_rad.to_degrees(),
+                c.camera.near_m,
+                c.camera.far_m
+            )
+        })
+        .collect())
 }
 
 pub fn views() -> String {

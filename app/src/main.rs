@@ -8,6 +8,7 @@ fn main() {
     let result = match &args.command {
         Some(Command::Render(render)) => cli::render(render),
         Some(Command::Bench(bench)) => cli::bench(bench).map(|report| print!("{}", cli::format_report(&report))),
+        Some(Command::Cameras(args)) => cli::cameras(args).map(|text| print!("{text}")),
         Some(Command::Views) => {
             print!("{}", cli::views());
             Ok(())

@@ -272,3 +272,26 @@ fn a_sequence_frame_equals_the_single_render_at_its_time() {
     let err = run_err(lookdev().args(["render", "--time", "1", "--out"]).arg(dir.join("x.png")));
     assert!(err.contains("--time needs --shot"), "{err}");
 }
+
+#[test]
+fn cameras_are_listed_and_picked_by_name_or_index() {
+    let file = repo("assets/shapes.gltf");
+    let out = run_ok(lookdev().arg("cameras").arg(&file));
+    assert!(out.starts_with("0   main"), "{out}");
+    let dir = out_dir("cameras");
+    for pick in ["main", "0"] {
+        run_ok(
+            lookdev()
+                .args(["render", "--scene"])
+                .arg(&file)
+                .args(["--camera", pick, "--size", "64x64", "--out"])
+                .arg(dir.join(format!("{pick}.png"))),
+        );
+    }
+    let a = std::fs::read(dir.join("main.png")).unwrap();
+    assert_eq!(a, std::fs::read(dir.join("0.png")).unwrap(), "by name and by index: the same camera");
+    let err = run_err(
+        lookdev().args(["render", "--scene"]).arg(&file).args(["--camera", "nope", "--out"]).arg(dir.join("x.png")),
+    );
+    assert!(err.contains("no camera \"nope\": the cameras are 0 \"main\""), "{err}");
+}

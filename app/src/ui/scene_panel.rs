@@ -66,6 +66,21 @@ pub fn scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             }
         });
     });
+    // The scene file's own cameras: look through one (an undo step).
+    if !state.scene.cameras.is_empty() {
+        ui.horizontal_wrapped(|ui| {
+            ui.weak("Cameras:");
+            for (i, named) in state.scene.cameras.clone().into_iter().enumerate() {
+                let tip = format!("Look through camera {i} \"{}\" of the scene file (--camera {i})", named.name);
+                if ui.small_button(&named.name).on_hover_text(tip).clicked() {
+                    state.session.end_gesture();
+                    state.set_camera(named.camera, &format!("Use camera {}", named.name));
+                    state.session.end_gesture();
+                    changed = true;
+                }
+            }
+        });
+    }
     changed
 }
 

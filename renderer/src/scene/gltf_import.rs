@@ -34,8 +34,8 @@ use gltf::khr_lights_punctual::Kind as LightKind;
 use gltf::mesh::{Mode, Semantic};
 
 use super::{
-    AlphaMode, Camera, LocalLight, LocalLightKind, Material, Mesh, MetallicRoughness, Object, Scene, Sun, Texture,
-    Vertex, shapes,
+    AlphaMode, Camera, LocalLight, LocalLightKind, Material, Mesh, MetallicRoughness, NamedCamera, Object, Scene, Sun,
+    Texture, Vertex, shapes,
 };
 
 /// Why a glTF file could not be loaded. Display is one sentence that starts with the file.
@@ -609,9 +609,6 @@ impl Importer<'_> {
     }
 
     fn camera(&mut self, node: &gltf::Node, camera: &gltf::Camera, world: Mat4) {
-        if self.scene.camera.is_some() {
-            return;
-        }
         let gltf::camera::Projection::Perspective(p) = camera.projection() else {
             self.warn(format!("{}: orthographic camera on {} is ignored", self.label, node_name(node)));
             return;
@@ -635,7 +632,15 @@ impl Importer<'_> {
             Some(f) if f.is_finite() && f > near => f,
             _ => 1000f32.max(near * 10.0),
         };
-        self.scene.camera = Some(Camera { eye, target: eye + forward, up, fov_y_rad: fov, near_m: near, far_m: far });
+        let converted = Camera { eye, target: eye + forward, up, fov_y_rad: fov, near_m: near, far_m: far };
+        let name = camera
+            .name()
+            .map(str::to_string)
+            .or_else(|| node.name().map(str::to_string))
+            .unwrap_or_else(|| format!("camera {}", self.scene.cameras.len()));
+        self.scene.cameras.push(NamedCamera { name, camera: converted });
+        // The first camera is the scene's own.
+        self.scene.camera.get_or_insert(converted);
     }
 
     fn mesh(&mut self, mesh: &gltf::Mesh) -> Result<Vec<(usize, usize)>, String> {
@@ -1020,6 +1025,18 @@ mod tests {
         let about: Vec<&String> = scene.warnings.iter().filter(|w| w.contains("is not supported")).collect();
         assert_eq!(about.len(), 2, "{:?}", scene.warnings);
         assert!(about[0].starts_with("mem/tri.gltf: the glTF extension KHR_materials_clearcoat is not supported"));
+    }
+
+    #[test]
+    fn every_camera_is_listed_by_name() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/shapes.gltf");
+        let scene = load(&path).unwrap();
+        assert_eq!(scene.cameras.len(), 1);
+        assert_eq!(scene.cameras[0].name, "main");
+        assert_eq!(Some(scene.cameras[0].camera), scene.camera, "the first camera is the scene's own");
+        assert_eq!(scene.find_camera("0").unwrap().name, "main");
+        let err = scene.find_camera("side").unwrap_err();
+        assert_eq!(err, "no camera \"side\": the cameras are 0 \"main\"");
     }
 
     #[test]

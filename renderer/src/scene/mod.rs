@@ -173,6 +173,34 @@ impl LocalLight {
     }
 }
 
+/// A camera of a scene file with its name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedCamera {
+    pub name: String,
+    pub camera: Camera,
+}
+
+impl Scene {
+    /// The camera `name_or_index` names (its name, else its index in [`Scene::cameras`]), or
+    /// a sentence listing the cameras there are.
+    pub fn find_camera(&self, name_or_index: &str) -> Result<&NamedCamera, String> {
+        if let Some(c) = self.cameras.iter().find(|c| c.name == name_or_index) {
+            return Ok(c);
+        }
+        if let Ok(i) = name_or_index.trim().parse::<usize>()
+            && let Some(c) = self.cameras.get(i)
+        {
+            return Ok(c);
+        }
+        let names: Vec<String> = self.cameras.iter().enumerate().map(|(i, c)| format!("{i} \"{}\"", c.name)).collect();
+        Err(if names.is_empty() {
+            format!("no camera \"{name_or_index}\": the scene has no cameras of its own")
+        } else {
+            format!("no camera \"{name_or_index}\": the cameras are {}", names.join(", "))
+        })
+    }
+}
+
 /// The directional light (sun), with a shadow map.
 #[derive(Clone, Debug)]
 pub struct Sun {
@@ -232,6 +260,9 @@ pub struct Scene {
     pub sun: Option<Sun>,
     /// The scene's own camera (a built-in scene's default, a glTF file's first camera).
     pub camera: Option<Camera>,
+    /// Every camera a glTF file has, in node order, with its name (`lookdev cameras`,
+    /// `--camera NAME|INDEX`, the editor's scene panel).
+    pub cameras: Vec<NamedCamera>,
     /// What the importer ignored or repaired, one sentence each naming the file (the
     /// command line prints them, the editor shows them in its log).
     pub warnings: Vec<String>,
