@@ -78,18 +78,23 @@ fn write_quad(dir: &Path, material: &str, images: &[(&str, [u8; 4])]) -> PathBuf
     path
 }
 
-/// The mean RGB of a debug view's raw data over the middle of a 128x128 frame of the quad.
-fn centre_mean(path: &Path, view: DebugView) -> Vec3 {
-    let gpu = gpu();
-    let scene = gltf_import::load(path).unwrap_or_else(|e| panic!("{e}"));
-    let camera = Camera {
+/// A camera 3 m in front of the quad, looking at its centre.
+fn quad_camera() -> Camera {
+    Camera {
         eye: Vec3::new(0.0, 0.0, 3.0),
         target: Vec3::ZERO,
         up: Vec3::Y,
         fov_y_rad: 40f32.to_radians(),
         near_m: 0.1,
         far_m: 20.0,
-    };
+    }
+}
+
+/// The mean RGB of a debug view's raw data over the middle of a 128x128 frame of the quad.
+fn centre_mean(path: &Path, view: DebugView) -> Vec3 {
+    let gpu = gpu();
+    let scene = gltf_import::load(path).unwrap_or_else(|e| panic!("{e}"));
+    let camera = quad_camera();
     let mut r = renderer(&gpu, &scene, 128, 128);
     let data = r.render_view_data(&FrameInput { camera: &camera, look: &LookSettings::default(), view }).unwrap();
     let mut sum = Vec3::ZERO;
@@ -151,14 +156,7 @@ fn a_scene_without_lights_is_lit_by_the_looks_default_sun() {
     let gpu = gpu();
     let scene = gltf_import::load(&path).unwrap();
     assert!(scene.sun.is_none() && scene.lights.is_empty(), "the asset has no lights of its own");
-    let camera = Camera {
-        eye: Vec3::new(0.0, 0.0, 3.0),
-        target: Vec3::ZERO,
-        up: Vec3::Y,
-        fov_y_rad: 40f32.to_radians(),
-        near_m: 0.1,
-        far_m: 20.0,
-    };
+    let camera = quad_camera();
     let mean = |look: &LookSettings| {
         let mut r = renderer(&gpu, &scene, 128, 128);
         assert!(r.frame_sun(look).is_some());
