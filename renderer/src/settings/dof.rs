@@ -179,7 +179,7 @@ impl DofSettings {
                 (top - MIN_RANGE_GAP_M, top)
             }
         }
-        let mut d = super::clamp_fields(self, Self::params(), Self::get, Self::set);
+        let mut d = super::clamp_fields(self, Self::SECTION, Self::get, Self::set);
         (d.no_blur_range_m, d.max_blur_range_m) =
             pair(d.no_blur_range_m, d.max_blur_range_m, Self::MAX_BLUR_RANGE_M.max);
         (d.near_no_blur_range_m, d.near_max_blur_range_m) =

@@ -204,15 +204,16 @@ impl LookSettings {
     }
 }
 
-/// A copy of a section with every field clamped into its descriptor's range.
+/// A copy of a section with every field clamped into its descriptor's range (the shared
+/// table is read in place: no allocation, since the DoF pass clamps every frame).
 fn clamp_fields<S: Clone>(
-    section: &S,
-    params: Vec<ParamDesc>,
+    section_value: &S,
+    section: &str,
     get: fn(&S, &str) -> Option<ParamValue>,
     set: fn(&mut S, &str, &ParamValue) -> bool,
 ) -> S {
-    let mut out = section.clone();
-    for param in params {
+    let mut out = section_value.clone();
+    for param in LookSettings::params().iter().filter(|p| p.section == section) {
         if let Some(value) = get(&out, param.key) {
             set(&mut out, param.key, &param.clamp(&value));
         }

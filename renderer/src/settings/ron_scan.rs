@@ -139,25 +139,10 @@ pub fn value_positions(text: &str) -> Vec<(String, TextPos)> {
                 i += 1;
             }
             ':' | '#' | '!' => i += 1,
-            '"' => {
-                // Plain string with escapes.
+            quote @ ('"' | '\'') => {
+                // A string or char literal, with escapes.
                 i += 1;
-                while i < chars.len() && chars[i] != '"' {
-                    if chars[i] == '\\' {
-                        i += 1;
-                    }
-                    i += 1;
-                }
-                i += 1;
-                if let Some(top) = stack.last_mut()
-                    && let Some(p) = value_path(top)
-                {
-                    out.push((p, pos_of[start]));
-                }
-            }
-            '\'' => {
-                i += 1;
-                while i < chars.len() && chars[i] != '\'' {
+                while i < chars.len() && chars[i] != quote {
                     if chars[i] == '\\' {
                         i += 1;
                     }
