@@ -145,6 +145,64 @@ pub struct BenchArgs {
     /// Also write the results as JSON.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Also measure the frame after an edit of this kind (frames alternate between two
+    /// values), which re-runs only the passes the edit affects, against a whole frame.
+    #[arg(long, value_enum)]
+    pub edit: Option<BenchEdit>,
+}
+
+/// The edits `lookdev bench --edit` measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BenchEdit {
+    /// Exposure +0.5 EV: tone mapping only.
+    Exposure,
+    /// Focal depth x0.8: depth of field and tone mapping.
+    Dof,
+    /// SSAO strength x0.8: SSAO and everything after it.
+    Ssao,
+    /// Sun intensity x1.2: lighting and everything after it.
+    Light,
+    /// The camera orbits 1 degree: everything but the cached shadow maps.
+    Camera,
+}
+
+impl BenchEdit {
+    pub fn name(self) -> &'static str {
+        match self {
+            BenchEdit::Exposure => "exposure",
+            BenchEdit::Dof => "dof",
+            BenchEdit::Ssao => "ssao",
+            BenchEdit::Light => "light",
+            BenchEdit::Camera => "camera",
+        }
+    }
+
+    /// The look and camera after the edit.
+    pub fn apply(self, look: &LookSettings, camera: &lookdev_renderer::Camera) -> (LookSettings, lookdev_renderer::Camera) {
+        let (mut look, mut camera) = (look.clone(), *camera);
+        match self {
+            BenchEdit::Exposure => look.tonemap.exposure_ev += 0.5,
+            BenchEdit::Dof => look.dof.focal_depth_m *= 0.8,
+            BenchEdit::Ssao => look.ssao.strength *= 0.8,
+            BenchEdit::Light => look.lighting.sun_intensity *= 1.2,
+            BenchEdit::Camera => {
+                let orbit = glam::Quat::from_rotation_y(1f32.to_radians());
+                camera.eye = camera.target + orbit * (camera.eye - camera.target);
+            }
+        }
+        (look, camera)
+    }
+}
+
+/// `bench --edit`: the frame after an edit against a whole frame, wall clock (render
+/// submitted to GPU finished), medians over the same number of frames.
+#[derive(Clone, Debug)]
+pub struct EditReport {
+    pub edit: BenchEdit,
+    /// The stage the edited frames resumed at ("whole frame" when none).
+    pub stage: String,
+    pub edited: PassStats,
+    pub whole: PassStats,
 }
 
 pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
@@ -538,6 +596,7 @@ pub struct BenchReport {
     pub gpu_frame: PassStats,
     /// Submit-to-finished wall-clock time per frame on the CPU.
     pub wall_frame: PassStats,
+    pub edit: Option<EditReport>,
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -599,6 +658,10 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         }
     }
     bar.finish_and_clear();
+    let edit = match args.edit {
+        Some(edit) => Some(bench_edit(&gpu, &mut renderer, edit, &look, &camera, args.frames)),
+        None => None,
+    };
     gpu_errors("benchmarking")?;
     let report = BenchReport {
         scene: if args.scene.scene.is_empty() { "game".into() } else { args.scene.scene.join(scene::SCENE_SEPARATOR) },
@@ -613,6 +676,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         passes: per_pass.into_iter().map(|(name, samples)| stats(&name, samples)).collect(),
         gpu_frame: stats("frame (GPU, sum of passes)", gpu_totals),
         wall_frame: stats("frame (wall clock)", walls),
+        edit,
     };
     if let Some(path) = &args.json {
         let text = serde_json_string(&report);
@@ -621,6 +685,53 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         })?;
     }
     Ok(report)
+}
+
+/// Time `frames` frames that alternate between the look and camera before and after `edit`,
+/// first as whole frames (reuse off, the shadow maps redrawn as in the main measurement),
+/// then as the editor renders them (only the passes the edit affects).
+fn bench_edit(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    edit: BenchEdit,
+    look: &LookSettings,
+    camera: &lookdev_renderer::Camera,
+    frames: u32,
+) -> EditReport {
+    let (look_b, camera_b) = edit.apply(look, camera);
+    let inputs = [
+        FrameInput { camera, look, view: DebugView::Final },
+        FrameInput { camera: &camera_b, look: &look_b, view: DebugView::Final },
+    ];
+    renderer.set_profiling(false);
+    let mut time = |renderer: &mut Renderer, whole: bool| -> (Vec<f64>, Option<lookdev_renderer::settings::Stage>) {
+        renderer.set_reuse(!whole);
+        let mut walls = Vec::new();
+        let mut stage = None;
+        for frame in 0..=frames {
+            if whole {
+                renderer.invalidate_shadows();
+            }
+            let start = std::time::Instant::now();
+            renderer.render(&inputs[frame as usize % 2]);
+            let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+            // The first frame follows the main measurement's look: not an edit.
+            if frame > 0 {
+                walls.push(start.elapsed().as_secs_f64() * 1e3);
+                stage = renderer.last_resumed();
+            }
+        }
+        (walls, stage)
+    };
+    let (whole, _) = time(renderer, true);
+    let (edited, stage) = time(renderer, false);
+    renderer.set_reuse(true);
+    EditReport {
+        edit,
+        stage: stage.map_or("whole frame".to_string(), |s| s.name().to_string()),
+        edited: stats(&format!("frame after a {} edit", edit.name()), edited),
+        whole: stats("whole frame (no reuse)", whole),
+    }
 }
 
 /// The bench report as a table.
@@ -643,7 +754,26 @@ pub fn format_report(report: &BenchReport) -> String {
     for p in report.passes.iter().chain([&report.gpu_frame, &report.wall_frame]) {
         out.push_str(&format!("{:<28} {:>11.3} {:>11.3}\n", p.pass, p.median_ms, p.p95_ms));
     }
+    if let Some(edit) = &report.edit {
+        out.push_str(&format!(
+            "\nafter a {} edit the frame re-runs from {} (wall clock, {} frames):\n",
+            edit.edit.name(),
+            edit.stage,
+            report.frames
+        ));
+        for p in [&edit.whole, &edit.edited] {
+            out.push_str(&format!("{:<28} {:>11.3} {:>11.3}\n", p.pass, p.median_ms, p.p95_ms));
+        }
+        out.push_str(&format!("{:<28} {:>11.3}\n", "ratio (edited / whole)", edit.ratio()));
+    }
     out
+}
+
+impl EditReport {
+    /// The edited frame's median over the whole frame's.
+    pub fn ratio(&self) -> f64 {
+        self.edited.median_ms / self.whole.median_ms.max(1e-9)
+    }
 }
 
 /// A tiny JSON writer for the bench report (keeps serde_json out of the dependency tree).
@@ -652,8 +782,18 @@ fn serde_json_string(report: &BenchReport) -> String {
         format!("{{\"pass\": \"{}\", \"median_ms\": {:.6}, \"p95_ms\": {:.6}}}", p.pass, p.median_ms, p.p95_ms)
     };
     let passes: Vec<String> = report.passes.iter().map(|p| format!("    {}", pass(p))).collect();
+    let edit = report.edit.as_ref().map_or(String::new(), |e| {
+        format!(
+            ",\n  \"edit\": {{\"kind\": \"{}\", \"stage\": \"{}\", \"edited\": {}, \"whole\": {}, \"ratio\": {:.6}}}",
+            e.edit.name(),
+            e.stage,
+            pass(&e.edited),
+            pass(&e.whole),
+            e.ratio()
+        )
+    });
     format!(
-        "{{\n  \"scene\": \"{}\",\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": \"{}\",\n  \"load_s\": {:.6},\n  \"upload_s\": {:.6},\n  \"textures\": {},\n  \"texture_bytes\": {},\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}\n}}\n",
+        "{{\n  \"scene\": \"{}\",\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": \"{}\",\n  \"load_s\": {:.6},\n  \"upload_s\": {:.6},\n  \"textures\": {},\n  \"texture_bytes\": {},\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}{}\n}}\n",
         report.scene.replace('\\', "\\\\").replace('"', "\\\""),
         report.width,
         report.height,
@@ -665,7 +805,8 @@ fn serde_json_string(report: &BenchReport) -> String {
         report.texture_bytes,
         passes.join(",\n"),
         pass(&report.gpu_frame),
-        pass(&report.wall_frame)
+        pass(&report.wall_frame),
+        edit
     )
 }
 

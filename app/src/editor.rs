@@ -6,10 +6,12 @@ use std::sync::Arc;
 
 use anyhow::{Context, anyhow};
 
+use lookdev_renderer::gpu::DeviceLoss;
+
 use crate::document::files;
 use crate::state::EditorState;
 use crate::ui;
-use crate::ui::file_ui::FileUi;
+use crate::ui::file_ui::{FileUi, StatusKind};
 use crate::viewport::Viewport;
 
 /// The window's title.
@@ -109,6 +111,11 @@ pub struct EditorApp {
     pub cheat_sheet: bool,
     viewport: Viewport,
     render_state: egui_wgpu::RenderState,
+    /// Set when the GPU device is lost ([`EditorApp::recover_from_device_loss`]).
+    device_loss: DeviceLoss,
+    /// The device was lost and the renderer could not be rebuilt: what the viewport says
+    /// instead of drawing.
+    gpu_lost: Option<String>,
 }
 
 impl EditorApp {
@@ -133,8 +140,67 @@ impl EditorApp {
             .clone()
             .ok_or_else(|| anyhow!("the editor needs eframe's wgpu renderer, and it has none"))?;
         lookdev_renderer::gpu::install_error_handler(&render_state.device);
+        let device_loss = lookdev_renderer::gpu::watch_device_loss(&render_state.device);
         let viewport = Viewport::new(&render_state, &mut state).context("cannot start the renderer")?;
-        Ok(EditorApp { state, files: FileUi::new(state_dir), cheat_sheet: false, viewport, render_state })
+        Ok(EditorApp {
+            state,
+            files: FileUi::new(state_dir),
+            cheat_sheet: false,
+            viewport,
+            render_state,
+            device_loss,
+            gpu_lost: None,
+        })
+    }
+
+    /// The device-loss flag the editor watches (tests report a loss through it).
+    pub fn device_loss(&self) -> &DeviceLoss {
+        &self.device_loss
+    }
+
+    /// Why the viewport cannot draw (the device was lost for good), if it cannot.
+    pub fn gpu_lost(&self) -> Option<&str> {
+        self.gpu_lost.as_deref()
+    }
+
+    /// The GPU device was lost: the document is written to the recovery file at once, then
+    /// the renderer is rebuilt on the window's device and the scene uploaded again. When
+    /// that fails too (the window's device is the lost one, and eframe cannot replace it),
+    /// the viewport says so and where the document is; the panels keep working and the
+    /// document can still be saved.
+    fn recover_from_device_loss(&mut self, reason: &str) {
+        self.files.autosave_now(&mut self.state);
+        let recovery = self.files.recovery_path();
+        // The lost device's errors say nothing new.
+        lookdev_renderer::gpu::take_uncaptured_errors();
+        self.device_loss = lookdev_renderer::gpu::watch_device_loss(&self.render_state.device);
+        let rebuilt = Viewport::new(&self.render_state, &mut self.state)
+            .map_err(|e| e.to_string())
+            .and_then(|viewport| match self.device_loss.lost() {
+                Some(again) => Err(again),
+                None => Ok(viewport),
+            });
+        match rebuilt {
+            Ok(viewport) => {
+                self.viewport.release(&self.render_state);
+                self.viewport = viewport;
+                self.files.say(
+                    StatusKind::Error,
+                    format!(
+                        "The GPU device was lost ({reason}); the renderer was rebuilt and the document kept (also saved to {}).",
+                        recovery.display()
+                    ),
+                );
+            }
+            Err(e) => {
+                let message = format!(
+                    "The GPU device was lost ({reason}) and the renderer cannot be rebuilt ({e}); the document is saved to {}: save it, restart lookdev, and it offers to restore it.",
+                    recovery.display()
+                );
+                self.files.say(StatusKind::Error, message.clone());
+                self.gpu_lost = Some(message);
+            }
+        }
     }
 
     /// The viewport's last rendered picture as sRGB RGBA8 (top row first), with its size.
@@ -230,13 +296,18 @@ impl EditorApp {
 impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        if self.gpu_lost.is_none()
+            && let Some(reason) = self.device_loss.lost()
+        {
+            self.recover_from_device_loss(&reason);
+        }
         // GPU errors no scope caught (last frame's): said once each, in the status line and
         // the log; the document is untouched.
         let gpu_errors = lookdev_renderer::gpu::take_uncaptured_errors();
         if let Some(first) = gpu_errors.first() {
             let more =
                 if gpu_errors.len() > 1 { format!(" (and {} more)", gpu_errors.len() - 1) } else { String::new() };
-            self.files.say(crate::ui::file_ui::StatusKind::Error, format!("GPU error: {first}{more}"));
+            self.files.say(StatusKind::Error, format!("GPU error: {first}{more}"));
         }
         self.files.frame(&ctx, &mut self.state);
         self.shortcuts(&ctx);
@@ -266,8 +337,11 @@ impl eframe::App for EditorApp {
         for path in ui::KeyButtons::take_clicked(&ctx) {
             self.state.toggle_param_key(path);
         }
-        egui::CentralPanel::no_frame().show(ui, |ui| {
-            self.viewport.show(ui, &mut self.state, &self.render_state);
+        egui::CentralPanel::no_frame().show(ui, |ui| match &self.gpu_lost {
+            None => self.viewport.show(ui, &mut self.state, &self.render_state),
+            Some(message) => {
+                ui.centered_and_justified(|ui| ui.colored_label(ui.visuals().error_fg_color, message));
+            }
         });
         if ctx.input(|i| i.key_pressed(egui::Key::F1)) {
             self.cheat_sheet = !self.cheat_sheet;

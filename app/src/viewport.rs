@@ -183,6 +183,15 @@ impl Viewport {
         &self.renderer
     }
 
+    /// Unregister the textures egui shows this viewport through (before it is replaced).
+    pub fn release(&self, render_state: &egui_wgpu::RenderState) {
+        let mut egui_renderer = render_state.renderer.write();
+        egui_renderer.free_texture(&self.texture_id);
+        if let Some(wipe) = &self.wipe {
+            egui_renderer.free_texture(&wipe.texture_id);
+        }
+    }
+
     /// Where the picture was painted last frame, in points.
     pub fn rect(&self) -> Option<Rect> {
         self.rect

@@ -20,6 +20,8 @@ pub enum GpuError {
     NoAdapter,
     #[error("the graphics adapter refused to create a device: {0}")]
     Device(String),
+    #[error("the GPU device is lost (a driver reset, a GPU removed or destroyed)")]
+    Lost,
     #[error("{what} failed: {message}")]
     Validation { what: String, message: String },
     #[error("reading back from the GPU failed: {0}")]
@@ -95,6 +97,47 @@ impl Gpu {
         let info = self.adapter.get_info();
         format!("{} ({:?})", info.name, info.backend)
     }
+}
+
+/// Whether a device was lost, and why. [`watch_device_loss`] has wgpu's device-lost callback
+/// fill it; the editor checks it every frame (and rebuilds its renderer, keeping the
+/// document). Clones share one flag.
+#[derive(Clone, Debug, Default)]
+pub struct DeviceLoss(Arc<std::sync::Mutex<Option<String>>>);
+
+impl DeviceLoss {
+    /// Why the device was lost, as one sentence; None while it is not.
+    pub fn lost(&self) -> Option<String> {
+        self.0.lock().ok().and_then(|l| l.clone())
+    }
+
+    /// Record a loss: what the device-lost callback does. Tests call it to take the editor
+    /// through a loss without destroying the device the test harness draws with.
+    pub fn report(&self, reason: impl Into<String>) {
+        if let Ok(mut lost) = self.0.lock()
+            && lost.is_none()
+        {
+            *lost = Some(reason.into());
+        }
+    }
+}
+
+/// Watch `device` for loss (a driver reset, a GPU removed, `Device::destroy`).
+pub fn watch_device_loss(device: &wgpu::Device) -> DeviceLoss {
+    let loss = DeviceLoss::default();
+    let reported = loss.clone();
+    device.set_device_lost_callback(move |reason, message| {
+        let reason = match reason {
+            wgpu::DeviceLostReason::Destroyed => "the device was destroyed".to_string(),
+            wgpu::DeviceLostReason::Unknown if message.trim().is_empty() => {
+                "the driver lost the device (a GPU reset or hang)".to_string()
+            }
+            wgpu::DeviceLostReason::Unknown => format!("the driver lost the device: {}", one_sentence(&message)),
+        };
+        log::error!("GPU device lost: {reason}");
+        reported.report(reason);
+    });
+    loss
 }
 
 /// GPU errors no error scope caught, in the order they came (the handler below fills it;
@@ -195,6 +238,19 @@ pub fn read_texture(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::
         out.extend_from_slice(&bytes[start..start + unpadded as usize]);
     }
     Ok(out)
+}
+
+/// Whether `device` still works: a tiny buffer maps. A lost device refuses, and creating a
+/// renderer (or uploading a scene) on one would hit wgpu's panic on mapped-at-creation
+/// buffers, so [`crate::Renderer::new`] and [`crate::Renderer::try_set_scene`] ask first.
+pub fn device_works(device: &wgpu::Device) -> bool {
+    let probe = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("device probe"),
+        size: 4,
+        usage: wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    map_buffer(device, &probe).is_ok()
 }
 
 /// Map a MAP_READ buffer and copy its contents out.

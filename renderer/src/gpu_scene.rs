@@ -7,7 +7,7 @@ use wgpu::util::DeviceExt;
 
 use crate::gpu_textures::{self, Samplers, TextureViews};
 use crate::layouts::Layouts;
-use crate::scene::{AlphaMode, LocalLightKind, Material, Scene, TextureSlot, UvTransform};
+use crate::scene::{AlphaMode, LocalLightKind, Material, Scene, TextureSlot, UvTransform, Vertex};
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -211,47 +211,97 @@ fn upload_textures(device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) ->
     (views, bytes)
 }
 
-/// Whether every mesh of `scene` fits the device's largest buffer (meshes are packed into
-/// as many buffers as it takes, but one mesh cannot be split); the error gives the sizes.
-pub fn check_fits(device: &wgpu::Device, scene: &Scene) -> Result<(), crate::gpu::GpuError> {
-    let max = device.limits().max_buffer_size;
-    let vertex_size = std::mem::size_of::<crate::scene::Vertex>() as u64;
-    for mesh in &scene.meshes {
-        let (vertex_bytes, index_bytes) = (mesh.vertices.len() as u64 * vertex_size, mesh.indices.len() as u64 * 4);
-        if vertex_bytes.max(index_bytes) > max {
-            return Err(crate::gpu::GpuError::TooLarge(format!(
-                "mesh \"{}\" ({} vertices, {} indices: {} MiB) is larger than this GPU's largest buffer ({} MiB)",
-                mesh.name,
-                mesh.vertices.len(),
-                mesh.indices.len(),
-                vertex_bytes.max(index_bytes) >> 20,
-                max >> 20
-            )));
-        }
+/// Whether the scene's geometry fits a GPU memory budget of `budget_mib` (the renderer uses
+/// [`crate::targets::budget_mib`]); the error gives the sizes. No single buffer limits it:
+/// meshes are packed into, and a mesh too big for one buffer is split over, as many buffers
+/// as it takes.
+pub fn check_fits(scene: &Scene, budget_mib: u64) -> Result<(), crate::gpu::GpuError> {
+    let vertex_size = std::mem::size_of::<Vertex>() as u64;
+    let (vertices, indices) =
+        scene.meshes.iter().fold((0u64, 0u64), |(v, i), m| (v + m.vertices.len() as u64, i + m.indices.len() as u64));
+    let bytes = vertices * vertex_size + indices * 4;
+    if bytes > budget_mib << 20 {
+        return Err(crate::gpu::GpuError::TooLarge(format!(
+            "the scene's geometry ({vertices} vertices, {indices} indices: {} MiB) is more than the {budget_mib} MiB GPU memory budget (set LOOKDEV_GPU_BUDGET_MIB to allow more)",
+            bytes >> 20
+        )));
     }
     Ok(())
+}
+
+/// A mesh's triangles in parts of at most `max_vertices` vertices and `max_indices` indices
+/// each, for a mesh bigger than one GPU buffer. Each part has its own vertices (one shared
+/// across a cut is copied into both parts) and indices into them, in the mesh's triangle
+/// order; triangles naming a vertex the mesh does not have are dropped.
+fn split_mesh(vertices: &[Vertex], indices: &[u32], max_vertices: usize, max_indices: usize) -> Vec<(Vec<Vertex>, Vec<u32>)> {
+    assert!(max_vertices >= 3 && max_indices >= 3, "a part holds at least one triangle");
+    let max_indices = max_indices - max_indices % 3;
+    let mut parts = Vec::new();
+    // The part's index of each mesh vertex, u32::MAX when it is not in the part yet.
+    let mut local = vec![u32::MAX; vertices.len()];
+    let (mut part_vertices, mut part_indices, mut taken) = (Vec::new(), Vec::new(), Vec::<u32>::new());
+    for triangle in indices.chunks_exact(3) {
+        if triangle.iter().any(|&i| i as usize >= vertices.len()) {
+            continue;
+        }
+        let new = triangle.iter().filter(|&&i| local[i as usize] == u32::MAX).count();
+        if part_vertices.len() + new > max_vertices || part_indices.len() + 3 > max_indices {
+            for &i in &taken {
+                local[i as usize] = u32::MAX;
+            }
+            taken.clear();
+            parts.push((std::mem::take(&mut part_vertices), std::mem::take(&mut part_indices)));
+        }
+        for &i in triangle {
+            if local[i as usize] == u32::MAX {
+                local[i as usize] = part_vertices.len() as u32;
+                part_vertices.push(vertices[i as usize]);
+                taken.push(i);
+            }
+            part_indices.push(local[i as usize]);
+        }
+    }
+    if !part_indices.is_empty() {
+        parts.push((part_vertices, part_indices));
+    }
+    parts
 }
 
 impl GpuScene {
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, layouts: &Layouts, scene: &Scene) -> GpuScene {
         // Meshes packed into as few vertex/index buffer pairs as the device's largest buffer
-        // allows (a 9-million-vertex scene is several); each draw names its pair.
+        // allows (a 9-million-vertex scene is several); a mesh bigger than one buffer is
+        // split into parts that each fit. Each draw names its pair.
         let max = device.limits().max_buffer_size;
-        let vertex_size = std::mem::size_of::<crate::scene::Vertex>() as u64;
-        let mut chunks: Vec<(Vec<crate::scene::Vertex>, Vec<u32>)> = vec![(Vec::new(), Vec::new())];
-        let mut mesh_ranges = Vec::new();
+        let vertex_size = std::mem::size_of::<Vertex>() as u64;
+        let (max_vertices, max_indices) = ((max / vertex_size) as usize, (max / 4) as usize);
+        let mut chunks: Vec<(Vec<Vertex>, Vec<u32>)> = vec![(Vec::new(), Vec::new())];
+        // Per mesh, its parts: (first index, index count, base vertex, chunk).
+        let mut mesh_ranges: Vec<Vec<(u32, u32, i32, usize)>> = Vec::new();
         for mesh in &scene.meshes {
-            let (v, i) = chunks.last().unwrap();
-            let fits = (v.len() + mesh.vertices.len()) as u64 * vertex_size <= max
-                && (i.len() + mesh.indices.len()) as u64 * 4 <= max;
-            if !fits && !v.is_empty() {
-                chunks.push((Vec::new(), Vec::new()));
+            let split;
+            let parts: Vec<(&[Vertex], &[u32])> =
+                if mesh.vertices.len() <= max_vertices && mesh.indices.len() <= max_indices {
+                    vec![(&mesh.vertices, &mesh.indices)]
+                } else {
+                    split = split_mesh(&mesh.vertices, &mesh.indices, max_vertices, max_indices);
+                    split.iter().map(|(v, i)| (v.as_slice(), i.as_slice())).collect()
+                };
+            let mut ranges = Vec::new();
+            for (part_vertices, part_indices) in parts {
+                let (v, i) = chunks.last().unwrap();
+                let fits =
+                    v.len() + part_vertices.len() <= max_vertices && i.len() + part_indices.len() <= max_indices;
+                if !fits && !v.is_empty() {
+                    chunks.push((Vec::new(), Vec::new()));
+                }
+                let chunk = chunks.len() - 1;
+                let (v, i) = chunks.last_mut().unwrap();
+                ranges.push((i.len() as u32, part_indices.len() as u32, v.len() as i32, chunk));
+                v.extend_from_slice(part_vertices);
+                i.extend_from_slice(part_indices);
             }
-            let chunk = chunks.len() - 1;
-            let (v, i) = chunks.last_mut().unwrap();
-            mesh_ranges.push((i.len() as u32, mesh.indices.len() as u32, v.len() as i32, chunk));
-            v.extend_from_slice(&mesh.vertices);
-            i.extend_from_slice(&mesh.indices);
+            mesh_ranges.push(ranges);
         }
         let geometry: Vec<(wgpu::Buffer, wgpu::Buffer)> = chunks
             .into_iter()
@@ -275,26 +325,28 @@ impl GpuScene {
         let mut object_lights = Vec::new();
         let default_material = Material::default();
         for object in &scene.objects {
-            let Some(&(first_index, index_count, base_vertex, chunk)) = mesh_ranges.get(object.mesh) else { continue };
+            let Some(parts) = mesh_ranges.get(object.mesh) else { continue };
             let material_index = object.material.min(scene.materials.len().saturating_sub(1));
             let material = scene.materials.get(material_index).unwrap_or(&default_material);
             let transparent = material.alpha_mode == AlphaMode::Blend;
             let (center, radius) = world_bounds(&scene.meshes[object.mesh], object.world_from_object);
             let chosen = if transparent { lights_that_matter(&all_lights, center, radius) } else { [u32::MAX; 4] };
-            draws.push(Draw {
-                local_lights: chosen[0] != u32::MAX,
-                chunk,
-                first_index,
-                index_count,
-                base_vertex,
-                object: objects.len() as u32,
-                material: material_index,
-                transparent,
-                casts_shadow: material.casts_shadow,
-                writes_depth_map: transparent && material.writes_depth_map,
-                center,
-                radius,
-            });
+            for &(first_index, index_count, base_vertex, chunk) in parts {
+                draws.push(Draw {
+                    local_lights: chosen[0] != u32::MAX,
+                    chunk,
+                    first_index,
+                    index_count,
+                    base_vertex,
+                    object: objects.len() as u32,
+                    material: material_index,
+                    transparent,
+                    casts_shadow: material.casts_shadow,
+                    writes_depth_map: transparent && material.writes_depth_map,
+                    center,
+                    radius,
+                });
+            }
             object_lights.push(chosen);
             objects.push(ObjectData {
                 world_from_object: object.world_from_object,
@@ -586,4 +638,41 @@ pub fn lights_that_matter(lights: &[LightInstance], center: Vec3, radius: f32) -
         *slot = i;
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::shapes;
+
+    #[test]
+    fn a_split_mesh_keeps_every_triangle_within_the_limits() {
+        let mesh = shapes::uv_sphere(1.0, 40, 30);
+        let (max_vertices, max_indices) = (200, 600);
+        let parts = split_mesh(&mesh.vertices, &mesh.indices, max_vertices, max_indices);
+        assert!(parts.len() > 1);
+        let mut triangles = Vec::new();
+        for (vertices, indices) in &parts {
+            assert!(vertices.len() <= max_vertices && indices.len() <= max_indices);
+            assert!(indices.iter().all(|&i| (i as usize) < vertices.len()));
+            for t in indices.chunks_exact(3) {
+                triangles.push(t.iter().map(|&i| vertices[i as usize].position).collect::<Vec<_>>());
+            }
+        }
+        let original: Vec<Vec<[f32; 3]>> = mesh
+            .indices
+            .chunks_exact(3)
+            .map(|t| t.iter().map(|&i| mesh.vertices[i as usize].position).collect())
+            .collect();
+        assert_eq!(triangles, original, "the same triangles in the same order");
+    }
+
+    #[test]
+    fn triangles_naming_missing_vertices_are_dropped() {
+        let mesh = shapes::uv_sphere(1.0, 8, 6);
+        let mut indices = mesh.indices.clone();
+        indices.extend_from_slice(&[0, 1, mesh.vertices.len() as u32]);
+        let parts = split_mesh(&mesh.vertices, &indices, 3, 3);
+        assert_eq!(parts.len() * 3, mesh.indices.len());
+    }
 }

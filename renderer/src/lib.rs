@@ -93,18 +93,38 @@ pub struct Renderer {
     profiling: bool,
     /// The direction of the sun the shadow map was rendered for.
     shadow_sun_direction: Option<glam::Vec3>,
-    /// Set by [`Renderer::render_from`] for the one frame it records: the stage it resumes
-    /// at (the targets of the stages before it are kept from the last frame).
+    /// Set for the one frame being recorded when it resumes at a stage (the targets of the
+    /// stages before it are kept from the last frame): by [`Renderer::render_from`], or by
+    /// [`Renderer::render`] from [`Renderer::reuse_stage`].
     resume_from: Option<settings::Stage>,
+    /// What the targets hold: the inputs of the last frame rendered into them; None when
+    /// they hold nothing reusable (a new scene, a new size, a data read-back).
+    held: Option<HeldFrame>,
+    /// Whether [`Renderer::render`] re-runs only what changed since the last frame.
+    reuse: bool,
+    /// The stage the last frame resumed at; None for a whole frame.
+    last_resumed: Option<settings::Stage>,
     last_timings: Vec<PassTime>,
     /// The far plane of the last rendered frame (the G-buffer's sky depth); infinite before
     /// the first frame.
     last_far_m: f32,
 }
 
+/// The inputs a frame's targets were rendered from (what a later frame compares against to
+/// re-run only what changed).
+#[derive(Clone, Debug, PartialEq)]
+struct HeldFrame {
+    camera: Camera,
+    look: LookSettings,
+    view: DebugView,
+}
+
 impl Renderer {
     /// Pipelines and targets for a `width` x `height` output, with an empty scene.
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, width: u32, height: u32) -> Result<Renderer, GpuError> {
+        if !gpu::device_works(device) {
+            return Err(GpuError::Lost);
+        }
         targets::check_frame_size(device, width.max(1), height.max(1))?;
         let layouts = Layouts::new(device);
         let depth_clamp = device.features().contains(wgpu::Features::DEPTH_CLIP_CONTROL);
@@ -152,6 +172,9 @@ impl Renderer {
             gpu_scene,
             profiling: false,
             resume_from: None,
+            held: None,
+            reuse: true,
+            last_resumed: None,
             shadow_sun_direction: None,
             last_timings: Vec::new(),
             last_far_m: f32::INFINITY,
@@ -236,13 +259,17 @@ impl Renderer {
     /// Upload a new scene, or say in one sentence why the device cannot hold it (then the
     /// renderer keeps the scene it had).
     pub fn try_set_scene(&mut self, scene: &Scene) -> Result<(), GpuError> {
-        gpu_scene::check_fits(&self.device, scene)?;
+        gpu_scene::check_fits(scene, targets::budget_mib())?;
+        if !gpu::device_works(&self.device) {
+            return Err(GpuError::Lost);
+        }
         let uploaded = gpu::capture_errors(&self.device, "uploading the scene", || {
             GpuScene::new(&self.device, &self.queue, &self.layouts, scene)
         })?;
         self.gpu_scene = uploaded;
         self.scene = scene.clone();
         self.shadow_valid = false;
+        self.held = None;
         Ok(())
     }
 
@@ -262,6 +289,7 @@ impl Renderer {
             return;
         }
         self.targets = ScreenTargets::new(&self.device, width, height);
+        self.held = None;
         let full_resolution = self.passes.ssao.targets.ratio == 1;
         if !self.passes.ssao.resize(&self.device, &self.targets, full_resolution) {
             self.passes.ssao.rebuild(&self.device, &self.targets);
@@ -395,7 +423,7 @@ impl Renderer {
         let resume = self.resume_from;
         let runs = |stage: Stage| resume.is_none_or(|r| r <= stage);
         let depth_writing = self.gpu_scene.transparent.iter().any(|&i| self.gpu_scene.draws[i].writes_depth_map);
-        if depth_writing && resume.is_some_and(|r| r <= Stage::Transparent) {
+        if depth_writing && resume.is_some_and(|r| r > Stage::GBuffer && r <= Stage::Transparent) {
             // Back to the opaque depth the last full frame had before its transparencies.
             let t = &self.targets;
             encoder.copy_texture_to_texture(
@@ -405,7 +433,7 @@ impl Renderer {
             );
         }
         {
-            if need_shadow && resume.is_none() {
+            if need_shadow && runs(Stage::Shadows) {
                 let begin_end = |i: usize| {
                     (
                         timer.and_then(|t| t.writes_begin(shadow_slots[i])),
@@ -437,7 +465,7 @@ impl Renderer {
                 }
                 self.shadow_valid = true;
             }
-            if resume.is_none() {
+            if runs(Stage::GBuffer) {
                 self.passes.gbuffer.record(
                     encoder,
                     &self.frame_bind_group,
@@ -460,7 +488,7 @@ impl Renderer {
                     ssao_slots,
                 );
             }
-            if input.view == DebugView::SsaoReference && resume.is_none() {
+            if input.view == DebugView::SsaoReference && runs(Stage::GBuffer) {
                 self.passes.ssao.record_reference(encoder, &self.frame_bind_group);
             }
             let shadow_read = &self.passes.shadow.read_bind_group;
@@ -483,7 +511,7 @@ impl Renderer {
                     writes(3),
                 );
             }
-            if has_transparent && depth_writing && resume.is_none() {
+            if has_transparent && depth_writing && runs(Stage::GBuffer) {
                 let t = &self.targets;
                 encoder.copy_texture_to_texture(
                     t.gbuf_depth.texture.as_image_copy(),
@@ -505,7 +533,12 @@ impl Renderer {
         }
         if dof {
             let output = dof_to_output.then_some(&self.targets.output.view);
-            self.passes.dof.record(encoder, &self.frame_bind_group, timer, dof_slots, output);
+            if runs(Stage::Dof) {
+                self.passes.dof.record(encoder, &self.frame_bind_group, timer, dof_slots, output);
+            } else if output.is_some() {
+                // Tone mapping is fused into the composite: it runs again, over the kept blur.
+                self.passes.dof.record_composite(encoder, &self.frame_bind_group, None, output);
+            }
         }
     }
 
@@ -514,8 +547,56 @@ impl Renderer {
         input.look.dof.enabled && input.view.uses_dof()
     }
 
-    /// Render one frame into the output texture and submit it.
+    /// Render one frame into the output texture and submit it. Only the passes from the
+    /// earliest stage that the differences from the last frame affect run again
+    /// ([`Renderer::reuse_stage`]; the same pixels as a whole frame), unless reuse is off or
+    /// the frame is profiled.
     pub fn render(&mut self, input: &FrameInput) {
+        if self.resume_from.is_none() && self.reuse && !self.profiling {
+            self.resume_from = self.reuse_stage(input);
+        }
+        self.last_resumed = self.resume_from;
+        self.render_recorded(input);
+        self.resume_from = None;
+        self.held = Some(HeldFrame { camera: *input.camera, look: input.look.clone(), view: input.view });
+    }
+
+    /// Whether [`Renderer::render`] re-runs only what changed (on by default; the bench
+    /// turns it off to measure whole frames).
+    pub fn set_reuse(&mut self, on: bool) {
+        self.reuse = on;
+    }
+
+    /// The stage the last frame resumed at; None when it was a whole frame.
+    pub fn last_resumed(&self) -> Option<settings::Stage> {
+        self.last_resumed
+    }
+
+    /// The earliest stage a frame of `input` must run from, given what the targets hold
+    /// from the last frame; None when it needs a whole frame (nothing held, shadow maps to
+    /// redraw, the SSAO reference view). A camera move runs everything but the cached
+    /// shadow maps; a look edit runs from its parameters' earliest stage; a debug-view
+    /// switch runs only the view pass, or DoF on when the new view shows it and the old one
+    /// did not run it.
+    pub fn reuse_stage(&self, input: &FrameInput) -> Option<settings::Stage> {
+        let held = self.held.as_ref()?;
+        let needs_shadows = input.look.lighting.shadows_enabled && !self.shadow_valid;
+        if needs_shadows || input.view == DebugView::SsaoReference || held.view == DebugView::SsaoReference {
+            return None;
+        }
+        let look = Self::resume_stage(&held.look, input.look)?;
+        let camera = if held.camera == *input.camera { Stage::View } else { Stage::GBuffer };
+        let view = if held.view == input.view {
+            Stage::View
+        } else if Self::runs_dof(input) && !(held.look.dof.enabled && held.view.uses_dof()) {
+            Stage::Dof
+        } else {
+            Stage::View
+        };
+        Some(look.min(camera).min(view))
+    }
+
+    fn render_recorded(&mut self, input: &FrameInput) {
         self.write_uniforms(input);
         let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         // The DoF composite tone-maps into the output itself: one full-size pass fewer.
@@ -560,13 +641,14 @@ impl Renderer {
     }
 
     /// The stage a frame of look `b` can resume at over a frame of look `a` (same camera,
-    /// scene, size and view): the earliest stage any differing parameter affects, when that
-    /// is SSAO or later and both looks agree on whether SSAO runs (its term lives in the
-    /// G-buffer's albedo alpha). None: `b` needs a whole frame.
+    /// scene, size and view): the earliest stage any differing parameter affects, and the
+    /// G-buffer when only one of them runs SSAO (its term lives in the G-buffer's albedo
+    /// alpha). None: `b` needs a whole frame, shadow maps included.
     pub fn resume_stage(a: &LookSettings, b: &LookSettings) -> Option<settings::Stage> {
         let diff = a.diff(b);
         let earliest = diff.iter().map(|d| d.param.stage).min().unwrap_or(settings::Stage::View);
-        (earliest >= settings::Stage::Ssao && a.ssao.enabled == b.ssao.enabled).then_some(earliest)
+        let earliest = if a.ssao.enabled == b.ssao.enabled { earliest } else { earliest.min(Stage::GBuffer) };
+        (earliest >= settings::Stage::GBuffer).then_some(earliest)
     }
 
     /// Re-run the frame from `stage` on with `input`'s look, keeping the targets of the
@@ -575,9 +657,8 @@ impl Renderer {
     /// one can resume at `stage` from. Gives the same pixels as a whole frame. Not timed.
     pub fn render_from(&mut self, stage: settings::Stage, input: &FrameInput) {
         let profiling = std::mem::replace(&mut self.profiling, false);
-        self.resume_from = Some(stage.max(settings::Stage::Ssao));
+        self.resume_from = Some(stage.max(settings::Stage::GBuffer));
         self.render(input);
-        self.resume_from = None;
         self.profiling = profiling;
     }
 
@@ -589,6 +670,8 @@ impl Renderer {
 
     /// Render the frame and read back the view's raw values (see [`DebugView::data_description`]).
     pub fn render_view_data(&mut self, input: &FrameInput) -> Result<ViewData, GpuError> {
+        // The output is not written: nothing the next frame could reuse.
+        self.held = None;
         self.write_uniforms(input);
         let mut encoder =
             self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("view data") });

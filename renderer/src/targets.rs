@@ -33,9 +33,14 @@ pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float
 /// AO: 40; DoF: 16), rounded up.
 pub const BYTES_PER_PIXEL: u64 = 128;
 
-/// The GPU memory a renderer may spend on its screen-sized targets unless
-/// `LOOKDEV_GPU_BUDGET_MIB` says otherwise: 4 GiB.
+/// The GPU memory a renderer may spend on its screen-sized targets, and separately on the
+/// scene's geometry, unless `LOOKDEV_GPU_BUDGET_MIB` says otherwise: 4 GiB.
 pub const DEFAULT_BUDGET_MIB: u64 = 4096;
+
+/// The budget in MiB: `LOOKDEV_GPU_BUDGET_MIB`, else [`DEFAULT_BUDGET_MIB`].
+pub fn budget_mib() -> u64 {
+    std::env::var("LOOKDEV_GPU_BUDGET_MIB").ok().and_then(|v| v.parse().ok()).unwrap_or(DEFAULT_BUDGET_MIB)
+}
 
 /// Whether a `width` x `height` frame fits the device's texture limit and the memory
 /// budget; the error is one sentence with the sizes.
@@ -46,8 +51,7 @@ pub fn check_frame_size(device: &wgpu::Device, width: u32, height: u32) -> Resul
             "a {width}x{height} frame is larger than this GPU's {max}x{max} texture limit"
         )));
     }
-    let budget_mib =
-        std::env::var("LOOKDEV_GPU_BUDGET_MIB").ok().and_then(|v| v.parse().ok()).unwrap_or(DEFAULT_BUDGET_MIB);
+    let budget_mib = budget_mib();
     let needed = width as u64 * height as u64 * BYTES_PER_PIXEL;
     if needed > budget_mib << 20 {
         return Err(crate::gpu::GpuError::TooLarge(format!(

@@ -1,6 +1,8 @@
 //! Resuming a frame at a later stage over the last frame's targets
 //! (`Renderer::render_from`, which the A/B wipe uses) gives exactly the pixels of a whole
 //! frame of that look, at every stage it allows; `resume_stage` refuses what would differ.
+//! `Renderer::render` does the same by itself after every edit (issue 10): each kind of
+//! edit re-runs only from its stage, and the picture equals a whole frame's.
 
 use lookdev_renderer::scene::builtin;
 use lookdev_renderer::settings::Stage;
@@ -36,7 +38,11 @@ fn resumed_frames_equal_whole_frames() {
     assert_eq!(Renderer::resume_stage(&a, &ssao), Some(Stage::Ssao));
     let mut no_ssao = a.clone();
     no_ssao.ssao.enabled = false;
-    assert_eq!(Renderer::resume_stage(&a, &no_ssao), None, "SSAO on in one look and off in the other");
+    assert_eq!(
+        Renderer::resume_stage(&a, &no_ssao),
+        Some(Stage::GBuffer),
+        "SSAO on in one look and off in the other: its term lives in the G-buffer"
+    );
     let mut shadows = a.clone();
     shadows.lighting.shadow_map_size = 1024;
     assert_eq!(Renderer::resume_stage(&a, &shadows), None, "shadow maps are before the resumable stages");
@@ -83,4 +89,48 @@ fn resumed_frames_equal_whole_frames() {
             }
         }
     }
+}
+
+#[test]
+fn each_edit_re_runs_only_from_its_stage_and_gives_a_whole_frames_pixels() {
+    let gpu = gpu();
+    let scene = builtin::game();
+    let camera = scene.default_camera();
+    let mut a = LookSettings::default();
+    a.dof.enabled = true;
+    a.dof.focal_depth_m = 12.0;
+    type Edit = fn(&mut LookSettings, &mut lookdev_renderer::Camera, &mut DebugView);
+    let cases: &[(&str, DebugView, Edit, Option<Stage>)] = &[
+        ("exposure", DebugView::Final, |l, _, _| l.tonemap.exposure_ev = 1.0, Some(Stage::ToneMap)),
+        ("grading", DebugView::Final, |l, _, _| l.grading.saturation = 0.5, Some(Stage::ToneMap)),
+        ("dof", DebugView::Final, |l, _, _| l.dof.focal_depth_m = 4.0, Some(Stage::Dof)),
+        ("ssao", DebugView::Final, |l, _, _| l.ssao.strength = 0.4, Some(Stage::Ssao)),
+        ("light", DebugView::Final, |l, _, _| l.lighting.sun_intensity = 2.5, Some(Stage::Lighting)),
+        ("camera", DebugView::Final, |_, c, _| c.eye += glam::Vec3::new(1.0, 0.5, 0.0), Some(Stage::GBuffer)),
+        ("ssao off", DebugView::Final, |l, _, _| l.ssao.enabled = false, Some(Stage::GBuffer)),
+        ("final to ssao view", DebugView::Final, |_, _, v| *v = DebugView::Ssao, Some(Stage::View)),
+        ("ssao view to final", DebugView::Ssao, |_, _, v| *v = DebugView::Final, Some(Stage::Dof)),
+        ("heatmap budget", DebugView::Heatmap, |l, _, _| l.heatmap.budget = 2, Some(Stage::View)),
+        ("nothing", DebugView::Final, |_, _, _| {}, Some(Stage::View)),
+        ("shadow map size", DebugView::Final, |l, _, _| l.lighting.shadow_map_size = 1024, None),
+    ];
+    for &(name, view_a, edit, expected) in cases {
+        let (mut b, mut camera_b, mut view_b) = (a.clone(), camera, view_a);
+        edit(&mut b, &mut camera_b, &mut view_b);
+        let mut reused = renderer(&gpu, &scene, 256, 128);
+        reused.render(&FrameInput { camera: &camera, look: &a, view: view_a });
+        assert_eq!(reused.last_resumed(), None, "{name}: the first frame is whole");
+        let input_b = FrameInput { camera: &camera_b, look: &b, view: view_b };
+        let got = reused.render_rgba8(&input_b).unwrap();
+        assert_eq!(reused.last_resumed(), expected, "{name}: resumed at the edit's stage");
+        let whole = renderer(&gpu, &scene, 256, 128).render_rgba8(&input_b).unwrap();
+        let differing = whole.iter().zip(&got).filter(|(x, y)| x != y).count();
+        assert_eq!(differing, 0, "{name}: {differing} bytes differ from a whole frame");
+    }
+    // With reuse off (the bench), every frame is whole.
+    let mut whole_frames = renderer(&gpu, &scene, 256, 128);
+    whole_frames.set_reuse(false);
+    whole_frames.render(&FrameInput { camera: &camera, look: &a, view: DebugView::Final });
+    whole_frames.render(&FrameInput { camera: &camera, look: &a, view: DebugView::Final });
+    assert_eq!(whole_frames.last_resumed(), None);
 }

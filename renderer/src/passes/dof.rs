@@ -326,6 +326,18 @@ impl DofPass {
         slots: DofTimestamps,
         tonemapped_output: Option<&wgpu::TextureView>,
     ) {
+        self.record_blur(encoder, frame, timer, slots);
+        self.record_composite(encoder, frame, timer.and_then(|t| t.writes(slots.composite)), tonemapped_output);
+    }
+
+    /// The CoC, downsample and blur passes: everything but the composite.
+    pub fn record_blur(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &wgpu::BindGroup,
+        timer: Option<&GpuTimer>,
+        slots: DofTimestamps,
+    ) {
         let whole = |slot: Option<u32>| timer.and_then(|t| t.writes(slot));
         let begin = |slot: Option<u32>| timer.and_then(|t| t.writes_begin(slot));
         let end = |slot: Option<u32>| timer.and_then(|t| t.writes_end(slot));
@@ -393,6 +405,18 @@ impl DofPass {
             ],
             end(slots.blur),
         );
+    }
+
+    /// The composite over the last blur's levels: into DoF's output, or tone-mapped into
+    /// `tonemapped_output` (then an exposure or grading edit re-runs only this pass).
+    pub fn record_composite(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        frame: &wgpu::BindGroup,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        tonemapped_output: Option<&wgpu::TextureView>,
+    ) {
+        let (t, g, p) = (&self.targets, &self.bind_groups, &self.pipelines);
         let (pipeline, target) = match tonemapped_output {
             Some(view) => (&p.composite_tonemapped, view),
             None => (&p.composite, &t.output.view),
@@ -404,7 +428,7 @@ impl DofPass {
             frame,
             &g.composite,
             &[color_attachment(target, None)],
-            whole(slots.composite),
+            timestamps,
         );
     }
 }
