@@ -704,7 +704,7 @@ fn bench_edit(
         FrameInput { camera: &camera_b, look: &look_b, view: DebugView::Final },
     ];
     renderer.set_profiling(false);
-    let mut time = |renderer: &mut Renderer, whole: bool| -> (Vec<f64>, Option<lookdev_renderer::settings::Stage>) {
+    let time = |renderer: &mut Renderer, whole: bool| -> (Vec<f64>, Option<lookdev_renderer::settings::Stage>) {
         renderer.set_reuse(!whole);
         let mut walls = Vec::new();
         let mut stage = None;

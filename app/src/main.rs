@@ -4,6 +4,7 @@ use clap::Parser;
 use lookdev::cli::{self, Cli, Command};
 
 fn main() {
+    lookdev_renderer::gpu::keep_freed_memory();
     let args = Cli::parse();
     if args.verbose {
         // SAFETY: set before any other thread starts (the GPU and the editor come later).

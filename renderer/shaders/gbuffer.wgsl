@@ -11,12 +11,16 @@ struct GbufferTargets {
     @location(4) emissive: vec4<f32>,
 };
 
+override ALPHA_TEST: bool = true;
+
 @fragment
 fn gbuffer_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> GbufferTargets {
     let material = materials[in.material];
     let texels = sample_material_at(in);
     let base = material.base_color * texels.base * in.color;
-    if (material.params.z > 0.5 && base.a < material.params.y) {
+    // The pipeline for alpha-masked materials cuts at the cutoff; the others have no
+    // discard at all, which keeps early depth testing.
+    if (ALPHA_TEST && material.params.z > 0.5 && base.a < material.params.y) {
         discard;
     }
     let n = shading_normal(material, in.view_normal, in.view_tangent, texels.normal, front_facing);

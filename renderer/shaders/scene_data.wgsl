@@ -5,7 +5,7 @@ struct ObjectData {
     world_from_object: mat4x4<f32>,
     // Inverse transpose of world_from_object (for normals).
     normal_from_object: mat4x4<f32>,
-    // x: material index.
+    // x: material index; y: 1 when world_from_object mirrors (its determinant is negative).
     material: vec4<u32>,
 };
 
@@ -70,8 +70,17 @@ struct MaterialTexels {
     emissive: vec4<f32>,
 };
 
+// Whether the pipeline's materials read textures (each pass has an untextured variant for
+// materials without any: absent textures are white, and an absent normal map is not read,
+// so skipping the samples gives the same values at none of their cost).
+override TEXTURED: bool = true;
+
 fn sample_material(uvs: MaterialUvs) -> MaterialTexels {
     var t: MaterialTexels;
+    if (!TEXTURED) {
+        let white = vec4<f32>(1.0);
+        return MaterialTexels(white, white, vec4<f32>(0.5, 0.5, 1.0, 1.0), white, white);
+    }
     t.base = textureSample(base_color_texture, base_color_sampler, uvs.base_metal_rough.xy);
     t.metal_rough = textureSample(metal_rough_texture, metal_rough_sampler, uvs.base_metal_rough.zw);
     t.normal = textureSample(normal_texture, normal_sampler, uvs.normal_occlusion.xy);
@@ -191,18 +200,19 @@ fn scene_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> SceneVar
     let view = frame.view_from_world * world;
     let world_normal = (object.normal_from_object * vec4<f32>(v.normal, 0.0)).xyz;
     let world_tangent = (object.world_from_object * vec4<f32>(v.tangent.xyz, 0.0)).xyz;
-    let m = object.world_from_object;
-    let det = determinant(mat3x3<f32>(m[0].xyz, m[1].xyz, m[2].xyz));
     var out: SceneVaryings;
     out.position = frame.clip_from_view * view;
     out.view_position = view.xyz;
     out.view_normal = (frame.view_from_world * vec4<f32>(world_normal, 0.0)).xyz;
     out.view_tangent = vec4<f32>((frame.view_from_world * vec4<f32>(world_tangent, 0.0)).xyz,
-                                 v.tangent.w * select(1.0, -1.0, det < 0.0));
-    let uvs = material_uvs(object.material.x, v.uv, v.uv1);
-    out.uv_base_metal_rough = uvs.base_metal_rough;
-    out.uv_normal_occlusion = uvs.normal_occlusion;
-    out.uv_emissive = uvs.emissive;
+                                 v.tangent.w * select(1.0, -1.0, object.material.y != 0u));
+    // Untextured pipelines read no UVs: none are computed (the varyings stay zero).
+    if (TEXTURED) {
+        let uvs = material_uvs(object.material.x, v.uv, v.uv1);
+        out.uv_base_metal_rough = uvs.base_metal_rough;
+        out.uv_normal_occlusion = uvs.normal_occlusion;
+        out.uv_emissive = uvs.emissive;
+    }
     out.color = v.color;
     out.material = object.material.x;
     out.object = object_index;

@@ -1,8 +1,9 @@
 // shadow.wgsl — shadow maps for the sun and the shadowed spot light (the light's clip space
 // comes from group 3). Three uses, one vertex shader:
-//   shadow_fs             depth only: opaque casters (alpha-tested for Mask materials) into
-//                         the opaque map, and shadow-casting transparencies into the
-//                         translucent depth map (z-write on, no alpha test, less-equal)
+//   (no fragment shader)  depth only: opaque casters into the opaque map, and
+//                         shadow-casting transparencies into the translucent depth map
+//                         (z-write on, no alpha test, less-equal)
+//   shadow_fs             the same for alpha-masked casters, cut at the cutoff
 //   translucent_color_fs  the transparencies again, front to back, over the opaque map as a
 //                         read-only z-buffer, each multiplying the white-cleared colour buffer
 //                         by its filter colour lerp(1, base colour, alpha)
@@ -23,7 +24,10 @@ struct ShadowVaryings {
 // The base colour and alpha (texture x factor x vertex colour) a caster has at a texel;
 // `uv` is the base colour's texture coordinate (slot_uv in the vertex shader).
 fn caster_base(in: ShadowVaryings) -> vec4<f32> {
-    let texel = textureSample(base_color_texture, base_color_sampler, in.uv);
+    var texel = vec4<f32>(1.0);
+    if (TEXTURED) {
+        texel = textureSample(base_color_texture, base_color_sampler, in.uv);
+    }
     return materials[in.material].base_color * texel * in.color;
 }
 
@@ -32,7 +36,9 @@ fn shadow_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> ShadowV
     let object = objects[object_index];
     var out: ShadowVaryings;
     out.position = shadow_view.clip_from_world * (object.world_from_object * vec4<f32>(v.position, 1.0));
-    out.uv = slot_uv(object.material.x, SLOT_BASE, v.uv, v.uv1);
+    if (TEXTURED) {
+        out.uv = slot_uv(object.material.x, SLOT_BASE, v.uv, v.uv1);
+    }
     out.color = v.color;
     out.material = object.material.x;
     return out;

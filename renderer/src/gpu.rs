@@ -99,6 +99,25 @@ impl Gpu {
     }
 }
 
+/// Keep freed memory in the process rather than handing it back to the OS after each large
+/// free. Mesa's software rasterizer (lavapipe, what machines without a GPU render with)
+/// allocates and frees big vertex and bin buffers on every draw; with glibc's default
+/// 128 KiB trim threshold each round trip costs fresh page faults, measured at about a
+/// third of a game frame on a two-core machine. A 1 GiB threshold keeps that memory for
+/// the next draw. Memory a frame needs is kept, not more: the peak stays the peak. Call it
+/// once at start, before other threads run (the command line and the editor do);
+/// `LOOKDEV_KEEP_FREED_MEMORY=0` leaves glibc's default (to measure the difference).
+pub fn keep_freed_memory() {
+    if std::env::var_os("LOOKDEV_KEEP_FREED_MEMORY").is_some_and(|v| v == "0") {
+        return;
+    }
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only changes glibc's allocator parameters; called before threads start.
+    unsafe {
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 1 << 30);
+    }
+}
+
 /// Whether a device was lost, and why. [`watch_device_loss`] has wgpu's device-lost callback
 /// fill it; the editor checks it every frame (and rebuilds its renderer, keeping the
 /// document). Clones share one flag.

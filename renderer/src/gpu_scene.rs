@@ -115,7 +115,10 @@ pub struct Draw {
     pub first_index: u32,
     pub index_count: u32,
     pub base_vertex: i32,
+    /// The first object (instance index) and how many consecutive objects the draw covers:
+    /// opaque objects that share a mesh part and a material are one instanced draw.
     pub object: u32,
+    pub instances: u32,
     pub material: usize,
     /// Alpha-blended (drawn after lighting, not into the G-buffer or opaque shadow map).
     pub transparent: bool,
@@ -123,6 +126,13 @@ pub struct Draw {
     pub writes_depth_map: bool,
     /// Transparent only: some local light reaches it (the transparent pass adds them).
     pub local_lights: bool,
+    /// The material reads at least one texture (else the passes use their untextured
+    /// pipelines, whose shaders skip the samples: the same values, as absent textures are
+    /// white and an absent normal map is not read).
+    pub textured: bool,
+    /// Alpha-masked: cut at the material's cutoff (else the passes use pipelines without a
+    /// discard, which keeps early depth testing).
+    pub alpha_test: bool,
     /// World-space centre and radius of the object's bounding sphere (for sorting).
     pub center: Vec3,
     pub radius: f32,
@@ -324,21 +334,38 @@ impl GpuScene {
         let mut draws = Vec::new();
         let mut object_lights = Vec::new();
         let default_material = Material::default();
-        for object in &scene.objects {
+        // Objects ordered by material and mesh, so that those sharing both get consecutive
+        // instance indices and can be drawn as one instanced draw (below).
+        let material_of = |o: &crate::scene::Object| o.material.min(scene.materials.len().saturating_sub(1));
+        let mut order: Vec<&crate::scene::Object> = scene.objects.iter().collect();
+        order.sort_by_key(|o| (material_of(o), o.mesh));
+        for object in order {
             let Some(parts) = mesh_ranges.get(object.mesh) else { continue };
-            let material_index = object.material.min(scene.materials.len().saturating_sub(1));
+            let material_index = material_of(object);
             let material = scene.materials.get(material_index).unwrap_or(&default_material);
             let transparent = material.alpha_mode == AlphaMode::Blend;
             let (center, radius) = world_bounds(&scene.meshes[object.mesh], object.world_from_object);
             let chosen = if transparent { lights_that_matter(&all_lights, center, radius) } else { [u32::MAX; 4] };
+            let textured = [
+                &material.base_color_texture,
+                &material.normal_texture,
+                &material.occlusion_texture,
+                &material.emissive_texture,
+                &material.metallic_roughness.as_ref().and_then(|m| m.texture.clone()),
+            ]
+            .iter()
+            .any(|slot| slot.as_ref().is_some_and(|t| t.texture < scene.textures.len()));
             for &(first_index, index_count, base_vertex, chunk) in parts {
                 draws.push(Draw {
                     local_lights: chosen[0] != u32::MAX,
+                    textured,
+                    alpha_test: material.alpha_mode == AlphaMode::Mask,
                     chunk,
                     first_index,
                     index_count,
                     base_vertex,
                     object: objects.len() as u32,
+                    instances: 1,
                     material: material_index,
                     transparent,
                     casts_shadow: material.casts_shadow,
@@ -351,11 +378,13 @@ impl GpuScene {
             objects.push(ObjectData {
                 world_from_object: object.world_from_object,
                 normal_from_object: object.world_from_object.inverse().transpose(),
-                material: [material_index as u32, 0, 0, 0],
+                // y: 1 when the transform mirrors (the bitangent flips), so no vertex computes it.
+                material: [material_index as u32, u32::from(object.world_from_object.determinant() < 0.0), 0, 0],
             });
         }
-        // Fewer material switches: group draws by material.
-        draws.sort_by_key(|d| d.material);
+        // Fewer material switches: group draws by material, then by mesh part.
+        draws.sort_by_key(|d| (d.material, d.chunk, d.first_index));
+        let draws = merge_instances(draws);
         let transparent: Vec<usize> = (0..draws.len()).filter(|&i| draws[i].transparent).collect();
         if objects.is_empty() {
             objects.push(ObjectData {
@@ -501,6 +530,49 @@ impl GpuScene {
         }
     }
 
+    /// Record the given draws in order, each with `pipelines[variant(draw)]` (set when it
+    /// changes); groups 1 and 2 are set here.
+    pub fn draw_list_with(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        list: &[usize],
+        pipelines: &[&wgpu::RenderPipeline],
+        variant: impl Fn(&Draw) -> usize,
+    ) {
+        pass.set_bind_group(1, &self.scene_bind_group, &[]);
+        let mut bound_material = usize::MAX;
+        let mut bound_chunk = usize::MAX;
+        let mut bound_pipeline = usize::MAX;
+        for &i in list {
+            let draw = &self.draws[i];
+            let v = variant(draw);
+            if v != bound_pipeline {
+                pass.set_pipeline(pipelines[v]);
+                bound_pipeline = v;
+            }
+            self.bind_geometry(pass, draw.chunk, &mut bound_chunk);
+            if draw.material != bound_material {
+                pass.set_bind_group(2, &self.material_bind_groups[draw.material], &[]);
+                bound_material = draw.material;
+            }
+            pass.draw_indexed(
+                draw.first_index..draw.first_index + draw.index_count,
+                draw.base_vertex,
+                draw.object..draw.object + draw.instances,
+            );
+        }
+    }
+
+    /// The draws of `set` in upload order (grouped by material).
+    pub fn list(&self, set: DrawSet) -> Vec<usize> {
+        (0..self.draws.len())
+            .filter(|&i| {
+                let d = &self.draws[i];
+                !d.transparent && (set != DrawSet::OpaqueCasters || d.casts_shadow)
+            })
+            .collect()
+    }
+
     /// Record the given draws in order; groups 1 and 2 are set here.
     pub fn draw_list(&self, pass: &mut wgpu::RenderPass<'_>, list: &[usize]) {
         pass.set_bind_group(1, &self.scene_bind_group, &[]);
@@ -516,7 +588,7 @@ impl GpuScene {
             pass.draw_indexed(
                 draw.first_index..draw.first_index + draw.index_count,
                 draw.base_vertex,
-                draw.object..draw.object + 1,
+                draw.object..draw.object + draw.instances,
             );
         }
     }
@@ -538,7 +610,7 @@ impl GpuScene {
             pass.draw_indexed(
                 draw.first_index..draw.first_index + draw.index_count,
                 draw.base_vertex,
-                draw.object..draw.object + 1,
+                draw.object..draw.object + draw.instances,
             );
         }
     }
@@ -555,6 +627,45 @@ pub fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
         step_mode: wgpu::VertexStepMode::Vertex,
         attributes: &ATTRIBUTES,
     }
+}
+
+/// Consecutive opaque draws of one mesh part and material on consecutive objects, as one
+/// instanced draw each (a scene of 422 objects is about 60 draws: on a software rasterizer
+/// each draw call has a fixed cost, on any GPU fewer calls are cheaper to record). The
+/// bounding sphere grows to hold them all. Transparent draws stay one per object: they are
+/// sorted back to front.
+fn merge_instances(draws: Vec<Draw>) -> Vec<Draw> {
+    let mut merged: Vec<Draw> = Vec::with_capacity(draws.len());
+    for draw in draws {
+        if let Some(last) = merged.last_mut()
+            && !last.transparent
+            && !draw.transparent
+            && (last.chunk, last.first_index, last.index_count, last.base_vertex, last.material)
+                == (draw.chunk, draw.first_index, draw.index_count, draw.base_vertex, draw.material)
+            && (last.casts_shadow, last.textured, last.alpha_test) == (draw.casts_shadow, draw.textured, draw.alpha_test)
+            && draw.object == last.object + last.instances
+        {
+            last.instances += draw.instances;
+            (last.center, last.radius) = enclosing_sphere((last.center, last.radius), (draw.center, draw.radius));
+            continue;
+        }
+        merged.push(draw);
+    }
+    merged
+}
+
+/// The smallest sphere holding spheres `a` and `b`.
+fn enclosing_sphere(a: (Vec3, f32), b: (Vec3, f32)) -> (Vec3, f32) {
+    let d = b.0.distance(a.0);
+    if d + b.1 <= a.1 {
+        return a;
+    }
+    if d + a.1 <= b.1 {
+        return b;
+    }
+    let radius = (d + a.1 + b.1) * 0.5;
+    let center = a.0 + (b.0 - a.0) * ((radius - a.1) / d.max(1e-12));
+    (center, radius)
 }
 
 /// Centre and radius of a mesh's bounding sphere in world space.

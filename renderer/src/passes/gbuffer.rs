@@ -14,8 +14,16 @@ use crate::passes::color_attachment;
 use crate::shader;
 use crate::targets::*;
 
+/// Four pipelines, one per (textured, alpha-tested) pair: untextured materials skip the
+/// texture samples, and only alpha-masked ones have a discard (which would turn off early
+/// depth testing for all).
 pub struct GbufferPass {
-    pipeline: wgpu::RenderPipeline,
+    pipelines: [wgpu::RenderPipeline; 4],
+}
+
+/// The variant index of a draw: textured + 2 x alpha-tested.
+fn variant(textured: bool, alpha_test: bool) -> usize {
+    textured as usize + 2 * alpha_test as usize
 }
 
 impl GbufferPass {
@@ -23,14 +31,23 @@ impl GbufferPass {
         let module =
             shader::module(device, "gbuffer", &[shader::SCENE_DATA, include_str!("../../shaders/gbuffer.wgsl")])?;
         let layout = Layouts::pipeline_layout(device, "gbuffer", &[&layouts.frame, &layouts.scene, &layouts.material]);
-        let pipeline = capture_errors(device, "creating the G-buffer pipeline", || {
+        let pipeline = |textured: bool, alpha_test: bool| {
+            let constants = [("TEXTURED", f64::from(textured as u8)), ("ALPHA_TEST", f64::from(alpha_test as u8))];
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("gbuffer"),
+                label: Some(match (textured, alpha_test) {
+                    (false, false) => "gbuffer",
+                    (true, false) => "gbuffer textured",
+                    (false, true) => "gbuffer alpha-tested",
+                    (true, true) => "gbuffer textured alpha-tested",
+                }),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
                     module: &module,
                     entry_point: Some("scene_vs"),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants[..1],
+                        ..Default::default()
+                    },
                     buffers: &[Some(vertex_layout())],
                 },
                 // Double-sided by default: imported files often have open or flipped meshes.
@@ -46,7 +63,10 @@ impl GbufferPass {
                 fragment: Some(wgpu::FragmentState {
                     module: &module,
                     entry_point: Some("gbuffer_fs"),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
                     targets: &[
                         Some(GBUF_DEPTH_FORMAT.into()),
                         Some(GBUF_NORMAL_FORMAT.into()),
@@ -58,8 +78,11 @@ impl GbufferPass {
                 multiview_mask: None,
                 cache: None,
             })
+        };
+        let pipelines = capture_errors(device, "creating the G-buffer pipelines", || {
+            [pipeline(false, false), pipeline(true, false), pipeline(false, true), pipeline(true, true)]
         })?;
-        Ok(GbufferPass { pipeline })
+        Ok(GbufferPass { pipelines })
     }
 
     pub fn record(
@@ -91,8 +114,10 @@ impl GbufferPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, frame, &[]);
-        scene.draw_list(&mut pass, &scene.opaque_front_to_back(eye));
+        let pipelines: Vec<&wgpu::RenderPipeline> = self.pipelines.iter().collect();
+        scene.draw_list_with(&mut pass, &scene.opaque_front_to_back(eye), &pipelines, |d| {
+            variant(d.textured, d.alpha_test)
+        });
     }
 }

@@ -12,6 +12,12 @@ pub mod ssao;
 pub mod tonemap;
 pub mod transparent;
 
+/// The pipeline-overridable constant that picks a material pass's textured or untextured
+/// variant (`TEXTURED` in shaders/scene_data.wgsl).
+pub fn textured_constant(textured: bool) -> [(&'static str, f64); 1] {
+    [("TEXTURED", if textured { 1.0 } else { 0.0 })]
+}
+
 /// Colour attachment that clears to `clear` or loads.
 pub fn color_attachment(
     view: &wgpu::TextureView,

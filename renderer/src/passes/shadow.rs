@@ -70,8 +70,10 @@ struct ShadowView {
 }
 
 pub struct ShadowPass {
-    depth_pipeline: wgpu::RenderPipeline,
-    color_pipeline: wgpu::RenderPipeline,
+    /// Depth only, and alpha-tested [untextured, textured] ([`ShadowPass::depth_variant`]).
+    depth_pipelines: [wgpu::RenderPipeline; 3],
+    /// The translucent filter colour: [untextured, textured].
+    color_pipelines: [wgpu::RenderPipeline; 2],
     sun_view: ShadowView,
     spot_view: ShadowView,
     pub sun: ShadowMaps,
@@ -134,14 +136,23 @@ impl ShadowPass {
             "shadow",
             &[&layouts.frame, &layouts.scene, &layouts.material, &view_layout],
         );
-        let pipeline = |label: &str, fragment: &str, depth_write: bool, targets: &[Option<wgpu::ColorTargetState>]| {
+        // `fragment`: None for depth only (no fragment shader: the cheapest raster there is).
+        let pipeline = |label: &str,
+                        fragment: Option<&str>,
+                        textured: bool,
+                        depth_write: bool,
+                        targets: &[Option<wgpu::ColorTargetState>]| {
+            let constants = super::textured_constant(textured);
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
                     module: &module,
                     entry_point: Some("shadow_vs"),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
                     buffers: &[Some(vertex_layout())],
                 },
                 primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
@@ -153,10 +164,13 @@ impl ShadowPass {
                     bias: Default::default(),
                 }),
                 multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
+                fragment: fragment.map(|entry| wgpu::FragmentState {
                     module: &module,
-                    entry_point: Some(fragment),
-                    compilation_options: Default::default(),
+                    entry_point: Some(entry),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
                     targets,
                 }),
                 multiview_mask: None,
@@ -171,19 +185,21 @@ impl ShadowPass {
             },
             alpha: wgpu::BlendComponent::REPLACE,
         };
-        let (depth_pipeline, color_pipeline) = capture_errors(device, "creating the shadow pipelines", || {
+        let color_target = [Some(wgpu::ColorTargetState {
+            format: TRANSLUCENT_COLOR_FORMAT,
+            blend: Some(multiply),
+            write_mask: wgpu::ColorWrites::ALL,
+        })];
+        let (depth_pipelines, color_pipelines) = capture_errors(device, "creating the shadow pipelines", || {
             (
-                pipeline("shadow depth", "shadow_fs", true, &[]),
-                pipeline(
-                    "translucent shadow colour",
-                    "translucent_color_fs",
-                    false,
-                    &[Some(wgpu::ColorTargetState {
-                        format: TRANSLUCENT_COLOR_FORMAT,
-                        blend: Some(multiply),
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                ),
+                [
+                    pipeline("shadow depth", None, false, true, &[]),
+                    pipeline("shadow depth alpha-tested", Some("shadow_fs"), false, true, &[]),
+                    pipeline("shadow depth alpha-tested textured", Some("shadow_fs"), true, true, &[]),
+                ],
+                [false, true].map(|textured| {
+                    pipeline("translucent shadow colour", Some("translucent_color_fs"), textured, false, &color_target)
+                }),
             )
         })?;
         let view = |label: &str| {
@@ -241,8 +257,8 @@ impl ShadowPass {
         let spot = ShadowMaps::new(device, "spot", SPOT_SHADOW_SIZE);
         let read_bind_group = Self::read_group(device, &read_layout, &sun, &spot, &compare_sampler, &linear_sampler);
         Ok(ShadowPass {
-            depth_pipeline,
-            color_pipeline,
+            depth_pipelines,
+            color_pipelines,
             sun_view: view("sun shadow view"),
             spot_view: view("spot shadow view"),
             sun,
@@ -252,6 +268,11 @@ impl ShadowPass {
             compare_sampler,
             linear_sampler,
         })
+    }
+
+    /// A caster's depth pipeline: depth only unless alpha-masked, then [untextured, textured].
+    fn depth_variant(draw: &crate::gpu_scene::Draw) -> usize {
+        if draw.alpha_test { 1 + draw.textured as usize } else { 0 }
     }
 
     pub fn read_layout(&self) -> &wgpu::BindGroupLayout {
@@ -351,10 +372,10 @@ impl ShadowPass {
         let (maps, view) = if spot { (&self.spot, &self.spot_view) } else { (&self.sun, &self.sun_view) };
         {
             let mut pass = Self::depth_only(encoder, "opaque shadow map", &maps.opaque.view, opaque_timestamps);
-            pass.set_pipeline(&self.depth_pipeline);
             pass.set_bind_group(0, frame, &[]);
             pass.set_bind_group(3, &view.bind_group, &[]);
-            scene.draw_objects(&mut pass, DrawSet::OpaqueCasters);
+            let depth: Vec<&wgpu::RenderPipeline> = self.depth_pipelines.iter().collect();
+            scene.draw_list_with(&mut pass, &scene.list(DrawSet::OpaqueCasters), &depth, Self::depth_variant);
         }
         let casters = scene.translucent_casters_front_to_back(towards_light);
         {
@@ -364,10 +385,10 @@ impl ShadowPass {
                 &maps.translucent_depth.view,
                 translucent_timestamps.0,
             );
-            pass.set_pipeline(&self.depth_pipeline);
             pass.set_bind_group(0, frame, &[]);
             pass.set_bind_group(3, &view.bind_group, &[]);
-            scene.draw_list(&mut pass, &casters);
+            let depth: Vec<&wgpu::RenderPipeline> = self.depth_pipelines.iter().collect();
+            scene.draw_list_with(&mut pass, &casters, &depth, Self::depth_variant);
         }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("translucent shadow colour"),
@@ -381,9 +402,9 @@ impl ShadowPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.color_pipeline);
         pass.set_bind_group(0, frame, &[]);
         pass.set_bind_group(3, &view.bind_group, &[]);
-        scene.draw_list(&mut pass, &casters);
+        let color: Vec<&wgpu::RenderPipeline> = self.color_pipelines.iter().collect();
+        scene.draw_list_with(&mut pass, &casters, &color, |d| d.textured as usize);
     }
 }

@@ -26,10 +26,10 @@ use crate::shader;
 use crate::targets::{DEPTH_FORMAT, GBUF_DEPTH_FORMAT, HDR_FORMAT, ScreenTargets};
 
 pub struct TransparentPass {
-    /// Ambient, emissive and sun: [without depth-map write, with].
-    pipelines: [wgpu::RenderPipeline; 2],
-    /// The local lights, added.
-    lights: wgpu::RenderPipeline,
+    /// Ambient, emissive and sun: [untextured, textured][without depth-map write, with].
+    pipelines: [[wgpu::RenderPipeline; 2]; 2],
+    /// The local lights, added: [untextured, textured].
+    lights: [wgpu::RenderPipeline; 2],
 }
 
 impl TransparentPass {
@@ -57,14 +57,18 @@ impl TransparentPass {
             },
             alpha: wgpu::BlendComponent::REPLACE,
         };
-        let pipeline = |label: &str, writes_depth: bool, lights: bool| {
+        let pipeline = |label: &str, writes_depth: bool, lights: bool, textured: bool| {
+            let constants = super::textured_constant(textured);
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
                     module: &module,
                     entry_point: Some("scene_vs"),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants[..1],
+                        ..Default::default()
+                    },
                     buffers: &[Some(vertex_layout())],
                 },
                 primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
@@ -79,7 +83,10 @@ impl TransparentPass {
                 fragment: Some(wgpu::FragmentState {
                     module: &module,
                     entry_point: Some(if lights { "transparent_lights_fs" } else { "transparent_fs" }),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
                     targets: &[
                         Some(wgpu::ColorTargetState {
                             format: HDR_FORMAT,
@@ -98,10 +105,13 @@ impl TransparentPass {
                 cache: None,
             })
         };
+        // [textured] of each: untextured materials skip the texture samples.
         let (pipelines, lights) = capture_errors(device, "creating the transparent pipelines", || {
             (
-                [pipeline("transparent", false, false), pipeline("transparent + depth map", true, false)],
-                pipeline("transparent local lights", false, true),
+                [false, true].map(|t| {
+                    [pipeline("transparent", false, false, t), pipeline("transparent + depth map", true, false, t)]
+                }),
+                [false, true].map(|t| pipeline("transparent local lights", false, true, t)),
             )
         })?;
         Ok(TransparentPass { pipelines, lights })
@@ -139,10 +149,11 @@ impl TransparentPass {
         // Back to front, each object's two draws together (the lights' only where some
         // reach it).
         for &i in &order {
-            pass.set_pipeline(&self.pipelines[scene.draws[i].writes_depth_map as usize]);
+            let draw = &scene.draws[i];
+            pass.set_pipeline(&self.pipelines[draw.textured as usize][draw.writes_depth_map as usize]);
             scene.draw_list(&mut pass, &[i]);
-            if scene.draws[i].local_lights {
-                pass.set_pipeline(&self.lights);
+            if draw.local_lights {
+                pass.set_pipeline(&self.lights[draw.textured as usize]);
                 scene.draw_list(&mut pass, &[i]);
             }
         }

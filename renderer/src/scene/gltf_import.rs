@@ -550,11 +550,31 @@ fn for_each_element(
     Ok(())
 }
 
-/// Refuses absurd element counts before anything is allocated for them.
+/// Refuses absurd element counts before anything is allocated for them. An accessor on a
+/// buffer view must fit in it (its elements are bytes the file really has, so a big mesh
+/// loads); one without (zeros, perhaps with sparse values: a few bytes can claim any count)
+/// may have at most [`MAX_ELEMENTS`].
 fn check_count(accessor: &gltf::Accessor) -> Result<(), String> {
-    match accessor.count() {
-        count if count > MAX_ELEMENTS => Err(format!("it has too many elements ({count})")),
-        _ => Ok(()),
+    let count = accessor.count();
+    match accessor.view() {
+        None if count > MAX_ELEMENTS => Err(format!("it has too many elements ({count})")),
+        None => Ok(()),
+        Some(view) => {
+            let size = accessor.size();
+            let stride = view.stride().unwrap_or(size).max(size);
+            let needed = match count {
+                0 => 0,
+                n => accessor.offset() as u64 + (n as u64 - 1) * stride as u64 + size as u64,
+            };
+            if needed > view.length() as u64 {
+                Err(format!(
+                    "its {count} elements need {needed} bytes but its buffer view has {}",
+                    view.length()
+                ))
+            } else {
+                Ok(())
+            }
+        }
     }
 }
 
