@@ -178,7 +178,11 @@ impl BenchEdit {
     }
 
     /// The look and camera after the edit.
-    pub fn apply(self, look: &LookSettings, camera: &lookdev_renderer::Camera) -> (LookSettings, lookdev_renderer::Camera) {
+    pub fn apply(
+        self,
+        look: &LookSettings,
+        camera: &lookdev_renderer::Camera,
+    ) -> (LookSettings, lookdev_renderer::Camera) {
         let (mut look, mut camera) = (look.clone(), *camera);
         match self {
             BenchEdit::Exposure => look.tonemap.exposure_ev += 0.5,

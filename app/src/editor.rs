@@ -174,12 +174,12 @@ impl EditorApp {
         // The lost device's errors say nothing new.
         lookdev_renderer::gpu::take_uncaptured_errors();
         self.device_loss = lookdev_renderer::gpu::watch_device_loss(&self.render_state.device);
-        let rebuilt = Viewport::new(&self.render_state, &mut self.state)
-            .map_err(|e| e.to_string())
-            .and_then(|viewport| match self.device_loss.lost() {
+        let rebuilt = Viewport::new(&self.render_state, &mut self.state).map_err(|e| e.to_string()).and_then(
+            |viewport| match self.device_loss.lost() {
                 Some(again) => Err(again),
                 None => Ok(viewport),
-            });
+            },
+        );
         match rebuilt {
             Ok(viewport) => {
                 self.viewport.release(&self.render_state);

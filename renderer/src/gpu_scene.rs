@@ -243,7 +243,12 @@ pub fn check_fits(scene: &Scene, budget_mib: u64) -> Result<(), crate::gpu::GpuE
 /// each, for a mesh bigger than one GPU buffer. Each part has its own vertices (one shared
 /// across a cut is copied into both parts) and indices into them, in the mesh's triangle
 /// order; triangles naming a vertex the mesh does not have are dropped.
-fn split_mesh(vertices: &[Vertex], indices: &[u32], max_vertices: usize, max_indices: usize) -> Vec<(Vec<Vertex>, Vec<u32>)> {
+fn split_mesh(
+    vertices: &[Vertex],
+    indices: &[u32],
+    max_vertices: usize,
+    max_indices: usize,
+) -> Vec<(Vec<Vertex>, Vec<u32>)> {
     assert!(max_vertices >= 3 && max_indices >= 3, "a part holds at least one triangle");
     let max_indices = max_indices - max_indices % 3;
     let mut parts = Vec::new();
@@ -300,8 +305,7 @@ impl GpuScene {
             let mut ranges = Vec::new();
             for (part_vertices, part_indices) in parts {
                 let (v, i) = chunks.last().unwrap();
-                let fits =
-                    v.len() + part_vertices.len() <= max_vertices && i.len() + part_indices.len() <= max_indices;
+                let fits = v.len() + part_vertices.len() <= max_vertices && i.len() + part_indices.len() <= max_indices;
                 if !fits && !v.is_empty() {
                     chunks.push((Vec::new(), Vec::new()));
                 }
@@ -642,7 +646,8 @@ fn merge_instances(draws: Vec<Draw>) -> Vec<Draw> {
             && !draw.transparent
             && (last.chunk, last.first_index, last.index_count, last.base_vertex, last.material)
                 == (draw.chunk, draw.first_index, draw.index_count, draw.base_vertex, draw.material)
-            && (last.casts_shadow, last.textured, last.alpha_test) == (draw.casts_shadow, draw.textured, draw.alpha_test)
+            && (last.casts_shadow, last.textured, last.alpha_test)
+                == (draw.casts_shadow, draw.textured, draw.alpha_test)
             && draw.object == last.object + last.instances
         {
             last.instances += draw.instances;

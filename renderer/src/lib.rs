@@ -508,6 +508,7 @@ impl Renderer {
                     shadow_read,
                     &self.gpu_scene,
                     &self.targets,
+                    input.view == DebugView::Heatmap,
                     writes(3),
                 );
             }
@@ -577,7 +578,7 @@ impl Renderer {
     /// redraw, the SSAO reference view). A camera move runs everything but the cached
     /// shadow maps; a look edit runs from its parameters' earliest stage; a debug-view
     /// switch runs only the view pass, or DoF on when the new view shows it and the old one
-    /// did not run it.
+    /// did not run it, or lighting on into the heatmap (only its frames count overlaps).
     pub fn reuse_stage(&self, input: &FrameInput) -> Option<settings::Stage> {
         let held = self.held.as_ref()?;
         let needs_shadows = input.look.lighting.shadows_enabled && !self.shadow_valid;
@@ -588,6 +589,9 @@ impl Renderer {
         let camera = if held.camera == *input.camera { Stage::View } else { Stage::GBuffer };
         let view = if held.view == input.view {
             Stage::View
+        } else if input.view == DebugView::Heatmap {
+            // The light volumes count overlaps only for the heatmap.
+            Stage::Lighting
         } else if Self::runs_dof(input) && !(held.look.dof.enabled && held.view.uses_dof()) {
             Stage::Dof
         } else {

@@ -46,12 +46,16 @@ fn a_lost_device_rebuilds_the_renderer_and_keeps_the_document() {
     let app = harness.state();
     let (_, status) = app.files.status.clone().expect("the editor says what happened");
     println!("{status}");
-    assert!(status.starts_with("The GPU device was lost (simulated by the test); the renderer was rebuilt"), "{status}");
+    assert!(
+        status.starts_with("The GPU device was lost (simulated by the test); the renderer was rebuilt"),
+        "{status}"
+    );
     assert!(app.gpu_lost().is_none(), "the window's device still works, so the renderer is back");
     assert!(app.device_loss().lost().is_none(), "a new watch on the rebuilt renderer's device");
     assert_eq!(app.state.look().tonemap.exposure_ev, 1.25, "the document is kept");
     assert!(app.state.session.is_dirty(), "...with its unsaved changes still unsaved");
-    let recovery = Recovery::read(&recovery_path(&state_dir)).unwrap().expect("the recovery file was written at the loss");
+    let recovery =
+        Recovery::read(&recovery_path(&state_dir)).unwrap().expect("the recovery file was written at the loss");
     assert_eq!(recovery.document().look.tonemap.exposure_ev, 1.25, "...and holds the edit");
     assert!(app.state.frames_rendered > rendered, "the rebuilt renderer drew a frame");
     let after = app.viewport_pixels().expect("the rebuilt renderer's frame reads back");

@@ -31,6 +31,10 @@ const REFUSED: &[(&str, &str)] = &[
     ("sparse-accessor-too-many-elements.gltf", "too many elements (16777217)"),
     // Found by tests/fuzz.rs: gltf-json's own validation indexed out of bounds.
     ("position-accessor-out-of-range.gltf", "mesh 0 primitive 0 names accessor 0, but the file has 0 accessors"),
+    (
+        "accessor-count-beyond-its-view.gltf",
+        "its 2000000000 elements need 24000000000 bytes and run past the end of its buffer view (12 bytes)",
+    ),
     ("look-version-not-whole.look.ron", "version = 1.0 must be a whole number"),
     ("look-misspelt-enum.look.ron", "unknown value `AcesFited`"),
     ("look-newer-version.look.ron", "version = 99 is newer than this build of lookdev"),
@@ -217,7 +221,10 @@ fn a_destroyed_device_is_reported_lost_and_nothing_panics() {
     assert_eq!(loss.lost().as_deref(), Some("the device was destroyed"));
     // Rendering on, or building a renderer on, the lost device fails without a panic.
     let frame = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| renderer.render_rgba8(&input)));
-    println!("a frame on the lost device: {:?}", frame.as_ref().map(|r| r.as_ref().map(|p| p.len()).map_err(|e| e.to_string())));
+    println!(
+        "a frame on the lost device: {:?}",
+        frame.as_ref().map(|r| r.as_ref().map(|p| p.len()).map_err(|e| e.to_string()))
+    );
     assert!(matches!(frame, Ok(Err(_))), "a frame on a lost device is an error");
     let rebuilt =
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| Renderer::new(&device, &queue, 64, 64).map(|_| ())));

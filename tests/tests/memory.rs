@@ -98,7 +98,9 @@ fn editor_runs_long(gpu: &lookdev_renderer::Gpu) {
     frames(&mut harness, 450);
     let at_2n = rss_mb();
     let rendered = harness.state().state.frames_rendered - rendered_at_start;
-    println!("editor: {warm:.1} MB warm, {at_n:.1} MB after 450 frames, {at_2n:.1} MB after 450 more ({rendered} rendered)");
+    println!(
+        "editor: {warm:.1} MB warm, {at_n:.1} MB after 450 frames, {at_2n:.1} MB after 450 more ({rendered} rendered)"
+    );
     assert!(rendered >= 1000, "every frame re-rendered: {rendered}");
     assert!(at_2n - at_n < 8.0, "450 more editor frames grew memory by {:.1} MB", at_2n - at_n);
     let resize = |harness: &mut egui_kittest::Harness<'_, EditorApp>, n: usize| {
@@ -115,6 +117,8 @@ fn editor_runs_long(gpu: &lookdev_renderer::Gpu) {
     assert!(at_200 - at_100 < 8.0, "100 more window resizes grew memory by {:.1} MB", at_200 - at_100);
     let errors = lookdev_renderer::gpu::take_uncaptured_errors();
     assert!(errors.is_empty(), "no GPU error in the editor: {errors:?}");
-    assert!(harness.state().files.status.as_ref().is_none_or(|(kind, _)| *kind != lookdev::ui::file_ui::StatusKind::Error));
+    assert!(
+        harness.state().files.status.as_ref().is_none_or(|(kind, _)| *kind != lookdev::ui::file_ui::StatusKind::Error)
+    );
     let _ = std::fs::remove_dir_all(&state_dir);
 }

@@ -110,6 +110,8 @@ fn each_edit_re_runs_only_from_its_stage_and_gives_a_whole_frames_pixels() {
         ("ssao off", DebugView::Final, |l, _, _| l.ssao.enabled = false, Some(Stage::GBuffer)),
         ("final to ssao view", DebugView::Final, |_, _, v| *v = DebugView::Ssao, Some(Stage::View)),
         ("ssao view to final", DebugView::Ssao, |_, _, v| *v = DebugView::Final, Some(Stage::Dof)),
+        ("final to heatmap", DebugView::Final, |_, _, v| *v = DebugView::Heatmap, Some(Stage::Lighting)),
+        ("heatmap to final", DebugView::Heatmap, |_, _, v| *v = DebugView::Final, Some(Stage::Dof)),
         ("heatmap budget", DebugView::Heatmap, |l, _, _| l.heatmap.budget = 2, Some(Stage::View)),
         ("nothing", DebugView::Final, |_, _, _| {}, Some(Stage::View)),
         ("shadow map size", DebugView::Final, |l, _, _| l.lighting.shadow_map_size = 1024, None),

@@ -35,10 +35,11 @@ struct UnitMesh {
 }
 
 pub struct LightsPass {
-    pipeline: wgpu::RenderPipeline,
+    /// [lighting only, lighting + light-overlap count (the heatmap view)].
+    pipelines: [wgpu::RenderPipeline; 2],
     /// The same for the shadowed spot light: its shadow lookups are compiled in only here,
     /// so the other lights don't pay for them.
-    shadowed_pipeline: wgpu::RenderPipeline,
+    shadowed_pipelines: [wgpu::RenderPipeline; 2],
     sphere: UnitMesh,
     cone: UnitMesh,
 }
@@ -179,10 +180,13 @@ impl LightsPass {
                 operation: wgpu::BlendOperation::Add,
             },
         };
-        let target = |format: wgpu::TextureFormat| {
-            Some(wgpu::ColorTargetState { format, blend: Some(additive), write_mask: wgpu::ColorWrites::ALL })
+        let target = |format: wgpu::TextureFormat, on: bool| {
+            let write_mask = if on { wgpu::ColorWrites::ALL } else { wgpu::ColorWrites::empty() };
+            Some(wgpu::ColorTargetState { format, blend: Some(additive), write_mask })
         };
-        let pipeline = |label: &str, module: &wgpu::ShaderModule| {
+        // `counting`: also add 1 to the light-overlap count (the heatmap view reads it; in
+        // every other view the count target is left alone, one blended target fewer).
+        let pipeline = |label: &str, module: &wgpu::ShaderModule, counting: bool| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
@@ -221,18 +225,21 @@ impl LightsPass {
                     module,
                     entry_point: Some("light_fs"),
                     compilation_options: Default::default(),
-                    targets: &[target(HDR_FORMAT), target(LIGHT_COUNT_FORMAT)],
+                    targets: &[target(HDR_FORMAT, true), target(LIGHT_COUNT_FORMAT, counting)],
                 }),
                 multiview_mask: None,
                 cache: None,
             })
         };
-        let (pipeline, shadowed_pipeline) = capture_errors(device, "creating the light volume pipelines", || {
-            (pipeline("light volumes", &module), pipeline("shadowed spot light volume", &shadowed_module))
+        let (pipelines, shadowed_pipelines) = capture_errors(device, "creating the light volume pipelines", || {
+            (
+                [false, true].map(|counting| pipeline("light volumes", &module, counting)),
+                [false, true].map(|counting| pipeline("shadowed spot light volume", &shadowed_module, counting)),
+            )
         })?;
         Ok(LightsPass {
-            pipeline,
-            shadowed_pipeline,
+            pipelines,
+            shadowed_pipelines,
             sphere: upload(device, "unit sphere", unit_sphere(1)),
             cone: upload(device, "unit cone", unit_cone(24)),
         })
@@ -247,6 +254,7 @@ impl LightsPass {
         shadow_read: &wgpu::BindGroup,
         scene: &GpuScene,
         targets: &ScreenTargets,
+        count_lights: bool,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -268,9 +276,9 @@ impl LightsPass {
         pass.set_bind_group(1, gbuffer, &[]);
         pass.set_bind_group(3, shadow_read, &[]);
         for (pipeline, mesh, instances, count) in [
-            (&self.pipeline, &self.sphere, &scene.point_lights, scene.point_light_count),
-            (&self.pipeline, &self.cone, &scene.spot_lights, scene.spot_light_count),
-            (&self.shadowed_pipeline, &self.cone, &scene.shadowed_spot, 1),
+            (&self.pipelines[count_lights as usize], &self.sphere, &scene.point_lights, scene.point_light_count),
+            (&self.pipelines[count_lights as usize], &self.cone, &scene.spot_lights, scene.spot_light_count),
+            (&self.shadowed_pipelines[count_lights as usize], &self.cone, &scene.shadowed_spot, 1),
         ] {
             let Some(instances) = instances else { continue };
             pass.set_pipeline(pipeline);

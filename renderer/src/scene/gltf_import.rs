@@ -568,7 +568,7 @@ fn check_count(accessor: &gltf::Accessor) -> Result<(), String> {
             };
             if needed > view.length() as u64 {
                 Err(format!(
-                    "its {count} elements need {needed} bytes but its buffer view has {}",
+                    "its {count} elements need {needed} bytes and run past the end of its buffer view ({} bytes)",
                     view.length()
                 ))
             } else {
