@@ -634,7 +634,7 @@ pub fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
 }
 
 /// Consecutive opaque draws of one mesh part and material on consecutive objects, as one
-/// instanced draw each (a scene of 422 objects is about 60 draws: on a software rasterizer
+/// instanced draw each (the game scene's 422 objects are 72 draws: on a software rasterizer
 /// each draw call has a fixed cost, on any GPU fewer calls are cheaper to record). The
 /// bounding sphere grows to hold them all. Transparent draws stay one per object: they are
 /// sorted back to front.

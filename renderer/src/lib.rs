@@ -273,6 +273,12 @@ impl Renderer {
         Ok(())
     }
 
+    /// The uploaded scene's draw calls and the object instances they draw (opaque objects
+    /// sharing a mesh part and a material are one instanced call).
+    pub fn draw_calls(&self) -> (usize, u32) {
+        (self.gpu_scene.draws.len(), self.gpu_scene.draws.iter().map(|d| d.instances).sum())
+    }
+
     pub fn scene(&self) -> &Scene {
         &self.scene
     }

@@ -263,3 +263,14 @@ fn gpu_tone_curves_match_the_cpu_reference_within_one_step() {
         assert!(brightest * 2f32.powf(look.tonemap.exposure_ev) > 1.0, "the test frame should reach highlights");
     }
 }
+
+#[test]
+fn opaque_objects_sharing_a_mesh_and_material_are_one_instanced_draw() {
+    let gpu = lookdev_tests::gpu();
+    let scene = lookdev_renderer::scene::builtin::game();
+    let renderer = lookdev_tests::renderer(&gpu, &scene, 64, 64);
+    let (calls, instances) = renderer.draw_calls();
+    println!("game: {} objects in {calls} draw calls", scene.objects.len());
+    assert_eq!(instances as usize, scene.objects.len(), "every object is drawn once");
+    assert!(calls * 4 < scene.objects.len(), "{calls} calls for {} objects", scene.objects.len());
+}
