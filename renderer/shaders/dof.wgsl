@@ -177,11 +177,18 @@ fn dof_composite_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     return dof_composite(in);
 }
 
+struct TonemappedComposite {
+    @location(0) output: vec4<f32>,
+    @location(1) composite: vec4<f32>,
+};
+
 // The composite tone-mapped straight into the sRGB output (the final and lighting views),
-// saving the separate tone-mapping pass.
+// saving the separate tone-mapping pass; the composite itself is kept too (32-bit floats),
+// so an exposure or grading edit tone-maps it again without re-running this pass.
 @fragment
-fn dof_composite_tonemapped_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
-    return vec4<f32>(tonemap_color(dof_composite(in).rgb), 1.0);
+fn dof_composite_tonemapped_fs(in: FullscreenOut) -> TonemappedComposite {
+    let composite = dof_composite(in);
+    return TonemappedComposite(vec4<f32>(tonemap_color(composite.rgb), 1.0), composite);
 }
 
 fn dof_composite(in: FullscreenOut) -> vec4<f32> {

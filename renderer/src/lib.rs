@@ -73,6 +73,8 @@ struct Passes {
 struct ScreenBindGroups {
     gbuffer: wgpu::BindGroup,
     hdr: wgpu::BindGroup,
+    /// The kept DoF composite, for a frame that resumes after DoF (tone mapping only).
+    dof_output: wgpu::BindGroup,
     debug: wgpu::BindGroup,
 }
 
@@ -215,6 +217,11 @@ impl Renderer {
                 label: Some("hdr input"),
                 layout: &layouts.hdr_input,
                 entries: &entries(&[&targets.hdr.view]),
+            }),
+            dof_output: device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("dof output as tone-mapping input"),
+                layout: &layouts.hdr_input,
+                entries: &entries(&[&dof.targets.output.view]),
             }),
             debug: device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("debug inputs"),
@@ -540,11 +547,9 @@ impl Renderer {
         }
         if dof {
             let output = dof_to_output.then_some(&self.targets.output.view);
+            // Resumed after DoF, its kept composite is tone-mapped alone (render_recorded).
             if runs(Stage::Dof) {
                 self.passes.dof.record(encoder, &self.frame_bind_group, timer, dof_slots, output);
-            } else if output.is_some() {
-                // Tone mapping is fused into the composite: it runs again, over the kept blur.
-                self.passes.dof.record_composite(encoder, &self.frame_bind_group, None, output);
             }
         }
     }
@@ -618,8 +623,19 @@ impl Renderer {
         };
         let timer = self.timer.as_ref().filter(|_| self.profiling);
         let writes = timer.and_then(|t| t.writes(slot));
-        if fused {
+        // Whether this frame's DoF composite ran (it does unless the frame resumes after DoF).
+        let composited = self.resume_from.is_none_or(|r| r <= Stage::Dof);
+        if fused && composited {
             // Already written by the DoF composite.
+        } else if fused {
+            // Resumed after DoF: tone-map the composite the last frame kept.
+            self.passes.tonemap.record(
+                &mut encoder,
+                &self.frame_bind_group,
+                &self.bind_groups.dof_output,
+                &self.targets.output.view,
+                writes,
+            );
         } else if input.view.is_tonemapped() {
             self.passes.tonemap.record(
                 &mut encoder,

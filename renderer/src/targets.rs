@@ -29,8 +29,8 @@ pub const VIEW_DATA_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Flo
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// GPU memory the frame's screen-sized targets take per output pixel, bytes: the screen
-/// targets above (62), SSAO's and DoF's reduced-size targets at their largest (full-size
-/// AO: 40; DoF: 16), rounded up.
+/// targets above (62), SSAO's and DoF's targets at their largest (full-size AO: 40; DoF:
+/// 24, its 32-bit output included), rounded up.
 pub const BYTES_PER_PIXEL: u64 = 128;
 
 /// The GPU memory a renderer may spend on its screen-sized targets, and separately on the

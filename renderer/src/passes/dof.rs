@@ -28,7 +28,7 @@ use crate::passes::color_attachment;
 use crate::reference::dof as reference;
 use crate::settings::DofSettings;
 use crate::shader;
-use crate::targets::{HDR_FORMAT, ScreenTargets, Target};
+use crate::targets::{ScreenTargets, Target};
 use crate::timing::GpuTimer;
 
 /// Signed CoC per pixel (negative in the near field).
@@ -69,9 +69,13 @@ pub struct DofTargets {
     pub level2: Target,
     pub level3: Target,
     pub blurred_coc_depth: Target,
-    /// Full size: the image with depth of field (HDR, before tone mapping).
+    /// Full size: the image with depth of field (HDR, before tone mapping; 32-bit floats,
+    /// so tone-mapping it later gives exactly what the fused composite wrote).
     pub output: Target,
 }
+
+/// The DoF output's format: the composite's values exactly (see [`DofTargets::output`]).
+pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
 impl DofTargets {
     fn new(device: &wgpu::Device, (w, h): (u32, u32)) -> DofTargets {
@@ -94,7 +98,7 @@ impl DofTargets {
             level2: quarter("dof level 2", LEVEL_FORMAT),
             level3: quarter("dof level 3", LEVEL_FORMAT),
             blurred_coc_depth: quarter("dof blurred coc depth", COC_DEPTH_FORMAT),
-            output: Target::new(device, "dof output", w, h, HDR_FORMAT, usage),
+            output: Target::new(device, "dof output", w, h, OUTPUT_FORMAT, usage),
         }
     }
 
@@ -196,11 +200,11 @@ impl DofPass {
                 pipeline("dof blur quarter x", "dof_blur_quarter_fs", &quarter_formats, &[("BLUR_AXIS", 0.0)]),
                 pipeline("dof blur quarter y", "dof_blur_quarter_fs", &quarter_formats, &[("BLUR_AXIS", 1.0)]),
             ],
-            composite: pipeline("dof composite", "dof_composite_fs", &[HDR_FORMAT], &[]),
+            composite: pipeline("dof composite", "dof_composite_fs", &[OUTPUT_FORMAT], &[]),
             composite_tonemapped: pipeline(
                 "dof composite + tonemap",
                 "dof_composite_tonemapped_fs",
-                &[crate::targets::OUTPUT_FORMAT],
+                &[crate::targets::OUTPUT_FORMAT, OUTPUT_FORMAT],
                 &[],
             ),
         })?;
@@ -408,7 +412,8 @@ impl DofPass {
     }
 
     /// The composite over the last blur's levels: into DoF's output, or tone-mapped into
-    /// `tonemapped_output` (then an exposure or grading edit re-runs only this pass).
+    /// `tonemapped_output` and kept in DoF's output too (then an exposure or grading edit
+    /// re-runs only the tone-mapping pass, over the kept composite).
     pub fn record_composite(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -417,9 +422,9 @@ impl DofPass {
         tonemapped_output: Option<&wgpu::TextureView>,
     ) {
         let (t, g, p) = (&self.targets, &self.bind_groups, &self.pipelines);
-        let (pipeline, target) = match tonemapped_output {
-            Some(view) => (&p.composite_tonemapped, view),
-            None => (&p.composite, &t.output.view),
+        let (pipeline, targets) = match tonemapped_output {
+            Some(view) => (&p.composite_tonemapped, [color_attachment(view, None), color_attachment(&t.output.view, None)]),
+            None => (&p.composite, [color_attachment(&t.output.view, None), None]),
         };
         super::fullscreen_pass(
             encoder,
@@ -427,7 +432,7 @@ impl DofPass {
             pipeline,
             frame,
             &g.composite,
-            &[color_attachment(target, None)],
+            &targets[..if tonemapped_output.is_some() { 2 } else { 1 }],
             timestamps,
         );
     }
