@@ -17,6 +17,12 @@ struct ObjectData {
     material: [u32; 4],
 }
 
+/// ObjectData's size (the test in shader.rs checks scene_data.wgsl's twin against it).
+#[cfg(test)]
+pub(crate) const OBJECT_DATA_BYTES: usize = std::mem::size_of::<ObjectData>();
+#[cfg(test)]
+pub(crate) const MATERIAL_DATA_BYTES: usize = std::mem::size_of::<MaterialData>();
+
 /// The texture slots of a material, in the order of the material bind group's textures and
 /// `MaterialData::uv_rows` (scene_data.wgsl's SLOT_* constants).
 const SLOTS: usize = 5;

@@ -11,17 +11,138 @@ pub const GBUFFER_READ: &str = include_str!("../shaders/gbuffer_read.wgsl");
 pub const SHADOW_READ: &str = include_str!("../shaders/shadow_read.wgsl");
 pub const TONEMAP_CURVES: &str = include_str!("../shaders/tonemap_curves.wgsl");
 
-/// Compile `parts` (after common.wgsl) as one module labelled `label`.
-pub fn module(device: &wgpu::Device, label: &str, parts: &[&str]) -> Result<wgpu::ShaderModule, GpuError> {
-    let mut source = String::from(COMMON);
-    for part in parts {
-        source.push('\n');
-        source.push_str(part);
+/// One WGSL module: common.wgsl, then `parts` in order. Every module the renderer compiles is
+/// one of the constants below, listed in [`ALL`], so a test can validate each with naga
+/// (and check the uniform blocks' layouts) without a GPU.
+pub struct Source {
+    pub label: &'static str,
+    pub parts: &'static [&'static str],
+}
+
+impl Source {
+    /// The whole text naga and the driver compile.
+    pub fn text(&self) -> String {
+        let mut source = String::from(COMMON);
+        for part in self.parts {
+            source.push('\n');
+            source.push_str(part);
+        }
+        source
     }
-    capture_errors(device, &format!("compiling shader {label}"), || {
+}
+
+/// DoF's shared WGSL (bilinear reads of reduced targets, the depth-ordering rule), which the
+/// debug views include too.
+pub const DOF_SHARED: &str = include_str!("../shaders/dof_shared.wgsl");
+/// `spot_light_shadow` for the unshadowed light volumes: always lit.
+const LIGHT_UNSHADOWED: &str =
+    "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, d: f32) -> vec3<f32> { return vec3<f32>(1.0); }";
+/// `spot_light_shadow` for the shadowed spot light: its opaque and translucent shadow maps.
+const LIGHT_SHADOWED: &str = "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, d: f32) -> vec3<f32> {
+    if (frame.spot_shadow.w < 0.5) { return vec3<f32>(1.0); }
+    return spot_shadow(p, n, l, d);
+}";
+
+pub const SHADOW: Source = Source { label: "shadow", parts: &[SCENE_DATA, include_str!("../shaders/shadow.wgsl")] };
+pub const GBUFFER: Source = Source { label: "gbuffer", parts: &[SCENE_DATA, include_str!("../shaders/gbuffer.wgsl")] };
+pub const SSAO: Source = Source { label: "ssao", parts: &[include_str!("../shaders/ssao.wgsl")] };
+pub const SSAO_TRANSPARENT: Source =
+    Source { label: "ssao transparent", parts: &[SCENE_DATA, include_str!("../shaders/ssao_transparent.wgsl")] };
+pub const DEFERRED_SUN: Source =
+    Source { label: "deferred sun", parts: &[GBUFFER_READ, SHADOW_READ, include_str!("../shaders/deferred_sun.wgsl")] };
+pub const LIGHTS: Source =
+    Source { label: "lights", parts: &[GBUFFER_READ, include_str!("../shaders/lights.wgsl"), LIGHT_UNSHADOWED] };
+pub const LIGHTS_SHADOWED: Source = Source {
+    label: "shadowed spot light",
+    parts: &[GBUFFER_READ, SHADOW_READ, include_str!("../shaders/lights.wgsl"), LIGHT_SHADOWED],
+};
+pub const TRANSPARENT: Source =
+    Source { label: "transparent", parts: &[SCENE_DATA, SHADOW_READ, include_str!("../shaders/transparent.wgsl")] };
+pub const DOF: Source =
+    Source { label: "dof", parts: &[DOF_SHARED, TONEMAP_CURVES, include_str!("../shaders/dof.wgsl")] };
+pub const TONEMAP: Source =
+    Source { label: "tonemap", parts: &[TONEMAP_CURVES, include_str!("../shaders/tonemap.wgsl")] };
+pub const DEBUG_VIEW: Source = Source {
+    label: "debug view",
+    parts: &[GBUFFER_READ, SHADOW_READ, DOF_SHARED, include_str!("../shaders/debug_view.wgsl")],
+};
+
+/// Every module, in frame order.
+pub const ALL: &[&Source] = &[
+    &SHADOW,
+    &GBUFFER,
+    &SSAO,
+    &SSAO_TRANSPARENT,
+    &DEFERRED_SUN,
+    &LIGHTS,
+    &LIGHTS_SHADOWED,
+    &TRANSPARENT,
+    &DOF,
+    &TONEMAP,
+    &DEBUG_VIEW,
+];
+
+/// Compile `source` inside an error scope.
+pub fn module(device: &wgpu::Device, source: &Source) -> Result<wgpu::ShaderModule, GpuError> {
+    let text = source.text();
+    capture_errors(device, &format!("compiling shader {}", source.label), || {
         device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(label),
-            source: wgpu::ShaderSource::Wgsl(source.into()),
+            label: Some(source.label),
+            source: wgpu::ShaderSource::Wgsl(text.into()),
         })
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Parse and validate `source` as naga does inside wgpu (no GPU needed).
+    fn validated(source: &Source) -> (naga::Module, naga::valid::ModuleInfo) {
+        let module = naga::front::wgsl::parse_str(&source.text())
+            .unwrap_or_else(|e| panic!("{}: {}", source.label, e.emit_to_string(&source.text())));
+        let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{}: {e:?}", source.label));
+        (module, info)
+    }
+
+    /// The size and alignment of the WGSL struct `name` in `module`.
+    fn struct_layout(module: &naga::Module, name: &str) -> (u32, u32) {
+        let mut layouter = naga::proc::Layouter::default();
+        layouter.update(module.to_ctx()).unwrap();
+        let (handle, _) = module
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("no struct {name}"));
+        let layout = layouter[handle];
+        (layout.size, layout.alignment.round_up(1))
+    }
+
+    #[test]
+    fn every_module_validates_with_naga() {
+        for source in ALL {
+            validated(source);
+        }
+    }
+
+    #[test]
+    fn every_uniform_and_storage_struct_matches_its_rust_twin() {
+        let size = |s: &Source, name: &str| struct_layout(&validated(s).0, name).0 as usize;
+        let twins: [(&Source, &str, usize); 8] = [
+            (&GBUFFER, "Frame", std::mem::size_of::<crate::uniforms::FrameUniforms>()),
+            (&GBUFFER, "ObjectData", crate::gpu_scene::OBJECT_DATA_BYTES),
+            (&GBUFFER, "MaterialData", crate::gpu_scene::MATERIAL_DATA_BYTES),
+            (&TRANSPARENT, "LightData", std::mem::size_of::<crate::gpu_scene::LightInstance>()),
+            (&SHADOW, "ShadowView", crate::passes::shadow::SHADOW_VIEW_BYTES),
+            (&SSAO, "Ssao", crate::passes::ssao::SSAO_UNIFORM_BYTES),
+            (&SSAO_TRANSPARENT, "SsaoBlock", crate::passes::ssao::SSAO_UNIFORM_BYTES),
+            (&DOF, "Dof", crate::passes::dof::DOF_UNIFORM_BYTES),
+        ];
+        for (source, name, rust) in twins {
+            assert_eq!(size(source, name), rust, "{}: WGSL struct {name} vs its Rust twin", source.label);
+            assert_eq!(rust % 16, 0, "{name}: a multiple of 16 bytes");
+        }
+    }
 }

@@ -20,16 +20,7 @@ impl DebugViewPass {
         layouts: &Layouts,
         shadow_read: &wgpu::BindGroupLayout,
     ) -> Result<DebugViewPass, GpuError> {
-        let module = shader::module(
-            device,
-            "debug view",
-            &[
-                shader::GBUFFER_READ,
-                shader::SHADOW_READ,
-                crate::passes::dof::SHARED_WGSL,
-                include_str!("../../shaders/debug_view.wgsl"),
-            ],
-        )?;
+        let module = shader::module(device, &shader::DEBUG_VIEW)?;
         let layout = Layouts::pipeline_layout(
             device,
             "debug view",

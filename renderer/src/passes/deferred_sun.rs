@@ -18,11 +18,7 @@ impl DeferredSunPass {
         layouts: &Layouts,
         shadow_read: &wgpu::BindGroupLayout,
     ) -> Result<DeferredSunPass, GpuError> {
-        let module = shader::module(
-            device,
-            "deferred sun",
-            &[shader::GBUFFER_READ, shader::SHADOW_READ, include_str!("../../shaders/deferred_sun.wgsl")],
-        )?;
+        let module = shader::module(device, &shader::DEFERRED_SUN)?;
         let layout = Layouts::pipeline_layout_with_gaps(
             device,
             "deferred sun",

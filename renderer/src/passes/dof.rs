@@ -38,10 +38,6 @@ pub const LEVEL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// r: CoC, g: depth in metres (quarter size: downsampled, then blurred).
 pub const COC_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
 
-/// The shared WGSL (bilinear reads of reduced targets, the depth-ordering rule) that the
-/// debug views include too.
-pub const SHARED_WGSL: &str = include_str!("../../shaders/dof_shared.wgsl");
-
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct DofUniforms {
@@ -49,6 +45,10 @@ struct DofUniforms {
     near: Vec4,
     sigma: Vec4,
 }
+
+/// DofUniforms' size (dof.wgsl's `Dof`).
+#[cfg(test)]
+pub(crate) const DOF_UNIFORM_BYTES: usize = std::mem::size_of::<DofUniforms>();
 
 /// The DoF's own targets, rebuilt on resize.
 pub struct DofTargets {
@@ -172,11 +172,7 @@ impl DofPass {
             label: Some("dof inputs"),
             entries: &entries,
         });
-        let module = shader::module(
-            device,
-            "dof",
-            &[SHARED_WGSL, shader::TONEMAP_CURVES, include_str!("../../shaders/dof.wgsl")],
-        )?;
+        let module = shader::module(device, &shader::DOF)?;
         let pipeline_layout = Layouts::pipeline_layout(device, "dof", &[&layouts.frame, &layout]);
         let pipeline = |label: &str, entry: &str, formats: &[wgpu::TextureFormat], constants: &[(&str, f64)]| {
             let targets: Vec<Option<wgpu::ColorTargetState>> = formats.iter().map(|f| Some((*f).into())).collect();
@@ -423,7 +419,9 @@ impl DofPass {
     ) {
         let (t, g, p) = (&self.targets, &self.bind_groups, &self.pipelines);
         let (pipeline, targets) = match tonemapped_output {
-            Some(view) => (&p.composite_tonemapped, [color_attachment(view, None), color_attachment(&t.output.view, None)]),
+            Some(view) => {
+                (&p.composite_tonemapped, [color_attachment(view, None), color_attachment(&t.output.view, None)])
+            }
             None => (&p.composite, [color_attachment(&t.output.view, None), None]),
         };
         super::fullscreen_pass(

@@ -28,8 +28,7 @@ fn variant(textured: bool, alpha_test: bool) -> usize {
 
 impl GbufferPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts) -> Result<GbufferPass, GpuError> {
-        let module =
-            shader::module(device, "gbuffer", &[shader::SCENE_DATA, include_str!("../../shaders/gbuffer.wgsl")])?;
+        let module = shader::module(device, &shader::GBUFFER)?;
         let layout = Layouts::pipeline_layout(device, "gbuffer", &[&layouts.frame, &layouts.scene, &layouts.material]);
         let pipeline = |textured: bool, alpha_test: bool| {
             let constants = [("TEXTURED", f64::from(textured as u8)), ("ALPHA_TEST", f64::from(alpha_test as u8))];

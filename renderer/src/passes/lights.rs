@@ -19,15 +19,6 @@ use crate::layouts::Layouts;
 use crate::shader;
 use crate::targets::*;
 
-/// `spot_light_shadow` for lights without shadow maps.
-const LIGHT_UNSHADOWED: &str =
-    "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, d: f32) -> vec3<f32> { return vec3<f32>(1.0); }";
-/// `spot_light_shadow` for the shadowed spot light: its opaque and translucent shadow maps.
-const LIGHT_SHADOWED: &str = "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, d: f32) -> vec3<f32> {
-    if (frame.spot_shadow.w < 0.5) { return vec3<f32>(1.0); }
-    return spot_shadow(p, n, l, d);
-}";
-
 struct UnitMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
@@ -153,16 +144,8 @@ impl LightsPass {
     ) -> Result<LightsPass, GpuError> {
         // Two modules: only the shadowed spot light's includes the shadow lookups (a branch
         // that is never taken still costs on software rasterisers).
-        let module = shader::module(
-            device,
-            "lights",
-            &[shader::GBUFFER_READ, include_str!("../../shaders/lights.wgsl"), LIGHT_UNSHADOWED],
-        )?;
-        let shadowed_module = shader::module(
-            device,
-            "shadowed spot light",
-            &[shader::GBUFFER_READ, shader::SHADOW_READ, include_str!("../../shaders/lights.wgsl"), LIGHT_SHADOWED],
-        )?;
+        let module = shader::module(device, &shader::LIGHTS)?;
+        let shadowed_module = shader::module(device, &shader::LIGHTS_SHADOWED)?;
         let layout = Layouts::pipeline_layout_with_gaps(
             device,
             "lights",

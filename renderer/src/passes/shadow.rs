@@ -64,6 +64,9 @@ impl ShadowMaps {
     }
 }
 
+/// The shadow view uniform (shadow.wgsl's `ShadowView`): one clip_from_world matrix.
+pub(crate) const SHADOW_VIEW_BYTES: usize = std::mem::size_of::<Mat4>();
+
 struct ShadowView {
     buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
@@ -116,8 +119,7 @@ pub fn shadowed_spot(scene: &Scene) -> Option<(usize, Mat4, f32)> {
 
 impl ShadowPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts, sun_size: u32) -> Result<ShadowPass, GpuError> {
-        let module =
-            shader::module(device, "shadow", &[shader::SCENE_DATA, include_str!("../../shaders/shadow.wgsl")])?;
+        let module = shader::module(device, &shader::SHADOW)?;
         let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow view"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -205,7 +207,7 @@ impl ShadowPass {
         let view = |label: &str| {
             let buffer = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some(label),
-                size: 64,
+                size: SHADOW_VIEW_BYTES as u64,
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });

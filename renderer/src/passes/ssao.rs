@@ -37,6 +37,10 @@ struct SsaoUniforms {
     ao_viewport: Vec4,
 }
 
+/// SsaoUniforms' size (ssao.wgsl's `Ssao` and ssao_transparent.wgsl's `SsaoBlock`).
+#[cfg(test)]
+pub(crate) const SSAO_UNIFORM_BYTES: usize = std::mem::size_of::<SsaoUniforms>();
+
 /// The AO-size and reference targets.
 pub struct SsaoTargets {
     /// Full size / AO size (1 or 2).
@@ -178,7 +182,7 @@ impl SsaoPass {
                 ),
             ],
         });
-        let module = shader::module(device, "ssao", &[include_str!("../../shaders/ssao.wgsl")])?;
+        let module = shader::module(device, &shader::SSAO)?;
         let pipeline_layout = Layouts::pipeline_layout(device, "ssao", &[&layouts.frame, &layout]);
         let pipeline =
             |label: &str, entry: &str, targets: &[Option<wgpu::ColorTargetState>], constants: &[(&str, f64)]| {
@@ -206,11 +210,7 @@ impl SsaoPass {
                     ),
                 )
             })?;
-        let transparent_module = shader::module(
-            device,
-            "ssao transparent",
-            &[shader::SCENE_DATA, include_str!("../../shaders/ssao_transparent.wgsl")],
-        )?;
+        let transparent_module = shader::module(device, &shader::SSAO_TRANSPARENT)?;
         let transparent_layout = Layouts::pipeline_layout(
             device,
             "ssao transparent",

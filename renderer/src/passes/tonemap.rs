@@ -15,8 +15,7 @@ pub struct TonemapPass {
 impl TonemapPass {
     /// `format` is the output's format (sRGB, so the hardware encodes).
     pub fn new(device: &wgpu::Device, layouts: &Layouts, format: wgpu::TextureFormat) -> Result<TonemapPass, GpuError> {
-        let module =
-            shader::module(device, "tonemap", &[shader::TONEMAP_CURVES, include_str!("../../shaders/tonemap.wgsl")])?;
+        let module = shader::module(device, &shader::TONEMAP)?;
         let layout = Layouts::pipeline_layout(device, "tonemap", &[&layouts.frame, &layouts.hdr_input]);
         let pipeline = capture_errors(device, "creating the tone-mapping pipeline", || {
             fullscreen_pipeline(device, "tonemap", &layout, &module, "tonemap_fs", format)

@@ -38,11 +38,7 @@ impl TransparentPass {
         layouts: &Layouts,
         shadow_read: &wgpu::BindGroupLayout,
     ) -> Result<TransparentPass, GpuError> {
-        let module = shader::module(
-            device,
-            "transparent",
-            &[shader::SCENE_DATA, shader::SHADOW_READ, include_str!("../../shaders/transparent.wgsl")],
-        )?;
+        let module = shader::module(device, &shader::TRANSPARENT)?;
         let layout = Layouts::pipeline_layout(
             device,
             "transparent",
