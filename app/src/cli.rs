@@ -99,7 +99,18 @@ pub struct SceneArgs {
     /// One of the scene file's cameras, by name or index (see `lookdev cameras`).
     #[arg(long)]
     pub camera: Option<String>,
+    /// The game scene rebuilt with this many props on a jittered grid over a 100 m ground,
+    /// to match another engine's benchmark scene (default 300 when only --lights is given).
+    #[arg(long)]
+    pub props: Option<usize>,
+    /// ...and this many small point lights (range 4 m, 1 m above the ground; default 128
+    /// when only --props is given).
+    #[arg(long)]
+    pub lights: Option<usize>,
 }
+
+/// The most props or lights `--props` / `--lights` build.
+pub const MAX_ARENA_ITEMS: usize = 100_000;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -412,7 +423,19 @@ fn setup(args: &SceneArgs, shot_path: Option<&Path>) -> Result<Setup> {
         (true, Some(shot), Some(p)) => shot.scene_ref(p),
         _ => "game".to_string(),
     };
-    let (scene, load_s) = load_scene_timed(&scene_name)?;
+    let (scene, load_s) = if args.props.is_some() || args.lights.is_some() {
+        if scene_name != "game" {
+            bail!("--props and --lights rebuild the game scene; they cannot go with --scene {scene_name}");
+        }
+        let (props, lights) = (args.props.unwrap_or(300), args.lights.unwrap_or(128));
+        if props.max(lights) > MAX_ARENA_ITEMS {
+            bail!("--props and --lights take at most {MAX_ARENA_ITEMS} each");
+        }
+        let start = std::time::Instant::now();
+        (scene::builtin::game_arena(props, lights), start.elapsed().as_secs_f64())
+    } else {
+        load_scene_timed(&scene_name)?
+    };
     let look_path = match (&args.look, &shot, shot_path) {
         (Some(l), _, _) => Some(l.clone()),
         (None, Some(shot), Some(p)) => shot.look_path(p),
@@ -593,6 +616,9 @@ pub struct BenchReport {
     /// Uploading the scene (mip chains included) and building the renderer, seconds.
     pub upload_s: f64,
     pub textures: usize,
+    /// The scene's objects and local lights.
+    pub objects: usize,
+    pub lights: usize,
     /// GPU memory of the scene's textures with their mips, bytes.
     pub texture_bytes: u64,
     pub passes: Vec<PassStats>,
@@ -668,7 +694,13 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
     };
     gpu_errors("benchmarking")?;
     let report = BenchReport {
-        scene: if args.scene.scene.is_empty() { "game".into() } else { args.scene.scene.join(scene::SCENE_SEPARATOR) },
+        scene: match (args.scene.props.is_some() || args.scene.lights.is_some(), args.scene.scene.is_empty()) {
+            (true, _) => scene.name.clone(),
+            (false, true) => "game".into(),
+            (false, false) => args.scene.scene.join(scene::SCENE_SEPARATOR),
+        },
+        objects: scene.objects.len(),
+        lights: scene.lights.len(),
         load_s,
         upload_s,
         textures: scene.textures.len(),
@@ -741,8 +773,10 @@ fn bench_edit(
 /// The bench report as a table.
 pub fn format_report(report: &BenchReport) -> String {
     let mut out = format!(
-        "lookdev bench: scene {} at {}x{}, {} frames, {}\nscene loaded in {:.2} s, uploaded in {:.2} s; {} textures, {:.1} MiB on the GPU with mips\n{:<28} {:>11} {:>11}\n",
+        "lookdev bench: scene {} ({} objects, {} lights) at {}x{}, {} frames, {}\nscene loaded in {:.2} s, uploaded in {:.2} s; {} textures, {:.1} MiB on the GPU with mips\n{:<28} {:>11} {:>11}\n",
         report.scene,
+        report.objects,
+        report.lights,
         report.width,
         report.height,
         report.frames,
@@ -797,7 +831,7 @@ fn serde_json_string(report: &BenchReport) -> String {
         )
     });
     format!(
-        "{{\n  \"scene\": \"{}\",\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": \"{}\",\n  \"load_s\": {:.6},\n  \"upload_s\": {:.6},\n  \"textures\": {},\n  \"texture_bytes\": {},\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}{}\n}}\n",
+        "{{\n  \"scene\": \"{}\",\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": \"{}\",\n  \"load_s\": {:.6},\n  \"upload_s\": {:.6},\n  \"textures\": {},\n  \"objects\": {},\n  \"lights\": {},\n  \"texture_bytes\": {},\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}{}\n}}\n",
         report.scene.replace('\\', "\\\\").replace('"', "\\\""),
         report.width,
         report.height,
@@ -806,6 +840,8 @@ fn serde_json_string(report: &BenchReport) -> String {
         report.load_s,
         report.upload_s,
         report.textures,
+        report.objects,
+        report.lights,
         report.texture_bytes,
         passes.join(",\n"),
         pass(&report.gpu_frame),

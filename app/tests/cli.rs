@@ -166,6 +166,28 @@ fn bench_reports_every_pass() {
 }
 
 #[test]
+fn bench_edits_and_a_game_scene_sized_to_match_a_peer() {
+    let dir = out_dir("bench-arena");
+    let json = dir.join("arena.json");
+    let table = run_ok(
+        lookdev()
+            .args([
+                "bench", "--props", "20", "--lights", "10", "--size", "64x64", "--frames", "2", "--edit", "exposure",
+            ])
+            .arg("--json")
+            .arg(&json),
+    );
+    assert!(table.contains("scene game (20 props, 10 lights) (21 objects, 10 lights)"), "{table}");
+    assert!(table.contains("after a exposure edit the frame re-runs from tone map"), "{table}");
+    assert!(table.contains("ratio (edited / whole)"), "{table}");
+    let text = std::fs::read_to_string(&json).unwrap();
+    assert!(text.contains("\"objects\": 21") && text.contains("\"lights\": 10"), "{text}");
+    assert!(text.contains("\"edit\": {\"kind\": \"exposure\", \"stage\": \"tone map\""), "{text}");
+    let error = run_err(lookdev().args(["bench", "--scene", "story", "--props", "5", "--frames", "1"]));
+    assert!(error.contains("--props and --lights rebuild the game scene"), "{error}");
+}
+
+#[test]
 fn several_scene_files_load_into_one_scene() {
     let dir = out_dir("multi-scene");
     // Two parts in one world: the game scene's objects join the story scene's.

@@ -490,6 +490,64 @@ pub fn game() -> Scene {
     b.scene
 }
 
+/// A game-mode scene sized to match another engine's benchmark (`--props N --lights N`):
+/// a 100 m ground, `props` props (boxes, spheres, cylinders) on a jittered grid, `lights`
+/// small point lights (range 4 m, 1 m above the ground) on their own jittered grid, a
+/// shadowed sun, and an overhead camera 35 m up, pitched 55 degrees down. Deterministic.
+pub fn game_arena(props: usize, lights: usize) -> Scene {
+    let mut rng = Rng::new(0xA2E7A);
+    let mut b = Builder::new(&format!("game ({props} props, {lights} lights)"));
+    let ground = b.mesh("ground", shapes::plane(100.0, 100.0, 1));
+    let shapes = [
+        b.mesh("box", shapes::cuboid(Vec3::ONE)),
+        b.mesh("sphere", shapes::uv_sphere(0.5, 24, 12)),
+        b.mesh("cylinder", shapes::cylinder(0.5, 1.0, 20)),
+    ];
+    let m_ground = b.material(material("ground", [0.30, 0.29, 0.22], 0.03, 0.15));
+    let palette = [
+        b.material(material("stone", [0.42, 0.40, 0.37], 0.04, 0.25)),
+        b.material(material("team red", [0.65, 0.07, 0.05], 0.08, 0.55)),
+        b.material(material("team blue", [0.05, 0.14, 0.65], 0.08, 0.55)),
+        b.material(Material { specular_color: [0.62, 0.62, 0.65], ..material("metal", [0.12, 0.12, 0.13], 0.0, 0.75) }),
+    ];
+    b.object("ground", ground, m_ground, Mat4::IDENTITY);
+    // A jittered grid over the middle 90 m: one cell per item, placed at random in its cell.
+    let jittered = |rng: &mut Rng, i: usize, n: usize| -> Vec2 {
+        let side = (n as f32).sqrt().ceil().max(1.0) as usize;
+        let cell = 90.0 / side as f32;
+        let (cx, cz) = ((i % side) as f32, (i / side) as f32);
+        Vec2::new(-45.0 + (cx + rng.range(0.15, 0.85)) * cell, -45.0 + (cz + rng.range(0.15, 0.85)) * cell)
+    };
+    for i in 0..props {
+        let at = jittered(&mut rng, i, props);
+        let kind = rng.below(3);
+        let size = rng.range(0.8, 2.0);
+        let height = if kind == 1 { size } else { rng.range(0.8, 3.0) };
+        let scale = Vec3::new(size, height, size);
+        let transform = trs(scale, rng.range(0.0, TAU), Vec3::new(at.x, height * 0.5, at.y));
+        b.object(format!("prop {i}"), shapes[kind], palette[rng.below(palette.len())], transform);
+    }
+    for i in 0..lights {
+        let at = jittered(&mut rng, i, lights);
+        b.point(format!("light {i}"), Vec3::new(at.x, 1.0, at.y), hue(rng.unit(), 0.7), rng.range(3.0, 8.0), 4.0);
+    }
+    b.scene.sun = Some(Sun {
+        direction_to_sun: Vec3::new(0.4, 0.8, 0.3).normalize(),
+        color: Vec3::new(1.0, 0.9, 0.76),
+        illuminance_lux: 3.0,
+    });
+    let pitch = 55f32.to_radians();
+    b.scene.camera = Some(Camera {
+        eye: Vec3::new(0.0, 35.0, 35.0 / pitch.tan()),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_rad: 40f32.to_radians(),
+        near_m: 0.5,
+        far_m: 300.0,
+    });
+    b.scene
+}
+
 /// The talk's translucent shadows in game mode: tinted glass canopies over three spots of the
 /// battlefield and a particle cloud (smoke/fire) drifting above the middle, all shadow-casting
 /// transparencies that colour the sun's light on the ground.
