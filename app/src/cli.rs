@@ -688,10 +688,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         }
     }
     bar.finish_and_clear();
-    let edit = match args.edit {
-        Some(edit) => Some(bench_edit(&gpu, &mut renderer, edit, &look, &camera, args.frames)),
-        None => None,
-    };
+    let edit = args.edit.map(|edit| bench_edit(&gpu, &mut renderer, edit, &look, &camera, args.frames));
     gpu_errors("benchmarking")?;
     let report = BenchReport {
         scene: match (args.scene.props.is_some() || args.scene.lights.is_some(), args.scene.scene.is_empty()) {

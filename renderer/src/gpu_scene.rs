@@ -361,7 +361,7 @@ impl GpuScene {
                 &material.normal_texture,
                 &material.occlusion_texture,
                 &material.emissive_texture,
-                &material.metallic_roughness.as_ref().and_then(|m| m.texture.clone()),
+                &material.metallic_roughness.as_ref().and_then(|m| m.texture),
             ]
             .iter()
             .any(|slot| slot.as_ref().is_some_and(|t| t.texture < scene.textures.len()));

@@ -140,7 +140,7 @@ impl GltfScene {
         let (mut views, mut accessors, mut meshes, mut nodes) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for (k, (mesh, material, translation)) in self.parts.iter().enumerate() {
             let mut view = |bin: &mut Vec<u8>, bytes: Vec<u8>| {
-                while bin.len() % 4 != 0 {
+                while !bin.len().is_multiple_of(4) {
                     bin.push(0);
                 }
                 views.push(format!(r#"{{"buffer": 0, "byteOffset": {}, "byteLength": {}}}"#, bin.len(), bytes.len()));
@@ -148,7 +148,7 @@ impl GltfScene {
                 views.len() - 1
             };
             let floats = |f: &dyn Fn(&lookdev_renderer::scene::Vertex) -> Vec<f32>| -> Vec<u8> {
-                mesh.vertices.iter().flat_map(|v| f(v)).flat_map(|x| x.to_le_bytes()).collect()
+                mesh.vertices.iter().flat_map(f).flat_map(|x| x.to_le_bytes()).collect()
             };
             let n = mesh.vertices.len();
             let (lo, hi) = mesh.vertices.iter().fold(([f32::MAX; 3], [f32::MIN; 3]), |(lo, hi), v| {

@@ -158,7 +158,7 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
     assert!(cost_figures(&harness).is_empty(), "no ms figure before a measurement");
     let dashes = panel_labels(&harness, |v| v.trim() == NOT_MEASURED).len();
     assert!(
-        dashes >= PASS_LABELS.len() + 1,
+        dashes > PASS_LABELS.len(),
         "the cost grid shows {NOT_MEASURED} for each pass and the total, found {dashes}"
     );
 

@@ -84,7 +84,7 @@ fn editor_runs_long(gpu: &lookdev_renderer::Gpu) {
             edits += 1;
             let state = &mut harness.state_mut().state;
             // A lighting edit: lighting, transparencies, DoF and tone mapping re-run.
-            let sun = if edits % 2 == 0 { 3.0 } else { 2.5 };
+            let sun = if edits.is_multiple_of(2) { 3.0 } else { 2.5 };
             state.session.set_param("lighting.sun_intensity", ParamValue::Float(sun));
             state.session.end_gesture();
             harness.step();
