@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Regenerates every picture in screenshots/: each built-in scene (final and heatmap) through
-# `lookdev render`, a contact sheet of the shipped story shot, and the editor window under
+# Regenerates every picture in screenshots/: each built-in scene (final and heatmap) and the
+# game scene at --props 300 --lights 128 through `lookdev render`, a contact sheet of the shipped story shot, and the editor window under
 # Xvfb (the game scene as it opens, the story scene after the depth-of-field "lock once"
 # focus tool was used on the torus, the File menu, the compare panel with its A/B wipe, and
 # story mode with the timeline and the curve view).
@@ -18,6 +18,12 @@ for scene in game story; do
     "$bin" render --scene "$scene" --size 1280x720 --view "$view" --out "screenshots/$scene-$view.png"
     echo "screenshots/$scene-$view.png"
   done
+done
+
+# The game scene rebuilt like the Bevy comparison's (300 props, 128 lights), final and heatmap.
+for view in final heatmap; do
+  "$bin" render --props 300 --lights 128 --size 1280x720 --view "$view" --out "screenshots/arena-$view.png"
+  echo "screenshots/arena-$view.png"
 done
 
 # A contact sheet of the shipped story shot: 8 frames evenly over its 6 s (frame n at
