@@ -549,28 +549,14 @@ impl GpuScene {
         pipelines: &[&wgpu::RenderPipeline],
         variant: impl Fn(&Draw) -> usize,
     ) {
-        pass.set_bind_group(1, &self.scene_bind_group, &[]);
-        let mut bound_material = usize::MAX;
-        let mut bound_chunk = usize::MAX;
         let mut bound_pipeline = usize::MAX;
-        for &i in list {
-            let draw = &self.draws[i];
+        self.draw_each(pass, list, |pass, draw| {
             let v = variant(draw);
             if v != bound_pipeline {
                 pass.set_pipeline(pipelines[v]);
                 bound_pipeline = v;
             }
-            self.bind_geometry(pass, draw.chunk, &mut bound_chunk);
-            if draw.material != bound_material {
-                pass.set_bind_group(2, &self.material_bind_groups[draw.material], &[]);
-                bound_material = draw.material;
-            }
-            pass.draw_indexed(
-                draw.first_index..draw.first_index + draw.index_count,
-                draw.base_vertex,
-                draw.object..draw.object + draw.instances,
-            );
-        }
+        });
     }
 
     /// The draws of `set` in upload order (grouped by material).
@@ -583,35 +569,26 @@ impl GpuScene {
             .collect()
     }
 
-    /// Record the given draws in order; groups 1 and 2 are set here.
+    /// Record the given draws in order with the pipeline the pass set; groups 1 and 2 are
+    /// set here.
     pub fn draw_list(&self, pass: &mut wgpu::RenderPass<'_>, list: &[usize]) {
+        self.draw_each(pass, list, |_, _| {});
+    }
+
+    /// The one draw loop: `before(pass, draw)`, then the draw's geometry and material bound
+    /// when they change, then its instanced draw.
+    fn draw_each(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        list: &[usize],
+        mut before: impl FnMut(&mut wgpu::RenderPass<'_>, &Draw),
+    ) {
         pass.set_bind_group(1, &self.scene_bind_group, &[]);
         let mut bound_material = usize::MAX;
         let mut bound_chunk = usize::MAX;
         for &i in list {
             let draw = &self.draws[i];
-            self.bind_geometry(pass, draw.chunk, &mut bound_chunk);
-            if draw.material != bound_material {
-                pass.set_bind_group(2, &self.material_bind_groups[draw.material], &[]);
-                bound_material = draw.material;
-            }
-            pass.draw_indexed(
-                draw.first_index..draw.first_index + draw.index_count,
-                draw.base_vertex,
-                draw.object..draw.object + draw.instances,
-            );
-        }
-    }
-
-    /// Record every draw of `set`; groups 1 and 2 are set here.
-    pub fn draw_objects(&self, pass: &mut wgpu::RenderPass<'_>, set: DrawSet) {
-        pass.set_bind_group(1, &self.scene_bind_group, &[]);
-        let mut bound_material = usize::MAX;
-        let mut bound_chunk = usize::MAX;
-        for draw in &self.draws {
-            if draw.transparent || (set == DrawSet::OpaqueCasters && !draw.casts_shadow) {
-                continue;
-            }
+            before(pass, draw);
             self.bind_geometry(pass, draw.chunk, &mut bound_chunk);
             if draw.material != bound_material {
                 pass.set_bind_group(2, &self.material_bind_groups[draw.material], &[]);

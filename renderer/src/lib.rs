@@ -627,20 +627,13 @@ impl Renderer {
         let composited = self.resume_from.is_none_or(|r| r <= Stage::Dof);
         if fused && composited {
             // Already written by the DoF composite.
-        } else if fused {
-            // Resumed after DoF: tone-map the composite the last frame kept.
-            self.passes.tonemap.record(
-                &mut encoder,
-                &self.frame_bind_group,
-                &self.bind_groups.dof_output,
-                &self.targets.output.view,
-                writes,
-            );
         } else if input.view.is_tonemapped() {
+            // Resumed after a fused DoF composite: tone-map the composite the last frame kept.
+            let input_hdr = if fused { &self.bind_groups.dof_output } else { &self.bind_groups.hdr };
             self.passes.tonemap.record(
                 &mut encoder,
                 &self.frame_bind_group,
-                &self.bind_groups.hdr,
+                input_hdr,
                 &self.targets.output.view,
                 writes,
             );
