@@ -3,6 +3,9 @@
 
 mod common;
 use common::*;
+use lookdev_renderer::passes::{
+    deferred_sun::DeferredSunPass, dof::DofPass, gbuffer::GbufferPass, lights::LightsPass, shadow::ShadowPass,
+};
 
 #[test]
 fn render_png_and_exr() {
@@ -155,7 +158,9 @@ fn bench_reports_every_pass() {
     let table =
         run_ok(lookdev().args(["bench", "--scene", "story", "--size", "128x64", "--frames", "3", "--json"]).arg(&json));
     // The story look has depth of field on, so tone mapping is folded into its composite.
-    for pass in ["shadow map", "g-buffer", "ambient + sun", "light volumes", "dof composite", "frame"] {
+    for pass in
+        [ShadowPass::SUN, GbufferPass::LABEL, DeferredSunPass::LABEL, LightsPass::LABEL, DofPass::COMPOSITE, "frame"]
+    {
         assert!(table.contains(pass), "bench table lacks {pass}:\n{table}");
     }
     let text = std::fs::read_to_string(&json).unwrap();

@@ -3,12 +3,12 @@
 //! batch job drives it with a [`scene::Scene`], a [`scene::Camera`] and a
 //! [`settings::LookSettings`].
 //!
-//! One frame ([`Renderer::render`]): sun shadow map (cached while nothing changes) ->
-//! G-buffer MRT -> ambient + sun (fullscreen) -> light volumes (spheres, cones; additive, with
-//! the overlap count) -> depth of field on the HDR image (CoC map, blurred CoC and depth maps,
-//! three Gaussian levels, depth-ordering test, four-way blend) -> tone map + grade into the
-//! sRGB output, or a debug view instead.
+//! One frame ([`Renderer::render`]) is the list of passes in [`frame`]: shadow maps (cached
+//! while nothing changes) -> G-buffer MRT -> SSAO -> ambient + sun (fullscreen) -> light
+//! volumes -> transparencies -> depth of field -> tone map + grade into the sRGB output, or
+//! a debug view instead. Only the passes from the earliest stage an edit affects run again.
 
+pub mod frame;
 pub mod gpu;
 pub mod gpu_scene;
 pub mod gpu_textures;
@@ -29,6 +29,7 @@ pub use settings::LookSettings;
 pub use timing::PassTime;
 pub use views::DebugView;
 
+use frame::{FrameCtx, FramePasses, Plan, ScreenBindGroups};
 use gpu_scene::GpuScene;
 use layouts::Layouts;
 use settings::Stage;
@@ -58,31 +59,11 @@ impl ViewData {
     }
 }
 
-struct Passes {
-    shadow: passes::shadow::ShadowPass,
-    gbuffer: passes::gbuffer::GbufferPass,
-    sun: passes::deferred_sun::DeferredSunPass,
-    lights: passes::lights::LightsPass,
-    ssao: passes::ssao::SsaoPass,
-    dof: passes::dof::DofPass,
-    tonemap: passes::tonemap::TonemapPass,
-    debug: passes::debug_view::DebugViewPass,
-    transparent: passes::transparent::TransparentPass,
-}
-
-struct ScreenBindGroups {
-    gbuffer: wgpu::BindGroup,
-    hdr: wgpu::BindGroup,
-    /// The kept DoF composite, for a frame that resumes after DoF (tone mapping only).
-    dof_output: wgpu::BindGroup,
-    debug: wgpu::BindGroup,
-}
-
 pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     layouts: Layouts,
-    passes: Passes,
+    passes: FramePasses,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
     targets: ScreenTargets,
@@ -134,7 +115,7 @@ impl Renderer {
         let shadow =
             passes::shadow::ShadowPass::new(device, &layouts, LookSettings::default().lighting.shadow_map_size)?;
         let shadow_read = shadow.read_layout();
-        let passes = Passes {
+        let passes = FramePasses {
             ssao: passes::ssao::SsaoPass::new(device, queue, &layouts, &targets)?,
             dof: passes::dof::DofPass::new(device, queue, &layouts, &targets)?,
             gbuffer: passes::gbuffer::GbufferPass::new(device, &layouts)?,
@@ -381,184 +362,6 @@ impl Renderer {
         self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
     }
 
-    /// Record the frame's lighting passes (everything before the output pass).
-    /// With `dof_to_output`, depth of field writes the tone-mapped sRGB output itself.
-    fn record_scene_passes(&mut self, encoder: &mut wgpu::CommandEncoder, input: &FrameInput, dof_to_output: bool) {
-        let frame_sun = self.frame_sun(input.look);
-        let timer = if self.profiling { self.timer.as_mut() } else { None };
-        let mut slots = [None; 4];
-        let mut ssao_slots = passes::ssao::SsaoTimestamps::default();
-        let mut dof_slots = passes::dof::DofTimestamps::default();
-        let dof = Self::runs_dof(input);
-        let need_shadow = input.look.lighting.shadows_enabled && !self.shadow_valid;
-        let sun_shadow = need_shadow && frame_sun.is_some();
-        let spot_shadow = if need_shadow { passes::shadow::shadowed_spot(&self.scene) } else { None };
-        let mut shadow_slots = [None; 4];
-        let mut transparent_slot = None;
-        let has_transparent = !self.gpu_scene.transparent.is_empty();
-        let ssao = &input.look.ssao;
-        let (_, _, blur_passes) = ssao.effective();
-        if let Some(timer) = timer {
-            timer.begin_frame();
-            if sun_shadow {
-                shadow_slots[0] = timer.slot("shadow map");
-                shadow_slots[1] = timer.slot("translucent shadows");
-            }
-            if spot_shadow.is_some() {
-                shadow_slots[2] = timer.slot("spot shadow map");
-                shadow_slots[3] = timer.slot("spot translucent shadows");
-            }
-            slots[1] = timer.slot("g-buffer");
-            if ssao.enabled {
-                ssao_slots.downsample = timer.slot("ssao downsample");
-                ssao_slots.ssao = timer.slot("ssao");
-                if blur_passes > 0 {
-                    ssao_slots.blur = timer.slot("ssao blur");
-                }
-                ssao_slots.upsample = timer.slot("ssao upsample");
-            }
-            slots[2] = timer.slot("ambient + sun");
-            slots[3] = timer.slot("light volumes");
-            if has_transparent {
-                transparent_slot = timer.slot("transparent");
-            }
-            if dof {
-                dof_slots.coc = timer.slot("dof coc");
-                dof_slots.downsample = timer.slot("dof downsample");
-                dof_slots.blur = timer.slot("dof blur");
-                // With `dof_to_output` this pass also tone-maps (no separate "tonemap" pass).
-                dof_slots.composite = timer.slot("dof composite");
-            }
-        }
-        let timer = self.timer.as_ref().filter(|_| self.profiling);
-        let writes = |i: usize| timer.and_then(|t| t.writes(slots[i]));
-        // A resumed frame (render_from) keeps the targets of the stages before `resume`.
-        let resume = self.resume_from;
-        let runs = |stage: Stage| resume.is_none_or(|r| r <= stage);
-        let depth_writing = self.gpu_scene.transparent.iter().any(|&i| self.gpu_scene.draws[i].writes_depth_map);
-        if depth_writing && resume.is_some_and(|r| r > Stage::GBuffer && r <= Stage::Transparent) {
-            // Back to the opaque depth the last full frame had before its transparencies.
-            let t = &self.targets;
-            encoder.copy_texture_to_texture(
-                t.gbuf_depth_opaque.texture.as_image_copy(),
-                t.gbuf_depth.texture.as_image_copy(),
-                t.gbuf_depth.texture.size(),
-            );
-        }
-        {
-            if need_shadow && runs(Stage::Shadows) {
-                let begin_end = |i: usize| {
-                    (
-                        timer.and_then(|t| t.writes_begin(shadow_slots[i])),
-                        timer.and_then(|t| t.writes_end(shadow_slots[i])),
-                    )
-                };
-                if let Some(sun) = &frame_sun {
-                    self.passes.shadow.record(
-                        encoder,
-                        &self.frame_bind_group,
-                        &self.gpu_scene,
-                        false,
-                        sun.direction_to_sun,
-                        timer.and_then(|t| t.writes(shadow_slots[0])),
-                        begin_end(1),
-                    );
-                }
-                if let Some((index, _, _)) = spot_shadow {
-                    let towards_light = -self.scene.lights[index].direction;
-                    self.passes.shadow.record(
-                        encoder,
-                        &self.frame_bind_group,
-                        &self.gpu_scene,
-                        true,
-                        towards_light,
-                        timer.and_then(|t| t.writes(shadow_slots[2])),
-                        begin_end(3),
-                    );
-                }
-                self.shadow_valid = true;
-            }
-            if runs(Stage::GBuffer) {
-                self.passes.gbuffer.record(
-                    encoder,
-                    &self.frame_bind_group,
-                    &self.gpu_scene,
-                    &self.targets,
-                    input.camera.far_m,
-                    input.camera.eye,
-                    writes(1),
-                );
-            }
-            if ssao.enabled && runs(Stage::Ssao) {
-                self.passes.ssao.record(
-                    encoder,
-                    &self.frame_bind_group,
-                    &self.targets,
-                    &self.gpu_scene,
-                    input.camera.eye,
-                    blur_passes,
-                    timer,
-                    ssao_slots,
-                );
-            }
-            if input.view == DebugView::SsaoReference && runs(Stage::GBuffer) {
-                self.passes.ssao.record_reference(encoder, &self.frame_bind_group);
-            }
-            let shadow_read = &self.passes.shadow.read_bind_group;
-            if runs(Stage::Lighting) {
-                self.passes.sun.record(
-                    encoder,
-                    &self.frame_bind_group,
-                    &self.bind_groups.gbuffer,
-                    shadow_read,
-                    &self.targets.hdr.view,
-                    writes(2),
-                );
-                self.passes.lights.record(
-                    encoder,
-                    &self.frame_bind_group,
-                    &self.bind_groups.gbuffer,
-                    shadow_read,
-                    &self.gpu_scene,
-                    &self.targets,
-                    input.view == DebugView::Heatmap,
-                    writes(3),
-                );
-            }
-            if has_transparent && depth_writing && runs(Stage::GBuffer) {
-                let t = &self.targets;
-                encoder.copy_texture_to_texture(
-                    t.gbuf_depth.texture.as_image_copy(),
-                    t.gbuf_depth_opaque.texture.as_image_copy(),
-                    t.gbuf_depth.texture.size(),
-                );
-            }
-            if has_transparent && runs(Stage::Transparent) {
-                self.passes.transparent.record(
-                    encoder,
-                    &self.frame_bind_group,
-                    shadow_read,
-                    &self.gpu_scene,
-                    &self.targets,
-                    input.camera.eye,
-                    timer.and_then(|t| t.writes(transparent_slot)),
-                );
-            }
-        }
-        if dof {
-            let output = dof_to_output.then_some(&self.targets.output.view);
-            // Resumed after DoF, its kept composite is tone-mapped alone (render_recorded).
-            if runs(Stage::Dof) {
-                self.passes.dof.record(encoder, &self.frame_bind_group, timer, dof_slots, output);
-            }
-        }
-    }
-
-    /// Whether this frame runs the depth-of-field passes: DoF is on and the view shows them.
-    fn runs_dof(input: &FrameInput) -> bool {
-        input.look.dof.enabled && input.view.uses_dof()
-    }
-
     /// Render one frame into the output texture and submit it. Only the passes from the
     /// earliest stage that the differences from the last frame affect run again
     /// ([`Renderer::reuse_stage`]; the same pixels as a whole frame), unless reuse is off or
@@ -603,7 +406,7 @@ impl Renderer {
         } else if input.view == DebugView::Heatmap {
             // The light volumes count overlaps only for the heatmap.
             Stage::Lighting
-        } else if Self::runs_dof(input) && !(held.look.dof.enabled && held.view.uses_dof()) {
+        } else if frame::runs_dof(input) && !(held.look.dof.enabled && held.view.uses_dof()) {
             Stage::Dof
         } else {
             Stage::View
@@ -614,49 +417,45 @@ impl Renderer {
     fn render_recorded(&mut self, input: &FrameInput) {
         self.write_uniforms(input);
         let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        // The DoF composite tone-maps into the output itself: one full-size pass fewer.
-        let fused = input.view.is_tonemapped() && Self::runs_dof(input);
-        self.record_scene_passes(&mut encoder, input, fused);
-        let slot = match (self.profiling, self.timer.as_mut(), fused) {
-            (true, Some(timer), false) => timer.slot(if input.view.is_tonemapped() { "tonemap" } else { "debug view" }),
-            _ => None,
-        };
-        let timer = self.timer.as_ref().filter(|_| self.profiling);
-        let writes = timer.and_then(|t| t.writes(slot));
-        // Whether this frame's DoF composite ran (it does unless the frame resumes after DoF).
-        let composited = self.resume_from.is_none_or(|r| r <= Stage::Dof);
-        if fused && composited {
-            // Already written by the DoF composite.
-        } else if input.view.is_tonemapped() {
-            // Resumed after a fused DoF composite: tone-map the composite the last frame kept.
-            let input_hdr = if fused { &self.bind_groups.dof_output } else { &self.bind_groups.hdr };
-            self.passes.tonemap.record(
-                &mut encoder,
-                &self.frame_bind_group,
-                input_hdr,
-                &self.targets.output.view,
-                writes,
-            );
-        } else {
-            self.passes.debug.record(
-                &mut encoder,
-                &self.frame_bind_group,
-                &self.bind_groups.gbuffer,
-                &self.bind_groups.debug,
-                &self.passes.shadow.read_bind_group,
-                &self.targets.output.view,
-                false,
-                writes,
-            );
-        }
-        if let Some(timer) = timer {
-            timer.resolve(&mut encoder);
-        }
+        let plan = self.plan(input, false);
+        self.record(&mut encoder, input, &plan);
         self.queue.submit([encoder.finish()]);
+        let timer = self.timer.as_ref().filter(|_| self.profiling);
         self.last_timings = match timer {
             Some(timer) => timer.read(&self.device).unwrap_or_default(),
             None => Vec::new(),
         };
+    }
+
+    /// What this frame records: from the stage it resumes at, with the shadow maps that are
+    /// out of date; `raw_view_data` for a data read-back instead of the picture.
+    fn plan(&self, input: &FrameInput, raw_view_data: bool) -> Plan {
+        let redraw_shadows = input.look.lighting.shadows_enabled && !self.shadow_valid;
+        let towards_spot = |(index, _, _): (usize, glam::Mat4, f32)| -self.scene.lights[index].direction;
+        Plan {
+            resume: self.resume_from,
+            sun_shadow: self.frame_sun(input.look).filter(|_| redraw_shadows).map(|sun| sun.direction_to_sun),
+            spot_shadow: passes::shadow::shadowed_spot(&self.scene).filter(|_| redraw_shadows).map(towards_spot),
+            raw_view_data,
+        }
+    }
+
+    /// Record `plan`'s passes of a frame of `input` into `encoder` ([`FramePasses::record`]).
+    fn record(&mut self, encoder: &mut wgpu::CommandEncoder, input: &FrameInput, plan: &Plan) {
+        let mut ctx = FrameCtx {
+            encoder,
+            frame: &self.frame_bind_group,
+            scene: &self.gpu_scene,
+            targets: &self.targets,
+            screen: &self.bind_groups,
+            shadow_read: &self.passes.shadow.read_bind_group,
+            input: *input,
+            timer: self.timer.as_ref().filter(|_| self.profiling),
+        };
+        self.passes.record(&mut ctx, plan);
+        if plan.runs(Stage::Shadows) && input.look.lighting.shadows_enabled {
+            self.shadow_valid = true;
+        }
     }
 
     /// The stage a frame of look `b` can resume at over a frame of look `a` (same camera,
@@ -694,17 +493,8 @@ impl Renderer {
         self.write_uniforms(input);
         let mut encoder =
             self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("view data") });
-        self.record_scene_passes(&mut encoder, input, false);
-        self.passes.debug.record(
-            &mut encoder,
-            &self.frame_bind_group,
-            &self.bind_groups.gbuffer,
-            &self.bind_groups.debug,
-            &self.passes.shadow.read_bind_group,
-            &self.targets.view_data.view,
-            true,
-            None,
-        );
+        let plan = self.plan(input, true);
+        self.record(&mut encoder, input, &plan);
         self.queue.submit([encoder.finish()]);
         let rgba = gpu::read_texture_f32(&self.device, &self.queue, &self.targets.view_data.texture)?;
         Ok(ViewData { width: self.targets.width, height: self.targets.height, rgba })

@@ -1,7 +1,12 @@
-//! GPU pass timings from timestamp queries: each pass asks for a pair of queries (start and
-//! end of the pass), the queries are resolved after the frame and read back as milliseconds.
-//! Used by `lookdev bench` and the editor's timing readout; a no-op when the adapter lacks
-//! TIMESTAMP_QUERY.
+//! GPU pass timings from timestamp queries: each timed pass (or span of passes) reserves a
+//! pair of queries under its label when it is recorded ([`GpuTimer::scope`],
+//! [`GpuTimer::span_begin`] / [`GpuTimer::span_end`], reached through
+//! [`crate::frame::FrameCtx`]); after the frame the queries are resolved and read back as
+//! milliseconds, in recording order. The labels are constants owned by the passes
+//! (`SsaoPass::BLUR`, ...), and `lookdev bench`, the editor's panels and the tests read
+//! them from there. A no-op when the adapter lacks TIMESTAMP_QUERY.
+
+use std::cell::RefCell;
 
 use crate::gpu::{GpuError, map_buffer};
 
@@ -12,7 +17,9 @@ pub struct GpuTimer {
     resolve_buffer: wgpu::Buffer,
     read_buffer: wgpu::Buffer,
     period_ns: f32,
-    labels: Vec<&'static str>,
+    /// The labels of this frame's timed passes, slot order (interior mutability: passes
+    /// reserve slots while recording through a shared frame context).
+    labels: RefCell<Vec<&'static str>>,
 }
 
 /// One pass's GPU time.
@@ -48,52 +55,54 @@ impl GpuTimer {
                 mapped_at_creation: false,
             }),
             period_ns: queue.get_timestamp_period(),
-            labels: Vec::new(),
+            labels: RefCell::new(Vec::new()),
         })
     }
 
-    pub fn begin_frame(&mut self) {
-        self.labels.clear();
+    pub fn begin_frame(&self) {
+        self.labels.borrow_mut().clear();
     }
 
-    /// Reserve the queries for one pass; returns its slot.
-    pub fn slot(&mut self, label: &'static str) -> Option<u32> {
-        if self.labels.len() as u32 >= MAX_PASSES {
+    /// Reserve the next pair of queries for `label`; None when all are taken.
+    fn reserve(&self, label: &'static str) -> Option<u32> {
+        let mut labels = self.labels.borrow_mut();
+        if labels.len() as u32 >= MAX_PASSES {
             return None;
         }
-        self.labels.push(label);
-        Some(self.labels.len() as u32 - 1)
+        labels.push(label);
+        Some(labels.len() as u32 - 1)
     }
 
-    pub fn writes(&self, slot: Option<u32>) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
-        slot.map(|s| wgpu::RenderPassTimestampWrites {
+    fn writes(&self, begin: Option<u32>, end: Option<u32>) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        Some(wgpu::RenderPassTimestampWrites {
             query_set: &self.query_set,
-            beginning_of_pass_write_index: Some(s * 2),
-            end_of_pass_write_index: Some(s * 2 + 1),
+            beginning_of_pass_write_index: begin,
+            end_of_pass_write_index: end,
         })
     }
 
-    /// Only the start of a span that ends in a later pass ([`GpuTimer::writes_end`]).
-    pub fn writes_begin(&self, slot: Option<u32>) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
-        slot.map(|s| wgpu::RenderPassTimestampWrites {
-            query_set: &self.query_set,
-            beginning_of_pass_write_index: Some(s * 2),
-            end_of_pass_write_index: None,
-        })
+    /// Time one whole render pass as `label`.
+    pub fn scope(&self, label: &'static str) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        let slot = self.reserve(label)?;
+        self.writes(Some(slot * 2), Some(slot * 2 + 1))
     }
 
-    /// Only the end of a span begun by [`GpuTimer::writes_begin`].
-    pub fn writes_end(&self, slot: Option<u32>) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
-        slot.map(|s| wgpu::RenderPassTimestampWrites {
-            query_set: &self.query_set,
-            beginning_of_pass_write_index: None,
-            end_of_pass_write_index: Some(s * 2 + 1),
-        })
+    /// The start of a span of passes timed together as `label`, ended by
+    /// [`GpuTimer::span_end`] on a later pass.
+    pub fn span_begin(&self, label: &'static str) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        let slot = self.reserve(label)?;
+        self.writes(Some(slot * 2), None)
+    }
+
+    /// The end of the span `label` begun by [`GpuTimer::span_begin`] this frame.
+    pub fn span_end(&self, label: &'static str) -> Option<wgpu::RenderPassTimestampWrites<'_>> {
+        let slot = self.labels.borrow().iter().rposition(|l| *l == label)? as u32;
+        self.writes(None, Some(slot * 2 + 1))
     }
 
     /// Resolve this frame's queries; call after the last pass.
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
-        let count = self.labels.len() as u32 * 2;
+        let count = self.labels.borrow().len() as u32 * 2;
         if count == 0 {
             return;
         }
@@ -103,13 +112,13 @@ impl GpuTimer {
 
     /// Wait for the frame and read its pass times.
     pub fn read(&self, device: &wgpu::Device) -> Result<Vec<PassTime>, GpuError> {
-        if self.labels.is_empty() {
+        let labels = self.labels.borrow();
+        if labels.is_empty() {
             return Ok(Vec::new());
         }
         let bytes = map_buffer(device, &self.read_buffer)?;
         let ticks: &[u64] = bytemuck::cast_slice(&bytes);
-        Ok(self
-            .labels
+        Ok(labels
             .iter()
             .enumerate()
             .map(|(i, label)| {

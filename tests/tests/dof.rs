@@ -21,6 +21,7 @@
 //! red + green the background. Figures are printed (`cargo test -- --nocapture`).
 
 use glam::{Mat4, Vec3};
+use lookdev_renderer::passes::{debug_view::DebugViewPass, dof::DofPass, lights::LightsPass, tonemap::TonemapPass};
 use lookdev_renderer::reference::dof as reference;
 use lookdev_renderer::scene::{Camera, Material, Mesh, Texture, TextureSlot, Vertex};
 use lookdev_renderer::settings::{DofSettings, LookSettings, SettingsError};
@@ -763,18 +764,18 @@ fn the_bench_times_the_dof_passes_separately() {
     r.render(&FrameInput { camera: &cam, look: &look, view: DebugView::Final });
     let labels: Vec<&str> = r.last_timings().iter().map(|t| t.label).collect();
     println!("{:?}", r.last_timings());
-    for label in ["dof coc", "dof downsample", "dof blur", "dof composite"] {
+    for label in DofPass::LABELS {
         assert!(labels.contains(&label), "{label} missing from {labels:?}");
     }
-    let lights = labels.iter().position(|l| *l == "light volumes").unwrap();
-    let composite = labels.iter().position(|l| *l == "dof composite").unwrap();
+    let lights = labels.iter().position(|l| *l == LightsPass::LABEL).unwrap();
+    let composite = labels.iter().position(|l| *l == DofPass::COMPOSITE).unwrap();
     assert!(lights < composite, "DoF runs after the light volumes: {labels:?}");
     // For the final image the composite tone-maps into the output itself: no separate pass.
-    assert!(!labels.contains(&"tonemap"), "the tone mapping is folded into the DoF composite: {labels:?}");
+    assert!(!labels.contains(&TonemapPass::LABEL), "the tone mapping is folded into the DoF composite: {labels:?}");
     r.render(&FrameInput { camera: &cam, look: &look, view: DebugView::Coc });
     let labels: Vec<&str> = r.last_timings().iter().map(|t| t.label).collect();
-    let composite = labels.iter().position(|l| *l == "dof composite").unwrap();
-    let debug = labels.iter().position(|l| *l == "debug view").unwrap();
+    let composite = labels.iter().position(|l| *l == DofPass::COMPOSITE).unwrap();
+    let debug = labels.iter().position(|l| *l == DebugViewPass::LABEL).unwrap();
     assert!(composite < debug, "debug views read the DoF result: {labels:?}");
     let look = dark_look(off());
     r.render(&FrameInput { camera: &cam, look: &look, view: DebugView::Final });

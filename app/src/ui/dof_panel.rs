@@ -12,6 +12,7 @@
 use egui::{Color32, CursorIcon, Pos2, Stroke};
 use egui_plot::{AxisHints, Bar, BarChart, HoverPosition, Line, LineStyle, Plot, PlotBounds, PlotPoints, VLine};
 use lookdev_renderer::DebugView;
+use lookdev_renderer::passes::dof::DofPass;
 use lookdev_renderer::reference::dof::{far_coc, near_coc};
 use lookdev_renderer::settings::DofSettings;
 
@@ -20,7 +21,7 @@ use crate::ui::{checkbox, commit_look, float_slider, float_slider_log, section_h
 
 /// The renderer's timestamp labels for the DoF passes, in frame order
 /// (`Renderer::last_timings`).
-pub const PASS_LABELS: [&str; 4] = ["dof coc", "dof downsample", "dof blur", "dof composite"];
+pub const PASS_LABELS: [&str; 4] = DofPass::LABELS;
 
 /// What each timed pass does, for its tooltip.
 const PASS_HELP: [&str; 4] = [

@@ -5,6 +5,7 @@
 //! passes from the renderer's timestamp queries. Reset restores the defaults; edits are look
 //! changes, so undo covers them like every other panel's.
 
+use lookdev_renderer::passes::ssao::SsaoPass;
 use lookdev_renderer::settings::{AoApply, Choice, SsaoQuality, SsaoSettings};
 use lookdev_renderer::{DebugView, LookSettings};
 
@@ -15,7 +16,7 @@ use crate::ui::{
 
 /// The renderer's timestamp labels for the SSAO passes, in frame order
 /// (`Renderer::last_timings`).
-pub const PASS_LABELS: [&str; 4] = ["ssao downsample", "ssao", "ssao blur", "ssao upsample"];
+pub const PASS_LABELS: [&str; 4] = SsaoPass::LABELS;
 
 /// What each timed pass does, for its tooltip.
 const PASS_HELP: [&str; 4] = [

@@ -3,9 +3,10 @@
 //! shadow term or the shadow map — or, with the data pipeline, writes the view's raw float
 //! values to an RGBA32F target for EXR export and tests. See shaders/debug_view.wgsl.
 
+use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
 use crate::layouts::Layouts;
-use crate::passes::{color_attachment, fullscreen_pipeline};
+use crate::passes::fullscreen_pipeline;
 use crate::shader;
 use crate::targets::{OUTPUT_FORMAT, VIEW_DATA_FORMAT};
 
@@ -35,32 +36,15 @@ impl DebugViewPass {
         Ok(DebugViewPass { display, data })
     }
 
-    /// `raw_data`: write raw values (to the RGBA32F view-data target) instead of a picture.
-    #[allow(clippy::too_many_arguments)]
-    pub fn record(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        gbuffer: &wgpu::BindGroup,
-        inputs: &wgpu::BindGroup,
-        shadow_read: &wgpu::BindGroup,
-        target: &wgpu::TextureView,
-        raw_data: bool,
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("debug view"),
-            color_attachments: &[color_attachment(target, Some(wgpu::Color::BLACK))],
-            depth_stencil_attachment: None,
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(if raw_data { &self.data } else { &self.display });
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, gbuffer, &[]);
-        pass.set_bind_group(2, inputs, &[]);
-        pass.set_bind_group(3, shadow_read, &[]);
-        pass.draw(0..3, 0..1);
+    /// Timestamp label.
+    pub const LABEL: &'static str = "debug view";
+
+    /// The frame's debug view into `target`; with `raw_data`, its raw values (into the
+    /// RGBA32F view-data target) instead of a picture.
+    pub fn record(&self, ctx: &mut FrameCtx, target: &wgpu::TextureView, raw_data: bool) {
+        let timestamps = if raw_data { None } else { ctx.scope(Self::LABEL) };
+        let groups = [(1, &ctx.screen.gbuffer), (2, &ctx.screen.debug), (3, ctx.shadow_read)];
+        let pipeline = if raw_data { &self.data } else { &self.display };
+        ctx.fullscreen("debug view", pipeline, &groups, &[target], timestamps);
     }
 }

@@ -2,9 +2,10 @@
 //! first lighting layer — ambient times the AO term, emissive, the sun through its shadow map
 //! (PCF), and the sky where the G-buffer holds no geometry. See shaders/deferred_sun.wgsl.
 
+use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
 use crate::layouts::Layouts;
-use crate::passes::{color_attachment, fullscreen_pipeline};
+use crate::passes::fullscreen_pipeline;
 use crate::shader;
 use crate::targets::HDR_FORMAT;
 
@@ -30,27 +31,13 @@ impl DeferredSunPass {
         Ok(DeferredSunPass { pipeline })
     }
 
-    pub fn record(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        gbuffer: &wgpu::BindGroup,
-        shadow_read: &wgpu::BindGroup,
-        hdr: &wgpu::TextureView,
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("deferred sun"),
-            color_attachments: &[color_attachment(hdr, Some(wgpu::Color::BLACK))],
-            depth_stencil_attachment: None,
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, gbuffer, &[]);
-        pass.set_bind_group(3, shadow_read, &[]);
-        pass.draw(0..3, 0..1);
+    /// Timestamp label.
+    pub const LABEL: &'static str = "ambient + sun";
+
+    /// Ambient, AO and the shadowed sun over every pixel into HDR (which it starts afresh).
+    pub fn record(&self, ctx: &mut FrameCtx) {
+        let timestamps = ctx.scope(Self::LABEL);
+        let groups = [(1, &ctx.screen.gbuffer), (3, ctx.shadow_read)];
+        ctx.fullscreen("deferred sun", &self.pipeline, &groups, &[&ctx.targets.hdr.view], timestamps);
     }
 }

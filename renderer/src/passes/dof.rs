@@ -22,14 +22,13 @@
 use glam::Vec4;
 use wgpu::util::DeviceExt;
 
+use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
 use crate::layouts::{Layouts, unfiltered_texture};
-use crate::passes::color_attachment;
 use crate::reference::dof as reference;
 use crate::settings::DofSettings;
 use crate::shader;
 use crate::targets::{ScreenTargets, Target};
-use crate::timing::GpuTimer;
 
 /// Signed CoC per pixel (negative in the near field).
 pub const COC_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
@@ -126,15 +125,6 @@ struct Pipelines {
     blur_quarter: [wgpu::RenderPipeline; 2],
     composite: wgpu::RenderPipeline,
     composite_tonemapped: wgpu::RenderPipeline,
-}
-
-/// Timestamp slots for the DoF pass groups (see timing.rs).
-#[derive(Clone, Copy, Default)]
-pub struct DofTimestamps {
-    pub coc: Option<u32>,
-    pub downsample: Option<u32>,
-    pub blur: Option<u32>,
-    pub composite: Option<u32>,
 }
 
 pub struct DofPass {
@@ -311,127 +301,55 @@ impl DofPass {
 }
 
 /// One colour attachment that loads (every DoF pass overwrites its whole target).
-fn one(target: &Target) -> [Option<wgpu::RenderPassColorAttachment<'_>>; 1] {
-    [color_attachment(&target.view, None)]
-}
-
 impl DofPass {
-    /// Record every DoF pass; the result is in `targets.output`, or, with `tonemapped_output`,
-    /// tone-mapped straight into that sRGB view (then no tone-mapping pass is needed).
-    pub fn record(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        timer: Option<&GpuTimer>,
-        slots: DofTimestamps,
-        tonemapped_output: Option<&wgpu::TextureView>,
-    ) {
-        self.record_blur(encoder, frame, timer, slots);
-        self.record_composite(encoder, frame, timer.and_then(|t| t.writes(slots.composite)), tonemapped_output);
-    }
+    /// Timestamp labels, in frame order (the two downsamples are one span, the four blur
+    /// passes another).
+    pub const COC: &'static str = "dof coc";
+    pub const DOWNSAMPLE: &'static str = "dof downsample";
+    pub const BLUR: &'static str = "dof blur";
+    pub const COMPOSITE: &'static str = "dof composite";
+    pub const LABELS: [&'static str; 4] = [Self::COC, Self::DOWNSAMPLE, Self::BLUR, Self::COMPOSITE];
 
-    /// The CoC, downsample and blur passes: everything but the composite.
-    pub fn record_blur(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        timer: Option<&GpuTimer>,
-        slots: DofTimestamps,
-    ) {
-        let whole = |slot: Option<u32>| timer.and_then(|t| t.writes(slot));
-        let begin = |slot: Option<u32>| timer.and_then(|t| t.writes_begin(slot));
-        let end = |slot: Option<u32>| timer.and_then(|t| t.writes_end(slot));
+    /// Record every DoF pass; the result is in `targets.output`, or, with `tonemapped_output`,
+    /// tone-mapped straight into that sRGB view and kept in `targets.output` too (then no
+    /// tone-mapping pass is needed, and an exposure or grading edit re-runs only the tone
+    /// map, over the kept composite).
+    pub fn record(&self, ctx: &mut FrameCtx, tonemapped_output: Option<&wgpu::TextureView>) {
         let (t, g, p) = (&self.targets, &self.bind_groups, &self.pipelines);
-        super::fullscreen_pass(encoder, "dof coc", &p.coc, frame, &g.coc, &one(&t.coc), whole(slots.coc));
-        super::fullscreen_pass(
-            encoder,
+        let timestamps = ctx.scope(Self::COC);
+        ctx.fullscreen("dof coc", &p.coc, &[(1, &g.coc)], &[&t.coc.view], timestamps);
+        let timestamps = ctx.span_begin(Self::DOWNSAMPLE);
+        ctx.fullscreen(
             "dof downsample half",
             &p.downsample_half,
-            frame,
-            &g.downsample_half,
-            &one(&t.half),
-            begin(slots.downsample),
-        );
-        super::fullscreen_pass(
-            encoder,
-            "dof downsample quarter",
-            &p.downsample_quarter,
-            frame,
-            &g.downsample_quarter,
-            &[color_attachment(&t.quarter.view, None), color_attachment(&t.quarter_coc_depth.view, None)],
-            end(slots.downsample),
-        );
-        super::fullscreen_pass(
-            encoder,
-            "dof blur half x",
-            &p.blur_half[0],
-            frame,
-            &g.blur_half_x,
-            &one(&t.half_ping),
-            begin(slots.blur),
-        );
-        super::fullscreen_pass(
-            encoder,
-            "dof blur half y",
-            &p.blur_half[1],
-            frame,
-            &g.blur_half_y,
-            &one(&t.level1),
-            None,
-        );
-        super::fullscreen_pass(
-            encoder,
-            "dof blur quarter x",
-            &p.blur_quarter[0],
-            frame,
-            &g.blur_quarter_x,
-            &[
-                color_attachment(&t.ping2.view, None),
-                color_attachment(&t.ping3.view, None),
-                color_attachment(&t.ping_coc_depth.view, None),
-            ],
-            None,
-        );
-        super::fullscreen_pass(
-            encoder,
-            "dof blur quarter y",
-            &p.blur_quarter[1],
-            frame,
-            &g.blur_quarter_y,
-            &[
-                color_attachment(&t.level2.view, None),
-                color_attachment(&t.level3.view, None),
-                color_attachment(&t.blurred_coc_depth.view, None),
-            ],
-            end(slots.blur),
-        );
-    }
-
-    /// The composite over the last blur's levels: into DoF's output, or tone-mapped into
-    /// `tonemapped_output` and kept in DoF's output too (then an exposure or grading edit
-    /// re-runs only the tone-mapping pass, over the kept composite).
-    pub fn record_composite(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-        tonemapped_output: Option<&wgpu::TextureView>,
-    ) {
-        let (t, g, p) = (&self.targets, &self.bind_groups, &self.pipelines);
-        let (pipeline, targets) = match tonemapped_output {
-            Some(view) => {
-                (&p.composite_tonemapped, [color_attachment(view, None), color_attachment(&t.output.view, None)])
-            }
-            None => (&p.composite, [color_attachment(&t.output.view, None), None]),
-        };
-        super::fullscreen_pass(
-            encoder,
-            "dof composite",
-            pipeline,
-            frame,
-            &g.composite,
-            &targets[..if tonemapped_output.is_some() { 2 } else { 1 }],
+            &[(1, &g.downsample_half)],
+            &[&t.half.view],
             timestamps,
         );
+        let timestamps = ctx.span_end(Self::DOWNSAMPLE);
+        let quarter = [&t.quarter.view, &t.quarter_coc_depth.view];
+        ctx.fullscreen(
+            "dof downsample quarter",
+            &p.downsample_quarter,
+            &[(1, &g.downsample_quarter)],
+            &quarter,
+            timestamps,
+        );
+        let timestamps = ctx.span_begin(Self::BLUR);
+        ctx.fullscreen("dof blur half x", &p.blur_half[0], &[(1, &g.blur_half_x)], &[&t.half_ping.view], timestamps);
+        ctx.fullscreen("dof blur half y", &p.blur_half[1], &[(1, &g.blur_half_y)], &[&t.level1.view], None);
+        let pings = [&t.ping2.view, &t.ping3.view, &t.ping_coc_depth.view];
+        ctx.fullscreen("dof blur quarter x", &p.blur_quarter[0], &[(1, &g.blur_quarter_x)], &pings, None);
+        let timestamps = ctx.span_end(Self::BLUR);
+        let levels = [&t.level2.view, &t.level3.view, &t.blurred_coc_depth.view];
+        ctx.fullscreen("dof blur quarter y", &p.blur_quarter[1], &[(1, &g.blur_quarter_y)], &levels, timestamps);
+        let timestamps = ctx.scope(Self::COMPOSITE);
+        match tonemapped_output {
+            Some(output) => {
+                let targets = [output, &t.output.view];
+                ctx.fullscreen("dof composite", &p.composite_tonemapped, &[(1, &g.composite)], &targets, timestamps)
+            }
+            None => ctx.fullscreen("dof composite", &p.composite, &[(1, &g.composite)], &[&t.output.view], timestamps),
+        }
     }
 }

@@ -7,8 +7,9 @@
 //! alpha-masked materials are cut at their cutoff. Sky pixels keep the clear
 //! values: depth = far plane, so later passes can tell them apart.
 
+use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::gpu_scene::{GpuScene, vertex_layout};
+use crate::gpu_scene::vertex_layout;
 use crate::layouts::Layouts;
 use crate::passes::color_attachment;
 use crate::shader;
@@ -84,18 +85,16 @@ impl GbufferPass {
         Ok(GbufferPass { pipelines })
     }
 
-    pub fn record(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        scene: &GpuScene,
-        targets: &ScreenTargets,
-        far_m: f32,
-        eye: glam::Vec3,
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        let far = far_m as f64;
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+    /// Timestamp label.
+    pub const LABEL: &'static str = "g-buffer";
+
+    /// The opaque and alpha-tested objects front to back into the G-buffer MRT (linear
+    /// depth cleared to the far plane: the sky).
+    pub fn record(&self, ctx: &mut FrameCtx) {
+        let (targets, scene) = (ctx.targets, ctx.scene);
+        let far = ctx.input.camera.far_m as f64;
+        let timestamps = ctx.scope(Self::LABEL);
+        let mut pass = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("gbuffer"),
             color_attachments: &[
                 color_attachment(&targets.gbuf_depth.view, Some(wgpu::Color { r: far, g: far, b: far, a: 1.0 })),
@@ -113,9 +112,9 @@ impl GbufferPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_bind_group(0, frame, &[]);
+        pass.set_bind_group(0, ctx.frame, &[]);
         let pipelines: Vec<&wgpu::RenderPipeline> = self.pipelines.iter().collect();
-        scene.draw_list_with(&mut pass, &scene.opaque_front_to_back(eye), &pipelines, |d| {
+        scene.draw_list_with(&mut pass, &scene.opaque_front_to_back(ctx.input.camera.eye), &pipelines, |d| {
             variant(d.textured, d.alpha_test)
         });
     }

@@ -13,8 +13,9 @@
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
+use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::gpu_scene::{GpuScene, LightInstance};
+use crate::gpu_scene::LightInstance;
 use crate::layouts::Layouts;
 use crate::shader;
 use crate::targets::*;
@@ -228,19 +229,16 @@ impl LightsPass {
         })
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub fn record(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        gbuffer: &wgpu::BindGroup,
-        shadow_read: &wgpu::BindGroup,
-        scene: &GpuScene,
-        targets: &ScreenTargets,
-        count_lights: bool,
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+    /// Timestamp label.
+    pub const LABEL: &'static str = "light volumes";
+
+    /// Each local light's volume (sphere or cone), additively into HDR, depth-tested against
+    /// the G-buffer's depth; the overlap count only for the heatmap view.
+    pub fn record(&self, ctx: &mut FrameCtx) {
+        let (targets, scene) = (ctx.targets, ctx.scene);
+        let count_lights = ctx.input.view == crate::DebugView::Heatmap;
+        let timestamps = ctx.scope(Self::LABEL);
+        let mut pass = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("light volumes"),
             color_attachments: &[
                 super::color_attachment(&targets.hdr.view, None),
@@ -255,9 +253,9 @@ impl LightsPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, gbuffer, &[]);
-        pass.set_bind_group(3, shadow_read, &[]);
+        pass.set_bind_group(0, ctx.frame, &[]);
+        pass.set_bind_group(1, &ctx.screen.gbuffer, &[]);
+        pass.set_bind_group(3, ctx.shadow_read, &[]);
         for (pipeline, mesh, instances, count) in [
             (&self.pipelines[count_lights as usize], &self.sphere, &scene.point_lights, scene.point_light_count),
             (&self.pipelines[count_lights as usize], &self.cone, &scene.spot_lights, scene.spot_light_count),

@@ -1,6 +1,7 @@
-//! One file per pass, in frame order. Each pass is a struct with `new` (pipelines) and
-//! `record` (commands into an encoder); passes that read targets also take the bind groups
-//! built from them in [`crate::Renderer`].
+//! One file per pass. Each pass is a struct with `new` (pipelines, and the targets it owns),
+//! `prepare` (its uniforms, where it has its own) and `record(&self, &mut FrameCtx)`; the
+//! order they run in is [`crate::frame`]'s. Fullscreen passes record through
+//! [`crate::frame::FrameCtx::fullscreen`].
 
 pub mod debug_view;
 pub mod deferred_sun;
@@ -77,30 +78,4 @@ pub fn fullscreen_pipeline_with(
         multiview_mask: None,
         cache: None,
     })
-}
-
-/// One fullscreen-triangle pass: `pipeline` with the frame uniforms as group 0 and `group`
-/// as group 1, into `targets`.
-#[allow(clippy::too_many_arguments)]
-pub fn fullscreen_pass(
-    encoder: &mut wgpu::CommandEncoder,
-    label: &str,
-    pipeline: &wgpu::RenderPipeline,
-    frame: &wgpu::BindGroup,
-    group: &wgpu::BindGroup,
-    targets: &[Option<wgpu::RenderPassColorAttachment<'_>>],
-    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-) {
-    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: targets,
-        depth_stencil_attachment: None,
-        timestamp_writes: timestamps,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    });
-    pass.set_pipeline(pipeline);
-    pass.set_bind_group(0, frame, &[]);
-    pass.set_bind_group(1, group, &[]);
-    pass.draw(0..3, 0..1);
 }

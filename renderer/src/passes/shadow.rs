@@ -14,8 +14,9 @@
 
 use glam::{Mat4, Vec3};
 
+use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::gpu_scene::{DrawSet, GpuScene, vertex_layout};
+use crate::gpu_scene::{DrawSet, vertex_layout};
 use crate::layouts::{Layouts, depth_texture};
 use crate::passes::color_attachment;
 use crate::scene::{LocalLightKind, Scene};
@@ -86,13 +87,6 @@ pub struct ShadowPass {
     pub read_bind_group: wgpu::BindGroup,
     compare_sampler: wgpu::Sampler,
     linear_sampler: wgpu::Sampler,
-}
-
-/// Timestamp slots for the shadow passes.
-#[derive(Clone, Copy, Default)]
-pub struct ShadowTimestamps {
-    pub opaque: Option<u32>,
-    pub translucent: Option<u32>,
 }
 
 /// The shadowed spot light's projection: a square frustum over its outer cone, from 1% of
@@ -355,44 +349,48 @@ impl ShadowPass {
         })
     }
 
-    /// Record all three maps of the sun (`spot = false`) or of the shadowed spot light.
-    /// `towards_light`: unit vector from the scene towards the light, for the front-to-back sort.
-    #[allow(clippy::too_many_arguments)]
-    pub fn record(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        scene: &GpuScene,
-        spot: bool,
-        towards_light: Vec3,
-        opaque_timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-        translucent_timestamps: (
-            Option<wgpu::RenderPassTimestampWrites<'_>>,
-            Option<wgpu::RenderPassTimestampWrites<'_>>,
-        ),
-    ) {
+    /// Timestamp labels: each light's opaque map, and its translucent depth + colour maps.
+    pub const SUN: &'static str = "shadow map";
+    pub const SUN_TRANSLUCENT: &'static str = "translucent shadows";
+    pub const SPOT: &'static str = "spot shadow map";
+    pub const SPOT_TRANSLUCENT: &'static str = "spot translucent shadows";
+
+    /// Record the maps of the sun and of the shadowed spot light that are asked for, each
+    /// given by its unit vector from the scene towards the light (for the front-to-back sort).
+    pub fn record(&self, ctx: &mut FrameCtx, towards_sun: Option<Vec3>, towards_spot: Option<Vec3>) {
+        if let Some(towards) = towards_sun {
+            self.record_light(ctx, false, towards);
+        }
+        if let Some(towards) = towards_spot {
+            self.record_light(ctx, true, towards);
+        }
+    }
+
+    /// All three maps of the sun (`spot = false`) or of the shadowed spot light.
+    fn record_light(&self, ctx: &mut FrameCtx, spot: bool, towards_light: Vec3) {
         let (maps, view) = if spot { (&self.spot, &self.spot_view) } else { (&self.sun, &self.sun_view) };
+        let (opaque_label, translucent_label) =
+            if spot { (Self::SPOT, Self::SPOT_TRANSLUCENT) } else { (Self::SUN, Self::SUN_TRANSLUCENT) };
+        let scene = ctx.scene;
+        let depth: Vec<&wgpu::RenderPipeline> = self.depth_pipelines.iter().collect();
         {
-            let mut pass = Self::depth_only(encoder, "opaque shadow map", &maps.opaque.view, opaque_timestamps);
-            pass.set_bind_group(0, frame, &[]);
+            let timestamps = ctx.scope(opaque_label);
+            let mut pass = Self::depth_only(ctx.encoder, "opaque shadow map", &maps.opaque.view, timestamps);
+            pass.set_bind_group(0, ctx.frame, &[]);
             pass.set_bind_group(3, &view.bind_group, &[]);
-            let depth: Vec<&wgpu::RenderPipeline> = self.depth_pipelines.iter().collect();
             scene.draw_list_with(&mut pass, &scene.list(DrawSet::OpaqueCasters), &depth, Self::depth_variant);
         }
         let casters = scene.translucent_casters_front_to_back(towards_light);
         {
-            let mut pass = Self::depth_only(
-                encoder,
-                "translucent shadow map",
-                &maps.translucent_depth.view,
-                translucent_timestamps.0,
-            );
-            pass.set_bind_group(0, frame, &[]);
+            let timestamps = ctx.span_begin(translucent_label);
+            let mut pass =
+                Self::depth_only(ctx.encoder, "translucent shadow map", &maps.translucent_depth.view, timestamps);
+            pass.set_bind_group(0, ctx.frame, &[]);
             pass.set_bind_group(3, &view.bind_group, &[]);
-            let depth: Vec<&wgpu::RenderPipeline> = self.depth_pipelines.iter().collect();
             scene.draw_list_with(&mut pass, &casters, &depth, Self::depth_variant);
         }
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        let timestamps = ctx.span_end(translucent_label);
+        let mut pass = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("translucent shadow colour"),
             color_attachments: &[color_attachment(&maps.translucent_color.view, Some(wgpu::Color::WHITE))],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
@@ -400,11 +398,11 @@ impl ShadowPass {
                 depth_ops: None,
                 stencil_ops: None,
             }),
-            timestamp_writes: translucent_timestamps.1,
+            timestamp_writes: timestamps,
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_bind_group(0, frame, &[]);
+        pass.set_bind_group(0, ctx.frame, &[]);
         pass.set_bind_group(3, &view.bind_group, &[]);
         let color: Vec<&wgpu::RenderPipeline> = self.color_pipelines.iter().collect();
         scene.draw_list_with(&mut pass, &casters, &color, |d| d.textured as usize);

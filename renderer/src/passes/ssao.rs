@@ -11,6 +11,7 @@
 use glam::Vec4;
 use wgpu::util::DeviceExt;
 
+use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
 use crate::layouts::{Layouts, unfiltered_texture};
 use crate::passes::color_attachment;
@@ -18,7 +19,6 @@ use crate::reference::ssao as reference;
 use crate::settings::SsaoSettings;
 use crate::shader;
 use crate::targets::{GBUF_ALBEDO_FORMAT, ScreenTargets, Target};
-use crate::timing::GpuTimer;
 
 /// AO-size geometry: xyz view normal, w linear depth (float32 for depth precision), so each
 /// SSAO, blur and upsample tap is one fetch.
@@ -105,23 +105,6 @@ pub struct SsaoPass {
     dummy_rgba16: wgpu::TextureView,
     pub targets: SsaoTargets,
     bind_groups: BindGroups,
-    /// Where the last frame's blurred AO ended up (raw, ping or pong).
-    result: Result_,
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-enum Result_ {
-    Raw,
-    Pong,
-}
-
-/// Timestamp slots for the SSAO passes (see timing.rs).
-#[derive(Clone, Copy, Default)]
-pub struct SsaoTimestamps {
-    pub downsample: Option<u32>,
-    pub ssao: Option<u32>,
-    pub blur: Option<u32>,
-    pub upsample: Option<u32>,
 }
 
 fn small_texture(
@@ -272,7 +255,6 @@ impl SsaoPass {
             dummy_rgba16,
             targets,
             bind_groups,
-            result: Result_::Raw,
         })
     }
 
@@ -368,34 +350,30 @@ impl SsaoPass {
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
     }
 
-    /// Record downsample, SSAO, blur passes and the upsample into `screen.gbuf_albedo`'s alpha.
-    pub fn record(
-        &mut self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        screen: &ScreenTargets,
-        scene: &crate::gpu_scene::GpuScene,
-        eye: glam::Vec3,
-        blur_passes: u32,
-        timer: Option<&GpuTimer>,
-        slots: SsaoTimestamps,
-    ) {
-        let writes = |slot: Option<u32>| timer.and_then(|t| t.writes(slot));
+    /// Timestamp labels, in frame order (all blur passes are one span).
+    pub const DOWNSAMPLE: &'static str = "ssao downsample";
+    pub const OCCLUSION: &'static str = "ssao";
+    pub const BLUR: &'static str = "ssao blur";
+    pub const UPSAMPLE: &'static str = "ssao upsample";
+    pub const LABELS: [&'static str; 4] = [Self::DOWNSAMPLE, Self::OCCLUSION, Self::BLUR, Self::UPSAMPLE];
+
+    /// Downsample depth and normals (with the depth-map-writing transparencies), the
+    /// occlusion function, the bilateral blur passes, and the edge-aware upsample into the
+    /// G-buffer's albedo alpha.
+    pub fn record(&self, ctx: &mut FrameCtx) {
+        let (_, _, blur_passes) = ctx.input.look.ssao.effective();
+        let scene = ctx.scene;
         let t = &self.targets;
         let g = &self.bind_groups;
-        super::fullscreen_pass(
-            encoder,
-            "ssao downsample",
-            &self.downsample,
-            frame,
-            &g.downsample,
-            &[color_attachment(&t.geometry.view, None)],
-            writes(slots.downsample),
-        );
-        let depth_writers: Vec<usize> =
-            scene.transparent_back_to_front(eye).into_iter().filter(|&i| scene.draws[i].writes_depth_map).collect();
+        let timestamps = ctx.scope(Self::DOWNSAMPLE);
+        ctx.fullscreen("ssao downsample", &self.downsample, &[(1, &g.downsample)], &[&t.geometry.view], timestamps);
+        let depth_writers: Vec<usize> = scene
+            .transparent_back_to_front(ctx.input.camera.eye)
+            .into_iter()
+            .filter(|&i| scene.draws[i].writes_depth_map)
+            .collect();
         if !depth_writers.is_empty() {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            let mut pass = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("ssao transparent geometry"),
                 color_attachments: &[color_attachment(&t.geometry.view, None)],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
@@ -408,86 +386,28 @@ impl SsaoPass {
                 multiview_mask: None,
             });
             pass.set_pipeline(&self.transparent);
-            pass.set_bind_group(0, frame, &[]);
+            pass.set_bind_group(0, ctx.frame, &[]);
             pass.set_bind_group(3, &g.downsample, &[]);
             scene.draw_list(&mut pass, &depth_writers);
         }
-        super::fullscreen_pass(
-            encoder,
-            "ssao",
-            &self.ssao,
-            frame,
-            &g.ssao,
-            &[color_attachment(&t.raw.view, None)],
-            writes(slots.ssao),
-        );
+        let timestamps = ctx.scope(Self::OCCLUSION);
+        ctx.fullscreen("ssao", &self.ssao, &[(1, &g.ssao)], &[&t.raw.view], timestamps);
         let mut from = &g.blur_from_raw;
         for pass in 0..blur_passes {
-            // All blur passes are timed as one span: start of the first, end of the last.
-            let begin = if pass == 0 { timer.and_then(|t| t.writes_begin(slots.blur)) } else { None };
-            let end = if pass + 1 == blur_passes { timer.and_then(|t| t.writes_end(slots.blur)) } else { None };
-            super::fullscreen_pass(
-                encoder,
-                "ssao blur x",
-                &self.blur[0],
-                frame,
-                from,
-                &[color_attachment(&t.ping.view, None)],
-                begin,
-            );
-            super::fullscreen_pass(
-                encoder,
-                "ssao blur y",
-                &self.blur[1],
-                frame,
-                &g.blur_from_ping,
-                &[color_attachment(&t.pong.view, None)],
-                end,
-            );
+            let begin = if pass == 0 { ctx.span_begin(Self::BLUR) } else { None };
+            ctx.fullscreen("ssao blur x", &self.blur[0], &[(1, from)], &[&t.ping.view], begin);
+            let end = if pass + 1 == blur_passes { ctx.span_end(Self::BLUR) } else { None };
+            ctx.fullscreen("ssao blur y", &self.blur[1], &[(1, &g.blur_from_ping)], &[&t.pong.view], end);
             from = &g.blur_from_pong;
         }
-        self.result = if blur_passes == 0 { Result_::Raw } else { Result_::Pong };
-        let upsample_group = match self.result {
-            Result_::Raw => &self.bind_groups.blur_from_raw,
-            Result_::Pong => &self.bind_groups.blur_from_pong,
-        };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("ssao upsample"),
-            color_attachments: &[color_attachment(&screen.gbuf_albedo.view, None)],
-            depth_stencil_attachment: None,
-            timestamp_writes: writes(slots.upsample),
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(&self.upsample);
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, upsample_group, &[]);
-        pass.draw(0..3, 0..1);
-    }
-
-    /// Whether the last frame's result is the raw target (no blur passes) or pong.
-    pub fn result_is_raw(&self) -> bool {
-        self.result == Result_::Raw
-    }
-
-    /// The blurred (or, with 0 passes, raw) AO-size result.
-    pub fn result_view(&self) -> &wgpu::TextureView {
-        match self.result {
-            Result_::Raw => &self.targets.raw.view,
-            Result_::Pong => &self.targets.pong.view,
-        }
+        let timestamps = ctx.scope(Self::UPSAMPLE);
+        let albedo = &ctx.targets.gbuf_albedo.view;
+        ctx.fullscreen("ssao upsample", &self.upsample, &[(1, from)], &[albedo], timestamps);
     }
 
     /// The brute-force reference into `targets.reference` (slow; only for its debug view).
-    pub fn record_reference(&self, encoder: &mut wgpu::CommandEncoder, frame: &wgpu::BindGroup) {
-        super::fullscreen_pass(
-            encoder,
-            "ssao reference",
-            &self.reference,
-            frame,
-            &self.bind_groups.ssao,
-            &[color_attachment(&self.targets.reference.view, None)],
-            None,
-        );
+    pub fn record_reference(&self, ctx: &mut FrameCtx) {
+        let target = &self.targets.reference.view;
+        ctx.fullscreen("ssao reference", &self.reference, &[(1, &self.bind_groups.ssao)], &[target], None);
     }
 }

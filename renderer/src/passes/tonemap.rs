@@ -3,9 +3,10 @@
 //! contrast, lift/gamma/gain). The math is in shaders/tonemap.wgsl and mirrored on the CPU by
 //! `reference::tonemap`, which the tests compare against.
 
+use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
 use crate::layouts::Layouts;
-use crate::passes::{color_attachment, fullscreen_pipeline};
+use crate::passes::fullscreen_pipeline;
 use crate::shader;
 
 pub struct TonemapPass {
@@ -23,25 +24,12 @@ impl TonemapPass {
         Ok(TonemapPass { pipeline })
     }
 
-    pub fn record(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        hdr_input: &wgpu::BindGroup,
-        output: &wgpu::TextureView,
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("tonemap"),
-            color_attachments: &[color_attachment(output, Some(wgpu::Color::BLACK))],
-            depth_stencil_attachment: None,
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(1, hdr_input, &[]);
-        pass.draw(0..3, 0..1);
+    /// Timestamp label.
+    pub const LABEL: &'static str = "tonemap";
+
+    /// Exposure, the tone curve and the grade from `hdr_input` into the sRGB output.
+    pub fn record(&self, ctx: &mut FrameCtx, hdr_input: &wgpu::BindGroup) {
+        let timestamps = ctx.scope(Self::LABEL);
+        ctx.fullscreen("tonemap", &self.pipeline, &[(1, hdr_input)], &[&ctx.targets.output.view], timestamps);
     }
 }

@@ -18,12 +18,13 @@
 //! same objects are drawn into SSAO's reduced-size geometry before the occlusion pass
 //! (passes/ssao.rs), so they take part in SSAO too.
 
+use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::gpu_scene::{GpuScene, vertex_layout};
+use crate::gpu_scene::vertex_layout;
 use crate::layouts::Layouts;
 use crate::passes::color_attachment;
 use crate::shader;
-use crate::targets::{DEPTH_FORMAT, GBUF_DEPTH_FORMAT, HDR_FORMAT, ScreenTargets};
+use crate::targets::{DEPTH_FORMAT, GBUF_DEPTH_FORMAT, HDR_FORMAT};
 
 pub struct TransparentPass {
     /// Ambient, emissive and sun: [untextured, textured][without depth-map write, with].
@@ -113,19 +114,15 @@ impl TransparentPass {
         Ok(TransparentPass { pipelines, lights })
     }
 
-    /// Draw the scene's transparent objects back to front from `eye`.
-    pub fn record(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        frame: &wgpu::BindGroup,
-        shadow_read: &wgpu::BindGroup,
-        scene: &GpuScene,
-        targets: &ScreenTargets,
-        eye: glam::Vec3,
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
-        let order = scene.transparent_back_to_front(eye);
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+    /// Timestamp label.
+    pub const LABEL: &'static str = "transparent";
+
+    /// Draw the scene's transparent objects back to front from the camera.
+    pub fn record(&self, ctx: &mut FrameCtx) {
+        let (targets, scene) = (ctx.targets, ctx.scene);
+        let order = scene.transparent_back_to_front(ctx.input.camera.eye);
+        let timestamps = ctx.scope(Self::LABEL);
+        let mut pass = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("transparent"),
             color_attachments: &[
                 color_attachment(&targets.hdr.view, None),
@@ -140,8 +137,8 @@ impl TransparentPass {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_bind_group(0, frame, &[]);
-        pass.set_bind_group(3, shadow_read, &[]);
+        pass.set_bind_group(0, ctx.frame, &[]);
+        pass.set_bind_group(3, ctx.shadow_read, &[]);
         // Back to front, each object's two draws together (the lights' only where some
         // reach it).
         for &i in &order {
