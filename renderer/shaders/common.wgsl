@@ -72,6 +72,16 @@ fn is_sky(depth: f32) -> bool {
     return depth >= frame.projection.w;
 }
 
+// The sky's radiance at screen position `uv`: a horizon-to-zenith gradient scaled by the
+// ambient intensity (drawn where no geometry is).
+fn sky_radiance(uv: vec2<f32>) -> vec3<f32> {
+    let dir = normalize(view_position_from_depth(uv, 1.0));
+    let up = (frame.world_from_view * vec4<f32>(dir, 0.0)).y;
+    let horizon = vec3<f32>(0.55, 0.62, 0.72);
+    let zenith = vec3<f32>(0.18, 0.30, 0.55);
+    return mix(horizon, zenith, clamp(up, 0.0, 1.0)) * frame.ambient.a * 2.5;
+}
+
 struct FullscreenOut {
     @builtin(position) position: vec4<f32>,
     @location(0) uv: vec2<f32>,

@@ -9,11 +9,7 @@ fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(in.position.xy);
     let depth = textureLoad(gbuf_depth, pixel, 0).r;
     if (is_sky(depth)) {
-        let dir = normalize(view_position_from_depth(in.uv, 1.0));
-        let up = (frame.world_from_view * vec4<f32>(dir, 0.0)).y;
-        let horizon = vec3<f32>(0.55, 0.62, 0.72);
-        let zenith = vec3<f32>(0.18, 0.30, 0.55);
-        return vec4<f32>(mix(horizon, zenith, clamp(up, 0.0, 1.0)) * frame.ambient.a * 2.5, 1.0);
+        return vec4<f32>(sky_radiance(in.uv), 1.0);
     }
     let s = load_surface(pixel);
     let v = normalize(-s.view_position);

@@ -5,7 +5,8 @@ struct ObjectData {
     world_from_object: mat4x4<f32>,
     // Inverse transpose of world_from_object (for normals).
     normal_from_object: mat4x4<f32>,
-    // x: material index; y: 1 when world_from_object mirrors (its determinant is negative).
+    // x: material index; y: 1 when world_from_object mirrors (its determinant is negative);
+    // z, w: the first index and the count of the object's lights in forward_light_indices.
     material: vec4<u32>,
 };
 
@@ -156,6 +157,8 @@ struct LightData {
 @group(1) @binding(2) var<storage, read> scene_lights: array<LightData>;
 // Per object: up to four indices into scene_lights (0xffffffff = none).
 @group(1) @binding(3) var<storage, read> object_lights: array<vec4<u32>>;
+// The forward path's light lists (indices into scene_lights), one run per opaque object.
+@group(1) @binding(4) var<storage, read> forward_light_indices: array<u32>;
 // The material's textures (white where it has none) and their glTF samplers.
 @group(2) @binding(0) var base_color_texture: texture_2d<f32>;
 @group(2) @binding(1) var metal_rough_texture: texture_2d<f32>;

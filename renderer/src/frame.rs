@@ -14,6 +14,7 @@
 //! run again (an exposure edit runs the tone map alone).
 
 use crate::gpu_scene::GpuScene;
+use crate::passes::forward::RenderPath;
 use crate::passes::{self, color_attachment};
 use crate::settings::Stage;
 use crate::targets::ScreenTargets;
@@ -27,6 +28,7 @@ pub(crate) struct FramePasses {
     pub ssao: passes::ssao::SsaoPass,
     pub sun: passes::deferred_sun::DeferredSunPass,
     pub lights: passes::lights::LightsPass,
+    pub forward: passes::forward::ForwardPass,
     pub transparent: passes::transparent::TransparentPass,
     pub dof: passes::dof::DofPass,
     pub tonemap: passes::tonemap::TonemapPass,
@@ -59,6 +61,8 @@ pub(crate) struct Plan {
     /// Write the debug view's raw values into the view-data target instead of the picture
     /// into the output.
     pub raw_view_data: bool,
+    /// Deferred lighting, or the forward reference.
+    pub path: RenderPath,
 }
 
 impl Plan {
@@ -170,10 +174,16 @@ impl FramePasses {
         if view == DebugView::SsaoReference && plan.runs(Stage::GBuffer) {
             self.ssao.record_reference(ctx);
         }
-        // 4. Lighting into HDR: ambient + sun fullscreen, then the local lights' volumes.
+        // 4. Lighting into HDR: ambient + sun fullscreen, then the local lights' volumes; on
+        //    the forward path instead, each object lit by all of its lights.
         if plan.runs(Stage::Lighting) {
-            self.sun.record(ctx);
-            self.lights.record(ctx);
+            match plan.path {
+                RenderPath::Deferred => {
+                    self.sun.record(ctx);
+                    self.lights.record(ctx);
+                }
+                RenderPath::Forward => self.forward.record(ctx),
+            }
         }
         // 5. Transparent objects, back to front, lit in a forward pass.
         if has_transparent && depth_writing && plan.runs(Stage::GBuffer) {

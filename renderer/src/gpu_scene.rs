@@ -343,6 +343,7 @@ impl GpuScene {
         let mut objects = Vec::new();
         let mut draws = Vec::new();
         let mut object_lights = Vec::new();
+        let mut forward_light_indices: Vec<u32> = Vec::new();
         let default_material = Material::default();
         // Objects ordered by material and mesh, so that those sharing both get consecutive
         // instance indices and can be drawn as one instanced draw (below).
@@ -385,11 +386,21 @@ impl GpuScene {
                 });
             }
             object_lights.push(chosen);
+            let first_forward_light = forward_light_indices.len() as u32;
+            if !transparent {
+                forward_light_indices.extend(forward_lights(&all_lights, center, radius));
+            }
             objects.push(ObjectData {
                 world_from_object: object.world_from_object,
                 normal_from_object: object.world_from_object.inverse().transpose(),
-                // y: 1 when the transform mirrors (the bitangent flips), so no vertex computes it.
-                material: [material_index as u32, u32::from(object.world_from_object.determinant() < 0.0), 0, 0],
+                // y: 1 when the transform mirrors (the bitangent flips), so no vertex computes it;
+                // z, w: the object's run of forward_light_indices (the forward path's lights).
+                material: [
+                    material_index as u32,
+                    u32::from(object.world_from_object.determinant() < 0.0),
+                    first_forward_light,
+                    forward_light_indices.len() as u32 - first_forward_light,
+                ],
             });
         }
         // Fewer material switches: group draws by material, then by mesh part.
@@ -423,6 +434,15 @@ impl GpuScene {
         let light_buffer = buffer(device, "lights", bytemuck::cast_slice(&all_lights), wgpu::BufferUsages::STORAGE);
         let object_light_buffer =
             buffer(device, "object lights", bytemuck::cast_slice(&object_lights), wgpu::BufferUsages::STORAGE);
+        if forward_light_indices.is_empty() {
+            forward_light_indices.push(0);
+        }
+        let forward_light_buffer = buffer(
+            device,
+            "forward light lists",
+            bytemuck::cast_slice(&forward_light_indices),
+            wgpu::BufferUsages::STORAGE,
+        );
         let scene_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("scene"),
             layout: &layouts.scene,
@@ -431,6 +451,7 @@ impl GpuScene {
                 wgpu::BindGroupEntry { binding: 1, resource: material_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: light_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 3, resource: object_light_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 4, resource: forward_light_buffer.as_entire_binding() },
             ],
         });
 
@@ -707,6 +728,15 @@ pub fn light_instances(scene: &Scene) -> (Vec<LightInstance>, Vec<LightInstance>
         }
     }
     (points, spots)
+}
+
+/// The forward path's light list of an opaque object: every local light whose range reaches
+/// its bounding sphere (indices into the points-then-spots list of [`light_instances`]).
+pub fn forward_lights(lights: &[LightInstance], center: Vec3, radius: f32) -> impl Iterator<Item = u32> + '_ {
+    lights.iter().enumerate().filter_map(move |(i, l)| {
+        let reaches = l.position_range.truncate().distance(center) - radius < l.position_range.w;
+        reaches.then_some(i as u32)
+    })
 }
 
 /// The transparent pass's smaller light set: the (at most four) local lights whose volume

@@ -24,6 +24,7 @@ pub mod uniforms;
 pub mod views;
 
 pub use gpu::{Gpu, GpuError};
+pub use passes::forward::RenderPath;
 pub use scene::{Camera, Scene};
 pub use settings::LookSettings;
 pub use timing::PassTime;
@@ -85,6 +86,8 @@ pub struct Renderer {
     held: Option<HeldFrame>,
     /// Whether [`Renderer::render`] re-runs only what changed since the last frame.
     reuse: bool,
+    /// Deferred lighting (the talk's) or the forward reference.
+    path: RenderPath,
     /// The stage the last frame resumed at; None for a whole frame.
     last_resumed: Option<settings::Stage>,
     last_timings: Vec<PassTime>,
@@ -124,6 +127,7 @@ impl Renderer {
             tonemap: passes::tonemap::TonemapPass::new(device, &layouts, targets::OUTPUT_FORMAT)?,
             debug: passes::debug_view::DebugViewPass::new(device, &layouts, shadow_read)?,
             transparent: passes::transparent::TransparentPass::new(device, &layouts, shadow_read)?,
+            forward: passes::forward::ForwardPass::new(device, &layouts, &shadow, &targets)?,
             shadow,
         };
         let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -157,6 +161,7 @@ impl Renderer {
             resume_from: None,
             held: None,
             reuse: true,
+            path: RenderPath::Deferred,
             last_resumed: None,
             shadow_sun_direction: None,
             last_timings: Vec::new(),
@@ -289,7 +294,21 @@ impl Renderer {
             self.passes.ssao.rebuild(&self.device, &self.targets);
         }
         self.passes.dof.resize(&self.device, &self.targets);
+        self.passes.forward.resize(&self.device, &self.passes.shadow, &self.targets);
         self.rebuild_bind_groups();
+    }
+
+    /// Light the frame with the talk's deferred passes (the default) or the forward
+    /// reference path ([`passes::forward`]).
+    pub fn set_path(&mut self, path: RenderPath) {
+        if path != self.path {
+            self.path = path;
+            self.held = None;
+        }
+    }
+
+    pub fn path(&self) -> RenderPath {
+        self.path
     }
 
     pub fn size(&self) -> (u32, u32) {
@@ -328,6 +347,7 @@ impl Renderer {
         let size = input.look.lighting.shadow_map_size.clamp(256, 8192);
         if self.passes.shadow.set_sun_size(&self.device, size) {
             self.shadow_valid = false;
+            self.passes.forward.resize(&self.device, &self.passes.shadow, &self.targets);
         }
         let spot = passes::shadow::shadowed_spot(&self.scene);
         let sun = self.frame_sun(input.look);
@@ -437,6 +457,7 @@ impl Renderer {
             sun_shadow: self.frame_sun(input.look).filter(|_| redraw_shadows).map(|sun| sun.direction_to_sun),
             spot_shadow: passes::shadow::shadowed_spot(&self.scene).filter(|_| redraw_shadows).map(towards_spot),
             raw_view_data,
+            path: self.path,
         }
     }
 

@@ -56,6 +56,8 @@ pub const LIGHTS_SHADOWED: Source = Source {
     label: "shadowed spot light",
     parts: &[GBUFFER_READ, SHADOW_READ, include_str!("../shaders/lights.wgsl"), LIGHT_SHADOWED],
 };
+pub const FORWARD: Source =
+    Source { label: "forward", parts: &[SCENE_DATA, SHADOW_READ, include_str!("../shaders/forward.wgsl")] };
 pub const TRANSPARENT: Source =
     Source { label: "transparent", parts: &[SCENE_DATA, SHADOW_READ, include_str!("../shaders/transparent.wgsl")] };
 pub const DOF: Source =
@@ -76,6 +78,7 @@ pub const ALL: &[&Source] = &[
     &DEFERRED_SUN,
     &LIGHTS,
     &LIGHTS_SHADOWED,
+    &FORWARD,
     &TRANSPARENT,
     &DOF,
     &TONEMAP,

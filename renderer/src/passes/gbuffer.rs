@@ -9,9 +9,8 @@
 
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::gpu_scene::vertex_layout;
 use crate::layouts::Layouts;
-use crate::passes::color_attachment;
+use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
 use crate::shader;
 use crate::targets::*;
 
@@ -23,7 +22,7 @@ pub struct GbufferPass {
 }
 
 /// The variant index of a draw: textured + 2 x alpha-tested.
-fn variant(textured: bool, alpha_test: bool) -> usize {
+pub(crate) fn variant(textured: bool, alpha_test: bool) -> usize {
     textured as usize + 2 * alpha_test as usize
 }
 
@@ -31,53 +30,35 @@ impl GbufferPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts) -> Result<GbufferPass, GpuError> {
         let module = shader::module(device, &shader::GBUFFER)?;
         let layout = Layouts::pipeline_layout(device, "gbuffer", &[&layouts.frame, &layouts.scene, &layouts.material]);
+        let targets = [
+            Some(GBUF_DEPTH_FORMAT.into()),
+            Some(GBUF_NORMAL_FORMAT.into()),
+            Some(GBUF_ALBEDO_FORMAT.into()),
+            Some(GBUF_SPECULAR_FORMAT.into()),
+            Some(GBUF_EMISSIVE_FORMAT.into()),
+        ];
         let pipeline = |textured: bool, alpha_test: bool| {
-            let constants = [("TEXTURED", f64::from(textured as u8)), ("ALPHA_TEST", f64::from(alpha_test as u8))];
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(match (textured, alpha_test) {
-                    (false, false) => "gbuffer",
-                    (true, false) => "gbuffer textured",
-                    (false, true) => "gbuffer alpha-tested",
-                    (true, true) => "gbuffer textured alpha-tested",
-                }),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("scene_vs"),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &constants[..1],
-                        ..Default::default()
+            scene_pipeline(
+                device,
+                &ScenePipeline {
+                    label: match (textured, alpha_test) {
+                        (false, false) => "gbuffer",
+                        (true, false) => "gbuffer textured",
+                        (false, true) => "gbuffer alpha-tested",
+                        (true, true) => "gbuffer textured alpha-tested",
                     },
-                    buffers: &[Some(vertex_layout())],
+                    layout: &layout,
+                    module: &module,
+                    vertex_entry: "scene_vs",
+                    fragment_entry: Some("gbuffer_fs"),
+                    textured: Some(textured),
+                    alpha_test: Some(alpha_test),
+                    depth_format: DEPTH_FORMAT,
+                    depth_write: true,
+                    depth_compare: wgpu::CompareFunction::Less,
+                    targets: &targets,
                 },
-                // Double-sided by default: imported files often have open or flipped meshes.
-                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("gbuffer_fs"),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &constants,
-                        ..Default::default()
-                    },
-                    targets: &[
-                        Some(GBUF_DEPTH_FORMAT.into()),
-                        Some(GBUF_NORMAL_FORMAT.into()),
-                        Some(GBUF_ALBEDO_FORMAT.into()),
-                        Some(GBUF_SPECULAR_FORMAT.into()),
-                        Some(GBUF_EMISSIVE_FORMAT.into()),
-                    ],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            )
         };
         let pipelines = capture_errors(device, "creating the G-buffer pipelines", || {
             [pipeline(false, false), pipeline(true, false), pipeline(false, true), pipeline(true, true)]

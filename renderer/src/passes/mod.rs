@@ -6,18 +6,13 @@
 pub mod debug_view;
 pub mod deferred_sun;
 pub mod dof;
+pub mod forward;
 pub mod gbuffer;
 pub mod lights;
 pub mod shadow;
 pub mod ssao;
 pub mod tonemap;
 pub mod transparent;
-
-/// The pipeline-overridable constant that picks a material pass's textured or untextured
-/// variant (`TEXTURED` in shaders/scene_data.wgsl).
-pub fn textured_constant(textured: bool) -> [(&'static str, f64); 1] {
-    [("TEXTURED", if textured { 1.0 } else { 0.0 })]
-}
 
 /// Colour attachment that clears to `clear` or loads.
 pub fn color_attachment(
@@ -74,6 +69,64 @@ pub fn fullscreen_pipeline_with(
             entry_point: Some(fragment_entry),
             compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
             targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// A pipeline that draws the scene's meshes (`gpu_scene::vertex_layout`), double-sided:
+/// imported files often have open or flipped meshes.
+pub struct ScenePipeline<'a> {
+    pub label: &'a str,
+    pub layout: &'a wgpu::PipelineLayout,
+    pub module: &'a wgpu::ShaderModule,
+    pub vertex_entry: &'a str,
+    /// None: depth only, no fragment shader (the cheapest raster there is).
+    pub fragment_entry: Option<&'a str>,
+    /// The `TEXTURED` override (scene_data.wgsl) for both stages; None leaves the module's.
+    pub textured: Option<bool>,
+    /// The `ALPHA_TEST` override of the fragment stage, for modules that declare it.
+    pub alpha_test: Option<bool>,
+    pub depth_format: wgpu::TextureFormat,
+    pub depth_write: bool,
+    pub depth_compare: wgpu::CompareFunction,
+    pub targets: &'a [Option<wgpu::ColorTargetState>],
+}
+
+/// Build a [`ScenePipeline`].
+pub fn scene_pipeline(device: &wgpu::Device, p: &ScenePipeline) -> wgpu::RenderPipeline {
+    let mut constants: Vec<(&str, f64)> = Vec::new();
+    if let Some(textured) = p.textured {
+        constants.push(("TEXTURED", f64::from(u8::from(textured))));
+    }
+    let vertex_constants = constants.clone();
+    if let Some(alpha_test) = p.alpha_test {
+        constants.push(("ALPHA_TEST", f64::from(u8::from(alpha_test))));
+    }
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(p.label),
+        layout: Some(p.layout),
+        vertex: wgpu::VertexState {
+            module: p.module,
+            entry_point: Some(p.vertex_entry),
+            compilation_options: wgpu::PipelineCompilationOptions { constants: &vertex_constants, ..Default::default() },
+            buffers: &[Some(crate::gpu_scene::vertex_layout())],
+        },
+        primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: p.depth_format,
+            depth_write_enabled: Some(p.depth_write),
+            depth_compare: Some(p.depth_compare),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: p.fragment_entry.map(|entry| wgpu::FragmentState {
+            module: p.module,
+            entry_point: Some(entry),
+            compilation_options: wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() },
+            targets: p.targets,
         }),
         multiview_mask: None,
         cache: None,

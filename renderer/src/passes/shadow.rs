@@ -16,9 +16,9 @@ use glam::{Mat4, Vec3};
 
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::gpu_scene::{DrawSet, vertex_layout};
+use crate::gpu_scene::DrawSet;
 use crate::layouts::{Layouts, depth_texture};
-use crate::passes::color_attachment;
+use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
 use crate::scene::{LocalLightKind, Scene};
 use crate::shader;
 use crate::targets::{SHADOW_FORMAT, Target};
@@ -138,40 +138,22 @@ impl ShadowPass {
                         textured: bool,
                         depth_write: bool,
                         targets: &[Option<wgpu::ColorTargetState>]| {
-            let constants = super::textured_constant(textured);
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
+            scene_pipeline(
+                device,
+                &ScenePipeline {
+                    label,
+                    layout: &layout,
                     module: &module,
-                    entry_point: Some("shadow_vs"),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &constants,
-                        ..Default::default()
-                    },
-                    buffers: &[Some(vertex_layout())],
-                },
-                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: SHADOW_FORMAT,
-                    depth_write_enabled: Some(depth_write),
-                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: fragment.map(|entry| wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(entry),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &constants,
-                        ..Default::default()
-                    },
+                    vertex_entry: "shadow_vs",
+                    fragment_entry: fragment,
+                    textured: Some(textured),
+                    alpha_test: None,
+                    depth_format: SHADOW_FORMAT,
+                    depth_write,
+                    depth_compare: wgpu::CompareFunction::LessEqual,
                     targets,
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+                },
+            )
         };
         let multiply = wgpu::BlendState {
             color: wgpu::BlendComponent {
@@ -212,25 +194,9 @@ impl ShadowPass {
             });
             ShadowView { buffer, bind_group }
         };
-        let f = wgpu::ShaderStages::FRAGMENT;
-        let entry = |binding, ty| wgpu::BindGroupLayoutEntry { binding, visibility: f, ty, count: None };
-        let color = wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable: true },
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        };
         let read_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow read"),
-            entries: &[
-                entry(0, depth_texture()),
-                entry(1, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison)),
-                entry(2, depth_texture()),
-                entry(3, color),
-                entry(4, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
-                entry(5, depth_texture()),
-                entry(6, depth_texture()),
-                entry(7, color),
-            ],
+            entries: &Self::read_layout_entries(),
         });
         let compare_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("shadow compare"),
@@ -275,14 +241,38 @@ impl ShadowPass {
         &self.read_layout
     }
 
-    fn read_group(
-        device: &wgpu::Device,
-        layout: &wgpu::BindGroupLayout,
-        sun: &ShadowMaps,
-        spot: &ShadowMaps,
-        compare: &wgpu::Sampler,
-        linear: &wgpu::Sampler,
-    ) -> wgpu::BindGroup {
+    /// The bindings of the shadow-read group (shadow_read.wgsl), which a pass may extend
+    /// with bindings of its own after them (the forward path).
+    pub fn read_layout_entries() -> Vec<wgpu::BindGroupLayoutEntry> {
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry { binding, visibility: wgpu::ShaderStages::FRAGMENT, ty, count: None };
+        let color = wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        };
+        vec![
+            entry(0, depth_texture()),
+            entry(1, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison)),
+            entry(2, depth_texture()),
+            entry(3, color),
+            entry(4, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
+            entry(5, depth_texture()),
+            entry(6, depth_texture()),
+            entry(7, color),
+        ]
+    }
+
+    /// The resources of [`ShadowPass::read_layout_entries`], as bind group entries.
+    pub fn read_entries(&self) -> Vec<wgpu::BindGroupEntry<'_>> {
+        Self::entries(&self.sun, &self.spot, &self.compare_sampler, &self.linear_sampler)
+    }
+
+    fn entries<'a>(
+        sun: &'a ShadowMaps,
+        spot: &'a ShadowMaps,
+        compare: &'a wgpu::Sampler,
+        linear: &'a wgpu::Sampler,
+    ) -> Vec<wgpu::BindGroupEntry<'a>> {
         fn tv(t: &Target) -> wgpu::BindingResource<'_> {
             wgpu::BindingResource::TextureView(&t.view)
         }
@@ -296,11 +286,18 @@ impl ShadowPass {
             tv(&spot.translucent_depth),
             tv(&spot.translucent_color),
         ];
-        let entries: Vec<wgpu::BindGroupEntry> = resources
-            .into_iter()
-            .enumerate()
-            .map(|(i, resource)| wgpu::BindGroupEntry { binding: i as u32, resource })
-            .collect();
+        resources.into_iter().enumerate().map(|(i, resource)| wgpu::BindGroupEntry { binding: i as u32, resource }).collect()
+    }
+
+    fn read_group(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        sun: &ShadowMaps,
+        spot: &ShadowMaps,
+        compare: &wgpu::Sampler,
+        linear: &wgpu::Sampler,
+    ) -> wgpu::BindGroup {
+        let entries = Self::entries(sun, spot, compare, linear);
         device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("shadow read"), layout, entries: &entries })
     }
 

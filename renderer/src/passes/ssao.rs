@@ -14,7 +14,7 @@ use wgpu::util::DeviceExt;
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
 use crate::layouts::{Layouts, unfiltered_texture};
-use crate::passes::color_attachment;
+use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
 use crate::reference::ssao as reference;
 use crate::settings::SsaoSettings;
 use crate::shader;
@@ -200,33 +200,22 @@ impl SsaoPass {
             &[&layouts.frame, &layouts.scene, &layouts.material, &layout],
         );
         let transparent = capture_errors(device, "creating the SSAO transparency pipeline", || {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("ssao transparent"),
-                layout: Some(&transparent_layout),
-                vertex: wgpu::VertexState {
+            scene_pipeline(
+                device,
+                &ScenePipeline {
+                    label: "ssao transparent",
+                    layout: &transparent_layout,
                     module: &transparent_module,
-                    entry_point: Some("ao_transparent_vs"),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(crate::gpu_scene::vertex_layout())],
-                },
-                primitive: Default::default(),
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: crate::targets::DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &transparent_module,
-                    entry_point: Some("ao_transparent_fs"),
-                    compilation_options: Default::default(),
+                    vertex_entry: "ao_transparent_vs",
+                    fragment_entry: Some("ao_transparent_fs"),
+                    textured: None,
+                    alpha_test: None,
+                    depth_format: crate::targets::DEPTH_FORMAT,
+                    depth_write: true,
+                    depth_compare: wgpu::CompareFunction::Less,
                     targets: &[Some(AO_GEOMETRY_FORMAT.into())],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+                },
+            )
         })?;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("ssao uniforms"),

@@ -20,9 +20,8 @@
 
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::gpu_scene::vertex_layout;
 use crate::layouts::Layouts;
-use crate::passes::color_attachment;
+use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
 use crate::shader;
 use crate::targets::{DEPTH_FORMAT, GBUF_DEPTH_FORMAT, HDR_FORMAT};
 
@@ -55,52 +54,35 @@ impl TransparentPass {
             alpha: wgpu::BlendComponent::REPLACE,
         };
         let pipeline = |label: &str, writes_depth: bool, lights: bool, textured: bool| {
-            let constants = super::textured_constant(textured);
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
+            let targets = [
+                Some(wgpu::ColorTargetState {
+                    format: HDR_FORMAT,
+                    blend: Some(if lights { added } else { premultiplied }),
+                    // The lights leave alpha (coverage) as the first draw set it.
+                    write_mask: if lights { wgpu::ColorWrites::COLOR } else { wgpu::ColorWrites::ALL },
+                }),
+                Some(wgpu::ColorTargetState {
+                    format: GBUF_DEPTH_FORMAT,
+                    blend: None,
+                    write_mask: if writes_depth { wgpu::ColorWrites::RED } else { wgpu::ColorWrites::empty() },
+                }),
+            ];
+            scene_pipeline(
+                device,
+                &ScenePipeline {
+                    label,
+                    layout: &layout,
                     module: &module,
-                    entry_point: Some("scene_vs"),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &constants[..1],
-                        ..Default::default()
-                    },
-                    buffers: &[Some(vertex_layout())],
+                    vertex_entry: "scene_vs",
+                    fragment_entry: Some(if lights { "transparent_lights_fs" } else { "transparent_fs" }),
+                    textured: Some(textured),
+                    alpha_test: None,
+                    depth_format: DEPTH_FORMAT,
+                    depth_write: false,
+                    depth_compare: wgpu::CompareFunction::LessEqual,
+                    targets: &targets,
                 },
-                primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(false),
-                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(if lights { "transparent_lights_fs" } else { "transparent_fs" }),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &constants,
-                        ..Default::default()
-                    },
-                    targets: &[
-                        Some(wgpu::ColorTargetState {
-                            format: HDR_FORMAT,
-                            blend: Some(if lights { added } else { premultiplied }),
-                            // The lights leave alpha (coverage) as the first draw set it.
-                            write_mask: if lights { wgpu::ColorWrites::COLOR } else { wgpu::ColorWrites::ALL },
-                        }),
-                        Some(wgpu::ColorTargetState {
-                            format: GBUF_DEPTH_FORMAT,
-                            blend: None,
-                            write_mask: if writes_depth { wgpu::ColorWrites::RED } else { wgpu::ColorWrites::empty() },
-                        }),
-                    ],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            )
         };
         // [textured] of each: untextured materials skip the texture samples.
         let (pipelines, lights) = capture_errors(device, "creating the transparent pipelines", || {

@@ -1,0 +1,74 @@
+// forward.wgsl — the forward reference path (`--path forward`), the renderer the talk's
+// deferred design is measured against. After the G-buffer (here only the depth pre-pass,
+// whose depth, normals and SSAO term the screen-space effects still need), every opaque
+// object is drawn again with a depth test against it and lit in one pass by the ambient
+// light, the sun and every local light whose volume reaches the object's bounding sphere
+// (gpu_scene.rs `forward_lights`): as a forward renderer must, a pixel of an object pays for
+// all of its object's lights, whether or not they reach that pixel. The material and the
+// lighting are the deferred path's functions, evaluated at full precision, so the image
+// matches the deferred one within the G-buffer's quantisation. The sky is drawn first by
+// `forward_sky_fs`; objects cover it.
+
+// The SSAO term per pixel: the G-buffer albedo's alpha (1 when SSAO is off).
+@group(3) @binding(8) var screen_ao: texture_2d<f32>;
+
+@fragment
+fn forward_sky_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(sky_radiance(in.uv), 1.0);
+}
+
+override ALPHA_TEST: bool = true;
+
+@fragment
+fn forward_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+    let material = materials[in.material];
+    let texels = sample_material_at(in);
+    let base = material.base_color * texels.base * in.color;
+    if (ALPHA_TEST && material.params.z > 0.5 && base.a < material.params.y) {
+        discard;
+    }
+    let n = shading_normal(material, in.view_normal, in.view_tangent, texels.normal, front_facing);
+    let surface = material_surface(material, base, texels.metal_rough);
+    let albedo = select(surface.albedo, vec3<f32>(1.0), frame.misc.z > 0.5);
+    let occlusion = material_occlusion(material, texels.occlusion);
+    let p = in.view_position;
+    let v = normalize(-p);
+    let ao = textureLoad(screen_ao, vec2<i32>(in.position.xy), 0).a;
+    // What the deferred sun pass adds: ambient (times both occlusion terms), emissive, sun.
+    var color = (albedo * frame.ambient.rgb + ambient_specular(n, v, surface.specular, surface.gloss)) * ao * occlusion;
+    color += material.emissive.rgb * texels.emissive.rgb;
+    let light_ao = select(1.0, ao, frame.ao.x > 0.5);
+    if (frame.sun_dir_view.w > 0.5) {
+        let visibility = sun_shadow(p, n) * light_ao;
+        color += visibility * shade(n, v, frame.sun_dir_view.xyz, frame.sun_color.rgb, albedo, surface.specular, surface.gloss);
+    }
+    // What the light volumes add, for each light of this object's list.
+    let list = objects[in.object].material;
+    for (var i = 0u; i < list.w; i++) {
+        let light = scene_lights[forward_light_indices[list.z + i]];
+        let to_light = (frame.view_from_world * vec4<f32>(light.position_range.xyz, 1.0)).xyz - p;
+        let distance = length(to_light);
+        let range = light.position_range.w;
+        if (distance >= range) {
+            continue;
+        }
+        let l = to_light / max(distance, 1e-6);
+        var cone = 1.0;
+        let cos_outer = light.direction_cos_outer.w;
+        if (cos_outer > -1.5) {
+            let direction_view = normalize((frame.view_from_world * vec4<f32>(light.direction_cos_outer.xyz, 0.0)).xyz);
+            let cos_angle = dot(-l, direction_view);
+            if (cos_angle <= cos_outer) {
+                continue;
+            }
+            let t = clamp((cos_angle - cos_outer) / max(light.spot.x - cos_outer, 1e-4), 0.0, 1.0);
+            cone = t * t;
+        }
+        var illuminance = light.color.rgb * (distance_attenuation(distance, range) * cone * frame.misc.y * light_ao);
+        if (light.spot.z > 0.5 && frame.spot_shadow.w > 0.5) {
+            illuminance *= spot_shadow(p, n, l, distance);
+        }
+        color += shade(n, v, l, illuminance, albedo, surface.specular, surface.gloss);
+    }
+    return vec4<f32>(color, 1.0);
+}

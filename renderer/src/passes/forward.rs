@@ -1,0 +1,152 @@
+//! Forward lighting pass, the reference path (`--path forward`) the talk's deferred
+//! lighting is measured against (`lookdev bench --sweep lights=...`). It replaces the
+//! deferred "ambient + sun" and "light volumes" passes: the sky is drawn fullscreen, then
+//! every opaque object again over the G-buffer's z-buffer (depth test less-equal, no depth
+//! write: the G-buffer pass is this path's depth pre-pass, whose linear depth, normals and
+//! SSAO term the screen-space effects still read), each lit in one pass by the ambient
+//! light, the sun and all local lights in its list (gpu_scene.rs `forward_lights`: every
+//! light whose range reaches the object's bounding sphere). Alpha-masked materials are cut
+//! as in the G-buffer. Same material and lighting functions as the deferred passes; see
+//! shaders/forward.wgsl. The heatmap's light-overlap count is the light volumes' and
+//! stays empty on this path.
+
+use crate::frame::FrameCtx;
+use crate::gpu::{GpuError, capture_errors};
+use crate::layouts::{Layouts, unfiltered_texture};
+use crate::passes::shadow::ShadowPass;
+use crate::passes::{ScenePipeline, color_attachment, fullscreen_pipeline, scene_pipeline};
+use crate::shader;
+use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, ScreenTargets};
+
+/// Which lighting path a frame takes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum RenderPath {
+    /// The talk's deferred lighting: the G-buffer, then a fullscreen sun pass and one
+    /// volume per local light.
+    #[default]
+    Deferred,
+    /// The forward reference: each object lit by every light that reaches it.
+    Forward,
+}
+
+impl RenderPath {
+    pub const ALL: [RenderPath; 2] = [RenderPath::Deferred, RenderPath::Forward];
+
+    /// The command-line name (`--path`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RenderPath::Deferred => "deferred",
+            RenderPath::Forward => "forward",
+        }
+    }
+}
+
+pub struct ForwardPass {
+    sky: wgpu::RenderPipeline,
+    /// One per (textured, alpha-tested) pair, as in the G-buffer pass.
+    pipelines: [wgpu::RenderPipeline; 4],
+    /// Group 3: the shadow-read bindings plus the screen's SSAO term.
+    read_layout: wgpu::BindGroupLayout,
+    read_bind_group: wgpu::BindGroup,
+}
+
+impl ForwardPass {
+    /// Timestamp label.
+    pub const LABEL: &'static str = "forward lighting";
+
+    pub fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        shadow: &ShadowPass,
+        targets: &ScreenTargets,
+    ) -> Result<ForwardPass, GpuError> {
+        let module = shader::module(device, &shader::FORWARD)?;
+        let mut entries = ShadowPass::read_layout_entries();
+        entries.push(wgpu::BindGroupLayoutEntry {
+            binding: 8,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: unfiltered_texture(),
+            count: None,
+        });
+        let read_layout =
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("forward read"), entries: &entries });
+        let layout = Layouts::pipeline_layout(
+            device,
+            "forward",
+            &[&layouts.frame, &layouts.scene, &layouts.material, &read_layout],
+        );
+        let sky_layout = Layouts::pipeline_layout(device, "forward sky", &[&layouts.frame]);
+        let targets_hdr = [Some(HDR_FORMAT.into())];
+        let (sky, pipelines) = capture_errors(device, "creating the forward pipelines", || {
+            let pipeline = |textured: bool, alpha_test: bool| {
+                scene_pipeline(
+                    device,
+                    &ScenePipeline {
+                        label: "forward lighting",
+                        layout: &layout,
+                        module: &module,
+                        vertex_entry: "scene_vs",
+                        fragment_entry: Some("forward_fs"),
+                        textured: Some(textured),
+                        alpha_test: Some(alpha_test),
+                        depth_format: DEPTH_FORMAT,
+                        depth_write: false,
+                        depth_compare: wgpu::CompareFunction::LessEqual,
+                        targets: &targets_hdr,
+                    },
+                )
+            };
+            (
+                fullscreen_pipeline(device, "forward sky", &sky_layout, &module, "forward_sky_fs", HDR_FORMAT),
+                [pipeline(false, false), pipeline(true, false), pipeline(false, true), pipeline(true, true)],
+            )
+        })?;
+        let read_bind_group = Self::read_group(device, &read_layout, shadow, targets);
+        Ok(ForwardPass { sky, pipelines, read_layout, read_bind_group })
+    }
+
+    fn read_group(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        shadow: &ShadowPass,
+        targets: &ScreenTargets,
+    ) -> wgpu::BindGroup {
+        let mut entries = shadow.read_entries();
+        entries.push(wgpu::BindGroupEntry {
+            binding: 8,
+            resource: wgpu::BindingResource::TextureView(&targets.gbuf_albedo.view),
+        });
+        device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("forward read"), layout, entries: &entries })
+    }
+
+    /// Rebuild the group over new shadow maps or screen targets.
+    pub fn resize(&mut self, device: &wgpu::Device, shadow: &ShadowPass, targets: &ScreenTargets) {
+        self.read_bind_group = Self::read_group(device, &self.read_layout, shadow, targets);
+    }
+
+    /// The sky, then each opaque object front to back, lit by its lights, into HDR.
+    pub fn record(&self, ctx: &mut FrameCtx) {
+        let (targets, scene) = (ctx.targets, ctx.scene);
+        let timestamps = ctx.span_begin(Self::LABEL);
+        ctx.fullscreen("forward sky", &self.sky, &[], &[&targets.hdr.view], timestamps);
+        let timestamps = ctx.span_end(Self::LABEL);
+        let mut pass = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("forward lighting"),
+            color_attachments: &[color_attachment(&targets.hdr.view, None)],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth.view,
+                depth_ops: None,
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, ctx.frame, &[]);
+        pass.set_bind_group(3, &self.read_bind_group, &[]);
+        let pipelines: Vec<&wgpu::RenderPipeline> = self.pipelines.iter().collect();
+        scene.draw_list_with(&mut pass, &scene.opaque_front_to_back(ctx.input.camera.eye), &pipelines, |d| {
+            super::gbuffer::variant(d.textured, d.alpha_test)
+        });
+    }
+}
