@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
 use glam::Vec3;
-use lookdev_renderer::{Camera, DebugView, FrameInput, Gpu, LookSettings, Renderer, Scene, scene};
+use lookdev_renderer::settings::FrameTier;
+use lookdev_renderer::{Camera, DebugView, FrameInput, Gpu, LookSettings, RenderPath, Renderer, Scene, scene};
 
 use crate::document::files;
 use crate::timeline::shot::Shot;
@@ -107,6 +108,50 @@ pub struct SceneArgs {
     /// when only --props is given).
     #[arg(long)]
     pub lights: Option<usize>,
+    /// How the frame is lit: deferred (the talk's G-buffer and light volumes) or forward
+    /// (the reference: each object lit by every light that reaches it).
+    #[arg(long, value_enum, default_value_t = PathArg::Deferred)]
+    pub path: PathArg,
+    /// A whole-frame quality tier applied to the look: its shadow-map size and filter,
+    /// translucent shadows, SSAO tier and DoF (low, medium, high = the default look's, ultra).
+    #[arg(long, value_enum)]
+    pub tier: Option<TierArg>,
+}
+
+/// `--tier`: [`FrameTier`] on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TierArg {
+    Low,
+    Medium,
+    High,
+    Ultra,
+}
+
+impl From<TierArg> for FrameTier {
+    fn from(tier: TierArg) -> FrameTier {
+        match tier {
+            TierArg::Low => FrameTier::Low,
+            TierArg::Medium => FrameTier::Medium,
+            TierArg::High => FrameTier::High,
+            TierArg::Ultra => FrameTier::Ultra,
+        }
+    }
+}
+
+/// `--path`: [`RenderPath`] on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PathArg {
+    Deferred,
+    Forward,
+}
+
+impl From<PathArg> for RenderPath {
+    fn from(path: PathArg) -> RenderPath {
+        match path {
+            PathArg::Deferred => RenderPath::Deferred,
+            PathArg::Forward => RenderPath::Forward,
+        }
+    }
 }
 
 /// The most props or lights `--props` / `--lights` build.
@@ -160,6 +205,35 @@ pub struct BenchArgs {
     /// values), which re-runs only the passes the edit affects, against a whole frame.
     #[arg(long, value_enum)]
     pub edit: Option<BenchEdit>,
+    /// Instead of one measurement, sweep the game arena's light count over a list, e.g.
+    /// `lights=16,64,256,1024`, timing the deferred and the forward path at each (keeps
+    /// --props, default 300); prints the table and writes it as CSV and an SVG chart.
+    #[arg(long, value_parser = parse_sweep)]
+    pub sweep: Option<LightSweep>,
+    /// Instead of one measurement, measure the frame at each quality tier (low, medium,
+    /// high, ultra) and print their costs.
+    #[arg(long)]
+    pub tiers: bool,
+    /// The folder the sweep's `lights-sweep.csv` and `lights-sweep.svg` go to.
+    #[arg(long, default_value = ".")]
+    pub sweep_out: PathBuf,
+}
+
+/// `--sweep lights=...`: the light counts to measure.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LightSweep(pub Vec<usize>);
+
+/// "lights=16,64,256" as the light counts.
+pub fn parse_sweep(text: &str) -> Result<LightSweep, String> {
+    let Some(list) = text.strip_prefix("lights=") else {
+        return Err(format!("sweep \"{text}\" must be lights=N,N,..., e.g. lights=16,64,256,1024"));
+    };
+    let counts: Result<Vec<usize>, _> = list.split(',').map(|n| n.trim().parse::<usize>()).collect();
+    match counts {
+        Ok(counts) if !counts.is_empty() && counts.iter().all(|&n| n <= MAX_ARENA_ITEMS) => Ok(LightSweep(counts)),
+        Ok(_) => Err(format!("sweep \"{text}\": each light count must be at most {MAX_ARENA_ITEMS}")),
+        Err(_) => Err(format!("sweep \"{text}\" needs whole numbers, e.g. lights=16,64,256,1024")),
+    }
 }
 
 /// The edits `lookdev bench --edit` measures.
@@ -369,9 +443,10 @@ pub fn camera_for(args: &SceneArgs, scene: &Scene) -> Result<Camera> {
     Ok(camera)
 }
 
-fn headless_renderer(scene: &Scene, (width, height): (u32, u32)) -> Result<(Gpu, Renderer)> {
+fn headless_renderer(scene: &Scene, (width, height): (u32, u32), path: PathArg) -> Result<(Gpu, Renderer)> {
     let gpu = Gpu::new_headless()?;
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue, width, height)?;
+    renderer.set_path(path.into());
     renderer.try_set_scene(scene)?;
     gpu_errors("uploading the scene")?;
     Ok((gpu, renderer))
@@ -398,16 +473,16 @@ pub fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Res
 
 /// What a render starts from: the scene, the base look and the camera, with the shot
 /// when there is one.
-struct Setup {
-    scene: Scene,
-    look: LookSettings,
-    camera: Camera,
+pub(crate) struct Setup {
+    pub scene: Scene,
+    pub look: LookSettings,
+    pub camera: Camera,
     shot: Option<Shot>,
     /// Seconds the scene took to load.
     load_s: f64,
 }
 
-fn setup(args: &SceneArgs, shot_path: Option<&Path>) -> Result<Setup> {
+pub(crate) fn setup(args: &SceneArgs, shot_path: Option<&Path>) -> Result<Setup> {
     let shot = match shot_path {
         Some(p) => {
             let loaded = Shot::read(p)?;
@@ -441,7 +516,10 @@ fn setup(args: &SceneArgs, shot_path: Option<&Path>) -> Result<Setup> {
         (None, Some(shot), Some(p)) => shot.look_path(p),
         _ => None,
     };
-    let look = load_look(look_path.as_deref())?;
+    let mut look = load_look(look_path.as_deref())?;
+    if let Some(tier) = args.tier {
+        look = FrameTier::from(tier).apply(&look);
+    }
     let camera = camera_for(args, &scene)?;
     Ok(Setup { scene, look, camera, shot, load_s })
 }
@@ -512,7 +590,7 @@ pub fn render(args: &RenderArgs) -> Result<()> {
     files::check_writable(&args.out)?;
     let setup = setup(&args.scene, args.shot.as_deref())?;
     let (camera, look, _) = frame_at(&setup, &args.scene, args.time.unwrap_or(0.0));
-    let (_gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene))?;
+    let (_gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), args.scene.path)?;
     write_frame(&mut renderer, &FrameInput { camera: &camera, look: &look, view }, &args.out, exr)
 }
 
@@ -542,7 +620,7 @@ fn render_sequence(args: &RenderArgs, view: DebugView, (first, last): (u32, u32)
     if !(fps > 0.0 && fps <= 1000.0) {
         bail!("--fps {fps} must be more than 0 and at most 1000");
     }
-    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene))?;
+    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), args.scene.path)?;
     renderer.set_profiling(renderer.can_profile());
     let count = u64::from(last - first + 1);
     let bar = indicatif::ProgressBar::new(count).with_style(
@@ -651,43 +729,14 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
     }
     let Setup { scene, look, camera, load_s, .. } = setup(&args.scene, None)?;
     let upload = std::time::Instant::now();
-    let (gpu, mut renderer) = headless_renderer(&scene, args.scene.output_size(&scene))?;
+    let (gpu, mut renderer) = headless_renderer(&scene, args.scene.output_size(&scene), args.scene.path)?;
     let upload_s = upload.elapsed().as_secs_f64();
     if !renderer.can_profile() {
         bail!("this adapter ({}) has no GPU timestamp queries, so passes cannot be timed", gpu.adapter_description());
     }
     renderer.set_profiling(true);
     let input = FrameInput { camera: &camera, look: &look, view: DebugView::Final };
-    let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
-    let mut gpu_totals = Vec::new();
-    let mut walls = Vec::new();
-    // Progress on stderr (hidden when it is not a terminal); the report goes to stdout.
-    let bar = indicatif::ProgressBar::new(u64::from(args.frames) + 3).with_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} frames (3 warm-up), {elapsed} elapsed, ETA {eta}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    for frame in 0..args.frames + 3 {
-        bar.inc(1);
-        // Measure the whole frame, shadow map included, as if the sun moved every frame.
-        renderer.invalidate_shadows();
-        let start = std::time::Instant::now();
-        renderer.render(&input);
-        let wall = start.elapsed().as_secs_f64() * 1e3;
-        if frame < 3 {
-            continue;
-        }
-        walls.push(wall);
-        gpu_totals.push(renderer.last_timings().iter().map(|t| t.ms).sum());
-        for t in renderer.last_timings() {
-            match per_pass.iter_mut().find(|(name, _)| name == t.label) {
-                Some((_, samples)) => samples.push(t.ms),
-                None => per_pass.push((t.label.to_string(), vec![t.ms])),
-            }
-        }
-    }
-    bar.finish_and_clear();
+    let measured = measure_frames(&mut renderer, &input, args.frames, 3);
     let edit = args.edit.map(|edit| bench_edit(&gpu, &mut renderer, edit, &look, &camera, args.frames));
     gpu_errors("benchmarking")?;
     let report = BenchReport {
@@ -706,9 +755,9 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         height: renderer.size().1,
         frames: args.frames,
         adapter: gpu.adapter_description(),
-        passes: per_pass.into_iter().map(|(name, samples)| stats(&name, samples)).collect(),
-        gpu_frame: stats("frame (GPU, sum of passes)", gpu_totals),
-        wall_frame: stats("frame (wall clock)", walls),
+        passes: measured.passes,
+        gpu_frame: measured.gpu_frame,
+        wall_frame: measured.wall_frame,
         edit,
     };
     if let Some(path) = &args.json {
@@ -718,6 +767,107 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         })?;
     }
     Ok(report)
+}
+
+/// `lookdev bench --tiers`: the median GPU and wall-clock frame at each [`FrameTier`] of
+/// the scene's look, and each against High's, as a table.
+pub fn bench_tiers(args: &BenchArgs) -> Result<String> {
+    if args.frames == 0 {
+        bail!("--frames must be at least 1");
+    }
+    let setup = setup(&args.scene, None)?;
+    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), args.scene.path)?;
+    if !renderer.can_profile() {
+        bail!("this adapter ({}) has no GPU timestamp queries, so passes cannot be timed", gpu.adapter_description());
+    }
+    renderer.set_profiling(true);
+    let mut rows = Vec::new();
+    for tier in FrameTier::ALL {
+        eprintln!("lookdev: tier {}", tier.name());
+        let look = tier.apply(&setup.look);
+        let input = FrameInput { camera: &setup.camera, look: &look, view: DebugView::Final };
+        rows.push((tier, measure_frames(&mut renderer, &input, args.frames, 3)));
+    }
+    gpu_errors("benchmarking the tiers")?;
+    let (width, height) = renderer.size();
+    let high = rows.iter().find(|(t, _)| *t == FrameTier::High).map_or(1.0, |(_, m)| m.gpu_frame.median_ms);
+    let mut out = format!(
+        "lookdev bench --tiers: {} ({} objects, {} lights) at {width}x{height}, {} frames, {}\n{:<8} {:>14} {:>14} {:>9}  {}\n",
+        setup.scene.name,
+        setup.scene.objects.len(),
+        setup.scene.lights.len(),
+        args.frames,
+        gpu.adapter_description(),
+        "tier",
+        "GPU frame ms",
+        "wall ms",
+        "vs high",
+        "what it sets"
+    );
+    for (tier, m) in &rows {
+        out.push_str(&format!(
+            "{:<8} {:>14.1} {:>14.1} {:>8.2}x  {}\n",
+            tier.name(),
+            m.gpu_frame.median_ms,
+            m.wall_frame.median_ms,
+            m.gpu_frame.median_ms / high.max(1e-9),
+            tier.help()
+        ));
+    }
+    Ok(out)
+}
+
+/// Per-pass, GPU-frame and wall-clock statistics over some frames.
+pub struct Measured {
+    pub passes: Vec<PassStats>,
+    pub gpu_frame: PassStats,
+    pub wall_frame: PassStats,
+}
+
+impl Measured {
+    /// The median of the passes called `labels`, summed (0 for a pass that did not run).
+    pub fn median_of(&self, labels: &[&str]) -> f64 {
+        self.passes.iter().filter(|p| labels.contains(&p.pass.as_str())).map(|p| p.median_ms).sum()
+    }
+}
+
+/// Render `frames` whole frames of `input` (after 3 warm-up frames) on a profiling
+/// renderer, shadow maps included as if the sun moved every frame, with a progress bar on
+/// stderr (hidden when it is not a terminal).
+pub fn measure_frames(renderer: &mut Renderer, input: &FrameInput, frames: u32, warm_up: u32) -> Measured {
+    let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut gpu_totals = Vec::new();
+    let mut walls = Vec::new();
+    let bar = indicatif::ProgressBar::new(u64::from(frames + warm_up)).with_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} frames ({warm_up} warm-up), {{elapsed}} elapsed, ETA {{eta}}"
+        ))
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    for frame in 0..frames + warm_up {
+        bar.inc(1);
+        renderer.invalidate_shadows();
+        let start = std::time::Instant::now();
+        renderer.render(input);
+        let wall = start.elapsed().as_secs_f64() * 1e3;
+        if frame < warm_up {
+            continue;
+        }
+        walls.push(wall);
+        gpu_totals.push(renderer.last_timings().iter().map(|t| t.ms).sum());
+        for t in renderer.last_timings() {
+            match per_pass.iter_mut().find(|(name, _)| name == t.label) {
+                Some((_, samples)) => samples.push(t.ms),
+                None => per_pass.push((t.label.to_string(), vec![t.ms])),
+            }
+        }
+    }
+    bar.finish_and_clear();
+    Measured {
+        passes: per_pass.into_iter().map(|(name, samples)| stats(&name, samples)).collect(),
+        gpu_frame: stats("frame (GPU, sum of passes)", gpu_totals),
+        wall_frame: stats("frame (wall clock)", walls),
+    }
 }
 
 /// Time `frames` frames that alternate between the look and camera before and after `edit`,

@@ -12,7 +12,11 @@ fn main() {
     }
     let result = match &args.command {
         Some(Command::Render(render)) => cli::render(render),
-        Some(Command::Bench(bench)) => cli::bench(bench).map(|report| print!("{}", cli::format_report(&report))),
+        Some(Command::Bench(bench)) => match &bench.sweep {
+            Some(counts) => lookdev::sweep::sweep(bench, &counts.0).map(|(_, table)| print!("{table}")),
+            None if bench.tiers => cli::bench_tiers(bench).map(|table| print!("{table}")),
+            None => cli::bench(bench).map(|report| print!("{}", cli::format_report(&report))),
+        },
         Some(Command::Cameras(args)) => cli::cameras(args).map(|text| print!("{text}")),
         Some(Command::Views) => {
             print!("{}", cli::views());

@@ -193,6 +193,53 @@ fn bench_edits_and_a_game_scene_sized_to_match_a_peer() {
 }
 
 #[test]
+fn bench_sweeps_the_lights_on_both_paths_and_measures_the_tiers() {
+    let dir = out_dir("bench-sweep");
+    let table = run_ok(
+        lookdev()
+            .args([
+                "bench",
+                "--sweep",
+                "lights=4,32",
+                "--props",
+                "10",
+                "--size",
+                "64x64",
+                "--frames",
+                "1",
+                "--sweep-out",
+            ])
+            .arg(&dir),
+    );
+    assert!(table.contains("game arena, 10 props, 64x64"), "{table}");
+    assert!(table.contains("deferred frame from 4 to 32 lights"), "{table}");
+    let csv = std::fs::read_to_string(dir.join("lights-sweep.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), 3, "a header and a row per light count: {csv}");
+    assert!(rows[0].starts_with("lights,deferred_frame_ms,forward_frame_ms"), "{csv}");
+    for (row, lights) in rows[1..].iter().zip(["4", "32"]) {
+        let cells: Vec<&str> = row.split(',').collect();
+        assert_eq!(cells[0], lights, "{csv}");
+        assert!(cells[1..].iter().all(|c| c.parse::<f64>().is_ok_and(|v| v > 0.0)), "every time measured: {csv}");
+    }
+    let svg = std::fs::read_to_string(dir.join("lights-sweep.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.matches("<polyline").count() == 2, "two lines in the chart");
+    let error = run_err(lookdev().args(["bench", "--sweep", "lights=4,x"]));
+    assert!(error.contains("needs whole numbers"), "{error}");
+
+    let tiers = run_ok(lookdev().args(["bench", "--tiers", "--size", "64x64", "--frames", "1"]));
+    for tier in ["low", "medium", "high", "ultra"] {
+        assert!(tiers.lines().any(|l| l.starts_with(tier) && l.contains('x')), "{tier} has a row: {tiers}");
+    }
+    // Each path renders a picture from the command line.
+    for path in ["deferred", "forward"] {
+        let out = dir.join(format!("{path}.png"));
+        run_ok(lookdev().args(["render", "--path", path, "--tier", "low", "--size", "64x64", "--out"]).arg(&out));
+        assert!(out.exists(), "{path}");
+    }
+}
+
+#[test]
 fn several_scene_files_load_into_one_scene() {
     let dir = out_dir("multi-scene");
     // Two parts in one world: the game scene's objects join the story scene's.

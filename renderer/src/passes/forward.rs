@@ -68,8 +68,10 @@ impl ForwardPass {
             ty: unfiltered_texture(),
             count: None,
         });
-        let read_layout =
-            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("forward read"), entries: &entries });
+        let read_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("forward read"),
+            entries: &entries,
+        });
         let layout = Layouts::pipeline_layout(
             device,
             "forward",

@@ -110,7 +110,10 @@ pub fn scene_pipeline(device: &wgpu::Device, p: &ScenePipeline) -> wgpu::RenderP
         vertex: wgpu::VertexState {
             module: p.module,
             entry_point: Some(p.vertex_entry),
-            compilation_options: wgpu::PipelineCompilationOptions { constants: &vertex_constants, ..Default::default() },
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: &vertex_constants,
+                ..Default::default()
+            },
             buffers: &[Some(crate::gpu_scene::vertex_layout())],
         },
         primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },

@@ -244,7 +244,12 @@ impl ShadowPass {
     /// The bindings of the shadow-read group (shadow_read.wgsl), which a pass may extend
     /// with bindings of its own after them (the forward path).
     pub fn read_layout_entries() -> Vec<wgpu::BindGroupLayoutEntry> {
-        let entry = |binding, ty| wgpu::BindGroupLayoutEntry { binding, visibility: wgpu::ShaderStages::FRAGMENT, ty, count: None };
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty,
+            count: None,
+        };
         let color = wgpu::BindingType::Texture {
             sample_type: wgpu::TextureSampleType::Float { filterable: true },
             view_dimension: wgpu::TextureViewDimension::D2,
@@ -286,7 +291,11 @@ impl ShadowPass {
             tv(&spot.translucent_depth),
             tv(&spot.translucent_color),
         ];
-        resources.into_iter().enumerate().map(|(i, resource)| wgpu::BindGroupEntry { binding: i as u32, resource }).collect()
+        resources
+            .into_iter()
+            .enumerate()
+            .map(|(i, resource)| wgpu::BindGroupEntry { binding: i as u32, resource })
+            .collect()
     }
 
     fn read_group(

@@ -35,6 +35,7 @@ pub mod ron_scan;
 mod dof;
 mod lighting;
 mod ssao;
+mod tier;
 mod tonemap;
 
 pub use dof::DofSettings;
@@ -45,6 +46,7 @@ pub use param::{
     RangeIssue, Stage, UIntParam,
 };
 pub use ssao::{AoApply, SsaoQuality, SsaoSettings};
+pub use tier::FrameTier;
 pub use tonemap::{GradingSettings, ToneMapSettings, ToneOperator};
 
 /// The look-file format version this build reads and writes. Version 2: a quality tier's
