@@ -2,14 +2,67 @@
 // G-buffer's linear depth, and the fullscreen triangle. Each pass's WGSL file is appended to
 // this one at build time (see renderer/src/shader.rs).
 
+// The shadow maps' projections and filtering (uniforms.rs `ShadowUniform`).
+struct Shadows {
+    // Light clip space from world space: the sun's orthographic map, the spot's perspective one.
+    sun_clip_from_world: mat4x4<f32>,
+    spot_clip_from_world: mat4x4<f32>,
+    // Sun: depth bias (shadow clip units), PCF radius (texels), map size (texels), 1 = shadows on.
+    sun_bias: f32,
+    sun_pcf_texels: f32,
+    sun_map_texels: f32,
+    sun_on: f32,
+    // Shadowed spot: depth bias (NDC), PCF radius (texels), texel size at 1 m (m), 1 = it exists.
+    spot_bias: f32,
+    spot_pcf_texels: f32,
+    spot_texel_at_1m: f32,
+    spot_on: f32,
+    // The sun map's texel size in metres; 1 = transparencies filter the light (translucent shadows).
+    sun_texel_m: f32,
+    translucent: f32,
+    _pad0: f32,
+    _pad1: f32,
+};
+
+// How the SSAO term is applied (uniforms.rs `AoUniform`; SSAO's own passes read `Ssao`).
+struct Ao {
+    // 1 = AO also darkens the sun and the local lights (not only the ambient light).
+    on_lights: f32,
+    // 1 = no blur passes: the AO-size result is the raw target.
+    unblurred: f32,
+    enabled: f32,
+    _pad: f32,
+};
+
+// Exposure, tone curve and grade (uniforms.rs `ToneUniform`, tonemap_curves.wgsl).
+struct Tone {
+    // Rows of the white balance matrix (applied to linear Rec.709 RGB).
+    white_balance_row0: vec4<f32>,
+    white_balance_row1: vec4<f32>,
+    white_balance_row2: vec4<f32>,
+    lift: vec4<f32>,
+    inv_gamma: vec4<f32>,
+    gain: vec4<f32>,
+    // 2^EV.
+    exposure_scale: f32,
+    white_point: f32,
+    saturation: f32,
+    contrast: f32,
+    // The tone curve: OP_* in tonemap_curves.wgsl.
+    curve: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+};
+
+// The per-frame uniform block (uniforms.rs `FrameUniforms`): the view, then the lighting
+// and each effect's block, every member named.
 struct Frame {
     view_from_world: mat4x4<f32>,
     world_from_view: mat4x4<f32>,
     clip_from_view: mat4x4<f32>,
     view_from_clip: mat4x4<f32>,
     clip_from_world: mat4x4<f32>,
-    // Sun shadow map: light clip space from world space.
-    shadow_clip_from_world: mat4x4<f32>,
     // xy: size in pixels, zw: 1 / size.
     viewport: vec4<f32>,
     // x: 1 / clip_from_view[0][0], y: 1 / clip_from_view[1][1], z: near (m), w: far (m).
@@ -18,35 +71,23 @@ struct Frame {
     sun_dir_view: vec4<f32>,
     // rgb: sun colour x illuminance (lux) x intensity multiplier.
     sun_color: vec4<f32>,
-    // rgb: ambient colour x intensity.
+    // rgb: ambient colour x intensity; a: the intensity alone.
     ambient: vec4<f32>,
-    // x: depth bias (shadow clip units), y: PCF radius (texels), z: map size (texels), w: 1 = shadows on.
-    shadow: vec4<f32>,
-    // x: heatmap budget (lights), y: local light multiplier, z: 1 = lighting-only (white albedo),
-    // w: shadow map texel size in metres.
-    misc: vec4<f32>,
-    // x: debug view id, y: tone operator id.
-    view: vec4<u32>,
-    // x: exposure scale 2^EV, y: white point, z: saturation, w: contrast.
-    tone: vec4<f32>,
-    // Rows of the white balance matrix (applied to linear Rec.709 RGB).
-    wb_row0: vec4<f32>,
-    wb_row1: vec4<f32>,
-    wb_row2: vec4<f32>,
-    lift: vec4<f32>,
-    inv_gamma: vec4<f32>,
-    gain: vec4<f32>,
-    // x: 1 = AO also darkens sun and local lights, y: 1 = the blurred AO is in the raw
-    // target (no blur passes), z: 1 = SSAO on.
-    ao: vec4<f32>,
-    // x: 1 = depth of field on (the DoF targets hold this frame's CoC and image).
-    dof: vec4<f32>,
-    // The shadowed spot light's shadow projection (light clip from world).
-    spot_clip_from_world: mat4x4<f32>,
-    // x: depth bias (NDC), y: PCF radius (texels), z: texel size at 1 m (m), w: 1 = shadowed spot exists.
-    spot_shadow: vec4<f32>,
-    // x: 1 = translucent shadows on, y: ambient specular strength (0 = off).
-    flags: vec4<f32>,
+    // Multiplier on every local light; ambient specular strength (0 = off).
+    local_light_intensity: f32,
+    ambient_specular: f32,
+    // 1 = the lighting-only debug view (white albedo); 1 = depth of field on (its targets
+    // hold this frame's CoC and image).
+    lighting_only: f32,
+    dof_enabled: f32,
+    // The debug view's VIEW_* id; the heatmap's light budget.
+    debug_view: u32,
+    heatmap_budget_lights: f32,
+    _pad0: f32,
+    _pad1: f32,
+    shadows: Shadows,
+    ao: Ao,
+    tone: Tone,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -129,9 +170,9 @@ fn distance_attenuation(distance: f32, range: f32) -> f32 {
 // above the horizon than below, flattened towards its mean for rough surfaces; the BRDF's
 // integral over it is Karis' analytic fit of the split-sum environment BRDF ("Physically
 // Based Shading on Mobile", 2014), which includes Fresnel. Strength: the look's
-// lighting.ambient_specular (frame.flags.y). The caller multiplies in the occlusion terms.
+// lighting.ambient_specular (frame.ambient_specular). The caller multiplies in the occlusion terms.
 fn ambient_specular(n: vec3<f32>, v: vec3<f32>, spec_color: vec3<f32>, gloss: f32) -> vec3<f32> {
-    if (frame.flags.y <= 0.0) {
+    if (frame.ambient_specular <= 0.0) {
         return vec3<f32>(0.0);
     }
     let n_dot_v = clamp(dot(n, v), 1e-4, 1.0);
@@ -143,5 +184,5 @@ fn ambient_specular(n: vec3<f32>, v: vec3<f32>, spec_color: vec3<f32>, gloss: f3
     let reflected_world = (frame.world_from_view * vec4<f32>(reflect(-v, n), 0.0)).xyz;
     let hemisphere = mix(0.5, 1.5, smoothstep(-0.2, 0.4, reflected_world.y));
     let env = frame.ambient.rgb * mix(hemisphere, 1.0, roughness * roughness);
-    return env * brdf * frame.flags.y;
+    return env * brdf * frame.ambient_specular;
 }

@@ -16,33 +16,10 @@
 @group(2) @binding(7) var dof_blurred: texture_2d<f32>;
 @group(2) @binding(8) var dof_hdr: texture_2d<f32>;
 
-const VIEW_FINAL: u32 = 0u;
-const VIEW_DEPTH: u32 = 1u;
-const VIEW_NORMALS: u32 = 2u;
-const VIEW_ALBEDO: u32 = 3u;
-const VIEW_SPECULAR: u32 = 4u;
-const VIEW_LIGHTING: u32 = 5u;
-const VIEW_POSITION_ERROR: u32 = 6u;
-const VIEW_HEATMAP: u32 = 7u;
-const VIEW_SHADOW: u32 = 8u;
-const VIEW_SHADOW_MAP: u32 = 9u;
-const VIEW_POSITION: u32 = 10u;
-const VIEW_SSAO: u32 = 11u;
-const VIEW_SSAO_RAW: u32 = 12u;
-const VIEW_SSAO_WIDE: u32 = 13u;
-const VIEW_SSAO_TIGHT: u32 = 14u;
-const VIEW_SSAO_REFERENCE: u32 = 15u;
-// Continues after the depth-of-field views (16..19).
-const VIEW_TRANSLUCENT_SHADOW: u32 = 20u;
-const VIEW_COC: u32 = 16u;
-const VIEW_COC_BLURRED: u32 = 17u;
-const VIEW_DEPTH_BLURRED: u32 = 18u;
-const VIEW_DOF_LEVELS: u32 = 19u;
-const VIEW_EMISSIVE: u32 = 21u;
-const VIEW_OCCLUSION: u32 = 22u;
+// VIEW_* ids: generated from `DebugView::ALL` (views.rs `wgsl_view_ids`), prepended by shader.rs.
 
 fn dof_on() -> bool {
-    return frame.dof.x > 0.5;
+    return frame.dof_enabled > 0.5;
 }
 
 // An AO-size texture at this output pixel (nearest texel).
@@ -52,10 +29,10 @@ fn load_reduced(t: texture_2d<f32>, uv: vec2<f32>) -> vec4<f32> {
 }
 
 fn blurred_ao(uv: vec2<f32>) -> vec4<f32> {
-    if (frame.ao.z < 0.5) {
+    if (frame.ao.enabled < 0.5) {
         return vec4<f32>(1.0);
     }
-    if (frame.ao.y > 0.5) {
+    if (frame.ao.unblurred > 0.5) {
         return load_reduced(ao_raw, uv);
     }
     return load_reduced(ao_blurred, uv);
@@ -63,7 +40,7 @@ fn blurred_ao(uv: vec2<f32>) -> vec4<f32> {
 
 // Raw values of the view at a pixel.
 fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
-    let id = frame.view.x;
+    let id = frame.debug_view;
     let depth = textureLoad(gbuf_depth, pixel, 0).r;
     let sky = is_sky(depth);
     switch id {
@@ -127,7 +104,7 @@ fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
             return vec4<f32>(ao, ao, ao, 1.0);
         }
         case VIEW_SSAO_RAW: {
-            let ao = select(1.0, load_reduced(ao_raw, uv).r, frame.ao.z > 0.5);
+            let ao = select(1.0, load_reduced(ao_raw, uv).r, frame.ao.enabled > 0.5);
             return vec4<f32>(ao, ao, ao, 1.0);
         }
         case VIEW_SSAO_WIDE: {
@@ -204,7 +181,7 @@ fn debug_data_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
 fn debug_display_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(in.position.xy);
     let data = view_data(pixel, in.uv);
-    let id = frame.view.x;
+    let id = frame.debug_view;
     var color: vec3<f32>;
     switch id {
         case VIEW_DEPTH: {
@@ -224,7 +201,7 @@ fn debug_display_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
             color = vec3<f32>(clamp(mm, 0.0, 1.0), clamp((mm - 1.0) / 9.0, 0.0, 1.0), 0.0);
         }
         case VIEW_HEATMAP: {
-            let budget = frame.misc.x;
+            let budget = frame.heatmap_budget_lights;
             color = heat_color(data.r, budget);
             // Legend: budget + 1 cells along the bottom-left, 0 .. budget lights.
             let cell = 18.0;

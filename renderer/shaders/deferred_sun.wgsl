@@ -18,7 +18,7 @@ fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     var color = (s.albedo * frame.ambient.rgb + ambient_specular(s.normal, v, s.specular, s.gloss)) * ambient_occlusion;
     color += s.emissive;
     if (frame.sun_dir_view.w > 0.5) {
-        let visibility = sun_shadow(s.view_position, s.normal) * select(1.0, s.ao, frame.ao.x > 0.5);
+        let visibility = sun_shadow(s.view_position, s.normal) * select(1.0, s.ao, frame.ao.on_lights > 0.5);
         color += visibility * shade(s.normal, v, frame.sun_dir_view.xyz, frame.sun_color.rgb,
                                     s.albedo, s.specular, s.gloss);
     }

@@ -29,7 +29,7 @@ fn forward_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> @
     }
     let n = shading_normal(material, in.view_normal, in.view_tangent, texels.normal, front_facing);
     let surface = material_surface(material, base, texels.metal_rough);
-    let albedo = select(surface.albedo, vec3<f32>(1.0), frame.misc.z > 0.5);
+    let albedo = select(surface.albedo, vec3<f32>(1.0), frame.lighting_only > 0.5);
     let occlusion = material_occlusion(material, texels.occlusion);
     let p = in.view_position;
     let v = normalize(-p);
@@ -37,7 +37,7 @@ fn forward_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> @
     // What the deferred sun pass adds: ambient (times both occlusion terms), emissive, sun.
     var color = (albedo * frame.ambient.rgb + ambient_specular(n, v, surface.specular, surface.gloss)) * ao * occlusion;
     color += material.emissive.rgb * texels.emissive.rgb;
-    let light_ao = select(1.0, ao, frame.ao.x > 0.5);
+    let light_ao = select(1.0, ao, frame.ao.on_lights > 0.5);
     if (frame.sun_dir_view.w > 0.5) {
         let visibility = sun_shadow(p, n) * light_ao;
         color += visibility * shade(n, v, frame.sun_dir_view.xyz, frame.sun_color.rgb, albedo, surface.specular, surface.gloss);
@@ -64,8 +64,8 @@ fn forward_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> @
             let t = clamp((cos_angle - cos_outer) / max(light.spot.x - cos_outer, 1e-4), 0.0, 1.0);
             cone = t * t;
         }
-        var illuminance = light.color.rgb * (distance_attenuation(distance, range) * cone * frame.misc.y * light_ao);
-        if (light.spot.z > 0.5 && frame.spot_shadow.w > 0.5) {
+        var illuminance = light.color.rgb * (distance_attenuation(distance, range) * cone * frame.local_light_intensity * light_ao);
+        if (light.spot.z > 0.5 && frame.shadows.spot_on > 0.5) {
             illuminance *= spot_shadow(p, n, l, distance);
         }
         color += shade(n, v, l, illuminance, albedo, surface.specular, surface.gloss);

@@ -35,7 +35,7 @@ fn load_surface(pixel: vec2<i32>) -> Surface {
     s.emissive = e.rgb * n.w;
     s.occlusion = e.a;
     let a = textureLoad(gbuf_albedo, pixel, 0);
-    s.albedo = select(a.rgb, vec3<f32>(1.0), frame.misc.z > 0.5);
+    s.albedo = select(a.rgb, vec3<f32>(1.0), frame.lighting_only > 0.5);
     s.ao = a.a;
     let sp = textureLoad(gbuf_specular, pixel, 0);
     s.specular = sp.rgb;

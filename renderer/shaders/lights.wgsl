@@ -90,8 +90,8 @@ fn light_fs(in: LightVaryings) -> LightTargets {
         cone = t * t;
     }
     let s = load_surface(pixel);
-    let ao = select(1.0, s.ao, frame.ao.x > 0.5);
-    var illuminance = in.color * (distance_attenuation(distance, in.range) * cone * frame.misc.y * ao);
+    let ao = select(1.0, s.ao, frame.ao.on_lights > 0.5);
+    var illuminance = in.color * (distance_attenuation(distance, in.range) * cone * frame.local_light_intensity * ao);
     illuminance *= spot_light_shadow(s.view_position, s.normal, l, distance);
     let v = normalize(-s.view_position);
     var out: LightTargets;

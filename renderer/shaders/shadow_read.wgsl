@@ -59,7 +59,7 @@ fn pcf(map: texture_depth_2d, uv: vec2<f32>, z: f32, radius_texels: f32) -> f32 
 // transparency, the colour buffer's filter where it is behind the closest one (one bilinear
 // comparison tap: filter edges are soft anyway).
 fn translucent_filter(depth_map: texture_depth_2d, color_map: texture_2d<f32>, l: ShadowLookup) -> vec3<f32> {
-    if (frame.flags.x < 0.5) {
+    if (frame.shadows.translucent < 0.5) {
         return vec3<f32>(1.0);
     }
     let in_front = textureSampleCompareLevel(depth_map, shadow_sampler, l.uv, l.z);
@@ -71,25 +71,25 @@ fn translucent_filter(depth_map: texture_depth_2d, color_map: texture_2d<f32>, l
 }
 
 fn sun_lookup(view_position: vec3<f32>, view_normal: vec3<f32>) -> ShadowLookup {
-    return shadow_lookup(frame.shadow_clip_from_world, view_position, view_normal, frame.sun_dir_view.xyz,
-                         frame.misc.w * 1.5, frame.shadow.x);
+    return shadow_lookup(frame.shadows.sun_clip_from_world, view_position, view_normal, frame.sun_dir_view.xyz,
+                         frame.shadows.sun_texel_m * 1.5, frame.shadows.sun_bias);
 }
 
 // Opaque sun visibility alone, 1 = lit (the `shadow` debug view).
 fn sun_visibility(view_position: vec3<f32>, view_normal: vec3<f32>) -> f32 {
-    if (frame.shadow.w < 0.5) {
+    if (frame.shadows.sun_on < 0.5) {
         return 1.0;
     }
     let l = sun_lookup(view_position, view_normal);
     if (!l.inside) {
         return 1.0;
     }
-    return pcf(sun_shadow_map, l.uv, l.z, frame.shadow.y);
+    return pcf(sun_shadow_map, l.uv, l.z, frame.shadows.sun_pcf_texels);
 }
 
 // The translucent filter alone (the `translucent-shadow` debug view).
 fn sun_translucent(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f32> {
-    if (frame.shadow.w < 0.5) {
+    if (frame.shadows.sun_on < 0.5) {
         return vec3<f32>(1.0);
     }
     let l = sun_lookup(view_position, view_normal);
@@ -101,7 +101,7 @@ fn sun_translucent(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f32
 
 // What reaches a point of the sun's light: translucent filter, then the opaque test.
 fn sun_shadow(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f32> {
-    if (frame.shadow.w < 0.5) {
+    if (frame.shadows.sun_on < 0.5) {
         return vec3<f32>(1.0);
     }
     let l = sun_lookup(view_position, view_normal);
@@ -109,15 +109,15 @@ fn sun_shadow(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f32> {
         return vec3<f32>(1.0);
     }
     let filter_rgb = translucent_filter(sun_translucent_depth, sun_translucent_color, l);
-    return filter_rgb * pcf(sun_shadow_map, l.uv, l.z, frame.shadow.y);
+    return filter_rgb * pcf(sun_shadow_map, l.uv, l.z, frame.shadows.sun_pcf_texels);
 }
 
 // The shadowed spot light's translucent filter alone, white outside its shadow frustum.
 fn spot_translucent(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f32> {
-    if (frame.spot_shadow.w < 0.5) {
+    if (frame.shadows.spot_on < 0.5) {
         return vec3<f32>(1.0);
     }
-    let l = shadow_lookup(frame.spot_clip_from_world, view_position, view_normal, view_normal, 0.0, frame.spot_shadow.x);
+    let l = shadow_lookup(frame.shadows.spot_clip_from_world, view_position, view_normal, view_normal, 0.0, frame.shadows.spot_bias);
     if (!l.inside) {
         return vec3<f32>(1.0);
     }
@@ -128,11 +128,11 @@ fn spot_translucent(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f3
 // vector from the point to the light.
 fn spot_shadow(view_position: vec3<f32>, view_normal: vec3<f32>, to_light_view: vec3<f32>, distance: f32) -> vec3<f32> {
     // Normal offset grows with distance (perspective texels get larger).
-    let texel_m = distance * frame.spot_shadow.z;
-    let l = shadow_lookup(frame.spot_clip_from_world, view_position, view_normal, to_light_view, texel_m * 1.5, frame.spot_shadow.x);
+    let texel_m = distance * frame.shadows.spot_texel_at_1m;
+    let l = shadow_lookup(frame.shadows.spot_clip_from_world, view_position, view_normal, to_light_view, texel_m * 1.5, frame.shadows.spot_bias);
     if (!l.inside) {
         return vec3<f32>(1.0);
     }
     let filter_rgb = translucent_filter(spot_translucent_depth, spot_translucent_color, l);
-    return filter_rgb * pcf(spot_shadow_map, l.uv, l.z, frame.spot_shadow.y);
+    return filter_rgb * pcf(spot_shadow_map, l.uv, l.z, frame.shadows.spot_pcf_texels);
 }

@@ -43,22 +43,22 @@ fn spow(x: vec3<f32>, y: vec3<f32>) -> vec3<f32> {
 }
 
 fn tonemap_color(hdr: vec3<f32>) -> vec3<f32> {
-    var c = max(hdr, vec3<f32>(0.0)) * frame.tone.x;
-    c = vec3<f32>(dot(frame.wb_row0.xyz, c), dot(frame.wb_row1.xyz, c), dot(frame.wb_row2.xyz, c));
+    var c = max(hdr, vec3<f32>(0.0)) * frame.tone.exposure_scale;
+    c = vec3<f32>(dot(frame.tone.white_balance_row0.xyz, c), dot(frame.tone.white_balance_row1.xyz, c), dot(frame.tone.white_balance_row2.xyz, c));
     c = max(c, vec3<f32>(0.0));
-    let op = frame.view.y;
+    let op = frame.tone.curve;
     if (op == OP_ACES_FITTED) {
         c = aces_fitted(c);
     } else if (op == OP_REINHARD) {
-        c = reinhard_extended(c, frame.tone.y);
+        c = reinhard_extended(c, frame.tone.white_point);
     } else if (op == OP_FILMIC) {
-        c = filmic_hable(c, frame.tone.y);
+        c = filmic_hable(c, frame.tone.white_point);
     }
     c = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
     let luma = dot(c, vec3<f32>(0.2126, 0.7152, 0.0722));
-    c = vec3<f32>(luma) + (c - vec3<f32>(luma)) * frame.tone.z;
-    c = 0.18 * spow(c / 0.18, vec3<f32>(frame.tone.w));
-    c = frame.gain.rgb * (c + frame.lift.rgb * (vec3<f32>(1.0) - c));
-    c = spow(c, frame.inv_gamma.rgb);
+    c = vec3<f32>(luma) + (c - vec3<f32>(luma)) * frame.tone.saturation;
+    c = 0.18 * spow(c / 0.18, vec3<f32>(frame.tone.contrast));
+    c = frame.tone.gain.rgb * (c + frame.tone.lift.rgb * (vec3<f32>(1.0) - c));
+    c = spow(c, frame.tone.inv_gamma.rgb);
     return clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
 }

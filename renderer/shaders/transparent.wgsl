@@ -34,7 +34,7 @@ fn transparent_surface(in: SceneVaryings, front_facing: bool) -> TransparentSurf
     s.p = in.view_position;
     s.v = normalize(-s.p);
     s.normal = shading_normal(material, in.view_normal, in.view_tangent, texels.normal, front_facing);
-    s.albedo = select(surface.albedo, vec3<f32>(1.0), frame.misc.z > 0.5);
+    s.albedo = select(surface.albedo, vec3<f32>(1.0), frame.lighting_only > 0.5);
     s.specular = surface.specular;
     s.gloss = surface.gloss;
     s.occlusion = material_occlusion(material, texels.occlusion);
@@ -87,7 +87,7 @@ fn transparent_lights_fs(in: SceneVaryings, @builtin(front_facing) front_facing:
             let t = clamp((cos_angle - light.direction_cos_outer.w) / max(light.spot.x - light.direction_cos_outer.w, 1e-4), 0.0, 1.0);
             cone = t * t;
         }
-        let illuminance = light.color.rgb * (distance_attenuation(distance, range) * cone * frame.misc.y);
+        let illuminance = light.color.rgb * (distance_attenuation(distance, range) * cone * frame.local_light_intensity);
         color += shade(s.normal, s.v, l, illuminance, s.albedo, s.specular, s.gloss);
     }
     var out: TransparentTargets;

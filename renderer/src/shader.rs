@@ -20,9 +20,12 @@ pub struct Source {
 }
 
 impl Source {
-    /// The whole text naga and the driver compile.
+    /// The whole text naga and the driver compile: common.wgsl, the generated `VIEW_*` ids,
+    /// then the parts.
     pub fn text(&self) -> String {
         let mut source = String::from(COMMON);
+        source.push('\n');
+        source.push_str(&crate::views::wgsl_view_ids());
         for part in self.parts {
             source.push('\n');
             source.push_str(part);
@@ -39,7 +42,7 @@ const LIGHT_UNSHADOWED: &str =
     "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, d: f32) -> vec3<f32> { return vec3<f32>(1.0); }";
 /// `spot_light_shadow` for the shadowed spot light: its opaque and translucent shadow maps.
 const LIGHT_SHADOWED: &str = "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, d: f32) -> vec3<f32> {
-    if (frame.spot_shadow.w < 0.5) { return vec3<f32>(1.0); }
+    if (frame.shadows.spot_on < 0.5) { return vec3<f32>(1.0); }
     return spot_shadow(p, n, l, d);
 }";
 
@@ -146,6 +149,94 @@ mod tests {
         for (source, name, rust) in twins {
             assert_eq!(size(source, name), rust, "{}: WGSL struct {name} vs its Rust twin", source.label);
             assert_eq!(rust % 16, 0, "{name}: a multiple of 16 bytes");
+        }
+    }
+
+    /// The byte offset of every member of the WGSL struct `name`, in order.
+    fn member_offsets(module: &naga::Module, name: &str) -> Vec<(String, u32)> {
+        let ty = module.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)).map(|(_, t)| t);
+        match ty.map(|t| &t.inner) {
+            Some(naga::TypeInner::Struct { members, .. }) => {
+                members.iter().map(|m| (m.name.clone().unwrap_or_default(), m.offset)).collect()
+            }
+            _ => panic!("no struct {name}"),
+        }
+    }
+
+    #[test]
+    fn the_frame_blocks_members_sit_where_rust_puts_them() {
+        use crate::uniforms::{AoUniform, FrameUniforms, ShadowUniform, ToneUniform};
+        use std::mem::offset_of;
+        let module = validated(&GBUFFER).0;
+        let frame = [
+            ("view_from_world", offset_of!(FrameUniforms, view_from_world)),
+            ("world_from_view", offset_of!(FrameUniforms, world_from_view)),
+            ("clip_from_view", offset_of!(FrameUniforms, clip_from_view)),
+            ("view_from_clip", offset_of!(FrameUniforms, view_from_clip)),
+            ("clip_from_world", offset_of!(FrameUniforms, clip_from_world)),
+            ("viewport", offset_of!(FrameUniforms, viewport)),
+            ("projection", offset_of!(FrameUniforms, projection)),
+            ("sun_dir_view", offset_of!(FrameUniforms, sun_dir_view)),
+            ("sun_color", offset_of!(FrameUniforms, sun_color)),
+            ("ambient", offset_of!(FrameUniforms, ambient)),
+            ("local_light_intensity", offset_of!(FrameUniforms, local_light_intensity)),
+            ("ambient_specular", offset_of!(FrameUniforms, ambient_specular)),
+            ("lighting_only", offset_of!(FrameUniforms, lighting_only)),
+            ("dof_enabled", offset_of!(FrameUniforms, dof_enabled)),
+            ("debug_view", offset_of!(FrameUniforms, debug_view)),
+            ("heatmap_budget_lights", offset_of!(FrameUniforms, heatmap_budget_lights)),
+            ("shadows", offset_of!(FrameUniforms, shadows)),
+            ("ao", offset_of!(FrameUniforms, ao)),
+            ("tone", offset_of!(FrameUniforms, tone)),
+        ];
+        let shadows = [
+            ("sun_clip_from_world", offset_of!(ShadowUniform, sun_clip_from_world)),
+            ("spot_clip_from_world", offset_of!(ShadowUniform, spot_clip_from_world)),
+            ("sun_bias", offset_of!(ShadowUniform, sun_bias)),
+            ("sun_pcf_texels", offset_of!(ShadowUniform, sun_pcf_texels)),
+            ("sun_map_texels", offset_of!(ShadowUniform, sun_map_texels)),
+            ("sun_on", offset_of!(ShadowUniform, sun_on)),
+            ("spot_bias", offset_of!(ShadowUniform, spot_bias)),
+            ("spot_pcf_texels", offset_of!(ShadowUniform, spot_pcf_texels)),
+            ("spot_texel_at_1m", offset_of!(ShadowUniform, spot_texel_at_1m)),
+            ("spot_on", offset_of!(ShadowUniform, spot_on)),
+            ("sun_texel_m", offset_of!(ShadowUniform, sun_texel_m)),
+            ("translucent", offset_of!(ShadowUniform, translucent)),
+        ];
+        let ao = [
+            ("on_lights", offset_of!(AoUniform, on_lights)),
+            ("unblurred", offset_of!(AoUniform, unblurred)),
+            ("enabled", offset_of!(AoUniform, enabled)),
+        ];
+        let tone = [
+            ("white_balance_row0", offset_of!(ToneUniform, white_balance_row0)),
+            ("white_balance_row1", offset_of!(ToneUniform, white_balance_row1)),
+            ("white_balance_row2", offset_of!(ToneUniform, white_balance_row2)),
+            ("lift", offset_of!(ToneUniform, lift)),
+            ("inv_gamma", offset_of!(ToneUniform, inv_gamma)),
+            ("gain", offset_of!(ToneUniform, gain)),
+            ("exposure_scale", offset_of!(ToneUniform, exposure_scale)),
+            ("white_point", offset_of!(ToneUniform, white_point)),
+            ("saturation", offset_of!(ToneUniform, saturation)),
+            ("contrast", offset_of!(ToneUniform, contrast)),
+            ("curve", offset_of!(ToneUniform, curve)),
+        ];
+        let blocks: [(&str, &[(&str, usize)], usize); 4] = [
+            ("Frame", &frame, std::mem::size_of::<FrameUniforms>()),
+            ("Shadows", &shadows, std::mem::size_of::<ShadowUniform>()),
+            ("Ao", &ao, std::mem::size_of::<AoUniform>()),
+            ("Tone", &tone, std::mem::size_of::<ToneUniform>()),
+        ];
+        for (name, rust, rust_size) in blocks {
+            let wgsl = member_offsets(&module, name);
+            for (member, offset) in rust {
+                let found =
+                    wgsl.iter().find(|(m, _)| m == member).unwrap_or_else(|| panic!("{name}.{member} not in WGSL"));
+                assert_eq!(found.1 as usize, *offset, "{name}.{member}: WGSL offset vs Rust");
+            }
+            let named = wgsl.iter().filter(|(m, _)| !m.starts_with('_')).count();
+            assert_eq!(named, rust.len(), "{name}: every named WGSL member has a Rust twin in this test");
+            assert_eq!(struct_layout(&module, name).0 as usize, rust_size, "{name}: size");
         }
     }
 }

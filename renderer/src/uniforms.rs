@@ -1,13 +1,17 @@
 //! The per-frame uniform block every pass reads (WGSL `Frame` in shaders/common.wgsl), built
-//! on the CPU from the camera, the scene's sun and the [`LookSettings`]. Field order and
-//! layout mirror the WGSL struct exactly: only `mat4` and `vec4` members, so no padding rules
-//! apply.
+//! on the CPU from the camera, the scene's sun and the [`LookSettings`]: the view, then one
+//! named block per effect ([`ShadowUniform`], [`AoUniform`], [`ToneUniform`]), each built by
+//! a pure function of its settings. Field order and layout mirror the WGSL structs exactly
+//! (members in groups of four 4-byte scalars, `vec4` or `mat4`, so no padding rules apply);
+//! a test in shader.rs checks every member's offset against naga's layout.
 
 use glam::{Mat4, Vec3, Vec4};
 
 use crate::reference::tonemap::white_balance_matrix;
 use crate::scene::{Camera, Scene};
-use crate::settings::{AoApply, LookSettings, ToneOperator};
+use crate::settings::{
+    AoApply, GradingSettings, LightingSettings, LookSettings, SsaoSettings, ToneMapSettings, ToneOperator,
+};
 use crate::views::DebugView;
 
 #[repr(C)]
@@ -18,27 +22,134 @@ pub struct FrameUniforms {
     pub clip_from_view: Mat4,
     pub view_from_clip: Mat4,
     pub clip_from_world: Mat4,
-    pub shadow_clip_from_world: Mat4,
     pub viewport: Vec4,
     pub projection: Vec4,
     pub sun_dir_view: Vec4,
     pub sun_color: Vec4,
     pub ambient: Vec4,
-    pub shadow: Vec4,
-    pub misc: Vec4,
-    pub view: [u32; 4],
-    pub tone: Vec4,
-    pub wb_row0: Vec4,
-    pub wb_row1: Vec4,
-    pub wb_row2: Vec4,
+    pub local_light_intensity: f32,
+    pub ambient_specular: f32,
+    pub lighting_only: f32,
+    pub dof_enabled: f32,
+    pub debug_view: u32,
+    pub heatmap_budget_lights: f32,
+    pub _pad: [f32; 2],
+    pub shadows: ShadowUniform,
+    pub ao: AoUniform,
+    pub tone: ToneUniform,
+}
+
+/// WGSL `Shadows`: the shadow maps' projections and filtering.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct ShadowUniform {
+    pub sun_clip_from_world: Mat4,
+    pub spot_clip_from_world: Mat4,
+    pub sun_bias: f32,
+    pub sun_pcf_texels: f32,
+    pub sun_map_texels: f32,
+    pub sun_on: f32,
+    pub spot_bias: f32,
+    pub spot_pcf_texels: f32,
+    pub spot_texel_at_1m: f32,
+    pub spot_on: f32,
+    pub sun_texel_m: f32,
+    pub translucent: f32,
+    pub _pad: [f32; 2],
+}
+
+/// The shadow maps a frame has, for [`ShadowUniform::new`].
+pub struct ShadowMaps {
+    /// The sun's projection and its map's side in texels, when the frame has a sun.
+    pub sun: Option<(Mat4, u32)>,
+    /// The shadowed spot light's projection and its texel size at 1 m, if there is one.
+    pub spot: Option<(Mat4, f32)>,
+    /// The scene's bounds (the sun's map spans their bounding sphere).
+    pub scene_bounds: (Vec3, Vec3),
+}
+
+fn flag(on: bool) -> f32 {
+    if on { 1.0 } else { 0.0 }
+}
+
+impl ShadowUniform {
+    pub fn new(lighting: &LightingSettings, maps: &ShadowMaps) -> ShadowUniform {
+        let size = maps.sun.map_or(lighting.shadow_map_size, |s| s.1) as f32;
+        ShadowUniform {
+            sun_clip_from_world: maps.sun.map_or(Mat4::IDENTITY, |s| s.0),
+            spot_clip_from_world: maps.spot.map_or(Mat4::IDENTITY, |s| s.0),
+            sun_bias: lighting.shadow_bias_texels / (2.0 * size),
+            sun_pcf_texels: lighting.shadow_pcf_radius_texels,
+            sun_map_texels: size,
+            sun_on: flag(lighting.shadows_enabled && maps.sun.is_some()),
+            spot_bias: 0.0005 * lighting.shadow_bias_texels,
+            spot_pcf_texels: lighting.shadow_pcf_radius_texels,
+            spot_texel_at_1m: maps.spot.map_or(0.0, |s| s.1),
+            spot_on: flag(lighting.shadows_enabled && maps.spot.is_some()),
+            sun_texel_m: shadow_texel_m(maps.scene_bounds, size),
+            translucent: flag(lighting.translucent_shadows),
+            _pad: [0.0; 2],
+        }
+    }
+}
+
+/// WGSL `Ao`: how the SSAO term is applied.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct AoUniform {
+    pub on_lights: f32,
+    pub unblurred: f32,
+    pub enabled: f32,
+    pub _pad: f32,
+}
+
+impl AoUniform {
+    pub fn new(ssao: &SsaoSettings) -> AoUniform {
+        AoUniform {
+            on_lights: flag(ssao.enabled && ssao.apply == AoApply::AmbientAndLights),
+            unblurred: flag(ssao.effective().2 == 0),
+            enabled: flag(ssao.enabled),
+            _pad: 0.0,
+        }
+    }
+}
+
+/// WGSL `Tone`: exposure, tone curve and grade.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct ToneUniform {
+    pub white_balance_row0: Vec4,
+    pub white_balance_row1: Vec4,
+    pub white_balance_row2: Vec4,
     pub lift: Vec4,
     pub inv_gamma: Vec4,
     pub gain: Vec4,
-    pub ao: Vec4,
-    pub dof: Vec4,
-    pub spot_clip_from_world: Mat4,
-    pub spot_shadow: Vec4,
-    pub flags: Vec4,
+    pub exposure_scale: f32,
+    pub white_point: f32,
+    pub saturation: f32,
+    pub contrast: f32,
+    pub curve: u32,
+    pub _pad: [u32; 3],
+}
+
+impl ToneUniform {
+    pub fn new(tonemap: &ToneMapSettings, grading: &GradingSettings) -> ToneUniform {
+        let wb = white_balance_matrix(grading.temperature, grading.tint);
+        ToneUniform {
+            white_balance_row0: Vec3::from(wb[0]).extend(0.0),
+            white_balance_row1: Vec3::from(wb[1]).extend(0.0),
+            white_balance_row2: Vec3::from(wb[2]).extend(0.0),
+            lift: Vec3::from(grading.lift).extend(0.0),
+            inv_gamma: Vec3::from(grading.gamma).map(|x| 1.0 / x).extend(1.0),
+            gain: Vec3::from(grading.gain).extend(1.0),
+            exposure_scale: 2f32.powf(tonemap.exposure_ev),
+            white_point: tonemap.filmic_white_point,
+            saturation: grading.saturation,
+            contrast: grading.contrast,
+            curve: tone_operator_id(tonemap.operator),
+            _pad: [0; 3],
+        }
+    }
 }
 
 /// The id tonemap.wgsl switches on.
@@ -93,27 +204,26 @@ impl FrameUniforms {
         let clip_from_view = p.camera.clip_from_view(aspect);
         let look = p.look;
         let lighting = &look.lighting;
-        let (sun_dir_view, sun_color, shadow_clip_from_world) = match p.sun {
+        let (sun_dir_view, sun_color) = match p.sun {
             Some(sun) => {
                 let d = view_from_world.transform_vector3(sun.direction_to_sun.normalize_or(Vec3::Y));
                 let color = sun.color * sun.illuminance_lux * lighting.sun_intensity;
-                (d.extend(1.0), color.extend(1.0), sun_shadow_clip_from_world(p.scene_bounds, sun.direction_to_sun))
+                (d.extend(1.0), color.extend(1.0))
             }
-            None => (Vec4::ZERO, Vec4::ZERO, Mat4::IDENTITY),
+            None => (Vec4::ZERO, Vec4::ZERO),
+        };
+        let maps = ShadowMaps {
+            sun: p.sun.map(|sun| (sun_shadow_clip_from_world(p.scene_bounds, sun.direction_to_sun), p.shadow_map_size)),
+            spot: p.spot_shadow,
+            scene_bounds: p.scene_bounds,
         };
         let ambient = Vec3::from(lighting.ambient_color) * lighting.ambient_intensity;
-        let size = p.shadow_map_size as f32;
-        let shadows_on = lighting.shadows_enabled && p.sun.is_some();
-        let wb = white_balance_matrix(look.grading.temperature, look.grading.tint);
-        let g = &look.grading;
-        let inv_gamma = Vec3::from(g.gamma).map(|x| 1.0 / x);
         FrameUniforms {
             view_from_world,
             world_from_view: view_from_world.inverse(),
             clip_from_view,
             view_from_clip: clip_from_view.inverse(),
             clip_from_world: clip_from_view * view_from_world,
-            shadow_clip_from_world,
             viewport: Vec4::new(p.width as f32, p.height as f32, 1.0 / p.width as f32, 1.0 / p.height as f32),
             projection: Vec4::new(
                 1.0 / clip_from_view.x_axis.x,
@@ -124,46 +234,16 @@ impl FrameUniforms {
             sun_dir_view,
             sun_color,
             ambient: ambient.extend(lighting.ambient_intensity),
-            shadow: Vec4::new(
-                lighting.shadow_bias_texels / (2.0 * size),
-                lighting.shadow_pcf_radius_texels,
-                size,
-                if shadows_on { 1.0 } else { 0.0 },
-            ),
-            misc: Vec4::new(
-                look.heatmap.budget as f32,
-                lighting.local_light_intensity,
-                if p.view == DebugView::Lighting { 1.0 } else { 0.0 },
-                shadow_texel_m(p.scene_bounds, size),
-            ),
-            view: [p.view.shader_id(), tone_operator_id(look.tonemap.operator), 0, 0],
-            tone: Vec4::new(
-                2f32.powf(look.tonemap.exposure_ev),
-                look.tonemap.filmic_white_point,
-                g.saturation,
-                g.contrast,
-            ),
-            wb_row0: Vec3::from(wb[0]).extend(0.0),
-            wb_row1: Vec3::from(wb[1]).extend(0.0),
-            wb_row2: Vec3::from(wb[2]).extend(0.0),
-            lift: Vec3::from(g.lift).extend(0.0),
-            inv_gamma: inv_gamma.extend(1.0),
-            gain: Vec3::from(g.gain).extend(1.0),
-            ao: Vec4::new(
-                if look.ssao.enabled && look.ssao.apply == AoApply::AmbientAndLights { 1.0 } else { 0.0 },
-                if look.ssao.effective().2 == 0 { 1.0 } else { 0.0 },
-                if look.ssao.enabled { 1.0 } else { 0.0 },
-                0.0,
-            ),
-            dof: Vec4::new(if look.dof.enabled { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0),
-            spot_clip_from_world: p.spot_shadow.map_or(Mat4::IDENTITY, |s| s.0),
-            spot_shadow: Vec4::new(
-                0.0005 * lighting.shadow_bias_texels,
-                lighting.shadow_pcf_radius_texels,
-                p.spot_shadow.map_or(0.0, |s| s.1),
-                if lighting.shadows_enabled && p.spot_shadow.is_some() { 1.0 } else { 0.0 },
-            ),
-            flags: Vec4::new(if lighting.translucent_shadows { 1.0 } else { 0.0 }, lighting.ambient_specular, 0.0, 0.0),
+            local_light_intensity: lighting.local_light_intensity,
+            ambient_specular: lighting.ambient_specular,
+            lighting_only: flag(p.view == DebugView::Lighting),
+            dof_enabled: flag(look.dof.enabled),
+            debug_view: p.view.shader_id(),
+            heatmap_budget_lights: look.heatmap.budget as f32,
+            _pad: [0.0; 2],
+            shadows: ShadowUniform::new(lighting, &maps),
+            ao: AoUniform::new(&look.ssao),
+            tone: ToneUniform::new(&look.tonemap, &look.grading),
         }
     }
 }

@@ -72,6 +72,11 @@ impl DebugView {
     ];
 
     /// The id the shaders switch on (debug_view.wgsl's VIEW_* constants).
+    /// The WGSL constant for this view's id, e.g. `VIEW_SSAO_RAW` (see [`wgsl_view_ids`]).
+    pub fn wgsl_name(self) -> String {
+        format!("VIEW_{}", self.name().to_uppercase().replace('-', "_"))
+    }
+
     pub fn shader_id(self) -> u32 {
         DebugView::ALL.iter().position(|v| *v == self).unwrap() as u32
     }
@@ -205,4 +210,10 @@ impl std::fmt::Display for DebugView {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
     }
+}
+
+/// `const VIEW_NAME: u32 = id;` for every view, so the debug-view shader's ids can never
+/// drift from [`DebugView::ALL`]; shader.rs puts this in front of every module.
+pub fn wgsl_view_ids() -> String {
+    DebugView::ALL.iter().map(|v| format!("const {}: u32 = {}u;\n", v.wgsl_name(), v.shader_id())).collect()
 }
