@@ -11,21 +11,7 @@
 // The CPU reference for the occlusion function, limiter and blur weights is
 // renderer/src/reference/ssao.rs.
 
-struct Ssao {
-    // xyz: unit-ball offset; w: 0 = wide set, 1 = tight set. The first `wide` are wide.
-    kernel: array<vec4<f32>, 32>,
-    // x: samples, y: wide samples, z: wide radius (m), w: tight radius (m)
-    counts_radii: vec4<f32>,
-    // x: wide strength, y: tight strength, z: falloff scale (x radius), w: falloff exponent
-    strength_falloff: vec4<f32>,
-    // x: limiter (AO-target pixels), y: AO-target pixels per metre at 1 m depth,
-    // z: blur depth threshold (x depth), w: blur normal threshold (cosine)
-    limits: vec4<f32>,
-    // x: strength, y: reference samples, z: full-size / AO-size ratio
-    output: vec4<f32>,
-    // xy: AO-target size, zw: 1 / size
-    ao_viewport: vec4<f32>,
-};
+// `Ssao` (the uniform block of every SSAO pass): ssao_uniform.wgsl.
 
 @group(1) @binding(0) var full_depth: texture_2d<f32>;
 @group(1) @binding(1) var full_normal: texture_2d<f32>;
@@ -45,7 +31,7 @@ const HEMISPHERE_LIFT: f32 = 0.3;
 
 @fragment
 fn ssao_downsample_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
-    let ratio = i32(ssao.output.z);
+    let ratio = i32(ssao.ratio);
     let base = vec2<i32>(in.position.xy) * ratio;
     let size = vec2<i32>(textureDimensions(full_depth));
     var best = min(base, size - 1);
@@ -73,15 +59,15 @@ fn occlusion(delta: f32, radius: f32, slope_bias: f32) -> f32 {
     if (delta <= bias) {
         return 0.0;
     }
-    let falloff = max(ssao.strength_falloff.z * radius, 1e-6);
+    let falloff = max(ssao.falloff_scale * radius, 1e-6);
     let t = clamp(1.0 - (delta - bias) / falloff, 0.0, 1.0);
-    return pow(t, ssao.strength_falloff.w);
+    return pow(t, ssao.falloff_exponent);
 }
 
 // reference/ssao.rs `limited_radius`, in AO-target pixels.
 fn limited_radius(radius: f32, depth: f32) -> f32 {
-    let extent = radius * ssao.limits.y / max(depth, 1e-6);
-    return select(radius, radius * ssao.limits.x / extent, extent > ssao.limits.x);
+    let extent = radius * ssao.px_per_m_at_1m / max(depth, 1e-6);
+    return select(radius, radius * ssao.limiter_px / extent, extent > ssao.limiter_px);
 }
 
 // Occlusion of one offset from `p` (view space); `depth_map` is read at the projected point.
@@ -152,10 +138,10 @@ fn ssao_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let n = normalize(geometry.xyz);
     let random = normalize(textureLoad(noise, pixel % vec2<i32>(4), 0).xyz * 2.0 - 1.0);
     let slope_bias = depth_slope(ao_geometry, 3u, pixel, depth);
-    let samples = u32(ssao.counts_radii.x);
-    let wide = u32(ssao.counts_radii.y);
-    let wide_radius = limited_radius(ssao.counts_radii.z, depth);
-    let tight_radius = limited_radius(ssao.counts_radii.w, depth);
+    let samples = u32(ssao.sample_count);
+    let wide = u32(ssao.wide_count);
+    let wide_radius = limited_radius(ssao.wide_radius_m, depth);
+    let tight_radius = limited_radius(ssao.tight_radius_m, depth);
     var wide_sum = 0.0;
     var tight_sum = 0.0;
     for (var i = 0u; i < samples; i++) {
@@ -165,8 +151,8 @@ fn ssao_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         let o = sample_occlusion(p, offset, radius, slope_bias, false);
         if (i < wide) { wide_sum += o; } else { tight_sum += o; }
     }
-    let wide_ao = clamp(1.0 - ssao.strength_falloff.x * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);
-    let tight_ao = clamp(1.0 - ssao.strength_falloff.y * tight_sum / max(f32(samples - wide), 1.0), 0.0, 1.0);
+    let wide_ao = clamp(1.0 - ssao.wide_strength * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);
+    let tight_ao = clamp(1.0 - ssao.tight_strength * tight_sum / max(f32(samples - wide), 1.0), 0.0, 1.0);
     return vec4<f32>(wide_ao * tight_ao, wide_ao, tight_ao, 1.0);
 }
 
@@ -191,8 +177,8 @@ fn ssao_reference_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     }
     let p = view_position_from_depth(in.uv, depth);
     let n = normalize(textureLoad(full_normal, pixel, 0).xyz);
-    let total = u32(ssao.output.y);
-    let wide = u32(round(f32(total) * ssao.counts_radii.y / max(ssao.counts_radii.x, 1.0)));
+    let total = u32(ssao.reference_samples);
+    let wide = u32(round(f32(total) * ssao.wide_count / max(ssao.sample_count, 1.0)));
     let seed = hash(u32(pixel.x) * 1973u + u32(pixel.y) * 9277u);
     let slope_bias = depth_slope(full_depth, 0u, pixel, depth);
     var wide_sum = 0.0;
@@ -207,12 +193,12 @@ fn ssao_reference_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         let dir = vec3<f32>(r * cos(phi), r * sin(phi), z);
         let length = 0.15 + 0.85 * pow(u3, 1.0 / 3.0);
         let is_wide = i < wide;
-        let radius = select(ssao.counts_radii.w, ssao.counts_radii.z, is_wide);
+        let radius = select(ssao.tight_radius_m, ssao.wide_radius_m, is_wide);
         let o = sample_occlusion(p, hemisphere(dir * length, n) * radius, radius, slope_bias, true);
         if (is_wide) { wide_sum += o; } else { tight_sum += o; }
     }
-    let wide_ao = clamp(1.0 - ssao.strength_falloff.x * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);
-    let tight_ao = clamp(1.0 - ssao.strength_falloff.y * tight_sum / max(f32(total - wide), 1.0), 0.0, 1.0);
+    let wide_ao = clamp(1.0 - ssao.wide_strength * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);
+    let tight_ao = clamp(1.0 - ssao.tight_strength * tight_sum / max(f32(total - wide), 1.0), 0.0, 1.0);
     return vec4<f32>(wide_ao * tight_ao, wide_ao, tight_ao, 1.0);
 }
 
@@ -241,7 +227,7 @@ fn ssao_blur_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         let nrm = g.xyz;
         // reference/ssao.rs `bilateral_weight` with sigma 2.
         var w = exp(-f32(i * i) / 8.0);
-        if (abs(d - centre_depth) > ssao.limits.z * centre_depth || dot(nrm, centre_normal) < ssao.limits.w) {
+        if (abs(d - centre_depth) > ssao.blur_depth_threshold * centre_depth || dot(nrm, centre_normal) < ssao.blur_normal_cos) {
             w = 0.0;
         }
         sum += textureLoad(ao_input, p, 0) * w;
@@ -258,7 +244,7 @@ fn upsampled_ao(pixel: vec2<i32>) -> vec4<f32> {
     let depth = textureLoad(full_depth, pixel, 0).r;
     let normal = textureLoad(full_normal, pixel, 0).xyz;
     let size = vec2<i32>(ssao.ao_viewport.xy);
-    let pos = (vec2<f32>(pixel) + 0.5) / ssao.output.z - 0.5;
+    let pos = (vec2<f32>(pixel) + 0.5) / ssao.ratio - 0.5;
     let base = vec2<i32>(floor(pos));
     let f = pos - floor(pos);
     var sum = vec4<f32>(0.0);
@@ -297,7 +283,7 @@ fn ssao_upsample_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let depth = textureLoad(full_depth, pixel, 0).r;
     var ao = 1.0;
     if (!is_sky(depth)) {
-        ao = mix(1.0, upsampled_ao(pixel).r, ssao.output.x);
+        ao = mix(1.0, upsampled_ao(pixel).r, ssao.strength);
     }
     // Only alpha is written (colour write mask), keeping the albedo.
     return vec4<f32>(0.0, 0.0, 0.0, ao);

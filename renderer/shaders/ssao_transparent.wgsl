@@ -6,17 +6,9 @@
 
 // The SSAO pass's uniform block (ssao.wgsl `Ssao`); only `output.z`, the full-size / AO-size
 // ratio, is read here.
-struct SsaoBlock {
-    kernel: array<vec4<f32>, 32>,
-    counts_radii: vec4<f32>,
-    strength_falloff: vec4<f32>,
-    limits: vec4<f32>,
-    output: vec4<f32>,
-    ao_viewport: vec4<f32>,
-};
 
 @group(3) @binding(0) var opaque_depth: texture_2d<f32>;
-@group(3) @binding(6) var<uniform> ssao_block: SsaoBlock;
+@group(3) @binding(6) var<uniform> ssao_block: Ssao;
 
 struct AoGeometryVaryings {
     @builtin(position) position: vec4<f32>,
@@ -41,7 +33,7 @@ fn ao_transparent_fs(in: AoGeometryVaryings, @builtin(front_facing) front_facing
     let depth = -in.view_position.z;
     let size = vec2<f32>(textureDimensions(opaque_depth));
     // The AO-size pixel covers ratio x ratio full pixels; test against its first one.
-    let full_pixel = min(floor(in.position.xy) * ssao_block.output.z, size - 1.0);
+    let full_pixel = min(floor(in.position.xy) * ssao_block.ratio, size - 1.0);
     let opaque = textureLoad(opaque_depth, vec2<i32>(full_pixel), 0).r;
     if (depth > opaque * 1.001) {
         discard;

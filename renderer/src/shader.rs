@@ -48,9 +48,13 @@ const LIGHT_SHADOWED: &str = "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l
 
 pub const SHADOW: Source = Source { label: "shadow", parts: &[SCENE_DATA, include_str!("../shaders/shadow.wgsl")] };
 pub const GBUFFER: Source = Source { label: "gbuffer", parts: &[SCENE_DATA, include_str!("../shaders/gbuffer.wgsl")] };
-pub const SSAO: Source = Source { label: "ssao", parts: &[include_str!("../shaders/ssao.wgsl")] };
-pub const SSAO_TRANSPARENT: Source =
-    Source { label: "ssao transparent", parts: &[SCENE_DATA, include_str!("../shaders/ssao_transparent.wgsl")] };
+/// The SSAO passes' uniform block, shared by their two modules.
+const SSAO_UNIFORM: &str = include_str!("../shaders/ssao_uniform.wgsl");
+pub const SSAO: Source = Source { label: "ssao", parts: &[SSAO_UNIFORM, include_str!("../shaders/ssao.wgsl")] };
+pub const SSAO_TRANSPARENT: Source = Source {
+    label: "ssao transparent",
+    parts: &[SCENE_DATA, SSAO_UNIFORM, include_str!("../shaders/ssao_transparent.wgsl")],
+};
 pub const DEFERRED_SUN: Source =
     Source { label: "deferred sun", parts: &[GBUFFER_READ, SHADOW_READ, include_str!("../shaders/deferred_sun.wgsl")] };
 pub const LIGHTS: Source =
@@ -136,14 +140,13 @@ mod tests {
     #[test]
     fn every_uniform_and_storage_struct_matches_its_rust_twin() {
         let size = |s: &Source, name: &str| struct_layout(&validated(s).0, name).0 as usize;
-        let twins: [(&Source, &str, usize); 8] = [
+        let twins: [(&Source, &str, usize); 7] = [
             (&GBUFFER, "Frame", std::mem::size_of::<crate::uniforms::FrameUniforms>()),
             (&GBUFFER, "ObjectData", crate::gpu_scene::OBJECT_DATA_BYTES),
             (&GBUFFER, "MaterialData", crate::gpu_scene::MATERIAL_DATA_BYTES),
             (&TRANSPARENT, "LightData", std::mem::size_of::<crate::gpu_scene::LightInstance>()),
             (&SHADOW, "ShadowView", crate::passes::shadow::SHADOW_VIEW_BYTES),
             (&SSAO, "Ssao", crate::passes::ssao::SSAO_UNIFORM_BYTES),
-            (&SSAO_TRANSPARENT, "SsaoBlock", crate::passes::ssao::SSAO_UNIFORM_BYTES),
             (&DOF, "Dof", crate::passes::dof::DOF_UNIFORM_BYTES),
         ];
         for (source, name, rust) in twins {

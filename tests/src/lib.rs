@@ -145,4 +145,5 @@ pub fn compare(
     )
 }
 
+pub mod editor;
 pub mod gltf_quad;

@@ -14,14 +14,11 @@
 
 use egui::{Key, Modifiers, MouseWheelUnit, PointerButton, Pos2, Role, Vec2};
 use egui_kittest::Harness;
-use egui_kittest::kittest::{NodeT, Queryable};
+use egui_kittest::kittest::Queryable;
 use lookdev::editor::EditorApp;
 use lookdev::state::{DofHandle, EditorState};
 use lookdev::ui::dof_panel::{NOT_MEASURED, PASS_LABELS, PLOT_LABEL};
-
-fn pixels(harness: &Harness<'_, EditorApp>) -> Vec<u8> {
-    harness.state().viewport_pixels().expect("the viewport has rendered a frame and it reads back")
-}
+use lookdev_tests::editor::{cost_bars, pixels};
 
 /// Fraction of pixels whose RGB differs by more than 6/255 in some channel.
 fn changed_fraction(a: &[u8], b: &[u8]) -> f64 {
@@ -47,15 +44,6 @@ fn depth_at(harness: &Harness<'_, EditorApp>, x: u32, y: u32) -> f32 {
 
 fn focal(harness: &Harness<'_, EditorApp>) -> f32 {
     harness.state().state.look().dof.focal_depth_m
-}
-
-/// The DoF cost bars' figures in the side bar, in order: the four passes then the total.
-fn dof_cost_figures(harness: &Harness<'_, EditorApp>) -> Vec<String> {
-    harness
-        .query_all_by(|node| node.role() == Role::ProgressIndicator)
-        .filter_map(|node| node.accesskit_node().label())
-        .filter(|l| l.ends_with(" ms") || l.trim() == NOT_MEASURED)
-        .collect()
 }
 
 fn press_button(harness: &mut Harness<'_, EditorApp>, button: PointerButton, pos: Pos2) {
@@ -103,13 +91,15 @@ fn dof_panel_and_focus_tools_drive_the_look() {
     assert_eq!(harness.state().state.frames_rendered, rendered);
 
     // The GPU cost of the DoF passes, after Measure DoF.
-    assert!(dof_cost_figures(&harness).iter().all(|f| f.trim() == NOT_MEASURED), "nothing measured yet");
+    assert!(cost_bars(&harness, "Depth of field").iter().all(|f| f.trim() == NOT_MEASURED), "nothing measured yet");
     harness.get_by_role_and_label(Role::Button, "Measure DoF").scroll_to_me();
     harness.run();
     harness.get_by_role_and_label(Role::Button, "Measure DoF").click();
     harness.run();
-    let figures: Vec<f64> =
-        dof_cost_figures(&harness).iter().filter_map(|f| f.strip_suffix(" ms")?.trim().parse().ok()).collect();
+    let figures: Vec<f64> = cost_bars(&harness, "Depth of field")
+        .iter()
+        .filter_map(|f| f.strip_suffix(" ms")?.trim().parse().ok())
+        .collect();
     println!("DoF GPU cost (ms): {figures:?}");
     assert_eq!(figures.len(), PASS_LABELS.len() + 1, "{figures:?}");
     let sum: f64 = figures[..PASS_LABELS.len()].iter().sum();

@@ -2,7 +2,7 @@
 //! drives the viewport's pixels, and the panel shows the GPU cost of the SSAO passes.
 //!
 //! Opens the real `EditorApp` on the story scene (lavapipe where there is no GPU) with
-//! automatic re-measuring off, so the cost readout shows "—" until "Measure" is pressed; then
+//! automatic re-measuring off, so the cost readout shows "—" until "Measure SSAO" is pressed; then
 //! turns SSAO off with its checkbox (the occluded corners and contacts brighten, nothing
 //! darkens), takes that back with Ctrl+Z, drags "Wide strength" to 0 through accessibility
 //! (brighter again), checks that the quality tier's custom widgets are disabled until Custom
@@ -13,38 +13,22 @@
 
 use egui::{Key, Modifiers, Role, Vec2};
 use egui_kittest::Harness;
-use egui_kittest::kittest::{AccessKitNode, NodeT, Queryable};
+use egui_kittest::kittest::{NodeT, Queryable};
 use lookdev::editor::EditorApp;
 use lookdev::state::EditorState;
 use lookdev::ui::ssao_panel::{NOT_MEASURED, PASS_LABELS};
 use lookdev_renderer::DebugView;
 use lookdev_renderer::settings::SsaoQuality;
-
-/// Mean of the RGB channels of tightly packed RGBA8 pixels, 0..255.
-fn mean_rgb(rgba: &[u8]) -> f64 {
-    let sum: u64 = rgba.chunks_exact(4).map(|p| u64::from(p[0]) + u64::from(p[1]) + u64::from(p[2])).sum();
-    sum as f64 / (rgba.len() / 4 * 3) as f64
-}
-
-fn pixels(harness: &Harness<'_, EditorApp>) -> Vec<u8> {
-    harness.state().viewport_pixels().expect("the viewport has rendered a frame and it reads back")
-}
+use lookdev_tests::editor::{
+    cost_bars, cost_figures, in_span, mean_rgb, panel_labels, panel_span, pixels, screen_mean_and_crop,
+};
 
 /// Mean brightness of the viewport's area in the frame egui drew, below the overlay text.
 /// Also checks that this area shows the renderer's output bytes as they are: the same region
 /// of the output has the same mean (a second sRGB decode would make the window far darker).
 fn screen_mean(harness: &mut Harness<'_, EditorApp>) -> f64 {
+    let (screen, (x0, y0, x1, y1)) = screen_mean_and_crop(harness);
     let rect = harness.state().viewport_rect().expect("the viewport was painted");
-    let image = harness.render().expect("the harness renders the egui frame with wgpu");
-    if let Ok(dir) = std::env::var("LOOKDEV_UI_DUMP") {
-        let n = std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(0);
-        image.save(format!("{dir}/ssao-screen-{n}.png")).unwrap();
-    }
-    let (x0, y0) = (rect.left().ceil() as u32, rect.top().ceil() as u32 + 30);
-    let (x1, y1) = (rect.right().floor() as u32, rect.bottom().floor() as u32);
-    let crop = image::imageops::crop_imm(&image, x0, y0, x1 - x0, y1 - y0).to_image();
-    let screen = mean_rgb(crop.as_raw());
-
     // The harness draws at one pixel per point, so output pixels map 1:1 onto the rect.
     let (w, h) = harness.state().viewport_size();
     assert_eq!(
@@ -79,50 +63,9 @@ fn brighter_darker(before: &[u8], after: &[u8]) -> (f64, f64) {
     (up as f64 / n, down as f64 / n)
 }
 
-/// The side bar's vertical span of the SSAO panel, in accesskit coordinates: from its header
-/// to the next panel's header. Other panels (depth of field) have widgets with the same
-/// labels ("final", "—", ms figures), so every query below stays inside this span.
-fn ssao_span(harness: &Harness<'_, EditorApp>) -> (f64, f64) {
-    let panels = lookdev::ui::PANELS;
-    let i = panels.iter().position(|p| p.title.contains("SSAO")).expect("the SSAO panel is in the side bar");
-    let top_of = |title: &str| {
-        harness
-            .query_all_by_label(title)
-            .filter_map(|n| n.accesskit_node().bounding_box())
-            .map(|r| r.y0)
-            .fold(f64::INFINITY, f64::min)
-    };
-    let top = top_of(panels[i].title);
-    assert!(top.is_finite(), "the SSAO panel's header is shown");
-    let bottom = panels.get(i + 1).map_or(f64::INFINITY, |p| top_of(p.title));
-    (top, bottom)
-}
-
-fn in_span(node: &AccessKitNode<'_>, (top, bottom): (f64, f64)) -> bool {
-    node.bounding_box().is_some_and(|r| (r.y0 + r.y1) * 0.5 > top && (r.y0 + r.y1) * 0.5 < bottom)
-}
-
-/// The SSAO panel's labels whose text satisfies `keep`, top to bottom.
-fn panel_labels(harness: &Harness<'_, EditorApp>, keep: impl Fn(&str) -> bool) -> Vec<String> {
-    let span = ssao_span(harness);
-    harness
-        .query_all_by(|node| node.role() == Role::Label && in_span(node, span))
-        .filter_map(|node| node.value())
-        .filter(|v| keep(v))
-        .collect()
-}
-
-/// The cost readout's figures ("1.234 ms"), in order: the SSAO passes then the total.
-fn cost_figures(harness: &Harness<'_, EditorApp>) -> Vec<f64> {
-    panel_labels(harness, |v| v.ends_with(" ms"))
-        .iter()
-        .filter_map(|v| v.strip_suffix(" ms")?.trim().parse().ok())
-        .collect()
-}
-
 /// The SSAO panel's widget with `role` and `label`.
 fn widget<'h>(harness: &'h Harness<'_, EditorApp>, role: Role, label: &'h str) -> egui_kittest::Node<'h> {
-    let span = ssao_span(harness);
+    let span = panel_span(harness, "SSAO");
     let mut found = harness.query_all_by_role_and_label(role, label).filter(|n| in_span(&n.accesskit_node(), span));
     let node = found.next().unwrap_or_else(|| panic!("the SSAO panel has a {role:?} {label:?}"));
     assert!(found.next().is_none(), "one {role:?} {label:?} in the SSAO panel");
@@ -155,8 +98,8 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
 
     // Nothing measured yet: every figure is a dash.
     assert!(harness.state().state.profiling.last.is_empty());
-    assert!(cost_figures(&harness).is_empty(), "no ms figure before a measurement");
-    let dashes = panel_labels(&harness, |v| v.trim() == NOT_MEASURED).len();
+    assert!(cost_figures(&harness, "SSAO").is_empty(), "no ms figure before a measurement");
+    let dashes = cost_bars(&harness, "SSAO").iter().filter(|v| v.trim() == NOT_MEASURED).count();
     assert!(
         dashes > PASS_LABELS.len(),
         "the cost grid shows {NOT_MEASURED} for each pass and the total, found {dashes}"
@@ -164,13 +107,13 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
 
     // Measure: the panel shows each pass's time and their total.
     let rendered = harness.state().state.frames_rendered;
-    click(&mut harness, Role::Button, "Measure");
+    click(&mut harness, Role::Button, "Measure SSAO");
     assert!(harness.state().state.frames_rendered > rendered, "Measure renders a frame");
     let timings = harness.state().state.profiling.last.clone();
     for label in PASS_LABELS {
         assert!(timings.iter().any(|t| t.label == label), "the measured frame has the {label:?} pass: {timings:?}");
     }
-    let figures = cost_figures(&harness);
+    let figures = cost_figures(&harness, "SSAO");
     assert!(figures.len() > PASS_LABELS.len(), "a figure per pass and the total: {figures:?}");
     let (passes, total) = figures.split_at(figures.len() - 1);
     let sum: f64 = passes.iter().sum();
@@ -214,7 +157,7 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
         "without the wide set the picture is between full AO and none: {mean_on:.2} < {no_wide:.2} <= {mean_off:.2}"
     );
     assert_eq!(
-        panel_labels(&harness, |v| v.starts_with("Measured before the last")).len(),
+        panel_labels(&harness, "SSAO", |v| v.starts_with("Measured before the last")).len(),
         1,
         "the readout says its figures predate the change"
     );

@@ -14,37 +14,13 @@ use egui::{Key, Modifiers, Role, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use lookdev::editor::EditorApp;
-
-/// Mean of the RGB channels of tightly packed RGBA8 pixels, 0..255.
-fn mean_rgb(rgba: &[u8]) -> f64 {
-    let sum: u64 = rgba.chunks_exact(4).map(|p| u64::from(p[0]) + u64::from(p[1]) + u64::from(p[2])).sum();
-    sum as f64 / (rgba.len() / 4 * 3) as f64
-}
+use lookdev_tests::editor::{mean_rgb, screen_mean};
 
 fn viewport_mean(harness: &Harness<'_, EditorApp>) -> f64 {
     let pixels = harness.state().viewport_pixels().expect("the viewport has rendered a frame and it reads back");
     let (w, h) = harness.state().viewport_size();
     assert_eq!(pixels.len(), (w * h * 4) as usize);
     mean_rgb(&pixels)
-}
-
-/// Mean brightness of the viewport's area in the frame egui drew (what the user sees),
-/// leaving out the overlay text along the top edge.
-fn screen_mean(harness: &mut Harness<'_, EditorApp>) -> f64 {
-    let rect = harness.state().viewport_rect().expect("the viewport was painted");
-    let image = harness.render().expect("the harness renders the egui frame with wgpu");
-    if let Ok(dir) = std::env::var("LOOKDEV_UI_DUMP") {
-        let n = std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(0);
-        image.save(format!("{dir}/screen-{n}.png")).unwrap();
-        let (w, h) = harness.state().viewport_size();
-        let out = image::RgbaImage::from_raw(w, h, harness.state().viewport_pixels().unwrap()).unwrap();
-        out.save(format!("{dir}/output-{n}.png")).unwrap();
-    }
-    let (x0, y0) = (rect.left().ceil() as u32, rect.top().ceil() as u32 + 30);
-    let (x1, y1) = (rect.right().floor() as u32, rect.bottom().floor() as u32);
-    assert!(x1 > x0 + 64 && y1 > y0 + 64, "the viewport is too small: {rect:?}");
-    let crop = image::imageops::crop_imm(&image, x0, y0, x1 - x0, y1 - y0).to_image();
-    mean_rgb(crop.as_raw())
 }
 
 fn press(harness: &mut Harness<'_, EditorApp>, key: Key, times: usize) {

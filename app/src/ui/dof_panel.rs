@@ -16,7 +16,8 @@ use lookdev_renderer::passes::dof::DofPass;
 use lookdev_renderer::reference::dof::{far_coc, near_coc};
 use lookdev_renderer::settings::DofSettings;
 
-use crate::state::{DofHandle, EditorState, Profiling};
+use crate::state::{DofHandle, EditorState};
+use crate::ui::pass_costs::{self, PassCosts};
 use crate::ui::{checkbox, commit_look, float_slider, float_slider_log, section_header};
 
 /// The renderer's timestamp labels for the DoF passes, in frame order
@@ -42,7 +43,7 @@ pub const VIEWS: [(DebugView, &str); 5] = [
 ];
 
 /// The text the cost grid shows for a pass that has not been measured.
-pub const NOT_MEASURED: &str = "—";
+pub use crate::ui::pass_costs::NOT_MEASURED;
 
 /// Accessible label of the CoC plot.
 pub const PLOT_LABEL: &str = "CoC plot";
@@ -372,70 +373,19 @@ fn views_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     changed
 }
 
-/// The DoF passes' GPU times from the last measured frame, per pass and in total (the same
-/// [`Profiling`] the SSAO and timing panels use), with the measurement controls.
+/// The DoF passes' GPU times from the last measured frame ([`pass_costs::cost_ui`]).
 fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
-    let mut changed = false;
-    ui.separator();
-    ui.strong("GPU cost");
-    let enabled = state.look().dof.enabled;
     let current = state.look().dof.clone();
-    let profiling: &mut Profiling = &mut state.profiling;
-    if !profiling.available {
-        ui.weak("This graphics adapter has no GPU timestamp queries, so the DoF passes cannot be timed.");
-        return false;
-    }
-    let times =
-        PASS_LABELS.map(|label| profiling.last.iter().filter(|t| t.label == label).map(|t| t.ms).reduce(|a, b| a + b));
-    let measured_any = times.iter().any(Option::is_some);
-    let total: f64 = times.iter().flatten().sum();
-    let frame_total: f64 = profiling.last.iter().map(|t| t.ms).sum();
-    let stale = profiling.measured.as_ref().is_some_and(|m| m.look.dof != current || m.view != state.view);
-
-    // Each pass as a bar of its share of the DoF total with its time written in it (the
-    // figures are the bars' accessible labels, "0.123 ms" or "—").
-    let text = |t: Option<f64>| t.map_or_else(|| NOT_MEASURED.to_string(), |t| format!("{t:.3} ms"));
-    let bar = |ui: &mut egui::Ui, fraction: f32, t: Option<f64>| {
-        ui.add(egui::ProgressBar::new(fraction).desired_width(170.0).text(text(t)).corner_radius(2.0))
+    let stale = state.profiling.measured.as_ref().is_some_and(|m| m.look.dof != current || m.view != state.view);
+    let passes: Vec<(&str, &str)> = PASS_LABELS.into_iter().zip(PASS_HELP).collect();
+    let costs = PassCosts {
+        effect: "DoF",
+        passes: &passes,
+        enabled: current.enabled,
+        stale,
+        did_not_run: "DoF did not run in the measured frame (a view without it).",
     };
-    egui::Grid::new("dof pass times").num_columns(2).striped(true).show(ui, |ui| {
-        for ((label, help), t) in PASS_LABELS.iter().zip(PASS_HELP).zip(times) {
-            ui.label(*label).on_hover_text(help);
-            let share = t.map_or(0.0, |t| (t / total.max(1e-9)) as f32);
-            bar(ui, share, t).on_hover_text(format!("{help}; {:.0} % of the DoF passes", share * 100.0));
-            ui.end_row();
-        }
-        ui.strong("DoF total");
-        let total = measured_any.then_some(total);
-        bar(ui, if measured_any { 1.0 } else { 0.0 }, total);
-        ui.end_row();
-    });
-
-    let note = if profiling.measured.is_none() {
-        "Not measured yet.".to_string()
-    } else if !measured_any {
-        if enabled {
-            "DoF did not run in the measured frame (off, or a view without it).".to_string()
-        } else {
-            "DoF is off: none of its passes run.".to_string()
-        }
-    } else {
-        let share = if frame_total > 0.0 { 100.0 * total / frame_total } else { 0.0 };
-        format!("{share:.0} % of the frame's {frame_total:.2} ms on the GPU")
-    };
-    ui.weak(note);
-    if stale && measured_any {
-        ui.weak("Measured before the last DoF or view change.");
-    }
-    if ui
-        .button("Measure DoF")
-        .on_hover_text("Render one frame with GPU timestamps and show the DoF passes' times")
-        .clicked()
-    {
-        profiling.measure_now = true;
-        changed = true;
-    }
-    changed
+    pass_costs::cost_ui(ui, &mut state.profiling, &costs)
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@ pub mod compare_panel;
 pub mod dof_panel;
 pub mod file_ui;
 pub mod lighting_panel;
+pub mod pass_costs;
 pub mod scene_panel;
 pub mod ssao_panel;
 pub mod timing_panel;

@@ -10,6 +10,7 @@ use lookdev_renderer::settings::{AoApply, Choice, SsaoQuality, SsaoSettings};
 use lookdev_renderer::{DebugView, LookSettings};
 
 use crate::state::EditorState;
+use crate::ui::pass_costs::{self, PassCosts};
 use crate::ui::{
     checkbox, commit_look, float_slider, float_slider_log, percent_slider, section_header, uint_slider, uint_slider_log,
 };
@@ -38,7 +39,7 @@ pub const VIEWS: [(DebugView, &str); 6] = [
 ];
 
 /// The text the cost grid shows for a pass that has not been measured.
-pub const NOT_MEASURED: &str = "—";
+pub use crate::ui::pass_costs::NOT_MEASURED;
 
 const APPLY_MODES: [AoApply; 2] = [AoApply::AmbientOnly, AoApply::AmbientAndLights];
 
@@ -200,90 +201,17 @@ fn views_ui(ui: &mut egui::Ui, state: &mut EditorState, look: &mut LookSettings)
     changed
 }
 
-/// The SSAO passes' GPU times from the last measured frame, per pass and in total, with the
-/// measurement controls (the same `Profiling` the timing panel uses).
+/// The SSAO passes' GPU times from the last measured frame ([`pass_costs::cost_ui`]).
 fn cost_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
-    let mut changed = false;
-    ui.separator();
-    ui.strong("GPU cost");
-    let enabled = state.look().ssao.enabled;
     let current = state.look().ssao.clone();
-    let profiling = &mut state.profiling;
-    if !profiling.available {
-        ui.weak("This graphics adapter has no GPU timestamp queries, so the SSAO passes cannot be timed.");
-        return false;
-    }
-    // The known passes always have a row ("—" until measured); any other "ssao …" pass the
-    // renderer timed gets one too.
-    let mut rows: Vec<(&str, &str)> = PASS_LABELS.iter().copied().zip(PASS_HELP).collect();
-    for t in &profiling.last {
-        if t.label.starts_with("ssao") && !rows.iter().any(|(label, _)| *label == t.label) {
-            rows.push((t.label, "An SSAO pass"));
-        }
-    }
-    let times: Vec<Option<f64>> = rows
-        .iter()
-        .map(|(label, _)| profiling.last.iter().filter(|t| t.label == *label).map(|t| t.ms).reduce(|a, b| a + b))
-        .collect();
-    let measured_any = times.iter().any(Option::is_some);
-    let total: f64 = times.iter().flatten().sum();
-    let widest = times.iter().flatten().copied().fold(0.0, f64::max);
-    let frame_total: f64 = profiling.last.iter().map(|t| t.ms).sum();
-    let stale = profiling.measured.as_ref().is_some_and(|m| m.look.ssao != current || m.view != state.view);
-
-    let ms = |t: Option<f64>| t.map_or_else(|| format!("{NOT_MEASURED:>8}"), |t| format!("{t:>8.3} ms"));
-    egui::Grid::new("ssao pass times").num_columns(3).striped(true).show(ui, |ui| {
-        for (&(label, help), &t) in rows.iter().zip(&times) {
-            ui.label(label).on_hover_text(help);
-            ui.monospace(ms(t));
-            if let Some(t) = t {
-                // Bars relative to the slowest pass; the tooltip has the share.
-                let share = (t / total.max(1e-9)) as f32;
-                ui.add(
-                    egui::ProgressBar::new((t / widest.max(1e-9)) as f32)
-                        .desired_width(90.0)
-                        .desired_height(8.0)
-                        .corner_radius(2.0),
-                )
-                .on_hover_text(format!("{:.0} % of the SSAO passes", share * 100.0));
-            }
-            ui.end_row();
-        }
-        ui.strong("SSAO total");
-        ui.monospace(ms(measured_any.then_some(total)));
-        ui.end_row();
-    });
-
-    let note = if profiling.measured.is_none() {
-        "Not measured yet.".to_string()
-    } else if !measured_any {
-        if enabled {
-            "SSAO was off in the measured frame.".to_string()
-        } else {
-            "SSAO is off: none of its passes run.".to_string()
-        }
-    } else if stale {
-        "Measured before the last SSAO or view change.".to_string()
-    } else {
-        let share = if frame_total > 0.0 { 100.0 * total / frame_total } else { 0.0 };
-        format!("{share:.0} % of the frame's {frame_total:.2} ms on the GPU")
+    let stale = state.profiling.measured.as_ref().is_some_and(|m| m.look.ssao != current || m.view != state.view);
+    let passes: Vec<(&str, &str)> = PASS_LABELS.into_iter().zip(PASS_HELP).collect();
+    let costs = PassCosts {
+        effect: "SSAO",
+        passes: &passes,
+        enabled: current.enabled,
+        stale,
+        did_not_run: "SSAO was off in the measured frame.",
     };
-    // One line in every case, so the panel does not jump while a measurement is pending.
-    ui.weak(note);
-
-    ui.horizontal(|ui| {
-        if ui
-            .button("Measure")
-            .on_hover_text("Render one frame with GPU timestamps and show the SSAO passes' times")
-            .clicked()
-        {
-            profiling.measure_now = true;
-            changed = true;
-        }
-        ui.checkbox(&mut profiling.auto, "Re-measure after changes")
-            .on_hover_text(
-                "Measure one frame after each finished edit of the look, the view or the viewport size (reading timestamps back stalls the CPU for a moment)",
-            );
-    });
-    changed
+    pass_costs::cost_ui(ui, &mut state.profiling, &costs)
 }

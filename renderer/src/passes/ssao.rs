@@ -30,14 +30,26 @@ pub const AO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct SsaoUniforms {
     kernel: [[f32; 4]; reference::MAX_SAMPLES],
-    counts_radii: Vec4,
-    strength_falloff: Vec4,
-    limits: Vec4,
-    output: Vec4,
+    sample_count: f32,
+    wide_count: f32,
+    wide_radius_m: f32,
+    tight_radius_m: f32,
+    wide_strength: f32,
+    tight_strength: f32,
+    falloff_scale: f32,
+    falloff_exponent: f32,
+    limiter_px: f32,
+    px_per_m_at_1m: f32,
+    blur_depth_threshold: f32,
+    blur_normal_cos: f32,
+    strength: f32,
+    reference_samples: f32,
+    ratio: f32,
+    _pad: f32,
     ao_viewport: Vec4,
 }
 
-/// SsaoUniforms' size (ssao.wgsl's `Ssao` and ssao_transparent.wgsl's `SsaoBlock`).
+/// SsaoUniforms' size (ssao_uniform.wgsl's `Ssao`).
 #[cfg(test)]
 pub(crate) const SSAO_UNIFORM_BYTES: usize = std::mem::size_of::<SsaoUniforms>();
 
@@ -319,21 +331,23 @@ impl SsaoPass {
         let pixels_per_m = h as f32 / (2.0 * (fov_y_rad * 0.5).tan());
         let uniforms = SsaoUniforms {
             kernel,
-            counts_radii: Vec4::new(samples as f32, wide as f32, settings.wide_radius_m, settings.tight_radius_m),
-            strength_falloff: Vec4::new(
-                settings.wide_strength,
-                settings.tight_strength,
-                settings.falloff_scale,
-                settings.falloff_exponent,
-            ),
+            sample_count: samples as f32,
+            wide_count: wide as f32,
+            wide_radius_m: settings.wide_radius_m,
+            tight_radius_m: settings.tight_radius_m,
+            wide_strength: settings.wide_strength,
+            tight_strength: settings.tight_strength,
+            falloff_scale: settings.falloff_scale,
+            falloff_exponent: settings.falloff_exponent,
             // The limiter is given in output pixels; the shader works in AO-target pixels.
-            limits: Vec4::new(
-                settings.max_screen_radius_px / ratio,
-                pixels_per_m,
-                settings.blur_depth_threshold,
-                settings.blur_normal_threshold,
-            ),
-            output: Vec4::new(settings.strength, settings.reference_samples as f32, ratio, 0.0),
+            limiter_px: settings.max_screen_radius_px / ratio,
+            px_per_m_at_1m: pixels_per_m,
+            blur_depth_threshold: settings.blur_depth_threshold,
+            blur_normal_cos: settings.blur_normal_threshold,
+            strength: settings.strength,
+            reference_samples: settings.reference_samples as f32,
+            ratio,
+            _pad: 0.0,
             ao_viewport: Vec4::new(w as f32, h as f32, 1.0 / w as f32, 1.0 / h as f32),
         };
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));

@@ -1,0 +1,93 @@
+//! Helpers for the editor's UI tests (egui_kittest): the viewport's pixels and their mean,
+//! the mean of what the window shows over the viewport, and a side-bar panel's span, its
+//! labels and its GPU-cost figures.
+
+use egui::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::{AccessKitNode, NodeT, Queryable};
+use lookdev::editor::EditorApp;
+
+/// Mean of the R, G and B bytes of RGBA8 pixels.
+pub fn mean_rgb(rgba: &[u8]) -> f64 {
+    let sum: u64 = rgba.chunks_exact(4).map(|p| u64::from(p[0]) + u64::from(p[1]) + u64::from(p[2])).sum();
+    sum as f64 / (rgba.len() / 4 * 3).max(1) as f64
+}
+
+/// The renderer's last output in the viewport, RGBA8.
+pub fn pixels(harness: &Harness<'_, EditorApp>) -> Vec<u8> {
+    harness.state().viewport_pixels().expect("the viewport has rendered a frame and it reads back")
+}
+
+/// Mean brightness of the viewport's area in the frame egui drew (what the user sees),
+/// below the overlay text along its top edge, with the crop's corners in window pixels.
+/// `LOOKDEV_UI_DUMP=DIR` also saves the window and the output there.
+pub fn screen_mean_and_crop(harness: &mut Harness<'_, EditorApp>) -> (f64, (u32, u32, u32, u32)) {
+    let rect = harness.state().viewport_rect().expect("the viewport was painted");
+    let image = harness.render().expect("the harness renders the egui frame with wgpu");
+    if let Ok(dir) = std::env::var("LOOKDEV_UI_DUMP") {
+        let n = std::fs::read_dir(&dir).map(|d| d.count()).unwrap_or(0);
+        image.save(format!("{dir}/screen-{n}.png")).unwrap();
+        let (w, h) = harness.state().viewport_size();
+        let out = image::RgbaImage::from_raw(w, h, pixels(harness)).unwrap();
+        out.save(format!("{dir}/output-{n}.png")).unwrap();
+    }
+    let (x0, y0) = (rect.left().ceil() as u32, rect.top().ceil() as u32 + 30);
+    let (x1, y1) = (rect.right().floor() as u32, rect.bottom().floor() as u32);
+    assert!(x1 > x0 + 64 && y1 > y0 + 64, "the viewport is too small: {rect:?}");
+    let crop = image::imageops::crop_imm(&image, x0, y0, x1 - x0, y1 - y0).to_image();
+    (mean_rgb(crop.as_raw()), (x0, y0, x1, y1))
+}
+
+/// [`screen_mean_and_crop`]'s mean.
+pub fn screen_mean(harness: &mut Harness<'_, EditorApp>) -> f64 {
+    screen_mean_and_crop(harness).0
+}
+
+/// The vertical span of the side-bar panel whose title contains `title`: from its header
+/// to the next panel's (window points).
+pub fn panel_span(harness: &Harness<'_, EditorApp>, title: &str) -> (f64, f64) {
+    let panels = lookdev::ui::PANELS;
+    let i = panels.iter().position(|p| p.title.contains(title)).unwrap_or_else(|| panic!("no {title} panel"));
+    let top_of = |title: &str| {
+        harness
+            .query_all_by_label(title)
+            .filter_map(|n| n.accesskit_node().bounding_box())
+            .map(|r| r.y0)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let top = top_of(panels[i].title);
+    assert!(top.is_finite(), "the {title} panel's header is shown");
+    let bottom = panels.get(i + 1).map_or(f64::INFINITY, |p| top_of(p.title));
+    (top, bottom)
+}
+
+/// Whether `node`'s centre lies in `span`.
+pub fn in_span(node: &AccessKitNode<'_>, (top, bottom): (f64, f64)) -> bool {
+    node.bounding_box().is_some_and(|r| (r.y0 + r.y1) * 0.5 > top && (r.y0 + r.y1) * 0.5 < bottom)
+}
+
+/// The labels of the panel `title` whose text satisfies `keep`, top to bottom.
+pub fn panel_labels(harness: &Harness<'_, EditorApp>, title: &str, keep: impl Fn(&str) -> bool) -> Vec<String> {
+    let span = panel_span(harness, title);
+    harness
+        .query_all_by(|node| node.role() == Role::Label && in_span(node, span))
+        .filter_map(|node| node.value())
+        .filter(|v| keep(v))
+        .collect()
+}
+
+/// The GPU-cost bars' texts of the panel `title` (`ui::pass_costs`), top to bottom: each
+/// pass's "1.234 ms" or "—", then the total.
+pub fn cost_bars(harness: &Harness<'_, EditorApp>, title: &str) -> Vec<String> {
+    let span = panel_span(harness, title);
+    harness
+        .query_all_by(|node| node.role() == Role::ProgressIndicator && in_span(node, span))
+        .filter_map(|node| node.accesskit_node().label())
+        .filter(|l| l.ends_with(" ms") || l.trim() == lookdev::ui::pass_costs::NOT_MEASURED)
+        .collect()
+}
+
+/// [`cost_bars`]' measured figures in milliseconds.
+pub fn cost_figures(harness: &Harness<'_, EditorApp>, title: &str) -> Vec<f64> {
+    cost_bars(harness, title).iter().filter_map(|v| v.strip_suffix(" ms")?.trim().parse().ok()).collect()
+}
