@@ -224,7 +224,8 @@ mod tests {
             ("contrast", offset_of!(ToneUniform, contrast)),
             ("curve", offset_of!(ToneUniform, curve)),
         ];
-        let blocks: [(&str, &[(&str, usize)], usize); 4] = [
+        type Block<'a> = (&'a str, &'a [(&'a str, usize)], usize);
+        let blocks: [Block; 4] = [
             ("Frame", &frame, std::mem::size_of::<FrameUniforms>()),
             ("Shadows", &shadows, std::mem::size_of::<ShadowUniform>()),
             ("Ao", &ao, std::mem::size_of::<AoUniform>()),

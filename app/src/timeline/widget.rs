@@ -24,6 +24,9 @@ use super::curve::{self, Interpolation};
 use super::edit::{self, Clip, KeyRef, TrackRef};
 use crate::state::EditorState;
 
+/// A deferred edit of the shot, applied once the inspector has been drawn.
+type ShotEdit = Box<dyn FnOnce(&mut super::shot::Shot)>;
+
 /// Width of the track-name column, points.
 const NAMES_WIDTH: f32 = 170.0;
 const RULER_HEIGHT: f32 = 26.0;
@@ -826,7 +829,7 @@ fn key_inspector_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     let shot = state.session.shot().clone();
     let Some(mut time) = edit::key_time(&shot, &key) else { return };
     ui.label(key.track.label());
-    let mut edited: Option<Box<dyn FnOnce(&mut super::shot::Shot)>> = None;
+    let mut edited: Option<ShotEdit> = None;
     let mut new_time = None;
     egui::Grid::new("timeline key inspector").num_columns(2).show(ui, |ui| {
         ui.label("Time");

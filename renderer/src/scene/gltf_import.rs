@@ -1322,6 +1322,15 @@ fn node_name(node: &gltf::Node) -> String {
     }
 }
 
+/// A boolean from a glTF object's `extras`, e.g. a material's
+/// `"extras": { "lookdev_writes_depth_map": true }` (lookdev's per-material options that
+/// glTF has no field for: `lookdev_writes_depth_map`, `lookdev_casts_shadow`).
+fn extra_flag(extras: &gltf::json::Extras, key: &str) -> Option<bool> {
+    let raw = extras.as_ref()?;
+    let value: serde_json::Value = serde_json::from_str(raw.get()).ok()?;
+    value.get(key)?.as_bool()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1726,13 +1735,4 @@ mod tests {
             assert!(load_from_slice(&original[..cut], "cut.gltf", None).is_err());
         }
     }
-}
-
-/// A boolean from a glTF object's `extras`, e.g. a material's
-/// `"extras": { "lookdev_writes_depth_map": true }` (lookdev's per-material options that
-/// glTF has no field for: `lookdev_writes_depth_map`, `lookdev_casts_shadow`).
-fn extra_flag(extras: &gltf::json::Extras, key: &str) -> Option<bool> {
-    let raw = extras.as_ref()?;
-    let value: serde_json::Value = serde_json::from_str(raw.get()).ok()?;
-    value.get(key)?.as_bool()
 }
