@@ -214,6 +214,14 @@ pub struct BenchArgs {
     /// high, ultra) and print their costs.
     #[arg(long)]
     pub tiers: bool,
+    /// Instead of one measurement, time what the editor does after a slider moves (a sun
+    /// intensity edit: lighting on): from the change to new pixels, at the render scale
+    /// (full size) and at the interactive scale used while dragging (half size).
+    #[arg(long)]
+    pub interactive: bool,
+    /// Redraw the chart of an earlier sweep from its CSV (written beside it as .svg).
+    #[arg(long)]
+    pub sweep_redraw: Option<PathBuf>,
     /// The folder the sweep's `lights-sweep.csv` and `lights-sweep.svg` go to.
     #[arg(long, default_value = ".")]
     pub sweep_out: PathBuf,
@@ -767,6 +775,63 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         })?;
     }
     Ok(report)
+}
+
+/// `lookdev bench --interactive`: the wall-clock time from a slider change (the sun
+/// intensity, as the Lighting tab's slider sets it) to new pixels, as the editor renders it
+/// (only the passes from the lighting stage on, then waiting for the GPU), at full size and
+/// at half size (the editor's default interactive scale while a slider is dragged).
+pub fn bench_interactive(args: &BenchArgs) -> Result<String> {
+    if args.frames == 0 {
+        bail!("--frames must be at least 1");
+    }
+    let setup = setup(&args.scene, None)?;
+    let (width, height) = args.scene.output_size(&setup.scene);
+    let (gpu, mut renderer) = headless_renderer(&setup.scene, (width, height), args.scene.path)?;
+    let mut rows = Vec::new();
+    for (name, scale) in [("render scale 100 %", 1.0f32), ("interactive scale 50 %", 0.5)] {
+        let size = (((width as f32 * scale).round() as u32).max(8), ((height as f32 * scale).round() as u32).max(8));
+        renderer.resize(size.0, size.1);
+        let mut look = setup.look.clone();
+        let mut samples = Vec::new();
+        let mut stage = None;
+        for frame in 0..args.frames + 2 {
+            // A slider step each frame, as a drag gives.
+            look.lighting.sun_intensity = setup.look.lighting.sun_intensity * if frame % 2 == 0 { 1.05 } else { 0.95 };
+            let start = std::time::Instant::now();
+            renderer.render(&FrameInput { camera: &setup.camera, look: &look, view: DebugView::Final });
+            let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+            if frame >= 2 {
+                samples.push(start.elapsed().as_secs_f64() * 1e3);
+                stage = renderer.last_resumed();
+            }
+        }
+        rows.push((name, size, stats(name, samples), stage));
+    }
+    gpu_errors("benchmarking the interactive response")?;
+    let mut out = format!(
+        "lookdev bench --interactive: {} at {width}x{height}, a sun-intensity slider step per frame, {} frames, {}\n{:<24} {:>10} {:>12} {:>10}  re-runs from\n",
+        setup.scene.name,
+        args.frames,
+        gpu.adapter_description(),
+        "",
+        "size",
+        "median ms",
+        "p95 ms"
+    );
+    for (name, size, s, stage) in &rows {
+        out.push_str(&format!(
+            "{name:<24} {:>10} {:>12.1} {:>10.1}  {}\n",
+            format!("{}x{}", size.0, size.1),
+            s.median_ms,
+            s.p95_ms,
+            stage.map_or("whole frame", |s| s.name())
+        ));
+    }
+    if let [(_, _, full, _), (_, _, half, _)] = rows.as_slice() {
+        out.push_str(&format!("interactive / full: {:.2}\n", half.median_ms / full.median_ms.max(1e-9)));
+    }
+    Ok(out)
 }
 
 /// `lookdev bench --tiers`: the median GPU and wall-clock frame at each [`FrameTier`] of

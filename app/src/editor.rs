@@ -1,6 +1,7 @@
-//! The editor window: an eframe app on the wgpu backend, with the panels in a side bar and
-//! the renderer's picture filling the rest ([`crate::viewport`]). `lookdev [FILE]` calls
-//! [`run`]; tests build an [`EditorApp`] in an egui_kittest harness the same way.
+//! The editor window: an eframe app on the wgpu backend whose viewport and panels are tabs
+//! of a docked layout ([`crate::dock`]; the Window menu reopens closed tabs and resets the
+//! layout). `lookdev [FILE]` calls [`run`]; tests build an [`EditorApp`] in an egui_kittest
+//! harness the same way.
 
 use std::sync::Arc;
 
@@ -8,6 +9,7 @@ use anyhow::{Context, anyhow};
 
 use lookdev_renderer::gpu::DeviceLoss;
 
+use crate::dock::{self, Tab};
 use crate::document::files;
 use crate::state::EditorState;
 use crate::ui;
@@ -89,17 +91,21 @@ pub fn run(
         wgpu_options: egui_wgpu::WgpuConfiguration { wgpu_setup: wgpu_setup(), ..Default::default() },
         ..Default::default()
     };
-    eframe::run_native(TITLE, options, Box::new(move |cc| Ok(Box::new(EditorApp::with_state(cc, state)?)))).map_err(
-        |e| {
-            // winit's errors end with its own source path; the sentence is what matters.
-            let message = e.to_string();
-            let message = message
-                .rsplit_once(": ")
-                .filter(|(head, _)| head.contains(".rs:"))
-                .map_or(message.as_str(), |(_, tail)| tail);
-            anyhow!("the editor window failed: {message}")
-        },
-    )
+    let create =
+        move |cc: &eframe::CreationContext| -> Result<Box<dyn eframe::App>, Box<dyn std::error::Error + Send + Sync>> {
+            let mut app = EditorApp::with_state(cc, state)?;
+            app.files.show_notifications = true;
+            Ok(Box::new(app))
+        };
+    eframe::run_native(TITLE, options, Box::new(create)).map_err(|e| {
+        // winit's errors end with its own source path; the sentence is what matters.
+        let message = e.to_string();
+        let message = message
+            .rsplit_once(": ")
+            .filter(|(head, _)| head.contains(".rs:"))
+            .map_or(message.as_str(), |(_, tail)| tail);
+        anyhow!("the editor window failed: {message}")
+    })
 }
 
 /// The editor: what the user edits ([`EditorState`]), the viewport that draws it and the
@@ -116,6 +122,9 @@ pub struct EditorApp {
     /// The device was lost and the renderer could not be rebuilt: what the viewport says
     /// instead of drawing.
     gpu_lost: Option<String>,
+    /// The docked layout, and its text as last written to `layout.ron`.
+    dock: egui_dock::DockState<Tab>,
+    saved_layout: String,
 }
 
 impl EditorApp {
@@ -142,15 +151,94 @@ impl EditorApp {
         lookdev_renderer::gpu::install_error_handler(&render_state.device);
         let device_loss = lookdev_renderer::gpu::watch_device_loss(&render_state.device);
         let viewport = Viewport::new(&render_state, &mut state).context("cannot start the renderer")?;
+        let (dock, layout_problem) = dock::load_layout(&state_dir);
+        let saved_layout = ron::to_string(&dock).unwrap_or_default();
+        let mut files = FileUi::new(state_dir);
+        if let Some(problem) = layout_problem {
+            files.say(StatusKind::Warning, problem);
+        }
         Ok(EditorApp {
             state,
-            files: FileUi::new(state_dir),
+            files,
             cheat_sheet: false,
             viewport,
             render_state,
             device_loss,
             gpu_lost: None,
+            dock,
+            saved_layout,
         })
+    }
+
+    /// The docked layout.
+    pub fn dock(&self) -> &egui_dock::DockState<Tab> {
+        &self.dock
+    }
+
+    pub fn dock_mut(&mut self) -> &mut egui_dock::DockState<Tab> {
+        &mut self.dock
+    }
+
+    /// Write the layout to `layout.ron` when it changed since it was last written (not
+    /// while a tab or a divider is being dragged).
+    fn keep_layout(&mut self, dragging: bool) {
+        if dragging {
+            return;
+        }
+        let Ok(text) = ron::to_string(&self.dock) else { return };
+        if text != self.saved_layout {
+            let result = dock::save_layout(&self.files.state_dir, &self.dock);
+            self.saved_layout = text;
+            if let Err(e) = result {
+                self.files.say(StatusKind::Warning, format!("The layout cannot be kept: {e:#}."));
+            }
+        }
+    }
+
+    /// F12: the viewport's picture at its render resolution as a PNG, and the look beside it
+    /// (`NAME.look.ron`), named by scene and time, in [`captures_dir`]; says where.
+    pub fn save_screenshot(&mut self) -> Option<std::path::PathBuf> {
+        let (width, height) = self.viewport_size();
+        let Some(pixels) = self.viewport_pixels() else {
+            self.files.say(StatusKind::Error, "There is no picture to save yet.");
+            return None;
+        };
+        let dir = captures_dir();
+        let scene: String = self
+            .state
+            .scene_name()
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
+            .collect();
+        let name = format!("{scene}-{}", file_time());
+        let png = dir.join(format!("{name}.png"));
+        let look = dir.join(format!("{name}.look.ron"));
+        let result = std::fs::create_dir_all(&dir).map_err(anyhow::Error::from).and_then(|()| {
+            let image = image::RgbaImage::from_raw(width, height, pixels)
+                .ok_or_else(|| anyhow!("the picture is not {width}x{height}"))?;
+            files::write_atomic_with(&png, false, |tmp| {
+                image.save_with_format(tmp, image::ImageFormat::Png).map_err(anyhow::Error::from)
+            })?;
+            let text = self.state.look().to_ron_string();
+            files::write_atomic(&look, text.as_bytes())
+        });
+        match result {
+            Ok(()) => {
+                self.files.say(
+                    StatusKind::Info,
+                    format!(
+                        "Saved the screenshot {} ({width}x{height}) and its look {}.",
+                        png.display(),
+                        look.display()
+                    ),
+                );
+                Some(png)
+            }
+            Err(e) => {
+                self.files.say(StatusKind::Error, format!("The screenshot cannot be saved: {e:#}."));
+                None
+            }
+        }
     }
 
     /// The device-loss flag the editor watches (tests report a loss through it).
@@ -253,7 +341,25 @@ impl EditorApp {
     fn top_bar(&mut self, ui: &mut egui::Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
             self.files.menus_ui(ui, &mut self.state);
+            ui.menu_button("Window", |ui| {
+                for tab in Tab::ALL {
+                    let mut open = dock::is_open(&self.dock, tab);
+                    if ui
+                        .add_enabled(tab.closeable(), egui::Checkbox::new(&mut open, tab.title()))
+                        .on_hover_text(tab.help())
+                        .changed()
+                    {
+                        dock::set_open(&mut self.dock, tab, open);
+                    }
+                }
+                ui.separator();
+                if ui.button("Reset layout").on_hover_text("Back to the default arrangement of the tabs").clicked() {
+                    self.dock = dock::default_layout();
+                    ui.close();
+                }
+            });
             ui.separator();
+
             // The talk's dual mode, one switch: each mode keeps its own camera and look.
             let current = if self.state.game_mode {
                 1
@@ -315,34 +421,53 @@ impl eframe::App for EditorApp {
         crate::timeline::widget::tick(&ctx, &mut self.state);
         self.state.sync_shown();
         ui::KeyButtons::publish(&ctx, &self.state);
+        ui::ParamRows::publish(&ctx, &self.state);
+        let rendered_before = self.state.frames_rendered;
         egui::Panel::top("lookdev top bar").show(ui, |ui| self.top_bar(ui));
         egui::Panel::bottom("lookdev status").show(ui, |ui| self.files.status_ui(ui));
-        egui::Panel::bottom("lookdev timeline")
-            .resizable(true)
-            // Room for the ruler, a few tracks and the curve view once story mode is on.
-            .min_size(if self.state.timeline.story_mode { 300.0 } else { 40.0 })
-            .default_size(330.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().id_salt("timeline scroll").show(ui, |ui| {
-                    crate::timeline::widget::timeline_ui(ui, &mut self.state);
-                });
-            });
-        egui::Panel::left("lookdev side bar").default_size(340.0).min_size(260.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().auto_shrink([false, false]).show(ui, |ui| {
-                if ui::side_bar(ui, &mut self.state) {
-                    self.state.mark_changed();
-                }
-            });
+        let mut tabs = Tabs {
+            state: &mut self.state,
+            files: &mut self.files,
+            viewport: &mut self.viewport,
+            render_state: &self.render_state,
+            gpu_lost: self.gpu_lost.as_deref(),
+            changed: false,
+        };
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            egui_dock::DockArea::new(&mut self.dock)
+                .id(egui::Id::unique("lookdev dock"))
+                .style(egui_dock::Style::from_egui(ui.style().as_ref()))
+                .show_leaf_collapse_buttons(false)
+                .show_leaf_close_all_buttons(false)
+                .show_inside(ui, &mut tabs);
         });
+        if tabs.changed {
+            self.state.mark_changed();
+        }
         for path in ui::KeyButtons::take_clicked(&ctx) {
             self.state.toggle_param_key(path);
         }
-        egui::CentralPanel::no_frame().show(ui, |ui| match &self.gpu_lost {
-            None => self.viewport.show(ui, &mut self.state, &self.render_state),
-            Some(message) => {
-                ui.centered_and_justified(|ui| ui.colored_label(ui.visuals().error_fg_color, message));
+        for path in ui::ParamRows::take_resets(&ctx) {
+            let mut look = self.state.look().clone();
+            if let Some(default) = lookdev_renderer::LookSettings::default().get(path) {
+                look.set(path, &default);
+                let params = lookdev_renderer::LookSettings::params();
+                let label = params.iter().find(|p| p.path == path).map_or(path, |p| p.label);
+                ui::commit_look(&mut self.state, look, Some(&format!("Reset {label}")));
+                self.state.mark_changed();
             }
-        });
+        }
+        self.state.stats.ui_frames += 1;
+        if self.state.frames_rendered == rendered_before {
+            self.state.stats.idle_frames += 1;
+        }
+        if !ctx.text_edit_focused() && ctx.input(|i| i.key_pressed(egui::Key::F12)) {
+            self.save_screenshot();
+        }
+        if self.files.show_notifications {
+            self.files.toasts.show(&ctx);
+        }
+        self.keep_layout(ctx.dragged_id().is_some() || ctx.input(|i| i.pointer.any_down()));
         if ctx.input(|i| i.key_pressed(egui::Key::F1)) {
             self.cheat_sheet = !self.cheat_sheet;
         }
@@ -354,6 +479,111 @@ impl eframe::App for EditorApp {
     }
 
     fn on_exit(&mut self) {
+        self.keep_layout(false);
         self.files.clean_exit();
+    }
+}
+
+/// Where F12 screenshots go: `LOOKDEV_CAPTURE_DIR`, else `lookdev-captures` in the current
+/// folder.
+pub fn captures_dir() -> std::path::PathBuf {
+    std::env::var_os("LOOKDEV_CAPTURE_DIR")
+        .filter(|d| !d.is_empty())
+        .map_or_else(|| std::path::PathBuf::from("lookdev-captures"), std::path::PathBuf::from)
+}
+
+/// The current time as "YYYYMMDD-HHMMSS-mmm" (UTC), for file names that sort by time.
+fn file_time() -> String {
+    let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default();
+    let secs = now.as_secs();
+    let (days, rest) = (secs / 86_400, secs % 86_400);
+    // Howard Hinnant's days-to-civil.
+    let z = days as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}{month:02}{day:02}-{:02}{:02}{:02}-{:03}",
+        rest / 3600,
+        rest / 60 % 60,
+        rest % 60,
+        now.subsec_millis()
+    )
+}
+
+/// What the dock's tabs draw with.
+struct Tabs<'a> {
+    state: &'a mut EditorState,
+    files: &'a mut FileUi,
+    viewport: &'a mut Viewport,
+    render_state: &'a egui_wgpu::RenderState,
+    gpu_lost: Option<&'a str>,
+    /// A panel changed something the picture shows.
+    changed: bool,
+}
+
+impl egui_dock::TabViewer for Tabs<'_> {
+    type Tab = Tab;
+
+    fn id(&mut self, tab: &mut Tab) -> egui::Id {
+        egui::Id::unique(("lookdev tab", *tab))
+    }
+
+    fn title(&mut self, tab: &mut Tab) -> egui::WidgetText {
+        tab.title().into()
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, tab: &mut Tab) {
+        if *tab == Tab::Viewport {
+            self.tab_ui(ui, *tab);
+        } else {
+            // Each panel tab scrolls vertically in a scroll area of its own id.
+            egui::ScrollArea::vertical()
+                .id_salt(("lookdev tab scroll", *tab))
+                .auto_shrink([false, false])
+                .show(ui, |ui| self.tab_ui(ui, *tab));
+        }
+    }
+
+    fn is_closeable(&self, tab: &Tab) -> bool {
+        tab.closeable()
+    }
+
+    fn scroll_bars(&self, _tab: &Tab) -> [bool; 2] {
+        // Each tab scrolls itself (see `ui`).
+        [false, false]
+    }
+
+    fn clear_background(&self, tab: &Tab) -> bool {
+        *tab != Tab::Viewport
+    }
+}
+
+impl Tabs<'_> {
+    fn tab_ui(&mut self, ui: &mut egui::Ui, tab: Tab) {
+        let state = &mut *self.state;
+        match tab {
+            Tab::Viewport => match self.gpu_lost {
+                None => self.viewport.show(ui, state, self.render_state),
+                Some(message) => {
+                    ui.centered_and_justified(|ui| ui.colored_label(ui.visuals().error_fg_color, message));
+                }
+            },
+            Tab::Look => self.changed |= ui::look_tab(ui, state),
+            Tab::Scene => self.changed |= ui::scene_panel::scene_ui(ui, state),
+            Tab::View => self.changed |= ui::view_panel::view_ui(ui, state),
+            Tab::Stats => {
+                let memory = self.viewport.renderer().target_memory();
+                self.changed |= ui::stats_panel::stats_ui(ui, state, &memory);
+            }
+            Tab::Timing => self.changed |= ui::timing_panel::timing_ui(ui, state),
+            Tab::Timeline => self.changed |= crate::timeline::widget::timeline_ui(ui, state),
+            Tab::Log => ui::log_panel::log_ui(ui, self.files),
+        }
     }
 }

@@ -2,6 +2,7 @@
 //! The arrow goes one way: this crate uses the renderer, never the other way round.
 
 pub mod cli;
+pub mod dock;
 pub mod document;
 pub mod editor;
 pub mod export;

@@ -12,9 +12,19 @@ fn main() {
     }
     let result = match &args.command {
         Some(Command::Render(render)) => cli::render(render),
+        Some(Command::Bench(bench)) if bench.sweep_redraw.is_some() => {
+            let csv = bench.sweep_redraw.as_deref().unwrap();
+            let title = format!(
+                "game arena, {} props, median GPU frame (from {})",
+                bench.scene.props.unwrap_or(300),
+                csv.display()
+            );
+            lookdev::sweep::redraw(csv, &title).map(|table| print!("{table}"))
+        }
         Some(Command::Bench(bench)) => match &bench.sweep {
             Some(counts) => lookdev::sweep::sweep(bench, &counts.0).map(|(_, table)| print!("{table}")),
             None if bench.tiers => cli::bench_tiers(bench).map(|table| print!("{table}")),
+            None if bench.interactive => cli::bench_interactive(bench).map(|table| print!("{table}")),
             None => cli::bench(bench).map(|report| print!("{}", cli::format_report(&report))),
         },
         Some(Command::Cameras(args)) => cli::cameras(args).map(|text| print!("{text}")),

@@ -234,6 +234,56 @@ pub struct Profiling {
     pub measured: Option<Measured>,
 }
 
+/// What the Stats tab shows besides the measured pass times.
+#[derive(Clone, Debug, Default)]
+pub struct FrameStats {
+    /// The last [`FrameStats::HISTORY`] rendered frames: (rendered frame number, wall-clock
+    /// milliseconds from the start of rendering to the GPU being done, the stage the frame
+    /// resumed at or "whole frame", the render scale it used).
+    pub recent: std::collections::VecDeque<(u64, f64, &'static str, f32)>,
+    /// Editor frames (egui passes) so far, and those that rendered nothing new.
+    pub ui_frames: u64,
+    pub idle_frames: u64,
+}
+
+impl FrameStats {
+    pub const HISTORY: usize = 240;
+
+    pub fn push(&mut self, frame: u64, ms: f64, stage: &'static str, scale: f32) {
+        if self.recent.len() == Self::HISTORY {
+            self.recent.pop_front();
+        }
+        self.recent.push_back((frame, ms, stage, scale));
+    }
+}
+
+/// Render scale: the viewport renders at `scale` x its size in pixels (0.25 to 1), and at
+/// `interactive` x while a slider or the camera is being dragged (when `interactive_on`),
+/// refining to `scale` when the gesture ends, as Blender's viewport does.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderScale {
+    pub scale: f32,
+    pub interactive_on: bool,
+    pub interactive: f32,
+}
+
+impl RenderScale {
+    pub const MIN: f32 = 0.25;
+    pub const MAX: f32 = 1.0;
+
+    /// The scale to render at now.
+    pub fn current(&self, dragging: bool) -> f32 {
+        let scale = self.scale.clamp(Self::MIN, Self::MAX);
+        if dragging && self.interactive_on { self.interactive.clamp(Self::MIN, Self::MAX).min(scale) } else { scale }
+    }
+}
+
+impl Default for RenderScale {
+    fn default() -> RenderScale {
+        RenderScale { scale: 1.0, interactive_on: true, interactive: 0.5 }
+    }
+}
+
 /// The inputs of a measured frame that change its pass times.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Measured {
@@ -440,6 +490,10 @@ pub struct EditorState {
     pub profiling: Profiling,
     /// How many frames the viewport has rendered (for tests and the timing panel).
     pub frames_rendered: u64,
+    /// The Stats tab's figures: recent frame times, rendered and idle frames.
+    pub stats: FrameStats,
+    /// The render scale and the lower scale used while something is being dragged.
+    pub scale: RenderScale,
     /// The depth-of-field focus tools (wheel target depth, lock once, lock live).
     pub focus: FocusTools,
     /// The DoF panel's CoC plot and depth histogram.
@@ -494,6 +548,8 @@ impl EditorState {
             scene_texture_bytes: 0,
             profiling: Profiling::default(),
             frames_rendered: 0,
+            stats: FrameStats::default(),
+            scale: RenderScale::default(),
             focus: FocusTools::default(),
             dof_plot: DofPlot::default(),
             compare: Default::default(),

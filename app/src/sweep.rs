@@ -101,6 +101,39 @@ pub fn sweep(args: &BenchArgs, counts: &[usize]) -> Result<(Vec<SweepRow>, Strin
     Ok((rows, out))
 }
 
+/// The rows of a `lights-sweep.csv` (as [`csv`] writes it), e.g. to redraw its chart.
+pub fn parse_csv(text: &str) -> Result<Vec<SweepRow>> {
+    let mut rows = Vec::new();
+    for (n, line) in text.lines().enumerate().skip(1).filter(|(_, l)| !l.trim().is_empty()) {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let number = |i: usize| -> Result<f64> {
+            cells
+                .get(i)
+                .and_then(|c| c.parse::<f64>().ok())
+                .ok_or_else(|| anyhow::anyhow!("line {}: column {} is not a number", n + 1, i + 1))
+        };
+        rows.push(SweepRow {
+            lights: number(0)? as usize,
+            deferred_frame_ms: number(1)?,
+            forward_frame_ms: number(2)?,
+            deferred_lighting_ms: number(3)?,
+            forward_lighting_ms: number(4)?,
+        });
+    }
+    Ok(rows)
+}
+
+/// `lookdev bench --sweep-redraw FILE.csv`: the chart of an earlier sweep's CSV, written
+/// beside it as `.svg`, titled `title`.
+pub fn redraw(csv_path: &std::path::Path, title: &str) -> Result<String> {
+    let text =
+        std::fs::read_to_string(csv_path).map_err(|e| anyhow::anyhow!("cannot read {}: {e}", csv_path.display()))?;
+    let rows = parse_csv(&text).map_err(|e| anyhow::anyhow!("{}: {e}", csv_path.display()))?;
+    let svg_path = csv_path.with_extension("svg");
+    files::write_atomic(&svg_path, svg(&rows, title).as_bytes())?;
+    Ok(format!("{}wrote {}\n", table(&rows, title), svg_path.display()))
+}
+
 pub fn csv(rows: &[SweepRow]) -> String {
     let mut out = String::from(
         "lights,deferred_frame_ms,forward_frame_ms,deferred_lighting_ms,forward_lighting_ms,forward_over_deferred\n",
@@ -152,23 +185,30 @@ pub fn table(rows: &[SweepRow], title: &str) -> String {
     out
 }
 
-/// The sweep as a line chart: GPU frame time against the light count (log scale), one
-/// line per path.
+/// The sweep as a line chart: GPU frame time against the light count, both on log scales
+/// (forward grows with the lights, deferred barely), one line per path.
 pub fn svg(rows: &[SweepRow], title: &str) -> String {
-    let (w, h, left, right, top, bottom) = (720.0, 420.0, 70.0, 20.0, 40.0, 50.0);
-    let max_ms = rows.iter().map(|r| r.forward_frame_ms.max(r.deferred_frame_ms)).fold(1.0, f64::max) * 1.1;
-    let (lo, hi) = rows.iter().fold((f64::MAX, f64::MIN), |(lo, hi), r| {
+    let (w, h, left, right, top, bottom) = (760.0, 440.0, 80.0, 30.0, 56.0, 50.0);
+    let all_ms = rows.iter().flat_map(|r| [r.forward_frame_ms, r.deferred_frame_ms]);
+    let (min_ms, max_ms) = all_ms.fold((f64::MAX, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    // Whole decades around the data.
+    let (y_lo, y_hi) =
+        (min_ms.max(0.01).log10().floor(), max_ms.max(0.1).log10().ceil().max(min_ms.log10().floor() + 1.0));
+    let (x_lo, x_hi) = rows.iter().fold((f64::MAX, f64::MIN), |(lo, hi), r| {
         let x = (r.lights.max(1) as f64).log2();
         (lo.min(x), hi.max(x))
     });
-    let span = (hi - lo).max(1.0);
-    let x_of = |lights: usize| left + ((lights.max(1) as f64).log2() - lo) / span * (w - left - right);
-    let y_of = |ms: f64| top + (1.0 - ms / max_ms) * (h - top - bottom);
+    let x_span = (x_hi - x_lo).max(1.0);
+    let x_of = |lights: usize| left + ((lights.max(1) as f64).log2() - x_lo) / x_span * (w - left - right);
+    let y_of = |ms: f64| top + (1.0 - (ms.max(1e-3).log10() - y_lo) / (y_hi - y_lo)) * (h - top - bottom);
+    let (first_line, second_line) = title
+        .split_once(", median")
+        .map_or((title.to_string(), String::new()), |(a, b)| (a.to_string(), format!("median{b}")));
     let mut out = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{left}\" y=\"22\" font-size=\"13\">{}</text>\n",
-        escape(title)
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{left}\" y=\"20\" font-size=\"14\" font-weight=\"bold\">Deferred vs forward lighting: {}</text>\n<text x=\"{left}\" y=\"38\" fill=\"#555\">{}</text>\n",
+        escape(&first_line),
+        escape(&second_line)
     );
-    // Axes, with a grid line and label per light count and five on the time axis.
     let _ = writeln!(
         out,
         "<line x1=\"{left}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/><line x1=\"{left}\" y1=\"{top}\" x2=\"{left}\" y2=\"{}\" stroke=\"black\"/>",
@@ -181,26 +221,38 @@ pub fn svg(rows: &[SweepRow], title: &str) -> String {
         let x = x_of(r.lights);
         let _ = writeln!(
             out,
-            "<line x1=\"{x:.1}\" y1=\"{top}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#ddd\"/><text x=\"{x:.1}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
+            "<line x1=\"{x:.1}\" y1=\"{top}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#e4e4e4\"/><text x=\"{x:.1}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
             h - bottom,
             h - bottom + 16.0,
             r.lights
         );
     }
-    for i in 0..=5 {
-        let ms = max_ms * i as f64 / 5.0;
-        let y = y_of(ms);
-        let _ = writeln!(
-            out,
-            "<line x1=\"{left}\" y1=\"{y:.1}\" x2=\"{}\" y2=\"{y:.1}\" stroke=\"#eee\"/><text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{ms:.0}</text>",
-            w - right,
-            left - 6.0,
-            y + 4.0
-        );
+    // A grid line per 1, 2 and 5 of each decade; labels on the decades.
+    let mut decade = y_lo;
+    while decade <= y_hi {
+        for step in [1.0, 2.0, 5.0] {
+            let ms = 10f64.powf(decade) * step;
+            if ms.log10() > y_hi + 1e-9 {
+                continue;
+            }
+            let y = y_of(ms);
+            let _ = writeln!(
+                out,
+                "<line x1=\"{left}\" y1=\"{y:.1}\" x2=\"{}\" y2=\"{y:.1}\" stroke=\"{}\"/>",
+                w - right,
+                if step == 1.0 { "#d0d0d0" } else { "#f0f0f0" }
+            );
+            if step == 1.0 {
+                let label = if ms >= 1000.0 { format!("{} s", ms / 1000.0) } else { format!("{ms} ms") };
+                let _ =
+                    writeln!(out, "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{label}</text>", left - 6.0, y + 4.0);
+            }
+        }
+        decade += 1.0;
     }
     let _ = writeln!(
         out,
-        "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">local lights (log scale)</text><text x=\"16\" y=\"{:.1}\" transform=\"rotate(-90 16 {:.1})\" text-anchor=\"middle\">GPU frame, ms (median)</text>",
+        "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">local lights (log scale)</text><text x=\"16\" y=\"{:.1}\" transform=\"rotate(-90 16 {:.1})\" text-anchor=\"middle\">GPU frame, median (log scale)</text>",
         left + (w - left - right) / 2.0,
         h - 12.0,
         top + (h - top - bottom) / 2.0,
@@ -217,21 +269,22 @@ pub fn svg(rows: &[SweepRow], title: &str) -> String {
             points.join(" ")
         );
         for r in rows {
+            let (x, y) = (x_of(r.lights), y_of(value(r)));
             let _ = writeln!(
                 out,
-                "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3\" fill=\"{color}\"><title>{name}, {} lights: {:.1} ms</title></circle>",
-                x_of(r.lights),
-                y_of(value(r)),
+                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"3\" fill=\"{color}\"><title>{name}, {} lights: {:.1} ms</title></circle><text x=\"{x:.1}\" y=\"{:.1}\" fill=\"{color}\" text-anchor=\"middle\" font-size=\"10\">{:.0}</text>",
                 r.lights,
+                value(r),
+                if name == "forward" { y - 8.0 } else { y + 16.0 },
                 value(r)
             );
         }
-        if let Some(last) = rows.last() {
+        if let Some(first) = rows.first() {
             let _ = writeln!(
                 out,
-                "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"{color}\" text-anchor=\"end\">{name}</text>",
-                x_of(last.lights) - 6.0,
-                y_of(value(last)) - 8.0
+                "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"{color}\" font-weight=\"bold\">{name}</text>",
+                x_of(first.lights) + 8.0,
+                y_of(value(first)) + if name == "forward" { -22.0 } else { 32.0 }
             );
         }
     }
@@ -241,4 +294,37 @@ pub fn svg(rows: &[SweepRow], title: &str) -> String {
 
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_csv_reads_back_and_the_chart_has_both_lines() {
+        let rows = vec![
+            SweepRow {
+                lights: 16,
+                deferred_frame_ms: 500.0,
+                forward_frame_ms: 2000.0,
+                deferred_lighting_ms: 90.0,
+                forward_lighting_ms: 1600.0,
+            },
+            SweepRow {
+                lights: 256,
+                deferred_frame_ms: 700.0,
+                forward_frame_ms: 22000.0,
+                deferred_lighting_ms: 170.0,
+                forward_lighting_ms: 21000.0,
+            },
+        ];
+        let back = parse_csv(&csv(&rows)).unwrap();
+        assert_eq!(back.len(), 2);
+        assert_eq!(back[1].lights, 256);
+        assert!((back[1].speedup() - 22000.0 / 700.0).abs() < 1e-3);
+        let chart = svg(&rows, "game arena, 300 props, median GPU frame over 2 frames");
+        assert_eq!(chart.matches("<polyline").count(), 2);
+        assert!(chart.contains("10 s"), "decade labels on the log time axis");
+        assert!(parse_csv("lights,a\n16,x\n").unwrap_err().to_string().contains("line 2"));
+    }
 }

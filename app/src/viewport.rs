@@ -224,13 +224,16 @@ impl Viewport {
 
         self.handle_input(ui, &response, state);
 
-        let size = Self::size_px(rect, ui.ctx().pixels_per_point());
+        // A lower scale while something is dragged (a slider, the camera), full when it ends.
+        let dragging = ui.ctx().dragged_id().is_some();
+        let scale = state.scale.current(dragging);
+        let size = Self::size_px(rect, ui.ctx().pixels_per_point() * scale);
         // One measurement per finished gesture: not while a mouse button is held.
         let gesture = ui.input(|i| i.pointer.any_down());
         if !gesture && state.profiling.auto_wants(state.look(), state.view, size) {
             state.profiling.measure_now = true;
         }
-        if self.render_if_needed(state, size, render_state) {
+        if self.render_if_needed(state, size, scale, render_state) {
             self.update_display(render_state);
         }
         self.lock_live(ui, state);
@@ -267,6 +270,7 @@ impl Viewport {
         &mut self,
         state: &mut EditorState,
         size: (u32, u32),
+        scale: f32,
         render_state: &egui_wgpu::RenderState,
     ) -> bool {
         if state.scene_revision() != self.scene_revision {
@@ -283,6 +287,7 @@ impl Viewport {
         if self.rendered == Some(want) && !state.profiling.measure_now && !wipe_stale {
             return false;
         }
+        let started = std::time::Instant::now();
         self.renderer.resize(size.0, size.1);
         // Look B of an A/B wipe: only the passes from the earliest stage the two looks differ
         // in run again for B (Renderer::resume_stage; A's earlier targets are reused);
@@ -325,6 +330,10 @@ impl Viewport {
             self.wipe_resumed = resumed;
         }
         state.profiling.measure_now = false;
+        // The time from the start of rendering to new pixels (the GPU done), for the Stats tab.
+        let _ = self.renderer.device().poll(wgpu::PollType::wait_indefinitely());
+        let stage = self.renderer.last_resumed().map_or("whole frame", |s| s.name());
+        state.stats.push(state.frames_rendered, started.elapsed().as_secs_f64() * 1e3, stage, scale);
         state.frames_rendered += 1;
         self.rendered = Some(want);
         true

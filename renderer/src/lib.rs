@@ -276,6 +276,20 @@ impl Renderer {
         &self.scene
     }
 
+    /// GPU memory of every render target, bytes, by name: the screen targets, SSAO's and
+    /// DoF's, and the shadow maps (what the editor's Stats tab lists).
+    pub fn target_memory(&self) -> Vec<(&'static str, u64)> {
+        let p = &self.passes;
+        self.targets
+            .named()
+            .into_iter()
+            .chain(p.ssao.targets.named())
+            .chain(p.dof.targets.named())
+            .chain(p.shadow.named_targets())
+            .map(|(name, target)| (name, target.bytes()))
+            .collect()
+    }
+
     /// GPU memory of the scene's textures with their mip chains, bytes.
     pub fn texture_bytes(&self) -> u64 {
         self.gpu_scene.texture_bytes

@@ -127,7 +127,33 @@ pub struct ScreenTargets {
     pub gbuf_depth_opaque: Target,
 }
 
+impl Target {
+    /// GPU memory of the texture (its one mip level), bytes.
+    pub fn bytes(&self) -> u64 {
+        let size = self.texture.size();
+        let texel = self.texture.format().block_copy_size(Some(wgpu::TextureAspect::All)).unwrap_or(4);
+        u64::from(size.width) * u64::from(size.height) * u64::from(size.depth_or_array_layers) * u64::from(texel)
+    }
+}
+
 impl ScreenTargets {
+    /// Every target with its name, for the memory readout.
+    pub fn named(&self) -> Vec<(&'static str, &Target)> {
+        vec![
+            ("depth buffer", &self.depth),
+            ("gbuf depth", &self.gbuf_depth),
+            ("gbuf depth (opaque copy)", &self.gbuf_depth_opaque),
+            ("gbuf normal", &self.gbuf_normal),
+            ("gbuf albedo", &self.gbuf_albedo),
+            ("gbuf specular", &self.gbuf_specular),
+            ("gbuf emissive", &self.gbuf_emissive),
+            ("hdr", &self.hdr),
+            ("light count", &self.light_count),
+            ("output", &self.output),
+            ("view data", &self.view_data),
+        ]
+    }
+
     pub fn new(device: &wgpu::Device, width: u32, height: u32) -> ScreenTargets {
         use wgpu::TextureUsages as U;
         let rt = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;

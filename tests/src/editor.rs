@@ -7,6 +7,28 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::{AccessKitNode, NodeT, Queryable};
 use lookdev::editor::EditorApp;
 
+/// A harness builder for the editor: egui_kittest's own accessibility check is off because
+/// egui_dock 0.22 gives its splitters no accessible name (an upstream gap); the tests call
+/// [`assert_named`] instead, which checks every other widget.
+pub fn editor_harness() -> egui_kittest::HarnessBuilder<EditorApp> {
+    Harness::builder().with_accessibility_check(false).wgpu_setup(lookdev::editor::wgpu_setup())
+}
+
+/// Every visible input widget has an accessible name, egui_dock's splitters aside.
+pub fn assert_named(harness: &Harness<'_, EditorApp>) {
+    let unnamed: Vec<String> = harness.unnamed_widgets().into_iter().filter(|w| !w.starts_with("Splitter")).collect();
+    assert!(unnamed.is_empty(), "{} widget(s) lack an accessible name:\n{}", unnamed.len(), unnamed.join("\n"));
+}
+
+/// A fresh folder for an editor's state (recovery file, recent list, layout), so that a
+/// test never reads or writes the user's.
+pub fn state_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("lookdev-ui-state-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 /// Mean of the R, G and B bytes of RGBA8 pixels.
 pub fn mean_rgb(rgba: &[u8]) -> f64 {
     let sum: u64 = rgba.chunks_exact(4).map(|p| u64::from(p[0]) + u64::from(p[1]) + u64::from(p[2])).sum();
@@ -43,10 +65,10 @@ pub fn screen_mean(harness: &mut Harness<'_, EditorApp>) -> f64 {
     screen_mean_and_crop(harness).0
 }
 
-/// The vertical span of the side-bar panel whose title contains `title`: from its header
-/// to the next panel's (window points).
+/// The vertical span of the Look tab's section whose title contains `title`: from its
+/// header to the next section's (window points).
 pub fn panel_span(harness: &Harness<'_, EditorApp>, title: &str) -> (f64, f64) {
-    let panels = lookdev::ui::PANELS;
+    let panels = lookdev::ui::LOOK_SECTIONS;
     let i = panels.iter().position(|p| p.title.contains(title)).unwrap_or_else(|| panic!("no {title} panel"));
     let top_of = |title: &str| {
         harness

@@ -29,10 +29,8 @@ fn temp_dir(name: &str) -> PathBuf {
 fn editor(state_dir: &Path) -> Harness<'static, EditorApp> {
     drop(lookdev_tests::gpu());
     let state_dir = state_dir.to_path_buf();
-    let mut harness = Harness::builder()
-        .with_size(Vec2::new(1280.0, 800.0))
-        .wgpu_setup(lookdev::editor::wgpu_setup())
-        .build_eframe(move |cc| {
+    let mut harness =
+        lookdev_tests::editor::editor_harness().with_size(Vec2::new(1280.0, 800.0)).build_eframe(move |cc| {
             let state = EditorState::new(Some("story")).expect("the story scene loads");
             let mut app = EditorApp::with_state_dir(cc, state, state_dir.clone()).expect("the editor opens");
             app.files.native_dialogs = false;
@@ -267,10 +265,8 @@ fn an_opened_look_is_not_dirtied_by_drawing_it() {
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../presets/asset-review.look.ron");
     let look = LookSettings::read(&path).unwrap().value;
     let state_dir = dir.clone();
-    let mut harness = Harness::builder()
-        .with_size(Vec2::new(1280.0, 800.0))
-        .wgpu_setup(lookdev::editor::wgpu_setup())
-        .build_eframe(move |cc| {
+    let mut harness =
+        lookdev_tests::editor::editor_harness().with_size(Vec2::new(1280.0, 800.0)).build_eframe(move |cc| {
             let state =
                 EditorState::new(Some("story")).expect("the story scene loads").with_look(look.clone(), Some(&path));
             EditorApp::with_state_dir(cc, state, state_dir.clone()).expect("the editor opens")

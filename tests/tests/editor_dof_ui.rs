@@ -60,10 +60,9 @@ fn dof_panel_and_focus_tools_drive_the_look() {
 
     let mut state = EditorState::new(Some("story")).expect("the story scene loads");
     state.profiling.auto = false;
-    let mut harness = Harness::builder()
-        .with_size(Vec2::new(1100.0, 800.0))
-        .wgpu_setup(lookdev::editor::wgpu_setup())
-        .build_eframe(|cc| EditorApp::with_state(cc, state).expect("the editor opens"));
+    let mut harness = lookdev_tests::editor::editor_harness().with_size(Vec2::new(1100.0, 800.0)).build_eframe(|cc| {
+        EditorApp::with_state_dir(cc, state, lookdev_tests::editor::state_dir("dof")).expect("the editor opens")
+    });
     harness.run();
     harness.run();
 
@@ -139,7 +138,10 @@ fn dof_panel_and_focus_tools_drive_the_look() {
 
     // Dragging the plot's focal line: the focal depth follows, one drag is one undo step.
     harness.get_by_role_and_label(Role::Image, PLOT_LABEL).scroll_to_me();
-    harness.run();
+    // egui_plot sizes its axes from the frame before: let the layout settle.
+    for _ in 0..3 {
+        harness.run();
+    }
     let handle = |harness: &Harness<'_, EditorApp>, which: DofHandle| {
         let [x, y] = harness
             .state()

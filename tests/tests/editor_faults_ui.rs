@@ -8,7 +8,6 @@
 //! A missing graphics adapter fails the test with what to install; it is never skipped.
 
 use egui::Vec2;
-use egui_kittest::Harness;
 use lookdev::document::recovery::{Recovery, recovery_path};
 use lookdev::editor::EditorApp;
 use lookdev::state::EditorState;
@@ -20,10 +19,8 @@ fn a_lost_device_rebuilds_the_renderer_and_keeps_the_document() {
     let state_dir = std::env::temp_dir().join(format!("lookdev-faults-ui-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&state_dir);
     let dir = state_dir.clone();
-    let mut harness = Harness::builder()
-        .with_size(Vec2::new(1024.0, 700.0))
-        .wgpu_setup(lookdev::editor::wgpu_setup())
-        .build_eframe(move |cc| {
+    let mut harness =
+        lookdev_tests::editor::editor_harness().with_size(Vec2::new(1024.0, 700.0)).build_eframe(move |cc| {
             let state = EditorState::new(Some("story")).expect("the story scene loads");
             let mut app = EditorApp::with_state_dir(cc, state, dir.clone()).expect("the editor opens");
             app.files.native_dialogs = false;

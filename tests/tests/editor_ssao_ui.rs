@@ -88,10 +88,9 @@ fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
     let mut state = EditorState::new(Some("story")).expect("the story scene loads");
     // Measure only when asked, so the readout starts empty.
     state.profiling.auto = false;
-    let mut harness = Harness::builder()
-        .with_size(Vec2::new(1100.0, 800.0))
-        .wgpu_setup(lookdev::editor::wgpu_setup())
-        .build_eframe(|cc| EditorApp::with_state(cc, state).expect("the editor opens"));
+    let mut harness = lookdev_tests::editor::editor_harness().with_size(Vec2::new(1100.0, 800.0)).build_eframe(|cc| {
+        EditorApp::with_state_dir(cc, state, lookdev_tests::editor::state_dir("ssao")).expect("the editor opens")
+    });
     harness.run();
     assert!(harness.state().state.profiling.available, "the adapter has GPU timestamp queries (lavapipe does)");
     assert!(harness.state().state.look().ssao.enabled, "SSAO is on by default");

@@ -17,10 +17,8 @@ use lookdev::timeline::edit::{KeyRef, TrackRef};
 fn editor() -> Harness<'static, EditorApp> {
     drop(lookdev_tests::gpu());
     let dir = std::env::temp_dir().join(format!("lookdev-story-ui-{}", std::process::id()));
-    let mut harness = Harness::builder()
-        .with_size(Vec2::new(1400.0, 1000.0))
-        .wgpu_setup(lookdev::editor::wgpu_setup())
-        .build_eframe(move |cc| {
+    let mut harness =
+        lookdev_tests::editor::editor_harness().with_size(Vec2::new(1400.0, 1000.0)).build_eframe(move |cc| {
             let state = EditorState::new(Some("story")).expect("the story scene loads");
             let mut app = EditorApp::with_state_dir(cc, state, dir.clone()).expect("the editor opens");
             app.files.native_dialogs = false;

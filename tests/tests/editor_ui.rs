@@ -36,10 +36,10 @@ fn exposure_slider_changes_viewport_brightness() {
     // (apt-get install mesa-vulkan-drivers libvulkan1).
     drop(lookdev_tests::gpu());
 
-    let mut harness = Harness::builder()
-        .with_size(Vec2::new(1100.0, 800.0))
-        .wgpu_setup(lookdev::editor::wgpu_setup())
-        .build_eframe(|cc| EditorApp::new(cc, Some("story")).expect("the editor opens on the story scene"));
+    let mut harness = lookdev_tests::editor::editor_harness().with_size(Vec2::new(1100.0, 800.0)).build_eframe(|cc| {
+        let state = lookdev::state::EditorState::new(Some("story")).expect("the story scene loads");
+        EditorApp::with_state_dir(cc, state, lookdev_tests::editor::state_dir("editor")).expect("the editor opens")
+    });
     harness.run();
 
     assert_eq!(harness.state().state.scene_name(), "story");

@@ -70,10 +70,8 @@ fn editor_runs_long(gpu: &lookdev_renderer::Gpu) {
     let _ = gpu;
     let state_dir = std::env::temp_dir().join(format!("lookdev-memory-{}", std::process::id()));
     let dir = state_dir.clone();
-    let mut harness = egui_kittest::Harness::builder()
-        .with_size(Vec2::new(768.0, 640.0))
-        .wgpu_setup(lookdev::editor::wgpu_setup())
-        .build_eframe(move |cc| {
+    let mut harness =
+        lookdev_tests::editor::editor_harness().with_size(Vec2::new(768.0, 640.0)).build_eframe(move |cc| {
             let state = EditorState::new(Some("story")).expect("the story scene loads");
             EditorApp::with_state_dir(cc, state, dir.clone()).expect("the editor opens")
         });

@@ -121,6 +121,7 @@ pub const CHEAT_SHEET: &[(&str, &str, &str)] = &[
     ("Ctrl+N, Ctrl+O, Ctrl+S, Ctrl+Shift+S", "", "new, open, save, save as"),
     ("Ctrl+Q", "", "quit (asks about unsaved changes)"),
     ("F1", "", "this cheat sheet"),
+    ("F12", "", "save the viewport (PNG, render resolution) and its look to lookdev-captures/"),
 ];
 
 /// The F1 window listing [`CHEAT_SHEET`].

@@ -234,7 +234,11 @@ fn plot_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     });
 
     let dragging = state.dof_plot.dragging.map(|(h, _)| h);
+    // No wider than the part of the tab that is visible (a wide row elsewhere can make the
+    // available width larger than the tab).
+    let width = ui.available_width().min(ui.clip_rect().right() - ui.cursor().left() - 8.0).max(120.0);
     let response = Plot::new("dof coc plot")
+        .width(width)
         .height(170.0)
         .allow_zoom(false)
         .allow_drag(false)

@@ -76,6 +76,21 @@ pub enum StatusKind {
     Error,
 }
 
+/// One message of the Log tab.
+#[derive(Clone, Debug)]
+pub struct LogEntry {
+    pub kind: StatusKind,
+    pub message: String,
+    /// When it came, "HH:MM:SS" (UTC).
+    pub time: String,
+}
+
+/// The time of day, "HH:MM:SS" UTC.
+fn clock_time() -> String {
+    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
+    format!("{:02}:{:02}:{:02}", secs / 3600 % 24, secs / 60 % 60, secs % 60)
+}
+
 /// The File UI's state (none of it is part of the document).
 pub struct FileUi {
     pub recent: RecentFiles,
@@ -87,8 +102,13 @@ pub struct FileUi {
     pub recovery_offer: Option<Recovery>,
     /// The last thing that happened, one sentence.
     pub status: Option<(StatusKind, String)>,
-    /// Every status message so far (newest last).
-    pub log: Vec<(StatusKind, String)>,
+    /// Every status message so far (newest last), for the Log tab.
+    pub log: Vec<LogEntry>,
+    /// The same messages as notifications over the window.
+    pub toasts: egui_notify::Toasts,
+    /// Whether the notifications are drawn (the window turns them on; UI tests leave them
+    /// queued but undrawn, since their fading animation never lets a test frame settle).
+    pub show_notifications: bool,
     /// Quit was confirmed: let the window close.
     pub allow_close: bool,
     /// Ask for paths with the desktop's dialog (else the path modal); starts as
@@ -136,6 +156,8 @@ impl FileUi {
             recovery_offer,
             status: None,
             log: Vec::new(),
+            toasts: egui_notify::Toasts::default().with_anchor(egui_notify::Anchor::BottomRight),
+            show_notifications: false,
             allow_close: false,
             native_dialogs: native_dialogs_available(),
             unsaved_since: None,
@@ -156,7 +178,17 @@ impl FileUi {
             StatusKind::Warning => log::warn!("{message}"),
             StatusKind::Info => log::info!("{message}"),
         }
-        self.log.push((kind, message.clone()));
+        // The icons are letters: egui's default fonts have none of egui-notify's own.
+        let (icon, color, seconds) = match kind {
+            StatusKind::Info => ("i", Color32::from_rgb(120, 170, 255), 5),
+            StatusKind::Warning => ("!", Color32::from_rgb(240, 190, 80), 8),
+            StatusKind::Error => ("!", Color32::from_rgb(255, 110, 90), 12),
+        };
+        self.toasts
+            .custom(message.clone(), icon.to_string(), color)
+            .duration(Some(std::time::Duration::from_secs(seconds)))
+            .closable(false);
+        self.log.push(LogEntry { kind, message: message.clone(), time: clock_time() });
         self.status = Some((kind, message));
     }
 

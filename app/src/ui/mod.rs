@@ -1,20 +1,25 @@
 //! The editor's panels: one file per panel, each a plain function over the state,
 //! `fn x_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool` that returns whether it
 //! changed anything that affects the picture. The panels know nothing of where they are
-//! shown, so a later dockable layout can place them anywhere; [`PANELS`] lists them in
-//! their default order.
+//! shown: the dock (crate::dock) puts each in a tab; the look's panels are the sections of
+//! the Look tab ([`LOOK_SECTIONS`], [`look_tab`]).
 //!
 //! Every slider takes its range, unit and tooltip from the look settings' descriptors
-//! (`lookdev_renderer::settings`), so the UI cannot drift from the file format.
+//! (`lookdev_renderer::settings`), so the UI cannot drift from the file format. Every
+//! parameter row also shows, from [`ParamRows`]: a dot when the value differs from the
+//! saved file, a reset button when it differs from the default, and it hides while the
+//! Look tab's search does not match it.
 
 pub mod bindings;
 pub mod compare_panel;
 pub mod dof_panel;
 pub mod file_ui;
 pub mod lighting_panel;
+pub mod log_panel;
 pub mod pass_costs;
 pub mod scene_panel;
 pub mod ssao_panel;
+pub mod stats_panel;
 pub mod timing_panel;
 pub mod tonemap_panel;
 pub mod view_panel;
@@ -32,20 +37,17 @@ pub struct Panel {
     pub open: bool,
 }
 
-/// Every panel, in the side bar's order.
-pub const PANELS: &[Panel] = &[
-    Panel { title: "Scene", show: scene_panel::scene_ui, open: true },
-    Panel { title: "View", show: view_panel::view_ui, open: true },
+/// The Look tab's sections, in order.
+pub const LOOK_SECTIONS: &[Panel] = &[
     Panel { title: "Compare (A/B)", show: compare_panel::compare_ui, open: true },
     Panel { title: "Tone mapping & grading", show: tonemap_panel::tonemap_ui, open: true },
     Panel { title: "Lighting & shadows", show: lighting_panel::lighting_ui, open: true },
     Panel { title: "Ambient occlusion (SSAO)", show: ssao_panel::ssao_ui, open: true },
     Panel { title: "Depth of field", show: dof_panel::dof_ui, open: true },
-    Panel { title: "GPU timing", show: timing_panel::timing_ui, open: false },
 ];
 
 /// Width of the sliders' rails, points.
-pub const SLIDER_WIDTH: f32 = 150.0;
+pub const SLIDER_WIDTH: f32 = 130.0;
 
 /// The short suffix shown after a slider's number for a descriptor's unit (the full unit is
 /// in the tooltip).
@@ -131,10 +133,7 @@ pub fn key_button(ui: &mut egui::Ui, path: &'static str) {
 /// A slider for a float descriptor: range, unit suffix, label and tooltip from `param`,
 /// with the key button of a keyable parameter before it.
 pub fn float_slider(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam) -> bool {
-    ui.horizontal(|ui| {
-        if param.keyable {
-            key_button(ui, param.path);
-        }
+    param_row(ui, param.path, param.label, param.keyable, |ui| {
         ui.add(
             egui::Slider::new(value, param.range())
                 .logarithmic(param.logarithmic)
@@ -144,7 +143,6 @@ pub fn float_slider(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam) -> b
         .on_hover_text(param.tooltip())
         .changed()
     })
-    .inner
 }
 
 /// [`float_slider`] on a logarithmic rail whatever the descriptor says.
@@ -157,52 +155,64 @@ pub fn float_slider_log(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam) 
 /// then shows one decimal).
 pub fn percent_slider(ui: &mut egui::Ui, value: &mut f32, param: &FloatParam, logarithmic: bool) -> bool {
     let decimals = usize::from(logarithmic);
-    ui.add(
-        egui::Slider::new(value, param.range())
-            .logarithmic(logarithmic)
-            .text(param.label)
-            .custom_formatter(move |v, _| format!("{:.*} %", decimals, v * 100.0))
-            .custom_parser(|s| {
-                let s = s.trim().trim_end_matches('%').trim();
-                s.parse::<f64>().ok().map(|v| v / 100.0)
-            }),
-    )
-    .on_hover_text(param.tooltip())
-    .changed()
+    param_row(ui, param.path, param.label, param.keyable, |ui| {
+        ui.add(
+            egui::Slider::new(value, param.range())
+                .logarithmic(logarithmic)
+                .text(param.label)
+                .custom_formatter(move |v, _| format!("{:.*} %", decimals, v * 100.0))
+                .custom_parser(|s| {
+                    let s = s.trim().trim_end_matches('%').trim();
+                    s.parse::<f64>().ok().map(|v| v / 100.0)
+                }),
+        )
+        .on_hover_text(param.tooltip())
+        .changed()
+    })
 }
 
 /// A slider for an integer descriptor (one with no list of allowed values).
 pub fn uint_slider(ui: &mut egui::Ui, value: &mut u32, param: &UIntParam) -> bool {
-    ui.add(egui::Slider::new(value, param.range()).text(param.label).suffix(unit_suffix(param.unit)))
-        .on_hover_text(param.tooltip())
-        .changed()
+    param_row(ui, param.path, param.label, param.keyable, |ui| {
+        ui.add(egui::Slider::new(value, param.range()).text(param.label).suffix(unit_suffix(param.unit)))
+            .on_hover_text(param.tooltip())
+            .changed()
+    })
 }
 
 /// [`uint_slider`] on a logarithmic rail.
 pub fn uint_slider_log(ui: &mut egui::Ui, value: &mut u32, param: &UIntParam) -> bool {
-    ui.add(egui::Slider::new(value, param.range()).logarithmic(true).text(param.label).suffix(unit_suffix(param.unit)))
+    param_row(ui, param.path, param.label, param.keyable, |ui| {
+        ui.add(
+            egui::Slider::new(value, param.range()).logarithmic(true).text(param.label).suffix(unit_suffix(param.unit)),
+        )
         .on_hover_text(param.tooltip())
         .changed()
+    })
 }
 
 /// A combo box for an integer descriptor with a list of allowed values.
 pub fn uint_choice(ui: &mut egui::Ui, value: &mut u32, param: &UIntParam) -> bool {
-    let mut changed = false;
-    let suffix = unit_suffix(param.unit);
-    egui::ComboBox::from_label(param.label)
-        .selected_text(format!("{value}{suffix}"))
-        .show_ui(ui, |ui| {
-            for &choice in param.allowed {
-                changed |= ui.selectable_value(value, choice, format!("{choice}{suffix}")).changed();
-            }
-        })
-        .response
-        .on_hover_text(param.tooltip());
-    changed
+    param_row(ui, param.path, param.label, param.keyable, |ui| {
+        let mut changed = false;
+        let suffix = unit_suffix(param.unit);
+        egui::ComboBox::from_label(param.label)
+            .selected_text(format!("{value}{suffix}"))
+            .show_ui(ui, |ui| {
+                for &choice in param.allowed {
+                    changed |= ui.selectable_value(value, choice, format!("{choice}{suffix}")).changed();
+                }
+            })
+            .response
+            .on_hover_text(param.tooltip());
+        changed
+    })
 }
 
 pub fn checkbox(ui: &mut egui::Ui, value: &mut bool, param: &BoolParam) -> bool {
-    ui.checkbox(value, param.label).on_hover_text(param.tooltip()).changed()
+    param_row(ui, param.path, param.label, false, |ui| {
+        ui.checkbox(value, param.label).on_hover_text(param.tooltip()).changed()
+    })
 }
 
 /// Three number fields (R, G, B) for a per-channel descriptor, with an optional colour
@@ -211,7 +221,7 @@ pub fn float3(ui: &mut egui::Ui, value: &mut [f32; 3], param: &Float3Param, swat
     let mut changed = false;
     let tooltip = param.tooltip();
     let span = param.max - param.min;
-    ui.horizontal(|ui| {
+    param_row(ui, param.path, param.label, param.keyable, |ui| {
         let label = ui.label(param.label).on_hover_text(&tooltip);
         if swatch {
             // The picker converts through its own colour type every frame, which moves an
@@ -235,6 +245,7 @@ pub fn float3(ui: &mut egui::Ui, value: &mut [f32; 3], param: &Float3Param, swat
                 .on_hover_text(&tooltip)
                 .changed();
         }
+        false
     });
     if swatch {
         // The colour picker may leave the range (it works in 0..1); keep the value valid.
@@ -264,15 +275,165 @@ pub fn section_header(ui: &mut egui::Ui, title: &str, reset_hint: &str) -> bool 
     .inner
 }
 
-/// Draw every panel of [`PANELS`] as collapsible sections; returns whether any changed
-/// the state.
-pub fn side_bar(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+/// The label of the Look tab's parameter search field.
+pub const SEARCH_LABEL: &str = "Search";
+
+/// The Look tab: the search field over every parameter, then each of [`LOOK_SECTIONS`] as a
+/// collapsible section (all open while searching). Returns whether anything changed.
+pub fn look_tab(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
     ui.spacing_mut().slider_width = SLIDER_WIDTH;
-    for panel in PANELS {
-        egui::CollapsingHeader::new(panel.title).default_open(panel.open).show(ui, |ui| {
+    let mut query = ParamRows::query(ui.ctx());
+    ui.horizontal(|ui| {
+        let label = ui.label(SEARCH_LABEL);
+        ui.add(
+            egui::TextEdit::singleline(&mut query)
+                .hint_text("radius, exposure, ssao., ...")
+                .desired_width(SLIDER_WIDTH + 40.0),
+        )
+        .labelled_by(label.id)
+        .on_hover_text("Show only the parameters whose name or path contains this");
+        if !query.is_empty() && ui.small_button("×").on_hover_text("Clear the search").clicked() {
+            query.clear();
+        }
+    });
+    ParamRows::set_query(ui.ctx(), &query);
+    let searching = !query.trim().is_empty();
+    for panel in LOOK_SECTIONS {
+        let header = egui::CollapsingHeader::new(panel.title).default_open(panel.open);
+        let header = if searching { header.open(Some(true)) } else { header };
+        header.show(ui, |ui| {
             changed |= (panel.show)(ui, state);
         });
     }
     changed
+}
+
+/// What every parameter row needs to know this frame, kept in egui's memory like
+/// [`KeyButtons`]: which parameters differ from the saved file and from the defaults, the
+/// search query, and the resets clicked (applied by the editor after the panels ran).
+#[derive(Clone, Debug, Default)]
+pub struct ParamRows {
+    pub changed_since_saved: std::collections::HashSet<&'static str>,
+    pub not_default: std::collections::HashSet<&'static str>,
+    pub query: String,
+    pub reset_clicked: Vec<&'static str>,
+}
+
+impl ParamRows {
+    fn id() -> egui::Id {
+        egui::Id::unique("lookdev parameter rows")
+    }
+
+    /// Publish this frame's differences for the rows (keeping the search query).
+    pub fn publish(ctx: &egui::Context, state: &EditorState) {
+        let look = state.look();
+        let saved = &state.session.file.saved;
+        let defaults = lookdev_renderer::LookSettings::default();
+        let changed_since_saved = look.diff(saved).iter().map(|d| d.param.path).collect();
+        let not_default = look.diff(&defaults).iter().map(|d| d.param.path).collect();
+        ctx.data_mut(|d| {
+            let rows = d.get_temp_mut_or_default::<ParamRows>(Self::id());
+            rows.changed_since_saved = changed_since_saved;
+            rows.not_default = not_default;
+            rows.reset_clicked.clear();
+        });
+    }
+
+    pub fn query(ctx: &egui::Context) -> String {
+        ctx.data(|d| d.get_temp::<ParamRows>(Self::id()).map(|r| r.query).unwrap_or_default())
+    }
+
+    pub fn set_query(ctx: &egui::Context, query: &str) {
+        ctx.data_mut(|d| d.get_temp_mut_or_default::<ParamRows>(Self::id()).query = query.to_string());
+    }
+
+    /// The parameters whose reset buttons were clicked this frame.
+    pub fn take_resets(ctx: &egui::Context) -> Vec<&'static str> {
+        ctx.data_mut(|d| d.get_temp_mut_or_default::<ParamRows>(Self::id()).reset_clicked.drain(..).collect())
+    }
+
+    fn get(ctx: &egui::Context) -> ParamRows {
+        ctx.data(|d| d.get_temp::<ParamRows>(Self::id())).unwrap_or_default()
+    }
+}
+
+/// Whether a parameter row matches the search query (its label, path or unit), so it is shown.
+pub fn row_matches(query: &str, label: &str, path: &str) -> bool {
+    let query = query.trim().to_lowercase();
+    query.is_empty() || label.to_lowercase().contains(&query) || path.to_lowercase().contains(&query)
+}
+
+/// A counter-clockwise arrow (the usual "reset" icon), painted: egui's default fonts have
+/// no such glyph.
+fn paint_reset_icon(ui: &egui::Ui, rect: egui::Rect, hovered: bool) {
+    let color = if hovered { ui.visuals().strong_text_color() } else { ui.visuals().weak_text_color() };
+    let stroke = egui::Stroke::new(1.4, color);
+    let (c, r) = (rect.center(), rect.width() * 0.3);
+    // Three quarters of a circle from the top, going counter-clockwise round to the right.
+    let points: Vec<egui::Pos2> = (0..=18)
+        .map(|i| {
+            let a = -std::f32::consts::FRAC_PI_2 - i as f32 / 18.0 * 1.5 * std::f32::consts::PI;
+            c + egui::vec2(a.cos(), a.sin()) * r
+        })
+        .collect();
+    let tip = points[0];
+    ui.painter().add(egui::Shape::line(points, stroke));
+    // The arrow head at the start (top), pointing left.
+    ui.painter().add(egui::Shape::convex_polygon(
+        vec![tip + egui::vec2(-3.5, 0.0), tip + egui::vec2(1.0, -3.0), tip + egui::vec2(1.0, 3.0)],
+        color,
+        egui::Stroke::NONE,
+    ));
+}
+
+/// The accessible label of a parameter's reset button (tests find it by this).
+pub fn reset_button_label(path: &str) -> String {
+    format!("reset {path}")
+}
+
+/// The accessible label of a parameter's changed-since-saved marker.
+pub fn changed_marker_label(path: &str) -> String {
+    format!("changed since saved {path}")
+}
+
+/// A parameter row: hidden while the search does not match it; otherwise the key button
+/// of a keyable parameter, the changed-since-saved dot, the widget `add`, and a reset
+/// button while the value differs from the default. Returns `add`'s result, or false when
+/// hidden.
+fn param_row(
+    ui: &mut egui::Ui,
+    path: &'static str,
+    label: &str,
+    keyable: bool,
+    add: impl FnOnce(&mut egui::Ui) -> bool,
+) -> bool {
+    let rows = ParamRows::get(ui.ctx());
+    if !row_matches(&rows.query, label, path) {
+        return false;
+    }
+    ui.horizontal(|ui| {
+        if keyable {
+            key_button(ui, path);
+        }
+        let (rect, marker) = ui.allocate_exact_size(egui::Vec2::new(8.0, 14.0), egui::Sense::hover());
+        if rows.changed_since_saved.contains(path) {
+            marker.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, changed_marker_label(path)));
+            ui.painter().circle_filled(rect.center(), 3.0, egui::Color32::from_rgb(240, 190, 80));
+            marker.on_hover_text("Changed since the file was saved");
+        }
+        // The reset button's place is kept when it is hidden, so the widget never moves
+        // under the pointer as the value leaves or reaches its default.
+        let sense = if rows.not_default.contains(path) { egui::Sense::click() } else { egui::Sense::hover() };
+        let (slot, reset) = ui.allocate_exact_size(egui::Vec2::new(16.0, 16.0), sense);
+        if rows.not_default.contains(path) {
+            reset.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, reset_button_label(path)));
+            paint_reset_icon(ui, slot, reset.hovered());
+            if reset.on_hover_text("Reset to the default (undoable)").clicked() {
+                ui.ctx().data_mut(|d| d.get_temp_mut_or_default::<ParamRows>(ParamRows::id()).reset_clicked.push(path));
+            }
+        }
+        add(ui)
+    })
+    .inner
 }

@@ -77,6 +77,27 @@ pub struct DofTargets {
 pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
 impl DofTargets {
+    /// Every target with its name, for the memory readout.
+    pub fn named(&self) -> Vec<(&'static str, &Target)> {
+        vec![
+            ("dof coc", &self.coc),
+            ("dof half", &self.half),
+            ("dof half ping", &self.half_ping),
+            ("dof level 1", &self.level1),
+            ("dof quarter", &self.quarter),
+            ("dof quarter coc/depth", &self.quarter_coc_depth),
+            ("dof ping 2", &self.ping2),
+            ("dof ping 3", &self.ping3),
+            ("dof ping coc/depth", &self.ping_coc_depth),
+            ("dof level 2", &self.level2),
+            ("dof level 3", &self.level3),
+            ("dof blurred coc/depth", &self.blurred_coc_depth),
+            ("dof output", &self.output),
+        ]
+    }
+}
+
+impl DofTargets {
     fn new(device: &wgpu::Device, (w, h): (u32, u32)) -> DofTargets {
         use wgpu::TextureUsages as U;
         let usage = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;

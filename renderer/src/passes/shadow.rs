@@ -355,6 +355,18 @@ impl ShadowPass {
         })
     }
 
+    /// The shadow maps with their names, for the memory readout.
+    pub fn named_targets(&self) -> Vec<(&'static str, &Target)> {
+        vec![
+            ("sun shadow map", &self.sun.opaque),
+            ("sun translucent depth", &self.sun.translucent_depth),
+            ("sun translucent colour", &self.sun.translucent_color),
+            ("spot shadow map", &self.spot.opaque),
+            ("spot translucent depth", &self.spot.translucent_depth),
+            ("spot translucent colour", &self.spot.translucent_color),
+        ]
+    }
+
     /// Timestamp labels: each light's opaque map, and its translucent depth + colour maps.
     pub const SUN: &'static str = "shadow map";
     pub const SUN_TRANSLUCENT: &'static str = "translucent shadows";

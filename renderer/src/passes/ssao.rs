@@ -67,6 +67,18 @@ pub struct SsaoTargets {
 }
 
 impl SsaoTargets {
+    /// Every target with its name, for the memory readout.
+    pub fn named(&self) -> Vec<(&'static str, &Target)> {
+        vec![
+            ("ssao geometry", &self.geometry),
+            ("ssao transparent depth", &self.transparent_depth),
+            ("ssao raw", &self.raw),
+            ("ssao ping", &self.ping),
+            ("ssao pong", &self.pong),
+            ("ssao reference", &self.reference),
+        ]
+    }
+
     fn new(device: &wgpu::Device, full: (u32, u32), ratio: u32) -> SsaoTargets {
         use wgpu::TextureUsages as U;
         let usage = U::RENDER_ATTACHMENT | U::TEXTURE_BINDING | U::COPY_SRC;
