@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Regenerates every picture in screenshots/: each built-in scene (final and heatmap) and the
-# game scene at --props 300 --lights 128 through `lookdev render`, a contact sheet of the shipped story shot, and the editor window under
-# Xvfb (the game scene as it opens, the story scene after the depth-of-field "lock once"
-# focus tool was used on the torus, the File menu, the compare panel with its A/B wipe, and
-# story mode with the timeline and the curve view).
+# game scene at --props 300 --lights 128 through `lookdev render`, a contact sheet of the
+# shipped story shot, and the editor window under Xvfb in its default docked layout (the
+# game scene as it opens, with the Stats tab; the story scene after the depth-of-field
+# "lock once" focus tool was used on the torus; the File menu; the compare panel with its
+# A/B wipe; story mode with the timeline and the curve view; the Log tab after an F12
+# screenshot).
 #   needs: mesa-vulkan-drivers (lavapipe); for the editor shots xvfb, xdotool, imagemagick
 #   usage: bash scripts/screenshots.sh
 set -euo pipefail
@@ -40,6 +42,10 @@ if ! command -v xvfb-run >/dev/null || ! command -v import >/dev/null || ! comma
   exit 0
 fi
 
+# The editor's state (layout, recent files, recovery) in a folder of its own, so the shots
+# show the default layout whatever this machine's editor was left in.
+export LOOKDEV_STATE_DIR="$(mktemp -d)"
+export LOOKDEV_CAPTURE_DIR="$(mktemp -d)"
 # One editor session under Xvfb: wait for the first frames (lavapipe is slow), then shoot.
 editor_shot() { # scene, output, extra commands run inside the X session
   xvfb-run -a -s "-screen 0 1600x900x24" bash -c "
@@ -55,7 +61,10 @@ editor_shot game screenshots/editor.png ""
 editor_shot "story --look presets/story-closeup.look.ron" screenshots/editor-dof.png "
     wid=\$(xdotool search --name lookdev | head -n 1)
     xdotool windowfocus --sync \$wid
-    xdotool mousemove 900 700 key l
+    xdotool mousemove 900 330 key l
+    sleep 4
+    xdotool mousemove 150 65 click 1
+    xdotool type dof
     sleep 12"
 # The File menu open over the game scene.
 editor_shot game screenshots/editor-file-menu.png "
@@ -74,3 +83,11 @@ editor_shot "presets/story-dolly-rack-focus.shot.ron" screenshots/editor-story.p
     sleep 8
     xdotool key Up
     sleep 12"
+# F12 over the game scene: the notification, and the Log tab saying where the files went.
+editor_shot game screenshots/editor-log.png "
+    wid=\$(xdotool search --name lookdev | head -n 1)
+    xdotool windowfocus --sync \$wid
+    xdotool mousemove 900 330 key F12
+    sleep 1
+    xdotool mousemove 1532 37 click 1
+    sleep 1"

@@ -80,8 +80,8 @@ pub fn default_layout() -> DockState<Tab> {
     let mut dock = DockState::new(vec![Tab::Viewport]);
     let surface = dock.main_surface_mut();
     // Each fraction is the share of the first (left or top) of the two.
-    let [top, _timeline] = surface.split_below(NodeIndex::root(), 0.64, vec![Tab::Timeline]);
-    let [viewport, look] = surface.split_left(top, 0.32, vec![Tab::Look]);
+    let [top, _timeline] = surface.split_below(NodeIndex::root(), 0.68, vec![Tab::Timeline]);
+    let [viewport, look] = surface.split_left(top, 0.34, vec![Tab::Look]);
     let [_look, _view] = surface.split_below(look, 0.70, vec![Tab::View, Tab::Scene]);
     let [_viewport, _stats] = surface.split_right(viewport, 0.76, vec![Tab::Stats, Tab::Timing, Tab::Log]);
     dock

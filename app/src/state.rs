@@ -492,6 +492,8 @@ pub struct EditorState {
     pub frames_rendered: u64,
     /// The Stats tab's figures: recent frame times, rendered and idle frames.
     pub stats: FrameStats,
+    /// The local light selected in the Scene tab (its volume is outlined in the viewport).
+    pub selected_light: Option<usize>,
     /// The render scale and the lower scale used while something is being dragged.
     pub scale: RenderScale,
     /// The depth-of-field focus tools (wheel target depth, lock once, lock live).
@@ -549,6 +551,7 @@ impl EditorState {
             profiling: Profiling::default(),
             frames_rendered: 0,
             stats: FrameStats::default(),
+            selected_light: None,
             scale: RenderScale::default(),
             focus: FocusTools::default(),
             dof_plot: DofPlot::default(),

@@ -96,6 +96,74 @@ pub struct Viewport {
 
 /// The shot's camera path drawn over the viewport while looking through the free camera:
 /// the path as a line, each key as a ring, the playhead's position as a dot.
+/// The selected light's volume (the Scene tab's selection) drawn over the picture: the
+/// sphere of a point light as three great circles, the cone of a spot light as its base
+/// circle and four edges from the apex, out to its range.
+fn light_volume_outline(painter: &egui::Painter, rect: Rect, state: &EditorState) {
+    let Some(light) = state.selected_light.and_then(|i| state.scene.lights.get(i)) else { return };
+    let camera = state.camera();
+    let clip_from_world = camera.clip_from_view(rect.width() / rect.height().max(1.0)) * camera.view_from_world();
+    let project = |p: glam::Vec3| -> Option<Pos2> {
+        let c = clip_from_world * p.extend(1.0);
+        (c.w > 1e-4).then(|| {
+            let ndc = c.truncate() / c.w;
+            Pos2::new(
+                rect.left() + (ndc.x + 1.0) * 0.5 * rect.width(),
+                rect.top() + (1.0 - ndc.y) * 0.5 * rect.height(),
+            )
+        })
+    };
+    let stroke = egui::Stroke::new(1.5, Color32::from_rgb(255, 220, 90));
+    let polyline = |points: &[glam::Vec3]| {
+        for pair in points.windows(2) {
+            if let (Some(a), Some(b)) = (project(pair[0]), project(pair[1])) {
+                painter.line_segment([a, b], stroke);
+            }
+        }
+    };
+    let circle = |center: glam::Vec3, u: glam::Vec3, v: glam::Vec3, radius: f32| -> Vec<glam::Vec3> {
+        (0..=48)
+            .map(|i| {
+                let a = i as f32 / 48.0 * std::f32::consts::TAU;
+                center + (u * a.cos() + v * a.sin()) * radius
+            })
+            .collect()
+    };
+    let range = light.range_m;
+    match light.kind {
+        lookdev_renderer::scene::LocalLightKind::Point => {
+            for (u, v) in
+                [(glam::Vec3::X, glam::Vec3::Y), (glam::Vec3::Y, glam::Vec3::Z), (glam::Vec3::Z, glam::Vec3::X)]
+            {
+                polyline(&circle(light.position, u, v, range));
+            }
+        }
+        lookdev_renderer::scene::LocalLightKind::Spot { outer_cone_rad, .. } => {
+            let dir = light.direction.normalize_or(glam::Vec3::NEG_Y);
+            let helper = if dir.y.abs() > 0.9 { glam::Vec3::X } else { glam::Vec3::Y };
+            let u = helper.cross(dir).normalize();
+            let v = dir.cross(u);
+            let base = light.position + dir * range * outer_cone_rad.cos();
+            let radius = range * outer_cone_rad.sin();
+            let rim = circle(base, u, v, radius);
+            polyline(&rim);
+            for i in [0, 12, 24, 36] {
+                polyline(&[light.position, rim[i]]);
+            }
+        }
+    }
+    if let Some(at) = project(light.position) {
+        painter.circle_filled(at, 3.0, stroke.color);
+        painter.text(
+            at + Vec2::new(6.0, -6.0),
+            Align2::LEFT_BOTTOM,
+            &light.name,
+            egui::FontId::proportional(12.0),
+            stroke.color,
+        );
+    }
+}
+
 fn camera_path_gizmo(painter: &egui::Painter, rect: Rect, state: &EditorState) {
     let shot = state.session.shot();
     if shot.camera.keys.is_empty() {
@@ -248,6 +316,7 @@ impl Viewport {
         if state.timeline.story_mode && !state.through_shot_camera() {
             camera_path_gizmo(&painter, rect, state);
         }
+        light_volume_outline(&painter, rect, state);
         if state.view == DebugView::Heatmap {
             self.heatmap_legend(&painter, rect, state.look().heatmap.budget);
         }

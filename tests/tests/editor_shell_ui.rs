@@ -97,6 +97,23 @@ fn the_dock_closes_reopens_moves_and_keeps_its_layout() {
     assert_eq!(layout_text(&harness), moved, "the layout is back after a restart");
     assert!(!dock::is_open(harness.state().dock(), Tab::Timeline), "the closed timeline stays closed");
 
+    // The Scene tab lists the lights; selecting one outlines its volume in the viewport.
+    dock::set_open(harness.state_mut().dock_mut(), Tab::Scene, true);
+    harness.run();
+    let first = harness.state().state.scene.lights[0].name.clone();
+    let before = harness.render().expect("the window renders");
+    harness.get_all_by_label_contains(&format!("{first} ·")).next().expect("the first light is listed").click();
+    harness.run();
+    assert_eq!(harness.state().state.selected_light, Some(0), "clicking a light selects it");
+    let after = harness.render().expect("the window renders");
+    let rect = harness.state().viewport_rect().unwrap();
+    let inside = |x: u32, y: u32| rect.contains(egui::pos2(x as f32, y as f32));
+    let outlined = before
+        .enumerate_pixels()
+        .filter(|(x, y, p)| inside(*x, *y) && after.get_pixel(*x, *y) != *p && after.get_pixel(*x, *y)[0] > 200)
+        .count();
+    assert!(outlined > 50, "the light's volume is outlined in the viewport ({outlined} pixels changed)");
+
     // Reset layout: the default arrangement again.
     open_window_menu(&mut harness);
     harness.get_by_label("Reset layout").click();

@@ -33,17 +33,25 @@ use crate::state::{EditorState, KeyState};
 pub struct Panel {
     pub title: &'static str,
     pub show: fn(&mut egui::Ui, &mut EditorState) -> bool,
-    /// Whether it starts expanded in the side bar.
+    /// Whether it starts expanded.
     pub open: bool,
+    /// The look sections (`tonemap`, `ssao`, ...) whose parameters it edits: while the Look
+    /// tab is searched, a panel none of whose parameters match is left out.
+    pub sections: &'static [&'static str],
 }
 
 /// The Look tab's sections, in order.
 pub const LOOK_SECTIONS: &[Panel] = &[
-    Panel { title: "Compare (A/B)", show: compare_panel::compare_ui, open: true },
-    Panel { title: "Tone mapping & grading", show: tonemap_panel::tonemap_ui, open: true },
-    Panel { title: "Lighting & shadows", show: lighting_panel::lighting_ui, open: true },
-    Panel { title: "Ambient occlusion (SSAO)", show: ssao_panel::ssao_ui, open: true },
-    Panel { title: "Depth of field", show: dof_panel::dof_ui, open: true },
+    Panel { title: "Compare (A/B)", show: compare_panel::compare_ui, open: true, sections: &[] },
+    Panel {
+        title: "Tone mapping & grading",
+        show: tonemap_panel::tonemap_ui,
+        open: true,
+        sections: &["tonemap", "grading"],
+    },
+    Panel { title: "Lighting & shadows", show: lighting_panel::lighting_ui, open: true, sections: &["lighting"] },
+    Panel { title: "Ambient occlusion (SSAO)", show: ssao_panel::ssao_ui, open: true, sections: &["ssao"] },
+    Panel { title: "Depth of field", show: dof_panel::dof_ui, open: true, sections: &["dof"] },
 ];
 
 /// Width of the sliders' rails, points.
@@ -300,6 +308,15 @@ pub fn look_tab(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     ParamRows::set_query(ui.ctx(), &query);
     let searching = !query.trim().is_empty();
     for panel in LOOK_SECTIONS {
+        let matches = || {
+            lookdev_renderer::LookSettings::params().iter().any(|p| {
+                let section = p.path.split('.').next().unwrap_or_default();
+                panel.sections.contains(&section) && row_matches(&query, p.label, p.path)
+            })
+        };
+        if searching && !matches() {
+            continue;
+        }
         let header = egui::CollapsingHeader::new(panel.title).default_open(panel.open);
         let header = if searching { header.open(Some(true)) } else { header };
         header.show(ui, |ui| {

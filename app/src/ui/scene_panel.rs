@@ -1,4 +1,6 @@
-//! The scene panel: pick a built-in scene or open a glTF file, and put the camera back.
+//! The scene panel: pick a built-in scene or open a glTF file, and put the camera back; the
+//! scene's objects and local lights listed, a light selectable (its volume is outlined in
+//! the viewport).
 //! A file that cannot be loaded leaves the current scene in place and shows the error as one
 //! red sentence.
 
@@ -98,10 +100,59 @@ pub fn scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             }
         });
     }
+    contents_ui(ui, state);
     changed
 }
 
 /// The combo box's text: the built-in name, or a file's name without its folders.
 fn scene_label(name: &str) -> String {
     std::path::Path::new(name).file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| name.to_string())
+}
+
+/// The scene's objects and local lights; clicking a light selects it (again: deselects).
+fn contents_ui(ui: &mut egui::Ui, state: &mut EditorState) {
+    const SHOWN: usize = 200;
+    ui.separator();
+    let lights = &state.scene.lights;
+    if state.selected_light.is_some_and(|i| i >= lights.len()) {
+        state.selected_light = None;
+    }
+    egui::CollapsingHeader::new(format!("Lights ({})", lights.len())).id_salt("scene lights").default_open(true).show(
+        ui,
+        |ui| {
+            if lights.is_empty() {
+                ui.weak("No local lights (the look's default sun lights the scene).");
+            }
+            let mut clicked = None;
+            for (i, light) in lights.iter().enumerate().take(SHOWN) {
+                let kind = match light.kind {
+                    lookdev_renderer::scene::LocalLightKind::Point => "point",
+                    lookdev_renderer::scene::LocalLightKind::Spot { .. } => "spot",
+                };
+                let text = format!("{} · {kind} · {:.0} cd · {:.1} m", light.name, light.intensity_cd, light.range_m);
+                if ui
+                    .selectable_label(state.selected_light == Some(i), text)
+                    .on_hover_text("Select: its volume is outlined in the viewport (click again to deselect)")
+                    .clicked()
+                {
+                    clicked = Some(i);
+                }
+            }
+            if lights.len() > SHOWN {
+                ui.weak(format!("… and {} more", lights.len() - SHOWN));
+            }
+            if let Some(i) = clicked {
+                state.selected_light = if state.selected_light == Some(i) { None } else { Some(i) };
+            }
+        },
+    );
+    let objects = &state.scene.objects;
+    egui::CollapsingHeader::new(format!("Objects ({})", objects.len())).id_salt("scene objects").show(ui, |ui| {
+        for object in objects.iter().take(SHOWN) {
+            ui.label(&object.name);
+        }
+        if objects.len() > SHOWN {
+            ui.weak(format!("… and {} more", objects.len() - SHOWN));
+        }
+    });
 }
