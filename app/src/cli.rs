@@ -729,9 +729,7 @@ fn stats(name: &str, mut samples: Vec<f64>) -> PassStats {
 }
 
 pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
-    if args.frames == 0 {
-        bail!("--frames must be at least 1");
-    }
+    check_frames(args.frames)?;
     if let Some(path) = &args.json {
         files::check_writable(path)?;
     }
@@ -739,9 +737,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
     let upload = std::time::Instant::now();
     let (gpu, mut renderer) = headless_renderer(&scene, args.scene.output_size(&scene), args.scene.path)?;
     let upload_s = upload.elapsed().as_secs_f64();
-    if !renderer.can_profile() {
-        bail!("this adapter ({}) has no GPU timestamp queries, so passes cannot be timed", gpu.adapter_description());
-    }
+    require_timestamps(&gpu, &renderer)?;
     renderer.set_profiling(true);
     let input = FrameInput { camera: &camera, look: &look, view: DebugView::Final };
     let measured = measure_frames(&mut renderer, &input, args.frames, 3);
@@ -782,9 +778,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
 /// (only the passes from the lighting stage on, then waiting for the GPU), at full size and
 /// at half size (the editor's default interactive scale while a slider is dragged).
 pub fn bench_interactive(args: &BenchArgs) -> Result<String> {
-    if args.frames == 0 {
-        bail!("--frames must be at least 1");
-    }
+    check_frames(args.frames)?;
     let setup = setup(&args.scene, None)?;
     let (width, height) = args.scene.output_size(&setup.scene);
     let (gpu, mut renderer) = headless_renderer(&setup.scene, (width, height), args.scene.path)?;
@@ -837,14 +831,10 @@ pub fn bench_interactive(args: &BenchArgs) -> Result<String> {
 /// `lookdev bench --tiers`: the median GPU and wall-clock frame at each [`FrameTier`] of
 /// the scene's look, and each against High's, as a table.
 pub fn bench_tiers(args: &BenchArgs) -> Result<String> {
-    if args.frames == 0 {
-        bail!("--frames must be at least 1");
-    }
+    check_frames(args.frames)?;
     let setup = setup(&args.scene, None)?;
     let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), args.scene.path)?;
-    if !renderer.can_profile() {
-        bail!("this adapter ({}) has no GPU timestamp queries, so passes cannot be timed", gpu.adapter_description());
-    }
+    require_timestamps(&gpu, &renderer)?;
     renderer.set_profiling(true);
     let mut rows = Vec::new();
     for tier in FrameTier::ALL {
@@ -880,6 +870,22 @@ pub fn bench_tiers(args: &BenchArgs) -> Result<String> {
         ));
     }
     Ok(out)
+}
+
+/// `--frames` must ask for at least one frame.
+pub fn check_frames(frames: u32) -> Result<()> {
+    if frames == 0 {
+        bail!("--frames must be at least 1");
+    }
+    Ok(())
+}
+
+/// Benchmarks time passes with GPU timestamps: say so when the adapter has none.
+pub fn require_timestamps(gpu: &Gpu, renderer: &Renderer) -> Result<()> {
+    if !renderer.can_profile() {
+        bail!("this adapter ({}) has no GPU timestamp queries, so passes cannot be timed", gpu.adapter_description());
+    }
+    Ok(())
 }
 
 /// Per-pass, GPU-frame and wall-clock statistics over some frames.

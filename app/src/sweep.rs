@@ -13,7 +13,7 @@ use lookdev_renderer::passes::forward::ForwardPass;
 use lookdev_renderer::passes::lights::LightsPass;
 use lookdev_renderer::{DebugView, FrameInput, Gpu, RenderPath, Renderer};
 
-use crate::cli::{BenchArgs, gpu_errors, measure_frames, setup};
+use crate::cli::{BenchArgs, check_frames, gpu_errors, measure_frames, require_timestamps, setup};
 use crate::document::files;
 
 /// One light count's medians, milliseconds.
@@ -37,9 +37,7 @@ impl SweepRow {
 
 /// Run the sweep over `counts`; returns the rows (also written as CSV and SVG).
 pub fn sweep(args: &BenchArgs, counts: &[usize]) -> Result<(Vec<SweepRow>, String)> {
-    if args.frames == 0 {
-        bail!("--frames must be at least 1");
-    }
+    check_frames(args.frames)?;
     if !args.scene.scene.is_empty() && args.scene.scene != ["game"] {
         bail!("--sweep rebuilds the game arena; it cannot go with --scene {}", args.scene.scene.join(","));
     }
@@ -61,12 +59,7 @@ pub fn sweep(args: &BenchArgs, counts: &[usize]) -> Result<(Vec<SweepRow>, Strin
             Some(r) => r,
             None => renderer.insert(Renderer::new(&gpu.device, &gpu.queue, width, height)?),
         };
-        if !r.can_profile() {
-            bail!(
-                "this adapter ({}) has no GPU timestamp queries, so passes cannot be timed",
-                gpu.adapter_description()
-            );
-        }
+        require_timestamps(&gpu, r)?;
         r.resize(width, height);
         r.try_set_scene(&setup.scene)?;
         r.set_profiling(true);

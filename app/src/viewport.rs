@@ -94,16 +94,10 @@ pub struct Viewport {
     roll_moved: bool,
 }
 
-/// The shot's camera path drawn over the viewport while looking through the free camera:
-/// the path as a line, each key as a ring, the playhead's position as a dot.
-/// The selected light's volume (the Scene tab's selection) drawn over the picture: the
-/// sphere of a point light as three great circles, the cone of a spot light as its base
-/// circle and four edges from the apex, out to its range.
-fn light_volume_outline(painter: &egui::Painter, rect: Rect, state: &EditorState) {
-    let Some(light) = state.selected_light.and_then(|i| state.scene.lights.get(i)) else { return };
-    let camera = state.camera();
+/// Where a world point lands in `rect` through `camera` (None behind the camera).
+fn screen_projector(rect: Rect, camera: &lookdev_renderer::Camera) -> impl Fn(glam::Vec3) -> Option<Pos2> {
     let clip_from_world = camera.clip_from_view(rect.width() / rect.height().max(1.0)) * camera.view_from_world();
-    let project = |p: glam::Vec3| -> Option<Pos2> {
+    move |p: glam::Vec3| {
         let c = clip_from_world * p.extend(1.0);
         (c.w > 1e-4).then(|| {
             let ndc = c.truncate() / c.w;
@@ -112,7 +106,15 @@ fn light_volume_outline(painter: &egui::Painter, rect: Rect, state: &EditorState
                 rect.top() + (1.0 - ndc.y) * 0.5 * rect.height(),
             )
         })
-    };
+    }
+}
+
+/// The selected light's volume (the Scene tab's selection) drawn over the picture: the
+/// sphere of a point light as three great circles, the cone of a spot light as its base
+/// circle and four edges from the apex, out to its range.
+fn light_volume_outline(painter: &egui::Painter, rect: Rect, state: &EditorState) {
+    let Some(light) = state.selected_light.and_then(|i| state.scene.lights.get(i)) else { return };
+    let project = screen_projector(rect, state.camera());
     let stroke = egui::Stroke::new(1.5, Color32::from_rgb(255, 220, 90));
     let polyline = |points: &[glam::Vec3]| {
         for pair in points.windows(2) {
@@ -164,23 +166,14 @@ fn light_volume_outline(painter: &egui::Painter, rect: Rect, state: &EditorState
     }
 }
 
+/// The shot's camera path drawn over the viewport while looking through the free camera:
+/// the path as a line, each key as a ring, the playhead's position as a dot.
 fn camera_path_gizmo(painter: &egui::Painter, rect: Rect, state: &EditorState) {
     let shot = state.session.shot();
     if shot.camera.keys.is_empty() {
         return;
     }
-    let camera = state.camera();
-    let clip_from_world = camera.clip_from_view(rect.width() / rect.height().max(1.0)) * camera.view_from_world();
-    let project = |p: glam::Vec3| -> Option<Pos2> {
-        let c = clip_from_world * p.extend(1.0);
-        (c.w > 1e-4).then(|| {
-            let ndc = c.truncate() / c.w;
-            Pos2::new(
-                rect.left() + (ndc.x + 1.0) * 0.5 * rect.width(),
-                rect.top() + (1.0 - ndc.y) * 0.5 * rect.height(),
-            )
-        })
-    };
+    let project = screen_projector(rect, state.camera());
     let path_color = Color32::from_rgb(120, 200, 255);
     let samples = 96;
     let mut previous: Option<Pos2> = None;
