@@ -39,6 +39,8 @@ struct Rendered {
     revision: u64,
     scene_revision: u64,
     size: (u32, u32),
+    /// The Scene tab's selected light, while the heatmap marks its reach.
+    heatmap_focus: Option<usize>,
 }
 
 /// What egui shows: an `Rgba8Unorm` view of the renderer's output texture (the sRGB bytes
@@ -340,7 +342,9 @@ impl Viewport {
             self.scene_revision = state.scene_revision();
             state.scene_texture_bytes = self.renderer.texture_bytes();
         }
-        let want = Rendered { revision: state.revision(), scene_revision: self.scene_revision, size };
+        let heatmap_focus = state.selected_light.filter(|_| state.view == DebugView::Heatmap);
+        self.renderer.set_light_focus(heatmap_focus);
+        let want = Rendered { revision: state.revision(), scene_revision: self.scene_revision, size, heatmap_focus };
         let measure = state.profiling.wants(state.frames_rendered);
         let wipe_look = state.compare.active.as_ref().filter(|c| c.wipe).map(|c| c.theirs.clone());
         let wipe_stale = wipe_look

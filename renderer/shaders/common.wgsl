@@ -80,11 +80,12 @@ struct Frame {
     // hold this frame's CoC and image).
     lighting_only: f32,
     dof_enabled: f32,
-    // The debug view's VIEW_* id; the heatmap's light budget.
+    // The debug view's VIEW_* id; the heatmap's light budget; 1 while the heatmap shows one
+    // focused light's reach (the light count target's green channel).
     debug_view: u32,
     heatmap_budget_lights: f32,
+    heatmap_focus: f32,
     _pad0: f32,
-    _pad1: f32,
     shadows: Shadows,
     ao: Ao,
     tone: Tone,

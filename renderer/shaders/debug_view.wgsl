@@ -66,8 +66,9 @@ fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
             return vec4<f32>(error, error / max(depth, 1e-6), 0.0, 1.0);
         }
         case VIEW_HEATMAP: {
-            let count = textureLoad(light_count, pixel, 0).r;
-            return vec4<f32>(count, count, count, 1.0);
+            // r: lights reaching the pixel; g: 1 where the focused light reaches it.
+            let counts = textureLoad(light_count, pixel, 0).rg;
+            return vec4<f32>(counts.r, counts.g, 0.0, 1.0);
         }
         case VIEW_EMISSIVE: {
             if (sky) { return vec4<f32>(0.0, 0.0, 0.0, 1.0); }
@@ -203,6 +204,11 @@ fn debug_display_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         case VIEW_HEATMAP: {
             let budget = frame.heatmap_budget_lights;
             color = heat_color(data.r, budget);
+            // A focused light: its reach at full strength, everything else dimmed (a tenth in
+            // linear light, about a third once sRGB-encoded).
+            if (frame.heatmap_focus > 0.5 && data.g < 0.5) {
+                color = color * 0.1 + vec3<f32>(0.01);
+            }
             // Legend: budget + 1 cells along the bottom-left, 0 .. budget lights.
             let cell = 18.0;
             let p = in.position.xy;

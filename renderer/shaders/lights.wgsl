@@ -62,7 +62,8 @@ fn light_vs(@location(0) unit_position: vec3<f32>, light: LightInstance) -> Ligh
 
 struct LightTargets {
     @location(0) color: vec4<f32>,
-    @location(1) count: f32,
+    // (1, 1), scaled by the blend constant: (overlap count, the focused light's reach).
+    @location(1) count: vec2<f32>,
 };
 
 @fragment
@@ -96,6 +97,6 @@ fn light_fs(in: LightVaryings) -> LightTargets {
     let v = normalize(-s.view_position);
     var out: LightTargets;
     out.color = vec4<f32>(shade(s.normal, v, l, illuminance, s.albedo, s.specular, s.gloss), 0.0);
-    out.count = 1.0;
+    out.count = vec2<f32>(1.0, 1.0);
     return out;
 }

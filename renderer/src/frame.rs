@@ -84,6 +84,8 @@ pub struct FrameCtx<'a> {
     /// Group 3 of the lighting passes: the shadow maps.
     pub shadow_read: &'a wgpu::BindGroup,
     pub input: FrameInput<'a>,
+    /// The light whose reach the heatmap marks ([`crate::Renderer::set_light_focus`]).
+    pub light_focus: Option<crate::gpu_scene::LightVolume>,
     pub(crate) timer: Option<&'a GpuTimer>,
 }
 

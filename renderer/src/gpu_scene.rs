@@ -153,6 +153,33 @@ pub enum DrawSet {
     OpaqueCasters,
 }
 
+/// The instance buffer that holds a scene light's volume, and its instance there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightVolume {
+    Point(u32),
+    Spot(u32),
+    ShadowedSpot,
+}
+
+/// Where [`GpuScene::new`] puts each of `scene`'s lights: points in scene order, the
+/// unshadowed spots in scene order, the shadowed spot light in its own buffer.
+pub fn light_volumes(scene: &Scene) -> Vec<LightVolume> {
+    let shadowed_spot =
+        scene.lights.iter().position(|l| l.casts_shadows && matches!(l.kind, LocalLightKind::Spot { .. }));
+    let (mut points, mut spots) = (0, 0);
+    let next = |n: &mut u32| {
+        *n += 1;
+        *n - 1
+    };
+    (scene.lights.iter().enumerate())
+        .map(|(index, light)| match light.kind {
+            LocalLightKind::Point => LightVolume::Point(next(&mut points)),
+            LocalLightKind::Spot { .. } if shadowed_spot == Some(index) => LightVolume::ShadowedSpot,
+            LocalLightKind::Spot { .. } => LightVolume::Spot(next(&mut spots)),
+        })
+        .collect()
+}
+
 pub struct GpuScene {
     /// Vertex and index buffer pairs, each within the device's largest buffer.
     pub geometry: Vec<(wgpu::Buffer, wgpu::Buffer)>,
@@ -168,6 +195,8 @@ pub struct GpuScene {
     pub spot_light_count: u32,
     /// The one spot light with shadow maps, drawn with its own pipeline.
     pub shadowed_spot: Option<wgpu::Buffer>,
+    /// Where each of the scene's lights (by index) is drawn in the light volume pass.
+    pub light_volumes: Vec<LightVolume>,
     pub bounds: (Vec3, Vec3),
     /// GPU memory of the material textures with their mips, bytes.
     pub texture_bytes: u64,
@@ -514,6 +543,7 @@ impl GpuScene {
             spot_lights: instance_buffer("spot lights", &unshadowed_spots),
             spot_light_count: unshadowed_spots.len() as u32,
             shadowed_spot: instance_buffer("shadowed spot light", &shadowed_spot),
+            light_volumes: light_volumes(scene),
             bounds: scene.bounds(),
             transparent,
             texture_bytes,
@@ -697,9 +727,7 @@ fn world_bounds(mesh: &crate::scene::Mesh, world_from_object: Mat4) -> (Vec3, f3
 pub fn light_instances(scene: &Scene) -> (Vec<LightInstance>, Vec<LightInstance>) {
     let mut points = Vec::new();
     let mut spots = Vec::new();
-    let shadowed_spot =
-        scene.lights.iter().position(|l| l.casts_shadows && matches!(l.kind, LocalLightKind::Spot { .. }));
-    for (index, light) in scene.lights.iter().enumerate() {
+    for (light, volume) in scene.lights.iter().zip(light_volumes(scene)) {
         let color = (light.color * light.intensity_cd).extend(0.0);
         let position_range = light.position.extend(light.range_m.max(0.01));
         match light.kind {
@@ -720,7 +748,7 @@ pub fn light_instances(scene: &Scene) -> (Vec<LightInstance>, Vec<LightInstance>
                     spot: Vec4::new(
                         inner.cos(),
                         outer.tan(),
-                        if shadowed_spot == Some(index) { 1.0 } else { 0.0 },
+                        if volume == LightVolume::ShadowedSpot { 1.0 } else { 0.0 },
                         0.0,
                     ),
                 })

@@ -84,6 +84,8 @@ pub struct Renderer {
     /// What the targets hold: the inputs of the last frame rendered into them; None when
     /// they hold nothing reusable (a new scene, a new size, a data read-back).
     held: Option<HeldFrame>,
+    /// The scene light whose reach the heatmap marks ([`Renderer::set_light_focus`]).
+    light_focus: Option<usize>,
     /// Whether [`Renderer::render`] re-runs only what changed since the last frame.
     reuse: bool,
     /// Deferred lighting (the talk's) or the forward reference.
@@ -103,6 +105,7 @@ struct HeldFrame {
     camera: Camera,
     look: LookSettings,
     view: DebugView,
+    light_focus: Option<usize>,
 }
 
 impl Renderer {
@@ -160,6 +163,7 @@ impl Renderer {
             profiling: false,
             resume_from: None,
             held: None,
+            light_focus: None,
             reuse: true,
             path: RenderPath::Deferred,
             last_resumed: None,
@@ -312,6 +316,17 @@ impl Renderer {
         self.rebuild_bind_groups();
     }
 
+    /// Mark where one of the scene's lights (by index) reaches in the heatmap view: the
+    /// light count target's second channel holds 1 where it lights a pixel, and the heatmap
+    /// dims every pixel it does not reach (the editor's Scene tab selection). None: no light.
+    pub fn set_light_focus(&mut self, light: Option<usize>) {
+        self.light_focus = light;
+    }
+
+    pub fn light_focus(&self) -> Option<usize> {
+        self.light_focus
+    }
+
     /// Light the frame with the talk's deferred passes (the default) or the forward
     /// reference path ([`passes::forward`]).
     pub fn set_path(&mut self, path: RenderPath) {
@@ -392,6 +407,7 @@ impl Renderer {
             view: input.view,
             shadow_map_size: size,
             spot_shadow: spot.map(|(_, clip, texel_at_1m)| (clip, texel_at_1m)),
+            light_focus: self.focused_volume().is_some(),
         });
         self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
     }
@@ -407,7 +423,12 @@ impl Renderer {
         self.last_resumed = self.resume_from;
         self.render_recorded(input);
         self.resume_from = None;
-        self.held = Some(HeldFrame { camera: *input.camera, look: input.look.clone(), view: input.view });
+        self.held = Some(HeldFrame {
+            camera: *input.camera,
+            look: input.look.clone(),
+            view: input.view,
+            light_focus: self.light_focus,
+        });
     }
 
     /// Whether [`Renderer::render`] re-runs only what changed (on by default; the bench
@@ -435,7 +456,8 @@ impl Renderer {
         }
         let look = Self::resume_stage(&held.look, input.look)?;
         let camera = if held.camera == *input.camera { Stage::View } else { Stage::GBuffer };
-        let view = if held.view == input.view {
+        let focus_moved = held.light_focus != self.light_focus && input.view == DebugView::Heatmap;
+        let view = if held.view == input.view && !focus_moved {
             Stage::View
         } else if input.view == DebugView::Heatmap {
             // The light volumes count overlaps only for the heatmap.
@@ -485,12 +507,18 @@ impl Renderer {
             screen: &self.bind_groups,
             shadow_read: &self.passes.shadow.read_bind_group,
             input: *input,
+            light_focus: self.focused_volume(),
             timer: self.timer.as_ref().filter(|_| self.profiling),
         };
         self.passes.record(&mut ctx, plan);
         if plan.runs(Stage::Shadows) && input.look.lighting.shadows_enabled {
             self.shadow_valid = true;
         }
+    }
+
+    /// The focused light's volume in the light volume pass, if it is one of the scene's.
+    fn focused_volume(&self) -> Option<gpu_scene::LightVolume> {
+        self.light_focus.and_then(|i| self.gpu_scene.light_volumes.get(i).copied())
     }
 
     /// The stage a frame of look `b` can resume at over a frame of look `a` (same camera,

@@ -188,6 +188,7 @@ mod tests {
             ("dof_enabled", offset_of!(FrameUniforms, dof_enabled)),
             ("debug_view", offset_of!(FrameUniforms, debug_view)),
             ("heatmap_budget_lights", offset_of!(FrameUniforms, heatmap_budget_lights)),
+            ("heatmap_focus", offset_of!(FrameUniforms, heatmap_focus)),
             ("shadows", offset_of!(FrameUniforms, shadows)),
             ("ao", offset_of!(FrameUniforms, ao)),
             ("tone", offset_of!(FrameUniforms, tone)),

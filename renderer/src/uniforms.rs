@@ -33,7 +33,9 @@ pub struct FrameUniforms {
     pub dof_enabled: f32,
     pub debug_view: u32,
     pub heatmap_budget_lights: f32,
-    pub _pad: [f32; 2],
+    /// 1 while the heatmap shows one focused light's reach ([`FrameParams::light_focus`]).
+    pub heatmap_focus: f32,
+    pub _pad: f32,
     pub shadows: ShadowUniform,
     pub ao: AoUniform,
     pub tone: ToneUniform,
@@ -195,6 +197,8 @@ pub struct FrameParams<'a> {
     pub shadow_map_size: u32,
     /// The shadowed spot light's projection and its texel size at 1 m, if there is one.
     pub spot_shadow: Option<(Mat4, f32)>,
+    /// A light is focused: the heatmap marks where it reaches ([`crate::Renderer::set_light_focus`]).
+    pub light_focus: bool,
 }
 
 impl FrameUniforms {
@@ -240,7 +244,8 @@ impl FrameUniforms {
             dof_enabled: flag(look.dof.enabled),
             debug_view: p.view.shader_id(),
             heatmap_budget_lights: look.heatmap.budget as f32,
-            _pad: [0.0; 2],
+            heatmap_focus: flag(p.light_focus),
+            _pad: 0.0,
             shadows: ShadowUniform::new(lighting, &maps),
             ao: AoUniform::new(&look.ssao),
             tone: ToneUniform::new(&look.tonemap, &look.grading),

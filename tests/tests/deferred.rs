@@ -192,6 +192,59 @@ fn heatmap_counts_equal_the_analytic_overlap() {
     assert!(max_count >= 4, "the test scene should overlap at least 4 lights somewhere (max {max_count})");
 }
 
+/// The editor's selected light: the heatmap's second channel is exactly that light's reach
+/// (point light, unshadowed spot, shadowed spot), the overlap count is unchanged, and the
+/// heatmap picture dims only the pixels it does not reach.
+#[test]
+fn heatmap_marks_exactly_the_focused_lights_reach() {
+    let gpu = gpu();
+    let cam = camera(vec3(0.0, 9.0, 9.0), Vec3::ZERO);
+    let look = LookSettings::default();
+    for (focus, shadowed) in [(3, false), (14, false), (14, true)] {
+        let mut scene = overlap_scene();
+        scene.lights[14].casts_shadows = shadowed;
+        let mut r = renderer(&gpu, &scene, W, H);
+        let input = |view| FrameInput { camera: &cam, look: &look, view };
+        let positions = r.render_view_data(&input(DebugView::Position)).unwrap();
+        let unfocused = r.render_view_data(&input(DebugView::Heatmap)).unwrap();
+        let plain_picture = r.render_rgba8(&input(DebugView::Heatmap)).unwrap();
+        r.set_light_focus(Some(focus));
+        let focused = r.render_view_data(&input(DebugView::Heatmap)).unwrap();
+        let picture = r.render_rgba8(&input(DebugView::Heatmap)).unwrap();
+        let (mut reached, mut checked, mut dimmed) = (0, 0, 0);
+        for y in 0..H {
+            for x in 0..W {
+                let p = positions.at(x, y);
+                let [count, reach, ..] = focused.at(x, y);
+                assert_eq!(count, unfocused.at(x, y)[0], "pixel {x},{y}: the overlap count changed with the focus");
+                if p[3] == 0.0 || y > H - 30 {
+                    continue; // sky, and the legend along the bottom
+                }
+                let light = &scene.lights[focus..focus + 1];
+                let Some(expected) = analytic_count(light, Vec3::new(p[0], p[1], p[2]), 0.02) else { continue };
+                assert_eq!(reach, expected as f32, "light {focus} (shadowed: {shadowed}), pixel {x},{y}");
+                checked += 1;
+                reached += expected as usize;
+                let i = ((y * W + x) * 4) as usize;
+                let (shown, plain) = (&picture[i..i + 3], &plain_picture[i..i + 3]);
+                let brightest = |rgb: &[u8]| *rgb.iter().max().unwrap() as u32;
+                if expected == 1 {
+                    assert_eq!(shown, plain, "pixel {x},{y}: its reach is shown as it was");
+                } else if brightest(plain) > 60 {
+                    assert!(
+                        brightest(shown) * 2 < brightest(plain),
+                        "pixel {x},{y}: {shown:?} is not dimmed from {plain:?}"
+                    );
+                    dimmed += 1;
+                }
+            }
+        }
+        assert!(checked > 20000, "only {checked} pixels checked");
+        assert!(reached > 300, "light {focus} reaches only {reached} pixels in view");
+        assert!(dimmed > 300, "only {dimmed} lit pixels outside its reach were dimmed");
+    }
+}
+
 #[test]
 fn heatmap_counts_stay_exact_with_the_camera_inside_volumes() {
     let mut scene = overlap_scene();

@@ -1,6 +1,7 @@
 //! The editor as a desktop tool, driven through egui_kittest on the real `EditorApp`: the
 //! docked layout (a tab closed and reopened from the Window menu, a tab moved, the layout
-//! back after a restart, Reset layout), a parameter's reset button and its
+//! back after a restart, Reset layout), a selected light's outline and its reach in the
+//! heatmap, a parameter's reset button and its
 //! changed-since-saved marker, the parameter search, F12 (the PNG equals the viewport's
 //! pixels, the look beside it), the notification and the Log entry of a failed load, and the
 //! Stats tab's figures.
@@ -16,9 +17,11 @@ use lookdev::dock::{self, Tab};
 use lookdev::editor::EditorApp;
 use lookdev::state::EditorState;
 use lookdev::ui::file_ui::StatusKind;
+use lookdev::ui::scene_panel::SHOW_REACH_LABEL;
 use lookdev::ui::{changed_marker_label, reset_button_label};
+use lookdev_renderer::DebugView;
 use lookdev_renderer::LookSettings;
-use lookdev_tests::editor::{assert_named, pixels, state_dir};
+use lookdev_tests::editor::{assert_named, mean_rgb, pixels, state_dir};
 
 fn editor(state_dir: &Path) -> Harness<'static, EditorApp> {
     drop(lookdev_tests::gpu());
@@ -75,13 +78,31 @@ fn the_dock_closes_reopens_moves_and_keeps_its_layout() {
     harness.key_press(Key::Escape);
     harness.run();
 
-    // Move the Log tab into the Look tab's leaf (what a drag does), close the timeline.
-    {
-        let dock = harness.state_mut().dock_mut();
-        let log = dock.find_tab(&Tab::Log).unwrap();
-        let look = dock.find_tab(&Tab::Look).unwrap();
-        dock.move_tab(log, (look.node_path(), egui_dock::TabInsert::Append));
+    // Drag the Log tab by its title with the pointer and drop it on the Look tab's tab bar,
+    // beside the Look title; close the timeline.
+    let title_rect = |harness: &Harness<'_, EditorApp>, title: &str| {
+        let node = harness.get_all_by_label(title).min_by(|a, b| a.rect().top().total_cmp(&b.rect().top())).unwrap();
+        node.rect()
+    };
+    let from = title_rect(&harness, "Log").center();
+    let look_title = title_rect(&harness, "Look");
+    let to = look_title.right_center() + Vec2::new(40.0, 0.0);
+    harness.hover_at(from);
+    harness.run();
+    harness.drag_at(from);
+    harness.step();
+    // While a tab is dragged the dock repaints every frame: step, don't wait to settle.
+    for step in 1..=12 {
+        harness.hover_at(from + (to - from) * (step as f32 / 12.0));
+        harness.step();
     }
+    for _ in 0..4 {
+        harness.hover_at(to);
+        harness.step();
+    }
+    harness.drop_at(to);
+    harness.step();
+    harness.run();
     dock::set_open(harness.state_mut().dock_mut(), Tab::Timeline, false);
     harness.run();
     harness.run();
@@ -113,6 +134,37 @@ fn the_dock_closes_reopens_moves_and_keeps_its_layout() {
         .filter(|(x, y, p)| inside(*x, *y) && after.get_pixel(*x, *y) != *p && after.get_pixel(*x, *y)[0] > 200)
         .count();
     assert!(outlined > 50, "the light's volume is outlined in the viewport ({outlined} pixels changed)");
+
+    // "Show its reach in the heatmap": the Heatmap view, everything the light does not reach
+    // dimmed; deselecting it brings the whole heatmap back. The smallest light reaches only
+    // part of the view (the first one reaches all of it).
+    let lights = &harness.state().state.scene.lights;
+    let small = (0..lights.len()).min_by(|&a, &b| lights[a].range_m.total_cmp(&lights[b].range_m)).unwrap();
+    let first = lights[small].name.clone();
+    let click_light = |harness: &mut Harness<'static, EditorApp>| {
+        harness.get_all_by_label_contains(&format!("{first} ·")).next().unwrap().scroll_to_me();
+        harness.run();
+        harness.get_all_by_label_contains(&format!("{first} ·")).next().unwrap().click();
+        harness.run();
+    };
+    click_light(&mut harness);
+    assert_eq!(harness.state().state.selected_light, Some(small));
+    harness.get_by_label(SHOW_REACH_LABEL).scroll_to_me();
+    harness.run();
+    harness.get_by_label(SHOW_REACH_LABEL).click();
+    harness.run();
+    harness.run();
+    assert_eq!(harness.state().state.view, DebugView::Heatmap, "the button switches to the heatmap");
+    let focused = mean_rgb(&pixels(&harness));
+    click_light(&mut harness);
+    harness.run();
+    assert_eq!(harness.state().state.selected_light, None, "clicking it again deselects it");
+    let whole = mean_rgb(&pixels(&harness));
+    assert!(
+        focused < whole * 0.9,
+        "the heatmap dims what the selected light does not reach ({focused:.1} vs {whole:.1})"
+    );
+    harness.state_mut().state.view = DebugView::Final;
 
     // Reset layout: the default arrangement again.
     open_window_menu(&mut harness);

@@ -4,6 +4,7 @@
 //! A file that cannot be loaded leaves the current scene in place and shows the error as one
 //! red sentence.
 
+use lookdev_renderer::DebugView;
 use lookdev_renderer::scene::builtin;
 
 use crate::state::EditorState;
@@ -109,6 +110,9 @@ fn scene_label(name: &str) -> String {
     std::path::Path::new(name).file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| name.to_string())
 }
 
+/// The Scene tab's button that shows the selected light's reach in the heatmap.
+pub const SHOW_REACH_LABEL: &str = "Show its reach in the heatmap";
+
 /// The scene's objects and local lights; clicking a light selects it (again: deselects).
 fn contents_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     const SHOWN: usize = 200;
@@ -123,6 +127,16 @@ fn contents_ui(ui: &mut egui::Ui, state: &mut EditorState) {
             if lights.is_empty() {
                 ui.weak("No local lights (the look's default sun lights the scene).");
             }
+            // Always there (greyed without a selection), so the list never moves under the pointer.
+            let can_show = state.selected_light.is_some() && state.view != DebugView::Heatmap;
+            if ui
+                .add_enabled(can_show, egui::Button::new(SHOW_REACH_LABEL))
+                .on_hover_text("Switch the viewport to the Heatmap view, with the selected light's reach marked")
+                .on_disabled_hover_text("Select a light below (in any view but the heatmap)")
+                .clicked()
+            {
+                state.view = DebugView::Heatmap;
+            }
             let mut clicked = None;
             for (i, light) in lights.iter().enumerate().take(SHOWN) {
                 let kind = match light.kind {
@@ -132,7 +146,10 @@ fn contents_ui(ui: &mut egui::Ui, state: &mut EditorState) {
                 let text = format!("{} · {kind} · {:.0} cd · {:.1} m", light.name, light.intensity_cd, light.range_m);
                 if ui
                     .selectable_label(state.selected_light == Some(i), text)
-                    .on_hover_text("Select: its volume is outlined in the viewport (click again to deselect)")
+                    .on_hover_text(
+                        "Select: its volume is outlined in the viewport, and the Heatmap view dims every \
+                         pixel it does not reach (click again to deselect)",
+                    )
                     .clicked()
                 {
                     clicked = Some(i);

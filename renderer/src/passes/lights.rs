@@ -5,7 +5,10 @@
 //! correct with the camera inside the volume too. Depth clamping (when the adapter has it)
 //! keeps volumes that cross the far plane whole. The fragment shader rejects points outside
 //! the exact volume (range, cone angle) and blends additively into HDR and, as +1, into the
-//! light-overlap count that the heatmap shows.
+//! light-overlap count that the heatmap shows. With a focused light (the editor's selection)
+//! the count's second channel gets +1 from that light's volume alone — the blend constant
+//! scales the shader's (1, 1) by (1, 0) for the others and (1, 1) for it — so the heatmap
+//! can show where that one light reaches.
 //!
 //! The unit shapes are built to circumscribe the true sphere / cone, so the low-poly mesh
 //! never cuts off lit pixels.
@@ -15,7 +18,7 @@ use wgpu::util::DeviceExt;
 
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::gpu_scene::LightInstance;
+use crate::gpu_scene::{LightInstance, LightVolume};
 use crate::layouts::Layouts;
 use crate::shader;
 use crate::targets::*;
@@ -164,10 +167,18 @@ impl LightsPass {
                 operation: wgpu::BlendOperation::Add,
             },
         };
-        let target = |format: wgpu::TextureFormat, on: bool| {
+        let target = |format: wgpu::TextureFormat, blend: wgpu::BlendState, on: bool| {
             let write_mask = if on { wgpu::ColorWrites::ALL } else { wgpu::ColorWrites::empty() };
-            Some(wgpu::ColorTargetState { format, blend: Some(additive), write_mask })
+            Some(wgpu::ColorTargetState { format, blend: Some(blend), write_mask })
         };
+        // The count target adds the shader's (1, 1) scaled by the blend constant: (1, 0) for
+        // every light, (1, 1) for the focused one, so green holds where that light reaches.
+        let by_constant = wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::Constant,
+            dst_factor: wgpu::BlendFactor::One,
+            operation: wgpu::BlendOperation::Add,
+        };
+        let counted = wgpu::BlendState { color: by_constant, alpha: by_constant };
         // `counting`: also add 1 to the light-overlap count (the heatmap view reads it; in
         // every other view the count target is left alone, one blended target fewer).
         let pipeline = |label: &str, module: &wgpu::ShaderModule, counting: bool| {
@@ -209,7 +220,7 @@ impl LightsPass {
                     module,
                     entry_point: Some("light_fs"),
                     compilation_options: Default::default(),
-                    targets: &[target(HDR_FORMAT, true), target(LIGHT_COUNT_FORMAT, counting)],
+                    targets: &[target(HDR_FORMAT, additive, true), target(LIGHT_COUNT_FORMAT, counted, counting)],
                 }),
                 multiview_mask: None,
                 cache: None,
@@ -256,17 +267,36 @@ impl LightsPass {
         pass.set_bind_group(0, ctx.frame, &[]);
         pass.set_bind_group(1, &ctx.screen.gbuffer, &[]);
         pass.set_bind_group(3, ctx.shadow_read, &[]);
-        for (pipeline, mesh, instances, count) in [
+        let focus = ctx.light_focus.filter(|_| count_lights);
+        let blend_constant = |focused: bool| wgpu::Color { r: 1.0, g: if focused { 1.0 } else { 0.0 }, b: 0.0, a: 0.0 };
+        pass.set_blend_constant(blend_constant(false));
+        let groups = [
             (&self.pipelines[count_lights as usize], &self.sphere, &scene.point_lights, scene.point_light_count),
             (&self.pipelines[count_lights as usize], &self.cone, &scene.spot_lights, scene.spot_light_count),
             (&self.shadowed_pipelines[count_lights as usize], &self.cone, &scene.shadowed_spot, 1),
-        ] {
+        ];
+        // The focused light's instance in its group, drawn last with its own blend constant.
+        let focused_in = |group: usize| match (focus, group) {
+            (Some(LightVolume::Point(i)), 0) | (Some(LightVolume::Spot(i)), 1) => Some(i),
+            (Some(LightVolume::ShadowedSpot), 2) => Some(0),
+            _ => None,
+        };
+        for (group, (pipeline, mesh, instances, count)) in groups.iter().enumerate() {
             let Some(instances) = instances else { continue };
             pass.set_pipeline(pipeline);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_vertex_buffer(1, instances.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.index_count, 0, 0..count);
+            match focused_in(group).filter(|&i| i < *count) {
+                None => pass.draw_indexed(0..mesh.index_count, 0, 0..*count),
+                Some(i) => {
+                    pass.draw_indexed(0..mesh.index_count, 0, 0..i);
+                    pass.draw_indexed(0..mesh.index_count, 0, i + 1..*count);
+                    pass.set_blend_constant(blend_constant(true));
+                    pass.draw_indexed(0..mesh.index_count, 0, i..i + 1);
+                    pass.set_blend_constant(blend_constant(false));
+                }
+            }
         }
     }
 }
