@@ -37,6 +37,12 @@ struct Dof {
 @group(1) @binding(5) var input_c: texture_2d<f32>;
 @group(1) @binding(6) var input_d: texture_2d<f32>;
 @group(1) @binding(7) var<uniform> dof: Dof;
+// The composite's blur levels 1 (half size), 2 and 3 (quarter size), read with hardware
+// bilinear filtering (LEVEL_FORMAT is filterable; the CoC/depth map is not, see dof_bilinear).
+@group(1) @binding(8) var level1_texture: texture_2d<f32>;
+@group(1) @binding(9) var level2_texture: texture_2d<f32>;
+@group(1) @binding(10) var level3_texture: texture_2d<f32>;
+@group(1) @binding(11) var level_sampler: sampler;
 
 // Tap weight of a sharp pixel: small, so that an all-sharp footprint still renormalises to
 // a plain Gaussian instead of dividing by zero (no black seams), yet sharp pixels barely
@@ -160,14 +166,22 @@ fn dof_blur_quarter_fs(in: FullscreenOut) -> QuarterBlurOut {
 
 // Level k (1..3) at a full-size pixel: bilinear over the premultiplied texels, then divided
 // by the summed CoC weights (the renormalisation).
+// The same bilinear weights as dof_bilinear: a reduced texel centre i sits at full-size
+// position (i + 0.5) * ratio, so the full-size pixel centre maps to (pixel + 0.5) / ratio
+// reduced texels; the sampler clamps at the edges as dof_bilinear does.
+fn dof_filtered(t: texture_2d<f32>, pixel: vec2<i32>, ratio: f32) -> vec4<f32> {
+    let uv = (vec2<f32>(pixel) + 0.5) / (ratio * vec2<f32>(textureDimensions(t)));
+    return textureSampleLevel(t, level_sampler, uv, 0.0);
+}
+
 fn dof_level(k: u32, pixel: vec2<i32>) -> vec3<f32> {
     var v: vec4<f32>;
     if (k == 1u) {
-        v = dof_bilinear(input_a, pixel, 2.0);
+        v = dof_filtered(level1_texture, pixel, 2.0);
     } else if (k == 2u) {
-        v = dof_bilinear(input_b, pixel, 4.0);
+        v = dof_filtered(level2_texture, pixel, 4.0);
     } else {
-        v = dof_bilinear(input_c, pixel, 4.0);
+        v = dof_filtered(level3_texture, pixel, 4.0);
     }
     return v.rgb / max(v.a, 1e-12);
 }

@@ -21,9 +21,9 @@ override ALPHA_TEST: bool = true;
 
 @fragment
 fn forward_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
-    let material = materials[in.material];
+    let material = surface_material(in);
     let texels = sample_material_at(in);
-    let base = material.base_color * texels.base * in.color;
+    let base = texels.base * in.color;
     if (ALPHA_TEST && material.params.z > 0.5 && base.a < material.params.y) {
         discard;
     }

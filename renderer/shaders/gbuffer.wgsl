@@ -15,9 +15,9 @@ override ALPHA_TEST: bool = true;
 
 @fragment
 fn gbuffer_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> GbufferTargets {
-    let material = materials[in.material];
+    let material = surface_material(in);
     let texels = sample_material_at(in);
-    let base = material.base_color * texels.base * in.color;
+    let base = texels.base * in.color;
     // The pipeline for alpha-masked materials cuts at the cutoff; the others have no
     // discard at all, which keeps early depth testing.
     if (ALPHA_TEST && material.params.z > 0.5 && base.a < material.params.y) {

@@ -101,7 +101,7 @@ struct Surface {
 // base colour and the metallic-roughness texel (B metal, G rough; white when the material
 // has no texture): diffuse = base * (1 - metal), F0 = mix(0.04, base, metal),
 // gloss = 1 - rough. Other materials give their albedo, specular colour and gloss.
-fn material_surface(material: MaterialData, base: vec4<f32>, metal_rough_texel: vec4<f32>) -> Surface {
+fn material_surface(material: SurfaceMaterial, base: vec4<f32>, metal_rough_texel: vec4<f32>) -> Surface {
     var s: Surface;
     if (material.metal_rough.z > 0.5) {
         let metal = clamp(material.metal_rough.x * metal_rough_texel.b, 0.0, 1.0);
@@ -121,7 +121,7 @@ fn material_surface(material: MaterialData, base: vec4<f32>, metal_rough_texel: 
 // viewer on back faces (both sides are drawn), tilted by the tangent-space normal map when
 // the material has one. `tangent` is the view-space tangent, w the bitangent sign
 // (bitangent = cross(normal, tangent) * w, as glTF and MikkTSpace define it).
-fn shading_normal(material: MaterialData, normal: vec3<f32>, tangent: vec4<f32>, texel: vec4<f32>,
+fn shading_normal(material: SurfaceMaterial, normal: vec3<f32>, tangent: vec4<f32>, texel: vec4<f32>,
                   front_facing: bool) -> vec3<f32> {
     var n = normalize(normal);
     let side = select(-1.0, 1.0, front_facing);
@@ -140,7 +140,7 @@ fn shading_normal(material: MaterialData, normal: vec3<f32>, tangent: vec4<f32>,
 }
 
 // The material's baked ambient occlusion: 1 + strength * (texel - 1).
-fn material_occlusion(material: MaterialData, texel: vec4<f32>) -> f32 {
+fn material_occlusion(material: SurfaceMaterial, texel: vec4<f32>) -> f32 {
     return clamp(1.0 + material.params.w * (texel.r - 1.0), 0.0, 1.0);
 }
 
@@ -192,9 +192,32 @@ struct SceneVaryings {
     // xyz: view-space tangent, w: bitangent sign (flipped for mirroring transforms).
     @location(5) view_tangent: vec4<f32>,
     @location(6) uv_base_metal_rough: vec4<f32>,
+    // The vertex colour times the material's base colour (see SurfaceMaterial).
     @location(7) color: vec4<f32>,
     @location(8) uv_normal_occlusion: vec4<f32>,
+    // The material's shading constants (SurfaceMaterial), flat.
+    @location(9) @interpolate(flat) specular_gloss: vec4<f32>,
+    @location(10) @interpolate(flat) material_params: vec4<f32>,
+    @location(11) @interpolate(flat) metal_rough: vec4<f32>,
+    @location(12) @interpolate(flat) emissive: vec4<f32>,
 };
+
+// What a fragment shader needs of its material (MaterialData's fields of the same names),
+// read once per vertex by `scene_vs` and passed flat: a storage-buffer read per fragment is
+// costly on a software rasteriser such as lavapipe (each one a gather over the SIMD lanes
+// with bounds checks: two vec4 reads cost a 1280x720 G-buffer pass 35 ms there), and the
+// values are constant across an object. The base colour is folded into the interpolated
+// vertex colour (a constant times an interpolated value interpolates exactly).
+struct SurfaceMaterial {
+    specular_gloss: vec4<f32>,
+    params: vec4<f32>,
+    metal_rough: vec4<f32>,
+    emissive: vec4<f32>,
+};
+
+fn surface_material(in: SceneVaryings) -> SurfaceMaterial {
+    return SurfaceMaterial(in.specular_gloss, in.material_params, in.metal_rough, in.emissive);
+}
 
 @vertex
 fn scene_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> SceneVaryings {
@@ -216,7 +239,13 @@ fn scene_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> SceneVar
         out.uv_normal_occlusion = uvs.normal_occlusion;
         out.uv_emissive = uvs.emissive;
     }
-    out.color = v.color;
+    let material = materials[object.material.x];
+    // Base colour times vertex colour: SceneVaryings' `color` is the whole base factor.
+    out.color = v.color * material.base_color;
+    out.specular_gloss = material.specular_gloss;
+    out.material_params = material.params;
+    out.metal_rough = material.metal_rough;
+    out.emissive = material.emissive;
     out.material = object.material.x;
     out.object = object_index;
     return out;

@@ -26,9 +26,9 @@ struct TransparentSurface {
 };
 
 fn transparent_surface(in: SceneVaryings, front_facing: bool) -> TransparentSurface {
-    let material = materials[in.material];
+    let material = surface_material(in);
     let texels = sample_material_at(in);
-    let base = material.base_color * texels.base * in.color;
+    let base = texels.base * in.color;
     let surface = material_surface(material, base, texels.metal_rough);
     var s: TransparentSurface;
     s.p = in.view_position;

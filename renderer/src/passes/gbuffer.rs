@@ -6,6 +6,11 @@
 //! tangents, occlusion and emissive textures, each on its own UV set and UV transform;
 //! alpha-masked materials are cut at their cutoff. Sky pixels keep the clear
 //! values: depth = far plane, so later passes can tell them apart.
+//!
+//! The material's constants reach the fragment shader as flat varyings that the vertex
+//! stage reads from the materials buffer (`SurfaceMaterial` in scene_data.wgsl): a
+//! storage-buffer read per fragment is a gather with bounds checks on a software rasteriser,
+//! and reading the material there cost this pass 122 against 54 ms at 1280x720 on lavapipe.
 
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
