@@ -52,7 +52,8 @@ fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
             return vec4<f32>(normalize(textureLoad(gbuf_normal, pixel, 0).xyz), 1.0);
         }
         case VIEW_ALBEDO: {
-            return vec4<f32>(textureLoad(gbuf_albedo, pixel, 0).rgb, 1.0);
+            let encoded = textureLoad(gbuf_albedo, pixel, 0).rgb;
+            return vec4<f32>(encoded * encoded, 1.0);
         }
         case VIEW_SPECULAR: {
             return textureLoad(gbuf_specular, pixel, 0);

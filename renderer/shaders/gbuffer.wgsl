@@ -30,9 +30,10 @@ fn gbuffer_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> G
     out.depth = -in.view_position.z;
     out.normal = vec4<f32>(n, intensity);
     let surface = material_surface(material, base, texels.metal_rough);
-    // Alpha is reserved for the ambient occlusion term (issue 3); 1 = unoccluded.
-    out.albedo = vec4<f32>(surface.albedo, 1.0);
+    // Colours gamma-2 encoded (targets.rs; gbuffer_read.wgsl squares them). Alpha is
+    // reserved for the ambient occlusion term (issue 3); 1 = unoccluded.
+    out.albedo = vec4<f32>(sqrt(saturate(surface.albedo)), 1.0);
     out.specular = vec4<f32>(surface.specular, surface.gloss);
-    out.emissive = vec4<f32>(emitted / max(intensity, 1e-6), material_occlusion(material, texels.occlusion));
+    out.emissive = vec4<f32>(sqrt(saturate(emitted / max(intensity, 1e-6))), material_occlusion(material, texels.occlusion));
     return out;
 }

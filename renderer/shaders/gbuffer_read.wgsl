@@ -31,11 +31,12 @@ fn load_surface(pixel: vec2<i32>) -> Surface {
     s.view_position = view_position_from_depth(pixel_uv(pixel), s.depth);
     let n = textureLoad(gbuf_normal, pixel, 0);
     s.normal = normalize(n.xyz);
+    // Albedo and emissive colour are gamma-2 encoded (targets.rs): squared back to linear.
     let e = textureLoad(gbuf_emissive, pixel, 0);
-    s.emissive = e.rgb * n.w;
+    s.emissive = e.rgb * e.rgb * n.w;
     s.occlusion = e.a;
     let a = textureLoad(gbuf_albedo, pixel, 0);
-    s.albedo = select(a.rgb, vec3<f32>(1.0), frame.lighting_only > 0.5);
+    s.albedo = select(a.rgb * a.rgb, vec3<f32>(1.0), frame.lighting_only > 0.5);
     s.ao = a.a;
     let sp = textureLoad(gbuf_specular, pixel, 0);
     s.specular = sp.rgb;

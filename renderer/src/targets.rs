@@ -7,11 +7,11 @@
 //! | depth buffer  | Depth32Float  | z-test for the G-buffer; read-only for light volumes |
 //! | gbuf depth    | R32Float      | linear view depth in metres: ~0.06 mm steps at 1 km, SSAO-grade |
 //! | gbuf normal   | Rgba16Float   | view-space normal xyz; w = emissive intensity (radiance of the brightest channel) |
-//! | gbuf albedo   | Rgba8UnormSrgb| diffuse colour; alpha = AO term (1 = unoccluded) |
+//! | gbuf albedo   | Rgba8Unorm    | diffuse colour, gamma-2 encoded (sqrt written, squared read: sRGB's precision in the darks at none of its encode cost, which lavapipe pays per pixel); alpha = AO term (1 = unoccluded) |
 //! | gbuf specular | Rgba8Unorm    | specular colour; alpha = gloss |
-//! | gbuf emissive | Rgba8UnormSrgb| emissive colour / intensity; alpha = the material's baked occlusion |
+//! | gbuf emissive | Rgba8Unorm    | emissive colour / intensity, gamma-2 encoded like albedo; alpha = the material's baked occlusion |
 //! | hdr           | Rgba16Float   | lighting accumulation, additive blending (the talk's FP16) |
-//! | light count   | R16Float      | light-overlap count, additive (exact integers up to 2048) |
+//! | light count   | Rg16Float     | light-overlap count, additive (exact integers up to 2048); g = the focused light's reach |
 //! | output        | Rgba8UnormSrgb| what the viewport shows and PNGs hold |
 //! | view data     | Rgba32Float   | a debug view's raw values for EXR export and tests |
 //! | shadow maps   | Depth32Float  | opaque + translucent shadow depth (passes/shadow.rs owns them) |
@@ -19,9 +19,9 @@
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 pub const GBUF_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Float;
 pub const GBUF_NORMAL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-pub const GBUF_ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub const GBUF_ALBEDO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 pub const GBUF_SPECULAR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-pub const GBUF_EMISSIVE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub const GBUF_EMISSIVE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 pub const LIGHT_COUNT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg16Float;
 pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
