@@ -116,6 +116,10 @@ pub struct SceneArgs {
     /// translucent shadows, SSAO tier and DoF (low, medium, high = the default look's, ultra).
     #[arg(long, value_enum)]
     pub tier: Option<TierArg>,
+    /// Draw every object, also those outside the camera's view (culling on by default: the
+    /// same pixels; for measuring what culling saves).
+    #[arg(long)]
+    pub no_culling: bool,
 }
 
 /// `--tier`: [`FrameTier`] on the command line.
@@ -451,10 +455,11 @@ pub fn camera_for(args: &SceneArgs, scene: &Scene) -> Result<Camera> {
     Ok(camera)
 }
 
-fn headless_renderer(scene: &Scene, (width, height): (u32, u32), path: PathArg) -> Result<(Gpu, Renderer)> {
+fn headless_renderer(scene: &Scene, (width, height): (u32, u32), args: &SceneArgs) -> Result<(Gpu, Renderer)> {
     let gpu = Gpu::new_headless()?;
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue, width, height)?;
-    renderer.set_path(path.into());
+    renderer.set_path(args.path.into());
+    renderer.set_culling(!args.no_culling);
     renderer.try_set_scene(scene)?;
     gpu_errors("uploading the scene")?;
     Ok((gpu, renderer))
@@ -598,7 +603,7 @@ pub fn render(args: &RenderArgs) -> Result<()> {
     files::check_writable(&args.out)?;
     let setup = setup(&args.scene, args.shot.as_deref())?;
     let (camera, look, _) = frame_at(&setup, &args.scene, args.time.unwrap_or(0.0));
-    let (_gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), args.scene.path)?;
+    let (_gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
     write_frame(&mut renderer, &FrameInput { camera: &camera, look: &look, view }, &args.out, exr)
 }
 
@@ -628,7 +633,7 @@ fn render_sequence(args: &RenderArgs, view: DebugView, (first, last): (u32, u32)
     if !(fps > 0.0 && fps <= 1000.0) {
         bail!("--fps {fps} must be more than 0 and at most 1000");
     }
-    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), args.scene.path)?;
+    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
     renderer.set_profiling(renderer.can_profile());
     let count = u64::from(last - first + 1);
     let bar = indicatif::ProgressBar::new(count).with_style(
@@ -735,7 +740,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
     }
     let Setup { scene, look, camera, load_s, .. } = setup(&args.scene, None)?;
     let upload = std::time::Instant::now();
-    let (gpu, mut renderer) = headless_renderer(&scene, args.scene.output_size(&scene), args.scene.path)?;
+    let (gpu, mut renderer) = headless_renderer(&scene, args.scene.output_size(&scene), &args.scene)?;
     let upload_s = upload.elapsed().as_secs_f64();
     require_timestamps(&gpu, &renderer)?;
     renderer.set_profiling(true);
@@ -781,7 +786,7 @@ pub fn bench_interactive(args: &BenchArgs) -> Result<String> {
     check_frames(args.frames)?;
     let setup = setup(&args.scene, None)?;
     let (width, height) = args.scene.output_size(&setup.scene);
-    let (gpu, mut renderer) = headless_renderer(&setup.scene, (width, height), args.scene.path)?;
+    let (gpu, mut renderer) = headless_renderer(&setup.scene, (width, height), &args.scene)?;
     let mut rows = Vec::new();
     for (name, scale) in [("render scale 100 %", 1.0f32), ("interactive scale 50 %", 0.5)] {
         let size = (((width as f32 * scale).round() as u32).max(8), ((height as f32 * scale).round() as u32).max(8));
@@ -833,7 +838,7 @@ pub fn bench_interactive(args: &BenchArgs) -> Result<String> {
 pub fn bench_tiers(args: &BenchArgs) -> Result<String> {
     check_frames(args.frames)?;
     let setup = setup(&args.scene, None)?;
-    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), args.scene.path)?;
+    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
     require_timestamps(&gpu, &renderer)?;
     renderer.set_profiling(true);
     let mut rows = Vec::new();

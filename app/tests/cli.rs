@@ -237,6 +237,20 @@ fn bench_sweeps_the_lights_on_both_paths_and_measures_the_tiers() {
         run_ok(lookdev().args(["render", "--path", path, "--tier", "low", "--size", "64x64", "--out"]).arg(&out));
         assert!(out.exists(), "{path}");
     }
+    // Culling off gives the same picture.
+    let culled = dir.join("deferred.png");
+    let all = dir.join("no-culling.png");
+    run_ok(
+        lookdev()
+            .args(["render", "--path", "deferred", "--tier", "low", "--size", "64x64", "--no-culling"])
+            .arg("--out")
+            .arg(&all),
+    );
+    assert_eq!(
+        image::open(&culled).unwrap().to_rgba8().into_raw(),
+        image::open(&all).unwrap().to_rgba8().into_raw(),
+        "--no-culling changes no pixel"
+    );
 }
 
 #[test]

@@ -86,6 +86,9 @@ pub struct FrameCtx<'a> {
     pub input: FrameInput<'a>,
     /// The light whose reach the heatmap marks ([`crate::Renderer::set_light_focus`]).
     pub light_focus: Option<crate::gpu_scene::LightVolume>,
+    /// The camera's view frustum: the G-buffer and forward passes leave out the objects
+    /// wholly outside it (None: culling is off, [`crate::Renderer::set_culling`]).
+    pub frustum: Option<crate::gpu_scene::Frustum>,
     pub(crate) timer: Option<&'a GpuTimer>,
 }
 

@@ -153,6 +153,28 @@ pub enum DrawSet {
     OpaqueCasters,
 }
 
+/// A view frustum as six inward-facing planes (xyz normal, w offset: inside where
+/// `dot(n, p) + w >= 0`), from a clip-from-world matrix with wgpu's 0..1 depth.
+#[derive(Clone, Copy, Debug)]
+pub struct Frustum {
+    planes: [Vec4; 6],
+}
+
+impl Frustum {
+    pub fn new(clip_from_world: Mat4) -> Frustum {
+        let m = clip_from_world.transpose();
+        let (x, y, z, w) = (m.x_axis, m.y_axis, m.z_axis, m.w_axis);
+        let planes = [w + x, w - x, w + y, w - y, z, w - z].map(|p| p / p.truncate().length().max(1e-20));
+        Frustum { planes }
+    }
+
+    /// False only when the sphere lies wholly outside one of the planes (conservative: a
+    /// sphere near a corner may be kept although it is outside).
+    pub fn may_see(&self, center: Vec3, radius: f32) -> bool {
+        self.planes.iter().all(|p| p.truncate().dot(center) + p.w >= -radius)
+    }
+}
+
 /// The instance buffer that holds a scene light's volume, and its instance there.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LightVolume {
@@ -197,6 +219,8 @@ pub struct GpuScene {
     pub shadowed_spot: Option<wgpu::Buffer>,
     /// Where each of the scene's lights (by index) is drawn in the light volume pass.
     pub light_volumes: Vec<LightVolume>,
+    /// World-space bounding sphere (centre, radius) of each object, by instance index.
+    pub object_bounds: Vec<(Vec3, f32)>,
     pub bounds: (Vec3, Vec3),
     /// GPU memory of the material textures with their mips, bytes.
     pub texture_bytes: u64,
@@ -372,6 +396,7 @@ impl GpuScene {
         let mut objects = Vec::new();
         let mut draws = Vec::new();
         let mut object_lights = Vec::new();
+        let mut object_bounds = Vec::new();
         let mut forward_light_indices: Vec<u32> = Vec::new();
         let default_material = Material::default();
         // Objects ordered by material and mesh, so that those sharing both get consecutive
@@ -415,6 +440,7 @@ impl GpuScene {
                 });
             }
             object_lights.push(chosen);
+            object_bounds.push((center, radius));
             let first_forward_light = forward_light_indices.len() as u32;
             if !transparent {
                 forward_light_indices.extend(forward_lights(&all_lights, center, radius));
@@ -544,6 +570,7 @@ impl GpuScene {
             spot_light_count: unshadowed_spots.len() as u32,
             shadowed_spot: instance_buffer("shadowed spot light", &shadowed_spot),
             light_volumes: light_volumes(scene),
+            object_bounds,
             bounds: scene.bounds(),
             transparent,
             texture_bytes,
@@ -600,8 +627,21 @@ impl GpuScene {
         pipelines: &[&wgpu::RenderPipeline],
         variant: impl Fn(&Draw) -> usize,
     ) {
+        self.draw_visible_with(pass, list, None, pipelines, variant);
+    }
+
+    /// [`GpuScene::draw_list_with`], leaving out the objects whose bounding sphere lies
+    /// wholly outside `frustum` (an instanced draw is cut into runs of visible instances).
+    pub fn draw_visible_with(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        list: &[usize],
+        frustum: Option<&Frustum>,
+        pipelines: &[&wgpu::RenderPipeline],
+        variant: impl Fn(&Draw) -> usize,
+    ) {
         let mut bound_pipeline = usize::MAX;
-        self.draw_each(pass, list, |pass, draw| {
+        self.draw_each(pass, list, frustum, |pass, draw| {
             let v = variant(draw);
             if v != bound_pipeline {
                 pass.set_pipeline(pipelines[v]);
@@ -623,7 +663,26 @@ impl GpuScene {
     /// Record the given draws in order with the pipeline the pass set; groups 1 and 2 are
     /// set here.
     pub fn draw_list(&self, pass: &mut wgpu::RenderPass<'_>, list: &[usize]) {
-        self.draw_each(pass, list, |_, _| {});
+        self.draw_each(pass, list, None, |_, _| {});
+    }
+
+    /// The runs of consecutive instances of `draw` whose objects `frustum` can see (all of
+    /// them without a frustum).
+    pub fn visible_runs(&self, draw: &Draw, frustum: Option<&Frustum>) -> Vec<std::ops::Range<u32>> {
+        let all = draw.object..draw.object + draw.instances;
+        let Some(frustum) = frustum else { return vec![all] };
+        let mut runs: Vec<std::ops::Range<u32>> = Vec::new();
+        for object in all {
+            let (center, radius) = self.object_bounds.get(object as usize).copied().unwrap_or((Vec3::ZERO, f32::MAX));
+            if !frustum.may_see(center, radius) {
+                continue;
+            }
+            match runs.last_mut() {
+                Some(run) if run.end == object => run.end += 1,
+                _ => runs.push(object..object + 1),
+            }
+        }
+        runs
     }
 
     /// The one draw loop: `before(pass, draw)`, then the draw's geometry and material bound
@@ -632,6 +691,7 @@ impl GpuScene {
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         list: &[usize],
+        frustum: Option<&Frustum>,
         mut before: impl FnMut(&mut wgpu::RenderPass<'_>, &Draw),
     ) {
         pass.set_bind_group(1, &self.scene_bind_group, &[]);
@@ -639,17 +699,19 @@ impl GpuScene {
         let mut bound_chunk = usize::MAX;
         for &i in list {
             let draw = &self.draws[i];
+            let runs = self.visible_runs(draw, frustum);
+            if runs.is_empty() {
+                continue;
+            }
             before(pass, draw);
             self.bind_geometry(pass, draw.chunk, &mut bound_chunk);
             if draw.material != bound_material {
                 pass.set_bind_group(2, &self.material_bind_groups[draw.material], &[]);
                 bound_material = draw.material;
             }
-            pass.draw_indexed(
-                draw.first_index..draw.first_index + draw.index_count,
-                draw.base_vertex,
-                draw.object..draw.object + draw.instances,
-            );
+            for instances in runs {
+                pass.draw_indexed(draw.first_index..draw.first_index + draw.index_count, draw.base_vertex, instances);
+            }
         }
     }
 }
@@ -800,7 +862,39 @@ pub fn lights_that_matter(lights: &[LightInstance], center: Vec3, radius: f32) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::shapes;
+    use crate::scene::{Camera, shapes};
+
+    #[test]
+    fn the_frustum_keeps_what_the_camera_may_see_and_drops_what_it_cannot() {
+        let camera = Camera {
+            eye: Vec3::ZERO,
+            target: Vec3::NEG_Z,
+            up: Vec3::Y,
+            fov_y_rad: 90f32.to_radians(),
+            near_m: 0.1,
+            far_m: 100.0,
+        };
+        let frustum = Frustum::new(camera.clip_from_view(1.0) * camera.view_from_world());
+        // In front, straddling each side plane, just past the far plane but reaching back.
+        for (center, radius) in [
+            (Vec3::new(0.0, 0.0, -10.0), 0.5),
+            (Vec3::new(10.5, 0.0, -10.0), 1.0),
+            (Vec3::new(0.0, -10.5, -10.0), 1.0),
+            (Vec3::new(0.0, 0.0, -100.5), 1.0),
+            (Vec3::new(0.0, 0.0, 0.5), 1.0),
+        ] {
+            assert!(frustum.may_see(center, radius), "{center} r {radius} is (partly) inside");
+        }
+        // Behind the eye, beyond the far plane, wholly left of / above the view.
+        for (center, radius) in [
+            (Vec3::new(0.0, 0.0, 5.0), 1.0),
+            (Vec3::new(0.0, 0.0, -102.0), 1.0),
+            (Vec3::new(-12.0, 0.0, -10.0), 1.0),
+            (Vec3::new(0.0, 12.0, -10.0), 1.0),
+        ] {
+            assert!(!frustum.may_see(center, radius), "{center} r {radius} is outside");
+        }
+    }
 
     #[test]
     fn a_split_mesh_keeps_every_triangle_within_the_limits() {

@@ -88,6 +88,8 @@ pub struct Renderer {
     light_focus: Option<usize>,
     /// Whether [`Renderer::render`] re-runs only what changed since the last frame.
     reuse: bool,
+    /// Leave out the objects outside the camera's frustum ([`Renderer::set_culling`]).
+    culling: bool,
     /// Deferred lighting (the talk's) or the forward reference.
     path: RenderPath,
     /// The stage the last frame resumed at; None for a whole frame.
@@ -165,6 +167,7 @@ impl Renderer {
             held: None,
             light_focus: None,
             reuse: true,
+            culling: true,
             path: RenderPath::Deferred,
             last_resumed: None,
             shadow_sun_direction: None,
@@ -431,6 +434,30 @@ impl Renderer {
         });
     }
 
+    /// Whether the G-buffer (and the forward path) leave out the objects whose bounding
+    /// sphere lies wholly outside the camera's frustum (on by default: the same pixels, less
+    /// vertex and triangle work; a test compares both).
+    pub fn set_culling(&mut self, on: bool) {
+        if on != self.culling {
+            self.culling = on;
+            self.held = None;
+        }
+    }
+
+    /// The camera's view frustum at this renderer's aspect ratio.
+    fn camera_frustum(&self, camera: &Camera) -> gpu_scene::Frustum {
+        let aspect = self.targets.width as f32 / self.targets.height.max(1) as f32;
+        gpu_scene::Frustum::new(camera.clip_from_view(aspect) * camera.view_from_world())
+    }
+
+    /// How many of the scene's objects the camera's frustum may see (what the culled passes
+    /// draw), and how many objects there are.
+    pub fn visible_objects(&self, camera: &Camera) -> (usize, usize) {
+        let frustum = self.camera_frustum(camera);
+        let bounds = &self.gpu_scene.object_bounds;
+        (bounds.iter().filter(|(c, r)| frustum.may_see(*c, *r)).count(), bounds.len())
+    }
+
     /// Whether [`Renderer::render`] re-runs only what changed (on by default; the bench
     /// turns it off to measure whole frames).
     pub fn set_reuse(&mut self, on: bool) {
@@ -508,6 +535,7 @@ impl Renderer {
             shadow_read: &self.passes.shadow.read_bind_group,
             input: *input,
             light_focus: self.focused_volume(),
+            frustum: self.culling.then(|| self.camera_frustum(input.camera)),
             timer: self.timer.as_ref().filter(|_| self.profiling),
         };
         self.passes.record(&mut ctx, plan);

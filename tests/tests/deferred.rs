@@ -327,3 +327,43 @@ fn opaque_objects_sharing_a_mesh_and_material_are_one_instanced_draw() {
     assert_eq!(instances as usize, scene.objects.len(), "every object is drawn once");
     assert!(calls * 4 < scene.objects.len(), "{calls} calls for {} objects", scene.objects.len());
 }
+
+/// Frustum culling leaves out objects without changing a pixel: the game, story and arena
+/// scenes from their cameras and from a low camera that sees a corner of the map, deferred
+/// and forward, with culling on and off; on the game map's low camera most objects are
+/// outside the view.
+#[test]
+fn frustum_culling_changes_no_pixel() {
+    use lookdev_renderer::passes::forward::RenderPath;
+    use lookdev_renderer::scene::builtin;
+    let gpu = lookdev_tests::gpu();
+    let look = LookSettings::default();
+    let game = builtin::game();
+    // Near the map's edge, looking out over it: most of the map is behind the camera.
+    let corner = camera(vec3(-30.0, 4.0, -30.0), vec3(-40.0, 0.0, -40.0));
+    let cases = [
+        ("game", &game, game.camera.unwrap()),
+        ("game, low corner camera", &game, corner),
+        ("story", &builtin::story(), builtin::story().camera.unwrap()),
+        ("arena", &builtin::game_arena(120, 16), builtin::game_arena(120, 16).camera.unwrap()),
+    ];
+    for (name, scene, cam) in cases {
+        let mut r = lookdev_tests::renderer(&gpu, scene, W, H);
+        let (visible, total) = r.visible_objects(&cam);
+        assert!(visible > 0 && visible <= total, "{name}: {visible} of {total} visible");
+        for path in [RenderPath::Deferred, RenderPath::Forward] {
+            r.set_path(path);
+            let mut frame = |culling| {
+                r.set_culling(culling);
+                r.render_rgba8(&FrameInput { camera: &cam, look: &look, view: DebugView::Final }).unwrap()
+            };
+            let (culled, all) = (frame(true), frame(false));
+            let differing = culled.chunks_exact(4).zip(all.chunks_exact(4)).filter(|(a, b)| a != b).count();
+            assert_eq!(differing, 0, "{name}, {path:?}: {differing} pixels differ with culling");
+        }
+        println!("{name}: {visible} of {total} objects in the frustum");
+        if name == "game, low corner camera" {
+            assert!(visible * 3 < total, "{name}: {visible} of {total} objects kept");
+        }
+    }
+}

@@ -147,7 +147,8 @@ impl ForwardPass {
         pass.set_bind_group(0, ctx.frame, &[]);
         pass.set_bind_group(3, &self.read_bind_group, &[]);
         let pipelines: Vec<&wgpu::RenderPipeline> = self.pipelines.iter().collect();
-        scene.draw_list_with(&mut pass, &scene.opaque_front_to_back(ctx.input.camera.eye), &pipelines, |d| {
+        let list = scene.opaque_front_to_back(ctx.input.camera.eye);
+        scene.draw_visible_with(&mut pass, &list, ctx.frustum.as_ref(), &pipelines, |d| {
             super::gbuffer::variant(d.textured, d.alpha_test)
         });
     }
