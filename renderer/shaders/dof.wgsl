@@ -131,12 +131,22 @@ fn gaussian(t: texture_2d<f32>, pixel: vec2<i32>, sigma: f32) -> vec4<f32> {
     let axis = select(vec2<i32>(1, 0), vec2<i32>(0, 1), BLUR_AXIS == 1u);
     let r = min(i32(ceil(3.0 * sigma)), DOF_MAX_TAPS);
     let k = -0.5 / (sigma * sigma);
-    var sum = vec4<f32>(0.0);
-    var weight_sum = 0.0;
-    for (var i = -r; i <= r; i++) {
-        let w = exp(f32(i * i) * k);
-        sum += textureLoad(t, clamp(pixel + axis * i, vec2<i32>(0), size - 1), 0) * w;
-        weight_sum += w;
+    // The weights exp(i^2 k) incrementally from the centre out (GPU Gems 3, ch. 40):
+    // w(i) = w(i - 1) * q(i - 1), q(i) = q(i - 1) * exp(2k), q(0) = exp(k); two exps per
+    // pixel instead of one per tap (a software rasteriser evaluates each exp as a
+    // polynomial). Weights only shrink, so a tiny sigma underflows to 0, never to NaN.
+    var sum = textureLoad(t, pixel, 0);
+    var weight_sum = 1.0;
+    var w = 1.0;
+    var q = exp(k);
+    let q_step = exp(2.0 * k);
+    for (var i = 1; i <= r; i++) {
+        w *= q;
+        q *= q_step;
+        let after = textureLoad(t, clamp(pixel + axis * i, vec2<i32>(0), size - 1), 0);
+        let before = textureLoad(t, clamp(pixel - axis * i, vec2<i32>(0), size - 1), 0);
+        sum += (after + before) * w;
+        weight_sum += 2.0 * w;
     }
     return sum / weight_sum;
 }
