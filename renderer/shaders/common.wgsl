@@ -5,8 +5,9 @@
 // The shadow maps' projections and filtering (uniforms.rs `ShadowUniform`).
 struct Shadows {
     // Light clip space from world space: the sun's orthographic map, the spot's perspective one.
-    sun_clip_from_world: mat4x4<f32>,
-    spot_clip_from_world: mat4x4<f32>,
+    // Shadow clip space from view space (the light's clip-from-world times world-from-view).
+    sun_clip_from_view: mat4x4<f32>,
+    spot_clip_from_view: mat4x4<f32>,
     // Sun: depth bias (shadow clip units), PCF radius (texels), map size (texels), 1 = shadows on.
     sun_bias: f32,
     sun_pcf_texels: f32,
@@ -99,6 +100,13 @@ struct Frame {
 fn view_position_from_depth(uv: vec2<f32>, depth: f32) -> vec3<f32> {
     let ndc = vec2<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0);
     return vec3<f32>(ndc * frame.projection.xy * depth, -depth);
+}
+
+// The inverse: the screen uv (0..1, y down) a view-space point in front of the camera
+// projects to, through the same symmetric perspective (two divisions instead of a matrix).
+fn uv_from_view_position(q: vec3<f32>) -> vec2<f32> {
+    let ndc = q.xy / (-q.z * frame.projection.xy);
+    return vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
 }
 
 // The same position through the full inverse projection of the hardware depth buffer;

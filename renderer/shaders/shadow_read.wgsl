@@ -25,11 +25,10 @@ struct ShadowLookup {
 
 // Project a view-space point (pushed off the surface by `normal_offset_m`) into a light's
 // shadow clip space; `bias` is subtracted from the depth, scaled up on grazing surfaces.
-fn shadow_lookup(clip_from_world: mat4x4<f32>, view_position: vec3<f32>, view_normal: vec3<f32>,
+fn shadow_lookup(clip_from_view: mat4x4<f32>, view_position: vec3<f32>, view_normal: vec3<f32>,
                  to_light_view: vec3<f32>, normal_offset_m: f32, bias: f32) -> ShadowLookup {
     let offset_position = view_position + view_normal * normal_offset_m;
-    let world = frame.world_from_view * vec4<f32>(offset_position, 1.0);
-    let clip = clip_from_world * world;
+    let clip = clip_from_view * vec4<f32>(offset_position, 1.0);
     var out: ShadowLookup;
     let ndc = clip.xyz / clip.w;
     out.uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
@@ -71,7 +70,7 @@ fn translucent_filter(depth_map: texture_depth_2d, color_map: texture_2d<f32>, l
 }
 
 fn sun_lookup(view_position: vec3<f32>, view_normal: vec3<f32>) -> ShadowLookup {
-    return shadow_lookup(frame.shadows.sun_clip_from_world, view_position, view_normal, frame.sun_dir_view.xyz,
+    return shadow_lookup(frame.shadows.sun_clip_from_view, view_position, view_normal, frame.sun_dir_view.xyz,
                          frame.shadows.sun_texel_m * 1.5, frame.shadows.sun_bias);
 }
 
@@ -117,7 +116,7 @@ fn spot_translucent(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f3
     if (frame.shadows.spot_on < 0.5) {
         return vec3<f32>(1.0);
     }
-    let l = shadow_lookup(frame.shadows.spot_clip_from_world, view_position, view_normal, view_normal, 0.0, frame.shadows.spot_bias);
+    let l = shadow_lookup(frame.shadows.spot_clip_from_view, view_position, view_normal, view_normal, 0.0, frame.shadows.spot_bias);
     if (!l.inside) {
         return vec3<f32>(1.0);
     }
@@ -129,7 +128,7 @@ fn spot_translucent(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f3
 fn spot_shadow(view_position: vec3<f32>, view_normal: vec3<f32>, to_light_view: vec3<f32>, distance: f32) -> vec3<f32> {
     // Normal offset grows with distance (perspective texels get larger).
     let texel_m = distance * frame.shadows.spot_texel_at_1m;
-    let l = shadow_lookup(frame.shadows.spot_clip_from_world, view_position, view_normal, to_light_view, texel_m * 1.5, frame.shadows.spot_bias);
+    let l = shadow_lookup(frame.shadows.spot_clip_from_view, view_position, view_normal, to_light_view, texel_m * 1.5, frame.shadows.spot_bias);
     if (!l.inside) {
         return vec3<f32>(1.0);
     }

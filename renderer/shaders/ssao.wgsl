@@ -61,6 +61,10 @@ fn occlusion(delta: f32, radius: f32, slope_bias: f32) -> f32 {
     }
     let falloff = max(ssao.falloff_scale * radius, 1e-6);
     let t = clamp(1.0 - (delta - bias) / falloff, 0.0, 1.0);
+    // The default linear falloff skips the pow (uniform branch).
+    if (ssao.falloff_exponent == 1.0) {
+        return t;
+    }
     return pow(t, ssao.falloff_exponent);
 }
 
@@ -74,12 +78,11 @@ fn limited_radius(radius: f32, depth: f32) -> f32 {
 // Off-screen points never occlude (the talk's far-depth border colour).
 fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, radius: f32, slope_bias: f32, use_full: bool) -> f32 {
     let q = p + offset;
-    let clip = frame.clip_from_view * vec4<f32>(q, 1.0);
-    if (clip.w <= 0.0) {
+    // Behind the eye (clip w = -z <= 0).
+    if (q.z >= 0.0) {
         return 0.0;
     }
-    let ndc = clip.xy / clip.w;
-    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    let uv = uv_from_view_position(q);
     if (any(uv < vec2<f32>(0.0)) || any(uv >= vec2<f32>(1.0))) {
         return 0.0;
     }
@@ -259,7 +262,10 @@ fn upsampled_ao(pixel: vec2<i32>) -> vec4<f32> {
             let n = g.xyz;
             let bilinear = select(1.0 - f.x, f.x, i == 1) * select(1.0 - f.y, f.y, j == 1);
             let depth_weight = 1.0 / (1e-4 + abs(d - depth) / max(depth, 1e-6) * 100.0);
-            let normal_weight = pow(max(dot(n, normal), 0.0), 8.0);
+            // cos^8 by three squarings (pow is an exp and a log per tap on lavapipe).
+            let c2 = max(dot(n, normal), 0.0) * max(dot(n, normal), 0.0);
+            let c4 = c2 * c2;
+            let normal_weight = c4 * c4;
             let similarity = depth_weight * normal_weight;
             let w = bilinear * similarity;
             let ao = textureLoad(ao_input, p, 0);

@@ -57,8 +57,15 @@ fn tonemap_color(hdr: vec3<f32>) -> vec3<f32> {
     c = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
     let luma = dot(c, vec3<f32>(0.2126, 0.7152, 0.0722));
     c = vec3<f32>(luma) + (c - vec3<f32>(luma)) * frame.tone.saturation;
-    c = 0.18 * spow(c / 0.18, vec3<f32>(frame.tone.contrast));
+    // The two power curves only where they change something (the default grading has
+    // contrast 1 and gamma 1): each is an exp and a log per channel on a software
+    // rasteriser. The branches are uniform across the frame.
+    if (frame.tone.contrast != 1.0) {
+        c = 0.18 * spow(c / 0.18, vec3<f32>(frame.tone.contrast));
+    }
     c = frame.tone.gain.rgb * (c + frame.tone.lift.rgb * (vec3<f32>(1.0) - c));
-    c = spow(c, frame.tone.inv_gamma.rgb);
+    if (any(frame.tone.inv_gamma.rgb != vec3<f32>(1.0))) {
+        c = spow(c, frame.tone.inv_gamma.rgb);
+    }
     return clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
 }

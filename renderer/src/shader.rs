@@ -194,8 +194,8 @@ mod tests {
             ("tone", offset_of!(FrameUniforms, tone)),
         ];
         let shadows = [
-            ("sun_clip_from_world", offset_of!(ShadowUniform, sun_clip_from_world)),
-            ("spot_clip_from_world", offset_of!(ShadowUniform, spot_clip_from_world)),
+            ("sun_clip_from_view", offset_of!(ShadowUniform, sun_clip_from_view)),
+            ("spot_clip_from_view", offset_of!(ShadowUniform, spot_clip_from_view)),
             ("sun_bias", offset_of!(ShadowUniform, sun_bias)),
             ("sun_pcf_texels", offset_of!(ShadowUniform, sun_pcf_texels)),
             ("sun_map_texels", offset_of!(ShadowUniform, sun_map_texels)),

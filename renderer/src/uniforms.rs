@@ -45,8 +45,10 @@ pub struct FrameUniforms {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct ShadowUniform {
-    pub sun_clip_from_world: Mat4,
-    pub spot_clip_from_world: Mat4,
+    /// The sun's and the shadowed spot light's shadow clip space from *view* space (their
+    /// clip-from-world times the camera's world-from-view: one matrix per lookup).
+    pub sun_clip_from_view: Mat4,
+    pub spot_clip_from_view: Mat4,
     pub sun_bias: f32,
     pub sun_pcf_texels: f32,
     pub sun_map_texels: f32,
@@ -68,6 +70,8 @@ pub struct ShadowMaps {
     pub spot: Option<(Mat4, f32)>,
     /// The scene's bounds (the sun's map spans their bounding sphere).
     pub scene_bounds: (Vec3, Vec3),
+    /// The camera's world-from-view, folded into the projections above.
+    pub world_from_view: Mat4,
 }
 
 fn flag(on: bool) -> f32 {
@@ -78,8 +82,8 @@ impl ShadowUniform {
     pub fn new(lighting: &LightingSettings, maps: &ShadowMaps) -> ShadowUniform {
         let size = maps.sun.map_or(lighting.shadow_map_size, |s| s.1) as f32;
         ShadowUniform {
-            sun_clip_from_world: maps.sun.map_or(Mat4::IDENTITY, |s| s.0),
-            spot_clip_from_world: maps.spot.map_or(Mat4::IDENTITY, |s| s.0),
+            sun_clip_from_view: maps.sun.map_or(Mat4::IDENTITY, |s| s.0) * maps.world_from_view,
+            spot_clip_from_view: maps.spot.map_or(Mat4::IDENTITY, |s| s.0) * maps.world_from_view,
             sun_bias: lighting.shadow_bias_texels / (2.0 * size),
             sun_pcf_texels: lighting.shadow_pcf_radius_texels,
             sun_map_texels: size,
@@ -220,6 +224,7 @@ impl FrameUniforms {
             sun: p.sun.map(|sun| (sun_shadow_clip_from_world(p.scene_bounds, sun.direction_to_sun), p.shadow_map_size)),
             spot: p.spot_shadow,
             scene_bounds: p.scene_bounds,
+            world_from_view: view_from_world.inverse(),
         };
         let ambient = Vec3::from(lighting.ambient_color) * lighting.ambient_intensity;
         FrameUniforms {
