@@ -255,14 +255,7 @@ impl DofPass {
                 &[0; 8],
             )
             .create_view(&Default::default());
-        let level_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("dof levels"),
-            address_mode_u: wgpu::AddressMode::ClampToEdge,
-            address_mode_v: wgpu::AddressMode::ClampToEdge,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
+        let level_sampler = super::linear_clamp_sampler(device, "dof levels", None);
         let targets = DofTargets::new(device, (screen.width, screen.height));
         let bind_groups = Self::bind_groups(device, &layout, screen, &targets, &uniforms, &dummy, &level_sampler);
         Ok(DofPass { layout, pipelines, uniforms, dummy, level_sampler, targets, bind_groups })

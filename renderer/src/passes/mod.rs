@@ -15,6 +15,24 @@ pub mod tonemap;
 pub mod transparent;
 
 /// Colour attachment that clears to `clear` or loads.
+/// A bilinear sampler clamped at the edges, optionally a depth-comparison one (`compare`):
+/// the shadow lookups' and the DoF composite's.
+pub fn linear_clamp_sampler(
+    device: &wgpu::Device,
+    label: &str,
+    compare: Option<wgpu::CompareFunction>,
+) -> wgpu::Sampler {
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some(label),
+        address_mode_u: wgpu::AddressMode::ClampToEdge,
+        address_mode_v: wgpu::AddressMode::ClampToEdge,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        compare,
+        ..Default::default()
+    })
+}
+
 pub fn color_attachment(
     view: &wgpu::TextureView,
     clear: Option<wgpu::Color>,

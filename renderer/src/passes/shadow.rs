@@ -198,23 +198,9 @@ impl ShadowPass {
             label: Some("shadow read"),
             entries: &Self::read_layout_entries(),
         });
-        let compare_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("shadow compare"),
-            address_mode_u: wgpu::AddressMode::ClampToEdge,
-            address_mode_v: wgpu::AddressMode::ClampToEdge,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            compare: Some(wgpu::CompareFunction::LessEqual),
-            ..Default::default()
-        });
-        let linear_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("shadow colour"),
-            address_mode_u: wgpu::AddressMode::ClampToEdge,
-            address_mode_v: wgpu::AddressMode::ClampToEdge,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
+        let compare_sampler =
+            super::linear_clamp_sampler(device, "shadow compare", Some(wgpu::CompareFunction::LessEqual));
+        let linear_sampler = super::linear_clamp_sampler(device, "shadow colour", None);
         let sun = ShadowMaps::new(device, "sun", sun_size);
         let spot = ShadowMaps::new(device, "spot", SPOT_SHADOW_SIZE);
         let read_bind_group = Self::read_group(device, &read_layout, &sun, &spot, &compare_sampler, &linear_sampler);
