@@ -364,10 +364,21 @@ mod tests {
                 // Same camera for q and -q keys.
                 let qf = sample_orientation(&flipped, t).unwrap();
                 prop_assert!(q.dot(qf).abs() > 0.9999, "q and -q keys differ: {:?} {:?}", q, qf);
-                // Short arc: never farther from both ends than the arc between them.
+                // Short arc: never farther from both ends than the arc between them. A smooth
+                // (squad) segment is C1 through its neighbours, so it may bulge out by up to
+                // half the larger neighbouring arc; the slerp segments must stay on the arc.
                 let arc = q0.angle_between(q1);
+                let neighbour_arc = |a: usize, b: usize| match (keys.get(a), keys.get(b)) {
+                    (Some(ka), Some(kb)) => ka.1.angle_between(kb.1),
+                    _ => 0.0,
+                };
+                let bulge = if keys[w].2 == Interpolation::Smooth {
+                    0.5 * neighbour_arc(w.wrapping_sub(1), w).max(neighbour_arc(w + 1, w + 2))
+                } else {
+                    0.0
+                };
                 let from_ends = q.angle_between(q0).min(q.angle_between(q1));
-                prop_assert!(from_ends <= arc + 1e-3, "left the short arc: {} > {}", from_ends, arc);
+                prop_assert!(from_ends <= arc + bulge + 1e-3, "left the short arc: {} > {} + {}", from_ends, arc, bulge);
             }
         }
     }
