@@ -187,7 +187,7 @@ struct SceneVaryings {
     @location(0) view_position: vec3<f32>,
     @location(1) view_normal: vec3<f32>,
     @location(2) uv_emissive: vec2<f32>,
-    @location(3) @interpolate(flat) material: u32,
+    // (location 3 is free: the material reaches the fragment stage as SurfaceMaterial.)
     @location(4) @interpolate(flat) object: u32,
     // xyz: view-space tangent, w: bitangent sign (flipped for mirroring transforms).
     @location(5) view_tangent: vec4<f32>,
@@ -246,7 +246,6 @@ fn scene_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> SceneVar
     out.material_params = material.params;
     out.metal_rough = material.metal_rough;
     out.emissive = material.emissive;
-    out.material = object.material.x;
     out.object = object_index;
     return out;
 }

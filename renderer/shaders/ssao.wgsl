@@ -263,7 +263,8 @@ fn upsampled_ao(pixel: vec2<i32>) -> vec4<f32> {
             let bilinear = select(1.0 - f.x, f.x, i == 1) * select(1.0 - f.y, f.y, j == 1);
             let depth_weight = 1.0 / (1e-4 + abs(d - depth) / max(depth, 1e-6) * 100.0);
             // cos^8 by three squarings (pow is an exp and a log per tap on lavapipe).
-            let c2 = max(dot(n, normal), 0.0) * max(dot(n, normal), 0.0);
+            let c = max(dot(n, normal), 0.0);
+            let c2 = c * c;
             let c4 = c2 * c2;
             let normal_weight = c4 * c4;
             let similarity = depth_weight * normal_weight;
