@@ -7,12 +7,13 @@
 @group(2) @binding(0) var light_count: texture_2d<f32>;
 @group(2) @binding(1) var hdr_texture: texture_2d<f32>;
 @group(2) @binding(2) var hardware_depth: texture_depth_2d;
-@group(2) @binding(3) var ao_raw: texture_2d<f32>;
-@group(2) @binding(4) var ao_blurred: texture_2d<f32>;
+// AO-size texels before and after the blur (ao_texel.wgsl).
+@group(2) @binding(3) var ao_raw: texture_2d<u32>;
+@group(2) @binding(4) var ao_blurred: texture_2d<u32>;
 @group(2) @binding(5) var ao_reference: texture_2d<f32>;
-// Depth of field (passes/dof.rs): signed CoC map, quarter-size blurred CoC (r) + depth (g),
-// and the image with depth of field.
-@group(2) @binding(6) var dof_coc: texture_2d<f32>;
+// Depth of field (passes/dof.rs): its uniform block (`signed_coc`, dof_shared.wgsl),
+// quarter-size blurred CoC (r) + depth (g), and the image with depth of field.
+@group(2) @binding(6) var<uniform> dof: Dof;
 @group(2) @binding(7) var dof_blurred: texture_2d<f32>;
 @group(2) @binding(8) var dof_hdr: texture_2d<f32>;
 
@@ -22,20 +23,21 @@ fn dof_on() -> bool {
     return frame.dof_enabled > 0.5;
 }
 
-// An AO-size texture at this output pixel (nearest texel).
-fn load_reduced(t: texture_2d<f32>, uv: vec2<f32>) -> vec4<f32> {
+// The AO terms (combined, wide, tight) of an AO-size target at this output pixel (nearest
+// texel).
+fn reduced_ao(t: texture_2d<u32>, uv: vec2<f32>) -> vec3<f32> {
     let size = vec2<f32>(textureDimensions(t));
-    return textureLoad(t, vec2<i32>(min(uv * size, size - 1.0)), 0);
+    return ao_texel_terms(textureLoad(t, vec2<i32>(min(uv * size, size - 1.0)), 0));
 }
 
-fn blurred_ao(uv: vec2<f32>) -> vec4<f32> {
+fn blurred_ao(uv: vec2<f32>) -> vec3<f32> {
     if (frame.ao.enabled < 0.5) {
-        return vec4<f32>(1.0);
+        return vec3<f32>(1.0);
     }
     if (frame.ao.unblurred > 0.5) {
-        return load_reduced(ao_raw, uv);
+        return reduced_ao(ao_raw, uv);
     }
-    return load_reduced(ao_blurred, uv);
+    return reduced_ao(ao_blurred, uv);
 }
 
 // Raw values of the view at a pixel.
@@ -106,15 +108,15 @@ fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
             return vec4<f32>(ao, ao, ao, 1.0);
         }
         case VIEW_SSAO_RAW: {
-            let ao = select(1.0, load_reduced(ao_raw, uv).r, frame.ao.enabled > 0.5);
+            let ao = select(1.0, reduced_ao(ao_raw, uv).x, frame.ao.enabled > 0.5);
             return vec4<f32>(ao, ao, ao, 1.0);
         }
         case VIEW_SSAO_WIDE: {
-            let ao = blurred_ao(uv).g;
+            let ao = blurred_ao(uv).y;
             return vec4<f32>(ao, ao, ao, 1.0);
         }
         case VIEW_SSAO_TIGHT: {
-            let ao = blurred_ao(uv).b;
+            let ao = blurred_ao(uv).z;
             return vec4<f32>(ao, ao, ao, 1.0);
         }
         case VIEW_SSAO_REFERENCE: {
@@ -123,7 +125,7 @@ fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
         }
         case VIEW_COC: {
             // Signed in alpha (negative in the near field) for the picture; rgb is |CoC|.
-            let c = select(0.0, textureLoad(dof_coc, pixel, 0).r, dof_on());
+            let c = select(0.0, signed_coc(depth), dof_on());
             return vec4<f32>(abs(c), abs(c), abs(c), select(1.0, -1.0, c < 0.0));
         }
         case VIEW_COC_BLURRED: {
@@ -136,7 +138,7 @@ fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
         }
         case VIEW_DOF_LEVELS: {
             if (!dof_on()) { return vec4<f32>(0.0, 0.0, 0.0, 1.0); }
-            let own = abs(textureLoad(dof_coc, pixel, 0).r);
+            let own = abs(signed_coc(depth));
             let blurred = dof_bilinear(dof_blurred, pixel, 4.0);
             let e = dof_effective_coc(own, depth, blurred.r, blurred.g);
             let c = saturate(e.x);
@@ -251,7 +253,7 @@ fn debug_display_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
             color = srgb_to_linear(mix(stops[i], stops[i + 1u], p - f32(i)));
             // Hatch the pixels that took the blurred CoC (behind their neighbourhood) where
             // it made them blurrier than their own CoC.
-            let own = abs(textureLoad(dof_coc, pixel, 0).r);
+            let own = abs(signed_coc(textureLoad(gbuf_depth, pixel, 0).r));
             let hatch = ((pixel.x + pixel.y) & 7) < 2;
             if (data.b > 0.5 && data.g > own + 0.004 && hatch) {
                 color = mix(color, vec3<f32>(1.0), 0.6);

@@ -1,8 +1,16 @@
 // deferred_sun.wgsl — the first lighting layer, a fullscreen pass into the HDR target:
-// ambient diffuse and specular (times the AO term in albedo alpha and the material's baked
-// occlusion), the sun through its opaque and translucent
-// shadow maps (shadow_read.wgsl), emissive, and
-// the sky where no geometry was drawn. Local lights are added on top by lights.wgsl.
+// ambient diffuse and specular (times the SSAO term and the material's baked occlusion), the
+// sun through its opaque and translucent shadow maps (shadow_read.wgsl), emissive, and the
+// sky where no geometry was drawn. Local lights are added on top by lights.wgsl.
+//
+// The SSAO term is upsampled here from the AO-size targets (ssao_upsample.wgsl) rather than
+// read from a full-size map, one full-size pass fewer. HDR alpha carries the term the local
+// lights take (the AO term with "ambient and lights", else 1): the light volumes blend
+// with a destination-alpha factor.
+
+// The AO-size texels after the blur (ao_texel.wgsl) and the SSAO uniform block.
+@group(2) @binding(0) var ao_texels: texture_2d<u32>;
+@group(2) @binding(1) var<uniform> ssao: Ssao;
 
 @fragment
 fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
@@ -12,15 +20,19 @@ fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         return vec4<f32>(sky_radiance(in.uv), 1.0);
     }
     let s = load_surface(pixel);
+    var ao = 1.0;
+    if (frame.ao.enabled > 0.5) {
+        ao = mix(1.0, upsampled_ao(ao_texels, pixel, depth, s.normal).x, ssao.strength);
+    }
     let v = normalize(-s.view_position);
     // Ambient diffuse and specular, darkened by SSAO and by the material's baked occlusion.
-    let ambient_occlusion = s.ao * s.occlusion;
-    var color = (s.albedo * frame.ambient.rgb + ambient_specular(s.normal, v, s.specular, s.gloss)) * ambient_occlusion;
+    var color = (s.albedo * frame.ambient.rgb + ambient_specular(s.normal, v, s.specular, s.gloss)) * (ao * s.occlusion);
     color += s.emissive;
+    let light_ao = select(1.0, ao, frame.ao.on_lights > 0.5);
     if (frame.sun_dir_view.w > 0.5) {
-        let visibility = sun_shadow(s.view_position, s.normal) * select(1.0, s.ao, frame.ao.on_lights > 0.5);
+        let visibility = sun_shadow(s.view_position, s.normal) * light_ao;
         color += visibility * shade(s.normal, v, frame.sun_dir_view.xyz, frame.sun_color.rgb,
                                     s.albedo, s.specular, s.gloss);
     }
-    return vec4<f32>(color, 1.0);
+    return vec4<f32>(color, light_ao);
 }

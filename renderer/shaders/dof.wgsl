@@ -1,12 +1,13 @@
-// dof.wgsl — the talk's depth of field, on the HDR image before tone mapping, in six entry
-// points (renderer/src/passes/dof.rs runs them in this order):
-//   dof_coc_fs               full size: circle of confusion per pixel from the linear depth
-//                            (signed: negative in the near field) -> R16Float CoC map
-//   dof_downsample_half_fs   half size: HDR colour premultiplied by each pixel's CoC weight,
-//                            (sum w*rgb, sum w) / 4 over each 2x2 block
-//   dof_downsample_quarter_fs quarter size (MRT): the same for 2x2 half-size texels, plus
-//                            the CoC map's 4x4 maximum (so blurry pixels spread) and the
-//                            depth map's 4x4 mean
+// dof.wgsl — the talk's depth of field, on the HDR image before tone mapping, in five entry
+// points (renderer/src/passes/dof.rs runs them in this order). The circle of confusion of a
+// full-size pixel is `signed_coc` of its linear depth (dof_shared.wgsl; negative in the near
+// field), computed where it is needed rather than stored in a full-size map:
+//   dof_downsample_half_fs   half size (MRT): HDR colour premultiplied by each pixel's CoC
+//                            weight, (sum w*rgb, sum w) / 4 over each 2x2 block, plus the
+//                            block's largest |CoC| and mean depth
+//   dof_downsample_quarter_fs quarter size (MRT): the same for 2x2 half-size texels: the
+//                            colour, the 4x4 CoC maximum (so blurry pixels spread) and the
+//                            4x4 mean depth
 //   dof_blur_half_fs         one Gaussian axis at half size: level 1
 //   dof_blur_quarter_fs      one Gaussian axis at quarter size (MRT): levels 2 and 3, and
 //                            the blurred CoC map + blurred depth map
@@ -18,19 +19,8 @@
 // bilinear upsample exactly that renormalised, CoC-weighted Gaussian. The CPU reference is
 // renderer/src/reference/dof.rs.
 
-struct Dof {
-    // x: DofAmount, y: focal depth (m), z: no-blur range (m), w: max-blur range (m)
-    far: vec4<f32>,
-    // x: near amount (0 with the near field off), y: near no-blur range, z: near max-blur range
-    near: vec4<f32>,
-    // Gaussian standard deviations in texels of the target they run on:
-    // x: level 1 (half size), y: level 2, z: level 3, w: CoC and depth maps (quarter size)
-    sigma: vec4<f32>,
-};
-
 @group(1) @binding(0) var gbuf_depth: texture_2d<f32>;
 @group(1) @binding(1) var hdr_texture: texture_2d<f32>;
-@group(1) @binding(2) var coc_map: texture_2d<f32>;
 // Pass-dependent inputs (see passes/dof.rs `bind_groups`).
 @group(1) @binding(3) var input_a: texture_2d<f32>;
 @group(1) @binding(4) var input_b: texture_2d<f32>;
@@ -51,37 +41,37 @@ const DOF_MIN_WEIGHT: f32 = 0.001;
 // Gaussian taps per side, at most.
 const DOF_MAX_TAPS: i32 = 64;
 
-// --- circle of confusion ------------------------------------------------------------------
-
-// reference/dof.rs `far_coc` / `near_coc` / `coc`, signed: negative in the near field.
-fn signed_coc(depth: f32) -> f32 {
-    let far_ramp = max(dof.far.w - dof.far.z, 1e-4);
-    let far = saturate(dof.far.x * max(0.0, depth - dof.far.y - dof.far.z) / far_ramp);
-    let near_ramp = max(dof.near.z - dof.near.y, 1e-4);
-    let near = saturate(dof.near.x * max(0.0, dof.far.y - depth - dof.near.y) / near_ramp);
-    return select(far, -near, near > far);
-}
-
-@fragment
-fn dof_coc_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
-    let depth = textureLoad(gbuf_depth, vec2<i32>(in.position.xy), 0).r;
-    return vec4<f32>(signed_coc(depth), 0.0, 0.0, 1.0);
-}
-
 // --- downsampling -------------------------------------------------------------------------
 
-fn premultiplied(pixel: vec2<i32>) -> vec4<f32> {
-    let size = vec2<i32>(textureDimensions(hdr_texture));
-    let p = min(pixel, size - 1);
-    let w = max(abs(textureLoad(coc_map, p, 0).r), DOF_MIN_WEIGHT);
-    return vec4<f32>(textureLoad(hdr_texture, p, 0).rgb * w, w);
-}
+struct HalfOut {
+    // Premultiplied colour (input of level 1 and of the quarter size).
+    @location(0) color: vec4<f32>,
+    // x: the 2x2 block's largest |CoC|, y: its mean depth (m).
+    @location(1) coc_depth: vec4<f32>,
+};
 
 @fragment
-fn dof_downsample_half_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+fn dof_downsample_half_fs(in: FullscreenOut) -> HalfOut {
     let base = vec2<i32>(in.position.xy) * 2;
-    return (premultiplied(base) + premultiplied(base + vec2<i32>(1, 0))
-        + premultiplied(base + vec2<i32>(0, 1)) + premultiplied(base + vec2<i32>(1, 1))) * 0.25;
+    let size = vec2<i32>(textureDimensions(hdr_texture));
+    var color = vec4<f32>(0.0);
+    var max_coc = 0.0;
+    var depth_sum = 0.0;
+    for (var j = 0; j < 2; j++) {
+        for (var i = 0; i < 2; i++) {
+            let p = min(base + vec2<i32>(i, j), size - 1);
+            let depth = textureLoad(gbuf_depth, p, 0).r;
+            let coc = abs(signed_coc(depth));
+            let w = max(coc, DOF_MIN_WEIGHT);
+            color += vec4<f32>(textureLoad(hdr_texture, p, 0).rgb * w, w);
+            max_coc = max(max_coc, coc);
+            depth_sum += depth;
+        }
+    }
+    var out: HalfOut;
+    out.color = color * 0.25;
+    out.coc_depth = vec4<f32>(max_coc, depth_sum * 0.25, 0.0, 1.0);
+    return out;
 }
 
 struct QuarterOut {
@@ -91,30 +81,28 @@ struct QuarterOut {
     @location(1) coc_depth: vec4<f32>,
 };
 
+// The max of the 2x2 half-size maxima is the 4x4 maximum and the mean of their means the
+// 4x4 mean: the same values as reading the sixteen full-size pixels.
 @fragment
 fn dof_downsample_quarter_fs(in: FullscreenOut) -> QuarterOut {
     let q = vec2<i32>(in.position.xy);
-    // input_a: the half-size premultiplied colour.
+    // input_a: the half-size premultiplied colour; input_b: the half-size CoC max / depth.
     let half_size = vec2<i32>(textureDimensions(input_a));
     var color = vec4<f32>(0.0);
-    for (var j = 0; j < 2; j++) {
-        for (var i = 0; i < 2; i++) {
-            color += textureLoad(input_a, min(q * 2 + vec2<i32>(i, j), half_size - 1), 0);
-        }
-    }
-    let full_size = vec2<i32>(textureDimensions(gbuf_depth));
     var max_coc = 0.0;
     var depth_sum = 0.0;
-    for (var j = 0; j < 4; j++) {
-        for (var i = 0; i < 4; i++) {
-            let p = min(q * 4 + vec2<i32>(i, j), full_size - 1);
-            max_coc = max(max_coc, abs(textureLoad(coc_map, p, 0).r));
-            depth_sum += textureLoad(gbuf_depth, p, 0).r;
+    for (var j = 0; j < 2; j++) {
+        for (var i = 0; i < 2; i++) {
+            let p = min(q * 2 + vec2<i32>(i, j), half_size - 1);
+            color += textureLoad(input_a, p, 0);
+            let coc_depth = textureLoad(input_b, p, 0);
+            max_coc = max(max_coc, coc_depth.x);
+            depth_sum += coc_depth.y;
         }
     }
     var out: QuarterOut;
     out.color = color * 0.25;
-    out.coc_depth = vec4<f32>(max_coc, depth_sum / 16.0, 0.0, 1.0);
+    out.coc_depth = vec4<f32>(max_coc, depth_sum * 0.25, 0.0, 1.0);
     return out;
 }
 
@@ -207,19 +195,21 @@ struct TonemappedComposite {
 };
 
 // The composite tone-mapped straight into the sRGB output (the final and lighting views),
-// saving the separate tone-mapping pass; the composite itself is kept too (32-bit floats),
-// so an exposure or grading edit tone-maps it again without re-running this pass.
+// saving the separate tone-mapping pass; the composite itself is kept too (half floats),
+// so an exposure or grading edit tone-maps it again without re-running this pass. The
+// value tone-mapped here is the one the half-float target stores, so both give the same
+// pixels.
 @fragment
 fn dof_composite_tonemapped_fs(in: FullscreenOut) -> TonemappedComposite {
-    let composite = dof_composite(in);
+    let composite = quantizeToF16(dof_composite(in));
     return TonemappedComposite(vec4<f32>(tonemap_color(composite.rgb), 1.0), composite);
 }
 
 fn dof_composite(in: FullscreenOut) -> vec4<f32> {
     let pixel = vec2<i32>(in.position.xy);
     let sharp = textureLoad(hdr_texture, pixel, 0);
-    let own = abs(textureLoad(coc_map, pixel, 0).r);
     let depth = textureLoad(gbuf_depth, pixel, 0).r;
+    let own = abs(signed_coc(depth));
     let blurred = dof_bilinear(input_d, pixel, 4.0);
     let coc = dof_effective_coc(own, depth, blurred.x, blurred.y).x;
     // reference/dof.rs `blend_weights`: level 0 is the sharp source.

@@ -1,7 +1,27 @@
-// dof_shared.wgsl — depth-of-field helpers shared by the DoF composite (dof.wgsl) and the
-// debug views (debug_view.wgsl), so that the `dof-levels`, `coc-blurred` and
-// `depth-blurred` views show exactly what the composite uses. The CPU reference is
+// dof_shared.wgsl — the DoF uniform block, the circle of confusion and the helpers shared
+// by the DoF passes (dof.wgsl) and the debug views (debug_view.wgsl), so that the `coc`,
+// `dof-levels`, `coc-blurred` and `depth-blurred` views show exactly what the composite uses. The CPU reference is
 // renderer/src/reference/dof.rs (`effective_coc`, `BEHIND_TOLERANCE`).
+
+struct Dof {
+    // x: DofAmount, y: focal depth (m), z: no-blur range (m), w: max-blur range (m)
+    far: vec4<f32>,
+    // x: near amount (0 with the near field off), y: near no-blur range, z: near max-blur range
+    near: vec4<f32>,
+    // Gaussian standard deviations in texels of the target they run on:
+    // x: level 1 (half size), y: level 2, z: level 3, w: CoC and depth maps (quarter size)
+    sigma: vec4<f32>,
+};
+
+// reference/dof.rs `far_coc` / `near_coc` / `coc`, signed: negative in the near field. Each
+// module that includes this file declares its `dof: Dof` uniform.
+fn signed_coc(depth: f32) -> f32 {
+    let far_ramp = max(dof.far.w - dof.far.z, 1e-4);
+    let far = saturate(dof.far.x * max(0.0, depth - dof.far.y - dof.far.z) / far_ramp);
+    let near_ramp = max(dof.near.z - dof.near.y, 1e-4);
+    let near = saturate(dof.near.x * max(0.0, dof.far.y - depth - dof.near.y) / near_ramp);
+    return select(far, -near, near > far);
+}
 
 // reference/dof.rs BEHIND_TOLERANCE.
 const DOF_BEHIND_TOLERANCE: f32 = 0.002;

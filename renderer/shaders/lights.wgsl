@@ -91,8 +91,9 @@ fn light_fs(in: LightVaryings) -> LightTargets {
         cone = t * t;
     }
     let s = load_surface(pixel);
-    let ao = select(1.0, s.ao, frame.ao.on_lights > 0.5);
-    var illuminance = in.color * (distance_attenuation(distance, in.range) * cone * frame.local_light_intensity * ao);
+    // The SSAO term with "ambient and lights" comes from the blend: HDR alpha (deferred_sun.wgsl)
+    // scales this colour.
+    var illuminance = in.color * (distance_attenuation(distance, in.range) * cone * frame.local_light_intensity);
     illuminance *= spot_light_shadow(s.view_position, s.normal, l, distance);
     let v = normalize(-s.view_position);
     var out: LightTargets;

@@ -6,8 +6,9 @@
 //                       screen extent, projected back to the depth map and compared
 //   ssao_reference_fs   brute force: hundreds of samples per pixel at full size, no limiter
 //   ssao_blur_fs        edge-preserving Gaussian (one axis per pipeline)
-//   ssao_upsample_fs    depth/normal-aware upsampling into the albedo target's alpha,
-//                       where the lighting passes read the AO term
+//   ssao_upsample_fs    depth/normal-aware upsampling (ssao_upsample.wgsl) into the albedo
+//                       target's alpha, where the forward path and the `ssao` view read
+//                       it (the deferred ambient + sun pass upsamples in place)
 // The CPU reference for the occlusion function, limiter and blur weights is
 // renderer/src/reference/ssao.rs.
 
@@ -15,10 +16,11 @@
 
 @group(1) @binding(0) var full_depth: texture_2d<f32>;
 @group(1) @binding(1) var full_normal: texture_2d<f32>;
-// AO-size geometry: xyz view normal, w linear depth (one fetch per tap).
-@group(1) @binding(2) var ao_geometry: texture_2d<f32>;
+// AO-size texels (ao_texel.wgsl: depth, normal, AO terms; one fetch per tap): the
+// downsampled geometry, and the pass's AO input (raw or a blur's output).
+@group(1) @binding(2) var ao_geometry: texture_2d<u32>;
 @group(1) @binding(4) var noise: texture_2d<f32>;
-@group(1) @binding(5) var ao_input: texture_2d<f32>;
+@group(1) @binding(5) var ao_input: texture_2d<u32>;
 @group(1) @binding(6) var<uniform> ssao: Ssao;
 
 // Fraction of the per-texel depth slope added to the occlusion bias, and how far offsets are
@@ -30,7 +32,7 @@ const HEMISPHERE_LIFT: f32 = 0.3;
 // --- reduced-size depth -------------------------------------------------------------------
 
 @fragment
-fn ssao_downsample_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+fn ssao_downsample_fs(in: FullscreenOut) -> @location(0) vec4<u32> {
     let ratio = i32(ssao.ratio);
     let base = vec2<i32>(in.position.xy) * ratio;
     let size = vec2<i32>(textureDimensions(full_depth));
@@ -46,7 +48,7 @@ fn ssao_downsample_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
             }
         }
     }
-    return vec4<f32>(textureLoad(full_normal, best, 0).xyz, best_depth);
+    return pack_ao_texel(best_depth, textureLoad(full_normal, best, 0).xyz, vec3<f32>(1.0));
 }
 
 // --- the occlusion estimate --------------------------------------------------------------
@@ -90,7 +92,7 @@ fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, radius: f32, slope_bias: f3
     if (use_full) {
         stored = textureLoad(full_depth, vec2<i32>(uv * frame.viewport.xy), 0).r;
     } else {
-        stored = textureLoad(ao_geometry, vec2<i32>(uv * ssao.ao_viewport.xy), 0).w;
+        stored = bitcast<f32>(textureLoad(ao_geometry, vec2<i32>(uv * ssao.ao_viewport.xy), 0).x);
     }
     if (is_sky(stored)) {
         return 0.0;
@@ -99,24 +101,30 @@ fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, radius: f32, slope_bias: f3
     return occlusion(-q.z - stored, radius, slope_bias);
 }
 
-// One-sided depth difference towards `offset`; "none" (a huge value) off the map or across
-// the sky, so the other side is used at borders and silhouettes.
-fn depth_step(map: texture_2d<f32>, channel: u32, pixel: vec2<i32>, offset: vec2<i32>, depth: f32) -> f32 {
-    let size = vec2<i32>(textureDimensions(map));
+// One-sided depth difference towards `offset` in the full-size (`use_full`) or the AO-size
+// depth; "none" (a huge value) off the map or across the sky, so the other side is used at
+// borders and silhouettes.
+fn depth_step(use_full: bool, pixel: vec2<i32>, offset: vec2<i32>, depth: f32) -> f32 {
+    let size = select(vec2<i32>(ssao.ao_viewport.xy), vec2<i32>(frame.viewport.xy), use_full);
     let p = pixel + offset;
     if (any(p < vec2<i32>(0)) || any(p >= size)) {
         return 1e30;
     }
-    let d = textureLoad(map, p, 0)[channel];
+    var d: f32;
+    if (use_full) {
+        d = textureLoad(full_depth, p, 0).r;
+    } else {
+        d = bitcast<f32>(textureLoad(ao_geometry, p, 0).x);
+    }
     return select(abs(d - depth), 1e30, is_sky(d));
 }
 
 // Half a texel's worth of depth change along x plus along y (the smaller one-sided
 // difference per axis, so a depth edge beside the pixel doesn't count): the most a
 // nearest-texel lookup can be off on this surface.
-fn depth_slope(map: texture_2d<f32>, channel: u32, pixel: vec2<i32>, depth: f32) -> f32 {
-    var sx = min(depth_step(map, channel, pixel, vec2<i32>(1, 0), depth), depth_step(map, channel, pixel, vec2<i32>(-1, 0), depth));
-    var sy = min(depth_step(map, channel, pixel, vec2<i32>(0, 1), depth), depth_step(map, channel, pixel, vec2<i32>(0, -1), depth));
+fn depth_slope(use_full: bool, pixel: vec2<i32>, depth: f32) -> f32 {
+    var sx = min(depth_step(use_full, pixel, vec2<i32>(1, 0), depth), depth_step(use_full, pixel, vec2<i32>(-1, 0), depth));
+    var sy = min(depth_step(use_full, pixel, vec2<i32>(0, 1), depth), depth_step(use_full, pixel, vec2<i32>(0, -1), depth));
     sx = select(sx, 0.0, sx > 1e29);
     sy = select(sy, 0.0, sy > 1e29);
     return SLOPE_BIAS_SCALE * (sx + sy);
@@ -129,18 +137,19 @@ fn hemisphere(v: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
 }
 
 @fragment
-fn ssao_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+fn ssao_fs(in: FullscreenOut) -> @location(0) vec4<u32> {
     let pixel = vec2<i32>(in.position.xy);
-    let geometry = textureLoad(ao_geometry, pixel, 0);
-    let depth = geometry.w;
+    let packed = textureLoad(ao_geometry, pixel, 0);
+    let geometry = unpack_ao_texel(packed);
+    let depth = geometry.depth;
     if (is_sky(depth)) {
-        return vec4<f32>(1.0);
+        return packed;
     }
     let uv = (vec2<f32>(pixel) + 0.5) * ssao.ao_viewport.zw;
     let p = view_position_from_depth(uv, depth);
-    let n = normalize(geometry.xyz);
+    let n = normalize(geometry.normal);
     let random = normalize(textureLoad(noise, pixel % vec2<i32>(4), 0).xyz * 2.0 - 1.0);
-    let slope_bias = depth_slope(ao_geometry, 3u, pixel, depth);
+    let slope_bias = depth_slope(false, pixel, depth);
     let samples = u32(ssao.sample_count);
     let wide = u32(ssao.wide_count);
     let wide_radius = limited_radius(ssao.wide_radius_m, depth);
@@ -156,7 +165,7 @@ fn ssao_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     }
     let wide_ao = clamp(1.0 - ssao.wide_strength * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);
     let tight_ao = clamp(1.0 - ssao.tight_strength * tight_sum / max(f32(samples - wide), 1.0), 0.0, 1.0);
-    return vec4<f32>(wide_ao * tight_ao, wide_ao, tight_ao, 1.0);
+    return with_ao_terms(packed, vec3<f32>(wide_ao * tight_ao, wide_ao, tight_ao));
 }
 
 fn hash(v: u32) -> u32 {
@@ -183,7 +192,7 @@ fn ssao_reference_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let total = u32(ssao.reference_samples);
     let wide = u32(round(f32(total) * ssao.wide_count / max(ssao.sample_count, 1.0)));
     let seed = hash(u32(pixel.x) * 1973u + u32(pixel.y) * 9277u);
-    let slope_bias = depth_slope(full_depth, 0u, pixel, depth);
+    let slope_bias = depth_slope(true, pixel, depth);
     var wide_sum = 0.0;
     var tight_sum = 0.0;
     for (var i = 0u; i < total; i++) {
@@ -209,88 +218,48 @@ fn ssao_reference_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
 
 override BLUR_AXIS: u32 = 0u;
 
+// Each tap is one fetch of a packed texel (its depth, normal and AO terms); the output
+// keeps the centre's depth and normal, so the next pass reads the same layout.
 @fragment
-fn ssao_blur_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+fn ssao_blur_fs(in: FullscreenOut) -> @location(0) vec4<u32> {
     let pixel = vec2<i32>(in.position.xy);
     let size = vec2<i32>(ssao.ao_viewport.xy);
-    let centre_geometry = textureLoad(ao_geometry, pixel, 0);
-    let centre_depth = centre_geometry.w;
-    let centre = textureLoad(ao_input, pixel, 0);
-    if (is_sky(centre_depth)) {
-        return centre;
+    let packed = textureLoad(ao_input, pixel, 0);
+    let centre = unpack_ao_texel(packed);
+    if (is_sky(centre.depth)) {
+        return packed;
     }
-    let centre_normal = centre_geometry.xyz;
     let axis = select(vec2<i32>(1, 0), vec2<i32>(0, 1), BLUR_AXIS == 1u);
-    var sum = vec4<f32>(0.0);
+    var sum = vec3<f32>(0.0);
     var weight_sum = 0.0;
     for (var i = -4; i <= 4; i++) {
         let p = clamp(pixel + axis * i, vec2<i32>(0), size - 1);
-        let g = textureLoad(ao_geometry, p, 0);
-        let d = g.w;
-        let nrm = g.xyz;
+        let tap = unpack_ao_texel(textureLoad(ao_input, p, 0));
         // reference/ssao.rs `bilateral_weight` with sigma 2.
         var w = exp(-f32(i * i) / 8.0);
-        if (abs(d - centre_depth) > ssao.blur_depth_threshold * centre_depth || dot(nrm, centre_normal) < ssao.blur_normal_cos) {
+        if (abs(tap.depth - centre.depth) > ssao.blur_depth_threshold * centre.depth
+            || dot(tap.normal, centre.normal) < ssao.blur_normal_cos) {
             w = 0.0;
         }
-        sum += textureLoad(ao_input, p, 0) * w;
+        sum += tap.terms * w;
         weight_sum += w;
     }
-    return sum / max(weight_sum, 1e-6);
+    return with_ao_terms(packed, sum / max(weight_sum, 1e-6));
 }
 
 // --- upsampling into the G-buffer --------------------------------------------------------
 
-// Bilinear weights of the four nearest AO texels times depth and normal similarity, so AO
-// never bleeds across a depth edge (no halos); falls back to the most similar texel.
-fn upsampled_ao(pixel: vec2<i32>) -> vec4<f32> {
-    let depth = textureLoad(full_depth, pixel, 0).r;
-    let normal = textureLoad(full_normal, pixel, 0).xyz;
-    let size = vec2<i32>(ssao.ao_viewport.xy);
-    let pos = (vec2<f32>(pixel) + 0.5) / ssao.ratio - 0.5;
-    let base = vec2<i32>(floor(pos));
-    let f = pos - floor(pos);
-    var sum = vec4<f32>(0.0);
-    var weight_sum = 0.0;
-    var best = vec4<f32>(1.0);
-    var best_score = -1.0;
-    for (var j = 0; j < 2; j++) {
-        for (var i = 0; i < 2; i++) {
-            let p = clamp(base + vec2<i32>(i, j), vec2<i32>(0), size - 1);
-            let g = textureLoad(ao_geometry, p, 0);
-            let d = g.w;
-            let n = g.xyz;
-            let bilinear = select(1.0 - f.x, f.x, i == 1) * select(1.0 - f.y, f.y, j == 1);
-            let depth_weight = 1.0 / (1e-4 + abs(d - depth) / max(depth, 1e-6) * 100.0);
-            // cos^8 by three squarings (pow is an exp and a log per tap on lavapipe).
-            let c = max(dot(n, normal), 0.0);
-            let c2 = c * c;
-            let c4 = c2 * c2;
-            let normal_weight = c4 * c4;
-            let similarity = depth_weight * normal_weight;
-            let w = bilinear * similarity;
-            let ao = textureLoad(ao_input, p, 0);
-            sum += ao * w;
-            weight_sum += w;
-            if (similarity > best_score) {
-                best_score = similarity;
-                best = ao;
-            }
-        }
-    }
-    if (weight_sum < 1e-3) {
-        return best;
-    }
-    return sum / weight_sum;
-}
-
+// `upsampled_ao` is in ssao_upsample.wgsl (the ambient + sun pass upsamples the same way).
+// This pass writes it into the albedo target's alpha for the forward path and the `ssao`
+// view; the deferred path's ambient + sun pass upsamples in place instead.
 @fragment
 fn ssao_upsample_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(in.position.xy);
     let depth = textureLoad(full_depth, pixel, 0).r;
     var ao = 1.0;
     if (!is_sky(depth)) {
-        ao = mix(1.0, upsampled_ao(pixel).r, ssao.strength);
+        let normal = normalize(textureLoad(full_normal, pixel, 0).xyz);
+        ao = mix(1.0, upsampled_ao(ao_input, pixel, depth, normal).x, ssao.strength);
     }
     // Only alpha is written (colour write mask), keeping the albedo.
     return vec4<f32>(0.0, 0.0, 0.0, ao);

@@ -1,5 +1,5 @@
 // ssao_transparent.wgsl — transparencies that write the depth map take part in SSAO: drawn
-// into the AO-size geometry target (view normal, linear depth) after the downsample, over an
+// into the AO-size geometry target (linear depth, view normal; ao_texel.wgsl) after the downsample, over an
 // AO-size z-buffer of their own (the nearest transparency wins), each fragment also tested
 // by hand against the opaque G-buffer depth (the main z-buffer is full size and cannot be
 // attached at AO size).
@@ -29,7 +29,7 @@ fn ao_transparent_vs(v: VertexIn, @builtin(instance_index) object_index: u32) ->
 }
 
 @fragment
-fn ao_transparent_fs(in: AoGeometryVaryings, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+fn ao_transparent_fs(in: AoGeometryVaryings, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<u32> {
     let depth = -in.view_position.z;
     let size = vec2<f32>(textureDimensions(opaque_depth));
     // The AO-size pixel covers ratio x ratio full pixels; test against its first one.
@@ -42,5 +42,5 @@ fn ao_transparent_fs(in: AoGeometryVaryings, @builtin(front_facing) front_facing
     if (!front_facing) {
         n = -n;
     }
-    return vec4<f32>(n, depth);
+    return pack_ao_texel(depth, n, vec3<f32>(1.0));
 }

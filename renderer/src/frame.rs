@@ -172,9 +172,11 @@ impl FramePasses {
         } else if depth_writing && plan.runs(Stage::Transparent) {
             ctx.copy_linear_depth(&targets.gbuf_depth_opaque.texture, &targets.gbuf_depth.texture);
         }
-        // 3. SSAO into the G-buffer's albedo alpha (and its brute-force reference view).
+        // 3. SSAO at AO size (and its brute-force reference view). The deferred ambient +
+        //    sun pass upsamples the term itself; the forward path and the `ssao` view read
+        //    it upsampled into the G-buffer's albedo alpha.
         if input.look.ssao.enabled && plan.runs(Stage::Ssao) {
-            self.ssao.record(ctx);
+            self.ssao.record(ctx, plan.path == RenderPath::Forward || view == DebugView::Ssao);
         }
         if view == DebugView::SsaoReference && plan.runs(Stage::GBuffer) {
             self.ssao.record_reference(ctx);
@@ -184,7 +186,8 @@ impl FramePasses {
         if plan.runs(Stage::Lighting) {
             match plan.path {
                 RenderPath::Deferred => {
-                    self.sun.record(ctx);
+                    let (_, _, blur_passes) = input.look.ssao.effective();
+                    self.sun.record(ctx, self.ssao.lighting_bind_group(blur_passes));
                     self.lights.record(ctx);
                 }
                 RenderPath::Forward => self.forward.record(ctx),

@@ -598,6 +598,11 @@ impl GpuScene {
         order
     }
 
+    /// Whether any transparent draw casts a (translucent) shadow.
+    pub fn has_translucent_casters(&self) -> bool {
+        self.transparent.iter().any(|&i| self.draws[i].casts_shadow)
+    }
+
     /// Shadow-casting transparent draws, nearest to the light first along `towards_light`
     /// (a unit vector from the scene towards the light; the talk's "sort front to back").
     pub fn translucent_casters_front_to_back(&self, towards_light: Vec3) -> Vec<usize> {

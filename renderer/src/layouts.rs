@@ -27,6 +27,15 @@ pub fn unfiltered_texture() -> wgpu::BindingType {
     }
 }
 
+/// An unsigned-integer texture (the packed AO-size SSAO texels).
+pub fn uint_texture() -> wgpu::BindingType {
+    wgpu::BindingType::Texture {
+        sample_type: wgpu::TextureSampleType::Uint,
+        view_dimension: wgpu::TextureViewDimension::D2,
+        multisampled: false,
+    }
+}
+
 pub fn depth_texture() -> wgpu::BindingType {
     wgpu::BindingType::Texture {
         sample_type: wgpu::TextureSampleType::Depth,
@@ -108,11 +117,21 @@ impl Layouts {
                     entry(0, F, unfiltered_texture()),
                     entry(1, F, unfiltered_texture()),
                     entry(2, F, depth_texture()),
-                    entry(3, F, unfiltered_texture()),
-                    entry(4, F, unfiltered_texture()),
+                    // The SSAO texels before and after the blur, the brute-force reference.
+                    entry(3, F, uint_texture()),
+                    entry(4, F, uint_texture()),
                     entry(5, F, unfiltered_texture()),
-                    // Depth of field: CoC map, blurred CoC / depth maps, the DoF image.
-                    entry(6, F, unfiltered_texture()),
+                    // Depth of field: its uniform block (for the CoC), blurred CoC / depth
+                    // maps, the DoF image.
+                    entry(
+                        6,
+                        F,
+                        wgpu::BindingType::Buffer {
+                            ty: wgpu::BufferBindingType::Uniform,
+                            has_dynamic_offset: false,
+                            min_binding_size: None,
+                        },
+                    ),
                     entry(7, F, unfiltered_texture()),
                     entry(8, F, unfiltered_texture()),
                 ],

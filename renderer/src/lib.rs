@@ -123,11 +123,12 @@ impl Renderer {
         let shadow =
             passes::shadow::ShadowPass::new(device, &layouts, LookSettings::default().lighting.shadow_map_size)?;
         let shadow_read = shadow.read_layout();
+        let ssao = passes::ssao::SsaoPass::new(device, queue, &layouts, &targets)?;
         let passes = FramePasses {
-            ssao: passes::ssao::SsaoPass::new(device, queue, &layouts, &targets)?,
             dof: passes::dof::DofPass::new(device, queue, &layouts, &targets)?,
             gbuffer: passes::gbuffer::GbufferPass::new(device, &layouts)?,
-            sun: passes::deferred_sun::DeferredSunPass::new(device, &layouts, shadow_read)?,
+            sun: passes::deferred_sun::DeferredSunPass::new(device, &layouts, &ssao.lighting_layout, shadow_read)?,
+            ssao,
             lights: passes::lights::LightsPass::new(device, &layouts, shadow_read, depth_clamp)?,
             tonemap: passes::tonemap::TonemapPass::new(device, &layouts, targets::OUTPUT_FORMAT)?,
             debug: passes::debug_view::DebugViewPass::new(device, &layouts, shadow_read)?,
@@ -216,21 +217,26 @@ impl Renderer {
                 layout: &layouts.hdr_input,
                 entries: &entries(&[&dof.targets.output.view]),
             }),
-            debug: device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("debug inputs"),
-                layout: &layouts.debug,
-                entries: &entries(&[
+            debug: {
+                let mut debug_entries = entries(&[
                     &targets.light_count.view,
                     &targets.hdr.view,
                     &targets.depth.view,
                     &ssao.targets.raw.view,
                     &ssao.targets.pong.view,
                     &ssao.targets.reference.view,
-                    &dof.targets.coc.view,
-                    &dof.targets.blurred_coc_depth.view,
-                    &dof.targets.output.view,
-                ]),
-            }),
+                ]);
+                debug_entries.push(wgpu::BindGroupEntry { binding: 6, resource: dof.uniforms.as_entire_binding() });
+                for (binding, view) in [(7, &dof.targets.blurred_coc_depth.view), (8, &dof.targets.output.view)] {
+                    debug_entries
+                        .push(wgpu::BindGroupEntry { binding, resource: wgpu::BindingResource::TextureView(view) });
+                }
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("debug inputs"),
+                    layout: &layouts.debug,
+                    entries: &debug_entries,
+                })
+            },
         }
     }
 
@@ -411,6 +417,7 @@ impl Renderer {
             shadow_map_size: size,
             spot_shadow: spot.map(|(_, clip, texel_at_1m)| (clip, texel_at_1m)),
             light_focus: self.focused_volume().is_some(),
+            translucent_casters: self.gpu_scene.has_translucent_casters(),
         });
         self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
     }
@@ -489,6 +496,9 @@ impl Renderer {
         } else if input.view == DebugView::Heatmap {
             // The light volumes count overlaps only for the heatmap.
             Stage::Lighting
+        } else if input.view == DebugView::Ssao && input.look.ssao.enabled && self.path == RenderPath::Deferred {
+            // Only this view (on the deferred path) upsamples the term into albedo alpha.
+            Stage::Ssao
         } else if frame::runs_dof(input) && !(held.look.dof.enabled && held.view.uses_dof()) {
             Stage::Dof
         } else {

@@ -50,13 +50,27 @@ pub const SHADOW: Source = Source { label: "shadow", parts: &[SCENE_DATA, includ
 pub const GBUFFER: Source = Source { label: "gbuffer", parts: &[SCENE_DATA, include_str!("../shaders/gbuffer.wgsl")] };
 /// The SSAO passes' uniform block, shared by their two modules.
 const SSAO_UNIFORM: &str = include_str!("../shaders/ssao_uniform.wgsl");
-pub const SSAO: Source = Source { label: "ssao", parts: &[SSAO_UNIFORM, include_str!("../shaders/ssao.wgsl")] };
+/// `upsampled_ao`, shared by the SSAO upsample and the ambient + sun pass.
+const SSAO_UPSAMPLE: &str = include_str!("../shaders/ssao_upsample.wgsl");
+/// The packed AO-size texel (depth, normal, AO terms) of the SSAO targets.
+const AO_TEXEL: &str = include_str!("../shaders/ao_texel.wgsl");
+pub const SSAO: Source =
+    Source { label: "ssao", parts: &[SSAO_UNIFORM, AO_TEXEL, SSAO_UPSAMPLE, include_str!("../shaders/ssao.wgsl")] };
 pub const SSAO_TRANSPARENT: Source = Source {
     label: "ssao transparent",
-    parts: &[SCENE_DATA, SSAO_UNIFORM, include_str!("../shaders/ssao_transparent.wgsl")],
+    parts: &[SCENE_DATA, SSAO_UNIFORM, AO_TEXEL, include_str!("../shaders/ssao_transparent.wgsl")],
 };
-pub const DEFERRED_SUN: Source =
-    Source { label: "deferred sun", parts: &[GBUFFER_READ, SHADOW_READ, include_str!("../shaders/deferred_sun.wgsl")] };
+pub const DEFERRED_SUN: Source = Source {
+    label: "deferred sun",
+    parts: &[
+        GBUFFER_READ,
+        SHADOW_READ,
+        SSAO_UNIFORM,
+        AO_TEXEL,
+        SSAO_UPSAMPLE,
+        include_str!("../shaders/deferred_sun.wgsl"),
+    ],
+};
 pub const LIGHTS: Source =
     Source { label: "lights", parts: &[GBUFFER_READ, include_str!("../shaders/lights.wgsl"), LIGHT_UNSHADOWED] };
 pub const LIGHTS_SHADOWED: Source = Source {
@@ -73,7 +87,7 @@ pub const TONEMAP: Source =
     Source { label: "tonemap", parts: &[TONEMAP_CURVES, include_str!("../shaders/tonemap.wgsl")] };
 pub const DEBUG_VIEW: Source = Source {
     label: "debug view",
-    parts: &[GBUFFER_READ, SHADOW_READ, DOF_SHARED, include_str!("../shaders/debug_view.wgsl")],
+    parts: &[GBUFFER_READ, SHADOW_READ, DOF_SHARED, AO_TEXEL, include_str!("../shaders/debug_view.wgsl")],
 };
 
 /// Every module, in frame order.

@@ -108,7 +108,9 @@ fn each_edit_re_runs_only_from_its_stage_and_gives_a_whole_frames_pixels() {
         ("light", DebugView::Final, |l, _, _| l.lighting.sun_intensity = 2.5, Some(Stage::Lighting)),
         ("camera", DebugView::Final, |_, c, _| c.eye += glam::Vec3::new(1.0, 0.5, 0.0), Some(Stage::GBuffer)),
         ("ssao off", DebugView::Final, |l, _, _| l.ssao.enabled = false, Some(Stage::GBuffer)),
-        ("final to ssao view", DebugView::Final, |_, _, v| *v = DebugView::Ssao, Some(Stage::View)),
+        // Only the `ssao` view needs the term upsampled into albedo alpha (the deferred
+        // ambient + sun pass upsamples in place), so switching to it re-runs SSAO.
+        ("final to ssao view", DebugView::Final, |_, _, v| *v = DebugView::Ssao, Some(Stage::Ssao)),
         ("ssao view to final", DebugView::Ssao, |_, _, v| *v = DebugView::Final, Some(Stage::Dof)),
         ("final to heatmap", DebugView::Final, |_, _, v| *v = DebugView::Heatmap, Some(Stage::Lighting)),
         ("heatmap to final", DebugView::Heatmap, |_, _, v| *v = DebugView::Final, Some(Stage::Dof)),

@@ -22,12 +22,11 @@ use crate::ui::{checkbox, commit_look, float_slider, float_slider_log, section_h
 
 /// The renderer's timestamp labels for the DoF passes, in frame order
 /// (`Renderer::last_timings`).
-pub const PASS_LABELS: [&str; 4] = DofPass::LABELS;
+pub const PASS_LABELS: [&str; 3] = DofPass::LABELS;
 
 /// What each timed pass does, for its tooltip.
-const PASS_HELP: [&str; 4] = [
-    "The circle of confusion per pixel from the linear depth",
-    "Half- and quarter-size CoC-weighted copies, the blurred CoC and blurred depth maps",
+const PASS_HELP: [&str; 3] = [
+    "Half- and quarter-size CoC-weighted copies, with each block's largest CoC and mean depth (the CoC comes from the depth)",
     "The three CoC-weighted Gaussian levels (horizontal then vertical)",
     "Depth-ordering test and the four-way blend of sharp image and levels by CoC",
 ];

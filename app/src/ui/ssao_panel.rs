@@ -17,14 +17,13 @@ use crate::ui::{
 
 /// The renderer's timestamp labels for the SSAO passes, in frame order
 /// (`Renderer::last_timings`).
-pub const PASS_LABELS: [&str; 4] = SsaoPass::LABELS;
+pub const PASS_LABELS: [&str; 3] = SsaoPass::LABELS;
 
 /// What each timed pass does, for its tooltip.
-const PASS_HELP: [&str; 4] = [
+const PASS_HELP: [&str; 3] = [
     "Depth and normals reduced to the AO resolution (skipped work at full resolution)",
     "The occlusion function over the wide and tight sample sets",
-    "The edge-preserving (bilateral) blur passes, horizontal then vertical",
-    "Back to full size, edge-aware, with strength applied",
+    "The edge-preserving (bilateral) blur passes, horizontal then vertical; the edge-aware upsample to full size runs inside the ambient + sun pass",
 ];
 
 /// The debug views the panel can jump to, with their button text (the tooltip has the

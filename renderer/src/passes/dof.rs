@@ -1,15 +1,18 @@
 //! Depth of field (the talk's "Depth of Field" slides), on the HDR image after the light
 //! volumes and before tone mapping:
 //!
-//! 1. `dof coc` (full size): CoC per pixel from the linear depth -> R16Float CoC map.
-//! 2. `dof downsample`: HDR colour premultiplied by each pixel's CoC weight at half size,
-//!    then at quarter size together with the CoC map's 4x4 maximum and the depth map's
-//!    4x4 mean (the talk's "image a quarter size per side").
-//! 3. `dof blur`: separable Gaussians (horizontal then vertical). Level 1 at half size;
+//! The circle of confusion of a full-size pixel is a few operations on its linear depth
+//! (`signed_coc`), so no pass stores it in a full-size map: the passes that need it compute
+//! it from the depth they read anyway.
+//!
+//! 1. `dof downsample`: HDR colour premultiplied by each pixel's CoC weight at half size,
+//!    with each 2x2 block's largest |CoC| and mean depth, then the same at quarter size
+//!    (the talk's "image a quarter size per side"; the 4x4 CoC maximum and depth mean).
+//! 2. `dof blur`: separable Gaussians (horizontal then vertical). Level 1 at half size;
 //!    levels 2 and 3 and the blurred CoC / depth maps at quarter size, in one pair of MRT
 //!    passes. Widths scale with the output height, and the box downsample and bilinear
 //!    upsample are subtracted from each level's kernel, so the look is the same at every size.
-//! 4. `dof composite` (full size): the depth-ordering test picks the pixel's own or the
+//! 3. `dof composite` (full size): the depth-ordering test picks the pixel's own or the
 //!    blurred CoC, which selects two neighbouring levels among {sharp, 1, 2, 3} and their
 //!    blend; written to [`DofTargets::output`], which the tone-mapping pass then reads.
 //!    The colour levels are read through a bilinear sampler (one filtered fetch instead of
@@ -17,8 +20,7 @@
 //!    lavapipe); the CoC / depth map, not filterable, is interpolated by hand.
 //!
 //! The WGSL is shaders/dof.wgsl (+ dof_shared.wgsl, which the debug views share); the CPU
-//! reference for every formula is `reference::dof`. Formats: the CoC map is R16Float (its
-//! 2^-11 steps are far below the 1/255 the tests allow); colour levels are Rgba16Float
+//! reference for every formula is `reference::dof`. Formats: colour levels are Rgba16Float
 //! like the HDR target (premultiplied: rgb * w, w); the CoC / depth maps are Rg32Float,
 //! because the depth-ordering test compares depths to 0.2 %.
 
@@ -33,11 +35,9 @@ use crate::settings::DofSettings;
 use crate::shader;
 use crate::targets::{ScreenTargets, Target};
 
-/// Signed CoC per pixel (negative in the near field).
-pub const COC_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R16Float;
 /// Premultiplied colour levels: rgb * w, w (w = the CoC weight).
 pub const LEVEL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-/// r: CoC, g: depth in metres (quarter size: downsampled, then blurred).
+/// r: CoC, g: depth in metres (half and quarter size: downsampled, then blurred).
 pub const COC_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
 
 #[repr(C)]
@@ -54,10 +54,10 @@ pub(crate) const DOF_UNIFORM_BYTES: usize = std::mem::size_of::<DofUniforms>();
 
 /// The DoF's own targets, rebuilt on resize.
 pub struct DofTargets {
-    /// Full size: signed CoC.
-    pub coc: Target,
-    /// Half size: premultiplied colour, its horizontal blur, and level 1.
+    /// Half size: premultiplied colour, its horizontal blur, and level 1; the 2x2 CoC max
+    /// and depth mean.
     pub half: Target,
+    pub half_coc_depth: Target,
     pub half_ping: Target,
     pub level1: Target,
     /// Quarter size: premultiplied colour and the CoC max / depth mean.
@@ -71,20 +71,21 @@ pub struct DofTargets {
     pub level2: Target,
     pub level3: Target,
     pub blurred_coc_depth: Target,
-    /// Full size: the image with depth of field (HDR, before tone mapping; 32-bit floats,
-    /// so tone-mapping it later gives exactly what the fused composite wrote).
+    /// Full size: the image with depth of field (HDR, before tone mapping, half floats like
+    /// the HDR target; the fused composite tone-maps the value rounded to half precision,
+    /// so tone-mapping this target later gives exactly what it wrote).
     pub output: Target,
 }
 
-/// The DoF output's format: the composite's values exactly (see [`DofTargets::output`]).
-pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+/// The DoF output's format (see [`DofTargets::output`]).
+pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 impl DofTargets {
     /// Every target with its name, for the memory readout.
     pub fn named(&self) -> Vec<(&'static str, &Target)> {
         vec![
-            ("dof coc", &self.coc),
             ("dof half", &self.half),
+            ("dof half coc/depth", &self.half_coc_depth),
             ("dof half ping", &self.half_ping),
             ("dof level 1", &self.level1),
             ("dof quarter", &self.quarter),
@@ -109,8 +110,8 @@ impl DofTargets {
         let half = |label| Target::new(device, label, hw, hh, LEVEL_FORMAT, usage);
         let quarter = |label, format| Target::new(device, label, qw, qh, format, usage);
         DofTargets {
-            coc: Target::new(device, "dof coc", w, h, COC_FORMAT, usage),
             half: half("dof half"),
+            half_coc_depth: Target::new(device, "dof half coc depth", hw, hh, COC_DEPTH_FORMAT, usage),
             half_ping: half("dof half ping"),
             level1: half("dof level 1"),
             quarter: quarter("dof quarter", LEVEL_FORMAT),
@@ -126,12 +127,11 @@ impl DofTargets {
     }
 
     fn size(&self) -> (u32, u32) {
-        (self.coc.texture.width(), self.coc.texture.height())
+        (self.output.texture.width(), self.output.texture.height())
     }
 }
 
 struct BindGroups {
-    coc: wgpu::BindGroup,
     downsample_half: wgpu::BindGroup,
     downsample_quarter: wgpu::BindGroup,
     blur_half_x: wgpu::BindGroup,
@@ -142,7 +142,6 @@ struct BindGroups {
 }
 
 struct Pipelines {
-    coc: wgpu::RenderPipeline,
     downsample_half: wgpu::RenderPipeline,
     downsample_quarter: wgpu::RenderPipeline,
     blur_half: [wgpu::RenderPipeline; 2],
@@ -154,7 +153,8 @@ struct Pipelines {
 pub struct DofPass {
     layout: wgpu::BindGroupLayout,
     pipelines: Pipelines,
-    uniforms: wgpu::Buffer,
+    /// The `Dof` uniform block (dof_shared.wgsl), which the debug views bind too.
+    pub uniforms: wgpu::Buffer,
     dummy: wgpu::TextureView,
     /// Bilinear, clamped: the composite's reads of the blur levels.
     level_sampler: wgpu::Sampler,
@@ -175,7 +175,9 @@ impl DofPass {
             ty,
             count: None,
         };
-        let mut entries: Vec<_> = (0..7).map(|i| entry(i, unfiltered_texture())).collect();
+        // The G-buffer depth, the HDR image, then four pass-dependent inputs (binding 2 is
+        // unused since the CoC map went).
+        let mut entries: Vec<_> = [0, 1, 3, 4, 5, 6].into_iter().map(|i| entry(i, unfiltered_texture())).collect();
         entries.push(entry(
             7,
             wgpu::BindingType::Buffer {
@@ -208,8 +210,12 @@ impl DofPass {
         };
         let quarter_formats = [LEVEL_FORMAT, LEVEL_FORMAT, COC_DEPTH_FORMAT];
         let pipelines = capture_errors(device, "creating the depth-of-field pipelines", || Pipelines {
-            coc: pipeline("dof coc", "dof_coc_fs", &[COC_FORMAT], &[]),
-            downsample_half: pipeline("dof downsample half", "dof_downsample_half_fs", &[LEVEL_FORMAT], &[]),
+            downsample_half: pipeline(
+                "dof downsample half",
+                "dof_downsample_half_fs",
+                &[LEVEL_FORMAT, COC_DEPTH_FORMAT],
+                &[],
+            ),
             downsample_quarter: pipeline(
                 "dof downsample quarter",
                 "dof_downsample_quarter_fs",
@@ -270,44 +276,36 @@ impl DofPass {
         dummy: &wgpu::TextureView,
         level_sampler: &wgpu::Sampler,
     ) -> BindGroups {
-        // (coc map, a, b, c, d, filtered levels 1..3); the G-buffer depth and the HDR image are
-        // always bound.
-        let group = |label: &str, coc: &wgpu::TextureView, inputs: [&wgpu::TextureView; 7]| {
-            let views = [&screen.gbuf_depth.view, &screen.hdr.view, coc, inputs[0], inputs[1], inputs[2], inputs[3]]
-                .into_iter()
-                .chain(inputs[4..].iter().copied());
-            let mut entries: Vec<wgpu::BindGroupEntry> = views
-                .enumerate()
-                .map(|(i, v)| wgpu::BindGroupEntry {
-                    binding: if i < 7 { i as u32 } else { i as u32 + 1 },
-                    resource: wgpu::BindingResource::TextureView(v),
-                })
+        // (a, b, c, d, filtered levels 1..3); the G-buffer depth and the HDR image are always
+        // bound.
+        const BINDINGS: [u32; 9] = [0, 1, 3, 4, 5, 6, 8, 9, 10];
+        let group = |label: &str, inputs: [&wgpu::TextureView; 7]| {
+            let views = [&screen.gbuf_depth.view, &screen.hdr.view].into_iter().chain(inputs);
+            let mut entries: Vec<wgpu::BindGroupEntry> = BINDINGS
+                .iter()
+                .zip(views)
+                .map(|(&binding, v)| wgpu::BindGroupEntry { binding, resource: wgpu::BindingResource::TextureView(v) })
                 .collect();
             entries.push(wgpu::BindGroupEntry { binding: 7, resource: uniforms.as_entire_binding() });
             entries.push(wgpu::BindGroupEntry { binding: 11, resource: wgpu::BindingResource::Sampler(level_sampler) });
             device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
         };
         let d = dummy;
-        let coc = &t.coc.view;
         BindGroups {
-            coc: group("dof coc", d, [d, d, d, d, d, d, d]),
-            downsample_half: group("dof downsample half", coc, [d, d, d, d, d, d, d]),
-            downsample_quarter: group("dof downsample quarter", coc, [&t.half.view, d, d, d, d, d, d]),
-            blur_half_x: group("dof blur half x", coc, [&t.half.view, d, d, d, d, d, d]),
-            blur_half_y: group("dof blur half y", coc, [&t.half_ping.view, d, d, d, d, d, d]),
+            downsample_half: group("dof downsample half", [d, d, d, d, d, d, d]),
+            downsample_quarter: group("dof downsample quarter", [&t.half.view, &t.half_coc_depth.view, d, d, d, d, d]),
+            blur_half_x: group("dof blur half x", [&t.half.view, d, d, d, d, d, d]),
+            blur_half_y: group("dof blur half y", [&t.half_ping.view, d, d, d, d, d, d]),
             blur_quarter_x: group(
                 "dof blur quarter x",
-                coc,
                 [&t.quarter.view, &t.quarter_coc_depth.view, &t.quarter.view, d, d, d, d],
             ),
             blur_quarter_y: group(
                 "dof blur quarter y",
-                coc,
                 [&t.ping2.view, &t.ping_coc_depth.view, &t.ping3.view, d, d, d, d],
             ),
             composite: group(
                 "dof composite",
-                coc,
                 [d, d, d, &t.blurred_coc_depth.view, &t.level1.view, &t.level2.view, &t.level3.view],
             ),
         }
@@ -359,11 +357,10 @@ impl DofPass {
 impl DofPass {
     /// Timestamp labels, in frame order (the two downsamples are one span, the four blur
     /// passes another).
-    pub const COC: &'static str = "dof coc";
     pub const DOWNSAMPLE: &'static str = "dof downsample";
     pub const BLUR: &'static str = "dof blur";
     pub const COMPOSITE: &'static str = "dof composite";
-    pub const LABELS: [&'static str; 4] = [Self::COC, Self::DOWNSAMPLE, Self::BLUR, Self::COMPOSITE];
+    pub const LABELS: [&'static str; 3] = [Self::DOWNSAMPLE, Self::BLUR, Self::COMPOSITE];
 
     /// Record every DoF pass; the result is in `targets.output`, or, with `tonemapped_output`,
     /// tone-mapped straight into that sRGB view and kept in `targets.output` too (then no
@@ -371,16 +368,9 @@ impl DofPass {
     /// map, over the kept composite).
     pub fn record(&self, ctx: &mut FrameCtx, tonemapped_output: Option<&wgpu::TextureView>) {
         let (t, g, p) = (&self.targets, &self.bind_groups, &self.pipelines);
-        let timestamps = ctx.scope(Self::COC);
-        ctx.fullscreen("dof coc", &p.coc, &[(1, &g.coc)], &[&t.coc.view], timestamps);
         let timestamps = ctx.span_begin(Self::DOWNSAMPLE);
-        ctx.fullscreen(
-            "dof downsample half",
-            &p.downsample_half,
-            &[(1, &g.downsample_half)],
-            &[&t.half.view],
-            timestamps,
-        );
+        let half = [&t.half.view, &t.half_coc_depth.view];
+        ctx.fullscreen("dof downsample half", &p.downsample_half, &[(1, &g.downsample_half)], &half, timestamps);
         let timestamps = ctx.span_end(Self::DOWNSAMPLE);
         let quarter = [&t.quarter.view, &t.quarter_coc_depth.view];
         ctx.fullscreen(

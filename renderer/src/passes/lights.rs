@@ -155,9 +155,11 @@ impl LightsPass {
             "lights",
             &[Some(&layouts.frame), Some(&layouts.gbuffer_read), None, Some(shadow_read)],
         );
+        // Additive, each light's colour scaled by HDR alpha: the SSAO term where it applies
+        // to the lights, else 1 (deferred_sun.wgsl writes it; the lights add 0 to alpha).
         let additive = wgpu::BlendState {
             color: wgpu::BlendComponent {
-                src_factor: wgpu::BlendFactor::One,
+                src_factor: wgpu::BlendFactor::DstAlpha,
                 dst_factor: wgpu::BlendFactor::One,
                 operation: wgpu::BlendOperation::Add,
             },

@@ -385,6 +385,12 @@ impl ShadowPass {
             scene.draw_list_with(&mut pass, &scene.list(DrawSet::OpaqueCasters), &depth, Self::depth_variant);
         }
         let casters = scene.translucent_casters_front_to_back(towards_light);
+        // Without shadow-casting transparencies (or with translucent shadows off) the
+        // lighting never reads the translucent maps (ShadowUniform `translucent` is 0), so
+        // they are not drawn: no clears of two untouched maps.
+        if casters.is_empty() || !ctx.input.look.lighting.translucent_shadows {
+            return;
+        }
         {
             let timestamps = ctx.span_begin(translucent_label);
             let mut pass =

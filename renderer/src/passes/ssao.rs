@@ -13,18 +13,19 @@ use wgpu::util::DeviceExt;
 
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::layouts::{Layouts, unfiltered_texture};
+use crate::layouts::{Layouts, uint_texture, unfiltered_texture};
 use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
 use crate::reference::ssao as reference;
 use crate::settings::SsaoSettings;
 use crate::shader;
 use crate::targets::{GBUF_ALBEDO_FORMAT, ScreenTargets, Target};
 
-/// AO-size geometry: xyz view normal, w linear depth (float32 for depth precision), so each
-/// SSAO, blur and upsample tap is one fetch.
-const AO_GEOMETRY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
-/// r: combined AO, g: wide-set term, b: tight-set term (1 = unoccluded).
-pub const AO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// The AO-size targets (geometry, raw, ping, pong): one packed texel each (ao_texel.wgsl):
+/// linear depth as f32, the view normal and the three AO terms (combined, wide, tight; 1 =
+/// unoccluded) as half floats, so each occlusion, blur and upsample tap is one fetch.
+const AO_TEXEL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+/// The brute-force reference at full size: r combined AO, g wide-set term, b tight-set term.
+pub const AO_REFERENCE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -85,7 +86,7 @@ impl SsaoTargets {
         let (w, h) = (full.0.div_ceil(ratio), full.1.div_ceil(ratio));
         SsaoTargets {
             ratio,
-            geometry: Target::new(device, "ao geometry", w, h, AO_GEOMETRY_FORMAT, usage),
+            geometry: Target::new(device, "ao geometry", w, h, AO_TEXEL_FORMAT, usage),
             transparent_depth: Target::new(
                 device,
                 "ao transparent depth",
@@ -94,10 +95,10 @@ impl SsaoTargets {
                 crate::targets::DEPTH_FORMAT,
                 U::RENDER_ATTACHMENT,
             ),
-            raw: Target::new(device, "ao raw", w, h, AO_FORMAT, usage),
-            ping: Target::new(device, "ao ping", w, h, AO_FORMAT, usage),
-            pong: Target::new(device, "ao pong", w, h, AO_FORMAT, usage),
-            reference: Target::new(device, "ao reference", full.0, full.1, AO_FORMAT, usage),
+            raw: Target::new(device, "ao raw", w, h, AO_TEXEL_FORMAT, usage),
+            ping: Target::new(device, "ao ping", w, h, AO_TEXEL_FORMAT, usage),
+            pong: Target::new(device, "ao pong", w, h, AO_TEXEL_FORMAT, usage),
+            reference: Target::new(device, "ao reference", full.0, full.1, AO_REFERENCE_FORMAT, usage),
         }
     }
 
@@ -112,10 +113,17 @@ struct BindGroups {
     blur_from_raw: wgpu::BindGroup,
     blur_from_ping: wgpu::BindGroup,
     blur_from_pong: wgpu::BindGroup,
+    /// The ambient + sun pass's view of the result ([`SsaoPass::lighting_layout`]): after
+    /// no blur pass (the raw terms) and after one or more (the last vertical blur's).
+    lighting_from_raw: wgpu::BindGroup,
+    lighting_from_pong: wgpu::BindGroup,
 }
 
 pub struct SsaoPass {
     layout: wgpu::BindGroupLayout,
+    /// What the ambient + sun pass reads to upsample the term in place: the final AO-size
+    /// texels and the SSAO uniform block (deferred_sun.wgsl, group 2).
+    pub lighting_layout: wgpu::BindGroupLayout,
     downsample: wgpu::RenderPipeline,
     ssao: wgpu::RenderPipeline,
     reference: wgpu::RenderPipeline,
@@ -125,8 +133,8 @@ pub struct SsaoPass {
     transparent: wgpu::RenderPipeline,
     uniforms: wgpu::Buffer,
     noise: wgpu::TextureView,
-    dummy_rgba32: wgpu::TextureView,
-    dummy_rgba16: wgpu::TextureView,
+    /// Bound where a pass reads no AO-size texels.
+    dummy_texel: wgpu::TextureView,
     pub targets: SsaoTargets,
     bind_groups: BindGroups,
 }
@@ -176,11 +184,25 @@ impl SsaoPass {
             entries: &[
                 entry(0, unfiltered_texture()),
                 entry(1, unfiltered_texture()),
-                entry(2, unfiltered_texture()),
+                entry(2, uint_texture()),
                 entry(4, unfiltered_texture()),
-                entry(5, unfiltered_texture()),
+                entry(5, uint_texture()),
                 entry(
                     6,
+                    wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                ),
+            ],
+        });
+        let lighting_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("ssao term for the lighting"),
+            entries: &[
+                entry(0, uint_texture()),
+                entry(
+                    1,
                     wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Uniform,
                         has_dynamic_offset: false,
@@ -198,12 +220,12 @@ impl SsaoPass {
         let (downsample, ssao, reference_pipeline, blur, upsample) =
             capture_errors(device, "creating the SSAO pipelines", || {
                 (
-                    pipeline("ssao downsample", "ssao_downsample_fs", &[Some(AO_GEOMETRY_FORMAT.into())], &[]),
-                    pipeline("ssao", "ssao_fs", &[Some(AO_FORMAT.into())], &[]),
-                    pipeline("ssao reference", "ssao_reference_fs", &[Some(AO_FORMAT.into())], &[]),
+                    pipeline("ssao downsample", "ssao_downsample_fs", &[Some(AO_TEXEL_FORMAT.into())], &[]),
+                    pipeline("ssao", "ssao_fs", &[Some(AO_TEXEL_FORMAT.into())], &[]),
+                    pipeline("ssao reference", "ssao_reference_fs", &[Some(AO_REFERENCE_FORMAT.into())], &[]),
                     [
-                        pipeline("ssao blur x", "ssao_blur_fs", &[Some(AO_FORMAT.into())], &[("BLUR_AXIS", 0.0)]),
-                        pipeline("ssao blur y", "ssao_blur_fs", &[Some(AO_FORMAT.into())], &[("BLUR_AXIS", 1.0)]),
+                        pipeline("ssao blur x", "ssao_blur_fs", &[Some(AO_TEXEL_FORMAT.into())], &[("BLUR_AXIS", 0.0)]),
+                        pipeline("ssao blur y", "ssao_blur_fs", &[Some(AO_TEXEL_FORMAT.into())], &[("BLUR_AXIS", 1.0)]),
                     ],
                     pipeline(
                         "ssao upsample",
@@ -237,7 +259,7 @@ impl SsaoPass {
                     depth_format: crate::targets::DEPTH_FORMAT,
                     depth_write: true,
                     depth_compare: wgpu::CompareFunction::Less,
-                    targets: &[Some(AO_GEOMETRY_FORMAT.into())],
+                    targets: &[Some(AO_TEXEL_FORMAT.into())],
                 },
             )
         })?;
@@ -249,13 +271,13 @@ impl SsaoPass {
         });
         let noise =
             small_texture(device, queue, "ssao noise", wgpu::TextureFormat::Rgba8Unorm, 4, &reference::noise_texture());
-        let dummy_rgba32 = small_texture(device, queue, "dummy rgba32", wgpu::TextureFormat::Rgba32Float, 1, &[0; 16]);
-        let dummy_rgba16 = small_texture(device, queue, "dummy rgba16", wgpu::TextureFormat::Rgba16Float, 1, &[0; 8]);
+        let dummy_texel = small_texture(device, queue, "dummy ao texel", AO_TEXEL_FORMAT, 1, &[0; 16]);
         let targets = SsaoTargets::new(device, (screen.width, screen.height), 2);
-        let bind_groups =
-            Self::bind_groups(device, &layout, screen, &targets, &uniforms, &noise, &dummy_rgba32, &dummy_rgba16);
+        let layouts = (&layout, &lighting_layout);
+        let bind_groups = Self::bind_groups(device, layouts, screen, &targets, &uniforms, &noise, &dummy_texel);
         Ok(SsaoPass {
             layout,
+            lighting_layout,
             downsample,
             ssao,
             reference: reference_pipeline,
@@ -264,23 +286,20 @@ impl SsaoPass {
             transparent,
             uniforms,
             noise,
-            dummy_rgba32,
-            dummy_rgba16,
+            dummy_texel,
             targets,
             bind_groups,
         })
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn bind_groups(
         device: &wgpu::Device,
-        layout: &wgpu::BindGroupLayout,
+        (layout, lighting_layout): (&wgpu::BindGroupLayout, &wgpu::BindGroupLayout),
         screen: &ScreenTargets,
         t: &SsaoTargets,
         uniforms: &wgpu::Buffer,
         noise: &wgpu::TextureView,
-        dummy_rgba32: &wgpu::TextureView,
-        dummy_rgba16: &wgpu::TextureView,
+        dummy_texel: &wgpu::TextureView,
     ) -> BindGroups {
         let group = |label: &str, ao_geometry: &wgpu::TextureView, input: &wgpu::TextureView| {
             let views =
@@ -292,12 +311,25 @@ impl SsaoPass {
             entries.push(wgpu::BindGroupEntry { binding: 6, resource: uniforms.as_entire_binding() });
             device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
         };
+        let lighting = |label: &str, terms: &wgpu::TextureView| {
+            let entries = [
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(terms) },
+                wgpu::BindGroupEntry { binding: 1, resource: uniforms.as_entire_binding() },
+            ];
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(label),
+                layout: lighting_layout,
+                entries: &entries,
+            })
+        };
         BindGroups {
-            downsample: group("ssao downsample", dummy_rgba32, dummy_rgba16),
-            ssao: group("ssao", &t.geometry.view, dummy_rgba16),
-            blur_from_raw: group("ssao from raw", &t.geometry.view, &t.raw.view),
-            blur_from_ping: group("ssao from ping", &t.geometry.view, &t.ping.view),
-            blur_from_pong: group("ssao from pong", &t.geometry.view, &t.pong.view),
+            lighting_from_raw: lighting("ssao raw for the lighting", &t.raw.view),
+            lighting_from_pong: lighting("ssao blurred for the lighting", &t.pong.view),
+            downsample: group("ssao downsample", dummy_texel, dummy_texel),
+            ssao: group("ssao", &t.geometry.view, dummy_texel),
+            blur_from_raw: group("ssao from raw", dummy_texel, &t.raw.view),
+            blur_from_ping: group("ssao from ping", dummy_texel, &t.ping.view),
+            blur_from_pong: group("ssao from pong", dummy_texel, &t.pong.view),
         }
     }
 
@@ -320,13 +352,12 @@ impl SsaoPass {
     pub fn rebuild(&mut self, device: &wgpu::Device, screen: &ScreenTargets) {
         self.bind_groups = Self::bind_groups(
             device,
-            &self.layout,
+            (&self.layout, &self.lighting_layout),
             screen,
             &self.targets,
             &self.uniforms,
             &self.noise,
-            &self.dummy_rgba32,
-            &self.dummy_rgba16,
+            &self.dummy_texel,
         );
     }
 
@@ -365,17 +396,26 @@ impl SsaoPass {
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
     }
 
-    /// Timestamp labels, in frame order (all blur passes are one span).
+    /// Timestamp labels, in frame order (all blur passes are one span). `LABELS` are the
+    /// passes of every SSAO frame; `UPSAMPLE` runs only on the forward path and for the
+    /// `ssao` view (the deferred ambient + sun pass upsamples in place).
     pub const DOWNSAMPLE: &'static str = "ssao downsample";
     pub const OCCLUSION: &'static str = "ssao";
     pub const BLUR: &'static str = "ssao blur";
     pub const UPSAMPLE: &'static str = "ssao upsample";
-    pub const LABELS: [&'static str; 4] = [Self::DOWNSAMPLE, Self::OCCLUSION, Self::BLUR, Self::UPSAMPLE];
+    pub const LABELS: [&'static str; 3] = [Self::DOWNSAMPLE, Self::OCCLUSION, Self::BLUR];
+
+    /// Group 2 of the ambient + sun pass: the AO-size geometry and the frame's final AO
+    /// terms (after `blur_passes` blur passes).
+    pub fn lighting_bind_group(&self, blur_passes: u32) -> &wgpu::BindGroup {
+        if blur_passes == 0 { &self.bind_groups.lighting_from_raw } else { &self.bind_groups.lighting_from_pong }
+    }
 
     /// Downsample depth and normals (with the depth-map-writing transparencies), the
-    /// occlusion function, the bilateral blur passes, and the edge-aware upsample into the
-    /// G-buffer's albedo alpha.
-    pub fn record(&self, ctx: &mut FrameCtx) {
+    /// occlusion function and the bilateral blur passes; with `upsample`, also the edge-aware
+    /// upsample into the G-buffer's albedo alpha (the forward path and the `ssao` view read
+    /// it there; the deferred ambient + sun pass upsamples in place).
+    pub fn record(&self, ctx: &mut FrameCtx, upsample: bool) {
         let (_, _, blur_passes) = ctx.input.look.ssao.effective();
         let scene = ctx.scene;
         let t = &self.targets;
@@ -414,6 +454,9 @@ impl SsaoPass {
             let end = if pass + 1 == blur_passes { ctx.span_end(Self::BLUR) } else { None };
             ctx.fullscreen("ssao blur y", &self.blur[1], &[(1, &g.blur_from_ping)], &[&t.pong.view], end);
             from = &g.blur_from_pong;
+        }
+        if !upsample {
+            return;
         }
         let timestamps = ctx.scope(Self::UPSAMPLE);
         let albedo = &ctx.targets.gbuf_albedo.view;
