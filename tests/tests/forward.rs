@@ -4,10 +4,13 @@
 //! targets, the forward path evaluates it at full precision, so they differ by quantisation
 //! only: a mean difference under 1 sRGB level and under 0.2 % of pixels off by more than 6
 //! levels (measured: 0.35, 0.18 and 0.51 levels; 0 to 0.002 % over 6). It also checks that the forward
-//! path really lights with the local lights (not the sun alone) and times its own pass.
+//! path really lights with the local lights (not the sun alone) and times its own pass, and
+//! that SSAO applied to the lights ("ambient and lights") darkens the local lights the same
+//! way on both paths (the deferred light volumes take it from HDR alpha through their blend).
 
 use lookdev_renderer::passes::forward::ForwardPass;
 use lookdev_renderer::scene::builtin;
+use lookdev_renderer::settings::AoApply;
 use lookdev_renderer::{DebugView, FrameInput, LookSettings, RenderPath, Renderer, Scene};
 use lookdev_tests::{gpu, renderer};
 
@@ -55,6 +58,50 @@ fn forward_and_deferred_give_the_same_picture() {
         assert!(over < 0.002, "{name}: {:.3} % of pixels differ by more than 6 sRGB levels", over * 100.0);
         // Back to deferred: the path switch leaves nothing behind.
         assert_eq!(render(&mut r, &scene, &look, RenderPath::Deferred), deferred, "{name}: deferred again");
+    }
+}
+
+/// Sum over the picture of the sRGB levels of `a` above `b`, and the largest level by which
+/// any channel of `b` exceeds `a`.
+fn brighter_by(a: &[u8], b: &[u8]) -> (u64, u8) {
+    let above = a.iter().zip(b).map(|(x, y)| x.saturating_sub(*y) as u64).sum();
+    let below = a.iter().zip(b).map(|(x, y)| y.saturating_sub(*x)).max().unwrap_or(0);
+    (above, below)
+}
+
+#[test]
+fn ssao_on_the_local_lights_darkens_them_the_same_on_both_paths() {
+    let gpu = gpu();
+    let scene = builtin::game_arena(60, 64);
+    // The local lights alone (no sun, no ambient light, so AO on the ambient term changes
+    // nothing), bright, with a strong AO term.
+    let mut ambient_only = LookSettings::default();
+    ambient_only.dof.enabled = false;
+    ambient_only.lighting.sun_intensity = 0.0;
+    ambient_only.lighting.ambient_intensity = 0.0;
+    ambient_only.lighting.local_light_intensity = 4.0;
+    ambient_only.ssao.strength = 1.0;
+    let mut on_lights = ambient_only.clone();
+    on_lights.ssao.apply = AoApply::AmbientAndLights;
+    let mut r = renderer(&gpu, &scene, W, H);
+    let deferred = render(&mut r, &scene, &on_lights, RenderPath::Deferred);
+    let forward = render(&mut r, &scene, &on_lights, RenderPath::Forward);
+    let (mean, over) = difference(&deferred, &forward, 6);
+    println!("AO on the lights: mean {mean:.3} levels, {:.3} % of pixels over 6 levels", over * 100.0);
+    assert!(mean < 1.0, "AO on the lights: forward differs from deferred by {mean:.3} sRGB levels on average");
+    assert!(over < 0.002, "AO on the lights: {:.3} % of pixels differ by more than 6 levels", over * 100.0);
+    for path in [RenderPath::Deferred, RenderPath::Forward] {
+        let with_ao = if path == RenderPath::Deferred { deferred.clone() } else { forward.clone() };
+        let without = render(&mut r, &scene, &ambient_only, path);
+        let (darkened, brightened) = brighter_by(&without, &with_ao);
+        let pixels = (W * H) as u64;
+        println!("{path:?}: AO on the lights takes {darkened} levels off the picture ({} per pixel)", darkened as f64 / pixels as f64);
+        assert!(brightened <= 1, "{path:?}: AO on the lights never brightens a pixel (found +{brightened} levels)");
+        // Measured: 2769 levels on the deferred path; 0 when the light volumes ignore the term.
+        assert!(
+            darkened > 1000,
+            "{path:?}: AO on the lights darkens the lit surfaces near occluders ({darkened} levels in all)"
+        );
     }
 }
 
