@@ -53,16 +53,16 @@ fn ssao_downsample_fs(in: FullscreenOut) -> @location(0) vec4<u32> {
 
 // --- the occlusion estimate --------------------------------------------------------------
 
-// reference/ssao.rs `occlusion`. `slope_bias` (metres) absorbs the depth map's sampling:
-// the stored depth is read at the nearest texel, which on a steep (grazing) surface differs
-// from the depth at the exact sample position by up to half a texel's worth of slope.
-fn occlusion(delta: f32, radius: f32, slope_bias: f32) -> f32 {
-    let bias = 0.02 * radius + slope_bias;
+// reference/ssao.rs `occlusion`: the set's `bias` (metres) is 2 % of its radius plus
+// `slope_bias`, which absorbs the depth map's sampling: the stored depth is read at the
+// nearest texel, which on a steep (grazing) surface differs from the depth at the exact
+// sample position by up to half a texel's worth of slope. `inv_falloff` is 1 / (falloff
+// scale x radius).
+fn occlusion(delta: f32, bias: f32, inv_falloff: f32) -> f32 {
     if (delta <= bias) {
         return 0.0;
     }
-    let falloff = max(ssao.falloff_scale * radius, 1e-6);
-    let t = clamp(1.0 - (delta - bias) / falloff, 0.0, 1.0);
+    let t = clamp(1.0 - (delta - bias) * inv_falloff, 0.0, 1.0);
     // The default linear falloff skips the pow (uniform branch).
     if (ssao.falloff_exponent == 1.0) {
         return t;
@@ -78,7 +78,7 @@ fn limited_radius(radius: f32, depth: f32) -> f32 {
 
 // Occlusion of one offset from `p` (view space); `depth_map` is read at the projected point.
 // Off-screen points never occlude (the talk's far-depth border colour).
-fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, radius: f32, slope_bias: f32, use_full: bool) -> f32 {
+fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, bias: f32, inv_falloff: f32, use_full: bool) -> f32 {
     let q = p + offset;
     // Behind the eye (clip w = -z <= 0).
     if (q.z >= 0.0) {
@@ -98,7 +98,7 @@ fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, radius: f32, slope_bias: f3
         return 0.0;
     }
     // How far the stored surface lies in front of the offset point.
-    return occlusion(-q.z - stored, radius, slope_bias);
+    return occlusion(-q.z - stored, bias, inv_falloff);
 }
 
 // One-sided depth difference towards `offset` in the full-size (`use_full`) or the AO-size
@@ -130,10 +130,26 @@ fn depth_slope(use_full: bool, pixel: vec2<i32>, depth: f32) -> f32 {
     return SLOPE_BIAS_SCALE * (sx + sy);
 }
 
-// Into the normal's hemisphere (no self-occlusion), lifted slightly off the tangent plane.
-fn hemisphere(v: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+// Into the normal's hemisphere (no self-occlusion), lifted slightly off the tangent plane
+// by HEMISPHERE_LIFT times `v`'s length, `length_v`.
+fn hemisphere(v: vec3<f32>, n: vec3<f32>, length_v: f32) -> vec3<f32> {
     let flipped = select(v, -v, dot(v, n) < 0.0);
-    return flipped + n * (HEMISPHERE_LIFT * length(v));
+    return flipped + n * (HEMISPHERE_LIFT * length_v);
+}
+
+// Summed occlusion of kernel offsets `first` .. `end` (one sample set, its limited radius)
+// around `p`, each reflected by the pixel's random vector.
+fn set_occlusion(p: vec3<f32>, n: vec3<f32>, random: vec3<f32>, first: u32, end: u32, radius: f32, slope_bias: f32) -> f32 {
+    let bias = 0.02 * radius + slope_bias;
+    let inv_falloff = 1.0 / max(ssao.falloff_scale * radius, 1e-6);
+    var sum = 0.0;
+    for (var i = first; i < end; i++) {
+        let k = ssao.kernel[i];
+        // A reflection keeps the length (k.w).
+        let offset = hemisphere(reflect(k.xyz, random), n, k.w) * radius;
+        sum += sample_occlusion(p, offset, bias, inv_falloff, false);
+    }
+    return sum;
 }
 
 @fragment
@@ -152,17 +168,8 @@ fn ssao_fs(in: FullscreenOut) -> @location(0) vec4<u32> {
     let slope_bias = depth_slope(false, pixel, depth);
     let samples = u32(ssao.sample_count);
     let wide = u32(ssao.wide_count);
-    let wide_radius = limited_radius(ssao.wide_radius_m, depth);
-    let tight_radius = limited_radius(ssao.tight_radius_m, depth);
-    var wide_sum = 0.0;
-    var tight_sum = 0.0;
-    for (var i = 0u; i < samples; i++) {
-        let k = ssao.kernel[i];
-        let radius = select(tight_radius, wide_radius, i < wide);
-        let offset = hemisphere(reflect(k.xyz, random), n) * radius;
-        let o = sample_occlusion(p, offset, radius, slope_bias, false);
-        if (i < wide) { wide_sum += o; } else { tight_sum += o; }
-    }
+    let wide_sum = set_occlusion(p, n, random, 0u, wide, limited_radius(ssao.wide_radius_m, depth), slope_bias);
+    let tight_sum = set_occlusion(p, n, random, wide, samples, limited_radius(ssao.tight_radius_m, depth), slope_bias);
     let wide_ao = clamp(1.0 - ssao.wide_strength * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);
     let tight_ao = clamp(1.0 - ssao.tight_strength * tight_sum / max(f32(samples - wide), 1.0), 0.0, 1.0);
     return with_ao_terms(packed, vec3<f32>(wide_ao * tight_ao, wide_ao, tight_ao));
@@ -206,7 +213,9 @@ fn ssao_reference_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         let length = 0.15 + 0.85 * pow(u3, 1.0 / 3.0);
         let is_wide = i < wide;
         let radius = select(ssao.tight_radius_m, ssao.wide_radius_m, is_wide);
-        let o = sample_occlusion(p, hemisphere(dir * length, n) * radius, radius, slope_bias, true);
+        let bias = 0.02 * radius + slope_bias;
+        let inv_falloff = 1.0 / max(ssao.falloff_scale * radius, 1e-6);
+        let o = sample_occlusion(p, hemisphere(dir * length, n, length) * radius, bias, inv_falloff, true);
         if (is_wide) { wide_sum += o; } else { tight_sum += o; }
     }
     let wide_ao = clamp(1.0 - ssao.wide_strength * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);

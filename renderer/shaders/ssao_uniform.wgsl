@@ -3,7 +3,8 @@
 // module and by the transparencies' AO geometry (ssao_transparent.wgsl).
 
 struct Ssao {
-    // xyz: unit-ball offset; w: 0 = wide set, 1 = tight set. The first `wide_count` are wide.
+    // xyz: unit-ball offset; w: its length (reflection and the hemisphere flip keep it). The
+    // first `wide_count` are the wide set, the rest the tight set.
     kernel: array<vec4<f32>, 32>,
     sample_count: f32,
     wide_count: f32,

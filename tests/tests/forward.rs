@@ -95,7 +95,10 @@ fn ssao_on_the_local_lights_darkens_them_the_same_on_both_paths() {
         let without = render(&mut r, &scene, &ambient_only, path);
         let (darkened, brightened) = brighter_by(&without, &with_ao);
         let pixels = (W * H) as u64;
-        println!("{path:?}: AO on the lights takes {darkened} levels off the picture ({} per pixel)", darkened as f64 / pixels as f64);
+        println!(
+            "{path:?}: AO on the lights takes {darkened} levels off the picture ({} per pixel)",
+            darkened as f64 / pixels as f64
+        );
         assert!(brightened <= 1, "{path:?}: AO on the lights never brightens a pixel (found +{brightened} levels)");
         // Measured: 2769 levels on the deferred path; 0 when the light volumes ignore the term.
         assert!(

@@ -366,8 +366,9 @@ impl SsaoPass {
         let (samples, _, _) = settings.effective();
         let wide = settings.wide_count(samples);
         let mut kernel = [[0.0; 4]; reference::MAX_SAMPLES];
+        // w: the offset's length, which the shader would otherwise take per sample.
         for (slot, k) in kernel.iter_mut().zip(reference::kernel(samples, wide)) {
-            *slot = k;
+            *slot = [k[0], k[1], k[2], glam::Vec3::new(k[0], k[1], k[2]).length()];
         }
         let (w, h) = self.targets.size();
         let ratio = self.targets.ratio as f32;
