@@ -391,7 +391,8 @@ impl GpuScene {
             })
             .collect();
 
-        let (points, spots) = light_instances(scene);
+        let volumes = light_volumes(scene);
+        let (points, spots) = light_instances(scene, &volumes);
         let all_lights: Vec<LightInstance> = points.iter().chain(spots.iter()).copied().collect();
         let mut objects = Vec::new();
         let mut draws = Vec::new();
@@ -569,7 +570,7 @@ impl GpuScene {
             spot_lights: instance_buffer("spot lights", &unshadowed_spots),
             spot_light_count: unshadowed_spots.len() as u32,
             shadowed_spot: instance_buffer("shadowed spot light", &shadowed_spot),
-            light_volumes: light_volumes(scene),
+            light_volumes: volumes,
             object_bounds,
             bounds: scene.bounds(),
             transparent,
@@ -672,11 +673,14 @@ impl GpuScene {
     }
 
     /// The runs of consecutive instances of `draw` whose objects `frustum` can see (all of
-    /// them without a frustum).
-    pub fn visible_runs(&self, draw: &Draw, frustum: Option<&Frustum>) -> Vec<std::ops::Range<u32>> {
+    /// them without a frustum), into `runs` (cleared first; one buffer serves every draw).
+    fn visible_runs(&self, draw: &Draw, frustum: Option<&Frustum>, runs: &mut Vec<std::ops::Range<u32>>) {
+        runs.clear();
         let all = draw.object..draw.object + draw.instances;
-        let Some(frustum) = frustum else { return vec![all] };
-        let mut runs: Vec<std::ops::Range<u32>> = Vec::new();
+        let Some(frustum) = frustum else {
+            runs.push(all);
+            return;
+        };
         for object in all {
             let (center, radius) = self.object_bounds.get(object as usize).copied().unwrap_or((Vec3::ZERO, f32::MAX));
             if !frustum.may_see(center, radius) {
@@ -687,7 +691,6 @@ impl GpuScene {
                 _ => runs.push(object..object + 1),
             }
         }
-        runs
     }
 
     /// The one draw loop: `before(pass, draw)`, then the draw's geometry and material bound
@@ -702,9 +705,10 @@ impl GpuScene {
         pass.set_bind_group(1, &self.scene_bind_group, &[]);
         let mut bound_material = usize::MAX;
         let mut bound_chunk = usize::MAX;
+        let mut runs = Vec::new();
         for &i in list {
             let draw = &self.draws[i];
-            let runs = self.visible_runs(draw, frustum);
+            self.visible_runs(draw, frustum, &mut runs);
             if runs.is_empty() {
                 continue;
             }
@@ -714,7 +718,7 @@ impl GpuScene {
                 pass.set_bind_group(2, &self.material_bind_groups[draw.material], &[]);
                 bound_material = draw.material;
             }
-            for instances in runs {
+            for instances in runs.iter().cloned() {
                 pass.draw_indexed(draw.first_index..draw.first_index + draw.index_count, draw.base_vertex, instances);
             }
         }
@@ -791,10 +795,11 @@ fn world_bounds(mesh: &crate::scene::Mesh, world_from_object: Mat4) -> (Vec3, f3
 
 /// Per-instance data of every point light, then every spot light (the light volume pass
 /// draws them in this order; the transparent pass indexes the same list).
-pub fn light_instances(scene: &Scene) -> (Vec<LightInstance>, Vec<LightInstance>) {
+/// `volumes` is [`light_volumes`] of the scene.
+pub fn light_instances(scene: &Scene, volumes: &[LightVolume]) -> (Vec<LightInstance>, Vec<LightInstance>) {
     let mut points = Vec::new();
     let mut spots = Vec::new();
-    for (light, volume) in scene.lights.iter().zip(light_volumes(scene)) {
+    for (light, &volume) in scene.lights.iter().zip(volumes) {
         let color = (light.color * light.intensity_cd).extend(0.0);
         let position_range = light.position.extend(light.range_m.max(0.01));
         match light.kind {
