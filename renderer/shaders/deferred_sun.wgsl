@@ -29,7 +29,8 @@ fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     var color = (s.albedo * frame.ambient.rgb + ambient_specular(s.normal, v, s.specular, s.gloss)) * (ao * s.occlusion);
     color += s.emissive;
     let light_ao = select(1.0, ao, frame.ao.on_lights > 0.5);
-    if (frame.sun_dir_view.w > 0.5) {
+    // Surfaces facing away from the sun get nothing from it (`shade` is 0): no shadow lookup.
+    if (frame.sun_dir_view.w > 0.5 && dot(s.normal, frame.sun_dir_view.xyz) > 0.0) {
         let visibility = sun_shadow(s.view_position, s.normal) * light_ao;
         color += visibility * shade(s.normal, v, frame.sun_dir_view.xyz, frame.sun_color.rgb,
                                     s.albedo, s.specular, s.gloss);

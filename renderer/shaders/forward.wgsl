@@ -38,7 +38,8 @@ fn forward_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> @
     var color = (albedo * frame.ambient.rgb + ambient_specular(n, v, surface.specular, surface.gloss)) * ao * occlusion;
     color += material.emissive.rgb * texels.emissive.rgb;
     let light_ao = select(1.0, ao, frame.ao.on_lights > 0.5);
-    if (frame.sun_dir_view.w > 0.5) {
+    // Facing away from the sun: `shade` is 0, no shadow lookup (as deferred_sun.wgsl).
+    if (frame.sun_dir_view.w > 0.5 && dot(n, frame.sun_dir_view.xyz) > 0.0) {
         let visibility = sun_shadow(p, n) * light_ao;
         color += visibility * shade(n, v, frame.sun_dir_view.xyz, frame.sun_color.rgb, albedo, surface.specular, surface.gloss);
     }

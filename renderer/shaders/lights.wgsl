@@ -94,7 +94,10 @@ fn light_fs(in: LightVaryings) -> LightTargets {
     // The SSAO term with "ambient and lights" comes from the blend: HDR alpha (deferred_sun.wgsl)
     // scales this colour.
     var illuminance = in.color * (distance_attenuation(distance, in.range) * cone * frame.local_light_intensity);
-    illuminance *= spot_light_shadow(s.view_position, s.normal, l, distance);
+    // Facing away from the light: `shade` is 0, no shadow lookup.
+    if (dot(s.normal, l) > 0.0) {
+        illuminance *= spot_light_shadow(s.view_position, s.normal, l, distance);
+    }
     let v = normalize(-s.view_position);
     var out: LightTargets;
     out.color = vec4<f32>(shade(s.normal, v, l, illuminance, s.albedo, s.specular, s.gloss), 0.0);

@@ -48,7 +48,8 @@ fn transparent_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) 
     let s = transparent_surface(in, front_facing);
     var color = s.albedo * frame.ambient.rgb * s.occlusion + s.emitted
         + ambient_specular(s.normal, s.v, s.specular, s.gloss) * s.occlusion;
-    if (frame.sun_dir_view.w > 0.5) {
+    // Facing away from the sun: `shade` is 0, no shadow lookup (as deferred_sun.wgsl).
+    if (frame.sun_dir_view.w > 0.5 && dot(s.normal, frame.sun_dir_view.xyz) > 0.0) {
         let sun = sun_shadow(s.p, s.normal);
         color += sun * shade(s.normal, s.v, frame.sun_dir_view.xyz, frame.sun_color.rgb, s.albedo, s.specular, s.gloss);
     }
