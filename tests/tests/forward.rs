@@ -31,6 +31,15 @@ fn difference(a: &[u8], b: &[u8], levels: u8) -> (f64, f64) {
     (sum as f64 / (pixels * 3) as f64, over as f64 / pixels as f64)
 }
 
+/// The deferred and forward pictures agree to quantisation: a mean difference under 1 sRGB
+/// level and under 0.2 % of pixels off by more than 6.
+fn assert_same_picture(name: &str, deferred: &[u8], forward: &[u8]) {
+    let (mean, over) = difference(deferred, forward, 6);
+    println!("{name}: mean {mean:.3} levels, {:.3} % of pixels over 6 levels", over * 100.0);
+    assert!(mean < 1.0, "{name}: forward differs from deferred by {mean:.3} sRGB levels on average");
+    assert!(over < 0.002, "{name}: {:.3} % of pixels differ by more than 6 sRGB levels", over * 100.0);
+}
+
 fn render(r: &mut Renderer, scene: &Scene, look: &LookSettings, path: RenderPath) -> Vec<u8> {
     r.set_path(path);
     let camera = scene.camera.unwrap();
@@ -52,10 +61,7 @@ fn forward_and_deferred_give_the_same_picture() {
         let mut r = renderer(&gpu, &scene, W, H);
         let deferred = render(&mut r, &scene, &look, RenderPath::Deferred);
         let forward = render(&mut r, &scene, &look, RenderPath::Forward);
-        let (mean, over) = difference(&deferred, &forward, 6);
-        println!("{name}: mean {mean:.3} levels, {:.3} % of pixels over 6 levels", over * 100.0);
-        assert!(mean < 1.0, "{name}: forward differs from deferred by {mean:.3} sRGB levels on average");
-        assert!(over < 0.002, "{name}: {:.3} % of pixels differ by more than 6 sRGB levels", over * 100.0);
+        assert_same_picture(name, &deferred, &forward);
         // Back to deferred: the path switch leaves nothing behind.
         assert_eq!(render(&mut r, &scene, &look, RenderPath::Deferred), deferred, "{name}: deferred again");
     }
@@ -86,10 +92,7 @@ fn ssao_on_the_local_lights_darkens_them_the_same_on_both_paths() {
     let mut r = renderer(&gpu, &scene, W, H);
     let deferred = render(&mut r, &scene, &on_lights, RenderPath::Deferred);
     let forward = render(&mut r, &scene, &on_lights, RenderPath::Forward);
-    let (mean, over) = difference(&deferred, &forward, 6);
-    println!("AO on the lights: mean {mean:.3} levels, {:.3} % of pixels over 6 levels", over * 100.0);
-    assert!(mean < 1.0, "AO on the lights: forward differs from deferred by {mean:.3} sRGB levels on average");
-    assert!(over < 0.002, "AO on the lights: {:.3} % of pixels differ by more than 6 levels", over * 100.0);
+    assert_same_picture("AO on the lights", &deferred, &forward);
     for path in [RenderPath::Deferred, RenderPath::Forward] {
         let with_ao = if path == RenderPath::Deferred { deferred.clone() } else { forward.clone() };
         let without = render(&mut r, &scene, &ambient_only, path);
