@@ -198,10 +198,11 @@ struct TonemappedComposite {
 // saving the separate tone-mapping pass; the composite itself is kept too (half floats),
 // so an exposure or grading edit tone-maps it again without re-running this pass. The
 // value tone-mapped here is the one the half-float target stores, so both give the same
-// pixels.
+// pixels (held to the largest finite half float first: WGSL leaves quantizeToF16 of a value
+// beyond it undefined).
 @fragment
 fn dof_composite_tonemapped_fs(in: FullscreenOut) -> TonemappedComposite {
-    let composite = quantizeToF16(dof_composite(in));
+    let composite = quantizeToF16(min(dof_composite(in), vec4<f32>(65504.0)));
     return TonemappedComposite(vec4<f32>(tonemap_color(composite.rgb), 1.0), composite);
 }
 
