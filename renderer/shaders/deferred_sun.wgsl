@@ -22,7 +22,7 @@ fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let s = load_surface(pixel);
     var ao = 1.0;
     if (frame.ao.enabled > 0.5) {
-        ao = mix(1.0, upsampled_ao(ao_texels, pixel, depth, s.normal).x, ssao.strength);
+        ao = ssao_term(ao_texels, pixel, depth, s.normal);
     }
     let v = normalize(-s.view_position);
     // Ambient diffuse and specular, darkened by SSAO and by the material's baked occlusion.

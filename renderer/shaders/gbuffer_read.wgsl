@@ -12,12 +12,12 @@ struct Surface {
     view_position: vec3<f32>,
     normal: vec3<f32>,
     albedo: vec3<f32>,
-    ao: f32,
     specular: vec3<f32>,
     gloss: f32,
     // Emitted radiance.
     emissive: vec3<f32>,
-    // The material's baked ambient occlusion (1 = none); `ao` is the SSAO term.
+    // The material's baked ambient occlusion (1 = none); the SSAO term is upsampled by the
+    // passes that apply it (ssao_upsample.wgsl).
     occlusion: f32,
 };
 
@@ -37,7 +37,6 @@ fn load_surface(pixel: vec2<i32>) -> Surface {
     s.occlusion = e.a;
     let a = textureLoad(gbuf_albedo, pixel, 0);
     s.albedo = select(a.rgb * a.rgb, vec3<f32>(1.0), frame.lighting_only > 0.5);
-    s.ao = a.a;
     let sp = textureLoad(gbuf_specular, pixel, 0);
     s.specular = sp.rgb;
     s.gloss = sp.a;

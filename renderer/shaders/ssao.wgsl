@@ -53,16 +53,27 @@ fn ssao_downsample_fs(in: FullscreenOut) -> @location(0) vec4<u32> {
 
 // --- the occlusion estimate --------------------------------------------------------------
 
-// reference/ssao.rs `occlusion`: the set's `bias` (metres) is 2 % of its radius plus
-// `slope_bias`, which absorbs the depth map's sampling: the stored depth is read at the
-// nearest texel, which on a steep (grazing) surface differs from the depth at the exact
-// sample position by up to half a texel's worth of slope. `inv_falloff` is 1 / (falloff
-// scale x radius).
-fn occlusion(delta: f32, bias: f32, inv_falloff: f32) -> f32 {
-    if (delta <= bias) {
+// What `occlusion` needs of a sample set, computed once per set.
+struct SetFalloff {
+    // Metres: 2 % of the set's radius plus `slope_bias`, which absorbs the depth map's
+    // sampling: the stored depth is read at the nearest texel, which on a steep (grazing)
+    // surface differs from the depth at the exact sample position by up to half a texel's
+    // worth of slope.
+    bias: f32,
+    // 1 / (falloff scale x radius).
+    inv_falloff: f32,
+};
+
+fn set_falloff(radius: f32, slope_bias: f32) -> SetFalloff {
+    return SetFalloff(0.02 * radius + slope_bias, 1.0 / max(ssao.falloff_scale * radius, 1e-6));
+}
+
+// reference/ssao.rs `occlusion`.
+fn occlusion(delta: f32, f: SetFalloff) -> f32 {
+    if (delta <= f.bias) {
         return 0.0;
     }
-    let t = clamp(1.0 - (delta - bias) * inv_falloff, 0.0, 1.0);
+    let t = clamp(1.0 - (delta - f.bias) * f.inv_falloff, 0.0, 1.0);
     // The default linear falloff skips the pow (uniform branch).
     if (ssao.falloff_exponent == 1.0) {
         return t;
@@ -78,7 +89,7 @@ fn limited_radius(radius: f32, depth: f32) -> f32 {
 
 // Occlusion of one offset from `p` (view space); `depth_map` is read at the projected point.
 // Off-screen points never occlude (the talk's far-depth border colour).
-fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, bias: f32, inv_falloff: f32, use_full: bool) -> f32 {
+fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, falloff: SetFalloff, use_full: bool) -> f32 {
     let q = p + offset;
     // Behind the eye (clip w = -z <= 0).
     if (q.z >= 0.0) {
@@ -98,7 +109,7 @@ fn sample_occlusion(p: vec3<f32>, offset: vec3<f32>, bias: f32, inv_falloff: f32
         return 0.0;
     }
     // How far the stored surface lies in front of the offset point.
-    return occlusion(-q.z - stored, bias, inv_falloff);
+    return occlusion(-q.z - stored, falloff);
 }
 
 // One-sided depth difference towards `offset` in the full-size (`use_full`) or the AO-size
@@ -140,14 +151,13 @@ fn hemisphere(v: vec3<f32>, n: vec3<f32>, length_v: f32) -> vec3<f32> {
 // Summed occlusion of kernel offsets `first` .. `end` (one sample set, its limited radius)
 // around `p`, each reflected by the pixel's random vector.
 fn set_occlusion(p: vec3<f32>, n: vec3<f32>, random: vec3<f32>, first: u32, end: u32, radius: f32, slope_bias: f32) -> f32 {
-    let bias = 0.02 * radius + slope_bias;
-    let inv_falloff = 1.0 / max(ssao.falloff_scale * radius, 1e-6);
+    let falloff = set_falloff(radius, slope_bias);
     var sum = 0.0;
     for (var i = first; i < end; i++) {
         let k = ssao.kernel[i];
         // A reflection keeps the length (k.w).
         let offset = hemisphere(reflect(k.xyz, random), n, k.w) * radius;
-        sum += sample_occlusion(p, offset, bias, inv_falloff, false);
+        sum += sample_occlusion(p, offset, falloff, false);
     }
     return sum;
 }
@@ -213,9 +223,7 @@ fn ssao_reference_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         let length = 0.15 + 0.85 * pow(u3, 1.0 / 3.0);
         let is_wide = i < wide;
         let radius = select(ssao.tight_radius_m, ssao.wide_radius_m, is_wide);
-        let bias = 0.02 * radius + slope_bias;
-        let inv_falloff = 1.0 / max(ssao.falloff_scale * radius, 1e-6);
-        let o = sample_occlusion(p, hemisphere(dir * length, n, length) * radius, bias, inv_falloff, true);
+        let o = sample_occlusion(p, hemisphere(dir * length, n, length) * radius, set_falloff(radius, slope_bias), true);
         if (is_wide) { wide_sum += o; } else { tight_sum += o; }
     }
     let wide_ao = clamp(1.0 - ssao.wide_strength * wide_sum / max(f32(wide), 1.0), 0.0, 1.0);
@@ -258,7 +266,7 @@ fn ssao_blur_fs(in: FullscreenOut) -> @location(0) vec4<u32> {
 
 // --- upsampling into the G-buffer --------------------------------------------------------
 
-// `upsampled_ao` is in ssao_upsample.wgsl (the ambient + sun pass upsamples the same way).
+// `ssao_term` is in ssao_upsample.wgsl (the ambient + sun pass upsamples the same way).
 // This pass writes it into the albedo target's alpha for the forward path and the `ssao`
 // view; the deferred path's ambient + sun pass upsamples in place instead.
 @fragment
@@ -268,7 +276,7 @@ fn ssao_upsample_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     var ao = 1.0;
     if (!is_sky(depth)) {
         let normal = normalize(textureLoad(full_normal, pixel, 0).xyz);
-        ao = mix(1.0, upsampled_ao(ao_input, pixel, depth, normal).x, ssao.strength);
+        ao = ssao_term(ao_input, pixel, depth, normal);
     }
     // Only alpha is written (colour write mask), keeping the albedo.
     return vec4<f32>(0.0, 0.0, 0.0, ao);

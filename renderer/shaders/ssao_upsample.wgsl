@@ -46,3 +46,9 @@ fn upsampled_ao(ao: texture_2d<u32>, pixel: vec2<i32>, depth: f32, normal: vec3<
     return sum / weight_sum;
 }
 
+
+// The SSAO term the lighting applies at a full-size pixel: the upsampled combined term,
+// scaled towards 1 by the look's strength.
+fn ssao_term(ao: texture_2d<u32>, pixel: vec2<i32>, depth: f32, normal: vec3<f32>) -> f32 {
+    return mix(1.0, upsampled_ao(ao, pixel, depth, normal).x, ssao.strength);
+}

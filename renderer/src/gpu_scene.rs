@@ -599,9 +599,10 @@ impl GpuScene {
         order
     }
 
-    /// Whether any transparent draw casts a (translucent) shadow.
-    pub fn has_translucent_casters(&self) -> bool {
-        self.transparent.iter().any(|&i| self.draws[i].casts_shadow)
+    /// Whether a frame with `lighting` draws and reads the translucent shadow maps:
+    /// translucent shadows are on and some transparent draw casts a shadow.
+    pub fn draws_translucent_shadows(&self, lighting: &crate::settings::LightingSettings) -> bool {
+        lighting.translucent_shadows && self.transparent.iter().any(|&i| self.draws[i].casts_shadow)
     }
 
     /// Shadow-casting transparent draws, nearest to the light first along `towards_light`

@@ -27,6 +27,15 @@ pub fn unfiltered_texture() -> wgpu::BindingType {
     }
 }
 
+/// A uniform buffer (a frame's or an effect's uniform block).
+pub fn uniform_buffer() -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Uniform,
+        has_dynamic_offset: false,
+        min_binding_size: None,
+    }
+}
+
 /// An unsigned-integer texture (the packed AO-size SSAO texels).
 pub fn uint_texture() -> wgpu::BindingType {
     wgpu::BindingType::Texture {
@@ -58,18 +67,7 @@ impl Layouts {
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries })
         };
         Layouts {
-            frame: layout(
-                "frame",
-                &[entry(
-                    0,
-                    VF,
-                    wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                )],
-            ),
+            frame: layout("frame", &[entry(0, VF, uniform_buffer())]),
             scene: layout(
                 "scene",
                 &[
@@ -123,15 +121,7 @@ impl Layouts {
                     entry(5, F, unfiltered_texture()),
                     // Depth of field: its uniform block (for the CoC), blurred CoC / depth
                     // maps, the DoF image.
-                    entry(
-                        6,
-                        F,
-                        wgpu::BindingType::Buffer {
-                            ty: wgpu::BufferBindingType::Uniform,
-                            has_dynamic_offset: false,
-                            min_binding_size: None,
-                        },
-                    ),
+                    entry(6, F, uniform_buffer()),
                     entry(7, F, unfiltered_texture()),
                     entry(8, F, unfiltered_texture()),
                 ],

@@ -417,7 +417,7 @@ impl Renderer {
             shadow_map_size: size,
             spot_shadow: spot.map(|(_, clip, texel_at_1m)| (clip, texel_at_1m)),
             light_focus: self.focused_volume().is_some(),
-            translucent_casters: self.gpu_scene.has_translucent_casters(),
+            translucent_shadows: self.gpu_scene.draws_translucent_shadows(&input.look.lighting),
         });
         self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
     }

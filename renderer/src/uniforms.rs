@@ -72,9 +72,8 @@ pub struct ShadowMaps {
     pub scene_bounds: (Vec3, Vec3),
     /// The camera's world-from-view, folded into the projections above.
     pub world_from_view: Mat4,
-    /// Whether the scene has shadow-casting transparencies: without them the translucent
-    /// maps are neither drawn nor read.
-    pub translucent_casters: bool,
+    /// Whether the translucent maps are drawn (and so may be read).
+    pub translucent: bool,
 }
 
 fn flag(on: bool) -> f32 {
@@ -96,7 +95,7 @@ impl ShadowUniform {
             spot_texel_at_1m: maps.spot.map_or(0.0, |s| s.1),
             spot_on: flag(lighting.shadows_enabled && maps.spot.is_some()),
             sun_texel_m: shadow_texel_m(maps.scene_bounds, size),
-            translucent: flag(lighting.translucent_shadows && maps.translucent_casters),
+            translucent: flag(maps.translucent),
             _pad: [0.0; 2],
         }
     }
@@ -206,9 +205,8 @@ pub struct FrameParams<'a> {
     pub spot_shadow: Option<(Mat4, f32)>,
     /// A light is focused: the heatmap marks where it reaches ([`crate::Renderer::set_light_focus`]).
     pub light_focus: bool,
-    /// The scene has shadow-casting transparencies (without them the translucent maps are
-    /// neither drawn nor read).
-    pub translucent_casters: bool,
+    /// The translucent shadow maps are drawn and read ([`crate::gpu_scene::GpuScene::draws_translucent_shadows`]).
+    pub translucent_shadows: bool,
 }
 
 impl FrameUniforms {
@@ -231,7 +229,7 @@ impl FrameUniforms {
             spot: p.spot_shadow,
             scene_bounds: p.scene_bounds,
             world_from_view: view_from_world.inverse(),
-            translucent_casters: p.translucent_casters,
+            translucent: p.translucent_shadows,
         };
         let ambient = Vec3::from(lighting.ambient_color) * lighting.ambient_intensity;
         FrameUniforms {

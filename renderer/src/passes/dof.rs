@@ -29,7 +29,7 @@ use wgpu::util::DeviceExt;
 
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::layouts::{Layouts, unfiltered_texture};
+use crate::layouts::{Layouts, unfiltered_texture, uniform_buffer};
 use crate::reference::dof as reference;
 use crate::settings::DofSettings;
 use crate::shader;
@@ -178,14 +178,7 @@ impl DofPass {
         // The G-buffer depth, the HDR image, then four pass-dependent inputs (binding 2 is
         // unused since the CoC map went).
         let mut entries: Vec<_> = [0, 1, 3, 4, 5, 6].into_iter().map(|i| entry(i, unfiltered_texture())).collect();
-        entries.push(entry(
-            7,
-            wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-        ));
+        entries.push(entry(7, uniform_buffer()));
         // The composite's three blur levels again, filterable, with a bilinear sampler.
         for binding in 8..11 {
             entries.push(entry(

@@ -17,7 +17,7 @@ use glam::{Mat4, Vec3};
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
 use crate::gpu_scene::DrawSet;
-use crate::layouts::{Layouts, depth_texture};
+use crate::layouts::{Layouts, depth_texture, uniform_buffer};
 use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
 use crate::scene::{LocalLightKind, Scene};
 use crate::shader;
@@ -119,11 +119,7 @@ impl ShadowPass {
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
                 visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
+                ty: uniform_buffer(),
                 count: None,
             }],
         });
@@ -384,13 +380,13 @@ impl ShadowPass {
             pass.set_bind_group(3, &view.bind_group, &[]);
             scene.draw_list_with(&mut pass, &scene.list(DrawSet::OpaqueCasters), &depth, Self::depth_variant);
         }
-        let casters = scene.translucent_casters_front_to_back(towards_light);
         // Without shadow-casting transparencies (or with translucent shadows off) the
         // lighting never reads the translucent maps (ShadowUniform `translucent` is 0), so
         // they are not drawn: no clears of two untouched maps.
-        if casters.is_empty() || !ctx.input.look.lighting.translucent_shadows {
+        if !scene.draws_translucent_shadows(&ctx.input.look.lighting) {
             return;
         }
+        let casters = scene.translucent_casters_front_to_back(towards_light);
         {
             let timestamps = ctx.span_begin(translucent_label);
             let mut pass =

@@ -13,7 +13,7 @@ use wgpu::util::DeviceExt;
 
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::layouts::{Layouts, uint_texture, unfiltered_texture};
+use crate::layouts::{Layouts, uint_texture, unfiltered_texture, uniform_buffer};
 use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
 use crate::reference::ssao as reference;
 use crate::settings::SsaoSettings;
@@ -187,29 +187,12 @@ impl SsaoPass {
                 entry(2, uint_texture()),
                 entry(4, unfiltered_texture()),
                 entry(5, uint_texture()),
-                entry(
-                    6,
-                    wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                ),
+                entry(6, uniform_buffer()),
             ],
         });
         let lighting_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("ssao term for the lighting"),
-            entries: &[
-                entry(0, uint_texture()),
-                entry(
-                    1,
-                    wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                ),
-            ],
+            entries: &[entry(0, uint_texture()), entry(1, uniform_buffer())],
         });
         let module = shader::module(device, &shader::SSAO)?;
         let pipeline_layout = Layouts::pipeline_layout(device, "ssao", &[&layouts.frame, &layout]);
