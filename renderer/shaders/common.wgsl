@@ -180,8 +180,11 @@ fn distance_attenuation(distance: f32, range: f32) -> f32 {
 // integral over it is Karis' analytic fit of the split-sum environment BRDF ("Physically
 // Based Shading on Mobile", 2014), which includes Fresnel. Strength: the look's
 // lighting.ambient_specular (frame.ambient_specular). The caller multiplies in the occlusion terms.
+// Switch (renderer/src/switches.rs): false compiles the ambient reflection out.
+override AMBIENT_SPECULAR: bool = true;
+
 fn ambient_specular(n: vec3<f32>, v: vec3<f32>, spec_color: vec3<f32>, gloss: f32) -> vec3<f32> {
-    if (frame.ambient_specular <= 0.0) {
+    if (!AMBIENT_SPECULAR || frame.ambient_specular <= 0.0) {
         return vec3<f32>(0.0);
     }
     let n_dot_v = clamp(dot(n, v), 1e-4, 1.0);

@@ -9,6 +9,9 @@
 // with a destination-alpha factor.
 
 // The AO-size texels after the blur (ao_texel.wgsl) and the SSAO uniform block.
+// Switch (renderer/src/switches.rs): false compiles the SSAO upsample out.
+override SSAO: bool = true;
+
 @group(2) @binding(0) var ao_texels: texture_2d<u32>;
 @group(2) @binding(1) var<uniform> ssao: Ssao;
 
@@ -21,7 +24,7 @@ fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     }
     let s = load_surface(pixel);
     var ao = 1.0;
-    if (frame.ao.enabled > 0.5) {
+    if (SSAO && frame.ao.enabled > 0.5) {
         ao = ssao_term(ao_texels, pixel, depth, s.normal);
     }
     let v = normalize(-s.view_position);

@@ -172,15 +172,9 @@ fn dof_filtered(t: texture_2d<f32>, pixel: vec2<i32>, ratio: f32) -> vec4<f32> {
     return textureSampleLevel(t, level_sampler, uv, 0.0);
 }
 
-fn dof_level(k: u32, pixel: vec2<i32>) -> vec3<f32> {
-    var v: vec4<f32>;
-    if (k == 1u) {
-        v = dof_filtered(level1_texture, pixel, 2.0);
-    } else if (k == 2u) {
-        v = dof_filtered(level2_texture, pixel, 4.0);
-    } else {
-        v = dof_filtered(level3_texture, pixel, 4.0);
-    }
+// Level `t` (1: half size, 2 and 3: quarter size) at a full-size pixel, renormalised.
+fn dof_level(t: texture_2d<f32>, pixel: vec2<i32>, ratio: f32) -> vec3<f32> {
+    let v = dof_filtered(t, pixel, ratio);
     return v.rgb / max(v.a, 1e-12);
 }
 
@@ -213,17 +207,17 @@ fn dof_composite(in: FullscreenOut) -> vec4<f32> {
     let own = abs(signed_coc(depth));
     let blurred = dof_bilinear(input_d, pixel, 4.0);
     let coc = dof_effective_coc(own, depth, blurred.x, blurred.y).x;
-    // reference/dof.rs `blend_weights`: level 0 is the sharp source.
+    // reference/dof.rs `blend_weights`: level 0 is the sharp source, and the pixel blends the
+    // two levels its CoC falls between. Each level is read once and the pair chosen by
+    // `select`: lavapipe runs both sides of a branch, so reading them per branch fetched
+    // six times instead of three.
     let p = saturate(coc) * 3.0;
-    if (p <= 0.0) {
-        return sharp;
-    }
     let i = min(u32(floor(p)), 2u);
     let t = p - f32(i);
-    var lo = sharp.rgb;
-    if (i > 0u) {
-        lo = dof_level(i, pixel);
-    }
-    let hi = dof_level(i + 1u, pixel);
-    return vec4<f32>(mix(lo, hi, t), sharp.a);
+    let level1 = dof_level(level1_texture, pixel, 2.0);
+    let level2 = dof_level(level2_texture, pixel, 4.0);
+    let level3 = dof_level(level3_texture, pixel, 4.0);
+    let lo = select(select(level2, level1, i == 1u), sharp.rgb, i == 0u);
+    let hi = select(select(level3, level2, i == 1u), level1, i == 0u);
+    return select(vec4<f32>(mix(lo, hi, t), sharp.a), sharp, p <= 0.0);
 }

@@ -16,6 +16,14 @@
 @group(3) @binding(6) var spot_translucent_depth: texture_depth_2d;
 @group(3) @binding(7) var spot_translucent_color: texture_2d<f32>;
 
+// Switches (renderer/src/switches.rs): true leaves the test to the uniform at run time; a
+// pipeline specialised with one false has that work compiled out (lavapipe pays for both
+// sides of a uniform branch).
+override SUN_SHADOWS: bool = true;
+override SUN_PCF_KERNEL: bool = true;
+override SPOT_PCF_KERNEL: bool = true;
+override TRANSLUCENT_SHADOWS: bool = true;
+
 struct ShadowLookup {
     uv: vec2<f32>,
     z: f32,
@@ -41,10 +49,10 @@ fn shadow_lookup(clip_from_view: mat4x4<f32>, view_position: vec3<f32>, view_nor
 
 // Fraction of comparison taps that pass (1 = lit): four bilinear comparison taps (each a
 // hardware 2 x 2 PCF) at (+-r/2, +-r/2) texels, so the kernel spans [-r, r] texels with
-// 16 depth comparisons for 4 fetches.
-fn pcf(map: texture_depth_2d, uv: vec2<f32>, z: f32, radius_texels: f32) -> f32 {
+// 16 depth comparisons for 4 fetches. `kernel` false (a switch) compiles the kernel out.
+fn pcf(map: texture_depth_2d, uv: vec2<f32>, z: f32, radius_texels: f32, kernel: bool) -> f32 {
     let texel = 1.0 / vec2<f32>(textureDimensions(map));
-    if (radius_texels < 0.01) {
+    if (!kernel || radius_texels < 0.01) {
         return textureSampleCompareLevel(map, shadow_sampler, uv, z);
     }
     let o = 0.5 * radius_texels * texel;
@@ -58,7 +66,7 @@ fn pcf(map: texture_depth_2d, uv: vec2<f32>, z: f32, radius_texels: f32) -> f32 
 // transparency, the colour buffer's filter where it is behind the closest one (one bilinear
 // comparison tap: filter edges are soft anyway).
 fn translucent_filter(depth_map: texture_depth_2d, color_map: texture_2d<f32>, l: ShadowLookup) -> vec3<f32> {
-    if (frame.shadows.translucent < 0.5) {
+    if (!TRANSLUCENT_SHADOWS || frame.shadows.translucent < 0.5) {
         return vec3<f32>(1.0);
     }
     let in_front = textureSampleCompareLevel(depth_map, shadow_sampler, l.uv, l.z);
@@ -76,19 +84,19 @@ fn sun_lookup(view_position: vec3<f32>, view_normal: vec3<f32>) -> ShadowLookup 
 
 // Opaque sun visibility alone, 1 = lit (the `shadow` debug view).
 fn sun_visibility(view_position: vec3<f32>, view_normal: vec3<f32>) -> f32 {
-    if (frame.shadows.sun_on < 0.5) {
+    if (!SUN_SHADOWS || frame.shadows.sun_on < 0.5) {
         return 1.0;
     }
     let l = sun_lookup(view_position, view_normal);
     if (!l.inside) {
         return 1.0;
     }
-    return pcf(sun_shadow_map, l.uv, l.z, frame.shadows.sun_pcf_texels);
+    return pcf(sun_shadow_map, l.uv, l.z, frame.shadows.sun_pcf_texels, SUN_PCF_KERNEL);
 }
 
 // The translucent filter alone (the `translucent-shadow` debug view).
 fn sun_translucent(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f32> {
-    if (frame.shadows.sun_on < 0.5) {
+    if (!SUN_SHADOWS || frame.shadows.sun_on < 0.5) {
         return vec3<f32>(1.0);
     }
     let l = sun_lookup(view_position, view_normal);
@@ -100,7 +108,7 @@ fn sun_translucent(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f32
 
 // What reaches a point of the sun's light: translucent filter, then the opaque test.
 fn sun_shadow(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f32> {
-    if (frame.shadows.sun_on < 0.5) {
+    if (!SUN_SHADOWS || frame.shadows.sun_on < 0.5) {
         return vec3<f32>(1.0);
     }
     let l = sun_lookup(view_position, view_normal);
@@ -108,7 +116,7 @@ fn sun_shadow(view_position: vec3<f32>, view_normal: vec3<f32>) -> vec3<f32> {
         return vec3<f32>(1.0);
     }
     let filter_rgb = translucent_filter(sun_translucent_depth, sun_translucent_color, l);
-    return filter_rgb * pcf(sun_shadow_map, l.uv, l.z, frame.shadows.sun_pcf_texels);
+    return filter_rgb * pcf(sun_shadow_map, l.uv, l.z, frame.shadows.sun_pcf_texels, SUN_PCF_KERNEL);
 }
 
 // The shadowed spot light's translucent filter alone, white outside its shadow frustum.
@@ -133,5 +141,5 @@ fn spot_shadow(view_position: vec3<f32>, view_normal: vec3<f32>, to_light_view: 
         return vec3<f32>(1.0);
     }
     let filter_rgb = translucent_filter(spot_translucent_depth, spot_translucent_color, l);
-    return filter_rgb * pcf(spot_shadow_map, l.uv, l.z, frame.shadows.spot_pcf_texels);
+    return filter_rgb * pcf(spot_shadow_map, l.uv, l.z, frame.shadows.spot_pcf_texels, SPOT_PCF_KERNEL);
 }

@@ -68,14 +68,17 @@ fn set_falloff(radius: f32, slope_bias: f32) -> SetFalloff {
     return SetFalloff(0.02 * radius + slope_bias, 1.0 / max(ssao.falloff_scale * radius, 1e-6));
 }
 
+// Switch (renderer/src/switches.rs): false compiles the falloff's pow out (exponent 1).
+override SSAO_FALLOFF_POWER: bool = true;
+
 // reference/ssao.rs `occlusion`.
 fn occlusion(delta: f32, f: SetFalloff) -> f32 {
     if (delta <= f.bias) {
         return 0.0;
     }
     let t = clamp(1.0 - (delta - f.bias) * f.inv_falloff, 0.0, 1.0);
-    // The default linear falloff skips the pow (uniform branch).
-    if (ssao.falloff_exponent == 1.0) {
+    // The default linear falloff needs no pow.
+    if (!SSAO_FALLOFF_POWER || ssao.falloff_exponent == 1.0) {
         return t;
     }
     return pow(t, ssao.falloff_exponent);

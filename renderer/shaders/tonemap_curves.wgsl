@@ -42,11 +42,19 @@ fn spow(x: vec3<f32>, y: vec3<f32>) -> vec3<f32> {
     return select(vec3<f32>(0.0), pow(max(x, vec3<f32>(1e-30)), y), x > vec3<f32>(0.0));
 }
 
+// Switches (renderer/src/switches.rs): TONE_CURVE -1 reads the curve from the uniform, 0..3
+// compiles in that curve alone; TONE_CONTRAST and TONE_GAMMA false compile out the power
+// curves. lavapipe evaluates every side of a uniform branch, so the general pipeline pays
+// for all three curves.
+override TONE_CURVE: i32 = -1;
+override TONE_CONTRAST: bool = true;
+override TONE_GAMMA: bool = true;
+
 fn tonemap_color(hdr: vec3<f32>) -> vec3<f32> {
     var c = max(hdr, vec3<f32>(0.0)) * frame.tone.exposure_scale;
     c = vec3<f32>(dot(frame.tone.white_balance_row0.xyz, c), dot(frame.tone.white_balance_row1.xyz, c), dot(frame.tone.white_balance_row2.xyz, c));
     c = max(c, vec3<f32>(0.0));
-    let op = frame.tone.curve;
+    let op = select(frame.tone.curve, u32(max(TONE_CURVE, 0)), TONE_CURVE >= 0);
     if (op == OP_ACES_FITTED) {
         c = aces_fitted(c);
     } else if (op == OP_REINHARD) {
@@ -60,11 +68,11 @@ fn tonemap_color(hdr: vec3<f32>) -> vec3<f32> {
     // The two power curves only where they change something (the default grading has
     // contrast 1 and gamma 1): each is an exp and a log per channel on a software
     // rasteriser. The branches are uniform across the frame.
-    if (frame.tone.contrast != 1.0) {
+    if (TONE_CONTRAST && frame.tone.contrast != 1.0) {
         c = 0.18 * spow(c / 0.18, vec3<f32>(frame.tone.contrast));
     }
     c = frame.tone.gain.rgb * (c + frame.tone.lift.rgb * (vec3<f32>(1.0) - c));
-    if (any(frame.tone.inv_gamma.rgb != vec3<f32>(1.0))) {
+    if (TONE_GAMMA && any(frame.tone.inv_gamma.rgb != vec3<f32>(1.0))) {
         c = spow(c, frame.tone.inv_gamma.rgb);
     }
     return clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));

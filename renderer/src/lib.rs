@@ -18,6 +18,7 @@ pub mod reference;
 pub mod scene;
 pub mod settings;
 pub mod shader;
+pub mod switches;
 pub mod targets;
 pub mod timing;
 pub mod uniforms;
@@ -90,6 +91,10 @@ pub struct Renderer {
     reuse: bool,
     /// Leave out the objects outside the camera's frustum ([`Renderer::set_culling`]).
     culling: bool,
+    /// Draw with specialised pipelines ([`Renderer::set_specialised`]).
+    specialise: bool,
+    /// The switches the last frame's pipelines were specialised for.
+    last_switches: Option<switches::ShaderSwitches>,
     /// Deferred lighting (the talk's) or the forward reference.
     path: RenderPath,
     /// The stage the last frame resumed at; None for a whole frame.
@@ -169,6 +174,8 @@ impl Renderer {
             light_focus: None,
             reuse: true,
             culling: true,
+            specialise: true,
+            last_switches: None,
             path: RenderPath::Deferred,
             last_resumed: None,
             shadow_sun_direction: None,
@@ -420,6 +427,13 @@ impl Renderer {
             translucent_shadows: self.gpu_scene.draws_translucent_shadows(&input.look.lighting),
         });
         self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
+        // The pipelines with what these uniforms switch off compiled out (switches.rs).
+        let switches = self.specialise.then(|| switches::ShaderSwitches::of(&uniforms, &input.look.ssao));
+        self.last_switches = switches;
+        self.passes.ssao.specialise(switches.as_ref());
+        self.passes.sun.specialise(switches.as_ref());
+        self.passes.dof.specialise(switches.as_ref());
+        self.passes.tonemap.specialise(switches.as_ref());
     }
 
     /// Render one frame into the output texture and submit it. Only the passes from the
@@ -463,6 +477,19 @@ impl Renderer {
         let frustum = self.camera_frustum(camera);
         let bounds = &self.gpu_scene.object_bounds;
         (bounds.iter().filter(|(c, r)| frustum.may_see(*c, *r)).count(), bounds.len())
+    }
+
+    /// Whether the passes draw with pipelines specialised for the frame's uniforms (on by
+    /// default; see [`switches`]) or with the general ones, which give the same pixels at
+    /// more cost (the bench and the tests compare both).
+    pub fn set_specialised(&mut self, on: bool) {
+        self.specialise = on;
+    }
+
+    /// The switches the last frame's pipelines were specialised for (None: the general
+    /// pipelines, or no frame yet).
+    pub fn shader_switches(&self) -> Option<switches::ShaderSwitches> {
+        self.last_switches
     }
 
     /// Whether [`Renderer::render`] re-runs only what changed (on by default; the bench

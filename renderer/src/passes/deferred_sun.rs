@@ -5,14 +5,16 @@
 //! alpha the term the light volumes apply through their blend. See shaders/deferred_sun.wgsl.
 
 use crate::frame::FrameCtx;
-use crate::gpu::{GpuError, capture_errors};
+use crate::gpu::GpuError;
 use crate::layouts::Layouts;
-use crate::passes::fullscreen_pipeline;
+use crate::passes::fullscreen_pipeline_with;
 use crate::shader;
+use crate::switches::{PipelineVariants, ShaderSwitches};
 use crate::targets::HDR_FORMAT;
 
 pub struct DeferredSunPass {
-    pipeline: wgpu::RenderPipeline,
+    /// Specialised by the frame's shadow, SSAO and ambient-specular switches.
+    pipeline: PipelineVariants,
 }
 
 impl DeferredSunPass {
@@ -28,10 +30,25 @@ impl DeferredSunPass {
             "deferred sun",
             &[Some(&layouts.frame), Some(&layouts.gbuffer_read), Some(ssao_term), Some(shadow_read)],
         );
-        let pipeline = capture_errors(device, "creating the sun pipeline", || {
-            fullscreen_pipeline(device, "deferred sun", &layout, &module, "deferred_sun_fs", HDR_FORMAT)
+        let build_device = device.clone();
+        let pipeline = PipelineVariants::new(device, "deferred sun", &shader::DEFERRED_SUN, move |constants| {
+            let targets = [Some(HDR_FORMAT.into())];
+            fullscreen_pipeline_with(
+                &build_device,
+                "deferred sun",
+                &layout,
+                &module,
+                "deferred_sun_fs",
+                &targets,
+                constants,
+            )
         })?;
         Ok(DeferredSunPass { pipeline })
+    }
+
+    /// Draw the next frames with the pipeline specialised for `switches` (None: the general pipeline).
+    pub fn specialise(&mut self, switches: Option<&ShaderSwitches>) {
+        self.pipeline.select(switches);
     }
 
     /// Timestamp label.
@@ -42,6 +59,6 @@ impl DeferredSunPass {
     pub fn record(&self, ctx: &mut FrameCtx, ssao_term: &wgpu::BindGroup) {
         let timestamps = ctx.scope(Self::LABEL);
         let groups = [(1, &ctx.screen.gbuffer), (2, ssao_term), (3, ctx.shadow_read)];
-        ctx.fullscreen("deferred sun", &self.pipeline, &groups, &[&ctx.targets.hdr.view], timestamps);
+        ctx.fullscreen("deferred sun", self.pipeline.pipeline(), &groups, &[&ctx.targets.hdr.view], timestamps);
     }
 }

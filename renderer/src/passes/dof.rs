@@ -33,6 +33,7 @@ use crate::layouts::{Layouts, unfiltered_texture, uniform_buffer};
 use crate::reference::dof as reference;
 use crate::settings::DofSettings;
 use crate::shader;
+use crate::switches::{PipelineVariants, ShaderSwitches};
 use crate::targets::{ScreenTargets, Target};
 
 /// Premultiplied colour levels: rgb * w, w (w = the CoC weight).
@@ -147,7 +148,8 @@ struct Pipelines {
     blur_half: [wgpu::RenderPipeline; 2],
     blur_quarter: [wgpu::RenderPipeline; 2],
     composite: wgpu::RenderPipeline,
-    composite_tonemapped: wgpu::RenderPipeline,
+    /// Specialised by the frame's tone-curve switches.
+    composite_tonemapped: PipelineVariants,
 }
 
 pub struct DofPass {
@@ -197,6 +199,21 @@ impl DofPass {
         });
         let module = shader::module(device, &shader::DOF)?;
         let pipeline_layout = Layouts::pipeline_layout(device, "dof", &[&layouts.frame, &layout]);
+        let (build_device, build_layout, build_module) = (device.clone(), pipeline_layout.clone(), module.clone());
+        let composite_tonemapped =
+            PipelineVariants::new(device, "dof composite + tonemap", &shader::DOF, move |constants| {
+                let targets = [Some(crate::targets::OUTPUT_FORMAT.into()), Some(OUTPUT_FORMAT.into())];
+                let (label, entry) = ("dof composite + tonemap", "dof_composite_tonemapped_fs");
+                super::fullscreen_pipeline_with(
+                    &build_device,
+                    label,
+                    &build_layout,
+                    &build_module,
+                    entry,
+                    &targets,
+                    constants,
+                )
+            })?;
         let pipeline = |label: &str, entry: &str, formats: &[wgpu::TextureFormat], constants: &[(&str, f64)]| {
             let targets: Vec<Option<wgpu::ColorTargetState>> = formats.iter().map(|f| Some((*f).into())).collect();
             super::fullscreen_pipeline_with(device, label, &pipeline_layout, &module, entry, &targets, constants)
@@ -224,12 +241,7 @@ impl DofPass {
                 pipeline("dof blur quarter y", "dof_blur_quarter_fs", &quarter_formats, &[("BLUR_AXIS", 1.0)]),
             ],
             composite: pipeline("dof composite", "dof_composite_fs", &[OUTPUT_FORMAT], &[]),
-            composite_tonemapped: pipeline(
-                "dof composite + tonemap",
-                "dof_composite_tonemapped_fs",
-                &[crate::targets::OUTPUT_FORMAT, OUTPUT_FORMAT],
-                &[],
-            ),
+            composite_tonemapped,
         })?;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("dof uniforms"),
@@ -321,6 +333,11 @@ impl DofPass {
         );
     }
 
+    /// Draw the next frames' tone-mapped composite specialised for `switches` (None: the general pipeline).
+    pub fn specialise(&mut self, switches: Option<&ShaderSwitches>) {
+        self.pipelines.composite_tonemapped.select(switches);
+    }
+
     /// Upload this frame's parameters. `height` is the output height in pixels.
     pub fn prepare(&self, queue: &wgpu::Queue, settings: &DofSettings, height: u32) {
         // Invalid values (which validation reports) are made safe here, never divided by.
@@ -385,7 +402,13 @@ impl DofPass {
         match tonemapped_output {
             Some(output) => {
                 let targets = [output, &t.output.view];
-                ctx.fullscreen("dof composite", &p.composite_tonemapped, &[(1, &g.composite)], &targets, timestamps)
+                ctx.fullscreen(
+                    "dof composite",
+                    p.composite_tonemapped.pipeline(),
+                    &[(1, &g.composite)],
+                    &targets,
+                    timestamps,
+                )
             }
             None => ctx.fullscreen("dof composite", &p.composite, &[(1, &g.composite)], &[&t.output.view], timestamps),
         }

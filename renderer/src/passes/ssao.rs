@@ -18,6 +18,7 @@ use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
 use crate::reference::ssao as reference;
 use crate::settings::SsaoSettings;
 use crate::shader;
+use crate::switches::{PipelineVariants, ShaderSwitches};
 use crate::targets::{GBUF_ALBEDO_FORMAT, ScreenTargets, Target};
 
 /// The AO-size targets (geometry, raw, ping, pong): one packed texel each (ao_texel.wgsl):
@@ -125,7 +126,8 @@ pub struct SsaoPass {
     /// texels and the SSAO uniform block (deferred_sun.wgsl, group 2).
     pub lighting_layout: wgpu::BindGroupLayout,
     downsample: wgpu::RenderPipeline,
-    ssao: wgpu::RenderPipeline,
+    /// The occlusion pass, specialised by the falloff switch.
+    ssao: PipelineVariants,
     reference: wgpu::RenderPipeline,
     blur: [wgpu::RenderPipeline; 2],
     upsample: wgpu::RenderPipeline,
@@ -196,15 +198,27 @@ impl SsaoPass {
         });
         let module = shader::module(device, &shader::SSAO)?;
         let pipeline_layout = Layouts::pipeline_layout(device, "ssao", &[&layouts.frame, &layout]);
+        let (build_device, build_layout, build_module) = (device.clone(), pipeline_layout.clone(), module.clone());
+        let ssao = PipelineVariants::new(device, "ssao", &shader::SSAO, move |constants| {
+            let targets = [Some(AO_TEXEL_FORMAT.into())];
+            super::fullscreen_pipeline_with(
+                &build_device,
+                "ssao",
+                &build_layout,
+                &build_module,
+                "ssao_fs",
+                &targets,
+                constants,
+            )
+        })?;
         let pipeline =
             |label: &str, entry: &str, targets: &[Option<wgpu::ColorTargetState>], constants: &[(&str, f64)]| {
                 super::fullscreen_pipeline_with(device, label, &pipeline_layout, &module, entry, targets, constants)
             };
-        let (downsample, ssao, reference_pipeline, blur, upsample) =
+        let (downsample, reference_pipeline, blur, upsample) =
             capture_errors(device, "creating the SSAO pipelines", || {
                 (
                     pipeline("ssao downsample", "ssao_downsample_fs", &[Some(AO_TEXEL_FORMAT.into())], &[]),
-                    pipeline("ssao", "ssao_fs", &[Some(AO_TEXEL_FORMAT.into())], &[]),
                     pipeline("ssao reference", "ssao_reference_fs", &[Some(AO_REFERENCE_FORMAT.into())], &[]),
                     [
                         pipeline("ssao blur x", "ssao_blur_fs", &[Some(AO_TEXEL_FORMAT.into())], &[("BLUR_AXIS", 0.0)]),
@@ -344,6 +358,11 @@ impl SsaoPass {
         );
     }
 
+    /// Draw the next frames' occlusion pass specialised for `switches` (None: the general pipeline).
+    pub fn specialise(&mut self, switches: Option<&ShaderSwitches>) {
+        self.ssao.select(switches);
+    }
+
     /// Upload this frame's SSAO parameters. `fov_y_rad` is the camera's vertical field of view.
     pub fn prepare(&self, queue: &wgpu::Queue, settings: &SsaoSettings, fov_y_rad: f32) {
         let (samples, _, _) = settings.effective();
@@ -430,7 +449,7 @@ impl SsaoPass {
             scene.draw_list(&mut pass, &depth_writers);
         }
         let timestamps = ctx.scope(Self::OCCLUSION);
-        ctx.fullscreen("ssao", &self.ssao, &[(1, &g.ssao)], &[&t.raw.view], timestamps);
+        ctx.fullscreen("ssao", self.ssao.pipeline(), &[(1, &g.ssao)], &[&t.raw.view], timestamps);
         let mut from = &g.blur_from_raw;
         for pass in 0..blur_passes {
             let begin = if pass == 0 { ctx.span_begin(Self::BLUR) } else { None };

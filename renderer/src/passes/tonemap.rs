@@ -4,13 +4,15 @@
 //! `reference::tonemap`, which the tests compare against.
 
 use crate::frame::FrameCtx;
-use crate::gpu::{GpuError, capture_errors};
+use crate::gpu::GpuError;
 use crate::layouts::Layouts;
-use crate::passes::fullscreen_pipeline;
+use crate::passes::fullscreen_pipeline_with;
 use crate::shader;
+use crate::switches::{PipelineVariants, ShaderSwitches};
 
 pub struct TonemapPass {
-    pipeline: wgpu::RenderPipeline,
+    /// Specialised by the frame's tone-curve switches.
+    pipeline: PipelineVariants,
 }
 
 impl TonemapPass {
@@ -18,10 +20,17 @@ impl TonemapPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts, format: wgpu::TextureFormat) -> Result<TonemapPass, GpuError> {
         let module = shader::module(device, &shader::TONEMAP)?;
         let layout = Layouts::pipeline_layout(device, "tonemap", &[&layouts.frame, &layouts.hdr_input]);
-        let pipeline = capture_errors(device, "creating the tone-mapping pipeline", || {
-            fullscreen_pipeline(device, "tonemap", &layout, &module, "tonemap_fs", format)
+        let build_device = device.clone();
+        let pipeline = PipelineVariants::new(device, "tone-mapping", &shader::TONEMAP, move |constants| {
+            let targets = [Some(format.into())];
+            fullscreen_pipeline_with(&build_device, "tonemap", &layout, &module, "tonemap_fs", &targets, constants)
         })?;
         Ok(TonemapPass { pipeline })
+    }
+
+    /// Draw the next frames with the pipeline specialised for `switches` (None: the general pipeline).
+    pub fn specialise(&mut self, switches: Option<&ShaderSwitches>) {
+        self.pipeline.select(switches);
     }
 
     /// Timestamp label.
@@ -30,6 +39,6 @@ impl TonemapPass {
     /// Exposure, the tone curve and the grade from `hdr_input` into the sRGB output.
     pub fn record(&self, ctx: &mut FrameCtx, hdr_input: &wgpu::BindGroup) {
         let timestamps = ctx.scope(Self::LABEL);
-        ctx.fullscreen("tonemap", &self.pipeline, &[(1, hdr_input)], &[&ctx.targets.output.view], timestamps);
+        ctx.fullscreen("tonemap", self.pipeline.pipeline(), &[(1, hdr_input)], &[&ctx.targets.output.view], timestamps);
     }
 }

@@ -1,0 +1,91 @@
+//! Shader switches (renderer/src/switches.rs): the pipelines specialised for a look, with
+//! what it switches off compiled out, draw exactly the pixels of the general pipelines,
+//! which test every switch at run time. Each look below turns one switch (or several) the
+//! other way from the default, so a switch whose value disagreed with the shader's own test
+//! of the uniform would change the picture.
+
+use lookdev_renderer::scene::builtin;
+use lookdev_renderer::settings::ToneOperator;
+use lookdev_renderer::switches::ShaderSwitches;
+use lookdev_renderer::uniforms::FrameUniforms;
+use lookdev_renderer::{DebugView, FrameInput, LookSettings};
+use lookdev_tests::{gpu, renderer};
+
+type Edit = fn(&mut LookSettings);
+
+/// The looks compared: the default, then one or more switches turned over.
+const LOOKS: &[(&str, Edit)] = &[
+    ("default", |_| {}),
+    ("hard shadows (single PCF tap)", |l| l.lighting.shadow_pcf_radius_texels = 0.0),
+    ("no translucent shadows", |l| l.lighting.translucent_shadows = false),
+    ("no shadows", |l| l.lighting.shadows_enabled = false),
+    ("no SSAO", |l| l.ssao.enabled = false),
+    ("no ambient specular", |l| l.lighting.ambient_specular = 0.0),
+    ("SSAO falloff power 2", |l| l.ssao.falloff_exponent = 2.0),
+    ("Reinhard, contrast and gamma", |l| {
+        l.tonemap.operator = ToneOperator::Reinhard;
+        l.grading.contrast = 1.3;
+        l.grading.gamma = [1.1, 0.9, 1.0];
+    }),
+    ("Filmic", |l| l.tonemap.operator = ToneOperator::Filmic),
+    ("Linear", |l| l.tonemap.operator = ToneOperator::Linear),
+];
+
+#[test]
+fn specialised_pipelines_draw_the_general_pipelines_pixels() {
+    let gpu = gpu();
+    // The story scene has transparencies that cast translucent shadows and a shadowed spot
+    // light; DoF on, so the fused composite + tone map runs.
+    let scene = builtin::story();
+    let camera = scene.default_camera();
+    let mut seen = std::collections::HashSet::new();
+    for &(name, edit) in LOOKS {
+        let mut look = LookSettings::default();
+        look.dof.enabled = true;
+        edit(&mut look);
+        for view in [DebugView::Final, DebugView::Lighting] {
+            let input = FrameInput { camera: &camera, look: &look, view };
+            let mut general = renderer(&gpu, &scene, 256, 128);
+            general.set_specialised(false);
+            let expected = general.render_rgba8(&input).unwrap();
+            let mut specialised = renderer(&gpu, &scene, 256, 128);
+            let got = specialised.render_rgba8(&input).unwrap();
+            let differing = expected.iter().zip(&got).filter(|(a, b)| a != b).count();
+            assert_eq!(differing, 0, "{name} ({view:?}): {differing} bytes differ from the general pipelines'");
+            seen.insert(specialised.shader_switches().expect("a specialised frame"));
+        }
+    }
+    // Every look specialised differently (the looks do turn the switches over).
+    assert!(seen.len() >= LOOKS.len(), "each look gives its own switches: {seen:?}");
+}
+
+#[test]
+fn switches_follow_the_uniforms() {
+    let mut frame: FrameUniforms = bytemuck::Zeroable::zeroed();
+    let ssao = LookSettings::default().ssao;
+    // Zeroed uniforms: shadows, SSAO and ambient specular off, the ACES curve (0), contrast 0
+    // (not 1, so the contrast curve runs), gamma 0.
+    let off = ShaderSwitches::of(&frame, &ssao);
+    assert!(!off.sun_shadows && !off.translucent_shadows && !off.ssao && !off.ambient_specular);
+    assert!(!off.sun_pcf_kernel && !off.spot_pcf_kernel, "a 0-texel radius is one tap");
+    assert!(off.tone_contrast && off.tone_gamma);
+    assert!(!off.ssao_falloff_power, "the default falloff is linear");
+    frame.shadows.sun_on = 1.0;
+    frame.shadows.translucent = 1.0;
+    frame.shadows.sun_pcf_texels = 1.5;
+    frame.ao.enabled = 1.0;
+    frame.ambient_specular = 0.5;
+    frame.tone.contrast = 1.0;
+    frame.tone.inv_gamma = glam::Vec4::ONE;
+    frame.tone.curve = 2;
+    let on = ShaderSwitches::of(&frame, &ssao);
+    assert!(on.sun_shadows && on.translucent_shadows && on.sun_pcf_kernel && on.ssao && on.ambient_specular);
+    assert!(!on.tone_contrast && !on.tone_gamma);
+    assert_eq!(on.tone_curve, 2);
+    // Every switch is an override some module declares.
+    for name in ShaderSwitches::NAMES {
+        let declared =
+            lookdev_renderer::shader::ALL.iter().any(|source| source.text().contains(&format!("override {name}:")));
+        assert!(declared, "no module declares `override {name}`");
+    }
+}
