@@ -14,11 +14,15 @@ struct ShadowView {
 
 @group(3) @binding(0) var<uniform> shadow_view: ShadowView;
 
+// The material's constants travel as flat varyings, read once per vertex: on lavapipe a
+// storage-buffer read in a fragment shader is a gather with bounds checks per pixel.
 struct ShadowVaryings {
     @builtin(position) position: vec4<f32>,
     @location(0) uv: vec2<f32>,
-    @location(1) @interpolate(flat) material: u32,
+    @location(1) @interpolate(flat) base_color: vec4<f32>,
     @location(2) color: vec4<f32>,
+    // x: 1 for an alpha-masked material, y: its alpha cutoff.
+    @location(3) @interpolate(flat) alpha_mask: vec2<f32>,
 };
 
 // The base colour and alpha (texture x factor x vertex colour) a caster has at a texel;
@@ -28,7 +32,7 @@ fn caster_base(in: ShadowVaryings) -> vec4<f32> {
     if (TEXTURED) {
         texel = textureSample(base_color_texture, base_color_sampler, in.uv);
     }
-    return materials[in.material].base_color * texel * in.color;
+    return in.base_color * texel * in.color;
 }
 
 @vertex
@@ -40,15 +44,16 @@ fn shadow_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> ShadowV
         out.uv = slot_uv(object.material.x, SLOT_BASE, v.uv, v.uv1);
     }
     out.color = v.color;
-    out.material = object.material.x;
+    let material = materials[object.material.x];
+    out.base_color = material.base_color;
+    out.alpha_mask = material.params.zy;
     return out;
 }
 
 @fragment
 fn shadow_fs(in: ShadowVaryings) {
-    let material = materials[in.material];
     let alpha = caster_base(in).a;
-    if (material.params.z > 0.5 && alpha < material.params.y) {
+    if (in.alpha_mask.x > 0.5 && alpha < in.alpha_mask.y) {
         discard;
     }
 }
