@@ -155,8 +155,6 @@ struct LightData {
 @group(1) @binding(0) var<storage, read> objects: array<ObjectData>;
 @group(1) @binding(1) var<storage, read> materials: array<MaterialData>;
 @group(1) @binding(2) var<storage, read> scene_lights: array<LightData>;
-// Per object: up to four indices into scene_lights (0xffffffff = none).
-@group(1) @binding(3) var<storage, read> object_lights: array<vec4<u32>>;
 // The forward path's light lists (indices into scene_lights), one run per opaque object.
 @group(1) @binding(4) var<storage, read> forward_light_indices: array<u32>;
 // The material's textures (white where it has none) and their glTF samplers.

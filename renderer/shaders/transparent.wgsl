@@ -7,6 +7,15 @@
 // writes the surface's linear depth into the G-buffer's depth map (not the z-buffer), so
 // depth of field treats it as solid. The vertex stage is scene_data.wgsl's `scene_vs`.
 
+// The object's (at most four) local lights, in order, then zeros (gpu_scene.rs
+// `transparent_light_blocks`): one uniform block per transparent object, bound at a dynamic
+// offset per draw. The light loop's index is uniform, so each light is a plain load, where
+// a storage buffer indexed by the object would be a gather per pixel.
+struct ObjectLights {
+    lights: array<LightData, 4>,
+};
+@group(3) @binding(8) var<uniform> object_lights: ObjectLights;
+
 struct TransparentTargets {
     @location(0) color: vec4<f32>,
     @location(1) depth: f32,
@@ -66,13 +75,12 @@ fn transparent_lights_fs(in: SceneVaryings, @builtin(front_facing) front_facing:
     let s = transparent_surface(in, front_facing);
     let p = s.p;
     var color = vec3<f32>(0.0);
-    let chosen = object_lights[in.object];
     for (var i = 0u; i < 4u; i++) {
-        let index = chosen[i];
-        if (index == 0xffffffffu) {
+        let light = object_lights.lights[i];
+        // An unused slot (range 0) ends the list.
+        if (light.position_range.w <= 0.0) {
             break;
         }
-        let light = scene_lights[index];
         let light_view = (frame.view_from_world * vec4<f32>(light.position_range.xyz, 1.0)).xyz;
         let to_light = light_view - p;
         let distance = length(to_light);

@@ -132,6 +132,8 @@ pub struct Draw {
     pub writes_depth_map: bool,
     /// Transparent only: some local light reaches it (the transparent pass adds them).
     pub local_lights: bool,
+    /// Transparent only: its block in [`GpuScene::transparent_lights`].
+    pub light_block: u32,
     /// The material reads at least one texture (else the passes use their untextured
     /// pipelines, whose shaders skip the samples: the same values, as absent textures are
     /// white and an absent normal map is not read).
@@ -209,6 +211,10 @@ pub struct GpuScene {
     /// Indices into `draws` of the alpha-blended objects.
     pub transparent: Vec<usize>,
     pub scene_bind_group: wgpu::BindGroup,
+    /// The transparent objects' lights, one block per object every
+    /// `transparent_light_stride` bytes (`Draw::light_block`; the transparent pass binds it).
+    pub transparent_lights: wgpu::Buffer,
+    pub transparent_light_stride: u32,
     pub material_bind_groups: Vec<wgpu::BindGroup>,
     pub point_lights: Option<wgpu::Buffer>,
     pub point_light_count: u32,
@@ -396,7 +402,8 @@ impl GpuScene {
         let all_lights: Vec<LightInstance> = points.iter().chain(spots.iter()).copied().collect();
         let mut objects = Vec::new();
         let mut draws = Vec::new();
-        let mut object_lights = Vec::new();
+        // Per transparent object: its (at most four) chosen lights, a uniform block each.
+        let mut light_blocks: Vec<[u32; TRANSPARENT_LIGHTS]> = Vec::new();
         let mut object_bounds = Vec::new();
         let mut forward_light_indices: Vec<u32> = Vec::new();
         let default_material = Material::default();
@@ -412,6 +419,10 @@ impl GpuScene {
             let transparent = material.alpha_mode == AlphaMode::Blend;
             let (center, radius) = world_bounds(&scene.meshes[object.mesh], object.world_from_object);
             let chosen = if transparent { lights_that_matter(&all_lights, center, radius) } else { [u32::MAX; 4] };
+            if transparent {
+                light_blocks.push(chosen);
+            }
+            let light_block = light_blocks.len().saturating_sub(1) as u32;
             let textured = [
                 &material.base_color_texture,
                 &material.normal_texture,
@@ -424,6 +435,7 @@ impl GpuScene {
             for &(first_index, index_count, base_vertex, chunk) in parts {
                 draws.push(Draw {
                     local_lights: chosen[0] != u32::MAX,
+                    light_block,
                     textured,
                     alpha_test: material.alpha_mode == AlphaMode::Mask,
                     chunk,
@@ -440,7 +452,6 @@ impl GpuScene {
                     radius,
                 });
             }
-            object_lights.push(chosen);
             object_bounds.push((center, radius));
             let first_forward_light = forward_light_indices.len() as u32;
             if !transparent {
@@ -469,7 +480,6 @@ impl GpuScene {
                 normal_from_object: Mat4::IDENTITY,
                 material: [0; 4],
             });
-            object_lights.push([u32::MAX; 4]);
         }
         let mut materials: Vec<MaterialData> = scene.materials.iter().map(MaterialData::new).collect();
         if materials.is_empty() {
@@ -488,8 +498,8 @@ impl GpuScene {
             });
         }
         let light_buffer = buffer(device, "lights", bytemuck::cast_slice(&all_lights), wgpu::BufferUsages::STORAGE);
-        let object_light_buffer =
-            buffer(device, "object lights", bytemuck::cast_slice(&object_lights), wgpu::BufferUsages::STORAGE);
+        let (transparent_lights, transparent_light_stride) =
+            transparent_light_blocks(device, &all_lights, &light_blocks);
         if forward_light_indices.is_empty() {
             forward_light_indices.push(0);
         }
@@ -506,7 +516,6 @@ impl GpuScene {
                 wgpu::BindGroupEntry { binding: 0, resource: object_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: material_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: light_buffer.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 3, resource: object_light_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 4, resource: forward_light_buffer.as_entire_binding() },
             ],
         });
@@ -564,6 +573,8 @@ impl GpuScene {
             geometry,
             draws,
             scene_bind_group,
+            transparent_lights,
+            transparent_light_stride,
             material_bind_groups,
             point_lights: instance_buffer("point lights", &points),
             point_light_count: points.len() as u32,
@@ -744,6 +755,34 @@ pub fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
 /// each draw call has a fixed cost, on any GPU fewer calls are cheaper to record). The
 /// bounding sphere grows to hold them all. Transparent draws stay one per object: they are
 /// sorted back to front.
+/// The transparent objects' light blocks (transparent.wgsl `ObjectLights`): for each, its
+/// chosen lights' data in order, then zeros (range 0 ends the list), one block per
+/// `stride` bytes so a draw binds its own at a dynamic offset. Read as a uniform with the
+/// light loop's uniform index, each light is a plain load on lavapipe, where a storage
+/// buffer indexed by the object is a gather per pixel.
+fn transparent_light_blocks(
+    device: &wgpu::Device,
+    lights: &[LightInstance],
+    blocks: &[[u32; TRANSPARENT_LIGHTS]],
+) -> (wgpu::Buffer, u32) {
+    let block_size = TRANSPARENT_LIGHT_BLOCK_BYTES as u32;
+    let stride = block_size.next_multiple_of(device.limits().min_uniform_buffer_offset_alignment);
+    let mut bytes = vec![0u8; stride as usize * blocks.len().max(1)];
+    for (block, chosen) in blocks.iter().enumerate() {
+        let light_bytes = std::mem::size_of::<LightInstance>();
+        for (slot, &index) in chosen.iter().enumerate() {
+            if let Some(light) = lights.get(index as usize) {
+                let at = block * stride as usize + slot * light_bytes;
+                bytes[at..at + light_bytes].copy_from_slice(bytemuck::bytes_of(light));
+            }
+        }
+    }
+    (buffer(device, "transparent light blocks", &bytes, wgpu::BufferUsages::UNIFORM), stride)
+}
+
+/// Bytes of one transparent object's light block: four lights.
+pub const TRANSPARENT_LIGHT_BLOCK_BYTES: u64 = (TRANSPARENT_LIGHTS * std::mem::size_of::<LightInstance>()) as u64;
+
 fn merge_instances(draws: Vec<Draw>) -> Vec<Draw> {
     let mut merged: Vec<Draw> = Vec::with_capacity(draws.len());
     for draw in draws {

@@ -70,13 +70,7 @@ impl Layouts {
             frame: layout("frame", &[entry(0, VF, uniform_buffer())]),
             scene: layout(
                 "scene",
-                &[
-                    entry(0, VF, storage()),
-                    entry(1, VF, storage()),
-                    entry(2, VF, storage()),
-                    entry(3, VF, storage()),
-                    entry(4, VF, storage()),
-                ],
+                &[entry(0, VF, storage()), entry(1, VF, storage()), entry(2, VF, storage()), entry(4, VF, storage())],
             ),
             // Base colour, metallic-roughness, normal, occlusion, emissive (gpu_scene.rs
             // `material_slots`), then one sampler per texture (glTF samplers are per texture).

@@ -129,6 +129,8 @@ impl Renderer {
             passes::shadow::ShadowPass::new(device, &layouts, LookSettings::default().lighting.shadow_map_size)?;
         let shadow_read = shadow.read_layout();
         let ssao = passes::ssao::SsaoPass::new(device, queue, &layouts, &targets)?;
+        let scene = Scene::default();
+        let gpu_scene = GpuScene::new(device, queue, &layouts, &scene);
         let passes = FramePasses {
             dof: passes::dof::DofPass::new(device, queue, &layouts, &targets)?,
             gbuffer: passes::gbuffer::GbufferPass::new(device, &layouts)?,
@@ -137,7 +139,7 @@ impl Renderer {
             lights: passes::lights::LightsPass::new(device, &layouts, shadow_read, depth_clamp)?,
             tonemap: passes::tonemap::TonemapPass::new(device, &layouts, targets::OUTPUT_FORMAT)?,
             debug: passes::debug_view::DebugViewPass::new(device, &layouts, shadow_read)?,
-            transparent: passes::transparent::TransparentPass::new(device, &layouts, shadow_read)?,
+            transparent: passes::transparent::TransparentPass::new(device, &layouts, &shadow, &gpu_scene)?,
             forward: passes::forward::ForwardPass::new(device, &layouts, &shadow, &targets)?,
             shadow,
         };
@@ -153,8 +155,6 @@ impl Renderer {
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
         });
         let bind_groups = Self::screen_bind_groups(device, &layouts, &targets, &passes.ssao, &passes.dof);
-        let scene = Scene::default();
-        let gpu_scene = GpuScene::new(device, queue, &layouts, &scene);
         Ok(Renderer {
             device: device.clone(),
             queue: queue.clone(),
@@ -280,6 +280,7 @@ impl Renderer {
             GpuScene::new(&self.device, &self.queue, &self.layouts, scene)
         })?;
         self.gpu_scene = uploaded;
+        self.passes.transparent.rebind(&self.device, &self.passes.shadow, &self.gpu_scene);
         self.scene = scene.clone();
         self.shadow_valid = false;
         self.held = None;
@@ -393,6 +394,7 @@ impl Renderer {
         if self.passes.shadow.set_sun_size(&self.device, size) {
             self.shadow_valid = false;
             self.passes.forward.resize(&self.device, &self.passes.shadow, &self.targets);
+            self.passes.transparent.rebind(&self.device, &self.passes.shadow, &self.gpu_scene);
         }
         let spot = passes::shadow::shadowed_spot(&self.scene);
         let sun = self.frame_sun(input.look);

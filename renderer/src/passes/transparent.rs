@@ -20,7 +20,9 @@
 
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
+use crate::gpu_scene::{GpuScene, TRANSPARENT_LIGHT_BLOCK_BYTES};
 use crate::layouts::Layouts;
+use crate::passes::shadow::ShadowPass;
 use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
 use crate::shader;
 use crate::targets::{DEPTH_FORMAT, GBUF_DEPTH_FORMAT, HDR_FORMAT};
@@ -30,19 +32,39 @@ pub struct TransparentPass {
     pipelines: [[wgpu::RenderPipeline; 2]; 2],
     /// The local lights, added: [untextured, textured].
     lights: [wgpu::RenderPipeline; 2],
+    /// Group 3: the shadow maps plus, at binding 8, the drawn object's light block (a
+    /// dynamic offset into `GpuScene::transparent_lights`).
+    read_layout: wgpu::BindGroupLayout,
+    read_bind_group: wgpu::BindGroup,
 }
 
 impl TransparentPass {
     pub fn new(
         device: &wgpu::Device,
         layouts: &Layouts,
-        shadow_read: &wgpu::BindGroupLayout,
+        shadow: &ShadowPass,
+        scene: &GpuScene,
     ) -> Result<TransparentPass, GpuError> {
         let module = shader::module(device, &shader::TRANSPARENT)?;
+        let mut entries = ShadowPass::read_layout_entries();
+        entries.push(wgpu::BindGroupLayoutEntry {
+            binding: 8,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: true,
+                min_binding_size: wgpu::BufferSize::new(TRANSPARENT_LIGHT_BLOCK_BYTES),
+            },
+            count: None,
+        });
+        let read_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("transparent read"),
+            entries: &entries,
+        });
         let layout = Layouts::pipeline_layout(
             device,
             "transparent",
-            &[&layouts.frame, &layouts.scene, &layouts.material, shadow_read],
+            &[&layouts.frame, &layouts.scene, &layouts.material, &read_layout],
         );
         let premultiplied = wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING;
         let added = wgpu::BlendState {
@@ -93,7 +115,35 @@ impl TransparentPass {
                 [false, true].map(|t| pipeline("transparent local lights", false, true, t)),
             )
         })?;
-        Ok(TransparentPass { pipelines, lights })
+        let read_bind_group = Self::read_group(device, &read_layout, shadow, scene);
+        Ok(TransparentPass { pipelines, lights, read_layout, read_bind_group })
+    }
+
+    fn read_group(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        shadow: &ShadowPass,
+        scene: &GpuScene,
+    ) -> wgpu::BindGroup {
+        let mut entries = shadow.read_entries();
+        entries.push(wgpu::BindGroupEntry {
+            binding: 8,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: &scene.transparent_lights,
+                offset: 0,
+                size: wgpu::BufferSize::new(TRANSPARENT_LIGHT_BLOCK_BYTES),
+            }),
+        });
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("transparent read"),
+            layout,
+            entries: &entries,
+        })
+    }
+
+    /// Rebuild the group over new shadow maps or a new scene's light blocks.
+    pub fn rebind(&mut self, device: &wgpu::Device, shadow: &ShadowPass, scene: &GpuScene) {
+        self.read_bind_group = Self::read_group(device, &self.read_layout, shadow, scene);
     }
 
     /// Timestamp label.
@@ -120,11 +170,11 @@ impl TransparentPass {
             multiview_mask: None,
         });
         pass.set_bind_group(0, ctx.frame, &[]);
-        pass.set_bind_group(3, ctx.shadow_read, &[]);
         // Back to front, each object's two draws together (the lights' only where some
-        // reach it).
+        // reach it), with the object's light block.
         for &i in &order {
             let draw = &scene.draws[i];
+            pass.set_bind_group(3, &self.read_bind_group, &[draw.light_block * scene.transparent_light_stride]);
             pass.set_pipeline(&self.pipelines[draw.textured as usize][draw.writes_depth_map as usize]);
             scene.draw_list(&mut pass, &[i]);
             if draw.local_lights {
