@@ -27,6 +27,10 @@ struct LightVaryings {
     @location(6) @interpolate(flat) shadowed: f32,
 };
 
+// Whether the pipeline draws spot lights (cones) or only point lights (spheres), whose
+// pipeline has the cone's code compiled out (lavapipe would run it for every pixel).
+override SPOT: bool = true;
+
 fn basis_from_direction(d: vec3<f32>) -> mat3x3<f32> {
     let helper = select(vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), abs(d.y) > 0.9);
     let x = normalize(cross(helper, d));
@@ -40,7 +44,7 @@ fn basis_from_direction(d: vec3<f32>) -> mat3x3<f32> {
 fn light_vs(@location(0) unit_position: vec3<f32>, light: LightInstance) -> LightVaryings {
     let range = light.position_range.w;
     var world: vec3<f32>;
-    if (light.direction_cos_outer.w < -1.5) {
+    if (!SPOT || light.direction_cos_outer.w < -1.5) {
         world = light.position_range.xyz + unit_position * range;
     } else {
         let basis = basis_from_direction(light.direction_cos_outer.xyz);
@@ -82,7 +86,7 @@ fn light_fs(in: LightVaryings) -> LightTargets {
     }
     let l = to_light / max(distance, 1e-6);
     var cone = 1.0;
-    if (in.cos_outer > -1.5) {
+    if (SPOT && in.cos_outer > -1.5) {
         let cos_angle = dot(-l, in.direction_view);
         if (cos_angle <= in.cos_outer) {
             discard;

@@ -30,8 +30,10 @@ struct UnitMesh {
 }
 
 pub struct LightsPass {
-    /// [lighting only, lighting + light-overlap count (the heatmap view)].
-    pipelines: [wgpu::RenderPipeline; 2],
+    /// [point lights, spot lights][lighting only, lighting + light-overlap count (the
+    /// heatmap view)]; the point lights' pipelines have the cone test compiled out
+    /// (lights.wgsl `SPOT`).
+    pipelines: [[wgpu::RenderPipeline; 2]; 2],
     /// The same for the shadowed spot light: its shadow lookups are compiled in only here,
     /// so the other lights don't pay for them.
     shadowed_pipelines: [wgpu::RenderPipeline; 2],
@@ -183,14 +185,16 @@ impl LightsPass {
         let counted = wgpu::BlendState { color: by_constant, alpha: by_constant };
         // `counting`: also add 1 to the light-overlap count (the heatmap view reads it; in
         // every other view the count target is left alone, one blended target fewer).
-        let pipeline = |label: &str, module: &wgpu::ShaderModule, counting: bool| {
+        let pipeline = |label: &str, module: &wgpu::ShaderModule, counting: bool, spot: bool| {
+            let constants = [("SPOT", f64::from(u8::from(spot)))];
+            let compilation_options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
                     module,
                     entry_point: Some("light_vs"),
-                    compilation_options: Default::default(),
+                    compilation_options: compilation_options.clone(),
                     buffers: &[
                         Some(wgpu::VertexBufferLayout {
                             array_stride: 12,
@@ -221,7 +225,7 @@ impl LightsPass {
                 fragment: Some(wgpu::FragmentState {
                     module,
                     entry_point: Some("light_fs"),
-                    compilation_options: Default::default(),
+                    compilation_options,
                     targets: &[target(HDR_FORMAT, additive, true), target(LIGHT_COUNT_FORMAT, counted, counting)],
                 }),
                 multiview_mask: None,
@@ -230,8 +234,11 @@ impl LightsPass {
         };
         let (pipelines, shadowed_pipelines) = capture_errors(device, "creating the light volume pipelines", || {
             (
-                [false, true].map(|counting| pipeline("light volumes", &module, counting)),
-                [false, true].map(|counting| pipeline("shadowed spot light volume", &shadowed_module, counting)),
+                [false, true].map(|spot| {
+                    let label = if spot { "spot light volumes" } else { "point light volumes" };
+                    [false, true].map(|counting| pipeline(label, &module, counting, spot))
+                }),
+                [false, true].map(|counting| pipeline("shadowed spot light volume", &shadowed_module, counting, true)),
             )
         })?;
         Ok(LightsPass {
@@ -273,8 +280,8 @@ impl LightsPass {
         let blend_constant = |focused: bool| wgpu::Color { r: 1.0, g: if focused { 1.0 } else { 0.0 }, b: 0.0, a: 0.0 };
         pass.set_blend_constant(blend_constant(false));
         let groups = [
-            (&self.pipelines[count_lights as usize], &self.sphere, &scene.point_lights, scene.point_light_count),
-            (&self.pipelines[count_lights as usize], &self.cone, &scene.spot_lights, scene.spot_light_count),
+            (&self.pipelines[0][count_lights as usize], &self.sphere, &scene.point_lights, scene.point_light_count),
+            (&self.pipelines[1][count_lights as usize], &self.cone, &scene.spot_lights, scene.spot_light_count),
             (&self.shadowed_pipelines[count_lights as usize], &self.cone, &scene.shadowed_spot, 1),
         ];
         // The focused light's instance in its group, drawn last with its own blend constant.
