@@ -7,10 +7,11 @@
 // writes the surface's linear depth into the G-buffer's depth map (not the z-buffer), so
 // depth of field treats it as solid. The vertex stage is scene_data.wgsl's `scene_vs`.
 
-// The object's (at most four) local lights, in order, then zeros (gpu_scene.rs
-// `transparent_light_blocks`): one uniform block per transparent object, bound at a dynamic
-// offset per draw. The light loop's index is uniform, so each light is a plain load, where
-// a storage buffer indexed by the object would be a gather per pixel.
+// The object's (at most four) local lights, in order, then zeros, with their positions and
+// directions in view space (gpu_scene.rs `write_transparent_lights`, each frame): one
+// uniform block per transparent object, bound at a dynamic offset per draw. The light
+// loop's index is uniform, so each light is a plain load, where a storage buffer indexed by
+// the object would be a gather per pixel.
 struct ObjectLights {
     lights: array<LightData, 4>,
 };
@@ -81,7 +82,7 @@ fn transparent_lights_fs(in: SceneVaryings, @builtin(front_facing) front_facing:
         if (light.position_range.w <= 0.0) {
             break;
         }
-        let light_view = (frame.view_from_world * vec4<f32>(light.position_range.xyz, 1.0)).xyz;
+        let light_view = light.position_range.xyz;
         let to_light = light_view - p;
         let distance = length(to_light);
         let range = light.position_range.w;
@@ -91,7 +92,7 @@ fn transparent_lights_fs(in: SceneVaryings, @builtin(front_facing) front_facing:
         let l = to_light / max(distance, 1e-6);
         var cone = 1.0;
         if (light.direction_cos_outer.w > -1.5) {
-            let direction_view = normalize((frame.view_from_world * vec4<f32>(light.direction_cos_outer.xyz, 0.0)).xyz);
+            let direction_view = light.direction_cos_outer.xyz;
             let cos_angle = dot(-l, direction_view);
             let t = clamp((cos_angle - light.direction_cos_outer.w) / max(light.spot.x - light.direction_cos_outer.w, 1e-4), 0.0, 1.0);
             cone = t * t;

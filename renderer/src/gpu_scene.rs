@@ -211,10 +211,13 @@ pub struct GpuScene {
     /// Indices into `draws` of the alpha-blended objects.
     pub transparent: Vec<usize>,
     pub scene_bind_group: wgpu::BindGroup,
-    /// The transparent objects' lights, one block per object every
-    /// `transparent_light_stride` bytes (`Draw::light_block`; the transparent pass binds it).
+    /// The transparent objects' lights in view space, one block per object every
+    /// `transparent_light_stride` bytes (`Draw::light_block`; the transparent pass binds it),
+    /// written for each frame's camera by [`GpuScene::write_transparent_lights`].
     pub transparent_lights: wgpu::Buffer,
     pub transparent_light_stride: u32,
+    /// The same blocks in world space.
+    transparent_light_blocks: Vec<[LightInstance; TRANSPARENT_LIGHTS]>,
     pub material_bind_groups: Vec<wgpu::BindGroup>,
     pub point_lights: Option<wgpu::Buffer>,
     pub point_light_count: u32,
@@ -348,6 +351,35 @@ fn split_mesh(
 }
 
 impl GpuScene {
+    /// Write the transparent objects' light blocks for a camera with this view transform:
+    /// each light's position and direction in view space, so the transparent pass reads
+    /// them as they are instead of transforming them at every pixel. The blocks are read
+    /// as uniforms with the light loop's uniform index, so each light is a plain load on
+    /// lavapipe, where a storage buffer indexed by the object is a gather per pixel.
+    pub fn write_transparent_lights(&self, queue: &wgpu::Queue, view_from_world: Mat4) {
+        if self.transparent_light_blocks.is_empty() {
+            return;
+        }
+        let stride = self.transparent_light_stride as usize;
+        let mut bytes = vec![0u8; stride * self.transparent_light_blocks.len()];
+        for (block, lights) in self.transparent_light_blocks.iter().enumerate() {
+            let in_view: [LightInstance; TRANSPARENT_LIGHTS] = lights.map(|light| {
+                let position = view_from_world.transform_point3(light.position_range.truncate());
+                let direction =
+                    view_from_world.transform_vector3(light.direction_cos_outer.truncate()).normalize_or_zero();
+                LightInstance {
+                    position_range: position.extend(light.position_range.w),
+                    direction_cos_outer: direction.extend(light.direction_cos_outer.w),
+                    ..light
+                }
+            });
+            let at = block * stride;
+            let data = bytemuck::bytes_of(&in_view);
+            bytes[at..at + data.len()].copy_from_slice(data);
+        }
+        queue.write_buffer(&self.transparent_lights, 0, &bytes);
+    }
+
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, layouts: &Layouts, scene: &Scene) -> GpuScene {
         // Meshes packed into as few vertex/index buffer pairs as the device's largest buffer
         // allows (a 9-million-vertex scene is several); a mesh bigger than one buffer is
@@ -498,8 +530,15 @@ impl GpuScene {
             });
         }
         let light_buffer = buffer(device, "lights", bytemuck::cast_slice(&all_lights), wgpu::BufferUsages::STORAGE);
-        let (transparent_lights, transparent_light_stride) =
-            transparent_light_blocks(device, &all_lights, &light_blocks);
+        let transparent_light_blocks = transparent_light_blocks(&all_lights, &light_blocks);
+        let transparent_light_stride = (TRANSPARENT_LIGHT_BLOCK_BYTES as u32)
+            .next_multiple_of(device.limits().min_uniform_buffer_offset_alignment);
+        let transparent_lights = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("transparent light blocks"),
+            size: u64::from(transparent_light_stride) * transparent_light_blocks.len().max(1) as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
         if forward_light_indices.is_empty() {
             forward_light_indices.push(0);
         }
@@ -575,6 +614,7 @@ impl GpuScene {
             scene_bind_group,
             transparent_lights,
             transparent_light_stride,
+            transparent_light_blocks,
             material_bind_groups,
             point_lights: instance_buffer("point lights", &points),
             point_light_count: points.len() as u32,
@@ -755,29 +795,14 @@ pub fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
 /// each draw call has a fixed cost, on any GPU fewer calls are cheaper to record). The
 /// bounding sphere grows to hold them all. Transparent draws stay one per object: they are
 /// sorted back to front.
-/// The transparent objects' light blocks (transparent.wgsl `ObjectLights`): for each, its
-/// chosen lights' data in order, then zeros (range 0 ends the list), one block per
-/// `stride` bytes so a draw binds its own at a dynamic offset. Read as a uniform with the
-/// light loop's uniform index, each light is a plain load on lavapipe, where a storage
-/// buffer indexed by the object is a gather per pixel.
+/// The transparent objects' light blocks (transparent.wgsl `ObjectLights`), in world space:
+/// for each, its chosen lights in order, then zeros (range 0 ends the list).
 fn transparent_light_blocks(
-    device: &wgpu::Device,
     lights: &[LightInstance],
     blocks: &[[u32; TRANSPARENT_LIGHTS]],
-) -> (wgpu::Buffer, u32) {
-    let block_size = TRANSPARENT_LIGHT_BLOCK_BYTES as u32;
-    let stride = block_size.next_multiple_of(device.limits().min_uniform_buffer_offset_alignment);
-    let mut bytes = vec![0u8; stride as usize * blocks.len().max(1)];
-    for (block, chosen) in blocks.iter().enumerate() {
-        let light_bytes = std::mem::size_of::<LightInstance>();
-        for (slot, &index) in chosen.iter().enumerate() {
-            if let Some(light) = lights.get(index as usize) {
-                let at = block * stride as usize + slot * light_bytes;
-                bytes[at..at + light_bytes].copy_from_slice(bytemuck::bytes_of(light));
-            }
-        }
-    }
-    (buffer(device, "transparent light blocks", &bytes, wgpu::BufferUsages::UNIFORM), stride)
+) -> Vec<[LightInstance; TRANSPARENT_LIGHTS]> {
+    let light = |i: u32| lights.get(i as usize).copied().unwrap_or_else(bytemuck::Zeroable::zeroed);
+    blocks.iter().map(|chosen| chosen.map(light)).collect()
 }
 
 /// Bytes of one transparent object's light block: four lights.

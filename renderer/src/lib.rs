@@ -429,6 +429,7 @@ impl Renderer {
             translucent_shadows: self.gpu_scene.draws_translucent_shadows(&input.look.lighting),
         });
         self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
+        self.gpu_scene.write_transparent_lights(&self.queue, input.camera.view_from_world());
         // The pipelines with what these uniforms switch off compiled out (switches.rs).
         let switches = self.specialise.then(|| switches::ShaderSwitches::of(&uniforms, &input.look.ssao));
         self.last_switches = switches;

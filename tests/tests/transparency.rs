@@ -2,7 +2,8 @@
 //! sun through a red pane tints the floor red while the open floor stays white and an opaque
 //! box still casts a dark shadow; overlapping panes multiply their filters; two transparent
 //! layers composite in the right order from either side; a transparency that writes the depth
-//! map is blurred by depth of field at its own depth.
+//! map is blurred by depth of field at its own depth; a local light lights the part of a pane
+//! inside its range.
 
 use glam::{Mat4, Vec3};
 use lookdev_renderer::reference::dof::coc;
@@ -411,4 +412,64 @@ fn a_transparency_that_writes_the_depth_map_takes_part_in_ssao() {
     assert!(without > 0.995, "without the depth-map write SSAO ignores the transparency ({without})");
     assert!(with < without - 0.01, "with it the slab occludes the floor around it ({with} vs {without})");
     assert!((with - solid).abs() < 0.01, "and as much as a solid slab would ({with} vs {solid})");
+}
+
+/// The transparent pass's local lights (transparent.wgsl `transparent_lights_fs`, each
+/// light's position given in view space per frame by `GpuScene::write_transparent_lights`):
+/// a point light just above a horizontal pane lights exactly the part of the pane inside its
+/// range, seen from two cameras (a light placed in the wrong space would light the wrong
+/// part, or none, from at least one of them).
+#[test]
+fn a_local_light_lights_a_transparent_pane_within_its_range_from_any_camera() {
+    use lookdev_renderer::scene::{LocalLight, LocalLightKind};
+    let pane_y = 1.0;
+    let mut scene = pane_scene(&[(vec3(0.0, pane_y, 0.0), 4.0, glass("white glass", [1.0, 1.0, 1.0], 0.6))], None);
+    scene.sun = None;
+    let light_at = vec3(-0.8, pane_y + 0.4, 0.3);
+    let range = 1.2;
+    scene.lights.push(LocalLight {
+        name: "over the pane".into(),
+        kind: LocalLightKind::Point,
+        position: light_at,
+        direction: Vec3::NEG_Y,
+        color: Vec3::ONE,
+        intensity_cd: 6.0,
+        range_m: range,
+        casts_shadows: false,
+    });
+    let mut look = no_ambient();
+    look.lighting.sun_intensity = 0.0;
+    for (eye, target) in
+        [(vec3(0.0, 5.0, 4.0), vec3(0.0, pane_y, 0.0)), (vec3(-4.0, 3.5, -2.5), vec3(0.3, pane_y, 0.2))]
+    {
+        let cam = camera(eye, target);
+        let picture = render(&scene, &cam, &look, DebugView::Final);
+        let world_from_clip = (cam.clip_from_view(W as f32 / H as f32) * cam.view_from_world()).inverse();
+        let (mut lit_inside, mut inside, mut lit_outside, mut outside) = (0, 0, 0, 0);
+        for y in 0..H {
+            for x in 0..W {
+                // The pixel's ray meets the pane's plane at q.
+                let ndc =
+                    glam::Vec2::new((x as f32 + 0.5) / W as f32 * 2.0 - 1.0, 1.0 - (y as f32 + 0.5) / H as f32 * 2.0);
+                let far = world_from_clip.project_point3(ndc.extend(0.5));
+                let dir = (far - eye).normalize();
+                let q = eye + dir * ((pane_y - eye.y) / dir.y);
+                if q.x.abs() > 1.9 || q.z.abs() > 1.9 {
+                    continue;
+                }
+                let lit = picture.at(x, y)[..3].iter().any(|&c| c > 0.02);
+                let d = (q - light_at).length();
+                if d < 0.8 * range {
+                    inside += 1;
+                    lit_inside += usize::from(lit);
+                } else if d > 1.1 * range {
+                    outside += 1;
+                    lit_outside += usize::from(lit);
+                }
+            }
+        }
+        assert!(inside > 200 && outside > 200, "camera at {eye}: {inside} pixels inside the range, {outside} outside");
+        assert_eq!(lit_inside, inside, "camera at {eye}: every pane pixel within the light's range is lit");
+        assert_eq!(lit_outside, 0, "camera at {eye}: no pane pixel beyond the light's range is lit");
+    }
 }
