@@ -169,7 +169,8 @@ struct LightData {
 @group(2) @binding(8) var occlusion_sampler: sampler;
 @group(2) @binding(9) var emissive_sampler: sampler;
 
-// scene::Vertex. Locations 3..6 are the light volumes' instance data.
+// scene::Vertex. Locations 3..6 and 10..13 are the instance attributes (InstanceIn below; the
+// light volumes have their own at 3..6).
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
@@ -178,6 +179,33 @@ struct VertexIn {
     @location(8) uv1: vec2<f32>,
     @location(9) color: vec4<f32>,
 };
+
+// The drawn object (ObjectData's fields) as instance attributes (gpu_scene.rs
+// `instance_layout`): a plain fetch per vertex, where a storage read indexed by the instance
+// is a gather with bounds checks on lavapipe.
+struct InstanceIn {
+    @location(3) world_0: vec4<f32>,
+    @location(4) world_1: vec4<f32>,
+    @location(5) world_2: vec4<f32>,
+    @location(6) world_3: vec4<f32>,
+    @location(10) normal_0: vec4<f32>,
+    @location(11) normal_1: vec4<f32>,
+    @location(12) normal_2: vec4<f32>,
+    @location(13) material: vec4<u32>,
+};
+
+// The object's transforms and material word from its instance attributes.
+struct Instance {
+    world_from_object: mat4x4<f32>,
+    // Upper 3x3 of ObjectData's normal_from_object (what normals need).
+    normal_from_object: mat3x3<f32>,
+    material: vec4<u32>,
+};
+
+fn instance(i: InstanceIn) -> Instance {
+    return Instance(mat4x4<f32>(i.world_0, i.world_1, i.world_2, i.world_3),
+                    mat3x3<f32>(i.normal_0.xyz, i.normal_1.xyz, i.normal_2.xyz), i.material);
+}
 
 // What the G-buffer and transparent passes interpolate: one vertex stage, `scene_vs`.
 struct SceneVaryings {
@@ -218,11 +246,11 @@ fn surface_material(in: SceneVaryings) -> SurfaceMaterial {
 }
 
 @vertex
-fn scene_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> SceneVaryings {
-    let object = objects[object_index];
+fn scene_vs(v: VertexIn, instance_in: InstanceIn, @builtin(instance_index) object_index: u32) -> SceneVaryings {
+    let object = instance(instance_in);
     let world = object.world_from_object * vec4<f32>(v.position, 1.0);
     let view = frame.view_from_world * world;
-    let world_normal = (object.normal_from_object * vec4<f32>(v.normal, 0.0)).xyz;
+    let world_normal = object.normal_from_object * v.normal;
     let world_tangent = (object.world_from_object * vec4<f32>(v.tangent.xyz, 0.0)).xyz;
     var out: SceneVaryings;
     out.position = frame.clip_from_view * view;

@@ -36,8 +36,8 @@ fn caster_base(in: ShadowVaryings) -> vec4<f32> {
 }
 
 @vertex
-fn shadow_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> ShadowVaryings {
-    let object = objects[object_index];
+fn shadow_vs(v: VertexIn, instance_in: InstanceIn) -> ShadowVaryings {
+    let object = instance(instance_in);
     var out: ShadowVaryings;
     out.position = shadow_view.clip_from_world * (object.world_from_object * vec4<f32>(v.position, 1.0));
     if (TEXTURED) {

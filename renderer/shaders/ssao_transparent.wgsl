@@ -17,10 +17,10 @@ struct AoGeometryVaryings {
 };
 
 @vertex
-fn ao_transparent_vs(v: VertexIn, @builtin(instance_index) object_index: u32) -> AoGeometryVaryings {
-    let object = objects[object_index];
+fn ao_transparent_vs(v: VertexIn, instance_in: InstanceIn) -> AoGeometryVaryings {
+    let object = instance(instance_in);
     let view = frame.view_from_world * (object.world_from_object * vec4<f32>(v.position, 1.0));
-    let world_normal = (object.normal_from_object * vec4<f32>(v.normal, 0.0)).xyz;
+    let world_normal = object.normal_from_object * v.normal;
     var out: AoGeometryVaryings;
     out.position = frame.clip_from_view * view;
     out.view_position = view.xyz;

@@ -211,6 +211,9 @@ pub struct GpuScene {
     /// Indices into `draws` of the alpha-blended objects.
     pub transparent: Vec<usize>,
     pub scene_bind_group: wgpu::BindGroup,
+    /// The objects (`ObjectData`), also the geometry passes' instance vertex buffer
+    /// ([`instance_layout`]).
+    objects: wgpu::Buffer,
     /// The transparent objects' lights in view space, one block per object every
     /// `transparent_light_stride` bytes (`Draw::light_block`; the transparent pass binds it),
     /// written for each frame's camera by [`GpuScene::write_transparent_lights`].
@@ -517,7 +520,12 @@ impl GpuScene {
         if materials.is_empty() {
             materials.push(MaterialData::new(&Material::default()));
         }
-        let object_buffer = buffer(device, "objects", bytemuck::cast_slice(&objects), wgpu::BufferUsages::STORAGE);
+        let object_buffer = buffer(
+            device,
+            "objects",
+            bytemuck::cast_slice(&objects),
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX,
+        );
         let material_buffer =
             buffer(device, "materials", bytemuck::cast_slice(&materials), wgpu::BufferUsages::STORAGE);
         let mut all_lights = all_lights;
@@ -612,6 +620,7 @@ impl GpuScene {
             geometry,
             draws,
             scene_bind_group,
+            objects: object_buffer,
             transparent_lights,
             transparent_light_stride,
             transparent_light_blocks,
@@ -755,6 +764,7 @@ impl GpuScene {
         mut before: impl FnMut(&mut wgpu::RenderPass<'_>, &Draw),
     ) {
         pass.set_bind_group(1, &self.scene_bind_group, &[]);
+        pass.set_vertex_buffer(1, self.objects.slice(..));
         let mut bound_material = usize::MAX;
         let mut bound_chunk = usize::MAX;
         let mut runs = Vec::new();
@@ -777,9 +787,35 @@ impl GpuScene {
     }
 }
 
+/// The per-instance layout every geometry pass reads alongside [`vertex_layout`]: the
+/// object's transforms and its material/flags word straight from the objects buffer (the
+/// draw's instance range is its objects). Read as vertex attributes, each vertex's object
+/// data is a plain fetch on lavapipe; a storage-buffer read indexed by the instance was a
+/// gather with bounds checks per vertex (about a third of the G-buffer pass).
+pub fn instance_layout() -> wgpu::VertexBufferLayout<'static> {
+    // world_from_object's columns at 3..6, normal_from_object's first three at 10..12 (the
+    // fourth never reaches a normal), the material word at 13 (scene_data.wgsl `InstanceIn`).
+    const ATTRIBUTES: [wgpu::VertexAttribute; 8] = [
+        wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 0, shader_location: 3 },
+        wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 16, shader_location: 4 },
+        wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 32, shader_location: 5 },
+        wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 48, shader_location: 6 },
+        wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 64, shader_location: 10 },
+        wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 80, shader_location: 11 },
+        wgpu::VertexAttribute { format: wgpu::VertexFormat::Float32x4, offset: 96, shader_location: 12 },
+        wgpu::VertexAttribute { format: wgpu::VertexFormat::Uint32x4, offset: 128, shader_location: 13 },
+    ];
+    wgpu::VertexBufferLayout {
+        array_stride: std::mem::size_of::<ObjectData>() as u64,
+        step_mode: wgpu::VertexStepMode::Instance,
+        attributes: &ATTRIBUTES,
+    }
+}
+
 /// The vertex layout every geometry pass reads (scene::Vertex).
 pub fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
-    // Locations 3..6 are the light volumes' instance data; scene vertices continue at 7.
+    // Locations 3..6 and 10..13 are the instance attributes (instance_layout); scene vertices
+    // take 0..2 and 7..9.
     const ATTRIBUTES: [wgpu::VertexAttribute; 6] = wgpu::vertex_attr_array![
         0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 7 => Float32x4, 8 => Float32x2, 9 => Unorm16x4
     ];
@@ -790,11 +826,6 @@ pub fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
     }
 }
 
-/// Consecutive opaque draws of one mesh part and material on consecutive objects, as one
-/// instanced draw each (the game scene's 422 objects are 72 draws: on a software rasterizer
-/// each draw call has a fixed cost, on any GPU fewer calls are cheaper to record). The
-/// bounding sphere grows to hold them all. Transparent draws stay one per object: they are
-/// sorted back to front.
 /// The transparent objects' light blocks (transparent.wgsl `ObjectLights`), in world space:
 /// for each, its chosen lights in order, then zeros (range 0 ends the list).
 fn transparent_light_blocks(
@@ -808,6 +839,11 @@ fn transparent_light_blocks(
 /// Bytes of one transparent object's light block: four lights.
 pub const TRANSPARENT_LIGHT_BLOCK_BYTES: u64 = (TRANSPARENT_LIGHTS * std::mem::size_of::<LightInstance>()) as u64;
 
+/// Consecutive opaque draws of one mesh part and material on consecutive objects, as one
+/// instanced draw each (the game scene's 422 objects are 72 draws: on a software rasterizer
+/// each draw call has a fixed cost, on any GPU fewer calls are cheaper to record). The
+/// bounding sphere grows to hold them all. Transparent draws stay one per object: they are
+/// sorted back to front.
 fn merge_instances(draws: Vec<Draw>) -> Vec<Draw> {
     let mut merged: Vec<Draw> = Vec::with_capacity(draws.len());
     for draw in draws {

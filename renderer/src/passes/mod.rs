@@ -132,7 +132,7 @@ pub fn scene_pipeline(device: &wgpu::Device, p: &ScenePipeline) -> wgpu::RenderP
                 constants: &vertex_constants,
                 ..Default::default()
             },
-            buffers: &[Some(crate::gpu_scene::vertex_layout())],
+            buffers: &[Some(crate::gpu_scene::vertex_layout()), Some(crate::gpu_scene::instance_layout())],
         },
         primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
         depth_stencil: Some(wgpu::DepthStencilState {
