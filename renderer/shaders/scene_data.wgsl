@@ -1,5 +1,7 @@
-// scene_data.wgsl — per-object and per-material data in storage buffers, read by every pass
-// that draws scene geometry (G-buffer, shadow maps). The draw's instance index is the object.
+// scene_data.wgsl — per-object and per-material data, read by every pass that draws scene
+// geometry (G-buffer, shadow maps, transparent, forward). The draw's instances are its
+// objects: their transforms arrive as instance attributes (InstanceIn), the draw's material
+// as a uniform block (material_data); the storage buffers hold what is indexed otherwise.
 
 struct ObjectData {
     world_from_object: mat4x4<f32>,
@@ -39,9 +41,9 @@ const SLOT_EMISSIVE: u32 = 4u;
 // transforming per vertex and interpolating is exact, and fragment shaders then compute
 // texture derivatives from plain varyings (a storage-buffer read in a fragment shader's
 // helper invocations is not guaranteed to return the data on every driver).
-fn slot_uv(m: u32, slot: u32, uv0: vec2<f32>, uv1: vec2<f32>) -> vec2<f32> {
-    let r0 = materials[m].uv_rows[slot * 2u];
-    let r1 = materials[m].uv_rows[slot * 2u + 1u];
+fn slot_uv(slot: u32, uv0: vec2<f32>, uv1: vec2<f32>) -> vec2<f32> {
+    let r0 = material_data.uv_rows[slot * 2u];
+    let r1 = material_data.uv_rows[slot * 2u + 1u];
     let uv = vec3<f32>(select(uv0, uv1, r0.w > 0.5), 1.0);
     return vec2<f32>(dot(r0.xyz, uv), dot(r1.xyz, uv));
 }
@@ -54,11 +56,11 @@ struct MaterialUvs {
     emissive: vec2<f32>,
 };
 
-fn material_uvs(m: u32, uv0: vec2<f32>, uv1: vec2<f32>) -> MaterialUvs {
+fn material_uvs(uv0: vec2<f32>, uv1: vec2<f32>) -> MaterialUvs {
     var out: MaterialUvs;
-    out.base_metal_rough = vec4<f32>(slot_uv(m, SLOT_BASE, uv0, uv1), slot_uv(m, SLOT_METAL_ROUGH, uv0, uv1));
-    out.normal_occlusion = vec4<f32>(slot_uv(m, SLOT_NORMAL, uv0, uv1), slot_uv(m, SLOT_OCCLUSION, uv0, uv1));
-    out.emissive = slot_uv(m, SLOT_EMISSIVE, uv0, uv1);
+    out.base_metal_rough = vec4<f32>(slot_uv(SLOT_BASE, uv0, uv1), slot_uv(SLOT_METAL_ROUGH, uv0, uv1));
+    out.normal_occlusion = vec4<f32>(slot_uv(SLOT_NORMAL, uv0, uv1), slot_uv(SLOT_OCCLUSION, uv0, uv1));
+    out.emissive = slot_uv(SLOT_EMISSIVE, uv0, uv1);
     return out;
 }
 
@@ -153,7 +155,6 @@ struct LightData {
 };
 
 @group(1) @binding(0) var<storage, read> objects: array<ObjectData>;
-@group(1) @binding(1) var<storage, read> materials: array<MaterialData>;
 @group(1) @binding(2) var<storage, read> scene_lights: array<LightData>;
 // The forward path's light lists (indices into scene_lights), one run per opaque object.
 @group(1) @binding(4) var<storage, read> forward_light_indices: array<u32>;
@@ -168,6 +169,9 @@ struct LightData {
 @group(2) @binding(7) var normal_sampler: sampler;
 @group(2) @binding(8) var occlusion_sampler: sampler;
 @group(2) @binding(9) var emissive_sampler: sampler;
+// The drawn material's constants, read by the vertex stages: a uniform load, where a
+// storage read per vertex is a gather on lavapipe.
+@group(2) @binding(10) var<uniform> material_data: MaterialData;
 
 // scene::Vertex. Locations 3..6 and 10..13 are the instance attributes (InstanceIn below; the
 // light volumes have their own at 3..6).
@@ -260,12 +264,12 @@ fn scene_vs(v: VertexIn, instance_in: InstanceIn, @builtin(instance_index) objec
                                  v.tangent.w * select(1.0, -1.0, object.material.y != 0u));
     // Untextured pipelines read no UVs: none are computed (the varyings stay zero).
     if (TEXTURED) {
-        let uvs = material_uvs(object.material.x, v.uv, v.uv1);
+        let uvs = material_uvs(v.uv, v.uv1);
         out.uv_base_metal_rough = uvs.base_metal_rough;
         out.uv_normal_occlusion = uvs.normal_occlusion;
         out.uv_emissive = uvs.emissive;
     }
-    let material = materials[object.material.x];
+    let material = material_data;
     // Base colour times vertex colour: SceneVaryings' `color` is the whole base factor.
     out.color = v.color * material.base_color;
     out.specular_gloss = material.specular_gloss;

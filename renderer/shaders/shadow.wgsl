@@ -41,10 +41,10 @@ fn shadow_vs(v: VertexIn, instance_in: InstanceIn) -> ShadowVaryings {
     var out: ShadowVaryings;
     out.position = shadow_view.clip_from_world * (object.world_from_object * vec4<f32>(v.position, 1.0));
     if (TEXTURED) {
-        out.uv = slot_uv(object.material.x, SLOT_BASE, v.uv, v.uv1);
+        out.uv = slot_uv(SLOT_BASE, v.uv, v.uv1);
     }
     out.color = v.color;
-    let material = materials[object.material.x];
+    let material = material_data;
     out.base_color = material.base_color;
     out.alpha_mask = material.params.zy;
     return out;

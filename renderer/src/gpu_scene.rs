@@ -20,7 +20,7 @@ struct ObjectData {
 /// ObjectData's size (the test in shader.rs checks scene_data.wgsl's twin against it).
 #[cfg(test)]
 pub(crate) const OBJECT_DATA_BYTES: usize = std::mem::size_of::<ObjectData>();
-#[cfg(test)]
+/// MaterialData's size: one material uniform block (the shader test checks the WGSL twin).
 pub(crate) const MATERIAL_DATA_BYTES: usize = std::mem::size_of::<MaterialData>();
 
 /// The texture slots of a material, in the order of the material bind group's textures and
@@ -526,8 +526,6 @@ impl GpuScene {
             bytemuck::cast_slice(&objects),
             wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX,
         );
-        let material_buffer =
-            buffer(device, "materials", bytemuck::cast_slice(&materials), wgpu::BufferUsages::STORAGE);
         let mut all_lights = all_lights;
         if all_lights.is_empty() {
             all_lights.push(LightInstance {
@@ -561,7 +559,6 @@ impl GpuScene {
             layout: &layouts.scene,
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: object_buffer.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: material_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: light_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 4, resource: forward_light_buffer.as_entire_binding() },
             ],
@@ -571,6 +568,16 @@ impl GpuScene {
         let white = gpu_textures::upload(device, queue, "white", 1, 1, &[255, 255, 255, 255], false);
         let mut samplers = Samplers::default();
         let material_count = scene.materials.len().max(1);
+        // Each material's constants, one uniform block per `material_stride` bytes, bound by
+        // its bind group (binding 10).
+        let material_stride = (MATERIAL_DATA_BYTES as u64)
+            .next_multiple_of(u64::from(device.limits().min_uniform_buffer_offset_alignment));
+        let mut material_bytes = vec![0u8; material_stride as usize * materials.len()];
+        for (i, m) in materials.iter().enumerate() {
+            let at = i * material_stride as usize;
+            material_bytes[at..at + MATERIAL_DATA_BYTES].copy_from_slice(bytemuck::bytes_of(m));
+        }
+        let material_uniforms = buffer(device, "material uniforms", &material_bytes, wgpu::BufferUsages::UNIFORM);
         let material_bind_groups = (0..material_count)
             .map(|i| {
                 let slots = scene.materials.get(i).map(material_slots).unwrap_or_default();
@@ -603,6 +610,15 @@ impl GpuScene {
                     binding: (SLOTS + k) as u32,
                     resource: wgpu::BindingResource::Sampler(sampler),
                 }));
+                let block = i.min(materials.len() - 1) as u64;
+                entries.push(wgpu::BindGroupEntry {
+                    binding: 10,
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer: &material_uniforms,
+                        offset: block * material_stride,
+                        size: wgpu::BufferSize::new(MATERIAL_DATA_BYTES as u64),
+                    }),
+                });
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("material"),
                     layout: &layouts.material,

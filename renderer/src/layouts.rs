@@ -70,14 +70,22 @@ impl Layouts {
             frame: layout("frame", &[entry(0, VF, uniform_buffer())]),
             scene: layout(
                 "scene",
-                &[entry(0, VF, storage()), entry(1, VF, storage()), entry(2, VF, storage()), entry(4, VF, storage())],
+                // Objects, lights, the forward path's light lists (materials are per draw, in
+                // the material group).
+                &[entry(0, VF, storage()), entry(2, VF, storage()), entry(4, VF, storage())],
             ),
             // Base colour, metallic-roughness, normal, occlusion, emissive (gpu_scene.rs
             // `material_slots`), then one sampler per texture (glTF samplers are per texture).
+            // ... and at binding 10 the material's constants (scene_data.wgsl `MaterialData`)
+            // as a uniform block: the vertex stages read it with constant indices, a plain
+            // load where a storage-buffer read per vertex is a gather on lavapipe.
             material: layout(
                 "material",
-                &(0..10)
+                &(0..11)
                     .map(|binding| {
+                        if binding == 10 {
+                            return entry(binding, VF, uniform_buffer());
+                        }
                         let ty = if binding < 5 {
                             wgpu::BindingType::Texture {
                                 sample_type: wgpu::TextureSampleType::Float { filterable: true },
