@@ -127,7 +127,9 @@ fn shading_normal(material: SurfaceMaterial, normal: vec3<f32>, tangent: vec4<f3
                   front_facing: bool) -> vec3<f32> {
     var n = normalize(normal);
     let side = select(-1.0, 1.0, front_facing);
-    if (material.metal_rough.w < 0.5) {
+    // Untextured pipelines draw only materials without a normal map: the tangent frame is
+    // compiled out of them (TEXTURED).
+    if (!TEXTURED || material.metal_rough.w < 0.5) {
         return n * side;
     }
     // Gram-Schmidt: the tangent made perpendicular to the interpolated normal.
