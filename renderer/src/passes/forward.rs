@@ -61,17 +61,7 @@ impl ForwardPass {
         targets: &ScreenTargets,
     ) -> Result<ForwardPass, GpuError> {
         let module = shader::module(device, &shader::FORWARD)?;
-        let mut entries = ShadowPass::read_layout_entries();
-        entries.push(wgpu::BindGroupLayoutEntry {
-            binding: 8,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: unfiltered_texture(),
-            count: None,
-        });
-        let read_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("forward read"),
-            entries: &entries,
-        });
+        let read_layout = ShadowPass::read_layout_plus(device, "forward read", unfiltered_texture());
         let layout = Layouts::pipeline_layout(
             device,
             "forward",
@@ -113,12 +103,8 @@ impl ForwardPass {
         shadow: &ShadowPass,
         targets: &ScreenTargets,
     ) -> wgpu::BindGroup {
-        let mut entries = shadow.read_entries();
-        entries.push(wgpu::BindGroupEntry {
-            binding: 8,
-            resource: wgpu::BindingResource::TextureView(&targets.gbuf_albedo.view),
-        });
-        device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("forward read"), layout, entries: &entries })
+        let ao = wgpu::BindingResource::TextureView(&targets.gbuf_albedo.view);
+        shadow.read_group_plus(device, "forward read", layout, ao)
     }
 
     /// Rebuild the group over new shadow maps or screen targets.

@@ -254,6 +254,32 @@ impl ShadowPass {
         Self::entries(&self.sun, &self.spot, &self.compare_sampler, &self.linear_sampler)
     }
 
+    /// A pass's own group 3: the shadow-read bindings plus one of its own at binding 8 (the
+    /// forward path's SSAO term, the transparent pass's light block).
+    pub fn read_layout_plus(device: &wgpu::Device, label: &str, extra: wgpu::BindingType) -> wgpu::BindGroupLayout {
+        let mut entries = Self::read_layout_entries();
+        entries.push(wgpu::BindGroupLayoutEntry {
+            binding: 8,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: extra,
+            count: None,
+        });
+        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries: &entries })
+    }
+
+    /// A group over a [`ShadowPass::read_layout_plus`] layout: these shadow maps and `extra`.
+    pub fn read_group_plus(
+        &self,
+        device: &wgpu::Device,
+        label: &str,
+        layout: &wgpu::BindGroupLayout,
+        extra: wgpu::BindingResource,
+    ) -> wgpu::BindGroup {
+        let mut entries = self.read_entries();
+        entries.push(wgpu::BindGroupEntry { binding: 8, resource: extra });
+        device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
+    }
+
     fn entries<'a>(
         sun: &'a ShadowMaps,
         spot: &'a ShadowMaps,

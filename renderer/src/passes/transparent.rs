@@ -46,21 +46,12 @@ impl TransparentPass {
         scene: &GpuScene,
     ) -> Result<TransparentPass, GpuError> {
         let module = shader::module(device, &shader::TRANSPARENT)?;
-        let mut entries = ShadowPass::read_layout_entries();
-        entries.push(wgpu::BindGroupLayoutEntry {
-            binding: 8,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: true,
-                min_binding_size: wgpu::BufferSize::new(TRANSPARENT_LIGHT_BLOCK_BYTES),
-            },
-            count: None,
-        });
-        let read_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("transparent read"),
-            entries: &entries,
-        });
+        let light_block = wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: true,
+            min_binding_size: wgpu::BufferSize::new(TRANSPARENT_LIGHT_BLOCK_BYTES),
+        };
+        let read_layout = ShadowPass::read_layout_plus(device, "transparent read", light_block);
         let layout = Layouts::pipeline_layout(
             device,
             "transparent",
@@ -125,20 +116,12 @@ impl TransparentPass {
         shadow: &ShadowPass,
         scene: &GpuScene,
     ) -> wgpu::BindGroup {
-        let mut entries = shadow.read_entries();
-        entries.push(wgpu::BindGroupEntry {
-            binding: 8,
-            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                buffer: &scene.transparent_lights,
-                offset: 0,
-                size: wgpu::BufferSize::new(TRANSPARENT_LIGHT_BLOCK_BYTES),
-            }),
+        let light_block = wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+            buffer: &scene.transparent_lights,
+            offset: 0,
+            size: wgpu::BufferSize::new(TRANSPARENT_LIGHT_BLOCK_BYTES),
         });
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("transparent read"),
-            layout,
-            entries: &entries,
-        })
+        shadow.read_group_plus(device, "transparent read", layout, light_block)
     }
 
     /// Rebuild the group over new shadow maps or a new scene's light blocks.
