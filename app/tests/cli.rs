@@ -251,6 +251,19 @@ fn bench_sweeps_the_lights_on_both_paths_and_measures_the_tiers() {
         image::open(&all).unwrap().to_rgba8().into_raw(),
         "--no-culling changes no pixel"
     );
+    // So do the general pipelines (the default look, so the switches compile work out).
+    let general = dir.join("general-pipelines.png");
+    let specialised = dir.join("specialised.png");
+    for (out, extra) in [(&general, Some("--general-pipelines")), (&specialised, None)] {
+        let mut command = lookdev();
+        command.args(["render", "--size", "64x64"]).args(extra).arg("--out").arg(out);
+        run_ok(&mut command);
+    }
+    assert_eq!(
+        image::open(&specialised).unwrap().to_rgba8().into_raw(),
+        image::open(&general).unwrap().to_rgba8().into_raw(),
+        "--general-pipelines changes no pixel"
+    );
 }
 
 #[test]
