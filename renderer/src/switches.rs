@@ -193,14 +193,4 @@ impl PipelineVariants {
     pub fn pipeline(&self) -> &wgpu::RenderPipeline {
         self.current.as_ref().and_then(|key| self.specialised.get(key)).unwrap_or(&self.general)
     }
-
-    /// How many specialised pipelines have been built (the tests check the cache is used).
-    pub fn specialised_count(&self) -> usize {
-        self.specialised.len()
-    }
-
-    /// The switches the module declares.
-    pub fn declared(&self) -> &[&'static str] {
-        &self.declared
-    }
 }
