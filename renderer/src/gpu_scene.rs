@@ -224,6 +224,9 @@ pub struct GpuScene {
     pub material_bind_groups: Vec<wgpu::BindGroup>,
     pub point_lights: Option<wgpu::Buffer>,
     pub point_light_count: u32,
+    /// What the three light instance buffers hold (points, unshadowed spots, the shadowed
+    /// spot), for culling the volumes against the view frustum on the CPU.
+    pub light_instances: [Vec<LightInstance>; 3],
     /// Spot lights without shadow maps.
     pub spot_lights: Option<wgpu::Buffer>,
     pub spot_light_count: u32,
@@ -646,6 +649,7 @@ impl GpuScene {
             spot_lights: instance_buffer("spot lights", &unshadowed_spots),
             spot_light_count: unshadowed_spots.len() as u32,
             shadowed_spot: instance_buffer("shadowed spot light", &shadowed_spot),
+            light_instances: [points, unshadowed_spots, shadowed_spot],
             light_volumes: volumes,
             object_bounds,
             bounds: scene.bounds(),

@@ -482,6 +482,12 @@ impl Renderer {
         (bounds.iter().filter(|(c, r)| frustum.may_see(*c, *r)).count(), bounds.len())
     }
 
+    /// How many of the scene's light volumes the camera's frustum may see (what the light
+    /// volume pass draws, culling on), and how many there are.
+    pub fn visible_lights(&self, camera: &Camera) -> (usize, usize) {
+        self.passes.lights.visible_lights(&self.gpu_scene, &self.camera_frustum(camera))
+    }
+
     /// Whether the passes draw with pipelines specialised for the frame's uniforms (on by
     /// default; see [`switches`]) or with the general ones, which give the same pixels at
     /// more cost (the bench and the tests compare both).

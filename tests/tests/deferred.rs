@@ -331,7 +331,8 @@ fn opaque_objects_sharing_a_mesh_and_material_are_one_instanced_draw() {
 /// Frustum culling leaves out objects without changing a pixel: the game, story and arena
 /// scenes from their cameras and from a low camera that sees a corner of the map, deferred
 /// and forward, with culling on and off; on the game map's low camera most objects are
-/// outside the view.
+/// outside the view. The light volume pass culls its lights the same way (the arena's 16
+/// lights over its 100 m ground are mostly off screen from the corner camera).
 #[test]
 fn frustum_culling_changes_no_pixel() {
     use lookdev_renderer::passes::forward::RenderPath;
@@ -346,11 +347,14 @@ fn frustum_culling_changes_no_pixel() {
         ("game, low corner camera", &game, corner),
         ("story", &builtin::story(), builtin::story().camera.unwrap()),
         ("arena", &builtin::game_arena(120, 16), builtin::game_arena(120, 16).camera.unwrap()),
+        ("arena, low corner camera", &builtin::game_arena(120, 16), corner),
     ];
     for (name, scene, cam) in cases {
         let mut r = lookdev_tests::renderer(&gpu, scene, W, H);
         let (visible, total) = r.visible_objects(&cam);
         assert!(visible > 0 && visible <= total, "{name}: {visible} of {total} visible");
+        let (visible_lights, lights) = r.visible_lights(&cam);
+        assert!(visible_lights > 0 && visible_lights <= lights, "{name}: {visible_lights} of {lights} lights visible");
         for path in [RenderPath::Deferred, RenderPath::Forward] {
             r.set_path(path);
             let mut frame = |culling| {
@@ -361,9 +365,12 @@ fn frustum_culling_changes_no_pixel() {
             let differing = culled.chunks_exact(4).zip(all.chunks_exact(4)).filter(|(a, b)| a != b).count();
             assert_eq!(differing, 0, "{name}, {path:?}: {differing} pixels differ with culling");
         }
-        println!("{name}: {visible} of {total} objects in the frustum");
+        println!("{name}: {visible} of {total} objects and {visible_lights} of {lights} lights in the frustum");
         if name == "game, low corner camera" {
             assert!(visible * 3 < total, "{name}: {visible} of {total} objects kept");
+        }
+        if name == "arena, low corner camera" {
+            assert!(visible_lights * 2 < lights, "{name}: {visible_lights} of {lights} lights kept");
         }
     }
 }

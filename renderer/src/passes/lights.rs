@@ -18,7 +18,9 @@ use wgpu::util::DeviceExt;
 
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
-use crate::gpu_scene::{LightInstance, LightVolume};
+use std::ops::Range;
+
+use crate::gpu_scene::{Frustum, GpuScene, LightInstance, LightVolume};
 use crate::layouts::Layouts;
 use crate::shader;
 use crate::targets::*;
@@ -39,6 +41,10 @@ pub struct LightsPass {
     shadowed_pipelines: [wgpu::RenderPipeline; 2],
     sphere: UnitMesh,
     cone: UnitMesh,
+    /// The unit sphere mesh's farthest vertex from its centre (it circumscribes radius 1).
+    sphere_reach: f32,
+    /// The unit cone's base ring radius (it circumscribes the unit circle).
+    cone_ring_radius: f32,
 }
 
 /// Orient every triangle counter-clockwise seen from outside (`inside` is an interior point).
@@ -109,7 +115,7 @@ pub fn unit_sphere(subdivisions: u32) -> (Vec<Vec3>, Vec<u32>) {
 /// A cone from the apex (origin) along +Z to a base at z = 1 whose polygon circumscribes the
 /// unit circle.
 pub fn unit_cone(segments: u32) -> (Vec<Vec3>, Vec<u32>) {
-    let ring_radius = 1.0 / (std::f32::consts::PI / segments as f32).cos() * 1.001;
+    let ring_radius = cone_ring_radius(segments);
     let mut positions = vec![Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0)];
     for i in 0..segments {
         let a = i as f32 / segments as f32 * std::f32::consts::TAU;
@@ -124,6 +130,15 @@ pub fn unit_cone(segments: u32) -> (Vec<Vec3>, Vec<u32>) {
     orient_outward(&positions, &mut indices, Vec3::new(0.0, 0.0, 0.6));
     (positions, indices)
 }
+
+/// The base ring radius of [`unit_cone`]: its polygon's edges touch the unit circle.
+fn cone_ring_radius(segments: u32) -> f32 {
+    1.0 / (std::f32::consts::PI / segments as f32).cos() * 1.001
+}
+
+/// Segments of the spot lights' cone and subdivisions of the point lights' icosphere.
+const CONE_SEGMENTS: u32 = 24;
+const SPHERE_SUBDIVISIONS: u32 = 1;
 
 fn upload(device: &wgpu::Device, label: &str, (positions, indices): (Vec<Vec3>, Vec<u32>)) -> UnitMesh {
     UnitMesh {
@@ -244,13 +259,56 @@ impl LightsPass {
         Ok(LightsPass {
             pipelines,
             shadowed_pipelines,
-            sphere: upload(device, "unit sphere", unit_sphere(1)),
-            cone: upload(device, "unit cone", unit_cone(24)),
+            sphere_reach: unit_sphere(SPHERE_SUBDIVISIONS).0.iter().map(|p| p.length()).fold(0.0, f32::max) * 1.001,
+            cone_ring_radius: cone_ring_radius(CONE_SEGMENTS),
+            sphere: upload(device, "unit sphere", unit_sphere(SPHERE_SUBDIVISIONS)),
+            cone: upload(device, "unit cone", unit_cone(CONE_SEGMENTS)),
         })
     }
 
     /// Timestamp label.
     pub const LABEL: &'static str = "light volumes";
+
+    /// How far the drawn shape of a light in instance group `group` (points, unshadowed
+    /// spots, the shadowed spot) reaches from the light's position: a sphere its range times
+    /// the mesh's circumscription, a cone from its apex to the base ring.
+    fn reach(&self, group: usize, light: &LightInstance) -> f32 {
+        let range = light.position_range.w;
+        match group {
+            0 => range * self.sphere_reach,
+            _ => range * (1.0 + (self.cone_ring_radius * light.spot.y).powi(2)).sqrt() * 1.001,
+        }
+    }
+
+    /// The runs of consecutive instances of group `group` whose drawn shape `frustum` may
+    /// see (all of them without a frustum), into `runs` (cleared first). A light wholly
+    /// outside the view frustum cannot touch a visible pixel, but its mesh would still be
+    /// transformed and clipped: over the game scene's 100 m ground most lights are off screen.
+    fn visible_runs(&self, scene: &GpuScene, group: usize, frustum: Option<&Frustum>, runs: &mut Vec<Range<u32>>) {
+        runs.clear();
+        let lights = &scene.light_instances[group];
+        for (i, light) in (0u32..).zip(lights) {
+            if frustum.is_some_and(|f| !f.may_see(light.position_range.truncate(), self.reach(group, light))) {
+                continue;
+            }
+            match runs.last_mut() {
+                Some(run) if run.end == i => run.end = i + 1,
+                _ => runs.push(i..i + 1),
+            }
+        }
+    }
+
+    /// How many of the scene's light volumes `frustum` may see (what the pass draws), and
+    /// how many there are.
+    pub fn visible_lights(&self, scene: &GpuScene, frustum: &Frustum) -> (usize, usize) {
+        let mut runs = Vec::new();
+        let mut visible = 0;
+        for group in 0..scene.light_instances.len() {
+            self.visible_runs(scene, group, Some(frustum), &mut runs);
+            visible += runs.iter().map(|r| r.len()).sum::<usize>();
+        }
+        (visible, scene.light_instances.iter().map(Vec::len).sum())
+    }
 
     /// Each local light's volume (sphere or cone), additively into HDR, depth-tested against
     /// the G-buffer's depth; the overlap count only for the heatmap view.
@@ -280,9 +338,9 @@ impl LightsPass {
         let blend_constant = |focused: bool| wgpu::Color { r: 1.0, g: if focused { 1.0 } else { 0.0 }, b: 0.0, a: 0.0 };
         pass.set_blend_constant(blend_constant(false));
         let groups = [
-            (&self.pipelines[0][count_lights as usize], &self.sphere, &scene.point_lights, scene.point_light_count),
-            (&self.pipelines[1][count_lights as usize], &self.cone, &scene.spot_lights, scene.spot_light_count),
-            (&self.shadowed_pipelines[count_lights as usize], &self.cone, &scene.shadowed_spot, 1),
+            (&self.pipelines[0][count_lights as usize], &self.sphere, &scene.point_lights),
+            (&self.pipelines[1][count_lights as usize], &self.cone, &scene.spot_lights),
+            (&self.shadowed_pipelines[count_lights as usize], &self.cone, &scene.shadowed_spot),
         ];
         // The focused light's instance in its group, drawn last with its own blend constant.
         let focused_in = |group: usize| match (focus, group) {
@@ -290,21 +348,36 @@ impl LightsPass {
             (Some(LightVolume::ShadowedSpot), 2) => Some(0),
             _ => None,
         };
-        for (group, (pipeline, mesh, instances, count)) in groups.iter().enumerate() {
+        let mut runs = Vec::new();
+        for (group, (pipeline, mesh, instances)) in groups.iter().enumerate() {
             let Some(instances) = instances else { continue };
+            self.visible_runs(scene, group, ctx.frustum.as_ref(), &mut runs);
+            if runs.is_empty() {
+                continue;
+            }
             pass.set_pipeline(pipeline);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_vertex_buffer(1, instances.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            match focused_in(group).filter(|&i| i < *count) {
-                None => pass.draw_indexed(0..mesh.index_count, 0, 0..*count),
-                Some(i) => {
-                    pass.draw_indexed(0..mesh.index_count, 0, 0..i);
-                    pass.draw_indexed(0..mesh.index_count, 0, i + 1..*count);
-                    pass.set_blend_constant(blend_constant(true));
-                    pass.draw_indexed(0..mesh.index_count, 0, i..i + 1);
-                    pass.set_blend_constant(blend_constant(false));
+            let focused = focused_in(group);
+            let mut focused_visible = false;
+            for run in &runs {
+                match focused.filter(|i| run.contains(i)) {
+                    None => pass.draw_indexed(0..mesh.index_count, 0, run.clone()),
+                    Some(i) => {
+                        focused_visible = true;
+                        for part in [run.start..i, i + 1..run.end] {
+                            if !part.is_empty() {
+                                pass.draw_indexed(0..mesh.index_count, 0, part);
+                            }
+                        }
+                    }
                 }
+            }
+            if let Some(i) = focused.filter(|_| focused_visible) {
+                pass.set_blend_constant(blend_constant(true));
+                pass.draw_indexed(0..mesh.index_count, 0, i..i + 1);
+                pass.set_blend_constant(blend_constant(false));
             }
         }
     }
