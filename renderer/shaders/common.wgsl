@@ -86,7 +86,10 @@ struct Frame {
     debug_view: u32,
     heatmap_budget_lights: f32,
     heatmap_focus: f32,
-    _pad0: f32,
+    // 1 = some opaque material writes emission or baked occlusion into the G-buffer's
+    // emissive target; 0 = the G-buffer leaves it at its clear value (no emission, no
+    // occlusion) and the readers need not fetch it (gbuffer_read.wgsl `EMISSIVE_TARGET`).
+    emissive_target: f32,
     shadows: Shadows,
     ao: Ao,
     tone: Tone,

@@ -25,6 +25,11 @@ fn pixel_uv(pixel: vec2<i32>) -> vec2<f32> {
     return (vec2<f32>(pixel) + 0.5) * frame.viewport.zw;
 }
 
+// Switch (renderer/src/switches.rs): false when no material writes the emissive target
+// (`frame.emissive_target`): its clear value, no emission and no baked occlusion, is used
+// without the fetch.
+override EMISSIVE_TARGET: bool = true;
+
 fn load_surface(pixel: vec2<i32>) -> Surface {
     var s: Surface;
     s.depth = textureLoad(gbuf_depth, pixel, 0).r;
@@ -32,7 +37,10 @@ fn load_surface(pixel: vec2<i32>) -> Surface {
     let n = textureLoad(gbuf_normal, pixel, 0);
     s.normal = normalize(n.xyz);
     // Albedo and emissive colour are gamma-2 encoded (targets.rs): squared back to linear.
-    let e = textureLoad(gbuf_emissive, pixel, 0);
+    var e = vec4<f32>(0.0, 0.0, 0.0, 1.0);
+    if (EMISSIVE_TARGET && frame.emissive_target > 0.5) {
+        e = textureLoad(gbuf_emissive, pixel, 0);
+    }
     s.emissive = e.rgb * e.rgb * n.w;
     s.occlusion = e.a;
     let a = textureLoad(gbuf_albedo, pixel, 0);

@@ -239,6 +239,17 @@ pub struct GpuScene {
     pub bounds: (Vec3, Vec3),
     /// GPU memory of the material textures with their mips, bytes.
     pub texture_bytes: u64,
+    /// Some opaque material writes emission or baked occlusion into the G-buffer's emissive
+    /// target; otherwise the G-buffer leaves it at its clear value (no emission, occlusion
+    /// 1), which is what every material would write, and the lighting does not fetch it.
+    pub emissive_target: bool,
+}
+
+/// Whether `material` writes anything but the emissive target's clear value (no emission,
+/// no baked occlusion) into the G-buffer: gbuffer.wgsl writes the emitted colour and
+/// `material_occlusion`, which is 1 without an occlusion texture or at strength 0.
+pub fn writes_emissive_target(material: &Material) -> bool {
+    material.emissive != [0.0; 3] || (material.occlusion_texture.is_some() && material.occlusion_strength != 0.0)
 }
 
 /// A buffer holding `contents`.
@@ -512,6 +523,10 @@ impl GpuScene {
         draws.sort_by_key(|d| (d.material, d.chunk, d.first_index));
         let draws = merge_instances(draws);
         let transparent: Vec<usize> = (0..draws.len()).filter(|&i| draws[i].transparent).collect();
+        let emissive_target = draws
+            .iter()
+            .filter(|d| !d.transparent)
+            .any(|d| scene.materials.get(d.material).is_some_and(writes_emissive_target));
         if objects.is_empty() {
             objects.push(ObjectData {
                 world_from_object: Mat4::IDENTITY,
@@ -655,6 +670,7 @@ impl GpuScene {
             bounds: scene.bounds(),
             transparent,
             texture_bytes,
+            emissive_target,
         }
     }
 

@@ -279,6 +279,7 @@ impl Renderer {
         let uploaded = gpu::capture_errors(&self.device, "uploading the scene", || {
             GpuScene::new(&self.device, &self.queue, &self.layouts, scene)
         })?;
+        self.passes.gbuffer.prepare(&self.device, uploaded.emissive_target)?;
         self.gpu_scene = uploaded;
         self.passes.transparent.rebind(&self.device, &self.passes.shadow, &self.gpu_scene);
         self.scene = scene.clone();
@@ -427,6 +428,7 @@ impl Renderer {
             spot_shadow: spot.map(|(_, clip, texel_at_1m)| (clip, texel_at_1m)),
             light_focus: self.focused_volume().is_some(),
             translucent_shadows: self.gpu_scene.draws_translucent_shadows(&input.look.lighting),
+            emissive_target: self.gpu_scene.emissive_target,
         });
         self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
         self.gpu_scene.write_transparent_lights(&self.queue, input.camera.view_from_world());
@@ -480,6 +482,13 @@ impl Renderer {
         let frustum = self.camera_frustum(camera);
         let bounds = &self.gpu_scene.object_bounds;
         (bounds.iter().filter(|(c, r)| frustum.may_see(*c, *r)).count(), bounds.len())
+    }
+
+    /// Whether the uploaded scene's G-buffer writes its emissive target (some opaque
+    /// material emits or has baked occlusion); otherwise the target keeps its clear value
+    /// and the lighting does not fetch it ([`gpu_scene::GpuScene::emissive_target`]).
+    pub fn writes_emissive_target(&self) -> bool {
+        self.gpu_scene.emissive_target
     }
 
     /// How many of the scene's light volumes the camera's frustum may see (what the light

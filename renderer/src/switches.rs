@@ -46,6 +46,9 @@ pub struct ShaderSwitches {
     pub tone_gamma: bool,
     /// ssao.wgsl `SSAO_FALLOFF_POWER`: the falloff's `pow` (exponent not 1).
     pub ssao_falloff_power: bool,
+    /// gbuffer_read.wgsl `EMISSIVE_TARGET`: the G-buffer's emissive target is fetched
+    /// (`emissive_target`: some material writes emission or baked occlusion into it).
+    pub emissive_target: bool,
 }
 
 impl ShaderSwitches {
@@ -65,11 +68,12 @@ impl ShaderSwitches {
             tone_contrast: tone.contrast != 1.0,
             tone_gamma: tone.inv_gamma.truncate() != glam::Vec3::ONE,
             ssao_falloff_power: ssao.falloff_exponent != 1.0,
+            emissive_target: !at_most(frame.emissive_target, 0.5),
         }
     }
 
     /// The WGSL override names, in [`ShaderSwitches::constants`] order.
-    pub const NAMES: [&'static str; 10] = [
+    pub const NAMES: [&'static str; 11] = [
         "SUN_SHADOWS",
         "SUN_PCF_KERNEL",
         "SPOT_PCF_KERNEL",
@@ -80,10 +84,11 @@ impl ShaderSwitches {
         "TONE_CONTRAST",
         "TONE_GAMMA",
         "SSAO_FALLOFF_POWER",
+        "EMISSIVE_TARGET",
     ];
 
     /// Every switch as (WGSL override name, value).
-    pub fn constants(&self) -> [(&'static str, i32); 10] {
+    pub fn constants(&self) -> [(&'static str, i32); 11] {
         let b = i32::from;
         let values = [
             b(self.sun_shadows),
@@ -96,6 +101,7 @@ impl ShaderSwitches {
             b(self.tone_contrast),
             b(self.tone_gamma),
             b(self.ssao_falloff_power),
+            b(self.emissive_target),
         ];
         std::array::from_fn(|i| (Self::NAMES[i], values[i]))
     }

@@ -35,7 +35,9 @@ pub struct FrameUniforms {
     pub heatmap_budget_lights: f32,
     /// 1 while the heatmap shows one focused light's reach ([`FrameParams::light_focus`]).
     pub heatmap_focus: f32,
-    pub _pad: f32,
+    /// 1 = the G-buffer's emissive target holds some material's emission or baked
+    /// occlusion ([`FrameParams::emissive_target`]).
+    pub emissive_target: f32,
     pub shadows: ShadowUniform,
     pub ao: AoUniform,
     pub tone: ToneUniform,
@@ -207,6 +209,9 @@ pub struct FrameParams<'a> {
     pub light_focus: bool,
     /// The translucent shadow maps are drawn and read ([`crate::gpu_scene::GpuScene::draws_translucent_shadows`]).
     pub translucent_shadows: bool,
+    /// Some opaque material writes the G-buffer's emissive target
+    /// ([`crate::gpu_scene::GpuScene::emissive_target`]).
+    pub emissive_target: bool,
 }
 
 impl FrameUniforms {
@@ -255,7 +260,7 @@ impl FrameUniforms {
             debug_view: p.view.shader_id(),
             heatmap_budget_lights: look.heatmap.budget as f32,
             heatmap_focus: flag(p.light_focus),
-            _pad: 0.0,
+            emissive_target: flag(p.emissive_target),
             shadows: ShadowUniform::new(lighting, &maps),
             ao: AoUniform::new(&look.ssao),
             tone: ToneUniform::new(&look.tonemap, &look.grading),

@@ -70,6 +70,7 @@ fn switches_follow_the_uniforms() {
     assert!(!off.sun_pcf_kernel && !off.spot_pcf_kernel, "a 0-texel radius is one tap");
     assert!(off.tone_contrast && off.tone_gamma);
     assert!(!off.ssao_falloff_power, "the default falloff is linear");
+    assert!(!off.emissive_target, "no material writes the emissive target");
     frame.shadows.sun_on = 1.0;
     frame.shadows.translucent = 1.0;
     frame.shadows.sun_pcf_texels = 1.5;
@@ -78,7 +79,9 @@ fn switches_follow_the_uniforms() {
     frame.tone.contrast = 1.0;
     frame.tone.inv_gamma = glam::Vec4::ONE;
     frame.tone.curve = 2;
+    frame.emissive_target = 1.0;
     let on = ShaderSwitches::of(&frame, &ssao);
+    assert!(on.emissive_target);
     assert!(on.sun_shadows && on.translucent_shadows && on.sun_pcf_kernel && on.ssao && on.ambient_specular);
     assert!(!on.tone_contrast && !on.tone_gamma);
     assert_eq!(on.tone_curve, 2);
@@ -87,5 +90,38 @@ fn switches_follow_the_uniforms() {
         let declared =
             lookdev_renderer::shader::ALL.iter().any(|source| source.text().contains(&format!("override {name}:")));
         assert!(declared, "no module declares `override {name}`");
+    }
+}
+
+/// A scene whose materials neither emit nor carry baked occlusion leaves the G-buffer's
+/// emissive target at its clear value: the G-buffer does not store it and the lighting
+/// does not fetch it. The pixels are those of the same scene with every material given a
+/// white occlusion texture, which occludes nothing but makes the G-buffer write the target
+/// and the lighting read it.
+#[test]
+fn a_scene_without_emission_leaves_the_emissive_target_out_with_the_same_pixels() {
+    use lookdev_renderer::scene::{Texture, TextureSlot};
+    let gpu = gpu();
+    let plain = builtin::game_arena(40, 8);
+    let mut written = plain.clone();
+    written.textures.push(Texture { name: "white".into(), width: 1, height: 1, rgba8: vec![255; 4], source: None });
+    let white = written.textures.len() - 1;
+    for material in &mut written.materials {
+        material.occlusion_texture = Some(TextureSlot::new(white));
+        material.occlusion_strength = 1.0;
+    }
+    let camera = plain.default_camera();
+    let look = LookSettings::default();
+    let mut left_out = renderer(&gpu, &plain, 256, 128);
+    let mut kept = renderer(&gpu, &written, 256, 128);
+    assert!(!left_out.writes_emissive_target(), "the arena has no emission and no baked occlusion");
+    assert!(kept.writes_emissive_target(), "an occlusion texture is written to the emissive target");
+    for view in [DebugView::Final, DebugView::Lighting] {
+        let input = FrameInput { camera: &camera, look: &look, view };
+        let expected = kept.render_rgba8(&input).unwrap();
+        let got = left_out.render_rgba8(&input).unwrap();
+        let differing = expected.iter().zip(&got).filter(|(a, b)| a != b).count();
+        assert_eq!(differing, 0, "{view:?}: {differing} bytes differ with the emissive target left out");
+        assert!(left_out.shader_switches().is_some_and(|s| !s.emissive_target));
     }
 }

@@ -5,7 +5,8 @@
 //! (times vertex colour), metallic-roughness, a tangent-space normal map on MikkTSpace
 //! tangents, occlusion and emissive textures, each on its own UV set and UV transform;
 //! alpha-masked materials are cut at their cutoff. Sky pixels keep the clear
-//! values: depth = far plane, so later passes can tell them apart.
+//! values: depth = far plane, so later passes can tell them apart. A scene without emission
+//! or baked occlusion leaves the emissive target at its clear value (see [`GbufferPass`]).
 //!
 //! The material's constants reach the fragment shader as flat varyings that the vertex
 //! stage reads from the materials buffer (`SurfaceMaterial` in scene_data.wgsl): a
@@ -21,9 +22,19 @@ use crate::targets::*;
 
 /// Four pipelines, one per (textured, alpha-tested) pair: untextured materials skip the
 /// texture samples, and only alpha-masked ones have a discard (which would turn off early
-/// depth testing for all).
+/// depth testing for all). There are two sets: one writes all five targets, the other
+/// leaves the emissive target at its clear value (no emission, occlusion 1), which is what
+/// every material of a scene without emission or baked occlusion would write anyway; on
+/// lavapipe the store costs the pass about a sixth of its time.
 pub struct GbufferPass {
-    pipelines: [wgpu::RenderPipeline; 4],
+    device: wgpu::Device,
+    module: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    /// [the emissive target left alone, all five written]; each set built when a scene
+    /// first needs it ([`GbufferPass::prepare`]).
+    pipelines: [Option<[wgpu::RenderPipeline; 4]>; 2],
+    /// Which set draws: the uploaded scene writes the emissive target.
+    emissive_target: bool,
 }
 
 /// The variant index of a draw: textured + 2 x alpha-tested.
@@ -35,40 +46,58 @@ impl GbufferPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts) -> Result<GbufferPass, GpuError> {
         let module = shader::module(device, &shader::GBUFFER)?;
         let layout = Layouts::pipeline_layout(device, "gbuffer", &[&layouts.frame, &layouts.scene, &layouts.material]);
+        let mut pass =
+            GbufferPass { device: device.clone(), module, layout, pipelines: [None, None], emissive_target: true };
+        pass.prepare(device, false)?;
+        Ok(pass)
+    }
+
+    /// Draw the next frames with the pipelines for a scene that does (or does not) write
+    /// the emissive target ([`crate::gpu_scene::GpuScene::emissive_target`]), built now if
+    /// this is their first use.
+    pub fn prepare(&mut self, device: &wgpu::Device, emissive_target: bool) -> Result<(), GpuError> {
+        let set = usize::from(emissive_target);
+        if self.pipelines[set].is_none() {
+            let built = capture_errors(device, "creating the G-buffer pipelines", || {
+                [(false, false), (true, false), (false, true), (true, true)]
+                    .map(|(textured, alpha_test)| self.pipeline(textured, alpha_test, emissive_target))
+            })?;
+            self.pipelines[set] = Some(built);
+        }
+        self.emissive_target = emissive_target;
+        Ok(())
+    }
+
+    fn pipeline(&self, textured: bool, alpha_test: bool, emissive_target: bool) -> wgpu::RenderPipeline {
+        let emissive_writes = if emissive_target { wgpu::ColorWrites::ALL } else { wgpu::ColorWrites::empty() };
         let targets = [
             Some(GBUF_DEPTH_FORMAT.into()),
             Some(GBUF_NORMAL_FORMAT.into()),
             Some(GBUF_ALBEDO_FORMAT.into()),
             Some(GBUF_SPECULAR_FORMAT.into()),
-            Some(GBUF_EMISSIVE_FORMAT.into()),
+            Some(wgpu::ColorTargetState { format: GBUF_EMISSIVE_FORMAT, blend: None, write_mask: emissive_writes }),
         ];
-        let pipeline = |textured: bool, alpha_test: bool| {
-            scene_pipeline(
-                device,
-                &ScenePipeline {
-                    label: match (textured, alpha_test) {
-                        (false, false) => "gbuffer",
-                        (true, false) => "gbuffer textured",
-                        (false, true) => "gbuffer alpha-tested",
-                        (true, true) => "gbuffer textured alpha-tested",
-                    },
-                    layout: &layout,
-                    module: &module,
-                    vertex_entry: "scene_vs",
-                    fragment_entry: Some("gbuffer_fs"),
-                    textured: Some(textured),
-                    alpha_test: Some(alpha_test),
-                    depth_format: DEPTH_FORMAT,
-                    depth_write: true,
-                    depth_compare: wgpu::CompareFunction::Less,
-                    targets: &targets,
+        scene_pipeline(
+            &self.device,
+            &ScenePipeline {
+                label: match (textured, alpha_test) {
+                    (false, false) => "gbuffer",
+                    (true, false) => "gbuffer textured",
+                    (false, true) => "gbuffer alpha-tested",
+                    (true, true) => "gbuffer textured alpha-tested",
                 },
-            )
-        };
-        let pipelines = capture_errors(device, "creating the G-buffer pipelines", || {
-            [pipeline(false, false), pipeline(true, false), pipeline(false, true), pipeline(true, true)]
-        })?;
-        Ok(GbufferPass { pipelines })
+                layout: &self.layout,
+                module: &self.module,
+                vertex_entry: "scene_vs",
+                fragment_entry: Some("gbuffer_fs"),
+                textured: Some(textured),
+                alpha_test: Some(alpha_test),
+                depth_format: DEPTH_FORMAT,
+                depth_write: true,
+                depth_compare: wgpu::CompareFunction::Less,
+                targets: &targets,
+            },
+        )
     }
 
     /// Timestamp label.
@@ -99,7 +128,8 @@ impl GbufferPass {
             multiview_mask: None,
         });
         pass.set_bind_group(0, ctx.frame, &[]);
-        let pipelines: Vec<&wgpu::RenderPipeline> = self.pipelines.iter().collect();
+        let set = self.pipelines[usize::from(self.emissive_target)].as_ref();
+        let pipelines: Vec<&wgpu::RenderPipeline> = set.expect("prepared for the uploaded scene").iter().collect();
         let list = scene.opaque_front_to_back(ctx.input.camera.eye);
         scene.draw_visible_with(&mut pass, &list, ctx.frustum.as_ref(), &pipelines, |d| {
             variant(d.textured, d.alpha_test)
