@@ -238,6 +238,15 @@ fn ssao_reference_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
 
 override BLUR_AXIS: u32 = 0u;
 
+// Switch (renderer/src/switches.rs): false blurs only the combined AO term, which is all the
+// lighting reads, and passes the wide and tight sets' terms through unblurred; only the
+// `ssao-wide` and `ssao-tight` views show those.
+override SSAO_SET_TERMS: bool = true;
+
+fn blur_set_terms() -> bool {
+    return SSAO_SET_TERMS && (frame.debug_view == VIEW_SSAO_WIDE || frame.debug_view == VIEW_SSAO_TIGHT);
+}
+
 // Each tap is one fetch of a packed texel (its depth, normal and AO terms); the output
 // keeps the centre's depth and normal, so the next pass reads the same layout.
 @fragment
@@ -250,11 +259,20 @@ fn ssao_blur_fs(in: FullscreenOut) -> @location(0) vec4<u32> {
         return packed;
     }
     let axis = select(vec2<i32>(1, 0), vec2<i32>(0, 1), BLUR_AXIS == 1u);
+    let sets = blur_set_terms();
     var sum = vec3<f32>(0.0);
     var weight_sum = 0.0;
     for (var i = -4; i <= 4; i++) {
         let p = clamp(pixel + axis * i, vec2<i32>(0), size - 1);
-        let tap = unpack_ao_texel(textureLoad(ao_input, p, 0));
+        let t = textureLoad(ao_input, p, 0);
+        var tap: AoTexel;
+        tap.depth = bitcast<f32>(t.x);
+        let z = unpack2x16float(t.z);
+        tap.normal = vec3<f32>(unpack2x16float(t.y), z.x);
+        tap.terms = vec3<f32>(z.y, centre.terms.yz);
+        if (sets) {
+            tap.terms = vec3<f32>(z.y, unpack2x16float(t.w));
+        }
         // reference/ssao.rs `bilateral_weight` with sigma 2.
         var w = exp(-f32(i * i) / 8.0);
         if (abs(tap.depth - centre.depth) > ssao.blur_depth_threshold * centre.depth
@@ -264,7 +282,8 @@ fn ssao_blur_fs(in: FullscreenOut) -> @location(0) vec4<u32> {
         sum += tap.terms * w;
         weight_sum += w;
     }
-    return with_ao_terms(packed, sum / max(weight_sum, 1e-6));
+    let blurred = sum / max(weight_sum, 1e-6);
+    return with_ao_terms(packed, select(vec3<f32>(blurred.x, centre.terms.yz), blurred, sets));
 }
 
 // --- upsampling into the G-buffer --------------------------------------------------------

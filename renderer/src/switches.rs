@@ -49,6 +49,9 @@ pub struct ShaderSwitches {
     /// gbuffer_read.wgsl `EMISSIVE_TARGET`: the G-buffer's emissive target is fetched
     /// (`emissive_target`: some material writes emission or baked occlusion into it).
     pub emissive_target: bool,
+    /// ssao.wgsl `SSAO_SET_TERMS`: the blur also blurs the wide and tight sets' terms
+    /// (`debug_view` is `ssao-wide` or `ssao-tight`, the views that show them).
+    pub ssao_set_terms: bool,
 }
 
 impl ShaderSwitches {
@@ -69,11 +72,14 @@ impl ShaderSwitches {
             tone_gamma: tone.inv_gamma.truncate() != glam::Vec3::ONE,
             ssao_falloff_power: ssao.falloff_exponent != 1.0,
             emissive_target: !at_most(frame.emissive_target, 0.5),
+            ssao_set_terms: [crate::DebugView::SsaoWide, crate::DebugView::SsaoTight]
+                .iter()
+                .any(|v| v.shader_id() == frame.debug_view),
         }
     }
 
     /// The WGSL override names, in [`ShaderSwitches::constants`] order.
-    pub const NAMES: [&'static str; 11] = [
+    pub const NAMES: [&'static str; 12] = [
         "SUN_SHADOWS",
         "SUN_PCF_KERNEL",
         "SPOT_PCF_KERNEL",
@@ -85,10 +91,11 @@ impl ShaderSwitches {
         "TONE_GAMMA",
         "SSAO_FALLOFF_POWER",
         "EMISSIVE_TARGET",
+        "SSAO_SET_TERMS",
     ];
 
     /// Every switch as (WGSL override name, value).
-    pub fn constants(&self) -> [(&'static str, i32); 11] {
+    pub fn constants(&self) -> [(&'static str, i32); 12] {
         let b = i32::from;
         let values = [
             b(self.sun_shadows),
@@ -102,6 +109,7 @@ impl ShaderSwitches {
             b(self.tone_gamma),
             b(self.ssao_falloff_power),
             b(self.emissive_target),
+            b(self.ssao_set_terms),
         ];
         std::array::from_fn(|i| (Self::NAMES[i], values[i]))
     }

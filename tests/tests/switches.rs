@@ -43,7 +43,13 @@ fn specialised_pipelines_draw_the_general_pipelines_pixels() {
         let mut look = LookSettings::default();
         look.dof.enabled = true;
         edit(&mut look);
-        for view in [DebugView::Final, DebugView::Lighting] {
+        // The default look also in the views that show the SSAO sets, whose blur is switched.
+        let views: &[DebugView] = if name == "default" {
+            &[DebugView::Final, DebugView::Lighting, DebugView::SsaoWide, DebugView::SsaoTight]
+        } else {
+            &[DebugView::Final, DebugView::Lighting]
+        };
+        for &view in views {
             let input = FrameInput { camera: &camera, look: &look, view };
             let mut general = renderer(&gpu, &scene, 256, 128);
             general.set_specialised(false);
@@ -71,6 +77,7 @@ fn switches_follow_the_uniforms() {
     assert!(off.tone_contrast && off.tone_gamma);
     assert!(!off.ssao_falloff_power, "the default falloff is linear");
     assert!(!off.emissive_target, "no material writes the emissive target");
+    assert!(!off.ssao_set_terms, "the final view shows no SSAO set alone");
     frame.shadows.sun_on = 1.0;
     frame.shadows.translucent = 1.0;
     frame.shadows.sun_pcf_texels = 1.5;
@@ -80,8 +87,9 @@ fn switches_follow_the_uniforms() {
     frame.tone.inv_gamma = glam::Vec4::ONE;
     frame.tone.curve = 2;
     frame.emissive_target = 1.0;
+    frame.debug_view = DebugView::SsaoTight.shader_id();
     let on = ShaderSwitches::of(&frame, &ssao);
-    assert!(on.emissive_target);
+    assert!(on.emissive_target && on.ssao_set_terms);
     assert!(on.sun_shadows && on.translucent_shadows && on.sun_pcf_kernel && on.ssao && on.ambient_specular);
     assert!(!on.tone_contrast && !on.tone_gamma);
     assert_eq!(on.tone_curve, 2);

@@ -129,7 +129,8 @@ pub struct SsaoPass {
     /// The occlusion pass, specialised by the falloff switch.
     ssao: PipelineVariants,
     reference: wgpu::RenderPipeline,
-    blur: [wgpu::RenderPipeline; 2],
+    /// The blur along x and y, specialised by the set-terms switch.
+    blur: [PipelineVariants; 2],
     upsample: wgpu::RenderPipeline,
     /// Depth-map-writing transparencies into the AO-size geometry.
     transparent: wgpu::RenderPipeline,
@@ -211,31 +212,44 @@ impl SsaoPass {
                 constants,
             )
         })?;
+        let blur = [0.0, 1.0].map(|axis| {
+            let (build_device, build_layout, build_module) = (device.clone(), pipeline_layout.clone(), module.clone());
+            let label = if axis == 0.0 { "ssao blur x" } else { "ssao blur y" };
+            PipelineVariants::new(device, label, &shader::SSAO, move |switches| {
+                let constants: Vec<(&str, f64)> = switches.iter().copied().chain([("BLUR_AXIS", axis)]).collect();
+                super::fullscreen_pipeline_with(
+                    &build_device,
+                    label,
+                    &build_layout,
+                    &build_module,
+                    "ssao_blur_fs",
+                    &[Some(AO_TEXEL_FORMAT.into())],
+                    &constants,
+                )
+            })
+        });
+        let [blur_x, blur_y] = blur;
+        let blur = [blur_x?, blur_y?];
         let pipeline =
             |label: &str, entry: &str, targets: &[Option<wgpu::ColorTargetState>], constants: &[(&str, f64)]| {
                 super::fullscreen_pipeline_with(device, label, &pipeline_layout, &module, entry, targets, constants)
             };
-        let (downsample, reference_pipeline, blur, upsample) =
-            capture_errors(device, "creating the SSAO pipelines", || {
-                (
-                    pipeline("ssao downsample", "ssao_downsample_fs", &[Some(AO_TEXEL_FORMAT.into())], &[]),
-                    pipeline("ssao reference", "ssao_reference_fs", &[Some(AO_REFERENCE_FORMAT.into())], &[]),
-                    [
-                        pipeline("ssao blur x", "ssao_blur_fs", &[Some(AO_TEXEL_FORMAT.into())], &[("BLUR_AXIS", 0.0)]),
-                        pipeline("ssao blur y", "ssao_blur_fs", &[Some(AO_TEXEL_FORMAT.into())], &[("BLUR_AXIS", 1.0)]),
-                    ],
-                    pipeline(
-                        "ssao upsample",
-                        "ssao_upsample_fs",
-                        &[Some(wgpu::ColorTargetState {
-                            format: GBUF_ALBEDO_FORMAT,
-                            blend: None,
-                            write_mask: wgpu::ColorWrites::ALPHA,
-                        })],
-                        &[],
-                    ),
-                )
-            })?;
+        let (downsample, reference_pipeline, upsample) = capture_errors(device, "creating the SSAO pipelines", || {
+            (
+                pipeline("ssao downsample", "ssao_downsample_fs", &[Some(AO_TEXEL_FORMAT.into())], &[]),
+                pipeline("ssao reference", "ssao_reference_fs", &[Some(AO_REFERENCE_FORMAT.into())], &[]),
+                pipeline(
+                    "ssao upsample",
+                    "ssao_upsample_fs",
+                    &[Some(wgpu::ColorTargetState {
+                        format: GBUF_ALBEDO_FORMAT,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALPHA,
+                    })],
+                    &[],
+                ),
+            )
+        })?;
         let transparent_module = shader::module(device, &shader::SSAO_TRANSPARENT)?;
         let transparent_layout = Layouts::pipeline_layout(
             device,
@@ -358,9 +372,12 @@ impl SsaoPass {
         );
     }
 
-    /// Draw the next frames' occlusion pass specialised for `switches` (None: the general pipeline).
+    /// Draw the next frames' occlusion and blur passes specialised for `switches` (None: the general pipelines).
     pub fn specialise(&mut self, switches: Option<&ShaderSwitches>) {
         self.ssao.select(switches);
+        for blur in &mut self.blur {
+            blur.select(switches);
+        }
     }
 
     /// Upload this frame's SSAO parameters. `fov_y_rad` is the camera's vertical field of view.
@@ -453,9 +470,9 @@ impl SsaoPass {
         let mut from = &g.blur_from_raw;
         for pass in 0..blur_passes {
             let begin = if pass == 0 { ctx.span_begin(Self::BLUR) } else { None };
-            ctx.fullscreen("ssao blur x", &self.blur[0], &[(1, from)], &[&t.ping.view], begin);
+            ctx.fullscreen("ssao blur x", self.blur[0].pipeline(), &[(1, from)], &[&t.ping.view], begin);
             let end = if pass + 1 == blur_passes { ctx.span_end(Self::BLUR) } else { None };
-            ctx.fullscreen("ssao blur y", &self.blur[1], &[(1, &g.blur_from_ping)], &[&t.pong.view], end);
+            ctx.fullscreen("ssao blur y", self.blur[1].pipeline(), &[(1, &g.blur_from_ping)], &[&t.pong.view], end);
             from = &g.blur_from_pong;
         }
         if !upsample {
