@@ -203,6 +203,7 @@ mod tests {
             ("debug_view", offset_of!(FrameUniforms, debug_view)),
             ("heatmap_budget_lights", offset_of!(FrameUniforms, heatmap_budget_lights)),
             ("heatmap_focus", offset_of!(FrameUniforms, heatmap_focus)),
+            ("emissive_target", offset_of!(FrameUniforms, emissive_target)),
             ("shadows", offset_of!(FrameUniforms, shadows)),
             ("ao", offset_of!(FrameUniforms, ao)),
             ("tone", offset_of!(FrameUniforms, tone)),
