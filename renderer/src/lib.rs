@@ -538,13 +538,26 @@ impl Renderer {
         let focus_moved = held.light_focus != self.light_focus && input.view == DebugView::Heatmap;
         let view = if held.view == input.view && !focus_moved {
             Stage::View
-        } else if input.view == DebugView::Heatmap {
-            // The light volumes count overlaps only for the heatmap.
+        } else if input.view == DebugView::Heatmap
+            || input.view == DebugView::Lighting
+            || held.view == DebugView::Lighting
+        {
+            // The light volumes count overlaps only for the heatmap; the lighting-only view
+            // lights white albedo (`lighting_only`), so entering or leaving it relights.
             Stage::Lighting
         } else if input.view == DebugView::Ssao && input.look.ssao.enabled && self.path == RenderPath::Deferred {
             // Only this view (on the deferred path) upsamples the term into albedo alpha.
             Stage::Ssao
-        } else if frame::runs_dof(input) && !(held.look.dof.enabled && held.view.uses_dof()) {
+        } else if matches!(input.view, DebugView::SsaoWide | DebugView::SsaoTight) && input.look.ssao.enabled {
+            // Only these views have the blur carry the sets' own terms (`SSAO_SET_TERMS`).
+            Stage::Ssao
+        } else if frame::runs_dof(input)
+            && (!(held.look.dof.enabled && held.view.uses_dof())
+                || (input.view.is_tonemapped() && !held.view.is_tonemapped()))
+        {
+            // DoF for a view that shows it after one that did not run it; and for a
+            // tone-mapped view after a DoF debug view, whose composite was kept unrounded
+            // (the fused composite tone-maps the value rounded to half precision).
             Stage::Dof
         } else {
             Stage::View

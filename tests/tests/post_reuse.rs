@@ -115,6 +115,12 @@ fn each_edit_re_runs_only_from_its_stage_and_gives_a_whole_frames_pixels() {
         ("final to heatmap", DebugView::Final, |_, _, v| *v = DebugView::Heatmap, Some(Stage::Lighting)),
         ("heatmap to final", DebugView::Heatmap, |_, _, v| *v = DebugView::Final, Some(Stage::Dof)),
         ("heatmap budget", DebugView::Heatmap, |l, _, _| l.heatmap.budget = 2, Some(Stage::View)),
+        // The lighting-only view lights white albedo: entering and leaving it relight.
+        ("final to lighting", DebugView::Final, |_, _, v| *v = DebugView::Lighting, Some(Stage::Lighting)),
+        ("lighting to final", DebugView::Lighting, |_, _, v| *v = DebugView::Final, Some(Stage::Lighting)),
+        // Only the sets' views have the blur carry the wide and tight terms.
+        ("final to ssao-wide", DebugView::Final, |_, _, v| *v = DebugView::SsaoWide, Some(Stage::Ssao)),
+        ("ssao-tight to final", DebugView::SsaoTight, |_, _, v| *v = DebugView::Final, Some(Stage::Dof)),
         ("nothing", DebugView::Final, |_, _, _| {}, Some(Stage::View)),
         ("shadow map size", DebugView::Final, |l, _, _| l.lighting.shadow_map_size = 1024, None),
     ];
@@ -137,4 +143,43 @@ fn each_edit_re_runs_only_from_its_stage_and_gives_a_whole_frames_pixels() {
     whole_frames.render(&FrameInput { camera: &camera, look: &a, view: DebugView::Final });
     whole_frames.render(&FrameInput { camera: &camera, look: &a, view: DebugView::Final });
     assert_eq!(whole_frames.last_resumed(), None);
+}
+
+/// Switching between any two of the views that depend on different stages gives the pixels
+/// of a whole frame of the new view (the reuse rule decides per pair what to re-run).
+#[test]
+fn every_view_switch_gives_a_whole_frames_pixels() {
+    let gpu = gpu();
+    let scene = builtin::game();
+    let camera = scene.default_camera();
+    let look = LookSettings::default();
+    let views = [
+        DebugView::Final,
+        DebugView::Lighting,
+        DebugView::Heatmap,
+        DebugView::Ssao,
+        DebugView::SsaoWide,
+        DebugView::SsaoTight,
+        DebugView::Coc,
+        DebugView::Normals,
+    ];
+    let mut whole = renderer(&gpu, &scene, 128, 64);
+    whole.set_reuse(false);
+    let expected: Vec<Vec<u8>> = views
+        .iter()
+        .map(|&view| whole.render_rgba8(&FrameInput { camera: &camera, look: &look, view }).unwrap())
+        .collect();
+    let mut reused = renderer(&gpu, &scene, 128, 64);
+    for (i, &from) in views.iter().enumerate() {
+        for (j, &to) in views.iter().enumerate() {
+            if i == j {
+                continue;
+            }
+            reused.render(&FrameInput { camera: &camera, look: &look, view: from });
+            let got = reused.render_rgba8(&FrameInput { camera: &camera, look: &look, view: to }).unwrap();
+            let differing = expected[j].iter().zip(&got).filter(|(x, y)| x != y).count();
+            assert_eq!(differing, 0, "{from:?} to {to:?}: {differing} bytes differ from a whole frame");
+        }
+    }
+    assert!(expected[0] != expected[1], "the final and lighting views differ");
 }
