@@ -264,14 +264,11 @@ fn ssao_blur_fs(in: FullscreenOut) -> @location(0) vec4<u32> {
     var weight_sum = 0.0;
     for (var i = -4; i <= 4; i++) {
         let p = clamp(pixel + axis * i, vec2<i32>(0), size - 1);
-        let t = textureLoad(ao_input, p, 0);
-        var tap: AoTexel;
-        tap.depth = bitcast<f32>(t.x);
-        let z = unpack2x16float(t.z);
-        tap.normal = vec3<f32>(unpack2x16float(t.y), z.x);
-        tap.terms = vec3<f32>(z.y, centre.terms.yz);
-        if (sets) {
-            tap.terms = vec3<f32>(z.y, unpack2x16float(t.w));
+        var tap = unpack_ao_texel(textureLoad(ao_input, p, 0));
+        // Without the sets, the centre's terms pass through (and with the switch off the
+        // driver drops the unpacking of the tap's).
+        if (!sets) {
+            tap.terms = vec3<f32>(tap.terms.x, centre.terms.yz);
         }
         // reference/ssao.rs `bilateral_weight` with sigma 2.
         var w = exp(-f32(i * i) / 8.0);

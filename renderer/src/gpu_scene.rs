@@ -223,13 +223,11 @@ pub struct GpuScene {
     transparent_light_blocks: Vec<[LightInstance; TRANSPARENT_LIGHTS]>,
     pub material_bind_groups: Vec<wgpu::BindGroup>,
     pub point_lights: Option<wgpu::Buffer>,
-    pub point_light_count: u32,
     /// What the three light instance buffers hold (points, unshadowed spots, the shadowed
     /// spot), for culling the volumes against the view frustum on the CPU.
     pub light_instances: [Vec<LightInstance>; 3],
     /// Spot lights without shadow maps.
     pub spot_lights: Option<wgpu::Buffer>,
-    pub spot_light_count: u32,
     /// The one spot light with shadow maps, drawn with its own pipeline.
     pub shadowed_spot: Option<wgpu::Buffer>,
     /// Where each of the scene's lights (by index) is drawn in the light volume pass.
@@ -243,6 +241,21 @@ pub struct GpuScene {
     /// target; otherwise the G-buffer leaves it at its clear value (no emission, occlusion
     /// 1), which is what every material would write, and the lighting does not fetch it.
     pub emissive_target: bool,
+}
+
+/// The runs of consecutive ids in `ids` that `keep` keeps, appended to `runs` (the instance
+/// ranges a culled draw is cut into).
+pub(crate) fn kept_runs(
+    ids: std::ops::Range<u32>,
+    runs: &mut Vec<std::ops::Range<u32>>,
+    mut keep: impl FnMut(u32) -> bool,
+) {
+    for id in ids.filter(|&id| keep(id)) {
+        match runs.last_mut() {
+            Some(run) if run.end == id => run.end += 1,
+            _ => runs.push(id..id + 1),
+        }
+    }
 }
 
 /// Whether `material` writes anything but the emissive target's clear value (no emission,
@@ -660,9 +673,7 @@ impl GpuScene {
             transparent_light_blocks,
             material_bind_groups,
             point_lights: instance_buffer("point lights", &points),
-            point_light_count: points.len() as u32,
             spot_lights: instance_buffer("spot lights", &unshadowed_spots),
-            spot_light_count: unshadowed_spots.len() as u32,
             shadowed_spot: instance_buffer("shadowed spot light", &shadowed_spot),
             light_instances: [points, unshadowed_spots, shadowed_spot],
             light_volumes: volumes,
@@ -778,16 +789,10 @@ impl GpuScene {
             runs.push(all);
             return;
         };
-        for object in all {
+        kept_runs(all, runs, |object| {
             let (center, radius) = self.object_bounds.get(object as usize).copied().unwrap_or((Vec3::ZERO, f32::MAX));
-            if !frustum.may_see(center, radius) {
-                continue;
-            }
-            match runs.last_mut() {
-                Some(run) if run.end == object => run.end += 1,
-                _ => runs.push(object..object + 1),
-            }
-        }
+            frustum.may_see(center, radius)
+        });
     }
 
     /// The one draw loop: `before(pass, draw)`, then the draw's geometry and material bound

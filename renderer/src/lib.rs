@@ -279,7 +279,7 @@ impl Renderer {
         let uploaded = gpu::capture_errors(&self.device, "uploading the scene", || {
             GpuScene::new(&self.device, &self.queue, &self.layouts, scene)
         })?;
-        self.passes.gbuffer.prepare(&self.device, uploaded.emissive_target)?;
+        self.passes.gbuffer.prepare(uploaded.emissive_target)?;
         self.gpu_scene = uploaded;
         self.passes.transparent.rebind(&self.device, &self.passes.shadow, &self.gpu_scene);
         self.scene = scene.clone();

@@ -48,17 +48,17 @@ impl GbufferPass {
         let layout = Layouts::pipeline_layout(device, "gbuffer", &[&layouts.frame, &layouts.scene, &layouts.material]);
         let mut pass =
             GbufferPass { device: device.clone(), module, layout, pipelines: [None, None], emissive_target: true };
-        pass.prepare(device, false)?;
+        pass.prepare(false)?;
         Ok(pass)
     }
 
     /// Draw the next frames with the pipelines for a scene that does (or does not) write
     /// the emissive target ([`crate::gpu_scene::GpuScene::emissive_target`]), built now if
     /// this is their first use.
-    pub fn prepare(&mut self, device: &wgpu::Device, emissive_target: bool) -> Result<(), GpuError> {
+    pub fn prepare(&mut self, emissive_target: bool) -> Result<(), GpuError> {
         let set = usize::from(emissive_target);
         if self.pipelines[set].is_none() {
-            let built = capture_errors(device, "creating the G-buffer pipelines", || {
+            let built = capture_errors(&self.device, "creating the G-buffer pipelines", || {
                 [(false, false), (true, false), (false, true), (true, true)]
                     .map(|(textured, alpha_test)| self.pipeline(textured, alpha_test, emissive_target))
             })?;

@@ -20,7 +20,7 @@ use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
 use std::ops::Range;
 
-use crate::gpu_scene::{Frustum, GpuScene, LightInstance, LightVolume};
+use crate::gpu_scene::{Frustum, GpuScene, LightInstance, LightVolume, kept_runs};
 use crate::layouts::Layouts;
 use crate::shader;
 use crate::targets::*;
@@ -256,12 +256,13 @@ impl LightsPass {
                 [false, true].map(|counting| pipeline("shadowed spot light volume", &shadowed_module, counting, true)),
             )
         })?;
+        let sphere = unit_sphere(SPHERE_SUBDIVISIONS);
         Ok(LightsPass {
             pipelines,
             shadowed_pipelines,
-            sphere_reach: unit_sphere(SPHERE_SUBDIVISIONS).0.iter().map(|p| p.length()).fold(0.0, f32::max) * 1.001,
+            sphere_reach: sphere.0.iter().map(|p| p.length()).fold(0.0, f32::max) * 1.001,
             cone_ring_radius: cone_ring_radius(CONE_SEGMENTS),
-            sphere: upload(device, "unit sphere", unit_sphere(SPHERE_SUBDIVISIONS)),
+            sphere: upload(device, "unit sphere", sphere),
             cone: upload(device, "unit cone", unit_cone(CONE_SEGMENTS)),
         })
     }
@@ -287,15 +288,10 @@ impl LightsPass {
     fn visible_runs(&self, scene: &GpuScene, group: usize, frustum: Option<&Frustum>, runs: &mut Vec<Range<u32>>) {
         runs.clear();
         let lights = &scene.light_instances[group];
-        for (i, light) in (0u32..).zip(lights) {
-            if frustum.is_some_and(|f| !f.may_see(light.position_range.truncate(), self.reach(group, light))) {
-                continue;
-            }
-            match runs.last_mut() {
-                Some(run) if run.end == i => run.end = i + 1,
-                _ => runs.push(i..i + 1),
-            }
-        }
+        kept_runs(0..lights.len() as u32, runs, |i| {
+            let light = &lights[i as usize];
+            frustum.is_none_or(|f| f.may_see(light.position_range.truncate(), self.reach(group, light)))
+        });
     }
 
     /// How many of the scene's light volumes `frustum` may see (what the pass draws), and
