@@ -110,30 +110,53 @@ fn dof_downsample_quarter_fs(in: FullscreenOut) -> QuarterOut {
 
 override BLUR_AXIS: u32 = 0u;
 
-// Normalised Gaussian along BLUR_AXIS (reference/dof.rs `gaussian_taps`); edges clamp.
-fn gaussian(t: texture_2d<f32>, pixel: vec2<i32>, sigma: f32) -> vec4<f32> {
+// The weights exp(i^2 k) of one Gaussian, k = -1 / (2 sigma^2), built incrementally from the
+// centre out (GPU Gems 3, ch. 40): w(i) = w(i - 1) * q(i - 1), q(i) = q(i - 1) * exp(2k),
+// q(0) = exp(k); two exps per pixel instead of one per tap (a software rasteriser evaluates
+// each exp as a polynomial). Weights only shrink, so a tiny sigma underflows to 0, never to
+// NaN. `r` taps per side (reference/dof.rs `gaussian_taps`): 0 when sigma is (almost) zero.
+struct GaussianWeights {
+    r: i32,
+    w: f32,
+    q: f32,
+    q_step: f32,
+};
+
+fn gaussian_weights(sigma: f32) -> GaussianWeights {
     if (sigma < 0.05) {
-        return textureLoad(t, pixel, 0);
+        return GaussianWeights(0, 1.0, 0.0, 0.0);
     }
-    let size = vec2<i32>(textureDimensions(t));
-    let axis = select(vec2<i32>(1, 0), vec2<i32>(0, 1), BLUR_AXIS == 1u);
-    let r = min(i32(ceil(3.0 * sigma)), DOF_MAX_TAPS);
     let k = -0.5 / (sigma * sigma);
-    // The weights exp(i^2 k) incrementally from the centre out (GPU Gems 3, ch. 40):
-    // w(i) = w(i - 1) * q(i - 1), q(i) = q(i - 1) * exp(2k), q(0) = exp(k); two exps per
-    // pixel instead of one per tap (a software rasteriser evaluates each exp as a
-    // polynomial). Weights only shrink, so a tiny sigma underflows to 0, never to NaN.
+    return GaussianWeights(min(i32(ceil(3.0 * sigma)), DOF_MAX_TAPS), 1.0, exp(k), exp(2.0 * k));
+}
+
+// The weight of the next tap out.
+fn next_weight(g: ptr<function, GaussianWeights>) -> f32 {
+    (*g).w *= (*g).q;
+    (*g).q *= (*g).q_step;
+    return (*g).w;
+}
+
+fn blur_axis() -> vec2<i32> {
+    return select(vec2<i32>(1, 0), vec2<i32>(0, 1), BLUR_AXIS == 1u);
+}
+
+// The texels `i` taps before and after `pixel` along BLUR_AXIS, summed; edges clamp.
+fn tap_pair(t: texture_2d<f32>, pixel: vec2<i32>, i: i32) -> vec4<f32> {
+    let size = vec2<i32>(textureDimensions(t));
+    let step = blur_axis() * i;
+    return textureLoad(t, clamp(pixel + step, vec2<i32>(0), size - 1), 0)
+        + textureLoad(t, clamp(pixel - step, vec2<i32>(0), size - 1), 0);
+}
+
+// Normalised Gaussian along BLUR_AXIS (reference/dof.rs `gaussian_taps`).
+fn gaussian(t: texture_2d<f32>, pixel: vec2<i32>, sigma: f32) -> vec4<f32> {
+    var g = gaussian_weights(sigma);
     var sum = textureLoad(t, pixel, 0);
     var weight_sum = 1.0;
-    var w = 1.0;
-    var q = exp(k);
-    let q_step = exp(2.0 * k);
-    for (var i = 1; i <= r; i++) {
-        w *= q;
-        q *= q_step;
-        let after = textureLoad(t, clamp(pixel + axis * i, vec2<i32>(0), size - 1), 0);
-        let before = textureLoad(t, clamp(pixel - axis * i, vec2<i32>(0), size - 1), 0);
-        sum += (after + before) * w;
+    for (var i = 1; i <= g.r; i++) {
+        let w = next_weight(&g);
+        sum += tap_pair(t, pixel, i) * w;
         weight_sum += 2.0 * w;
     }
     return sum / weight_sum;
@@ -150,13 +173,49 @@ struct QuarterBlurOut {
     @location(2) coc_depth: vec4<f32>,
 };
 
+// Levels 2 and 3 and the CoC / depth map along one axis. The CoC / depth map is blurred with
+// level 3's width, so it takes level 3's weights (computed once); and along
+// x both levels blur the same quarter-size colour (dof.rs binds it as input_a and input_c),
+// so one fetch per tap serves both. The sums are the same as three separate `gaussian`s.
 @fragment
 fn dof_blur_quarter_fs(in: FullscreenOut) -> QuarterBlurOut {
     let pixel = vec2<i32>(in.position.xy);
+    let same_colour = BLUR_AXIS == 0u;
     var out: QuarterBlurOut;
-    out.level2 = gaussian(input_a, pixel, dof.sigma.y);
-    out.level3 = gaussian(input_c, pixel, dof.sigma.z);
-    out.coc_depth = gaussian(input_b, pixel, dof.sigma.w);
+    var g3 = gaussian_weights(dof.sigma.z);
+    var level3 = textureLoad(input_c, pixel, 0);
+    var coc_depth = textureLoad(input_b, pixel, 0);
+    var weight_sum3 = 1.0;
+    if (same_colour) {
+        var g2 = gaussian_weights(dof.sigma.y);
+        var level2 = level3;
+        var weight_sum2 = 1.0;
+        for (var i = 1; i <= max(g2.r, g3.r); i++) {
+            let colour = tap_pair(input_c, pixel, i);
+            if (i <= g2.r) {
+                let w = next_weight(&g2);
+                level2 += colour * w;
+                weight_sum2 += 2.0 * w;
+            }
+            if (i <= g3.r) {
+                let w = next_weight(&g3);
+                level3 += colour * w;
+                coc_depth += tap_pair(input_b, pixel, i) * w;
+                weight_sum3 += 2.0 * w;
+            }
+        }
+        out.level2 = level2 / weight_sum2;
+    } else {
+        out.level2 = gaussian(input_a, pixel, dof.sigma.y);
+        for (var i = 1; i <= g3.r; i++) {
+            let w = next_weight(&g3);
+            level3 += tap_pair(input_c, pixel, i) * w;
+            coc_depth += tap_pair(input_b, pixel, i) * w;
+            weight_sum3 += 2.0 * w;
+        }
+    }
+    out.level3 = level3 / weight_sum3;
+    out.coc_depth = coc_depth / weight_sum3;
     return out;
 }
 

@@ -9,7 +9,8 @@ struct Dof {
     // x: near amount (0 with the near field off), y: near no-blur range, z: near max-blur range
     near: vec4<f32>,
     // Gaussian standard deviations in texels of the target they run on:
-    // x: level 1 (half size), y: level 2, z: level 3, w: CoC and depth maps (quarter size)
+    // x: level 1 (half size), y: level 2, z: level 3 and the CoC and depth maps (quarter
+    // size); w: unused
     sigma: vec4<f32>,
 };
 

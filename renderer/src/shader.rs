@@ -110,10 +110,23 @@ pub const ALL: &[&Source] = &[
 pub fn module(device: &wgpu::Device, source: &Source) -> Result<wgpu::ShaderModule, GpuError> {
     let text = source.text();
     capture_errors(device, &format!("compiling shader {}", source.label), || {
-        device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(source.label),
-            source: wgpu::ShaderSource::Wgsl(text.into()),
-        })
+        // Bounds checks stay; loop bounding (a counter and a test that wgpu adds to every
+        // loop iteration, so that an endless loop cannot hang the device) is left out: every
+        // loop in these modules counts up to a bound that a constant, a switch or a uniform
+        // caps (e.g. dof.wgsl's DOF_MAX_TAPS), and lavapipe pays for each added instruction
+        // in every pixel.
+        let checks = wgpu::ShaderRuntimeChecks { force_loop_bounding: false, ..wgpu::ShaderRuntimeChecks::checked() };
+        // SAFETY: the modules are this crate's own WGSL (shader::ALL), whose loops all
+        // terminate (see above); nothing else reaches this function.
+        unsafe {
+            device.create_shader_module_trusted(
+                wgpu::ShaderModuleDescriptor {
+                    label: Some(source.label),
+                    source: wgpu::ShaderSource::Wgsl(text.into()),
+                },
+                checks,
+            )
+        }
     })
 }
 

@@ -355,8 +355,9 @@ impl DofPass {
                 reference::working_sigma(sigmas[0], 2),
                 reference::working_sigma(sigmas[1], 4),
                 reference::working_sigma(sigmas[2], 4),
-                // The CoC and depth maps spread as far as the widest level.
-                reference::working_sigma(sigmas[2], 4),
+                // Unused: the CoC and depth maps spread as far as the widest level, so the
+                // quarter blur gives them level 3's weights (dof.wgsl).
+                0.0,
             ),
         };
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));

@@ -186,9 +186,8 @@ impl LightsPass {
                 operation: wgpu::BlendOperation::Add,
             },
         };
-        let target = |format: wgpu::TextureFormat, blend: wgpu::BlendState, on: bool| {
-            let write_mask = if on { wgpu::ColorWrites::ALL } else { wgpu::ColorWrites::empty() };
-            Some(wgpu::ColorTargetState { format, blend: Some(blend), write_mask })
+        let target = |format: wgpu::TextureFormat, blend: wgpu::BlendState| {
+            Some(wgpu::ColorTargetState { format, blend: Some(blend), write_mask: wgpu::ColorWrites::ALL })
         };
         // The count target adds the shader's (1, 1) scaled by the blend constant: (1, 0) for
         // every light, (1, 1) for the focused one, so green holds where that light reaches.
@@ -198,8 +197,8 @@ impl LightsPass {
             operation: wgpu::BlendOperation::Add,
         };
         let counted = wgpu::BlendState { color: by_constant, alpha: by_constant };
-        // `counting`: also add 1 to the light-overlap count (the heatmap view reads it; in
-        // every other view the count target is left alone, one blended target fewer).
+        // `counting`: also add 1 to the light-overlap count (the heatmap view reads it). In
+        // every other view the pass has no count target at all: neither cleared nor blended.
         let pipeline = |label: &str, module: &wgpu::ShaderModule, counting: bool, spot: bool| {
             let constants = [("SPOT", f64::from(u8::from(spot)))];
             let compilation_options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
@@ -241,7 +240,10 @@ impl LightsPass {
                     module,
                     entry_point: Some("light_fs"),
                     compilation_options,
-                    targets: &[target(HDR_FORMAT, additive, true), target(LIGHT_COUNT_FORMAT, counted, counting)],
+                    targets: &[
+                        target(HDR_FORMAT, additive),
+                        counting.then(|| target(LIGHT_COUNT_FORMAT, counted)).flatten(),
+                    ],
                 }),
                 multiview_mask: None,
                 cache: None,
@@ -316,7 +318,9 @@ impl LightsPass {
             label: Some("light volumes"),
             color_attachments: &[
                 super::color_attachment(&targets.hdr.view, None),
-                super::color_attachment(&targets.light_count.view, Some(wgpu::Color::TRANSPARENT)),
+                count_lights
+                    .then(|| super::color_attachment(&targets.light_count.view, Some(wgpu::Color::TRANSPARENT)))
+                    .flatten(),
             ],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &targets.depth.view,
