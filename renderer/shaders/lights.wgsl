@@ -1,9 +1,11 @@
-// lights.wgsl — the talk's "Applying Lighting": each point light is drawn as a sphere and
-// each spot light as a cone. Only back faces are rasterised, with a greater-equal depth test,
-// so a pixel is touched when the surface lies in front of the shape's far side; this stays
-// correct with the camera inside the volume. The fragment rebuilds the surface from the
-// G-buffer, rejects points outside the exact volume (range, cone angle), and adds the light's
-// contribution to HDR plus 1 to the light-overlap count (both blended additively).
+// lights.wgsl — the talk's "Applying Lighting": each light's shape is drawn over the
+// G-buffer, depth-tested greater-equal against the read-only z-buffer, so a pixel is touched
+// when its surface lies in front of the shape's far side; this stays correct with the camera
+// inside the volume. Spot lights are cones (back faces only). Point lights are a polygon
+// bounding the projection of their sphere, placed at the sphere's farthest depth
+// (`point_light_vs`). The fragment rebuilds the surface from the G-buffer, rejects points
+// outside the exact volume (range, cone angle), and adds the light's contribution to HDR
+// plus 1 to the light-overlap count (both blended additively).
 
 struct LightInstance {
     // xyz: world position (m), w: range (m).
@@ -27,9 +29,12 @@ struct LightVaryings {
     @location(6) @interpolate(flat) shadowed: f32,
 };
 
-// Whether the pipeline draws spot lights (cones) or only point lights (spheres), whose
-// pipeline has the cone's code compiled out (lavapipe would run it for every pixel).
+// Whether the pipeline draws spot lights (cones) or only point lights, whose pipeline has
+// the cone's code compiled out (lavapipe would run it for every pixel).
 override SPOT: bool = true;
+// Whether the pipeline clamps depth instead of clipping at the far plane (the adapter's
+// DEPTH_CLIP_CONTROL): without it a point light's polygon is held in front of the far plane.
+override DEPTH_CLAMP: bool = true;
 
 fn basis_from_direction(d: vec3<f32>) -> mat3x3<f32> {
     let helper = select(vec3<f32>(0.0, 1.0, 0.0), vec3<f32>(1.0, 0.0, 0.0), abs(d.y) > 0.9);
@@ -38,26 +43,78 @@ fn basis_from_direction(d: vec3<f32>) -> mat3x3<f32> {
     return mat3x3<f32>(x, y, d);
 }
 
-// Unit shapes: the sphere has radius 1 (circumscribed), the cone runs from its apex at the
-// origin along +Z to a base of radius 1 (circumscribed) at z = 1.
+// The unit cone runs from its apex at the origin along +Z to a base of radius 1
+// (circumscribed) at z = 1.
 @vertex
-fn light_vs(@location(0) unit_position: vec3<f32>, light: LightInstance) -> LightVaryings {
+fn spot_light_vs(@location(0) unit_position: vec3<f32>, light: LightInstance) -> LightVaryings {
     let range = light.position_range.w;
-    var world: vec3<f32>;
-    if (!SPOT || light.direction_cos_outer.w < -1.5) {
-        world = light.position_range.xyz + unit_position * range;
-    } else {
-        let basis = basis_from_direction(light.direction_cos_outer.xyz);
-        let radius = range * light.spot.y;
-        let local = vec3<f32>(unit_position.xy * radius, unit_position.z * range);
-        world = light.position_range.xyz + basis * local;
-    }
+    let basis = basis_from_direction(light.direction_cos_outer.xyz);
+    let radius = range * light.spot.y;
+    let local = vec3<f32>(unit_position.xy * radius, unit_position.z * range);
+    let world = light.position_range.xyz + basis * local;
     var out: LightVaryings;
     out.position = frame.clip_from_world * vec4<f32>(world, 1.0);
     out.light_view_position = (frame.view_from_world * vec4<f32>(light.position_range.xyz, 1.0)).xyz;
     out.range = range;
     out.color = light.color.rgb;
     out.direction_view = normalize((frame.view_from_world * vec4<f32>(light.direction_cos_outer.xyz, 0.0)).xyz);
+    out.cos_outer = light.direction_cos_outer.w;
+    out.cos_inner = light.spot.x;
+    out.shadowed = light.spot.z;
+    return out;
+}
+
+// Sides of the polygon a point light is drawn as (lights.rs `POINT_LIGHT_SIDES`).
+const POINT_LIGHT_SIDES: f32 = 12.0;
+
+// How far the projection of a sphere (view-space `centre`, radius `r`, wholly in front of
+// the eye) reaches in the image plane z = -1 along the unit direction `u`: the plane through
+// the eye with normal (u, h) touches the sphere where |u . centre.xy - h d| = r sqrt(1 + h^2)
+// (d = -centre.z); the larger root.
+fn silhouette_support(centre: vec3<f32>, r: f32, u: vec2<f32>) -> f32 {
+    let a = dot(u, centre.xy);
+    let d = -centre.z;
+    return (a * d + r * sqrt(max(a * a + d * d - r * r, 0.0))) / (d * d - r * r);
+}
+
+// Point lights as a polygon bounding the projection of the sphere of their range (vertex
+// `corner.x` of POINT_LIGHT_SIDES; each vertex is where the polygon's sides along the
+// silhouette's support lines at angles (k -+ 1/2) 2 pi / sides meet), at the depth of the
+// sphere's farthest point. The greater-equal depth test then passes every surface in front
+// of that point, so every surface within range gets its fragment, as with the back faces of
+// a sphere mesh, and the fragment shader's range test keeps exactly those. Ten triangles per
+// light where an icosphere takes 80, over 2 % more than the silhouette's area (a 12-gon
+// around a circle) where the circumscribed icosphere's outline covers about 8 % more. A
+// sphere that reaches the near plane (or the eye) gets a polygon over the whole screen.
+// (frame.projection: the symmetric perspective every pass assumes.)
+@vertex
+fn point_light_vs(@location(0) corner: vec3<f32>, light: LightInstance) -> LightVaryings {
+    let range = light.position_range.w;
+    let centre = (frame.view_from_world * vec4<f32>(light.position_range.xyz, 1.0)).xyz;
+    let r = range * 1.001;
+    let d = -centre.z;
+    let step = 6.2831853 / POINT_LIGHT_SIDES;
+    let angle = corner.x * step;
+    var ndc = 2.0 * vec2<f32>(cos(angle), sin(angle));
+    if (d - r > frame.projection.z) {
+        let u0 = vec2<f32>(cos(angle - 0.5 * step), sin(angle - 0.5 * step));
+        let u1 = vec2<f32>(cos(angle + 0.5 * step), sin(angle + 0.5 * step));
+        let h0 = silhouette_support(centre, r, u0);
+        let h1 = silhouette_support(centre, r, u1);
+        let image = vec2<f32>(h0 * u1.y - h1 * u0.y, u0.x * h1 - u1.x * h0) / sin(step);
+        ndc = image / frame.projection.xy;
+    }
+    var far_depth = d + r;
+    if (!DEPTH_CLAMP) {
+        far_depth = min(far_depth, frame.projection.w * 0.99999);
+    }
+    let far_point = frame.clip_from_view * vec4<f32>(0.0, 0.0, -far_depth, 1.0);
+    var out: LightVaryings;
+    out.position = vec4<f32>(ndc * far_point.w, far_point.z, far_point.w);
+    out.light_view_position = centre;
+    out.range = range;
+    out.color = light.color.rgb;
+    out.direction_view = vec3<f32>(0.0, 0.0, -1.0);
     out.cos_outer = light.direction_cos_outer.w;
     out.cos_inner = light.spot.x;
     out.shadowed = light.spot.z;

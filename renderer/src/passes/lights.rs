@@ -1,17 +1,22 @@
-//! Light volume pass (the talk's "Applying Lighting"): every point light is drawn as an
-//! instanced sphere and every spot light as an instanced cone, over the G-buffer. Only back
-//! faces are rasterised, depth-tested greater-or-equal against the read-only z-buffer, so a
-//! pixel is shaded exactly once per light whose shape's far side lies behind its surface —
-//! correct with the camera inside the volume too. Depth clamping (when the adapter has it)
-//! keeps volumes that cross the far plane whole. The fragment shader rejects points outside
-//! the exact volume (range, cone angle) and blends additively into HDR and, as +1, into the
-//! light-overlap count that the heatmap shows. With a focused light (the editor's selection)
-//! the count's second channel gets +1 from that light's volume alone — the blend constant
-//! scales the shader's (1, 1) by (1, 0) for the others and (1, 1) for it — so the heatmap
-//! can show where that one light reaches.
+//! Light volume pass (the talk's "Applying Lighting"): every light's shape is drawn over
+//! the G-buffer, instanced, depth-tested greater-or-equal against the read-only z-buffer, so
+//! a pixel is shaded exactly once per light whose shape's far side lies behind its surface —
+//! correct with the camera inside the volume too.
+//! - Spot lights are cones, back faces only; depth clamping (when the adapter has it) keeps
+//!   volumes that cross the far plane whole.
+//! - Point lights are a 12-sided polygon bounding the projection of their sphere, at the
+//!   depth of the sphere's farthest point (lights.wgsl `point_light_vs`): every surface within
+//!   range lies in front of that point, so it passes the same depth test. Ten triangles per
+//!   light instead of an icosphere's 80 (lavapipe sets each up on one thread), over 2 % more
+//!   than the silhouette (the circumscribed icosphere's outline: about 8 %).
 //!
-//! The unit shapes are built to circumscribe the true sphere / cone, so the low-poly mesh
-//! never cuts off lit pixels.
+//! The fragment shader rejects points outside the exact volume (range, cone angle) and
+//! blends additively into HDR and, as +1, into the light-overlap count that the heatmap
+//! shows. With a focused light (the editor's selection) the count's second channel gets +1
+//! from that light's volume alone — the blend constant scales the shader's (1, 1) by (1, 0)
+//! for the others and (1, 1) for it — so the heatmap can show where that one light reaches.
+//!
+//! The drawn shapes circumscribe the true sphere / cone, so they never cut off lit pixels.
 
 use glam::Vec3;
 use wgpu::util::DeviceExt;
@@ -39,10 +44,9 @@ pub struct LightsPass {
     /// The same for the shadowed spot light: its shadow lookups are compiled in only here,
     /// so the other lights don't pay for them.
     shadowed_pipelines: [wgpu::RenderPipeline; 2],
-    sphere: UnitMesh,
+    /// The point lights' polygon ([`point_light_polygon`]).
+    point_polygon: UnitMesh,
     cone: UnitMesh,
-    /// The unit sphere mesh's farthest vertex from its centre (it circumscribes radius 1).
-    sphere_reach: f32,
     /// The unit cone's base ring radius (it circumscribes the unit circle).
     cone_ring_radius: f32,
 }
@@ -56,60 +60,6 @@ fn orient_outward(positions: &[Vec3], indices: &mut [u32], inside: Vec3) {
             tri.swap(1, 2);
         }
     }
-}
-
-/// An icosphere whose faces all lie at distance >= 1 from the centre.
-pub fn unit_sphere(subdivisions: u32) -> (Vec<Vec3>, Vec<u32>) {
-    let t = (1.0 + 5f32.sqrt()) / 2.0;
-    let mut positions: Vec<Vec3> = [
-        (-1.0, t, 0.0),
-        (1.0, t, 0.0),
-        (-1.0, -t, 0.0),
-        (1.0, -t, 0.0),
-        (0.0, -1.0, t),
-        (0.0, 1.0, t),
-        (0.0, -1.0, -t),
-        (0.0, 1.0, -t),
-        (t, 0.0, -1.0),
-        (t, 0.0, 1.0),
-        (-t, 0.0, -1.0),
-        (-t, 0.0, 1.0),
-    ]
-    .iter()
-    .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
-    .collect();
-    let mut indices: Vec<u32> = vec![
-        0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8, 3, 9, 4, 3,
-        4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1,
-    ];
-    for _ in 0..subdivisions {
-        let mut midpoints = std::collections::HashMap::new();
-        let mut next = Vec::with_capacity(indices.len() * 4);
-        let mut midpoint = |a: u32, b: u32, positions: &mut Vec<Vec3>| -> u32 {
-            *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                positions.push(((positions[a as usize] + positions[b as usize]) * 0.5).normalize());
-                positions.len() as u32 - 1
-            })
-        };
-        for tri in indices.chunks(3) {
-            let (a, b, c) = (tri[0], tri[1], tri[2]);
-            let ab = midpoint(a, b, &mut positions);
-            let bc = midpoint(b, c, &mut positions);
-            let ca = midpoint(c, a, &mut positions);
-            next.extend_from_slice(&[a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca]);
-        }
-        indices = next;
-    }
-    orient_outward(&positions, &mut indices, Vec3::ZERO);
-    let min_plane_distance = indices
-        .chunks(3)
-        .map(|t| {
-            let (a, b, c) = (positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]);
-            (b - a).cross(c - a).normalize().dot(a)
-        })
-        .fold(f32::INFINITY, f32::min);
-    let scale = 1.0 / min_plane_distance * 1.001;
-    (positions.iter().map(|p| *p * scale).collect(), indices)
 }
 
 /// A cone from the apex (origin) along +Z to a base at z = 1 whose polygon circumscribes the
@@ -136,9 +86,8 @@ fn cone_ring_radius(segments: u32) -> f32 {
     1.0 / (std::f32::consts::PI / segments as f32).cos() * 1.001
 }
 
-/// Segments of the spot lights' cone and subdivisions of the point lights' icosphere.
+/// Segments of the spot lights' cone.
 const CONE_SEGMENTS: u32 = 24;
-const SPHERE_SUBDIVISIONS: u32 = 1;
 
 fn upload(device: &wgpu::Device, label: &str, (positions, indices): (Vec<Vec3>, Vec<u32>)) -> UnitMesh {
     UnitMesh {
@@ -200,14 +149,14 @@ impl LightsPass {
         // `counting`: also add 1 to the light-overlap count (the heatmap view reads it). In
         // every other view the pass has no count target at all: neither cleared nor blended.
         let pipeline = |label: &str, module: &wgpu::ShaderModule, counting: bool, spot: bool| {
-            let constants = [("SPOT", f64::from(u8::from(spot)))];
+            let constants = [("SPOT", f64::from(u8::from(spot))), ("DEPTH_CLAMP", f64::from(u8::from(depth_clamp)))];
             let compilation_options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
                     module,
-                    entry_point: Some("light_vs"),
+                    entry_point: Some(if spot { "spot_light_vs" } else { "point_light_vs" }),
                     compilation_options: compilation_options.clone(),
                     buffers: &[
                         Some(wgpu::VertexBufferLayout {
@@ -224,7 +173,8 @@ impl LightsPass {
                 },
                 primitive: wgpu::PrimitiveState {
                     front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: Some(wgpu::Face::Front),
+                    // Cones: back faces only. The point lights' polygon faces either way.
+                    cull_mode: if spot { Some(wgpu::Face::Front) } else { None },
                     unclipped_depth: depth_clamp,
                     ..Default::default()
                 },
@@ -258,13 +208,11 @@ impl LightsPass {
                 [false, true].map(|counting| pipeline("shadowed spot light volume", &shadowed_module, counting, true)),
             )
         })?;
-        let sphere = unit_sphere(SPHERE_SUBDIVISIONS);
         Ok(LightsPass {
             pipelines,
             shadowed_pipelines,
-            sphere_reach: sphere.0.iter().map(|p| p.length()).fold(0.0, f32::max) * 1.001,
             cone_ring_radius: cone_ring_radius(CONE_SEGMENTS),
-            sphere: upload(device, "unit sphere", sphere),
+            point_polygon: upload(device, "point light polygon", point_light_polygon()),
             cone: upload(device, "unit cone", unit_cone(CONE_SEGMENTS)),
         })
     }
@@ -273,12 +221,12 @@ impl LightsPass {
     pub const LABEL: &'static str = "light volumes";
 
     /// How far the drawn shape of a light in instance group `group` (points, unshadowed
-    /// spots, the shadowed spot) reaches from the light's position: a sphere its range times
-    /// the mesh's circumscription, a cone from its apex to the base ring.
+    /// spots, the shadowed spot) reaches from the light's position: the sphere the point
+    /// light's polygon bounds, a cone from its apex to the base ring.
     fn reach(&self, group: usize, light: &LightInstance) -> f32 {
         let range = light.position_range.w;
         match group {
-            0 => range * self.sphere_reach,
+            0 => range * POINT_LIGHT_REACH,
             _ => range * (1.0 + (self.cone_ring_radius * light.spot.y).powi(2)).sqrt() * 1.001,
         }
     }
@@ -308,7 +256,7 @@ impl LightsPass {
         (visible, scene.light_instances.iter().map(Vec::len).sum())
     }
 
-    /// Each local light's volume (sphere or cone), additively into HDR, depth-tested against
+    /// Each local light's volume (polygon or cone), additively into HDR, depth-tested against
     /// the G-buffer's depth; the overlap count only for the heatmap view.
     pub fn record(&self, ctx: &mut FrameCtx) {
         let (targets, scene) = (ctx.targets, ctx.scene);
@@ -338,7 +286,7 @@ impl LightsPass {
         let blend_constant = |focused: bool| wgpu::Color { r: 1.0, g: if focused { 1.0 } else { 0.0 }, b: 0.0, a: 0.0 };
         pass.set_blend_constant(blend_constant(false));
         let groups = [
-            (&self.pipelines[0][count_lights as usize], &self.sphere, &scene.point_lights),
+            (&self.pipelines[0][count_lights as usize], &self.point_polygon, &scene.point_lights),
             (&self.pipelines[1][count_lights as usize], &self.cone, &scene.spot_lights),
             (&self.shadowed_pipelines[count_lights as usize], &self.cone, &scene.shadowed_spot),
         ];
@@ -381,4 +329,17 @@ impl LightsPass {
             }
         }
     }
+}
+
+/// Sides of the polygon each point light is drawn as (lights.wgsl `POINT_LIGHT_SIDES`).
+const POINT_LIGHT_SIDES: u32 = 12;
+/// The sphere a point light's polygon bounds, in ranges (lights.wgsl `point_light_vs`).
+const POINT_LIGHT_REACH: f32 = 1.001;
+
+/// The point lights' polygon as a triangle fan: vertex k carries its index in x, and
+/// lights.wgsl `point_light_vs` places it around the light's silhouette.
+fn point_light_polygon() -> (Vec<Vec3>, Vec<u32>) {
+    let vertices = (0..POINT_LIGHT_SIDES).map(|k| Vec3::new(k as f32, 0.0, 0.0)).collect();
+    let indices = (1..POINT_LIGHT_SIDES - 1).flat_map(|k| [0, k, k + 1]).collect();
+    (vertices, indices)
 }
