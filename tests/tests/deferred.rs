@@ -2,7 +2,7 @@
 //! depth, additive light volumes, the light-overlap count (camera outside and inside volumes),
 //! and the tone curves against the CPU reference.
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec3, vec3};
 use lookdev_renderer::reference::tonemap::{srgb_encode, tonemap_pixel};
 use lookdev_renderer::scene::{Camera, LocalLight, LocalLightKind, Scene};
 use lookdev_renderer::settings::{LookSettings, ToneOperator};
@@ -242,6 +242,57 @@ fn heatmap_marks_exactly_the_focused_lights_reach() {
         assert!(checked > 20000, "only {checked} pixels checked");
         assert!(reached > 300, "light {focus} reaches only {reached} pixels in view");
         assert!(dimmed > 300, "only {dimmed} lit pixels outside its reach were dimmed");
+    }
+}
+
+/// Point lights are drawn as a polygon bounding their sphere's projection (lights.wgsl
+/// `point_light_vs`): under a wide lens, where perspective stretches the silhouettes most
+/// (lights over the floor at the screen's corners and edges), close to the eye, crossing the
+/// near plane and far away, every pixel within range must still get exactly its count.
+#[test]
+fn point_light_polygons_cover_their_spheres_under_a_wide_lens() {
+    let mut scene = floor_scene(60.0);
+    let eye = vec3(0.0, 2.5, 6.0);
+    let mut cam = camera(eye, vec3(0.0, 0.0, 0.0));
+    cam.fov_y_rad = 100f32.to_radians();
+    let forward = (cam.target - eye).normalize();
+    let right = forward.cross(Vec3::Y).normalize();
+    let up = right.cross(forward);
+    let (tan_y, aspect) = ((cam.fov_y_rad * 0.5).tan(), W as f32 / H as f32);
+    let mut edge_lights = 0;
+    for (x, y) in [(-0.95, -0.95), (0.95, -0.95), (-0.95, 0.2), (0.95, 0.2), (0.0, -0.97), (-0.6, 0.6), (0.6, 0.6)] {
+        let ray = forward + right * (x * tan_y * aspect) + up * (y * tan_y);
+        if ray.y >= -0.05 {
+            continue;
+        }
+        let floor = eye + ray * (-eye.y / ray.y);
+        if floor.x.abs() > 28.0 || floor.z.abs() > 28.0 {
+            continue;
+        }
+        scene.lights.push(point_light(floor + vec3(0.0, 0.05, 0.0), 1.2, 2.0));
+        edge_lights += 1;
+    }
+    assert!(edge_lights >= 5, "only {edge_lights} lights placed over the floor at the screen's edges");
+    // Close to the eye (its sphere's polygon spans a good part of the screen), crossing the
+    // near plane, and far away.
+    scene.lights.push(point_light(vec3(0.3, 0.8, 4.2), 1.1, 2.0));
+    scene.lights.push(point_light(eye + forward * 0.6 + vec3(0.0, -1.9, 0.0), 2.2, 2.0));
+    scene.lights.push(point_light(vec3(-6.0, 1.0, -25.0), 4.0, 8.0));
+    let (checked, max_count) = check_heatmap(&scene, &cam);
+    assert!(checked > 20000, "only {checked} pixels checked");
+    assert!(max_count >= 1);
+    // Each light reaches pixels in view (the test checks the polygons, not empty space).
+    let look = LookSettings::default();
+    let positions = data(&scene, &cam, &look, DebugView::Position);
+    for light in &scene.lights {
+        let reached = (0..H)
+            .flat_map(|y| (0..W).map(move |x| (x, y)))
+            .filter(|&(x, y)| {
+                let p = positions.at(x, y);
+                p[3] != 0.0 && Vec3::new(p[0], p[1], p[2]).distance(light.position) < light.range_m
+            })
+            .count();
+        assert!(reached > 10, "the light at {:?} reaches only {reached} pixels in view", light.position);
     }
 }
 
