@@ -237,9 +237,26 @@ fn dof_level(t: texture_2d<f32>, pixel: vec2<i32>, ratio: f32) -> vec3<f32> {
     return v.rgb / max(v.a, 1e-12);
 }
 
+// The composite alone (the DoF debug views and raw reads), rounded to half precision by
+// `round_to_half` as the fused pass below rounds it, so that the final view can tone-map
+// the kept composite after a DoF debug view and give the fused pass's pixels whatever
+// rounding the driver's half-float conversion uses (lavapipe's rounds towards zero).
 @fragment
 fn dof_composite_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
-    return dof_composite(in);
+    return round_to_half(min(dof_composite(in), vec4<f32>(65504.0)));
+}
+
+// x rounded to the nearest half float, ties to even, subnormals kept: a value a half-float
+// target stores exactly, whatever rounding the driver's own conversion uses (Vulkan allows
+// to nearest or towards zero; lavapipe's is towards zero). Cheaper than quantizeToF16 on
+// lavapipe (the fused composite 0.92x), which may also flush subnormals. Normal halves: the
+// float's 13 low mantissa bits rounded away, ties to even; below 2^-14 halves are the
+// multiples of 2^-24, and round() rounds half to even. Needs |x| <= 65504.
+fn round_to_half(x: vec4<f32>) -> vec4<f32> {
+    let bits = bitcast<vec4<u32>>(x);
+    let normal = bitcast<vec4<f32>>((bits + vec4<u32>(0xfffu) + ((bits >> vec4<u32>(13u)) & vec4<u32>(1u))) & vec4<u32>(0xffffe000u));
+    let subnormal = round(x * 16777216.0) * (1.0 / 16777216.0);
+    return select(normal, subnormal, abs(x) < vec4<f32>(6.103515625e-5));
 }
 
 struct TonemappedComposite {
@@ -251,11 +268,11 @@ struct TonemappedComposite {
 // saving the separate tone-mapping pass; the composite itself is kept too (half floats),
 // so an exposure or grading edit tone-maps it again without re-running this pass. The
 // value tone-mapped here is the one the half-float target stores, so both give the same
-// pixels (held to the largest finite half float first: WGSL leaves quantizeToF16 of a value
-// beyond it undefined).
+// pixels: `round_to_half` gives a half float, which the target stores exactly (held to the
+// largest finite half float first).
 @fragment
 fn dof_composite_tonemapped_fs(in: FullscreenOut) -> TonemappedComposite {
-    let composite = quantizeToF16(min(dof_composite(in), vec4<f32>(65504.0)));
+    let composite = round_to_half(min(dof_composite(in), vec4<f32>(65504.0)));
     return TonemappedComposite(vec4<f32>(tonemap_color(composite.rgb), 1.0), composite);
 }
 

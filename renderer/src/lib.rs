@@ -551,13 +551,10 @@ impl Renderer {
         } else if matches!(input.view, DebugView::SsaoWide | DebugView::SsaoTight) && input.look.ssao.enabled {
             // Only these views have the blur carry the sets' own terms (`SSAO_SET_TERMS`).
             Stage::Ssao
-        } else if frame::runs_dof(input)
-            && (!(held.look.dof.enabled && held.view.uses_dof())
-                || (input.view.is_tonemapped() && !held.view.is_tonemapped()))
-        {
-            // DoF for a view that shows it after one that did not run it; and for a
-            // tone-mapped view after a DoF debug view, whose composite was kept unrounded
-            // (the fused composite tone-maps the value rounded to half precision).
+        } else if frame::runs_dof(input) && !(held.look.dof.enabled && held.view.uses_dof()) {
+            // DoF for a view that shows it after one that did not run it. After a DoF debug
+            // view the kept composite is tone-mapped alone: the fused composite tone-maps
+            // the value rounded as the half-float target rounds it (`round_to_half`).
             Stage::Dof
         } else {
             Stage::View

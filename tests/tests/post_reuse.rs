@@ -121,6 +121,9 @@ fn each_edit_re_runs_only_from_its_stage_and_gives_a_whole_frames_pixels() {
         // Only the sets' views have the blur carry the wide and tight terms.
         ("final to ssao-wide", DebugView::Final, |_, _, v| *v = DebugView::SsaoWide, Some(Stage::Ssao)),
         ("ssao-tight to final", DebugView::SsaoTight, |_, _, v| *v = DebugView::Final, Some(Stage::Dof)),
+        // The CoC view runs the composite too (kept in the half-float target) and the
+        // final view tone-maps it alone.
+        ("coc view to final", DebugView::Coc, |_, _, v| *v = DebugView::Final, Some(Stage::View)),
         ("nothing", DebugView::Final, |_, _, _| {}, Some(Stage::View)),
         ("shadow map size", DebugView::Final, |l, _, _| l.lighting.shadow_map_size = 1024, None),
     ];
@@ -182,4 +185,48 @@ fn every_view_switch_gives_a_whole_frames_pixels() {
         }
     }
     assert!(expected[0] != expected[1], "the final and lighting views differ");
+}
+
+/// Both DoF composite pipelines round the composite to a half float themselves
+/// (`round_to_half`, half-float subnormals below 6.1e-5 included), so the half-float target
+/// stores it exactly and tone-mapping the kept composite again (an exposure edit, a switch
+/// from a DoF debug view) gives the fused composite's pixels, whatever the driver's own
+/// rounding (lavapipe's is towards zero). A look lit only by a faint ambient light puts the
+/// HDR image in the subnormal range; +10 EV makes it visible. (`round_to_half` without its
+/// subnormal branch fails this by 835 bytes; the debug-view composite left to the target's
+/// own rounding failed the view switches by 219 bytes.)
+#[test]
+fn kept_composite_rounds_like_the_fused_composite_down_to_half_subnormals() {
+    let gpu = gpu();
+    let scene = builtin::game();
+    let camera = scene.default_camera();
+    let mut dim = LookSettings::default();
+    dim.dof.enabled = true;
+    dim.dof.focal_depth_m = 12.0;
+    dim.lighting.ambient_intensity = 1e-4;
+    dim.lighting.sun_intensity = 0.0;
+    dim.lighting.local_light_intensity = 0.0;
+    dim.tonemap.exposure_ev = 10.0;
+    let mut whole = renderer(&gpu, &scene, 256, 128);
+    whole.set_reuse(false);
+    let final_input = FrameInput { camera: &camera, look: &dim, view: DebugView::Final };
+    let expected = whole.render_rgba8(&final_input).unwrap();
+    let lit = expected.chunks(4).filter(|p| (1..200).contains(&p[0].max(p[1]).max(p[2]))).count();
+    assert!(lit > 256 * 128 / 4, "the faint ambient light shows at +10 EV ({lit} pixels)");
+
+    let mut after_coc = renderer(&gpu, &scene, 256, 128);
+    after_coc.render(&FrameInput { camera: &camera, look: &dim, view: DebugView::Coc });
+    let got = after_coc.render_rgba8(&final_input).unwrap();
+    assert_eq!(after_coc.last_resumed(), Some(Stage::View), "the kept composite is tone-mapped alone");
+    let differing = expected.iter().zip(&got).filter(|(x, y)| x != y).count();
+    assert_eq!(differing, 0, "CoC view to final: {differing} bytes differ from a whole frame");
+
+    let mut brighter = dim.clone();
+    brighter.tonemap.exposure_ev = 9.0;
+    let mut after_exposure = renderer(&gpu, &scene, 256, 128);
+    after_exposure.render(&FrameInput { camera: &camera, look: &brighter, view: DebugView::Final });
+    let got = after_exposure.render_rgba8(&final_input).unwrap();
+    assert_eq!(after_exposure.last_resumed(), Some(Stage::ToneMap));
+    let differing = expected.iter().zip(&got).filter(|(x, y)| x != y).count();
+    assert_eq!(differing, 0, "exposure edit: {differing} bytes differ from a whole frame");
 }
