@@ -279,6 +279,12 @@ impl BenchEdit {
         }
     }
 
+    /// The name with its article, as the report's sentences read ("an exposure", "a dof").
+    pub fn with_article(self) -> String {
+        let article = if self.name().starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+        format!("{article} {}", self.name())
+    }
+
     /// The look and camera after the edit.
     pub fn apply(
         self,
@@ -994,7 +1000,7 @@ fn bench_edit(
     EditReport {
         edit,
         stage: stage.map_or("whole frame".to_string(), |s| s.name().to_string()),
-        edited: stats(&format!("frame after a {} edit", edit.name()), edited),
+        edited: stats(&format!("frame after {} edit", edit.with_article()), edited),
         whole: stats("whole frame (no reuse)", whole),
     }
 }
@@ -1023,8 +1029,8 @@ pub fn format_report(report: &BenchReport) -> String {
     }
     if let Some(edit) = &report.edit {
         out.push_str(&format!(
-            "\nafter a {} edit the frame re-runs from {} (wall clock, {} frames):\n",
-            edit.edit.name(),
+            "\nafter {} edit the frame re-runs from {} (wall clock, {} frames):\n",
+            edit.edit.with_article(),
             edit.stage,
             report.frames
         ));

@@ -183,7 +183,7 @@ fn bench_edits_and_a_game_scene_sized_to_match_a_peer() {
             .arg(&json),
     );
     assert!(table.contains("scene game (20 props, 10 lights) (21 objects, 10 lights)"), "{table}");
-    assert!(table.contains("after a exposure edit the frame re-runs from tone map"), "{table}");
+    assert!(table.contains("after an exposure edit the frame re-runs from tone map"), "{table}");
     assert!(table.contains("ratio (edited / whole)"), "{table}");
     let text = std::fs::read_to_string(&json).unwrap();
     assert!(text.contains("\"objects\": 21") && text.contains("\"lights\": 10"), "{text}");
