@@ -45,14 +45,21 @@ fn spow(x: vec3<f32>, y: vec3<f32>) -> vec3<f32> {
 // Switches (renderer/src/switches.rs): TONE_CURVE -1 reads the curve from the uniform, 0..3
 // compiles in that curve alone; TONE_CONTRAST and TONE_GAMMA false compile out the power
 // curves. lavapipe evaluates every side of a uniform branch, so the general pipeline pays
-// for all three curves.
+// for all three curves. TONE_WHITE_BALANCE and TONE_LIFT_GAIN false compile out a white
+// balance that is the identity and a neutral lift and gain, which leave every value as it
+// is (1 x + 0 y + 0 z is x, and 1 (c + 0 (1 - c)) is c, for finite values); together they
+// are about 10 % of the fused composite on lavapipe (uniform reads and arithmetic per pixel).
 override TONE_CURVE: i32 = -1;
 override TONE_CONTRAST: bool = true;
 override TONE_GAMMA: bool = true;
+override TONE_WHITE_BALANCE: bool = true;
+override TONE_LIFT_GAIN: bool = true;
 
 fn tonemap_color(hdr: vec3<f32>) -> vec3<f32> {
     var c = max(hdr, vec3<f32>(0.0)) * frame.tone.exposure_scale;
-    c = vec3<f32>(dot(frame.tone.white_balance_row0.xyz, c), dot(frame.tone.white_balance_row1.xyz, c), dot(frame.tone.white_balance_row2.xyz, c));
+    if (TONE_WHITE_BALANCE) {
+        c = vec3<f32>(dot(frame.tone.white_balance_row0.xyz, c), dot(frame.tone.white_balance_row1.xyz, c), dot(frame.tone.white_balance_row2.xyz, c));
+    }
     c = max(c, vec3<f32>(0.0));
     let op = select(frame.tone.curve, u32(max(TONE_CURVE, 0)), TONE_CURVE >= 0);
     if (op == OP_ACES_FITTED) {
@@ -71,7 +78,9 @@ fn tonemap_color(hdr: vec3<f32>) -> vec3<f32> {
     if (TONE_CONTRAST && frame.tone.contrast != 1.0) {
         c = 0.18 * spow(c / 0.18, vec3<f32>(frame.tone.contrast));
     }
-    c = frame.tone.gain.rgb * (c + frame.tone.lift.rgb * (vec3<f32>(1.0) - c));
+    if (TONE_LIFT_GAIN) {
+        c = frame.tone.gain.rgb * (c + frame.tone.lift.rgb * (vec3<f32>(1.0) - c));
+    }
     if (TONE_GAMMA && any(frame.tone.inv_gamma.rgb != vec3<f32>(1.0))) {
         c = spow(c, frame.tone.inv_gamma.rgb);
     }

@@ -44,6 +44,12 @@ pub struct ShaderSwitches {
     pub tone_contrast: bool,
     /// tonemap_curves.wgsl `TONE_GAMMA`: the gamma power curve (`tone.inv_gamma` not 1).
     pub tone_gamma: bool,
+    /// tonemap_curves.wgsl `TONE_WHITE_BALANCE`: the white-balance matrix (not the identity,
+    /// which it is exactly at temperature and tint 0).
+    pub tone_white_balance: bool,
+    /// tonemap_curves.wgsl `TONE_LIFT_GAIN`: the lift and gain grade (`tone.lift` not 0 or
+    /// `tone.gain` not 1).
+    pub tone_lift_gain: bool,
     /// ssao.wgsl `SSAO_FALLOFF_POWER`: the falloff's `pow` (exponent not 1).
     pub ssao_falloff_power: bool,
     /// gbuffer_read.wgsl `EMISSIVE_TARGET`: the G-buffer's emissive target is fetched
@@ -70,6 +76,9 @@ impl ShaderSwitches {
             tone_curve: tone.curve,
             tone_contrast: tone.contrast != 1.0,
             tone_gamma: tone.inv_gamma.truncate() != glam::Vec3::ONE,
+            tone_white_balance: [tone.white_balance_row0, tone.white_balance_row1, tone.white_balance_row2]
+                != [glam::Vec4::X, glam::Vec4::Y, glam::Vec4::Z],
+            tone_lift_gain: tone.lift.truncate() != glam::Vec3::ZERO || tone.gain.truncate() != glam::Vec3::ONE,
             ssao_falloff_power: ssao.falloff_exponent != 1.0,
             emissive_target: !at_most(frame.emissive_target, 0.5),
             ssao_set_terms: [crate::DebugView::SsaoWide, crate::DebugView::SsaoTight]
@@ -79,7 +88,7 @@ impl ShaderSwitches {
     }
 
     /// The WGSL override names, in [`ShaderSwitches::constants`] order.
-    pub const NAMES: [&'static str; 12] = [
+    pub const NAMES: [&'static str; 14] = [
         "SUN_SHADOWS",
         "SUN_PCF_KERNEL",
         "SPOT_PCF_KERNEL",
@@ -89,13 +98,15 @@ impl ShaderSwitches {
         "TONE_CURVE",
         "TONE_CONTRAST",
         "TONE_GAMMA",
+        "TONE_WHITE_BALANCE",
+        "TONE_LIFT_GAIN",
         "SSAO_FALLOFF_POWER",
         "EMISSIVE_TARGET",
         "SSAO_SET_TERMS",
     ];
 
     /// Every switch as (WGSL override name, value).
-    pub fn constants(&self) -> [(&'static str, i32); 12] {
+    pub fn constants(&self) -> [(&'static str, i32); 14] {
         let b = i32::from;
         let values = [
             b(self.sun_shadows),
@@ -107,6 +118,8 @@ impl ShaderSwitches {
             self.tone_curve as i32,
             b(self.tone_contrast),
             b(self.tone_gamma),
+            b(self.tone_white_balance),
+            b(self.tone_lift_gain),
             b(self.ssao_falloff_power),
             b(self.emissive_target),
             b(self.ssao_set_terms),

@@ -28,6 +28,13 @@ const LOOKS: &[(&str, Edit)] = &[
         l.grading.gamma = [1.1, 0.9, 1.0];
     }),
     ("Filmic", |l| l.tonemap.operator = ToneOperator::Filmic),
+    ("white balance", |l| l.grading.temperature = 30.0),
+    ("tint, lift and gain", |l| {
+        l.grading.tint = -20.0;
+        l.grading.lift = [0.02, 0.0, 0.01];
+        l.grading.gain = [1.1, 1.0, 0.95];
+    }),
+    ("gain alone", |l| l.grading.gain = [1.0, 1.0, 0.9]),
     ("Linear", |l| l.tonemap.operator = ToneOperator::Linear),
 ];
 
@@ -75,6 +82,7 @@ fn switches_follow_the_uniforms() {
     assert!(!off.sun_shadows && !off.translucent_shadows && !off.ssao && !off.ambient_specular);
     assert!(!off.sun_pcf_kernel && !off.spot_pcf_kernel, "a 0-texel radius is one tap");
     assert!(off.tone_contrast && off.tone_gamma);
+    assert!(off.tone_white_balance && off.tone_lift_gain, "a zero matrix and a zero gain change values");
     assert!(!off.ssao_falloff_power, "the default falloff is linear");
     assert!(!off.emissive_target, "no material writes the emissive target");
     assert!(!off.ssao_set_terms, "the final view shows no SSAO set alone");
@@ -86,12 +94,22 @@ fn switches_follow_the_uniforms() {
     frame.tone.contrast = 1.0;
     frame.tone.inv_gamma = glam::Vec4::ONE;
     frame.tone.curve = 2;
+    frame.tone.white_balance_row0 = glam::Vec4::X;
+    frame.tone.white_balance_row1 = glam::Vec4::Y;
+    frame.tone.white_balance_row2 = glam::Vec4::Z;
+    frame.tone.gain = glam::Vec4::ONE;
     frame.emissive_target = 1.0;
     frame.debug_view = DebugView::SsaoTight.shader_id();
     let on = ShaderSwitches::of(&frame, &ssao);
     assert!(on.emissive_target && on.ssao_set_terms);
     assert!(on.sun_shadows && on.translucent_shadows && on.sun_pcf_kernel && on.ssao && on.ambient_specular);
     assert!(!on.tone_contrast && !on.tone_gamma);
+    assert!(!on.tone_white_balance && !on.tone_lift_gain, "the identity and a neutral lift and gain");
+    // The default look's grade is neutral: both compiled out.
+    let look = LookSettings::default();
+    frame.tone = lookdev_renderer::uniforms::ToneUniform::new(&look.tonemap, &look.grading);
+    let default = ShaderSwitches::of(&frame, &ssao);
+    assert!(!default.tone_white_balance && !default.tone_lift_gain, "{default:?}");
     assert_eq!(on.tone_curve, 2);
     // Every switch is an override some module declares.
     for name in ShaderSwitches::NAMES {

@@ -127,6 +127,11 @@ fn xy_to_lms(x: f64, y: f64) -> [f64; 3] {
 /// neutralises, so the image gets warmer; positive tint raises y (a greener light), so the
 /// image gets more magenta. Computed in f64 and rounded to f32.
 pub fn white_balance_matrix(temperature: f32, tint: f32) -> [[f32; 3]; 3] {
+    // D65 adapted to D65: the identity, exactly (computed, it is off by rounding),
+    // so that the shaders can compile the matrix out (`TONE_WHITE_BALANCE`).
+    if temperature == 0.0 && tint == 0.0 {
+        return [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    }
     let t1 = temperature / 65.0;
     let t2 = tint / 65.0;
     let x = D65_X - t1 * if t1 < 0.0 { 0.1 } else { 0.05 };
@@ -321,7 +326,7 @@ mod tests {
         for i in 0..3 {
             for j in 0..3 {
                 let e = if i == j { 1.0 } else { 0.0 };
-                assert!((m[i][j] - e).abs() < 1e-4, "{m:?}");
+                assert_eq!(m[i][j], e, "{m:?}");
             }
         }
     }
