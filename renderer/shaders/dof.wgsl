@@ -243,7 +243,7 @@ fn dof_level(t: texture_2d<f32>, pixel: vec2<i32>, ratio: f32) -> vec3<f32> {
 // rounding the driver's half-float conversion uses (lavapipe's rounds towards zero).
 @fragment
 fn dof_composite_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
-    return round_to_half(min(dof_composite(in), vec4<f32>(65504.0)));
+    return round_to_half(dof_composite(in));
 }
 
 // x rounded to the nearest half float, ties to even, subnormals kept: a value a half-float
@@ -251,8 +251,10 @@ fn dof_composite_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
 // to nearest or towards zero; lavapipe's is towards zero). Cheaper than quantizeToF16 on
 // lavapipe (the fused composite 0.92x), which may also flush subnormals. Normal halves: the
 // float's 13 low mantissa bits rounded away, ties to even; below 2^-14 halves are the
-// multiples of 2^-24, and round() rounds half to even. Needs |x| <= 65504.
-fn round_to_half(x: vec4<f32>) -> vec4<f32> {
+// multiples of 2^-24, and round() rounds half to even. Values above the largest finite half
+// float, 65504, are held to it first (the composite is never negative).
+fn round_to_half(value: vec4<f32>) -> vec4<f32> {
+    let x = min(value, vec4<f32>(65504.0));
     let bits = bitcast<vec4<u32>>(x);
     let normal = bitcast<vec4<f32>>((bits + vec4<u32>(0xfffu) + ((bits >> vec4<u32>(13u)) & vec4<u32>(1u))) & vec4<u32>(0xffffe000u));
     let subnormal = round(x * 16777216.0) * (1.0 / 16777216.0);
@@ -268,11 +270,10 @@ struct TonemappedComposite {
 // saving the separate tone-mapping pass; the composite itself is kept too (half floats),
 // so an exposure or grading edit tone-maps it again without re-running this pass. The
 // value tone-mapped here is the one the half-float target stores, so both give the same
-// pixels: `round_to_half` gives a half float, which the target stores exactly (held to the
-// largest finite half float first).
+// pixels: `round_to_half` gives a half float, which the target stores exactly.
 @fragment
 fn dof_composite_tonemapped_fs(in: FullscreenOut) -> TonemappedComposite {
-    let composite = round_to_half(min(dof_composite(in), vec4<f32>(65504.0)));
+    let composite = round_to_half(dof_composite(in));
     return TonemappedComposite(vec4<f32>(tonemap_color(composite.rgb), 1.0), composite);
 }
 

@@ -553,8 +553,9 @@ impl Renderer {
             Stage::Ssao
         } else if frame::runs_dof(input) && !(held.look.dof.enabled && held.view.uses_dof()) {
             // DoF for a view that shows it after one that did not run it. After a DoF debug
-            // view the kept composite is tone-mapped alone: the fused composite tone-maps
-            // the value rounded as the half-float target rounds it (`round_to_half`).
+            // view the kept composite is tone-mapped alone: both composite pipelines round
+            // it to a half float themselves (dof.wgsl `round_to_half`), so the target holds
+            // exactly the value the fused composite tone-maps.
             Stage::Dof
         } else {
             Stage::View

@@ -13,8 +13,9 @@
 //! shader's own test, so a specialised pipeline gives exactly the pixels the general one
 //! does. Two switches have no run-time test behind them: `TONE_WHITE_BALANCE` and
 //! `TONE_LIFT_GAIN` are off where the work leaves every value exactly as it is (the identity
-//! matrix; a lift of 0 and a gain of 1), which is the same guarantee. [`PipelineVariants`] keeps one pipeline per combination a pass has seen. It builds
-//! each the first time it is needed, and falls back to the general pipeline if that fails.
+//! matrix; a lift of 0 and a gain of 1), which is the same guarantee. [`PipelineVariants`]
+//! keeps one pipeline per combination a pass has seen. It builds each the first time it is
+//! needed, and falls back to the general pipeline if that fails.
 
 use std::collections::{HashMap, HashSet};
 

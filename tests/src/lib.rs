@@ -27,6 +27,11 @@ pub fn renderer(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> Renderer {
     r
 }
 
+/// How many bytes differ between two images of the same size (0: the same pixels).
+pub fn differing_bytes(a: &[u8], b: &[u8]) -> usize {
+    a.iter().zip(b).filter(|(x, y)| x != y).count()
+}
+
 /// A flat quad in the XZ plane (normal +Y), `size` metres on a side, centred at the origin.
 pub fn quad_mesh(size: f32) -> Mesh {
     let h = size * 0.5;

@@ -7,7 +7,7 @@
 use lookdev_renderer::scene::builtin;
 use lookdev_renderer::settings::Stage;
 use lookdev_renderer::{DebugView, FrameInput, LookSettings, Renderer};
-use lookdev_tests::{gpu, renderer};
+use lookdev_tests::{differing_bytes, gpu, renderer};
 
 #[test]
 fn resumed_frames_equal_whole_frames() {
@@ -73,7 +73,7 @@ fn resumed_frames_equal_whole_frames() {
                 resumed.render_from(stage, &FrameInput { camera: &camera, look: b, view });
                 let got =
                     lookdev_renderer::gpu::read_texture(&gpu.device, &gpu.queue, resumed.output_texture()).unwrap();
-                let differing = whole.iter().zip(&got).filter(|(x, y)| x != y).count();
+                let differing = differing_bytes(&whole, &got);
                 assert_eq!(differing, 0, "{scene_name} {name} {view:?}: {differing} bytes differ from a whole frame");
                 // And back to A.
                 resumed.render_from(stage, &FrameInput { camera: &camera, look: &a, view });
@@ -91,14 +91,21 @@ fn resumed_frames_equal_whole_frames() {
     }
 }
 
+/// The default look with DoF on, focused at 12 m (the game scene's middle distance), so the
+/// fused composite runs and blurs.
+fn dof_look() -> LookSettings {
+    let mut look = LookSettings::default();
+    look.dof.enabled = true;
+    look.dof.focal_depth_m = 12.0;
+    look
+}
+
 #[test]
 fn each_edit_re_runs_only_from_its_stage_and_gives_a_whole_frames_pixels() {
     let gpu = gpu();
     let scene = builtin::game();
     let camera = scene.default_camera();
-    let mut a = LookSettings::default();
-    a.dof.enabled = true;
-    a.dof.focal_depth_m = 12.0;
+    let a = dof_look();
     type Edit = fn(&mut LookSettings, &mut lookdev_renderer::Camera, &mut DebugView);
     let cases: &[(&str, DebugView, Edit, Option<Stage>)] = &[
         ("exposure", DebugView::Final, |l, _, _| l.tonemap.exposure_ev = 1.0, Some(Stage::ToneMap)),
@@ -137,7 +144,7 @@ fn each_edit_re_runs_only_from_its_stage_and_gives_a_whole_frames_pixels() {
         let got = reused.render_rgba8(&input_b).unwrap();
         assert_eq!(reused.last_resumed(), expected, "{name}: resumed at the edit's stage");
         let whole = renderer(&gpu, &scene, 256, 128).render_rgba8(&input_b).unwrap();
-        let differing = whole.iter().zip(&got).filter(|(x, y)| x != y).count();
+        let differing = differing_bytes(&whole, &got);
         assert_eq!(differing, 0, "{name}: {differing} bytes differ from a whole frame");
     }
     // With reuse off (the bench), every frame is whole.
@@ -180,7 +187,7 @@ fn every_view_switch_gives_a_whole_frames_pixels() {
             }
             reused.render(&FrameInput { camera: &camera, look: &look, view: from });
             let got = reused.render_rgba8(&FrameInput { camera: &camera, look: &look, view: to }).unwrap();
-            let differing = expected[j].iter().zip(&got).filter(|(x, y)| x != y).count();
+            let differing = differing_bytes(&expected[j], &got);
             assert_eq!(differing, 0, "{from:?} to {to:?}: {differing} bytes differ from a whole frame");
         }
     }
@@ -200,9 +207,7 @@ fn kept_composite_rounds_like_the_fused_composite_down_to_half_subnormals() {
     let gpu = gpu();
     let scene = builtin::game();
     let camera = scene.default_camera();
-    let mut dim = LookSettings::default();
-    dim.dof.enabled = true;
-    dim.dof.focal_depth_m = 12.0;
+    let mut dim = dof_look();
     dim.lighting.ambient_intensity = 1e-4;
     dim.lighting.sun_intensity = 0.0;
     dim.lighting.local_light_intensity = 0.0;
@@ -218,7 +223,7 @@ fn kept_composite_rounds_like_the_fused_composite_down_to_half_subnormals() {
     after_coc.render(&FrameInput { camera: &camera, look: &dim, view: DebugView::Coc });
     let got = after_coc.render_rgba8(&final_input).unwrap();
     assert_eq!(after_coc.last_resumed(), Some(Stage::View), "the kept composite is tone-mapped alone");
-    let differing = expected.iter().zip(&got).filter(|(x, y)| x != y).count();
+    let differing = differing_bytes(&expected, &got);
     assert_eq!(differing, 0, "CoC view to final: {differing} bytes differ from a whole frame");
 
     let mut brighter = dim.clone();
@@ -227,6 +232,6 @@ fn kept_composite_rounds_like_the_fused_composite_down_to_half_subnormals() {
     after_exposure.render(&FrameInput { camera: &camera, look: &brighter, view: DebugView::Final });
     let got = after_exposure.render_rgba8(&final_input).unwrap();
     assert_eq!(after_exposure.last_resumed(), Some(Stage::ToneMap));
-    let differing = expected.iter().zip(&got).filter(|(x, y)| x != y).count();
+    let differing = differing_bytes(&expected, &got);
     assert_eq!(differing, 0, "exposure edit: {differing} bytes differ from a whole frame");
 }

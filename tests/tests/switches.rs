@@ -9,7 +9,7 @@ use lookdev_renderer::settings::ToneOperator;
 use lookdev_renderer::switches::ShaderSwitches;
 use lookdev_renderer::uniforms::FrameUniforms;
 use lookdev_renderer::{DebugView, FrameInput, LookSettings};
-use lookdev_tests::{gpu, renderer};
+use lookdev_tests::{differing_bytes, gpu, renderer};
 
 type Edit = fn(&mut LookSettings);
 
@@ -63,7 +63,7 @@ fn specialised_pipelines_draw_the_general_pipelines_pixels() {
             let expected = general.render_rgba8(&input).unwrap();
             let mut specialised = renderer(&gpu, &scene, 256, 128);
             let got = specialised.render_rgba8(&input).unwrap();
-            let differing = expected.iter().zip(&got).filter(|(a, b)| a != b).count();
+            let differing = differing_bytes(&expected, &got);
             assert_eq!(differing, 0, "{name} ({view:?}): {differing} bytes differ from the general pipelines'");
             seen.insert(specialised.shader_switches().expect("a specialised frame"));
         }
@@ -146,7 +146,7 @@ fn a_scene_without_emission_leaves_the_emissive_target_out_with_the_same_pixels(
         let input = FrameInput { camera: &camera, look: &look, view };
         let expected = kept.render_rgba8(&input).unwrap();
         let got = left_out.render_rgba8(&input).unwrap();
-        let differing = expected.iter().zip(&got).filter(|(a, b)| a != b).count();
+        let differing = differing_bytes(&expected, &got);
         assert_eq!(differing, 0, "{view:?}: {differing} bytes differ with the emissive target left out");
         assert!(left_out.shader_switches().is_some_and(|s| !s.emissive_target));
     }
