@@ -729,6 +729,8 @@ pub struct BenchReport {
     pub gpu_frame: PassStats,
     /// Submit-to-finished wall-clock time per frame on the CPU.
     pub wall_frame: PassStats,
+    /// The same without timestamp queries (see [`measure_frames`]).
+    pub untimed_frame: Option<PassStats>,
     pub edit: Option<EditReport>,
 }
 
@@ -757,7 +759,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
     require_timestamps(&gpu, &renderer)?;
     renderer.set_profiling(true);
     let input = FrameInput { camera: &camera, look: &look, view: DebugView::Final };
-    let measured = measure_frames(&mut renderer, &input, args.frames, 3);
+    let measured = measure_frames(&mut renderer, &input, args.frames, 3, true);
     let edit = args.edit.map(|edit| bench_edit(&gpu, &mut renderer, edit, &look, &camera, args.frames));
     gpu_errors("benchmarking")?;
     let report = BenchReport {
@@ -779,6 +781,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         passes: measured.passes,
         gpu_frame: measured.gpu_frame,
         wall_frame: measured.wall_frame,
+        untimed_frame: measured.untimed_frame,
         edit,
     };
     if let Some(path) = &args.json {
@@ -858,13 +861,13 @@ pub fn bench_tiers(args: &BenchArgs) -> Result<String> {
         eprintln!("lookdev: tier {}", tier.name());
         let look = tier.apply(&setup.look);
         let input = FrameInput { camera: &setup.camera, look: &look, view: DebugView::Final };
-        rows.push((tier, measure_frames(&mut renderer, &input, args.frames, 3)));
+        rows.push((tier, measure_frames(&mut renderer, &input, args.frames, 3, true)));
     }
     gpu_errors("benchmarking the tiers")?;
     let (width, height) = renderer.size();
     let high = rows.iter().find(|(t, _)| *t == FrameTier::High).map_or(1.0, |(_, m)| m.gpu_frame.median_ms);
     let mut out = format!(
-        "lookdev bench --tiers: {} ({} objects, {} lights) at {width}x{height}, {} frames, {}\n{:<8} {:>14} {:>14} {:>9}  {}\n",
+        "lookdev bench --tiers: {} ({} objects, {} lights) at {width}x{height}, {} frames, {}\n{:<8} {:>14} {:>14} {:>14} {:>9}  {}\n",
         setup.scene.name,
         setup.scene.objects.len(),
         setup.scene.lights.len(),
@@ -873,15 +876,17 @@ pub fn bench_tiers(args: &BenchArgs) -> Result<String> {
         "tier",
         "GPU frame ms",
         "wall ms",
+        "untimed ms",
         "vs high",
         "what it sets"
     );
     for (tier, m) in &rows {
         out.push_str(&format!(
-            "{:<8} {:>14.1} {:>14.1} {:>8.2}x  {}\n",
+            "{:<8} {:>14.1} {:>14.1} {:>14.1} {:>8.2}x  {}\n",
             tier.name(),
             m.gpu_frame.median_ms,
             m.wall_frame.median_ms,
+            m.untimed_frame.as_ref().map_or(f64::NAN, |u| u.median_ms),
             m.gpu_frame.median_ms / high.max(1e-9),
             tier.help()
         ));
@@ -910,6 +915,10 @@ pub struct Measured {
     pub passes: Vec<PassStats>,
     pub gpu_frame: PassStats,
     pub wall_frame: PassStats,
+    /// The same whole frames drawn without timestamp queries, as the editor draws them when
+    /// it is not profiling: the figure to compare with another engine's frame time (None
+    /// when not asked for).
+    pub untimed_frame: Option<PassStats>,
 }
 
 impl Measured {
@@ -919,13 +928,25 @@ impl Measured {
     }
 }
 
-/// Render `frames` whole frames of `input` (after 3 warm-up frames) on a profiling
-/// renderer, shadow maps included as if the sun moved every frame, with a progress bar on
-/// stderr (hidden when it is not a terminal).
-pub fn measure_frames(renderer: &mut Renderer, input: &FrameInput, frames: u32, warm_up: u32) -> Measured {
+/// Render `frames` whole frames of `input` (after `warm_up` frames) on a profiling renderer,
+/// shadow maps included as if the sun moved every frame, with a progress bar on stderr
+/// (hidden when it is not a terminal). With `untimed`, each timed frame is followed by the
+/// same whole frame drawn without timestamp queries (reuse off), timed on the CPU from
+/// submission to the GPU finishing, as the editor draws when it is not profiling: the figure
+/// to compare with an engine that writes no timestamps (on lavapipe the two differ by less
+/// than the machine's noise).
+pub fn measure_frames(
+    renderer: &mut Renderer,
+    input: &FrameInput,
+    frames: u32,
+    warm_up: u32,
+    untimed: bool,
+) -> Measured {
     let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
     let mut gpu_totals = Vec::new();
     let mut walls = Vec::new();
+    let mut untimed_walls = Vec::new();
+    let reuse = renderer.reuses();
     let bar = indicatif::ProgressBar::new(u64::from(frames + warm_up)).with_style(
         indicatif::ProgressStyle::with_template(&format!(
             "{{bar:40}} {{pos}}/{{len}} frames ({warm_up} warm-up), {{elapsed}} elapsed, ETA {{eta}}"
@@ -938,16 +959,28 @@ pub fn measure_frames(renderer: &mut Renderer, input: &FrameInput, frames: u32, 
         let start = std::time::Instant::now();
         renderer.render(input);
         let wall = start.elapsed().as_secs_f64() * 1e3;
-        if frame < warm_up {
-            continue;
-        }
-        walls.push(wall);
-        gpu_totals.push(renderer.last_timings().iter().map(|t| t.ms).sum());
-        for t in renderer.last_timings() {
-            match per_pass.iter_mut().find(|(name, _)| name == t.label) {
-                Some((_, samples)) => samples.push(t.ms),
-                None => per_pass.push((t.label.to_string(), vec![t.ms])),
+        if frame >= warm_up {
+            walls.push(wall);
+            gpu_totals.push(renderer.last_timings().iter().map(|t| t.ms).sum());
+            for t in renderer.last_timings() {
+                match per_pass.iter_mut().find(|(name, _)| name == t.label) {
+                    Some((_, samples)) => samples.push(t.ms),
+                    None => per_pass.push((t.label.to_string(), vec![t.ms])),
+                }
             }
+        }
+        if untimed {
+            renderer.set_profiling(false);
+            renderer.set_reuse(false);
+            renderer.invalidate_shadows();
+            let start = std::time::Instant::now();
+            renderer.render(input);
+            let _ = renderer.device().poll(wgpu::PollType::wait_indefinitely());
+            if frame >= warm_up {
+                untimed_walls.push(start.elapsed().as_secs_f64() * 1e3);
+            }
+            renderer.set_reuse(reuse);
+            renderer.set_profiling(true);
         }
     }
     bar.finish_and_clear();
@@ -955,6 +988,7 @@ pub fn measure_frames(renderer: &mut Renderer, input: &FrameInput, frames: u32, 
         passes: per_pass.into_iter().map(|(name, samples)| stats(&name, samples)).collect(),
         gpu_frame: stats("frame (GPU, sum of passes)", gpu_totals),
         wall_frame: stats("frame (wall clock)", walls),
+        untimed_frame: untimed.then(|| stats("frame (wall, no timestamps)", untimed_walls)),
     }
 }
 
@@ -1024,7 +1058,7 @@ pub fn format_report(report: &BenchReport) -> String {
         "median ms",
         "p95 ms"
     );
-    for p in report.passes.iter().chain([&report.gpu_frame, &report.wall_frame]) {
+    for p in report.passes.iter().chain([&report.gpu_frame, &report.wall_frame]).chain(&report.untimed_frame) {
         out.push_str(&format!("{:<28} {:>11.3} {:>11.3}\n", p.pass, p.median_ms, p.p95_ms));
     }
     if let Some(edit) = &report.edit {
@@ -1066,7 +1100,7 @@ fn serde_json_string(report: &BenchReport) -> String {
         )
     });
     format!(
-        "{{\n  \"scene\": \"{}\",\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": \"{}\",\n  \"load_s\": {:.6},\n  \"upload_s\": {:.6},\n  \"textures\": {},\n  \"objects\": {},\n  \"lights\": {},\n  \"texture_bytes\": {},\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}{}\n}}\n",
+        "{{\n  \"scene\": \"{}\",\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": \"{}\",\n  \"load_s\": {:.6},\n  \"upload_s\": {:.6},\n  \"textures\": {},\n  \"objects\": {},\n  \"lights\": {},\n  \"texture_bytes\": {},\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}{}{}\n}}\n",
         report.scene.replace('\\', "\\\\").replace('"', "\\\""),
         report.width,
         report.height,
@@ -1081,6 +1115,7 @@ fn serde_json_string(report: &BenchReport) -> String {
         passes.join(",\n"),
         pass(&report.gpu_frame),
         pass(&report.wall_frame),
+        report.untimed_frame.as_ref().map_or(String::new(), |p| format!(",\n  \"untimed_frame\": {}", pass(p))),
         edit
     )
 }

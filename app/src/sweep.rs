@@ -67,7 +67,7 @@ pub fn sweep(args: &BenchArgs, counts: &[usize]) -> Result<(Vec<SweepRow>, Strin
         let mut time = |path: RenderPath| {
             eprintln!("lookdev: {lights} lights, {} path", path.name());
             r.set_path(path);
-            measure_frames(r, &input, args.frames, 1)
+            measure_frames(r, &input, args.frames, 1, false)
         };
         let deferred = time(RenderPath::Deferred);
         let forward = time(RenderPath::Forward);

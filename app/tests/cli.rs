@@ -165,6 +165,13 @@ fn bench_reports_every_pass() {
     }
     let text = std::fs::read_to_string(&json).unwrap();
     assert!(text.contains("\"median_ms\"") && text.contains("\"p95_ms\""), "{text}");
+    // The same whole frames drawn without timestamps (the figure the Bevy comparison uses):
+    // in the table and in the JSON, with a real time.
+    assert!(table.contains("frame (wall, no timestamps)"), "{table}");
+    let untimed = text.lines().find(|l| l.contains("\"untimed_frame\"")).unwrap_or_else(|| panic!("{text}"));
+    let median: f64 =
+        untimed.split("\"median_ms\": ").nth(1).and_then(|r| r.split(',').next()).unwrap().parse().unwrap();
+    assert!(median > 0.0, "{untimed}");
     // Load time and texture memory are reported (the story scene has one texture).
     assert!(table.contains("scene loaded in") && table.contains("1 textures"), "{table}");
     assert!(text.contains("\"load_s\"") && text.contains("\"texture_bytes\""), "{text}");

@@ -516,6 +516,11 @@ impl Renderer {
         self.reuse = on;
     }
 
+    /// Whether frames reuse the kept targets ([`Renderer::set_reuse`]).
+    pub fn reuses(&self) -> bool {
+        self.reuse
+    }
+
     /// The stage the last frame resumed at; None when it was a whole frame.
     pub fn last_resumed(&self) -> Option<settings::Stage> {
         self.last_resumed
