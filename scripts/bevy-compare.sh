@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Bevy comparison, measured in one run: the game arena (`--props 300 --lights 128`,
 # 1280x720, SSAO and depth of field, the sun's shadows redrawn every frame) drawn by lookdev
-# and by Bevy 0.19 (compare/bevy, the same placements from the same generator and seed),
+# and by Bevy 0.19 (compare/bevy, which draws lookdev's own scene: the same triangles),
 # alternately, ROUNDS times, so the shared machine's drift hits both alike. Prints each
 # round's frame times and ratio and the median ratio; the JSON and a screenshot of every
 # run stay in OUT, and the last round's Bevy frame becomes screenshots/bevy-arena.png.
@@ -38,7 +38,7 @@ ratios=()
 for round in $(seq 1 "$ROUNDS"); do
   "$lookdev_bin" bench --props 300 --lights 128 --size "$SIZE" --frames 10 --json "$OUT/lookdev-$round.json" >/dev/null
   xvfb-run -a -s "-screen 0 ${SIZE}x24" "$bevy_bin" --props 300 --lights 128 --size "$SIZE" \
-    --ssao "$BEVY_SSAO" --frames 10 --json --screenshot "$OUT/bevy-$round.png" >"$OUT/bevy-$round.json" 2>"$OUT/bevy-$round.log"
+    --ssao "$BEVY_SSAO" --frames 10 --screenshot "$OUT/bevy-$round.png" >"$OUT/bevy-$round.json" 2>"$OUT/bevy-$round.log"
   l=$(lookdev_ms "$OUT/lookdev-$round.json")
   b=$(bevy_ms "$OUT/bevy-$round.json")
   r=$(awk -v b="$b" -v l="$l" 'BEGIN { printf "%.2f", b / l }')
