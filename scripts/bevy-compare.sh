@@ -6,7 +6,7 @@
 # round's frame times and ratio and the median ratio; the JSON and a screenshot of every
 # run stay in OUT, and the last round's Bevy frame becomes screenshots/bevy-arena.png.
 #   needs: what `lookdev bench` needs (lavapipe), plus xvfb for Bevy's window and a first
-#          Bevy build (about 40 minutes on two cores; compare/bevy is its own workspace, so
+#          Bevy build (about 12 minutes on two cores; compare/bevy is its own workspace, so
 #          the project's own build and tests never compile Bevy)
 #   usage: bash scripts/bevy-compare.sh [ROUNDS] [BEVY_SSAO]   (defaults 3, high: Bevy's
 #          default quality; medium takes 8 samples a pixel, lookdev's default 16 at quarter size)

@@ -760,7 +760,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
     renderer.set_profiling(true);
     let input = FrameInput { camera: &camera, look: &look, view: DebugView::Final };
     let measured = measure_frames(&mut renderer, &input, args.frames, 3, true);
-    let edit = args.edit.map(|edit| bench_edit(&gpu, &mut renderer, edit, &look, &camera, args.frames));
+    let edit = args.edit.map(|edit| bench_edit(&mut renderer, edit, &look, &camera, args.frames));
     gpu_errors("benchmarking")?;
     let report = BenchReport {
         scene: match (args.scene.props.is_some() || args.scene.lights.is_some(), args.scene.scene.is_empty()) {
@@ -973,11 +973,9 @@ pub fn measure_frames(
             renderer.set_profiling(false);
             renderer.set_reuse(false);
             renderer.invalidate_shadows();
-            let start = std::time::Instant::now();
-            renderer.render(input);
-            let _ = renderer.device().poll(wgpu::PollType::wait_indefinitely());
+            let wall = render_and_wait_ms(renderer, input);
             if frame >= warm_up {
-                untimed_walls.push(start.elapsed().as_secs_f64() * 1e3);
+                untimed_walls.push(wall);
             }
             renderer.set_reuse(reuse);
             renderer.set_profiling(true);
@@ -992,11 +990,19 @@ pub fn measure_frames(
     }
 }
 
+/// Render one frame with profiling off and wait for the GPU to finish it: its wall-clock time
+/// from submission, in ms.
+fn render_and_wait_ms(renderer: &mut Renderer, input: &FrameInput) -> f64 {
+    let start = std::time::Instant::now();
+    renderer.render(input);
+    let _ = renderer.device().poll(wgpu::PollType::wait_indefinitely());
+    start.elapsed().as_secs_f64() * 1e3
+}
+
 /// Time `frames` frames that alternate between the look and camera before and after `edit`,
 /// first as whole frames (reuse off, the shadow maps redrawn as in the main measurement),
 /// then as the editor renders them (only the passes the edit affects).
 fn bench_edit(
-    gpu: &Gpu,
     renderer: &mut Renderer,
     edit: BenchEdit,
     look: &LookSettings,
@@ -1017,12 +1023,10 @@ fn bench_edit(
             if whole {
                 renderer.invalidate_shadows();
             }
-            let start = std::time::Instant::now();
-            renderer.render(&inputs[frame as usize % 2]);
-            let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+            let wall = render_and_wait_ms(renderer, &inputs[frame as usize % 2]);
             // The first frame follows the main measurement's look: not an edit.
             if frame > 0 {
-                walls.push(start.elapsed().as_secs_f64() * 1e3);
+                walls.push(wall);
                 stage = renderer.last_resumed();
             }
         }

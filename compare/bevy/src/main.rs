@@ -32,8 +32,8 @@ struct Options {
     height: u32,
     frames: usize,
     warmup: Duration,
-    ssao: ScreenSpaceAmbientOcclusionQualityLevel,
-    ssao_name: String,
+    /// Bevy's SSAO quality by name (low, medium, high, ultra).
+    ssao: String,
     cascades: usize,
     screenshot: Option<String>,
 }
@@ -54,8 +54,7 @@ fn parse_options() -> Options {
         height: 720,
         frames: 20,
         warmup: Duration::from_secs(30),
-        ssao: ScreenSpaceAmbientOcclusionQualityLevel::High,
-        ssao_name: "high".into(),
+        ssao: "high".into(),
         cascades: 1,
         screenshot: None,
     };
@@ -76,21 +75,25 @@ fn parse_options() -> Options {
                 o.height = h.parse().unwrap_or_else(|_| usage());
             }
             "--ssao" => {
-                let v = value();
-                o.ssao = match v.as_str() {
-                    "low" => ScreenSpaceAmbientOcclusionQualityLevel::Low,
-                    "medium" => ScreenSpaceAmbientOcclusionQualityLevel::Medium,
-                    "high" => ScreenSpaceAmbientOcclusionQualityLevel::High,
-                    "ultra" => ScreenSpaceAmbientOcclusionQualityLevel::Ultra,
-                    _ => usage(),
-                };
-                o.ssao_name = v;
+                o.ssao = value();
+                ssao_quality(&o.ssao); // an unknown name stops here with the usage
             }
             "--screenshot" => o.screenshot = Some(value()),
             _ => usage(),
         }
     }
     o
+}
+
+/// Bevy's SSAO quality called `name` (the usage for another name).
+fn ssao_quality(name: &str) -> ScreenSpaceAmbientOcclusionQualityLevel {
+    match name {
+        "low" => ScreenSpaceAmbientOcclusionQualityLevel::Low,
+        "medium" => ScreenSpaceAmbientOcclusionQualityLevel::Medium,
+        "high" => ScreenSpaceAmbientOcclusionQualityLevel::High,
+        "ultra" => ScreenSpaceAmbientOcclusionQualityLevel::Ultra,
+        _ => usage(),
+    }
 }
 
 /// Linear RGB from lookdev's colours.
@@ -197,7 +200,7 @@ fn setup(
         }),
         Exposure { ev100: 11.0 },
         Transform::from_translation(eye).looking_at(target, up),
-        ScreenSpaceAmbientOcclusion { quality_level: options.ssao, ..default() },
+        ScreenSpaceAmbientOcclusion { quality_level: ssao_quality(&options.ssao), ..default() },
         // Focused at the default look's focal depth. Bevy's circle of confusion is physical
         // (from the lens); at a real f-number it would be under a pixel here and its blur
         // nearly free, so the aperture is opened until the far edge of the view (about 60 m)
@@ -255,7 +258,7 @@ fn time_frames(
             options.lights,
             options.width,
             options.height,
-            options.ssao_name,
+            options.ssao,
             options.cascades,
             timing.warm_frames,
             sorted.len()
