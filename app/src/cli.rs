@@ -120,6 +120,11 @@ pub struct SceneArgs {
     /// same pixels; for measuring what culling saves).
     #[arg(long)]
     pub no_culling: bool,
+    /// Draw both sides of every mesh (by default the back faces of closed meshes with
+    /// opaque single-sided materials are culled: the same surfaces from half the triangles;
+    /// for measuring what that saves).
+    #[arg(long)]
+    pub two_sided: bool,
     /// Draw with the general pipelines, which test every switch (shadow filter, translucent
     /// shadows, SSAO, tone curve...) at run time, instead of ones with what the look switches
     /// off compiled out (the same pixels; for measuring what specialising saves).
@@ -471,6 +476,7 @@ fn headless_renderer(scene: &Scene, (width, height): (u32, u32), args: &SceneArg
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue, width, height)?;
     renderer.set_path(args.path.into());
     renderer.set_culling(!args.no_culling);
+    renderer.set_back_face_culling(!args.two_sided);
     renderer.set_specialised(!args.general_pipelines);
     renderer.try_set_scene(scene)?;
     gpu_errors("uploading the scene")?;

@@ -89,6 +89,9 @@ pub struct FrameCtx<'a> {
     /// The camera's view frustum: the G-buffer and forward passes leave out the objects
     /// wholly outside it (None: culling is off, [`crate::Renderer::set_culling`]).
     pub frustum: Option<crate::gpu_scene::Frustum>,
+    /// The draws of closed meshes cull their back faces in the G-buffer, the forward path
+    /// and the sun's shadow map ([`crate::Renderer::set_back_face_culling`]).
+    pub cull_back_faces: bool,
     pub(crate) timer: Option<&'a GpuTimer>,
 }
 

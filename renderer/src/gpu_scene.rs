@@ -141,6 +141,12 @@ pub struct Draw {
     /// Alpha-masked: cut at the material's cutoff (else the passes use pipelines without a
     /// discard, which keeps early depth testing).
     pub alpha_test: bool,
+    /// Back faces culled in the G-buffer, the forward path and the sun's shadow map: an
+    /// opaque, single-sided material on a mesh that is closed and wound outwards
+    /// ([`crate::scene::closed`]), under a transform that does not mirror it. Its back
+    /// faces are hidden from a viewer (or the sun) outside it; half the triangles reach
+    /// the rasteriser.
+    pub cull_back: bool,
     /// World-space centre and radius of the object's bounding sphere (for sorting).
     pub center: Vec3,
     pub radius: f32,
@@ -469,6 +475,7 @@ impl GpuScene {
         let mut object_bounds = Vec::new();
         let mut forward_light_indices: Vec<u32> = Vec::new();
         let default_material = Material::default();
+        let closed: Vec<bool> = scene.meshes.iter().map(crate::scene::closed::closed_outward).collect();
         // Objects ordered by material and mesh, so that those sharing both get consecutive
         // instance indices and can be drawn as one instanced draw (below).
         let material_of = |o: &crate::scene::Object| o.material.min(scene.materials.len().saturating_sub(1));
@@ -500,6 +507,10 @@ impl GpuScene {
                     light_block,
                     textured,
                     alpha_test: material.alpha_mode == AlphaMode::Mask,
+                    cull_back: material.alpha_mode == AlphaMode::Opaque
+                        && !material.double_sided
+                        && closed[object.mesh]
+                        && object.world_from_object.determinant() > 0.0,
                     chunk,
                     first_index,
                     index_count,
@@ -893,8 +904,8 @@ fn merge_instances(draws: Vec<Draw>) -> Vec<Draw> {
             && !draw.transparent
             && (last.chunk, last.first_index, last.index_count, last.base_vertex, last.material)
                 == (draw.chunk, draw.first_index, draw.index_count, draw.base_vertex, draw.material)
-            && (last.casts_shadow, last.textured, last.alpha_test)
-                == (draw.casts_shadow, draw.textured, draw.alpha_test)
+            && (last.casts_shadow, last.textured, last.alpha_test, last.cull_back)
+                == (draw.casts_shadow, draw.textured, draw.alpha_test, draw.cull_back)
             && draw.object == last.object + last.instances
         {
             last.instances += draw.instances;

@@ -91,6 +91,8 @@ pub struct Renderer {
     reuse: bool,
     /// Leave out the objects outside the camera's frustum ([`Renderer::set_culling`]).
     culling: bool,
+    /// Cull the back faces of closed meshes ([`Renderer::set_back_face_culling`]).
+    back_face_culling: bool,
     /// Draw with specialised pipelines ([`Renderer::set_specialised`]).
     specialise: bool,
     /// The switches the last frame's pipelines were specialised for.
@@ -174,6 +176,7 @@ impl Renderer {
             light_focus: None,
             reuse: true,
             culling: true,
+            back_face_culling: true,
             specialise: true,
             last_switches: None,
             path: RenderPath::Deferred,
@@ -470,6 +473,26 @@ impl Renderer {
         }
     }
 
+    /// Whether the G-buffer, the forward path and the sun's shadow map cull the back faces
+    /// of the opaque, single-sided draws of closed meshes ([`gpu_scene::Draw::cull_back`];
+    /// on by default: the same surfaces from half the triangles; off draws both sides of
+    /// every mesh, for measuring what it saves; a test compares both).
+    pub fn set_back_face_culling(&mut self, on: bool) {
+        if on != self.back_face_culling {
+            self.back_face_culling = on;
+            self.held = None;
+            self.shadow_valid = false;
+        }
+    }
+
+    /// How many of the scene's opaque draws cull their back faces, and how many opaque
+    /// draws there are.
+    pub fn back_face_culled_draws(&self) -> (usize, usize) {
+        let opaque = self.gpu_scene.draws.iter().filter(|d| !d.transparent);
+        let (culled, all) = opaque.fold((0, 0), |(c, a), d| (c + usize::from(d.cull_back), a + 1));
+        (culled, all)
+    }
+
     /// The camera's view frustum at this renderer's aspect ratio.
     fn camera_frustum(&self, camera: &Camera) -> gpu_scene::Frustum {
         let aspect = self.targets.width as f32 / self.targets.height.max(1) as f32;
@@ -607,6 +630,7 @@ impl Renderer {
             input: *input,
             light_focus: self.focused_volume(),
             frustum: self.culling.then(|| self.camera_frustum(input.camera)),
+            cull_back_faces: self.back_face_culling,
             timer: self.timer.as_ref().filter(|_| self.profiling),
         };
         self.passes.record(&mut ctx, plan);

@@ -379,6 +379,107 @@ fn opaque_objects_sharing_a_mesh_and_material_are_one_instanced_draw() {
     assert!(calls * 4 < scene.objects.len(), "{calls} calls for {} objects", scene.objects.len());
 }
 
+/// Which draws cull their back faces: only opaque, single-sided materials on closed meshes
+/// wound outwards under a transform that does not mirror them. Five boxes and a plane: the
+/// plain box is culled; a double-sided, an alpha-masked and a mirrored box and the (open)
+/// plane are drawn from both sides.
+#[test]
+fn only_closed_single_sided_opaque_draws_cull_back_faces() {
+    use lookdev_renderer::scene::{AlphaMode, Material, Object, shapes};
+    let matte = |name: &str| Material { name: name.into(), ..Default::default() };
+    let scene = Scene {
+        name: "culling".into(),
+        meshes: vec![shapes::cuboid(Vec3::ONE), quad_mesh(4.0)],
+        materials: vec![
+            matte("single-sided"),
+            Material { double_sided: true, ..matte("double-sided") },
+            Material { alpha_mode: AlphaMode::Mask, ..matte("masked") },
+            matte("floor"),
+        ],
+        objects: vec![
+            object_at(0, 0, Mat4::from_translation(vec3(-2.0, 0.5, 0.0))),
+            object_at(0, 1, Mat4::from_translation(vec3(0.0, 0.5, 0.0))),
+            object_at(0, 2, Mat4::from_translation(vec3(2.0, 0.5, 0.0))),
+            Object {
+                name: "mirrored".into(),
+                ..object_at(
+                    0,
+                    0,
+                    Mat4::from_scale_rotation_translation(
+                        vec3(-1.0, 1.0, 1.0),
+                        Default::default(),
+                        vec3(0.0, 0.5, 2.0),
+                    ),
+                )
+            },
+            object_at(1, 3, Mat4::IDENTITY),
+        ],
+        ..Default::default()
+    };
+    let gpu = gpu();
+    let mut r = renderer(&gpu, &scene, W, H);
+    assert_eq!(r.back_face_culled_draws(), (1, 5), "(culled, opaque) draws");
+    // From inside the culled box only its back faces face the camera: culled, they leave
+    // the view to the floor and the sky; drawn, they fill it.
+    let inside = camera(vec3(-2.0, 0.5, 0.0), vec3(0.0, 0.5, 0.0));
+    let look = LookSettings::default();
+    let mut frame = |on| {
+        r.set_back_face_culling(on);
+        r.render_rgba8(&FrameInput { camera: &inside, look: &look, view: DebugView::Final }).unwrap()
+    };
+    let (culled, two_sided) = (frame(true), frame(false));
+    let differing = culled.chunks_exact(4).zip(two_sided.chunks_exact(4)).filter(|(a, b)| a != b).count();
+    assert!(differing * 2 > (W * H) as usize, "from inside the box, culling changed only {differing} pixels");
+}
+
+/// Culling the back faces of closed meshes draws the same surfaces from half the
+/// triangles: the game, story and arena scenes, deferred and forward, with it on and off
+/// (`set_back_face_culling`). Drawn two-sided, a single-sided back face can win a
+/// silhouette pixel that the front face's edge leaves out (the rasteriser's tie rule
+/// between two triangles of opposite winding along their shared edge), showing its
+/// away-facing normal as a dark speck; those pixels are all that may differ: at most
+/// 0.05 % of pixels more than 3/255 apart (at 1280x720 the arena had 7 such of 921 600),
+/// and 1 % at all. The arena's props (boxes, spheres, cylinders) are all culled; its
+/// ground plane is open and is not.
+#[test]
+fn back_face_culling_draws_the_same_surfaces() {
+    use lookdev_renderer::passes::forward::RenderPath;
+    use lookdev_renderer::scene::builtin;
+    let gpu = lookdev_tests::gpu();
+    let look = LookSettings::default();
+    let arena = builtin::game_arena(120, 16);
+    let cases = [("game", builtin::game()), ("story", builtin::story()), ("arena", arena)];
+    for (name, scene) in &cases {
+        let cam = scene.camera.unwrap();
+        let mut r = lookdev_tests::renderer(&gpu, scene, W, H);
+        let (culled, opaque) = r.back_face_culled_draws();
+        assert!(culled > 0, "{name}: no draw culls its back faces ({opaque} opaque draws)");
+        if *name == "arena" {
+            assert_eq!(culled, opaque - 1, "{name}: every prop culled, the ground plane not");
+        }
+        for path in [RenderPath::Deferred, RenderPath::Forward] {
+            r.set_path(path);
+            let mut frame = |on| {
+                r.set_back_face_culling(on);
+                r.render_rgba8(&FrameInput { camera: &cam, look: &look, view: DebugView::Final }).unwrap()
+            };
+            let (culled_frame, two_sided) = (frame(true), frame(false));
+            let pixels = culled_frame.chunks_exact(4).zip(two_sided.chunks_exact(4));
+            let apart = |a: &[u8], b: &[u8]| (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap();
+            let (differing, far) = pixels.fold((0, 0), |(d, f), (a, b)| {
+                let m = apart(a, b);
+                (d + usize::from(m > 0), f + usize::from(m > 3))
+            });
+            let n = (W * H) as usize;
+            println!(
+                "{name}, {path:?}: {culled} of {opaque} opaque draws culled; {differing} pixels differ, {far} by more than 3/255"
+            );
+            assert!(far * 2000 <= n, "{name}, {path:?}: {far} pixels more than 3/255 apart");
+            assert!(differing * 100 <= n, "{name}, {path:?}: {differing} pixels differ");
+        }
+    }
+}
+
 /// Frustum culling leaves out objects without changing a pixel: the game, story and arena
 /// scenes from their cameras and from a low camera that sees a corner of the map, deferred
 /// and forward, with culling on and off; on the game map's low camera most objects are

@@ -44,7 +44,8 @@ impl RenderPath {
 pub struct ForwardPass {
     sky: wgpu::RenderPipeline,
     /// One per (textured, alpha-tested) pair, as in the G-buffer pass.
-    pipelines: [wgpu::RenderPipeline; 4],
+    /// By [`super::gbuffer::variant`], as the G-buffer's.
+    pipelines: [wgpu::RenderPipeline; 6],
     /// Group 3: the shadow-read bindings plus the screen's SSAO term.
     read_layout: wgpu::BindGroupLayout,
     read_bind_group: wgpu::BindGroup,
@@ -70,11 +71,12 @@ impl ForwardPass {
         let sky_layout = Layouts::pipeline_layout(device, "forward sky", &[&layouts.frame]);
         let targets_hdr = [Some(HDR_FORMAT.into())];
         let (sky, pipelines) = capture_errors(device, "creating the forward pipelines", || {
-            let pipeline = |textured: bool, alpha_test: bool| {
+            let pipeline = |v: (bool, bool, bool)| {
+                let (textured, alpha_test, cull_back) = v;
                 scene_pipeline(
                     device,
                     &ScenePipeline {
-                        label: "forward lighting",
+                        label: &super::gbuffer::variant_label("forward lighting", v),
                         layout: &layout,
                         module: &module,
                         vertex_entry: "scene_vs",
@@ -85,12 +87,13 @@ impl ForwardPass {
                         depth_write: false,
                         depth_compare: wgpu::CompareFunction::LessEqual,
                         targets: &targets_hdr,
+                        cull_back,
                     },
                 )
             };
             (
                 fullscreen_pipeline(device, "forward sky", &sky_layout, &module, "forward_sky_fs", HDR_FORMAT),
-                [pipeline(false, false), pipeline(true, false), pipeline(false, true), pipeline(true, true)],
+                super::gbuffer::VARIANTS.map(pipeline),
             )
         })?;
         let read_bind_group = Self::read_group(device, &read_layout, shadow, targets);
@@ -134,8 +137,9 @@ impl ForwardPass {
         pass.set_bind_group(3, &self.read_bind_group, &[]);
         let pipelines: Vec<&wgpu::RenderPipeline> = self.pipelines.iter().collect();
         let list = scene.opaque_front_to_back(ctx.input.camera.eye);
+        let cull = ctx.cull_back_faces;
         scene.draw_visible_with(&mut pass, &list, ctx.frustum.as_ref(), &pipelines, |d| {
-            super::gbuffer::variant(d.textured, d.alpha_test)
+            super::gbuffer::variant(d, cull)
         });
     }
 }

@@ -4,7 +4,8 @@
 //! hardware z-buffer. Materials are glTF's full model, evaluated per pixel: base colour
 //! (times vertex colour), metallic-roughness, a tangent-space normal map on MikkTSpace
 //! tangents, occlusion and emissive textures, each on its own UV set and UV transform;
-//! alpha-masked materials are cut at their cutoff. Sky pixels keep the clear
+//! alpha-masked materials are cut at their cutoff; the back faces of closed meshes are
+//! culled ([`crate::gpu_scene::Draw::cull_back`]). Sky pixels keep the clear
 //! values: depth = far plane, so later passes can tell them apart. A scene without emission
 //! or baked occlusion leaves the emissive target at its clear value (see [`GbufferPass`]).
 //!
@@ -15,14 +16,16 @@
 
 use crate::frame::FrameCtx;
 use crate::gpu::{GpuError, capture_errors};
+use crate::gpu_scene::Draw;
 use crate::layouts::Layouts;
 use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
 use crate::shader;
 use crate::targets::*;
 
-/// Four pipelines, one per (textured, alpha-tested) pair: untextured materials skip the
-/// texture samples, and only alpha-masked ones have a discard (which would turn off early
-/// depth testing for all). There are two sets: one writes all five targets, the other
+/// Six pipelines ([`VARIANTS`]), one per (textured, alpha-tested) pair and two more that
+/// cull back faces for opaque draws of closed meshes ([`crate::gpu_scene::Draw::cull_back`]):
+/// untextured materials skip the texture samples, and only alpha-masked ones have a discard
+/// (which would turn off early depth testing for all). There are two sets: one writes all five targets, the other
 /// leaves the emissive target at its clear value (no emission, occlusion 1), which is what
 /// every material of a scene without emission or baked occlusion would write anyway; on
 /// lavapipe the store costs the pass about a sixth of its time.
@@ -32,14 +35,36 @@ pub struct GbufferPass {
     layout: wgpu::PipelineLayout,
     /// [the emissive target left alone, all five written]; each set built when a scene
     /// first needs it ([`GbufferPass::prepare`]).
-    pipelines: [Option<[wgpu::RenderPipeline; 4]>; 2],
+    pipelines: [Option<[wgpu::RenderPipeline; 6]>; 2],
     /// Which set draws: the uploaded scene writes the emissive target.
     emissive_target: bool,
 }
 
-/// The variant index of a draw: textured + 2 x alpha-tested.
-pub(crate) fn variant(textured: bool, alpha_test: bool) -> usize {
-    textured as usize + 2 * alpha_test as usize
+/// What each pipeline of a scene pass draws, by [`variant`]: (textured, alpha-tested,
+/// back faces culled). Alpha-tested draws are never culled (a cut-out shows the inside).
+pub(crate) const VARIANTS: [(bool, bool, bool); 6] = [
+    (false, false, false),
+    (true, false, false),
+    (false, true, false),
+    (true, true, false),
+    (false, false, true),
+    (true, false, true),
+];
+
+/// The index in [`VARIANTS`] of the pipeline that draws `d`; `cull_back_faces` false
+/// draws both sides of every mesh ([`FrameCtx::cull_back_faces`]).
+pub(crate) fn variant(d: &Draw, cull_back_faces: bool) -> usize {
+    if cull_back_faces && d.cull_back && !d.alpha_test {
+        4 + d.textured as usize
+    } else {
+        d.textured as usize + 2 * d.alpha_test as usize
+    }
+}
+
+/// A scene pipeline's label: `base` and what its variant does.
+pub(crate) fn variant_label(base: &str, (textured, alpha_test, cull_back): (bool, bool, bool)) -> String {
+    let parts = [(textured, " textured"), (alpha_test, " alpha-tested"), (cull_back, " back faces culled")];
+    parts.iter().filter(|(on, _)| *on).fold(base.to_string(), |label, (_, part)| label + part)
 }
 
 impl GbufferPass {
@@ -59,8 +84,7 @@ impl GbufferPass {
         let set = usize::from(emissive_target);
         if self.pipelines[set].is_none() {
             let built = capture_errors(&self.device, "creating the G-buffer pipelines", || {
-                [(false, false), (true, false), (false, true), (true, true)]
-                    .map(|(textured, alpha_test)| self.pipeline(textured, alpha_test, emissive_target))
+                VARIANTS.map(|v| self.pipeline(v, emissive_target))
             })?;
             self.pipelines[set] = Some(built);
         }
@@ -68,7 +92,8 @@ impl GbufferPass {
         Ok(())
     }
 
-    fn pipeline(&self, textured: bool, alpha_test: bool, emissive_target: bool) -> wgpu::RenderPipeline {
+    fn pipeline(&self, v: (bool, bool, bool), emissive_target: bool) -> wgpu::RenderPipeline {
+        let (textured, alpha_test, cull_back) = v;
         let emissive_writes = if emissive_target { wgpu::ColorWrites::ALL } else { wgpu::ColorWrites::empty() };
         let targets = [
             Some(GBUF_DEPTH_FORMAT.into()),
@@ -80,12 +105,7 @@ impl GbufferPass {
         scene_pipeline(
             &self.device,
             &ScenePipeline {
-                label: match (textured, alpha_test) {
-                    (false, false) => "gbuffer",
-                    (true, false) => "gbuffer textured",
-                    (false, true) => "gbuffer alpha-tested",
-                    (true, true) => "gbuffer textured alpha-tested",
-                },
+                label: &variant_label("gbuffer", v),
                 layout: &self.layout,
                 module: &self.module,
                 vertex_entry: "scene_vs",
@@ -96,6 +116,7 @@ impl GbufferPass {
                 depth_write: true,
                 depth_compare: wgpu::CompareFunction::Less,
                 targets: &targets,
+                cull_back,
             },
         )
     }
@@ -131,8 +152,7 @@ impl GbufferPass {
         let set = self.pipelines[usize::from(self.emissive_target)].as_ref();
         let pipelines: Vec<&wgpu::RenderPipeline> = set.expect("prepared for the uploaded scene").iter().collect();
         let list = scene.opaque_front_to_back(ctx.input.camera.eye);
-        scene.draw_visible_with(&mut pass, &list, ctx.frustum.as_ref(), &pipelines, |d| {
-            variant(d.textured, d.alpha_test)
-        });
+        let cull = ctx.cull_back_faces;
+        scene.draw_visible_with(&mut pass, &list, ctx.frustum.as_ref(), &pipelines, |d| variant(d, cull));
     }
 }

@@ -93,8 +93,8 @@ pub fn fullscreen_pipeline_with(
     })
 }
 
-/// A pipeline that draws the scene's meshes (`gpu_scene::vertex_layout`), double-sided:
-/// imported files often have open or flipped meshes.
+/// A pipeline that draws the scene's meshes (`gpu_scene::vertex_layout`), double-sided
+/// (imported files often have open or flipped meshes) unless `cull_back`.
 pub struct ScenePipeline<'a> {
     pub label: &'a str,
     pub layout: &'a wgpu::PipelineLayout,
@@ -110,6 +110,9 @@ pub struct ScenePipeline<'a> {
     pub depth_write: bool,
     pub depth_compare: wgpu::CompareFunction,
     pub targets: &'a [Option<wgpu::ColorTargetState>],
+    /// Cull back faces (counter-clockwise triangles are the front, as in glTF): for the
+    /// draws of closed meshes, [`crate::gpu_scene::Draw::cull_back`].
+    pub cull_back: bool,
 }
 
 /// Build a [`ScenePipeline`].
@@ -134,7 +137,7 @@ pub fn scene_pipeline(device: &wgpu::Device, p: &ScenePipeline) -> wgpu::RenderP
             },
             buffers: &[Some(crate::gpu_scene::vertex_layout()), Some(crate::gpu_scene::instance_layout())],
         },
-        primitive: wgpu::PrimitiveState { cull_mode: None, ..Default::default() },
+        primitive: wgpu::PrimitiveState { cull_mode: p.cull_back.then_some(wgpu::Face::Back), ..Default::default() },
         depth_stencil: Some(wgpu::DepthStencilState {
             format: p.depth_format,
             depth_write_enabled: Some(p.depth_write),

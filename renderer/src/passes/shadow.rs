@@ -1,6 +1,7 @@
 //! Shadow maps (the talk's "Translucent Shadows"), for the sun and for one shadowed spot
 //! light. For each light:
-//! 1. the opaque shadow map: opaque casters, depth only, as usual;
+//! 1. the opaque shadow map: opaque casters, depth only, as usual (in the sun's, the back
+//!    faces of closed meshes culled: [`ShadowPass::opaque_caster_variant`]);
 //! 2. the translucent shadow map: shadow-casting transparencies, z-write on, no alpha test,
 //!    less-equal — the depth of the closest transparency;
 //! 3. its colour buffer, cleared to white: the transparencies again, sorted front to back
@@ -74,8 +75,9 @@ struct ShadowView {
 }
 
 pub struct ShadowPass {
-    /// Depth only, and alpha-tested [untextured, textured] ([`ShadowPass::depth_variant`]).
-    depth_pipelines: [wgpu::RenderPipeline; 3],
+    /// Depth only, alpha-tested [untextured, textured], and depth only with back faces
+    /// culled ([`ShadowPass::opaque_caster_variant`]).
+    depth_pipelines: [wgpu::RenderPipeline; 4],
     /// The translucent filter colour: [untextured, textured].
     color_pipelines: [wgpu::RenderPipeline; 2],
     sun_view: ShadowView,
@@ -133,7 +135,8 @@ impl ShadowPass {
                         fragment: Option<&str>,
                         textured: bool,
                         depth_write: bool,
-                        targets: &[Option<wgpu::ColorTargetState>]| {
+                        targets: &[Option<wgpu::ColorTargetState>],
+                        cull_back: bool| {
             scene_pipeline(
                 device,
                 &ScenePipeline {
@@ -148,6 +151,7 @@ impl ShadowPass {
                     depth_write,
                     depth_compare: wgpu::CompareFunction::LessEqual,
                     targets,
+                    cull_back,
                 },
             )
         };
@@ -167,12 +171,20 @@ impl ShadowPass {
         let (depth_pipelines, color_pipelines) = capture_errors(device, "creating the shadow pipelines", || {
             (
                 [
-                    pipeline("shadow depth", None, false, true, &[]),
-                    pipeline("shadow depth alpha-tested", Some("shadow_fs"), false, true, &[]),
-                    pipeline("shadow depth alpha-tested textured", Some("shadow_fs"), true, true, &[]),
+                    pipeline("shadow depth", None, false, true, &[], false),
+                    pipeline("shadow depth alpha-tested", Some("shadow_fs"), false, true, &[], false),
+                    pipeline("shadow depth alpha-tested textured", Some("shadow_fs"), true, true, &[], false),
+                    pipeline("shadow depth back faces culled", None, false, true, &[], true),
                 ],
                 [false, true].map(|textured| {
-                    pipeline("translucent shadow colour", Some("translucent_color_fs"), textured, false, &color_target)
+                    pipeline(
+                        "translucent shadow colour",
+                        Some("translucent_color_fs"),
+                        textured,
+                        false,
+                        &color_target,
+                        false,
+                    )
                 }),
             )
         })?;
@@ -217,6 +229,16 @@ impl ShadowPass {
     /// A caster's depth pipeline: depth only unless alpha-masked, then [untextured, textured].
     fn depth_variant(draw: &crate::gpu_scene::Draw) -> usize {
         if draw.alpha_test { 1 + draw.textured as usize } else { 0 }
+    }
+
+    /// An opaque caster's depth pipeline, the back faces of closed meshes culled where
+    /// `cull_back_faces` ([`crate::gpu_scene::Draw::cull_back`]). The sun's map culls
+    /// them ([`FrameCtx::cull_back_faces`]): it spans the scene's bounding sphere from
+    /// outside it, so it sees every mesh from outside. The spot light's maps draw both
+    /// sides: the light may sit inside a closed mesh (a lamp's housing, the story's
+    /// projector), which it then sees from inside.
+    fn opaque_caster_variant(draw: &crate::gpu_scene::Draw, cull_back_faces: bool) -> usize {
+        if cull_back_faces && draw.cull_back && !draw.alpha_test { 3 } else { Self::depth_variant(draw) }
     }
 
     pub fn read_layout(&self) -> &wgpu::BindGroupLayout {
@@ -404,7 +426,9 @@ impl ShadowPass {
             let mut pass = Self::depth_only(ctx.encoder, "opaque shadow map", &maps.opaque.view, timestamps);
             pass.set_bind_group(0, ctx.frame, &[]);
             pass.set_bind_group(3, &view.bind_group, &[]);
-            scene.draw_list_with(&mut pass, &scene.list(DrawSet::OpaqueCasters), &depth, Self::depth_variant);
+            let cull = ctx.cull_back_faces && !spot;
+            let casters = scene.list(DrawSet::OpaqueCasters);
+            scene.draw_list_with(&mut pass, &casters, &depth, |d| Self::opaque_caster_variant(d, cull));
         }
         // Without shadow-casting transparencies (or with translucent shadows off) the
         // lighting never reads the translucent maps (ShadowUniform `translucent` is 0), so

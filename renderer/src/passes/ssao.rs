@@ -271,6 +271,7 @@ impl SsaoPass {
                     depth_write: true,
                     depth_compare: wgpu::CompareFunction::Less,
                     targets: &[Some(AO_TEXEL_FORMAT.into())],
+                    cull_back: false,
                 },
             )
         })?;

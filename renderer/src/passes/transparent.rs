@@ -94,6 +94,7 @@ impl TransparentPass {
                     depth_write: false,
                     depth_compare: wgpu::CompareFunction::LessEqual,
                     targets: &targets,
+                    cull_back: false,
                 },
             )
         };

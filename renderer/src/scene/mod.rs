@@ -7,6 +7,7 @@
 //! deterministically, and [`gltf_import`] reads .gltf/.glb files.
 
 pub mod builtin;
+pub mod closed;
 pub mod gltf_animation;
 pub mod gltf_import;
 pub mod shapes;
@@ -197,7 +198,9 @@ pub struct Material {
     pub alpha_cutoff: f32,
     /// Back faces are drawn and lit with the flipped normal. Single-sided materials are
     /// drawn from both sides too (imported meshes are often open), but a back face of a
-    /// single-sided material keeps its normal, as glTF leaves it undefined.
+    /// single-sided material keeps its normal, as glTF leaves it undefined; on a closed
+    /// mesh wound outwards ([`closed`]) the back faces of an opaque single-sided material
+    /// are hidden, and culled.
     pub double_sided: bool,
     /// Casts a shadow: opaque materials into the opaque shadow map, Blend materials into the
     /// translucent shadow map, filtering light by [`Material::filter_color`].

@@ -136,6 +136,13 @@ pub fn rounded_box(size: Vec3, radius: f32, segments: u32) -> Mesh {
     mesh
 }
 
+/// The angle of step `s` of `n` around a full turn, exactly 0 again at `s = n`: the two
+/// copies of a seam's vertex (one per UV side) get bit-identical positions, which is what
+/// makes the mesh closed for [`super::closed::closed_outward`] (and back-face culled).
+fn turn(s: u32, n: u32) -> f32 {
+    TAU * (s % n) as f32 / n as f32
+}
+
 /// A sphere with `segments` steps around the Y axis and `rings` from pole to pole; the
 /// uv seam is at +X, v = 0 at the north pole.
 pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
@@ -143,10 +150,12 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
     let rings = rings.max(2);
     let mut mesh = Mesh { name: "sphere".into(), ..Default::default() };
     for r in 0..=rings {
-        let phi = PI * r as f32 / rings as f32;
+        // The poles exactly on the axis (sin(PI) is not 0 in f32), so that each pole's
+        // vertices share one position.
+        let (sin_phi, cos_phi) = if r == rings { (0.0, -1.0) } else { (PI * r as f32 / rings as f32).sin_cos() };
         for s in 0..=segments {
-            let theta = TAU * s as f32 / segments as f32;
-            let n = Vec3::new(phi.sin() * theta.cos(), phi.cos(), -phi.sin() * theta.sin());
+            let theta = turn(s, segments);
+            let n = Vec3::new(sin_phi * theta.cos(), cos_phi, -sin_phi * theta.sin());
             let uv = Vec2::new(s as f32 / segments as f32, r as f32 / rings as f32);
             mesh.vertices.push(vertex(n * radius, n, uv));
         }
@@ -181,7 +190,7 @@ pub fn frustum(bottom_radius: f32, top_radius: f32, height: f32, segments: u32) 
     // segment's middle angle, so that its normal is the average of the segment's edges.
     for (row, (radius, y)) in [(rt, h2), (rb, -h2)].into_iter().enumerate() {
         for s in 0..=segments {
-            let mut theta = TAU * s as f32 / segments as f32;
+            let mut theta = turn(s, segments);
             if radius == 0.0 && row == 0 {
                 theta += PI / segments as f32;
             }
@@ -210,7 +219,7 @@ pub fn frustum(bottom_radius: f32, top_radius: f32, height: f32, segments: u32) 
         let center = mesh.vertices.len() as u32;
         mesh.vertices.push(vertex(Vec3::Y * y, n, Vec2::new(0.5, 0.5)));
         for s in 0..=segments {
-            let radial = ring(TAU * s as f32 / segments as f32);
+            let radial = ring(turn(s, segments));
             let uv = Vec2::new(0.5 + 0.5 * radial.x, 0.5 + 0.5 * radial.z * n.y);
             mesh.vertices.push(vertex(radial * radius + Vec3::Y * y, n, uv));
         }
@@ -243,10 +252,10 @@ pub fn torus(major_radius: f32, minor_radius: f32, major_segments: u32, minor_se
     let (ms, ns) = (major_segments.max(3), minor_segments.max(3));
     let mut mesh = Mesh { name: "torus".into(), ..Default::default() };
     for i in 0..=ms {
-        let theta = TAU * i as f32 / ms as f32;
+        let theta = turn(i, ms);
         let radial = Vec3::new(theta.cos(), 0.0, -theta.sin());
         for j in 0..=ns {
-            let phi = TAU * j as f32 / ns as f32;
+            let phi = turn(j, ns);
             let n = radial * phi.cos() + Vec3::Y * phi.sin();
             let p = radial * major_radius + n * minor_radius;
             let uv = Vec2::new(i as f32 / ms as f32, j as f32 / ns as f32);
@@ -275,7 +284,7 @@ pub fn crystal(radius: f32, height: f32, sides: u32) -> Mesh {
     let bottom = Vec3::Y * (-height * 0.5);
     let waist_y = -height * 0.5 + height * 0.3;
     let ring = |s: u32| {
-        let theta = TAU * s as f32 / sides as f32;
+        let theta = turn(s, sides);
         Vec3::new(theta.cos() * radius, waist_y, -theta.sin() * radius)
     };
     for s in 0..sides {
