@@ -6,7 +6,7 @@ use glam::{Mat4, Vec3, vec3};
 use lookdev_renderer::reference::tonemap::{srgb_encode, tonemap_pixel};
 use lookdev_renderer::scene::{Camera, LocalLight, LocalLightKind, Scene};
 use lookdev_renderer::settings::{LookSettings, ToneOperator};
-use lookdev_renderer::{DebugView, FrameInput, ViewData};
+use lookdev_renderer::{DebugView, FrameInput, Renderer, ViewData};
 use lookdev_tests::*;
 
 const W: u32 = 256;
@@ -379,6 +379,20 @@ fn opaque_objects_sharing_a_mesh_and_material_are_one_instanced_draw() {
     assert!(calls * 4 < scene.objects.len(), "{calls} calls for {} objects", scene.objects.len());
 }
 
+/// The final image of `camera` with one of the renderer's switches on, then off.
+fn frames_on_and_off(
+    r: &mut Renderer,
+    camera: &Camera,
+    look: &LookSettings,
+    set: impl Fn(&mut Renderer, bool),
+) -> (Vec<u8>, Vec<u8>) {
+    let mut frame = |on| {
+        set(r, on);
+        r.render_rgba8(&FrameInput { camera, look, view: DebugView::Final }).unwrap()
+    };
+    (frame(true), frame(false))
+}
+
 /// Which draws cull their back faces: only opaque, single-sided materials on closed meshes
 /// wound outwards under a transform that does not mirror them. Five boxes and a plane: the
 /// plain box is culled; a double-sided, an alpha-masked and a mirrored box and the (open)
@@ -423,11 +437,7 @@ fn only_closed_single_sided_opaque_draws_cull_back_faces() {
     // the view to the floor and the sky; drawn, they fill it.
     let inside = camera(vec3(-2.0, 0.5, 0.0), vec3(0.0, 0.5, 0.0));
     let look = LookSettings::default();
-    let mut frame = |on| {
-        r.set_back_face_culling(on);
-        r.render_rgba8(&FrameInput { camera: &inside, look: &look, view: DebugView::Final }).unwrap()
-    };
-    let (culled, two_sided) = (frame(true), frame(false));
+    let (culled, two_sided) = frames_on_and_off(&mut r, &inside, &look, Renderer::set_back_face_culling);
     let differing = culled.chunks_exact(4).zip(two_sided.chunks_exact(4)).filter(|(a, b)| a != b).count();
     assert!(differing * 2 > (W * H) as usize, "from inside the box, culling changed only {differing} pixels");
 }
@@ -459,11 +469,7 @@ fn back_face_culling_draws_the_same_surfaces() {
         }
         for path in [RenderPath::Deferred, RenderPath::Forward] {
             r.set_path(path);
-            let mut frame = |on| {
-                r.set_back_face_culling(on);
-                r.render_rgba8(&FrameInput { camera: &cam, look: &look, view: DebugView::Final }).unwrap()
-            };
-            let (culled_frame, two_sided) = (frame(true), frame(false));
+            let (culled_frame, two_sided) = frames_on_and_off(&mut r, &cam, &look, Renderer::set_back_face_culling);
             let pixels = culled_frame.chunks_exact(4).zip(two_sided.chunks_exact(4));
             let apart = |a: &[u8], b: &[u8]| (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap();
             let (differing, far) = pixels.fold((0, 0), |(d, f), (a, b)| {
@@ -509,11 +515,7 @@ fn frustum_culling_changes_no_pixel() {
         assert!(visible_lights > 0 && visible_lights <= lights, "{name}: {visible_lights} of {lights} lights visible");
         for path in [RenderPath::Deferred, RenderPath::Forward] {
             r.set_path(path);
-            let mut frame = |culling| {
-                r.set_culling(culling);
-                r.render_rgba8(&FrameInput { camera: &cam, look: &look, view: DebugView::Final }).unwrap()
-            };
-            let (culled, all) = (frame(true), frame(false));
+            let (culled, all) = frames_on_and_off(&mut r, &cam, &look, Renderer::set_culling);
             let differing = culled.chunks_exact(4).zip(all.chunks_exact(4)).filter(|(a, b)| a != b).count();
             assert_eq!(differing, 0, "{name}, {path:?}: {differing} pixels differ with culling");
         }
