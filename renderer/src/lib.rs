@@ -488,9 +488,8 @@ impl Renderer {
     /// How many of the scene's opaque draws cull their back faces, and how many opaque
     /// draws there are.
     pub fn back_face_culled_draws(&self) -> (usize, usize) {
-        let opaque = self.gpu_scene.draws.iter().filter(|d| !d.transparent);
-        let (culled, all) = opaque.fold((0, 0), |(c, a), d| (c + usize::from(d.cull_back), a + 1));
-        (culled, all)
+        let opaque: Vec<&gpu_scene::Draw> = self.gpu_scene.draws.iter().filter(|d| !d.transparent).collect();
+        (opaque.iter().filter(|d| d.cull_back).count(), opaque.len())
     }
 
     /// The camera's view frustum at this renderer's aspect ratio.

@@ -22,13 +22,14 @@ use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
 use crate::shader;
 use crate::targets::*;
 
-/// Six pipelines ([`VARIANTS`]), one per (textured, alpha-tested) pair and two more that
-/// cull back faces for opaque draws of closed meshes ([`crate::gpu_scene::Draw::cull_back`]):
-/// untextured materials skip the texture samples, and only alpha-masked ones have a discard
-/// (which would turn off early depth testing for all). There are two sets: one writes all five targets, the other
-/// leaves the emissive target at its clear value (no emission, occlusion 1), which is what
-/// every material of a scene without emission or baked occlusion would write anyway; on
-/// lavapipe the store costs the pass about a sixth of its time.
+/// Six pipelines ([`VARIANTS`]): one per (textured, alpha-tested) pair, and two more that
+/// cull back faces for the opaque draws of closed meshes
+/// ([`crate::gpu_scene::Draw::cull_back`]). Untextured materials skip the texture samples,
+/// and only alpha-masked ones have a discard (which would turn off early depth testing for
+/// all). There are two sets: one writes all five targets, the other leaves the emissive
+/// target at its clear value (no emission, occlusion 1), which is what every material of a
+/// scene without emission or baked occlusion would write anyway; on lavapipe the store
+/// costs the pass about a sixth of its time.
 pub struct GbufferPass {
     device: wgpu::Device,
     module: wgpu::ShaderModule,
