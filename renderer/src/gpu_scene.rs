@@ -145,7 +145,7 @@ pub struct Draw {
     /// opaque, single-sided material on a mesh that is closed and wound outwards
     /// ([`crate::scene::closed`]), under a transform that does not mirror it. Its back
     /// faces are hidden from a viewer (or the sun) outside it; half the triangles reach
-    /// the rasteriser.
+    /// the rasteriser. Never set on alpha-masked draws, whose cut-outs show the inside.
     pub cull_back: bool,
     /// World-space centre and radius of the object's bounding sphere (for sorting).
     pub center: Vec3,

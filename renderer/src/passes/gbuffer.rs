@@ -42,7 +42,7 @@ pub struct GbufferPass {
 }
 
 /// What each pipeline of a scene pass draws, by [`variant`]: (textured, alpha-tested,
-/// back faces culled). Alpha-tested draws are never culled (a cut-out shows the inside).
+/// back faces culled). No culled draw is alpha-tested ([`Draw::cull_back`]).
 pub(crate) const VARIANTS: [(bool, bool, bool); 6] = [
     (false, false, false),
     (true, false, false),
@@ -55,7 +55,7 @@ pub(crate) const VARIANTS: [(bool, bool, bool); 6] = [
 /// The index in [`VARIANTS`] of the pipeline that draws `d`; `cull_back_faces` false
 /// draws both sides of every mesh ([`FrameCtx::cull_back_faces`]).
 pub(crate) fn variant(d: &Draw, cull_back_faces: bool) -> usize {
-    if cull_back_faces && d.cull_back && !d.alpha_test {
+    if cull_back_faces && d.cull_back {
         4 + d.textured as usize
     } else {
         d.textured as usize + 2 * d.alpha_test as usize

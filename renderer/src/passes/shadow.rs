@@ -238,7 +238,7 @@ impl ShadowPass {
     /// sides: the light may sit inside a closed mesh (a lamp's housing, the story's
     /// projector), which it then sees from inside.
     fn opaque_caster_variant(draw: &crate::gpu_scene::Draw, cull_back_faces: bool) -> usize {
-        if cull_back_faces && draw.cull_back && !draw.alpha_test { 3 } else { Self::depth_variant(draw) }
+        if cull_back_faces && draw.cull_back { 3 } else { Self::depth_variant(draw) }
     }
 
     pub fn read_layout(&self) -> &wgpu::BindGroupLayout {
