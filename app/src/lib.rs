@@ -8,7 +8,6 @@ pub mod editor;
 pub mod export;
 pub mod import_shot;
 pub mod state;
-pub mod sweep;
 pub mod timeline;
 pub mod ui;
 pub mod viewport;

@@ -19,10 +19,10 @@ fn main() {
                 bench.scene.props.unwrap_or(300),
                 csv.display()
             );
-            lookdev::sweep::redraw(csv, &title).map(|table| print!("{table}"))
+            lookdev::cli::sweep::redraw(csv, &title).map(|table| print!("{table}"))
         }
         Some(Command::Bench(bench)) => match &bench.sweep {
-            Some(counts) => lookdev::sweep::sweep(bench, &counts.0).map(|(_, table)| print!("{table}")),
+            Some(counts) => lookdev::cli::sweep::sweep(bench, &counts.0).map(|(_, table)| print!("{table}")),
             None if bench.tiers => cli::bench_tiers(bench).map(|table| print!("{table}")),
             None if bench.interactive => cli::bench_interactive(bench).map(|table| print!("{table}")),
             None => cli::bench(bench).map(|report| print!("{}", cli::format_report(&report))),

@@ -1,6 +1,9 @@
-//! A [`Scene`] uploaded to the GPU: one vertex and one index buffer for all meshes, object
-//! and material data in storage buffers (the draw's instance index picks the object), one
-//! texture bind group per material, and the light volumes' per-instance data.
+//! A [`Scene`] uploaded to the GPU: the meshes in shared vertex and index buffers (split
+//! where they would pass the device's largest buffer); the objects' transforms, which the
+//! geometry passes read as instance vertex attributes ([`instance_layout`]) and the forward
+//! path also as a storage buffer with each object's light list; one uniform block and one
+//! texture bind group per material; the light volumes' per-instance data; and the draws,
+//! merged into instanced runs, each marked where its back faces cannot show (`Draw::cull_back`).
 
 use glam::{Mat4, Vec3, Vec4};
 use wgpu::util::DeviceExt;

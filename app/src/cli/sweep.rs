@@ -13,7 +13,7 @@ use lookdev_renderer::passes::forward::ForwardPass;
 use lookdev_renderer::passes::lights::LightsPass;
 use lookdev_renderer::{DebugView, FrameInput, Gpu, RenderPath, Renderer};
 
-use crate::cli::{BenchArgs, check_frames, gpu_errors, measure_frames, require_timestamps, setup};
+use super::{BenchArgs, check_frames, gpu_errors, measure_frames, require_timestamps, setup};
 use crate::document::files;
 
 /// One light count's medians, milliseconds.

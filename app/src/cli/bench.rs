@@ -1,0 +1,446 @@
+//! `lookdev bench`: every pass timed with GPU timestamps over many frames (median and p95),
+//! the frame after an edit against a whole one (`--edit`), the quality tiers (`--tiers`) and
+//! a slider step at full and interactive scale (`--interactive`), as a table or JSON.
+
+use anyhow::{Context, Result, bail};
+use lookdev_renderer::settings::FrameTier;
+use lookdev_renderer::{DebugView, FrameInput, Gpu, LookSettings, Renderer, scene};
+
+use super::{BenchArgs, BenchEdit, Setup, gpu_errors, headless_renderer, setup, write_atomic};
+use crate::document::files;
+
+/// `bench --edit`: the frame after an edit against a whole frame, wall clock (render
+/// submitted to GPU finished), medians over the same number of frames.
+#[derive(Clone, Debug)]
+pub struct EditReport {
+    pub edit: BenchEdit,
+    /// The stage the edited frames resumed at ("whole frame" when none).
+    pub stage: String,
+    pub edited: PassStats,
+    pub whole: PassStats,
+}
+
+/// One pass's statistics over the measured frames, in milliseconds.
+#[derive(Clone, Debug)]
+pub struct PassStats {
+    pub pass: String,
+    pub median_ms: f64,
+    pub p95_ms: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct BenchReport {
+    pub scene: String,
+    pub width: u32,
+    pub height: u32,
+    pub frames: u32,
+    pub adapter: String,
+    /// Reading and decoding the scene files, seconds.
+    pub load_s: f64,
+    /// Uploading the scene (mip chains included) and building the renderer, seconds.
+    pub upload_s: f64,
+    pub textures: usize,
+    /// The scene's objects and local lights.
+    pub objects: usize,
+    pub lights: usize,
+    /// GPU memory of the scene's textures with their mips, bytes.
+    pub texture_bytes: u64,
+    pub passes: Vec<PassStats>,
+    /// Sum of the passes' GPU times per frame.
+    pub gpu_frame: PassStats,
+    /// Submit-to-finished wall-clock time per frame on the CPU.
+    pub wall_frame: PassStats,
+    /// The same without timestamp queries (see [`measure_frames`]).
+    pub untimed_frame: Option<PassStats>,
+    pub edit: Option<EditReport>,
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return 0.0;
+    }
+    let rank = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[rank.min(sorted.len() - 1)]
+}
+
+fn stats(name: &str, mut samples: Vec<f64>) -> PassStats {
+    samples.sort_by(|a, b| a.total_cmp(b));
+    PassStats { pass: name.to_string(), median_ms: percentile(&samples, 0.5), p95_ms: percentile(&samples, 0.95) }
+}
+
+pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
+    check_frames(args.frames)?;
+    if let Some(path) = &args.json {
+        files::check_writable(path)?;
+    }
+    let Setup { scene, look, camera, load_s, .. } = setup(&args.scene, None)?;
+    let upload = std::time::Instant::now();
+    let (gpu, mut renderer) = headless_renderer(&scene, args.scene.output_size(&scene), &args.scene)?;
+    let upload_s = upload.elapsed().as_secs_f64();
+    require_timestamps(&gpu, &renderer)?;
+    renderer.set_profiling(true);
+    let input = FrameInput { camera: &camera, look: &look, view: DebugView::Final };
+    let measured = measure_frames(&mut renderer, &input, args.frames, 3, true);
+    let edit = args.edit.map(|edit| bench_edit(&mut renderer, edit, &look, &camera, args.frames));
+    gpu_errors("benchmarking")?;
+    let report = BenchReport {
+        scene: match (args.scene.props.is_some() || args.scene.lights.is_some(), args.scene.scene.is_empty()) {
+            (true, _) => scene.name.clone(),
+            (false, true) => "game".into(),
+            (false, false) => args.scene.scene.join(scene::SCENE_SEPARATOR),
+        },
+        objects: scene.objects.len(),
+        lights: scene.lights.len(),
+        load_s,
+        upload_s,
+        textures: scene.textures.len(),
+        texture_bytes: renderer.texture_bytes(),
+        width: renderer.size().0,
+        height: renderer.size().1,
+        frames: args.frames,
+        adapter: gpu.adapter_description(),
+        passes: measured.passes,
+        gpu_frame: measured.gpu_frame,
+        wall_frame: measured.wall_frame,
+        untimed_frame: measured.untimed_frame,
+        edit,
+    };
+    if let Some(path) = &args.json {
+        let text = serde_json_string(&report);
+        write_atomic(path, |tmp| {
+            std::fs::write(tmp, text).with_context(|| format!("cannot write {}", path.display()))
+        })?;
+    }
+    Ok(report)
+}
+
+/// `lookdev bench --interactive`: the wall-clock time from a slider change (the sun
+/// intensity, as the Lighting tab's slider sets it) to new pixels, as the editor renders it
+/// (only the passes from the lighting stage on, then waiting for the GPU), at full size and
+/// at half size (the editor's default interactive scale while a slider is dragged).
+pub fn bench_interactive(args: &BenchArgs) -> Result<String> {
+    check_frames(args.frames)?;
+    let setup = setup(&args.scene, None)?;
+    let (width, height) = args.scene.output_size(&setup.scene);
+    let (gpu, mut renderer) = headless_renderer(&setup.scene, (width, height), &args.scene)?;
+    let mut rows = Vec::new();
+    for (name, scale) in [("render scale 100 %", 1.0f32), ("interactive scale 50 %", 0.5)] {
+        let size = (((width as f32 * scale).round() as u32).max(8), ((height as f32 * scale).round() as u32).max(8));
+        renderer.resize(size.0, size.1);
+        let mut look = setup.look.clone();
+        let mut samples = Vec::new();
+        let mut stage = None;
+        for frame in 0..args.frames + 2 {
+            // A slider step each frame, as a drag gives.
+            look.lighting.sun_intensity = setup.look.lighting.sun_intensity * if frame % 2 == 0 { 1.05 } else { 0.95 };
+            let start = std::time::Instant::now();
+            renderer.render(&FrameInput { camera: &setup.camera, look: &look, view: DebugView::Final });
+            let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
+            if frame >= 2 {
+                samples.push(start.elapsed().as_secs_f64() * 1e3);
+                stage = renderer.last_resumed();
+            }
+        }
+        rows.push((name, size, stats(name, samples), stage));
+    }
+    gpu_errors("benchmarking the interactive response")?;
+    let mut out = format!(
+        "lookdev bench --interactive: {} at {width}x{height}, a sun-intensity slider step per frame, {} frames, {}\n{:<24} {:>10} {:>12} {:>10}  re-runs from\n",
+        setup.scene.name,
+        args.frames,
+        gpu.adapter_description(),
+        "",
+        "size",
+        "median ms",
+        "p95 ms"
+    );
+    for (name, size, s, stage) in &rows {
+        out.push_str(&format!(
+            "{name:<24} {:>10} {:>12.1} {:>10.1}  {}\n",
+            format!("{}x{}", size.0, size.1),
+            s.median_ms,
+            s.p95_ms,
+            stage.map_or("whole frame", |s| s.name())
+        ));
+    }
+    if let [(_, _, full, _), (_, _, half, _)] = rows.as_slice() {
+        out.push_str(&format!("interactive / full: {:.2}\n", half.median_ms / full.median_ms.max(1e-9)));
+    }
+    Ok(out)
+}
+
+/// `lookdev bench --tiers`: the median GPU and wall-clock frame at each [`FrameTier`] of
+/// the scene's look, and each against High's, as a table.
+pub fn bench_tiers(args: &BenchArgs) -> Result<String> {
+    check_frames(args.frames)?;
+    let setup = setup(&args.scene, None)?;
+    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
+    require_timestamps(&gpu, &renderer)?;
+    renderer.set_profiling(true);
+    let mut rows = Vec::new();
+    for tier in FrameTier::ALL {
+        eprintln!("lookdev: tier {}", tier.name());
+        let look = tier.apply(&setup.look);
+        let input = FrameInput { camera: &setup.camera, look: &look, view: DebugView::Final };
+        rows.push((tier, measure_frames(&mut renderer, &input, args.frames, 3, true)));
+    }
+    gpu_errors("benchmarking the tiers")?;
+    let (width, height) = renderer.size();
+    let high = rows.iter().find(|(t, _)| *t == FrameTier::High).map_or(1.0, |(_, m)| m.gpu_frame.median_ms);
+    let mut out = format!(
+        "lookdev bench --tiers: {} ({} objects, {} lights) at {width}x{height}, {} frames, {}\n{:<8} {:>14} {:>14} {:>14} {:>9}  {}\n",
+        setup.scene.name,
+        setup.scene.objects.len(),
+        setup.scene.lights.len(),
+        args.frames,
+        gpu.adapter_description(),
+        "tier",
+        "GPU frame ms",
+        "wall ms",
+        "untimed ms",
+        "vs high",
+        "what it sets"
+    );
+    for (tier, m) in &rows {
+        out.push_str(&format!(
+            "{:<8} {:>14.1} {:>14.1} {:>14.1} {:>8.2}x  {}\n",
+            tier.name(),
+            m.gpu_frame.median_ms,
+            m.wall_frame.median_ms,
+            m.untimed_frame.as_ref().map_or(f64::NAN, |u| u.median_ms),
+            m.gpu_frame.median_ms / high.max(1e-9),
+            tier.help()
+        ));
+    }
+    Ok(out)
+}
+
+/// `--frames` must ask for at least one frame.
+pub fn check_frames(frames: u32) -> Result<()> {
+    if frames == 0 {
+        bail!("--frames must be at least 1");
+    }
+    Ok(())
+}
+
+/// Benchmarks time passes with GPU timestamps: say so when the adapter has none.
+pub fn require_timestamps(gpu: &Gpu, renderer: &Renderer) -> Result<()> {
+    if !renderer.can_profile() {
+        bail!("this adapter ({}) has no GPU timestamp queries, so passes cannot be timed", gpu.adapter_description());
+    }
+    Ok(())
+}
+
+/// Per-pass, GPU-frame and wall-clock statistics over some frames.
+pub struct Measured {
+    pub passes: Vec<PassStats>,
+    pub gpu_frame: PassStats,
+    pub wall_frame: PassStats,
+    /// The same whole frames drawn without timestamp queries, as the editor draws them when
+    /// it is not profiling: the figure to compare with another engine's frame time (None
+    /// when not asked for).
+    pub untimed_frame: Option<PassStats>,
+}
+
+impl Measured {
+    /// The median of the passes called `labels`, summed (0 for a pass that did not run).
+    pub fn median_of(&self, labels: &[&str]) -> f64 {
+        self.passes.iter().filter(|p| labels.contains(&p.pass.as_str())).map(|p| p.median_ms).sum()
+    }
+}
+
+/// Render `frames` whole frames of `input` (after `warm_up` frames) on a profiling renderer,
+/// shadow maps included as if the sun moved every frame, with a progress bar on stderr
+/// (hidden when it is not a terminal). With `untimed`, each timed frame is followed by the
+/// same whole frame drawn without timestamp queries (reuse off), timed on the CPU from
+/// submission to the GPU finishing, as the editor draws when it is not profiling: the figure
+/// to compare with an engine that writes no timestamps (on lavapipe the two differ by less
+/// than the machine's noise).
+pub fn measure_frames(
+    renderer: &mut Renderer,
+    input: &FrameInput,
+    frames: u32,
+    warm_up: u32,
+    untimed: bool,
+) -> Measured {
+    let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
+    let mut gpu_totals = Vec::new();
+    let mut walls = Vec::new();
+    let mut untimed_walls = Vec::new();
+    let reuse = renderer.reuses();
+    let bar = indicatif::ProgressBar::new(u64::from(frames + warm_up)).with_style(
+        indicatif::ProgressStyle::with_template(&format!(
+            "{{bar:40}} {{pos}}/{{len}} frames ({warm_up} warm-up), {{elapsed}} elapsed, ETA {{eta}}"
+        ))
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    for frame in 0..frames + warm_up {
+        bar.inc(1);
+        renderer.invalidate_shadows();
+        let start = std::time::Instant::now();
+        renderer.render(input);
+        let wall = start.elapsed().as_secs_f64() * 1e3;
+        if frame >= warm_up {
+            walls.push(wall);
+            gpu_totals.push(renderer.last_timings().iter().map(|t| t.ms).sum());
+            for t in renderer.last_timings() {
+                match per_pass.iter_mut().find(|(name, _)| name == t.label) {
+                    Some((_, samples)) => samples.push(t.ms),
+                    None => per_pass.push((t.label.to_string(), vec![t.ms])),
+                }
+            }
+        }
+        if untimed {
+            renderer.set_profiling(false);
+            renderer.set_reuse(false);
+            renderer.invalidate_shadows();
+            let wall = render_and_wait_ms(renderer, input);
+            if frame >= warm_up {
+                untimed_walls.push(wall);
+            }
+            renderer.set_reuse(reuse);
+            renderer.set_profiling(true);
+        }
+    }
+    bar.finish_and_clear();
+    Measured {
+        passes: per_pass.into_iter().map(|(name, samples)| stats(&name, samples)).collect(),
+        gpu_frame: stats("frame (GPU, sum of passes)", gpu_totals),
+        wall_frame: stats("frame (wall clock)", walls),
+        untimed_frame: untimed.then(|| stats("frame (wall, no timestamps)", untimed_walls)),
+    }
+}
+
+/// Render one frame with profiling off and wait for the GPU to finish it: its wall-clock time
+/// from submission, in ms.
+fn render_and_wait_ms(renderer: &mut Renderer, input: &FrameInput) -> f64 {
+    let start = std::time::Instant::now();
+    renderer.render(input);
+    let _ = renderer.device().poll(wgpu::PollType::wait_indefinitely());
+    start.elapsed().as_secs_f64() * 1e3
+}
+
+/// Time `frames` frames that alternate between the look and camera before and after `edit`,
+/// first as whole frames (reuse off, the shadow maps redrawn as in the main measurement),
+/// then as the editor renders them (only the passes the edit affects).
+fn bench_edit(
+    renderer: &mut Renderer,
+    edit: BenchEdit,
+    look: &LookSettings,
+    camera: &lookdev_renderer::Camera,
+    frames: u32,
+) -> EditReport {
+    let (look_b, camera_b) = edit.apply(look, camera);
+    let inputs = [
+        FrameInput { camera, look, view: DebugView::Final },
+        FrameInput { camera: &camera_b, look: &look_b, view: DebugView::Final },
+    ];
+    renderer.set_profiling(false);
+    let time = |renderer: &mut Renderer, whole: bool| -> (Vec<f64>, Option<lookdev_renderer::settings::Stage>) {
+        renderer.set_reuse(!whole);
+        let mut walls = Vec::new();
+        let mut stage = None;
+        for frame in 0..=frames {
+            if whole {
+                renderer.invalidate_shadows();
+            }
+            let wall = render_and_wait_ms(renderer, &inputs[frame as usize % 2]);
+            // The first frame follows the main measurement's look: not an edit.
+            if frame > 0 {
+                walls.push(wall);
+                stage = renderer.last_resumed();
+            }
+        }
+        (walls, stage)
+    };
+    let (whole, _) = time(renderer, true);
+    let (edited, stage) = time(renderer, false);
+    renderer.set_reuse(true);
+    EditReport {
+        edit,
+        stage: stage.map_or("whole frame".to_string(), |s| s.name().to_string()),
+        edited: stats(&format!("frame after {} edit", edit.with_article()), edited),
+        whole: stats("whole frame (no reuse)", whole),
+    }
+}
+
+/// The bench report as a table.
+pub fn format_report(report: &BenchReport) -> String {
+    let mut out = format!(
+        "lookdev bench: scene {} ({} objects, {} lights) at {}x{}, {} frames, {}\nscene loaded in {:.2} s, uploaded in {:.2} s; {} textures, {:.1} MiB on the GPU with mips\n{:<28} {:>11} {:>11}\n",
+        report.scene,
+        report.objects,
+        report.lights,
+        report.width,
+        report.height,
+        report.frames,
+        report.adapter,
+        report.load_s,
+        report.upload_s,
+        report.textures,
+        report.texture_bytes as f64 / (1024.0 * 1024.0),
+        "pass",
+        "median ms",
+        "p95 ms"
+    );
+    for p in report.passes.iter().chain([&report.gpu_frame, &report.wall_frame]).chain(&report.untimed_frame) {
+        out.push_str(&format!("{:<28} {:>11.3} {:>11.3}\n", p.pass, p.median_ms, p.p95_ms));
+    }
+    if let Some(edit) = &report.edit {
+        out.push_str(&format!(
+            "\nafter {} edit the frame re-runs from {} (wall clock, {} frames):\n",
+            edit.edit.with_article(),
+            edit.stage,
+            report.frames
+        ));
+        for p in [&edit.whole, &edit.edited] {
+            out.push_str(&format!("{:<28} {:>11.3} {:>11.3}\n", p.pass, p.median_ms, p.p95_ms));
+        }
+        out.push_str(&format!("{:<28} {:>11.3}\n", "ratio (edited / whole)", edit.ratio()));
+    }
+    out
+}
+
+impl EditReport {
+    /// The edited frame's median over the whole frame's.
+    pub fn ratio(&self) -> f64 {
+        self.edited.median_ms / self.whole.median_ms.max(1e-9)
+    }
+}
+
+/// A tiny JSON writer for the bench report (keeps serde_json out of the dependency tree).
+fn serde_json_string(report: &BenchReport) -> String {
+    let pass = |p: &PassStats| {
+        format!("{{\"pass\": \"{}\", \"median_ms\": {:.6}, \"p95_ms\": {:.6}}}", p.pass, p.median_ms, p.p95_ms)
+    };
+    let passes: Vec<String> = report.passes.iter().map(|p| format!("    {}", pass(p))).collect();
+    let edit = report.edit.as_ref().map_or(String::new(), |e| {
+        format!(
+            ",\n  \"edit\": {{\"kind\": \"{}\", \"stage\": \"{}\", \"edited\": {}, \"whole\": {}, \"ratio\": {:.6}}}",
+            e.edit.name(),
+            e.stage,
+            pass(&e.edited),
+            pass(&e.whole),
+            e.ratio()
+        )
+    });
+    format!(
+        "{{\n  \"scene\": \"{}\",\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": \"{}\",\n  \"load_s\": {:.6},\n  \"upload_s\": {:.6},\n  \"textures\": {},\n  \"objects\": {},\n  \"lights\": {},\n  \"texture_bytes\": {},\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}{}{}\n}}\n",
+        report.scene.replace('\\', "\\\\").replace('"', "\\\""),
+        report.width,
+        report.height,
+        report.frames,
+        report.adapter.replace('\\', "\\\\").replace('"', "\\\""),
+        report.load_s,
+        report.upload_s,
+        report.textures,
+        report.objects,
+        report.lights,
+        report.texture_bytes,
+        passes.join(",\n"),
+        pass(&report.gpu_frame),
+        pass(&report.wall_frame),
+        report.untimed_frame.as_ref().map_or(String::new(), |p| format!(",\n  \"untimed_frame\": {}", pass(p))),
+        edit
+    )
+}

@@ -1,0 +1,593 @@
+//! The command line (DESIGN.md's contract): `lookdev [FILE]`, `lookdev render`, `lookdev bench`,
+//! `lookdev views`, `lookdev params`, `lookdev diff`, `lookdev export`. Errors come back as
+//! one sentence; `main` prints it to stderr and exits 1. This file holds the arguments and
+//! what every command shares (loading scenes and looks, the render setup, atomic output);
+//! `render.rs` and `bench.rs` are those two commands, `sweep.rs` is `bench --sweep`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Result, anyhow, bail};
+use clap::{Args, Parser, Subcommand};
+use glam::Vec3;
+use lookdev_renderer::settings::FrameTier;
+use lookdev_renderer::{Camera, DebugView, Gpu, LookSettings, RenderPath, Renderer, Scene, scene};
+
+use crate::document::files;
+use crate::timeline::shot::Shot;
+
+mod bench;
+mod render;
+pub mod sweep;
+
+pub use bench::{
+    BenchReport, EditReport, Measured, PassStats, bench, bench_interactive, bench_tiers, check_frames, format_report,
+    measure_frames, require_timestamps,
+};
+pub use render::render;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "lookdev",
+    version,
+    about = "lookdev: a look-development editor over a deferred renderer (StarCraft II: Effects & Techniques)"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// A scene to open in the editor: game, story, or a .gltf/.glb file.
+    pub file: Option<String>,
+    /// A look preset (.look.ron) for the editor to start from.
+    #[arg(long)]
+    pub look: Option<PathBuf>,
+    /// A second look to compare with (the compare panel and the A/B wipe).
+    #[arg(long)]
+    pub compare: Option<PathBuf>,
+    /// Print the full text of GPU errors (and other details) as they happen.
+    #[arg(short, long, global = true)]
+    pub verbose: bool,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Render one frame to a PNG (picture) or EXR (the view's raw float values).
+    Render(RenderArgs),
+    /// Time every pass with GPU timestamps over many frames (median and p95).
+    Bench(BenchArgs),
+    /// List the debug view names for --view.
+    Views,
+    /// List a scene file's cameras (index, name, position, vertical FOV) for --camera.
+    Cameras(CamerasArgs),
+    /// Every look parameter: path, unit, range, default (`--markdown`: the reference page).
+    Params(ParamsArgs),
+    /// The parameters (or shot keys) that differ between two looks or shots (exit 1 when any differ).
+    Diff(DiffArgs),
+    /// Write a look (or a shot) resolved for a game runtime (`*.game.ron`).
+    Export(crate::export::ExportArgs),
+    /// Import a glTF camera animation as a story-mode shot (`*.shot.ron`).
+    ImportShot(crate::import_shot::ImportShotArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct CamerasArgs {
+    /// A .gltf/.glb file (or game, story).
+    pub file: String,
+}
+
+#[derive(Args, Debug)]
+pub struct ParamsArgs {
+    /// Print the Markdown reference (`docs/parameters.md`) instead of the table.
+    #[arg(long)]
+    pub markdown: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct DiffArgs {
+    /// The first look (.look.ron).
+    pub a: PathBuf,
+    /// The second look (.look.ron).
+    pub b: PathBuf,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct SceneArgs {
+    /// game, story, or a path to a .gltf/.glb file (default: the shot's scene, else game).
+    /// Repeat it to load several files into one scene in a shared world frame.
+    #[arg(long)]
+    pub scene: Vec<String>,
+    /// Output size in pixels, WxH (default 1280x720, or 1280 wide at the aspect ratio of
+    /// the --camera when the file gives one).
+    #[arg(long, value_parser = parse_size)]
+    pub size: Option<(u32, u32)>,
+    /// A look preset (.look.ron).
+    #[arg(long)]
+    pub look: Option<PathBuf>,
+    /// Camera position X,Y,Z in metres (needs --target).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub eye: Option<Vec3>,
+    /// Point the camera looks at, X,Y,Z in metres (needs --eye).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    pub target: Option<Vec3>,
+    /// Vertical field of view in degrees.
+    #[arg(long, allow_hyphen_values = true)]
+    pub fov: Option<f32>,
+    /// One of the scene file's cameras, by name or index (see `lookdev cameras`).
+    #[arg(long)]
+    pub camera: Option<String>,
+    /// The game scene rebuilt with this many props on a jittered grid over a 100 m ground,
+    /// to match another engine's benchmark scene (default 300 when only --lights is given).
+    #[arg(long)]
+    pub props: Option<usize>,
+    /// ...and this many small point lights (range 4 m, 1 m above the ground; default 128
+    /// when only --props is given).
+    #[arg(long)]
+    pub lights: Option<usize>,
+    /// How the frame is lit: deferred (the talk's G-buffer and light volumes) or forward
+    /// (the reference: each object lit by every light that reaches it).
+    #[arg(long, value_enum, default_value_t = PathArg::Deferred)]
+    pub path: PathArg,
+    /// A whole-frame quality tier applied to the look: its shadow-map size and filter,
+    /// translucent shadows, SSAO tier and DoF (low, medium, high = the default look's, ultra).
+    #[arg(long, value_enum)]
+    pub tier: Option<TierArg>,
+    /// Draw every object, also those outside the camera's view (culling on by default: the
+    /// same pixels; for measuring what culling saves).
+    #[arg(long)]
+    pub no_culling: bool,
+    /// Draw both sides of every mesh (by default the back faces of closed meshes with
+    /// opaque single-sided materials are culled: the same surfaces from half the triangles;
+    /// for measuring what that saves).
+    #[arg(long)]
+    pub two_sided: bool,
+    /// Draw with the general pipelines, which test every switch (shadow filter, translucent
+    /// shadows, SSAO, tone curve...) at run time, instead of ones with what the look switches
+    /// off compiled out (the same pixels; for measuring what specialising saves).
+    #[arg(long)]
+    pub general_pipelines: bool,
+}
+
+/// `--tier`: [`FrameTier`] on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TierArg {
+    Low,
+    Medium,
+    High,
+    Ultra,
+}
+
+impl From<TierArg> for FrameTier {
+    fn from(tier: TierArg) -> FrameTier {
+        match tier {
+            TierArg::Low => FrameTier::Low,
+            TierArg::Medium => FrameTier::Medium,
+            TierArg::High => FrameTier::High,
+            TierArg::Ultra => FrameTier::Ultra,
+        }
+    }
+}
+
+/// `--path`: [`RenderPath`] on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PathArg {
+    Deferred,
+    Forward,
+}
+
+impl From<PathArg> for RenderPath {
+    fn from(path: PathArg) -> RenderPath {
+        match path {
+            PathArg::Deferred => RenderPath::Deferred,
+            PathArg::Forward => RenderPath::Forward,
+        }
+    }
+}
+
+/// The most props or lights `--props` / `--lights` build.
+pub const MAX_ARENA_ITEMS: usize = 100_000;
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// A story-mode shot (.shot.ron): its scene, look and camera at --time.
+    #[arg(long)]
+    pub shot: Option<PathBuf>,
+    /// The time in the shot, seconds (default 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub time: Option<f32>,
+    /// Render frames A..B (inclusive) of the shot into the folder --out.
+    #[arg(long, value_parser = parse_frames)]
+    pub frames: Option<(u32, u32)>,
+    /// Frames per second of the sequence (default: the shot's frame rate).
+    #[arg(long)]
+    pub fps: Option<f32>,
+    /// Debug view name (see `lookdev views`).
+    #[arg(long, default_value = "final")]
+    pub view: String,
+    /// Output file: .png for a picture, .exr for raw float data (with --frames: a folder).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// "A..B" (inclusive) as (A, B).
+pub fn parse_frames(text: &str) -> Result<(u32, u32), String> {
+    let (a, b) = text.split_once("..").ok_or_else(|| format!("frames \"{text}\" is not A..B, e.g. 0..47"))?;
+    match (a.trim().parse::<u32>(), b.trim().trim_start_matches('=').parse::<u32>()) {
+        (Ok(a), Ok(b)) if a <= b => Ok((a, b)),
+        (Ok(_), Ok(_)) => Err(format!("frames \"{text}\": the first frame comes after the last")),
+        _ => Err(format!("frames \"{text}\" needs two whole numbers, e.g. 0..47")),
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Frames to measure (after 3 warm-up frames).
+    #[arg(long, default_value_t = 30)]
+    pub frames: u32,
+    /// Also write the results as JSON.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Also measure the frame after an edit of this kind (frames alternate between two
+    /// values), which re-runs only the passes the edit affects, against a whole frame.
+    #[arg(long, value_enum)]
+    pub edit: Option<BenchEdit>,
+    /// Instead of one measurement, sweep the game arena's light count over a list, e.g.
+    /// `lights=16,64,256,1024`, timing the deferred and the forward path at each (keeps
+    /// --props, default 300); prints the table and writes it as CSV and an SVG chart.
+    #[arg(long, value_parser = parse_sweep)]
+    pub sweep: Option<LightSweep>,
+    /// Instead of one measurement, measure the frame at each quality tier (low, medium,
+    /// high, ultra) and print their costs.
+    #[arg(long)]
+    pub tiers: bool,
+    /// Instead of one measurement, time what the editor does after a slider moves (a sun
+    /// intensity edit: lighting on): from the change to new pixels, at the render scale
+    /// (full size) and at the interactive scale used while dragging (half size).
+    #[arg(long)]
+    pub interactive: bool,
+    /// Redraw the chart of an earlier sweep from its CSV (written beside it as .svg).
+    #[arg(long)]
+    pub sweep_redraw: Option<PathBuf>,
+    /// The folder the sweep's `lights-sweep.csv` and `lights-sweep.svg` go to.
+    #[arg(long, default_value = ".")]
+    pub sweep_out: PathBuf,
+}
+
+/// `--sweep lights=...`: the light counts to measure.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LightSweep(pub Vec<usize>);
+
+/// "lights=16,64,256" as the light counts.
+pub fn parse_sweep(text: &str) -> Result<LightSweep, String> {
+    let Some(list) = text.strip_prefix("lights=") else {
+        return Err(format!("sweep \"{text}\" must be lights=N,N,..., e.g. lights=16,64,256,1024"));
+    };
+    let counts: Result<Vec<usize>, _> = list.split(',').map(|n| n.trim().parse::<usize>()).collect();
+    match counts {
+        Ok(counts) if !counts.is_empty() && counts.iter().all(|&n| n <= MAX_ARENA_ITEMS) => Ok(LightSweep(counts)),
+        Ok(_) => Err(format!("sweep \"{text}\": each light count must be at most {MAX_ARENA_ITEMS}")),
+        Err(_) => Err(format!("sweep \"{text}\" needs whole numbers, e.g. lights=16,64,256,1024")),
+    }
+}
+
+/// The edits `lookdev bench --edit` measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BenchEdit {
+    /// Exposure +0.5 EV: tone mapping only.
+    Exposure,
+    /// Focal depth x0.8: depth of field and tone mapping.
+    Dof,
+    /// SSAO strength x0.8: SSAO and everything after it.
+    Ssao,
+    /// Sun intensity x1.2: lighting and everything after it.
+    Light,
+    /// The camera orbits 1 degree: everything but the cached shadow maps.
+    Camera,
+}
+
+impl BenchEdit {
+    pub fn name(self) -> &'static str {
+        match self {
+            BenchEdit::Exposure => "exposure",
+            BenchEdit::Dof => "dof",
+            BenchEdit::Ssao => "ssao",
+            BenchEdit::Light => "light",
+            BenchEdit::Camera => "camera",
+        }
+    }
+
+    /// The name with its article, as the report's sentences read ("an exposure", "a dof").
+    pub fn with_article(self) -> String {
+        let article = if self.name().starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+        format!("{article} {}", self.name())
+    }
+
+    /// The look and camera after the edit.
+    pub fn apply(
+        self,
+        look: &LookSettings,
+        camera: &lookdev_renderer::Camera,
+    ) -> (LookSettings, lookdev_renderer::Camera) {
+        let (mut look, mut camera) = (look.clone(), *camera);
+        match self {
+            BenchEdit::Exposure => look.tonemap.exposure_ev += 0.5,
+            BenchEdit::Dof => look.dof.focal_depth_m *= 0.8,
+            BenchEdit::Ssao => look.ssao.strength *= 0.8,
+            BenchEdit::Light => look.lighting.sun_intensity *= 1.2,
+            BenchEdit::Camera => {
+                let orbit = glam::Quat::from_rotation_y(1f32.to_radians());
+                camera.eye = camera.target + orbit * (camera.eye - camera.target);
+            }
+        }
+        (look, camera)
+    }
+}
+
+pub fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(|| format!("size \"{text}\" is not WxH, e.g. 1280x720"))?;
+    let parse = |s: &str| s.trim().parse::<u32>().ok().filter(|v| (1..=16384).contains(v));
+    match (parse(w), parse(h)) {
+        (Some(w), Some(h)) => Ok((w, h)),
+        _ => Err(format!("size \"{text}\" needs two whole numbers from 1 to 16384, e.g. 1280x720")),
+    }
+}
+
+pub fn parse_vec3(text: &str) -> Result<Vec3, String> {
+    let parts: Vec<f32> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("\"{text}\" is not X,Y,Z"))?;
+    match parts.as_slice() {
+        [x, y, z] if parts.iter().all(|v| v.is_finite()) => Ok(Vec3::new(*x, *y, *z)),
+        _ => Err(format!("\"{text}\" is not three numbers X,Y,Z")),
+    }
+}
+
+/// A built-in scene by name, or a glTF file.
+pub fn load_scene(name_or_path: &str) -> Result<Scene> {
+    Ok(load_scene_timed(name_or_path)?.0)
+}
+
+/// [`load_scene`] and how long it took (reading, parsing and decoding images), seconds.
+/// Several parts joined by [`scene::SCENE_SEPARATOR`] (`a.gltf + b.gltf`, what repeated
+/// `--scene` options and the editor's Add give) load into one scene, in order.
+pub fn load_scene_timed(name_or_path: &str) -> Result<(Scene, f64)> {
+    let start = std::time::Instant::now();
+    let mut parts = name_or_path.split(scene::SCENE_SEPARATOR).map(str::trim);
+    let mut scene = load_one_scene(parts.next().unwrap_or_default())?;
+    for part in parts {
+        scene.merge(load_one_scene(part)?);
+    }
+    Ok((scene, start.elapsed().as_secs_f64()))
+}
+
+fn load_one_scene(name_or_path: &str) -> Result<Scene> {
+    if let Some(scene) = scene::builtin::by_name(name_or_path) {
+        return Ok(scene);
+    }
+    let path = Path::new(name_or_path);
+    let is_gltf = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
+    if !is_gltf && !path.exists() {
+        bail!("unknown scene \"{name_or_path}\": use game, story, or a .gltf/.glb file");
+    }
+    let scene = scene::gltf_import::load(path)?;
+    for warning in &scene.warnings {
+        eprintln!("lookdev: warning: {warning}");
+    }
+    Ok(scene)
+}
+
+/// The look at `path` (the defaults when None); the reader's warnings go to stderr.
+pub fn load_look(path: Option<&Path>) -> Result<LookSettings> {
+    match path {
+        Some(path) => {
+            let loaded = LookSettings::read(path)?;
+            for warning in &loaded.warnings {
+                eprintln!("lookdev: warning: {warning}");
+            }
+            Ok(loaded.value)
+        }
+        None => Ok(LookSettings::default()),
+    }
+}
+
+/// `lookdev diff A B`: each parameter that differs, with its unit and both values, in path
+/// order. Returns the text and whether anything differs.
+pub fn diff(args: &DiffArgs) -> Result<(String, bool)> {
+    let is_shot = |p: &Path| p.to_string_lossy().ends_with(".shot.ron");
+    if is_shot(&args.a) || is_shot(&args.b) {
+        let a = Shot::read(&args.a)?.value;
+        let b = Shot::read(&args.b)?.value;
+        let diffs = a.diff(&b);
+        let mut out: String = diffs.iter().map(|d| format!("{d}\n")).collect();
+        if diffs.is_empty() {
+            out.push_str(&format!("{} and {} are the same shot\n", args.a.display(), args.b.display()));
+        }
+        return Ok((out, !diffs.is_empty()));
+    }
+    let a = load_look(Some(&args.a))?;
+    let b = load_look(Some(&args.b))?;
+    let diffs = a.diff(&b);
+    let mut out = String::new();
+    for d in &diffs {
+        let unit = if d.param.unit.is_empty() { String::new() } else { format!(" {}", d.param.unit) };
+        out.push_str(&format!("{}: {}{unit} -> {}{unit}\n", d.param.path, d.mine, d.theirs));
+    }
+    if diffs.is_empty() {
+        out.push_str(&format!("{} and {} are the same look\n", args.a.display(), args.b.display()));
+    }
+    Ok((out, !diffs.is_empty()))
+}
+
+impl SceneArgs {
+    /// The output size: --size, else 1280 wide at the aspect ratio of the --camera where
+    /// the scene file gives it one (height rounded to even), else 1280x720.
+    pub fn output_size(&self, scene: &Scene) -> (u32, u32) {
+        if let Some(size) = self.size {
+            return size;
+        }
+        let aspect = self.camera.as_deref().and_then(|name| scene.find_camera(name).ok()).and_then(|c| c.aspect_ratio);
+        match aspect {
+            Some(aspect) => (1280, ((1280.0 / aspect / 2.0).round() as u32 * 2).clamp(2, 8192)),
+            None => (1280, 720),
+        }
+    }
+}
+
+/// The camera: --eye/--target when given, else the scene's own, else one framing its bounds.
+pub fn camera_for(args: &SceneArgs, scene: &Scene) -> Result<Camera> {
+    let mut camera = match &args.camera {
+        Some(name) => scene.find_camera(name).map_err(|e| anyhow!(e))?.camera,
+        None => scene.default_camera(),
+    };
+    match (args.eye, args.target) {
+        (Some(eye), Some(target)) => {
+            if (eye - target).length() < 1e-6 {
+                bail!("--eye and --target are the same point");
+            }
+            let distance = (eye - target).length();
+            let radius = {
+                let (lo, hi) = scene.bounds();
+                (hi - lo).length() * 0.5
+            };
+            camera.eye = eye;
+            camera.target = target;
+            camera.up = if (eye - target).normalize().abs().y > 0.999 { Vec3::Z } else { Vec3::Y };
+            camera.near_m = camera.near_m.min(distance * 0.05).max(0.01);
+            camera.far_m = camera.far_m.max(distance + radius * 2.0);
+        }
+        (None, None) => {}
+        _ => bail!("--eye and --target go together: give both or neither"),
+    }
+    if let Some(fov) = args.fov {
+        if !(1.0..=170.0).contains(&fov) {
+            bail!("--fov {fov} is outside 1 to 170 degrees");
+        }
+        camera.fov_y_rad = fov.to_radians();
+    }
+    Ok(camera)
+}
+
+fn headless_renderer(scene: &Scene, (width, height): (u32, u32), args: &SceneArgs) -> Result<(Gpu, Renderer)> {
+    let gpu = Gpu::new_headless()?;
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue, width, height)?;
+    renderer.set_path(args.path.into());
+    renderer.set_culling(!args.no_culling);
+    renderer.set_back_face_culling(!args.two_sided);
+    renderer.set_specialised(!args.general_pipelines);
+    renderer.try_set_scene(scene)?;
+    gpu_errors("uploading the scene")?;
+    Ok((gpu, renderer))
+}
+
+/// Fails when the GPU reported an error no scope caught while `what` ran (a picture made
+/// despite one is not to be trusted): one sentence, the details behind `-v`.
+pub fn gpu_errors(what: &str) -> Result<()> {
+    let errors = lookdev_renderer::gpu::take_uncaptured_errors();
+    match errors.first() {
+        None => Ok(()),
+        Some(first) => {
+            let more =
+                if errors.len() > 1 { format!(" (and {} more GPU errors)", errors.len() - 1) } else { String::new() };
+            bail!("the GPU reported an error while {what}: {first}{more}; run with -v for the details")
+        }
+    }
+}
+
+/// Write an output file atomically (never half-written; no `.bak` for renders).
+pub fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    files::write_atomic_with(path, false, write)
+}
+
+/// What a render starts from: the scene, the base look and the camera, with the shot
+/// when there is one.
+pub(crate) struct Setup {
+    pub scene: Scene,
+    pub look: LookSettings,
+    pub camera: Camera,
+    shot: Option<Shot>,
+    /// Seconds the scene took to load.
+    load_s: f64,
+}
+
+pub(crate) fn setup(args: &SceneArgs, shot_path: Option<&Path>) -> Result<Setup> {
+    let shot = match shot_path {
+        Some(p) => {
+            let loaded = Shot::read(p)?;
+            for w in &loaded.warnings {
+                eprintln!("lookdev: warning: {w}");
+            }
+            Some(loaded.value)
+        }
+        None => None,
+    };
+    let scene_name = match (args.scene.is_empty(), &shot, shot_path) {
+        (false, _, _) => args.scene.join(scene::SCENE_SEPARATOR),
+        (true, Some(shot), Some(p)) => shot.scene_ref(p),
+        _ => "game".to_string(),
+    };
+    let (scene, load_s) = if args.props.is_some() || args.lights.is_some() {
+        if scene_name != "game" {
+            bail!("--props and --lights rebuild the game scene; they cannot go with --scene {scene_name}");
+        }
+        let (props, lights) = (args.props.unwrap_or(300), args.lights.unwrap_or(128));
+        if props.max(lights) > MAX_ARENA_ITEMS {
+            bail!("--props and --lights take at most {MAX_ARENA_ITEMS} each");
+        }
+        let start = std::time::Instant::now();
+        (scene::builtin::game_arena(props, lights), start.elapsed().as_secs_f64())
+    } else {
+        load_scene_timed(&scene_name)?
+    };
+    let look_path = match (&args.look, &shot, shot_path) {
+        (Some(l), _, _) => Some(l.clone()),
+        (None, Some(shot), Some(p)) => shot.look_path(p),
+        _ => None,
+    };
+    let mut look = load_look(look_path.as_deref())?;
+    if let Some(tier) = args.tier {
+        look = FrameTier::from(tier).apply(&look);
+    }
+    let camera = camera_for(args, &scene)?;
+    Ok(Setup { scene, look, camera, shot, load_s })
+}
+
+/// `lookdev cameras FILE`: one line per camera.
+pub fn cameras(args: &CamerasArgs) -> Result<String> {
+    let scene = load_scene(&args.file)?;
+    if scene.cameras.is_empty() {
+        return Ok(format!("{} has no cameras of its own (the default camera frames its bounds)\n", args.file));
+    }
+    Ok(scene
+        .cameras
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let e = c.camera.eye;
+            format!(
+                "{i:<3} {:<24} eye ({:.3}, {:.3}, {:.3})  fov {:.1}°  near {} m  far {} m{}\n",
+                c.name,
+                e.x,
+                e.y,
+                e.z,
+                c.camera.fov_y_rad.to_degrees(),
+                c.camera.near_m,
+                c.camera.far_m,
+                c.aspect_ratio.map(|a| format!("  aspect {a:.3}")).unwrap_or_default()
+            )
+        })
+        .collect())
+}
+
+pub fn views() -> String {
+    let mut out = String::new();
+    for v in DebugView::ALL {
+        out.push_str(&format!("{:<16} {}\n{:<16} EXR: {}\n", v.name(), v.description(), "", v.data_description()));
+    }
+    out
+}
