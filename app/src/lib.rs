@@ -1,6 +1,7 @@
 //! lookdev: the editor (eframe/egui over lookdev-renderer) and the command line.
 //! The arrow goes one way: this crate uses the renderer, never the other way round.
 
+pub mod camera_control;
 pub mod cli;
 pub mod dock;
 pub mod document;

@@ -22,7 +22,8 @@
 use egui::{Align2, Color32, FontId, Key, PointerButton, Pos2, Rect, Sense, Vec2};
 use lookdev_renderer::{DebugView, FrameInput, GpuError, LookSettings, Renderer};
 
-use crate::state::{CameraMode, DEPTH_HISTOGRAM_BINS, DepthHistogram, EditorState, FlyInput, Measured};
+use crate::camera_control::{CameraMode, FlyInput};
+use crate::state::{DEPTH_HISTOGRAM_BINS, DepthHistogram, EditorState, Measured};
 use crate::ui::bindings::{self, Gesture};
 
 /// Smallest render size, pixels per side.

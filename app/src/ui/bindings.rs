@@ -18,7 +18,7 @@ use egui::Modifiers;
 use glam::{Quat, Vec2, Vec3};
 use lookdev_renderer::Camera;
 
-use crate::state::CameraController;
+use crate::camera_control::CameraController;
 
 /// A middle-button camera gesture, by the modifiers held.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
