@@ -420,132 +420,13 @@ impl GpuScene {
     }
 
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, layouts: &Layouts, scene: &Scene) -> GpuScene {
-        // Meshes packed into as few vertex/index buffer pairs as the device's largest buffer
-        // allows (a 9-million-vertex scene is several); a mesh bigger than one buffer is
-        // split into parts that each fit. Each draw names its pair.
-        let max = device.limits().max_buffer_size;
-        let vertex_size = std::mem::size_of::<Vertex>() as u64;
-        let (max_vertices, max_indices) = ((max / vertex_size) as usize, (max / 4) as usize);
-        let mut chunks: Vec<(Vec<Vertex>, Vec<u32>)> = vec![(Vec::new(), Vec::new())];
-        // Per mesh, its parts: (first index, index count, base vertex, chunk).
-        let mut mesh_ranges: Vec<Vec<(u32, u32, i32, usize)>> = Vec::new();
-        for mesh in &scene.meshes {
-            let split;
-            let parts: Vec<(&[Vertex], &[u32])> =
-                if mesh.vertices.len() <= max_vertices && mesh.indices.len() <= max_indices {
-                    vec![(&mesh.vertices, &mesh.indices)]
-                } else {
-                    split = split_mesh(&mesh.vertices, &mesh.indices, max_vertices, max_indices);
-                    split.iter().map(|(v, i)| (v.as_slice(), i.as_slice())).collect()
-                };
-            let mut ranges = Vec::new();
-            for (part_vertices, part_indices) in parts {
-                let (v, i) = chunks.last().unwrap();
-                let fits = v.len() + part_vertices.len() <= max_vertices && i.len() + part_indices.len() <= max_indices;
-                if !fits && !v.is_empty() {
-                    chunks.push((Vec::new(), Vec::new()));
-                }
-                let chunk = chunks.len() - 1;
-                let (v, i) = chunks.last_mut().unwrap();
-                ranges.push((i.len() as u32, part_indices.len() as u32, v.len() as i32, chunk));
-                v.extend_from_slice(part_vertices);
-                i.extend_from_slice(part_indices);
-            }
-            mesh_ranges.push(ranges);
-        }
-        let geometry: Vec<(wgpu::Buffer, wgpu::Buffer)> = chunks
-            .into_iter()
-            .map(|(mut vertices, mut indices)| {
-                if vertices.is_empty() {
-                    vertices.push(Default::default());
-                    indices.extend_from_slice(&[0, 0, 0]);
-                }
-                let vertex_buffer =
-                    buffer(device, "scene vertices", bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX);
-                let index_buffer =
-                    buffer(device, "scene indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX);
-                (vertex_buffer, index_buffer)
-            })
-            .collect();
+        let (geometry, mesh_ranges) = upload_geometry(device, scene);
 
         let volumes = light_volumes(scene);
         let (points, spots) = light_instances(scene, &volumes);
         let all_lights: Vec<LightInstance> = points.iter().chain(spots.iter()).copied().collect();
-        let mut objects = Vec::new();
-        let mut draws = Vec::new();
-        // Per transparent object: its (at most four) chosen lights, a uniform block each.
-        let mut light_blocks: Vec<[u32; TRANSPARENT_LIGHTS]> = Vec::new();
-        let mut object_bounds = Vec::new();
-        let mut forward_light_indices: Vec<u32> = Vec::new();
-        let default_material = Material::default();
-        let closed: Vec<bool> = scene.meshes.iter().map(crate::scene::closed::closed_outward).collect();
-        // Objects ordered by material and mesh, so that those sharing both get consecutive
-        // instance indices and can be drawn as one instanced draw (below).
-        let material_of = |o: &crate::scene::Object| o.material.min(scene.materials.len().saturating_sub(1));
-        let mut order: Vec<&crate::scene::Object> = scene.objects.iter().collect();
-        order.sort_by_key(|o| (material_of(o), o.mesh));
-        for object in order {
-            let Some(parts) = mesh_ranges.get(object.mesh) else { continue };
-            let material_index = material_of(object);
-            let material = scene.materials.get(material_index).unwrap_or(&default_material);
-            let transparent = material.alpha_mode == AlphaMode::Blend;
-            let (center, radius) = world_bounds(&scene.meshes[object.mesh], object.world_from_object);
-            let chosen = if transparent { lights_that_matter(&all_lights, center, radius) } else { [u32::MAX; 4] };
-            if transparent {
-                light_blocks.push(chosen);
-            }
-            let light_block = light_blocks.len().saturating_sub(1) as u32;
-            let textured = [
-                &material.base_color_texture,
-                &material.normal_texture,
-                &material.occlusion_texture,
-                &material.emissive_texture,
-                &material.metallic_roughness.as_ref().and_then(|m| m.texture),
-            ]
-            .iter()
-            .any(|slot| slot.as_ref().is_some_and(|t| t.texture < scene.textures.len()));
-            for &(first_index, index_count, base_vertex, chunk) in parts {
-                draws.push(Draw {
-                    local_lights: chosen[0] != u32::MAX,
-                    light_block,
-                    textured,
-                    alpha_test: material.alpha_mode == AlphaMode::Mask,
-                    cull_back: material.alpha_mode == AlphaMode::Opaque
-                        && !material.double_sided
-                        && closed[object.mesh]
-                        && object.world_from_object.determinant() > 0.0,
-                    chunk,
-                    first_index,
-                    index_count,
-                    base_vertex,
-                    object: objects.len() as u32,
-                    instances: 1,
-                    material: material_index,
-                    transparent,
-                    casts_shadow: material.casts_shadow,
-                    writes_depth_map: transparent && material.writes_depth_map,
-                    center,
-                    radius,
-                });
-            }
-            object_bounds.push((center, radius));
-            let first_forward_light = forward_light_indices.len() as u32;
-            if !transparent {
-                forward_light_indices.extend(forward_lights(&all_lights, center, radius));
-            }
-            objects.push(ObjectData {
-                world_from_object: object.world_from_object,
-                normal_from_object: object.world_from_object.inverse().transpose(),
-                // y: 1 when the transform mirrors (the bitangent flips), so no vertex computes it;
-                // z, w: the object's run of forward_light_indices (the forward path's lights).
-                material: [
-                    material_index as u32,
-                    u32::from(object.world_from_object.determinant() < 0.0),
-                    first_forward_light,
-                    forward_light_indices.len() as u32 - first_forward_light,
-                ],
-            });
-        }
+        let ObjectsBuilt { mut objects, mut draws, light_blocks, object_bounds, mut forward_light_indices } =
+            build_objects(scene, &mesh_ranges, &all_lights);
         // Fewer material switches: group draws by material, then by mesh part.
         draws.sort_by_key(|d| (d.material, d.chunk, d.first_index));
         let draws = merge_instances(draws);
@@ -609,68 +490,7 @@ impl GpuScene {
             ],
         });
 
-        let (textures, texture_bytes) = upload_textures(device, queue, scene);
-        let white = gpu_textures::upload(device, queue, "white", 1, 1, &[255, 255, 255, 255], false);
-        let mut samplers = Samplers::default();
-        let material_count = scene.materials.len().max(1);
-        // Each material's constants, one uniform block per `material_stride` bytes, bound by
-        // its bind group (binding 10).
-        let material_stride = (MATERIAL_DATA_BYTES as u64)
-            .next_multiple_of(u64::from(device.limits().min_uniform_buffer_offset_alignment));
-        let mut material_bytes = vec![0u8; material_stride as usize * materials.len()];
-        for (i, m) in materials.iter().enumerate() {
-            let at = i * material_stride as usize;
-            material_bytes[at..at + MATERIAL_DATA_BYTES].copy_from_slice(bytemuck::bytes_of(m));
-        }
-        let material_uniforms = buffer(device, "material uniforms", &material_bytes, wgpu::BufferUsages::UNIFORM);
-        let material_bind_groups = (0..material_count)
-            .map(|i| {
-                let slots = scene.materials.get(i).map(material_slots).unwrap_or_default();
-                // Base colour and emissive are colours (sRGB decoded); the others are data.
-                let views: Vec<&wgpu::TextureView> = slots
-                    .iter()
-                    .enumerate()
-                    .map(|(k, slot)| {
-                        let srgb = k == 0 || k == 4;
-                        match slot.and_then(|s| textures.get(s.texture).and_then(|v| v.as_ref())) {
-                            Some(v) if srgb => &v.srgb,
-                            Some(v) => &v.linear,
-                            None => &white.linear,
-                        }
-                    })
-                    .collect();
-                let sampler_objects: Vec<wgpu::Sampler> = slots
-                    .iter()
-                    .map(|slot| samplers.get(device, slot.map(|s| s.sampler).unwrap_or_default()))
-                    .collect();
-                let mut entries: Vec<wgpu::BindGroupEntry> = views
-                    .iter()
-                    .enumerate()
-                    .map(|(k, view)| wgpu::BindGroupEntry {
-                        binding: k as u32,
-                        resource: wgpu::BindingResource::TextureView(view),
-                    })
-                    .collect();
-                entries.extend(sampler_objects.iter().enumerate().map(|(k, sampler)| wgpu::BindGroupEntry {
-                    binding: (SLOTS + k) as u32,
-                    resource: wgpu::BindingResource::Sampler(sampler),
-                }));
-                let block = i.min(materials.len() - 1) as u64;
-                entries.push(wgpu::BindGroupEntry {
-                    binding: 10,
-                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                        buffer: &material_uniforms,
-                        offset: block * material_stride,
-                        size: wgpu::BufferSize::new(MATERIAL_DATA_BYTES as u64),
-                    }),
-                });
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("material"),
-                    layout: &layouts.material,
-                    entries: &entries,
-                })
-            })
-            .collect();
+        let (material_bind_groups, texture_bytes) = material_bind_groups(device, queue, layouts, scene, &materials);
 
         let (shadowed_spot, unshadowed_spots): (Vec<LightInstance>, Vec<LightInstance>) =
             spots.iter().partition(|l| l.spot.z > 0.5);
@@ -840,6 +660,226 @@ impl GpuScene {
             }
         }
     }
+}
+
+/// One part of a mesh in the shared buffers: (first index, index count, base vertex, the
+/// buffer pair it is in).
+type MeshPart = (u32, u32, i32, usize);
+
+/// The meshes packed into vertex and index buffer pairs, and each mesh's parts in them.
+fn upload_geometry(device: &wgpu::Device, scene: &Scene) -> (Vec<(wgpu::Buffer, wgpu::Buffer)>, Vec<Vec<MeshPart>>) {
+    // Meshes packed into as few vertex/index buffer pairs as the device's largest buffer
+    // allows (a 9-million-vertex scene is several); a mesh bigger than one buffer is
+    // split into parts that each fit. Each draw names its pair.
+    let max = device.limits().max_buffer_size;
+    let vertex_size = std::mem::size_of::<Vertex>() as u64;
+    let (max_vertices, max_indices) = ((max / vertex_size) as usize, (max / 4) as usize);
+    let mut chunks: Vec<(Vec<Vertex>, Vec<u32>)> = vec![(Vec::new(), Vec::new())];
+    // Per mesh, its parts: (first index, index count, base vertex, chunk).
+    let mut mesh_ranges: Vec<Vec<MeshPart>> = Vec::new();
+    for mesh in &scene.meshes {
+        let split;
+        let parts: Vec<(&[Vertex], &[u32])> =
+            if mesh.vertices.len() <= max_vertices && mesh.indices.len() <= max_indices {
+                vec![(&mesh.vertices, &mesh.indices)]
+            } else {
+                split = split_mesh(&mesh.vertices, &mesh.indices, max_vertices, max_indices);
+                split.iter().map(|(v, i)| (v.as_slice(), i.as_slice())).collect()
+            };
+        let mut ranges = Vec::new();
+        for (part_vertices, part_indices) in parts {
+            let (v, i) = chunks.last().unwrap();
+            let fits = v.len() + part_vertices.len() <= max_vertices && i.len() + part_indices.len() <= max_indices;
+            if !fits && !v.is_empty() {
+                chunks.push((Vec::new(), Vec::new()));
+            }
+            let chunk = chunks.len() - 1;
+            let (v, i) = chunks.last_mut().unwrap();
+            ranges.push((i.len() as u32, part_indices.len() as u32, v.len() as i32, chunk));
+            v.extend_from_slice(part_vertices);
+            i.extend_from_slice(part_indices);
+        }
+        mesh_ranges.push(ranges);
+    }
+    let geometry: Vec<(wgpu::Buffer, wgpu::Buffer)> = chunks
+        .into_iter()
+        .map(|(mut vertices, mut indices)| {
+            if vertices.is_empty() {
+                vertices.push(Default::default());
+                indices.extend_from_slice(&[0, 0, 0]);
+            }
+            let vertex_buffer =
+                buffer(device, "scene vertices", bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX);
+            let index_buffer =
+                buffer(device, "scene indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX);
+            (vertex_buffer, index_buffer)
+        })
+        .collect();
+    (geometry, mesh_ranges)
+}
+
+/// What the scene's objects become on the GPU, in instance order.
+struct ObjectsBuilt {
+    objects: Vec<ObjectData>,
+    draws: Vec<Draw>,
+    /// Per transparent object: its (at most four) chosen lights, a uniform block each.
+    light_blocks: Vec<[u32; TRANSPARENT_LIGHTS]>,
+    object_bounds: Vec<(Vec3, f32)>,
+    /// The forward path's light lists, each object's run named by its `ObjectData`.
+    forward_light_indices: Vec<u32>,
+}
+
+/// One draw per object and mesh part (not yet merged into instanced runs), the objects'
+/// data and bounds, the transparent objects' chosen lights and the forward path's lists.
+fn build_objects(scene: &Scene, mesh_ranges: &[Vec<MeshPart>], all_lights: &[LightInstance]) -> ObjectsBuilt {
+    let mut objects = Vec::new();
+    let mut draws = Vec::new();
+    // Per transparent object: its (at most four) chosen lights, a uniform block each.
+    let mut light_blocks: Vec<[u32; TRANSPARENT_LIGHTS]> = Vec::new();
+    let mut object_bounds = Vec::new();
+    let mut forward_light_indices: Vec<u32> = Vec::new();
+    let default_material = Material::default();
+    let closed: Vec<bool> = scene.meshes.iter().map(crate::scene::closed::closed_outward).collect();
+    // Objects ordered by material and mesh, so that those sharing both get consecutive
+    // instance indices and can be drawn as one instanced draw (below).
+    let material_of = |o: &crate::scene::Object| o.material.min(scene.materials.len().saturating_sub(1));
+    let mut order: Vec<&crate::scene::Object> = scene.objects.iter().collect();
+    order.sort_by_key(|o| (material_of(o), o.mesh));
+    for object in order {
+        let Some(parts) = mesh_ranges.get(object.mesh) else { continue };
+        let material_index = material_of(object);
+        let material = scene.materials.get(material_index).unwrap_or(&default_material);
+        let transparent = material.alpha_mode == AlphaMode::Blend;
+        let (center, radius) = world_bounds(&scene.meshes[object.mesh], object.world_from_object);
+        let chosen = if transparent { lights_that_matter(all_lights, center, radius) } else { [u32::MAX; 4] };
+        if transparent {
+            light_blocks.push(chosen);
+        }
+        let light_block = light_blocks.len().saturating_sub(1) as u32;
+        let textured = [
+            &material.base_color_texture,
+            &material.normal_texture,
+            &material.occlusion_texture,
+            &material.emissive_texture,
+            &material.metallic_roughness.as_ref().and_then(|m| m.texture),
+        ]
+        .iter()
+        .any(|slot| slot.as_ref().is_some_and(|t| t.texture < scene.textures.len()));
+        for &(first_index, index_count, base_vertex, chunk) in parts {
+            draws.push(Draw {
+                local_lights: chosen[0] != u32::MAX,
+                light_block,
+                textured,
+                alpha_test: material.alpha_mode == AlphaMode::Mask,
+                cull_back: material.alpha_mode == AlphaMode::Opaque
+                    && !material.double_sided
+                    && closed[object.mesh]
+                    && object.world_from_object.determinant() > 0.0,
+                chunk,
+                first_index,
+                index_count,
+                base_vertex,
+                object: objects.len() as u32,
+                instances: 1,
+                material: material_index,
+                transparent,
+                casts_shadow: material.casts_shadow,
+                writes_depth_map: transparent && material.writes_depth_map,
+                center,
+                radius,
+            });
+        }
+        object_bounds.push((center, radius));
+        let first_forward_light = forward_light_indices.len() as u32;
+        if !transparent {
+            forward_light_indices.extend(forward_lights(all_lights, center, radius));
+        }
+        objects.push(ObjectData {
+            world_from_object: object.world_from_object,
+            normal_from_object: object.world_from_object.inverse().transpose(),
+            // y: 1 when the transform mirrors (the bitangent flips), so no vertex computes it;
+            // z, w: the object's run of forward_light_indices (the forward path's lights).
+            material: [
+                material_index as u32,
+                u32::from(object.world_from_object.determinant() < 0.0),
+                first_forward_light,
+                forward_light_indices.len() as u32 - first_forward_light,
+            ],
+        });
+    }
+    ObjectsBuilt { objects, draws, light_blocks, object_bounds, forward_light_indices }
+}
+
+/// Each material's bind group (its textures, sRGB views for the colour ones, its samplers and
+/// its uniform block), with the GPU memory of the scene's textures and their mips, bytes.
+fn material_bind_groups(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    layouts: &Layouts,
+    scene: &Scene,
+    materials: &[MaterialData],
+) -> (Vec<wgpu::BindGroup>, u64) {
+    let (textures, texture_bytes) = upload_textures(device, queue, scene);
+    let white = gpu_textures::upload(device, queue, "white", 1, 1, &[255, 255, 255, 255], false);
+    let mut samplers = Samplers::default();
+    let material_count = scene.materials.len().max(1);
+    // Each material's constants, one uniform block per `material_stride` bytes, bound by
+    // its bind group (binding 10).
+    let material_stride =
+        (MATERIAL_DATA_BYTES as u64).next_multiple_of(u64::from(device.limits().min_uniform_buffer_offset_alignment));
+    let mut material_bytes = vec![0u8; material_stride as usize * materials.len()];
+    for (i, m) in materials.iter().enumerate() {
+        let at = i * material_stride as usize;
+        material_bytes[at..at + MATERIAL_DATA_BYTES].copy_from_slice(bytemuck::bytes_of(m));
+    }
+    let material_uniforms = buffer(device, "material uniforms", &material_bytes, wgpu::BufferUsages::UNIFORM);
+    let material_bind_groups: Vec<wgpu::BindGroup> = (0..material_count)
+        .map(|i| {
+            let slots = scene.materials.get(i).map(material_slots).unwrap_or_default();
+            // Base colour and emissive are colours (sRGB decoded); the others are data.
+            let views: Vec<&wgpu::TextureView> = slots
+                .iter()
+                .enumerate()
+                .map(|(k, slot)| {
+                    let srgb = k == 0 || k == 4;
+                    match slot.and_then(|s| textures.get(s.texture).and_then(|v| v.as_ref())) {
+                        Some(v) if srgb => &v.srgb,
+                        Some(v) => &v.linear,
+                        None => &white.linear,
+                    }
+                })
+                .collect();
+            let sampler_objects: Vec<wgpu::Sampler> =
+                slots.iter().map(|slot| samplers.get(device, slot.map(|s| s.sampler).unwrap_or_default())).collect();
+            let mut entries: Vec<wgpu::BindGroupEntry> = views
+                .iter()
+                .enumerate()
+                .map(|(k, view)| wgpu::BindGroupEntry {
+                    binding: k as u32,
+                    resource: wgpu::BindingResource::TextureView(view),
+                })
+                .collect();
+            entries.extend(sampler_objects.iter().enumerate().map(|(k, sampler)| wgpu::BindGroupEntry {
+                binding: (SLOTS + k) as u32,
+                resource: wgpu::BindingResource::Sampler(sampler),
+            }));
+            let block = i.min(materials.len() - 1) as u64;
+            entries.push(wgpu::BindGroupEntry {
+                binding: 10,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &material_uniforms,
+                    offset: block * material_stride,
+                    size: wgpu::BufferSize::new(MATERIAL_DATA_BYTES as u64),
+                }),
+            });
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("material"),
+                layout: &layouts.material,
+                entries: &entries,
+            })
+        })
+        .collect();
+    (material_bind_groups, texture_bytes)
 }
 
 /// The per-instance layout every geometry pass reads alongside [`vertex_layout`]: the
