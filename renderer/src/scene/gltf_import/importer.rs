@@ -56,9 +56,11 @@ impl<'a> Importer<'a> {
 pub(super) struct Importer<'a> {
     label: &'a str,
     base_dir: Option<&'a Path>,
-    /// Every image the textures use, decoded up front on all cores ([`decode_images`](super::images::decode_images)).
+    /// Every image the textures use, decoded up front on all cores
+    /// ([`decode_images`](super::images::decode_images)).
     decoded: Vec<Option<Result<Decoded, String>>>,
-    /// Each glTF image's file ([`image_file`](super::images::image_file)), by image index.
+    /// Each glTF image's file ([`image_file`](super::images::image_file)), by image
+    /// index.
     image_files: Vec<Option<String>>,
     buffers: Vec<Vec<u8>>,
     scene: Scene,
