@@ -470,7 +470,7 @@ impl Shot {
 }
 
 impl Shot {
-    /// What differs from `other`, one line per difference ("camera.keys[1].time_s: 2 -> 3"),
+    /// What differs from `other`, one line per difference (`camera.keys[1].time_s: 2 -> 3`),
     /// in the order of the file.
     pub fn diff(&self, other: &Shot) -> Vec<String> {
         let mut out = Vec::new();
