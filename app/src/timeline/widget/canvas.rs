@@ -77,18 +77,18 @@ pub(super) fn canvas_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     state.timeline.key_rects = rects.clone();
     paint_playhead(&painter, &canvas, tl.time_s);
 
-    zoom_and_pan(ui, &response, &canvas, &mut state.timeline);
-    start_drag(ui, &response, &canvas, &rects, &shot, state);
+    zoom_and_pan(&response, &canvas, &mut state.timeline);
+    start_drag(&response, &canvas, &rects, &shot, state);
     let pointer = response.interact_pointer_pos().or(ui.input(|i| i.pointer.hover_pos()));
     if response.dragged()
         && let Some(p) = pointer
     {
-        continue_drag(ui, &response, &painter, &canvas, &shot, p, state);
+        continue_drag(&response, &painter, &canvas, &shot, &rows, p, state);
     }
     if response.drag_stopped() {
         finish_drag(pointer, &rects, state);
     }
-    click(ui, &response, &canvas, &rects, &shot, state);
+    click(&response, &canvas, &rects, &shot, state);
     key_menu(&response, state);
 }
 
@@ -220,11 +220,12 @@ fn paint_playhead(painter: &egui::Painter, canvas: &Canvas, time_s: f32) {
 }
 
 /// The wheel zooms around the pointer; Shift+wheel pans.
-fn zoom_and_pan(ui: &egui::Ui, response: &egui::Response, canvas: &Canvas, timeline: &mut TimelineUi) {
+fn zoom_and_pan(response: &egui::Response, canvas: &Canvas, timeline: &mut TimelineUi) {
     if !response.hovered() {
         return;
     }
-    let (scroll, pointer, shift) = ui.input(|i| (i.smooth_scroll_delta, i.pointer.hover_pos(), i.modifiers.shift));
+    let (scroll, pointer, shift) =
+        response.ctx.input(|i| (i.smooth_scroll_delta, i.pointer.hover_pos(), i.modifiers.shift));
     let Some(p) = pointer else { return };
     if shift && (scroll.y != 0.0 || scroll.x != 0.0) {
         timeline.view_start_s -= (scroll.y + scroll.x) / canvas.px_per_s;
@@ -241,16 +242,15 @@ fn zoom_and_pan(ui: &egui::Ui, response: &egui::Response, canvas: &Canvas, timel
 /// key it moves the selection (the key joins it, or replaces it without Shift); elsewhere it
 /// draws a selection box.
 fn start_drag(
-    ui: &egui::Ui,
     response: &egui::Response,
     canvas: &Canvas,
     rects: &[(KeyRef, Rect)],
     shot: &Shot,
     state: &mut EditorState,
 ) {
-    let press = ui.input(|i| i.pointer.press_origin());
+    let press = response.ctx.input(|i| i.pointer.press_origin());
     let (true, Some(p)) = (response.drag_started(), press) else { return };
-    let (middle, shift) = ui.input(|i| (i.pointer.button_down(PointerButton::Middle), i.modifiers.shift));
+    let (middle, shift) = response.ctx.input(|i| (i.pointer.button_down(PointerButton::Middle), i.modifiers.shift));
     state.timeline.drag = Some(if middle {
         Drag::Pan { start_s: canvas.view_start_s }
     } else if canvas.ruler.contains(p) {
@@ -274,13 +274,14 @@ fn start_drag(
     });
 }
 
-/// The drag in progress, with the pointer at `p`, over the shot as this frame began.
+/// The drag in progress, with the pointer at `p`, over the shot and its tracks as this frame
+/// began.
 fn continue_drag(
-    ui: &egui::Ui,
     response: &egui::Response,
     painter: &egui::Painter,
     canvas: &Canvas,
     shot: &Shot,
+    rows: &[TrackRef],
     p: Pos2,
     state: &mut EditorState,
 ) {
@@ -303,7 +304,7 @@ fn continue_drag(
         }
         Some(Drag::Keys { origin, grab_s }) => {
             let moving: Vec<&KeyRef> = origin.iter().map(|(k, _)| k).collect();
-            let others: Vec<f32> = edit::tracks(shot)
+            let others: Vec<f32> = rows
                 .iter()
                 .flat_map(|tr| {
                     edit::key_times(shot, tr)
@@ -327,7 +328,7 @@ fn continue_drag(
                 moved = edit::set_key_times(&mut doc.shot, &moves);
             });
             state.timeline.selection = moved;
-            ui.ctx().set_cursor_icon(CursorIcon::ResizeHorizontal);
+            response.ctx.set_cursor_icon(CursorIcon::ResizeHorizontal);
         }
         None => {}
     }
@@ -364,15 +365,8 @@ fn finish_drag(pointer: Option<Pos2>, rects: &[(KeyRef, Rect)], state: &mut Edit
 /// A click on the ruler moves the playhead; on a key it selects it (Shift adds); elsewhere
 /// it clears the selection (unless Shift). A right-click on an unselected key selects it
 /// alone, for its context menu.
-fn click(
-    ui: &egui::Ui,
-    response: &egui::Response,
-    canvas: &Canvas,
-    rects: &[(KeyRef, Rect)],
-    shot: &Shot,
-    state: &mut EditorState,
-) {
-    let shift = ui.input(|i| i.modifiers.shift);
+fn click(response: &egui::Response, canvas: &Canvas, rects: &[(KeyRef, Rect)], shot: &Shot, state: &mut EditorState) {
+    let shift = response.ctx.input(|i| i.modifiers.shift);
     if response.clicked()
         && let Some(p) = response.interact_pointer_pos()
     {

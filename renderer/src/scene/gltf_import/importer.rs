@@ -11,7 +11,7 @@ use gltf::khr_lights_punctual::Kind as LightKind;
 use gltf::mesh::{Mode, Semantic};
 
 use super::data::{read_floats, read_indices};
-use super::images::{Decoded, decode_image};
+use super::images::{Decoded, decode_image, decode_images, image_file};
 use super::{MAX_LIGHT_INTENSITY, root_nodes};
 use crate::scene::{
     AlphaMode, Camera, LocalLight, LocalLightKind, Material, Mesh, MetallicRoughness, MipFilter, NamedCamera, Object,
@@ -19,15 +19,17 @@ use crate::scene::{
 };
 
 impl<'a> Importer<'a> {
-    /// An importer over a parsed file's buffers and decoded images, filling `scene`.
+    /// An importer over a parsed file's buffers, filling `scene`; the images its textures use
+    /// are decoded here, all at once.
     pub(super) fn new(
         label: &'a str,
         base_dir: Option<&'a Path>,
-        decoded: Vec<Option<Result<Decoded, String>>>,
-        image_files: Vec<Option<String>>,
+        document: &gltf::Document,
         buffers: Vec<Vec<u8>>,
         scene: Scene,
     ) -> Self {
+        let image_files: Vec<Option<String>> = document.images().map(|image| image_file(&image, base_dir)).collect();
+        let decoded = decode_images(document, &buffers, base_dir, &image_files);
         Importer {
             label,
             base_dir,
@@ -56,11 +58,9 @@ impl<'a> Importer<'a> {
 pub(super) struct Importer<'a> {
     label: &'a str,
     base_dir: Option<&'a Path>,
-    /// Every image the textures use, decoded up front on all cores
-    /// ([`decode_images`](super::images::decode_images)).
+    /// Every image the textures use, decoded up front on all cores ([`decode_images`]).
     decoded: Vec<Option<Result<Decoded, String>>>,
-    /// Each glTF image's file ([`image_file`](super::images::image_file)), by image
-    /// index.
+    /// Each glTF image's file ([`image_file`]), by image index.
     image_files: Vec<Option<String>>,
     buffers: Vec<Vec<u8>>,
     scene: Scene,

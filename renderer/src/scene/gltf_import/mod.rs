@@ -40,7 +40,6 @@ use std::path::Path;
 
 use data::load_buffers;
 pub(crate) use data::read_floats;
-use images::{decode_images, image_file};
 use importer::Importer;
 
 use super::Scene;
@@ -88,10 +87,7 @@ pub fn load_from_slice(bytes: &[u8], label: &str, base_dir: Option<&Path>) -> Re
     let name =
         Path::new(label).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| label.to_string());
     let invalid = |message: String| SceneError::Invalid { file: label.to_string(), message };
-    let image_files: Vec<Option<String>> = document.images().map(|image| image_file(&image, base_dir)).collect();
-    let decoded = decode_images(&document, &buffers, base_dir, &image_files);
-    let mut importer =
-        Importer::new(label, base_dir, decoded, image_files, buffers, Scene { name, ..Default::default() });
+    let mut importer = Importer::new(label, base_dir, &document, buffers, Scene { name, ..Default::default() });
     let version = &document.as_json().asset.version;
     if !version.starts_with("2.") {
         importer.warn(format!(
