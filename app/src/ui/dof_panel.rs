@@ -190,104 +190,23 @@ fn plot_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     if dof.near_enabled {
         handles.extend([DofHandle::NearNoBlur, DofHandle::NearMaxBlur]);
     }
-    let color = |h: DofHandle| match h {
-        DofHandle::Focal => FOCAL_COLOR,
-        DofHandle::NoBlur | DofHandle::NearNoBlur => NO_BLUR_COLOR,
-        DofHandle::MaxBlur | DofHandle::NearMaxBlur => MAX_BLUR_COLOR,
-    };
-
-    // Histogram bars, tallest bin = the plot's full height.
-    let bars = state.dof_plot.histogram.as_ref().filter(|h| h.range_m > 0.0 && !h.counts.is_empty()).map(|h| {
-        let peak = h.counts.iter().copied().max().unwrap_or(0).max(1) as f64;
-        let width = f64::from(h.range_m) / h.counts.len() as f64;
-        let bars: Vec<Bar> = h
-            .counts
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| **c > 0)
-            .map(|(i, &c)| {
-                Bar::new((i as f64 + 0.5) * width, f64::from(c) / peak)
-                    .width(width)
-                    .fill(Color32::from_gray(110).gamma_multiply(0.6))
-                    .stroke(Stroke::NONE)
-            })
-            .collect();
-        BarChart::new("depths", bars).allow_hover(false)
-    });
-
-    let far_corners = [
-        dof.focal_depth_m + dof.no_blur_range_m,
-        dof.focal_depth_m
-            + dof.no_blur_range_m
-            + (dof.max_blur_range_m - dof.no_blur_range_m) / dof.dof_amount.max(1e-3),
-    ];
-    let far = curve(range, &far_corners, |d| far_coc(d, &dof));
-    let near = dof.near_enabled.then(|| {
-        let corners = [
-            dof.focal_depth_m - dof.near_no_blur_range_m,
-            dof.focal_depth_m
-                - dof.near_no_blur_range_m
-                - (dof.near_max_blur_range_m - dof.near_no_blur_range_m) / dof.near_amount.max(1e-3),
-        ];
-        curve(range, &corners, |d| near_coc(d, &dof))
-    });
-
     let dragging = state.dof_plot.dragging.map(|(h, _)| h);
-    // No wider than the part of the tab that is visible (a wide row elsewhere can make the
-    // available width larger than the tab).
-    let width = ui.available_width().min(ui.clip_rect().right() - ui.cursor().left() - 8.0).max(120.0);
-    let response = Plot::new("dof coc plot")
-        .width(width)
-        .height(170.0)
-        .allow_zoom(false)
-        .allow_drag(false)
-        .allow_scroll(false)
-        .allow_boxed_zoom(false)
-        .allow_double_click_reset(false)
-        .show_grid([true, true])
-        // Labels closer together than egui_plot's default: a metre every ~35 points in a
-        // side-bar-wide plot of a room.
-        .custom_x_axes(vec![AxisHints::new_x().label("depth (m)").label_spacing(22.0..=36.0)])
-        .y_axis_label("CoC")
-        .label_formatter(|hover| {
-            let p = match hover {
-                HoverPosition::NearDataPoint { position, .. } => position,
-                HoverPosition::Elsewhere { position } => position,
-            };
-            Some(format!("{:.2} m\nCoC {:.2}", p.x, p.y))
-        })
-        .show(ui, |pui| {
-            pui.set_plot_bounds(PlotBounds::from_min_max([0.0, 0.0], [f64::from(range), 1.08]));
-            if let Some(bars) = bars {
-                pui.bar_chart(bars);
-            }
-            if let Some(near) = near {
-                pui.line(Line::new("near CoC", PlotPoints::from(near)).color(NEAR_CURVE_COLOR).width(2.0));
-            }
-            pui.line(Line::new("far CoC", PlotPoints::from(far)).color(FAR_CURVE_COLOR).width(2.0));
-            for &h in &handles {
-                let style = if h == DofHandle::Focal { LineStyle::Solid } else { LineStyle::dashed_dense() };
-                pui.vline(
-                    VLine::new(format!("{h:?}"), f64::from(handle_depth(h, &dof)))
-                        .color(color(h))
-                        .width(if dragging == Some(h) { 3.0 } else { 1.5 })
-                        .style(style)
-                        .allow_hover(false),
-                );
-            }
-        });
-    let plot = response.response;
+    let response = show_plot(ui, range, histogram_bars(state), &dof, &handles, dragging);
+    let plot = &response.response;
     plot.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Image, true, PLOT_LABEL));
     let transform = response.transform;
-    let screen_x = |d: f32| transform.position_from_point(&egui_plot::PlotPoint::new(f64::from(d), 0.0)).x;
+    let screen_x = |h: DofHandle| {
+        let depth = f64::from(handle_depth(h, &dof));
+        transform.position_from_point(&egui_plot::PlotPoint::new(depth, 0.0)).x
+    };
     let top = plot.rect.top() + plot.rect.height() * 0.5;
-    state.dof_plot.handles_on_screen = handles.iter().map(|&h| (h, [screen_x(handle_depth(h, &dof)), top])).collect();
+    state.dof_plot.handles_on_screen = handles.iter().map(|&h| (h, [screen_x(h), top])).collect();
 
     // The line nearest the pointer, if close enough to grab (the focal line wins ties).
     let nearest = |pos: Pos2| {
         handles
             .iter()
-            .map(|&h| (h, (screen_x(handle_depth(h, &dof)) - pos.x).abs()))
+            .map(|&h| (h, (screen_x(h) - pos.x).abs()))
             .filter(|&(_, dx)| dx <= GRAB_DISTANCE)
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(h, _)| h)
@@ -319,7 +238,111 @@ fn plot_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             state.dof_plot.dragging = None;
         }
     }
+    legend_ui(ui, state);
+    changed
+}
 
+/// The depth histogram's bars, tallest bin = the plot's full height; none before the
+/// viewport has read one back.
+fn histogram_bars(state: &EditorState) -> Option<BarChart> {
+    state.dof_plot.histogram.as_ref().filter(|h| h.range_m > 0.0 && !h.counts.is_empty()).map(|h| {
+        let peak = h.counts.iter().copied().max().unwrap_or(0).max(1) as f64;
+        let width = f64::from(h.range_m) / h.counts.len() as f64;
+        let bars: Vec<Bar> = h
+            .counts
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| **c > 0)
+            .map(|(i, &c)| {
+                Bar::new((i as f64 + 0.5) * width, f64::from(c) / peak)
+                    .width(width)
+                    .fill(Color32::from_gray(110).gamma_multiply(0.6))
+                    .stroke(Stroke::NONE)
+            })
+            .collect();
+        BarChart::new("depths", bars).allow_hover(false)
+    })
+}
+
+/// The plot over depths 0..`range` m: the histogram, the far CoC curve (and the near one
+/// when on), and a vertical line per handle (the dragged one drawn thicker).
+fn show_plot(
+    ui: &mut egui::Ui,
+    range: f32,
+    bars: Option<BarChart>,
+    dof: &DofSettings,
+    handles: &[DofHandle],
+    dragging: Option<DofHandle>,
+) -> egui_plot::PlotResponse<()> {
+    let color = |h: DofHandle| match h {
+        DofHandle::Focal => FOCAL_COLOR,
+        DofHandle::NoBlur | DofHandle::NearNoBlur => NO_BLUR_COLOR,
+        DofHandle::MaxBlur | DofHandle::NearMaxBlur => MAX_BLUR_COLOR,
+    };
+    // The curves' corners are sampled exactly, so the kinks stay sharp.
+    let far_corners = [
+        dof.focal_depth_m + dof.no_blur_range_m,
+        dof.focal_depth_m
+            + dof.no_blur_range_m
+            + (dof.max_blur_range_m - dof.no_blur_range_m) / dof.dof_amount.max(1e-3),
+    ];
+    let far = curve(range, &far_corners, |d| far_coc(d, dof));
+    let near = dof.near_enabled.then(|| {
+        let corners = [
+            dof.focal_depth_m - dof.near_no_blur_range_m,
+            dof.focal_depth_m
+                - dof.near_no_blur_range_m
+                - (dof.near_max_blur_range_m - dof.near_no_blur_range_m) / dof.near_amount.max(1e-3),
+        ];
+        curve(range, &corners, |d| near_coc(d, dof))
+    });
+    // No wider than the part of the tab that is visible (a wide row elsewhere can make the
+    // available width larger than the tab).
+    let width = ui.available_width().min(ui.clip_rect().right() - ui.cursor().left() - 8.0).max(120.0);
+    Plot::new("dof coc plot")
+        .width(width)
+        .height(170.0)
+        .allow_zoom(false)
+        .allow_drag(false)
+        .allow_scroll(false)
+        .allow_boxed_zoom(false)
+        .allow_double_click_reset(false)
+        .show_grid([true, true])
+        // Labels closer together than egui_plot's default: a metre every ~35 points in a
+        // side-bar-wide plot of a room.
+        .custom_x_axes(vec![AxisHints::new_x().label("depth (m)").label_spacing(22.0..=36.0)])
+        .y_axis_label("CoC")
+        .label_formatter(|hover| {
+            let p = match hover {
+                HoverPosition::NearDataPoint { position, .. } => position,
+                HoverPosition::Elsewhere { position } => position,
+            };
+            Some(format!("{:.2} m\nCoC {:.2}", p.x, p.y))
+        })
+        .show(ui, |pui| {
+            pui.set_plot_bounds(PlotBounds::from_min_max([0.0, 0.0], [f64::from(range), 1.08]));
+            if let Some(bars) = bars {
+                pui.bar_chart(bars);
+            }
+            if let Some(near) = near {
+                pui.line(Line::new("near CoC", PlotPoints::from(near)).color(NEAR_CURVE_COLOR).width(2.0));
+            }
+            pui.line(Line::new("far CoC", PlotPoints::from(far)).color(FAR_CURVE_COLOR).width(2.0));
+            for &h in handles {
+                let style = if h == DofHandle::Focal { LineStyle::Solid } else { LineStyle::dashed_dense() };
+                pui.vline(
+                    VLine::new(format!("{h:?}"), f64::from(handle_depth(h, dof)))
+                        .color(color(h))
+                        .width(if dragging == Some(h) { 3.0 } else { 1.5 })
+                        .style(style)
+                        .allow_hover(false),
+                );
+            }
+        })
+}
+
+/// The lines' colours named under the plot.
+fn legend_ui(ui: &mut egui::Ui, state: &EditorState) {
     ui.horizontal_wrapped(|ui| {
         ui.spacing_mut().item_spacing.x = 4.0;
         ui.colored_label(FOCAL_COLOR, "focus");
@@ -334,7 +357,6 @@ fn plot_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     if state.dof_plot.histogram.is_none() {
         ui.weak("The depth histogram appears once the viewport has rendered.");
     }
-    changed
 }
 
 fn focus_tools_ui(ui: &mut egui::Ui, state: &mut EditorState) {

@@ -608,95 +608,110 @@ impl FileUi {
         let _ = std::fs::remove_file(self.recovery_path());
     }
 
-    /// The modals: path dialog, unsaved-changes question, recovery offer.
+    /// The modals, at most one at a time: the recovery offer first, then the
+    /// unsaved-changes question, then the path dialog.
     pub fn modals_ui(&mut self, ctx: &egui::Context, state: &mut EditorState) {
         if let Some(recovered) = self.recovery_offer.clone() {
-            let mut choice = None;
-            egui::Modal::new(egui::Id::unique("lookdev recovery")).show(ctx, |ui| {
-                ui.heading("Recover unsaved work?");
-                ui.label("lookdev did not close cleanly last time. The recovery file holds:");
-                let what = recovered
-                    .look_file
-                    .as_ref()
-                    .map(|p| p.display().to_string())
-                    .unwrap_or_else(|| "an unsaved look".into());
-                ui.label(format!("{what} on the scene \"{}\".", recovered.scene));
-                let diffs = recovered.differences();
-                if diffs.is_empty() {
-                    ui.weak("The look equals the saved file (only the camera may differ).");
-                } else {
-                    ui.label(format!("{} parameter(s) differ from the saved file:", diffs.len()));
-                    egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
-                        for d in &diffs {
-                            ui.monospace(d);
-                        }
-                    });
-                }
-                ui.horizontal(|ui| {
-                    if ui.button("Recover").clicked() {
-                        choice = Some(true);
-                    }
-                    if ui.button("Discard").clicked() {
-                        choice = Some(false);
-                    }
-                });
-            });
-            match choice {
-                Some(true) => {
-                    if recovered.scene != state.scene_name()
-                        && let Err(e) = state.load_scene(&recovered.scene)
-                    {
-                        self.say(StatusKind::Error, e);
-                    }
-                    state.session.recover(&recovered);
-                    self.recovery_offer = None;
-                    self.say(StatusKind::Info, "Recovered the unsaved work; save it to keep it.");
-                }
-                Some(false) => {
-                    self.recovery_offer = None;
-                    self.clean_exit();
-                    self.say(StatusKind::Info, "Discarded the recovery file.");
-                }
-                None => {}
-            }
-            return;
+            self.recovery_modal(ctx, state, &recovered);
+        } else if let Some(pending) = self.confirm.clone() {
+            self.unsaved_modal(ctx, state, pending);
+        } else if let Some(dialog) = self.dialog.clone() {
+            self.path_modal(ctx, state, dialog);
         }
+    }
 
-        if let Some(pending) = self.confirm.clone() {
-            let mut choice = None;
-            egui::Modal::new(egui::Id::unique("lookdev unsaved")).show(ctx, |ui| {
-                ui.heading("Unsaved changes");
-                ui.label(format!("Save the changes to {} first?", state.session.display_name()));
-                ui.horizontal(|ui| {
-                    if ui.button("Save").clicked() {
-                        choice = Some("save");
-                    }
-                    if ui.button("Discard").clicked() {
-                        choice = Some("discard");
-                    }
-                    if ui.button("Cancel").clicked() {
-                        choice = Some("cancel");
+    /// "Recover unsaved work?": what the recovery file holds (the look's differences from
+    /// its saved file), with Recover and Discard.
+    fn recovery_modal(&mut self, ctx: &egui::Context, state: &mut EditorState, recovered: &Recovery) {
+        let mut choice = None;
+        egui::Modal::new(egui::Id::unique("lookdev recovery")).show(ctx, |ui| {
+            ui.heading("Recover unsaved work?");
+            ui.label("lookdev did not close cleanly last time. The recovery file holds:");
+            let what = recovered
+                .look_file
+                .as_ref()
+                .map(|p| p.display().to_string())
+                .unwrap_or_else(|| "an unsaved look".into());
+            ui.label(format!("{what} on the scene \"{}\".", recovered.scene));
+            let diffs = recovered.differences();
+            if diffs.is_empty() {
+                ui.weak("The look equals the saved file (only the camera may differ).");
+            } else {
+                ui.label(format!("{} parameter(s) differ from the saved file:", diffs.len()));
+                egui::ScrollArea::vertical().max_height(160.0).show(ui, |ui| {
+                    for d in &diffs {
+                        ui.monospace(d);
                     }
                 });
-            });
-            match choice {
-                Some("save") => {
-                    self.confirm = None;
-                    if self.save(state) {
-                        self.run(ctx, state, pending);
-                    }
+            }
+            ui.horizontal(|ui| {
+                if ui.button("Recover").clicked() {
+                    choice = Some(true);
                 }
-                Some("discard") => {
-                    self.confirm = None;
+                if ui.button("Discard").clicked() {
+                    choice = Some(false);
+                }
+            });
+        });
+        match choice {
+            Some(true) => {
+                if recovered.scene != state.scene_name()
+                    && let Err(e) = state.load_scene(&recovered.scene)
+                {
+                    self.say(StatusKind::Error, e);
+                }
+                state.session.recover(&recovered);
+                self.recovery_offer = None;
+                self.say(StatusKind::Info, "Recovered the unsaved work; save it to keep it.");
+            }
+            Some(false) => {
+                self.recovery_offer = None;
+                self.clean_exit();
+                self.say(StatusKind::Info, "Discarded the recovery file.");
+            }
+            None => {}
+        }
+    }
+
+    /// "Unsaved changes": Save (then the pending action, if the save worked), Discard (the
+    /// pending action at once) or Cancel.
+    fn unsaved_modal(&mut self, ctx: &egui::Context, state: &mut EditorState, pending: Pending) {
+        let mut choice = None;
+        egui::Modal::new(egui::Id::unique("lookdev unsaved")).show(ctx, |ui| {
+            ui.heading("Unsaved changes");
+            ui.label(format!("Save the changes to {} first?", state.session.display_name()));
+            ui.horizontal(|ui| {
+                if ui.button("Save").clicked() {
+                    choice = Some("save");
+                }
+                if ui.button("Discard").clicked() {
+                    choice = Some("discard");
+                }
+                if ui.button("Cancel").clicked() {
+                    choice = Some("cancel");
+                }
+            });
+        });
+        match choice {
+            Some("save") => {
+                self.confirm = None;
+                if self.save(state) {
                     self.run(ctx, state, pending);
                 }
-                Some(_) => self.confirm = None,
-                None => {}
             }
-            return;
+            Some("discard") => {
+                self.confirm = None;
+                self.run(ctx, state, pending);
+            }
+            Some(_) => self.confirm = None,
+            None => {}
         }
+    }
 
-        let Some(mut dialog) = self.dialog.clone() else { return };
+    /// The path dialog for open, save as, import and export: a path field with Tab
+    /// completion and the matching files, the error of the last try, Enter or the button to
+    /// go, Escape to cancel.
+    fn path_modal(&mut self, ctx: &egui::Context, state: &mut EditorState, mut dialog: PathDialog) {
         let mut action = None;
         egui::Modal::new(egui::Id::unique("lookdev path dialog")).show(ctx, |ui| {
             ui.heading(dialog.purpose.title());

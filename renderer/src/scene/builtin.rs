@@ -227,249 +227,20 @@ fn ground(p: Vec2) -> Vec3 {
 pub fn game() -> Scene {
     let mut rng = Rng::new(0x5C2_2008);
     let mut b = Builder::new("game");
-
-    // Shared meshes: every prop is one of these under a transform.
+    // Meshes and materials are added in this order, so their indices stay the same.
     let terrain = b.mesh("terrain", shapes::heightfield_terrain(MAP_SIZE, 160, game_terrain_height));
-    let unit_box = b.mesh("box", shapes::cuboid(Vec3::ONE));
-    let unit_cylinder = b.mesh("cylinder", shapes::cylinder(0.5, 1.0, 20));
-    let unit_sphere = b.mesh("sphere", shapes::uv_sphere(0.5, 24, 12));
-    let cone = b.mesh("cone", shapes::cone(0.5, 1.0, 16));
-    let crystal = b.mesh("crystal", shapes::crystal(0.25, 1.0, 6));
-    let rock = b.mesh("rock", shapes::rounded_box(Vec3::new(1.0, 0.7, 0.8), 0.2, 2));
-    let ring = b.mesh("ring", shapes::torus(0.5, 0.08, 32, 8));
-
+    let meshes = GameMeshes::new(&mut b);
     let m_terrain = b.material(material("terrain", [0.26, 0.27, 0.13], 0.03, 0.15));
-    let m_stone = b.material(material("stone", [0.42, 0.40, 0.37], 0.04, 0.25));
-    let m_metal =
-        b.material(Material { specular_color: [0.62, 0.62, 0.65], ..material("metal", [0.12, 0.12, 0.13], 0.0, 0.75) });
-    let m_red = b.material(material("team red", [0.65, 0.07, 0.05], 0.08, 0.55));
-    let m_blue = b.material(material("team blue", [0.05, 0.14, 0.65], 0.08, 0.55));
-    let m_crystal = b.material(Material {
-        specular_color: [0.35, 0.45, 0.55],
-        emissive: [0.08, 0.30, 0.55],
-        ..material("crystal", [0.15, 0.45, 0.85], 0.0, 0.85)
-    });
-    let m_foliage = b.material(material("foliage", [0.10, 0.26, 0.07], 0.03, 0.2));
-    let m_wood = b.material(material("wood", [0.28, 0.18, 0.10], 0.03, 0.2));
-
+    let materials = GameMaterials::new(&mut b);
     b.object("terrain", terrain, m_terrain, Mat4::IDENTITY);
 
-    // Buildings: several pieces each. Team bases on the two ramped plateaus, neutral ones
-    // in the lowland and on the cliff-ringed plateau.
-    let mut buildings: Vec<(Vec2, usize)> = Vec::new();
-    let (ra, rb) = (PLATEAUS[0], PLATEAUS[1]);
-    for k in 0..4 {
-        let a = k as f32 * TAU / 4.0 + 0.4;
-        buildings.push((Vec2::new(ra.0, ra.1) + Vec2::from_angle(a) * 5.5, m_red));
-        buildings.push((Vec2::new(rb.0, rb.1) + Vec2::from_angle(a + 0.8) * 5.0, m_blue));
-    }
-    let pc = PLATEAUS[2];
-    buildings.push((Vec2::new(pc.0, pc.1), m_stone));
-    buildings.push((Vec2::new(6.0, 24.0), m_stone));
-    buildings.push((Vec2::new(28.0, -18.0), m_stone));
-    for (i, &(at, team)) in buildings.iter().enumerate() {
-        let base = ground(at) - Vec3::Y * 0.1;
-        let yaw = rng.range(0.0, TAU);
-        let rot = Quat::from_rotation_y(yaw);
-        let place = |offset: Vec3| base + rot * offset;
-        let name = |part: &str| format!("building {i} {part}");
-        if i % 2 == 0 {
-            // Barracks: a block with a roof slab, a chimney and a banner.
-            let (w, h, d) = (rng.range(2.6, 3.2), rng.range(1.4, 1.9), rng.range(2.2, 2.8));
-            b.object(name("block"), unit_box, m_stone, trs(Vec3::new(w, h, d), yaw, place(Vec3::Y * (h * 0.5))));
-            b.object(
-                name("roof"),
-                unit_box,
-                m_metal,
-                trs(Vec3::new(w + 0.3, 0.25, d + 0.3), yaw, place(Vec3::Y * (h + 0.125))),
-            );
-            b.object(
-                name("chimney"),
-                unit_cylinder,
-                m_metal,
-                trs(Vec3::new(0.5, 1.1, 0.5), yaw, place(Vec3::new(w * 0.3, h + 0.8, -d * 0.25))),
-            );
-            b.object(
-                name("banner"),
-                unit_box,
-                team,
-                trs(Vec3::new(0.08, 1.0, 0.7), yaw, place(Vec3::new(w * 0.5 + 0.04, h * 0.55, 0.0))),
-            );
-            b.object(
-                name("door"),
-                unit_box,
-                m_wood,
-                trs(Vec3::new(0.9, 1.1, 0.1), yaw, place(Vec3::new(0.0, 0.55, d * 0.5 + 0.05))),
-            );
-        } else {
-            // Tower: a column with a coloured band, a ring and a conical roof.
-            let h = rng.range(2.6, 3.4);
-            b.object(
-                name("column"),
-                unit_cylinder,
-                m_stone,
-                trs(Vec3::new(1.6, h, 1.6), yaw, place(Vec3::Y * (h * 0.5))),
-            );
-            b.object(
-                name("band"),
-                unit_cylinder,
-                team,
-                trs(Vec3::new(1.7, 0.35, 1.7), yaw, place(Vec3::Y * (h * 0.7))),
-            );
-            b.object(name("ring"), ring, m_metal, trs(Vec3::splat(1.9), yaw, place(Vec3::Y * (h * 0.3))));
-            b.object(name("roof"), cone, team, trs(Vec3::splat(2.2), yaw, place(Vec3::Y * (h + 1.1))));
-            b.object(name("plinth"), unit_box, m_stone, trs(Vec3::new(2.4, 0.4, 2.4), yaw, place(Vec3::Y * 0.2)));
-        }
-    }
-
-    // Two armies meeting in the middle of the map.
-    let armies = [(Vec2::new(-4.5, -3.0), m_red), (Vec2::new(4.5, 3.0), m_blue)];
-    for (army, &(center, team)) in armies.iter().enumerate() {
-        let facing = (-center).to_angle();
-        for u in 0..50 {
-            let at = rng.in_disc(center, 6.5);
-            let g = ground(at);
-            let yaw = -facing + FRAC_PI_2 + rng.range(-0.4, 0.4);
-            let name = |part: &str| format!("army {army} unit {u} {part}");
-            match rng.below(3) {
-                0 => {
-                    let s = rng.range(0.8, 1.2);
-                    b.object(
-                        name("hull"),
-                        unit_box,
-                        team,
-                        trs(Vec3::new(1.1, 0.5, 1.7) * s, yaw, g + Vec3::Y * (0.25 * s)),
-                    );
-                    b.object(
-                        name("turret"),
-                        unit_cylinder,
-                        m_metal,
-                        trs(Vec3::new(0.8, 0.35, 0.8) * s, yaw, g + Vec3::Y * (0.675 * s)),
-                    );
-                }
-                1 => {
-                    let d = rng.range(0.6, 1.0);
-                    b.object(name("orb"), unit_sphere, team, trs(Vec3::splat(d), yaw, g + Vec3::Y * (d * 0.5)));
-                }
-                _ => {
-                    let h = rng.range(0.9, 1.4);
-                    b.object(
-                        name("body"),
-                        unit_cylinder,
-                        team,
-                        trs(Vec3::new(0.55, h, 0.55), yaw, g + Vec3::Y * (h * 0.5)),
-                    );
-                    b.object(name("head"), unit_sphere, m_metal, trs(Vec3::splat(0.5), yaw, g + Vec3::Y * (h + 0.2)));
-                }
-            }
-        }
-    }
-
-    // Crystal fields.
-    let fields = [Vec2::new(-6.0, 20.0), Vec2::new(14.0, -14.0), Vec2::new(-31.0, 2.0), Vec2::new(33.0, -2.0)];
-    for (f, &center) in fields.iter().enumerate() {
-        for c in 0..12 {
-            let at = rng.in_disc(center, 3.5);
-            let size = rng.range(0.8, 2.6);
-            let tilt = Quat::from_rotation_x(rng.range(-0.35, 0.35)) * Quat::from_rotation_z(rng.range(-0.35, 0.35));
-            let rot = Quat::from_rotation_y(rng.range(0.0, TAU)) * tilt;
-            let t = Mat4::from_scale_rotation_translation(Vec3::splat(size), rot, ground(at) + Vec3::Y * (size * 0.4));
-            b.object(format!("crystal field {f} crystal {c}"), crystal, m_crystal, t);
-        }
-    }
-
-    // Rocks and trees scattered on gentle ground away from the battle.
-    let scatter = |rng: &mut Rng, keep_out: f32| loop {
-        let at = Vec2::new(rng.range(-38.0, 38.0), rng.range(-38.0, 38.0));
-        if at.length() > keep_out && slope(at.x, at.y) < 0.35 {
-            break at;
-        }
-    };
-    for r in 0..40 {
-        let at = scatter(&mut rng, 12.0);
-        let size = rng.range(0.5, 2.2);
-        let rot = Quat::from_rotation_y(rng.range(0.0, TAU)) * Quat::from_rotation_x(rng.range(-0.3, 0.3));
-        let (mesh, y) = if r % 3 == 0 { (unit_sphere, 0.3) } else { (rock, 0.25) };
-        let t = Mat4::from_scale_rotation_translation(Vec3::splat(size), rot, ground(at) + Vec3::Y * (y * size));
-        b.object(format!("rock {r}"), mesh, m_stone, t);
-    }
-    for t in 0..30 {
-        let at = scatter(&mut rng, 14.0);
-        let g = ground(at);
-        let h = rng.range(0.8, 1.4);
-        let crown = rng.range(1.4, 2.4);
-        b.object(
-            format!("tree {t} trunk"),
-            unit_cylinder,
-            m_wood,
-            trs(Vec3::new(0.3, h, 0.3), 0.0, g + Vec3::Y * (h * 0.5)),
-        );
-        b.object(
-            format!("tree {t} crown"),
-            cone,
-            m_foliage,
-            trs(Vec3::splat(crown), rng.range(0.0, TAU), g + Vec3::Y * (h + crown * 0.45)),
-        );
-    }
-
-    // 120 point lights: a dense cluster over the battle (overlap well above 8), two per
-    // building, a few per crystal field, the rest next to random props.
-    let light_height = |rng: &mut Rng, at: Vec2| ground(at) + Vec3::Y * rng.range(0.8, 2.5);
-    for i in 0..30 {
-        let at = rng.in_disc(Vec2::ZERO, 7.0);
-        let p = light_height(&mut rng, at);
-        let color = hue(rng.unit(), 0.8);
-        let (cd, range) = (rng.range(2.0, 10.0), rng.range(3.5, 6.5));
-        b.point(format!("battle light {i}"), p, color, cd, range);
-    }
-    for (i, &(at, team)) in buildings.iter().enumerate() {
-        let tint = match team {
-            t if t == m_red => Vec3::new(1.0, 0.35, 0.2),
-            t if t == m_blue => Vec3::new(0.3, 0.5, 1.0),
-            _ => Vec3::new(1.0, 0.8, 0.55),
-        };
-        for k in 0..2 {
-            let around = at + Vec2::from_angle(rng.range(0.0, TAU)) * rng.range(2.0, 3.0);
-            let p = ground(around) + Vec3::Y * rng.range(1.5, 3.0);
-            let (cd, range) = (rng.range(4.0, 10.0), rng.range(5.0, 8.0));
-            b.point(format!("building {i} light {k}"), p, tint, cd, range);
-        }
-    }
-    for (f, &center) in fields.iter().enumerate() {
-        for k in 0..5 {
-            let at = rng.in_disc(center, 3.0);
-            let p = light_height(&mut rng, at);
-            let color = hue(rng.range(0.5, 0.8), 0.7);
-            let (cd, range) = (rng.range(2.0, 6.0), rng.range(4.0, 6.0));
-            b.point(format!("crystal field {f} light {k}"), p, color, cd, range);
-        }
-    }
-    let props = b.scene.objects.len();
-    let mut k = 0;
-    while b.scene.lights.len() < 120 {
-        let object = &b.scene.objects[1 + rng.below(props - 1)];
-        let at = object.world_from_object.w_axis.truncate();
-        let at = Vec2::new(at.x, at.z) + Vec2::from_angle(rng.range(0.0, TAU)) * rng.range(0.5, 2.0);
-        if at.abs().max_element() > MAP_SIZE * 0.5 - 1.0 {
-            continue;
-        }
-        let p = light_height(&mut rng, at);
-        let color = hue(rng.unit(), 0.6);
-        let (cd, range) = (rng.range(2.0, 8.0), rng.range(3.0, 6.0));
-        b.point(format!("prop light {k}"), p, color, cd, range);
-        k += 1;
-    }
-    // Searchlights from the two team bases onto the battle.
-    for (i, (&(cx, cz, _, _), color)) in
-        PLATEAUS[..2].iter().zip([Vec3::new(1.0, 0.6, 0.5), Vec3::new(0.6, 0.75, 1.0)]).enumerate()
-    {
-        let base = Vec2::new(cx, cz) * 0.72;
-        let p = ground(base) + Vec3::Y * 7.0;
-        let target = ground(Vec2::new(cx, cz) * 0.2);
-        b.spot(format!("searchlight {i}"), p, target, color, 40.0, 25.0, 0.2, 0.35);
-    }
-
-    add_game_transparencies(&mut b, &mut rng, unit_box, unit_sphere);
+    // Every step draws from the one random sequence, in this order.
+    let buildings = add_game_buildings(&mut b, &mut rng, &meshes, &materials);
+    add_game_armies(&mut b, &mut rng, &meshes, &materials);
+    let fields = add_game_crystal_fields(&mut b, &mut rng, &meshes, &materials);
+    add_game_rocks_and_trees(&mut b, &mut rng, &meshes, &materials);
+    add_game_lights(&mut b, &mut rng, &buildings, &fields, &materials);
+    add_game_transparencies(&mut b, &mut rng, meshes.unit_box, meshes.unit_sphere);
 
     b.scene.sun = Some(Sun {
         direction_to_sun: Vec3::new(0.4, 0.8, 0.3).normalize(),
@@ -488,6 +259,330 @@ pub fn game() -> Scene {
         far_m: 300.0,
     });
     b.scene
+}
+
+/// The game scene's shared meshes: every prop is one of these under a transform.
+struct GameMeshes {
+    unit_box: usize,
+    unit_cylinder: usize,
+    unit_sphere: usize,
+    cone: usize,
+    crystal: usize,
+    rock: usize,
+    ring: usize,
+}
+
+impl GameMeshes {
+    fn new(b: &mut Builder) -> GameMeshes {
+        GameMeshes {
+            unit_box: b.mesh("box", shapes::cuboid(Vec3::ONE)),
+            unit_cylinder: b.mesh("cylinder", shapes::cylinder(0.5, 1.0, 20)),
+            unit_sphere: b.mesh("sphere", shapes::uv_sphere(0.5, 24, 12)),
+            cone: b.mesh("cone", shapes::cone(0.5, 1.0, 16)),
+            crystal: b.mesh("crystal", shapes::crystal(0.25, 1.0, 6)),
+            rock: b.mesh("rock", shapes::rounded_box(Vec3::new(1.0, 0.7, 0.8), 0.2, 2)),
+            ring: b.mesh("ring", shapes::torus(0.5, 0.08, 32, 8)),
+        }
+    }
+}
+
+/// The game scene's materials besides the terrain's.
+struct GameMaterials {
+    stone: usize,
+    metal: usize,
+    red: usize,
+    blue: usize,
+    crystal: usize,
+    foliage: usize,
+    wood: usize,
+}
+
+impl GameMaterials {
+    fn new(b: &mut Builder) -> GameMaterials {
+        GameMaterials {
+            stone: b.material(material("stone", [0.42, 0.40, 0.37], 0.04, 0.25)),
+            metal: b.material(Material {
+                specular_color: [0.62, 0.62, 0.65],
+                ..material("metal", [0.12, 0.12, 0.13], 0.0, 0.75)
+            }),
+            red: b.material(material("team red", [0.65, 0.07, 0.05], 0.08, 0.55)),
+            blue: b.material(material("team blue", [0.05, 0.14, 0.65], 0.08, 0.55)),
+            crystal: b.material(Material {
+                specular_color: [0.35, 0.45, 0.55],
+                emissive: [0.08, 0.30, 0.55],
+                ..material("crystal", [0.15, 0.45, 0.85], 0.0, 0.85)
+            }),
+            foliage: b.material(material("foliage", [0.10, 0.26, 0.07], 0.03, 0.2)),
+            wood: b.material(material("wood", [0.28, 0.18, 0.10], 0.03, 0.2)),
+        }
+    }
+}
+
+/// Buildings of several pieces each (barracks and towers): team bases on the two ramped
+/// plateaus, neutral ones in the lowland and on the cliff-ringed plateau. Returns where
+/// each stands and its team's material, for their lights.
+fn add_game_buildings(
+    b: &mut Builder,
+    rng: &mut Rng,
+    meshes: &GameMeshes,
+    materials: &GameMaterials,
+) -> Vec<(Vec2, usize)> {
+    let mut buildings: Vec<(Vec2, usize)> = Vec::new();
+    let (ra, rb) = (PLATEAUS[0], PLATEAUS[1]);
+    for k in 0..4 {
+        let a = k as f32 * TAU / 4.0 + 0.4;
+        buildings.push((Vec2::new(ra.0, ra.1) + Vec2::from_angle(a) * 5.5, materials.red));
+        buildings.push((Vec2::new(rb.0, rb.1) + Vec2::from_angle(a + 0.8) * 5.0, materials.blue));
+    }
+    let pc = PLATEAUS[2];
+    buildings.push((Vec2::new(pc.0, pc.1), materials.stone));
+    buildings.push((Vec2::new(6.0, 24.0), materials.stone));
+    buildings.push((Vec2::new(28.0, -18.0), materials.stone));
+    for (i, &(at, team)) in buildings.iter().enumerate() {
+        let base = ground(at) - Vec3::Y * 0.1;
+        let yaw = rng.range(0.0, TAU);
+        let rot = Quat::from_rotation_y(yaw);
+        let place = |offset: Vec3| base + rot * offset;
+        let name = |part: &str| format!("building {i} {part}");
+        if i % 2 == 0 {
+            // Barracks: a block with a roof slab, a chimney and a banner.
+            let (w, h, d) = (rng.range(2.6, 3.2), rng.range(1.4, 1.9), rng.range(2.2, 2.8));
+            b.object(
+                name("block"),
+                meshes.unit_box,
+                materials.stone,
+                trs(Vec3::new(w, h, d), yaw, place(Vec3::Y * (h * 0.5))),
+            );
+            b.object(
+                name("roof"),
+                meshes.unit_box,
+                materials.metal,
+                trs(Vec3::new(w + 0.3, 0.25, d + 0.3), yaw, place(Vec3::Y * (h + 0.125))),
+            );
+            b.object(
+                name("chimney"),
+                meshes.unit_cylinder,
+                materials.metal,
+                trs(Vec3::new(0.5, 1.1, 0.5), yaw, place(Vec3::new(w * 0.3, h + 0.8, -d * 0.25))),
+            );
+            b.object(
+                name("banner"),
+                meshes.unit_box,
+                team,
+                trs(Vec3::new(0.08, 1.0, 0.7), yaw, place(Vec3::new(w * 0.5 + 0.04, h * 0.55, 0.0))),
+            );
+            b.object(
+                name("door"),
+                meshes.unit_box,
+                materials.wood,
+                trs(Vec3::new(0.9, 1.1, 0.1), yaw, place(Vec3::new(0.0, 0.55, d * 0.5 + 0.05))),
+            );
+        } else {
+            // Tower: a column with a coloured band, a ring and a conical roof.
+            let h = rng.range(2.6, 3.4);
+            b.object(
+                name("column"),
+                meshes.unit_cylinder,
+                materials.stone,
+                trs(Vec3::new(1.6, h, 1.6), yaw, place(Vec3::Y * (h * 0.5))),
+            );
+            b.object(
+                name("band"),
+                meshes.unit_cylinder,
+                team,
+                trs(Vec3::new(1.7, 0.35, 1.7), yaw, place(Vec3::Y * (h * 0.7))),
+            );
+            b.object(
+                name("ring"),
+                meshes.ring,
+                materials.metal,
+                trs(Vec3::splat(1.9), yaw, place(Vec3::Y * (h * 0.3))),
+            );
+            b.object(name("roof"), meshes.cone, team, trs(Vec3::splat(2.2), yaw, place(Vec3::Y * (h + 1.1))));
+            b.object(
+                name("plinth"),
+                meshes.unit_box,
+                materials.stone,
+                trs(Vec3::new(2.4, 0.4, 2.4), yaw, place(Vec3::Y * 0.2)),
+            );
+        }
+    }
+
+    buildings
+}
+
+/// Two armies of 50 units meeting in the middle of the map.
+fn add_game_armies(b: &mut Builder, rng: &mut Rng, meshes: &GameMeshes, materials: &GameMaterials) {
+    let armies = [(Vec2::new(-4.5, -3.0), materials.red), (Vec2::new(4.5, 3.0), materials.blue)];
+    for (army, &(center, team)) in armies.iter().enumerate() {
+        let facing = (-center).to_angle();
+        for u in 0..50 {
+            let at = rng.in_disc(center, 6.5);
+            let g = ground(at);
+            let yaw = -facing + FRAC_PI_2 + rng.range(-0.4, 0.4);
+            let name = |part: &str| format!("army {army} unit {u} {part}");
+            match rng.below(3) {
+                0 => {
+                    let s = rng.range(0.8, 1.2);
+                    b.object(
+                        name("hull"),
+                        meshes.unit_box,
+                        team,
+                        trs(Vec3::new(1.1, 0.5, 1.7) * s, yaw, g + Vec3::Y * (0.25 * s)),
+                    );
+                    b.object(
+                        name("turret"),
+                        meshes.unit_cylinder,
+                        materials.metal,
+                        trs(Vec3::new(0.8, 0.35, 0.8) * s, yaw, g + Vec3::Y * (0.675 * s)),
+                    );
+                }
+                1 => {
+                    let d = rng.range(0.6, 1.0);
+                    b.object(name("orb"), meshes.unit_sphere, team, trs(Vec3::splat(d), yaw, g + Vec3::Y * (d * 0.5)));
+                }
+                _ => {
+                    let h = rng.range(0.9, 1.4);
+                    b.object(
+                        name("body"),
+                        meshes.unit_cylinder,
+                        team,
+                        trs(Vec3::new(0.55, h, 0.55), yaw, g + Vec3::Y * (h * 0.5)),
+                    );
+                    b.object(
+                        name("head"),
+                        meshes.unit_sphere,
+                        materials.metal,
+                        trs(Vec3::splat(0.5), yaw, g + Vec3::Y * (h + 0.2)),
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Four fields of 12 crystals; returns their centres.
+fn add_game_crystal_fields(
+    b: &mut Builder,
+    rng: &mut Rng,
+    meshes: &GameMeshes,
+    materials: &GameMaterials,
+) -> [Vec2; 4] {
+    let fields = [Vec2::new(-6.0, 20.0), Vec2::new(14.0, -14.0), Vec2::new(-31.0, 2.0), Vec2::new(33.0, -2.0)];
+    for (f, &center) in fields.iter().enumerate() {
+        for c in 0..12 {
+            let at = rng.in_disc(center, 3.5);
+            let size = rng.range(0.8, 2.6);
+            let tilt = Quat::from_rotation_x(rng.range(-0.35, 0.35)) * Quat::from_rotation_z(rng.range(-0.35, 0.35));
+            let rot = Quat::from_rotation_y(rng.range(0.0, TAU)) * tilt;
+            let t = Mat4::from_scale_rotation_translation(Vec3::splat(size), rot, ground(at) + Vec3::Y * (size * 0.4));
+            b.object(format!("crystal field {f} crystal {c}"), meshes.crystal, materials.crystal, t);
+        }
+    }
+
+    fields
+}
+
+/// Rocks and trees scattered on gentle ground away from the battle.
+fn add_game_rocks_and_trees(b: &mut Builder, rng: &mut Rng, meshes: &GameMeshes, materials: &GameMaterials) {
+    let scatter = |rng: &mut Rng, keep_out: f32| loop {
+        let at = Vec2::new(rng.range(-38.0, 38.0), rng.range(-38.0, 38.0));
+        if at.length() > keep_out && slope(at.x, at.y) < 0.35 {
+            break at;
+        }
+    };
+    for r in 0..40 {
+        let at = scatter(rng, 12.0);
+        let size = rng.range(0.5, 2.2);
+        let rot = Quat::from_rotation_y(rng.range(0.0, TAU)) * Quat::from_rotation_x(rng.range(-0.3, 0.3));
+        let (mesh, y) = if r % 3 == 0 { (meshes.unit_sphere, 0.3) } else { (meshes.rock, 0.25) };
+        let t = Mat4::from_scale_rotation_translation(Vec3::splat(size), rot, ground(at) + Vec3::Y * (y * size));
+        b.object(format!("rock {r}"), mesh, materials.stone, t);
+    }
+    for t in 0..30 {
+        let at = scatter(rng, 14.0);
+        let g = ground(at);
+        let h = rng.range(0.8, 1.4);
+        let crown = rng.range(1.4, 2.4);
+        b.object(
+            format!("tree {t} trunk"),
+            meshes.unit_cylinder,
+            materials.wood,
+            trs(Vec3::new(0.3, h, 0.3), 0.0, g + Vec3::Y * (h * 0.5)),
+        );
+        b.object(
+            format!("tree {t} crown"),
+            meshes.cone,
+            materials.foliage,
+            trs(Vec3::splat(crown), rng.range(0.0, TAU), g + Vec3::Y * (h + crown * 0.45)),
+        );
+    }
+}
+
+/// 120 point lights: a dense cluster over the battle (overlap well above 8), two per
+/// building, a few per crystal field, the rest next to random props; and a searchlight
+/// from each team base onto the battle.
+fn add_game_lights(
+    b: &mut Builder,
+    rng: &mut Rng,
+    buildings: &[(Vec2, usize)],
+    fields: &[Vec2],
+    materials: &GameMaterials,
+) {
+    let light_height = |rng: &mut Rng, at: Vec2| ground(at) + Vec3::Y * rng.range(0.8, 2.5);
+    for i in 0..30 {
+        let at = rng.in_disc(Vec2::ZERO, 7.0);
+        let p = light_height(rng, at);
+        let color = hue(rng.unit(), 0.8);
+        let (cd, range) = (rng.range(2.0, 10.0), rng.range(3.5, 6.5));
+        b.point(format!("battle light {i}"), p, color, cd, range);
+    }
+    for (i, &(at, team)) in buildings.iter().enumerate() {
+        let tint = match team {
+            t if t == materials.red => Vec3::new(1.0, 0.35, 0.2),
+            t if t == materials.blue => Vec3::new(0.3, 0.5, 1.0),
+            _ => Vec3::new(1.0, 0.8, 0.55),
+        };
+        for k in 0..2 {
+            let around = at + Vec2::from_angle(rng.range(0.0, TAU)) * rng.range(2.0, 3.0);
+            let p = ground(around) + Vec3::Y * rng.range(1.5, 3.0);
+            let (cd, range) = (rng.range(4.0, 10.0), rng.range(5.0, 8.0));
+            b.point(format!("building {i} light {k}"), p, tint, cd, range);
+        }
+    }
+    for (f, &center) in fields.iter().enumerate() {
+        for k in 0..5 {
+            let at = rng.in_disc(center, 3.0);
+            let p = light_height(rng, at);
+            let color = hue(rng.range(0.5, 0.8), 0.7);
+            let (cd, range) = (rng.range(2.0, 6.0), rng.range(4.0, 6.0));
+            b.point(format!("crystal field {f} light {k}"), p, color, cd, range);
+        }
+    }
+    let props = b.scene.objects.len();
+    let mut k = 0;
+    while b.scene.lights.len() < 120 {
+        let object = &b.scene.objects[1 + rng.below(props - 1)];
+        let at = object.world_from_object.w_axis.truncate();
+        let at = Vec2::new(at.x, at.z) + Vec2::from_angle(rng.range(0.0, TAU)) * rng.range(0.5, 2.0);
+        if at.abs().max_element() > MAP_SIZE * 0.5 - 1.0 {
+            continue;
+        }
+        let p = light_height(rng, at);
+        let color = hue(rng.unit(), 0.6);
+        let (cd, range) = (rng.range(2.0, 8.0), rng.range(3.0, 6.0));
+        b.point(format!("prop light {k}"), p, color, cd, range);
+        k += 1;
+    }
+    // The searchlights.
+    for (i, (&(cx, cz, _, _), color)) in
+        PLATEAUS[..2].iter().zip([Vec3::new(1.0, 0.6, 0.5), Vec3::new(0.6, 0.75, 1.0)]).enumerate()
+    {
+        let base = Vec2::new(cx, cz) * 0.72;
+        let p = ground(base) + Vec3::Y * 7.0;
+        let target = ground(Vec2::new(cx, cz) * 0.2);
+        b.spot(format!("searchlight {i}"), p, target, color, 40.0, 25.0, 0.2, 0.35);
+    }
 }
 
 /// A game-mode scene sized to match another engine's benchmark (`--props N --lights N`):

@@ -8,6 +8,7 @@ use super::{PLAYHEAD_COLOR, ShotEdit, snap_to_frame};
 use crate::state::EditorState;
 use crate::timeline::curve::{self, Interpolation};
 use crate::timeline::edit::{self, TrackRef};
+use crate::timeline::shot::Shot;
 
 /// Colours of the curve view's tracks, in order.
 const CURVE_COLORS: [Color32; 4] = [
@@ -176,106 +177,10 @@ pub(super) fn key_inspector_ui(ui: &mut egui::Ui, state: &mut EditorState) {
             new_time = Some(snap_to_frame(time, shot.frame_rate, shot.duration_s));
         }
         ui.end_row();
-        match &key.track {
-            TrackRef::Param(path) => {
-                let Some(k) = shot.track(path).and_then(|t| t.keys.get(key.index)).copied() else { return };
-                let param = lookdev_renderer::LookSettings::param(path);
-                ui.label("Value");
-                let mut v = k.value;
-                let (lo, hi) = match param.map(|p| p.kind) {
-                    Some(lookdev_renderer::settings::ParamKind::Float { min, max, .. }) => (min, max),
-                    _ => (f32::MIN, f32::MAX),
-                };
-                let unit = param.map(|p| p.unit).unwrap_or("");
-                if ui
-                    .add(
-                        egui::DragValue::new(&mut v)
-                            .range(lo..=hi)
-                            .speed(((hi - lo) / 1000.0).min(0.05))
-                            .suffix(format!(" {unit}")),
-                    )
-                    .changed()
-                {
-                    let (path, index) = (path.clone(), key.index);
-                    edited = Some(Box::new(move |s| {
-                        if let Some(k) =
-                            s.tracks.iter_mut().find(|t| t.path == path).and_then(|t| t.keys.get_mut(index))
-                        {
-                            k.value = v;
-                        }
-                    }));
-                }
-                ui.end_row();
-                ui.label("Tangents");
-                let mut explicit = k.tangents.is_some();
-                let (mut m_in, mut m_out) = k.tangents.unwrap_or_else(|| {
-                    curve::key_tangents(&shot.track(path).map(|t| t.keys.clone()).unwrap_or_default(), key.index)
-                });
-                ui.horizontal(|ui| {
-                    let c = ui
-                        .checkbox(&mut explicit, "explicit")
-                        .on_hover_text("Off: automatic, clamped so the curve never overshoots its keys");
-                    let a = ui.add_enabled(explicit, egui::DragValue::new(&mut m_in).speed(0.01).prefix("in "));
-                    let b = ui.add_enabled(explicit, egui::DragValue::new(&mut m_out).speed(0.01).prefix("out "));
-                    if c.changed() || a.changed() || b.changed() {
-                        let (path, index) = (path.clone(), key.index);
-                        let tangents = explicit.then_some((m_in, m_out));
-                        edited = Some(Box::new(move |s| {
-                            if let Some(k) =
-                                s.tracks.iter_mut().find(|t| t.path == path).and_then(|t| t.keys.get_mut(index))
-                            {
-                                k.tangents = tangents;
-                            }
-                        }));
-                    }
-                });
-                ui.end_row();
-            }
-            TrackRef::Camera => {
-                let Some(k) = shot.camera.keys.get(key.index).copied() else { return };
-                let index = key.index;
-                ui.label("Position (m)");
-                let mut p = k.position;
-                ui.horizontal(|ui| {
-                    let mut changed = false;
-                    for (c, name) in p.iter_mut().zip(["x ", "y ", "z "]) {
-                        changed |= ui.add(egui::DragValue::new(c).speed(0.01).prefix(name)).changed();
-                    }
-                    if changed {
-                        edited = Some(Box::new(move |s| {
-                            if let Some(k) = s.camera.keys.get_mut(index) {
-                                k.position = p;
-                            }
-                        }));
-                    }
-                });
-                ui.end_row();
-                ui.label("Field of view");
-                let mut fov = k.fov_y_deg;
-                if ui.add(egui::DragValue::new(&mut fov).range(1.0..=170.0).speed(0.1).suffix("°")).changed() {
-                    edited = Some(Box::new(move |s| {
-                        if let Some(k) = s.camera.keys.get_mut(index) {
-                            k.fov_y_deg = fov;
-                        }
-                    }));
-                }
-                ui.end_row();
-                ui.label("Roll");
-                let mut roll = crate::timeline::shot::roll_deg(k.quat());
-                if ui
-                    .add(egui::DragValue::new(&mut roll).range(-180.0..=180.0).speed(0.2).suffix("°"))
-                    .on_hover_text("Rotation around the view axis; 0 keeps the horizon level")
-                    .changed()
-                {
-                    edited = Some(Box::new(move |s| {
-                        if let Some(k) = s.camera.keys.get_mut(index) {
-                            k.orientation = crate::timeline::shot::with_roll(k.quat(), roll).to_array();
-                        }
-                    }));
-                }
-                ui.end_row();
-            }
-        }
+        edited = match &key.track {
+            TrackRef::Param(path) => param_key_rows(ui, &shot, path, key.index),
+            TrackRef::Camera => camera_key_rows(ui, &shot, key.index),
+        };
         ui.label("");
         let current = edit::key_interpolation(&shot, &key).unwrap_or_default();
         egui::ComboBox::new("inspector interpolation", "Interpolation").selected_text(current.label()).show_ui(
@@ -300,4 +205,107 @@ pub(super) fn key_inspector_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         state.session.edit_shot("Edit key", change);
     }
     state.sync_shown();
+}
+
+/// The inspector's rows for a key of a look parameter's track: its value (in the
+/// parameter's unit and range) and its tangents. Returns the edit, if one was made.
+fn param_key_rows(ui: &mut egui::Ui, shot: &Shot, path: &str, index: usize) -> Option<ShotEdit> {
+    let mut edited: Option<ShotEdit> = None;
+    let Some(k) = shot.track(path).and_then(|t| t.keys.get(index)).copied() else { return None };
+    let param = lookdev_renderer::LookSettings::param(path);
+    ui.label("Value");
+    let mut v = k.value;
+    let (lo, hi) = match param.map(|p| p.kind) {
+        Some(lookdev_renderer::settings::ParamKind::Float { min, max, .. }) => (min, max),
+        _ => (f32::MIN, f32::MAX),
+    };
+    let unit = param.map(|p| p.unit).unwrap_or("");
+    if ui
+        .add(
+            egui::DragValue::new(&mut v)
+                .range(lo..=hi)
+                .speed(((hi - lo) / 1000.0).min(0.05))
+                .suffix(format!(" {unit}")),
+        )
+        .changed()
+    {
+        let (path, index) = (path.to_owned(), index);
+        edited = Some(Box::new(move |s| {
+            if let Some(k) = s.tracks.iter_mut().find(|t| t.path == path).and_then(|t| t.keys.get_mut(index)) {
+                k.value = v;
+            }
+        }));
+    }
+    ui.end_row();
+    ui.label("Tangents");
+    let mut explicit = k.tangents.is_some();
+    let (mut m_in, mut m_out) = k
+        .tangents
+        .unwrap_or_else(|| curve::key_tangents(&shot.track(path).map(|t| t.keys.clone()).unwrap_or_default(), index));
+    ui.horizontal(|ui| {
+        let c = ui
+            .checkbox(&mut explicit, "explicit")
+            .on_hover_text("Off: automatic, clamped so the curve never overshoots its keys");
+        let a = ui.add_enabled(explicit, egui::DragValue::new(&mut m_in).speed(0.01).prefix("in "));
+        let b = ui.add_enabled(explicit, egui::DragValue::new(&mut m_out).speed(0.01).prefix("out "));
+        if c.changed() || a.changed() || b.changed() {
+            let (path, index) = (path.to_owned(), index);
+            let tangents = explicit.then_some((m_in, m_out));
+            edited = Some(Box::new(move |s| {
+                if let Some(k) = s.tracks.iter_mut().find(|t| t.path == path).and_then(|t| t.keys.get_mut(index)) {
+                    k.tangents = tangents;
+                }
+            }));
+        }
+    });
+    ui.end_row();
+    edited
+}
+
+/// The inspector's rows for a camera key: position, vertical field of view and roll.
+/// Returns the edit, if one was made.
+fn camera_key_rows(ui: &mut egui::Ui, shot: &Shot, index: usize) -> Option<ShotEdit> {
+    let mut edited: Option<ShotEdit> = None;
+    let Some(k) = shot.camera.keys.get(index).copied() else { return None };
+    ui.label("Position (m)");
+    let mut p = k.position;
+    ui.horizontal(|ui| {
+        let mut changed = false;
+        for (c, name) in p.iter_mut().zip(["x ", "y ", "z "]) {
+            changed |= ui.add(egui::DragValue::new(c).speed(0.01).prefix(name)).changed();
+        }
+        if changed {
+            edited = Some(Box::new(move |s| {
+                if let Some(k) = s.camera.keys.get_mut(index) {
+                    k.position = p;
+                }
+            }));
+        }
+    });
+    ui.end_row();
+    ui.label("Field of view");
+    let mut fov = k.fov_y_deg;
+    if ui.add(egui::DragValue::new(&mut fov).range(1.0..=170.0).speed(0.1).suffix("°")).changed() {
+        edited = Some(Box::new(move |s| {
+            if let Some(k) = s.camera.keys.get_mut(index) {
+                k.fov_y_deg = fov;
+            }
+        }));
+    }
+    ui.end_row();
+    ui.label("Roll");
+    let mut roll = crate::timeline::shot::roll_deg(k.quat());
+    if ui
+        .add(egui::DragValue::new(&mut roll).range(-180.0..=180.0).speed(0.2).suffix("°"))
+        .on_hover_text("Rotation around the view axis; 0 keeps the horizon level")
+        .changed()
+    {
+        edited = Some(Box::new(move |s| {
+            if let Some(k) = s.camera.keys.get_mut(index) {
+                k.orientation = crate::timeline::shot::with_roll(k.quat(), roll).to_array();
+            }
+        }));
+    }
+    ui.end_row();
+    edited
 }
