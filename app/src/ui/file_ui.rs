@@ -660,7 +660,7 @@ impl FileUi {
                 {
                     self.say(StatusKind::Error, e);
                 }
-                state.session.recover(&recovered);
+                state.session.recover(recovered);
                 self.recovery_offer = None;
                 self.say(StatusKind::Info, "Recovered the unsaved work; save it to keep it.");
             }

@@ -211,7 +211,7 @@ pub(super) fn key_inspector_ui(ui: &mut egui::Ui, state: &mut EditorState) {
 /// parameter's unit and range) and its tangents. Returns the edit, if one was made.
 fn param_key_rows(ui: &mut egui::Ui, shot: &Shot, path: &str, index: usize) -> Option<ShotEdit> {
     let mut edited: Option<ShotEdit> = None;
-    let Some(k) = shot.track(path).and_then(|t| t.keys.get(index)).copied() else { return None };
+    let k = shot.track(path).and_then(|t| t.keys.get(index)).copied()?;
     let param = lookdev_renderer::LookSettings::param(path);
     ui.label("Value");
     let mut v = k.value;
@@ -266,7 +266,7 @@ fn param_key_rows(ui: &mut egui::Ui, shot: &Shot, path: &str, index: usize) -> O
 /// Returns the edit, if one was made.
 fn camera_key_rows(ui: &mut egui::Ui, shot: &Shot, index: usize) -> Option<ShotEdit> {
     let mut edited: Option<ShotEdit> = None;
-    let Some(k) = shot.camera.keys.get(index).copied() else { return None };
+    let k = shot.camera.keys.get(index).copied()?;
     ui.label("Position (m)");
     let mut p = k.position;
     ui.horizontal(|ui| {
