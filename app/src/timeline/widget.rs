@@ -25,6 +25,7 @@ use egui::{Color32, Key, Modifiers, Pos2, Rect};
 
 use super::curve::Interpolation;
 use super::edit::{self, Clip, KeyRef};
+use super::shot::Shot;
 use crate::state::EditorState;
 
 mod canvas;
@@ -34,7 +35,7 @@ use canvas::canvas_ui;
 use curve_view::{curve_view_ui, key_inspector_ui};
 
 /// A deferred edit of the shot, applied once the inspector has been drawn.
-type ShotEdit = Box<dyn FnOnce(&mut super::shot::Shot)>;
+type ShotEdit = Box<dyn FnOnce(&mut Shot)>;
 
 /// Width of the track-name column, points.
 const NAMES_WIDTH: f32 = 170.0;
@@ -93,7 +94,7 @@ pub struct TimelineUi {
     /// The canvas's ruler, last frame (tests scrub on it).
     pub ruler_rect: Option<Rect>,
     /// The shot as it was when a key drag began (the drag re-applies its offset to it).
-    pub drag_origin_shot: Option<super::shot::Shot>,
+    pub drag_origin_shot: Option<Shot>,
     /// The curve view's key being dragged: its track and index.
     pub curve_drag: Option<(String, usize)>,
     last_tick: Option<f64>,
@@ -272,6 +273,8 @@ pub fn timeline_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     after != before
 }
 
+/// The toolbar: the story-mode switch and, in story mode, the transport, the loop range,
+/// keying, the selected keys' interpolation and retiming, and the shot's length and rate.
 fn toolbar_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     ui.horizontal_wrapped(|ui| {
         let t = &mut state.timeline;
@@ -288,106 +291,125 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         // One switch: story mode leaves game mode.
         state.game_mode = false;
         let shot = state.session.shot().clone();
-        let fps = shot.frame_rate;
-        if ui.button("|<").on_hover_text("To the start").clicked() {
-            set_time(state, 0.0);
-        }
-        if ui.button("< key").on_hover_text("Previous key (Down)").clicked()
-            && let Some(k) = neighbour_key(state, false)
-        {
-            set_time(state, k);
-        }
-        let play = if state.timeline.playing { "Pause" } else { "Play" };
-        if ui.button(play).on_hover_text("Play / pause (Space)").clicked() {
-            state.timeline.playing = !state.timeline.playing;
-        }
-        if ui.button("key >").on_hover_text("Next key (Up)").clicked()
-            && let Some(k) = neighbour_key(state, true)
-        {
-            set_time(state, k);
-        }
-        let mut time = state.timeline.time_s;
-        let frame = (time * fps).round() as u32;
-        if ui
-            .add(
-                egui::DragValue::new(&mut time)
-                    .range(0.0..=shot.duration_s)
-                    .speed(1.0 / fps)
-                    .suffix(" s")
-                    .max_decimals(3),
-            )
-            .on_hover_text("The playhead, seconds (Left/Right step a frame)")
-            .changed()
-        {
-            set_time(state, time);
-        }
-        ui.weak(format!("frame {frame} / {}", shot.frame_count().saturating_sub(1)));
-        let t = &mut state.timeline;
-        ui.checkbox(&mut t.looping, "Loop").on_hover_text("Play the shot (or the loop range) over and over");
-        let now = t.time_s;
-        if ui.small_button("In").on_hover_text("Start the loop range at the playhead").clicked() {
-            let out = t.loop_range.map_or(shot.duration_s, |r| r.1).max(now + 1.0 / fps);
-            t.loop_range = Some((now, out.min(shot.duration_s)));
-        }
-        if ui.small_button("Out").on_hover_text("End the loop range at the playhead").clicked() {
-            let start = t.loop_range.map_or(0.0, |r| r.0).min(now - 1.0 / fps).max(0.0);
-            t.loop_range = Some((start, now));
-        }
-        if t.loop_range.is_some() && ui.small_button("Clear range").on_hover_text("Loop the whole shot").clicked() {
-            t.loop_range = None;
-        }
-        ui.toggle_value(&mut t.auto_key, "Auto-key").on_hover_text("Record every edit as a key at the playhead");
-        if ui.button("Key camera (K)").on_hover_text("Key the camera at the playhead").clicked() {
-            state.key_camera();
-        }
-        let has_camera = !state.session.shot().camera.keys.is_empty();
-        ui.add_enabled_ui(has_camera, |ui| {
-            ui.checkbox(&mut state.timeline.through_shot_camera, "Shot camera")
-                .on_hover_text("Look through the shot's camera (off: the free camera)");
-        });
+        transport_ui(ui, state, &shot);
+        loop_range_ui(ui, state, &shot);
+        keying_ui(ui, state);
         ui.separator();
-        let selection = state.timeline.selection.clone();
-        ui.add_enabled_ui(!selection.is_empty(), |ui| {
-            let current = selection.first().and_then(|k| edit::key_interpolation(state.session.shot(), k));
-            egui::ComboBox::new("timeline interpolation", "Interpolation")
-                .selected_text(current.map(|i| i.label()).unwrap_or("-"))
-                .show_ui(ui, |ui| {
-                    for interp in Interpolation::ALL {
-                        if ui.selectable_label(current == Some(interp), interp.label()).clicked() {
-                            state.session.end_gesture();
-                            state.session.edit_shot("Key interpolation", |shot| {
-                                edit::set_interpolation(shot, &selection, interp)
-                            });
-                            state.session.end_gesture();
-                        }
+        selection_ui(ui, state);
+        ui.separator();
+        shot_timing_ui(ui, state, &shot);
+    });
+}
+
+/// To the start, previous key, play / pause, next key, and the playhead in seconds with its
+/// frame.
+fn transport_ui(ui: &mut egui::Ui, state: &mut EditorState, shot: &Shot) {
+    let fps = shot.frame_rate;
+    if ui.button("|<").on_hover_text("To the start").clicked() {
+        set_time(state, 0.0);
+    }
+    if ui.button("< key").on_hover_text("Previous key (Down)").clicked()
+        && let Some(k) = neighbour_key(state, false)
+    {
+        set_time(state, k);
+    }
+    let play = if state.timeline.playing { "Pause" } else { "Play" };
+    if ui.button(play).on_hover_text("Play / pause (Space)").clicked() {
+        state.timeline.playing = !state.timeline.playing;
+    }
+    if ui.button("key >").on_hover_text("Next key (Up)").clicked()
+        && let Some(k) = neighbour_key(state, true)
+    {
+        set_time(state, k);
+    }
+    let mut time = state.timeline.time_s;
+    let frame = (time * fps).round() as u32;
+    if ui
+        .add(egui::DragValue::new(&mut time).range(0.0..=shot.duration_s).speed(1.0 / fps).suffix(" s").max_decimals(3))
+        .on_hover_text("The playhead, seconds (Left/Right step a frame)")
+        .changed()
+    {
+        set_time(state, time);
+    }
+    ui.weak(format!("frame {frame} / {}", shot.frame_count().saturating_sub(1)));
+}
+
+/// Loop on / off and the loop range: In and Out at the playhead, Clear range.
+fn loop_range_ui(ui: &mut egui::Ui, state: &mut EditorState, shot: &Shot) {
+    let fps = shot.frame_rate;
+    let t = &mut state.timeline;
+    ui.checkbox(&mut t.looping, "Loop").on_hover_text("Play the shot (or the loop range) over and over");
+    let now = t.time_s;
+    if ui.small_button("In").on_hover_text("Start the loop range at the playhead").clicked() {
+        let out = t.loop_range.map_or(shot.duration_s, |r| r.1).max(now + 1.0 / fps);
+        t.loop_range = Some((now, out.min(shot.duration_s)));
+    }
+    if ui.small_button("Out").on_hover_text("End the loop range at the playhead").clicked() {
+        let start = t.loop_range.map_or(0.0, |r| r.0).min(now - 1.0 / fps).max(0.0);
+        t.loop_range = Some((start, now));
+    }
+    if t.loop_range.is_some() && ui.small_button("Clear range").on_hover_text("Loop the whole shot").clicked() {
+        t.loop_range = None;
+    }
+}
+
+/// Auto-key, Key camera, and whether to look through the shot's camera.
+fn keying_ui(ui: &mut egui::Ui, state: &mut EditorState) {
+    let t = &mut state.timeline;
+    ui.toggle_value(&mut t.auto_key, "Auto-key").on_hover_text("Record every edit as a key at the playhead");
+    if ui.button("Key camera (K)").on_hover_text("Key the camera at the playhead").clicked() {
+        state.key_camera();
+    }
+    let has_camera = !state.session.shot().camera.keys.is_empty();
+    ui.add_enabled_ui(has_camera, |ui| {
+        ui.checkbox(&mut state.timeline.through_shot_camera, "Shot camera")
+            .on_hover_text("Look through the shot's camera (off: the free camera)");
+    });
+}
+
+/// The selected keys' interpolation, and retiming them by a factor around the playhead.
+fn selection_ui(ui: &mut egui::Ui, state: &mut EditorState) {
+    let selection = state.timeline.selection.clone();
+    ui.add_enabled_ui(!selection.is_empty(), |ui| {
+        let current = selection.first().and_then(|k| edit::key_interpolation(state.session.shot(), k));
+        egui::ComboBox::new("timeline interpolation", "Interpolation")
+            .selected_text(current.map(|i| i.label()).unwrap_or("-"))
+            .show_ui(ui, |ui| {
+                for interp in Interpolation::ALL {
+                    if ui.selectable_label(current == Some(interp), interp.label()).clicked() {
+                        state.session.end_gesture();
+                        state
+                            .session
+                            .edit_shot("Key interpolation", |shot| edit::set_interpolation(shot, &selection, interp));
+                        state.session.end_gesture();
                     }
-                })
-                .response
-                .on_hover_text("How the curve leaves the selected keys");
-            ui.add(egui::DragValue::new(&mut state.timeline.retime_factor).range(0.05..=20.0).speed(0.01).prefix("× "))
-                .on_hover_text("Retime factor: scales the selection's timing around the playhead");
-            if ui.button("Retime").clicked() {
-                let (pivot, factor) = (state.timeline.time_s, state.timeline.retime_factor);
-                let mut moved = Vec::new();
-                state.session.end_gesture();
-                state
-                    .session
-                    .edit_shot("Retime keys", |shot| moved = edit::retime_keys(shot, &selection, pivot, factor));
-                state.session.end_gesture();
-                state.timeline.selection = moved;
-            }
-        });
-        ui.separator();
-        let mut duration = shot.duration_s;
-        let mut rate = shot.frame_rate;
-        let d =
-            ui.add(egui::DragValue::new(&mut duration).range(0.5..=3600.0).speed(0.1).prefix("length ").suffix(" s"));
-        let r = ui.add(egui::DragValue::new(&mut rate).range(1.0..=240.0).speed(0.5).suffix(" fps"));
-        if d.changed() || r.changed() {
-            state.session.edit_shot("Shot timing", |shot| {
-                shot.duration_s = duration.max(shot.camera.keys.iter().map(|k| k.time_s).fold(0.5, f32::max));
-                shot.frame_rate = rate;
-            });
+                }
+            })
+            .response
+            .on_hover_text("How the curve leaves the selected keys");
+        ui.add(egui::DragValue::new(&mut state.timeline.retime_factor).range(0.05..=20.0).speed(0.01).prefix("× "))
+            .on_hover_text("Retime factor: scales the selection's timing around the playhead");
+        if ui.button("Retime").clicked() {
+            let (pivot, factor) = (state.timeline.time_s, state.timeline.retime_factor);
+            let mut moved = Vec::new();
+            state.session.end_gesture();
+            state.session.edit_shot("Retime keys", |shot| moved = edit::retime_keys(shot, &selection, pivot, factor));
+            state.session.end_gesture();
+            state.timeline.selection = moved;
         }
     });
+}
+
+/// The shot's length (never shorter than its last camera key) and frame rate.
+fn shot_timing_ui(ui: &mut egui::Ui, state: &mut EditorState, shot: &Shot) {
+    let mut duration = shot.duration_s;
+    let mut rate = shot.frame_rate;
+    let d = ui.add(egui::DragValue::new(&mut duration).range(0.5..=3600.0).speed(0.1).prefix("length ").suffix(" s"));
+    let r = ui.add(egui::DragValue::new(&mut rate).range(1.0..=240.0).speed(0.5).suffix(" fps"));
+    if d.changed() || r.changed() {
+        state.session.edit_shot("Shot timing", |shot| {
+            shot.duration_s = duration.max(shot.camera.keys.iter().map(|k| k.time_s).fold(0.5, f32::max));
+            shot.frame_rate = rate;
+        });
+    }
 }

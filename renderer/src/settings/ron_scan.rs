@@ -31,45 +31,106 @@ pub fn find_position(positions: &[(String, TextPos)], path: &str) -> Option<Text
 /// comments are skipped; struct names before `(` are ignored. It never fails: on odd
 /// input it just finds fewer paths.
 pub fn value_positions(text: &str) -> Vec<(String, TextPos)> {
-    struct Frame {
-        path: String,
-        index: usize,
-        expect_element: bool,
-        pending_key: Option<String>,
+    let mut scanner = Scanner::new(text);
+    let mut i = scanner.skip_trivia(0);
+    while i < scanner.chars.len() {
+        i = match scanner.chars[i] {
+            '(' | '[' | '{' => scanner.open(i),
+            ')' | ']' | '}' => {
+                scanner.stack.pop();
+                i + 1
+            }
+            ',' => scanner.comma(i),
+            ':' | '#' | '!' => i + 1,
+            '"' | '\'' => scanner.quoted(i),
+            'r' if matches!(scanner.chars.get(i + 1), Some('"' | '#')) => scanner.raw_string(i),
+            _ => scanner.word(i),
+        };
+        i = scanner.skip_trivia(i);
     }
+    scanner.out
+}
 
-    let chars: Vec<char> = text.chars().collect();
-    // Line/column of every char index (and one past the end).
-    let mut pos_of = Vec::with_capacity(chars.len() + 1);
-    let (mut line, mut col) = (1usize, 1usize);
-    for &c in &chars {
-        pos_of.push(TextPos { line, column: col });
-        if c == '\n' {
-            line += 1;
-            col = 1;
+/// One open `(`, `[` or `{` of the scan.
+struct Frame {
+    /// The path of the value it opens ("" at the top).
+    path: String,
+    /// Which element comes next (tuples and arrays).
+    index: usize,
+    /// Whether a value may start now (after the opening or a comma).
+    expect_element: bool,
+    /// The key just read (`key:`), naming the next value.
+    pending_key: Option<String>,
+}
+
+impl Frame {
+    /// The path of a value starting now in this frame, if one may.
+    fn value_path(&mut self) -> Option<String> {
+        let path = if let Some(key) = self.pending_key.take() {
+            Some(if self.path.is_empty() { key } else { format!("{}.{key}", self.path) })
+        } else if self.expect_element {
+            Some(format!("{}[{}]", self.path, self.index))
         } else {
-            col += 1;
-        }
+            None
+        };
+        self.expect_element = false;
+        path
     }
-    pos_of.push(TextPos { line, column: col });
+}
 
-    // Index of the next char that is not whitespace or inside a comment.
-    let skip_trivia = |mut i: usize| -> usize {
+/// The scan's state over the text's chars. Each step takes the index of a char that starts
+/// a token and returns the index just past the token.
+struct Scanner {
+    chars: Vec<char>,
+    /// Line and column of every char index (and one past the end).
+    pos_of: Vec<TextPos>,
+    stack: Vec<Frame>,
+    /// Where a struct or enum name began, when its `(` comes next.
+    name_start: Option<usize>,
+    out: Vec<(String, TextPos)>,
+}
+
+impl Scanner {
+    fn new(text: &str) -> Scanner {
+        let chars: Vec<char> = text.chars().collect();
+        let mut pos_of = Vec::with_capacity(chars.len() + 1);
+        let (mut line, mut column) = (1usize, 1usize);
+        for &c in &chars {
+            pos_of.push(TextPos { line, column });
+            if c == '\n' {
+                line += 1;
+                column = 1;
+            } else {
+                column += 1;
+            }
+        }
+        pos_of.push(TextPos { line, column });
+        Scanner { chars, pos_of, stack: Vec::new(), name_start: None, out: Vec::new() }
+    }
+
+    fn starts_with(&self, i: usize, pair: [char; 2]) -> bool {
+        i + 1 < self.chars.len() && self.chars[i] == pair[0] && self.chars[i + 1] == pair[1]
+    }
+
+    /// Index of the next char that is not whitespace or inside a comment (`//` to the end
+    /// of the line, or nested `/* */`).
+    fn skip_trivia(&self, mut i: usize) -> usize {
+        let chars = &self.chars;
         loop {
             while i < chars.len() && chars[i].is_whitespace() {
                 i += 1;
             }
-            if i + 1 < chars.len() && chars[i] == '/' && chars[i + 1] == '/' {
+            if self.starts_with(i, ['/', '/']) {
                 while i < chars.len() && chars[i] != '\n' {
                     i += 1;
                 }
-            } else if i + 1 < chars.len() && chars[i] == '/' && chars[i + 1] == '*' {
+            } else if self.starts_with(i, ['/', '*']) {
                 let mut depth = 0usize;
                 while i < chars.len() {
-                    if i + 1 < chars.len() && chars[i] == '/' && chars[i + 1] == '*' {
+                    if self.starts_with(i, ['/', '*']) {
                         depth += 1;
                         i += 2;
-                    } else if i + 1 < chars.len() && chars[i] == '*' && chars[i + 1] == '/' {
+                    } else if self.starts_with(i, ['*', '/']) {
                         depth -= 1;
                         i += 2;
                         if depth == 0 {
@@ -83,134 +144,114 @@ pub fn value_positions(text: &str) -> Vec<(String, TextPos)> {
                 return i;
             }
         }
-    };
+    }
 
-    let join = |parent: &str, key: &str| {
-        if parent.is_empty() { key.to_string() } else { format!("{parent}.{key}") }
-    };
+    /// Records a value starting at char `start` in the innermost frame, if one may start.
+    fn value_at(&mut self, start: usize) {
+        if let Some(top) = self.stack.last_mut()
+            && let Some(path) = top.value_path()
+        {
+            self.out.push((path, self.pos_of[start]));
+        }
+    }
 
-    // Path of a value starting now in `frame`, if any.
-    let value_path = |frame: &mut Frame| -> Option<String> {
-        let p = if let Some(k) = frame.pending_key.take() {
-            Some(join(&frame.path, &k))
-        } else if frame.expect_element {
-            Some(format!("{}[{}]", frame.path, frame.index))
-        } else {
-            None
+    /// `(`, `[` or `{`: a value starts (at the struct name before it, if any) and a frame
+    /// opens for its contents.
+    fn open(&mut self, i: usize) -> usize {
+        let value_start = self.name_start.take().unwrap_or(i);
+        let path = match self.stack.last_mut() {
+            Some(top) => {
+                let path = top.value_path();
+                if let Some(path) = &path {
+                    self.out.push((path.clone(), self.pos_of[value_start]));
+                }
+                path.unwrap_or_default()
+            }
+            None => String::new(),
         };
-        frame.expect_element = false;
-        p
-    };
+        self.stack.push(Frame { path, index: 0, expect_element: true, pending_key: None });
+        i + 1
+    }
 
-    let mut out: Vec<(String, TextPos)> = Vec::new();
-    let mut stack: Vec<Frame> = Vec::new();
-    let mut name_start: Option<usize> = None;
-    let mut i = skip_trivia(0);
-    while i < chars.len() {
-        let c = chars[i];
-        let start = i;
-        match c {
-            '(' | '[' | '{' => {
-                // A struct name before the `(` is where the value starts.
-                let value_start = name_start.take().unwrap_or(start);
-                let path = match stack.last_mut() {
-                    Some(top) => {
-                        let p = value_path(top);
-                        if let Some(p) = &p {
-                            out.push((p.clone(), pos_of[value_start]));
-                        }
-                        p.unwrap_or_default()
-                    }
-                    None => String::new(),
-                };
-                stack.push(Frame { path, index: 0, expect_element: true, pending_key: None });
+    /// `,`: the next element may start.
+    fn comma(&mut self, i: usize) -> usize {
+        if let Some(top) = self.stack.last_mut() {
+            top.index += 1;
+            top.expect_element = true;
+            top.pending_key = None;
+        }
+        i + 1
+    }
+
+    /// A string or char literal, with escapes.
+    fn quoted(&mut self, start: usize) -> usize {
+        let quote = self.chars[start];
+        let mut i = start + 1;
+        while i < self.chars.len() && self.chars[i] != quote {
+            if self.chars[i] == '\\' {
                 i += 1;
             }
-            ')' | ']' | '}' => {
-                stack.pop();
-                i += 1;
+            i += 1;
+        }
+        self.value_at(start);
+        i + 1
+    }
+
+    /// A raw string, `r"..."` or `r#"..."#`; an `r` not followed by one is a word.
+    fn raw_string(&mut self, start: usize) -> usize {
+        let chars = &self.chars;
+        let mut j = start + 1;
+        let mut hashes = 0;
+        while j < chars.len() && chars[j] == '#' {
+            hashes += 1;
+            j += 1;
+        }
+        if j >= chars.len() || chars[j] != '"' {
+            return self.word(start);
+        }
+        j += 1;
+        while j < chars.len() {
+            if chars[j] == '"' && (0..hashes).all(|h| chars.get(j + 1 + h) == Some(&'#')) {
+                j += 1 + hashes;
+                break;
             }
-            ',' => {
-                if let Some(top) = stack.last_mut() {
-                    top.index += 1;
-                    top.expect_element = true;
-                    top.pending_key = None;
-                }
-                i += 1;
-            }
-            ':' | '#' | '!' => i += 1,
-            quote @ ('"' | '\'') => {
-                // A string or char literal, with escapes.
-                i += 1;
-                while i < chars.len() && chars[i] != quote {
-                    if chars[i] == '\\' {
-                        i += 1;
-                    }
-                    i += 1;
-                }
-                i += 1;
-                if let Some(top) = stack.last_mut()
-                    && let Some(p) = value_path(top)
-                {
-                    out.push((p, pos_of[start]));
-                }
-            }
-            _ => {
-                // Raw string r"..." / r#"..."#.
-                if c == 'r' && i + 1 < chars.len() && (chars[i + 1] == '"' || chars[i + 1] == '#') {
-                    let mut j = i + 1;
-                    let mut hashes = 0;
-                    while j < chars.len() && chars[j] == '#' {
-                        hashes += 1;
-                        j += 1;
-                    }
-                    if j < chars.len() && chars[j] == '"' {
-                        j += 1;
-                        'scan: while j < chars.len() {
-                            if chars[j] == '"' && (0..hashes).all(|h| chars.get(j + 1 + h) == Some(&'#')) {
-                                j += 1 + hashes;
-                                break 'scan;
-                            }
-                            j += 1;
-                        }
-                        i = j;
-                        if let Some(top) = stack.last_mut()
-                            && let Some(p) = value_path(top)
-                        {
-                            out.push((p, pos_of[start]));
-                        }
-                        i = skip_trivia(i);
-                        continue;
-                    }
-                }
-                // Identifier or number (or any other run of word characters).
-                while i < chars.len() && !chars[i].is_whitespace() && !"()[]{},:\"'#!/".contains(chars[i]) {
-                    i += 1;
-                }
-                if i == start {
-                    // A lone '/' that does not start a comment.
-                    i += 1;
-                }
-                let word: String = chars[start..i].iter().collect();
-                let is_ident = word.chars().next().is_some_and(|f| f.is_alphabetic() || f == '_');
-                let next = skip_trivia(i);
-                let next_c = chars.get(next).copied();
-                if let Some(top) = stack.last_mut() {
-                    if is_ident && next_c == Some(':') && chars.get(next + 1) != Some(&':') {
-                        top.pending_key = Some(word);
-                        top.expect_element = true;
-                    } else if is_ident && next_c == Some('(') {
-                        // Struct or enum name before its `(`: the `(` is the value.
-                        name_start = Some(start);
-                    } else if let Some(p) = value_path(top) {
-                        out.push((p, pos_of[start]));
-                    }
-                }
+            j += 1;
+        }
+        self.value_at(start);
+        j
+    }
+
+    /// An identifier or number (or any other run of word characters): a key before `:`, a
+    /// struct or enum name before `(`, or else a value.
+    fn word(&mut self, start: usize) -> usize {
+        let chars = &self.chars;
+        let mut i = start;
+        while i < chars.len() && !chars[i].is_whitespace() && !"()[]{},:\"'#!/".contains(chars[i]) {
+            i += 1;
+        }
+        if i == start {
+            // A lone '/' that does not start a comment.
+            i += 1;
+        }
+        let word: String = chars[start..i].iter().collect();
+        let is_ident = word.chars().next().is_some_and(|f| f.is_alphabetic() || f == '_');
+        let next = self.skip_trivia(i);
+        let next_c = self.chars.get(next).copied();
+        let key = is_ident && next_c == Some(':') && self.chars.get(next + 1) != Some(&':');
+        let name = is_ident && next_c == Some('(');
+        if let Some(top) = self.stack.last_mut() {
+            if key {
+                top.pending_key = Some(word);
+                top.expect_element = true;
+            } else if name {
+                // Struct or enum name before its `(`: the `(` is the value.
+                self.name_start = Some(start);
+            } else {
+                self.value_at(start);
             }
         }
-        i = skip_trivia(i);
+        i
     }
-    out
 }
 
 #[cfg(test)]

@@ -9,6 +9,8 @@ use crate::state::EditorState;
 use crate::timeline::curve::{self, Interpolation};
 use crate::timeline::edit::{self, TrackRef};
 use crate::timeline::shot::Shot;
+use lookdev_renderer::LookSettings;
+use lookdev_renderer::settings::{ParamDesc, ParamValue};
 
 /// Colours of the curve view's tracks, in order.
 const CURVE_COLORS: [Color32; 4] = [
@@ -23,6 +25,57 @@ const CURVE_COLORS: [Color32; 4] = [
 /// keys, one colour per track.
 pub(super) fn curve_view_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     let shot = state.session.shot().clone();
+    let tracks = shown_tracks(state, &shot);
+    if tracks.is_empty() {
+        ui.weak("Key a parameter (its key button, or auto-key) to see its curve here.");
+        return;
+    }
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Curves:");
+        for (i, track) in tracks.iter().enumerate() {
+            let unit = if track.param.unit.is_empty() { String::new() } else { format!(" ({})", track.param.unit) };
+            ui.colored_label(CURVE_COLORS[i], format!("{}{unit}", track.path));
+        }
+    });
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for k in tracks.iter().flat_map(|t| &t.keys) {
+        lo = lo.min(k.value);
+        hi = hi.max(k.value);
+    }
+    let pad = ((hi - lo) * 0.15).max(0.05 * hi.abs().max(1.0));
+    let playhead = state.timeline.time_s;
+    let response = Plot::new("timeline curves")
+        .height(150.0)
+        .allow_zoom(false)
+        .allow_drag(false)
+        .allow_scroll(false)
+        .allow_boxed_zoom(false)
+        .allow_double_click_reset(false)
+        .x_axis_label("s")
+        .show(ui, |pui| {
+            pui.set_plot_bounds(PlotBounds::from_min_max(
+                [-0.1, f64::from(lo - pad)],
+                [f64::from(shot.duration_s) + 0.1, f64::from(hi + pad)],
+            ));
+            for (ti, track) in tracks.iter().enumerate() {
+                plot_track(pui, track, CURVE_COLORS[ti], shot.duration_s);
+            }
+            pui.vline(egui_plot::VLine::new("playhead", f64::from(playhead)).color(PLAYHEAD_COLOR));
+        });
+    drag_curve_key(ui, state, &response, &tracks, &shot);
+}
+
+/// A parameter track the curve view shows.
+struct CurveTrack {
+    /// The look parameter's path.
+    path: String,
+    keys: Vec<curve::ScalarKey>,
+    param: ParamDesc,
+}
+
+/// The tracks with a selected key (sorted by path), else the shot's first track; as many as
+/// there are curve colours.
+fn shown_tracks(state: &EditorState, shot: &Shot) -> Vec<CurveTrack> {
     let mut paths: Vec<String> = state
         .timeline
         .selection
@@ -39,100 +92,77 @@ pub(super) fn curve_view_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     {
         paths.push(first.path.clone());
     }
-    let tracks: Vec<(String, Vec<curve::ScalarKey>, lookdev_renderer::settings::ParamDesc)> = paths
-        .iter()
-        .filter_map(|p| Some((p.clone(), shot.track(p)?.keys.clone(), *lookdev_renderer::LookSettings::param(p)?)))
+    paths
+        .into_iter()
+        .filter_map(|path| {
+            let keys = shot.track(&path)?.keys.clone();
+            let param = *LookSettings::param(&path)?;
+            Some(CurveTrack { path, keys, param })
+        })
         .take(CURVE_COLORS.len())
-        .collect();
-    if tracks.is_empty() {
-        ui.weak("Key a parameter (its key button, or auto-key) to see its curve here.");
-        return;
-    }
-    ui.horizontal_wrapped(|ui| {
-        ui.label("Curves:");
-        for (i, (path, _, param)) in tracks.iter().enumerate() {
-            let unit = if param.unit.is_empty() { String::new() } else { format!(" ({})", param.unit) };
-            ui.colored_label(CURVE_COLORS[i], format!("{path}{unit}"));
-        }
-    });
-    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
-    for (_, keys, _) in &tracks {
-        for k in keys {
-            lo = lo.min(k.value);
-            hi = hi.max(k.value);
-        }
-    }
-    let pad = ((hi - lo) * 0.15).max(0.05 * hi.abs().max(1.0));
-    let playhead = state.timeline.time_s;
-    // Every key shown, as (track, key index, time, value).
-    let points: Vec<(usize, usize, [f64; 2])> = tracks
-        .iter()
-        .enumerate()
-        .flat_map(|(ti, (_, keys, _))| {
-            keys.iter().enumerate().map(move |(ki, k)| (ti, ki, [f64::from(k.time_s), f64::from(k.value)]))
+        .collect()
+}
+
+/// One track in the plot: its curve sampled at 240 times over the shot, the tangents of its
+/// smooth keys, and its keys as points.
+fn plot_track(pui: &mut egui_plot::PlotUi, track: &CurveTrack, color: Color32, duration_s: f32) {
+    let (path, keys) = (&track.path, &track.keys);
+    let line: Vec<[f64; 2]> = (0..=240)
+        .map(|i| {
+            let t = duration_s * i as f32 / 240.0;
+            [f64::from(t), f64::from(curve::sample_scalar(keys, t).unwrap_or_default())]
         })
         .collect();
-    let response = Plot::new("timeline curves")
-        .height(150.0)
-        .allow_zoom(false)
-        .allow_drag(false)
-        .allow_scroll(false)
-        .allow_boxed_zoom(false)
-        .allow_double_click_reset(false)
-        .x_axis_label("s")
-        .show(ui, |pui| {
-            pui.set_plot_bounds(PlotBounds::from_min_max(
-                [-0.1, f64::from(lo - pad)],
-                [f64::from(shot.duration_s) + 0.1, f64::from(hi + pad)],
-            ));
-            for (ti, (path, keys, _)) in tracks.iter().enumerate() {
-                let color = CURVE_COLORS[ti];
-                let line: Vec<[f64; 2]> = (0..=240)
-                    .map(|i| {
-                        let t = shot.duration_s * i as f32 / 240.0;
-                        [f64::from(t), f64::from(curve::sample_scalar(keys, t).unwrap_or_default())]
-                    })
-                    .collect();
-                pui.line(Line::new(path.clone(), PlotPoints::from(line)).color(color).width(2.0));
-                for (i, k) in keys.iter().enumerate().filter(|(_, k)| k.interpolation == Interpolation::Smooth) {
-                    let (m_in, m_out) = curve::key_tangents(keys, i);
-                    let h = f64::from(shot.duration_s) * 0.04;
-                    let (t, v) = (f64::from(k.time_s), f64::from(k.value));
-                    let tangent = vec![[t - h, v - h * f64::from(m_in)], [t, v], [t + h, v + h * f64::from(m_out)]];
-                    pui.line(
-                        Line::new(format!("{path} tangent {i}"), PlotPoints::from(tangent))
-                            .color(Color32::from_gray(150))
-                            .width(1.0),
-                    );
-                }
-                let pts: Vec<[f64; 2]> = keys.iter().map(|k| [f64::from(k.time_s), f64::from(k.value)]).collect();
-                pui.points(Points::new(format!("{path} keys"), PlotPoints::from(pts)).radius(5.0).color(color));
-            }
-            pui.vline(egui_plot::VLine::new("playhead", f64::from(playhead)).color(PLAYHEAD_COLOR));
-        });
-    let plot = response.response;
+    pui.line(Line::new(path.clone(), PlotPoints::from(line)).color(color).width(2.0));
+    for (i, k) in keys.iter().enumerate().filter(|(_, k)| k.interpolation == Interpolation::Smooth) {
+        let (m_in, m_out) = curve::key_tangents(keys, i);
+        let h = f64::from(duration_s) * 0.04;
+        let (t, v) = (f64::from(k.time_s), f64::from(k.value));
+        let tangent = vec![[t - h, v - h * f64::from(m_in)], [t, v], [t + h, v + h * f64::from(m_out)]];
+        pui.line(
+            Line::new(format!("{path} tangent {i}"), PlotPoints::from(tangent))
+                .color(Color32::from_gray(150))
+                .width(1.0),
+        );
+    }
+    let pts: Vec<[f64; 2]> = keys.iter().map(|k| [f64::from(k.time_s), f64::from(k.value)]).collect();
+    pui.points(Points::new(format!("{path} keys"), PlotPoints::from(pts)).radius(5.0).color(color));
+}
+
+/// Dragging a key in the curve view: grabbed within 10 points of where the button went
+/// down, moved in time (snapped to frames) and value (clamped to the parameter's range),
+/// one undo step per drag.
+fn drag_curve_key(
+    ui: &egui::Ui,
+    state: &mut EditorState,
+    response: &egui_plot::PlotResponse<()>,
+    tracks: &[CurveTrack],
+    shot: &Shot,
+) {
+    let plot = &response.response;
     let transform = response.transform;
-    let screen = |k: &[f64; 2]| transform.position_from_point(&PlotPoint::new(k[0], k[1]));
     if plot.drag_started()
         && let Some(p) = ui.input(|i| i.pointer.press_origin())
     {
-        let nearest = points
+        let screen = |time_s: f32, value: f32| {
+            transform.position_from_point(&PlotPoint::new(f64::from(time_s), f64::from(value)))
+        };
+        let nearest = tracks
             .iter()
-            .map(|(ti, ki, k)| ((*ti, *ki), screen(k).distance(p)))
-            .filter(|(_, d)| *d <= 10.0)
-            .min_by(|a, b| a.1.total_cmp(&b.1));
-        state.timeline.curve_drag = nearest.map(|((ti, ki), _)| (tracks[ti].0.clone(), ki));
+            .flat_map(|t| t.keys.iter().enumerate().map(move |(ki, k)| (t, ki, screen(k.time_s, k.value).distance(p))))
+            .filter(|&(_, _, d)| d <= 10.0)
+            .min_by(|a, b| a.2.total_cmp(&b.2));
+        state.timeline.curve_drag = nearest.map(|(t, ki, _)| (t.path.clone(), ki));
         state.session.end_gesture();
     }
     if let Some((path, i)) = state.timeline.curve_drag.clone()
         && plot.dragged()
         && let Some(p) = plot.interact_pointer_pos()
-        && let Some((_, _, param)) = tracks.iter().find(|(tp, _, _)| *tp == path)
+        && let Some(track) = tracks.iter().find(|t| t.path == path)
     {
         let v = transform.value_from_position(p);
         let t = snap_to_frame(v.x as f32, shot.frame_rate, shot.duration_s);
-        let value =
-            param.clamp(&lookdev_renderer::settings::ParamValue::Float(v.y as f32)).as_f32().unwrap_or_default();
+        let value = track.param.clamp(&ParamValue::Float(v.y as f32)).as_f32().unwrap_or_default();
         state.session.edit("Move key", |doc| {
             if let Some(track) = doc.shot.tracks.iter_mut().find(|tr| tr.path == path)
                 && let Some(k) = track.keys.get_mut(i)
@@ -212,7 +242,7 @@ pub(super) fn key_inspector_ui(ui: &mut egui::Ui, state: &mut EditorState) {
 fn param_key_rows(ui: &mut egui::Ui, shot: &Shot, path: &str, index: usize) -> Option<ShotEdit> {
     let mut edited: Option<ShotEdit> = None;
     let k = shot.track(path).and_then(|t| t.keys.get(index)).copied()?;
-    let param = lookdev_renderer::LookSettings::param(path);
+    let param = LookSettings::param(path);
     ui.label("Value");
     let mut v = k.value;
     let (lo, hi) = match param.map(|p| p.kind) {
