@@ -211,8 +211,7 @@ pub fn camera_animations_from_slice(
     let mut found =
         CameraAnimations { cameras: hierarchy.cameras.iter().map(|c| c.name.clone()).collect(), ..Default::default() };
     for animation in document.animations() {
-        let animation_name =
-            animation.name().map(str::to_string).unwrap_or_else(|| format!("animation {}", animation.index()));
+        let animation_name = animation_name(&animation);
         let animation_label = match animation.name() {
             Some(name) => format!("animation \"{name}\""),
             None => format!("animation {}", animation.index()),
@@ -236,7 +235,7 @@ pub fn camera_animations_from_slice(
                 continue;
             }
             let mut warnings = Vec::new();
-            match import_pair(&document, &buffers, &animation, &animation_name, camera, &chain, fps, &mut warnings) {
+            match import_pair(&document, &buffers, &animation, camera, &chain, fps, &mut warnings) {
                 Ok(imported) => found.animations.push(imported),
                 Err(message) => found.skipped.push(SkippedAnimation {
                     animation_index: animation.index(),
@@ -636,18 +635,56 @@ fn linear_error(keys: &[CameraSample], eval: &ChainEval, points: u32) -> Result<
     Ok((pos, ang))
 }
 
-/// Imports one animation's motion of one camera.
-#[allow(clippy::too_many_arguments)]
+/// The animation's name, else `animation N`.
+fn animation_name(animation: &gltf::Animation) -> String {
+    animation.name().map(str::to_string).unwrap_or_else(|| format!("animation {}", animation.index()))
+}
+
+/// Imports one animation's motion of one camera (`chain`: the camera's node and its
+/// ancestors, as [`Hierarchy::chain`] lists them).
 fn import_pair(
     document: &gltf::Document,
     buffers: &[Vec<u8>],
     animation: &gltf::Animation,
-    animation_name: &str,
     camera: &CameraNode,
     chain: &[usize],
     fps: f32,
     warnings: &mut Vec<String>,
 ) -> Result<CameraAnimation, String> {
+    let eval = chain_eval(document, buffers, animation, chain, warnings)?;
+    let motion = camera_motion(&eval, camera.fov_y_rad, fps)?;
+    let node_name = document.nodes().nth(camera.node).and_then(|n| n.name().map(str::to_string));
+    Ok(CameraAnimation {
+        camera_index: camera.index,
+        camera_name: camera.name.clone(),
+        node_name: node_name.unwrap_or_else(|| format!("node {}", camera.node)),
+        animation_index: animation.index(),
+        animation_name: animation_name(animation),
+        keys: motion.keys,
+        interpolation: motion.interpolation,
+        baked: motion.baked,
+        baked_fps: motion.baked.map(|_| fps),
+        max_error_m: motion.max_error_m,
+        max_error_rad: motion.max_error_rad,
+        fov_y_rad: camera.fov_y_rad,
+        near_m: camera.near_m,
+        far_m: camera.far_m,
+        aspect_ratio: camera.aspect_ratio,
+        start_s: motion.start_s,
+        end_s: motion.end_s,
+        eval,
+    })
+}
+
+/// The chain's nodes at rest and the animation's channels that move them (at most one per
+/// node and property); warns of animated nodes that have a matrix.
+fn chain_eval(
+    document: &gltf::Document,
+    buffers: &[Vec<u8>],
+    animation: &gltf::Animation,
+    chain: &[usize],
+    warnings: &mut Vec<String>,
+) -> Result<ChainEval, String> {
     let gltf_nodes: Vec<gltf::Node> = document.nodes().collect();
     let mut nodes: Vec<ChainNode> = chain
         .iter()
@@ -692,7 +729,41 @@ fn import_pair(
             ));
         }
     }
-    let eval = ChainEval { nodes, channels };
+    Ok(ChainEval { nodes, channels })
+}
+
+/// A camera's keys as imported: the glTF keys themselves where lookdev's interpolation
+/// reproduces the motion, else the motion baked at frame times.
+struct CameraMotion {
+    keys: Vec<CameraSample>,
+    interpolation: KeyInterpolation,
+    baked: Option<BakeReason>,
+    max_error_m: f32,
+    max_error_rad: f32,
+    start_s: f32,
+    end_s: f32,
+}
+
+/// The pose at each of `times`, orientations kept sign-continuous.
+fn sample_poses(eval: &ChainEval, times: &[f32], fov_y_rad: f32) -> Result<Vec<CameraSample>, String> {
+    let mut out: Vec<CameraSample> = Vec::with_capacity(times.len());
+    for &t in times {
+        let (eye, mut orientation) = eval.pose(t)?;
+        if let Some(prev) = out.last().map(|s| s.orientation)
+            && orientation.dot(prev) < 0.0
+        {
+            orientation = -orientation;
+        }
+        out.push(CameraSample { time_s: t, eye, orientation, fov_y_rad });
+    }
+    Ok(out)
+}
+
+/// The keys for the chain's motion. STEP keys at the union of the key times are exact;
+/// LINEAR ones are kept when they follow the world-space motion within the tolerances;
+/// anything else (cubic splines, STEP mixed with LINEAR, LINEAR channels whose composition
+/// is not linear in the world) is baked at `fps`.
+fn camera_motion(eval: &ChainEval, fov_y_rad: f32, fps: f32) -> Result<CameraMotion, String> {
     let key_times = merge_times(eval.channels.iter().flat_map(|c| c.times.iter().copied()).collect());
     let (start_s, end_s) = match (key_times.first(), key_times.last()) {
         (Some(&a), Some(&b)) => (a, b),
@@ -700,19 +771,6 @@ fn import_pair(
     };
     let kinds = |k: Interp| eval.channels.iter().any(|c| c.interp == k);
     let (has_step, has_linear, has_cubic) = (kinds(Interp::Step), kinds(Interp::Linear), kinds(Interp::Cubic));
-    let sample = |times: &[f32]| -> Result<Vec<CameraSample>, String> {
-        let mut out = Vec::with_capacity(times.len());
-        for &t in times {
-            let (eye, mut orientation) = eval.pose(t)?;
-            if let Some(prev) = out.last().map(|s: &CameraSample| s.orientation)
-                && orientation.dot(prev) < 0.0
-            {
-                orientation = -orientation;
-            }
-            out.push(CameraSample { time_s: t, eye, orientation, fov_y_rad: camera.fov_y_rad });
-        }
-        Ok(out)
-    };
     let mut baked = if has_cubic {
         Some(BakeReason::CubicSpline)
     } else if has_step && has_linear {
@@ -724,10 +782,9 @@ fn import_pair(
     let mut keys = Vec::new();
     let (mut max_error_m, mut max_error_rad) = (0.0f32, 0.0f32);
     if baked.is_none() {
-        // STEP keys at the union of the key times are exact; LINEAR ones are checked.
-        keys = sample(&key_times)?;
+        keys = sample_poses(eval, &key_times, fov_y_rad)?;
         if interpolation == KeyInterpolation::Linear {
-            let (pos, ang) = linear_error(&keys, &eval, 8)?;
+            let (pos, ang) = linear_error(&keys, eval, 8)?;
             let reach = keys.iter().map(|k| k.eye.length()).fold(0.0f32, f32::max);
             if pos <= LINEAR_POSITION_TOLERANCE_M + 1e-6 * reach && ang <= LINEAR_ANGLE_TOLERANCE_RAD {
                 (max_error_m, max_error_rad) = (pos, ang);
@@ -737,57 +794,40 @@ fn import_pair(
         }
     }
     if baked.is_some() {
-        let frames = ((end_s - start_s) as f64 * fps as f64).ceil();
-        if !(frames.is_finite() && (frames as usize).saturating_add(key_times.len()) <= MAX_BAKED_KEYS) {
-            return Err(format!(
-                "it runs from {start_s} s to {end_s} s, too long to bake at {fps} frames per second (more than {MAX_BAKED_KEYS} keys)"
-            ));
-        }
-        // Frame times n / fps strictly inside the animation, away from its key times (a key
-        // time wins over a frame time less than a hundredth of a frame from it).
-        let min_gap = 0.01 / fps;
-        let first = (start_s as f64 * fps as f64).floor() as i64;
-        let last = (end_s as f64 * fps as f64).ceil() as i64;
-        let mut times = key_times.clone();
-        for n in first..=last {
-            let t = (n as f64 / fps as f64) as f32;
-            if t <= start_s || t >= end_s {
-                continue;
-            }
-            let near = key_times.partition_point(|&k| k < t);
-            let close = |i: usize| key_times.get(i).is_some_and(|&k| (k - t).abs() < min_gap);
-            let near_a_key = close(near) || (near > 0 && close(near - 1));
-            if !near_a_key {
-                times.push(t);
-            }
-        }
-        let times = merge_times(times);
-        keys = sample(&times)?;
-        (max_error_m, max_error_rad) = linear_error(&keys, &eval, 4)?;
+        keys = sample_poses(eval, &bake_times(&key_times, fps)?, fov_y_rad)?;
+        (max_error_m, max_error_rad) = linear_error(&keys, eval, 4)?;
     }
-    Ok(CameraAnimation {
-        camera_index: camera.index,
-        camera_name: camera.name.clone(),
-        node_name: gltf_nodes[camera.node]
-            .name()
-            .map(str::to_string)
-            .unwrap_or_else(|| format!("node {}", camera.node)),
-        animation_index: animation.index(),
-        animation_name: animation_name.to_string(),
-        keys,
-        interpolation,
-        baked,
-        baked_fps: baked.map(|_| fps),
-        max_error_m,
-        max_error_rad,
-        fov_y_rad: camera.fov_y_rad,
-        near_m: camera.near_m,
-        far_m: camera.far_m,
-        aspect_ratio: camera.aspect_ratio,
-        start_s,
-        end_s,
-        eval,
-    })
+    Ok(CameraMotion { keys, interpolation, baked, max_error_m, max_error_rad, start_s, end_s })
+}
+
+/// The times to bake at: the key times (sorted, merged, not empty) and the frame times
+/// n / fps strictly between the first and the last, away from the key times (a key time
+/// wins over a frame time less than a hundredth of a frame from it).
+fn bake_times(key_times: &[f32], fps: f32) -> Result<Vec<f32>, String> {
+    let (start_s, end_s) = (key_times[0], key_times[key_times.len() - 1]);
+    let frames = ((end_s - start_s) as f64 * fps as f64).ceil();
+    if !(frames.is_finite() && (frames as usize).saturating_add(key_times.len()) <= MAX_BAKED_KEYS) {
+        return Err(format!(
+            "it runs from {start_s} s to {end_s} s, too long to bake at {fps} frames per second (more than {MAX_BAKED_KEYS} keys)"
+        ));
+    }
+    let min_gap = 0.01 / fps;
+    let first = (start_s as f64 * fps as f64).floor() as i64;
+    let last = (end_s as f64 * fps as f64).ceil() as i64;
+    let mut times = key_times.to_vec();
+    for n in first..=last {
+        let t = (n as f64 / fps as f64) as f32;
+        if t <= start_s || t >= end_s {
+            continue;
+        }
+        let near = key_times.partition_point(|&k| k < t);
+        let close = |i: usize| key_times.get(i).is_some_and(|&k| (k - t).abs() < min_gap);
+        let near_a_key = close(near) || (near > 0 && close(near - 1));
+        if !near_a_key {
+            times.push(t);
+        }
+    }
+    Ok(merge_times(times))
 }
 
 #[cfg(test)]
