@@ -295,48 +295,8 @@ impl Importer<'_> {
 
     /// One triangle-list primitive as a mesh; `None` (with a warning) when it is empty.
     fn primitive(&mut self, primitive: &gltf::Primitive, what: &str) -> Result<Option<Mesh>, String> {
-        let attribute = |semantic: Semantic, name: &str, dims: usize| {
-            primitive
-                .get(&semantic)
-                .map(|accessor| {
-                    read_floats(&self.buffers, &accessor, dims)
-                        .map_err(|e| format!("{what} {name} accessor {}: {e}", accessor.index()))
-                })
-                .transpose()
-        };
-        let positions = attribute(Semantic::Positions, "POSITION", 3)?
-            .ok_or_else(|| format!("{what} has no POSITION attribute"))?;
-        let n = positions.len() / 3;
-        if positions.iter().any(|c| !c.is_finite()) {
-            return Err(format!("{what} has non-finite POSITION values"));
-        }
-        let normals = attribute(Semantic::Normals, "NORMAL", 3)?;
-        let uvs = attribute(Semantic::TexCoords(0), "TEXCOORD_0", 2)?;
-        let uvs1 = attribute(Semantic::TexCoords(1), "TEXCOORD_1", 2)?;
-        let tangents = attribute(Semantic::Tangents, "TANGENT", 4)?;
-        // COLOR_0 is RGB or RGBA.
-        let colors = match primitive.get(&Semantic::Colors(0)) {
-            Some(accessor) => {
-                let dims = if accessor.dimensions() == Dimensions::Vec3 { 3 } else { 4 };
-                let values = read_floats(&self.buffers, &accessor, dims)
-                    .map_err(|e| format!("{what} COLOR_0 accessor {}: {e}", accessor.index()))?;
-                Some((values, dims))
-            }
-            None => None,
-        };
-        for (name, len, dims) in [
-            ("NORMAL", normals.as_ref().map(Vec::len), 3),
-            ("TEXCOORD_0", uvs.as_ref().map(Vec::len), 2),
-            ("TEXCOORD_1", uvs1.as_ref().map(Vec::len), 2),
-            ("TANGENT", tangents.as_ref().map(Vec::len), 4),
-            ("COLOR_0", colors.as_ref().map(|(v, _)| v.len()), colors.as_ref().map_or(4, |(_, d)| *d)),
-        ] {
-            if let Some(len) = len
-                && len / dims != n
-            {
-                return Err(format!("{what} has {} {name} values for {n} positions", len / dims));
-            }
-        }
+        let attributes = self.attributes(primitive, what)?;
+        let n = attributes.vertex_count();
         let indices = match primitive.indices() {
             Some(accessor) => {
                 let indices = read_indices(&self.buffers, &accessor)
@@ -355,51 +315,18 @@ impl Importer<'_> {
             self.warn(format!("{}: {what} has no triangles; it is skipped", self.label));
             return Ok(None);
         }
-        let finite2 = |v: &Option<Vec<f32>>, i: usize| {
-            v.as_ref().map_or([0.0; 2], |v| {
-                let uv = [v[2 * i], v[2 * i + 1]];
-                if uv.iter().all(|c| c.is_finite()) { uv } else { [0.0; 2] }
-            })
-        };
-        let vertices = (0..n)
-            .map(|i| {
-                let normal = normals.as_ref().map_or(Vec3::Y, |v| {
-                    let n = Vec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-                    if n.is_finite() { n.normalize_or(Vec3::Y) } else { Vec3::Y }
-                });
-                let tangent = tangents.as_ref().map_or([1.0, 0.0, 0.0, 1.0], |v| {
-                    let t = Vec3::new(v[4 * i], v[4 * i + 1], v[4 * i + 2]);
-                    let w = if v[4 * i + 3] < 0.0 { -1.0 } else { 1.0 };
-                    if t.is_finite() { t.normalize_or(Vec3::X).extend(w).to_array() } else { [1.0, 0.0, 0.0, 1.0] }
-                });
-                let color = colors.as_ref().map_or([u16::MAX; 4], |(v, dims)| {
-                    let channel = |c: usize| {
-                        let x = if c < *dims { v[dims * i + c] } else { 1.0 };
-                        (if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 } * 65535.0 + 0.5) as u16
-                    };
-                    [channel(0), channel(1), channel(2), channel(3)]
-                });
-                Vertex {
-                    position: [positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]],
-                    normal: normal.to_array(),
-                    uv: finite2(&uvs, i),
-                    tangent,
-                    uv1: finite2(&uvs1, i),
-                    color,
-                }
-            })
-            .collect();
+        let vertices = (0..n).map(|i| attributes.vertex(i)).collect();
         let mut mesh = Mesh { name: String::new(), vertices, indices };
-        if normals.is_none() {
+        if attributes.normals.is_none() {
             shapes::generate_normals(&mut mesh);
         }
         // Normal maps need tangents: MikkTSpace (what bakers use) when the file has none,
         // on the UV set the normal map reads.
         let normal_map_uv = self.normal_map_uv_set(&primitive.material());
-        if tangents.is_none()
+        if attributes.tangents.is_none()
             && let Some(set) = normal_map_uv
         {
-            if set == 1 && uvs1.is_none() || set == 0 && uvs.is_none() {
+            if set == 1 && attributes.uvs1.is_none() || set == 0 && attributes.uvs.is_none() {
                 self.warn(format!(
                     "{}: {what} has a normal map but no TEXCOORD_{set}; its normal map is flat",
                     self.label
@@ -409,6 +336,53 @@ impl Importer<'_> {
             }
         }
         Ok(Some(mesh))
+    }
+
+    /// The primitive's vertex attributes, their counts checked against POSITION's.
+    fn attributes(&self, primitive: &gltf::Primitive, what: &str) -> Result<Attributes, String> {
+        let attribute = |semantic: Semantic, name: &str, dims: usize| {
+            primitive
+                .get(&semantic)
+                .map(|accessor| {
+                    read_floats(&self.buffers, &accessor, dims)
+                        .map_err(|e| format!("{what} {name} accessor {}: {e}", accessor.index()))
+                })
+                .transpose()
+        };
+        let positions = attribute(Semantic::Positions, "POSITION", 3)?
+            .ok_or_else(|| format!("{what} has no POSITION attribute"))?;
+        if positions.iter().any(|c| !c.is_finite()) {
+            return Err(format!("{what} has non-finite POSITION values"));
+        }
+        let normals = attribute(Semantic::Normals, "NORMAL", 3)?;
+        let uvs = attribute(Semantic::TexCoords(0), "TEXCOORD_0", 2)?;
+        let uvs1 = attribute(Semantic::TexCoords(1), "TEXCOORD_1", 2)?;
+        let tangents = attribute(Semantic::Tangents, "TANGENT", 4)?;
+        // COLOR_0 is RGB or RGBA.
+        let colors = match primitive.get(&Semantic::Colors(0)) {
+            Some(accessor) => {
+                let dims = if accessor.dimensions() == Dimensions::Vec3 { 3 } else { 4 };
+                let values = read_floats(&self.buffers, &accessor, dims)
+                    .map_err(|e| format!("{what} COLOR_0 accessor {}: {e}", accessor.index()))?;
+                Some((values, dims))
+            }
+            None => None,
+        };
+        let n = positions.len() / 3;
+        for (name, len, dims) in [
+            ("NORMAL", normals.as_ref().map(Vec::len), 3),
+            ("TEXCOORD_0", uvs.as_ref().map(Vec::len), 2),
+            ("TEXCOORD_1", uvs1.as_ref().map(Vec::len), 2),
+            ("TANGENT", tangents.as_ref().map(Vec::len), 4),
+            ("COLOR_0", colors.as_ref().map(|(v, _)| v.len()), colors.as_ref().map_or(4, |(_, d)| *d)),
+        ] {
+            if let Some(len) = len
+                && len / dims != n
+            {
+                return Err(format!("{what} has {} {name} values for {n} positions", len / dims));
+            }
+        }
+        Ok(Attributes { positions, normals, uvs, uvs1, tangents, colors })
     }
 
     /// The UV set of a material's normal map, if it has one.
@@ -606,4 +580,57 @@ fn extra_flag(extras: &gltf::json::Extras, key: &str) -> Option<bool> {
     let raw = extras.as_ref()?;
     let value: serde_json::Value = serde_json::from_str(raw.get()).ok()?;
     value.get(key)?.as_bool()
+}
+
+/// A primitive's vertex attributes as floats, each as many per vertex as its kind has.
+struct Attributes {
+    positions: Vec<f32>,
+    normals: Option<Vec<f32>>,
+    uvs: Option<Vec<f32>>,
+    uvs1: Option<Vec<f32>>,
+    tangents: Option<Vec<f32>>,
+    /// COLOR_0 and its channels per vertex (3 or 4).
+    colors: Option<(Vec<f32>, usize)>,
+}
+
+impl Attributes {
+    fn vertex_count(&self) -> usize {
+        self.positions.len() / 3
+    }
+
+    /// Vertex `i`, with what is missing or not finite replaced: normal +Y, tangent +X,
+    /// UVs 0, colour white; normals and tangents normalised, colours clamped to 0..1.
+    fn vertex(&self, i: usize) -> Vertex {
+        let finite2 = |v: &Option<Vec<f32>>| {
+            v.as_ref().map_or([0.0; 2], |v| {
+                let uv = [v[2 * i], v[2 * i + 1]];
+                if uv.iter().all(|c| c.is_finite()) { uv } else { [0.0; 2] }
+            })
+        };
+        let (positions, normals, tangents, colors) = (&self.positions, &self.normals, &self.tangents, &self.colors);
+        let normal = normals.as_ref().map_or(Vec3::Y, |v| {
+            let n = Vec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+            if n.is_finite() { n.normalize_or(Vec3::Y) } else { Vec3::Y }
+        });
+        let tangent = tangents.as_ref().map_or([1.0, 0.0, 0.0, 1.0], |v| {
+            let t = Vec3::new(v[4 * i], v[4 * i + 1], v[4 * i + 2]);
+            let w = if v[4 * i + 3] < 0.0 { -1.0 } else { 1.0 };
+            if t.is_finite() { t.normalize_or(Vec3::X).extend(w).to_array() } else { [1.0, 0.0, 0.0, 1.0] }
+        });
+        let color = colors.as_ref().map_or([u16::MAX; 4], |(v, dims)| {
+            let channel = |c: usize| {
+                let x = if c < *dims { v[dims * i + c] } else { 1.0 };
+                (if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 } * 65535.0 + 0.5) as u16
+            };
+            [channel(0), channel(1), channel(2), channel(3)]
+        });
+        Vertex {
+            position: [positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]],
+            normal: normal.to_array(),
+            uv: finite2(&self.uvs),
+            tangent,
+            uv1: finite2(&self.uvs1),
+            color,
+        }
+    }
 }
