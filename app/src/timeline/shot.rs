@@ -296,37 +296,8 @@ impl Shot {
                 format!("frame_rate = {} must be from 1 to 240 frames per second", self.frame_rate),
             ));
         }
-        let end = self.duration_s;
         for (i, k) in self.camera.keys.iter().enumerate() {
-            let path = format!("camera.keys[{i}]");
-            if !(k.time_s >= 0.0 && k.time_s <= end) {
-                issues.push(RangeIssue {
-                    path: format!("{path}.time_s"),
-                    message: format!("{path}.time_s = {} is outside the shot (0 to {end} s)", k.time_s),
-                });
-            }
-            if !k.position.iter().all(|c| c.is_finite()) {
-                issues.push(RangeIssue {
-                    path: format!("{path}.position"),
-                    message: format!("{path}.position must be three finite numbers"),
-                });
-            }
-            let q = Quat::from_array(k.orientation);
-            if !(q.is_finite() && q.length() > 0.5 && q.length() < 1.5) {
-                issues.push(RangeIssue {
-                    path: format!("{path}.orientation"),
-                    message: format!(
-                        "{path}.orientation must be a unit quaternion (x, y, z, w); its length is {}",
-                        q.length()
-                    ),
-                });
-            }
-            if !(k.fov_y_deg >= 1.0 && k.fov_y_deg <= 170.0) {
-                issues.push(RangeIssue {
-                    path: format!("{path}.fov_y_deg"),
-                    message: format!("{path}.fov_y_deg = {} is outside 1 to 170 degrees", k.fov_y_deg),
-                });
-            }
+            self.validate_camera_key(i, k, &mut issues);
         }
         if !(self.camera.near_m > 0.0 && self.camera.far_m > self.camera.near_m) {
             issues.push(RangeIssue::new(
@@ -338,59 +309,101 @@ impl Shot {
             ));
         }
         for (i, track) in self.tracks.iter().enumerate() {
-            let tpath = format!("tracks[{i}]");
-            let Some(param) = LookSettings::param(&track.path) else {
-                let keyable = LookSettings::params().iter().filter(|p| p.keyable).map(|p| p.path);
-                let hint = nearest(&track.path, keyable).map(|n| format!("; did you mean `{n}`?")).unwrap_or_default();
-                issues.push(RangeIssue {
-                    path: format!("{tpath}.path"),
-                    message: format!("{tpath}.path `{}` is not a look parameter{hint}", echo(&track.path)),
-                });
-                continue;
-            };
-            if !param.keyable {
-                issues.push(RangeIssue {
-                    path: format!("{tpath}.path"),
-                    message: format!("{tpath}.path `{}` cannot be keyed over time", track.path),
-                });
-            }
-            if tracks_before(&self.tracks, i, &track.path) {
-                issues.push(RangeIssue {
-                    path: format!("{tpath}.path"),
-                    message: format!("{tpath}.path `{}` has two tracks", track.path),
-                });
-            }
-            for (j, k) in track.keys.iter().enumerate() {
-                let kpath = format!("{tpath}.keys[{j}]");
-                if !(k.time_s >= 0.0 && k.time_s <= end) {
-                    issues.push(RangeIssue {
-                        path: format!("{kpath}.time_s"),
-                        message: format!("{kpath}.time_s = {} is outside the shot (0 to {end} s)", k.time_s),
-                    });
-                }
-                if !param.contains(&ParamValue::Float(k.value)) {
-                    issues.push(RangeIssue {
-                        path: format!("{kpath}.value"),
-                        message: format!(
-                            "{kpath}.value = {} is outside {}'s range {}{}",
-                            k.value,
-                            param.path,
-                            param.range_text(),
-                            if param.unit.is_empty() { String::new() } else { format!(" {}", param.unit) }
-                        ),
-                    });
-                }
-                if let Some((a, b)) = k.tangents
-                    && !(a.is_finite() && b.is_finite())
-                {
-                    issues.push(RangeIssue {
-                        path: format!("{kpath}.tangents"),
-                        message: format!("{kpath}.tangents must be finite"),
-                    });
-                }
-            }
+            self.validate_track(i, track, &mut issues);
         }
         issues
+    }
+
+    /// Camera key `i`: inside the shot, a finite position, a unit orientation, a field of
+    /// view from 1 to 170 degrees.
+    fn validate_camera_key(&self, i: usize, k: &CameraKey, issues: &mut Vec<RangeIssue>) {
+        let end = self.duration_s;
+        let path = format!("camera.keys[{i}]");
+        if !(k.time_s >= 0.0 && k.time_s <= end) {
+            issues.push(RangeIssue {
+                path: format!("{path}.time_s"),
+                message: format!("{path}.time_s = {} is outside the shot (0 to {end} s)", k.time_s),
+            });
+        }
+        if !k.position.iter().all(|c| c.is_finite()) {
+            issues.push(RangeIssue {
+                path: format!("{path}.position"),
+                message: format!("{path}.position must be three finite numbers"),
+            });
+        }
+        let q = Quat::from_array(k.orientation);
+        if !(q.is_finite() && q.length() > 0.5 && q.length() < 1.5) {
+            issues.push(RangeIssue {
+                path: format!("{path}.orientation"),
+                message: format!(
+                    "{path}.orientation must be a unit quaternion (x, y, z, w); its length is {}",
+                    q.length()
+                ),
+            });
+        }
+        if !(k.fov_y_deg >= 1.0 && k.fov_y_deg <= 170.0) {
+            issues.push(RangeIssue {
+                path: format!("{path}.fov_y_deg"),
+                message: format!("{path}.fov_y_deg = {} is outside 1 to 170 degrees", k.fov_y_deg),
+            });
+        }
+    }
+
+    /// Track `i`: a keyable look parameter with no other track, and keys inside the shot
+    /// with values in the parameter's range and finite tangents.
+    fn validate_track(&self, i: usize, track: &ParamTrack, issues: &mut Vec<RangeIssue>) {
+        let end = self.duration_s;
+        let tpath = format!("tracks[{i}]");
+        let Some(param) = LookSettings::param(&track.path) else {
+            let keyable = LookSettings::params().iter().filter(|p| p.keyable).map(|p| p.path);
+            let hint = nearest(&track.path, keyable).map(|n| format!("; did you mean `{n}`?")).unwrap_or_default();
+            issues.push(RangeIssue {
+                path: format!("{tpath}.path"),
+                message: format!("{tpath}.path `{}` is not a look parameter{hint}", echo(&track.path)),
+            });
+            return;
+        };
+        if !param.keyable {
+            issues.push(RangeIssue {
+                path: format!("{tpath}.path"),
+                message: format!("{tpath}.path `{}` cannot be keyed over time", track.path),
+            });
+        }
+        if tracks_before(&self.tracks, i, &track.path) {
+            issues.push(RangeIssue {
+                path: format!("{tpath}.path"),
+                message: format!("{tpath}.path `{}` has two tracks", track.path),
+            });
+        }
+        for (j, k) in track.keys.iter().enumerate() {
+            let kpath = format!("{tpath}.keys[{j}]");
+            if !(k.time_s >= 0.0 && k.time_s <= end) {
+                issues.push(RangeIssue {
+                    path: format!("{kpath}.time_s"),
+                    message: format!("{kpath}.time_s = {} is outside the shot (0 to {end} s)", k.time_s),
+                });
+            }
+            if !param.contains(&ParamValue::Float(k.value)) {
+                issues.push(RangeIssue {
+                    path: format!("{kpath}.value"),
+                    message: format!(
+                        "{kpath}.value = {} is outside {}'s range {}{}",
+                        k.value,
+                        param.path,
+                        param.range_text(),
+                        if param.unit.is_empty() { String::new() } else { format!(" {}", param.unit) }
+                    ),
+                });
+            }
+            if let Some((a, b)) = k.tangents
+                && !(a.is_finite() && b.is_finite())
+            {
+                issues.push(RangeIssue {
+                    path: format!("{kpath}.tangents"),
+                    message: format!("{kpath}.tangents must be finite"),
+                });
+            }
+        }
     }
 
     /// Parses, migrates and checks a shot from RON text; `file_label` names the file in
