@@ -171,3 +171,39 @@ fn lock_once_keys_the_focus_and_key_buttons_show_three_states() {
     assert_eq!(harness.state().state.session.shot().track(path).unwrap().keys.len(), 2);
     assert_eq!(harness.state().state.session.look().tonemap.exposure_ev, 0.0, "the base look is untouched");
 }
+
+#[test]
+fn the_timeline_frames_the_shot_and_home_over_it_frames_it_again_without_moving_the_camera() {
+    let mut harness = editor();
+    harness.get_by_label("Story mode").click();
+    harness.run();
+    let duration = harness.state().state.session.shot().duration_s;
+    let ruler = harness.state().state.timeline.ruler_rect.expect("the timeline drew its ruler");
+    let (start, end) = (ruler_pos(&harness, 0.0).x, ruler_pos(&harness, duration).x);
+    assert!(start > ruler.left() && end < ruler.right(), "the whole shot is in view: {start}..{end} in {ruler:?}");
+    assert!(end - start > 0.9 * ruler.width(), "the shot fills the canvas: {start}..{end} in {ruler:?}");
+    let fitted = harness.state().state.timeline.px_per_s;
+
+    // Give the viewport the keyboard (its Home frames the scene) and move the camera.
+    let view = harness.state().viewport_rect().unwrap();
+    click_at(&mut harness, view.center(), PointerButton::Primary);
+    {
+        let state = &mut harness.state_mut().state;
+        let mut camera = *state.camera();
+        state.controller.orbit(&mut camera, glam::Vec2::new(120.0, 0.0));
+        state.set_camera(camera, "Orbit camera");
+        state.timeline.px_per_s = fitted * 0.25;
+    }
+    harness.run();
+    let eye = harness.state().state.camera().eye;
+
+    // Home over the timeline frames the shot again, and only that.
+    harness.hover_at(ruler_pos(&harness, duration * 0.5));
+    harness.run();
+    harness.key_press(Key::Home);
+    harness.run();
+    harness.run();
+    let px_per_s = harness.state().state.timeline.px_per_s;
+    assert!((px_per_s - fitted).abs() < 1e-3, "Home framed the shot again: {px_per_s} points/s against {fitted}");
+    assert_eq!(harness.state().state.camera().eye, eye, "Home over the timeline left the camera alone");
+}

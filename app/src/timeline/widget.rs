@@ -5,7 +5,8 @@
 //! a ruler in seconds and frames with the playhead, and one row per track (the camera
 //! first, then each keyed parameter) with its keys as diamonds. On the canvas:
 //! - click or drag on the ruler scrubs; the wheel zooms around the pointer, Shift+wheel or
-//!   a middle-button drag pans;
+//!   a middle-button drag pans; Home (or the toolbar's Fit) frames the whole shot, as the
+//!   canvas does when it first shows a shot;
 //! - click a diamond to select it (Shift adds), drag on empty rows to box-select, drag
 //!   selected keys to move them in time, snapped to frames and, within 6 points, to the
 //!   playhead and other keys;
@@ -84,6 +85,9 @@ pub struct TimelineUi {
     pub view_start_s: f32,
     /// Zoom: points per second.
     pub px_per_s: f32,
+    /// Zoom the canvas to the whole shot when it next draws: on the first frame, when a
+    /// shot is opened, and on Home over the canvas or the toolbar's Fit.
+    pub fit_pending: bool,
     pub selection: Vec<KeyRef>,
     pub drag: Option<Drag>,
     pub clipboard: Vec<Clip>,
@@ -112,6 +116,7 @@ impl Default for TimelineUi {
             through_shot_camera: true,
             view_start_s: -0.25,
             px_per_s: 60.0,
+            fit_pending: true,
             selection: Vec::new(),
             drag: None,
             clipboard: Vec::new(),
@@ -332,6 +337,9 @@ fn transport_ui(ui: &mut egui::Ui, state: &mut EditorState, shot: &Shot) {
         set_time(state, time);
     }
     ui.weak(format!("frame {frame} / {}", shot.frame_count().saturating_sub(1)));
+    if ui.button("Fit").on_hover_text("Zoom the timeline to the whole shot (Home over the timeline)").clicked() {
+        state.timeline.fit_pending = true;
+    }
 }
 
 /// Loop on / off and the loop range: In and Out at the playhead, Clear range.

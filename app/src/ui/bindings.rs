@@ -113,7 +113,7 @@ pub const CHEAT_SHEET: &[(&str, &str, &str)] = &[
     ("Ctrl+Alt+X2 (set camera)", "Ctrl+Alt+Home", "the free camera back to the game camera"),
     ("Ctrl+Alt+A (angle mode)", "", "toggle what the plain camera drag does"),
     ("F", "", "orbit / fly camera"),
-    ("Home", "", "frame the scene (the scene's own camera)"),
+    ("Home", "", "frame the scene (the scene's own camera); over the timeline: the whole shot"),
     ("K", "", "key the camera at the playhead (story mode)"),
     ("Space, Left/Right, Up/Down", "", "play/pause, step a frame, next/previous key"),
     ("Delete, Ctrl+C, Ctrl+V", "", "delete, copy, paste keys at the playhead"),

@@ -798,6 +798,7 @@ pub fn open_shot(state: &mut EditorState, path: &Path) -> Result<Vec<String>, St
     state.timeline.through_shot_camera = true;
     state.timeline.time_s = 0.0;
     state.timeline.selection.clear();
+    state.timeline.fit_pending = true;
     state.sync_shown();
     Ok(warnings)
 }

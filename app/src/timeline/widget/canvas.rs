@@ -60,6 +60,10 @@ pub(super) fn canvas_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Timeline"));
     let painter = ui.painter_at(outer);
     let area = Rect::from_min_max(Pos2::new(outer.left() + NAMES_WIDTH, outer.top()), outer.max);
+    if state.timeline.fit_pending {
+        (state.timeline.view_start_s, state.timeline.px_per_s) = fit_view(shot.duration_s, area.width());
+        state.timeline.fit_pending = false;
+    }
     let tl = state.timeline.clone();
     let canvas = Canvas {
         outer,
@@ -219,10 +223,22 @@ fn paint_playhead(painter: &egui::Painter, canvas: &Canvas, time_s: f32) {
     );
 }
 
-/// The wheel zooms around the pointer; Shift+wheel pans.
+/// The view that shows a shot of `duration_s` across `width` points, with a margin of 4 %
+/// of the shot on either side: (time at the left edge, points per second).
+fn fit_view(duration_s: f32, width: f32) -> (f32, f32) {
+    let margin_s = duration_s.max(0.1) * 0.04;
+    let px_per_s = (width / (duration_s.max(0.1) + 2.0 * margin_s)).clamp(4.0, 2000.0);
+    (-margin_s, px_per_s)
+}
+
+/// The wheel zooms around the pointer; Shift+wheel pans; Home asks for the whole shot.
 fn zoom_and_pan(response: &egui::Response, canvas: &Canvas, timeline: &mut TimelineUi) {
     if !response.hovered() {
         return;
+    }
+    // Taken from the input, so the viewport's Home (frame the scene) does not see it too.
+    if response.ctx.input_mut(|i| i.consume_key(egui::Modifiers::NONE, egui::Key::Home)) {
+        timeline.fit_pending = true;
     }
     let (scroll, pointer, shift) =
         response.ctx.input(|i| (i.smooth_scroll_delta, i.pointer.hover_pos(), i.modifiers.shift));
@@ -423,6 +439,19 @@ fn key_menu(response: &egui::Response, state: &mut EditorState) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fit_view_shows_the_whole_shot_with_a_margin() {
+        let (start, px_per_s) = fit_view(6.0, 1080.0);
+        assert!((start + 0.24).abs() < 1e-6, "{start}");
+        assert!((px_per_s - 1080.0 / 6.48).abs() < 1e-3, "{px_per_s}");
+        // The shot's end lands inside the canvas, one margin from its right edge.
+        let end_x = (6.0 - start) * px_per_s;
+        assert!((end_x - (1080.0 - 0.24 * px_per_s)).abs() < 1e-2, "{end_x}");
+        // An hour-long shot keeps the widest zoom-out; a tiny canvas never zooms past it.
+        assert_eq!(fit_view(3600.0, 500.0).1, 4.0);
+        assert_eq!(fit_view(0.5, 100_000.0).1, 2000.0);
+    }
 
     #[test]
     fn a_dragged_key_snaps_to_a_near_key_or_the_playhead_else_to_a_frame() {
