@@ -64,7 +64,7 @@ pub(super) fn canvas_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         (state.timeline.view_start_s, state.timeline.px_per_s) = fit_view(shot.duration_s, area.width());
         state.timeline.fit_pending = false;
     }
-    let tl = state.timeline.clone();
+    let tl = &state.timeline;
     let canvas = Canvas {
         outer,
         names: Rect::from_min_size(outer.min, Vec2::new(NAMES_WIDTH, height)),
@@ -73,13 +73,12 @@ pub(super) fn canvas_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         view_start_s: tl.view_start_s,
         px_per_s: tl.px_per_s,
     };
-    state.timeline.ruler_rect = Some(canvas.ruler);
-
     let visuals = ui.visuals().clone();
     paint_ruler(&painter, &canvas, &visuals, &shot, tl.loop_range);
     let rects = paint_rows(&painter, &canvas, &visuals, &shot, &rows, &tl.selection);
-    state.timeline.key_rects = rects.clone();
     paint_playhead(&painter, &canvas, tl.time_s);
+    state.timeline.ruler_rect = Some(canvas.ruler);
+    state.timeline.key_rects = rects.clone();
 
     zoom_and_pan(&response, &canvas, &mut state.timeline);
     start_drag(&response, &canvas, &rects, &shot, state);
