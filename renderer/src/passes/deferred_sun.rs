@@ -7,7 +7,6 @@
 use crate::frame::FrameCtx;
 use crate::gpu::GpuError;
 use crate::layouts::Layouts;
-use crate::passes::fullscreen_pipeline_with;
 use crate::shader;
 use crate::switches::{PipelineVariants, ShaderSwitches};
 use crate::targets::HDR_FORMAT;
@@ -30,19 +29,18 @@ impl DeferredSunPass {
             "deferred sun",
             &[Some(&layouts.frame), Some(&layouts.gbuffer_read), Some(ssao_term), Some(shadow_read)],
         );
-        let build_device = device.clone();
-        let pipeline = PipelineVariants::new(device, "deferred sun", &shader::DEFERRED_SUN, move |constants| {
-            let targets = [Some(HDR_FORMAT.into())];
-            fullscreen_pipeline_with(
-                &build_device,
-                "deferred sun",
-                &layout,
-                &module,
-                "deferred_sun_fs",
-                &targets,
-                constants,
-            )
-        })?;
+        let pipeline = super::fullscreen_variants(
+            device,
+            &shader::DEFERRED_SUN,
+            super::FullscreenDesc {
+                label: "deferred sun",
+                layout,
+                module,
+                fragment_entry: "deferred_sun_fs",
+                targets: vec![Some(HDR_FORMAT.into())],
+                constants: Vec::new(),
+            },
+        )?;
         Ok(DeferredSunPass { pipeline })
     }
 

@@ -199,21 +199,18 @@ impl DofPass {
         });
         let module = shader::module(device, &shader::DOF)?;
         let pipeline_layout = Layouts::pipeline_layout(device, "dof", &[&layouts.frame, &layout]);
-        let (build_device, build_layout, build_module) = (device.clone(), pipeline_layout.clone(), module.clone());
-        let composite_tonemapped =
-            PipelineVariants::new(device, "dof composite + tonemap", &shader::DOF, move |constants| {
-                let targets = [Some(crate::targets::OUTPUT_FORMAT.into()), Some(OUTPUT_FORMAT.into())];
-                let (label, entry) = ("dof composite + tonemap", "dof_composite_tonemapped_fs");
-                super::fullscreen_pipeline_with(
-                    &build_device,
-                    label,
-                    &build_layout,
-                    &build_module,
-                    entry,
-                    &targets,
-                    constants,
-                )
-            })?;
+        let composite_tonemapped = super::fullscreen_variants(
+            device,
+            &shader::DOF,
+            super::FullscreenDesc {
+                label: "dof composite + tonemap",
+                layout: pipeline_layout.clone(),
+                module: module.clone(),
+                fragment_entry: "dof_composite_tonemapped_fs",
+                targets: vec![Some(crate::targets::OUTPUT_FORMAT.into()), Some(OUTPUT_FORMAT.into())],
+                constants: Vec::new(),
+            },
+        )?;
         let pipeline = |label: &str, entry: &str, formats: &[wgpu::TextureFormat], constants: &[(&str, f64)]| {
             let targets: Vec<Option<wgpu::ColorTargetState>> = formats.iter().map(|f| Some((*f).into())).collect();
             super::fullscreen_pipeline_with(device, label, &pipeline_layout, &module, entry, &targets, constants)

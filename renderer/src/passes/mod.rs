@@ -60,6 +60,40 @@ pub fn fullscreen_pipeline(
     fullscreen_pipeline_with(device, label, layout, module, fragment_entry, &[Some(format.into())], &[])
 }
 
+/// A full-screen pass's pipeline as [`fullscreen_variants`] builds each of its
+/// specialisations.
+pub struct FullscreenDesc {
+    pub label: &'static str,
+    pub layout: wgpu::PipelineLayout,
+    pub module: wgpu::ShaderModule,
+    pub fragment_entry: &'static str,
+    pub targets: Vec<Option<wgpu::ColorTargetState>>,
+    /// Constants every variant sets besides the shader switches (a blur's axis).
+    pub constants: Vec<(&'static str, f64)>,
+}
+
+/// A full-screen pipeline specialised on the shader switches its `source` declares
+/// ([`PipelineVariants`]): the general one now, each specialisation when first used.
+pub fn fullscreen_variants(
+    device: &wgpu::Device,
+    source: &crate::shader::Source,
+    desc: FullscreenDesc,
+) -> Result<crate::switches::PipelineVariants, crate::gpu::GpuError> {
+    let build_device = device.clone();
+    crate::switches::PipelineVariants::new(device, desc.label, source, move |switches| {
+        let constants: Vec<(&str, f64)> = switches.iter().copied().chain(desc.constants.iter().copied()).collect();
+        fullscreen_pipeline_with(
+            &build_device,
+            desc.label,
+            &desc.layout,
+            &desc.module,
+            desc.fragment_entry,
+            &desc.targets,
+            &constants,
+        )
+    })
+}
+
 /// A fullscreen-triangle pipeline with any colour targets and pipeline-overridable constants.
 pub fn fullscreen_pipeline_with(
     device: &wgpu::Device,

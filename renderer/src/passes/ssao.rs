@@ -199,37 +199,17 @@ impl SsaoPass {
         });
         let module = shader::module(device, &shader::SSAO)?;
         let pipeline_layout = Layouts::pipeline_layout(device, "ssao", &[&layouts.frame, &layout]);
-        let (build_device, build_layout, build_module) = (device.clone(), pipeline_layout.clone(), module.clone());
-        let ssao = PipelineVariants::new(device, "ssao", &shader::SSAO, move |constants| {
-            let targets = [Some(AO_TEXEL_FORMAT.into())];
-            super::fullscreen_pipeline_with(
-                &build_device,
-                "ssao",
-                &build_layout,
-                &build_module,
-                "ssao_fs",
-                &targets,
-                constants,
-            )
-        })?;
-        let blur = [0.0, 1.0].map(|axis| {
-            let (build_device, build_layout, build_module) = (device.clone(), pipeline_layout.clone(), module.clone());
-            let label = if axis == 0.0 { "ssao blur x" } else { "ssao blur y" };
-            PipelineVariants::new(device, label, &shader::SSAO, move |switches| {
-                let constants: Vec<(&str, f64)> = switches.iter().copied().chain([("BLUR_AXIS", axis)]).collect();
-                super::fullscreen_pipeline_with(
-                    &build_device,
-                    label,
-                    &build_layout,
-                    &build_module,
-                    "ssao_blur_fs",
-                    &[Some(AO_TEXEL_FORMAT.into())],
-                    &constants,
-                )
-            })
-        });
-        let [blur_x, blur_y] = blur;
-        let blur = [blur_x?, blur_y?];
+        let variants = |label, fragment_entry, constants| {
+            let (layout, module) = (pipeline_layout.clone(), module.clone());
+            let targets = vec![Some(AO_TEXEL_FORMAT.into())];
+            let desc = super::FullscreenDesc { label, layout, module, fragment_entry, targets, constants };
+            super::fullscreen_variants(device, &shader::SSAO, desc)
+        };
+        let ssao = variants("ssao", "ssao_fs", Vec::new())?;
+        let blur = [
+            variants("ssao blur x", "ssao_blur_fs", vec![("BLUR_AXIS", 0.0)])?,
+            variants("ssao blur y", "ssao_blur_fs", vec![("BLUR_AXIS", 1.0)])?,
+        ];
         let pipeline =
             |label: &str, entry: &str, targets: &[Option<wgpu::ColorTargetState>], constants: &[(&str, f64)]| {
                 super::fullscreen_pipeline_with(device, label, &pipeline_layout, &module, entry, targets, constants)

@@ -6,7 +6,6 @@
 use crate::frame::FrameCtx;
 use crate::gpu::GpuError;
 use crate::layouts::Layouts;
-use crate::passes::fullscreen_pipeline_with;
 use crate::shader;
 use crate::switches::{PipelineVariants, ShaderSwitches};
 
@@ -20,11 +19,18 @@ impl TonemapPass {
     pub fn new(device: &wgpu::Device, layouts: &Layouts, format: wgpu::TextureFormat) -> Result<TonemapPass, GpuError> {
         let module = shader::module(device, &shader::TONEMAP)?;
         let layout = Layouts::pipeline_layout(device, "tonemap", &[&layouts.frame, &layouts.hdr_input]);
-        let build_device = device.clone();
-        let pipeline = PipelineVariants::new(device, "tone-mapping", &shader::TONEMAP, move |constants| {
-            let targets = [Some(format.into())];
-            fullscreen_pipeline_with(&build_device, "tonemap", &layout, &module, "tonemap_fs", &targets, constants)
-        })?;
+        let pipeline = super::fullscreen_variants(
+            device,
+            &shader::TONEMAP,
+            super::FullscreenDesc {
+                label: "tonemap",
+                layout,
+                module,
+                fragment_entry: "tonemap_fs",
+                targets: vec![Some(format.into())],
+                constants: Vec::new(),
+            },
+        )?;
         Ok(TonemapPass { pipeline })
     }
 
