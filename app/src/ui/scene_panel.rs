@@ -10,6 +10,15 @@ use lookdev_renderer::scene::builtin;
 use crate::state::EditorState;
 
 pub fn scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+    let mut changed = choose_scene_ui(ui, state);
+    changed |= scene_facts_ui(ui, state);
+    contents_ui(ui, state);
+    changed
+}
+
+/// The built-in scene's combo box and the glTF path field with Open and Add; a failed load
+/// leaves its error under them. Returns whether the scene changed.
+fn choose_scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
     let mut pick: Option<String> = None;
     egui::ComboBox::from_label("Scene")
@@ -62,6 +71,13 @@ pub fn scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         ui.colored_label(ui.visuals().error_fg_color, error);
     }
 
+    changed
+}
+
+/// What the scene holds and costs, Frame scene, and the scene file's own cameras to look
+/// through (an undo step). Returns whether the camera changed.
+fn scene_facts_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+    let mut changed = false;
     let stats = format!(
         "{} objects · {} lights{} · {} textures, {:.1} MiB on the GPU · loaded in {:.2} s",
         state.scene.objects.len(),
@@ -101,7 +117,6 @@ pub fn scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             }
         });
     }
-    contents_ui(ui, state);
     changed
 }
 
