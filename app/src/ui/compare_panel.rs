@@ -1,7 +1,7 @@
 //! The compare panel: "Compare with…" picks a second look (B); the panel lists every
-//! parameter where the document's look (A, "mine") and B ("theirs") differ, each row with
-//! "take theirs" (one undo step through the document's funnel) and "keep mine" (the row is
-//! put aside). "A/B wipe" shows A left and B right of a draggable line in the viewport,
+//! parameter where the document's look (A, "mine") and B ("theirs") differ, each as its
+//! path with "take theirs" (one undo step through the document's funnel) and "keep mine"
+//! (the row is put aside) over a line with both values, so a narrow panel clips nothing. "A/B wipe" shows A left and B right of a draggable line in the viewport,
 //! both rendered from the same camera.
 
 use std::collections::BTreeSet;
@@ -91,29 +91,33 @@ pub fn compare_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     ui.label(format!("{} parameter(s) differ:", diffs.len()));
     let mut take = None;
     let mut keep = None;
-    egui::Grid::new("lookdev compare rows").striped(true).num_columns(4).show(ui, |ui| {
-        ui.strong("parameter");
-        ui.strong("A (mine)");
-        ui.strong("B (theirs)");
-        ui.label("");
-        ui.end_row();
-        for d in &diffs {
-            let unit = if d.param.unit.is_empty() { String::new() } else { format!(" {}", d.param.unit) };
-            ui.label(d.param.path).on_hover_text(d.param.tooltip());
-            ui.label(format!("{}{unit}", d.mine));
-            ui.label(format!("{}{unit}", d.theirs));
-            ui.horizontal(|ui| {
+    // Two lines per parameter, so the panel's width never clips a value or a button: its
+    // path with the actions, then A's and B's values (wrapped when long).
+    for (i, d) in diffs.iter().enumerate() {
+        let unit = if d.param.unit.is_empty() { String::new() } else { format!(" {}", d.param.unit) };
+        if i > 0 {
+            ui.separator();
+        }
+        ui.horizontal(|ui| {
+            ui.strong(d.param.path).on_hover_text(d.param.tooltip());
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                if ui.small_button("keep mine").on_hover_text("Keep A's value and hide the row").clicked() {
+                    keep = Some(d.param.path);
+                }
                 if ui.small_button("take theirs").on_hover_text(format!("Set {} to B's value", d.param.path)).clicked()
                 {
                     take = Some(d.param.path);
                 }
-                if ui.small_button("keep mine").on_hover_text("Keep A's value and hide the row").clicked() {
-                    keep = Some(d.param.path);
-                }
             });
-            ui.end_row();
-        }
-    });
+        });
+        ui.horizontal_wrapped(|ui| {
+            ui.weak("A (mine)");
+            ui.label(format!("{}{unit}", d.mine));
+            ui.add_space(12.0);
+            ui.weak("B (theirs)");
+            ui.label(format!("{}{unit}", d.theirs));
+        });
+    }
     if let Some(path) = take {
         changed |= take_theirs(state, path);
     }
