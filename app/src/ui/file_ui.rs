@@ -427,91 +427,98 @@ impl FileUi {
 
     /// The File and Edit menus (drawn in the top bar).
     pub fn menus_ui(&mut self, ui: &mut egui::Ui, state: &mut EditorState) {
+        ui.menu_button("File", |ui| self.file_menu_ui(ui, state));
+        ui.menu_button("Edit", |ui| Self::edit_menu_ui(ui, state));
+    }
+
+    /// New, Open, Open Recent; Save, Save As, Save Shot As, Revert; Export for Game,
+    /// Compare with; Quit. What would lose unsaved work asks first.
+    fn file_menu_ui(&mut self, ui: &mut egui::Ui, state: &mut EditorState) {
         let ctx = ui.ctx().clone();
-        ui.menu_button("File", |ui| {
-            if ui
-                .add(egui::Button::new("New look").shortcut_text("Ctrl+N"))
-                .on_hover_text("Start from the default look")
-                .clicked()
-            {
-                self.request(&ctx, state, Pending::New);
+        if ui
+            .add(egui::Button::new("New look").shortcut_text("Ctrl+N"))
+            .on_hover_text("Start from the default look")
+            .clicked()
+        {
+            self.request(&ctx, state, Pending::New);
+        }
+        if ui.add(egui::Button::new("Open…").shortcut_text("Ctrl+O")).clicked() {
+            self.request(&ctx, state, Pending::OpenDialog);
+        }
+        ui.menu_button("Open Recent", |ui| {
+            if self.recent.paths.is_empty() {
+                ui.weak("No recent files");
             }
-            if ui.add(egui::Button::new("Open…").shortcut_text("Ctrl+O")).clicked() {
-                self.request(&ctx, state, Pending::OpenDialog);
-            }
-            ui.menu_button("Open Recent", |ui| {
-                if self.recent.paths.is_empty() {
-                    ui.weak("No recent files");
+            for path in self.recent.paths.clone() {
+                if ui.button(path.display().to_string()).clicked() {
+                    self.request(&ctx, state, Pending::Open(path));
                 }
-                for path in self.recent.paths.clone() {
-                    if ui.button(path.display().to_string()).clicked() {
-                        self.request(&ctx, state, Pending::Open(path));
-                    }
-                }
-            });
-            ui.separator();
-            if ui.add(egui::Button::new("Save").shortcut_text("Ctrl+S")).clicked() {
-                self.save(state);
-            }
-            if ui.add(egui::Button::new("Save As…").shortcut_text("Ctrl+Shift+S")).clicked() {
-                self.ask_path(state, PathPurpose::SaveAs);
-            }
-            if ui.button("Save Shot As…").on_hover_text("Save the story-mode shot (.shot.ron)").clicked() {
-                self.ask_path(state, PathPurpose::SaveShotAs);
-            }
-            let can_revert = state.session.file.path.is_some() && state.session.is_dirty();
-            if ui
-                .add_enabled(can_revert, egui::Button::new("Revert"))
-                .on_hover_text("Go back to the saved file (undoable)")
-                .clicked()
-            {
-                match state.session.revert() {
-                    Ok(_) => self.say(StatusKind::Info, "Reverted to the saved file."),
-                    Err(e) => self.say(StatusKind::Error, format!("{e:#}")),
-                }
-            }
-            ui.separator();
-            if ui
-                .button("Export for Game…")
-                .on_hover_text("Write the look resolved for a game runtime (.game.ron)")
-                .clicked()
-            {
-                self.ask_path(state, PathPurpose::ExportGame);
-            }
-            if ui
-                .button("Compare with…")
-                .on_hover_text("Compare this look (A) with another (B): the differences and an A/B wipe")
-                .clicked()
-            {
-                self.ask_path(state, PathPurpose::Compare);
-            }
-            ui.separator();
-            if ui.add(egui::Button::new("Quit").shortcut_text("Ctrl+Q")).clicked() {
-                self.request(&ctx, state, Pending::Quit);
             }
         });
-        ui.menu_button("Edit", |ui| {
-            let undo = state.session.history().undo_name().map(|n| format!("Undo {n}"));
-            if ui
-                .add_enabled(
-                    undo.is_some(),
-                    egui::Button::new(undo.unwrap_or_else(|| "Undo".into())).shortcut_text("Ctrl+Z"),
-                )
-                .clicked()
-            {
-                state.undo();
+        ui.separator();
+        if ui.add(egui::Button::new("Save").shortcut_text("Ctrl+S")).clicked() {
+            self.save(state);
+        }
+        if ui.add(egui::Button::new("Save As…").shortcut_text("Ctrl+Shift+S")).clicked() {
+            self.ask_path(state, PathPurpose::SaveAs);
+        }
+        if ui.button("Save Shot As…").on_hover_text("Save the story-mode shot (.shot.ron)").clicked() {
+            self.ask_path(state, PathPurpose::SaveShotAs);
+        }
+        let can_revert = state.session.file.path.is_some() && state.session.is_dirty();
+        if ui
+            .add_enabled(can_revert, egui::Button::new("Revert"))
+            .on_hover_text("Go back to the saved file (undoable)")
+            .clicked()
+        {
+            match state.session.revert() {
+                Ok(_) => self.say(StatusKind::Info, "Reverted to the saved file."),
+                Err(e) => self.say(StatusKind::Error, format!("{e:#}")),
             }
-            let redo = state.session.history().redo_name().map(|n| format!("Redo {n}"));
-            if ui
-                .add_enabled(
-                    redo.is_some(),
-                    egui::Button::new(redo.unwrap_or_else(|| "Redo".into())).shortcut_text("Ctrl+Shift+Z"),
-                )
-                .clicked()
-            {
-                state.redo();
-            }
-        });
+        }
+        ui.separator();
+        if ui
+            .button("Export for Game…")
+            .on_hover_text("Write the look resolved for a game runtime (.game.ron)")
+            .clicked()
+        {
+            self.ask_path(state, PathPurpose::ExportGame);
+        }
+        if ui
+            .button("Compare with…")
+            .on_hover_text("Compare this look (A) with another (B): the differences and an A/B wipe")
+            .clicked()
+        {
+            self.ask_path(state, PathPurpose::Compare);
+        }
+        ui.separator();
+        if ui.add(egui::Button::new("Quit").shortcut_text("Ctrl+Q")).clicked() {
+            self.request(&ctx, state, Pending::Quit);
+        }
+    }
+
+    /// Undo and Redo, each named after the step it takes back or brings again.
+    fn edit_menu_ui(ui: &mut egui::Ui, state: &mut EditorState) {
+        let undo = state.session.history().undo_name().map(|n| format!("Undo {n}"));
+        if ui
+            .add_enabled(
+                undo.is_some(),
+                egui::Button::new(undo.unwrap_or_else(|| "Undo".into())).shortcut_text("Ctrl+Z"),
+            )
+            .clicked()
+        {
+            state.undo();
+        }
+        let redo = state.session.history().redo_name().map(|n| format!("Redo {n}"));
+        if ui
+            .add_enabled(
+                redo.is_some(),
+                egui::Button::new(redo.unwrap_or_else(|| "Redo".into())).shortcut_text("Ctrl+Shift+Z"),
+            )
+            .clicked()
+        {
+            state.redo();
+        }
     }
 
     /// Keyboard shortcuts, dropped files, the close button, autosave and the title. Call

@@ -12,7 +12,17 @@ use crate::state::EditorState;
 pub const PLOT_LABEL: &str = "frame times";
 
 pub fn stats_ui(ui: &mut egui::Ui, state: &mut EditorState, target_memory: &[(&'static str, u64)]) -> bool {
-    let mut changed = false;
+    frames_ui(ui, state);
+    ui.separator();
+    let changed = passes_ui(ui, state);
+    ui.separator();
+    targets_ui(ui, state, target_memory);
+    changed
+}
+
+/// How many editor frames rendered and idled, the last one's time and cause, and the recent
+/// frame times as a plot with their median.
+fn frames_ui(ui: &mut egui::Ui, state: &EditorState) {
     let stats = &state.stats;
     ui.strong("Frames");
     ui.label(format!(
@@ -49,8 +59,12 @@ pub fn stats_ui(ui: &mut egui::Ui, state: &mut EditorState, target_memory: &[(&'
             times.len()
         ));
     }
+}
 
-    ui.separator();
+/// The last measured frame's passes, each with its share of the GPU frame, and Measure.
+/// Returns whether Measure asked for a frame.
+fn passes_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+    let mut changed = false;
     ui.strong("Passes (last measured frame)");
     let profiling = &mut state.profiling;
     if profiling.last.is_empty() {
@@ -78,7 +92,11 @@ pub fn stats_ui(ui: &mut egui::Ui, state: &mut EditorState, target_memory: &[(&'
         changed = true;
     }
 
-    ui.separator();
+    changed
+}
+
+/// The render targets' memory, one row each, and the scene's textures.
+fn targets_ui(ui: &mut egui::Ui, state: &EditorState, target_memory: &[(&'static str, u64)]) {
     ui.strong("Render targets");
     let total: u64 = target_memory.iter().map(|(_, b)| b).sum();
     let mib = |bytes: u64| bytes as f64 / (1024.0 * 1024.0);
@@ -94,5 +112,4 @@ pub fn stats_ui(ui: &mut egui::Ui, state: &mut EditorState, target_memory: &[(&'
             });
         });
     ui.label(format!("scene textures {:.1} MiB (with mips)", mib(state.scene_texture_bytes)));
-    changed
 }
