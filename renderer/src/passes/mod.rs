@@ -73,7 +73,8 @@ pub struct FullscreenDesc {
 }
 
 /// A full-screen pipeline specialised on the shader switches its `source` declares
-/// ([`PipelineVariants`](crate::switches::PipelineVariants)): the general one now, each specialisation when first used.
+/// ([`PipelineVariants`](crate::switches::PipelineVariants)): the general one now, each
+/// specialisation when first used.
 pub fn fullscreen_variants(
     device: &wgpu::Device,
     source: &crate::shader::Source,
