@@ -23,6 +23,11 @@ fn main() {
         }
         Some(Command::Bench(bench)) => match &bench.sweep {
             Some(counts) => lookdev::cli::sweep::sweep(bench, &counts.0).map(|(_, table)| print!("{table}")),
+            None if bench.lights_pair.is_some() => {
+                let counts = bench.lights_pair.unwrap_or_default();
+                cli::lights_pair::lights_pair(bench, counts)
+                    .map(|pair| print!("{}", cli::lights_pair::format_pair(&pair)))
+            }
             None if bench.tiers => cli::bench_tiers(bench).map(|table| print!("{table}")),
             None if bench.interactive => cli::bench_interactive(bench).map(|table| print!("{table}")),
             None => cli::bench(bench).map(|report| print!("{}", cli::format_report(&report))),

@@ -200,6 +200,37 @@ fn bench_edits_and_a_game_scene_sized_to_match_a_peer() {
 }
 
 #[test]
+fn bench_times_two_light_counts_in_turn() {
+    let dir = out_dir("bench-lights-pair");
+    let json = dir.join("pair.json");
+    let table = run_ok(
+        lookdev()
+            .args(["bench", "--lights-pair", "2,40", "--props", "10", "--size", "64x64", "--frames", "2", "--json"])
+            .arg(&json),
+    );
+    assert!(table.contains("game arena (10 props) at 2 and 40 lights, 64x64, 2 frames of each in turn"), "{table}");
+    let volumes = table.lines().find(|l| l.starts_with(LightsPass::LABEL)).unwrap_or_else(|| panic!("{table}"));
+    let times: Vec<f64> = volumes.split_whitespace().filter_map(|c| c.parse().ok()).collect();
+    assert!(times.len() == 2 && times.iter().all(|&t| t > 0.0), "the light volumes timed at both counts: {volumes}");
+    for line in ["ratio of the median frames", "median per-pair ratio"] {
+        let ratio: f64 = table
+            .lines()
+            .find_map(|l| l.strip_prefix(line))
+            .and_then(|r| r.split_whitespace().next())
+            .and_then(|r| r.parse().ok())
+            .unwrap_or_else(|| panic!("{line} in {table}"));
+        assert!(ratio.is_finite() && ratio > 0.0, "{line} {ratio}");
+    }
+    let text = std::fs::read_to_string(&json).unwrap();
+    assert!(text.contains("\"lights\": 2,") && text.contains("\"lights\": 40,"), "{text}");
+    assert!(text.contains("\"median_pair_ratio\"") && text.contains("\"adapter\": \""), "{text}");
+    let error = run_err(lookdev().args(["bench", "--lights-pair", "16"]));
+    assert!(error.contains("needs two whole numbers"), "{error}");
+    let error = run_err(lookdev().args(["bench", "--lights-pair", "16,512", "--scene", "story", "--frames", "1"]));
+    assert!(error.contains("--lights-pair builds the game arena"), "{error}");
+}
+
+#[test]
 fn bench_sweeps_the_lights_on_both_paths_and_measures_the_tiers() {
     let dir = out_dir("bench-sweep");
     let table = run_ok(

@@ -55,7 +55,7 @@ pub struct BenchReport {
     pub edit: Option<EditReport>,
 }
 
-fn percentile(sorted: &[f64], p: f64) -> f64 {
+pub(super) fn percentile(sorted: &[f64], p: f64) -> f64 {
     if sorted.is_empty() {
         return 0.0;
     }
@@ -63,7 +63,7 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[rank.min(sorted.len() - 1)]
 }
 
-fn stats(name: &str, mut samples: Vec<f64>) -> PassStats {
+pub(super) fn stats(name: &str, mut samples: Vec<f64>) -> PassStats {
     samples.sort_by(|a, b| a.total_cmp(b));
     PassStats { pass: name.to_string(), median_ms: percentile(&samples, 0.5), p95_ms: percentile(&samples, 0.95) }
 }
@@ -408,10 +408,31 @@ impl EditReport {
     }
 }
 
+/// `text` as a JSON string literal, quotes included.
+pub(super) fn json_string(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 2);
+    out.push('"');
+    for c in text.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
 /// A tiny JSON writer for the bench report (keeps serde_json out of the dependency tree).
 fn serde_json_string(report: &BenchReport) -> String {
     let pass = |p: &PassStats| {
-        format!("{{\"pass\": \"{}\", \"median_ms\": {:.6}, \"p95_ms\": {:.6}}}", p.pass, p.median_ms, p.p95_ms)
+        format!(
+            "{{\"pass\": {}, \"median_ms\": {:.6}, \"p95_ms\": {:.6}}}",
+            json_string(&p.pass),
+            p.median_ms,
+            p.p95_ms
+        )
     };
     let passes: Vec<String> = report.passes.iter().map(|p| format!("    {}", pass(p))).collect();
     let edit = report.edit.as_ref().map_or(String::new(), |e| {
@@ -425,12 +446,12 @@ fn serde_json_string(report: &BenchReport) -> String {
         )
     });
     format!(
-        "{{\n  \"scene\": \"{}\",\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": \"{}\",\n  \"load_s\": {:.6},\n  \"upload_s\": {:.6},\n  \"textures\": {},\n  \"objects\": {},\n  \"lights\": {},\n  \"texture_bytes\": {},\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}{}{}\n}}\n",
-        report.scene.replace('\\', "\\\\").replace('"', "\\\""),
+        "{{\n  \"scene\": {},\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": {},\n  \"load_s\": {:.6},\n  \"upload_s\": {:.6},\n  \"textures\": {},\n  \"objects\": {},\n  \"lights\": {},\n  \"texture_bytes\": {},\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}{}{}\n}}\n",
+        json_string(&report.scene),
         report.width,
         report.height,
         report.frames,
-        report.adapter.replace('\\', "\\\\").replace('"', "\\\""),
+        json_string(&report.adapter),
         report.load_s,
         report.upload_s,
         report.textures,

@@ -2,7 +2,8 @@
 //! `lookdev views`, `lookdev params`, `lookdev diff`, `lookdev export`. Errors come back as
 //! one sentence; `main` prints it to stderr and exits 1. This file holds the arguments and
 //! what every command shares (loading scenes and looks, the render setup, atomic output);
-//! `render.rs` and `bench.rs` are those two commands, `sweep.rs` is `bench --sweep`.
+//! `render.rs` and `bench.rs` are those two commands, `sweep.rs` is `bench --sweep`,
+//! `lights_pair.rs` is `bench --lights-pair`.
 
 use std::path::{Path, PathBuf};
 
@@ -16,6 +17,7 @@ use crate::document::files;
 use crate::timeline::shot::Shot;
 
 mod bench;
+pub mod lights_pair;
 mod render;
 pub mod sweep;
 
@@ -237,6 +239,11 @@ pub struct BenchArgs {
     /// --props, default 300); prints the table and writes it as CSV and an SVG chart.
     #[arg(long, value_parser = parse_sweep)]
     pub sweep: Option<LightSweep>,
+    /// Instead of one measurement, time the game arena (keeps --props, default 300) at two
+    /// light counts, e.g. `16,512`, in one run: a frame of each in turn, so the machine's
+    /// drift falls on both; prints each pass at both counts and the frame ratios.
+    #[arg(long, value_parser = parse_lights_pair)]
+    pub lights_pair: Option<[usize; 2]>,
     /// Instead of one measurement, measure the frame at each quality tier (low, medium,
     /// high, ultra) and print their costs.
     #[arg(long)]
@@ -268,6 +275,16 @@ pub fn parse_sweep(text: &str) -> Result<LightSweep, String> {
         Ok(counts) if !counts.is_empty() && counts.iter().all(|&n| n <= MAX_ARENA_ITEMS) => Ok(LightSweep(counts)),
         Ok(_) => Err(format!("sweep \"{text}\": each light count must be at most {MAX_ARENA_ITEMS}")),
         Err(_) => Err(format!("sweep \"{text}\" needs whole numbers, e.g. lights=16,64,256,1024")),
+    }
+}
+
+/// "16,512" as the two light counts of `--lights-pair`.
+pub fn parse_lights_pair(text: &str) -> Result<[usize; 2], String> {
+    let counts: Vec<Result<usize, _>> = text.split(',').map(|n| n.trim().parse::<usize>()).collect();
+    match counts.as_slice() {
+        [Ok(a), Ok(b)] if *a <= MAX_ARENA_ITEMS && *b <= MAX_ARENA_ITEMS => Ok([*a, *b]),
+        [Ok(_), Ok(_)] => Err(format!("--lights-pair \"{text}\": each light count must be at most {MAX_ARENA_ITEMS}")),
+        _ => Err(format!("--lights-pair \"{text}\" needs two whole numbers, e.g. 16,512")),
     }
 }
 
