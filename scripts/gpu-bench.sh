@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The real-GPU figures the performance goals ask for (README, "Performance"): the game and
 # story scenes and the Bevy-comparison arena (--props 300 --lights 128) at 1920x1080, the
-# 16 -> 512 lights pairs, the quality tiers and the exposure / DoF edit costs. Each run's
-# table goes to OUT/NAME.txt and its JSON to OUT/NAME.json; a summary is printed at the end.
+# 16 -> 512 lights ratio (--lights-pair, ROUNDS times), the quality tiers and the exposure
+# and DoF edit costs. Each run's table goes to OUT/NAME.txt and its JSON to OUT/NAME.json;
+# a summary is printed at the end.
 #
 # It refuses a CPU adapter (lavapipe / llvmpipe, SwiftShader, softpipe): these numbers are
 # for a real GPU. ALLOW_CPU=1 runs it anyway (at SIZE=256x256, to check the script).
 #   usage: bash scripts/gpu-bench.sh [OUT]     (default OUT: gpu-bench)
 #   env:   LOOKDEV_BIN (default target/release/lookdev, built when missing), FRAMES (120),
-#          SIZE (1920x1080), ROUNDS of the lights pairs (3)
+#          SIZE (1920x1080), ROUNDS of --lights-pair (3)
 #   needs: a Vulkan driver for the GPU; on a machine without crates.io, build elsewhere and
 #          bring target/release/lookdev along.
 set -euo pipefail
@@ -48,8 +49,9 @@ run game --scene game
 run story --scene story
 run arena --props 300 --lights 128
 for r in $(seq 1 "$rounds"); do
-  run "lights-16-$r" --props 300 --lights 16
-  run "lights-512-$r" --props 300 --lights 512
+  "$bin" bench --size "$size" --frames "$frames" --lights-pair 16,512 --json "$out/lights-pair-$r.json" \
+    > "$out/lights-pair-$r.txt" 2>&1
+  echo "lights 16 -> 512, run $r: $(grep -m1 '^ratio of the median frames' "$out/lights-pair-$r.txt")"
 done
 run edit-exposure --scene game --edit exposure
 run edit-dof --scene game --edit dof
