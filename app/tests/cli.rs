@@ -208,7 +208,10 @@ fn bench_times_two_light_counts_in_turn() {
             .args(["bench", "--lights-pair", "2,40", "--props", "10", "--size", "64x64", "--frames", "2", "--json"])
             .arg(&json),
     );
-    assert!(table.contains("game arena (10 props) at 2 and 40 lights, 64x64, 2 frames of each in turn"), "{table}");
+    assert!(
+        table.contains("game arena (10 props) at 2 and 40 lights, 64x64, 2 frames of each in turn, deferred path"),
+        "{table}"
+    );
     let volumes = table.lines().find(|l| l.starts_with(LightsPass::LABEL)).unwrap_or_else(|| panic!("{table}"));
     let times: Vec<f64> = volumes.split_whitespace().filter_map(|c| c.parse().ok()).collect();
     assert!(times.len() == 2 && times.iter().all(|&t| t > 0.0), "the light volumes timed at both counts: {volumes}");
@@ -224,6 +227,7 @@ fn bench_times_two_light_counts_in_turn() {
     let text = std::fs::read_to_string(&json).unwrap();
     assert!(text.contains("\"lights\": 2,") && text.contains("\"lights\": 40,"), "{text}");
     assert!(text.contains("\"median_pair_ratio\"") && text.contains("\"adapter\": \""), "{text}");
+    assert!(text.contains("\"path\": \"deferred\""), "{text}");
     let error = run_err(lookdev().args(["bench", "--lights-pair", "16"]));
     assert!(error.contains("needs two whole numbers"), "{error}");
     let error = run_err(lookdev().args(["bench", "--lights-pair", "16,512", "--scene", "story", "--frames", "1"]));

@@ -27,6 +27,8 @@ pub struct PairSide {
 #[derive(Clone, Debug)]
 pub struct LightsPair {
     pub props: usize,
+    /// The lighting path (`--path`): "deferred" or "forward".
+    pub path: &'static str,
     pub width: u32,
     pub height: u32,
     pub frames: u32,
@@ -61,6 +63,7 @@ pub fn lights_pair(args: &BenchArgs, counts: [usize; 2]) -> Result<LightsPair> {
         let setup = setup(&scene_args, None)?;
         let (width, height) = scene_args.output_size(&setup.scene);
         let mut renderer = Renderer::new(&gpu.device, &gpu.queue, width, height)?;
+        renderer.set_path(args.scene.path.into());
         renderer.set_culling(!args.scene.no_culling);
         renderer.set_back_face_culling(!args.scene.two_sided);
         renderer.set_specialised(!args.scene.general_pipelines);
@@ -102,6 +105,7 @@ pub fn lights_pair(args: &BenchArgs, counts: [usize; 2]) -> Result<LightsPair> {
     let quantile = |p: f64| percentile(&pair_ratios, p);
     let pair = LightsPair {
         props,
+        path: args.scene.path.name(),
         width,
         height,
         frames: args.frames,
@@ -125,8 +129,8 @@ pub fn lights_pair(args: &BenchArgs, counts: [usize; 2]) -> Result<LightsPair> {
 pub fn format_pair(pair: &LightsPair) -> String {
     let [a, b] = &pair.sides;
     let mut out = format!(
-        "lookdev bench --lights-pair: game arena ({} props) at {} and {} lights, {}x{}, {} frames of each in turn, {}\n",
-        pair.props, a.lights, b.lights, pair.width, pair.height, pair.frames, pair.adapter
+        "lookdev bench --lights-pair: game arena ({} props) at {} and {} lights, {}x{}, {} frames of each in turn, {} path, {}\n",
+        pair.props, a.lights, b.lights, pair.width, pair.height, pair.frames, pair.path, pair.adapter
     );
     let _ = writeln!(
         out,
@@ -174,8 +178,9 @@ fn json(pair: &LightsPair) -> String {
         )
     };
     format!(
-        "{{\n  \"props\": {},\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": {},\n  \"sides\": [{}, {}],\n  \"ratio_of_medians\": {:.6},\n  \"median_pair_ratio\": {:.6},\n  \"pair_ratio_p10\": {:.6},\n  \"pair_ratio_p90\": {:.6}\n}}\n",
+        "{{\n  \"props\": {},\n  \"path\": \"{}\",\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": {},\n  \"sides\": [{}, {}],\n  \"ratio_of_medians\": {:.6},\n  \"median_pair_ratio\": {:.6},\n  \"pair_ratio_p10\": {:.6},\n  \"pair_ratio_p90\": {:.6}\n}}\n",
         pair.props,
+        pair.path,
         pair.width,
         pair.height,
         pair.frames,

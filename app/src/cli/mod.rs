@@ -174,6 +174,16 @@ pub enum PathArg {
     Forward,
 }
 
+impl PathArg {
+    /// The name `--path` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            PathArg::Deferred => "deferred",
+            PathArg::Forward => "forward",
+        }
+    }
+}
+
 impl From<PathArg> for RenderPath {
     fn from(path: PathArg) -> RenderPath {
         match path {

@@ -574,7 +574,7 @@ fn add_game_lights(
         b.point(format!("prop light {k}"), p, color, cd, range);
         k += 1;
     }
-    // The searchlights.
+    // A searchlight from each team base onto the battle.
     for (i, (&(cx, cz, _, _), color)) in
         PLATEAUS[..2].iter().zip([Vec3::new(1.0, 0.6, 0.5), Vec3::new(0.6, 0.75, 1.0)]).enumerate()
     {
