@@ -153,41 +153,7 @@ pub fn select<'a>(
         .filter(|a| camera_ok(a.camera_index, &a.camera_name) && animation_ok(a.animation_index, &a.animation_name))
         .collect();
     if candidates.is_empty() {
-        // An animation that was meant but could not be read: say why.
-        if let Some(skipped) = found
-            .skipped
-            .iter()
-            .find(|s| camera_ok(s.camera_index, &s.camera_name) && animation_ok(s.animation_index, &s.animation_name))
-        {
-            bail!("{}", skipped.error);
-        }
-        let mut animated: Vec<(usize, &str)> =
-            found.animations.iter().map(|a| (a.camera_index, a.camera_name.as_str())).collect();
-        animated.sort_unstable();
-        animated.dedup();
-        return Err(match (camera, animation) {
-            (_, Some(a)) if !animations.iter().any(|&(i, n)| picks(a, &animations, i, n)) => {
-                if animations.is_empty() {
-                    anyhow!("{file}: no animation \"{a}\": no animation in the file moves a camera")
-                } else {
-                    anyhow!("{file}: no animation \"{a}\": the animations that move cameras are {}", list(&animations))
-                }
-            }
-            (Some(c), Some(a)) => anyhow!("{file}: animation \"{a}\" does not move camera \"{c}\""),
-            (Some(c), None) if animated.is_empty() => {
-                anyhow!("{file}: camera \"{c}\" is not animated, and no animation in the file moves a camera")
-            }
-            (Some(c), None) => {
-                anyhow!("{file}: camera \"{c}\" is not animated; the animated cameras are {}", list(&animated))
-            }
-            (None, _) if cameras.is_empty() => {
-                anyhow!("{file}: no animated camera: the file has no perspective cameras")
-            }
-            (None, _) => anyhow!(
-                "{file}: no animated camera: no animation moves a camera node or any of its parents (the cameras are {})",
-                list(&cameras)
-            ),
-        });
+        return Err(no_match(found, file, (camera, animation), &cameras, &animations));
     }
     let mut picked_cameras: Vec<(usize, &str)> =
         candidates.iter().map(|a| (a.camera_index, a.camera_name.as_str())).collect();
@@ -211,6 +177,55 @@ pub fn select<'a>(
         );
     }
     Ok(candidates[0])
+}
+
+/// Why no animation matched `--camera` / `--animation` (`wanted`): a matching animation
+/// that could not be read says why; else the one sentence that names what the file has.
+fn no_match(
+    found: &CameraAnimations,
+    file: &str,
+    wanted: (Option<&str>, Option<&str>),
+    cameras: &[(usize, &str)],
+    animations: &[(usize, &str)],
+) -> anyhow::Error {
+    let (camera, animation) = wanted;
+    let camera_ok = |index: usize, name: &str| camera.is_none_or(|c| picks(c, cameras, index, name));
+    let animation_ok = |index: usize, name: &str| animation.is_none_or(|a| picks(a, animations, index, name));
+    // An animation that was meant but could not be read: say why.
+    if let Some(skipped) = found
+        .skipped
+        .iter()
+        .find(|s| camera_ok(s.camera_index, &s.camera_name) && animation_ok(s.animation_index, &s.animation_name))
+    {
+        return anyhow!("{}", skipped.error);
+    }
+    let mut animated: Vec<(usize, &str)> =
+        found.animations.iter().map(|a| (a.camera_index, a.camera_name.as_str())).collect();
+    animated.sort_unstable();
+    animated.dedup();
+    match (camera, animation) {
+        (_, Some(a)) if !animations.iter().any(|&(i, n)| picks(a, animations, i, n)) => {
+            if animations.is_empty() {
+                anyhow!("{file}: no animation \"{a}\": no animation in the file moves a camera")
+            } else {
+                anyhow!("{file}: no animation \"{a}\": the animations that move cameras are {}", list(animations))
+            }
+        }
+        (Some(c), Some(a)) => anyhow!("{file}: animation \"{a}\" does not move camera \"{c}\""),
+        (Some(c), None) if animated.is_empty() => {
+            anyhow!("{file}: camera \"{c}\" is not animated, and no animation in the file moves a camera")
+        }
+        (Some(c), None) => {
+            anyhow!("{file}: camera \"{c}\" is not animated; the animated cameras are {}", list(&animated))
+        }
+        (None, _) if cameras.is_empty() => {
+            anyhow!("{file}: no animated camera: the file has no perspective cameras")
+        }
+        (None, _) => anyhow!(
+            "{file}: no animated camera: no animation moves a camera node or any of its parents (the cameras are {})",
+            list(cameras)
+        ),
+    }
 }
 
 /// The shot of one camera animation: `name`, on `scene` (a path relative to the shot's

@@ -4,7 +4,9 @@
 
 use lookdev_renderer::LookSettings;
 use lookdev_renderer::reference::{dof, ssao, tonemap};
-use lookdev_renderer::settings::Choice;
+use lookdev_renderer::settings::{
+    Choice, DofSettings, GradingSettings, LightingSettings, SsaoSettings, ToneMapSettings,
+};
 
 use super::{
     GAME_FORMAT, GAME_FORMAT_VERSION, GameCocCurve, GameDof, GameExport, GameGrading, GameLighting, GameLook, GameSsao,
@@ -28,8 +30,24 @@ fn choice_name<T: Choice>(value: T) -> String {
 
 /// The look resolved for a runtime. `source` names where it came from (the look's name).
 pub fn look_export(look: &LookSettings, source: &str) -> GameExport {
-    let l = &look.lighting;
-    let lighting = GameLighting {
+    GameExport {
+        format: GAME_FORMAT.to_string(),
+        format_version: GAME_FORMAT_VERSION,
+        source: source.to_string(),
+        look: GameLook {
+            lighting: game_lighting(&look.lighting),
+            tonemap: game_tonemap(&look.tonemap),
+            grading: game_grading(&look.grading),
+            ssao: game_ssao(&look.ssao),
+            dof: game_dof(&look.dof),
+        },
+        shots: Vec::new(),
+    }
+}
+
+/// The lighting: the ambient colour times its intensity, the multipliers, the shadows.
+fn game_lighting(l: &LightingSettings) -> GameLighting {
+    GameLighting {
         ambient_rgb: l.ambient_color.map(|c| c * l.ambient_intensity),
         sun_multiplier: l.sun_intensity,
         local_light_multiplier: l.local_light_intensity,
@@ -38,19 +56,23 @@ pub fn look_export(look: &LookSettings, source: &str) -> GameExport {
         shadow_bias_texels: l.shadow_bias_texels,
         shadow_pcf_radius_texels: l.shadow_pcf_radius_texels,
         shadow_map_size: l.shadow_map_size,
-    };
+    }
+}
 
-    let t = &look.tonemap;
-    let tonemap = GameToneMap {
+/// The tone mapping, with the exposure as the multiplier the shader applies.
+fn game_tonemap(t: &ToneMapSettings) -> GameToneMap {
+    GameToneMap {
         operator: choice_name(t.operator),
         exposure_ev: t.exposure_ev,
         // As the renderer's frame uniforms compute it.
         exposure_multiplier: 2f32.powf(t.exposure_ev),
         white_point: t.filmic_white_point,
-    };
+    }
+}
 
-    let g = &look.grading;
-    let grading = GameGrading {
+/// The grading as the shader applies it: the white-balance matrix, the constants, 1 / gamma.
+fn game_grading(g: &GradingSettings) -> GameGrading {
+    GameGrading {
         white_balance_matrix: tonemap::white_balance_matrix(g.temperature, g.tint),
         saturation: g.saturation,
         luma_weights: tonemap::REC709_LUMA,
@@ -60,16 +82,19 @@ pub fn look_export(look: &LookSettings, source: &str) -> GameExport {
         gamma: g.gamma,
         inv_gamma: g.gamma.map(|x| 1.0 / x),
         gain: g.gain,
-    };
+    }
+}
 
-    let s = &look.ssao;
+/// SSAO at its effective quality: the kernels and reflection vectors the pass uploads, the
+/// radii and falloffs in metres, the blur.
+fn game_ssao(s: &SsaoSettings) -> GameSsao {
     let (samples, full_resolution, blur_passes) = s.effective();
     let wide = s.wide_count(samples);
     // The kernel the SSAO pass uploads: the first `wide` entries (w = 0) are the wide set.
     let kernel = ssao::kernel(samples, wide);
     let set = |w: f32| kernel.iter().filter(|k| k[3] == w).map(|k| [k[0], k[1], k[2]]).collect::<Vec<_>>();
     let (wide_kernel, tight_kernel) = (set(0.0), set(1.0));
-    let ssao = GameSsao {
+    GameSsao {
         enabled: s.enabled,
         resolution_scale: if full_resolution { 1.0 } else { 0.5 },
         sample_count: kernel.len() as u32,
@@ -94,10 +119,12 @@ pub fn look_export(look: &LookSettings, source: &str) -> GameExport {
         blur_depth_threshold: s.blur_depth_threshold,
         blur_normal_threshold: s.blur_normal_threshold,
         apply: choice_name(s.apply),
-    };
+    }
+}
 
-    let d = &look.dof;
-    let dof = GameDof {
+/// Depth of field as CoC curves (near only when on) and the blur levels' widths.
+fn game_dof(d: &DofSettings) -> GameDof {
+    GameDof {
         enabled: d.enabled,
         far: coc_curve(d.dof_amount, d.focal_depth_m, d.no_blur_range_m, d.max_blur_range_m, 1.0),
         near: d
@@ -106,14 +133,6 @@ pub fn look_export(look: &LookSettings, source: &str) -> GameExport {
         max_blur_radius_px_at_720: d.max_blur_radius_px,
         level_sigmas_px_at_720: dof::level_sigmas_px(d, dof::REFERENCE_HEIGHT_PX as u32),
         depth_order_tolerance: dof::BEHIND_TOLERANCE,
-    };
-
-    GameExport {
-        format: GAME_FORMAT.to_string(),
-        format_version: GAME_FORMAT_VERSION,
-        source: source.to_string(),
-        look: GameLook { lighting, tonemap, grading, ssao, dof },
-        shots: Vec::new(),
     }
 }
 
