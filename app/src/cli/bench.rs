@@ -249,6 +249,40 @@ impl Measured {
     }
 }
 
+/// Each pass's GPU times over some frames (in the order the passes first ran) and each
+/// frame's sum of passes.
+#[derive(Default)]
+pub(super) struct PassSamples {
+    per_pass: Vec<(String, Vec<f64>)>,
+    gpu_totals: Vec<f64>,
+}
+
+impl PassSamples {
+    /// Adds the renderer's last frame.
+    pub(super) fn record(&mut self, renderer: &Renderer) {
+        self.gpu_totals.push(renderer.last_timings().iter().map(|t| t.ms).sum());
+        for t in renderer.last_timings() {
+            match self.per_pass.iter_mut().find(|(name, _)| name == t.label) {
+                Some((_, samples)) => samples.push(t.ms),
+                None => self.per_pass.push((t.label.to_string(), vec![t.ms])),
+            }
+        }
+    }
+
+    /// The frames' sums of passes, in the order they were recorded.
+    pub(super) fn gpu_totals(&self) -> &[f64] {
+        &self.gpu_totals
+    }
+
+    pub(super) fn passes(&self) -> Vec<PassStats> {
+        self.per_pass.iter().map(|(name, samples)| stats(name, samples.clone())).collect()
+    }
+
+    pub(super) fn gpu_frame(&self) -> PassStats {
+        stats("frame (GPU, sum of passes)", self.gpu_totals.clone())
+    }
+}
+
 /// Render `frames` whole frames of `input` (after `warm_up` frames) on a profiling renderer,
 /// shadow maps included as if the sun moved every frame, with a progress bar on stderr
 /// (hidden when it is not a terminal). With `untimed`, each timed frame is followed by the
@@ -263,8 +297,7 @@ pub fn measure_frames(
     warm_up: u32,
     untimed: bool,
 ) -> Measured {
-    let mut per_pass: Vec<(String, Vec<f64>)> = Vec::new();
-    let mut gpu_totals = Vec::new();
+    let mut samples = PassSamples::default();
     let mut walls = Vec::new();
     let mut untimed_walls = Vec::new();
     let reuse = renderer.reuses();
@@ -282,13 +315,7 @@ pub fn measure_frames(
         let wall = start.elapsed().as_secs_f64() * 1e3;
         if frame >= warm_up {
             walls.push(wall);
-            gpu_totals.push(renderer.last_timings().iter().map(|t| t.ms).sum());
-            for t in renderer.last_timings() {
-                match per_pass.iter_mut().find(|(name, _)| name == t.label) {
-                    Some((_, samples)) => samples.push(t.ms),
-                    None => per_pass.push((t.label.to_string(), vec![t.ms])),
-                }
-            }
+            samples.record(renderer);
         }
         if untimed {
             renderer.set_profiling(false);
@@ -304,8 +331,8 @@ pub fn measure_frames(
     }
     bar.finish_and_clear();
     Measured {
-        passes: per_pass.into_iter().map(|(name, samples)| stats(&name, samples)).collect(),
-        gpu_frame: stats("frame (GPU, sum of passes)", gpu_totals),
+        passes: samples.passes(),
+        gpu_frame: samples.gpu_frame(),
         wall_frame: stats("frame (wall clock)", walls),
         untimed_frame: untimed.then(|| stats("frame (wall, no timestamps)", untimed_walls)),
     }

@@ -9,10 +9,10 @@
 use std::fmt::Write as _;
 
 use anyhow::{Result, bail};
-use lookdev_renderer::{DebugView, FrameInput, Gpu, Renderer};
+use lookdev_renderer::{DebugView, FrameInput, Gpu, RenderPath};
 
-use super::bench::{json_string, percentile, stats};
-use super::{BenchArgs, PassStats, check_frames, gpu_errors, require_timestamps, setup, write_atomic};
+use super::bench::{PassSamples, json_string, percentile};
+use super::{BenchArgs, PassStats, check_frames, gpu_errors, renderer_on, require_timestamps, setup, write_atomic};
 use crate::document::files;
 
 /// One light count's medians.
@@ -61,21 +61,13 @@ pub fn lights_pair(args: &BenchArgs, counts: [usize; 2]) -> Result<LightsPair> {
         scene_args.props = Some(props);
         scene_args.lights = Some(lights);
         let setup = setup(&scene_args, None)?;
-        let (width, height) = scene_args.output_size(&setup.scene);
-        let mut renderer = Renderer::new(&gpu.device, &gpu.queue, width, height)?;
-        renderer.set_path(args.scene.path.into());
-        renderer.set_culling(!args.scene.no_culling);
-        renderer.set_back_face_culling(!args.scene.two_sided);
-        renderer.set_specialised(!args.scene.general_pipelines);
-        renderer.try_set_scene(&setup.scene)?;
-        gpu_errors("uploading the scene")?;
+        let mut renderer = renderer_on(&gpu, &setup.scene, scene_args.output_size(&setup.scene), &args.scene)?;
         require_timestamps(&gpu, &renderer)?;
         renderer.set_profiling(true);
         sides.push((lights, setup, renderer));
     }
     const WARM_UP: u32 = 3;
-    let mut per_pass: [Vec<(String, Vec<f64>)>; 2] = [Vec::new(), Vec::new()];
-    let mut totals: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    let mut samples = [PassSamples::default(), PassSamples::default()];
     for frame in 0..args.frames + WARM_UP {
         for (side, (_, setup, renderer)) in sides.iter_mut().enumerate() {
             let input = FrameInput { camera: &setup.camera, look: &setup.look, view: DebugView::Final };
@@ -84,28 +76,23 @@ pub fn lights_pair(args: &BenchArgs, counts: [usize; 2]) -> Result<LightsPair> {
             if frame < WARM_UP {
                 continue;
             }
-            totals[side].push(renderer.last_timings().iter().map(|t| t.ms).sum());
-            for t in renderer.last_timings() {
-                match per_pass[side].iter_mut().find(|(name, _)| name == t.label) {
-                    Some((_, samples)) => samples.push(t.ms),
-                    None => per_pass[side].push((t.label.to_string(), vec![t.ms])),
-                }
-            }
+            samples[side].record(renderer);
         }
     }
     gpu_errors("benchmarking the light counts")?;
-    let mut pair_ratios: Vec<f64> = totals[1].iter().zip(&totals[0]).map(|(b, a)| b / a.max(1e-9)).collect();
+    let [first_totals, second_totals] = [0, 1].map(|side| samples[side].gpu_totals());
+    let mut pair_ratios: Vec<f64> = second_totals.iter().zip(first_totals).map(|(b, a)| b / a.max(1e-9)).collect();
     pair_ratios.sort_by(f64::total_cmp);
     let (width, height) = sides[0].2.size();
     let [first, second] = [0, 1].map(|side| PairSide {
         lights: sides[side].0,
-        passes: per_pass[side].iter().map(|(name, samples)| stats(name, samples.clone())).collect(),
-        gpu_frame: stats("frame (GPU, sum of passes)", totals[side].clone()),
+        passes: samples[side].passes(),
+        gpu_frame: samples[side].gpu_frame(),
     });
     let quantile = |p: f64| percentile(&pair_ratios, p);
     let pair = LightsPair {
         props,
-        path: args.scene.path.name(),
+        path: RenderPath::from(args.scene.path).name(),
         width,
         height,
         frames: args.frames,

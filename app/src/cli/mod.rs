@@ -174,16 +174,6 @@ pub enum PathArg {
     Forward,
 }
 
-impl PathArg {
-    /// The name `--path` takes.
-    pub fn name(self) -> &'static str {
-        match self {
-            PathArg::Deferred => "deferred",
-            PathArg::Forward => "forward",
-        }
-    }
-}
-
 impl From<PathArg> for RenderPath {
     fn from(path: PathArg) -> RenderPath {
         match path {
@@ -500,8 +490,15 @@ pub fn camera_for(args: &SceneArgs, scene: &Scene) -> Result<Camera> {
     Ok(camera)
 }
 
-fn headless_renderer(scene: &Scene, (width, height): (u32, u32), args: &SceneArgs) -> Result<(Gpu, Renderer)> {
+fn headless_renderer(scene: &Scene, size: (u32, u32), args: &SceneArgs) -> Result<(Gpu, Renderer)> {
     let gpu = Gpu::new_headless()?;
+    let renderer = renderer_on(&gpu, scene, size, args)?;
+    Ok((gpu, renderer))
+}
+
+/// A renderer on `gpu` for `scene` at `width` x `height`, set up as the command line says
+/// (`--path`, `--no-culling`, `--two-sided`, `--general-pipelines`).
+fn renderer_on(gpu: &Gpu, scene: &Scene, (width, height): (u32, u32), args: &SceneArgs) -> Result<Renderer> {
     let mut renderer = Renderer::new(&gpu.device, &gpu.queue, width, height)?;
     renderer.set_path(args.path.into());
     renderer.set_culling(!args.no_culling);
@@ -509,7 +506,7 @@ fn headless_renderer(scene: &Scene, (width, height): (u32, u32), args: &SceneArg
     renderer.set_specialised(!args.general_pipelines);
     renderer.try_set_scene(scene)?;
     gpu_errors("uploading the scene")?;
-    Ok((gpu, renderer))
+    Ok(renderer)
 }
 
 /// Fails when the GPU reported an error no scope caught while `what` ran (a picture made
