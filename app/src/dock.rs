@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 
 use egui_dock::{DockState, NodeIndex};
+use lookdev_renderer::settings::ron_scan::{check_nesting, ron_options};
 use serde::{Deserialize, Serialize};
 
 use crate::document::files;
@@ -87,6 +88,10 @@ pub fn default_layout() -> DockState<Tab> {
     dock
 }
 
+/// How deep a layout file's brackets nest, down to a corner of a node's rectangle, however
+/// the tabs are arranged (egui_dock keeps each tree as a list of its nodes).
+pub const LAYOUT_NESTING: usize = 9;
+
 /// The layout file in `state_dir`.
 pub fn layout_path(state_dir: &Path) -> PathBuf {
     state_dir.join("layout.ron")
@@ -102,7 +107,10 @@ pub fn load_layout(state_dir: &Path) -> (DockState<Tab>, Option<String>) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return (default_layout(), None),
         Err(e) => return (default_layout(), Some(format!("{}: {e}; the default layout is used.", path.display()))),
     };
-    match ron::from_str::<DockState<Tab>>(&text) {
+    if let Err(e) = check_nesting(&text, &path.display().to_string(), "a layout file", LAYOUT_NESTING) {
+        return (default_layout(), Some(format!("{e}; the default layout is used.")));
+    }
+    match ron_options().from_str::<DockState<Tab>>(&text) {
         Ok(mut dock) => {
             if dock.find_tab(&Tab::Viewport).is_none() {
                 dock.push_to_first_leaf(Tab::Viewport);
@@ -202,6 +210,32 @@ mod tests {
         std::fs::write(layout_path(&dir), "(not a layout").unwrap();
         let (fallback, problem) = load_layout(&dir);
         assert!(problem.unwrap().contains("layout.ron"));
+        assert_eq!(fallback.iter_all_tabs().count(), Tab::ALL.len());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_layout_nests_as_deep_as_it_says_and_deeper_is_refused() {
+        use lookdev_renderer::settings::ron_scan::{MAX_NESTING, nesting_depth};
+        let mut floating = default_layout();
+        floating.add_window(vec![Tab::Log]);
+        for dock in [default_layout(), floating] {
+            let text = ron::ser::to_string_pretty(&dock, ron::ser::PrettyConfig::default()).unwrap();
+            let depth = nesting_depth(&text, MAX_NESTING).unwrap();
+            assert_eq!(depth, LAYOUT_NESTING);
+        }
+        let dir = std::env::temp_dir().join(format!("lookdev-dock-deep-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(layout_path(&dir), "[".repeat(100_000)).unwrap();
+        let (fallback, problem) = load_layout(&dir);
+        let path = layout_path(&dir).display().to_string();
+        assert_eq!(
+            problem.unwrap(),
+            format!(
+                "{path}:1:129: nesting deeper than 128 levels; a layout file needs at most {LAYOUT_NESTING}; the \
+                 default layout is used."
+            )
+        );
         assert_eq!(fallback.iter_all_tabs().count(), Tab::ALL.len());
         let _ = std::fs::remove_dir_all(&dir);
     }

@@ -3,7 +3,9 @@
 //! now load, or fail with one sentence that starts with the file and says what is wrong,
 //! never panic, and finish quickly without reading endless files (`/dev/zero` as a buffer
 //! or image). The tables give each fixture's outcome: the words its refusal must contain,
-//! or the warnings it must load with.
+//! or the warnings it must load with. Deeply nested files (issue 28: 100,000 brackets grew
+//! past 8 GB) are made when the test runs, 100 KB each, and must be refused at the bracket
+//! that passes 128 levels, in memory linear in their size.
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -67,6 +69,9 @@ fn read(path: &std::path::Path) -> Result<Vec<String>, String> {
         LookSettings::read(path).map(|l| l.warnings).map_err(|e| e.to_string())
     } else if name.ends_with(".shot.ron") {
         Shot::read(path).map(|l| l.warnings).map_err(|e| e.to_string())
+    } else if name.ends_with(".game.ron") {
+        let text = lookdev_renderer::settings::file::read_text_file(path).map_err(|e| e.to_string())?;
+        lookdev::export::from_ron_str(&text, &name).map(|_| Vec::new()).map_err(|e| e.to_string())
     } else {
         gltf_import::load(path).map(|s| s.warnings).map_err(|e| e.to_string())
     }
@@ -83,20 +88,7 @@ fn every_hostile_fixture_gets_its_one_sentence() {
     present.sort();
     assert_eq!(listed, present, "every fixture has an expected outcome in this table");
     for (file, expected) in REFUSED {
-        let path = fixture(file);
-        let start = Instant::now();
-        let result = std::panic::catch_unwind(|| read(&path));
-        let elapsed = start.elapsed();
-        let error = match result {
-            Err(_) => panic!("{file}: the importer panicked"),
-            Ok(Ok(_)) => panic!("{file}: loaded, but must be refused with \"{expected}\""),
-            Ok(Err(e)) => e,
-        };
-        println!("{file}: {error}");
-        assert!(error.starts_with(&path.display().to_string()), "{file}: names the file: {error}");
-        assert!(error.contains(expected), "{file}: says \"{expected}\": {error}");
-        assert!(!error.contains('\n'), "{file}: one line: {error}");
-        assert!(elapsed < Duration::from_secs(5), "{file}: took {elapsed:?}");
+        assert_refused(&fixture(file), expected);
     }
     for (file, warnings) in ACCEPTED {
         let given = read(&fixture(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
@@ -105,6 +97,133 @@ fn every_hostile_fixture_gets_its_one_sentence() {
         }
         assert_eq!(given.len(), warnings.len(), "{file}: {given:?}");
     }
+}
+
+/// Reads `path`, which must be refused, quickly and without a panic, with one line that
+/// starts with the file and says `expected`.
+fn assert_refused(path: &std::path::Path, expected: &str) {
+    let file = path.file_name().unwrap().to_string_lossy();
+    let start = Instant::now();
+    let result = std::panic::catch_unwind(|| read(path));
+    let elapsed = start.elapsed();
+    let error = match result {
+        Err(_) => panic!("{file}: the importer panicked"),
+        Ok(Ok(_)) => panic!("{file}: loaded, but must be refused with \"{expected}\""),
+        Ok(Err(e)) => e,
+    };
+    println!("{file}: {error}");
+    assert!(error.starts_with(&path.display().to_string()), "{file}: names the file: {error}");
+    assert!(error.contains(expected), "{file}: says \"{expected}\": {error}");
+    assert!(!error.contains('\n'), "{file}: one line: {error}");
+    assert!(elapsed < Duration::from_secs(5), "{file}: took {elapsed:?}");
+}
+
+/// `n` opening brackets, `(`, `[` and `{` in turn.
+fn mixed_brackets(n: usize) -> String {
+    "([{".chars().cycle().take(n).collect()
+}
+
+/// `text` with `value` in place of the first `key: ...` value, and the line and column
+/// (1-based) where `value` starts.
+fn with_value(text: &str, key: &str, value: &str) -> (String, usize, usize) {
+    let at = text.find(&format!("{key}: ")).unwrap_or_else(|| panic!("{key} is in the file")) + key.len() + 2;
+    let end = at + text[at..].find([',', '\n']).unwrap();
+    let line = text[..at].matches('\n').count() + 1;
+    let column = at - text[..at].rfind('\n').map_or(0, |n| n + 1) + 1;
+    (format!("{}{value}{}", &text[..at], &text[end..]), line, column)
+}
+
+/// How many brackets are open where the first `key: ...` value starts in `text`.
+fn depth_at(text: &str, key: &str) -> usize {
+    let before = &text[..text.find(&format!("{key}: ")).unwrap()];
+    before.chars().filter(|c| "([{".contains(*c)).count() - before.chars().filter(|c| ")]}".contains(*c)).count()
+}
+
+/// Deep nesting (issue 28) for every RON family: (file, text, what the refusal says after
+/// the file). 128 levels is the cap and the 129th bracket is the one named; a file at the
+/// cap reaches its parser.
+fn deep_refused() -> Vec<(String, String, String)> {
+    let n = 100_000;
+    let at_cap = format!("{}{}", "[".repeat(128), "]".repeat(128));
+    let families = [
+        ("look.ron", "presets/default.look.ron", "exposure_ev", "a look file needs at most 3", "LookSettings"),
+        ("shot.ron", "presets/story-dolly-rack-focus.shot.ron", "fov_y_deg", "a shot file needs at most 7", "Shot"),
+        (
+            "game.ron",
+            "presets/exports/story-dolly-rack-focus.game.ron",
+            "sun_multiplier",
+            "a game export needs at most 8",
+            "",
+        ),
+    ];
+    let mut cases = Vec::new();
+    for (ext, valid, key, needs, type_name) in families {
+        let refused = |line: usize, column: usize| format!(":{line}:{column}: nesting deeper than 128 levels; {needs}");
+        for (name, text) in [
+            ("square", "[".repeat(n)),
+            ("round", "(".repeat(n)),
+            ("mixed", mixed_brackets(n)),
+            ("closed-at-129", format!("{}{}", "[".repeat(129), "]".repeat(129))),
+        ] {
+            cases.push((format!("deep-{name}.{ext}"), text, refused(1, 129)));
+        }
+        // Inside a field's value, past brackets in a comment, which do not count.
+        let valid = std::fs::read_to_string(repo(valid)).unwrap();
+        let value = format!("/* {} */ {}", "[".repeat(500), mixed_brackets(n));
+        let (text, line, column) = with_value(&valid, key, &value);
+        let column = column + value.find("*/").unwrap() + 3 + (128 - depth_at(&valid, key));
+        cases.push((format!("deep-in-a-value.{ext}"), text, refused(line, column)));
+        let parser_says = if type_name.is_empty() {
+            " is not a game export: 1:1: Expected opening `(`".to_string()
+        } else {
+            format!(":1:1: expected opening `(` for struct `{type_name}`")
+        };
+        cases.push((format!("at-the-cap.{ext}"), at_cap.clone(), parser_says));
+    }
+    // JSON: a glTF file cut off deep inside.
+    let gltf = |extras: &str| format!("{{\"asset\":{{\"version\":\"2.0\"}},\"extras\":{extras}");
+    cases.push(("deep-unclosed.gltf".into(), gltf(&"[".repeat(n)), ": not a valid glTF file: EOF".into()));
+    cases
+}
+
+/// Deep nesting that loads (with no warnings): brackets in RON comments and strings do not
+/// count, and a glTF file's extras and unknown fields are skipped by its JSON parser in
+/// linear memory (serde_json's own limit, 128 levels, guards what lookdev parses of them).
+fn deep_accepted() -> Vec<(String, String)> {
+    let n = 100_000;
+    let look = std::fs::read_to_string(repo("presets/default.look.ron")).unwrap();
+    let shot = std::fs::read_to_string(repo("presets/story-dolly-rack-focus.shot.ron")).unwrap();
+    let closed = format!("{}{}", "[".repeat(n), "]".repeat(n));
+    let gltf = |field: &str| format!("{{\"asset\":{{\"version\":\"2.0\"}},\"{field}\":{closed}}}");
+    vec![
+        ("deep-in-comments.look.ron".into(), format!("/* {} */\n{look}// {}\n", "[".repeat(n), "(".repeat(n))),
+        ("deep-in-a-string.shot.ron".into(), with_value(&shot, "name", &format!("\"{}\"", "[".repeat(n))).0),
+        ("deep-extras.gltf".into(), gltf("extras")),
+        ("deep-unknown-field.gltf".into(), gltf("lookdev_unknown")),
+    ]
+}
+
+#[test]
+fn deep_nesting_is_refused_at_the_bracket_that_passes_128_levels() {
+    let dir = std::env::temp_dir().join(format!("lookdev-hostile-deep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (file, text, expected) in deep_refused() {
+        let path = dir.join(&file);
+        std::fs::write(&path, &text).unwrap();
+        assert_refused(&path, &format!("{}{expected}", path.display()));
+    }
+    for (file, text) in deep_accepted() {
+        let path = dir.join(&file);
+        std::fs::write(&path, &text).unwrap();
+        let start = Instant::now();
+        assert_eq!(read(&path), Ok(Vec::new()), "{file}");
+        assert!(start.elapsed() < Duration::from_secs(5), "{file}: took {:?}", start.elapsed());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn repo(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(path)
 }
 
 #[test]

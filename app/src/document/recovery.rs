@@ -8,6 +8,7 @@ use std::sync::Mutex;
 
 use anyhow::{Context, Result};
 use glam::Vec3;
+use lookdev_renderer::settings::ron_scan::{check_nesting, ron_options};
 use lookdev_renderer::{Camera, LookSettings};
 use serde::{Deserialize, Serialize};
 
@@ -19,6 +20,10 @@ pub const AUTOSAVE_INTERVAL_SECS: f64 = 30.0;
 
 /// The recovery-file format version.
 pub const RECOVERY_VERSION: u32 = 1;
+
+/// How deep a recovery file's brackets nest: the recovery, `Some(` and the shot, which
+/// nests [`SHOT_NESTING`](crate::timeline::shot::SHOT_NESTING) in itself.
+pub const RECOVERY_NESTING: usize = 2 + crate::timeline::shot::SHOT_NESTING;
 
 /// The camera as the recovery file stores it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -114,8 +119,10 @@ impl Recovery {
             return Ok(None);
         }
         let text = lookdev_renderer::settings::file::read_text_file(path)?;
-        let recovery: Recovery =
-            ron::from_str(&text).with_context(|| format!("{}: the recovery file is damaged", path.display()))?;
+        check_nesting(&text, &path.display().to_string(), "a recovery file", RECOVERY_NESTING)?;
+        let recovery: Recovery = ron_options()
+            .from_str(&text)
+            .with_context(|| format!("{}: the recovery file is damaged", path.display()))?;
         Ok(Some(recovery))
     }
 
@@ -197,5 +204,28 @@ mod tests {
         assert_eq!(back.differences(), ["tonemap.exposure_ev: 0 EV → 1.5 EV"]);
         std::fs::remove_dir_all(&dir).unwrap();
         assert!(Recovery::read(&path).unwrap().is_none());
+    }
+
+    #[test]
+    fn a_recovery_nests_as_deep_as_it_says_and_deeper_is_refused() {
+        use crate::timeline::curve::ScalarKey;
+        use lookdev_renderer::settings::ron_scan::{MAX_NESTING, nesting_depth};
+        // The deepest a recovery goes: a key's tangents in its shot.
+        let scene = builtin::by_name("story").unwrap();
+        let mut doc = Document::new("story", LookSettings::default(), scene.default_camera());
+        doc.shot.set_param_key("dof.focal_depth_m", 0.0, 2.0);
+        doc.shot.tracks[0].keys[0] = ScalarKey { tangents: Some((0.5, 0.5)), ..doc.shot.tracks[0].keys[0] };
+        let text = Recovery::of(&doc, None).to_ron_string();
+        assert_eq!(nesting_depth(&text, MAX_NESTING), Ok(RECOVERY_NESTING));
+        let dir = std::env::temp_dir().join(format!("lookdev-recovery-deep-{}", std::process::id()));
+        let path = recovery_path(&dir);
+        write(&path, &Recovery::of(&doc, None)).unwrap();
+        std::fs::write(&path, "{".repeat(100_000)).unwrap();
+        let err = Recovery::read(&path).unwrap_err().to_string();
+        assert_eq!(
+            err,
+            format!("{}:1:129: nesting deeper than 128 levels; a recovery file needs at most 9", path.display())
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

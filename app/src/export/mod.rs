@@ -33,6 +33,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use lookdev_renderer::LookSettings;
+use lookdev_renderer::settings::ron_scan::{check_nesting, ron_options};
 use serde::{Deserialize, Serialize};
 
 use crate::document::files;
@@ -53,6 +54,10 @@ pub const GAME_FORMAT_VERSION: u32 = 2;
 
 /// How a game export's file name ends.
 pub const GAME_EXTENSION: &str = ".game.ron";
+
+/// How deep a game export's brackets nest: the export, its shots, a shot, its animation's
+/// `Keys(`, its tracks, a track, its keys, a key.
+pub const GAME_NESTING: usize = 8;
 
 /// A game export file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -377,7 +382,9 @@ struct Header {
 /// Reads a game export back: the format and version are checked first (a newer version is
 /// refused), then every field strictly. `file_label` names the file in messages.
 pub fn from_ron_str(text: &str, file_label: &str) -> Result<GameExport> {
-    let header: Header = ron::from_str(text).map_err(|e| anyhow::anyhow!("{file_label} is not a game export: {e}"))?;
+    check_nesting(text, file_label, "a game export", GAME_NESTING)?;
+    let header: Header =
+        ron_options().from_str(text).map_err(|e| anyhow::anyhow!("{file_label} is not a game export: {e}"))?;
     if header.format != GAME_FORMAT {
         bail!("{file_label} has format \"{}\", not \"{GAME_FORMAT}\"", header.format);
     }
@@ -387,7 +394,7 @@ pub fn from_ron_str(text: &str, file_label: &str) -> Result<GameExport> {
             header.format_version
         );
     }
-    ron::from_str(text).map_err(|e| anyhow::anyhow!("{file_label}: {e}"))
+    ron_options().from_str(text).map_err(|e| anyhow::anyhow!("{file_label}: {e}"))
 }
 
 /// The look's name from its file name: `presets/warm-dusk.look.ron` gives `warm-dusk`.

@@ -232,6 +232,18 @@ fn shipped_exports_are_up_to_date() {
 }
 
 #[test]
+fn an_export_nests_as_deep_as_it_says_and_deeper_is_refused() {
+    use lookdev_renderer::settings::ron_scan::{MAX_NESTING, nesting_depth};
+    // The deepest an export goes: a key of a track of a keyed shot.
+    let (export, _) = read_shot_export(&workspace().join("presets/story-dolly-rack-focus.shot.ron"), None).unwrap();
+    let text = to_ron_string(&export);
+    assert_eq!(nesting_depth(&text, MAX_NESTING), Ok(GAME_NESTING));
+    let deep = text.replace("format_version: 2", &format!("format_version: {}", "(".repeat(200)));
+    let err = from_ron_str(&deep, "d.game.ron").unwrap_err().to_string();
+    assert_eq!(err, "d.game.ron:4:148: nesting deeper than 128 levels; a game export needs at most 8");
+}
+
+#[test]
 fn write_look_export_needs_the_extension_and_writes_a_readable_file() {
     let dir = scratch("write");
     let bad = dir.join("look.ron");

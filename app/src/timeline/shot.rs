@@ -16,7 +16,7 @@ use glam::{Quat, Vec3};
 use lookdev_renderer::settings::file::{
     Loaded, Location, SettingsError, TextPos, describe_ron_error, echo, nearest, probe_version, read_text_file,
 };
-use lookdev_renderer::settings::ron_scan::{find_position, value_positions};
+use lookdev_renderer::settings::ron_scan::{check_nesting, find_position, ron_options, value_positions};
 use lookdev_renderer::settings::{LocatedIssue, ParamValue, RangeIssue};
 use lookdev_renderer::{Camera, LookSettings};
 use serde::{Deserialize, Serialize};
@@ -25,6 +25,10 @@ use super::curve::{self, Interpolation, ScalarKey};
 
 /// The shot-file format version this build reads and writes.
 pub const SHOT_VERSION: u32 = 1;
+
+/// How deep a shot file's brackets nest: the shot, its tracks, a track, its keys, a key,
+/// `Some(` and the pair of a key's tangents.
+pub const SHOT_NESTING: usize = 7;
 
 /// One key of the camera track.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -410,6 +414,7 @@ impl Shot {
     /// messages.
     pub fn parse(text: &str, file_label: &str) -> Result<Loaded<Shot>, SettingsError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        check_nesting(text, file_label, "a shot file", SHOT_NESTING)?;
         let at = |pos: Option<TextPos>| Location { file: file_label.to_string(), pos };
         match probe_version(text) {
             Some(Err(message)) => return Err(SettingsError::Parse { location: at(None), message }),
@@ -434,7 +439,7 @@ impl Shot {
                 _ => None,
             }
         };
-        let mut shot: Shot = ron::from_str(text).map_err(|e| SettingsError::Parse {
+        let mut shot: Shot = ron_options().from_str(text).map_err(|e| SettingsError::Parse {
             location: at(Some(TextPos { line: e.span.start.line, column: e.span.start.col })),
             message: describe_ron_error(&e.code, &section_of),
         })?;
@@ -623,6 +628,25 @@ mod tests {
         assert!(Shot::parse(&bad, "a").unwrap_err().to_string().contains("cannot be keyed"));
         let newer = text.replace("version: 1", "version: 5");
         assert!(Shot::parse(&newer, "a").unwrap_err().to_string().contains("newer than this build"));
+    }
+
+    #[test]
+    fn a_shot_nests_as_deep_as_it_says_and_deeper_is_refused() {
+        use lookdev_renderer::settings::ron_scan::{MAX_NESTING, nesting_depth};
+        // The deepest a shot goes: a key's tangents, `Some((in, out))`.
+        let mut shot = example();
+        shot.tracks[0].keys[0].tangents = Some((0.5, 0.5));
+        shot.look = Some("a.look.ron".to_string());
+        let text = shot.to_ron_string();
+        assert_eq!(nesting_depth(&text, MAX_NESTING), Ok(SHOT_NESTING));
+        assert_eq!(Shot::parse(&text, "a").unwrap().value.tracks[0].keys[0].tangents, Some((0.5, 0.5)));
+        let deep = text.replace("name: \"dolly\"", &format!("name: {}", "[".repeat(1000)));
+        let line = deep.lines().position(|l| l.contains("name: [")).unwrap() + 1;
+        let msg = Shot::parse(&deep, "d.shot.ron").unwrap_err().to_string();
+        assert_eq!(
+            msg,
+            format!("d.shot.ron:{line}:{}: nesting deeper than 128 levels; a shot file needs at most 7", 11 + 127)
+        );
     }
 
     #[test]

@@ -265,10 +265,29 @@ impl Dof {
     }
 }
 
+/// RON as this reader parses it: ron's recursion limit refuses a file nested deeper than
+/// any export (8 levels) long before it could exhaust the stack. 128 is ron's default,
+/// held here whatever a later ron's.
+fn ron_options() -> ron::Options {
+    ron::Options::default().with_recursion_limit(128)
+}
+
+/// The sentence for a file ron refused as nested too deep, if that is why.
+fn too_deep(path: &str, e: &ron::error::SpannedError) -> Option<String> {
+    matches!(e.code, ron::Error::ExceededRecursionLimit).then(|| {
+        format!(
+            "{path}:{}:{}: nested too deep for a game export, which nests 8 levels (ron's recursion limit)",
+            e.span.start.line, e.span.start.col
+        )
+    })
+}
+
 /// Reads and checks one export; the error is one sentence.
 fn read(path: &str) -> Result<GameExport, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {path}: {e}"))?;
-    let header: Header = ron::from_str(&text).map_err(|e| format!("{path} is not a lookdev game export: {e}"))?;
+    let header: Header = ron_options()
+        .from_str(&text)
+        .map_err(|e| too_deep(path, &e).unwrap_or_else(|| format!("{path} is not a lookdev game export: {e}")))?;
     if header.format != FORMAT {
         return Err(format!("{path} has format \"{}\", and this reader reads \"{FORMAT}\"", header.format));
     }
@@ -281,7 +300,7 @@ fn read(path: &str) -> Result<GameExport, String> {
     if header.format_version == 0 {
         return Err(format!("{path} has format_version 0, which no lookdev writes"));
     }
-    ron::from_str(&text).map_err(|e| format!("{path}: {e}"))
+    ron_options().from_str(&text).map_err(|e| too_deep(path, &e).unwrap_or_else(|| format!("{path}: {e}")))
 }
 
 fn fmt3(v: [f32; 3]) -> String {

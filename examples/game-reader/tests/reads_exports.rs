@@ -151,3 +151,26 @@ fn refuses_a_newer_version_and_another_format() {
     assert!(!out.status.success());
     assert_eq!(String::from_utf8_lossy(&out.stderr).lines().count(), 1);
 }
+
+#[test]
+fn refuses_deep_nesting_in_one_sentence() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
+    let text = std::fs::read_to_string(dir.join("default.game.ron")).unwrap();
+    let deep = "[".repeat(100_000);
+    for (name, text, says) in [
+        ("deep.game.ron", deep.clone(), "is not a lookdev game export"),
+        ("deep-look.game.ron", text.replace("    look: (", &format!("    look: {deep}")), "nested too deep"),
+        (
+            "deep-field.game.ron",
+            text.replace("    look: (", &format!("    lights: {deep}\n    look: (")),
+            "nested too deep",
+        ),
+    ] {
+        let path = scratch(name, &text);
+        let out = reader(&path);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{name}");
+        assert!(stderr.contains(&path.display().to_string()) && stderr.contains(says), "{name}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{name}: {stderr}");
+    }
+}

@@ -3,7 +3,8 @@
 //!
 //! Reading a `*.look.ron`:
 //! 1. The file is read with a size limit (a look is a few KB; [`MAX_TEXT_FILE_BYTES`]),
-//!    only if it is a regular file, as UTF-8 (a byte-order mark is accepted).
+//!    only if it is a regular file, as UTF-8 (a byte-order mark is accepted). Text nested
+//!    deeper than [`MAX_NESTING`] levels is refused before anything parses it.
 //! 2. The `version` is read first, so a file from a newer lookdev is refused as such
 //!    (naming both versions) rather than as unknown fields.
 //! 3. The strict parse: an unknown field or value is an error with file:line:column that
@@ -19,12 +20,15 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use super::ron_scan::{find_position, locate_path, value_positions};
+use super::ron_scan::{MAX_NESTING, check_nesting, find_position, locate_path, ron_options, value_positions};
 use super::{LOOK_VERSION, LookSettings, RangeIssue, SsaoQuality};
 
 /// The largest text file (look, shot) lookdev reads: far above any real one, far below
 /// what could exhaust memory.
 pub const MAX_TEXT_FILE_BYTES: u64 = 8 * 1024 * 1024;
+
+/// How deep a look file's brackets nest: the look, a section, a colour.
+pub const LOOK_NESTING: usize = 3;
 
 /// Longest piece of the file's own text an error message repeats.
 const MAX_ECHO_CHARS: usize = 80;
@@ -231,6 +235,7 @@ pub fn describe_ron_error(code: &ron::Error, section_of: &dyn Fn(&str) -> Option
             format!("missing field `{field}`{where_}")
         }
         E::Eof => "the file ends unexpectedly (is it truncated?)".to_string(),
+        E::ExceededRecursionLimit => format!("nested too deep to parse (past ron's recursion limit of {MAX_NESTING})"),
         E::IntegerOutOfBounds => {
             "this number does not fit the field (it must be a whole number from 0 to 4294967295)".to_string()
         }
@@ -258,8 +263,8 @@ struct VersionProbe {
 /// has none, Err with a sentence when it is not a whole number.
 pub fn probe_version(text: &str) -> Option<Result<u32, String>> {
     let positions = value_positions(text);
-    let present = positions.iter().any(|(p, _)| p == "version");
-    match ron::from_str::<VersionProbe>(text) {
+    let present = positions.contains("version");
+    match ron_options().from_str::<VersionProbe>(text) {
         Ok(VersionProbe { version }) => present.then_some(Ok(version)),
         Err(_) if present => {
             // A `version` that is there but is not a whole number (e.g. `1.0`).
@@ -343,6 +348,7 @@ impl LookSettings {
     /// messages (e.g. `presets/x.look.ron`).
     pub fn parse(text: &str, file_label: &str) -> Result<Loaded<LookSettings>, SettingsError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        check_nesting(text, file_label, "a look file", LOOK_NESTING)?;
         let at = |pos: Option<TextPos>| Location { file: file_label.to_string(), pos };
         let mut warnings = Vec::new();
         let version = match probe_version(text) {
@@ -356,14 +362,14 @@ impl LookSettings {
             let message = version_issue(version).message;
             return Err(SettingsError::Parse { location: at(locate_path(text, "version")), message });
         }
-        let mut look: LookSettings = ron::from_str(text).map_err(|e| SettingsError::Parse {
+        let mut look: LookSettings = ron_options().from_str(text).map_err(|e| SettingsError::Parse {
             location: at(Some(TextPos { line: e.span.start.line, column: e.span.start.col })),
             message: describe_ron_error(&e.code, &LookSettings::section_of_type),
         })?;
 
         // What the file leaves out takes its default; say so.
         let present = value_positions(text);
-        let has = |path: &str| present.iter().any(|(p, _)| p == path);
+        let has = |path: &str| present.contains(path);
         if !has("version") {
             warnings.push(format!("{file_label}: no `version` field; read as version {LOOK_VERSION}"));
         }
@@ -633,6 +639,28 @@ mod tests {
             let msg = LookSettings::load(Path::new("/dev/zero")).unwrap_err().to_string();
             assert!(msg.contains("not a regular file"), "{msg}");
         }
+    }
+
+    #[test]
+    fn deep_nesting_is_refused_at_the_bracket_before_parsing() {
+        use crate::settings::ron_scan::nesting_depth;
+        assert_eq!(nesting_depth(&default_text(), MAX_NESTING), Ok(LOOK_NESTING));
+        let msg = LookSettings::from_ron_str(&"[".repeat(100_000), "deep.look.ron").unwrap_err().to_string();
+        assert_eq!(msg, "deep.look.ron:1:129: nesting deeper than 128 levels; a look file needs at most 3");
+        // Inside a field's value, on a later line; brackets in a comment do not count.
+        let text = default_text()
+            .replace("exposure_ev: 0.0", &format!("exposure_ev: /* {} */ {}", "(".repeat(500), "(".repeat(200)));
+        let line = line_of(&text, "exposure_ev:");
+        let column = text.lines().nth(line - 1).unwrap().find("*/").unwrap() + 3 + MAX_NESTING - 1;
+        let msg = LookSettings::from_ron_str(&text, "d").unwrap_err().to_string();
+        assert_eq!(msg, format!("d:{line}:{column}: nesting deeper than 128 levels; a look file needs at most 3"));
+        // At the cap the file reaches the parser, which says what is wrong with it.
+        let text = format!("{}{}", "[".repeat(MAX_NESTING), "]".repeat(MAX_NESTING));
+        let msg = LookSettings::from_ron_str(&text, "d").unwrap_err().to_string();
+        assert!(msg.starts_with("d:1:") && !msg.contains("nesting"), "{msg}");
+        // ron's own limit, the second guard, is a sentence too.
+        let said = describe_ron_error(&ron::Error::ExceededRecursionLimit, &|_| None);
+        assert_eq!(said, "nested too deep to parse (past ron's recursion limit of 128)");
     }
 
     #[test]
