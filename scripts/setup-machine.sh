@@ -1,9 +1,11 @@
 # scripts/setup-machine.sh — sourced by ./lookdev and ./test (and so by .ci/run): makes sure
 # this machine has what lookdev needs before cargo runs, installing it where it can.
 #
-#   setup_machine test   a Vulkan driver (any GPU's, or Mesa's software lavapipe) and the
-#                        Vulkan loader: every GPU test runs on them
-#   setup_machine run    the same, plus the X11/xkbcommon libraries the editor window opens with
+#   setup_machine run    a Vulkan driver (any GPU's, or Mesa's software lavapipe), the
+#                        Vulkan loader and the X11/xkbcommon libraries the editor window
+#                        opens with
+#   setup_machine test   the same, plus Xvfb and xdotool: one test runs the editor in a
+#                        real window on a virtual X server and types into it
 #
 # Where something is missing and the machine has apt-get (as root, or with sudo), it says
 # what it installs and installs it; elsewhere it prints the exact command for that system
@@ -48,7 +50,11 @@ setup_machine() {
   local missing=()
   lookdev_have_lib libvulkan.so.1 || missing+=(libvulkan1)
   lookdev_have_vulkan_driver || missing+=(mesa-vulkan-drivers)
-  if [ "$purpose" = run ]; then
+  if [ "$purpose" = test ]; then
+    command -v Xvfb >/dev/null 2>&1 || missing+=(xvfb)
+    command -v xdotool >/dev/null 2>&1 || missing+=(xdotool)
+  fi
+  if [ "$purpose" = run ] || [ "$purpose" = test ]; then
     lookdev_have_lib libX11.so.6 || missing+=(libx11-6)
     lookdev_have_lib libX11-xcb.so.1 || missing+=(libx11-xcb1)
     lookdev_have_lib libxkbcommon.so.0 || missing+=(libxkbcommon0)
@@ -84,13 +90,13 @@ setup_machine() {
   # Not Debian: the exact command for this system, then stop.
   local cmd
   if command -v dnf >/dev/null 2>&1; then
-    cmd="sudo dnf install -y mesa-vulkan-drivers vulkan-loader libX11 libX11-xcb libxkbcommon libxkbcommon-x11 libXcursor libXrandr libXi"
+    cmd="sudo dnf install -y xorg-x11-server-Xvfb xdotool mesa-vulkan-drivers vulkan-loader libX11 libX11-xcb libxkbcommon libxkbcommon-x11 libXcursor libXrandr libXi"
   elif command -v pacman >/dev/null 2>&1; then
-    cmd="sudo pacman -S --needed vulkan-swrast vulkan-icd-loader libx11 libxkbcommon libxkbcommon-x11 libxcursor libxrandr libxi"
+    cmd="sudo pacman -S --needed xorg-server-xvfb xdotool vulkan-swrast vulkan-icd-loader libx11 libxkbcommon libxkbcommon-x11 libxcursor libxrandr libxi"
   elif command -v zypper >/dev/null 2>&1; then
-    cmd="sudo zypper install -y libvulkan_lvp libvulkan1 libX11-6 libX11-xcb1 libxkbcommon0 libxkbcommon-x11-0 libXcursor1 libXrandr2 libXi6"
+    cmd="sudo zypper install -y xvfb-run xdotool libvulkan_lvp libvulkan1 libX11-6 libX11-xcb1 libxkbcommon0 libxkbcommon-x11-0 libXcursor1 libXrandr2 libXi6"
   elif command -v apk >/dev/null 2>&1; then
-    cmd="sudo apk add mesa-vulkan-swrast vulkan-loader libx11 libxkbcommon libxcursor libxrandr libxi"
+    cmd="sudo apk add xvfb xdotool mesa-vulkan-swrast vulkan-loader libx11 libxkbcommon libxcursor libxrandr libxi"
   else
     cmd="install a Vulkan driver (Mesa's lavapipe on a machine without a GPU), the Vulkan loader and the X11/xkbcommon libraries with this system's package manager"
   fi

@@ -3,6 +3,7 @@
 
 pub mod camera_control;
 pub mod cli;
+pub mod clock;
 pub mod dock;
 pub mod document;
 pub mod editor;

@@ -187,6 +187,49 @@ fn recovery_is_offered_after_a_crash() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The delay until the next frame the editor asked egui for (Duration::MAX: none).
+fn repaint_delay(harness: &Harness<'_, EditorApp>) -> std::time::Duration {
+    harness.output().viewport_output.get(&egui::ViewportId::ROOT).map_or(std::time::Duration::MAX, |v| v.repaint_delay)
+}
+
+#[test]
+fn an_idle_editor_writes_the_recovery_file_at_the_deadline() {
+    // An idle window runs frames only when one is asked for; the test plays the window's
+    // event loop: it lets time pass on the editor's clock only as far as the editor asked
+    // to be woken, with no input at all.
+    let dir = temp_dir("idle-autosave");
+    let state_dir = dir.join("state");
+    let recovery = state_dir.join("recovery.look-session.ron");
+    let mut harness = editor(&state_dir);
+    let clock = lookdev::clock::Clock::manual();
+    harness.state_mut().files.clock = clock.clone();
+    set_exposure(&mut harness, 2.0);
+    harness.run();
+    assert!(!recovery.exists(), "not yet: the edit is new");
+    let mut waited = std::time::Duration::ZERO;
+    for _ in 0..4 {
+        let delay = repaint_delay(&harness);
+        assert!(
+            delay <= std::time::Duration::from_secs(30) - waited,
+            "an idle editor with an unsaved edit must ask to be woken by the autosave deadline \
+             ({:?} after the edit), asked for {delay:?}",
+            std::time::Duration::from_secs(30) - waited
+        );
+        clock.advance(delay);
+        waited += delay;
+        harness.step();
+        if recovery.exists() {
+            break;
+        }
+    }
+    assert!(recovery.exists(), "the recovery file was written {waited:?} after the edit, with no input");
+    assert!(waited <= std::time::Duration::from_secs(30), "at the deadline, not later: {waited:?}");
+    let text = std::fs::read_to_string(&recovery).unwrap();
+    assert!(text.contains("exposure_ev: 2.0"), "the recovery holds the edit:\n{text}");
+    assert_eq!(repaint_delay(&harness), std::time::Duration::MAX, "nothing left to wait for once it is written");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// Mean of the RGB channels over the columns `x0..x1` of a screen image, rows `y0..y1`.
 fn mean_rgb(image: &image::RgbaImage, x0: u32, x1: u32, y0: u32, y1: u32) -> f64 {
     let mut sum = 0u64;

@@ -10,10 +10,11 @@
 //! `LOOKDEV_NO_NATIVE_DIALOGS=1` always uses the modal.
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use egui::{Color32, Key, KeyboardShortcut, Modifiers};
 
+use crate::clock::Clock;
 use crate::document::files::RecentFiles;
 use crate::document::recovery::{self, AUTOSAVE_INTERVAL_SECS, Recovery};
 use crate::state::EditorState;
@@ -114,6 +115,8 @@ pub struct FileUi {
     /// Ask for paths with the desktop's dialog (else the path modal); starts as
     /// [`native_dialogs_available`].
     pub native_dialogs: bool,
+    /// Where the autosave deadline reads the time (tests move a manual one).
+    pub clock: Clock,
     /// When the oldest change not yet in the recovery file was made.
     unsaved_since: Option<Instant>,
     remembered_revision: Option<u64>,
@@ -160,6 +163,7 @@ impl FileUi {
             show_notifications: false,
             allow_close: false,
             native_dialogs: native_dialogs_available(),
+            clock: Clock::system(),
             unsaved_since: None,
             remembered_revision: None,
             title: String::new(),
@@ -566,7 +570,11 @@ impl FileUi {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
             self.confirm = Some(Pending::Quit);
         }
-        self.autosave(state, Instant::now());
+        // The deadline wakes the editor: an idle window runs no frames, and the artist who
+        // steps away must still get the recovery file 30 s after the last edit.
+        if let Some(wait) = self.autosave(state, self.clock.now()) {
+            ctx.request_repaint_after(wait);
+        }
         let title = state.session.title();
         if title != self.title {
             ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
@@ -580,8 +588,9 @@ impl FileUi {
     }
 
     /// Keep the crash handler's copy current, and write the recovery file once edits have
-    /// waited [`AUTOSAVE_INTERVAL_SECS`].
-    pub fn autosave(&mut self, state: &mut EditorState, now: Instant) {
+    /// waited [`AUTOSAVE_INTERVAL_SECS`]. Returns how long the edits not yet written have
+    /// left to wait (None when none are waiting), for the frame to wake the editor then.
+    pub fn autosave(&mut self, state: &mut EditorState, now: Instant) -> Option<Duration> {
         let revision = state.session.revision();
         if self.remembered_revision != Some(revision) {
             self.remembered_revision = Some(revision);
@@ -589,12 +598,16 @@ impl FileUi {
         }
         if revision == state.session.autosaved_revision || !state.session.is_dirty() {
             self.unsaved_since = None;
-            return;
+            return None;
         }
         let since = *self.unsaved_since.get_or_insert(now);
-        if now.duration_since(since).as_secs_f64() >= AUTOSAVE_INTERVAL_SECS {
+        let waited = now.saturating_duration_since(since);
+        let interval = Duration::from_secs_f64(AUTOSAVE_INTERVAL_SECS);
+        if waited >= interval {
             self.autosave_now(state);
+            return None;
         }
+        Some(interval - waited)
     }
 
     /// Write the recovery file now.
