@@ -25,6 +25,7 @@ use std::path::{Component, Path, PathBuf};
 use anyhow::{Result, anyhow, bail};
 use clap::Args;
 use lookdev_renderer::scene::gltf_animation::{self, CameraAnimation, CameraAnimations, KeyInterpolation};
+use lookdev_renderer::scene::{CameraId, pick_camera};
 
 use crate::document::files;
 use crate::timeline::curve::Interpolation;
@@ -34,8 +35,9 @@ use crate::timeline::shot::{CameraKey, Shot};
 pub struct ImportShotArgs {
     /// The .gltf/.glb file with the camera animation.
     pub file: PathBuf,
-    /// The animated camera, by name or index (as `lookdev cameras` lists them); default: the
-    /// only animated one.
+    /// The animated camera: its name, `#N` (the file's camera N), `node:N` (the camera on
+    /// node N) or a bare number (its position as `lookdev cameras` lists them); default:
+    /// the only animated one.
     #[arg(long)]
     pub camera: Option<String>,
     /// The animation, by name or index (the file's order); default: the only one that moves
@@ -107,7 +109,8 @@ fn summary(animation: &CameraAnimation, shot: &Shot, out: &Path) -> String {
     )
 }
 
-/// Whether `selector` (a name, else an index) picks `(index, name)` among `all`.
+/// Whether `selector` (a name, else an index) picks `(index, name)` among `all` (the
+/// animations; cameras are picked with [`pick_camera`]).
 fn picks(selector: &str, all: &[(usize, &str)], index: usize, name: &str) -> bool {
     if all.iter().any(|(_, n)| *n == selector) {
         name == selector
@@ -128,15 +131,15 @@ pub fn select<'a>(
     camera: Option<&str>,
     animation: Option<&str>,
 ) -> Result<&'a CameraAnimation> {
-    let cameras: Vec<(usize, &str)> = found.cameras.iter().enumerate().map(|(i, n)| (i, n.as_str())).collect();
-    if let Some(c) = camera
-        && !cameras.iter().any(|&(i, n)| picks(c, &cameras, i, n))
-    {
-        if cameras.is_empty() {
-            bail!("{file}: no camera \"{c}\": the file has no perspective cameras");
+    let cameras: Vec<(usize, &str)> = found.cameras.iter().enumerate().map(|(i, c)| (i, c.name.as_str())).collect();
+    let picked = match camera {
+        Some(c) if cameras.is_empty() => bail!("{file}: no camera \"{c}\": the file has no perspective cameras"),
+        Some(c) => {
+            let ids: Vec<&CameraId> = found.cameras.iter().collect();
+            Some(pick_camera(c, &ids).map_err(|e| anyhow!("{file}: {e}"))?)
         }
-        bail!("{file}: no camera \"{c}\": the cameras are {}", list(&cameras));
-    }
+        None => None,
+    };
     let mut animations: Vec<(usize, &str)> = found
         .animations
         .iter()
@@ -145,15 +148,15 @@ pub fn select<'a>(
         .collect();
     animations.sort_unstable();
     animations.dedup();
-    let camera_ok = |index: usize, name: &str| camera.is_none_or(|c| picks(c, &cameras, index, name));
+    let camera_ok = |index: usize| picked.is_none_or(|p| p == index);
     let animation_ok = |index: usize, name: &str| animation.is_none_or(|a| picks(a, &animations, index, name));
     let candidates: Vec<&CameraAnimation> = found
         .animations
         .iter()
-        .filter(|a| camera_ok(a.camera_index, &a.camera_name) && animation_ok(a.animation_index, &a.animation_name))
+        .filter(|a| camera_ok(a.camera_index) && animation_ok(a.animation_index, &a.animation_name))
         .collect();
     if candidates.is_empty() {
-        return Err(no_match(found, file, (camera, animation), &cameras, &animations));
+        return Err(no_match(found, file, (camera, picked, animation), &cameras, &animations));
     }
     let mut picked_cameras: Vec<(usize, &str)> =
         candidates.iter().map(|a| (a.camera_index, a.camera_name.as_str())).collect();
@@ -179,23 +182,22 @@ pub fn select<'a>(
     Ok(candidates[0])
 }
 
-/// Why no animation matched `--camera` / `--animation` (`wanted`): a matching animation
-/// that could not be read says why; else the one sentence that names what the file has.
+/// Why no animation matched `--camera` / `--animation` (`wanted`: the camera as given and
+/// its position in the list, the animation as given): a matching animation that could not
+/// be read says why; else the one sentence that names what the file has.
 fn no_match(
     found: &CameraAnimations,
     file: &str,
-    wanted: (Option<&str>, Option<&str>),
+    wanted: (Option<&str>, Option<usize>, Option<&str>),
     cameras: &[(usize, &str)],
     animations: &[(usize, &str)],
 ) -> anyhow::Error {
-    let (camera, animation) = wanted;
-    let camera_ok = |index: usize, name: &str| camera.is_none_or(|c| picks(c, cameras, index, name));
+    let (camera, picked, animation) = wanted;
+    let camera_ok = |index: usize| picked.is_none_or(|p| p == index);
     let animation_ok = |index: usize, name: &str| animation.is_none_or(|a| picks(a, animations, index, name));
     // An animation that was meant but could not be read: say why.
-    if let Some(skipped) = found
-        .skipped
-        .iter()
-        .find(|s| camera_ok(s.camera_index, &s.camera_name) && animation_ok(s.animation_index, &s.animation_name))
+    if let Some(skipped) =
+        found.skipped.iter().find(|s| camera_ok(s.camera_index) && animation_ok(s.animation_index, &s.animation_name))
     {
         return anyhow!("{}", skipped.error);
     }

@@ -430,6 +430,14 @@ fn a_sequence_frame_equals_the_single_render_at_its_time() {
     );
     let csv = std::fs::read_to_string(seq.join("timing.csv")).unwrap();
     assert!(csv.starts_with("frame,time_s,") && csv.lines().count() == 4, "{csv}");
+    // A cell per column in every row: the first frame draws the shadow maps, the later ones
+    // reuse them, and their cells are empty rather than shifted.
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    assert!(rows.iter().all(|r| r.len() == rows[0].len()), "{csv}");
+    let shadow = rows[0].iter().position(|c| *c == "shadow map ms").expect("a shadow map column");
+    let gbuffer = rows[0].iter().position(|c| *c == "g-buffer ms").expect("a g-buffer column");
+    assert!(rows[1][shadow].parse::<f64>().is_ok() && rows[2][shadow].is_empty(), "{csv}");
+    assert!(rows[1..].iter().all(|r| r[gbuffer].parse::<f64>().is_ok()), "{csv}");
     // Frame 4 at 24 fps is t = 4/24 s: the single render there is bit-equal.
     let single = dir.join("single.png");
     let t = 4f32 / 24.0;
@@ -473,7 +481,10 @@ fn cameras_are_listed_and_picked_by_name_or_index() {
     let err = run_err(
         lookdev().args(["render", "--scene"]).arg(&file).args(["--camera", "nope", "--out"]).arg(dir.join("x.png")),
     );
-    assert!(err.contains("no camera \"nope\": the cameras are 0 \"main\""), "{err}");
+    assert!(
+        err.contains("no camera \"nope\": the cameras are 0 \"main\" (glTF camera #0, node 6 \"camera\")"),
+        "{err}"
+    );
     // The camera's aspect ratio (1.5) sets the output size when --size is not given.
     assert!(out.contains("aspect 1.500"), "{out}");
     let framed = dir.join("aspect.png");
@@ -482,4 +493,87 @@ fn cameras_are_listed_and_picked_by_name_or_index() {
     let (w, h) =
         (u32::from_be_bytes(png[16..20].try_into().unwrap()), u32::from_be_bytes(png[20..24].try_into().unwrap()));
     assert_eq!((w, h), (1280, 854), "1280 wide at aspect 1.5");
+}
+
+/// shapes.gltf with two more cameras, so the list (traversal order) differs from the file's
+/// camera and node numbering: node 8 (unnamed, glTF camera 2), node 6 ("main", camera 0),
+/// node 7 ("top rig", camera 1 "overhead").
+fn three_cameras(dir: &std::path::Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(repo("assets/shapes.gltf")).unwrap();
+    let mut gltf: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let perspective = serde_json::json!({"yfov": 0.9, "znear": 0.1, "zfar": 100});
+    let cameras = gltf["cameras"].as_array_mut().unwrap();
+    cameras.push(serde_json::json!({"name": "overhead", "type": "perspective", "perspective": perspective}));
+    cameras.push(serde_json::json!({"type": "perspective", "perspective": perspective}));
+    let nodes = gltf["nodes"].as_array_mut().unwrap();
+    assert_eq!(nodes.len(), 7, "shapes.gltf has 7 nodes, its camera on node 6");
+    // Looking straight down: a quarter turn about X.
+    let half = std::f32::consts::FRAC_1_SQRT_2;
+    nodes.push(serde_json::json!({"name": "top rig", "camera": 1, "translation": [0, 12, 0.1],
+        "rotation": [-half, 0, 0, half]}));
+    nodes.push(serde_json::json!({"camera": 2, "translation": [-6, 3, 6], "rotation": [-0.1, -0.38, -0.04, 0.92]}));
+    gltf["scenes"][0]["nodes"] = serde_json::json!([0, 1, 2, 3, 4, 5, 8, 6, 7]);
+    let path = dir.join("three-cameras.gltf");
+    std::fs::write(&path, gltf.to_string()).unwrap();
+    path
+}
+
+/// `render --camera` with `selector`, the picture's bytes and the line on stderr that names
+/// the camera.
+fn render_through(file: &std::path::Path, selector: &str, out: &std::path::Path) -> (Vec<u8>, String) {
+    let output = lookdev()
+        .args(["render", "--scene"])
+        .arg(file)
+        .args(["--camera", selector, "--size", "64x64", "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(output.status.success(), "--camera {selector}: {stderr}");
+    let line = stderr.lines().find(|l| l.starts_with("lookdev: using camera")).unwrap_or_default().to_string();
+    (std::fs::read(out).unwrap(), line)
+}
+
+#[test]
+fn cameras_are_listed_with_their_gltf_index_and_node_and_picked_by_either() {
+    let dir = out_dir("cameras-gltf");
+    let file = three_cameras(&dir);
+    let out = run_ok(lookdev().arg("cameras").arg(&file));
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 3, "{out}");
+    let starts = [
+        "0   camera 0                 #2    node 8                   eye (-6.000, 3.000, 6.000)",
+        "1   main                     #0    node 6 \"camera\"          eye (6.000, 4.000, 8.000)",
+        "2   overhead                 #1    node 7 \"top rig\"         eye (0.000, 12.000, 0.100)",
+    ];
+    for (line, start) in lines.iter().zip(starts) {
+        assert!(line.starts_with(start), "{line}\nshould start with\n{start}");
+    }
+    // `#N` is the glTF camera, `node:N` the node, a bare number the position in the list.
+    let (overhead, line) = render_through(&file, "#1", &dir.join("gltf-1.png"));
+    assert_eq!(line, "lookdev: using camera \"overhead\" (glTF camera #1, node 7 \"top rig\")");
+    assert_eq!(render_through(&file, "node:7", &dir.join("node-7.png")).0, overhead);
+    assert_eq!(render_through(&file, "overhead", &dir.join("overhead.png")).0, overhead);
+    let (first, line) = render_through(&file, "0", &dir.join("0.png"));
+    assert_eq!(line, "lookdev: using camera \"camera 0\" (glTF camera #2, node 8)");
+    assert_eq!(render_through(&file, "#2", &dir.join("gltf-2.png")).0, first);
+    assert_eq!(render_through(&file, "node:8", &dir.join("node-8.png")).0, first);
+    assert_ne!(first, overhead, "two cameras, two pictures");
+    // Nothing that names no camera renders: one sentence listing what there is.
+    for bad in ["#3", "node:5", "3", "nope"] {
+        let err = run_err(
+            lookdev().args(["render", "--scene"]).arg(&file).args(["--camera", bad, "--out"]).arg(dir.join("x.png")),
+        );
+        assert_eq!(
+            err,
+            format!(
+                "lookdev: no camera \"{bad}\": the cameras are 0 \"camera 0\" (glTF camera #2, node 8), \
+                 1 \"main\" (glTF camera #0, node 6 \"camera\"), 2 \"overhead\" (glTF camera #1, node 7 \"top rig\")"
+            )
+        );
+    }
+    assert!(!dir.join("x.png").exists());
+    // --help says what a bare number means.
+    let help = run_ok(lookdev().args(["render", "--help"]));
+    assert!(help.contains("node:N") && help.contains("not the glTF index"), "{help}");
 }

@@ -380,8 +380,18 @@ fn no_animated_camera_or_several_are_clear_errors() {
     assert_eq!(by_name.duration_s, 2.0);
     let (_, by_index) = import(&file, &out, &["--camera", "1"]);
     assert_eq!(by_index, by_name);
+    // ...or by the file's camera index, or by its node, as `render --camera` takes them.
+    for selector in ["#1", "node:2"] {
+        assert_eq!(import(&file, &out, &["--camera", selector]).1, by_name, "--camera {selector}");
+    }
     let line = run_err(lookdev().arg("import-shot").arg(&file).arg("--out").arg(&out).args(["--camera", "nope"]));
-    assert!(line.contains("no camera \"nope\": the cameras are 0 \"shotcam\", 1 \"othercam\""), "{line}");
+    assert!(
+        line.contains(
+            "no camera \"nope\": the cameras are 0 \"shotcam\" (glTF camera #0, node 1 \"a\"), \
+             1 \"othercam\" (glTF camera #1, node 2 \"b\")"
+        ),
+        "{line}"
+    );
     let line = run_err(lookdev().arg("import-shot").arg(&file).args(["--out", "x.ron"]));
     assert!(line.contains("must end in .shot.ron"), "{line}");
     std::fs::remove_dir_all(&dir).unwrap();

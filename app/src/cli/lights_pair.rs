@@ -12,7 +12,9 @@ use anyhow::{Result, bail};
 use lookdev_renderer::{DebugView, FrameInput, Gpu, RenderPath};
 
 use super::bench::{PassSamples, json_string, percentile};
-use super::{BenchArgs, PassStats, check_frames, gpu_errors, renderer_on, require_timestamps, setup, write_atomic};
+use super::{
+    BenchArgs, PassStats, check_frames, gpu_errors, progress_bar, renderer_on, require_timestamps, setup, write_atomic,
+};
 use crate::document::files;
 
 /// One light count's medians.
@@ -68,7 +70,9 @@ pub fn lights_pair(args: &BenchArgs, counts: [usize; 2]) -> Result<LightsPair> {
     }
     const WARM_UP: u32 = 3;
     let mut samples = [PassSamples::default(), PassSamples::default()];
+    let bar = progress_bar(u64::from(args.frames + WARM_UP), &format!("frame pairs ({WARM_UP} warm-up)"));
     for frame in 0..args.frames + WARM_UP {
+        bar.inc(1);
         for (side, (_, setup, renderer)) in sides.iter_mut().enumerate() {
             let input = FrameInput { camera: &setup.camera, look: &setup.look, view: DebugView::Final };
             renderer.invalidate_shadows();
@@ -79,6 +83,7 @@ pub fn lights_pair(args: &BenchArgs, counts: [usize; 2]) -> Result<LightsPair> {
             samples[side].record(renderer);
         }
     }
+    bar.finish_and_clear();
     gpu_errors("benchmarking the light counts")?;
     let [first_totals, second_totals] = [0, 1].map(|side| samples[side].gpu_totals());
     let mut pair_ratios: Vec<f64> = second_totals.iter().zip(first_totals).map(|(b, a)| b / a.max(1e-9)).collect();

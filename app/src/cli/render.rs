@@ -4,9 +4,9 @@
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
-use lookdev_renderer::{Camera, DebugView, FrameInput, LookSettings, Renderer};
+use lookdev_renderer::{Camera, DebugView, FrameInput, LookSettings, PassTime, Renderer};
 
-use super::{RenderArgs, SceneArgs, Setup, gpu_errors, headless_renderer, setup, write_atomic};
+use super::{RenderArgs, SceneArgs, Setup, gpu_errors, headless_renderer, progress_bar, setup, write_atomic};
 use crate::document::files;
 
 /// The camera and look of `setup` at `time_s` (the shot's, unless --eye/--target fix the
@@ -25,7 +25,7 @@ fn frame_at(setup: &Setup, args: &SceneArgs, time_s: f32) -> (Camera, LookSettin
     }
 }
 
-fn view_named(name: &str) -> Result<DebugView> {
+pub(super) fn view_named(name: &str) -> Result<DebugView> {
     DebugView::from_name(name).ok_or_else(|| {
         let names: Vec<&str> = DebugView::ALL.iter().map(|v| v.name()).collect();
         anyhow!("unknown view \"{name}\": the views are {}", names.join(", "))
@@ -82,7 +82,8 @@ pub fn render(args: &RenderArgs) -> Result<()> {
 /// `render --shot FILE --frames A..B --fps N --out DIR/`: frame N rendered at N/fps (the
 /// same time a single `--time` render of it uses) as `DIR/frame-0000N.png`, with
 /// `frames.jsonl` (each frame's time, camera and keyed values) and `timing.csv` (each
-/// pass's GPU time per frame), and a progress bar with the time left.
+/// pass's GPU time per frame, [`timing_csv`]), both written atomically once the last frame
+/// is, and a progress bar with the time left.
 fn render_sequence(args: &RenderArgs, view: DebugView, (first, last): (u32, u32)) -> Result<()> {
     let Some(shot_path) = args.shot.as_deref() else { bail!("--frames needs --shot: it renders frames of a shot") };
     if args.time.is_some() {
@@ -108,13 +109,9 @@ fn render_sequence(args: &RenderArgs, view: DebugView, (first, last): (u32, u32)
     let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
     renderer.set_profiling(renderer.can_profile());
     let count = u64::from(last - first + 1);
-    let bar = indicatif::ProgressBar::new(count).with_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} frames, {elapsed} elapsed, ETA {eta}")
-            .expect("a valid progress template"),
-    );
+    let bar = progress_bar(count, "frames");
     let mut jsonl = String::new();
-    let mut timing_header: Vec<&'static str> = Vec::new();
-    let mut timing_rows = String::new();
+    let mut timings = Vec::new();
     for n in first..=last {
         let time_s = n as f32 / fps;
         let (camera, look, keyed) = frame_at(&setup, &args.scene, time_s);
@@ -136,25 +133,108 @@ fn render_sequence(args: &RenderArgs, view: DebugView, (first, last): (u32, u32)
         });
         jsonl.push_str(&line.to_string());
         jsonl.push('\n');
-        let timings = renderer.last_timings();
-        if timing_header.is_empty() {
-            timing_header = timings.iter().map(|t| t.label).collect();
-        }
-        let cells: Vec<String> = timing_header
-            .iter()
-            .map(|l| timings.iter().find(|t| t.label == *l).map_or(String::new(), |t| format!("{:.3}", t.ms)))
-            .collect();
-        timing_rows.push_str(&format!("{n},{time_s},{}\n", cells.join(",")));
+        timings.push(FrameTimes { frame: n, time_s, passes: renderer.last_timings().to_vec() });
         bar.inc(1);
     }
     bar.finish_and_clear();
     files::write_atomic(&dir.join("frames.jsonl"), jsonl.as_bytes())?;
-    let header = std::iter::once("frame".to_string())
-        .chain(std::iter::once("time_s".to_string()))
-        .chain(timing_header.iter().map(|l| format!("{l} ms")))
-        .collect::<Vec<_>>()
-        .join(",");
-    files::write_atomic(&dir.join("timing.csv"), format!("{header}\n{timing_rows}").as_bytes())?;
+    files::write_atomic(&dir.join("timing.csv"), timing_csv(&timings).as_bytes())?;
     eprintln!("lookdev: wrote {count} frames to {} ({})", dir.display(), gpu.adapter_description());
     Ok(())
+}
+
+/// One frame of a sequence as `timing.csv` records it.
+struct FrameTimes {
+    frame: u32,
+    time_s: f32,
+    /// The passes that ran, in the order they ran.
+    passes: Vec<PassTime>,
+}
+
+/// `timing.csv`: `frame,time_s,` then a `LABEL ms` column per pass that ran in any frame
+/// ([`pass_columns`]), one row per frame, empty where the pass did not run in that frame.
+fn timing_csv(frames: &[FrameTimes]) -> String {
+    let orders: Vec<Vec<&str>> = frames.iter().map(|f| f.passes.iter().map(|p| p.label).collect()).collect();
+    let columns = pass_columns(&orders);
+    let mut csv = String::from("frame,time_s");
+    for label in &columns {
+        csv.push_str(&format!(",{label} ms"));
+    }
+    csv.push('\n');
+    for f in frames {
+        csv.push_str(&format!("{},{}", f.frame, f.time_s));
+        for label in &columns {
+            let ms = f.passes.iter().find(|p| p.label == *label);
+            csv.push_str(&ms.map_or(",".to_string(), |p| format!(",{:.3}", p.ms)));
+        }
+        csv.push('\n');
+    }
+    csv
+}
+
+/// The union of the frames' passes, each frame's in the order it ran them: a pass first
+/// seen in a later frame goes where it sits in that frame relative to the passes already
+/// known (after the pass before it there; the first of its frame before the first known
+/// pass after it, else last). Passes that stop running keep their column.
+fn pass_columns<'a>(frames: &[Vec<&'a str>]) -> Vec<&'a str> {
+    let mut columns: Vec<&str> = Vec::new();
+    for frame in frames {
+        for (i, &pass) in frame.iter().enumerate() {
+            if columns.contains(&pass) {
+                continue;
+            }
+            let position = |label: &str| columns.iter().position(|c| *c == label);
+            let at = match i.checked_sub(1) {
+                // The pass before it in this frame is known by now.
+                Some(before) => position(frame[before]).map_or(columns.len(), |p| p + 1),
+                None => frame[1..].iter().find_map(|&after| position(after)).unwrap_or(columns.len()),
+            };
+            columns.insert(at, pass);
+        }
+    }
+    columns
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frames(list: &[&[&'static str]]) -> Vec<Vec<&'static str>> {
+        list.iter().map(|f| f.to_vec()).collect()
+    }
+
+    #[test]
+    fn the_columns_are_every_pass_of_every_frame_in_frame_order() {
+        // The first frame's passes, as they ran.
+        assert_eq!(pass_columns(&frames(&[&["shadow", "gbuffer", "tonemap"]])), ["shadow", "gbuffer", "tonemap"]);
+        // A pass that first runs later goes after the pass before it in its frame.
+        let later = frames(&[&["gbuffer", "lights", "tonemap"], &["gbuffer", "lights", "transparent", "tonemap"]]);
+        assert_eq!(pass_columns(&later), ["gbuffer", "lights", "transparent", "tonemap"]);
+        // ...or, first in its frame, before the first known pass after it; else last.
+        let first = frames(&[&["gbuffer", "lights", "tonemap"], &["shadow", "lights"], &["bloom"]]);
+        assert_eq!(pass_columns(&first), ["gbuffer", "shadow", "lights", "tonemap", "bloom"]);
+        // Passes that stop running keep their column; a frame that runs none adds none.
+        let gone = frames(&[&["shadow", "gbuffer", "tonemap"], &["gbuffer"], &[]]);
+        assert_eq!(pass_columns(&gone), ["shadow", "gbuffer", "tonemap"]);
+        // A frame that runs the known passes in another order keeps the first order, and
+        // places its new ones by its own neighbours.
+        let reordered = frames(&[&["a", "b", "c"], &["c", "x", "a", "y"]]);
+        assert_eq!(pass_columns(&reordered), ["a", "y", "b", "c", "x"]);
+        // Several new passes in a row keep their frame's order.
+        let run = frames(&[&["a", "d"], &["a", "b", "c", "d"]]);
+        assert_eq!(pass_columns(&run), ["a", "b", "c", "d"]);
+    }
+
+    #[test]
+    fn every_row_has_a_cell_per_column_and_an_absent_pass_is_empty() {
+        let pass = |label: &'static str, ms: f64| PassTime { label, ms };
+        let frames = [
+            FrameTimes { frame: 3, time_s: 0.125, passes: vec![pass("shadow map", 2.0), pass("g-buffer", 1.5)] },
+            FrameTimes { frame: 4, time_s: 0.25, passes: vec![pass("g-buffer", 1.25), pass("transparent", 0.5)] },
+        ];
+        assert_eq!(
+            timing_csv(&frames),
+            "frame,time_s,shadow map ms,g-buffer ms,transparent ms\n3,0.125,2.000,1.500,\n4,0.25,,1.250,0.500\n"
+        );
+    }
 }

@@ -107,10 +107,14 @@ fn scene_facts_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         ui.horizontal_wrapped(|ui| {
             ui.weak("Cameras:");
             for (i, named) in state.scene.cameras.clone().into_iter().enumerate() {
-                let tip = format!("Look through camera {i} \"{}\" of the scene file (--camera {i})", named.name);
-                if ui.small_button(&named.name).on_hover_text(tip).clicked() {
+                let name = &named.id.name;
+                let tip = format!(
+                    "Look through camera {i} \"{name}\" of the scene file, {} (--camera {i})",
+                    named.id.origin()
+                );
+                if ui.small_button(name).on_hover_text(tip).clicked() {
                     state.session.end_gesture();
-                    state.set_camera(named.camera, &format!("Use camera {}", named.name));
+                    state.set_camera(named.camera, &format!("Use camera {name}"));
                     state.session.end_gesture();
                     changed = true;
                 }

@@ -57,6 +57,7 @@ use std::path::Path;
 use glam::{Mat3, Mat4, Quat, Vec3, Vec4};
 use gltf::animation::{Interpolation as GltfInterpolation, Property};
 
+use super::CameraId;
 use super::gltf_import::{SceneError, parse_document, read_file, read_floats};
 
 /// A linear key sequence is kept (not baked) when it follows the glTF pose this closely
@@ -117,7 +118,8 @@ impl BakeReason {
 /// One glTF animation's motion of one camera.
 #[derive(Clone, Debug)]
 pub struct CameraAnimation {
-    /// The camera's index in the file's camera list (as `lookdev cameras` numbers them).
+    /// The camera's position in the list `lookdev cameras` prints (the importer's order;
+    /// its glTF camera index is in [`CameraAnimations::cameras`]).
     pub camera_index: usize,
     pub camera_name: String,
     /// The camera's node: its name, else `node N`.
@@ -184,8 +186,9 @@ pub struct CameraAnimations {
     pub skipped: Vec<SkippedAnimation>,
     /// Non-fatal problems, one sentence each naming the file.
     pub warnings: Vec<String>,
-    /// Every perspective camera of the file by index (as `lookdev cameras` lists them).
-    pub cameras: Vec<String>,
+    /// Every perspective camera of the file, in the order `lookdev cameras` lists them,
+    /// with its glTF camera index and node (what `--camera` picks it by).
+    pub cameras: Vec<CameraId>,
 }
 
 /// Reads the camera animations of a .gltf/.glb file; `frame_rate` is the rate curves are
@@ -209,7 +212,7 @@ pub fn camera_animations_from_slice(
     let invalid = |message: String| SceneError::Invalid { file: label.to_string(), message };
     let hierarchy = Hierarchy::of(&document).map_err(invalid)?;
     let mut found =
-        CameraAnimations { cameras: hierarchy.cameras.iter().map(|c| c.name.clone()).collect(), ..Default::default() };
+        CameraAnimations { cameras: hierarchy.cameras.iter().map(|c| c.id.clone()).collect(), ..Default::default() };
     for animation in document.animations() {
         let animation_name = animation_name(&animation);
         let animation_label = match animation.name() {
@@ -230,7 +233,7 @@ pub fn camera_animations_from_slice(
             }
         }
         for camera in &hierarchy.cameras {
-            let chain = hierarchy.chain(camera.node);
+            let chain = hierarchy.chain(camera.id.node);
             if !chain.iter().copied().any(moves) {
                 continue;
             }
@@ -241,10 +244,10 @@ pub fn camera_animations_from_slice(
                     animation_index: animation.index(),
                     animation_name: animation_name.clone(),
                     camera_index: camera.index,
-                    camera_name: camera.name.clone(),
+                    camera_name: camera.id.name.clone(),
                     error: invalid(format!(
                         "{animation_label} cannot be imported for camera \"{}\": {message}",
-                        camera.name
+                        camera.id.name
                     )),
                 }),
             }
@@ -265,8 +268,8 @@ pub fn camera_animations_from_slice(
 #[derive(Clone, Debug)]
 struct CameraNode {
     index: usize,
-    node: usize,
-    name: String,
+    /// Its name, glTF camera index and node.
+    id: CameraId,
     fov_y_rad: f32,
     near_m: f32,
     far_m: f32,
@@ -325,8 +328,12 @@ impl Hierarchy {
                         let aspect_ratio = p.aspect_ratio().filter(|a| a.is_finite() && *a > 0.0);
                         cameras.push(CameraNode {
                             index,
-                            node: node.index(),
-                            name,
+                            id: CameraId {
+                                name,
+                                gltf_camera: camera.index(),
+                                node: node.index(),
+                                node_name: node.name().map(str::to_string),
+                            },
                             fov_y_rad: fov,
                             near_m: near,
                             far_m: far,
@@ -653,11 +660,10 @@ fn import_pair(
 ) -> Result<CameraAnimation, String> {
     let eval = chain_eval(document, buffers, animation, chain, warnings)?;
     let motion = camera_motion(&eval, camera.fov_y_rad, fps)?;
-    let node_name = document.nodes().nth(camera.node).and_then(|n| n.name().map(str::to_string));
     Ok(CameraAnimation {
         camera_index: camera.index,
-        camera_name: camera.name.clone(),
-        node_name: node_name.unwrap_or_else(|| format!("node {}", camera.node)),
+        camera_name: camera.id.name.clone(),
+        node_name: camera.id.node_name.clone().unwrap_or_else(|| format!("node {}", camera.id.node)),
         animation_index: animation.index(),
         animation_name: animation_name(animation),
         keys: motion.keys,

@@ -7,12 +7,15 @@
 //! deterministically, and [`gltf_import`] reads .gltf/.glb files.
 
 pub mod builtin;
+pub mod camera_id;
 pub mod closed;
 pub mod gltf_animation;
 pub mod gltf_import;
 pub mod shapes;
 
 use glam::{Mat4, Vec3};
+
+pub use camera_id::{CameraId, pick_camera};
 
 /// One vertex as the geometry passes read it (object space).
 #[repr(C)]
@@ -325,10 +328,11 @@ impl LocalLight {
     }
 }
 
-/// A camera of a scene file with its name.
+/// A camera of a scene file with its name and where the file holds it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NamedCamera {
-    pub name: String,
+    /// Its name, glTF camera index and node (what `--camera` picks it by).
+    pub id: CameraId,
     pub camera: Camera,
     /// The camera's width / height (glTF `aspectRatio`), when the file gives one: the
     /// command line renders through it at that aspect unless `--size` says otherwise.
@@ -336,23 +340,12 @@ pub struct NamedCamera {
 }
 
 impl Scene {
-    /// The camera `name_or_index` names (its name, else its index in [`Scene::cameras`]), or
-    /// a sentence listing the cameras there are.
-    pub fn find_camera(&self, name_or_index: &str) -> Result<&NamedCamera, String> {
-        if let Some(c) = self.cameras.iter().find(|c| c.name == name_or_index) {
-            return Ok(c);
-        }
-        if let Ok(i) = name_or_index.trim().parse::<usize>()
-            && let Some(c) = self.cameras.get(i)
-        {
-            return Ok(c);
-        }
-        let names: Vec<String> = self.cameras.iter().enumerate().map(|(i, c)| format!("{i} \"{}\"", c.name)).collect();
-        Err(if names.is_empty() {
-            format!("no camera \"{name_or_index}\": the scene has no cameras of its own")
-        } else {
-            format!("no camera \"{name_or_index}\": the cameras are {}", names.join(", "))
-        })
+    /// The camera `selector` names (its name, `#N` its glTF camera index, `node:N` its
+    /// node, else its position in [`Scene::cameras`]; see [`camera_id`]), or a sentence
+    /// listing the cameras there are.
+    pub fn find_camera(&self, selector: &str) -> Result<&NamedCamera, String> {
+        let ids: Vec<&CameraId> = self.cameras.iter().map(|c| &c.id).collect();
+        pick_camera(selector, &ids).map(|i| &self.cameras[i])
     }
 }
 
@@ -415,8 +408,8 @@ pub struct Scene {
     pub sun: Option<Sun>,
     /// The scene's own camera (a built-in scene's default, a glTF file's first camera).
     pub camera: Option<Camera>,
-    /// Every camera a glTF file has, in node order, with its name (`lookdev cameras`,
-    /// `--camera NAME|INDEX`, the editor's scene panel).
+    /// Every perspective camera a glTF file has, in traversal order, with its name, glTF
+    /// camera index and node (`lookdev cameras`, `--camera`, the editor's scene panel).
     pub cameras: Vec<NamedCamera>,
     /// What the importer ignored or repaired, one sentence each naming the file (the
     /// command line prints them, the editor shows them in its log).

@@ -14,8 +14,8 @@ use super::data::{read_floats, read_indices};
 use super::images::{Decoded, decode_image, decode_images, image_file};
 use super::{MAX_LIGHT_INTENSITY, root_nodes};
 use crate::scene::{
-    AlphaMode, Camera, LocalLight, LocalLightKind, Material, Mesh, MetallicRoughness, MipFilter, NamedCamera, Object,
-    Sampler, Scene, Sun, Texture, TextureSlot, UvTransform, Vertex, Wrap, shapes,
+    AlphaMode, Camera, CameraId, LocalLight, LocalLightKind, Material, Mesh, MetallicRoughness, MipFilter, NamedCamera,
+    Object, Sampler, Scene, Sun, Texture, TextureSlot, UvTransform, Vertex, Wrap, shapes,
 };
 
 impl<'a> Importer<'a> {
@@ -250,7 +250,13 @@ impl Importer<'_> {
             .or_else(|| node.name().map(str::to_string))
             .unwrap_or_else(|| format!("camera {}", self.scene.cameras.len()));
         let aspect_ratio = p.aspect_ratio().filter(|a| a.is_finite() && *a > 0.01 && *a < 100.0);
-        self.scene.cameras.push(NamedCamera { name, camera: converted, aspect_ratio });
+        let id = CameraId {
+            name,
+            gltf_camera: camera.index(),
+            node: node.index(),
+            node_name: node.name().map(str::to_string),
+        };
+        self.scene.cameras.push(NamedCamera { id, camera: converted, aspect_ratio });
         // The first camera is the scene's own.
         self.scene.camera.get_or_insert(converted);
     }

@@ -2,7 +2,7 @@ use glam::Vec3;
 
 use super::data::{decode_base64, percent_decode};
 use super::*;
-use crate::scene::{AlphaMode, LocalLight, LocalLightKind, Material, MetallicRoughness};
+use crate::scene::{AlphaMode, CameraId, LocalLight, LocalLightKind, Material, MetallicRoughness};
 
 fn encode_base64(data: &[u8]) -> String {
     const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -176,11 +176,60 @@ fn every_camera_is_listed_by_name() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/shapes.gltf");
     let scene = load(&path).unwrap();
     assert_eq!(scene.cameras.len(), 1);
-    assert_eq!(scene.cameras[0].name, "main");
+    assert_eq!(scene.cameras[0].id.name, "main");
     assert_eq!(Some(scene.cameras[0].camera), scene.camera, "the first camera is the scene's own");
-    assert_eq!(scene.find_camera("0").unwrap().name, "main");
+    assert_eq!(scene.find_camera("0").unwrap().id.name, "main");
     let err = scene.find_camera("side").unwrap_err();
-    assert_eq!(err, "no camera \"side\": the cameras are 0 \"main\"");
+    assert_eq!(err, "no camera \"side\": the cameras are 0 \"main\" (glTF camera #0, node 6 \"camera\")");
+}
+
+/// Cameras listed in traversal order keep the file's own camera and node indices: the
+/// first camera the importer meets here is the file's camera 2, on node 4.
+#[test]
+fn cameras_keep_their_gltf_index_and_node() {
+    let perspective = r#""type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}"#;
+    let json = format!(
+        r#"{{
+  "asset": {{"version": "2.0"}},
+  "scene": 0,
+  "scenes": [{{"nodes": [4, 0, 1]}}],
+  "nodes": [
+    {{"name": "rig", "children": [3]}},
+    {{"name": "far node", "camera": 0, "translation": [0, 0, 9]}},
+    {{"name": "unused", "camera": 1}},
+    {{"camera": 1, "translation": [0, 2, 0]}},
+    {{"name": "close", "camera": 2}}
+  ],
+  "cameras": [{{"name": "wide", {perspective}}}, {{{perspective}}}, {{{perspective}}}]
+}}"#
+    );
+    let scene = load_from_slice(json.as_bytes(), "mem/cams.gltf", None).unwrap();
+    let ids: Vec<&CameraId> = scene.cameras.iter().map(|c| &c.id).collect();
+    let id = |name: &str, gltf_camera, node, node_name: Option<&str>| CameraId {
+        name: name.into(),
+        gltf_camera,
+        node,
+        node_name: node_name.map(str::to_string),
+    };
+    // Node 4 (camera 2, named after its node), node 0's child 3 (camera 1, no names at all:
+    // `camera N` by its position), node 1 (camera 0, its own name); node 2 is in no scene.
+    assert_eq!(
+        ids,
+        [&id("close", 2, 4, Some("close")), &id("camera 1", 1, 3, None), &id("wide", 0, 1, Some("far node"))]
+    );
+    assert_eq!(scene.cameras[2].camera.eye, Vec3::new(0.0, 0.0, 9.0));
+    assert_eq!(scene.camera, Some(scene.cameras[0].camera), "the first listed camera is the scene's own");
+    let picked = |selector: &str| scene.find_camera(selector).map(|c| c.id.name.as_str());
+    assert_eq!(picked("#0"), Ok("wide"));
+    assert_eq!(picked("#2"), Ok("close"));
+    assert_eq!(picked("node:3"), Ok("camera 1"));
+    assert_eq!(picked("0"), Ok("close"), "a bare number is the position in the list");
+    assert_eq!(picked("camera 1"), Ok("camera 1"));
+    assert_eq!(
+        picked("node:2").unwrap_err(),
+        "no camera \"node:2\": the cameras are 0 \"close\" (glTF camera #2, node 4), \
+         1 \"camera 1\" (glTF camera #1, node 3), 2 \"wide\" (glTF camera #0, node 1 \"far node\")"
+    );
 }
 
 #[test]
