@@ -30,6 +30,7 @@ fn main() {
             }
             None if bench.tiers => cli::bench_tiers(bench).map(|table| print!("{table}")),
             None if bench.interactive => cli::bench_interactive(bench).map(|table| print!("{table}")),
+            None if bench.view == cli::ALL_VIEWS => cli::bench_views(bench).map(|table| print!("{table}")),
             None => cli::bench(bench).map(|report| print!("{}", cli::format_report(&report))),
         },
         Some(Command::Cameras(args)) => cli::cameras(args).map(|text| print!("{text}")),

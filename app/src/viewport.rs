@@ -247,6 +247,12 @@ impl Viewport {
         &self.renderer
     }
 
+    /// Build every debug view's pipeline on a thread of its own, so that switching views
+    /// never waits for a compile ([`Renderer::build_view_pipelines_in_background`]).
+    pub fn build_view_pipelines_in_background(&mut self) {
+        self.renderer.build_view_pipelines_in_background();
+    }
+
     /// Unregister the textures egui shows this viewport through (before it is replaced).
     pub fn release(&self, render_state: &egui_wgpu::RenderState) {
         let mut egui_renderer = render_state.renderer.write();

@@ -19,6 +19,20 @@
 
 // VIEW_* ids: generated from `DebugView::ALL` (views.rs `wgsl_view_ids`), prepended by shader.rs.
 
+// The view this pipeline draws. passes/debug_view.rs builds one pipeline per view with its
+// id here, so only that view's case of the switches below is compiled (a software
+// rasteriser runs every case of a switch on a uniform); the general pipeline leaves it at
+// VIEW_FROM_UNIFORM and `frame.debug_view` decides.
+const VIEW_FROM_UNIFORM: u32 = 4294967295u;
+override DEBUG_VIEW: u32 = VIEW_FROM_UNIFORM;
+
+fn shown_view() -> u32 {
+    if (DEBUG_VIEW == VIEW_FROM_UNIFORM) {
+        return frame.debug_view;
+    }
+    return DEBUG_VIEW;
+}
+
 fn dof_on() -> bool {
     return frame.dof_enabled > 0.5;
 }
@@ -42,7 +56,7 @@ fn blurred_ao(uv: vec2<f32>) -> vec3<f32> {
 
 // Raw values of the view at a pixel.
 fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
-    let id = frame.debug_view;
+    let id = shown_view();
     let depth = textureLoad(gbuf_depth, pixel, 0).r;
     let sky = is_sky(depth);
     switch id {
@@ -157,19 +171,21 @@ fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
 
 // Heatmap colours: 0 lights black, then blue, cyan, green, yellow, orange; red at or above budget.
 fn heat_color(count: f32, budget: f32) -> vec3<f32> {
-    if (count < 0.5) {
-        return vec3<f32>(0.0, 0.0, 0.0);
-    }
-    if (count >= budget - 0.5) {
-        return vec3<f32>(1.0, 0.0, 0.0);
-    }
     let t = clamp((count - 1.0) / max(budget - 2.0, 1.0), 0.0, 1.0);
-    let stops = array<vec3<f32>, 5>(
-        vec3<f32>(0.05, 0.15, 0.9), vec3<f32>(0.0, 0.8, 0.9), vec3<f32>(0.1, 0.85, 0.2),
-        vec3<f32>(0.95, 0.95, 0.1), vec3<f32>(1.0, 0.55, 0.0));
+    // The stops blue, cyan, green, yellow, orange, interpolated between the two around x.
+    // Chosen by `select`, not by indexing a local array (a software rasteriser spills it to
+    // memory and gathers from it per pixel) or by branches (it runs both sides).
+    let s0 = vec3<f32>(0.05, 0.15, 0.9);
+    let s1 = vec3<f32>(0.0, 0.8, 0.9);
+    let s2 = vec3<f32>(0.1, 0.85, 0.2);
+    let s3 = vec3<f32>(0.95, 0.95, 0.1);
+    let s4 = vec3<f32>(1.0, 0.55, 0.0);
     let x = t * 4.0;
-    let i = min(u32(x), 3u);
-    return mix(stops[i], stops[i + 1u], x - f32(i));
+    let upper = select(mix(s3, s4, x - 3.0), mix(s2, s3, x - 2.0), x < 3.0);
+    let lower = select(mix(s1, s2, x - 1.0), mix(s0, s1, x), x < 1.0);
+    let ramp = select(upper, lower, x < 2.0);
+    let over_budget = select(ramp, vec3<f32>(1.0, 0.0, 0.0), count >= budget - 0.5);
+    return select(over_budget, vec3<f32>(0.0), count < 0.5);
 }
 
 fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
@@ -185,7 +201,7 @@ fn debug_data_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
 fn debug_display_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(in.position.xy);
     let data = view_data(pixel, in.uv);
-    let id = frame.debug_view;
+    let id = shown_view();
     var color: vec3<f32>;
     switch id {
         case VIEW_DEPTH: {
@@ -206,25 +222,24 @@ fn debug_display_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         }
         case VIEW_HEATMAP: {
             let budget = frame.heatmap_budget_lights;
-            color = heat_color(data.r, budget);
-            // A focused light: its reach at full strength, everything else dimmed (a tenth in
-            // linear light, about a third once sRGB-encoded).
-            if (frame.heatmap_focus > 0.5 && data.g < 0.5) {
-                color = color * 0.1 + vec3<f32>(0.01);
-            }
-            // Legend: budget + 1 cells along the bottom-left, 0 .. budget lights.
+            // Legend: budget + 1 cells along the bottom-left, 0 .. budget lights, framed in
+            // white with white dividers. One palette lookup per pixel (the legend cell's
+            // count inside the legend, else the pixel's) and no branches: a software
+            // rasteriser would run both sides of each.
             let cell = 18.0;
             let p = in.position.xy;
             let bottom = frame.viewport.y - 8.0;
-            if (p.y > bottom - cell && p.y < bottom && p.x > 8.0 && p.x < 8.0 + cell * (budget + 1.0)) {
-                let index = floor((p.x - 8.0) / cell);
-                color = heat_color(index, budget);
-                if (fract((p.x - 8.0) / cell) < 0.08) {
-                    color = vec3<f32>(1.0);
-                }
-            } else if (p.y > bottom - cell - 2.0 && p.y < bottom + 2.0 && p.x > 6.0 && p.x < 10.0 + cell * (budget + 1.0)) {
-                color = vec3<f32>(1.0);
-            }
+            let legend_width = cell * (budget + 1.0);
+            let in_cells = p.y > bottom - cell && p.y < bottom && p.x > 8.0 && p.x < 8.0 + legend_width;
+            let in_frame = p.y > bottom - cell - 2.0 && p.y < bottom + 2.0 && p.x > 6.0 && p.x < 10.0 + legend_width;
+            let index = floor((p.x - 8.0) / cell);
+            var heat = heat_color(select(data.r, index, in_cells), budget);
+            // A focused light: its reach at full strength, everything else dimmed (a tenth in
+            // linear light, about a third once sRGB-encoded).
+            let dimmed = frame.heatmap_focus > 0.5 && data.g < 0.5 && !in_cells;
+            heat = select(heat, heat * 0.1 + vec3<f32>(0.01), dimmed);
+            let divider = in_cells && fract((p.x - 8.0) / cell) < 0.08;
+            color = select(heat, vec3<f32>(1.0), divider || (in_frame && !in_cells));
         }
         case VIEW_SHADOW, VIEW_SHADOW_MAP, VIEW_OCCLUSION, VIEW_SSAO, VIEW_SSAO_RAW, VIEW_SSAO_WIDE, VIEW_SSAO_TIGHT, VIEW_SSAO_REFERENCE: {
             color = vec3<f32>(data.r);
@@ -246,11 +261,14 @@ fn debug_display_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         }
         case VIEW_DOF_LEVELS: {
             // Grey sharp -> blue level 1 -> green level 2 -> red level 3.
-            let stops = array<vec3<f32>, 4>(vec3<f32>(0.25), vec3<f32>(0.1, 0.35, 1.0),
-                                            vec3<f32>(0.1, 0.85, 0.2), vec3<f32>(1.0, 0.15, 0.1));
+            // (Chosen by `select`, as in `heat_color`.)
+            let s0 = vec3<f32>(0.25);
+            let s1 = vec3<f32>(0.1, 0.35, 1.0);
+            let s2 = vec3<f32>(0.1, 0.85, 0.2);
+            let s3 = vec3<f32>(1.0, 0.15, 0.1);
             let p = clamp(data.r, 0.0, 3.0);
-            let i = min(u32(floor(p)), 2u);
-            color = srgb_to_linear(mix(stops[i], stops[i + 1u], p - f32(i)));
+            let blend = select(select(mix(s2, s3, p - 2.0), mix(s1, s2, p - 1.0), p < 2.0), mix(s0, s1, p), p < 1.0);
+            color = srgb_to_linear(blend);
             // Hatch the pixels that took the blurred CoC (behind their neighbourhood) where
             // it made them blurrier than their own CoC.
             let own = abs(signed_coc(textureLoad(gbuf_depth, pixel, 0).r));

@@ -379,6 +379,11 @@ impl Renderer {
         self.profiling = on && self.timer.is_some();
     }
 
+    /// Whether frames are timed per pass ([`Renderer::set_profiling`]).
+    pub fn is_profiling(&self) -> bool {
+        self.profiling
+    }
+
     pub fn can_profile(&self) -> bool {
         self.timer.is_some()
     }
@@ -519,6 +524,18 @@ impl Renderer {
         self.passes.lights.visible_lights(&self.gpu_scene, &self.camera_frustum(camera))
     }
 
+    /// Build every debug view's own pipeline now, so that switching views never waits for a
+    /// compile (a view is otherwise built when first shown).
+    pub fn build_view_pipelines(&mut self) {
+        self.passes.debug.build_all();
+    }
+
+    /// [`Renderer::build_view_pipelines`] on a thread of its own: each view's pipeline is
+    /// used from the first frame after it is done (the editor, as it starts).
+    pub fn build_view_pipelines_in_background(&mut self) {
+        self.passes.debug.build_all_in_background();
+    }
+
     /// Whether the passes draw with pipelines specialised for the frame's uniforms (on by
     /// default; see [`switches`]) or with the general ones, which give the same pixels at
     /// more cost (the bench and the tests compare both).
@@ -619,6 +636,9 @@ impl Renderer {
 
     /// Record `plan`'s passes of a frame of `input` into `encoder` ([`FramePasses::record`]).
     fn record(&mut self, encoder: &mut wgpu::CommandEncoder, input: &FrameInput, plan: &Plan) {
+        if plan.raw_view_data || !input.view.is_tonemapped() {
+            self.passes.debug.select(self.specialise.then_some(input.view), plan.raw_view_data);
+        }
         let mut ctx = FrameCtx {
             encoder,
             frame: &self.frame_bind_group,

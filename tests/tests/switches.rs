@@ -151,3 +151,36 @@ fn a_scene_without_emission_leaves_the_emissive_target_out_with_the_same_pixels(
         assert!(left_out.shader_switches().is_some_and(|s| !s.emissive_target));
     }
 }
+
+#[test]
+fn every_view_drawn_by_its_own_pipeline_gives_the_general_pipelines_pixels_and_values() {
+    // passes/debug_view.rs: each view's pipeline has only its case of the shader's switch
+    // compiled in (`DEBUG_VIEW`); the general pipeline switches on the uniform. Both must
+    // give the same picture and the same raw values, the heatmap with a focused light too.
+    let gpu = gpu();
+    let scene = builtin::story();
+    let camera = scene.default_camera();
+    let mut look = LookSettings::default();
+    look.dof.enabled = true;
+    let mut general = renderer(&gpu, &scene, 128, 64);
+    general.set_specialised(false);
+    let mut specialised = renderer(&gpu, &scene, 128, 64);
+    for focus in [None, Some(0)] {
+        general.set_light_focus(focus);
+        specialised.set_light_focus(focus);
+        for view in DebugView::ALL {
+            if focus.is_some() && view != DebugView::Heatmap {
+                continue;
+            }
+            let input = FrameInput { camera: &camera, look: &look, view };
+            let expected = general.render_rgba8(&input).unwrap();
+            let got = specialised.render_rgba8(&input).unwrap();
+            let differing = differing_bytes(&expected, &got);
+            assert_eq!(differing, 0, "{view} (focus {focus:?}): {differing} bytes differ from the general pipeline's");
+            let expected = general.render_view_data(&input).unwrap();
+            let got = specialised.render_view_data(&input).unwrap();
+            let differing = expected.rgba.iter().zip(&got.rgba).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+            assert_eq!(differing, 0, "{view}: {differing} raw values differ from the general pipeline's");
+        }
+    }
+}

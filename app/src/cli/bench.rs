@@ -6,7 +6,7 @@ use anyhow::{Context, Result, bail};
 use lookdev_renderer::settings::FrameTier;
 use lookdev_renderer::{DebugView, FrameInput, Gpu, LookSettings, Renderer, scene};
 
-use super::{BenchArgs, BenchEdit, Setup, gpu_errors, headless_renderer, setup, write_atomic};
+use super::{BenchArgs, BenchEdit, Setup, gpu_errors, headless_renderer, progress_bar, setup, write_atomic};
 use crate::document::files;
 
 /// `bench --edit`: the frame after an edit against a whole frame, wall clock (render
@@ -34,6 +34,8 @@ pub struct BenchReport {
     pub width: u32,
     pub height: u32,
     pub frames: u32,
+    /// The view measured (`--view`).
+    pub view: DebugView,
     pub adapter: String,
     /// Reading and decoding the scene files, seconds.
     pub load_s: f64,
@@ -73,13 +75,14 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
     if let Some(path) = &args.json {
         files::check_writable(path)?;
     }
+    let view = super::render::view_named(&args.view)?;
     let Setup { scene, look, camera, load_s, .. } = setup(&args.scene, None)?;
     let upload = std::time::Instant::now();
     let (gpu, mut renderer) = headless_renderer(&scene, args.scene.output_size(&scene), &args.scene)?;
     let upload_s = upload.elapsed().as_secs_f64();
     require_timestamps(&gpu, &renderer)?;
     renderer.set_profiling(true);
-    let input = FrameInput { camera: &camera, look: &look, view: DebugView::Final };
+    let input = FrameInput { camera: &camera, look: &look, view };
     let measured = measure_frames(&mut renderer, &input, args.frames, 3, true);
     let edit = args.edit.map(|edit| bench_edit(&mut renderer, edit, &look, &camera, args.frames));
     gpu_errors("benchmarking")?;
@@ -98,6 +101,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         width: renderer.size().0,
         height: renderer.size().1,
         frames: args.frames,
+        view,
         adapter: gpu.adapter_description(),
         passes: measured.passes,
         gpu_frame: measured.gpu_frame,
@@ -124,6 +128,7 @@ pub fn bench_interactive(args: &BenchArgs) -> Result<String> {
     let (width, height) = args.scene.output_size(&setup.scene);
     let (gpu, mut renderer) = headless_renderer(&setup.scene, (width, height), &args.scene)?;
     let mut rows = Vec::new();
+    let bar = progress_bar(2 * u64::from(args.frames + 2), "slider steps (full size, then half)");
     for (name, scale) in [("render scale 100 %", 1.0f32), ("interactive scale 50 %", 0.5)] {
         let size = (((width as f32 * scale).round() as u32).max(8), ((height as f32 * scale).round() as u32).max(8));
         renderer.resize(size.0, size.1);
@@ -131,6 +136,7 @@ pub fn bench_interactive(args: &BenchArgs) -> Result<String> {
         let mut samples = Vec::new();
         let mut stage = None;
         for frame in 0..args.frames + 2 {
+            bar.inc(1);
             // A slider step each frame, as a drag gives.
             look.lighting.sun_intensity = setup.look.lighting.sun_intensity * if frame % 2 == 0 { 1.05 } else { 0.95 };
             let start = std::time::Instant::now();
@@ -143,6 +149,7 @@ pub fn bench_interactive(args: &BenchArgs) -> Result<String> {
         }
         rows.push((name, size, stats(name, samples), stage));
     }
+    bar.finish_and_clear();
     gpu_errors("benchmarking the interactive response")?;
     let mut out = format!(
         "lookdev bench --interactive: {} at {width}x{height}, a sun-intensity slider step per frame, {} frames, {}\n{:<24} {:>10} {:>12} {:>10}  re-runs from\n",
@@ -168,6 +175,118 @@ pub fn bench_interactive(args: &BenchArgs) -> Result<String> {
     }
     Ok(out)
 }
+
+/// `--view all`.
+pub const ALL_VIEWS: &str = "all";
+
+/// `lookdev bench --view all`: every view's frames in turn on one renderer, each view's
+/// own pass (the tone map for `final` and `lighting`, else the debug view pass) with its
+/// median against the tone map's, and the GPU frame, as a table. The brute-force
+/// `ssao-reference` is left out (`--view ssao-reference` measures it alone).
+pub fn bench_views(args: &BenchArgs) -> Result<String> {
+    check_frames(args.frames)?;
+    let setup = setup(&args.scene, None)?;
+    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
+    require_timestamps(&gpu, &renderer)?;
+    renderer.set_profiling(true);
+    // As the editor does while it starts.
+    let build = std::time::Instant::now();
+    if !args.scene.general_pipelines {
+        renderer.build_view_pipelines();
+    }
+    let build_s = build.elapsed().as_secs_f64();
+    // The tone map's own pass: with depth of field on, the final image's composite
+    // tone-maps it itself, so the reference frame has DoF off.
+    let mut reference_look = setup.look.clone();
+    reference_look.dof.enabled = false;
+    let reference = FrameInput { camera: &setup.camera, look: &reference_look, view: DebugView::Final };
+    let mut rows = vec![measure_view(&mut renderer, &reference, args.frames, "final, DoF off")];
+    let mut previous = DebugView::Final;
+    for view in DebugView::ALL.into_iter().filter(|v| *v != DebugView::SsaoReference) {
+        eprintln!("lookdev: view {view}");
+        let input = FrameInput { camera: &setup.camera, look: &setup.look, view };
+        let first_switch = switch_ms(&mut renderer, &input, previous);
+        let again = switch_ms(&mut renderer, &input, previous);
+        let mut row = measure_view(&mut renderer, &input, args.frames, view.name());
+        row.switch_ms = Some((first_switch, again));
+        rows.push(row);
+        previous = view;
+    }
+    gpu_errors("benchmarking the views")?;
+    let tone_map_ms = rows[0].pass.as_ref().map_or(f64::NAN, |p| p.median_ms);
+    let (width, height) = renderer.size();
+    let mut out = format!(
+        "lookdev bench --view all: {} at {width}x{height}, {} frames of each view, {}{}\n{}\n{:<20} {:>13} {:>11} {:>13} {:>13} {:>9}\n",
+        setup.scene.name,
+        args.frames,
+        gpu.adapter_description(),
+        if args.scene.general_pipelines { ", general pipelines" } else { "" },
+        if args.scene.general_pipelines {
+            "every view drawn by the general pipeline (the view from a uniform)".to_string()
+        } else {
+            format!("every view's own pipeline built first, as the editor does: {build_s:.2} s")
+        },
+        "view",
+        "view pass ms",
+        "x tone map",
+        "GPU frame ms",
+        "switch ms",
+        "again ms"
+    );
+    for row in &rows {
+        let (ms, ratio) = match &row.pass {
+            Some(p) => (format!("{:.3}", p.median_ms), format!("{:.2}", p.median_ms / tone_map_ms)),
+            // DoF on: the composite tone-maps the final image itself.
+            None => ("fused".to_string(), "-".to_string()),
+        };
+        let (switch, again) =
+            row.switch_ms.map_or(("-".into(), "-".into()), |(a, b)| (format!("{a:.1}"), format!("{b:.1}")));
+        out.push_str(&format!(
+            "{:<20} {ms:>13} {ratio:>11} {:>13.3} {switch:>13} {again:>9}\n",
+            row.name, row.frame.median_ms
+        ));
+    }
+    out.push_str(
+        "view pass: the tone map for final and lighting, else the debug view pass (GPU timestamps, median); \
+         switch: the wall-clock time of the first frame after switching from the view above, \
+         as the editor renders it (only what the new view needs); again: the same switch a second time\n",
+    );
+    Ok(out)
+}
+
+/// One row of `--view all`.
+struct ViewRow {
+    name: String,
+    /// The view's own pass (None: tone-mapped by the fused DoF composite).
+    pass: Option<PassStats>,
+    frame: PassStats,
+    /// The first switch to the view, and the same switch again.
+    switch_ms: Option<(f64, f64)>,
+}
+
+fn measure_view(renderer: &mut Renderer, input: &FrameInput, frames: u32, name: &str) -> ViewRow {
+    let measured = measure_frames(renderer, input, frames, 3, false);
+    let label = if input.view.is_tonemapped() { TONE_MAP_LABEL } else { DEBUG_VIEW_LABEL };
+    let pass = measured.passes.iter().find(|p| p.pass == label).cloned();
+    ViewRow { name: name.to_string(), pass, frame: measured.gpu_frame, switch_ms: None }
+}
+
+/// The first frame of `input`'s view after one of `previous`, as the editor draws it (reuse
+/// on, not profiled), wall clock to the GPU being done, in ms.
+fn switch_ms(renderer: &mut Renderer, input: &FrameInput, previous: DebugView) -> f64 {
+    let (reuse, profiling) = (renderer.reuses(), renderer.is_profiling());
+    renderer.set_profiling(false);
+    renderer.set_reuse(true);
+    render_and_wait_ms(renderer, &FrameInput { view: previous, ..*input });
+    let ms = render_and_wait_ms(renderer, input);
+    renderer.set_reuse(reuse);
+    renderer.set_profiling(profiling);
+    ms
+}
+
+/// The passes `--view all` compares: the tone map's and the debug view's timestamp labels.
+const TONE_MAP_LABEL: &str = lookdev_renderer::passes::tonemap::TonemapPass::LABEL;
+const DEBUG_VIEW_LABEL: &str = lookdev_renderer::passes::debug_view::DebugViewPass::LABEL;
 
 /// `lookdev bench --tiers`: the median GPU and wall-clock frame at each [`FrameTier`] of
 /// the scene's look, and each against High's, as a table.
@@ -301,12 +420,7 @@ pub fn measure_frames(
     let mut walls = Vec::new();
     let mut untimed_walls = Vec::new();
     let reuse = renderer.reuses();
-    let bar = indicatif::ProgressBar::new(u64::from(frames + warm_up)).with_style(
-        indicatif::ProgressStyle::with_template(&format!(
-            "{{bar:40}} {{pos}}/{{len}} frames ({warm_up} warm-up), {{elapsed}} elapsed, ETA {{eta}}"
-        ))
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = progress_bar(u64::from(frames + warm_up), &format!("frames ({warm_up} warm-up)"));
     for frame in 0..frames + warm_up {
         bar.inc(1);
         renderer.invalidate_shadows();
@@ -363,11 +477,14 @@ fn bench_edit(
         FrameInput { camera: &camera_b, look: &look_b, view: DebugView::Final },
     ];
     renderer.set_profiling(false);
+    let what = format!("frames around {} edit (whole, then as the editor renders them)", edit.with_article());
+    let bar = progress_bar(2 * u64::from(frames + 1), &what);
     let time = |renderer: &mut Renderer, whole: bool| -> (Vec<f64>, Option<lookdev_renderer::settings::Stage>) {
         renderer.set_reuse(!whole);
         let mut walls = Vec::new();
         let mut stage = None;
         for frame in 0..=frames {
+            bar.inc(1);
             if whole {
                 renderer.invalidate_shadows();
             }
@@ -382,6 +499,7 @@ fn bench_edit(
     };
     let (whole, _) = time(renderer, true);
     let (edited, stage) = time(renderer, false);
+    bar.finish_and_clear();
     renderer.set_reuse(true);
     EditReport {
         edit,
@@ -394,13 +512,14 @@ fn bench_edit(
 /// The bench report as a table.
 pub fn format_report(report: &BenchReport) -> String {
     let mut out = format!(
-        "lookdev bench: scene {} ({} objects, {} lights) at {}x{}, {} frames, {}\nscene loaded in {:.2} s, uploaded in {:.2} s; {} textures, {:.1} MiB on the GPU with mips\n{:<28} {:>11} {:>11}\n",
+        "lookdev bench: scene {} ({} objects, {} lights) at {}x{}, {} frames{}, {}\nscene loaded in {:.2} s, uploaded in {:.2} s; {} textures, {:.1} MiB on the GPU with mips\n{:<28} {:>11} {:>11}\n",
         report.scene,
         report.objects,
         report.lights,
         report.width,
         report.height,
         report.frames,
+        if report.view == DebugView::Final { String::new() } else { format!(" of the {} view", report.view) },
         report.adapter,
         report.load_s,
         report.upload_s,
@@ -473,11 +592,12 @@ fn serde_json_string(report: &BenchReport) -> String {
         )
     });
     format!(
-        "{{\n  \"scene\": {},\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"adapter\": {},\n  \"load_s\": {:.6},\n  \"upload_s\": {:.6},\n  \"textures\": {},\n  \"objects\": {},\n  \"lights\": {},\n  \"texture_bytes\": {},\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}{}{}\n}}\n",
+        "{{\n  \"scene\": {},\n  \"width\": {},\n  \"height\": {},\n  \"frames\": {},\n  \"view\": {},\n  \"adapter\": {},\n  \"load_s\": {:.6},\n  \"upload_s\": {:.6},\n  \"textures\": {},\n  \"objects\": {},\n  \"lights\": {},\n  \"texture_bytes\": {},\n  \"passes\": [\n{}\n  ],\n  \"gpu_frame\": {},\n  \"wall_frame\": {}{}{}\n}}\n",
         json_string(&report.scene),
         report.width,
         report.height,
         report.frames,
+        json_string(report.view.name()),
         json_string(&report.adapter),
         report.load_s,
         report.upload_s,

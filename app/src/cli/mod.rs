@@ -22,8 +22,8 @@ mod render;
 pub mod sweep;
 
 pub use bench::{
-    BenchReport, EditReport, Measured, PassStats, bench, bench_interactive, bench_tiers, check_frames, format_report,
-    measure_frames, require_timestamps,
+    ALL_VIEWS, BenchReport, EditReport, Measured, PassStats, bench, bench_interactive, bench_tiers, bench_views,
+    check_frames, format_report, measure_frames, require_timestamps,
 };
 pub use render::render;
 
@@ -57,7 +57,8 @@ pub enum Command {
     Bench(BenchArgs),
     /// List the debug view names for --view.
     Views,
-    /// List a scene file's cameras (index, name, position, vertical FOV) for --camera.
+    /// List a scene file's cameras for --camera: position in the list, name, glTF camera
+    /// index (#N), node (node:N) and its name, eye, vertical FOV, near, far, aspect.
     Cameras(CamerasArgs),
     /// Every look parameter: path, unit, range, default (`--markdown`: the reference page).
     Params(ParamsArgs),
@@ -112,7 +113,9 @@ pub struct SceneArgs {
     /// Vertical field of view in degrees.
     #[arg(long, allow_hyphen_values = true)]
     pub fov: Option<f32>,
-    /// One of the scene file's cameras, by name or index (see `lookdev cameras`).
+    /// One of the scene file's cameras (see `lookdev cameras`): its name, `#N` for the
+    /// file's glTF camera N, `node:N` for the camera on node N, or a bare number for its
+    /// position in the list `lookdev cameras` prints (not the glTF index).
     #[arg(long)]
     pub camera: Option<String>,
     /// The game scene rebuilt with this many props on a jittered grid over a 100 m ground,
@@ -253,6 +256,11 @@ pub struct BenchArgs {
     /// (full size) and at the interactive scale used while dragging (half size).
     #[arg(long)]
     pub interactive: bool,
+    /// The view whose frames are measured (see `lookdev views`), or `all`: every debug
+    /// view in turn (the brute-force `ssao-reference` aside), each view's own pass against
+    /// the tone map's, in one run.
+    #[arg(long, default_value = "final")]
+    pub view: String,
     /// Redraw the chart of an earlier sweep from its CSV (written beside it as .svg).
     #[arg(long)]
     pub sweep_redraw: Option<PathBuf>,
@@ -459,7 +467,11 @@ impl SceneArgs {
 /// The camera: --eye/--target when given, else the scene's own, else one framing its bounds.
 pub fn camera_for(args: &SceneArgs, scene: &Scene) -> Result<Camera> {
     let mut camera = match &args.camera {
-        Some(name) => scene.find_camera(name).map_err(|e| anyhow!(e))?.camera,
+        Some(selector) => {
+            let named = scene.find_camera(selector).map_err(|e| anyhow!(e))?;
+            eprintln!("lookdev: using camera \"{}\" ({})", named.id.name, named.id.origin());
+            named.camera
+        }
         None => scene.default_camera(),
     };
     match (args.eye, args.target) {
@@ -523,6 +535,23 @@ pub fn gpu_errors(what: &str) -> Result<()> {
     }
 }
 
+/// A progress bar on stderr over `len` steps of `what` ("{bar} 12/40 frames, 3s elapsed,
+/// ETA 7s"), for every long command (`render --frames`, each of `bench`'s loops). Drawn
+/// only when stderr is a terminal: CI, tests and pipes get nothing extra, so what a command
+/// prints stays as it is.
+fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal as _;
+    let target = if std::io::stderr().is_terminal() {
+        indicatif::ProgressDrawTarget::stderr()
+    } else {
+        indicatif::ProgressDrawTarget::hidden()
+    };
+    let template = format!("{{bar:40}} {{pos}}/{{len}} {what}, {{elapsed}} elapsed, ETA {{eta}}");
+    let style =
+        indicatif::ProgressStyle::with_template(&template).unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    indicatif::ProgressBar::with_draw_target(Some(len), target).with_style(style)
+}
+
 /// Write an output file atomically (never half-written; no `.bak` for renders).
 pub fn write_atomic(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
     files::write_atomic_with(path, false, write)
@@ -581,7 +610,9 @@ pub(crate) fn setup(args: &SceneArgs, shot_path: Option<&Path>) -> Result<Setup>
     Ok(Setup { scene, look, camera, shot, load_s })
 }
 
-/// `lookdev cameras FILE`: one line per camera.
+/// `lookdev cameras FILE`: one line per camera, in the order a bare `--camera N` counts:
+/// its position, name, glTF camera index, node (with the node's name where it has one),
+/// eye, vertical FOV, near and far planes, and aspect ratio where the file gives one.
 pub fn cameras(args: &CamerasArgs) -> Result<String> {
     let scene = load_scene(&args.file)?;
     if scene.cameras.is_empty() {
@@ -592,10 +623,13 @@ pub fn cameras(args: &CamerasArgs) -> Result<String> {
         .iter()
         .enumerate()
         .map(|(i, c)| {
-            let e = c.camera.eye;
+            let (id, e) = (&c.id, c.camera.eye);
+            let node_name = id.node_name.as_ref().map(|n| format!(" \"{n}\"")).unwrap_or_default();
             format!(
-                "{i:<3} {:<24} eye ({:.3}, {:.3}, {:.3})  fov {:.1}°  near {} m  far {} m{}\n",
-                c.name,
+                "{i:<3} {:<24} {:<5} {:<24} eye ({:.3}, {:.3}, {:.3})  fov {:.1}°  near {} m  far {} m{}\n",
+                id.name,
+                format!("#{}", id.gltf_camera),
+                format!("node {}{node_name}", id.node),
                 e.x,
                 e.y,
                 e.z,
