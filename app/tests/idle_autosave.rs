@@ -91,18 +91,28 @@ fn an_edit_left_idle_for_35_s_survives_sigkill() {
     })
     .expect("the editor's window appears within 3 minutes");
     let title = || x.xdotool(&["getwindowname", &window]).unwrap_or_default();
-    // A few frames forward from the first key, then K: a camera key of its own. Keys sent
-    // before the first frames are drawn may be lost, so this repeats until the title
-    // shows the unsaved edit.
-    let dirty = wait_for(Duration::from_secs(120), || {
-        // Focus again each time: the window may not take it before it is mapped.
+    // A few frames forward from the first key, then K: a camera key of its own. egui sees a
+    // key once per frame however often it was pressed, so each press is its own call.
+    // Keys sent before the first frames are drawn may be lost, so this repeats until the
+    // title shows an unsaved edit; then, with the editor surely listening, once more, so
+    // that one K lands between the shot's keys.
+    let step_and_key = || {
+        // Focus each time: the window may not take it before it is mapped.
         x.xdotool(&["windowfocus", "--sync", &window]);
         x.xdotool(&["mousemove", "640", "300"]);
-        x.xdotool(&["key", "Right", "Right", "Right", "Right", "Right", "k"]);
+        for _ in 0..3 {
+            x.xdotool(&["key", "Right"]);
+            std::thread::sleep(Duration::from_millis(700));
+        }
+        x.xdotool(&["key", "k"]);
         std::thread::sleep(Duration::from_secs(2));
+    };
+    let dirty = wait_for(Duration::from_secs(120), || {
+        step_and_key();
         title().contains('*').then_some(())
     });
     assert!(dirty.is_some(), "the camera key marks the document unsaved; the title reads {:?}", title());
+    step_and_key();
     let edited_at = Instant::now();
     let recovery_path = recovery::recovery_path(&state_dir);
     // No input from here on: the editor must wake itself for the autosave deadline.
