@@ -164,7 +164,7 @@ fn gaussian(t: texture_2d<f32>, pixel: vec2<i32>, sigma: f32) -> vec4<f32> {
 
 @fragment
 fn dof_blur_half_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
-    return gaussian(input_a, vec2<i32>(in.position.xy), dof.sigma.x);
+    return gaussian(input_a, vec2<i32>(in.position.xy), dof.level1_sigma_texels);
 }
 
 struct QuarterBlurOut {
@@ -182,12 +182,12 @@ fn dof_blur_quarter_fs(in: FullscreenOut) -> QuarterBlurOut {
     let pixel = vec2<i32>(in.position.xy);
     let same_colour = BLUR_AXIS == 0u;
     var out: QuarterBlurOut;
-    var g3 = gaussian_weights(dof.sigma.z);
+    var g3 = gaussian_weights(dof.level3_sigma_texels);
     var level3 = textureLoad(input_c, pixel, 0);
     var coc_depth = textureLoad(input_b, pixel, 0);
     var weight_sum3 = 1.0;
     if (same_colour) {
-        var g2 = gaussian_weights(dof.sigma.y);
+        var g2 = gaussian_weights(dof.level2_sigma_texels);
         var level2 = level3;
         var weight_sum2 = 1.0;
         for (var i = 1; i <= max(g2.r, g3.r); i++) {
@@ -206,7 +206,7 @@ fn dof_blur_quarter_fs(in: FullscreenOut) -> QuarterBlurOut {
         }
         out.level2 = level2 / weight_sum2;
     } else {
-        out.level2 = gaussian(input_a, pixel, dof.sigma.y);
+        out.level2 = gaussian(input_a, pixel, dof.level2_sigma_texels);
         for (var i = 1; i <= g3.r; i++) {
             let w = next_weight(&g3);
             level3 += tap_pair(input_c, pixel, i) * w;

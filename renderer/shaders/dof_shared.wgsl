@@ -3,24 +3,33 @@
 // `dof-levels`, `coc-blurred` and `depth-blurred` views show exactly what the composite uses. The CPU reference is
 // renderer/src/reference/dof.rs (`effective_coc`, `BEHIND_TOLERANCE`).
 
+// passes/dof.rs `DofUniform`.
 struct Dof {
-    // x: DofAmount, y: focal depth (m), z: no-blur range (m), w: max-blur range (m)
-    far: vec4<f32>,
-    // x: near amount (0 with the near field off), y: near no-blur range, z: near max-blur range
-    near: vec4<f32>,
-    // Gaussian standard deviations in texels of the target they run on:
-    // x: level 1 (half size), y: level 2, z: level 3 and the CoC and depth maps (quarter
-    // size); w: unused
-    sigma: vec4<f32>,
+    // The far field: DofAmount, the focal depth, and the ranges beyond it (m).
+    far_amount: f32,
+    focal_depth_m: f32,
+    no_blur_range_m: f32,
+    max_blur_range_m: f32,
+    // The near field: its amount (0 with the near field off) and ranges before the focus (m).
+    near_amount: f32,
+    near_no_blur_range_m: f32,
+    near_max_blur_range_m: f32,
+    _pad0: f32,
+    // Gaussian standard deviations in texels of the target each runs on: level 1 (half
+    // size), level 2, level 3 and the CoC and depth maps (quarter size).
+    level1_sigma_texels: f32,
+    level2_sigma_texels: f32,
+    level3_sigma_texels: f32,
+    _pad1: f32,
 };
 
 // reference/dof.rs `far_coc` / `near_coc` / `coc`, signed: negative in the near field. Each
 // module that includes this file declares its `dof: Dof` uniform.
 fn signed_coc(depth: f32) -> f32 {
-    let far_ramp = max(dof.far.w - dof.far.z, 1e-4);
-    let far = saturate(dof.far.x * max(0.0, depth - dof.far.y - dof.far.z) / far_ramp);
-    let near_ramp = max(dof.near.z - dof.near.y, 1e-4);
-    let near = saturate(dof.near.x * max(0.0, dof.far.y - depth - dof.near.y) / near_ramp);
+    let far_ramp = max(dof.max_blur_range_m - dof.no_blur_range_m, 1e-4);
+    let far = saturate(dof.far_amount * max(0.0, depth - dof.focal_depth_m - dof.no_blur_range_m) / far_ramp);
+    let near_ramp = max(dof.near_max_blur_range_m - dof.near_no_blur_range_m, 1e-4);
+    let near = saturate(dof.near_amount * max(0.0, dof.focal_depth_m - depth - dof.near_no_blur_range_m) / near_ramp);
     return select(far, -near, near > far);
 }
 

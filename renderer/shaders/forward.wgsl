@@ -17,17 +17,13 @@ fn forward_sky_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     return vec4<f32>(sky_radiance(in.uv), 1.0);
 }
 
-override ALPHA_TEST: bool = true;
-
 @fragment
 fn forward_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
-    let material = surface_material(in);
-    let texels = sample_material_at(in);
-    let base = texels.base * in.color;
-    if (ALPHA_TEST && material.params.z > 0.5 && base.a < material.params.y) {
-        discard;
-    }
-    let n = shading_normal(material, in.view_normal, in.view_tangent, texels.normal, front_facing);
+    let surface_at = opaque_surface(in, front_facing);
+    let material = surface_at.material;
+    let texels = surface_at.texels;
+    let base = surface_at.base;
+    let n = surface_at.normal;
     let surface = material_surface(material, base, texels.metal_rough);
     let albedo = select(surface.albedo, vec3<f32>(1.0), frame.lighting_only > 0.5);
     let occlusion = material_occlusion(material, texels.occlusion);
@@ -47,29 +43,23 @@ fn forward_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> @
     let list = objects[in.object].material;
     for (var i = 0u; i < list.w; i++) {
         let light = scene_lights[forward_light_indices[list.z + i]];
-        let to_light = (frame.view_from_world * vec4<f32>(light.position_range.xyz, 1.0)).xyz - p;
-        let distance = length(to_light);
-        let range = light.position_range.w;
-        if (distance >= range) {
+        let local = LocalLight(
+            (frame.view_from_world * vec4<f32>(light.position, 1.0)).xyz,
+            light.range_m,
+            normalize((frame.view_from_world * vec4<f32>(light.direction, 0.0)).xyz),
+            light.cos_outer,
+            light.cos_inner,
+            light.is_spot > 0.5,
+        );
+        let reach = light_reach(local, p);
+        if (!reach.inside) {
             continue;
         }
-        let l = to_light / max(distance, 1e-6);
-        var cone = 1.0;
-        let cos_outer = light.direction_cos_outer.w;
-        if (cos_outer > -1.5) {
-            let direction_view = normalize((frame.view_from_world * vec4<f32>(light.direction_cos_outer.xyz, 0.0)).xyz);
-            let cos_angle = dot(-l, direction_view);
-            if (cos_angle <= cos_outer) {
-                continue;
-            }
-            let t = clamp((cos_angle - cos_outer) / max(light.spot.x - cos_outer, 1e-4), 0.0, 1.0);
-            cone = t * t;
+        var illuminance = light.color * (reach.falloff * light_ao);
+        if (light.shadowed > 0.5 && frame.shadows.spot_on > 0.5) {
+            illuminance *= spot_shadow(p, n, reach.l, reach.distance);
         }
-        var illuminance = light.color.rgb * (distance_attenuation(distance, range) * cone * frame.local_light_intensity * light_ao);
-        if (light.spot.z > 0.5 && frame.shadows.spot_on > 0.5) {
-            illuminance *= spot_shadow(p, n, l, distance);
-        }
-        color += shade(n, v, l, illuminance, albedo, surface.specular, surface.gloss);
+        color += shade(n, v, reach.l, illuminance, albedo, surface.specular, surface.gloss);
     }
     return vec4<f32>(color, 1.0);
 }

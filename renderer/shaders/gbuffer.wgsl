@@ -1,7 +1,7 @@
 // gbuffer.wgsl — the talk's "Deferred MRTs": every opaque object writes linear view depth,
 // view-space normal, diffuse albedo, specular colour + gloss, and emissive + baked
 // occlusion, plus the hardware z-buffer. glTF's material model is evaluated here per pixel;
-// the vertex stage is scene_data.wgsl's `scene_vs`.
+// the vertex stage is scene_data.wgsl's `scene_vs`, the surface opaque_surface.wgsl's.
 
 struct GbufferTargets {
     @location(0) depth: f32,
@@ -11,19 +11,13 @@ struct GbufferTargets {
     @location(4) emissive: vec4<f32>,
 };
 
-override ALPHA_TEST: bool = true;
-
 @fragment
 fn gbuffer_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> GbufferTargets {
-    let material = surface_material(in);
-    let texels = sample_material_at(in);
-    let base = texels.base * in.color;
-    // The pipeline for alpha-masked materials cuts at the cutoff; the others have no
-    // discard at all, which keeps early depth testing.
-    if (ALPHA_TEST && material.params.z > 0.5 && base.a < material.params.y) {
-        discard;
-    }
-    let n = shading_normal(material, in.view_normal, in.view_tangent, texels.normal, front_facing);
+    let surface_at = opaque_surface(in, front_facing);
+    let material = surface_at.material;
+    let texels = surface_at.texels;
+    let base = surface_at.base;
+    let n = surface_at.normal;
     let emitted = material.emissive.rgb * texels.emissive.rgb;
     let intensity = max(max(emitted.r, emitted.g), emitted.b);
     var out: GbufferTargets;

@@ -7,15 +7,20 @@
 // outside the exact volume (range, cone angle), and adds the light's contribution to HDR
 // plus 1 to the light-overlap count (both blended additively).
 
+// gpu_scene.rs `LightInstance` (world space), one instance per light. The spot lights' and
+// the point lights' are drawn by pipelines of their own (SPOT); `shadowed` and `is_spot`
+// are not read here: the shadowed spot light has its own module (LIGHTS_SHADOWED).
 struct LightInstance {
-    // xyz: world position (m), w: range (m).
-    @location(3) position_range: vec4<f32>,
-    // rgb: linear colour x intensity (cd) x multiplier.
-    @location(4) color: vec4<f32>,
-    // xyz: world unit direction, w: cos(outer cone angle); point lights: w = -2.
-    @location(5) direction_cos_outer: vec4<f32>,
-    // x: cos(inner cone angle), y: tan(outer cone angle), z: 1 = uses the spot shadow maps.
-    @location(6) spot: vec4<f32>,
+    @location(3) position: vec3<f32>,
+    @location(4) range_m: f32,
+    // Linear colour x intensity (cd).
+    @location(5) color: vec3<f32>,
+    @location(6) direction: vec3<f32>,
+    @location(7) cos_outer: f32,
+    @location(8) cos_inner: f32,
+    @location(9) tan_outer: f32,
+    @location(10) shadowed: f32,
+    @location(11) is_spot: f32,
 };
 
 struct LightVaryings {
@@ -26,7 +31,6 @@ struct LightVaryings {
     @location(3) @interpolate(flat) direction_view: vec3<f32>,
     @location(4) @interpolate(flat) cos_outer: f32,
     @location(5) @interpolate(flat) cos_inner: f32,
-    @location(6) @interpolate(flat) shadowed: f32,
 };
 
 // Whether the pipeline draws spot lights (cones) or only point lights, whose pipeline has
@@ -47,20 +51,19 @@ fn basis_from_direction(d: vec3<f32>) -> mat3x3<f32> {
 // (circumscribed) at z = 1.
 @vertex
 fn spot_light_vs(@location(0) unit_position: vec3<f32>, light: LightInstance) -> LightVaryings {
-    let range = light.position_range.w;
-    let basis = basis_from_direction(light.direction_cos_outer.xyz);
-    let radius = range * light.spot.y;
+    let range = light.range_m;
+    let basis = basis_from_direction(light.direction);
+    let radius = range * light.tan_outer;
     let local = vec3<f32>(unit_position.xy * radius, unit_position.z * range);
-    let world = light.position_range.xyz + basis * local;
+    let world = light.position + basis * local;
     var out: LightVaryings;
     out.position = frame.clip_from_world * vec4<f32>(world, 1.0);
-    out.light_view_position = (frame.view_from_world * vec4<f32>(light.position_range.xyz, 1.0)).xyz;
+    out.light_view_position = (frame.view_from_world * vec4<f32>(light.position, 1.0)).xyz;
     out.range = range;
-    out.color = light.color.rgb;
-    out.direction_view = normalize((frame.view_from_world * vec4<f32>(light.direction_cos_outer.xyz, 0.0)).xyz);
-    out.cos_outer = light.direction_cos_outer.w;
-    out.cos_inner = light.spot.x;
-    out.shadowed = light.spot.z;
+    out.color = light.color;
+    out.direction_view = normalize((frame.view_from_world * vec4<f32>(light.direction, 0.0)).xyz);
+    out.cos_outer = light.cos_outer;
+    out.cos_inner = light.cos_inner;
     return out;
 }
 
@@ -89,8 +92,8 @@ fn silhouette_support(centre: vec3<f32>, r: f32, u: vec2<f32>) -> f32 {
 // (frame.projection: the symmetric perspective every pass assumes.)
 @vertex
 fn point_light_vs(@location(0) corner: vec3<f32>, light: LightInstance) -> LightVaryings {
-    let range = light.position_range.w;
-    let centre = (frame.view_from_world * vec4<f32>(light.position_range.xyz, 1.0)).xyz;
+    let range = light.range_m;
+    let centre = (frame.view_from_world * vec4<f32>(light.position, 1.0)).xyz;
     let r = range * 1.001;
     let d = -centre.z;
     let step = 6.2831853 / POINT_LIGHT_SIDES;
@@ -113,11 +116,11 @@ fn point_light_vs(@location(0) corner: vec3<f32>, light: LightInstance) -> Light
     out.position = vec4<f32>(ndc * far_point.w, far_point.z, far_point.w);
     out.light_view_position = centre;
     out.range = range;
-    out.color = light.color.rgb;
+    out.color = light.color;
+    // No cone: the point pipeline's fragment stage does not read these.
     out.direction_view = vec3<f32>(0.0, 0.0, -1.0);
-    out.cos_outer = light.direction_cos_outer.w;
-    out.cos_inner = light.spot.x;
-    out.shadowed = light.spot.z;
+    out.cos_outer = light.cos_outer;
+    out.cos_inner = light.cos_inner;
     return out;
 }
 
@@ -136,25 +139,17 @@ fn light_fs(in: LightVaryings) -> LightTargets {
     }
     // Reject pixels outside the exact volume before reading the rest of the G-buffer.
     let view_position = view_position_from_depth(pixel_uv(pixel), depth);
-    let to_light = in.light_view_position - view_position;
-    let distance = length(to_light);
-    if (distance >= in.range) {
+    let light = LocalLight(in.light_view_position, in.range, in.direction_view, in.cos_outer, in.cos_inner, SPOT);
+    let reach = light_reach(light, view_position);
+    if (!reach.inside) {
         discard;
     }
-    let l = to_light / max(distance, 1e-6);
-    var cone = 1.0;
-    if (SPOT && in.cos_outer > -1.5) {
-        let cos_angle = dot(-l, in.direction_view);
-        if (cos_angle <= in.cos_outer) {
-            discard;
-        }
-        let t = clamp((cos_angle - in.cos_outer) / max(in.cos_inner - in.cos_outer, 1e-4), 0.0, 1.0);
-        cone = t * t;
-    }
+    let l = reach.l;
+    let distance = reach.distance;
     let s = load_surface(pixel);
     // The SSAO term with "ambient and lights" comes from the blend: HDR alpha (deferred_sun.wgsl)
     // scales this colour.
-    var illuminance = in.color * (distance_attenuation(distance, in.range) * cone * frame.local_light_intensity);
+    var illuminance = in.color * reach.falloff;
     // Facing away from the light: `shade` is 0, no shadow lookup.
     if (dot(s.normal, l) > 0.0) {
         illuminance *= spot_light_shadow(s.view_position, s.normal, l, distance);

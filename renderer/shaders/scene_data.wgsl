@@ -12,18 +12,25 @@ struct ObjectData {
     material: vec4<u32>,
 };
 
+// gpu_scene.rs `MaterialData` (MaterialData::new).
 struct MaterialData {
     // Linear diffuse albedo (glTF: base colour) and alpha.
     base_color: vec4<f32>,
     // rgb: specular colour, a: gloss 0..1.
     specular_gloss: vec4<f32>,
-    // x: normal-map scale, y: alpha cutoff, z: 1 = alpha-tested, w: occlusion strength.
-    params: vec4<f32>,
-    // rgb: filter colour for translucent shadows, lerp(1, base colour, alpha); a: 1 = double-sided.
-    filter_color: vec4<f32>,
-    // x: metallic factor, y: roughness factor, z: 1 = glTF metallic-roughness model,
-    // w: 1 = has a normal map.
-    metal_rough: vec4<f32>,
+    normal_scale: f32,
+    alpha_cutoff: f32,
+    // 1 = alpha-tested (glTF MASK): cut where the base alpha is below the cutoff.
+    alpha_tested: f32,
+    occlusion_strength: f32,
+    // The filter colour for translucent shadows, lerp(1, base colour, alpha).
+    filter_color: vec3<f32>,
+    double_sided: f32,
+    metallic: f32,
+    roughness: f32,
+    // 1 = glTF's metallic-roughness model (converted per pixel: `material_surface`).
+    metallic_roughness: f32,
+    has_normal_map: f32,
     // rgb: emitted radiance (times the emissive texture).
     emissive: vec4<f32>,
     // Per texture slot (SLOT_*), two rows of its UV transform; row 0's w: the UV set.
@@ -105,9 +112,9 @@ struct Surface {
 // gloss = 1 - rough. Other materials give their albedo, specular colour and gloss.
 fn material_surface(material: SurfaceMaterial, base: vec4<f32>, metal_rough_texel: vec4<f32>) -> Surface {
     var s: Surface;
-    if (material.metal_rough.z > 0.5) {
-        let metal = clamp(material.metal_rough.x * metal_rough_texel.b, 0.0, 1.0);
-        let rough = clamp(material.metal_rough.y * metal_rough_texel.g, 0.0, 1.0);
+    if (material.metallic_roughness > 0.5) {
+        let metal = clamp(material.metallic * metal_rough_texel.b, 0.0, 1.0);
+        let rough = clamp(material.roughness * metal_rough_texel.g, 0.0, 1.0);
         s.albedo = base.rgb * (1.0 - metal);
         s.specular = mix(vec3<f32>(0.04), base.rgb, metal);
         s.gloss = 1.0 - rough;
@@ -129,7 +136,7 @@ fn shading_normal(material: SurfaceMaterial, normal: vec3<f32>, tangent: vec4<f3
     let side = select(-1.0, 1.0, front_facing);
     // Untextured pipelines draw only materials without a normal map: the tangent frame is
     // compiled out of them (TEXTURED).
-    if (!TEXTURED || material.metal_rough.w < 0.5) {
+    if (!TEXTURED || material.has_normal_map < 0.5) {
         return n * side;
     }
     // Gram-Schmidt: the tangent made perpendicular to the interpolated normal.
@@ -137,7 +144,7 @@ fn shading_normal(material: SurfaceMaterial, normal: vec3<f32>, tangent: vec4<f3
     let t_len = length(t);
     t = select(n.yzx, t / max(t_len, 1e-8), t_len > 1e-6);
     let b = cross(n, t) * select(-1.0, 1.0, tangent.w >= 0.0);
-    let scale = material.params.x;
+    let scale = material.normal_scale;
     let m = (texel.xyz * 2.0 - 1.0) * vec3<f32>(scale, scale, 1.0);
     // A back face of a double-sided material is lit with the whole tangent frame flipped.
     return normalize((t * m.x + b * m.y + n * m.z) * side);
@@ -145,15 +152,25 @@ fn shading_normal(material: SurfaceMaterial, normal: vec3<f32>, tangent: vec4<f3
 
 // The material's baked ambient occlusion: 1 + strength * (texel - 1).
 fn material_occlusion(material: SurfaceMaterial, texel: vec4<f32>) -> f32 {
-    return clamp(1.0 + material.params.w * (texel.r - 1.0), 0.0, 1.0);
+    return clamp(1.0 + material.occlusion_strength * (texel.r - 1.0), 0.0, 1.0);
 }
 
-// One local light (lights.wgsl's LightInstance), for the forward-lit transparent pass.
+// One local light (gpu_scene.rs `LightInstance`, whose members lights.wgsl's instance
+// attributes are), for the forward path and the transparent pass.
 struct LightData {
-    position_range: vec4<f32>,
-    color: vec4<f32>,
-    direction_cos_outer: vec4<f32>,
-    spot: vec4<f32>,
+    position: vec3<f32>,
+    range_m: f32,
+    // Linear colour x intensity (cd).
+    color: vec3<f32>,
+    _pad: f32,
+    direction: vec3<f32>,
+    cos_outer: f32,
+    cos_inner: f32,
+    tan_outer: f32,
+    // 1 = the spot light with the spot shadow maps.
+    shadowed: f32,
+    // 1 = a spot light, 0 = a point light.
+    is_spot: f32,
 };
 
 @group(1) @binding(0) var<storage, read> objects: array<ObjectData>;
@@ -227,7 +244,9 @@ struct SceneVaryings {
     // The vertex colour times the material's base colour (see SurfaceMaterial).
     @location(7) color: vec4<f32>,
     @location(8) uv_normal_occlusion: vec4<f32>,
-    // The material's shading constants (SurfaceMaterial), flat.
+    // The material's shading constants (SurfaceMaterial), flat; packed four to a varying:
+    // (normal_scale, alpha_cutoff, alpha_tested, occlusion_strength) and
+    // (metallic, roughness, metallic_roughness, has_normal_map).
     @location(9) @interpolate(flat) specular_gloss: vec4<f32>,
     @location(10) @interpolate(flat) material_params: vec4<f32>,
     @location(11) @interpolate(flat) metal_rough: vec4<f32>,
@@ -242,13 +261,21 @@ struct SceneVaryings {
 // vertex colour (a constant times an interpolated value interpolates exactly).
 struct SurfaceMaterial {
     specular_gloss: vec4<f32>,
-    params: vec4<f32>,
-    metal_rough: vec4<f32>,
+    normal_scale: f32,
+    alpha_cutoff: f32,
+    alpha_tested: f32,
+    occlusion_strength: f32,
+    metallic: f32,
+    roughness: f32,
+    metallic_roughness: f32,
+    has_normal_map: f32,
     emissive: vec4<f32>,
 };
 
 fn surface_material(in: SceneVaryings) -> SurfaceMaterial {
-    return SurfaceMaterial(in.specular_gloss, in.material_params, in.metal_rough, in.emissive);
+    let p = in.material_params;
+    let m = in.metal_rough;
+    return SurfaceMaterial(in.specular_gloss, p.x, p.y, p.z, p.w, m.x, m.y, m.z, m.w, in.emissive);
 }
 
 @vertex
@@ -275,8 +302,10 @@ fn scene_vs(v: VertexIn, instance_in: InstanceIn, @builtin(instance_index) objec
     // Base colour times vertex colour: SceneVaryings' `color` is the whole base factor.
     out.color = v.color * material.base_color;
     out.specular_gloss = material.specular_gloss;
-    out.material_params = material.params;
-    out.metal_rough = material.metal_rough;
+    out.material_params =
+        vec4<f32>(material.normal_scale, material.alpha_cutoff, material.alpha_tested, material.occlusion_strength);
+    out.metal_rough =
+        vec4<f32>(material.metallic, material.roughness, material.metallic_roughness, material.has_normal_map);
     out.emissive = material.emissive;
     out.object = object_index;
     return out;

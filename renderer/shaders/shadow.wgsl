@@ -46,7 +46,7 @@ fn shadow_vs(v: VertexIn, instance_in: InstanceIn) -> ShadowVaryings {
     out.color = v.color;
     let material = material_data;
     out.base_color = material.base_color;
-    out.alpha_mask = material.params.zy;
+    out.alpha_mask = vec2<f32>(material.alpha_tested, material.alpha_cutoff);
     return out;
 }
 

@@ -79,26 +79,18 @@ fn transparent_lights_fs(in: SceneVaryings, @builtin(front_facing) front_facing:
     for (var i = 0u; i < 4u; i++) {
         let light = object_lights.lights[i];
         // An unused slot (range 0) ends the list.
-        if (light.position_range.w <= 0.0) {
+        if (light.range_m <= 0.0) {
             break;
         }
-        let light_view = light.position_range.xyz;
-        let to_light = light_view - p;
-        let distance = length(to_light);
-        let range = light.position_range.w;
-        if (distance >= range) {
+        // The block's positions and directions are in view space already.
+        let local =
+            LocalLight(light.position, light.range_m, light.direction, light.cos_outer, light.cos_inner, light.is_spot > 0.5);
+        let reach = light_reach(local, p);
+        if (!reach.inside) {
             continue;
         }
-        let l = to_light / max(distance, 1e-6);
-        var cone = 1.0;
-        if (light.direction_cos_outer.w > -1.5) {
-            let direction_view = light.direction_cos_outer.xyz;
-            let cos_angle = dot(-l, direction_view);
-            let t = clamp((cos_angle - light.direction_cos_outer.w) / max(light.spot.x - light.direction_cos_outer.w, 1e-4), 0.0, 1.0);
-            cone = t * t;
-        }
-        let illuminance = light.color.rgb * (distance_attenuation(distance, range) * cone * frame.local_light_intensity);
-        color += shade(s.normal, s.v, l, illuminance, s.albedo, s.specular, s.gloss);
+        let illuminance = light.color * reach.falloff;
+        color += shade(s.normal, s.v, reach.l, illuminance, s.albedo, s.specular, s.gloss);
     }
     var out: TransparentTargets;
     out.color = vec4<f32>(color * s.alpha, 0.0);

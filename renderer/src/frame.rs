@@ -1,27 +1,45 @@
-//! One frame, as a list of passes in the talk's order. [`FramePasses::record`] below is the
-//! frame: each step is one pass's `record(&self, &mut FrameCtx)`, guarded by whether its
-//! stage runs this frame ([`Plan`]). ARCHITECTURE.md's frame list is written from it.
+//! One frame, as a list of passes in the talk's order. [`FramePasses::prepare`] sets the
+//! frame up and [`FramePasses::record`] records it, both in the same numbered steps: step N
+//! of `prepare` readies what step N of `record` draws with. ARCHITECTURE.md's frame list is
+//! written from them.
 //!
 //! Every pass has the same shape: `new(device, ...)` builds its pipelines (and the targets
-//! and bind groups it owns), `resize` rebuilds what depends on the screen size, `prepare`
-//! uploads its uniform from its own settings, and `record` adds its commands through the
-//! [`FrameCtx`], which holds the encoder, the shared targets and their bind groups, the
-//! frame's inputs and the timer. Timed passes name themselves with label constants they
-//! own (`SsaoPass::BLUR`); [`FrameCtx::scope`] reserves the timestamps under that label.
+//! and bind groups it owns), `resize` rebuilds what depends on a size (the screen's, the AO
+//! resolution, the shadow maps') or on the targets it binds, `prepare` uploads its uniform
+//! from its own settings, and `record` adds its commands through the [`FrameCtx`], which
+//! holds the encoder, the shared targets and their bind groups, the frame's inputs and the
+//! timer. Passes drawn with pipelines specialised on the frame's uniforms choose them with
+//! `specialise` in `prepare`. Timed passes name themselves with label constants they own
+//! (`SsaoPass::BLUR`); [`FrameCtx::scope`] reserves the timestamps under that label.
 //!
 //! A frame can resume at a stage ([`crate::settings::Stage`]): the targets written by the
 //! stages before it are kept from the last frame, and only the passes from that stage on
 //! run again (an exposure edit runs the tone map alone).
 
-use crate::gpu_scene::GpuScene;
-use crate::passes::forward::RenderPath;
-use crate::passes::{self, color_attachment};
-use crate::settings::Stage;
-use crate::targets::ScreenTargets;
-use crate::timing::GpuTimer;
-use crate::{DebugView, FrameInput};
+use glam::Mat4;
 
-/// Every pass of the frame, in frame order.
+use crate::gpu::GpuError;
+use crate::gpu_scene::GpuScene;
+use crate::layouts::Layouts;
+use crate::passes;
+use crate::passes::forward::RenderPath;
+use crate::scene::{Camera, Scene, Sun};
+use crate::settings::{LookSettings, Stage};
+use crate::switches::ShaderSwitches;
+use crate::targets::{self, ScreenTargets};
+use crate::timing::GpuTimer;
+use crate::uniforms::{self, FrameParams, FrameUniforms};
+use crate::views::DebugView;
+
+/// What one frame needs besides the scene.
+#[derive(Clone, Copy, Debug)]
+pub struct FrameInput<'a> {
+    pub camera: &'a Camera,
+    pub look: &'a LookSettings,
+    pub view: DebugView,
+}
+
+/// Every pass of the frame, in frame order, with the bind groups they share.
 pub(crate) struct FramePasses {
     pub shadow: passes::shadow::ShadowPass,
     pub gbuffer: passes::gbuffer::GbufferPass,
@@ -33,6 +51,12 @@ pub(crate) struct FramePasses {
     pub dof: passes::dof::DofPass,
     pub tonemap: passes::tonemap::TonemapPass,
     pub debug: passes::debug_view::DebugViewPass,
+    /// The frame uniforms ([`FrameUniforms`]), written by [`FramePasses::prepare`], and
+    /// group 0 of every pass over them.
+    frame_uniforms: wgpu::Buffer,
+    pub frame_bind_group: wgpu::BindGroup,
+    /// Bind groups over the screen targets and the SSAO and DoF passes' own.
+    pub screen: ScreenBindGroups,
 }
 
 /// Bind groups over the shared screen targets, rebuilt with them.
@@ -45,6 +69,59 @@ pub(crate) struct ScreenBindGroups {
     pub dof_output: wgpu::BindGroup,
     /// Everything a debug view can show.
     pub debug: wgpu::BindGroup,
+}
+
+impl ScreenBindGroups {
+    fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        targets: &ScreenTargets,
+        ssao: &passes::ssao::SsaoPass,
+        dof: &passes::dof::DofPass,
+    ) -> ScreenBindGroups {
+        fn entries<'a>(views: &[&'a wgpu::TextureView]) -> Vec<wgpu::BindGroupEntry<'a>> {
+            views
+                .iter()
+                .enumerate()
+                .map(|(i, v)| wgpu::BindGroupEntry {
+                    binding: i as u32,
+                    resource: wgpu::BindingResource::TextureView(v),
+                })
+                .collect()
+        }
+        let gbuffer_entries = entries(&[
+            &targets.gbuf_depth.view,
+            &targets.gbuf_normal.view,
+            &targets.gbuf_albedo.view,
+            &targets.gbuf_specular.view,
+            &targets.gbuf_emissive.view,
+        ]);
+        let mut debug_entries = entries(&[
+            &targets.light_count.view,
+            &targets.hdr.view,
+            &targets.depth.view,
+            &ssao.targets.raw.view,
+            &ssao.targets.pong.view,
+            &ssao.targets.reference.view,
+        ]);
+        debug_entries.push(wgpu::BindGroupEntry { binding: 6, resource: dof.uniforms.as_entire_binding() });
+        for (binding, view) in [(7, &dof.targets.blurred_coc_depth.view), (8, &dof.targets.output.view)] {
+            debug_entries.push(wgpu::BindGroupEntry { binding, resource: wgpu::BindingResource::TextureView(view) });
+        }
+        let group = |label: &str, layout: &wgpu::BindGroupLayout, entries: &[wgpu::BindGroupEntry]| {
+            device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries })
+        };
+        ScreenBindGroups {
+            gbuffer: group("gbuffer read", &layouts.gbuffer_read, &gbuffer_entries),
+            hdr: group("hdr input", &layouts.hdr_input, &entries(&[&targets.hdr.view])),
+            dof_output: group(
+                "dof output as tone-mapping input",
+                &layouts.hdr_input,
+                &entries(&[&dof.targets.output.view]),
+            ),
+            debug: group("debug inputs", &layouts.debug, &debug_entries),
+        }
+    }
 }
 
 /// What one frame records: the stage it resumes at, the shadow maps to redraw, where the
@@ -70,6 +147,36 @@ impl Plan {
     pub fn runs(&self, stage: Stage) -> bool {
         self.resume.is_none_or(|r| r <= stage)
     }
+}
+
+/// What [`FramePasses::prepare`] sets a frame up from.
+pub(crate) struct FrameSetup<'a> {
+    pub device: &'a wgpu::Device,
+    pub queue: &'a wgpu::Queue,
+    pub layouts: &'a Layouts,
+    pub input: FrameInput<'a>,
+    pub scene: &'a Scene,
+    pub gpu_scene: &'a GpuScene,
+    pub targets: &'a ScreenTargets,
+    /// The sun that lights the frame ([`crate::Renderer::frame_sun`]).
+    pub sun: Option<&'a Sun>,
+    /// The shadowed spot light: its index, clip_from_world and texel size at 1 m
+    /// ([`passes::shadow::shadowed_spot`]).
+    pub spot: Option<(usize, Mat4, f32)>,
+    /// A light is focused: the heatmap marks where it reaches.
+    pub light_focus: bool,
+    /// Draw with pipelines specialised on the frame's uniforms ([`crate::Renderer::set_specialised`]).
+    pub specialise: bool,
+    /// The frame writes the debug view's raw values ([`Plan::raw_view_data`]).
+    pub raw_view_data: bool,
+}
+
+/// What [`FramePasses::prepare`] changed that the renderer keeps track of.
+pub(crate) struct Prepared {
+    /// The sun's shadow maps were reallocated for a new size: they hold nothing.
+    pub shadow_maps_reallocated: bool,
+    /// The switches the frame's pipelines are specialised for (None: the general ones).
+    pub switches: Option<ShaderSwitches>,
 }
 
 /// What a pass records with: the encoder, the shared targets and bind groups, the frame's
@@ -146,12 +253,143 @@ impl<'a> FrameCtx<'a> {
     }
 }
 
+/// A colour attachment that clears to `clear`, or loads (None).
+pub fn color_attachment(
+    view: &wgpu::TextureView,
+    clear: Option<wgpu::Color>,
+) -> Option<wgpu::RenderPassColorAttachment<'_>> {
+    Some(wgpu::RenderPassColorAttachment {
+        view,
+        depth_slice: None,
+        resolve_target: None,
+        ops: wgpu::Operations {
+            load: clear.map_or(wgpu::LoadOp::Load, wgpu::LoadOp::Clear),
+            store: wgpu::StoreOp::Store,
+        },
+    })
+}
+
 /// Whether a frame of `input` runs the depth-of-field passes: DoF is on and the view shows them.
 pub(crate) fn runs_dof(input: &FrameInput) -> bool {
     input.look.dof.enabled && input.view.uses_dof()
 }
 
 impl FramePasses {
+    /// Every pass's pipelines, for `targets` and an uploaded (empty) `scene`.
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        targets: &ScreenTargets,
+        scene: &GpuScene,
+    ) -> Result<FramePasses, GpuError> {
+        let depth_clamp = device.features().contains(wgpu::Features::DEPTH_CLIP_CONTROL);
+        let shadow =
+            passes::shadow::ShadowPass::new(device, layouts, LookSettings::default().lighting.shadow_map_size)?;
+        let shadow_read = shadow.read_layout();
+        let ssao = passes::ssao::SsaoPass::new(device, queue, layouts, targets)?;
+        let dof = passes::dof::DofPass::new(device, queue, layouts, targets)?;
+        let frame_uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame uniforms"),
+            size: std::mem::size_of::<FrameUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &layouts.frame,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_uniforms.as_entire_binding() }],
+        });
+        Ok(FramePasses {
+            gbuffer: passes::gbuffer::GbufferPass::new(device, layouts)?,
+            sun: passes::deferred_sun::DeferredSunPass::new(device, layouts, &ssao.lighting_layout, shadow_read)?,
+            lights: passes::lights::LightsPass::new(device, layouts, shadow_read, depth_clamp)?,
+            forward: passes::forward::ForwardPass::new(device, layouts, &shadow, targets)?,
+            transparent: passes::transparent::TransparentPass::new(device, layouts, &shadow, scene)?,
+            tonemap: passes::tonemap::TonemapPass::new(device, layouts, targets::OUTPUT_FORMAT)?,
+            debug: passes::debug_view::DebugViewPass::new(device, layouts, shadow_read)?,
+            screen: ScreenBindGroups::new(device, layouts, targets, &ssao, &dof),
+            frame_uniforms,
+            frame_bind_group,
+            shadow,
+            ssao,
+            dof,
+        })
+    }
+
+    /// Rebuild what depends on the screen targets, which were rebuilt at a new size.
+    pub fn resize(&mut self, device: &wgpu::Device, layouts: &Layouts, targets: &ScreenTargets) {
+        // At a new size the AO targets are always rebuilt (and rebound to the new targets).
+        let full_resolution = self.ssao.targets.ratio == 1;
+        self.ssao.resize(device, targets, full_resolution);
+        self.forward.resize(device, &self.shadow, targets);
+        self.dof.resize(device, targets);
+        self.screen = ScreenBindGroups::new(device, layouts, targets, &self.ssao, &self.dof);
+    }
+
+    /// Set up one frame before [`FramePasses::record`]: the frame uniforms, then, step by
+    /// step in the same order, what each pass draws with (sizes, its own uniforms, the
+    /// pipelines specialised for this frame's switches).
+    pub fn prepare(&mut self, s: &FrameSetup) -> Prepared {
+        let (device, queue, input, scene) = (s.device, s.queue, s.input, s.gpu_scene);
+        let look = input.look;
+        let shadow_map_size = look.lighting.shadow_map_size.clamp(256, 8192);
+
+        // 0. The frame uniforms every pass reads (the view and the Shadows, Ao, Tone blocks),
+        //    and the switches they compile out of the specialised pipelines (switches.rs).
+        let uniforms = FrameUniforms::new(&FrameParams {
+            camera: input.camera,
+            width: s.targets.width,
+            height: s.targets.height,
+            scene: s.scene,
+            sun: s.sun,
+            scene_bounds: scene.bounds,
+            look,
+            view: input.view,
+            shadow_map_size,
+            spot_shadow: s.spot.map(|(_, clip, texel_at_1m)| (clip, texel_at_1m)),
+            light_focus: s.light_focus,
+            translucent_shadows: scene.draws_translucent_shadows(&look.lighting),
+            emissive_target: scene.emissive_target,
+        });
+        queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let switches = s.specialise.then(|| ShaderSwitches::of(&uniforms, &look.ssao));
+        let switches = switches.as_ref();
+
+        // 1. Shadow maps: the sun's at the look's size (the lighting passes that read them
+        //    rebind), and both lights' projections.
+        let shadow_maps_reallocated = self.shadow.resize(device, shadow_map_size);
+        if shadow_maps_reallocated {
+            self.forward.resize(device, &self.shadow, s.targets);
+            self.transparent.resize(device, &self.shadow, scene);
+        }
+        let sun_clip = s
+            .sun
+            .map_or(Mat4::IDENTITY, |sun| uniforms::sun_shadow_clip_from_world(scene.bounds, sun.direction_to_sun));
+        self.shadow.prepare(queue, sun_clip, s.spot.map(|spot| spot.1));
+        // 2. The G-buffer: its pipelines follow the scene (`GbufferPass::prepare`).
+        // 3. SSAO at the look's AO resolution, with its parameters.
+        let (_, full_resolution, _) = look.ssao.effective();
+        if self.ssao.resize(device, s.targets, full_resolution) {
+            self.screen = ScreenBindGroups::new(device, s.layouts, s.targets, &self.ssao, &self.dof);
+        }
+        self.ssao.prepare(queue, &look.ssao, input.camera.fov_y_rad);
+        self.ssao.specialise(switches);
+        // 4. Lighting: the ambient + sun pass's pipeline.
+        self.sun.specialise(switches);
+        // 5. Transparencies: their local lights in view space.
+        scene.write_transparent_lights(queue, input.camera.view_from_world());
+        // 6. Depth of field: its parameters at the output's height.
+        self.dof.prepare(queue, &look.dof, s.targets.height);
+        self.dof.specialise(switches);
+        // 7. The output: the tone map's pipeline, or the debug view's.
+        self.tonemap.specialise(switches);
+        if s.raw_view_data || !input.view.is_tonemapped() {
+            self.debug.select(s.specialise.then_some(input.view), s.raw_view_data);
+        }
+        Prepared { shadow_maps_reallocated, switches: switches.copied() }
+    }
+
     /// Record one frame: the talk's passes in order, each only when its stage runs.
     pub fn record(&self, ctx: &mut FrameCtx, plan: &Plan) {
         if let Some(timer) = ctx.timer {

@@ -30,31 +30,36 @@ pub(crate) const MATERIAL_DATA_BYTES: usize = std::mem::size_of::<MaterialData>(
 /// `MaterialData::uv_rows` (scene_data.wgsl's SLOT_* constants).
 const SLOTS: usize = 5;
 
+/// WGSL `MaterialData` (scene_data.wgsl): one material's constants. Flags are 1 or 0.
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct MaterialData {
-    base_color: [f32; 4],
-    specular_gloss: [f32; 4],
-    /// x: normal-map scale, y: alpha cutoff, z: 1 = alpha-tested, w: occlusion strength.
-    params: [f32; 4],
-    /// rgb: filter colour (translucent shadows), a: 1 = double-sided.
-    filter: [f32; 4],
-    /// x: metallic factor, y: roughness factor, z: 1 = glTF metallic-roughness model
-    /// (converted per pixel), w: 1 = has a normal map.
-    metal_rough: [f32; 4],
+pub(crate) struct MaterialData {
+    pub base_color: [f32; 4],
+    /// rgb: specular colour, a: gloss.
+    pub specular_gloss: [f32; 4],
+    pub normal_scale: f32,
+    pub alpha_cutoff: f32,
+    /// 1 = alpha-tested (glTF MASK): cut where the base alpha is below the cutoff.
+    pub alpha_tested: f32,
+    pub occlusion_strength: f32,
+    /// The filter colour of translucent shadows.
+    pub filter_color: [f32; 3],
+    pub double_sided: f32,
+    pub metallic: f32,
+    pub roughness: f32,
+    /// 1 = glTF's metallic-roughness model (converted per pixel).
+    pub metallic_roughness: f32,
+    pub has_normal_map: f32,
     /// rgb: emitted radiance (times the emissive texture), a: unused.
-    emissive: [f32; 4],
+    pub emissive: [f32; 4],
     /// Per slot, the two rows of its UV transform; row 0's w is the UV set (0 or 1).
-    uv_rows: [[f32; 4]; 2 * SLOTS],
+    pub uv_rows: [[f32; 4]; 2 * SLOTS],
 }
 
 impl MaterialData {
-    fn new(m: &Material) -> MaterialData {
+    pub fn new(m: &Material) -> MaterialData {
         let filter = m.filter_color();
-        let metal_rough = match m.metallic_roughness {
-            Some(mr) => [mr.metallic, mr.roughness, 1.0, 0.0],
-            None => [0.0; 4],
-        };
+        let flag = |on: bool| if on { 1.0 } else { 0.0 };
         let slots = material_slots(m);
         let mut uv_rows = [[0.0; 4]; 2 * SLOTS];
         for (k, slot) in slots.iter().enumerate() {
@@ -68,19 +73,16 @@ impl MaterialData {
         MaterialData {
             base_color: m.base_color,
             specular_gloss: [m.specular_color[0], m.specular_color[1], m.specular_color[2], m.gloss],
-            params: [
-                m.normal_scale,
-                m.alpha_cutoff,
-                if m.alpha_mode == AlphaMode::Mask { 1.0 } else { 0.0 },
-                m.occlusion_strength,
-            ],
-            filter: [filter[0], filter[1], filter[2], if m.double_sided { 1.0 } else { 0.0 }],
-            metal_rough: [
-                metal_rough[0],
-                metal_rough[1],
-                metal_rough[2],
-                if m.normal_texture.is_some() { 1.0 } else { 0.0 },
-            ],
+            normal_scale: m.normal_scale,
+            alpha_cutoff: m.alpha_cutoff,
+            alpha_tested: flag(m.alpha_mode == AlphaMode::Mask),
+            occlusion_strength: m.occlusion_strength,
+            filter_color: [filter[0], filter[1], filter[2]],
+            double_sided: flag(m.double_sided),
+            metallic: m.metallic_roughness.map_or(0.0, |mr| mr.metallic),
+            roughness: m.metallic_roughness.map_or(0.0, |mr| mr.roughness),
+            metallic_roughness: flag(m.metallic_roughness.is_some()),
+            has_normal_map: flag(m.normal_texture.is_some()),
             emissive: [m.emissive[0], m.emissive[1], m.emissive[2], 0.0],
             uv_rows,
         }
@@ -101,19 +103,51 @@ fn material_slots(m: &Material) -> [Option<TextureSlot>; SLOTS] {
 /// Local lights a transparent object is forward-lit with.
 pub const TRANSPARENT_LIGHTS: usize = 4;
 
-/// One light volume instance (lights.wgsl's `LightInstance`).
+/// One local light: a light volume instance (lights.wgsl's `LightInstance` attributes), and
+/// WGSL `LightData` (scene_data.wgsl) for the forward and transparent passes. Positions and
+/// directions are in world space (view space in the transparent passes' blocks). Flags
+/// are 1 or 0.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct LightInstance {
-    pub position_range: Vec4,
-    pub color: Vec4,
-    pub direction_cos_outer: Vec4,
-    pub spot: Vec4,
+    pub position: Vec3,
+    pub range_m: f32,
+    /// Linear colour x intensity (cd).
+    pub color: Vec3,
+    pub _pad: f32,
+    /// The spot light's unit axis (a point light's is -Y, unused).
+    pub direction: Vec3,
+    /// The spot cone's cosines and the outer angle's tangent (0 for a point light).
+    pub cos_outer: f32,
+    pub cos_inner: f32,
+    pub tan_outer: f32,
+    /// 1 = the spot light with the spot shadow maps.
+    pub shadowed: f32,
+    /// 1 = a spot light (lit within its cone), 0 = a point light.
+    pub is_spot: f32,
+}
+
+/// A vertex attribute of the instance buffer at `offset`.
+const fn instance_attribute(format: wgpu::VertexFormat, offset: usize, shader_location: u32) -> wgpu::VertexAttribute {
+    wgpu::VertexAttribute { format, offset: offset as u64, shader_location }
 }
 
 impl LightInstance {
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] =
-        wgpu::vertex_attr_array![3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4];
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 9] = {
+        use std::mem::offset_of;
+        use wgpu::VertexFormat::{Float32, Float32x3};
+        [
+            instance_attribute(Float32x3, offset_of!(LightInstance, position), 3),
+            instance_attribute(Float32, offset_of!(LightInstance, range_m), 4),
+            instance_attribute(Float32x3, offset_of!(LightInstance, color), 5),
+            instance_attribute(Float32x3, offset_of!(LightInstance, direction), 6),
+            instance_attribute(Float32, offset_of!(LightInstance, cos_outer), 7),
+            instance_attribute(Float32, offset_of!(LightInstance, cos_inner), 8),
+            instance_attribute(Float32, offset_of!(LightInstance, tan_outer), 9),
+            instance_attribute(Float32, offset_of!(LightInstance, shadowed), 10),
+            instance_attribute(Float32, offset_of!(LightInstance, is_spot), 11),
+        ]
+    };
 }
 
 /// One indexed draw of one object.
@@ -402,15 +436,10 @@ impl GpuScene {
         let stride = self.transparent_light_stride as usize;
         let mut bytes = vec![0u8; stride * self.transparent_light_blocks.len()];
         for (block, lights) in self.transparent_light_blocks.iter().enumerate() {
-            let in_view: [LightInstance; TRANSPARENT_LIGHTS] = lights.map(|light| {
-                let position = view_from_world.transform_point3(light.position_range.truncate());
-                let direction =
-                    view_from_world.transform_vector3(light.direction_cos_outer.truncate()).normalize_or_zero();
-                LightInstance {
-                    position_range: position.extend(light.position_range.w),
-                    direction_cos_outer: direction.extend(light.direction_cos_outer.w),
-                    ..light
-                }
+            let in_view: [LightInstance; TRANSPARENT_LIGHTS] = lights.map(|light| LightInstance {
+                position: view_from_world.transform_point3(light.position),
+                direction: view_from_world.transform_vector3(light.direction).normalize_or_zero(),
+                ..light
             });
             let at = block * stride;
             let data = bytemuck::bytes_of(&in_view);
@@ -454,12 +483,7 @@ impl GpuScene {
         );
         let mut all_lights = all_lights;
         if all_lights.is_empty() {
-            all_lights.push(LightInstance {
-                position_range: Vec4::ZERO,
-                color: Vec4::ZERO,
-                direction_cos_outer: Vec4::ZERO,
-                spot: Vec4::ZERO,
-            });
+            all_lights.push(bytemuck::Zeroable::zeroed());
         }
         let light_buffer = buffer(device, "lights", bytemuck::cast_slice(&all_lights), wgpu::BufferUsages::STORAGE);
         let transparent_light_blocks = transparent_light_blocks(&all_lights, &light_blocks);
@@ -493,7 +517,7 @@ impl GpuScene {
         let (material_bind_groups, texture_bytes) = material_bind_groups(device, queue, layouts, scene, &materials);
 
         let (shadowed_spot, unshadowed_spots): (Vec<LightInstance>, Vec<LightInstance>) =
-            spots.iter().partition(|l| l.spot.z > 0.5);
+            spots.iter().partition(|l| l.shadowed > 0.5);
         let instance_buffer = |label: &str, data: &[LightInstance]| {
             (!data.is_empty()).then(|| buffer(device, label, bytemuck::cast_slice(data), wgpu::BufferUsages::VERTEX))
         };
@@ -996,29 +1020,31 @@ pub fn light_instances(scene: &Scene, volumes: &[LightVolume]) -> (Vec<LightInst
     let mut points = Vec::new();
     let mut spots = Vec::new();
     for (light, &volume) in scene.lights.iter().zip(volumes) {
-        let color = (light.color * light.intensity_cd).extend(0.0);
-        let position_range = light.position.extend(light.range_m.max(0.01));
+        let point = LightInstance {
+            position: light.position,
+            range_m: light.range_m.max(0.01),
+            color: light.color * light.intensity_cd,
+            _pad: 0.0,
+            direction: Vec3::NEG_Y,
+            cos_outer: 0.0,
+            cos_inner: 0.0,
+            tan_outer: 0.0,
+            shadowed: 0.0,
+            is_spot: 0.0,
+        };
         match light.kind {
-            LocalLightKind::Point => points.push(LightInstance {
-                position_range,
-                color,
-                direction_cos_outer: Vec4::new(0.0, -1.0, 0.0, -2.0),
-                spot: Vec4::ZERO,
-            }),
+            LocalLightKind::Point => points.push(point),
             LocalLightKind::Spot { inner_cone_rad, outer_cone_rad } => {
                 let outer = outer_cone_rad.clamp(0.001, 1.55);
                 let inner = inner_cone_rad.clamp(0.0, outer);
                 spots.push(LightInstance {
-                    position_range,
-                    color,
-                    direction_cos_outer: light.direction.normalize_or(Vec3::NEG_Y).extend(outer.cos()),
-                    // z: 1 = this spot light has the spot shadow maps.
-                    spot: Vec4::new(
-                        inner.cos(),
-                        outer.tan(),
-                        if volume == LightVolume::ShadowedSpot { 1.0 } else { 0.0 },
-                        0.0,
-                    ),
+                    direction: light.direction.normalize_or(Vec3::NEG_Y),
+                    cos_outer: outer.cos(),
+                    cos_inner: inner.cos(),
+                    tan_outer: outer.tan(),
+                    shadowed: if volume == LightVolume::ShadowedSpot { 1.0 } else { 0.0 },
+                    is_spot: 1.0,
+                    ..point
                 })
             }
         }
@@ -1030,7 +1056,7 @@ pub fn light_instances(scene: &Scene, volumes: &[LightVolume]) -> (Vec<LightInst
 /// its bounding sphere (indices into the points-then-spots list of [`light_instances`]).
 pub fn forward_lights(lights: &[LightInstance], center: Vec3, radius: f32) -> impl Iterator<Item = u32> + '_ {
     lights.iter().enumerate().filter_map(move |(i, l)| {
-        let reaches = l.position_range.truncate().distance(center) - radius < l.position_range.w;
+        let reaches = l.position.distance(center) - radius < l.range_m;
         reaches.then_some(i as u32)
     })
 }
@@ -1045,15 +1071,15 @@ pub fn lights_that_matter(lights: &[LightInstance], center: Vec3, radius: f32) -
         .iter()
         .enumerate()
         .filter_map(|(i, l)| {
-            let range = l.position_range.w;
-            let d = l.position_range.truncate().distance(center);
+            let range = l.range_m;
+            let d = l.position.distance(center);
             if d - radius >= range {
                 return None;
             }
             let surface = (d - radius).max(0.1);
             let ratio = (surface / range).min(1.0);
             let window = (1.0 - ratio.powi(4)).max(0.0).powi(2);
-            let brightness = l.color.truncate().length() * window / (surface * surface);
+            let brightness = l.color.length() * window / (surface * surface);
             Some((brightness, i as u32))
         })
         .collect();

@@ -31,20 +31,13 @@ pub use settings::LookSettings;
 pub use timing::PassTime;
 pub use views::DebugView;
 
-use frame::{FrameCtx, FramePasses, Plan, ScreenBindGroups};
+pub use frame::FrameInput;
+
+use frame::{FrameCtx, FramePasses, FrameSetup, Plan};
 use gpu_scene::GpuScene;
 use layouts::Layouts;
 use settings::Stage;
 use targets::ScreenTargets;
-use uniforms::{FrameParams, FrameUniforms};
-
-/// What one frame needs besides the scene.
-#[derive(Clone, Copy, Debug)]
-pub struct FrameInput<'a> {
-    pub camera: &'a Camera,
-    pub look: &'a LookSettings,
-    pub view: DebugView,
-}
 
 /// A debug view's raw float values: `width * height` RGBA texels, top row first.
 #[derive(Clone, Debug)]
@@ -66,10 +59,7 @@ pub struct Renderer {
     queue: wgpu::Queue,
     layouts: Layouts,
     passes: FramePasses,
-    frame_buffer: wgpu::Buffer,
-    frame_bind_group: wgpu::BindGroup,
     targets: ScreenTargets,
-    bind_groups: ScreenBindGroups,
     /// The shadow maps hold the current scene's sun and spot-light depths.
     shadow_valid: bool,
     scene: Scene,
@@ -125,48 +115,17 @@ impl Renderer {
         }
         targets::check_frame_size(device, width.max(1), height.max(1))?;
         let layouts = Layouts::new(device);
-        let depth_clamp = device.features().contains(wgpu::Features::DEPTH_CLIP_CONTROL);
         let targets = ScreenTargets::new(device, width.max(1), height.max(1));
-        let shadow =
-            passes::shadow::ShadowPass::new(device, &layouts, LookSettings::default().lighting.shadow_map_size)?;
-        let shadow_read = shadow.read_layout();
-        let ssao = passes::ssao::SsaoPass::new(device, queue, &layouts, &targets)?;
         let scene = Scene::default();
         let gpu_scene = GpuScene::new(device, queue, &layouts, &scene);
-        let passes = FramePasses {
-            dof: passes::dof::DofPass::new(device, queue, &layouts, &targets)?,
-            gbuffer: passes::gbuffer::GbufferPass::new(device, &layouts)?,
-            sun: passes::deferred_sun::DeferredSunPass::new(device, &layouts, &ssao.lighting_layout, shadow_read)?,
-            ssao,
-            lights: passes::lights::LightsPass::new(device, &layouts, shadow_read, depth_clamp)?,
-            tonemap: passes::tonemap::TonemapPass::new(device, &layouts, targets::OUTPUT_FORMAT)?,
-            debug: passes::debug_view::DebugViewPass::new(device, &layouts, shadow_read)?,
-            transparent: passes::transparent::TransparentPass::new(device, &layouts, &shadow, &gpu_scene)?,
-            forward: passes::forward::ForwardPass::new(device, &layouts, &shadow, &targets)?,
-            shadow,
-        };
-        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("frame uniforms"),
-            size: std::mem::size_of::<FrameUniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("frame"),
-            layout: &layouts.frame,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() }],
-        });
-        let bind_groups = Self::screen_bind_groups(device, &layouts, &targets, &passes.ssao, &passes.dof);
+        let passes = FramePasses::new(device, queue, &layouts, &targets, &gpu_scene)?;
         Ok(Renderer {
             device: device.clone(),
             queue: queue.clone(),
             timer: timing::GpuTimer::new(device, queue),
             layouts,
             passes,
-            frame_buffer,
-            frame_bind_group,
             targets,
-            bind_groups,
             shadow_valid: false,
             scene,
             gpu_scene,
@@ -187,75 +146,6 @@ impl Renderer {
         })
     }
 
-    fn screen_bind_groups(
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        targets: &ScreenTargets,
-        ssao: &passes::ssao::SsaoPass,
-        dof: &passes::dof::DofPass,
-    ) -> ScreenBindGroups {
-        fn entries<'a>(views: &[&'a wgpu::TextureView]) -> Vec<wgpu::BindGroupEntry<'a>> {
-            views
-                .iter()
-                .enumerate()
-                .map(|(i, v)| wgpu::BindGroupEntry {
-                    binding: i as u32,
-                    resource: wgpu::BindingResource::TextureView(v),
-                })
-                .collect()
-        }
-        let gbuffer_entries = entries(&[
-            &targets.gbuf_depth.view,
-            &targets.gbuf_normal.view,
-            &targets.gbuf_albedo.view,
-            &targets.gbuf_specular.view,
-            &targets.gbuf_emissive.view,
-        ]);
-        ScreenBindGroups {
-            gbuffer: device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("gbuffer read"),
-                layout: &layouts.gbuffer_read,
-                entries: &gbuffer_entries,
-            }),
-            hdr: device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("hdr input"),
-                layout: &layouts.hdr_input,
-                entries: &entries(&[&targets.hdr.view]),
-            }),
-            dof_output: device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("dof output as tone-mapping input"),
-                layout: &layouts.hdr_input,
-                entries: &entries(&[&dof.targets.output.view]),
-            }),
-            debug: {
-                let mut debug_entries = entries(&[
-                    &targets.light_count.view,
-                    &targets.hdr.view,
-                    &targets.depth.view,
-                    &ssao.targets.raw.view,
-                    &ssao.targets.pong.view,
-                    &ssao.targets.reference.view,
-                ]);
-                debug_entries.push(wgpu::BindGroupEntry { binding: 6, resource: dof.uniforms.as_entire_binding() });
-                for (binding, view) in [(7, &dof.targets.blurred_coc_depth.view), (8, &dof.targets.output.view)] {
-                    debug_entries
-                        .push(wgpu::BindGroupEntry { binding, resource: wgpu::BindingResource::TextureView(view) });
-                }
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("debug inputs"),
-                    layout: &layouts.debug,
-                    entries: &debug_entries,
-                })
-            },
-        }
-    }
-
-    fn rebuild_bind_groups(&mut self) {
-        self.bind_groups =
-            Self::screen_bind_groups(&self.device, &self.layouts, &self.targets, &self.passes.ssao, &self.passes.dof);
-    }
-
-    /// Upload a new scene (meshes, materials, textures, lights).
     /// The sun that lights a frame: the scene's own, or, for a scene with no lights of its
     /// own (no sun, point or spot light), the look's default sun.
     pub fn frame_sun(&self, look: &LookSettings) -> Option<scene::Sun> {
@@ -266,6 +156,7 @@ impl Renderer {
         }
     }
 
+    /// Upload a new scene (meshes, materials, textures, lights).
     pub fn set_scene(&mut self, scene: &Scene) {
         if let Err(e) = self.try_set_scene(scene) {
             log::error!("{e}");
@@ -284,7 +175,7 @@ impl Renderer {
         })?;
         self.passes.gbuffer.prepare(uploaded.emissive_target)?;
         self.gpu_scene = uploaded;
-        self.passes.transparent.rebind(&self.device, &self.passes.shadow, &self.gpu_scene);
+        self.passes.transparent.resize(&self.device, &self.passes.shadow, &self.gpu_scene);
         self.scene = scene.clone();
         self.shadow_valid = false;
         self.held = None;
@@ -295,10 +186,6 @@ impl Renderer {
     /// sharing a mesh part and a material are one instanced call).
     pub fn draw_calls(&self) -> (usize, u32) {
         (self.gpu_scene.draws.len(), self.gpu_scene.draws.iter().map(|d| d.instances).sum())
-    }
-
-    pub fn scene(&self) -> &Scene {
-        &self.scene
     }
 
     /// GPU memory of every render target, bytes, by name: the screen targets, SSAO's and
@@ -328,13 +215,7 @@ impl Renderer {
         }
         self.targets = ScreenTargets::new(&self.device, width, height);
         self.held = None;
-        let full_resolution = self.passes.ssao.targets.ratio == 1;
-        if !self.passes.ssao.resize(&self.device, &self.targets, full_resolution) {
-            self.passes.ssao.rebuild(&self.device, &self.targets);
-        }
-        self.passes.dof.resize(&self.device, &self.targets);
-        self.passes.forward.resize(&self.device, &self.passes.shadow, &self.targets);
-        self.rebuild_bind_groups();
+        self.passes.resize(&self.device, &self.layouts, &self.targets);
     }
 
     /// Mark where one of the scene's lights (by index) reaches in the heatmap view: the
@@ -370,10 +251,6 @@ impl Renderer {
         &self.targets.output.texture
     }
 
-    pub fn output_view(&self) -> &wgpu::TextureView {
-        &self.targets.output.view
-    }
-
     /// Measure every pass with GPU timestamps (when the adapter can).
     pub fn set_profiling(&mut self, on: bool) {
         self.profiling = on && self.timer.is_some();
@@ -398,55 +275,33 @@ impl Renderer {
         self.shadow_valid = false;
     }
 
-    fn write_uniforms(&mut self, input: &FrameInput) {
-        let size = input.look.lighting.shadow_map_size.clamp(256, 8192);
-        if self.passes.shadow.set_sun_size(&self.device, size) {
-            self.shadow_valid = false;
-            self.passes.forward.resize(&self.device, &self.passes.shadow, &self.targets);
-            self.passes.transparent.rebind(&self.device, &self.passes.shadow, &self.gpu_scene);
-        }
-        let spot = passes::shadow::shadowed_spot(&self.scene);
+    /// Set up a frame of `input` ([`FramePasses::prepare`]) and say what it records: the
+    /// shadow maps are out of date when they were reallocated or the sun moved.
+    fn prepare(&mut self, input: &FrameInput, raw_view_data: bool) -> Plan {
         let sun = self.frame_sun(input.look);
-        if sun.as_ref().map(|s| s.direction_to_sun) != self.shadow_sun_direction {
-            // The default sun moved (a look edit): its shadow map is out of date.
-            self.shadow_sun_direction = sun.as_ref().map(|s| s.direction_to_sun);
+        let prepared = self.passes.prepare(&FrameSetup {
+            device: &self.device,
+            queue: &self.queue,
+            layouts: &self.layouts,
+            input: *input,
+            scene: &self.scene,
+            gpu_scene: &self.gpu_scene,
+            targets: &self.targets,
+            sun: sun.as_ref(),
+            spot: passes::shadow::shadowed_spot(&self.scene),
+            light_focus: self.focused_volume().is_some(),
+            specialise: self.specialise,
+            raw_view_data,
+        });
+        let sun_direction = sun.as_ref().map(|s| s.direction_to_sun);
+        if prepared.shadow_maps_reallocated || sun_direction != self.shadow_sun_direction {
+            // New maps hold nothing; a moved default sun (a look edit) needs new ones.
+            self.shadow_sun_direction = sun_direction;
             self.shadow_valid = false;
         }
-        let sun_clip = sun.as_ref().map_or(glam::Mat4::IDENTITY, |sun| {
-            uniforms::sun_shadow_clip_from_world(self.gpu_scene.bounds, sun.direction_to_sun)
-        });
-        self.passes.shadow.prepare(&self.queue, sun_clip, spot.map(|s| s.1));
-        let (_, full_resolution, _) = input.look.ssao.effective();
-        if self.passes.ssao.resize(&self.device, &self.targets, full_resolution) {
-            self.rebuild_bind_groups();
-        }
-        self.passes.ssao.prepare(&self.queue, &input.look.ssao, input.camera.fov_y_rad);
-        self.passes.dof.prepare(&self.queue, &input.look.dof, self.targets.height);
+        self.last_switches = prepared.switches;
         self.last_far_m = input.camera.far_m;
-        let uniforms = FrameUniforms::new(&FrameParams {
-            camera: input.camera,
-            width: self.targets.width,
-            height: self.targets.height,
-            scene: &self.scene,
-            sun: sun.as_ref(),
-            scene_bounds: self.gpu_scene.bounds,
-            look: input.look,
-            view: input.view,
-            shadow_map_size: size,
-            spot_shadow: spot.map(|(_, clip, texel_at_1m)| (clip, texel_at_1m)),
-            light_focus: self.focused_volume().is_some(),
-            translucent_shadows: self.gpu_scene.draws_translucent_shadows(&input.look.lighting),
-            emissive_target: self.gpu_scene.emissive_target,
-        });
-        self.queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&uniforms));
-        self.gpu_scene.write_transparent_lights(&self.queue, input.camera.view_from_world());
-        // The pipelines with what these uniforms switch off compiled out (switches.rs).
-        let switches = self.specialise.then(|| switches::ShaderSwitches::of(&uniforms, &input.look.ssao));
-        self.last_switches = switches;
-        self.passes.ssao.specialise(switches.as_ref());
-        self.passes.sun.specialise(switches.as_ref());
-        self.passes.dof.specialise(switches.as_ref());
-        self.passes.tonemap.specialise(switches.as_ref());
+        self.plan(input, raw_view_data)
     }
 
     /// Render one frame into the output texture and submit it. Only the passes from the
@@ -608,16 +463,22 @@ impl Renderer {
     }
 
     fn render_recorded(&mut self, input: &FrameInput) {
-        self.write_uniforms(input);
-        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        let plan = self.plan(input, false);
-        self.record(&mut encoder, input, &plan);
-        self.queue.submit([encoder.finish()]);
+        self.submit(input, false);
         let timer = self.timer.as_ref().filter(|_| self.profiling);
         self.last_timings = match timer {
             Some(timer) => timer.read(&self.device).unwrap_or_default(),
             None => Vec::new(),
         };
+    }
+
+    /// Set up, record and submit one frame of `input`; `raw_view_data` for a data read-back
+    /// instead of the picture.
+    fn submit(&mut self, input: &FrameInput, raw_view_data: bool) {
+        let plan = self.prepare(input, raw_view_data);
+        let label = if raw_view_data { "view data" } else { "frame" };
+        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
+        self.record(&mut encoder, input, &plan);
+        self.queue.submit([encoder.finish()]);
     }
 
     /// What this frame records: from the stage it resumes at, with the shadow maps that are
@@ -636,15 +497,12 @@ impl Renderer {
 
     /// Record `plan`'s passes of a frame of `input` into `encoder` ([`FramePasses::record`]).
     fn record(&mut self, encoder: &mut wgpu::CommandEncoder, input: &FrameInput, plan: &Plan) {
-        if plan.raw_view_data || !input.view.is_tonemapped() {
-            self.passes.debug.select(self.specialise.then_some(input.view), plan.raw_view_data);
-        }
         let mut ctx = FrameCtx {
             encoder,
-            frame: &self.frame_bind_group,
+            frame: &self.passes.frame_bind_group,
             scene: &self.gpu_scene,
             targets: &self.targets,
-            screen: &self.bind_groups,
+            screen: &self.passes.screen,
             shadow_read: &self.passes.shadow.read_bind_group,
             input: *input,
             light_focus: self.focused_volume(),
@@ -695,12 +553,7 @@ impl Renderer {
     pub fn render_view_data(&mut self, input: &FrameInput) -> Result<ViewData, GpuError> {
         // The output is not written: nothing the next frame could reuse.
         self.held = None;
-        self.write_uniforms(input);
-        let mut encoder =
-            self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("view data") });
-        let plan = self.plan(input, true);
-        self.record(&mut encoder, input, &plan);
-        self.queue.submit([encoder.finish()]);
+        self.submit(input, true);
         let rgba = gpu::read_texture_f32(&self.device, &self.queue, &self.targets.view_data.texture)?;
         Ok(ViewData { width: self.targets.width, height: self.targets.height, rgba })
     }

@@ -47,7 +47,11 @@ const LIGHT_SHADOWED: &str = "fn spot_light_shadow(p: vec3<f32>, n: vec3<f32>, l
 }";
 
 pub const SHADOW: Source = Source { label: "shadow", parts: &[SCENE_DATA, include_str!("../shaders/shadow.wgsl")] };
-pub const GBUFFER: Source = Source { label: "gbuffer", parts: &[SCENE_DATA, include_str!("../shaders/gbuffer.wgsl")] };
+/// `opaque_surface`: the material fetch, alpha test and shading normal of the G-buffer and
+/// the forward path.
+const OPAQUE_SURFACE: &str = include_str!("../shaders/opaque_surface.wgsl");
+pub const GBUFFER: Source =
+    Source { label: "gbuffer", parts: &[SCENE_DATA, OPAQUE_SURFACE, include_str!("../shaders/gbuffer.wgsl")] };
 /// The SSAO passes' uniform block, shared by their two modules.
 const SSAO_UNIFORM: &str = include_str!("../shaders/ssao_uniform.wgsl");
 /// `upsampled_ao`, shared by the SSAO upsample and the ambient + sun pass.
@@ -71,16 +75,25 @@ pub const DEFERRED_SUN: Source = Source {
         include_str!("../shaders/deferred_sun.wgsl"),
     ],
 };
-pub const LIGHTS: Source =
-    Source { label: "lights", parts: &[GBUFFER_READ, include_str!("../shaders/lights.wgsl"), LIGHT_UNSHADOWED] };
+/// `light_reach`: a local light's range and cone falloff, shared by the light volumes, the
+/// forward path and the transparencies.
+const LIGHT_FALLOFF: &str = include_str!("../shaders/light_falloff.wgsl");
+pub const LIGHTS: Source = Source {
+    label: "lights",
+    parts: &[GBUFFER_READ, LIGHT_FALLOFF, include_str!("../shaders/lights.wgsl"), LIGHT_UNSHADOWED],
+};
 pub const LIGHTS_SHADOWED: Source = Source {
     label: "shadowed spot light",
-    parts: &[GBUFFER_READ, SHADOW_READ, include_str!("../shaders/lights.wgsl"), LIGHT_SHADOWED],
+    parts: &[GBUFFER_READ, SHADOW_READ, LIGHT_FALLOFF, include_str!("../shaders/lights.wgsl"), LIGHT_SHADOWED],
 };
-pub const FORWARD: Source =
-    Source { label: "forward", parts: &[SCENE_DATA, SHADOW_READ, include_str!("../shaders/forward.wgsl")] };
-pub const TRANSPARENT: Source =
-    Source { label: "transparent", parts: &[SCENE_DATA, SHADOW_READ, include_str!("../shaders/transparent.wgsl")] };
+pub const FORWARD: Source = Source {
+    label: "forward",
+    parts: &[SCENE_DATA, SHADOW_READ, LIGHT_FALLOFF, OPAQUE_SURFACE, include_str!("../shaders/forward.wgsl")],
+};
+pub const TRANSPARENT: Source = Source {
+    label: "transparent",
+    parts: &[SCENE_DATA, SHADOW_READ, LIGHT_FALLOFF, include_str!("../shaders/transparent.wgsl")],
+};
 pub const DOF: Source =
     Source { label: "dof", parts: &[DOF_SHARED, TONEMAP_CURVES, include_str!("../shaders/dof.wgsl")] };
 pub const TONEMAP: Source =
@@ -174,7 +187,7 @@ mod tests {
             (&TRANSPARENT, "LightData", std::mem::size_of::<crate::gpu_scene::LightInstance>()),
             (&SHADOW, "ShadowView", crate::passes::shadow::SHADOW_VIEW_BYTES),
             (&SSAO, "Ssao", crate::passes::ssao::SSAO_UNIFORM_BYTES),
-            (&DOF, "Dof", crate::passes::dof::DOF_UNIFORM_BYTES),
+            (&DOF, "Dof", std::mem::size_of::<crate::passes::dof::DofUniform>()),
         ];
         for (source, name, rust) in twins {
             assert_eq!(size(source, name), rust, "{}: WGSL struct {name} vs its Rust twin", source.label);
@@ -194,10 +207,11 @@ mod tests {
     }
 
     #[test]
-    fn the_frame_blocks_members_sit_where_rust_puts_them() {
+    fn every_named_blocks_members_sit_where_rust_puts_them() {
+        use crate::gpu_scene::{LightInstance, MaterialData};
+        use crate::passes::dof::DofUniform;
         use crate::uniforms::{AoUniform, FrameUniforms, ShadowUniform, ToneUniform};
         use std::mem::offset_of;
-        let module = validated(&GBUFFER).0;
         let frame = [
             ("view_from_world", offset_of!(FrameUniforms, view_from_world)),
             ("world_from_view", offset_of!(FrameUniforms, world_from_view)),
@@ -253,14 +267,57 @@ mod tests {
             ("contrast", offset_of!(ToneUniform, contrast)),
             ("curve", offset_of!(ToneUniform, curve)),
         ];
-        type Block<'a> = (&'a str, &'a [(&'a str, usize)], usize);
-        let blocks: [Block; 4] = [
-            ("Frame", &frame, std::mem::size_of::<FrameUniforms>()),
-            ("Shadows", &shadows, std::mem::size_of::<ShadowUniform>()),
-            ("Ao", &ao, std::mem::size_of::<AoUniform>()),
-            ("Tone", &tone, std::mem::size_of::<ToneUniform>()),
+        let dof = [
+            ("far_amount", offset_of!(DofUniform, far_amount)),
+            ("focal_depth_m", offset_of!(DofUniform, focal_depth_m)),
+            ("no_blur_range_m", offset_of!(DofUniform, no_blur_range_m)),
+            ("max_blur_range_m", offset_of!(DofUniform, max_blur_range_m)),
+            ("near_amount", offset_of!(DofUniform, near_amount)),
+            ("near_no_blur_range_m", offset_of!(DofUniform, near_no_blur_range_m)),
+            ("near_max_blur_range_m", offset_of!(DofUniform, near_max_blur_range_m)),
+            ("level1_sigma_texels", offset_of!(DofUniform, level1_sigma_texels)),
+            ("level2_sigma_texels", offset_of!(DofUniform, level2_sigma_texels)),
+            ("level3_sigma_texels", offset_of!(DofUniform, level3_sigma_texels)),
         ];
-        for (name, rust, rust_size) in blocks {
+        let material = [
+            ("base_color", offset_of!(MaterialData, base_color)),
+            ("specular_gloss", offset_of!(MaterialData, specular_gloss)),
+            ("normal_scale", offset_of!(MaterialData, normal_scale)),
+            ("alpha_cutoff", offset_of!(MaterialData, alpha_cutoff)),
+            ("alpha_tested", offset_of!(MaterialData, alpha_tested)),
+            ("occlusion_strength", offset_of!(MaterialData, occlusion_strength)),
+            ("filter_color", offset_of!(MaterialData, filter_color)),
+            ("double_sided", offset_of!(MaterialData, double_sided)),
+            ("metallic", offset_of!(MaterialData, metallic)),
+            ("roughness", offset_of!(MaterialData, roughness)),
+            ("metallic_roughness", offset_of!(MaterialData, metallic_roughness)),
+            ("has_normal_map", offset_of!(MaterialData, has_normal_map)),
+            ("emissive", offset_of!(MaterialData, emissive)),
+            ("uv_rows", offset_of!(MaterialData, uv_rows)),
+        ];
+        let light = [
+            ("position", offset_of!(LightInstance, position)),
+            ("range_m", offset_of!(LightInstance, range_m)),
+            ("color", offset_of!(LightInstance, color)),
+            ("direction", offset_of!(LightInstance, direction)),
+            ("cos_outer", offset_of!(LightInstance, cos_outer)),
+            ("cos_inner", offset_of!(LightInstance, cos_inner)),
+            ("tan_outer", offset_of!(LightInstance, tan_outer)),
+            ("shadowed", offset_of!(LightInstance, shadowed)),
+            ("is_spot", offset_of!(LightInstance, is_spot)),
+        ];
+        type Block<'a> = (&'a Source, &'a str, &'a [(&'a str, usize)], usize);
+        let blocks: [Block; 7] = [
+            (&GBUFFER, "Frame", &frame, std::mem::size_of::<FrameUniforms>()),
+            (&GBUFFER, "Shadows", &shadows, std::mem::size_of::<ShadowUniform>()),
+            (&GBUFFER, "Ao", &ao, std::mem::size_of::<AoUniform>()),
+            (&GBUFFER, "Tone", &tone, std::mem::size_of::<ToneUniform>()),
+            (&DOF, "Dof", &dof, std::mem::size_of::<DofUniform>()),
+            (&GBUFFER, "MaterialData", &material, std::mem::size_of::<MaterialData>()),
+            (&TRANSPARENT, "LightData", &light, std::mem::size_of::<LightInstance>()),
+        ];
+        for (source, name, rust, rust_size) in blocks {
+            let module = validated(source).0;
             let wgsl = member_offsets(&module, name);
             for (member, offset) in rust {
                 let found =

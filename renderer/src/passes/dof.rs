@@ -24,7 +24,6 @@
 //! like the HDR target (premultiplied: rgb * w, w); the CoC / depth maps are Rg32Float,
 //! because the depth-ordering test compares depths to 0.2 %.
 
-use glam::Vec4;
 use wgpu::util::DeviceExt;
 
 use crate::frame::FrameCtx;
@@ -41,17 +40,51 @@ pub const LEVEL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// r: CoC, g: depth in metres (half and quarter size: downsampled, then blurred).
 pub const COC_DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg32Float;
 
+/// WGSL `Dof` (dof_shared.wgsl): the circle of confusion's parameters and the blur levels'
+/// widths.
 #[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct DofUniforms {
-    far: Vec4,
-    near: Vec4,
-    sigma: Vec4,
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct DofUniform {
+    pub far_amount: f32,
+    pub focal_depth_m: f32,
+    pub no_blur_range_m: f32,
+    pub max_blur_range_m: f32,
+    /// 0 with the near field off.
+    pub near_amount: f32,
+    pub near_no_blur_range_m: f32,
+    pub near_max_blur_range_m: f32,
+    pub _pad0: f32,
+    /// Gaussian standard deviations in texels of the target each runs on: level 1 at half
+    /// size, levels 2 and 3 at quarter size (level 3's also spread the CoC and depth maps,
+    /// which span as far as the widest level).
+    pub level1_sigma_texels: f32,
+    pub level2_sigma_texels: f32,
+    pub level3_sigma_texels: f32,
+    pub _pad1: f32,
 }
 
-/// DofUniforms' size (dof.wgsl's `Dof`).
-#[cfg(test)]
-pub(crate) const DOF_UNIFORM_BYTES: usize = std::mem::size_of::<DofUniforms>();
+impl DofUniform {
+    /// The block for `settings` at an output `height` pixels high. Invalid values (which
+    /// validation reports) are made safe here, never divided by.
+    pub fn new(settings: &DofSettings, height: u32) -> DofUniform {
+        let s = settings.clamped();
+        let sigmas = reference::level_sigmas_px(&s, height);
+        DofUniform {
+            far_amount: s.dof_amount,
+            focal_depth_m: s.focal_depth_m,
+            no_blur_range_m: s.no_blur_range_m,
+            max_blur_range_m: s.max_blur_range_m,
+            near_amount: if s.near_enabled { s.near_amount } else { 0.0 },
+            near_no_blur_range_m: s.near_no_blur_range_m,
+            near_max_blur_range_m: s.near_max_blur_range_m,
+            _pad0: 0.0,
+            level1_sigma_texels: reference::working_sigma(sigmas[0], 2),
+            level2_sigma_texels: reference::working_sigma(sigmas[1], 4),
+            level3_sigma_texels: reference::working_sigma(sigmas[2], 4),
+            _pad1: 0.0,
+        }
+    }
+}
 
 /// The DoF's own targets, rebuilt on resize.
 pub struct DofTargets {
@@ -242,7 +275,7 @@ impl DofPass {
         })?;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("dof uniforms"),
-            size: std::mem::size_of::<DofUniforms>() as u64,
+            size: std::mem::size_of::<DofUniform>() as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -335,33 +368,13 @@ impl DofPass {
         self.pipelines.composite_tonemapped.select(switches);
     }
 
-    /// Upload this frame's parameters. `height` is the output height in pixels.
+    /// Upload this frame's parameters ([`DofUniform::new`]). `height` is the output height
+    /// in pixels.
     pub fn prepare(&self, queue: &wgpu::Queue, settings: &DofSettings, height: u32) {
-        // Invalid values (which validation reports) are made safe here, never divided by.
-        let s = settings.clamped();
-        let sigmas = reference::level_sigmas_px(&s, height);
-        let uniforms = DofUniforms {
-            far: Vec4::new(s.dof_amount, s.focal_depth_m, s.no_blur_range_m, s.max_blur_range_m),
-            near: Vec4::new(
-                if s.near_enabled { s.near_amount } else { 0.0 },
-                s.near_no_blur_range_m,
-                s.near_max_blur_range_m,
-                0.0,
-            ),
-            sigma: Vec4::new(
-                reference::working_sigma(sigmas[0], 2),
-                reference::working_sigma(sigmas[1], 4),
-                reference::working_sigma(sigmas[2], 4),
-                // Unused: the CoC and depth maps spread as far as the widest level, so the
-                // quarter blur gives them level 3's weights (dof.wgsl).
-                0.0,
-            ),
-        };
-        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&DofUniform::new(settings, height)));
     }
 }
 
-/// One colour attachment that loads (every DoF pass overwrites its whole target).
 impl DofPass {
     /// Timestamp labels, in frame order (the two downsamples are one span, the four blur
     /// passes another).

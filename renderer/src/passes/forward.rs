@@ -11,10 +11,11 @@
 //! stays empty on this path.
 
 use crate::frame::FrameCtx;
+use crate::frame::color_attachment;
 use crate::gpu::{GpuError, capture_errors};
 use crate::layouts::{Layouts, unfiltered_texture};
 use crate::passes::shadow::ShadowPass;
-use crate::passes::{ScenePipeline, color_attachment, fullscreen_pipeline, scene_pipeline};
+use crate::passes::{ScenePipeline, fullscreen_pipeline, scene_pipeline};
 use crate::shader;
 use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, ScreenTargets};
 

@@ -15,10 +15,11 @@
 //! and reading the material there cost this pass 122 against 54 ms at 1280x720 on lavapipe.
 
 use crate::frame::FrameCtx;
+use crate::frame::color_attachment;
 use crate::gpu::{GpuError, capture_errors};
 use crate::gpu_scene::Draw;
 use crate::layouts::Layouts;
-use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
+use crate::passes::{ScenePipeline, scene_pipeline};
 use crate::shader;
 use crate::targets::*;
 

@@ -224,10 +224,10 @@ impl LightsPass {
     /// spots, the shadowed spot) reaches from the light's position: the sphere the point
     /// light's polygon bounds, a cone from its apex to the base ring.
     fn reach(&self, group: usize, light: &LightInstance) -> f32 {
-        let range = light.position_range.w;
+        let range = light.range_m;
         match group {
             0 => range * POINT_LIGHT_REACH,
-            _ => range * (1.0 + (self.cone_ring_radius * light.spot.y).powi(2)).sqrt() * 1.001,
+            _ => range * (1.0 + (self.cone_ring_radius * light.tan_outer).powi(2)).sqrt() * 1.001,
         }
     }
 
@@ -240,7 +240,7 @@ impl LightsPass {
         let lights = &scene.light_instances[group];
         kept_runs(0..lights.len() as u32, runs, |i| {
             let light = &lights[i as usize];
-            frustum.is_none_or(|f| f.may_see(light.position_range.truncate(), self.reach(group, light)))
+            frustum.is_none_or(|f| f.may_see(light.position, self.reach(group, light)))
         });
     }
 
@@ -265,9 +265,9 @@ impl LightsPass {
         let mut pass = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("light volumes"),
             color_attachments: &[
-                super::color_attachment(&targets.hdr.view, None),
+                crate::frame::color_attachment(&targets.hdr.view, None),
                 count_lights
-                    .then(|| super::color_attachment(&targets.light_count.view, Some(wgpu::Color::TRANSPARENT)))
+                    .then(|| crate::frame::color_attachment(&targets.light_count.view, Some(wgpu::Color::TRANSPARENT)))
                     .flatten(),
             ],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {

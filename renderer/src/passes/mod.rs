@@ -1,6 +1,7 @@
 //! One file per pass. Each pass is a struct with `new` (pipelines, and the targets it owns),
-//! `prepare` (its uniforms, where it has its own) and `record(&self, &mut FrameCtx)`; the
-//! order they run in is [`crate::frame`]'s. Fullscreen passes record through
+//! `resize` (what depends on a size or on the targets it binds, where it has any), `prepare`
+//! (its uniforms, where it has its own) and `record(&self, &mut FrameCtx)`; the order they
+//! run in is [`crate::frame`]'s. Fullscreen passes record through
 //! [`crate::frame::FrameCtx::fullscreen`].
 
 pub mod debug_view;
@@ -14,7 +15,6 @@ pub mod ssao;
 pub mod tonemap;
 pub mod transparent;
 
-/// Colour attachment that clears to `clear` or loads.
 /// A bilinear sampler clamped at the edges, optionally a depth-comparison one (`compare`):
 /// the shadow lookups' and the DoF composite's.
 pub fn linear_clamp_sampler(
@@ -30,21 +30,6 @@ pub fn linear_clamp_sampler(
         min_filter: wgpu::FilterMode::Linear,
         compare,
         ..Default::default()
-    })
-}
-
-pub fn color_attachment(
-    view: &wgpu::TextureView,
-    clear: Option<wgpu::Color>,
-) -> Option<wgpu::RenderPassColorAttachment<'_>> {
-    Some(wgpu::RenderPassColorAttachment {
-        view,
-        depth_slice: None,
-        resolve_target: None,
-        ops: wgpu::Operations {
-            load: clear.map_or(wgpu::LoadOp::Load, wgpu::LoadOp::Clear),
-            store: wgpu::StoreOp::Store,
-        },
     })
 }
 

@@ -16,10 +16,11 @@
 use glam::{Mat4, Vec3};
 
 use crate::frame::FrameCtx;
+use crate::frame::color_attachment;
 use crate::gpu::{GpuError, capture_errors};
 use crate::gpu_scene::DrawSet;
 use crate::layouts::{Layouts, depth_texture, uniform_buffer};
-use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
+use crate::passes::{ScenePipeline, scene_pipeline};
 use crate::scene::{LocalLightKind, Scene};
 use crate::shader;
 use crate::targets::{SHADOW_FORMAT, Target};
@@ -340,8 +341,9 @@ impl ShadowPass {
         device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("shadow read"), layout, entries: &entries })
     }
 
-    /// Reallocate the sun's maps for a new size; true when they changed (redraw needed).
-    pub fn set_sun_size(&mut self, device: &wgpu::Device, size: u32) -> bool {
+    /// Reallocate the sun's maps for a new size (no-op when it is unchanged); true when they
+    /// changed (redraw needed, and the passes that read them rebind).
+    pub fn resize(&mut self, device: &wgpu::Device, size: u32) -> bool {
         if self.sun.size() == size {
             return false;
         }

@@ -12,9 +12,10 @@ use glam::Vec4;
 use wgpu::util::DeviceExt;
 
 use crate::frame::FrameCtx;
+use crate::frame::color_attachment;
 use crate::gpu::{GpuError, capture_errors};
 use crate::layouts::{Layouts, uint_texture, unfiltered_texture, uniform_buffer};
-use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
+use crate::passes::{ScenePipeline, scene_pipeline};
 use crate::reference::ssao as reference;
 use crate::settings::SsaoSettings;
 use crate::shader;
@@ -336,12 +337,6 @@ impl SsaoPass {
             return false;
         }
         self.targets = SsaoTargets::new(device, full, ratio);
-        self.rebuild(device, screen);
-        true
-    }
-
-    /// Rebuild bind groups (after the screen targets changed).
-    pub fn rebuild(&mut self, device: &wgpu::Device, screen: &ScreenTargets) {
         self.bind_groups = Self::bind_groups(
             device,
             (&self.layout, &self.lighting_layout),
@@ -351,6 +346,7 @@ impl SsaoPass {
             &self.noise,
             &self.dummy_texel,
         );
+        true
     }
 
     /// Draw the next frames' occlusion and blur passes specialised for `switches` (None: the general pipelines).

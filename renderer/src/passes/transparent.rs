@@ -19,11 +19,12 @@
 //! (passes/ssao.rs), so they take part in SSAO too.
 
 use crate::frame::FrameCtx;
+use crate::frame::color_attachment;
 use crate::gpu::{GpuError, capture_errors};
 use crate::gpu_scene::{GpuScene, TRANSPARENT_LIGHT_BLOCK_BYTES};
 use crate::layouts::Layouts;
 use crate::passes::shadow::ShadowPass;
-use crate::passes::{ScenePipeline, color_attachment, scene_pipeline};
+use crate::passes::{ScenePipeline, scene_pipeline};
 use crate::shader;
 use crate::targets::{DEPTH_FORMAT, GBUF_DEPTH_FORMAT, HDR_FORMAT};
 
@@ -126,7 +127,7 @@ impl TransparentPass {
     }
 
     /// Rebuild the group over new shadow maps or a new scene's light blocks.
-    pub fn rebind(&mut self, device: &wgpu::Device, shadow: &ShadowPass, scene: &GpuScene) {
+    pub fn resize(&mut self, device: &wgpu::Device, shadow: &ShadowPass, scene: &GpuScene) {
         self.read_bind_group = Self::read_group(device, &self.read_layout, shadow, scene);
     }
 
