@@ -190,8 +190,7 @@ mod tests {
 
     #[test]
     fn closing_and_reopening_a_tab_and_saving_the_layout() {
-        let dir = std::env::temp_dir().join(format!("lookdev-dock-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+        let dir = crate::temp_dir("dock");
         let mut dock = default_layout();
         set_open(&mut dock, Tab::Stats, false);
         assert!(!is_open(&dock, Tab::Stats));
@@ -224,8 +223,7 @@ mod tests {
             let depth = nesting_depth(&text, MAX_NESTING).unwrap();
             assert_eq!(depth, LAYOUT_NESTING);
         }
-        let dir = std::env::temp_dir().join(format!("lookdev-dock-deep-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = crate::temp_dir("dock-deep");
         std::fs::write(layout_path(&dir), "[".repeat(100_000)).unwrap();
         let (fallback, problem) = load_layout(&dir);
         let path = layout_path(&dir).display().to_string();

@@ -75,7 +75,7 @@ pub fn run(
     }
     if let Some(path) = compare {
         let loaded = lookdev_renderer::LookSettings::read(path)?;
-        state.compare.active = Some(crate::ui::compare_panel::CompareState::new(path.to_path_buf(), loaded.value));
+        state.compare.active = Some(crate::compare::CompareState::new(path.to_path_buf(), loaded.value));
     }
     let unset = |name: &str| std::env::var_os(name).is_none_or(|v| v.is_empty());
     if cfg!(target_os = "linux") && unset("DISPLAY") && unset("WAYLAND_DISPLAY") && unset("WAYLAND_SOCKET") {
@@ -366,7 +366,7 @@ impl EditorApp {
             // The talk's dual mode, one switch: each mode keeps its own camera and look.
             let current = if self.state.game_mode {
                 1
-            } else if self.state.timeline.story_mode {
+            } else if self.state.playback.story_mode {
                 2
             } else {
                 0
@@ -379,8 +379,8 @@ impl EditorApp {
             for (i, (name, help)) in modes.iter().enumerate() {
                 if ui.selectable_label(current == i, *name).on_hover_text(*help).clicked() && current != i {
                     self.state.set_game_mode(i == 1);
-                    self.state.timeline.story_mode = i == 2;
-                    self.state.timeline.playing = false;
+                    self.state.playback.story_mode = i == 2;
+                    self.state.playback.playing = false;
                     self.state.mark_changed();
                     self.state.sync_shown();
                 }

@@ -299,7 +299,7 @@ mod tests {
 
     #[test]
     fn scene_references_are_relative_to_the_shot_folder() {
-        let dir = std::env::temp_dir().join(format!("lookdev-import-ref-{}", std::process::id()));
+        let dir = crate::temp_dir("import-ref");
         std::fs::create_dir_all(dir.join("shots")).unwrap();
         std::fs::create_dir_all(dir.join("scenes")).unwrap();
         std::fs::write(dir.join("scenes/a.gltf"), "{}").unwrap();

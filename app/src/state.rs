@@ -12,8 +12,8 @@ use lookdev_renderer::settings::{DofSettings, ParamValue};
 use lookdev_renderer::{Camera, DebugView, LookSettings, PassTime, Scene};
 
 use crate::camera_control::{CameraController, GameCamera};
-use crate::cli;
 use crate::document::{Document, Session};
+use crate::scene_loading;
 
 /// The built-in scene the editor opens when no file is given.
 pub const DEFAULT_SCENE: &str = "game";
@@ -247,8 +247,10 @@ pub struct EditorState {
     /// The DoF panel's CoC plot and depth histogram.
     pub dof_plot: DofPlot,
     /// The look compared with (A/B), if any.
-    pub compare: crate::ui::compare_panel::Compare,
-    /// Story mode: the playhead, playback, key selection and the timeline's view.
+    pub compare: crate::compare::Compare,
+    /// Story mode's playhead and transport: what the viewport shows of the shot.
+    pub playback: crate::timeline::playback::Playback,
+    /// The timeline widget's view, key selection, drags and hit boxes.
     pub timeline: crate::timeline::widget::TimelineUi,
     /// The talk's game mode: the viewport looks through the game's overhead camera.
     pub game_mode: bool,
@@ -266,7 +268,7 @@ impl EditorState {
     /// The state for a built-in scene name or a glTF path (`None`: [`DEFAULT_SCENE`]).
     pub fn new(scene: Option<&str>) -> anyhow::Result<EditorState> {
         let name = scene.unwrap_or(DEFAULT_SCENE);
-        let (scene, seconds) = cli::load_scene_timed(name)?;
+        let (scene, seconds) = scene_loading::load_scene_timed(name)?;
         let mut state = EditorState::with_scene(name, scene);
         state.scene_load_s = seconds;
         Ok(state)
@@ -302,6 +304,7 @@ impl EditorState {
             focus: FocusTools::default(),
             dof_plot: DofPlot::default(),
             compare: Default::default(),
+            playback: Default::default(),
             timeline: Default::default(),
             game_mode: false,
             game_camera: GameCamera::for_scene(&scene),
@@ -341,8 +344,8 @@ impl EditorState {
     pub fn set_game_mode(&mut self, on: bool) {
         self.game_mode = on;
         if on {
-            self.timeline.story_mode = false;
-            self.timeline.playing = false;
+            self.playback.story_mode = false;
+            self.playback.playing = false;
         }
         self.mark_changed();
         self.sync_shown();
@@ -361,7 +364,7 @@ impl EditorState {
     /// Whether the viewport looks through the shot's camera (story mode, a keyed camera
     /// track, and not switched to the free camera).
     pub fn through_shot_camera(&self) -> bool {
-        self.timeline.story_mode && self.timeline.through_shot_camera && !self.session.shot().camera.keys.is_empty()
+        self.playback.story_mode && self.playback.through_shot_camera && !self.session.shot().camera.keys.is_empty()
     }
 
     /// Recompute what is shown from the document and the playhead. Every edit calls it; the
@@ -370,8 +373,8 @@ impl EditorState {
         let doc = self.session.document();
         self.shown = if self.game_mode {
             (doc.look.clone(), self.game_camera.camera())
-        } else if self.timeline.story_mode {
-            let sample = doc.shot.sample(self.timeline.time_s, &doc.story_look, &doc.camera);
+        } else if self.playback.story_mode {
+            let sample = doc.shot.sample(self.playback.time_s, &doc.story_look, &doc.camera);
             let camera = if self.through_shot_camera() { sample.camera } else { doc.camera };
             (sample.look, camera)
         } else {
@@ -388,9 +391,9 @@ impl EditorState {
         if diffs.is_empty() {
             return false;
         }
-        let changed = if self.timeline.story_mode {
+        let changed = if self.playback.story_mode {
             let name = crate::document::look_change_name(&shown, &look);
-            let (t, auto) = (self.timeline.time_s, self.timeline.auto_key);
+            let (t, auto) = (self.playback.time_s, self.playback.auto_key);
             self.session.edit(&name, |doc| {
                 for d in &diffs {
                     let animated = doc.shot.track(d.param.path).is_some();
@@ -423,13 +426,13 @@ impl EditorState {
     /// it leaves the shot camera for the free camera.
     pub fn set_camera(&mut self, camera: Camera, name: &str) -> bool {
         let changed = if self.through_shot_camera() {
-            let t = self.timeline.time_s;
+            let t = self.playback.time_s;
             let half_frame = 0.5 / self.session.shot().frame_rate.max(1.0);
             let keyed_here = self.session.shot().camera.keys.iter().any(|k| (k.time_s - t).abs() <= half_frame);
-            if keyed_here || self.timeline.auto_key {
+            if keyed_here || self.playback.auto_key {
                 self.session.edit_shot(name, |shot| shot.set_camera_key(t, &camera))
             } else {
-                self.timeline.through_shot_camera = false;
+                self.playback.through_shot_camera = false;
                 self.session.set_camera(camera, name)
             }
         } else {
@@ -441,13 +444,13 @@ impl EditorState {
 
     /// K: key the camera at the playhead (story mode's camera track).
     pub fn key_camera(&mut self) -> bool {
-        let (t, camera) = (self.timeline.time_s, self.shown.1);
+        let (t, camera) = (self.playback.time_s, self.shown.1);
         self.session.end_gesture();
         let changed = self.session.edit_shot("Key camera", |shot| shot.set_camera_key(t, &camera));
         self.session.end_gesture();
-        self.timeline.story_mode = true;
+        self.playback.story_mode = true;
         self.game_mode = false;
-        self.timeline.through_shot_camera = true;
+        self.playback.through_shot_camera = true;
         self.sync_shown();
         changed
     }
@@ -455,7 +458,7 @@ impl EditorState {
     /// Add a key of `path` at the playhead with its shown value, or remove the key there.
     pub fn toggle_param_key(&mut self, path: &str) -> bool {
         let Some(value) = self.shown.0.get(path).and_then(|v| v.as_f32()) else { return false };
-        let t = self.timeline.time_s;
+        let t = self.playback.time_s;
         let half_frame = 0.5 / self.session.shot().frame_rate.max(1.0);
         let name = LookSettings::param(path).map(crate::document::param_step_name).unwrap_or_default();
         let keyed_here = self.key_state(path) == KeyState::KeyedHere;
@@ -471,7 +474,7 @@ impl EditorState {
             self.session.edit_shot(&format!("Key {name}"), |shot| shot.set_param_key(path, t, value))
         };
         self.session.end_gesture();
-        self.timeline.story_mode = true;
+        self.playback.story_mode = true;
         self.sync_shown();
         changed
     }
@@ -481,7 +484,7 @@ impl EditorState {
         let shot = self.session.shot();
         let Some(track) = shot.track(path) else { return KeyState::NotAnimated };
         let half_frame = 0.5 / shot.frame_rate.max(1.0);
-        if track.keys.iter().any(|k| (k.time_s - self.timeline.time_s).abs() <= half_frame) {
+        if track.keys.iter().any(|k| (k.time_s - self.playback.time_s).abs() <= half_frame) {
             KeyState::KeyedHere
         } else {
             KeyState::Animated
@@ -501,7 +504,7 @@ impl EditorState {
     /// Loads a scene; on failure keeps the error (one sentence) in
     /// [`EditorState::scene_error`] and returns it.
     fn load_or_keep(&mut self, name_or_path: &str) -> Result<(Scene, f64), String> {
-        cli::load_scene_timed(name_or_path).map_err(|error| {
+        scene_loading::load_scene_timed(name_or_path).map_err(|error| {
             let message = format!("{error:#}");
             self.scene_error = Some(message.clone());
             message
@@ -557,9 +560,9 @@ impl EditorState {
     /// write focal-depth keys at the playhead. Returns whether the value changed.
     pub fn set_focal_depth(&mut self, depth_m: f32) -> bool {
         let path = DofSettings::FOCAL_DEPTH_M.path;
-        if self.timeline.story_mode && self.key_state(path) == KeyState::NotAnimated {
+        if self.playback.story_mode && self.key_state(path) == KeyState::NotAnimated {
             let depth = DofSettings::FOCAL_DEPTH_M.clamp(depth_m);
-            let t = self.timeline.time_s;
+            let t = self.playback.time_s;
             let changed = self.session.edit_shot("Key DoF focal depth", |shot| shot.set_param_key(path, t, depth));
             self.sync_shown();
             return changed;
@@ -585,9 +588,9 @@ impl EditorState {
 
     /// Goes up whenever the picture must be redrawn: any document change, a view change.
     pub fn revision(&mut self) -> u64 {
-        if self.seen_view != self.view || self.seen_time != self.timeline.time_s {
+        if self.seen_view != self.view || self.seen_time != self.playback.time_s {
             self.seen_view = self.view;
-            self.seen_time = self.timeline.time_s;
+            self.seen_time = self.playback.time_s;
             self.view_revision += 1;
         }
         self.session.revision() + self.view_revision + self.scene_revision
@@ -721,7 +724,7 @@ mod tests {
     #[test]
     fn each_mode_keeps_its_look() {
         let mut s = state();
-        s.timeline.story_mode = true;
+        s.playback.story_mode = true;
         s.sync_shown();
         assert!(s.set_param("tonemap.exposure_ev", ParamValue::Float(2.0)));
         assert_eq!(s.session.document().story_look.tonemap.exposure_ev, 2.0, "story mode edits the story look");
@@ -731,7 +734,7 @@ mod tests {
         assert!(s.set_param("grading.saturation", ParamValue::Float(0.5)));
         assert_eq!(s.session.look().grading.saturation, 0.5);
         s.set_game_mode(false);
-        s.timeline.story_mode = true;
+        s.playback.story_mode = true;
         s.sync_shown();
         assert_eq!(s.look().tonemap.exposure_ev, 2.0, "back in story mode, its look is back");
         assert_eq!(s.look().grading.saturation, 1.0);

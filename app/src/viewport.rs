@@ -193,7 +193,7 @@ fn camera_path_gizmo(painter: &egui::Painter, rect: Rect, state: &EditorState) {
             painter.circle_stroke(p, 5.0, egui::Stroke::new(2.0, Color32::from_rgb(255, 200, 60)));
         }
     }
-    if let Some(p) = shot.camera_at(state.timeline.time_s).and_then(|c| project(c.eye)) {
+    if let Some(p) = shot.camera_at(state.playback.time_s).and_then(|c| project(c.eye)) {
         painter.circle_filled(p, 4.0, Color32::from_rgb(255, 90, 70));
     }
 }
@@ -315,7 +315,7 @@ impl Viewport {
             let uv = Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0));
             painter.image(self.texture_id, rect, uv, Color32::WHITE);
         }
-        if state.timeline.story_mode && !state.through_shot_camera() {
+        if state.playback.story_mode && !state.through_shot_camera() {
             camera_path_gizmo(&painter, rect, state);
         }
         light_volume_outline(&painter, rect, state);

@@ -1,17 +1,46 @@
-//! Helpers for the editor's UI tests (egui_kittest): the viewport's pixels and their mean,
-//! the mean of what the window shows over the viewport, and a side-bar panel's span, its
-//! labels and its GPU-cost figures.
+//! Helpers for the editor's UI tests (egui_kittest): the editor opened on a scene, the
+//! viewport's pixels and their mean, the mean of what the window shows over the viewport,
+//! and a side-bar panel's span, its labels and its GPU-cost figures.
+
+use std::path::Path;
 
 use egui::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::{AccessKitNode, NodeT, Queryable};
 use lookdev::editor::EditorApp;
+use lookdev::state::EditorState;
 
 /// A harness builder for the editor: egui_kittest's own accessibility check is off because
 /// egui_dock 0.22 gives its splitters no accessible name (an upstream gap); the tests call
 /// [`assert_named`] instead, which checks every other widget.
 pub fn editor_harness() -> egui_kittest::HarnessBuilder<EditorApp> {
     Harness::builder().with_accessibility_check(false).wgpu_setup(lookdev::editor::wgpu_setup())
+}
+
+/// The editor on `state` in a `size` window (points), after its first frame: it keeps its
+/// recovery file, recent list and layout in `state_dir` ([`state_dir`]) and asks for paths
+/// with its own modal, never the system's dialogs. A missing graphics adapter fails here
+/// with what to install ([`crate::gpu`]).
+pub fn editor_on(state: EditorState, size: egui::Vec2, state_dir: &Path) -> Harness<'static, EditorApp> {
+    drop(crate::gpu());
+    let dir = state_dir.to_path_buf();
+    let mut harness = editor_harness().with_size(size).build_eframe(move |cc| {
+        let mut app = EditorApp::with_state_dir(cc, state, dir).expect("the editor opens");
+        app.files.native_dialogs = false;
+        app
+    });
+    harness.run();
+    harness
+}
+
+/// The story scene's editor state, as most UI tests start.
+pub fn story() -> EditorState {
+    EditorState::new(Some("story")).expect("the story scene loads")
+}
+
+/// [`editor_on`] the story scene.
+pub fn story_editor(size: egui::Vec2, state_dir: &Path) -> Harness<'static, EditorApp> {
+    editor_on(story(), size, state_dir)
 }
 
 /// Every visible input widget has an accessible name, egui_dock's splitters aside.
@@ -23,10 +52,7 @@ pub fn assert_named(harness: &Harness<'_, EditorApp>) {
 /// A fresh folder for an editor's state (recovery file, recent list, layout), so that a
 /// test never reads or writes the user's.
 pub fn state_dir(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("lookdev-ui-state-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    crate::temp_dir(&format!("ui-state-{name}"))
 }
 
 /// Mean of the R, G and B bytes of RGBA8 pixels.

@@ -1,8 +1,9 @@
 //! Helpers shared by the integration tests: the one place that acquires the GPU adapter
 //! (a missing adapter fails the test and says what to install — never a skip), small test
-//! scenes, and golden-image comparison with `-actual` / `-diff` PNGs on failure.
+//! scenes, fresh temporary folders, and golden-image comparison with `-actual` / `-diff` PNGs on failure.
 //!
-//! Re-bless golden images with `LOOKDEV_BLESS=1 cargo test -p lookdev-tests`.
+//! Re-bless golden images with `LOOKDEV_BLESS=1 cargo test -p lookdev-tests`; write only the
+//! ones that do not exist yet (a new test's) with `LOOKDEV_BLESS_MISSING=1`.
 
 use std::path::{Path, PathBuf};
 
@@ -25,6 +26,15 @@ pub fn renderer(gpu: &Gpu, scene: &Scene, width: u32, height: u32) -> Renderer {
     let mut r = Renderer::new(&gpu.device, &gpu.queue, width, height).expect("renderer pipelines compile");
     r.set_scene(scene);
     r
+}
+
+/// A fresh, empty folder for test `name` (`lookdev-NAME-PID` in the system's temporary
+/// folder; whatever an earlier run left there is removed).
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lookdev-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
 }
 
 /// How many bytes differ between two images of the same size (0: the same pixels).
@@ -100,6 +110,11 @@ pub fn check_golden(name: &str, width: u32, height: u32, rgba: &[u8], pixel_tole
     }
     let golden = match image::open(&golden_path) {
         Ok(img) => img.to_rgba8(),
+        Err(_) if !golden_path.exists() && std::env::var("LOOKDEV_BLESS_MISSING").is_ok_and(|v| v == "1") => {
+            actual.save(&golden_path).unwrap();
+            eprintln!("{name}: no golden yet; wrote {} (LOOKDEV_BLESS_MISSING=1)", golden_path.display());
+            return;
+        }
         Err(e) => {
             actual.save(dir.join(format!("{name}-actual.png"))).unwrap();
             panic!(

@@ -12,32 +12,14 @@ use egui::{Key, Modifiers, Role, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use lookdev::editor::EditorApp;
-use lookdev::state::EditorState;
 use lookdev::ui::file_ui::PATH_FIELD_LABEL;
 use lookdev_renderer::LookSettings;
 use lookdev_renderer::settings::ParamValue;
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lookdev-doc-ui-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 /// The editor on the story scene, keeping its recovery file and recent list in `state_dir`,
 /// asking for paths with its own modal.
 fn editor(state_dir: &Path) -> Harness<'static, EditorApp> {
-    drop(lookdev_tests::gpu());
-    let state_dir = state_dir.to_path_buf();
-    let mut harness =
-        lookdev_tests::editor::editor_harness().with_size(Vec2::new(1280.0, 800.0)).build_eframe(move |cc| {
-            let state = EditorState::new(Some("story")).expect("the story scene loads");
-            let mut app = EditorApp::with_state_dir(cc, state, state_dir.clone()).expect("the editor opens");
-            app.files.native_dialogs = false;
-            app
-        });
-    harness.run();
-    harness
+    lookdev_tests::editor::story_editor(Vec2::new(1280.0, 800.0), state_dir)
 }
 
 fn click_menu(harness: &mut Harness<'_, EditorApp>, menu: &str, item: &str) {
@@ -73,7 +55,7 @@ fn set_exposure(harness: &mut Harness<'_, EditorApp>, ev: f32) {
 
 #[test]
 fn save_as_and_open_through_the_file_menu() {
-    let dir = temp_dir("save-open");
+    let dir = lookdev_tests::temp_dir("doc-ui-save-open");
     let mut harness = editor(&dir.join("state"));
     assert!(!title(&harness).contains('*'), "a fresh look is clean: {}", title(&harness));
     assert_eq!(harness.state().files.title(), title(&harness), "the window title follows the document");
@@ -116,7 +98,7 @@ fn save_as_and_open_through_the_file_menu() {
 
 #[test]
 fn a_failed_save_as_keeps_the_document_and_says_why() {
-    let dir = temp_dir("read-only");
+    let dir = lookdev_tests::temp_dir("doc-ui-read-only");
     let mut harness = editor(&dir.join("state"));
     set_exposure(&mut harness, 2.0);
     // A folder no one can write to, root included (sysfs refuses new files).
@@ -141,7 +123,7 @@ fn a_failed_save_as_keeps_the_document_and_says_why() {
 
 #[test]
 fn a_camera_drag_is_one_named_undo_step() {
-    let dir = temp_dir("camera-undo");
+    let dir = lookdev_tests::temp_dir("doc-ui-camera-undo");
     let mut harness = editor(&dir.join("state"));
     let before = *harness.state().state.camera();
     let rect = harness.state().viewport_rect().expect("the viewport was painted");
@@ -165,7 +147,7 @@ fn a_camera_drag_is_one_named_undo_step() {
 
 #[test]
 fn recovery_is_offered_after_a_crash() {
-    let dir = temp_dir("recovery");
+    let dir = lookdev_tests::temp_dir("doc-ui-recovery");
     let state_dir = dir.join("state");
     {
         let mut harness = editor(&state_dir);
@@ -197,7 +179,7 @@ fn an_idle_editor_writes_the_recovery_file_at_the_deadline() {
     // An idle window runs frames only when one is asked for; the test plays the window's
     // event loop: it lets time pass on the editor's clock only as far as the editor asked
     // to be woken, with no input at all.
-    let dir = temp_dir("idle-autosave");
+    let dir = lookdev_tests::temp_dir("doc-ui-idle-autosave");
     let state_dir = dir.join("state");
     let recovery = state_dir.join("recovery.look-session.ron");
     let mut harness = editor(&state_dir);
@@ -246,7 +228,7 @@ fn mean_rgb(image: &image::RgbaImage, x0: u32, x1: u32, y0: u32, y1: u32) -> f64
 
 #[test]
 fn compare_take_theirs_and_the_wipe() {
-    let dir = temp_dir("compare");
+    let dir = lookdev_tests::temp_dir("doc-ui-compare");
     let mut harness = editor(&dir.join("state"));
     let mut theirs = LookSettings::default();
     theirs.tonemap.exposure_ev = 2.5;
@@ -303,18 +285,12 @@ fn compare_take_theirs_and_the_wipe() {
 /// the document stays clean.
 #[test]
 fn an_opened_look_is_not_dirtied_by_drawing_it() {
-    drop(lookdev_tests::gpu());
-    let dir = temp_dir("clean-open");
+    let dir = lookdev_tests::temp_dir("doc-ui-clean-open");
     let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../presets/asset-review.look.ron");
     let look = LookSettings::read(&path).unwrap().value;
-    let state_dir = dir.clone();
-    let mut harness =
-        lookdev_tests::editor::editor_harness().with_size(Vec2::new(1280.0, 800.0)).build_eframe(move |cc| {
-            let state =
-                EditorState::new(Some("story")).expect("the story scene loads").with_look(look.clone(), Some(&path));
-            EditorApp::with_state_dir(cc, state, state_dir.clone()).expect("the editor opens")
-        });
-    for _ in 0..5 {
+    let state = lookdev_tests::editor::story().with_look(look, Some(&path));
+    let mut harness = lookdev_tests::editor::editor_on(state, Vec2::new(1280.0, 800.0), &dir);
+    for _ in 0..4 {
         harness.run();
     }
     assert!(!harness.state().state.session.is_dirty(), "{}", title(&harness));

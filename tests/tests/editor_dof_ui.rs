@@ -16,7 +16,7 @@ use egui::{Key, Modifiers, MouseWheelUnit, PointerButton, Pos2, Role, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use lookdev::editor::EditorApp;
-use lookdev::state::{DofHandle, EditorState};
+use lookdev::state::DofHandle;
 use lookdev::ui::dof_panel::{NOT_MEASURED, PASS_LABELS, PLOT_LABEL};
 use lookdev_tests::editor::{cost_bars, pixels};
 
@@ -55,15 +55,11 @@ fn press_button(harness: &mut Harness<'_, EditorApp>, button: PointerButton, pos
 
 #[test]
 fn dof_panel_and_focus_tools_drive_the_look() {
-    // The one place that acquires the adapter; no adapter fails here with install steps.
-    drop(lookdev_tests::gpu());
-
-    let mut state = EditorState::new(Some("story")).expect("the story scene loads");
+    // The harness acquires the adapter; no adapter fails there with install steps.
+    let mut state = lookdev_tests::editor::story();
     state.profiling.auto = false;
-    let mut harness = lookdev_tests::editor::editor_harness().with_size(Vec2::new(1100.0, 800.0)).build_eframe(|cc| {
-        EditorApp::with_state_dir(cc, state, lookdev_tests::editor::state_dir("dof")).expect("the editor opens")
-    });
-    harness.run();
+    let dir = lookdev_tests::editor::state_dir("dof");
+    let mut harness = lookdev_tests::editor::editor_on(state, Vec2::new(1100.0, 800.0), &dir);
     harness.run();
 
     // The panel is there: its checkbox, sliders and plot, and the depth histogram behind

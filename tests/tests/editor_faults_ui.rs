@@ -9,24 +9,12 @@
 
 use egui::Vec2;
 use lookdev::document::recovery::{Recovery, recovery_path};
-use lookdev::editor::EditorApp;
-use lookdev::state::EditorState;
 use lookdev_renderer::settings::ParamValue;
 
 #[test]
 fn a_lost_device_rebuilds_the_renderer_and_keeps_the_document() {
-    drop(lookdev_tests::gpu());
-    let state_dir = std::env::temp_dir().join(format!("lookdev-faults-ui-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&state_dir);
-    let dir = state_dir.clone();
-    let mut harness =
-        lookdev_tests::editor::editor_harness().with_size(Vec2::new(1024.0, 700.0)).build_eframe(move |cc| {
-            let state = EditorState::new(Some("story")).expect("the story scene loads");
-            let mut app = EditorApp::with_state_dir(cc, state, dir.clone()).expect("the editor opens");
-            app.files.native_dialogs = false;
-            app
-        });
-    harness.run();
+    let state_dir = lookdev_tests::editor::state_dir("faults");
+    let mut harness = lookdev_tests::editor::story_editor(Vec2::new(1024.0, 700.0), &state_dir);
     {
         let state = &mut harness.state_mut().state;
         state.session.set_param("tonemap.exposure_ev", ParamValue::Float(1.25));

@@ -2,7 +2,7 @@
 //! docked layout (a tab closed and reopened from the Window menu, a tab moved, the layout
 //! back after a restart, Reset layout), a selected light's outline and its reach in the
 //! heatmap, a parameter's reset button and its
-//! changed-since-saved marker, the parameter search, F12 (the PNG equals the viewport's
+//! changed-since-saved marker, every parameter's row, the parameter search, F12 (the PNG equals the viewport's
 //! pixels, the look beside it), the notification and the Log entry of a failed load, and the
 //! Stats tab's figures.
 //!
@@ -15,26 +15,16 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use lookdev::dock::{self, Tab};
 use lookdev::editor::EditorApp;
-use lookdev::state::EditorState;
 use lookdev::ui::file_ui::StatusKind;
 use lookdev::ui::scene_panel::SHOW_REACH_LABEL;
 use lookdev::ui::{changed_marker_label, reset_button_label};
 use lookdev_renderer::DebugView;
 use lookdev_renderer::LookSettings;
+use lookdev_renderer::settings::{ParamDesc, ParamKind, ParamValue};
 use lookdev_tests::editor::{assert_named, mean_rgb, pixels, state_dir};
 
 fn editor(state_dir: &Path) -> Harness<'static, EditorApp> {
-    drop(lookdev_tests::gpu());
-    let dir = state_dir.to_path_buf();
-    let mut harness =
-        lookdev_tests::editor::editor_harness().with_size(Vec2::new(1280.0, 820.0)).build_eframe(move |cc| {
-            let state = EditorState::new(Some("story")).expect("the story scene loads");
-            let mut app = EditorApp::with_state_dir(cc, state, dir.clone()).expect("the editor opens");
-            app.files.native_dialogs = false;
-            app
-        });
-    harness.run();
-    harness
+    lookdev_tests::editor::story_editor(Vec2::new(1280.0, 820.0), state_dir)
 }
 
 fn open_window_menu(harness: &mut Harness<'_, EditorApp>) {
@@ -209,6 +199,48 @@ fn reset_buttons_changed_markers_and_the_search() {
         assert!(harness.query_by_role_and_label(Role::Slider, label).is_some(), "the search shows {label}");
     }
     assert!(harness.query_by_role_and_label(Role::Slider, "Exposure").is_none(), "Exposure is hidden by the search");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A value of `param` other than its default (its minimum where it can, the cheaper end for
+/// sample counts and map sizes; otherwise its maximum, or another allowed value or variant).
+fn not_default(param: &ParamDesc) -> ParamValue {
+    match param.kind {
+        ParamKind::Float { min, max, default, .. } => ParamValue::Float(if min < default { min } else { max }),
+        ParamKind::Float3 { min, max, default } => ParamValue::Float3(default.map(|c| if min < c { min } else { max })),
+        ParamKind::UInt { min, max, default, allowed } => ParamValue::UInt(match allowed {
+            [] if min < default => min,
+            [] => max,
+            _ => *allowed.iter().find(|a| **a != default).unwrap(),
+        }),
+        ParamKind::Bool { default } => ParamValue::Bool(!default),
+        ParamKind::Choice { variants, default } => {
+            ParamValue::Choice(variants.iter().find(|v| v.name != default).unwrap().name)
+        }
+    }
+}
+
+/// Every parameter of the look has a row in the editor (the Look tab, or the View tab for
+/// the heatmap's budget): with every value away from its default, each shows its reset
+/// button, which names the parameter's path.
+#[test]
+fn every_parameter_has_a_row() {
+    let dir = state_dir("shell-rows");
+    let mut harness = editor(&dir);
+    let mut look = LookSettings::default();
+    for param in LookSettings::params() {
+        assert!(look.set(param.path, &not_default(param)), "{} takes a value of its type", param.path);
+    }
+    assert!(look.diff(&LookSettings::default()).len() == LookSettings::params().len(), "every value moved");
+    harness.state_mut().state.set_look(look);
+    harness.run();
+    harness.run();
+    let missing: Vec<&str> = LookSettings::params()
+        .iter()
+        .map(|p| p.path)
+        .filter(|path| harness.query_by_label(&reset_button_label(path)).is_none())
+        .collect();
+    assert!(missing.is_empty(), "parameters without a row in the editor: {missing:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

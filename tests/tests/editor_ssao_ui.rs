@@ -15,7 +15,6 @@ use egui::{Key, Modifiers, Role, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 use lookdev::editor::EditorApp;
-use lookdev::state::EditorState;
 use lookdev::ui::ssao_panel::{NOT_MEASURED, PASS_LABELS};
 use lookdev_renderer::DebugView;
 use lookdev_renderer::settings::SsaoQuality;
@@ -82,16 +81,12 @@ fn click(harness: &mut Harness<'_, EditorApp>, role: Role, label: &str) {
 
 #[test]
 fn ssao_panel_drives_viewport_and_shows_gpu_cost() {
-    // The one place that acquires the adapter; no adapter fails here with install steps.
-    drop(lookdev_tests::gpu());
-
-    let mut state = EditorState::new(Some("story")).expect("the story scene loads");
+    // The harness acquires the adapter; no adapter fails there with install steps.
+    let mut state = lookdev_tests::editor::story();
     // Measure only when asked, so the readout starts empty.
     state.profiling.auto = false;
-    let mut harness = lookdev_tests::editor::editor_harness().with_size(Vec2::new(1100.0, 800.0)).build_eframe(|cc| {
-        EditorApp::with_state_dir(cc, state, lookdev_tests::editor::state_dir("ssao")).expect("the editor opens")
-    });
-    harness.run();
+    let dir = lookdev_tests::editor::state_dir("ssao");
+    let mut harness = lookdev_tests::editor::editor_on(state, Vec2::new(1100.0, 800.0), &dir);
     assert!(harness.state().state.profiling.available, "the adapter has GPU timestamp queries (lavapipe does)");
     assert!(harness.state().state.look().ssao.enabled, "SSAO is on by default");
 

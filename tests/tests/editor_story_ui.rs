@@ -10,22 +10,12 @@ use egui::{Key, PointerButton, Pos2, Vec2};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use lookdev::editor::EditorApp;
-use lookdev::state::{EditorState, KeyState};
+use lookdev::state::KeyState;
 use lookdev::timeline::curve::Interpolation;
 use lookdev::timeline::edit::{KeyRef, TrackRef};
 
 fn editor() -> Harness<'static, EditorApp> {
-    drop(lookdev_tests::gpu());
-    let dir = std::env::temp_dir().join(format!("lookdev-story-ui-{}", std::process::id()));
-    let mut harness =
-        lookdev_tests::editor::editor_harness().with_size(Vec2::new(1400.0, 1000.0)).build_eframe(move |cc| {
-            let state = EditorState::new(Some("story")).expect("the story scene loads");
-            let mut app = EditorApp::with_state_dir(cc, state, dir.clone()).expect("the editor opens");
-            app.files.native_dialogs = false;
-            app
-        });
-    harness.run();
-    harness
+    lookdev_tests::editor::story_editor(Vec2::new(1400.0, 1000.0), &lookdev_tests::editor::state_dir("story"))
 }
 
 fn camera_keys(h: &Harness<'_, EditorApp>) -> Vec<f32> {
@@ -62,7 +52,7 @@ fn key_drag_snap_interpolate_delete_and_undo() {
     let mut harness = editor();
     harness.get_by_label("Story mode").click();
     harness.run();
-    assert!(harness.state().state.timeline.story_mode);
+    assert!(harness.state().state.playback.story_mode);
 
     // K keys the camera at the playhead (0 s).
     harness.key_press(Key::K);
@@ -76,7 +66,7 @@ fn key_drag_snap_interpolate_delete_and_undo() {
 
     // Scrub to 2 s on the ruler, orbit the camera there and key it again.
     scrub(&mut harness, 2.0);
-    let t = harness.state().state.timeline.time_s;
+    let t = harness.state().state.playback.time_s;
     assert!((t - 2.0).abs() < 0.05, "the ruler click moved the playhead to {t}");
     assert_eq!((t * 24.0).fract(), 0.0, "the playhead snaps to frames");
     {

@@ -32,15 +32,10 @@ fn press(harness: &mut Harness<'_, EditorApp>, key: Key, times: usize) {
 
 #[test]
 fn exposure_slider_changes_viewport_brightness() {
-    // The one place that acquires the adapter; no adapter fails here with install steps
+    // The harness acquires the adapter; no adapter fails there with install steps
     // (apt-get install mesa-vulkan-drivers libvulkan1).
-    drop(lookdev_tests::gpu());
-
-    let mut harness = lookdev_tests::editor::editor_harness().with_size(Vec2::new(1100.0, 800.0)).build_eframe(|cc| {
-        let state = lookdev::state::EditorState::new(Some("story")).expect("the story scene loads");
-        EditorApp::with_state_dir(cc, state, lookdev_tests::editor::state_dir("editor")).expect("the editor opens")
-    });
-    harness.run();
+    let dir = lookdev_tests::editor::state_dir("editor");
+    let mut harness = lookdev_tests::editor::story_editor(Vec2::new(1100.0, 800.0), &dir);
 
     assert_eq!(harness.state().state.scene_name(), "story");
     assert!(harness.state().state.frames_rendered >= 1, "the viewport rendered the scene");

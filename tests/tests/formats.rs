@@ -23,18 +23,11 @@ fn looks_in(dir: &str) -> Vec<PathBuf> {
     out
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lookdev-formats-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 #[test]
 fn shipped_presets_round_trip_with_stable_bytes() {
     let presets = looks_in("presets");
     assert!(presets.len() >= 2, "presets/ should ship at least two looks");
-    let dir = temp_dir("round-trip");
+    let dir = lookdev_tests::temp_dir("formats-round-trip");
     for path in presets {
         let loaded = LookSettings::read(&path).unwrap_or_else(|e| panic!("{e}"));
         assert!(loaded.warnings.is_empty(), "{}: {:?}", path.display(), loaded.warnings);

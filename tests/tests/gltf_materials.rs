@@ -11,13 +11,6 @@ use lookdev_renderer::scene::{Camera, gltf_import};
 use lookdev_renderer::{DebugView, FrameInput, LookSettings};
 use lookdev_tests::{gpu, renderer};
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lookdev-gltf-materials-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 /// A 2 m quad in the XY plane facing +Z, with `material` (glTF JSON) and the PNG files
 /// `images` (name, RGBA of a uniform 4x4 image) beside it.
 fn write_quad(dir: &Path, material: &str, images: &[(&str, [u8; 4])]) -> PathBuf {
@@ -116,7 +109,7 @@ fn srgb_to_linear(c: u8) -> f32 {
 
 #[test]
 fn a_metalness_of_zero_in_the_texture_gives_the_base_colour_as_albedo() {
-    let dir = temp_dir("dielectric");
+    let dir = lookdev_tests::temp_dir("gltf-materials-dielectric");
     let base = [200u8, 120, 40, 255];
     // glTF's default metallic factor is 1: the texture's B = 0 makes it a dielectric. (The
     // asset that rendered black before: its metalness lived in the texture.)
@@ -134,7 +127,7 @@ fn a_metalness_of_zero_in_the_texture_gives_the_base_colour_as_albedo() {
 
 #[test]
 fn a_metalness_of_one_in_the_texture_makes_a_metal() {
-    let dir = temp_dir("metal");
+    let dir = lookdev_tests::temp_dir("gltf-materials-metal");
     let base = [230u8, 180, 60, 255];
     let material =
         r#"{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicRoughnessTexture": {"index": 1}}}"#;
@@ -150,7 +143,7 @@ fn a_metalness_of_one_in_the_texture_makes_a_metal() {
 
 #[test]
 fn a_scene_without_lights_is_lit_by_the_looks_default_sun() {
-    let dir = temp_dir("default-sun");
+    let dir = lookdev_tests::temp_dir("gltf-materials-default-sun");
     let material = r#"{"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.8, 0.8, 1], "metallicFactor": 0, "roughnessFactor": 0.8}}"#;
     let path = write_quad(&dir, material, &[]);
     let gpu = gpu();

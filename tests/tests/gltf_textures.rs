@@ -5,8 +5,6 @@
 //! Pixel x of the frame sees world x = (x + 0.5 - 64) / 58.6 m (40° vertical field of view
 //! at 3 m), so the quad spans pixels 6..122 and its u = (x_world + 1) / 2.
 
-use std::path::PathBuf;
-
 use glam::{Vec3, Vec4};
 use lookdev_renderer::scene::{Camera, gltf_import};
 use lookdev_renderer::{DebugView, FrameInput, LookSettings, ViewData};
@@ -16,13 +14,6 @@ use lookdev_tests::{gpu, renderer};
 const SIZE: u32 = 128;
 /// glTF sampler filters.
 const NEAREST: u32 = 9728;
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lookdev-gltf-textures-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn camera(eye_z: f32) -> Camera {
     Camera {
@@ -41,7 +32,7 @@ fn render(name: &str, quad: &GltfQuad, view: DebugView, look: &LookSettings) -> 
 }
 
 fn render_from(name: &str, quad: &GltfQuad, view: DebugView, look: &LookSettings, eye_z: f32) -> ViewData {
-    let dir = temp_dir(name);
+    let dir = lookdev_tests::temp_dir(&format!("gltf-textures-{name}"));
     let path = quad.write(&dir);
     let scene = gltf_import::load(&path).unwrap_or_else(|e| panic!("{e}"));
     assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
@@ -392,7 +383,7 @@ fn alpha_mask_cuts_the_shadow_too() {
 #[test]
 fn one_image_file_is_decoded_and_uploaded_once() {
     // Three glTF images naming one PNG file, used as base colour, occlusion and emissive.
-    let dir = temp_dir("shared-image");
+    let dir = lookdev_tests::temp_dir("gltf-textures-shared-image");
     let material = r#"{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}, "occlusionTexture": {"index": 1}, "emissiveTexture": {"index": 2}, "emissiveFactor": [1, 1, 1]}"#;
     let path = GltfQuad::new(material).image("a.png", uniform(4, 4, [90, 120, 200, 255])).write(&dir);
     let json = std::fs::read_to_string(&path)

@@ -65,17 +65,10 @@ fn rendering_and_resizing_for_long_keep_memory_flat() {
 fn editor_runs_long(gpu: &lookdev_renderer::Gpu) {
     use egui::Vec2;
     use lookdev::editor::EditorApp;
-    use lookdev::state::EditorState;
     use lookdev_renderer::settings::ParamValue;
     let _ = gpu;
-    let state_dir = std::env::temp_dir().join(format!("lookdev-memory-{}", std::process::id()));
-    let dir = state_dir.clone();
-    let mut harness =
-        lookdev_tests::editor::editor_harness().with_size(Vec2::new(768.0, 640.0)).build_eframe(move |cc| {
-            let state = EditorState::new(Some("story")).expect("the story scene loads");
-            EditorApp::with_state_dir(cc, state, dir.clone()).expect("the editor opens")
-        });
-    harness.run();
+    let state_dir = lookdev_tests::editor::state_dir("memory");
+    let mut harness = lookdev_tests::editor::story_editor(Vec2::new(768.0, 640.0), &state_dir);
     let mut edits = 0usize;
     let mut frames = |harness: &mut egui_kittest::Harness<'_, EditorApp>, n: usize| {
         for _ in 0..n {

@@ -7,16 +7,9 @@ use std::time::Duration;
 
 use lookdev_renderer::LookSettings;
 
-fn temp_dir(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("lookdev-saving-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 #[test]
 fn killing_a_save_never_leaves_a_broken_file() {
-    let dir = temp_dir("kill");
+    let dir = lookdev_tests::temp_dir("saving-kill");
     let path = dir.join("looped.look.ron");
     std::fs::write(&path, LookSettings::default().to_ron_string()).unwrap();
     let allowed: Vec<f32> = vec![0.0, 1.0, -1.0];
@@ -46,7 +39,7 @@ fn killing_a_save_never_leaves_a_broken_file() {
 
 #[test]
 fn a_panic_writes_the_recovery_file() {
-    let dir = temp_dir("panic");
+    let dir = lookdev_tests::temp_dir("saving-panic");
     let path = dir.join("recovery.look-session.ron");
     let out = Command::new(env!("CARGO_BIN_EXE_crash_with_unsaved_work")).arg(&path).output().unwrap();
     assert!(!out.status.success(), "the child panicked");

@@ -147,16 +147,9 @@ impl RecentFiles {
 mod tests {
     use super::*;
 
-    fn temp_dir(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("lookdev-files-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
-    }
-
     #[test]
     fn saves_keep_the_previous_version_and_leave_no_temporary_files() {
-        let dir = temp_dir("bak");
+        let dir = crate::temp_dir("files-bak");
         let path = dir.join("a.look.ron");
         write_atomic(&path, b"one").unwrap();
         assert!(!backup_path(&path).exists(), "nothing to back up the first time");
@@ -171,7 +164,7 @@ mod tests {
 
     #[test]
     fn a_failed_save_leaves_the_old_file() {
-        let dir = temp_dir("fail");
+        let dir = crate::temp_dir("files-fail");
         let path = dir.join("a.look.ron");
         write_atomic(&path, b"old").unwrap();
         let err = write_atomic_with(&path, true, |_| bail!("the disk is full")).unwrap_err();
@@ -187,7 +180,7 @@ mod tests {
 
     #[test]
     fn recent_files_survive_a_restart() {
-        let dir = temp_dir("recent");
+        let dir = crate::temp_dir("files-recent");
         let mut recent = RecentFiles::load(&dir);
         assert!(recent.paths.is_empty());
         recent.add(Path::new("/x/a.look.ron"));

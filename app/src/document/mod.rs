@@ -514,9 +514,7 @@ mod tests {
 
     #[test]
     fn save_open_revert() {
-        let dir = std::env::temp_dir().join(format!("lookdev-doc-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = crate::temp_dir("doc");
         let mut s = session();
         s.set_param("tonemap.exposure_ev", ParamValue::Float(2.0));
         s.save_to(&dir.join("mine")).unwrap();
@@ -554,9 +552,7 @@ mod tests {
 
     #[test]
     fn saving_a_new_shot_writes_its_look_beside_it() {
-        let dir = std::env::temp_dir().join(format!("lookdev-shot-save-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = crate::temp_dir("shot-save");
         let mut s = session();
         let camera = *s.camera();
         s.edit_shot("Key camera", |shot| shot.set_camera_key(0.0, &camera));

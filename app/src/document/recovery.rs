@@ -192,7 +192,7 @@ mod tests {
         let scene = builtin::by_name("story").unwrap();
         let mut doc = Document::new("story", LookSettings::default(), scene.default_camera());
         doc.look.tonemap.exposure_ev = 1.5;
-        let dir = std::env::temp_dir().join(format!("lookdev-recovery-{}", std::process::id()));
+        let dir = crate::temp_dir("recovery");
         let path = recovery_path(&dir);
         let recovery = Recovery::of(&doc, None);
         write(&path, &recovery).unwrap();
@@ -217,7 +217,7 @@ mod tests {
         doc.shot.tracks[0].keys[0] = ScalarKey { tangents: Some((0.5, 0.5)), ..doc.shot.tracks[0].keys[0] };
         let text = Recovery::of(&doc, None).to_ron_string();
         assert_eq!(nesting_depth(&text, MAX_NESTING), Ok(RECOVERY_NESTING));
-        let dir = std::env::temp_dir().join(format!("lookdev-recovery-deep-{}", std::process::id()));
+        let dir = crate::temp_dir("recovery-deep");
         let path = recovery_path(&dir);
         write(&path, &Recovery::of(&doc, None)).unwrap();
         std::fs::write(&path, "{".repeat(100_000)).unwrap();

@@ -229,7 +229,7 @@ pub fn read_shot_export(shot_path: &Path, bake: Option<f32>) -> Result<(GameExpo
         None => LookSettings::default(),
     };
     let fallback = if shot.camera.keys.is_empty() {
-        crate::cli::load_scene(&shot.scene_ref(shot_path))?.default_camera()
+        crate::scene_loading::load_scene(&shot.scene_ref(shot_path))?.default_camera()
     } else {
         // Not used: the shot's own keys give the camera.
         Camera::framing((glam::Vec3::splat(-1.0), glam::Vec3::splat(1.0)), 45f32.to_radians())

@@ -24,14 +24,6 @@ fn presets() -> Vec<PathBuf> {
     out
 }
 
-/// A fresh, empty folder for one test.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("lookdev-export-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn depths() -> impl Iterator<Item = f32> {
     // Dense near the camera, then out to 10 km.
     (0..=4000).map(|i| i as f32 * 0.025).chain((1..=1000).map(|i| 100.0 + i as f32 * 9.9))
@@ -84,17 +76,7 @@ fn coc_curve_equals_the_renderers_at_many_depths() {
 
 #[test]
 fn coc_curve_matches_the_brief_formula() {
-    let d = DofSettings {
-        focal_depth_m: 10.0,
-        no_blur_range_m: 2.0,
-        max_blur_range_m: 6.0,
-        dof_amount: 1.0,
-        near_enabled: true,
-        near_no_blur_range_m: 1.0,
-        near_max_blur_range_m: 5.0,
-        near_amount: 0.5,
-        ..Default::default()
-    };
+    let d = lookdev_renderer::reference::dof::worked_example();
     let e = look_export(&LookSettings { dof: d, ..Default::default() }, "t").look.dof;
     // far: scale = amount / (max - no), bias = -amount * (focal + no) / (max - no)
     assert_eq!(e.far, GameCocCurve { scale: 0.25, bias: -3.0 });
@@ -245,7 +227,7 @@ fn an_export_nests_as_deep_as_it_says_and_deeper_is_refused() {
 
 #[test]
 fn write_look_export_needs_the_extension_and_writes_a_readable_file() {
-    let dir = scratch("write");
+    let dir = crate::temp_dir("export-write");
     let bad = dir.join("look.ron");
     let err = write_look_export(&LookSettings::default(), &bad).unwrap_err().to_string();
     assert!(err.ends_with("a game export's file name must end in .game.ron"), "{err}");
@@ -265,7 +247,7 @@ fn args(look: Option<&Path>, shot: Option<&Path>, bake: Option<f32>, out: &Path)
 
 #[test]
 fn export_command_checks_its_arguments() {
-    let dir = scratch("command");
+    let dir = crate::temp_dir("export-command");
     let preset = workspace().join("presets/warm-dusk.look.ron");
     let out = dir.join("warm-dusk.game.ron");
     let shot = dir.join("a.shot.ron");
@@ -703,7 +685,7 @@ fn keys_evaluated_as_documented_match_the_shot() {
 
 #[test]
 fn export_command_writes_shot_exports() {
-    let dir = scratch("shot-command");
+    let dir = crate::temp_dir("export-shot-command");
     let shot = workspace().join("presets/story-dolly-rack-focus.shot.ron");
     let out = dir.join("dolly.game.ron");
     let msg = |a: ExportArgs| export_command(&a).unwrap_err().to_string();

@@ -18,7 +18,7 @@
 //! the curve view plots the selected parameter track over time with its keys (draggable in
 //! time and value) and the tangents of its smooth keys.
 //!
-//! This file holds the timeline's state, playback, the shortcuts and the toolbar;
+//! This file holds the widget's state, the playback tick, the shortcuts and the toolbar;
 //! `widget/canvas.rs` the ruler and the rows, `widget/curve_view.rs` the curve view and the
 //! key inspector.
 
@@ -66,21 +66,11 @@ pub enum Drag {
     },
 }
 
-/// The timeline's state; none of it is saved with the document.
+/// The timeline widget's own state: its view (zoom, scroll), the key selection, drags, the
+/// clipboard and last frame's hit boxes. None of it is saved with the document; the
+/// playhead and the transport's switches are [`crate::timeline::playback::Playback`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct TimelineUi {
-    /// Story mode: the viewport shows the shot at the playhead and edits write keys.
-    pub story_mode: bool,
-    /// The playhead, seconds.
-    pub time_s: f32,
-    pub playing: bool,
-    pub looping: bool,
-    /// The loop range (in, out), seconds; None: the whole shot.
-    pub loop_range: Option<(f32, f32)>,
-    /// Record every edit as a key at the playhead.
-    pub auto_key: bool,
-    /// Look through the shot's camera (else the free camera).
-    pub through_shot_camera: bool,
     /// The time at the canvas's left edge, seconds.
     pub view_start_s: f32,
     /// Zoom: points per second.
@@ -101,19 +91,11 @@ pub struct TimelineUi {
     pub drag_origin_shot: Option<Shot>,
     /// The curve view's key being dragged: its track and index.
     pub curve_drag: Option<(String, usize)>,
-    last_tick: Option<f64>,
 }
 
 impl Default for TimelineUi {
     fn default() -> Self {
         TimelineUi {
-            story_mode: false,
-            time_s: 0.0,
-            playing: false,
-            looping: true,
-            loop_range: None,
-            auto_key: false,
-            through_shot_camera: true,
             view_start_s: -0.25,
             px_per_s: 60.0,
             fit_pending: true,
@@ -125,7 +107,6 @@ impl Default for TimelineUi {
             ruler_rect: None,
             drag_origin_shot: None,
             curve_drag: None,
-            last_tick: None,
         }
     }
 }
@@ -147,30 +128,13 @@ fn snap_to_frame(t: f32, fps: f32, duration: f32) -> f32 {
 /// Advance the playhead while playing; call once per frame.
 pub fn tick(ctx: &egui::Context, state: &mut EditorState) {
     let now = ctx.input(|i| i.time);
-    let timeline = &mut state.timeline;
-    if !timeline.playing {
-        timeline.last_tick = None;
-        return;
-    }
     let shot = state.session.shot();
     let (duration, fps) = (shot.duration_s, shot.frame_rate);
-    let dt = timeline.last_tick.map_or(0.0, |last| (now - last) as f32);
-    timeline.last_tick = Some(now);
-    let (start, end) = timeline.loop_range.filter(|_| timeline.looping).unwrap_or((0.0, duration));
-    let mut t = timeline.time_s + dt.clamp(0.0, 0.5);
-    if t > end || t < start {
-        if timeline.looping {
-            t = start + (t - start).rem_euclid((end - start).max(1.0 / fps));
-        } else {
-            t = duration.min(t);
-            if t >= duration {
-                timeline.playing = false;
-            }
-        }
+    if !state.playback.advance(now, duration, fps) {
+        return;
     }
-    timeline.time_s = t;
     // While playing the viewport shows the shot camera.
-    timeline.through_shot_camera = true;
+    state.playback.through_shot_camera = true;
     state.sync_shown();
     ctx.request_repaint();
 }
@@ -179,15 +143,15 @@ pub fn tick(ctx: &egui::Context, state: &mut EditorState) {
 /// Set the playhead. Scrubbing (like playing) looks through the shot camera again.
 pub fn set_time(state: &mut EditorState, t: f32) {
     let duration = state.session.shot().duration_s;
-    state.timeline.time_s = t.clamp(0.0, duration);
-    state.timeline.through_shot_camera = true;
+    state.playback.time_s = t.clamp(0.0, duration);
+    state.playback.through_shot_camera = true;
     state.sync_shown();
 }
 
 /// The next (or previous) key time after (before) the playhead, over every track.
 fn neighbour_key(state: &EditorState, forward: bool) -> Option<f32> {
     let shot = state.session.shot();
-    let t = state.timeline.time_s;
+    let t = state.playback.time_s;
     let eps = 0.25 / shot.frame_rate.max(1.0);
     let times = edit::tracks(shot).into_iter().flat_map(|tr| edit::key_times(shot, &tr));
     if forward {
@@ -219,16 +183,16 @@ pub fn shortcuts(ctx: &egui::Context, state: &mut EditorState) {
     if k {
         state.key_camera();
     }
-    if !state.timeline.story_mode {
+    if !state.playback.story_mode {
         return;
     }
     if space {
-        state.timeline.playing = !state.timeline.playing;
+        state.playback.playing = !state.playback.playing;
     }
     if left || right {
-        state.timeline.playing = false;
+        state.playback.playing = false;
         let step = if right { 1.0 } else { -1.0 };
-        let t = snap_to_frame(state.timeline.time_s, fps, f32::MAX) + step / fps;
+        let t = snap_to_frame(state.playback.time_s, fps, f32::MAX) + step / fps;
         set_time(state, t);
     }
     if (up || down)
@@ -247,7 +211,7 @@ pub fn shortcuts(ctx: &egui::Context, state: &mut EditorState) {
         state.timeline.clipboard = edit::copy_keys(state.session.shot(), &state.timeline.selection);
     }
     if paste && !state.timeline.clipboard.is_empty() {
-        let (clips, t) = (state.timeline.clipboard.clone(), state.timeline.time_s);
+        let (clips, t) = (state.timeline.clipboard.clone(), state.playback.time_s);
         let mut pasted = Vec::new();
         state.session.end_gesture();
         state.session.edit_shot("Paste keys", |shot| pasted = edit::paste_keys(shot, &clips, t));
@@ -260,9 +224,9 @@ pub fn shortcuts(ctx: &egui::Context, state: &mut EditorState) {
 /// The whole timeline panel: toolbar, canvas and curve view. Returns whether the picture
 /// may have changed.
 pub fn timeline_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
-    let before = (state.session.revision(), state.timeline.time_s, state.timeline.story_mode);
+    let before = (state.session.revision(), state.playback.time_s, state.playback.story_mode);
     toolbar_ui(ui, state);
-    if state.timeline.story_mode {
+    if state.playback.story_mode {
         canvas_ui(ui, state);
         ui.columns(2, |cols| {
             curve_view_ui(&mut cols[0], state);
@@ -271,7 +235,7 @@ pub fn timeline_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     } else {
         ui.weak("Story mode is off: the viewport shows the free camera and the look. Turn it on to key the camera (K) and parameters over time.");
     }
-    let after = (state.session.revision(), state.timeline.time_s, state.timeline.story_mode);
+    let after = (state.session.revision(), state.playback.time_s, state.playback.story_mode);
     if after != before {
         state.sync_shown();
     }
@@ -282,7 +246,7 @@ pub fn timeline_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
 /// keying, the selected keys' interpolation and retiming, and the shot's length and rate.
 fn toolbar_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     ui.horizontal_wrapped(|ui| {
-        let t = &mut state.timeline;
+        let t = &mut state.playback;
         if ui
             .toggle_value(&mut t.story_mode, "Story mode")
             .on_hover_text("Show the shot at the playhead; edits of animated parameters write keys")
@@ -318,16 +282,16 @@ fn transport_ui(ui: &mut egui::Ui, state: &mut EditorState, shot: &Shot) {
     {
         set_time(state, k);
     }
-    let play = if state.timeline.playing { "Pause" } else { "Play" };
+    let play = if state.playback.playing { "Pause" } else { "Play" };
     if ui.button(play).on_hover_text("Play / pause (Space)").clicked() {
-        state.timeline.playing = !state.timeline.playing;
+        state.playback.playing = !state.playback.playing;
     }
     if ui.button("key >").on_hover_text("Next key (Up)").clicked()
         && let Some(k) = neighbour_key(state, true)
     {
         set_time(state, k);
     }
-    let mut time = state.timeline.time_s;
+    let mut time = state.playback.time_s;
     let frame = (time * fps).round() as u32;
     if ui
         .add(egui::DragValue::new(&mut time).range(0.0..=shot.duration_s).speed(1.0 / fps).suffix(" s").max_decimals(3))
@@ -345,7 +309,7 @@ fn transport_ui(ui: &mut egui::Ui, state: &mut EditorState, shot: &Shot) {
 /// Loop on / off and the loop range: In and Out at the playhead, Clear range.
 fn loop_range_ui(ui: &mut egui::Ui, state: &mut EditorState, shot: &Shot) {
     let fps = shot.frame_rate;
-    let t = &mut state.timeline;
+    let t = &mut state.playback;
     ui.checkbox(&mut t.looping, "Loop").on_hover_text("Play the shot (or the loop range) over and over");
     let now = t.time_s;
     if ui.small_button("In").on_hover_text("Start the loop range at the playhead").clicked() {
@@ -363,14 +327,14 @@ fn loop_range_ui(ui: &mut egui::Ui, state: &mut EditorState, shot: &Shot) {
 
 /// Auto-key, Key camera, and whether to look through the shot's camera.
 fn keying_ui(ui: &mut egui::Ui, state: &mut EditorState) {
-    let t = &mut state.timeline;
+    let t = &mut state.playback;
     ui.toggle_value(&mut t.auto_key, "Auto-key").on_hover_text("Record every edit as a key at the playhead");
     if ui.button("Key camera (K)").on_hover_text("Key the camera at the playhead").clicked() {
         state.key_camera();
     }
     let has_camera = !state.session.shot().camera.keys.is_empty();
     ui.add_enabled_ui(has_camera, |ui| {
-        ui.checkbox(&mut state.timeline.through_shot_camera, "Shot camera")
+        ui.checkbox(&mut state.playback.through_shot_camera, "Shot camera")
             .on_hover_text("Look through the shot's camera (off: the free camera)");
     });
 }
@@ -398,7 +362,7 @@ fn selection_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         ui.add(egui::DragValue::new(&mut state.timeline.retime_factor).range(0.05..=20.0).speed(0.01).prefix("× "))
             .on_hover_text("Retime factor: scales the selection's timing around the playhead");
         if ui.button("Retime").clicked() {
-            let (pivot, factor) = (state.timeline.time_s, state.timeline.retime_factor);
+            let (pivot, factor) = (state.playback.time_s, state.timeline.retime_factor);
             let mut moved = Vec::new();
             state.session.end_gesture();
             state.session.edit_shot("Retime keys", |shot| moved = edit::retime_keys(shot, &selection, pivot, factor));

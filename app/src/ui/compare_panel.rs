@@ -1,49 +1,14 @@
 //! The compare panel: "Compare with…" picks a second look (B); the panel lists every
 //! parameter where the document's look (A, "mine") and B ("theirs") differ, each as its
 //! path with "take theirs" (one undo step through the document's funnel) and "keep mine"
-//! (the row is put aside) over a line with both values, so a narrow panel clips nothing. "A/B wipe" shows A left and B right of a draggable line in the viewport,
-//! both rendered from the same camera.
-
-use std::collections::BTreeSet;
-use std::path::PathBuf;
+//! (the row is put aside) over a line with both values, so a narrow panel clips nothing.
+//! "A/B wipe" shows A left and B right of a draggable line in the viewport, both rendered
+//! from the same camera. What is compared is [`crate::compare::Compare`].
 
 use lookdev_renderer::LookSettings;
 
 use crate::document::param_step_name;
 use crate::state::EditorState;
-
-/// The look being compared with, and how.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CompareState {
-    /// Where look B came from.
-    pub path: PathBuf,
-    pub theirs: LookSettings,
-    /// Paths the user chose to keep as they are ("keep mine"): not listed any more.
-    pub kept: BTreeSet<&'static str>,
-    /// Show the A/B wipe in the viewport.
-    pub wipe: bool,
-    /// Where the wipe's line is, as a fraction of the viewport's width (A left of it).
-    pub split: f32,
-}
-
-impl CompareState {
-    pub fn new(path: PathBuf, theirs: LookSettings) -> CompareState {
-        CompareState { path, theirs, kept: BTreeSet::new(), wipe: true, split: 0.5 }
-    }
-
-    /// B's name for labels: the file name.
-    pub fn name(&self) -> String {
-        self.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "B".into())
-    }
-}
-
-/// The compare panel's part of the editor state.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Compare {
-    pub active: Option<CompareState>,
-    /// "Compare with…" was clicked: the File UI asks for the path.
-    pub wants_path: bool,
-}
 
 /// Take B's value of `path` into the document (one undo step). Returns whether it changed.
 pub fn take_theirs(state: &mut EditorState, path: &str) -> bool {

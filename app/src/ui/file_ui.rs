@@ -312,8 +312,7 @@ impl FileUi {
                     self.say(StatusKind::Warning, w.clone());
                 }
                 let n = state.look().diff(&loaded.value).len();
-                state.compare.active =
-                    Some(crate::ui::compare_panel::CompareState::new(path.to_path_buf(), loaded.value));
+                state.compare.active = Some(crate::compare::CompareState::new(path.to_path_buf(), loaded.value));
                 state.mark_changed();
                 self.say(StatusKind::Info, format!("Comparing with {}: {n} parameter(s) differ.", path.display()));
                 Ok(())
@@ -814,9 +813,9 @@ pub fn open_shot(state: &mut EditorState, path: &Path) -> Result<Vec<String>, St
     if scene != state.scene_name() {
         state.load_scene(&scene)?;
     }
-    state.timeline.story_mode = true;
-    state.timeline.through_shot_camera = true;
-    state.timeline.time_s = 0.0;
+    state.playback.story_mode = true;
+    state.playback.through_shot_camera = true;
+    state.playback.time_s = 0.0;
     state.timeline.selection.clear();
     state.timeline.fit_pending = true;
     state.sync_shown();
@@ -921,8 +920,7 @@ mod tests {
 
     #[test]
     fn tab_completes_the_common_prefix() {
-        let dir = std::env::temp_dir().join(format!("lookdev-complete-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+        let dir = crate::temp_dir("complete");
         std::fs::create_dir_all(dir.join("looks")).unwrap();
         std::fs::write(dir.join("warm-dusk.look.ron"), "").unwrap();
         std::fs::write(dir.join("warm-day.look.ron"), "").unwrap();

@@ -1,5 +1,6 @@
-//! The lighting panel: ambient colour and strength, sun and local-light multipliers, and
-//! the sun's shadow map (on/off, bias, softness, resolution). Reset restores the defaults.
+//! The lighting panel: ambient colour, strength and specular, sun and local-light
+//! multipliers, the sun's shadow map (on/off, bias, softness, resolution), and the default
+//! sun that lights a scene with no lights of its own. Reset restores the defaults.
 
 use lookdev_renderer::settings::LightingSettings;
 
@@ -20,6 +21,7 @@ pub fn lighting_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
 
     changed |= float3(ui, &mut lighting.ambient_color, &LightingSettings::AMBIENT_COLOR, true);
     changed |= float_slider(ui, &mut lighting.ambient_intensity, &LightingSettings::AMBIENT_INTENSITY);
+    changed |= float_slider(ui, &mut lighting.ambient_specular, &LightingSettings::AMBIENT_SPECULAR);
     changed |= float_slider(ui, &mut lighting.sun_intensity, &LightingSettings::SUN_INTENSITY);
     changed |= float_slider(ui, &mut lighting.local_light_intensity, &LightingSettings::LOCAL_LIGHT_INTENSITY);
     if !has_sun {
@@ -39,5 +41,21 @@ pub fn lighting_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
             float_slider(ui, &mut lighting.shadow_pcf_radius_texels, &LightingSettings::SHADOW_PCF_RADIUS_TEXELS);
         changed |= uint_choice(ui, &mut lighting.shadow_map_size, &LightingSettings::SHADOW_MAP_SIZE);
     });
+
+    ui.separator();
+    ui.strong("Default sun");
+    // The renderer's rule (`Renderer::frame_sun`): only a scene with no sun, point or spot
+    // light is lit by the look's default sun; elsewhere its rows are disabled, as the white
+    // point is under an operator that does not use it.
+    let uses_default_sun = !has_sun && light_count == 0;
+    ui.add_enabled_ui(uses_default_sun, |ui| {
+        changed |=
+            float_slider(ui, &mut lighting.default_sun_elevation_deg, &LightingSettings::DEFAULT_SUN_ELEVATION_DEG);
+        changed |= float_slider(ui, &mut lighting.default_sun_azimuth_deg, &LightingSettings::DEFAULT_SUN_AZIMUTH_DEG);
+        changed |= float3(ui, &mut lighting.default_sun_color, &LightingSettings::DEFAULT_SUN_COLOR, true);
+        changed |= float_slider(ui, &mut lighting.default_sun_illuminance, &LightingSettings::DEFAULT_SUN_ILLUMINANCE);
+    })
+    .response
+    .on_disabled_hover_text("This scene has lights of its own; the default sun lights only a scene with none");
     changed | commit_look(state, look, step)
 }

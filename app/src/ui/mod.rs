@@ -24,7 +24,7 @@ pub mod timing_panel;
 pub mod tonemap_panel;
 pub mod view_panel;
 
-use lookdev_renderer::settings::{BoolParam, Float3Param, FloatParam, UIntParam};
+use lookdev_renderer::settings::{BoolParam, Choice, ChoiceParam, Float3Param, FloatParam, UIntParam};
 
 use crate::state::{EditorState, KeyState};
 
@@ -213,6 +213,25 @@ pub fn uint_choice(ui: &mut egui::Ui, value: &mut u32, param: &UIntParam) -> boo
             })
             .response
             .on_hover_text(param.tooltip());
+        changed
+    })
+}
+
+/// A combo box for an enum descriptor: each value's label and help from the descriptor's
+/// variants; the closed box's tooltip is the chosen value's help, then the descriptor's.
+pub fn choice<T: Choice>(ui: &mut egui::Ui, value: &mut T, param: &ChoiceParam<T>) -> bool {
+    param_row(ui, param.path, param.label, param.keyable, |ui| {
+        let mut changed = false;
+        let chosen = value.variant();
+        egui::ComboBox::from_label(param.label)
+            .selected_text(chosen.label)
+            .show_ui(ui, |ui| {
+                for (&option, variant) in T::ALL.iter().zip(T::VARIANTS) {
+                    changed |= ui.selectable_value(value, option, variant.label).on_hover_text(variant.help).changed();
+                }
+            })
+            .response
+            .on_hover_text(format!("{}: {}.\n\n{}", chosen.label, chosen.help, param.tooltip()));
         changed
     })
 }

@@ -6,13 +6,14 @@
 //! changes, so undo covers them like every other panel's.
 
 use lookdev_renderer::passes::ssao::SsaoPass;
-use lookdev_renderer::settings::{AoApply, Choice, SsaoQuality, SsaoSettings};
+use lookdev_renderer::settings::{SsaoQuality, SsaoSettings};
 use lookdev_renderer::{DebugView, LookSettings};
 
 use crate::state::EditorState;
 use crate::ui::pass_costs::{self, PassCosts};
 use crate::ui::{
-    checkbox, commit_look, float_slider, float_slider_log, percent_slider, section_header, uint_slider, uint_slider_log,
+    checkbox, choice, commit_look, float_slider, float_slider_log, percent_slider, section_header, uint_slider,
+    uint_slider_log,
 };
 
 /// The renderer's timestamp labels for the SSAO passes, in frame order
@@ -40,31 +41,6 @@ pub const VIEWS: [(DebugView, &str); 6] = [
 /// The text the cost grid shows for a pass that has not been measured.
 pub use crate::ui::pass_costs::NOT_MEASURED;
 
-const APPLY_MODES: [AoApply; 2] = [AoApply::AmbientOnly, AoApply::AmbientAndLights];
-
-fn apply_label(mode: AoApply) -> &'static str {
-    match mode {
-        AoApply::AmbientOnly => "Ambient only",
-        AoApply::AmbientAndLights => "Ambient + lights",
-    }
-}
-
-fn apply_help(mode: AoApply) -> &'static str {
-    match mode {
-        AoApply::AmbientOnly => "AO darkens only the ambient term (the talk's usual choice)",
-        AoApply::AmbientAndLights => "AO darkens ambient, sun and local lights alike",
-    }
-}
-
-/// "16 samples/px at quarter resolution, 2 blur passes".
-fn tier_summary(samples: u32, full_resolution: bool, blur_passes: u32) -> String {
-    format!(
-        "{samples} samples/px at {} resolution, {blur_passes} blur pass{}",
-        if full_resolution { "full" } else { "quarter" },
-        if blur_passes == 1 { "" } else { "es" }
-    )
-}
-
 pub fn ssao_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
     let mut look = state.look().clone();
@@ -78,7 +54,7 @@ pub fn ssao_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let enabled = ssao.enabled;
     ui.add_enabled_ui(enabled, |ui| {
         changed |= quality_ui(ui, ssao);
-        changed |= apply_ui(ui, ssao);
+        changed |= choice(ui, &mut ssao.apply, &SsaoSettings::APPLY);
         changed |= float_slider(ui, &mut ssao.strength, &SsaoSettings::STRENGTH);
 
         ui.separator();
@@ -114,21 +90,8 @@ pub fn ssao_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
 /// The quality tier and the three settings it picks. Under a tier the custom widgets show
 /// the tier's values, disabled; choosing Custom keeps them, so the picture does not jump.
 fn quality_ui(ui: &mut egui::Ui, ssao: &mut SsaoSettings) -> bool {
-    let mut changed = false;
     let before = ssao.quality;
-    egui::ComboBox::from_label("Quality")
-        .selected_text(ssao.quality.label())
-        .show_ui(ui, |ui| {
-            for tier in SsaoQuality::ALL.iter().copied() {
-                let help = match tier.preset() {
-                    Some((s, f, b)) => tier_summary(s, f, b),
-                    None => "samples, resolution and blur passes as set below".to_string(),
-                };
-                changed |= ui.selectable_value(&mut ssao.quality, tier, tier.label()).on_hover_text(help).changed();
-            }
-        })
-        .response
-        .on_hover_text("One setting for sample count, AO resolution and blur passes; Custom sets them one by one");
+    let mut changed = choice(ui, &mut ssao.quality, &SsaoSettings::QUALITY);
     if ssao.quality != before {
         // A tier writes its values into the fields (Custom keeps them), so the picture
         // does not jump and the file stores what renders.
@@ -153,23 +116,6 @@ fn quality_ui(ui: &mut egui::Ui, ssao: &mut SsaoSettings) -> bool {
             ui.weak(format!("Set by the {} tier; choose Custom to edit them.", ssao.quality.label()));
         }
     });
-    changed
-}
-
-fn apply_ui(ui: &mut egui::Ui, ssao: &mut SsaoSettings) -> bool {
-    let mut changed = false;
-    egui::ComboBox::from_label("Applies to")
-        .selected_text(apply_label(ssao.apply))
-        .show_ui(ui, |ui| {
-            for mode in APPLY_MODES {
-                changed |= ui
-                    .selectable_value(&mut ssao.apply, mode, apply_label(mode))
-                    .on_hover_text(apply_help(mode))
-                    .changed();
-            }
-        })
-        .response
-        .on_hover_text("Which lighting the AO term darkens");
     changed
 }
 

@@ -1,10 +1,10 @@
 //! The tone-mapping panel: tone curve, exposure and white point, then colour grading
 //! (white balance, saturation, contrast, lift / gamma / gain). Each section has a Reset.
 
-use lookdev_renderer::settings::{Choice, GradingSettings, ToneMapSettings, ToneOperator};
+use lookdev_renderer::settings::{GradingSettings, ToneMapSettings};
 
 use crate::state::EditorState;
-use crate::ui::{commit_look, float_slider, float3, section_header};
+use crate::ui::{choice, commit_look, float_slider, float3, section_header};
 
 pub fn tonemap_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut look = state.look().clone();
@@ -14,15 +14,7 @@ pub fn tonemap_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         step = Some("Reset tone mapping");
     }
     let tonemap = &mut look.tonemap;
-    egui::ComboBox::from_label("Operator")
-        .selected_text(tonemap.operator.label())
-        .show_ui(ui, |ui| {
-            for op in ToneOperator::ALL.iter().copied() {
-                ui.selectable_value(&mut tonemap.operator, op, op.label()).on_hover_text(op.help()).changed();
-            }
-        })
-        .response
-        .on_hover_text(tonemap.operator.help());
+    choice(ui, &mut tonemap.operator, &ToneMapSettings::OPERATOR);
     float_slider(ui, &mut tonemap.exposure_ev, &ToneMapSettings::EXPOSURE_EV);
     let uses_white = tonemap.operator.uses_white_point();
     ui.add_enabled_ui(uses_white, |ui| {

@@ -73,6 +73,23 @@ pub fn coc(depth_m: f32, s: &DofSettings) -> f32 {
     far_coc(depth_m, s).max(near_coc(depth_m, s))
 }
 
+/// The worked example the formulas are checked on, here and by the game export's curve:
+/// focus at 10 m; the far ramp from 12 m to 16 m at amount 1, so `far_coc(13 m) = 0.25`;
+/// the near ramp from 9 m to 5 m at amount 0.5, so `near_coc(7 m) = 0.25`.
+pub fn worked_example() -> DofSettings {
+    DofSettings {
+        focal_depth_m: 10.0,
+        no_blur_range_m: 2.0,
+        max_blur_range_m: 6.0,
+        dof_amount: 1.0,
+        near_enabled: true,
+        near_no_blur_range_m: 1.0,
+        near_max_blur_range_m: 5.0,
+        near_amount: 0.5,
+        ..Default::default()
+    }
+}
+
 /// Standard deviations of the three levels, in output pixels of an image `height_px` tall.
 pub fn level_sigmas_px(s: &DofSettings, height_px: u32) -> [f32; LEVELS] {
     let widest = s.max_blur_radius_px * 0.5 * height_px as f32 / REFERENCE_HEIGHT_PX;
@@ -130,23 +147,9 @@ pub fn gaussian_taps(sigma: f32, max_radius: u32) -> Vec<f32> {
 mod tests {
     use super::*;
 
-    fn settings() -> DofSettings {
-        DofSettings {
-            focal_depth_m: 10.0,
-            no_blur_range_m: 2.0,
-            max_blur_range_m: 6.0,
-            dof_amount: 1.0,
-            near_enabled: true,
-            near_no_blur_range_m: 1.0,
-            near_max_blur_range_m: 5.0,
-            near_amount: 0.5,
-            ..Default::default()
-        }
-    }
-
     #[test]
     fn the_talk_curve_at_known_depths() {
-        let s = DofSettings { near_enabled: false, ..settings() };
+        let s = DofSettings { near_enabled: false, ..worked_example() };
         assert_eq!(coc(5.0, &s), 0.0);
         assert_eq!(coc(12.0, &s), 0.0);
         assert!((coc(13.0, &s) - 0.25).abs() < 1e-6);
@@ -158,7 +161,7 @@ mod tests {
 
     #[test]
     fn the_near_curve_mirrors_it() {
-        let s = settings();
+        let s = worked_example();
         assert_eq!(coc(9.0, &s), 0.0);
         // 10 - 7 - 1 = 2 of a 4 m ramp, times 0.5.
         assert!((coc(7.0, &s) - 0.25).abs() < 1e-6);
@@ -169,7 +172,7 @@ mod tests {
 
     #[test]
     fn a_degenerate_ramp_never_divides_by_zero() {
-        let s = DofSettings { no_blur_range_m: 3.0, max_blur_range_m: 3.0, ..settings() };
+        let s = DofSettings { no_blur_range_m: 3.0, max_blur_range_m: 3.0, ..worked_example() };
         assert!(coc(20.0, &s).is_finite());
         assert_eq!(coc(20.0, &s), 1.0);
         assert_eq!(coc(12.0, &s), 0.0);

@@ -74,9 +74,9 @@ pub(super) fn canvas_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         px_per_s: tl.px_per_s,
     };
     let visuals = ui.visuals().clone();
-    paint_ruler(&painter, &canvas, &visuals, &shot, tl.loop_range);
+    paint_ruler(&painter, &canvas, &visuals, &shot, state.playback.loop_range);
     let rects = paint_rows(&painter, &canvas, &visuals, &shot, &rows, &tl.selection);
-    paint_playhead(&painter, &canvas, tl.time_s);
+    paint_playhead(&painter, &canvas, state.playback.time_s);
     state.timeline.ruler_rect = Some(canvas.ruler);
     state.timeline.key_rects = rects.clone();
 
@@ -329,7 +329,7 @@ fn continue_drag(
                 })
                 .filter(|(k, _)| !moving.contains(&k))
                 .map(|(_, t)| t)
-                .chain(std::iter::once(state.timeline.time_s))
+                .chain(std::iter::once(state.playback.time_s))
                 .collect();
             let anchor = origin.first().map(|(_, t)| *t).unwrap_or(0.0);
             let wanted = anchor + canvas.t_of(p.x) - grab_s;
