@@ -1,7 +1,8 @@
 //! The command line (DESIGN.md's contract): `lookdev [FILE]`, `lookdev render`, `lookdev bench`,
 //! `lookdev views`, `lookdev params`, `lookdev diff`, `lookdev export`. Errors come back as
 //! one sentence; `main` prints it to stderr and exits 1. This file holds the arguments and
-//! what every command shares (loading scenes and looks, the render setup, atomic output);
+//! what every command shares (loading looks, the render setup, atomic output; scenes load
+//! through [`crate::scene_loading`], which the editor uses too);
 //! `render.rs` and `bench.rs` are those two commands, `sweep.rs` is `bench --sweep`,
 //! `lights_pair.rs` is `bench --lights-pair`.
 
@@ -14,9 +15,11 @@ use lookdev_renderer::settings::FrameTier;
 use lookdev_renderer::{Camera, DebugView, Gpu, LookSettings, RenderPath, Renderer, Scene, scene};
 
 use crate::document::files;
+use crate::scene_loading::{load_scene, load_scene_timed};
 use crate::timeline::shot::Shot;
 
 mod bench;
+pub mod frames;
 pub mod lights_pair;
 mod render;
 pub mod sweep;
@@ -205,6 +208,18 @@ pub struct RenderArgs {
     /// Frames per second of the sequence (default: the shot's frame rate).
     #[arg(long)]
     pub fps: Option<f32>,
+    /// With --frames: render only the frames not already in the folder as recorded in its
+    /// frames.jsonl (file present, same size and SHA-256, same size, view and format).
+    #[arg(long)]
+    pub resume: bool,
+    /// With --frames: render only part K of N (K from 0) of the range: contiguous parts, so
+    /// N processes can share one range with no overlap and no gap.
+    #[arg(long, value_parser = frames::parse_chunk, value_name = "K/N")]
+    pub chunk: Option<(u32, u32)>,
+    /// With --frames: png (the tone-mapped picture) or exr (the view's raw 32-bit float
+    /// values; for final, the scene-linear HDR before exposure and tone mapping).
+    #[arg(long, value_enum, default_value_t = frames::FrameFormat::Png)]
+    pub format: frames::FrameFormat,
     /// Debug view name (see `lookdev views`).
     #[arg(long, default_value = "final")]
     pub view: String,
@@ -368,43 +383,6 @@ pub fn parse_vec3(text: &str) -> Result<Vec3, String> {
         [x, y, z] if parts.iter().all(|v| v.is_finite()) => Ok(Vec3::new(*x, *y, *z)),
         _ => Err(format!("\"{text}\" is not three numbers X,Y,Z")),
     }
-}
-
-/// A built-in scene by name, or a glTF file.
-pub fn load_scene(name_or_path: &str) -> Result<Scene> {
-    Ok(load_scene_timed(name_or_path)?.0)
-}
-
-/// [`load_scene`] and how long it took (reading, parsing and decoding images), seconds.
-/// Several parts joined by [`scene::SCENE_SEPARATOR`] (`a.gltf + b.gltf`, what repeated
-/// `--scene` options and the editor's Add give) load into one scene, in order.
-pub fn load_scene_timed(name_or_path: &str) -> Result<(Scene, f64)> {
-    let start = std::time::Instant::now();
-    let mut parts = name_or_path.split(scene::SCENE_SEPARATOR).map(str::trim);
-    let mut scene = load_one_scene(parts.next().unwrap_or_default())?;
-    for part in parts {
-        scene.merge(load_one_scene(part)?);
-    }
-    Ok((scene, start.elapsed().as_secs_f64()))
-}
-
-fn load_one_scene(name_or_path: &str) -> Result<Scene> {
-    if let Some(scene) = scene::builtin::by_name(name_or_path) {
-        return Ok(scene);
-    }
-    let path = Path::new(name_or_path);
-    let is_gltf = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
-    if !is_gltf && !path.exists() {
-        bail!("unknown scene \"{name_or_path}\": use game, story, or a .gltf/.glb file");
-    }
-    let scene = scene::gltf_import::load(path)?;
-    for warning in &scene.warnings {
-        eprintln!("lookdev: warning: {warning}");
-    }
-    Ok(scene)
 }
 
 /// The look at `path` (the defaults when None); the reader's warnings go to stderr.

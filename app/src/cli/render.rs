@@ -6,7 +6,7 @@ use std::path::Path;
 use anyhow::{Context, Result, anyhow, bail};
 use lookdev_renderer::{Camera, DebugView, FrameInput, LookSettings, PassTime, Renderer};
 
-use super::{RenderArgs, SceneArgs, Setup, gpu_errors, headless_renderer, progress_bar, setup, write_atomic};
+use super::{RenderArgs, SceneArgs, Setup, frames, gpu_errors, headless_renderer, progress_bar, setup, write_atomic};
 use crate::document::files;
 
 /// The camera and look of `setup` at `time_s` (the shot's, unless --eye/--target fix the
@@ -80,11 +80,12 @@ pub fn render(args: &RenderArgs) -> Result<()> {
 }
 
 /// `render --shot FILE --frames A..B --fps N --out DIR/`: frame N rendered at N/fps (the
-/// same time a single `--time` render of it uses) as `DIR/frame-0000N.png`, with
-/// `frames.jsonl` (each frame's time, camera and keyed values) and `timing.csv` (each
-/// pass's GPU time per frame, [`timing_csv`]), both written atomically once the last frame
-/// is, and a progress bar with the time left.
-fn render_sequence(args: &RenderArgs, view: DebugView, (first, last): (u32, u32)) -> Result<()> {
+/// same time a single `--time` render of it uses) as `DIR/frame-0000N.png` (or `.exr`),
+/// each recorded as it completes in `frames.jsonl` (its time, camera, keyed values, size
+/// and hash: [`frames`]), so that `--resume` renders only what is missing and `--chunk K/N`
+/// one part of the range; `timing.csv` (each pass's GPU time per frame, [`timing_csv`]) is
+/// written once the last frame is, and a progress bar shows the time left.
+fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Result<()> {
     let Some(shot_path) = args.shot.as_deref() else { bail!("--frames needs --shot: it renders frames of a shot") };
     if args.time.is_some() {
         bail!("--time and --frames do not go together: --frames sets each frame's time");
@@ -107,40 +108,103 @@ fn render_sequence(args: &RenderArgs, view: DebugView, (first, last): (u32, u32)
         bail!("--fps {fps} must be more than 0 and at most 1000");
     }
     let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
+    let (width, height) = renderer.size();
+    let settings = frames::RenderSettings { width, height, view: view.name().to_string(), format: args.format };
+    let part = match args.chunk {
+        Some((k, n)) => match frames::chunk_range(range, k, n) {
+            Some(part) => part,
+            None => {
+                eprintln!("lookdev: chunk {k}/{n} of frames {}..{} is empty: nothing to render", range.0, range.1);
+                return Ok(());
+            }
+        },
+        None => range,
+    };
+    // Chunks share the record: only a whole render that does not resume starts it afresh.
+    frames::remove_partial_files(dir)?;
+    if !args.resume && args.chunk.is_none() {
+        frames::clear_records(dir)?;
+    }
+    let kept = if args.resume { frames::kept_frames(dir, &settings) } else { Default::default() };
+    let todo: Vec<u32> = (part.0..=part.1).filter(|n| !kept.contains_key(n)).collect();
     renderer.set_profiling(renderer.can_profile());
-    let count = u64::from(last - first + 1);
-    let bar = progress_bar(count, "frames");
-    let mut jsonl = String::new();
+    let bar = progress_bar(todo.len() as u64, "frames");
     let mut timings = Vec::new();
-    for n in first..=last {
+    for &n in &todo {
+        log_frame_start(n);
         let time_s = n as f32 / fps;
         let (camera, look, keyed) = frame_at(&setup, &args.scene, time_s);
-        let out = dir.join(format!("frame-{n:05}.png"));
-        write_frame(&mut renderer, &FrameInput { camera: &camera, look: &look, view }, &out, false)?;
+        let file = args.format.file_name(n);
+        let out = dir.join(&file);
+        write_frame(
+            &mut renderer,
+            &FrameInput { camera: &camera, look: &look, view },
+            &out,
+            args.format == frames::FrameFormat::Exr,
+        )?;
+        let (bytes, sha256) = frames::file_digest(&out)?;
         let q = crate::timeline::shot::orientation_of(&camera);
-        let keyed: serde_json::Map<String, serde_json::Value> =
-            keyed.into_iter().map(|(p, v)| (p, serde_json::json!(v))).collect();
-        let line = serde_json::json!({
-            "frame": n,
-            "time_s": time_s,
-            "file": out.file_name().map(|f| f.to_string_lossy().into_owned()),
-            "camera": {
-                "position": [camera.eye.x, camera.eye.y, camera.eye.z],
-                "orientation": [q.x, q.y, q.z, q.w],
-                "fov_y_deg": camera.fov_y_rad.to_degrees(),
+        frames::append_record(
+            dir,
+            &frames::FrameRecord {
+                frame: n,
+                time_s,
+                file,
+                camera: frames::CameraRecord {
+                    position: camera.eye.into(),
+                    orientation: [q.x, q.y, q.z, q.w],
+                    fov_y_deg: camera.fov_y_rad.to_degrees(),
+                },
+                keyed: keyed.into_iter().collect(),
+                width,
+                height,
+                view: settings.view.clone(),
+                format: args.format,
+                bytes,
+                sha256,
             },
-            "keyed": keyed,
-        });
-        jsonl.push_str(&line.to_string());
-        jsonl.push('\n');
+        )?;
         timings.push(FrameTimes { frame: n, time_s, passes: renderer.last_timings().to_vec() });
         bar.inc(1);
     }
     bar.finish_and_clear();
-    files::write_atomic(&dir.join("frames.jsonl"), jsonl.as_bytes())?;
-    files::write_atomic(&dir.join("timing.csv"), timing_csv(&timings).as_bytes())?;
-    eprintln!("lookdev: wrote {count} frames to {} ({})", dir.display(), gpu.adapter_description());
+    let timing_name = match args.chunk {
+        Some((k, n)) => format!("timing.chunk-{k}-of-{n}.csv"),
+        None => "timing.csv".to_string(),
+    };
+    if !timings.is_empty() {
+        files::write_atomic(&dir.join(timing_name), timing_csv(&timings).as_bytes())?;
+    }
+    if args.chunk.is_none() {
+        frames::finish_records(dir, range, &settings)?;
+    }
+    let kept_here = (part.1 - part.0 + 1) as usize - todo.len();
+    eprintln!(
+        "lookdev: wrote {} frames to {}{} ({})",
+        todo.len(),
+        dir.display(),
+        if kept_here > 0 { format!(", kept {kept_here} already there") } else { String::new() },
+        gpu.adapter_description()
+    );
     Ok(())
+}
+
+/// `LOOKDEV_RENDER_LOG=FILE`: append each sequence frame's number to FILE as its render
+/// starts (one write a line), so a test can count how often a frame was rendered across
+/// killed and resumed runs.
+fn log_frame_start(n: u32) {
+    let Some(path) = std::env::var_os("LOOKDEV_RENDER_LOG") else {
+        return;
+    };
+    let line = format!("{n}\n");
+    let written = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&path)
+        .and_then(|mut f| std::io::Write::write_all(&mut f, line.as_bytes()));
+    if let Err(e) = written {
+        eprintln!("lookdev: warning: cannot append to LOOKDEV_RENDER_LOG {}: {e}", Path::new(&path).display());
+    }
 }
 
 /// One frame of a sequence as `timing.csv` records it.
