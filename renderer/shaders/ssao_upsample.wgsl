@@ -29,7 +29,12 @@ fn upsampled_ao(ao: texture_2d<u32>, pixel: vec2<i32>, depth: f32, normal: vec3<
             let c2 = c * c;
             let c4 = c2 * c2;
             let normal_weight = c4 * c4;
-            let similarity = depth_weight * normal_weight;
+            // A similarity below 1e-30 counts as none. Left alone, a product that underflows
+            // to a denormal is kept by one of lavapipe's rasteriser threads and flushed to
+            // zero by another (their floating-point modes differ), so the fallback below
+            // picked different texels and the same frame differed from run to run.
+            let product = depth_weight * normal_weight;
+            let similarity = select(product, 0.0, product < 1e-30);
             let w = bilinear * similarity;
             let term = texel.terms;
             sum += term * w;
