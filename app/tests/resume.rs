@@ -108,9 +108,10 @@ fn a_render_killed_20_times_and_resumed_equals_an_uninterrupted_one() {
     let most = renders.values().max().copied().unwrap_or(0);
     let total: u32 = renders.values().sum();
     println!(
-        "20 kills ({done_early} after the render had ended), {total} frame renders for 60 frames, at most {most} of one; last run: {out}"
+        "20 kills ({done_early} after the render had ended), {total} frames written for 60, at most {most} times one; last run: {out}"
     );
-    assert!(most <= 2, "no frame is rendered more than twice: {renders:?}");
+    // A frame is written again only when a kill fell between its file and its record line.
+    assert!(most <= 2, "no frame is rendered (written) more than twice: {renders:?}");
     std::fs::remove_dir_all(&whole).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
     let _ = std::fs::remove_file(&log);

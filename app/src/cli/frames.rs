@@ -87,6 +87,32 @@ pub struct RenderSettings {
 }
 
 impl FrameRecord {
+    /// The record of frame `n`, just written to `dir/file` with `settings`.
+    pub fn of_file(
+        dir: &Path,
+        n: u32,
+        time_s: f32,
+        file: String,
+        camera: CameraRecord,
+        keyed: Vec<(String, f32)>,
+        settings: &RenderSettings,
+    ) -> Result<FrameRecord> {
+        let (bytes, sha256) = file_digest(&dir.join(&file))?;
+        Ok(FrameRecord {
+            frame: n,
+            time_s,
+            file,
+            camera,
+            keyed: keyed.into_iter().collect(),
+            width: settings.width,
+            height: settings.height,
+            view: settings.view.clone(),
+            format: settings.format,
+            bytes,
+            sha256,
+        })
+    }
+
     fn rendered_with(&self, settings: &RenderSettings) -> bool {
         self.width == settings.width
             && self.height == settings.height

@@ -91,16 +91,7 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
         bail!("--time and --frames do not go together: --frames sets each frame's time");
     }
     let dir = &args.out;
-    if dir.extension().is_some_and(|e| e == "png" || e == "exr") {
-        bail!("with --frames, --out is a folder (e.g. frames/), not {}", dir.display());
-    }
-    if !dir.is_dir() {
-        let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        if !parent.is_dir() {
-            bail!("cannot write into {}: the folder {} does not exist", dir.display(), parent.display());
-        }
-        std::fs::create_dir(dir).with_context(|| format!("cannot create the folder {}", dir.display()))?;
-    }
+    output_folder(dir)?;
     let setup = setup(&args.scene, Some(shot_path))?;
     let shot = setup.shot.as_ref().expect("a shot was given");
     let fps = args.fps.unwrap_or(shot.frame_rate);
@@ -131,7 +122,6 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
     let bar = progress_bar(todo.len() as u64, "frames");
     let mut timings = Vec::new();
     for &n in &todo {
-        log_frame_start(n);
         let time_s = n as f32 / fps;
         let (camera, look, keyed) = frame_at(&setup, &args.scene, time_s);
         let file = args.format.file_name(n);
@@ -142,28 +132,15 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
             &out,
             args.format == frames::FrameFormat::Exr,
         )?;
-        let (bytes, sha256) = frames::file_digest(&out)?;
+        log_frame_written(n);
         let q = crate::timeline::shot::orientation_of(&camera);
-        frames::append_record(
-            dir,
-            &frames::FrameRecord {
-                frame: n,
-                time_s,
-                file,
-                camera: frames::CameraRecord {
-                    position: camera.eye.into(),
-                    orientation: [q.x, q.y, q.z, q.w],
-                    fov_y_deg: camera.fov_y_rad.to_degrees(),
-                },
-                keyed: keyed.into_iter().collect(),
-                width,
-                height,
-                view: settings.view.clone(),
-                format: args.format,
-                bytes,
-                sha256,
-            },
-        )?;
+        let camera = frames::CameraRecord {
+            position: camera.eye.into(),
+            orientation: [q.x, q.y, q.z, q.w],
+            fov_y_deg: camera.fov_y_rad.to_degrees(),
+        };
+        let record = frames::FrameRecord::of_file(dir, n, time_s, file, camera, keyed, &settings)?;
+        frames::append_record(dir, &record)?;
         timings.push(FrameTimes { frame: n, time_s, passes: renderer.last_timings().to_vec() });
         bar.inc(1);
     }
@@ -189,10 +166,25 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
     Ok(())
 }
 
-/// `LOOKDEV_RENDER_LOG=FILE`: append each sequence frame's number to FILE as its render
-/// starts (one write a line), so a test can count how often a frame was rendered across
-/// killed and resumed runs.
-fn log_frame_start(n: u32) {
+/// Check that `--out` of `render --frames` is a folder, creating it (not its parents).
+fn output_folder(dir: &Path) -> Result<()> {
+    if dir.extension().is_some_and(|e| e == "png" || e == "exr") {
+        bail!("with --frames, --out is a folder (e.g. frames/), not {}", dir.display());
+    }
+    if !dir.is_dir() {
+        let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        if !parent.is_dir() {
+            bail!("cannot write into {}: the folder {} does not exist", dir.display(), parent.display());
+        }
+        std::fs::create_dir(dir).with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    }
+    Ok(())
+}
+
+/// `LOOKDEV_RENDER_LOG=FILE`: append each sequence frame's number to FILE once its file is
+/// written, before it is recorded (one write a line), so a test can count how often a frame
+/// was rendered across killed and resumed runs: a kill between the two renders it again.
+fn log_frame_written(n: u32) {
     let Some(path) = std::env::var_os("LOOKDEV_RENDER_LOG") else {
         return;
     };
