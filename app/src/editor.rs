@@ -95,9 +95,9 @@ pub fn run(
         move |cc: &eframe::CreationContext| -> Result<Box<dyn eframe::App>, Box<dyn std::error::Error + Send + Sync>> {
             let mut app = EditorApp::with_state(cc, state)?;
             app.files.show_notifications = true;
-            // The window's editor builds the debug views' pipelines while it starts (the UI
-            // tests' editors build a view's when it is first shown).
-            app.viewport.build_view_pipelines_in_background();
+            // The window's editor readies every debug view while it starts (the UI tests'
+            // editors build a view's pipeline when it is first shown).
+            app.viewport.warm_views_after_start();
             Ok(Box::new(app))
         };
     eframe::run_native(TITLE, options, Box::new(create)).map_err(|e| {

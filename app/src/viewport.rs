@@ -95,6 +95,9 @@ pub struct Viewport {
     /// Set roll (Ctrl+X2) is held, and whether the pointer moved since it was pressed.
     rolling: bool,
     roll_moved: bool,
+    /// Draw every debug view once at the first idle moment after the first picture
+    /// ([`Viewport::warm_views_after_start`]).
+    warm_views_pending: bool,
 }
 
 /// Where a world point lands in `rect` through `camera` (None behind the camera).
@@ -240,6 +243,7 @@ impl Viewport {
             wipe_resumed: false,
             rolling: false,
             roll_moved: false,
+            warm_views_pending: false,
         })
     }
 
@@ -247,10 +251,13 @@ impl Viewport {
         &self.renderer
     }
 
-    /// Build every debug view's pipeline on a thread of its own, so that switching views
-    /// never waits for a compile ([`Renderer::build_view_pipelines_in_background`]).
-    pub fn build_view_pipelines_in_background(&mut self) {
+    /// Make switching views never wait for a compile: every debug view's pipeline built on
+    /// a thread of its own now ([`Renderer::build_view_pipelines_in_background`]), and each
+    /// drawn once at the first idle moment after the first picture
+    /// ([`Renderer::warm_views`]: lavapipe compiles at a pipeline's first draw).
+    pub fn warm_views_after_start(&mut self) {
         self.renderer.build_view_pipelines_in_background();
+        self.warm_views_pending = true;
     }
 
     /// Unregister the textures egui shows this viewport through (before it is replaced).
@@ -306,6 +313,10 @@ impl Viewport {
         if self.render_if_needed(state, size, scale, render_state) {
             self.update_display(render_state);
         }
+        if self.warm_views_pending {
+            // An idle frame to warm the views in, once the first picture is shown.
+            ui.ctx().request_repaint();
+        }
         self.lock_live(ui, state);
         self.update_histogram(ui, state);
 
@@ -358,6 +369,11 @@ impl Viewport {
             .as_ref()
             .is_some_and(|look| self.wipe.as_ref().and_then(|w| w.rendered.as_ref()) != Some(&(look.clone(), want)));
         if self.rendered == Some(want) && !state.profiling.measure_now && !wipe_stale {
+            if std::mem::take(&mut self.warm_views_pending) {
+                // Idle, with the picture up to date: the output shows the same view after.
+                self.renderer.warm_views(&FrameInput { camera: state.camera(), look: state.look(), view: state.view });
+                let _ = self.renderer.device().poll(wgpu::PollType::wait_indefinitely());
+            }
             return false;
         }
         let started = std::time::Instant::now();

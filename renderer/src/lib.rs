@@ -391,6 +391,22 @@ impl Renderer {
         self.passes.debug.build_all_in_background();
     }
 
+    /// Draw a frame of every debug view once (the brute-force SSAO reference aside), then
+    /// `input` again, so that the output shows `input` as before. lavapipe compiles a
+    /// pipeline's fragment code at its first draw, not when the pipeline is built; after
+    /// this no view switch waits for that (the editor calls it once, after its first
+    /// picture). Not timed.
+    pub fn warm_views(&mut self, input: &FrameInput) {
+        let profiling = std::mem::replace(&mut self.profiling, false);
+        for view in DebugView::ALL {
+            if view != input.view && view != DebugView::SsaoReference {
+                self.render(&FrameInput { view, ..*input });
+            }
+        }
+        self.render(input);
+        self.profiling = profiling;
+    }
+
     /// Whether the passes draw with pipelines specialised for the frame's uniforms (on by
     /// default; see [`switches`]) or with the general ones, which give the same pixels at
     /// more cost (the bench and the tests compare both).

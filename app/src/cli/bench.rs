@@ -195,6 +195,13 @@ pub fn bench_views(args: &BenchArgs) -> Result<String> {
         renderer.build_view_pipelines();
     }
     let build_s = build.elapsed().as_secs_f64();
+    let warm = std::time::Instant::now();
+    if !args.scene.general_pipelines {
+        let input = FrameInput { camera: &setup.camera, look: &setup.look, view: DebugView::Final };
+        renderer.warm_views(&input);
+        let _ = renderer.device().poll(wgpu::PollType::wait_indefinitely());
+    }
+    let warm_s = warm.elapsed().as_secs_f64();
     // The tone map's own pass: with depth of field on, the final image's composite
     // tone-maps it itself, so the reference frame has DoF off.
     let mut reference_look = setup.look.clone();
@@ -224,7 +231,9 @@ pub fn bench_views(args: &BenchArgs) -> Result<String> {
         if args.scene.general_pipelines {
             "every view drawn by the general pipeline (the view from a uniform)".to_string()
         } else {
-            format!("every view's own pipeline built first, as the editor does: {build_s:.2} s")
+            format!(
+                "every view's own pipeline built first and drawn once, as the editor does: {build_s:.2} s and {warm_s:.2} s"
+            )
         },
         "view",
         "view pass ms",
