@@ -251,7 +251,7 @@ pub struct EditorState {
     /// Story mode's playhead and transport: what the viewport shows of the shot.
     pub playback: crate::timeline::playback::Playback,
     /// The timeline widget's view, key selection, drags and hit boxes.
-    pub timeline: crate::timeline::widget::TimelineUi,
+    pub timeline: crate::timeline::view::TimelineUi,
     /// The talk's game mode: the viewport looks through the game's overhead camera.
     pub game_mode: bool,
     pub game_camera: GameCamera,

@@ -22,7 +22,6 @@ use crate::gpu::GpuError;
 use crate::gpu_scene::GpuScene;
 use crate::layouts::Layouts;
 use crate::passes;
-use crate::passes::forward::RenderPath;
 use crate::scene::{Camera, Scene, Sun};
 use crate::settings::{LookSettings, Stage};
 use crate::switches::ShaderSwitches;
@@ -37,6 +36,29 @@ pub struct FrameInput<'a> {
     pub camera: &'a Camera,
     pub look: &'a LookSettings,
     pub view: DebugView,
+}
+
+/// Which lighting path a frame takes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum RenderPath {
+    /// The talk's deferred lighting: the G-buffer, then a fullscreen sun pass and one
+    /// volume per local light.
+    #[default]
+    Deferred,
+    /// The forward reference: each object lit by every light that reaches it.
+    Forward,
+}
+
+impl RenderPath {
+    pub const ALL: [RenderPath; 2] = [RenderPath::Deferred, RenderPath::Forward];
+
+    /// The command-line name (`--path`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RenderPath::Deferred => "deferred",
+            RenderPath::Forward => "forward",
+        }
+    }
 }
 
 /// Every pass of the frame, in frame order, with the bind groups they share.

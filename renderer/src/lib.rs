@@ -25,7 +25,7 @@ pub mod uniforms;
 pub mod views;
 
 pub use gpu::{Gpu, GpuError};
-pub use passes::forward::RenderPath;
+pub use frame::RenderPath;
 pub use scene::{Camera, Scene};
 pub use settings::LookSettings;
 pub use timing::PassTime;

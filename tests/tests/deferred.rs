@@ -453,7 +453,7 @@ fn only_closed_single_sided_opaque_draws_cull_back_faces() {
 /// ground plane is open and is not.
 #[test]
 fn back_face_culling_draws_the_same_surfaces() {
-    use lookdev_renderer::passes::forward::RenderPath;
+    use lookdev_renderer::RenderPath;
     use lookdev_renderer::scene::builtin;
     let gpu = lookdev_tests::gpu();
     let look = LookSettings::default();
@@ -493,7 +493,7 @@ fn back_face_culling_draws_the_same_surfaces() {
 /// lights over its 100 m ground are mostly off screen from the corner camera).
 #[test]
 fn frustum_culling_changes_no_pixel() {
-    use lookdev_renderer::passes::forward::RenderPath;
+    use lookdev_renderer::RenderPath;
     use lookdev_renderer::scene::builtin;
     let gpu = lookdev_tests::gpu();
     let look = LookSettings::default();

@@ -550,7 +550,7 @@ fn each_parameter_moves_the_curve_as_documented() {
     for (name, after, sign, range) in &cases {
         let mut moved = 0;
         for &d in depths.iter().filter(|d| range.contains(d)) {
-            let delta = after.coc(d) - base.coc(d);
+            let delta = reference::coc(d, &after) - reference::coc(d, &base);
             assert!(delta * sign >= -1e-6, "{name}: CoC at {d} m changed by {delta}");
             moved += (delta.abs() > 1e-6) as u32;
         }
@@ -558,9 +558,9 @@ fn each_parameter_moves_the_curve_as_documented() {
     }
     // The pivots stay put.
     let s = up(|s| s.no_blur_range_m = 3.0);
-    assert!((s.coc(18.0) - base.coc(18.0)).abs() < 1e-6);
+    assert!((reference::coc(18.0, &s) - reference::coc(18.0, &base)).abs() < 1e-6);
     let s = up(|s| s.near_no_blur_range_m = 2.0);
-    assert!((s.coc(6.0) - base.coc(6.0)).abs() < 1e-6);
+    assert!((reference::coc(6.0, &s) - reference::coc(6.0, &base)).abs() < 1e-6);
     let farther = DofSettings { focal_depth_m: 12.0, ..base.clone() };
     // A farther focus moves both curves away from the camera: the far curve gives less blur
     // at every depth, the near curve more.
@@ -569,18 +569,18 @@ fn each_parameter_moves_the_curve_as_documented() {
         let (near_before, near_after) = (reference::near_coc(d, &base), reference::near_coc(d, &farther));
         assert!(far_after <= far_before + 1e-6, "a farther focus blurs more behind at {d} m");
         assert!(near_after >= near_before - 1e-6, "a farther focus blurs less in front at {d} m");
-        assert_eq!(farther.coc(d), far_after.max(near_after));
+        assert_eq!(reference::coc(d, &farther), far_after.max(near_after));
     }
     // Documented points: sharp up to focal + no-blur, DofAmount at focal + max-blur, 1 beyond
     // max-blur / amount; the near side mirrored.
     let s = &base;
-    assert_eq!(s.coc(s.focal_depth_m + s.no_blur_range_m), 0.0);
-    assert!((s.coc(s.focal_depth_m + s.max_blur_range_m) - s.dof_amount).abs() < 1e-6);
-    assert_eq!(s.coc(s.focal_depth_m - s.near_no_blur_range_m), 0.0);
-    assert!((s.coc(s.focal_depth_m - s.near_max_blur_range_m) - s.near_amount).abs() < 1e-6);
-    assert_eq!(s.coc(s.focal_depth_m), 0.0);
+    assert_eq!(reference::coc(s.focal_depth_m + s.no_blur_range_m, &s), 0.0);
+    assert!((reference::coc(s.focal_depth_m + s.max_blur_range_m, &s) - s.dof_amount).abs() < 1e-6);
+    assert_eq!(reference::coc(s.focal_depth_m - s.near_no_blur_range_m, &s), 0.0);
+    assert!((reference::coc(s.focal_depth_m - s.near_max_blur_range_m, &s) - s.near_amount).abs() < 1e-6);
+    assert_eq!(reference::coc(s.focal_depth_m, &s), 0.0);
     assert_eq!(
-        DofSettings { near_enabled: false, ..base.clone() }.coc(1.0),
+        reference::coc(1.0, &DofSettings { near_enabled: false, ..base.clone() }),
         0.0,
         "the talk's formula never blurs in front"
     );

@@ -35,7 +35,7 @@ fn assert_curve_matches(d: &DofSettings) {
     // f32 rounding of the linear form grows with |bias| (a far focus over a short ramp).
     let tolerance = 2e-6 * (1.0 + exported.far.bias.abs() + exported.near.map_or(0.0, |n| n.bias.abs()));
     for depth in depths() {
-        let expected = d.coc(depth);
+        let expected = lookdev_renderer::reference::dof::coc(depth, d);
         let got = exported.coc(depth);
         assert!((got - expected).abs() <= tolerance, "{d:?} at {depth} m: {got} != {expected}");
         let by_hand = (depth * exported.far.scale + exported.far.bias).clamp(0.0, 1.0);

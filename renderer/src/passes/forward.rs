@@ -19,29 +19,6 @@ use crate::passes::{ScenePipeline, fullscreen_pipeline, scene_pipeline};
 use crate::shader;
 use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, ScreenTargets};
 
-/// Which lighting path a frame takes.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum RenderPath {
-    /// The talk's deferred lighting: the G-buffer, then a fullscreen sun pass and one
-    /// volume per local light.
-    #[default]
-    Deferred,
-    /// The forward reference: each object lit by every light that reaches it.
-    Forward,
-}
-
-impl RenderPath {
-    pub const ALL: [RenderPath; 2] = [RenderPath::Deferred, RenderPath::Forward];
-
-    /// The command-line name (`--path`).
-    pub fn name(self) -> &'static str {
-        match self {
-            RenderPath::Deferred => "deferred",
-            RenderPath::Forward => "forward",
-        }
-    }
-}
-
 pub struct ForwardPass {
     sky: wgpu::RenderPipeline,
     /// One per (textured, alpha-tested) pair, as in the G-buffer pass.

@@ -136,11 +136,6 @@ look_section! {
 const MIN_RANGE_GAP_M: f32 = 0.01;
 
 impl DofSettings {
-    /// The circle of confusion at `depth_m` (see [`crate::reference::dof::coc`]).
-    pub fn coc(&self, depth_m: f32) -> f32 {
-        crate::reference::dof::coc(depth_m, self)
-    }
-
     /// The rule one field's range cannot say: each max-blur range must lie beyond its
     /// no-blur range (the talk's formula divides by their difference).
     pub(super) fn check_pairs(&self, issues: &mut Vec<RangeIssue>) {
