@@ -5,7 +5,7 @@
 # game scene as it opens, with the Stats tab; the story scene after the depth-of-field
 # "lock once" focus tool was used on the torus; the File menu; the compare panel with its
 # A/B wipe; story mode with the timeline and the curve view; the Log tab after an F12
-# screenshot).
+# screenshot; the story scene in the heatmap view with its measured pass costs).
 #   needs: mesa-vulkan-drivers (lavapipe); for the editor shots xvfb, xdotool, imagemagick
 #   usage: bash scripts/screenshots.sh
 set -euo pipefail
@@ -83,6 +83,17 @@ editor_shot "presets/story-dolly-rack-focus.shot.ron" screenshots/editor-story.p
     sleep 8
     xdotool key Up
     sleep 12"
+# The story scene in the heatmap view (the View tab's Debug view box, then heatmap), measured
+# once (Stats > Measure): the debug view pass costs what the view reads.
+editor_shot story screenshots/editor-heatmap.png "
+    wid=\$(xdotool search --name lookdev | head -n 1)
+    xdotool windowfocus --sync \$wid
+    xdotool mousemove 53 470 click 1
+    sleep 2
+    xdotool mousemove 46 659 click 1
+    sleep 4
+    xdotool mousemove 1385 560 click 1
+    sleep 6"
 # F12 over the game scene: the notification, and the Log tab saying where the files went.
 editor_shot game screenshots/editor-log.png "
     wid=\$(xdotool search --name lookdev | head -n 1)

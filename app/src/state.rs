@@ -4,7 +4,7 @@
 //! last GPU timings.
 //!
 //! Nothing here knows about wgpu or egui widgets; the panels (`ui/`) edit the document
-//! through the session's funnel and the viewport (`viewport.rs`) turns it into pixels. A
+//! through the session's funnel and the viewport (`viewport/`) turns it into pixels. A
 //! [`EditorState::revision`] counter goes up whenever anything that affects the picture
 //! changes, so the viewport renders a new frame only when it has to.
 

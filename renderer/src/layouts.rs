@@ -74,7 +74,7 @@ impl Layouts {
                 // the material group).
                 &[entry(0, VF, storage()), entry(2, VF, storage()), entry(4, VF, storage())],
             ),
-            // Base colour, metallic-roughness, normal, occlusion, emissive (gpu_scene.rs
+            // Base colour, metallic-roughness, normal, occlusion, emissive (gpu_scene/materials.rs
             // `material_slots`), then one sampler per texture (glTF samplers are per texture).
             // ... and at binding 10 the material's constants (scene_data.wgsl `MaterialData`)
             // as a uniform block: the vertex stages read it with constant indices, a plain

@@ -24,8 +24,8 @@ pub mod timing;
 pub mod uniforms;
 pub mod views;
 
-pub use gpu::{Gpu, GpuError};
 pub use frame::RenderPath;
+pub use gpu::{Gpu, GpuError};
 pub use scene::{Camera, Scene};
 pub use settings::LookSettings;
 pub use timing::PassTime;

@@ -550,7 +550,7 @@ fn each_parameter_moves_the_curve_as_documented() {
     for (name, after, sign, range) in &cases {
         let mut moved = 0;
         for &d in depths.iter().filter(|d| range.contains(d)) {
-            let delta = reference::coc(d, &after) - reference::coc(d, &base);
+            let delta = reference::coc(d, after) - reference::coc(d, &base);
             assert!(delta * sign >= -1e-6, "{name}: CoC at {d} m changed by {delta}");
             moved += (delta.abs() > 1e-6) as u32;
         }
@@ -574,11 +574,11 @@ fn each_parameter_moves_the_curve_as_documented() {
     // Documented points: sharp up to focal + no-blur, DofAmount at focal + max-blur, 1 beyond
     // max-blur / amount; the near side mirrored.
     let s = &base;
-    assert_eq!(reference::coc(s.focal_depth_m + s.no_blur_range_m, &s), 0.0);
-    assert!((reference::coc(s.focal_depth_m + s.max_blur_range_m, &s) - s.dof_amount).abs() < 1e-6);
-    assert_eq!(reference::coc(s.focal_depth_m - s.near_no_blur_range_m, &s), 0.0);
-    assert!((reference::coc(s.focal_depth_m - s.near_max_blur_range_m, &s) - s.near_amount).abs() < 1e-6);
-    assert_eq!(reference::coc(s.focal_depth_m, &s), 0.0);
+    assert_eq!(reference::coc(s.focal_depth_m + s.no_blur_range_m, s), 0.0);
+    assert!((reference::coc(s.focal_depth_m + s.max_blur_range_m, s) - s.dof_amount).abs() < 1e-6);
+    assert_eq!(reference::coc(s.focal_depth_m - s.near_no_blur_range_m, s), 0.0);
+    assert!((reference::coc(s.focal_depth_m - s.near_max_blur_range_m, s) - s.near_amount).abs() < 1e-6);
+    assert_eq!(reference::coc(s.focal_depth_m, s), 0.0);
     assert_eq!(
         reference::coc(1.0, &DofSettings { near_enabled: false, ..base.clone() }),
         0.0,

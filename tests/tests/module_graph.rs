@@ -123,15 +123,11 @@ fn no_crate_has_an_import_circle() {
 
 #[test]
 fn the_reader_finds_a_circle_where_there_is_one() {
-    let edges: BTreeMap<String, BTreeSet<String>> = [
-        ("a", vec!["b"]),
-        ("b", vec!["c"]),
-        ("c", vec!["a"]),
-        ("d", vec!["a"]),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k.to_string(), v.into_iter().map(String::from).collect()))
-    .collect();
+    let edges: BTreeMap<String, BTreeSet<String>> =
+        [("a", vec!["b"]), ("b", vec!["c"]), ("c", vec!["a"]), ("d", vec!["a"])]
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v.into_iter().map(String::from).collect()))
+            .collect();
     let cycle = find_cycle(&edges).expect("a -> b -> c -> a");
     assert_eq!(cycle.first(), cycle.last());
     assert_eq!(cycle.len(), 4);

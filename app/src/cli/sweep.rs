@@ -181,19 +181,8 @@ pub fn table(rows: &[SweepRow], title: &str) -> String {
 /// The sweep as a line chart: GPU frame time against the light count, both on log scales
 /// (forward grows with the lights, deferred barely), one line per path.
 pub fn svg(rows: &[SweepRow], title: &str) -> String {
-    let (w, h, left, right, top, bottom) = (760.0, 440.0, 80.0, 30.0, 56.0, 50.0);
-    let all_ms = rows.iter().flat_map(|r| [r.forward_frame_ms, r.deferred_frame_ms]);
-    let (min_ms, max_ms) = all_ms.fold((f64::MAX, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
-    // Whole decades around the data.
-    let (y_lo, y_hi) =
-        (min_ms.max(0.01).log10().floor(), max_ms.max(0.1).log10().ceil().max(min_ms.log10().floor() + 1.0));
-    let (x_lo, x_hi) = rows.iter().fold((f64::MAX, f64::MIN), |(lo, hi), r| {
-        let x = (r.lights.max(1) as f64).log2();
-        (lo.min(x), hi.max(x))
-    });
-    let x_span = (x_hi - x_lo).max(1.0);
-    let x_of = |lights: usize| left + ((lights.max(1) as f64).log2() - x_lo) / x_span * (w - left - right);
-    let y_of = |ms: f64| top + (1.0 - (ms.max(1e-3).log10() - y_lo) / (y_hi - y_lo)) * (h - top - bottom);
+    let chart = Chart::new(rows);
+    let Chart { w, h, left, .. } = chart;
     let (first_line, second_line) = title
         .split_once(", median")
         .map_or((title.to_string(), String::new()), |(a, b)| (a.to_string(), format!("median{b}")));
@@ -202,87 +191,159 @@ pub fn svg(rows: &[SweepRow], title: &str) -> String {
         escape(&first_line),
         escape(&second_line)
     );
-    let _ = writeln!(
-        out,
-        "<line x1=\"{left}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/><line x1=\"{left}\" y1=\"{top}\" x2=\"{left}\" y2=\"{}\" stroke=\"black\"/>",
-        h - bottom,
-        w - right,
-        h - bottom,
-        h - bottom
-    );
-    for r in rows {
-        let x = x_of(r.lights);
-        let _ = writeln!(
-            out,
-            "<line x1=\"{x:.1}\" y1=\"{top}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#e4e4e4\"/><text x=\"{x:.1}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
-            h - bottom,
-            h - bottom + 16.0,
-            r.lights
-        );
-    }
-    // A grid line per 1, 2 and 5 of each decade; labels on the decades.
-    let mut decade = y_lo;
-    while decade <= y_hi {
-        for step in [1.0, 2.0, 5.0] {
-            let ms = 10f64.powf(decade) * step;
-            if ms.log10() > y_hi + 1e-9 {
-                continue;
-            }
-            let y = y_of(ms);
-            let _ = writeln!(
-                out,
-                "<line x1=\"{left}\" y1=\"{y:.1}\" x2=\"{}\" y2=\"{y:.1}\" stroke=\"{}\"/>",
-                w - right,
-                if step == 1.0 { "#d0d0d0" } else { "#f0f0f0" }
-            );
-            if step == 1.0 {
-                let label = if ms >= 1000.0 { format!("{} s", ms / 1000.0) } else { format!("{ms} ms") };
-                let _ =
-                    writeln!(out, "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{label}</text>", left - 6.0, y + 4.0);
-            }
-        }
-        decade += 1.0;
-    }
-    let _ = writeln!(
-        out,
-        "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">local lights (log scale)</text><text x=\"16\" y=\"{:.1}\" transform=\"rotate(-90 16 {:.1})\" text-anchor=\"middle\">GPU frame, median (log scale)</text>",
-        left + (w - left - right) / 2.0,
-        h - 12.0,
-        top + (h - top - bottom) / 2.0,
-        top + (h - top - bottom) / 2.0
-    );
-    for (name, color, value) in [
-        ("deferred", "#1f77b4", (|r: &SweepRow| r.deferred_frame_ms) as fn(&SweepRow) -> f64),
-        ("forward", "#d62728", |r: &SweepRow| r.forward_frame_ms),
-    ] {
-        let points: Vec<String> = rows.iter().map(|r| format!("{:.1},{:.1}", x_of(r.lights), y_of(value(r)))).collect();
-        let _ = writeln!(
-            out,
-            "<polyline fill=\"none\" stroke=\"{color}\" stroke-width=\"2\" points=\"{}\"/>",
-            points.join(" ")
-        );
-        for r in rows {
-            let (x, y) = (x_of(r.lights), y_of(value(r)));
-            let _ = writeln!(
-                out,
-                "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"3\" fill=\"{color}\"><title>{name}, {} lights: {:.1} ms</title></circle><text x=\"{x:.1}\" y=\"{:.1}\" fill=\"{color}\" text-anchor=\"middle\" font-size=\"10\">{:.0}</text>",
-                r.lights,
-                value(r),
-                if name == "forward" { y - 8.0 } else { y + 16.0 },
-                value(r)
-            );
-        }
-        if let Some(first) = rows.first() {
-            let _ = writeln!(
-                out,
-                "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"{color}\" font-weight=\"bold\">{name}</text>",
-                x_of(first.lights) + 8.0,
-                y_of(value(first)) + if name == "forward" { -22.0 } else { 32.0 }
-            );
-        }
-    }
+    chart.axes(&mut out, rows);
+    chart.frame_time_grid(&mut out);
+    chart.axis_titles(&mut out);
+    chart.path_lines(&mut out, rows);
     out.push_str("</svg>\n");
     out
+}
+
+/// The chart's size and margins (px) and its log-scale axes: x is log2 of the light count,
+/// y log10 of the frame time in ms, in whole decades around the data.
+#[derive(Clone, Copy)]
+struct Chart {
+    w: f64,
+    h: f64,
+    left: f64,
+    right: f64,
+    top: f64,
+    bottom: f64,
+    x_lo: f64,
+    x_span: f64,
+    y_lo: f64,
+    y_hi: f64,
+}
+
+impl Chart {
+    fn new(rows: &[SweepRow]) -> Chart {
+        let (w, h, left, right, top, bottom) = (760.0, 440.0, 80.0, 30.0, 56.0, 50.0);
+        let all_ms = rows.iter().flat_map(|r| [r.forward_frame_ms, r.deferred_frame_ms]);
+        let (min_ms, max_ms) = all_ms.fold((f64::MAX, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        // Whole decades around the data.
+        let (y_lo, y_hi) =
+            (min_ms.max(0.01).log10().floor(), max_ms.max(0.1).log10().ceil().max(min_ms.log10().floor() + 1.0));
+        let (x_lo, x_hi) = rows.iter().fold((f64::MAX, f64::MIN), |(lo, hi), r| {
+            let x = (r.lights.max(1) as f64).log2();
+            (lo.min(x), hi.max(x))
+        });
+        let x_span = (x_hi - x_lo).max(1.0);
+        Chart { w, h, left, right, top, bottom, x_lo, x_span, y_lo, y_hi }
+    }
+
+    /// The x of a light count.
+    fn x_of(&self, lights: usize) -> f64 {
+        let Chart { w, left, right, x_lo, x_span, .. } = *self;
+        left + ((lights.max(1) as f64).log2() - x_lo) / x_span * (w - left - right)
+    }
+
+    /// The y of a frame time in ms.
+    fn y_of(&self, ms: f64) -> f64 {
+        let Chart { h, top, bottom, y_lo, y_hi, .. } = *self;
+        top + (1.0 - (ms.max(1e-3).log10() - y_lo) / (y_hi - y_lo)) * (h - top - bottom)
+    }
+
+    /// The axes, with a tick line and label at each row's light count.
+    fn axes(&self, out: &mut String, rows: &[SweepRow]) {
+        let Chart { w, h, left, right, top, bottom, .. } = *self;
+        let _ = writeln!(
+            out,
+            "<line x1=\"{left}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/><line x1=\"{left}\" y1=\"{top}\" x2=\"{left}\" y2=\"{}\" stroke=\"black\"/>",
+            h - bottom,
+            w - right,
+            h - bottom,
+            h - bottom
+        );
+        for r in rows {
+            let x = self.x_of(r.lights);
+            let _ = writeln!(
+                out,
+                "<line x1=\"{x:.1}\" y1=\"{top}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#e4e4e4\"/><text x=\"{x:.1}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
+                h - bottom,
+                h - bottom + 16.0,
+                r.lights
+            );
+        }
+    }
+
+    /// A grid line per 1, 2 and 5 of each decade of frame time; labels on the decades.
+    fn frame_time_grid(&self, out: &mut String) {
+        let Chart { w, left, right, y_lo, y_hi, .. } = *self;
+        let mut decade = y_lo;
+        while decade <= y_hi {
+            for step in [1.0, 2.0, 5.0] {
+                let ms = 10f64.powf(decade) * step;
+                if ms.log10() > y_hi + 1e-9 {
+                    continue;
+                }
+                let y = self.y_of(ms);
+                let _ = writeln!(
+                    out,
+                    "<line x1=\"{left}\" y1=\"{y:.1}\" x2=\"{}\" y2=\"{y:.1}\" stroke=\"{}\"/>",
+                    w - right,
+                    if step == 1.0 { "#d0d0d0" } else { "#f0f0f0" }
+                );
+                if step == 1.0 {
+                    let label = if ms >= 1000.0 { format!("{} s", ms / 1000.0) } else { format!("{ms} ms") };
+                    let _ = writeln!(
+                        out,
+                        "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{label}</text>",
+                        left - 6.0,
+                        y + 4.0
+                    );
+                }
+            }
+            decade += 1.0;
+        }
+    }
+
+    /// The axis titles.
+    fn axis_titles(&self, out: &mut String) {
+        let Chart { w, h, left, right, top, bottom, .. } = *self;
+        let _ = writeln!(
+            out,
+            "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">local lights (log scale)</text><text x=\"16\" y=\"{:.1}\" transform=\"rotate(-90 16 {:.1})\" text-anchor=\"middle\">GPU frame, median (log scale)</text>",
+            left + (w - left - right) / 2.0,
+            h - 12.0,
+            top + (h - top - bottom) / 2.0,
+            top + (h - top - bottom) / 2.0
+        );
+    }
+
+    /// One line per path, its points labelled with their times.
+    fn path_lines(&self, out: &mut String, rows: &[SweepRow]) {
+        for (name, color, value) in [
+            ("deferred", "#1f77b4", (|r: &SweepRow| r.deferred_frame_ms) as fn(&SweepRow) -> f64),
+            ("forward", "#d62728", |r: &SweepRow| r.forward_frame_ms),
+        ] {
+            let points: Vec<String> =
+                rows.iter().map(|r| format!("{:.1},{:.1}", self.x_of(r.lights), self.y_of(value(r)))).collect();
+            let _ = writeln!(
+                out,
+                "<polyline fill=\"none\" stroke=\"{color}\" stroke-width=\"2\" points=\"{}\"/>",
+                points.join(" ")
+            );
+            for r in rows {
+                let (x, y) = (self.x_of(r.lights), self.y_of(value(r)));
+                let _ = writeln!(
+                    out,
+                    "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"3\" fill=\"{color}\"><title>{name}, {} lights: {:.1} ms</title></circle><text x=\"{x:.1}\" y=\"{:.1}\" fill=\"{color}\" text-anchor=\"middle\" font-size=\"10\">{:.0}</text>",
+                    r.lights,
+                    value(r),
+                    if name == "forward" { y - 8.0 } else { y + 16.0 },
+                    value(r)
+                );
+            }
+            if let Some(first) = rows.first() {
+                let _ = writeln!(
+                    out,
+                    "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"{color}\" font-weight=\"bold\">{name}</text>",
+                    self.x_of(first.lights) + 8.0,
+                    self.y_of(value(first)) + if name == "forward" { -22.0 } else { 32.0 }
+                );
+            }
+        }
+    }
 }
 
 fn escape(text: &str) -> String {

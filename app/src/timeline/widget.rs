@@ -51,7 +51,6 @@ const SNAP_POINTS: f32 = 6.0;
 const PLAYHEAD_COLOR: Color32 = Color32::from_rgb(255, 90, 70);
 const SELECTED_COLOR: Color32 = Color32::from_rgb(255, 200, 60);
 
-
 /// The key nearest the pointer within a diamond's reach.
 fn key_at(rects: &[(KeyRef, Rect)], pos: Pos2) -> Option<KeyRef> {
     rects

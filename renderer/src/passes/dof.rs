@@ -185,53 +185,11 @@ struct Pipelines {
     composite_tonemapped: PipelineVariants,
 }
 
-pub struct DofPass {
-    layout: wgpu::BindGroupLayout,
-    pipelines: Pipelines,
-    /// The `Dof` uniform block (dof_shared.wgsl), which the debug views bind too.
-    pub uniforms: wgpu::Buffer,
-    dummy: wgpu::TextureView,
-    /// Bilinear, clamped: the composite's reads of the blur levels.
-    level_sampler: wgpu::Sampler,
-    pub targets: DofTargets,
-    bind_groups: BindGroups,
-}
-
-impl DofPass {
-    pub fn new(
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        layouts: &Layouts,
-        screen: &ScreenTargets,
-    ) -> Result<DofPass, GpuError> {
-        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty,
-            count: None,
-        };
-        // The G-buffer depth, the HDR image, then four pass-dependent inputs (binding 2 is
-        // unused since the CoC map went).
-        let mut entries: Vec<_> = [0, 1, 3, 4, 5, 6].into_iter().map(|i| entry(i, unfiltered_texture())).collect();
-        entries.push(entry(7, uniform_buffer()));
-        // The composite's three blur levels again, filterable, with a bilinear sampler.
-        for binding in 8..11 {
-            entries.push(entry(
-                binding,
-                wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-            ));
-        }
-        entries.push(entry(11, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)));
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("dof inputs"),
-            entries: &entries,
-        });
+impl Pipelines {
+    /// Every DoF step's pipeline over the `layout` inputs.
+    fn new(device: &wgpu::Device, layouts: &Layouts, layout: &wgpu::BindGroupLayout) -> Result<Pipelines, GpuError> {
         let module = shader::module(device, &shader::DOF)?;
-        let pipeline_layout = Layouts::pipeline_layout(device, "dof", &[&layouts.frame, &layout]);
+        let pipeline_layout = Layouts::pipeline_layout(device, "dof", &[&layouts.frame, layout]);
         let composite_tonemapped = super::fullscreen_variants(
             device,
             &shader::DOF,
@@ -249,7 +207,7 @@ impl DofPass {
             super::fullscreen_pipeline_with(device, label, &pipeline_layout, &module, entry, &targets, constants)
         };
         let quarter_formats = [LEVEL_FORMAT, LEVEL_FORMAT, COC_DEPTH_FORMAT];
-        let pipelines = capture_errors(device, "creating the depth-of-field pipelines", || Pipelines {
+        capture_errors(device, "creating the depth-of-field pipelines", || Pipelines {
             downsample_half: pipeline(
                 "dof downsample half",
                 "dof_downsample_half_fs",
@@ -272,30 +230,84 @@ impl DofPass {
             ],
             composite: pipeline("dof composite", "dof_composite_fs", &[OUTPUT_FORMAT], &[]),
             composite_tonemapped,
-        })?;
+        })
+    }
+}
+
+/// The DoF steps' bind group layout: the G-buffer depth, the HDR image, four
+/// pass-dependent inputs, the uniforms, and the composite's three filterable blur levels
+/// with their sampler.
+fn input_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let entry =
+        |binding, ty| wgpu::BindGroupLayoutEntry { binding, visibility: wgpu::ShaderStages::FRAGMENT, ty, count: None };
+    // The G-buffer depth, the HDR image, then four pass-dependent inputs (binding 2 is
+    // unused since the CoC map went).
+    let mut entries: Vec<_> = [0, 1, 3, 4, 5, 6].into_iter().map(|i| entry(i, unfiltered_texture())).collect();
+    entries.push(entry(7, uniform_buffer()));
+    // The composite's three blur levels again, filterable, with a bilinear sampler.
+    for binding in 8..11 {
+        entries.push(entry(
+            binding,
+            wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+        ));
+    }
+    entries.push(entry(11, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)));
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("dof inputs"), entries: &entries })
+}
+
+/// A 1x1 zero texture bound where a step reads no input.
+fn dummy_texture(device: &wgpu::Device, queue: &wgpu::Queue) -> wgpu::TextureView {
+    device
+        .create_texture_with_data(
+            queue,
+            &wgpu::TextureDescriptor {
+                label: Some("dof dummy"),
+                size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba16Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            },
+            wgpu::util::TextureDataOrder::LayerMajor,
+            &[0; 8],
+        )
+        .create_view(&Default::default())
+}
+
+pub struct DofPass {
+    layout: wgpu::BindGroupLayout,
+    pipelines: Pipelines,
+    /// The `Dof` uniform block (dof_shared.wgsl), which the debug views bind too.
+    pub uniforms: wgpu::Buffer,
+    dummy: wgpu::TextureView,
+    /// Bilinear, clamped: the composite's reads of the blur levels.
+    level_sampler: wgpu::Sampler,
+    pub targets: DofTargets,
+    bind_groups: BindGroups,
+}
+
+impl DofPass {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        screen: &ScreenTargets,
+    ) -> Result<DofPass, GpuError> {
+        let layout = input_layout(device);
+        let pipelines = Pipelines::new(device, layouts, &layout)?;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("dof uniforms"),
             size: std::mem::size_of::<DofUniform>() as u64,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let dummy = device
-            .create_texture_with_data(
-                queue,
-                &wgpu::TextureDescriptor {
-                    label: Some("dof dummy"),
-                    size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: wgpu::TextureFormat::Rgba16Float,
-                    usage: wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                },
-                wgpu::util::TextureDataOrder::LayerMajor,
-                &[0; 8],
-            )
-            .create_view(&Default::default());
+        let dummy = dummy_texture(device, queue);
         let level_sampler = super::linear_clamp_sampler(device, "dof levels", None);
         let targets = DofTargets::new(device, (screen.width, screen.height));
         let bind_groups = Self::bind_groups(device, &layout, screen, &targets, &uniforms, &dummy, &level_sampler);

@@ -4,7 +4,7 @@
 //! every opaque object again over the G-buffer's z-buffer (depth test less-equal, no depth
 //! write: the G-buffer pass is this path's depth pre-pass, whose linear depth, normals and
 //! SSAO term the screen-space effects still read), each lit in one pass by the ambient
-//! light, the sun and all local lights in its list (gpu_scene.rs `forward_lights`: every
+//! light, the sun and all local lights in its list (gpu_scene/lights.rs `forward_lights`: every
 //! light whose range reaches the object's bounding sphere). Alpha-masked materials are cut
 //! as in the G-buffer. Same material and lighting functions as the deferred passes; see
 //! shaders/forward.wgsl. The heatmap's light-overlap count is the light volumes' and

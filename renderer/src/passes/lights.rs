@@ -105,6 +105,98 @@ fn upload(device: &wgpu::Device, label: &str, (positions, indices): (Vec<Vec3>, 
     }
 }
 
+/// Additive, each light's colour scaled by HDR alpha: the SSAO term where it applies to
+/// the lights, else 1 (deferred_sun.wgsl writes it; the lights add 0 to alpha).
+fn additive_blend() -> wgpu::BlendState {
+    wgpu::BlendState {
+        color: wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::DstAlpha,
+            dst_factor: wgpu::BlendFactor::One,
+            operation: wgpu::BlendOperation::Add,
+        },
+        alpha: wgpu::BlendComponent {
+            src_factor: wgpu::BlendFactor::One,
+            dst_factor: wgpu::BlendFactor::One,
+            operation: wgpu::BlendOperation::Add,
+        },
+    }
+}
+
+/// The count target adds the shader's (1, 1) scaled by the blend constant: (1, 0) for every
+/// light, (1, 1) for the focused one, so green holds where that light reaches.
+fn counted_blend() -> wgpu::BlendState {
+    let by_constant = wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::Constant,
+        dst_factor: wgpu::BlendFactor::One,
+        operation: wgpu::BlendOperation::Add,
+    };
+    wgpu::BlendState { color: by_constant, alpha: by_constant }
+}
+
+/// One light volume pipeline: point or `spot` volumes from `module`, `counting` also adds 1
+/// to the light-overlap count (the heatmap view reads it). In every other view the pass has
+/// no count target at all: neither cleared nor blended.
+fn light_volume_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    depth_clamp: bool,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    counting: bool,
+    spot: bool,
+) -> wgpu::RenderPipeline {
+    let (additive, counted) = (additive_blend(), counted_blend());
+    let target = |format: wgpu::TextureFormat, blend: wgpu::BlendState| {
+        Some(wgpu::ColorTargetState { format, blend: Some(blend), write_mask: wgpu::ColorWrites::ALL })
+    };
+    let constants = [("SPOT", f64::from(u8::from(spot))), ("DEPTH_CLAMP", f64::from(u8::from(depth_clamp)))];
+    let compilation_options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(if spot { "spot_light_vs" } else { "point_light_vs" }),
+            compilation_options: compilation_options.clone(),
+            buffers: &[
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: 12,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3],
+                }),
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<LightInstance>() as u64,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &LightInstance::ATTRIBUTES,
+                }),
+            ],
+        },
+        primitive: wgpu::PrimitiveState {
+            front_face: wgpu::FrontFace::Ccw,
+            // Cones: back faces only. The point lights' polygon faces either way.
+            cull_mode: if spot { Some(wgpu::Face::Front) } else { None },
+            unclipped_depth: depth_clamp,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("light_fs"),
+            compilation_options,
+            targets: &[target(HDR_FORMAT, additive), counting.then(|| target(LIGHT_COUNT_FORMAT, counted)).flatten()],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
 impl LightsPass {
     pub fn new(
         device: &wgpu::Device,
@@ -121,83 +213,8 @@ impl LightsPass {
             "lights",
             &[Some(&layouts.frame), Some(&layouts.gbuffer_read), None, Some(shadow_read)],
         );
-        // Additive, each light's colour scaled by HDR alpha: the SSAO term where it applies
-        // to the lights, else 1 (deferred_sun.wgsl writes it; the lights add 0 to alpha).
-        let additive = wgpu::BlendState {
-            color: wgpu::BlendComponent {
-                src_factor: wgpu::BlendFactor::DstAlpha,
-                dst_factor: wgpu::BlendFactor::One,
-                operation: wgpu::BlendOperation::Add,
-            },
-            alpha: wgpu::BlendComponent {
-                src_factor: wgpu::BlendFactor::One,
-                dst_factor: wgpu::BlendFactor::One,
-                operation: wgpu::BlendOperation::Add,
-            },
-        };
-        let target = |format: wgpu::TextureFormat, blend: wgpu::BlendState| {
-            Some(wgpu::ColorTargetState { format, blend: Some(blend), write_mask: wgpu::ColorWrites::ALL })
-        };
-        // The count target adds the shader's (1, 1) scaled by the blend constant: (1, 0) for
-        // every light, (1, 1) for the focused one, so green holds where that light reaches.
-        let by_constant = wgpu::BlendComponent {
-            src_factor: wgpu::BlendFactor::Constant,
-            dst_factor: wgpu::BlendFactor::One,
-            operation: wgpu::BlendOperation::Add,
-        };
-        let counted = wgpu::BlendState { color: by_constant, alpha: by_constant };
-        // `counting`: also add 1 to the light-overlap count (the heatmap view reads it). In
-        // every other view the pass has no count target at all: neither cleared nor blended.
         let pipeline = |label: &str, module: &wgpu::ShaderModule, counting: bool, spot: bool| {
-            let constants = [("SPOT", f64::from(u8::from(spot))), ("DEPTH_CLAMP", f64::from(u8::from(depth_clamp)))];
-            let compilation_options = wgpu::PipelineCompilationOptions { constants: &constants, ..Default::default() };
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some(if spot { "spot_light_vs" } else { "point_light_vs" }),
-                    compilation_options: compilation_options.clone(),
-                    buffers: &[
-                        Some(wgpu::VertexBufferLayout {
-                            array_stride: 12,
-                            step_mode: wgpu::VertexStepMode::Vertex,
-                            attributes: &wgpu::vertex_attr_array![0 => Float32x3],
-                        }),
-                        Some(wgpu::VertexBufferLayout {
-                            array_stride: std::mem::size_of::<LightInstance>() as u64,
-                            step_mode: wgpu::VertexStepMode::Instance,
-                            attributes: &LightInstance::ATTRIBUTES,
-                        }),
-                    ],
-                },
-                primitive: wgpu::PrimitiveState {
-                    front_face: wgpu::FrontFace::Ccw,
-                    // Cones: back faces only. The point lights' polygon faces either way.
-                    cull_mode: if spot { Some(wgpu::Face::Front) } else { None },
-                    unclipped_depth: depth_clamp,
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(false),
-                    depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some("light_fs"),
-                    compilation_options,
-                    targets: &[
-                        target(HDR_FORMAT, additive),
-                        counting.then(|| target(LIGHT_COUNT_FORMAT, counted)).flatten(),
-                    ],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            light_volume_pipeline(device, &layout, depth_clamp, label, module, counting, spot)
         };
         let (pipelines, shadowed_pipelines) = capture_errors(device, "creating the light volume pipelines", || {
             (

@@ -75,6 +75,24 @@ struct ShadowView {
     bind_group: wgpu::BindGroup,
 }
 
+impl ShadowView {
+    /// A shadow view uniform and its bind group.
+    fn new(device: &wgpu::Device, view_layout: &wgpu::BindGroupLayout, label: &str) -> ShadowView {
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: SHADOW_VIEW_BYTES as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(label),
+            layout: view_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
+        });
+        ShadowView { buffer, bind_group }
+    }
+}
+
 pub struct ShadowPass {
     /// Depth only, alpha-tested [untextured, textured], and depth only with back faces
     /// culled ([`ShadowPass::opaque_caster_variant`]).
@@ -126,10 +144,43 @@ impl ShadowPass {
                 count: None,
             }],
         });
+        let (depth_pipelines, color_pipelines) = Self::pipelines(device, layouts, &module, &view_layout)?;
+        let read_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow read"),
+            entries: &Self::read_layout_entries(),
+        });
+        let compare_sampler =
+            super::linear_clamp_sampler(device, "shadow compare", Some(wgpu::CompareFunction::LessEqual));
+        let linear_sampler = super::linear_clamp_sampler(device, "shadow colour", None);
+        let sun = ShadowMaps::new(device, "sun", sun_size);
+        let spot = ShadowMaps::new(device, "spot", SPOT_SHADOW_SIZE);
+        let read_bind_group = Self::read_group(device, &read_layout, &sun, &spot, &compare_sampler, &linear_sampler);
+        Ok(ShadowPass {
+            depth_pipelines,
+            color_pipelines,
+            sun_view: ShadowView::new(device, &view_layout, "sun shadow view"),
+            spot_view: ShadowView::new(device, &view_layout, "spot shadow view"),
+            sun,
+            spot,
+            read_layout,
+            read_bind_group,
+            compare_sampler,
+            linear_sampler,
+        })
+    }
+
+    /// The casters' depth pipelines and the translucent filter colour pipelines (the pass's
+    /// `depth_pipelines` and `color_pipelines`).
+    fn pipelines(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        module: &wgpu::ShaderModule,
+        view_layout: &wgpu::BindGroupLayout,
+    ) -> Result<([wgpu::RenderPipeline; 4], [wgpu::RenderPipeline; 2]), GpuError> {
         let layout = Layouts::pipeline_layout(
             device,
             "shadow",
-            &[&layouts.frame, &layouts.scene, &layouts.material, &view_layout],
+            &[&layouts.frame, &layouts.scene, &layouts.material, view_layout],
         );
         // `fragment`: None for depth only (no fragment shader: the cheapest raster there is).
         let pipeline = |label: &str,
@@ -143,7 +194,7 @@ impl ShadowPass {
                 &ScenePipeline {
                     label,
                     layout: &layout,
-                    module: &module,
+                    module,
                     vertex_entry: "shadow_vs",
                     fragment_entry: fragment,
                     textured: Some(textured),
@@ -169,7 +220,7 @@ impl ShadowPass {
             blend: Some(multiply),
             write_mask: wgpu::ColorWrites::ALL,
         })];
-        let (depth_pipelines, color_pipelines) = capture_errors(device, "creating the shadow pipelines", || {
+        capture_errors(device, "creating the shadow pipelines", || {
             (
                 [
                     pipeline("shadow depth", None, false, true, &[], false),
@@ -188,42 +239,6 @@ impl ShadowPass {
                     )
                 }),
             )
-        })?;
-        let view = |label: &str| {
-            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: SHADOW_VIEW_BYTES as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some(label),
-                layout: &view_layout,
-                entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
-            });
-            ShadowView { buffer, bind_group }
-        };
-        let read_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadow read"),
-            entries: &Self::read_layout_entries(),
-        });
-        let compare_sampler =
-            super::linear_clamp_sampler(device, "shadow compare", Some(wgpu::CompareFunction::LessEqual));
-        let linear_sampler = super::linear_clamp_sampler(device, "shadow colour", None);
-        let sun = ShadowMaps::new(device, "sun", sun_size);
-        let spot = ShadowMaps::new(device, "spot", SPOT_SHADOW_SIZE);
-        let read_bind_group = Self::read_group(device, &read_layout, &sun, &spot, &compare_sampler, &linear_sampler);
-        Ok(ShadowPass {
-            depth_pipelines,
-            color_pipelines,
-            sun_view: view("sun shadow view"),
-            spot_view: view("spot shadow view"),
-            sun,
-            spot,
-            read_layout,
-            read_bind_group,
-            compare_sampler,
-            linear_sampler,
         })
     }
 

@@ -3,7 +3,7 @@
 //! bounds' centre from the eye, z-tested against the opaque z-buffer without writing it, and
 //! forward-lit with a smaller light set — ambient, the sun through its shadow maps, and at
 //! most four local lights per object: those whose volume reaches the object, ranked by the
-//! illuminance they give at its centre (gpu_scene.rs `lights_that_matter`).
+//! illuminance they give at its centre (gpu_scene/lights.rs `lights_that_matter`).
 //!
 //! Each object is drawn twice, back to front: first ambient, emissive and the sun, blended
 //! over what is behind it (premultiplied alpha), then, when local lights reach it, their

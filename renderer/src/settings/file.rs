@@ -20,7 +20,9 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use super::ron_scan::{MAX_NESTING, check_nesting, find_position, locate_path, ron_options, value_positions};
+use super::ron_scan::{
+    MAX_NESTING, ValuePositions, check_nesting, find_position, locate_path, ron_options, value_positions,
+};
 use super::{LOOK_VERSION, LookSettings, RangeIssue, SsaoQuality};
 
 /// The largest text file (look, shot) lookdev reads: far above any real one, far below
@@ -343,6 +345,37 @@ fn migrate_v1_to_v2(look: &mut LookSettings, notes: &mut Vec<String>) {
     ssao.set_quality(quality);
 }
 
+/// What a version-`version` look file leaves out (`present` holds what it gives), each
+/// taking its default: the `version` field, whole sections and single fields (those its
+/// version has), a warning for each.
+fn missing_field_warnings(present: &ValuePositions, file_label: &str, version: u32) -> Vec<String> {
+    let at = |pos: Option<TextPos>| Location { file: file_label.to_string(), pos };
+    let has = |path: &str| present.contains(path);
+    let mut warnings = Vec::new();
+    if !has("version") {
+        warnings.push(format!("{file_label}: no `version` field; read as version {LOOK_VERSION}"));
+    }
+    for section in LookSettings::section_keys() {
+        if !has(section) {
+            warnings.push(format!("{file_label}: section `{section}` is missing; it takes its defaults"));
+            continue;
+        }
+        for p in LookSettings::params()
+            .iter()
+            .filter(|p| p.section == section && !has(p.path) && added_in(p.path) <= version)
+        {
+            warnings.push(format!(
+                "{}: `{}` is missing; it takes its default {}{}",
+                at(find_position(present, section)),
+                p.path,
+                p.default_text(),
+                if p.unit.is_empty() { String::new() } else { format!(" {}", p.unit) }
+            ));
+        }
+    }
+    warnings
+}
+
 impl LookSettings {
     /// Parses, migrates and validates a look from RON text. `file_label` names the file in
     /// messages (e.g. `presets/x.look.ron`).
@@ -369,28 +402,7 @@ impl LookSettings {
 
         // What the file leaves out takes its default; say so.
         let present = value_positions(text);
-        let has = |path: &str| present.contains(path);
-        if !has("version") {
-            warnings.push(format!("{file_label}: no `version` field; read as version {LOOK_VERSION}"));
-        }
-        for section in LookSettings::section_keys() {
-            if !has(section) {
-                warnings.push(format!("{file_label}: section `{section}` is missing; it takes its defaults"));
-                continue;
-            }
-            for p in LookSettings::params()
-                .iter()
-                .filter(|p| p.section == section && !has(p.path) && added_in(p.path) <= version)
-            {
-                warnings.push(format!(
-                    "{}: `{}` is missing; it takes its default {}{}",
-                    at(find_position(&present, section)),
-                    p.path,
-                    p.default_text(),
-                    if p.unit.is_empty() { String::new() } else { format!(" {}", p.unit) }
-                ));
-            }
-        }
+        warnings.extend(missing_field_warnings(&present, file_label, version));
 
         // Older versions migrate one step at a time.
         let migrated_from = (version < LOOK_VERSION).then_some(version);

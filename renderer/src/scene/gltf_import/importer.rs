@@ -130,18 +130,7 @@ impl Importer<'_> {
         if !color.is_finite() || !intensity.is_finite() {
             return Err(format!("light \"{name}\" has a non-finite colour or intensity"));
         }
-        let intensity = if intensity < 0.0 {
-            self.warn(format!("{}: light \"{name}\" has a negative intensity ({intensity}); using 0", self.label));
-            0.0
-        } else if intensity > MAX_LIGHT_INTENSITY {
-            self.warn(format!(
-                "{}: light \"{name}\" has an intensity of {intensity:e}, beyond any real light; using {MAX_LIGHT_INTENSITY:e}",
-                self.label
-            ));
-            MAX_LIGHT_INTENSITY
-        } else {
-            intensity
-        };
+        let intensity = self.light_intensity(&name, intensity);
         let direction = world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z);
         let kind = match light.kind() {
             LightKind::Directional => {
@@ -161,25 +150,7 @@ impl Importer<'_> {
             }
             LightKind::Point => LocalLightKind::Point,
             LightKind::Spot { inner_cone_angle, outer_cone_angle } => {
-                let outer = if outer_cone_angle.is_finite() {
-                    outer_cone_angle.clamp(1e-3, FRAC_PI_2 - 1e-3)
-                } else {
-                    PI / 4.0
-                };
-                if outer != outer_cone_angle {
-                    self.warn(format!(
-                        "{}: spot light \"{name}\" has an outer cone angle of {outer_cone_angle} rad, outside (0, pi/2); using {outer:.4}",
-                        self.label
-                    ));
-                }
-                let inner = if inner_cone_angle.is_finite() { inner_cone_angle.clamp(0.0, outer) } else { 0.0 };
-                if inner != inner_cone_angle {
-                    self.warn(format!(
-                        "{}: spot light \"{name}\" has an inner cone angle of {inner_cone_angle} rad, outside 0 to its outer angle; using {inner:.4}",
-                        self.label
-                    ));
-                }
-                LocalLightKind::Spot { inner_cone_rad: inner, outer_cone_rad: outer }
+                self.spot_cone(&name, inner_cone_angle, outer_cone_angle)
             }
         };
         if let Some(r) = light.range().filter(|r| !(r.is_finite() && *r > 0.0)) {
@@ -204,6 +175,44 @@ impl Importer<'_> {
             casts_shadows: false,
         });
         Ok(())
+    }
+
+    /// A light's intensity (cd, or lux for a directional light) clamped to 0 ..
+    /// [`MAX_LIGHT_INTENSITY`], with a warning where it was outside.
+    fn light_intensity(&mut self, name: &str, intensity: f32) -> f32 {
+        if intensity < 0.0 {
+            self.warn(format!("{}: light \"{name}\" has a negative intensity ({intensity}); using 0", self.label));
+            0.0
+        } else if intensity > MAX_LIGHT_INTENSITY {
+            self.warn(format!(
+                "{}: light \"{name}\" has an intensity of {intensity:e}, beyond any real light; using {MAX_LIGHT_INTENSITY:e}",
+                self.label
+            ));
+            MAX_LIGHT_INTENSITY
+        } else {
+            intensity
+        }
+    }
+
+    /// A spot light's cone, its outer angle clamped inside (0, pi/2) and its inner angle to
+    /// 0 .. the outer one, with a warning for each that was outside.
+    fn spot_cone(&mut self, name: &str, inner_cone_angle: f32, outer_cone_angle: f32) -> LocalLightKind {
+        let outer =
+            if outer_cone_angle.is_finite() { outer_cone_angle.clamp(1e-3, FRAC_PI_2 - 1e-3) } else { PI / 4.0 };
+        if outer != outer_cone_angle {
+            self.warn(format!(
+                "{}: spot light \"{name}\" has an outer cone angle of {outer_cone_angle} rad, outside (0, pi/2); using {outer:.4}",
+                self.label
+            ));
+        }
+        let inner = if inner_cone_angle.is_finite() { inner_cone_angle.clamp(0.0, outer) } else { 0.0 };
+        if inner != inner_cone_angle {
+            self.warn(format!(
+                "{}: spot light \"{name}\" has an inner cone angle of {inner_cone_angle} rad, outside 0 to its outer angle; using {inner:.4}",
+                self.label
+            ));
+        }
+        LocalLightKind::Spot { inner_cone_rad: inner, outer_cone_rad: outer }
     }
 
     fn camera(&mut self, node: &gltf::Node, camera: &gltf::Camera, world: Mat4) {

@@ -4,13 +4,36 @@
 //! path also as a storage buffer with each object's light list; one uniform block and one
 //! texture bind group per material; the light volumes' per-instance data; and the draws,
 //! merged into instanced runs, each marked where its back faces cannot show (`Draw::cull_back`).
+//!
+//! The lights' instance data and light lists are in `lights.rs`, the materials' uniform
+//! blocks, textures and bind groups in `materials.rs`, the frustum and bounding spheres in
+//! `culling.rs`.
 
-use glam::{Mat4, Vec3, Vec4};
+mod culling;
+mod lights;
+mod materials;
+#[cfg(test)]
+mod tests;
+
+use glam::{Mat4, Vec3};
 use wgpu::util::DeviceExt;
 
-use crate::gpu_textures::{self, Samplers, TextureViews};
 use crate::layouts::Layouts;
-use crate::scene::{AlphaMode, LocalLightKind, Material, Scene, TextureSlot, UvTransform, Vertex};
+use crate::scene::{AlphaMode, Material, Scene, Vertex};
+
+pub use culling::Frustum;
+pub(crate) use culling::kept_runs;
+use culling::{enclosing_sphere, world_bounds};
+use lights::transparent_light_blocks;
+pub use lights::{
+    LightInstance, LightVolume, TRANSPARENT_LIGHT_BLOCK_BYTES, TRANSPARENT_LIGHTS, forward_lights, light_instances,
+    light_volumes, lights_that_matter,
+};
+#[cfg(test)]
+pub(crate) use materials::MATERIAL_DATA_BYTES;
+pub(crate) use materials::MaterialData;
+use materials::material_bind_groups;
+pub use materials::writes_emissive_target;
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -23,132 +46,6 @@ struct ObjectData {
 /// ObjectData's size (the test in shader.rs checks scene_data.wgsl's twin against it).
 #[cfg(test)]
 pub(crate) const OBJECT_DATA_BYTES: usize = std::mem::size_of::<ObjectData>();
-/// MaterialData's size: one material uniform block (the shader test checks the WGSL twin).
-pub(crate) const MATERIAL_DATA_BYTES: usize = std::mem::size_of::<MaterialData>();
-
-/// The texture slots of a material, in the order of the material bind group's textures and
-/// `MaterialData::uv_rows` (scene_data.wgsl's SLOT_* constants).
-const SLOTS: usize = 5;
-
-/// WGSL `MaterialData` (scene_data.wgsl): one material's constants. Flags are 1 or 0.
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-pub(crate) struct MaterialData {
-    pub base_color: [f32; 4],
-    /// rgb: specular colour, a: gloss.
-    pub specular_gloss: [f32; 4],
-    pub normal_scale: f32,
-    pub alpha_cutoff: f32,
-    /// 1 = alpha-tested (glTF MASK): cut where the base alpha is below the cutoff.
-    pub alpha_tested: f32,
-    pub occlusion_strength: f32,
-    /// The filter colour of translucent shadows.
-    pub filter_color: [f32; 3],
-    pub double_sided: f32,
-    pub metallic: f32,
-    pub roughness: f32,
-    /// 1 = glTF's metallic-roughness model (converted per pixel).
-    pub metallic_roughness: f32,
-    pub has_normal_map: f32,
-    /// rgb: emitted radiance (times the emissive texture), a: unused.
-    pub emissive: [f32; 4],
-    /// Per slot, the two rows of its UV transform; row 0's w is the UV set (0 or 1).
-    pub uv_rows: [[f32; 4]; 2 * SLOTS],
-}
-
-impl MaterialData {
-    pub fn new(m: &Material) -> MaterialData {
-        let filter = m.filter_color();
-        let flag = |on: bool| if on { 1.0 } else { 0.0 };
-        let slots = material_slots(m);
-        let mut uv_rows = [[0.0; 4]; 2 * SLOTS];
-        for (k, slot) in slots.iter().enumerate() {
-            let (rows, set) = match slot {
-                Some(slot) => (slot.transform.rows(), slot.tex_coord.min(1) as f32),
-                None => (UvTransform::default().rows(), 0.0),
-            };
-            uv_rows[2 * k] = [rows[0][0], rows[0][1], rows[0][2], set];
-            uv_rows[2 * k + 1] = [rows[1][0], rows[1][1], rows[1][2], 0.0];
-        }
-        MaterialData {
-            base_color: m.base_color,
-            specular_gloss: [m.specular_color[0], m.specular_color[1], m.specular_color[2], m.gloss],
-            normal_scale: m.normal_scale,
-            alpha_cutoff: m.alpha_cutoff,
-            alpha_tested: flag(m.alpha_mode == AlphaMode::Mask),
-            occlusion_strength: m.occlusion_strength,
-            filter_color: [filter[0], filter[1], filter[2]],
-            double_sided: flag(m.double_sided),
-            metallic: m.metallic_roughness.map_or(0.0, |mr| mr.metallic),
-            roughness: m.metallic_roughness.map_or(0.0, |mr| mr.roughness),
-            metallic_roughness: flag(m.metallic_roughness.is_some()),
-            has_normal_map: flag(m.normal_texture.is_some()),
-            emissive: [m.emissive[0], m.emissive[1], m.emissive[2], 0.0],
-            uv_rows,
-        }
-    }
-}
-
-/// A material's texture slots: base colour, metallic-roughness, normal, occlusion, emissive.
-fn material_slots(m: &Material) -> [Option<TextureSlot>; SLOTS] {
-    [
-        m.base_color_texture,
-        m.metallic_roughness.and_then(|mr| mr.texture),
-        m.normal_texture,
-        m.occlusion_texture,
-        m.emissive_texture,
-    ]
-}
-
-/// Local lights a transparent object is forward-lit with.
-pub const TRANSPARENT_LIGHTS: usize = 4;
-
-/// One local light: a light volume instance (lights.wgsl's `LightInstance` attributes), and
-/// WGSL `LightData` (scene_data.wgsl) for the forward and transparent passes. Positions and
-/// directions are in world space (view space in the transparent passes' blocks). Flags
-/// are 1 or 0.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct LightInstance {
-    pub position: Vec3,
-    pub range_m: f32,
-    /// Linear colour x intensity (cd).
-    pub color: Vec3,
-    pub _pad: f32,
-    /// The spot light's unit axis (a point light's is -Y, unused).
-    pub direction: Vec3,
-    /// The spot cone's cosines and the outer angle's tangent (0 for a point light).
-    pub cos_outer: f32,
-    pub cos_inner: f32,
-    pub tan_outer: f32,
-    /// 1 = the spot light with the spot shadow maps.
-    pub shadowed: f32,
-    /// 1 = a spot light (lit within its cone), 0 = a point light.
-    pub is_spot: f32,
-}
-
-/// A vertex attribute of the instance buffer at `offset`.
-const fn instance_attribute(format: wgpu::VertexFormat, offset: usize, shader_location: u32) -> wgpu::VertexAttribute {
-    wgpu::VertexAttribute { format, offset: offset as u64, shader_location }
-}
-
-impl LightInstance {
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 9] = {
-        use std::mem::offset_of;
-        use wgpu::VertexFormat::{Float32, Float32x3};
-        [
-            instance_attribute(Float32x3, offset_of!(LightInstance, position), 3),
-            instance_attribute(Float32, offset_of!(LightInstance, range_m), 4),
-            instance_attribute(Float32x3, offset_of!(LightInstance, color), 5),
-            instance_attribute(Float32x3, offset_of!(LightInstance, direction), 6),
-            instance_attribute(Float32, offset_of!(LightInstance, cos_outer), 7),
-            instance_attribute(Float32, offset_of!(LightInstance, cos_inner), 8),
-            instance_attribute(Float32, offset_of!(LightInstance, tan_outer), 9),
-            instance_attribute(Float32, offset_of!(LightInstance, shadowed), 10),
-            instance_attribute(Float32, offset_of!(LightInstance, is_spot), 11),
-        ]
-    };
-}
 
 /// One indexed draw of one object.
 #[derive(Clone, Debug)]
@@ -198,55 +95,6 @@ pub enum DrawSet {
     OpaqueCasters,
 }
 
-/// A view frustum as six inward-facing planes (xyz normal, w offset: inside where
-/// `dot(n, p) + w >= 0`), from a clip-from-world matrix with wgpu's 0..1 depth.
-#[derive(Clone, Copy, Debug)]
-pub struct Frustum {
-    planes: [Vec4; 6],
-}
-
-impl Frustum {
-    pub fn new(clip_from_world: Mat4) -> Frustum {
-        let m = clip_from_world.transpose();
-        let (x, y, z, w) = (m.x_axis, m.y_axis, m.z_axis, m.w_axis);
-        let planes = [w + x, w - x, w + y, w - y, z, w - z].map(|p| p / p.truncate().length().max(1e-20));
-        Frustum { planes }
-    }
-
-    /// False only when the sphere lies wholly outside one of the planes (conservative: a
-    /// sphere near a corner may be kept although it is outside).
-    pub fn may_see(&self, center: Vec3, radius: f32) -> bool {
-        self.planes.iter().all(|p| p.truncate().dot(center) + p.w >= -radius)
-    }
-}
-
-/// The instance buffer that holds a scene light's volume, and its instance there.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LightVolume {
-    Point(u32),
-    Spot(u32),
-    ShadowedSpot,
-}
-
-/// Where [`GpuScene::new`] puts each of `scene`'s lights: points in scene order, the
-/// unshadowed spots in scene order, the shadowed spot light in its own buffer.
-pub fn light_volumes(scene: &Scene) -> Vec<LightVolume> {
-    let shadowed_spot =
-        scene.lights.iter().position(|l| l.casts_shadows && matches!(l.kind, LocalLightKind::Spot { .. }));
-    let (mut points, mut spots) = (0, 0);
-    let next = |n: &mut u32| {
-        *n += 1;
-        *n - 1
-    };
-    (scene.lights.iter().enumerate())
-        .map(|(index, light)| match light.kind {
-            LocalLightKind::Point => LightVolume::Point(next(&mut points)),
-            LocalLightKind::Spot { .. } if shadowed_spot == Some(index) => LightVolume::ShadowedSpot,
-            LocalLightKind::Spot { .. } => LightVolume::Spot(next(&mut spots)),
-        })
-        .collect()
-}
-
 pub struct GpuScene {
     /// Vertex and index buffer pairs, each within the device's largest buffer.
     pub geometry: Vec<(wgpu::Buffer, wgpu::Buffer)>,
@@ -286,80 +134,9 @@ pub struct GpuScene {
     pub emissive_target: bool,
 }
 
-/// The runs of consecutive ids in `ids` that `keep` keeps, appended to `runs` (the instance
-/// ranges a culled draw is cut into).
-pub(crate) fn kept_runs(
-    ids: std::ops::Range<u32>,
-    runs: &mut Vec<std::ops::Range<u32>>,
-    mut keep: impl FnMut(u32) -> bool,
-) {
-    for id in ids.filter(|&id| keep(id)) {
-        match runs.last_mut() {
-            Some(run) if run.end == id => run.end += 1,
-            _ => runs.push(id..id + 1),
-        }
-    }
-}
-
-/// Whether `material` writes anything but the emissive target's clear value (no emission,
-/// no baked occlusion) into the G-buffer: gbuffer.wgsl writes the emitted colour and
-/// `material_occlusion`, which is 1 without an occlusion texture or at strength 0.
-pub fn writes_emissive_target(material: &Material) -> bool {
-    material.emissive != [0.0; 3] || (material.occlusion_texture.is_some() && material.occlusion_strength != 0.0)
-}
-
 /// A buffer holding `contents`.
 fn buffer(device: &wgpu::Device, label: &str, contents: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
     device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
-}
-
-/// Uploads every texture the materials use with its mip chain (built on all cores), and
-/// returns the views (None for an image with no valid data) and their total size in bytes.
-fn upload_textures(device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) -> (Vec<Option<TextureViews>>, u64) {
-    // A texture is a colour where a material reads it as base colour or emissive.
-    let mut srgb = vec![false; scene.textures.len()];
-    for m in &scene.materials {
-        for slot in [m.base_color_texture, m.emissive_texture].into_iter().flatten() {
-            if let Some(flag) = srgb.get_mut(slot.texture) {
-                *flag = true;
-            }
-        }
-    }
-    let valid = |t: &crate::scene::Texture| {
-        t.width > 0 && t.height > 0 && t.rgba8.len() as u64 == t.width as u64 * t.height as u64 * 4
-    };
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(scene.textures.len().max(1));
-    let chains: Vec<Option<Vec<u8>>> = std::thread::scope(|s| {
-        let workers: Vec<_> = (0..threads)
-            .map(|w| {
-                let srgb = &srgb;
-                s.spawn(move || {
-                    (w..scene.textures.len())
-                        .step_by(threads)
-                        .map(|i| {
-                            let t = &scene.textures[i];
-                            (i, valid(t).then(|| gpu_textures::mip_chain(&t.rgba8, t.width, t.height, srgb[i])))
-                        })
-                        .collect::<Vec<_>>()
-                })
-            })
-            .collect();
-        let mut chains: Vec<Option<Vec<u8>>> = vec![None; scene.textures.len()];
-        for worker in workers {
-            for (i, chain) in worker.join().unwrap_or_default() {
-                chains[i] = chain;
-            }
-        }
-        chains
-    });
-    let views: Vec<Option<TextureViews>> = scene
-        .textures
-        .iter()
-        .zip(chains)
-        .map(|(t, chain)| chain.map(|c| gpu_textures::upload_levels(device, queue, &t.name, t.width, t.height, &c)))
-        .collect();
-    let bytes = views.iter().flatten().map(|v| v.bytes).sum();
-    (views, bytes)
 }
 
 /// Whether the scene's geometry fits a GPU memory budget of `budget_mib` (the renderer uses
@@ -834,78 +611,6 @@ fn build_objects(scene: &Scene, mesh_ranges: &[Vec<MeshPart>], all_lights: &[Lig
     ObjectsBuilt { objects, draws, light_blocks, object_bounds, forward_light_indices }
 }
 
-/// Each material's bind group (its textures, sRGB views for the colour ones, its samplers and
-/// its uniform block), with the GPU memory of the scene's textures and their mips, bytes.
-fn material_bind_groups(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    layouts: &Layouts,
-    scene: &Scene,
-    materials: &[MaterialData],
-) -> (Vec<wgpu::BindGroup>, u64) {
-    let (textures, texture_bytes) = upload_textures(device, queue, scene);
-    let white = gpu_textures::upload(device, queue, "white", 1, 1, &[255, 255, 255, 255], false);
-    let mut samplers = Samplers::default();
-    let material_count = scene.materials.len().max(1);
-    // Each material's constants, one uniform block per `material_stride` bytes, bound by
-    // its bind group (binding 10).
-    let material_stride =
-        (MATERIAL_DATA_BYTES as u64).next_multiple_of(u64::from(device.limits().min_uniform_buffer_offset_alignment));
-    let mut material_bytes = vec![0u8; material_stride as usize * materials.len()];
-    for (i, m) in materials.iter().enumerate() {
-        let at = i * material_stride as usize;
-        material_bytes[at..at + MATERIAL_DATA_BYTES].copy_from_slice(bytemuck::bytes_of(m));
-    }
-    let material_uniforms = buffer(device, "material uniforms", &material_bytes, wgpu::BufferUsages::UNIFORM);
-    let material_bind_groups: Vec<wgpu::BindGroup> = (0..material_count)
-        .map(|i| {
-            let slots = scene.materials.get(i).map(material_slots).unwrap_or_default();
-            // Base colour and emissive are colours (sRGB decoded); the others are data.
-            let views: Vec<&wgpu::TextureView> = slots
-                .iter()
-                .enumerate()
-                .map(|(k, slot)| {
-                    let srgb = k == 0 || k == 4;
-                    match slot.and_then(|s| textures.get(s.texture).and_then(|v| v.as_ref())) {
-                        Some(v) if srgb => &v.srgb,
-                        Some(v) => &v.linear,
-                        None => &white.linear,
-                    }
-                })
-                .collect();
-            let sampler_objects: Vec<wgpu::Sampler> =
-                slots.iter().map(|slot| samplers.get(device, slot.map(|s| s.sampler).unwrap_or_default())).collect();
-            let mut entries: Vec<wgpu::BindGroupEntry> = views
-                .iter()
-                .enumerate()
-                .map(|(k, view)| wgpu::BindGroupEntry {
-                    binding: k as u32,
-                    resource: wgpu::BindingResource::TextureView(view),
-                })
-                .collect();
-            entries.extend(sampler_objects.iter().enumerate().map(|(k, sampler)| wgpu::BindGroupEntry {
-                binding: (SLOTS + k) as u32,
-                resource: wgpu::BindingResource::Sampler(sampler),
-            }));
-            let block = i.min(materials.len() - 1) as u64;
-            entries.push(wgpu::BindGroupEntry {
-                binding: 10,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &material_uniforms,
-                    offset: block * material_stride,
-                    size: wgpu::BufferSize::new(MATERIAL_DATA_BYTES as u64),
-                }),
-            });
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("material"),
-                layout: &layouts.material,
-                entries: &entries,
-            })
-        })
-        .collect();
-    (material_bind_groups, texture_bytes)
-}
-
 /// The per-instance layout every geometry pass reads alongside [`vertex_layout`]: the
 /// object's transforms and its material/flags word straight from the objects buffer (the
 /// draw's instance range is its objects). Read as vertex attributes, each vertex's object
@@ -945,19 +650,6 @@ pub fn vertex_layout() -> wgpu::VertexBufferLayout<'static> {
     }
 }
 
-/// The transparent objects' light blocks (transparent.wgsl `ObjectLights`), in world space:
-/// for each, its chosen lights in order, then zeros (range 0 ends the list).
-fn transparent_light_blocks(
-    lights: &[LightInstance],
-    blocks: &[[u32; TRANSPARENT_LIGHTS]],
-) -> Vec<[LightInstance; TRANSPARENT_LIGHTS]> {
-    let light = |i: u32| lights.get(i as usize).copied().unwrap_or_else(bytemuck::Zeroable::zeroed);
-    blocks.iter().map(|chosen| chosen.map(light)).collect()
-}
-
-/// Bytes of one transparent object's light block: four lights.
-pub const TRANSPARENT_LIGHT_BLOCK_BYTES: u64 = (TRANSPARENT_LIGHTS * std::mem::size_of::<LightInstance>()) as u64;
-
 /// Consecutive opaque draws of one mesh part and material on consecutive objects, as one
 /// instanced draw each (the game scene's 422 objects are 72 draws: on a software rasterizer
 /// each draw call has a fixed cost, on any GPU fewer calls are cheaper to record). The
@@ -982,180 +674,4 @@ fn merge_instances(draws: Vec<Draw>) -> Vec<Draw> {
         merged.push(draw);
     }
     merged
-}
-
-/// The smallest sphere holding spheres `a` and `b`.
-fn enclosing_sphere(a: (Vec3, f32), b: (Vec3, f32)) -> (Vec3, f32) {
-    let d = b.0.distance(a.0);
-    if d + b.1 <= a.1 {
-        return a;
-    }
-    if d + a.1 <= b.1 {
-        return b;
-    }
-    let radius = (d + a.1 + b.1) * 0.5;
-    let center = a.0 + (b.0 - a.0) * ((radius - a.1) / d.max(1e-12));
-    (center, radius)
-}
-
-/// Centre and radius of a mesh's bounding sphere in world space.
-fn world_bounds(mesh: &crate::scene::Mesh, world_from_object: Mat4) -> (Vec3, f32) {
-    let mut lo = Vec3::splat(f32::INFINITY);
-    let mut hi = Vec3::splat(f32::NEG_INFINITY);
-    for v in &mesh.vertices {
-        let p = world_from_object.transform_point3(Vec3::from(v.position));
-        lo = lo.min(p);
-        hi = hi.max(p);
-    }
-    if lo.x > hi.x {
-        return (world_from_object.transform_point3(Vec3::ZERO), 0.0);
-    }
-    ((lo + hi) * 0.5, (hi - lo).length() * 0.5)
-}
-
-/// Per-instance data of every point light, then every spot light (the light volume pass
-/// draws them in this order; the transparent pass indexes the same list).
-/// `volumes` is [`light_volumes`] of the scene.
-pub fn light_instances(scene: &Scene, volumes: &[LightVolume]) -> (Vec<LightInstance>, Vec<LightInstance>) {
-    let mut points = Vec::new();
-    let mut spots = Vec::new();
-    for (light, &volume) in scene.lights.iter().zip(volumes) {
-        let point = LightInstance {
-            position: light.position,
-            range_m: light.range_m.max(0.01),
-            color: light.color * light.intensity_cd,
-            _pad: 0.0,
-            direction: Vec3::NEG_Y,
-            cos_outer: 0.0,
-            cos_inner: 0.0,
-            tan_outer: 0.0,
-            shadowed: 0.0,
-            is_spot: 0.0,
-        };
-        match light.kind {
-            LocalLightKind::Point => points.push(point),
-            LocalLightKind::Spot { inner_cone_rad, outer_cone_rad } => {
-                let outer = outer_cone_rad.clamp(0.001, 1.55);
-                let inner = inner_cone_rad.clamp(0.0, outer);
-                spots.push(LightInstance {
-                    direction: light.direction.normalize_or(Vec3::NEG_Y),
-                    cos_outer: outer.cos(),
-                    cos_inner: inner.cos(),
-                    tan_outer: outer.tan(),
-                    shadowed: if volume == LightVolume::ShadowedSpot { 1.0 } else { 0.0 },
-                    is_spot: 1.0,
-                    ..point
-                })
-            }
-        }
-    }
-    (points, spots)
-}
-
-/// The forward path's light list of an opaque object: every local light whose range reaches
-/// its bounding sphere (indices into the points-then-spots list of [`light_instances`]).
-pub fn forward_lights(lights: &[LightInstance], center: Vec3, radius: f32) -> impl Iterator<Item = u32> + '_ {
-    lights.iter().enumerate().filter_map(move |(i, l)| {
-        let reaches = l.position.distance(center) - radius < l.range_m;
-        reaches.then_some(i as u32)
-    })
-}
-
-/// The transparent pass's smaller light set: the (at most four) local lights whose volume
-/// reaches the object's bounding sphere, ranked by the illuminance they would give at its
-/// centre (intensity / distance², distance clamped to the sphere's surface, times the range
-/// window). `lights` is the points-then-spots list of [`light_instances`], which the indices
-/// point into; `u32::MAX` = none.
-pub fn lights_that_matter(lights: &[LightInstance], center: Vec3, radius: f32) -> [u32; TRANSPARENT_LIGHTS] {
-    let mut ranked: Vec<(f32, u32)> = lights
-        .iter()
-        .enumerate()
-        .filter_map(|(i, l)| {
-            let range = l.range_m;
-            let d = l.position.distance(center);
-            if d - radius >= range {
-                return None;
-            }
-            let surface = (d - radius).max(0.1);
-            let ratio = (surface / range).min(1.0);
-            let window = (1.0 - ratio.powi(4)).max(0.0).powi(2);
-            let brightness = l.color.length() * window / (surface * surface);
-            Some((brightness, i as u32))
-        })
-        .collect();
-    ranked.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let mut out = [u32::MAX; TRANSPARENT_LIGHTS];
-    for (slot, (_, i)) in out.iter_mut().zip(ranked) {
-        *slot = i;
-    }
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::scene::{Camera, shapes};
-
-    #[test]
-    fn the_frustum_keeps_what_the_camera_may_see_and_drops_what_it_cannot() {
-        let camera = Camera {
-            eye: Vec3::ZERO,
-            target: Vec3::NEG_Z,
-            up: Vec3::Y,
-            fov_y_rad: 90f32.to_radians(),
-            near_m: 0.1,
-            far_m: 100.0,
-        };
-        let frustum = Frustum::new(camera.clip_from_view(1.0) * camera.view_from_world());
-        // In front, straddling each side plane, just past the far plane but reaching back.
-        for (center, radius) in [
-            (Vec3::new(0.0, 0.0, -10.0), 0.5),
-            (Vec3::new(10.5, 0.0, -10.0), 1.0),
-            (Vec3::new(0.0, -10.5, -10.0), 1.0),
-            (Vec3::new(0.0, 0.0, -100.5), 1.0),
-            (Vec3::new(0.0, 0.0, 0.5), 1.0),
-        ] {
-            assert!(frustum.may_see(center, radius), "{center} r {radius} is (partly) inside");
-        }
-        // Behind the eye, beyond the far plane, wholly left of / above the view.
-        for (center, radius) in [
-            (Vec3::new(0.0, 0.0, 5.0), 1.0),
-            (Vec3::new(0.0, 0.0, -102.0), 1.0),
-            (Vec3::new(-12.0, 0.0, -10.0), 1.0),
-            (Vec3::new(0.0, 12.0, -10.0), 1.0),
-        ] {
-            assert!(!frustum.may_see(center, radius), "{center} r {radius} is outside");
-        }
-    }
-
-    #[test]
-    fn a_split_mesh_keeps_every_triangle_within_the_limits() {
-        let mesh = shapes::uv_sphere(1.0, 40, 30);
-        let (max_vertices, max_indices) = (200, 600);
-        let parts = split_mesh(&mesh.vertices, &mesh.indices, max_vertices, max_indices);
-        assert!(parts.len() > 1);
-        let mut triangles = Vec::new();
-        for (vertices, indices) in &parts {
-            assert!(vertices.len() <= max_vertices && indices.len() <= max_indices);
-            assert!(indices.iter().all(|&i| (i as usize) < vertices.len()));
-            for t in indices.chunks_exact(3) {
-                triangles.push(t.iter().map(|&i| vertices[i as usize].position).collect::<Vec<_>>());
-            }
-        }
-        let original: Vec<Vec<[f32; 3]>> = mesh
-            .indices
-            .chunks_exact(3)
-            .map(|t| t.iter().map(|&i| mesh.vertices[i as usize].position).collect())
-            .collect();
-        assert_eq!(triangles, original, "the same triangles in the same order");
-    }
-
-    #[test]
-    fn triangles_naming_missing_vertices_are_dropped() {
-        let mesh = shapes::uv_sphere(1.0, 8, 6);
-        let mut indices = mesh.indices.clone();
-        indices.extend_from_slice(&[0, 1, mesh.vertices.len() as u32]);
-        let parts = split_mesh(&mesh.vertices, &indices, 3, 3);
-        assert_eq!(parts.len() * 3, mesh.indices.len());
-    }
 }
