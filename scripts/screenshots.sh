@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates every picture in screenshots/: each built-in scene (final and heatmap) and the
 # game scene at --props 300 --lights 128 through `lookdev render`, a contact sheet of the
-# shipped story shot, and the editor window under Xvfb in its default docked layout (the
+# shipped story shot and of the shipped sequence, and the editor window under Xvfb in its default docked layout (the
 # game scene as it opens, with the Stats tab; the story scene after the depth-of-field
 # "lock once" focus tool was used on the torus; the File menu; the compare panel with its
 # A/B wipe; story mode with the timeline and the curve view; the Log tab after an F12
@@ -35,6 +35,15 @@ sheet=$(mktemp -d)
 if command -v montage >/dev/null; then
   montage "$sheet"/frame-0000[0-7].png -tile 4x2 -geometry +4+4 -background '#202020' screenshots/story-shot-contact-sheet.png
   echo screenshots/story-shot-contact-sheet.png
+fi
+
+# A contact sheet of the shipped sequence: 8 frames over its 7 s (frame n at n * 7/8 s):
+# the dolly's start, the side push in the warm-dusk look, the dolly's end.
+sheet=$(mktemp -d)
+"$bin" render --sequence presets/story-sequence.sequence.ron --frames 0..7 --fps 1.142857 --size 512x288 --out "$sheet"
+if command -v montage >/dev/null; then
+  montage "$sheet"/frame-0000[0-7].png -tile 4x2 -geometry +4+4 -background '#202020' screenshots/story-sequence-contact-sheet.png
+  echo screenshots/story-sequence-contact-sheet.png
 fi
 
 if ! command -v xvfb-run >/dev/null || ! command -v import >/dev/null || ! command -v xdotool >/dev/null; then

@@ -63,6 +63,12 @@ pub struct FrameRecord {
     pub height: u32,
     pub view: String,
     pub format: FrameFormat,
+    /// For a sequence's frame: the cut's shot file (as the sequence names it) and the shot
+    /// time it shows.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shot: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shot_time_s: Option<f32>,
     /// The file's size in bytes and its SHA-256, lower-case hex.
     pub bytes: u64,
     pub sha256: String,
@@ -77,6 +83,16 @@ pub struct CameraRecord {
     pub fov_y_deg: f32,
 }
 
+/// What a frame shows: its number and time, the camera, the keyed values and, in a
+/// sequence, the cut's shot and shot time.
+pub struct Shown {
+    pub frame: u32,
+    pub time_s: f32,
+    pub camera: CameraRecord,
+    pub keyed: Vec<(String, f32)>,
+    pub cut: Option<(String, f32)>,
+}
+
 /// What a kept frame must have been rendered with.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
@@ -87,27 +103,21 @@ pub struct RenderSettings {
 }
 
 impl FrameRecord {
-    /// The record of frame `n`, just written to `dir/file` with `settings`.
-    pub fn of_file(
-        dir: &Path,
-        n: u32,
-        time_s: f32,
-        file: String,
-        camera: CameraRecord,
-        keyed: Vec<(String, f32)>,
-        settings: &RenderSettings,
-    ) -> Result<FrameRecord> {
+    /// The record of `shown`, just written to `dir/file` with `settings`.
+    pub fn of_file(dir: &Path, file: String, shown: Shown, settings: &RenderSettings) -> Result<FrameRecord> {
         let (bytes, sha256) = file_digest(&dir.join(&file))?;
         Ok(FrameRecord {
-            frame: n,
-            time_s,
+            frame: shown.frame,
+            time_s: shown.time_s,
             file,
-            camera,
-            keyed: keyed.into_iter().collect(),
+            camera: shown.camera,
+            keyed: shown.keyed.into_iter().collect(),
             width: settings.width,
             height: settings.height,
             view: settings.view.clone(),
             format: settings.format,
+            shot: shown.cut.as_ref().map(|(shot, _)| shot.clone()),
+            shot_time_s: shown.cut.map(|(_, t)| t),
             bytes,
             sha256,
         })
@@ -286,6 +296,8 @@ mod tests {
             height: 36,
             view: "final".into(),
             format: FrameFormat::Png,
+            shot: None,
+            shot_time_s: None,
             bytes: content.len() as u64,
             sha256: sha256_hex(content),
         };

@@ -202,6 +202,10 @@ pub struct RenderArgs {
     /// The time in the shot, seconds (default 0).
     #[arg(long, allow_hyphen_values = true)]
     pub time: Option<f32>,
+    /// A sequence (.sequence.ron) to render with --frames: frame N shows the cut and shot
+    /// time that the sequence's cut list gives for N / fps (default: its frame rate).
+    #[arg(long)]
+    pub sequence: Option<PathBuf>,
     /// Render frames A..B (inclusive) of the shot into the folder --out.
     #[arg(long, value_parser = parse_frames)]
     pub frames: Option<(u32, u32)>,

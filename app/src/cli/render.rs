@@ -8,6 +8,8 @@ use lookdev_renderer::{Camera, DebugView, FrameInput, LookSettings, PassTime, Re
 
 use super::{RenderArgs, SceneArgs, Setup, frames, gpu_errors, headless_renderer, progress_bar, setup, write_atomic};
 use crate::document::files;
+use crate::timeline::sequence::Sequence;
+use crate::timeline::shot::Shot;
 
 /// The camera and look of `setup` at `time_s` (the shot's, unless --eye/--target fix the
 /// camera), with the keyed values.
@@ -63,6 +65,9 @@ pub fn render(args: &RenderArgs) -> Result<()> {
     if let Some(frames) = args.frames {
         return render_sequence(args, view, frames);
     }
+    if args.sequence.is_some() {
+        bail!("--sequence renders frames: give them with --frames A..B");
+    }
     if args.time.is_some() && args.shot.is_none() {
         bail!("--time needs --shot: it is a time in a shot");
     }
@@ -86,44 +91,34 @@ pub fn render(args: &RenderArgs) -> Result<()> {
 /// one part of the range; `timing.csv` (each pass's GPU time per frame, [`timing_csv`]) is
 /// written once the last frame is, and a progress bar shows the time left.
 fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Result<()> {
-    let Some(shot_path) = args.shot.as_deref() else { bail!("--frames needs --shot: it renders frames of a shot") };
     if args.time.is_some() {
         bail!("--time and --frames do not go together: --frames sets each frame's time");
     }
     let dir = &args.out;
     output_folder(dir)?;
-    let setup = setup(&args.scene, Some(shot_path))?;
-    let shot = setup.shot.as_ref().expect("a shot was given");
-    let fps = args.fps.unwrap_or(shot.frame_rate);
+    let (setup, source) = match (args.shot.as_deref(), args.sequence.as_deref()) {
+        (Some(shot_path), None) => (setup(&args.scene, Some(shot_path))?, FrameSource::Shot),
+        (None, Some(sequence_path)) => sequence_setup(&args.scene, sequence_path)?,
+        (Some(_), Some(_)) => bail!("--shot and --sequence do not go together: a sequence names its shots"),
+        (None, None) => bail!("--frames needs --shot or --sequence: it renders the frames of a shot or a sequence"),
+    };
+    let fps = args.fps.unwrap_or(source.frame_rate(&setup));
     if !(fps > 0.0 && fps <= 1000.0) {
         bail!("--fps {fps} must be more than 0 and at most 1000");
     }
+    source.check_range(range, fps)?;
     let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
     let (width, height) = renderer.size();
     let settings = frames::RenderSettings { width, height, view: view.name().to_string(), format: args.format };
-    let part = match args.chunk {
-        Some((k, n)) => match frames::chunk_range(range, k, n) {
-            Some(part) => part,
-            None => {
-                eprintln!("lookdev: chunk {k}/{n} of frames {}..{} is empty: nothing to render", range.0, range.1);
-                return Ok(());
-            }
-        },
-        None => range,
+    let Some((part, todo)) = frames_to_render(args, range, &settings)? else {
+        return Ok(());
     };
-    // Chunks share the record: only a whole render that does not resume starts it afresh.
-    frames::remove_partial_files(dir)?;
-    if !args.resume && args.chunk.is_none() {
-        frames::clear_records(dir)?;
-    }
-    let kept = if args.resume { frames::kept_frames(dir, &settings) } else { Default::default() };
-    let todo: Vec<u32> = (part.0..=part.1).filter(|n| !kept.contains_key(n)).collect();
     renderer.set_profiling(renderer.can_profile());
     let bar = progress_bar(todo.len() as u64, "frames");
     let mut timings = Vec::new();
     for &n in &todo {
         let time_s = n as f32 / fps;
-        let (camera, look, keyed) = frame_at(&setup, &args.scene, time_s);
+        let (camera, look, keyed, cut) = source.frame_at(&setup, &args.scene, time_s);
         let file = args.format.file_name(n);
         let out = dir.join(&file);
         write_frame(
@@ -139,7 +134,8 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
             orientation: [q.x, q.y, q.z, q.w],
             fov_y_deg: camera.fov_y_rad.to_degrees(),
         };
-        let record = frames::FrameRecord::of_file(dir, n, time_s, file, camera, keyed, &settings)?;
+        let shown = frames::Shown { frame: n, time_s, camera, keyed, cut };
+        let record = frames::FrameRecord::of_file(dir, file, shown, &settings)?;
         frames::append_record(dir, &record)?;
         timings.push(FrameTimes { frame: n, time_s, passes: renderer.last_timings().to_vec() });
         bar.inc(1);
@@ -164,6 +160,125 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
         gpu.adapter_description()
     );
     Ok(())
+}
+
+/// The part of `range` this render covers (its chunk) and the frames of it to render (with
+/// `--resume`, those not on disk as recorded); None for an empty chunk. Prepares the folder:
+/// partial files removed, the record started afresh unless resuming or a chunk.
+fn frames_to_render(
+    args: &RenderArgs,
+    range: (u32, u32),
+    settings: &frames::RenderSettings,
+) -> Result<Option<((u32, u32), Vec<u32>)>> {
+    let dir = &args.out;
+    let part = match args.chunk {
+        Some((k, n)) => match frames::chunk_range(range, k, n) {
+            Some(part) => part,
+            None => {
+                eprintln!("lookdev: chunk {k}/{n} of frames {}..{} is empty: nothing to render", range.0, range.1);
+                return Ok(None);
+            }
+        },
+        None => range,
+    };
+    // Chunks share the record: only a whole render that does not resume starts it afresh.
+    frames::remove_partial_files(dir)?;
+    if !args.resume && args.chunk.is_none() {
+        frames::clear_records(dir)?;
+    }
+    let kept = if args.resume { frames::kept_frames(dir, settings) } else { Default::default() };
+    let todo: Vec<u32> = (part.0..=part.1).filter(|n| !kept.contains_key(n)).collect();
+    Ok(Some((part, todo)))
+}
+
+/// What the frames of `render --frames` show: a shot's time, or a sequence's cuts.
+enum FrameSource {
+    /// The shot of the render's [`Setup`].
+    Shot,
+    /// Each cut's shot with the look it starts from, and the shots' durations.
+    Sequence { sequence: Sequence, cuts: Vec<(Shot, LookSettings)>, durations_s: Vec<f32> },
+}
+
+impl FrameSource {
+    fn frame_rate(&self, setup: &Setup) -> f32 {
+        match self {
+            FrameSource::Shot => setup.shot.as_ref().map_or(24.0, |s| s.frame_rate),
+            FrameSource::Sequence { sequence, .. } => sequence.frame_rate,
+        }
+    }
+
+    /// A sequence's frames must lie inside it (a shot's may run past its end: it holds).
+    fn check_range(&self, (_, last): (u32, u32), fps: f32) -> Result<()> {
+        if let FrameSource::Sequence { sequence, durations_s, .. } = self {
+            let end_s = sequence.duration_s(durations_s);
+            let time_s = last as f32 / fps;
+            if time_s >= end_s {
+                bail!(
+                    "frame {last} (at {time_s} s) is past the end of the sequence \"{}\" ({end_s} s, its last frame at {fps} fps is {})",
+                    sequence.name,
+                    ((end_s * fps).ceil() as u32).saturating_sub(1)
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// The camera, look and keyed values at `time_s`, and for a sequence the cut's shot
+    /// file and shot time.
+    fn frame_at(
+        &self,
+        setup: &Setup,
+        args: &SceneArgs,
+        time_s: f32,
+    ) -> (Camera, LookSettings, Keyed, Option<(String, f32)>) {
+        let FrameSource::Sequence { sequence, cuts, durations_s } = self else {
+            let (camera, look, keyed) = frame_at(setup, args, time_s);
+            return (camera, look, keyed, None);
+        };
+        let at = sequence.at(time_s, durations_s).expect("check_range keeps the frames inside the sequence");
+        let (shot, look) = &cuts[at.cut];
+        let sample = shot.sample(at.shot_time_s, look, &setup.camera);
+        let name = sequence.cuts[at.cut].shot.display().to_string();
+        (sample.camera, sample.look, sample.keyed, Some((name, at.shot_time_s)))
+    }
+}
+
+type Keyed = Vec<(String, f32)>;
+
+/// The scene of a sequence's first shot, and every cut's shot and look (the cut's own
+/// look, else the shot's; the tier applied). Every shot must be of the same scene.
+fn sequence_setup(args: &SceneArgs, sequence_path: &Path) -> Result<(Setup, FrameSource)> {
+    let sequence = Sequence::read(sequence_path)?.value;
+    let first_shot = sequence.shot_path(0, sequence_path);
+    let setup = setup(args, Some(&first_shot))?;
+    let first_scene = setup.shot.as_ref().map(|s| s.scene_ref(&first_shot));
+    let mut cuts = Vec::new();
+    for i in 0..sequence.cuts.len() {
+        let path = sequence.shot_path(i, sequence_path);
+        let shot = Shot::read(&path)?.value;
+        if args.scene.is_empty() && Some(shot.scene_ref(&path)) != first_scene {
+            bail!(
+                "{}: cuts[{i}] ({}) is of the scene \"{}\", the first cut's of \"{}\": a sequence renders one scene",
+                sequence_path.display(),
+                path.display(),
+                shot.scene,
+                first_scene.unwrap_or_default()
+            );
+        }
+        let look_path =
+            args.look.clone().or_else(|| sequence.look_path(i, sequence_path)).or_else(|| shot.look_path(&path));
+        let mut look = super::load_look(look_path.as_deref())?;
+        if let Some(tier) = args.tier {
+            look = lookdev_renderer::settings::FrameTier::from(tier).apply(&look);
+        }
+        cuts.push((shot, look));
+    }
+    let durations_s: Vec<f32> = cuts.iter().map(|(shot, _)| shot.duration_s).collect();
+    let problems = sequence.check_trims(&durations_s);
+    if let Some(first) = problems.first() {
+        bail!("{}: {first}", sequence_path.display());
+    }
+    Ok((setup, FrameSource::Sequence { sequence, cuts, durations_s }))
 }
 
 /// Check that `--out` of `render --frames` is a folder, creating it (not its parents).

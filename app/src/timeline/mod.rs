@@ -6,6 +6,7 @@
 pub mod curve;
 pub mod edit;
 pub mod playback;
+pub mod sequence;
 pub mod shot;
 pub mod view;
 pub mod widget;
