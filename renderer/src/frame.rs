@@ -1,5 +1,5 @@
-//! One frame, as a list of passes in the talk's order. [`FramePasses::prepare`] sets the
-//! frame up and [`FramePasses::record`] records it, both in the same numbered steps: step N
+//! One frame, as a list of passes in the talk's order. `FramePasses::prepare` sets the
+//! frame up and `FramePasses::record` records it, both in the same numbered steps: step N
 //! of `prepare` readies what step N of `record` draws with. ARCHITECTURE.md's frame list is
 //! written from them.
 //!

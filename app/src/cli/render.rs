@@ -110,7 +110,7 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
     let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
     let (width, height) = renderer.size();
     let settings = frames::RenderSettings { width, height, view: view.name().to_string(), format: args.format };
-    let Some((part, todo)) = frames_to_render(args, range, &settings)? else {
+    let Some(FramesToRender { part, todo }) = frames_to_render(args, range, &settings)? else {
         return Ok(());
     };
     renderer.set_profiling(renderer.can_profile());
@@ -169,7 +169,7 @@ fn frames_to_render(
     args: &RenderArgs,
     range: (u32, u32),
     settings: &frames::RenderSettings,
-) -> Result<Option<((u32, u32), Vec<u32>)>> {
+) -> Result<Option<FramesToRender>> {
     let dir = &args.out;
     let part = match args.chunk {
         Some((k, n)) => match frames::chunk_range(range, k, n) {
@@ -188,7 +188,14 @@ fn frames_to_render(
     }
     let kept = if args.resume { frames::kept_frames(dir, settings) } else { Default::default() };
     let todo: Vec<u32> = (part.0..=part.1).filter(|n| !kept.contains_key(n)).collect();
-    Ok(Some((part, todo)))
+    Ok(Some(FramesToRender { part, todo }))
+}
+
+/// [`frames_to_render`]: the frames of this render's part of the range, and those of them
+/// to render.
+struct FramesToRender {
+    part: (u32, u32),
+    todo: Vec<u32>,
 }
 
 /// What the frames of `render --frames` show: a shot's time, or a sequence's cuts.

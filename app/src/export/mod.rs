@@ -7,7 +7,7 @@
 //! matrix from [`tonemap::white_balance_matrix`], the SSAO kernel from [`ssao::kernel`] and
 //! its reflection vectors from [`ssao::noise_texture`], the DoF blur widths from
 //! [`dof::level_sigmas_px`]. The CoC curve is rewritten as `saturate(depth * scale + bias)`
-//! and tested against [`lookdev_renderer::settings::DofSettings::coc`].
+//! and tested against [`lookdev_renderer::reference::dof::coc`].
 //!
 //! A shot export (`lookdev export --shot`, format version 2) adds the shot: its camera and
 //! keyed look parameters either as keys, each with the slopes it actually has (so that a

@@ -144,7 +144,7 @@ fn handle_depth(handle: DofHandle, dof: &DofSettings) -> f32 {
 }
 
 /// Move `handle` to `depth_m`, keeping the look valid: ranges are never negative and each
-/// max-blur range stays [`MIN_GAP_M`] beyond its no-blur range. The focal line carries the
+/// max-blur range stays `MIN_GAP_M` beyond its no-blur range. The focal line carries the
 /// range lines with it (they are measured from it).
 pub fn drag_handle(dof: &mut DofSettings, handle: DofHandle, depth_m: f32) {
     let focal = dof.focal_depth_m;

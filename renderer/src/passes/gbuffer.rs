@@ -23,7 +23,7 @@ use crate::passes::{ScenePipeline, scene_pipeline};
 use crate::shader;
 use crate::targets::*;
 
-/// Six pipelines ([`VARIANTS`]): one per (textured, alpha-tested) pair, and two more that
+/// Six pipelines (`VARIANTS`): one per (textured, alpha-tested) pair, and two more that
 /// cull back faces for the opaque draws of closed meshes
 /// ([`crate::gpu_scene::Draw::cull_back`]). Untextured materials skip the texture samples,
 /// and only alpha-masked ones have a discard (which would turn off early depth testing for

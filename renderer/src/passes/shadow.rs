@@ -1,7 +1,7 @@
 //! Shadow maps (the talk's "Translucent Shadows"), for the sun and for one shadowed spot
 //! light. For each light:
 //! 1. the opaque shadow map: opaque casters, depth only, as usual (in the sun's, the back
-//!    faces of closed meshes culled: [`ShadowPass::opaque_caster_variant`]);
+//!    faces of closed meshes culled: `ShadowPass::opaque_caster_variant`);
 //! 2. the translucent shadow map: shadow-casting transparencies, z-write on, no alpha test,
 //!    less-equal — the depth of the closest transparency;
 //! 3. its colour buffer, cleared to white: the transparencies again, sorted front to back

@@ -154,7 +154,7 @@ pub fn read_text_file(path: &Path) -> Result<String, SettingsError> {
     Ok(text.strip_prefix('\u{feff}').map(str::to_string).unwrap_or(text))
 }
 
-/// `text` cut to [`MAX_ECHO_CHARS`] characters (with "…" when cut) and with control
+/// `text` cut to `MAX_ECHO_CHARS` characters (with "…" when cut) and with control
 /// characters escaped, for echoing a file's own words in an error.
 pub fn echo(text: &str) -> String {
     // Control characters (a newline inside a name) are escaped, so the message stays one line.

@@ -1,13 +1,13 @@
 //! Look settings: everything a "look" preset (`*.look.ron`) holds.
 //!
 //! Every parameter has one stable path (`dof.focal_depth_m`) and one descriptor, written
-//! once where its section is declared ([`param::look_section!`]): label, unit, range,
+//! once where its section is declared (`param::look_section!`): label, unit, range,
 //! default, help, whether a shot can key it, and the frame stage it affects.
 //! [`LookSettings::params`] lists them all; validation, clamping, get/set by path, the
 //! diff, `lookdev params`, `docs/parameters.md` and the editor's rows are written over that
 //! list, never per field.
 //!
-//! Reading a file ([`file`]) is strict about typos and lenient about age: an unknown field
+//! Reading a file ([`mod@file`]) is strict about typos and lenient about age: an unknown field
 //! is an error naming the nearest known one with file:line:column, a missing field takes
 //! its default with a warning, older versions migrate one step at a time, a newer version
 //! is refused naming both versions, and values out of range are errors.

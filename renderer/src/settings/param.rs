@@ -2,7 +2,7 @@
 //! default, help text, keyability and frame stage are written.
 //!
 //! Each section of a look (`lighting`, `tonemap`, `dof`, ...) is declared once with
-//! [`look_section!`]: one line per field names the field, its type and its descriptor. The
+//! `look_section!`: one line per field names the field, its type and its descriptor. The
 //! macro writes the struct (serde, lenient about missing fields, strict about unknown
 //! ones), its `Default`, the typed descriptor constants (`ToneMapSettings::EXPOSURE_EV`),
 //! the section's [`ParamDesc`] table and get/set by key. Everything else (validation,
@@ -355,9 +355,9 @@ impl fmt::Display for RangeIssue {
 /// Describes one `f32` field.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FloatParam {
-    /// Field key in the file (and the Rust struct); filled in by [`look_section!`].
+    /// Field key in the file (and the Rust struct); filled in by `look_section!`.
     pub key: &'static str,
-    /// Dotted path (`section.key`); filled in by [`look_section!`].
+    /// Dotted path (`section.key`); filled in by `look_section!`.
     pub path: &'static str,
     pub label: &'static str,
     /// Unit of the value, e.g. "EV"; may be empty for dimensionless sliders.
