@@ -291,6 +291,30 @@ pub fn color_attachment(
     })
 }
 
+/// A render pass drawing into `colors` (each loaded or cleared as its attachment says) over
+/// `depth` as a read-only z-buffer: the depth test without writes, as the light volumes,
+/// the forward path, the transparencies and the translucent shadow colour draw.
+pub fn over_read_only_depth<'a>(
+    encoder: &'a mut wgpu::CommandEncoder,
+    label: &str,
+    colors: &[Option<wgpu::RenderPassColorAttachment<'_>>],
+    depth: &wgpu::TextureView,
+    timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) -> wgpu::RenderPass<'a> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: colors,
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
+            depth_ops: None,
+            stencil_ops: None,
+        }),
+        timestamp_writes: timestamps,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
 /// Whether a frame of `input` runs the depth-of-field passes: DoF is on and the view shows them.
 pub(crate) fn runs_dof(input: &FrameInput) -> bool {
     input.look.dof.enabled && input.view.uses_dof()

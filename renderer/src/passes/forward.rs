@@ -99,18 +99,13 @@ impl ForwardPass {
         let timestamps = ctx.span_begin(Self::LABEL);
         ctx.fullscreen("forward sky", &self.sky, &[], &[&targets.hdr.view], timestamps);
         let timestamps = ctx.span_end(Self::LABEL);
-        let mut pass = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("forward lighting"),
-            color_attachments: &[color_attachment(&targets.hdr.view, None)],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &targets.depth.view,
-                depth_ops: None,
-                stencil_ops: None,
-            }),
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = crate::frame::over_read_only_depth(
+            ctx.encoder,
+            "forward lighting",
+            &[color_attachment(&targets.hdr.view, None)],
+            &targets.depth.view,
+            timestamps,
+        );
         pass.set_bind_group(0, ctx.frame, &[]);
         pass.set_bind_group(3, &self.read_bind_group, &[]);
         let pipelines: Vec<&wgpu::RenderPipeline> = self.pipelines.iter().collect();

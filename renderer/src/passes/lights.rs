@@ -279,23 +279,18 @@ impl LightsPass {
         let (targets, scene) = (ctx.targets, ctx.scene);
         let count_lights = ctx.input.view == crate::DebugView::Heatmap;
         let timestamps = ctx.scope(Self::LABEL);
-        let mut pass = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("light volumes"),
-            color_attachments: &[
+        let mut pass = crate::frame::over_read_only_depth(
+            ctx.encoder,
+            "light volumes",
+            &[
                 crate::frame::color_attachment(&targets.hdr.view, None),
                 count_lights
                     .then(|| crate::frame::color_attachment(&targets.light_count.view, Some(wgpu::Color::TRANSPARENT)))
                     .flatten(),
             ],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &targets.depth.view,
-                depth_ops: None,
-                stencil_ops: None,
-            }),
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+            &targets.depth.view,
+            timestamps,
+        );
         pass.set_bind_group(0, ctx.frame, &[]);
         pass.set_bind_group(1, &ctx.screen.gbuffer, &[]);
         pass.set_bind_group(3, ctx.shadow_read, &[]);

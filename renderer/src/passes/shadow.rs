@@ -463,18 +463,13 @@ impl ShadowPass {
             scene.draw_list_with(&mut pass, &casters, &depth, Self::depth_variant);
         }
         let timestamps = ctx.span_end(translucent_label);
-        let mut pass = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("translucent shadow colour"),
-            color_attachments: &[color_attachment(&maps.translucent_color.view, Some(wgpu::Color::WHITE))],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &maps.opaque.view,
-                depth_ops: None,
-                stencil_ops: None,
-            }),
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = crate::frame::over_read_only_depth(
+            ctx.encoder,
+            "translucent shadow colour",
+            &[color_attachment(&maps.translucent_color.view, Some(wgpu::Color::WHITE))],
+            &maps.opaque.view,
+            timestamps,
+        );
         pass.set_bind_group(0, ctx.frame, &[]);
         pass.set_bind_group(3, &view.bind_group, &[]);
         let color: Vec<&wgpu::RenderPipeline> = self.color_pipelines.iter().collect();

@@ -139,21 +139,13 @@ impl TransparentPass {
         let (targets, scene) = (ctx.targets, ctx.scene);
         let order = scene.transparent_back_to_front(ctx.input.camera.eye);
         let timestamps = ctx.scope(Self::LABEL);
-        let mut pass = ctx.encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("transparent"),
-            color_attachments: &[
-                color_attachment(&targets.hdr.view, None),
-                color_attachment(&targets.gbuf_depth.view, None),
-            ],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &targets.depth.view,
-                depth_ops: None,
-                stencil_ops: None,
-            }),
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = crate::frame::over_read_only_depth(
+            ctx.encoder,
+            "transparent",
+            &[color_attachment(&targets.hdr.view, None), color_attachment(&targets.gbuf_depth.view, None)],
+            &targets.depth.view,
+            timestamps,
+        );
         pass.set_bind_group(0, ctx.frame, &[]);
         // Back to front, each object's two draws together (the lights' only where some
         // reach it), with the object's light block.
