@@ -8,5 +8,6 @@ pub mod edit;
 pub mod playback;
 pub mod sequence;
 pub mod shot;
+pub mod versioned;
 pub mod view;
 pub mod widget;

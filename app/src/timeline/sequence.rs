@@ -11,18 +11,28 @@
 
 use std::path::{Path, PathBuf};
 
-use lookdev_renderer::settings::file::{
-    Loaded, Location, SettingsError, TextPos, describe_ron_error, probe_version, read_text_file,
-};
-use lookdev_renderer::settings::ron_scan::{check_nesting, find_position, ron_options, value_positions};
-use lookdev_renderer::settings::{LocatedIssue, RangeIssue};
+use lookdev_renderer::settings::RangeIssue;
+use lookdev_renderer::settings::file::{Loaded, SettingsError, read_text_file};
 use serde::{Deserialize, Serialize};
+
+use super::versioned;
 
 /// The sequence-file format version this build reads and writes.
 pub const SEQUENCE_VERSION: u32 = 1;
 
 /// How deep a sequence file's brackets nest: the sequence, its cuts, a cut, `Some(`.
 pub const SEQUENCE_NESTING: usize = 4;
+
+/// How sequence files are read ([`versioned::parse`]).
+const SEQUENCE_FORMAT: versioned::Format = versioned::Format {
+    kind: "sequence",
+    version: SEQUENCE_VERSION,
+    nesting: SEQUENCE_NESTING,
+    section_of: |name| match name {
+        "Cut" => Some("cut"),
+        _ => None,
+    },
+};
 
 fn version_one() -> u32 {
     1
@@ -156,46 +166,8 @@ impl Sequence {
 
     /// Read a sequence file's text (`file_label` names it in errors).
     pub fn parse(text: &str, file_label: &str) -> Result<Loaded<Sequence>, SettingsError> {
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        check_nesting(text, file_label, "a sequence file", SEQUENCE_NESTING)?;
-        let at = |pos: Option<TextPos>| Location { file: file_label.to_string(), pos };
-        match probe_version(text) {
-            Some(Err(message)) => return Err(SettingsError::Parse { location: at(None), message }),
-            Some(Ok(v)) if v > SEQUENCE_VERSION || v == 0 => {
-                let message = if v > SEQUENCE_VERSION {
-                    format!(
-                        "version = {v} is newer than this build of lookdev, which reads sequence versions 1 to {SEQUENCE_VERSION}; open the file with a newer lookdev"
-                    )
-                } else {
-                    format!(
-                        "version = {v} is not a known sequence version (this build reads versions 1 to {SEQUENCE_VERSION})"
-                    )
-                };
-                return Err(SettingsError::Parse { location: at(None), message });
-            }
-            _ => {}
-        }
-        let section_of = |name: &str| -> Option<&'static str> {
-            match name {
-                "Cut" => Some("cut"),
-                _ => None,
-            }
-        };
-        let mut sequence: Sequence = ron_options().from_str(text).map_err(|e| SettingsError::Parse {
-            location: at(Some(TextPos { line: e.span.start.line, column: e.span.start.col })),
-            message: describe_ron_error(&e.code, &section_of),
-        })?;
+        let mut sequence: Sequence = versioned::parse(text, file_label, &SEQUENCE_FORMAT, Sequence::validate)?;
         sequence.version = SEQUENCE_VERSION;
-        let issues = sequence.validate();
-        if !issues.is_empty() {
-            let present = value_positions(text);
-            return Err(SettingsError::Invalid {
-                issues: issues
-                    .into_iter()
-                    .map(|issue| LocatedIssue { location: at(find_position(&present, &issue.path)), issue })
-                    .collect(),
-            });
-        }
         Ok(Loaded { value: sequence, warnings: Vec::new(), migrated_from: None })
     }
 

@@ -13,18 +13,30 @@
 use std::path::{Path, PathBuf};
 
 use glam::{Quat, Vec3};
-use lookdev_renderer::settings::file::{
-    Loaded, Location, SettingsError, TextPos, describe_ron_error, echo, nearest, probe_version, read_text_file,
-};
-use lookdev_renderer::settings::ron_scan::{check_nesting, find_position, ron_options, value_positions};
-use lookdev_renderer::settings::{LocatedIssue, ParamValue, RangeIssue};
+use lookdev_renderer::settings::file::{Loaded, SettingsError, echo, nearest, read_text_file};
+use lookdev_renderer::settings::{ParamValue, RangeIssue};
 use lookdev_renderer::{Camera, LookSettings};
 use serde::{Deserialize, Serialize};
 
 use super::curve::{self, Interpolation, ScalarKey};
+use super::versioned;
 
 /// The shot-file format version this build reads and writes.
 pub const SHOT_VERSION: u32 = 1;
+
+/// How shot files are read ([`versioned::parse`]).
+const SHOT_FORMAT: versioned::Format = versioned::Format {
+    kind: "shot",
+    version: SHOT_VERSION,
+    nesting: SHOT_NESTING,
+    section_of: |name| match name {
+        "CameraTrack" => Some("camera"),
+        "CameraKey" => Some("camera key"),
+        "ParamTrack" => Some("track"),
+        "ScalarKey" => Some("key"),
+        _ => None,
+    },
+};
 
 /// How deep a shot file's brackets nest: the shot, its tracks, a track, its keys, a key,
 /// `Some(` and the pair of a key's tangents.
@@ -413,47 +425,8 @@ impl Shot {
     /// Parses, migrates and checks a shot from RON text; `file_label` names the file in
     /// messages.
     pub fn parse(text: &str, file_label: &str) -> Result<Loaded<Shot>, SettingsError> {
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        check_nesting(text, file_label, "a shot file", SHOT_NESTING)?;
-        let at = |pos: Option<TextPos>| Location { file: file_label.to_string(), pos };
-        match probe_version(text) {
-            Some(Err(message)) => return Err(SettingsError::Parse { location: at(None), message }),
-            Some(Ok(v)) if v > SHOT_VERSION || v == 0 => {
-                let message = if v > SHOT_VERSION {
-                    format!(
-                        "version = {v} is newer than this build of lookdev, which reads shot versions 1 to {SHOT_VERSION}; open the file with a newer lookdev"
-                    )
-                } else {
-                    format!("version = {v} is not a known shot version (this build reads versions 1 to {SHOT_VERSION})")
-                };
-                return Err(SettingsError::Parse { location: at(None), message });
-            }
-            _ => {}
-        }
-        let section_of = |name: &str| -> Option<&'static str> {
-            match name {
-                "CameraTrack" => Some("camera"),
-                "CameraKey" => Some("camera key"),
-                "ParamTrack" => Some("track"),
-                "ScalarKey" => Some("key"),
-                _ => None,
-            }
-        };
-        let mut shot: Shot = ron_options().from_str(text).map_err(|e| SettingsError::Parse {
-            location: at(Some(TextPos { line: e.span.start.line, column: e.span.start.col })),
-            message: describe_ron_error(&e.code, &section_of),
-        })?;
+        let mut shot: Shot = versioned::parse(text, file_label, &SHOT_FORMAT, Shot::validate)?;
         shot.version = SHOT_VERSION;
-        let issues = shot.validate();
-        if !issues.is_empty() {
-            let present = value_positions(text);
-            return Err(SettingsError::Invalid {
-                issues: issues
-                    .into_iter()
-                    .map(|issue| LocatedIssue { location: at(find_position(&present, &issue.path)), issue })
-                    .collect(),
-            });
-        }
         shot.normalize();
         Ok(Loaded { value: shot, warnings: Vec::new(), migrated_from: None })
     }
