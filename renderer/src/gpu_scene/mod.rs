@@ -86,15 +86,6 @@ pub struct Draw {
     pub radius: f32,
 }
 
-/// Which draws a pass wants.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum DrawSet {
-    /// Opaque and alpha-tested objects (G-buffer).
-    Opaque,
-    /// Opaque objects that cast shadows (opaque shadow map).
-    OpaqueCasters,
-}
-
 pub struct GpuScene {
     /// Vertex and index buffer pairs, each within the device's largest buffer.
     pub geometry: Vec<(wgpu::Buffer, wgpu::Buffer)>,
@@ -399,14 +390,10 @@ impl GpuScene {
         });
     }
 
-    /// The draws of `set` in upload order (grouped by material).
-    pub fn list(&self, set: DrawSet) -> Vec<usize> {
-        (0..self.draws.len())
-            .filter(|&i| {
-                let d = &self.draws[i];
-                !d.transparent && (set != DrawSet::OpaqueCasters || d.casts_shadow)
-            })
-            .collect()
+    /// The opaque (and alpha-tested) draws that cast shadows, in upload order (grouped by
+    /// material): what the opaque shadow maps draw.
+    pub fn opaque_casters(&self) -> Vec<usize> {
+        (0..self.draws.len()).filter(|&i| !self.draws[i].transparent && self.draws[i].casts_shadow).collect()
     }
 
     /// Record the given draws in order with the pipeline the pass set; groups 1 and 2 are

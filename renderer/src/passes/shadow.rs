@@ -18,7 +18,6 @@ use glam::{Mat4, Vec3};
 use crate::frame::FrameCtx;
 use crate::frame::color_attachment;
 use crate::gpu::{GpuError, capture_errors};
-use crate::gpu_scene::DrawSet;
 use crate::layouts::{Layouts, depth_texture, uniform_buffer};
 use crate::passes::{ScenePipeline, scene_pipeline};
 use crate::scene::{LocalLightKind, Scene};
@@ -444,7 +443,7 @@ impl ShadowPass {
             pass.set_bind_group(0, ctx.frame, &[]);
             pass.set_bind_group(3, &view.bind_group, &[]);
             let cull = ctx.cull_back_faces && !spot;
-            let casters = scene.list(DrawSet::OpaqueCasters);
+            let casters = scene.opaque_casters();
             scene.draw_list_with(&mut pass, &casters, &depth, |d| Self::opaque_caster_variant(d, cull));
         }
         // Without shadow-casting transparencies (or with translucent shadows off) the
