@@ -10,8 +10,9 @@
 //! 3. `--chunk K/N` renders the K-th of N contiguous parts of the range ([`chunk_range`]),
 //!    so N processes share one range with no overlap and no gap. They append to the same
 //!    `frames.jsonl` (one write per line, so lines never interleave).
-//! 4. When a render that is not a chunk ends with every frame of its range recorded, the
-//!    record is rewritten once, atomically, one line per frame in frame order.
+//! 4. When a render that is not a chunk ends with every frame of its range on disk (kept
+//!    or just written; nothing is read again for it), the record is rewritten once,
+//!    atomically, one line per frame in frame order.
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -228,11 +229,10 @@ pub fn clear_records(dir: &Path) -> Result<()> {
     }
 }
 
-/// Rewrite `dir`'s record as one line per frame of `first..=last`, in frame order, if every
-/// one of them is on disk as recorded (else leave it as it is). Returns whether it was
-/// rewritten.
-pub fn finish_records(dir: &Path, (first, last): (u32, u32), settings: &RenderSettings) -> Result<bool> {
-    let records = kept_frames(dir, settings);
+/// Rewrite `dir`'s record as one line per frame of `first..=last`, in frame order, if
+/// `records` (the frames on disk as recorded: those a resume kept and those just written)
+/// has every one of them (else leave it as it is). Returns whether it was rewritten.
+pub fn finish_records(dir: &Path, (first, last): (u32, u32), records: &BTreeMap<u32, FrameRecord>) -> Result<bool> {
     if !(first..=last).all(|n| records.contains_key(&n)) {
         return Ok(false);
     }
@@ -318,8 +318,11 @@ mod tests {
         let kept: Vec<u32> = kept_frames(&dir, &settings).into_keys().collect();
         assert_eq!(kept, [0, 4]);
         assert_eq!(remove_partial_files(&dir).unwrap(), 1);
-        assert!(!finish_records(&dir, (0, 4), &settings).unwrap(), "frames 1 to 3 are not on disk as recorded");
-        assert!(finish_records(&dir, (4, 4), &settings).unwrap());
+        assert!(
+            !finish_records(&dir, (0, 4), &kept_frames(&dir, &settings)).unwrap(),
+            "frames 1 to 3 are not on disk as recorded"
+        );
+        assert!(finish_records(&dir, (4, 4), &kept_frames(&dir, &settings)).unwrap());
         assert_eq!(read_records(&dir).into_keys().collect::<Vec<_>>(), [0, 4], "one line a kept frame, in order");
         std::fs::remove_dir_all(&dir).unwrap();
     }

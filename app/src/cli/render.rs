@@ -110,7 +110,7 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
     let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
     let (width, height) = renderer.size();
     let settings = frames::RenderSettings { width, height, view: view.name().to_string(), format: args.format };
-    let Some(FramesToRender { part, todo }) = frames_to_render(args, range, &settings)? else {
+    let Some(FramesToRender { part, todo, mut kept }) = frames_to_render(args, range, &settings)? else {
         return Ok(());
     };
     renderer.set_profiling(renderer.can_profile());
@@ -137,6 +137,7 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
         let shown = frames::Shown { frame: n, time_s, camera, keyed, cut };
         let record = frames::FrameRecord::of_file(dir, file, shown, &settings)?;
         frames::append_record(dir, &record)?;
+        kept.insert(n, record);
         timings.push(FrameTimes { frame: n, time_s, passes: renderer.last_timings().to_vec() });
         bar.inc(1);
     }
@@ -149,7 +150,7 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
         files::write_atomic(&dir.join(timing_name), timing_csv(&timings).as_bytes())?;
     }
     if args.chunk.is_none() {
-        frames::finish_records(dir, range, &settings)?;
+        frames::finish_records(dir, range, &kept)?;
     }
     let kept_here = (part.1 - part.0 + 1) as usize - todo.len();
     eprintln!(
@@ -188,7 +189,7 @@ fn frames_to_render(
     }
     let kept = if args.resume { frames::kept_frames(dir, settings) } else { Default::default() };
     let todo: Vec<u32> = (part.0..=part.1).filter(|n| !kept.contains_key(n)).collect();
-    Ok(Some(FramesToRender { part, todo }))
+    Ok(Some(FramesToRender { part, todo, kept }))
 }
 
 /// [`frames_to_render`]: the frames of this render's part of the range, and those of them
@@ -196,6 +197,8 @@ fn frames_to_render(
 struct FramesToRender {
     part: (u32, u32),
     todo: Vec<u32>,
+    /// The frames a resume keeps, by number (the written ones join them).
+    kept: std::collections::BTreeMap<u32, frames::FrameRecord>,
 }
 
 /// What the frames of `render --frames` show: a shot's time, or a sequence's cuts.
