@@ -54,6 +54,23 @@ impl Drop for Xvfb {
     }
 }
 
+/// A child process SIGKILLed when dropped, so a failing assertion leaves no editor behind.
+struct KillOnDrop(Child);
+
+impl KillOnDrop {
+    /// SIGKILL it now and reap it.
+    fn kill(&mut self) -> std::io::Result<()> {
+        self.0.kill()?;
+        self.0.wait().map(|_| ())
+    }
+}
+
+impl Drop for KillOnDrop {
+    fn drop(&mut self) {
+        let _ = self.kill();
+    }
+}
+
 /// Wait up to `limit` for `f` to give Some.
 fn wait_for<T>(limit: Duration, mut f: impl FnMut() -> Option<T>) -> Option<T> {
     let start = Instant::now();
@@ -76,16 +93,18 @@ fn an_edit_left_idle_for_35_s_survives_sigkill() {
     let shot_path = common::repo("presets/story-dolly-rack-focus.shot.ron");
     let keys_before = Shot::read(&shot_path).expect("the shipped shot reads").value.camera.keys.len();
     let x = Xvfb::start();
-    let mut editor = common::lookdev()
-        .arg(&shot_path)
-        .env("DISPLAY", &x.display)
-        .env("LOOKDEV_STATE_DIR", &state_dir)
-        .env("LOOKDEV_NO_NATIVE_DIALOGS", "1")
-        .env_remove("WAYLAND_DISPLAY")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("start the editor");
+    let mut editor = KillOnDrop(
+        common::lookdev()
+            .arg(&shot_path)
+            .env("DISPLAY", &x.display)
+            .env("LOOKDEV_STATE_DIR", &state_dir)
+            .env("LOOKDEV_NO_NATIVE_DIALOGS", "1")
+            .env_remove("WAYLAND_DISPLAY")
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("start the editor"),
+    );
     let window = wait_for(Duration::from_secs(180), || {
         x.xdotool(&["search", "--name", "lookdev"]).and_then(|ids| ids.lines().next().map(str::to_string))
     })
@@ -119,7 +138,6 @@ fn an_edit_left_idle_for_35_s_survives_sigkill() {
     std::thread::sleep(Duration::from_secs(35));
     let written = recovery_path.exists();
     editor.kill().expect("SIGKILL the editor");
-    let _ = editor.wait();
     assert!(
         written,
         "no recovery file {:.0} s after the last edit with no input: the autosave waited for the mouse",
