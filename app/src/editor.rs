@@ -52,10 +52,12 @@ pub fn run(
     look: Option<&std::path::Path>,
     compare: Option<&std::path::Path>,
 ) -> anyhow::Result<()> {
-    // `lookdev FILE.look.ron` opens the look on the default scene; a shot opens on its own.
+    // `lookdev FILE.look.ron` opens the look on the default scene; a shot or a sequence
+    // opens on its own.
     let shot = file.filter(|f| f.ends_with(".shot.ron")).map(std::path::PathBuf::from);
+    let sequence = file.filter(|f| f.ends_with(".sequence.ron")).map(std::path::PathBuf::from);
     let (scene, look) = match file {
-        Some(f) if f.ends_with(".shot.ron") => (None, look),
+        Some(f) if f.ends_with(".shot.ron") || f.ends_with(".sequence.ron") => (None, look),
         Some(f) if f.ends_with(".ron") && look.is_none() => (None, Some(std::path::Path::new(f))),
         _ => (file, look),
     };
@@ -69,6 +71,12 @@ pub fn run(
     }
     if let Some(path) = &shot {
         let warnings = crate::ui::file_ui::open_shot(&mut state, path).map_err(|e| anyhow!(e))?;
+        for warning in &warnings {
+            eprintln!("lookdev: warning: {warning}");
+        }
+    }
+    if let Some(path) = &sequence {
+        let warnings = crate::ui::sequence_menu::open_sequence(&mut state, path).map_err(|e| anyhow!(e))?;
         for warning in &warnings {
             eprintln!("lookdev: warning: {warning}");
         }

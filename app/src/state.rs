@@ -15,6 +15,15 @@ use crate::camera_control::{CameraController, GameCamera};
 use crate::document::{Document, Session};
 use crate::scene_loading;
 
+/// What the timeline spans: the open sequence (in sequence time) or the shot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimelineSpan {
+    pub duration_s: f32,
+    pub frame_rate: f32,
+    /// The timeline's time minus this is the edited shot's time (0 without a sequence).
+    pub shot_offset_s: f32,
+}
+
 /// The built-in scene the editor opens when no file is given.
 pub const DEFAULT_SCENE: &str = "game";
 
@@ -362,9 +371,62 @@ impl EditorState {
     }
 
     /// Whether the viewport looks through the shot's camera (story mode, a keyed camera
-    /// track, and not switched to the free camera).
+    /// track, and not switched to the free camera). In a sequence: the shot of the cut under
+    /// the playhead.
     pub fn through_shot_camera(&self) -> bool {
-        self.playback.story_mode && self.playback.through_shot_camera && !self.session.shot().camera.keys.is_empty()
+        let doc = self.session.document();
+        let shot = match &doc.sequence {
+            Some(sequence) => sequence.cut_shot(sequence.at(self.playback.time_s).cut),
+            None => &doc.shot,
+        };
+        self.playback.story_mode && self.playback.through_shot_camera && !shot.camera.keys.is_empty()
+    }
+
+    /// What the timeline spans: the open sequence (all its cuts, in sequence time) or the
+    /// shot.
+    pub fn span(&self) -> TimelineSpan {
+        let doc = self.session.document();
+        match &doc.sequence {
+            Some(sequence) => TimelineSpan {
+                duration_s: sequence.duration_s(),
+                frame_rate: sequence.sequence.frame_rate,
+                shot_offset_s: sequence.shot_offset_s(),
+            },
+            None => {
+                TimelineSpan { duration_s: doc.shot.duration_s, frame_rate: doc.shot.frame_rate, shot_offset_s: 0.0 }
+            }
+        }
+    }
+
+    /// The playhead in the edited shot's time (the playhead itself, without a sequence).
+    pub fn shot_time_s(&self) -> f32 {
+        self.playback.time_s - self.span().shot_offset_s
+    }
+
+    /// Edit cut `cut` of the open sequence in place: its shot's keys fill the timeline's
+    /// rows and edits go to it (an undo step).
+    pub fn edit_cut(&mut self, cut: usize) -> bool {
+        let Some(sequence) = &self.session.document().sequence else { return false };
+        if cut >= sequence.sequence.cuts.len() {
+            return false;
+        }
+        let name = format!("Edit cut {}: {}", cut + 1, sequence.cut_label(cut));
+        self.session.end_gesture();
+        let changed = self.session.edit_sequence(&name, |s| s.editing = cut);
+        self.session.end_gesture();
+        self.timeline.selection.clear();
+        self.sync_shown();
+        changed
+    }
+
+    /// With a sequence open, make the cut under the playhead the edited one, so an edit goes
+    /// to the shot the viewport shows.
+    fn edit_cut_under_playhead(&mut self) {
+        let Some(sequence) = &self.session.document().sequence else { return };
+        let cut = sequence.at(self.playback.time_s).cut;
+        if cut != sequence.editing {
+            self.edit_cut(cut);
+        }
     }
 
     /// Recompute what is shown from the document and the playhead. Every edit calls it; the
@@ -374,7 +436,10 @@ impl EditorState {
         self.shown = if self.game_mode {
             (doc.look.clone(), self.game_camera.camera())
         } else if self.playback.story_mode {
-            let sample = doc.shot.sample(self.playback.time_s, &doc.story_look, &doc.camera);
+            let sample = match &doc.sequence {
+                Some(sequence) => sequence.sample(self.playback.time_s, &doc.camera).1,
+                None => doc.shot.sample(self.playback.time_s, &doc.story_look, &doc.camera),
+            };
             let camera = if self.through_shot_camera() { sample.camera } else { doc.camera };
             (sample.look, camera)
         } else {
@@ -392,8 +457,9 @@ impl EditorState {
             return false;
         }
         let changed = if self.playback.story_mode {
+            self.edit_cut_under_playhead();
             let name = crate::document::look_change_name(&shown, &look);
-            let (t, auto) = (self.playback.time_s, self.playback.auto_key);
+            let (t, auto) = (self.shot_time_s(), self.playback.auto_key);
             self.session.edit(&name, |doc| {
                 for d in &diffs {
                     let animated = doc.shot.track(d.param.path).is_some();
@@ -426,7 +492,8 @@ impl EditorState {
     /// it leaves the shot camera for the free camera.
     pub fn set_camera(&mut self, camera: Camera, name: &str) -> bool {
         let changed = if self.through_shot_camera() {
-            let t = self.playback.time_s;
+            self.edit_cut_under_playhead();
+            let t = self.shot_time_s();
             let half_frame = 0.5 / self.session.shot().frame_rate.max(1.0);
             let keyed_here = self.session.shot().camera.keys.iter().any(|k| (k.time_s - t).abs() <= half_frame);
             if keyed_here || self.playback.auto_key {
@@ -444,7 +511,10 @@ impl EditorState {
 
     /// K: key the camera at the playhead (story mode's camera track).
     pub fn key_camera(&mut self) -> bool {
-        let (t, camera) = (self.playback.time_s, self.shown.1);
+        if self.playback.story_mode {
+            self.edit_cut_under_playhead();
+        }
+        let (t, camera) = (self.shot_time_s(), self.shown.1);
         self.session.end_gesture();
         let changed = self.session.edit_shot("Key camera", |shot| shot.set_camera_key(t, &camera));
         self.session.end_gesture();
@@ -458,7 +528,8 @@ impl EditorState {
     /// Add a key of `path` at the playhead with its shown value, or remove the key there.
     pub fn toggle_param_key(&mut self, path: &str) -> bool {
         let Some(value) = self.shown.0.get(path).and_then(|v| v.as_f32()) else { return false };
-        let t = self.playback.time_s;
+        self.edit_cut_under_playhead();
+        let t = self.shot_time_s();
         let half_frame = 0.5 / self.session.shot().frame_rate.max(1.0);
         let name = LookSettings::param(path).map(crate::document::param_step_name).unwrap_or_default();
         let keyed_here = self.key_state(path) == KeyState::KeyedHere;
@@ -484,7 +555,8 @@ impl EditorState {
         let shot = self.session.shot();
         let Some(track) = shot.track(path) else { return KeyState::NotAnimated };
         let half_frame = 0.5 / shot.frame_rate.max(1.0);
-        if track.keys.iter().any(|k| (k.time_s - self.playback.time_s).abs() <= half_frame) {
+        let t = self.shot_time_s();
+        if track.keys.iter().any(|k| (k.time_s - t).abs() <= half_frame) {
             KeyState::KeyedHere
         } else {
             KeyState::Animated
@@ -560,9 +632,12 @@ impl EditorState {
     /// write focal-depth keys at the playhead. Returns whether the value changed.
     pub fn set_focal_depth(&mut self, depth_m: f32) -> bool {
         let path = DofSettings::FOCAL_DEPTH_M.path;
+        if self.playback.story_mode {
+            self.edit_cut_under_playhead();
+        }
         if self.playback.story_mode && self.key_state(path) == KeyState::NotAnimated {
             let depth = DofSettings::FOCAL_DEPTH_M.clamp(depth_m);
-            let t = self.playback.time_s;
+            let t = self.shot_time_s();
             let changed = self.session.edit_shot("Key DoF focal depth", |shot| shot.set_param_key(path, t, depth));
             self.sync_shown();
             return changed;

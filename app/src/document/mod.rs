@@ -10,13 +10,16 @@
 
 pub mod files;
 pub mod recovery;
+pub mod sequence_doc;
 
 use std::path::{Path, PathBuf};
 
 use lookdev_renderer::settings::{ParamDesc, ParamValue};
 use lookdev_renderer::{Camera, LookSettings};
 
+use crate::timeline::sequence::Sequence;
 use crate::timeline::shot::Shot;
+use sequence_doc::SequenceDoc;
 
 /// What the user owns and saves.
 #[derive(Clone, Debug, PartialEq)]
@@ -29,8 +32,11 @@ pub struct Document {
     pub story_look: LookSettings,
     /// The free camera.
     pub camera: Camera,
-    /// The story-mode shot: camera and parameter keys over time.
+    /// The story-mode shot: camera and parameter keys over time. With a sequence open, the
+    /// edited cut's shot (and `story_look` its look).
     pub shot: Shot,
+    /// The open sequence, if any: its cuts and every shot and look they name.
+    pub sequence: Option<SequenceDoc>,
 }
 
 impl Document {
@@ -43,6 +49,7 @@ impl Document {
             look,
             camera,
             shot: Shot::new(&format!("{name} shot"), scene, 10.0, 24.0),
+            sequence: None,
         }
     }
 }
@@ -131,6 +138,41 @@ pub struct ShotFile {
     pub saved: Shot,
 }
 
+/// Where the sequence is saved and its files as last saved or opened, by path (None: not on
+/// disk). Kept out of the document, so undo never changes what is on disk.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SequenceFile {
+    pub path: Option<PathBuf>,
+    pub saved: Option<Sequence>,
+    pub saved_shots: Vec<(PathBuf, Shot)>,
+    pub saved_looks: Vec<(PathBuf, Option<LookSettings>)>,
+}
+
+impl SequenceFile {
+    fn saved_shot(&self, path: &Path) -> Option<&Shot> {
+        self.saved_shots.iter().find(|(p, _)| p == path).map(|(_, s)| s)
+    }
+
+    fn saved_look(&self, path: &Path) -> Option<&LookSettings> {
+        self.saved_looks.iter().find(|(p, _)| p == path).and_then(|(_, l)| l.as_ref())
+    }
+
+    /// Remember `doc`'s files as they are on disk now (`path`: the sequence's file).
+    fn remember(&mut self, path: Option<&Path>, doc: &SequenceDoc) {
+        self.path = path.map(Path::to_path_buf).or(self.path.take());
+        self.saved = self.path.as_ref().map(|_| doc.sequence.clone());
+        for s in &doc.shots {
+            self.saved_shots.retain(|(p, _)| *p != s.path);
+            self.saved_shots.push((s.path.clone(), s.shot.clone()));
+        }
+        for l in &doc.looks {
+            let on_disk = l.path.exists().then(|| l.look.clone());
+            self.saved_looks.retain(|(p, _)| *p != l.path);
+            self.saved_looks.push((l.path.clone(), on_disk));
+        }
+    }
+}
+
 /// The document being edited, its history and its files: the one funnel every edit goes
 /// through.
 #[derive(Clone, Debug)]
@@ -141,6 +183,8 @@ pub struct Session {
     pub shot_file: ShotFile,
     /// Where story mode's look is saved (beside the shot when it has no file yet).
     pub story_look_file: LookFile,
+    /// The open sequence's files.
+    pub sequence_file: SequenceFile,
     /// Goes up with every change of the document.
     revision: u64,
     /// [`Session::revision`] at the last autosave or save.
@@ -158,6 +202,7 @@ impl Session {
             file: LookFile { path: None, saved },
             shot_file,
             story_look_file,
+            sequence_file: SequenceFile::default(),
             revision: 0,
             autosaved_revision: 0,
         }
@@ -189,6 +234,10 @@ impl Session {
     pub fn edit(&mut self, name: &str, change: impl FnOnce(&mut Document)) -> bool {
         let before = self.document.clone();
         change(&mut self.document);
+        let doc = &mut self.document;
+        if let Some(sequence) = &mut doc.sequence {
+            sequence.sync(&doc.shot, &doc.story_look);
+        }
         if self.document == before {
             return false;
         }
@@ -201,6 +250,7 @@ impl Session {
         }
         self.history.redo.clear();
         self.revision += 1;
+        self.resync_files();
         true
     }
 
@@ -263,6 +313,7 @@ impl Session {
         self.history.redo.push(Step { name: step.name.clone(), document: after });
         self.history.open = None;
         self.revision += 1;
+        self.resync_files();
         Some(step.name)
     }
 
@@ -273,12 +324,25 @@ impl Session {
         self.history.undo.push(Step { name: step.name.clone(), document: before });
         self.history.open = None;
         self.revision += 1;
+        self.resync_files();
         Some(step.name)
     }
 
     /// Whether the look or the shot differs from the one last saved or opened.
     pub fn is_dirty(&self) -> bool {
-        self.look_dirty() || self.shot_dirty() || self.story_look_dirty()
+        self.look_dirty() || self.shot_dirty() || self.story_look_dirty() || self.sequence_dirty()
+    }
+
+    /// Whether the open sequence, or any shot or look it names, differs from its file.
+    pub fn sequence_dirty(&self) -> bool {
+        let Some(doc) = &self.document.sequence else { return false };
+        let file = &self.sequence_file;
+        file.saved.as_ref() != Some(&doc.sequence)
+            || doc.shots.iter().any(|s| file.saved_shot(&s.path) != Some(&s.shot))
+            || doc.looks.iter().any(|l| match file.saved_look(&l.path) {
+                Some(saved) => *saved != l.look,
+                None => l.look != LookSettings::default(),
+            })
     }
 
     pub fn story_look_dirty(&self) -> bool {
@@ -329,7 +393,17 @@ impl Session {
         };
         self.document.shot.look = Some(look_ref);
         files::write_atomic(&path, self.document.shot.to_ron_string().as_bytes())?;
-        self.shot_file = ShotFile { path: Some(path), saved: self.document.shot.clone() };
+        self.shot_file = ShotFile { path: Some(path.clone()), saved: self.document.shot.clone() };
+        // A cut's shot saved on its own is saved for the sequence too.
+        let doc = &mut self.document;
+        if let Some(sequence) = &mut doc.sequence {
+            sequence.sync(&doc.shot, &doc.story_look);
+            let file = &mut self.sequence_file;
+            file.saved_shots.retain(|(p, _)| *p != path);
+            file.saved_shots.push((path, doc.shot.clone()));
+            file.saved_looks.retain(|(p, _)| *p != look_path);
+            file.saved_looks.push((look_path, Some(doc.story_look.clone())));
+        }
         Ok(())
     }
 
@@ -349,12 +423,136 @@ impl Session {
         };
         let scene = shot.scene_ref(path);
         self.edit("Open shot", |doc| {
+            // A lone shot: the open sequence (if any) closes.
+            doc.sequence = None;
             doc.shot = shot.clone();
             doc.story_look = story_look.clone();
         });
         self.shot_file = ShotFile { path: Some(path.to_path_buf()), saved: shot };
         self.story_look_file = LookFile { path: look_path, saved: story_look };
         Ok((warnings, scene))
+    }
+
+    /// Open the sequence at `path` (an undo step): every shot and look it names, its first
+    /// cut edited. Returns the warnings and the scene its shots are of.
+    pub fn open_sequence(&mut self, path: &Path) -> anyhow::Result<(Vec<String>, String)> {
+        let opened = SequenceDoc::read(path)?;
+        let mut file = SequenceFile::default();
+        file.remember(Some(path), &opened.doc);
+        self.sequence_file = file;
+        self.edit("Open sequence", |doc| {
+            doc.shot = opened.doc.cut_shot(0).clone();
+            doc.story_look = opened.doc.cut_look(0).clone();
+            doc.sequence = Some(opened.doc.clone());
+        });
+        self.resync_files();
+        Ok((opened.warnings, opened.scene))
+    }
+
+    /// A new sequence of one cut, the open shot (an undo step). The shot must be saved: a
+    /// sequence names its shots' files.
+    pub fn new_sequence(&mut self) -> anyhow::Result<()> {
+        let Some(shot_path) = self.shot_file.path.clone() else {
+            anyhow::bail!("save the shot first (File > Save Shot As…): a sequence names its shots' files");
+        };
+        let (shot, look) = (self.document.shot.clone(), self.document.story_look.clone());
+        let doc = SequenceDoc::of_shot(&shot_path, &shot, self.story_look_file.path.as_deref(), &look);
+        let mut file = SequenceFile::default();
+        file.remember(None, &doc);
+        // What the shot and its look were on disk, so their own edits stay unsaved.
+        file.saved_shots = vec![(shot_path, self.shot_file.saved.clone())];
+        if let Some(look_path) = &self.story_look_file.path {
+            file.saved_looks = vec![(look_path.clone(), Some(self.story_look_file.saved.clone()))];
+        }
+        self.sequence_file = file;
+        self.edit("New sequence", |d| d.sequence = Some(doc));
+        Ok(())
+    }
+
+    /// Edit the open sequence as the step `name` (one step per gesture); the document's shot
+    /// and look follow the edited cut. False (nothing done) without a sequence.
+    pub fn edit_sequence(&mut self, name: &str, change: impl FnOnce(&mut SequenceDoc)) -> bool {
+        if self.document.sequence.is_none() {
+            return false;
+        }
+        self.edit(name, |doc| {
+            let Some(sequence) = &mut doc.sequence else { return };
+            change(sequence);
+            doc.shot = sequence.cut_shot(sequence.editing).clone();
+            doc.story_look = sequence.cut_look(sequence.editing).clone();
+        })
+    }
+
+    /// Close the sequence (an undo step): the edited cut's shot stays open.
+    pub fn close_sequence(&mut self) -> bool {
+        self.edit("Close sequence", |doc| doc.sequence = None)
+    }
+
+    /// Save the sequence to `path` atomically, with every shot and look of it that differs
+    /// from its file (each to its own file, `.bak` kept). A look made for a shot without one
+    /// is written beside the shot, and the shot names it.
+    pub fn save_sequence_to(&mut self, path: &Path) -> anyhow::Result<()> {
+        let path = with_extension(path, ".sequence.ron");
+        let Some(doc) = self.document.sequence.clone() else {
+            anyhow::bail!("there is no sequence open to save (File > New Sequence makes one of the open shot)");
+        };
+        self.name_new_looks(&doc);
+        let doc = self.document.sequence.clone().expect("still open");
+        for l in &doc.looks {
+            let saved = self.sequence_file.saved_look(&l.path);
+            if saved != Some(&l.look) && (saved.is_some() || l.look != LookSettings::default()) {
+                files::write_atomic(&l.path, l.look.to_ron_string().as_bytes())?;
+            }
+        }
+        for s in &doc.shots {
+            if self.sequence_file.saved_shot(&s.path) != Some(&s.shot) {
+                files::write_atomic(&s.path, s.shot.to_ron_string().as_bytes())?;
+            }
+        }
+        files::write_atomic(&path, doc.to_file(&path).to_ron_string().as_bytes())?;
+        self.sequence_file.remember(Some(&path), &doc);
+        self.resync_files();
+        self.autosaved_revision = self.revision;
+        Ok(())
+    }
+
+    /// Shots without a look file whose look was edited get one beside them (an edit, so the
+    /// shot's `look` field is undoable like any other).
+    fn name_new_looks(&mut self, doc: &SequenceDoc) {
+        let unnamed: Vec<(PathBuf, String)> = (0..doc.sequence.cuts.len())
+            .filter(|&i| doc.sequence.cuts[i].look.is_none() && doc.cut_shot(i).look.is_none())
+            .filter(|&i| *doc.cut_look(i) != LookSettings::default())
+            .map(|i| {
+                let look = doc.look_path_of_cut(i);
+                let name = look.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+                (doc.sequence.cuts[i].shot.clone(), name)
+            })
+            .collect();
+        if unnamed.is_empty() {
+            return;
+        }
+        self.edit("Name shot looks", |d| {
+            let Some(sequence) = &mut d.sequence else { return };
+            for (shot_path, name) in &unnamed {
+                if let Some(s) = sequence.shots.iter_mut().find(|s| s.path == *shot_path) {
+                    s.shot.look = Some(name.clone());
+                }
+            }
+            d.shot = sequence.cut_shot(sequence.editing).clone();
+        });
+    }
+
+    /// With a sequence open, the shot and story-look files are the edited cut's (so Save
+    /// Shot and the dirty marker speak of them).
+    fn resync_files(&mut self) {
+        let Some(doc) = &self.document.sequence else { return };
+        let shot_path = doc.sequence.cuts[doc.editing].shot.clone();
+        let saved =
+            self.sequence_file.saved_shot(&shot_path).cloned().unwrap_or_else(|| doc.cut_shot(doc.editing).clone());
+        self.shot_file = ShotFile { path: Some(shot_path), saved };
+        let look_path = doc.look_path_of_cut(doc.editing);
+        let saved = self.sequence_file.saved_look(&look_path).cloned().unwrap_or_default();
+        self.story_look_file = LookFile { path: look_path.exists().then_some(look_path), saved };
     }
 
     /// The document's name for the title bar: the look file's name (or "untitled"), after
@@ -364,14 +562,20 @@ impl Session {
             p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| p.display().to_string())
         };
         let look = self.file.path.as_deref().map(name).unwrap_or_else(|| "untitled.look.ron".to_string());
-        match &self.shot_file.path {
-            Some(shot) => {
-                let story =
-                    self.story_look_file.path.as_deref().map(name).unwrap_or_else(|| "untitled story look".into());
-                format!("{} · {story}", name(shot))
+        let sequence = match (&self.document.sequence, &self.sequence_file.path) {
+            (None, _) => String::new(),
+            (Some(_), Some(path)) => format!("{} › ", name(path)),
+            (Some(_), None) => "untitled sequence › ".to_string(),
+        };
+        sequence
+            + &match &self.shot_file.path {
+                Some(shot) => {
+                    let story =
+                        self.story_look_file.path.as_deref().map(name).unwrap_or_else(|| "untitled story look".into());
+                    format!("{} · {story}", name(shot))
+                }
+                None => look,
             }
-            None => look,
-        }
     }
 
     /// The window title: "name* — lookdev" (the star while there are unsaved changes).

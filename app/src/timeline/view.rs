@@ -25,6 +25,23 @@ pub enum Drag {
     },
 }
 
+/// Which end of a cut a trim drags.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CutEnd {
+    In,
+    Out,
+}
+
+/// A drag in progress on the sequence track.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CutDrag {
+    /// Cut `cut` moving to another place in the list (dropped where the pointer is).
+    Move { cut: usize },
+    /// Cut `cut`'s in or out point, with its trim when the drag began and the sequence
+    /// time grabbed.
+    Trim { cut: usize, end: CutEnd, in_s: f32, out_s: f32, grab_s: f32 },
+}
+
 /// The timeline widget's own state: its view (zoom, scroll), the key selection, drags, the
 /// clipboard and last frame's hit boxes. None of it is saved with the document; the
 /// playhead and the transport's switches are [`crate::timeline::playback::Playback`].
@@ -50,6 +67,10 @@ pub struct TimelineUi {
     pub drag_origin_shot: Option<Shot>,
     /// The curve view's key being dragged: its track and index.
     pub curve_drag: Option<(String, usize)>,
+    /// A drag on the sequence track.
+    pub cut_drag: Option<CutDrag>,
+    /// Where each cut's block was drawn last frame (hit testing and tests).
+    pub cut_rects: Vec<Rect>,
 }
 
 impl Default for TimelineUi {
@@ -66,6 +87,8 @@ impl Default for TimelineUi {
             ruler_rect: None,
             drag_origin_shot: None,
             curve_drag: None,
+            cut_drag: None,
+            cut_rects: Vec::new(),
         }
     }
 }

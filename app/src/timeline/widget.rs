@@ -29,13 +29,15 @@ use super::curve::Interpolation;
 use super::edit::{self, KeyRef};
 use super::shot::Shot;
 pub use super::view::{Drag, TimelineUi};
-use crate::state::EditorState;
+use crate::state::{EditorState, TimelineSpan};
 
 mod canvas;
 mod curve_view;
+mod sequence_track;
 
-use canvas::canvas_ui;
+use canvas::{canvas_ui, fit_if_asked};
 use curve_view::{curve_view_ui, key_inspector_ui};
+use sequence_track::sequence_track_ui;
 
 /// A deferred edit of the shot, applied once the inspector has been drawn.
 type ShotEdit = Box<dyn FnOnce(&mut Shot)>;
@@ -50,6 +52,10 @@ const DIAMOND: f32 = 5.5;
 const SNAP_POINTS: f32 = 6.0;
 const PLAYHEAD_COLOR: Color32 = Color32::from_rgb(255, 90, 70);
 const SELECTED_COLOR: Color32 = Color32::from_rgb(255, 200, 60);
+/// The cut lines of a sequence.
+const CUT_COLOR: Color32 = Color32::from_rgb(120, 200, 255);
+/// The sequence track's height, points.
+const SEQUENCE_TRACK_HEIGHT: f32 = 30.0;
 
 /// The key nearest the pointer within a diamond's reach.
 fn key_at(rects: &[(KeyRef, Rect)], pos: Pos2) -> Option<KeyRef> {
@@ -68,8 +74,8 @@ fn snap_to_frame(t: f32, fps: f32, duration: f32) -> f32 {
 /// Advance the playhead while playing; call once per frame.
 pub fn tick(ctx: &egui::Context, state: &mut EditorState) {
     let now = ctx.input(|i| i.time);
-    let shot = state.session.shot();
-    let (duration, fps) = (shot.duration_s, shot.frame_rate);
+    let span = state.span();
+    let (duration, fps) = (span.duration_s, span.frame_rate);
     if !state.playback.advance(now, duration, fps) {
         return;
     }
@@ -79,10 +85,10 @@ pub fn tick(ctx: &egui::Context, state: &mut EditorState) {
     ctx.request_repaint();
 }
 
-/// Set the playhead.
-/// Set the playhead. Scrubbing (like playing) looks through the shot camera again.
+/// Set the playhead (sequence time when a sequence is open). Scrubbing (like playing) looks
+/// through the shot camera again.
 pub fn set_time(state: &mut EditorState, t: f32) {
-    let duration = state.session.shot().duration_s;
+    let duration = state.span().duration_s;
     state.playback.time_s = t.clamp(0.0, duration);
     state.playback.through_shot_camera = true;
     state.sync_shown();
@@ -91,9 +97,11 @@ pub fn set_time(state: &mut EditorState, t: f32) {
 /// The next (or previous) key time after (before) the playhead, over every track.
 fn neighbour_key(state: &EditorState, forward: bool) -> Option<f32> {
     let shot = state.session.shot();
+    let span = state.span();
     let t = state.playback.time_s;
-    let eps = 0.25 / shot.frame_rate.max(1.0);
-    let times = edit::tracks(shot).into_iter().flat_map(|tr| edit::key_times(shot, &tr));
+    let eps = 0.25 / span.frame_rate.max(1.0);
+    let times =
+        edit::tracks(shot).into_iter().flat_map(|tr| edit::key_times(shot, &tr)).map(|k| k + span.shot_offset_s);
     if forward {
         times.filter(|k| *k > t + eps).min_by(f32::total_cmp)
     } else {
@@ -106,7 +114,7 @@ pub fn shortcuts(ctx: &egui::Context, state: &mut EditorState) {
     if ctx.text_edit_focused() {
         return;
     }
-    let fps = state.session.shot().frame_rate;
+    let fps = state.span().frame_rate;
     let (space, left, right, up, down, delete, k) = ctx.input(|i| {
         (
             i.key_pressed(Key::Space),
@@ -151,7 +159,7 @@ pub fn shortcuts(ctx: &egui::Context, state: &mut EditorState) {
         state.timeline.clipboard = edit::copy_keys(state.session.shot(), &state.timeline.selection);
     }
     if paste && !state.timeline.clipboard.is_empty() {
-        let (clips, t) = (state.timeline.clipboard.clone(), state.playback.time_s);
+        let (clips, t) = (state.timeline.clipboard.clone(), state.shot_time_s());
         let mut pasted = Vec::new();
         state.session.end_gesture();
         state.session.edit_shot("Paste keys", |shot| pasted = edit::paste_keys(shot, &clips, t));
@@ -167,6 +175,8 @@ pub fn timeline_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let before = (state.session.revision(), state.playback.time_s, state.playback.story_mode);
     toolbar_ui(ui, state);
     if state.playback.story_mode {
+        fit_if_asked(ui, state);
+        sequence_track_ui(ui, state);
         canvas_ui(ui, state);
         ui.columns(2, |cols| {
             curve_view_ui(&mut cols[0], state);
@@ -200,8 +210,9 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         // One switch: story mode leaves game mode.
         state.game_mode = false;
         let shot = state.session.shot().clone();
-        transport_ui(ui, state, &shot);
-        loop_range_ui(ui, state, &shot);
+        let span = state.span();
+        transport_ui(ui, state, span);
+        loop_range_ui(ui, state, span);
         keying_ui(ui, state);
         ui.separator();
         selection_ui(ui, state);
@@ -212,8 +223,8 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut EditorState) {
 
 /// To the start, previous key, play / pause, next key, and the playhead in seconds with its
 /// frame.
-fn transport_ui(ui: &mut egui::Ui, state: &mut EditorState, shot: &Shot) {
-    let fps = shot.frame_rate;
+fn transport_ui(ui: &mut egui::Ui, state: &mut EditorState, span: TimelineSpan) {
+    let fps = span.frame_rate;
     if ui.button("|<").on_hover_text("To the start").clicked() {
         set_time(state, 0.0);
     }
@@ -234,27 +245,32 @@ fn transport_ui(ui: &mut egui::Ui, state: &mut EditorState, shot: &Shot) {
     let mut time = state.playback.time_s;
     let frame = (time * fps).round() as u32;
     if ui
-        .add(egui::DragValue::new(&mut time).range(0.0..=shot.duration_s).speed(1.0 / fps).suffix(" s").max_decimals(3))
-        .on_hover_text("The playhead, seconds (Left/Right step a frame)")
+        .add(egui::DragValue::new(&mut time).range(0.0..=span.duration_s).speed(1.0 / fps).suffix(" s").max_decimals(3))
+        .on_hover_text("The playhead, seconds (of the sequence when one is open; Left/Right step a frame)")
         .changed()
     {
         set_time(state, time);
     }
-    ui.weak(format!("frame {frame} / {}", shot.frame_count().saturating_sub(1)));
-    if ui.button("Fit").on_hover_text("Zoom the timeline to the whole shot (Home over the timeline)").clicked() {
+    let last_frame = (span.duration_s * fps).round() as u32;
+    ui.weak(format!("frame {frame} / {last_frame}"));
+    if ui
+        .button("Fit")
+        .on_hover_text("Zoom the timeline to the whole shot or sequence (Home over the timeline)")
+        .clicked()
+    {
         state.timeline.fit_pending = true;
     }
 }
 
 /// Loop on / off and the loop range: In and Out at the playhead, Clear range.
-fn loop_range_ui(ui: &mut egui::Ui, state: &mut EditorState, shot: &Shot) {
-    let fps = shot.frame_rate;
+fn loop_range_ui(ui: &mut egui::Ui, state: &mut EditorState, span: TimelineSpan) {
+    let (fps, duration_s) = (span.frame_rate, span.duration_s);
     let t = &mut state.playback;
     ui.checkbox(&mut t.looping, "Loop").on_hover_text("Play the shot (or the loop range) over and over");
     let now = t.time_s;
     if ui.small_button("In").on_hover_text("Start the loop range at the playhead").clicked() {
-        let out = t.loop_range.map_or(shot.duration_s, |r| r.1).max(now + 1.0 / fps);
-        t.loop_range = Some((now, out.min(shot.duration_s)));
+        let out = t.loop_range.map_or(duration_s, |r| r.1).max(now + 1.0 / fps);
+        t.loop_range = Some((now, out.min(duration_s)));
     }
     if ui.small_button("Out").on_hover_text("End the loop range at the playhead").clicked() {
         let start = t.loop_range.map_or(0.0, |r| r.0).min(now - 1.0 / fps).max(0.0);
@@ -302,7 +318,7 @@ fn selection_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         ui.add(egui::DragValue::new(&mut state.timeline.retime_factor).range(0.05..=20.0).speed(0.01).prefix("× "))
             .on_hover_text("Retime factor: scales the selection's timing around the playhead");
         if ui.button("Retime").clicked() {
-            let (pivot, factor) = (state.playback.time_s, state.timeline.retime_factor);
+            let (pivot, factor) = (state.shot_time_s(), state.timeline.retime_factor);
             let mut moved = Vec::new();
             state.session.end_gesture();
             state.session.edit_shot("Retime keys", |shot| moved = edit::retime_keys(shot, &selection, pivot, factor));

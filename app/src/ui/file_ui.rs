@@ -30,6 +30,9 @@ pub enum PathPurpose {
     SaveShotAs,
     ExportGame,
     Compare,
+    OpenSequence,
+    SaveSequenceAs,
+    AddCut,
 }
 
 impl PathPurpose {
@@ -40,15 +43,27 @@ impl PathPurpose {
             PathPurpose::SaveShotAs => "Save shot as",
             PathPurpose::ExportGame => "Export for game",
             PathPurpose::Compare => "Compare with look",
+            PathPurpose::OpenSequence => "Open sequence",
+            PathPurpose::SaveSequenceAs => "Save sequence as",
+            PathPurpose::AddCut => "Add a shot to the sequence",
         }
     }
     fn button(self) -> &'static str {
         match self {
-            PathPurpose::Open => "Open",
-            PathPurpose::SaveAs | PathPurpose::SaveShotAs => "Save",
+            PathPurpose::Open | PathPurpose::OpenSequence => "Open",
+            PathPurpose::SaveAs | PathPurpose::SaveShotAs | PathPurpose::SaveSequenceAs => "Save",
             PathPurpose::ExportGame => "Export",
             PathPurpose::Compare => "Compare",
+            PathPurpose::AddCut => "Add",
         }
+    }
+
+    /// Whether the dialog names a file to write (else one to read).
+    fn saves(self) -> bool {
+        matches!(
+            self,
+            PathPurpose::SaveAs | PathPurpose::SaveShotAs | PathPurpose::ExportGame | PathPurpose::SaveSequenceAs
+        )
     }
 }
 
@@ -215,11 +230,10 @@ impl FileUi {
             };
         }
         if name.ends_with(".shot.ron") {
-            self.say(
-                StatusKind::Error,
-                format!("{}: shots open with story mode, which this build does not have yet.", path.display()),
-            );
-            return false;
+            return self.open_shot_path(state, path);
+        }
+        if name.ends_with(".sequence.ron") {
+            return self.open_sequence_path(state, path);
         }
         match state.session.open(path) {
             Ok(warnings) => {
@@ -333,6 +347,18 @@ impl FileUi {
             (PathPurpose::SaveShotAs, _) if state.session.shot_file.path.is_some() => {
                 state.session.shot_file.path.as_ref().map(|p| p.display().to_string()).unwrap_or_default()
             }
+            (PathPurpose::SaveSequenceAs | PathPurpose::AddCut | PathPurpose::OpenSequence, _)
+                if state.session.sequence_file.path.is_some() || state.session.shot_file.path.is_some() =>
+            {
+                let path = state.session.sequence_file.path.clone().or(state.session.shot_file.path.clone());
+                let path = path.unwrap_or_default();
+                match purpose {
+                    PathPurpose::SaveSequenceAs if state.session.sequence_file.path.is_some() => {
+                        path.display().to_string()
+                    }
+                    _ => path.parent().map(|d| format!("{}/", d.display())).unwrap_or_default(),
+                }
+            }
             (PathPurpose::ExportGame, Some(p)) => {
                 let name =
                     p.file_name().map(|n| n.to_string_lossy().replace(".look.ron", ".game.ron")).unwrap_or_default();
@@ -374,6 +400,15 @@ impl FileUi {
             },
             PathPurpose::ExportGame => self.export_to(state, path),
             PathPurpose::Compare => self.compare_with(state, path),
+            PathPurpose::OpenSequence => {
+                if self.open_sequence_path(state, path) {
+                    Ok(())
+                } else {
+                    Err(self.status.clone().map(|(_, m)| m).unwrap_or_default())
+                }
+            }
+            PathPurpose::SaveSequenceAs => self.save_sequence_to(state, path),
+            PathPurpose::AddCut => self.add_cut_path(state, path),
         }
     }
 
@@ -468,6 +503,8 @@ impl FileUi {
         if ui.button("Save Shot As…").on_hover_text("Save the story-mode shot (.shot.ron)").clicked() {
             self.ask_path(state, PathPurpose::SaveShotAs);
         }
+        ui.separator();
+        self.sequence_menu_ui(ui, state);
         let can_revert = state.session.file.path.is_some() && state.session.is_dirty();
         if ui
             .add_enabled(can_revert, egui::Button::new("Revert"))
@@ -842,15 +879,14 @@ fn spawn_native_dialog(purpose: PathPurpose, start: &str) -> std::sync::mpsc::Re
         }
         dialog = match purpose {
             PathPurpose::ExportGame => dialog.add_filter("Game export", &["ron"]),
+            PathPurpose::OpenSequence | PathPurpose::SaveSequenceAs => dialog.add_filter("Sequence", &["ron"]),
+            PathPurpose::AddCut => dialog.add_filter("Shot", &["ron"]),
             _ => dialog.add_filter("Look preset", &["ron"]).add_filter("glTF scene", &["gltf", "glb"]),
         };
         if let Some(name) = &name {
             dialog = dialog.set_file_name(name);
         }
-        let answer = match purpose {
-            PathPurpose::SaveAs | PathPurpose::SaveShotAs | PathPurpose::ExportGame => dialog.save_file(),
-            PathPurpose::Open | PathPurpose::Compare => dialog.pick_file(),
-        };
+        let answer = if purpose.saves() { dialog.save_file() } else { dialog.pick_file() };
         let _ = tx.send(answer);
     };
     if cfg!(target_os = "macos") {

@@ -18,6 +18,7 @@ pub mod lighting_panel;
 pub mod log_panel;
 pub mod pass_costs;
 pub mod scene_panel;
+pub mod sequence_menu;
 pub mod ssao_panel;
 pub mod stats_panel;
 pub mod timing_panel;

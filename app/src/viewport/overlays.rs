@@ -109,7 +109,7 @@ pub(super) fn camera_path_gizmo(painter: &egui::Painter, rect: Rect, state: &Edi
             painter.circle_stroke(p, 5.0, egui::Stroke::new(2.0, Color32::from_rgb(255, 200, 60)));
         }
     }
-    if let Some(p) = shot.camera_at(state.playback.time_s).and_then(|c| project(c.eye)) {
+    if let Some(p) = shot.camera_at(state.shot_time_s()).and_then(|c| project(c.eye)) {
         painter.circle_filled(p, 4.0, Color32::from_rgb(255, 90, 70));
     }
 }

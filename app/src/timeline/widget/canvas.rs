@@ -10,10 +10,10 @@
 use egui::{Color32, CursorIcon, PointerButton, Pos2, Rect, Sense, Stroke, StrokeKind, Vec2};
 
 use super::{
-    DIAMOND, Drag, NAMES_WIDTH, PLAYHEAD_COLOR, ROW_HEIGHT, RULER_HEIGHT, SELECTED_COLOR, SNAP_POINTS, TimelineUi,
-    key_at, set_time, snap_to_frame,
+    CUT_COLOR, DIAMOND, Drag, NAMES_WIDTH, PLAYHEAD_COLOR, ROW_HEIGHT, RULER_HEIGHT, SELECTED_COLOR, SNAP_POINTS,
+    TimelineUi, key_at, set_time, snap_to_frame,
 };
-use crate::state::EditorState;
+use crate::state::{EditorState, TimelineSpan};
 use crate::timeline::curve::Interpolation;
 use crate::timeline::edit::{self, KeyRef, TrackRef};
 use crate::timeline::shot::Shot;
@@ -32,6 +32,8 @@ struct Canvas {
     view_start_s: f32,
     /// Points per second.
     px_per_s: f32,
+    /// The timeline's time (the sequence's, with one open) minus this is the edited shot's.
+    shot_offset_s: f32,
 }
 
 impl Canvas {
@@ -43,6 +45,16 @@ impl Canvas {
         self.view_start_s + (x - self.area.left()) / self.px_per_s
     }
 
+    /// Where a key at shot time `t` is drawn.
+    fn key_x(&self, t: f32) -> f32 {
+        self.x_of(t + self.shot_offset_s)
+    }
+
+    /// The shot time at `x`.
+    fn key_t(&self, x: f32) -> f32 {
+        self.t_of(x) - self.shot_offset_s
+    }
+
     /// Track row `i`, below the ruler.
     fn row_rect(&self, i: usize) -> Rect {
         Rect::from_min_size(
@@ -52,18 +64,25 @@ impl Canvas {
     }
 }
 
+/// Zoom to the whole shot (or sequence) when asked (`fit_pending`), before the sequence
+/// track and the canvas draw with the view.
+pub(super) fn fit_if_asked(ui: &egui::Ui, state: &mut EditorState) {
+    if state.timeline.fit_pending {
+        let width = ui.available_width() - NAMES_WIDTH;
+        (state.timeline.view_start_s, state.timeline.px_per_s) = fit_view(state.span().duration_s, width);
+        state.timeline.fit_pending = false;
+    }
+}
+
 pub(super) fn canvas_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     let shot = state.session.shot().clone();
+    let span = state.span();
     let rows = edit::tracks(&shot);
     let height = RULER_HEIGHT + ROW_HEIGHT * rows.len().max(3) as f32 + 4.0;
     let (outer, response) = ui.allocate_exact_size(Vec2::new(ui.available_width(), height), Sense::click_and_drag());
     response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Timeline"));
     let painter = ui.painter_at(outer);
     let area = Rect::from_min_max(Pos2::new(outer.left() + NAMES_WIDTH, outer.top()), outer.max);
-    if state.timeline.fit_pending {
-        (state.timeline.view_start_s, state.timeline.px_per_s) = fit_view(shot.duration_s, area.width());
-        state.timeline.fit_pending = false;
-    }
     let tl = &state.timeline;
     let canvas = Canvas {
         outer,
@@ -72,9 +91,11 @@ pub(super) fn canvas_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         ruler: Rect::from_min_size(area.min, Vec2::new(area.width(), RULER_HEIGHT)),
         view_start_s: tl.view_start_s,
         px_per_s: tl.px_per_s,
+        shot_offset_s: span.shot_offset_s,
     };
     let visuals = ui.visuals().clone();
-    paint_ruler(&painter, &canvas, &visuals, &shot, state.playback.loop_range);
+    paint_ruler(&painter, &canvas, &visuals, span, state.playback.loop_range);
+    paint_cuts(&painter, &canvas, state);
     let rects = paint_rows(&painter, &canvas, &visuals, &shot, &rows, &tl.selection);
     paint_playhead(&painter, &canvas, state.playback.time_s);
     state.timeline.ruler_rect = Some(canvas.ruler);
@@ -86,12 +107,12 @@ pub(super) fn canvas_ui(ui: &mut egui::Ui, state: &mut EditorState) {
     if response.dragged()
         && let Some(p) = pointer
     {
-        continue_drag(&response, &painter, &canvas, &shot, &rows, p, state);
+        continue_drag(&response, &painter, &canvas, (&shot, span), &rows, p, state);
     }
     if response.drag_stopped() {
         finish_drag(pointer, &rects, state);
     }
-    click(&response, &canvas, &rects, &shot, state);
+    click(&response, &canvas, &rects, span, state);
     key_menu(&response, state);
 }
 
@@ -101,13 +122,14 @@ fn paint_ruler(
     painter: &egui::Painter,
     canvas: &Canvas,
     visuals: &egui::Visuals,
-    shot: &Shot,
+    span: TimelineSpan,
     loop_range: Option<(f32, f32)>,
 ) {
     let (area, ruler) = (canvas.area, canvas.ruler);
+    let fps = span.frame_rate;
     painter.rect_filled(canvas.outer, 2.0, visuals.extreme_bg_color);
     painter.rect_filled(ruler, 0.0, visuals.faint_bg_color);
-    let (start_x, end_x) = (canvas.x_of(0.0), canvas.x_of(shot.duration_s));
+    let (start_x, end_x) = (canvas.x_of(0.0), canvas.x_of(span.duration_s));
     painter.rect_filled(
         Rect::from_min_max(
             Pos2::new(start_x.max(area.left()), area.top() + RULER_HEIGHT),
@@ -120,7 +142,7 @@ fn paint_ruler(
         .into_iter()
         .find(|s| s * canvas.px_per_s >= 60.0)
         .unwrap_or(120.0);
-    let frame_px = canvas.px_per_s / shot.frame_rate;
+    let frame_px = canvas.px_per_s / fps;
     let first = (canvas.t_of(area.left()) / step_s).floor() as i64;
     let last = (canvas.t_of(area.right()) / step_s).ceil() as i64;
     for i in first..=last {
@@ -130,7 +152,7 @@ fn paint_ruler(
             [Pos2::new(x, ruler.top() + 12.0), Pos2::new(x, area.bottom())],
             Stroke::new(1.0, visuals.weak_text_color().gamma_multiply(0.35)),
         );
-        let frame = (t * shot.frame_rate).round() as i64;
+        let frame = (t * fps).round() as i64;
         painter.text(
             Pos2::new(x + 3.0, ruler.top() + 2.0),
             egui::Align2::LEFT_TOP,
@@ -140,10 +162,10 @@ fn paint_ruler(
         );
     }
     if frame_px >= 5.0 {
-        let f0 = (canvas.t_of(area.left()) * shot.frame_rate).floor() as i64;
-        let f1 = (canvas.t_of(area.right()) * shot.frame_rate).ceil() as i64;
+        let f0 = (canvas.t_of(area.left()) * fps).floor() as i64;
+        let f1 = (canvas.t_of(area.right()) * fps).ceil() as i64;
         for f in f0..=f1 {
-            let x = canvas.x_of(f as f32 / shot.frame_rate);
+            let x = canvas.x_of(f as f32 / fps);
             painter.line_segment(
                 [Pos2::new(x, ruler.bottom() - 5.0), Pos2::new(x, ruler.bottom())],
                 Stroke::new(1.0, visuals.weak_text_color()),
@@ -189,7 +211,7 @@ fn paint_rows(
         );
         for (index, t) in edit::key_times(shot, track).into_iter().enumerate() {
             let key = KeyRef { track: track.clone(), index };
-            let c = Pos2::new(canvas.x_of(t), r.center().y);
+            let c = Pos2::new(canvas.key_x(t), r.center().y);
             if c.x < area.left() - DIAMOND || c.x > area.right() + DIAMOND {
                 continue;
             }
@@ -208,6 +230,32 @@ fn paint_rows(
         }
     }
     rects
+}
+
+/// With a sequence open: a cut line at every cut, and the rows outside the edited cut
+/// shaded (its keys there are not seen in the sequence).
+fn paint_cuts(painter: &egui::Painter, canvas: &Canvas, state: &EditorState) {
+    let Some(sequence) = &state.session.document().sequence else { return };
+    let rows = Rect::from_min_max(Pos2::new(canvas.area.left(), canvas.ruler.bottom()), canvas.area.max);
+    let spans = sequence.cut_spans_s();
+    let (start, length) = spans[sequence.editing];
+    let shade = Color32::from_black_alpha(90);
+    let (a, b) = (
+        canvas.x_of(start).clamp(rows.left(), rows.right()),
+        canvas.x_of(start + length).clamp(rows.left(), rows.right()),
+    );
+    painter.rect_filled(Rect::from_min_max(rows.min, Pos2::new(a, rows.bottom())), 0.0, shade);
+    painter.rect_filled(Rect::from_min_max(Pos2::new(b, rows.top()), rows.max), 0.0, shade);
+    for (start, length) in spans {
+        for x in [canvas.x_of(start), canvas.x_of(start + length)] {
+            if x >= rows.left() && x <= rows.right() {
+                painter.line_segment(
+                    [Pos2::new(x, canvas.area.top()), Pos2::new(x, rows.bottom())],
+                    Stroke::new(1.5, CUT_COLOR),
+                );
+            }
+        }
+    }
 }
 
 /// The playhead: a line over the rows with a handle on the ruler.
@@ -280,7 +328,7 @@ fn start_drag(
         let origin =
             state.timeline.selection.iter().filter_map(|k| Some((k.clone(), edit::key_time(shot, k)?))).collect();
         state.session.end_gesture();
-        Drag::Keys { origin, grab_s: canvas.t_of(p.x) }
+        Drag::Keys { origin, grab_s: canvas.key_t(p.x) }
     } else {
         if !shift {
             state.timeline.selection.clear();
@@ -295,14 +343,14 @@ fn continue_drag(
     response: &egui::Response,
     painter: &egui::Painter,
     canvas: &Canvas,
-    shot: &Shot,
+    (shot, span): (&Shot, TimelineSpan),
     rows: &[TrackRef],
     p: Pos2,
     state: &mut EditorState,
 ) {
     let fps = shot.frame_rate;
     match state.timeline.drag.clone() {
-        Some(Drag::Scrub) => set_time(state, snap_to_frame(canvas.t_of(p.x), fps, shot.duration_s)),
+        Some(Drag::Scrub) => set_time(state, snap_to_frame(canvas.t_of(p.x), span.frame_rate, span.duration_s)),
         Some(Drag::Pan { start_s }) => {
             let total = response.total_drag_delta().unwrap_or_default();
             state.timeline.view_start_s = start_s - total.x / canvas.px_per_s;
@@ -329,10 +377,10 @@ fn continue_drag(
                 })
                 .filter(|(k, _)| !moving.contains(&k))
                 .map(|(_, t)| t)
-                .chain(std::iter::once(state.playback.time_s))
+                .chain(std::iter::once(state.shot_time_s()))
                 .collect();
             let anchor = origin.first().map(|(_, t)| *t).unwrap_or(0.0);
-            let wanted = anchor + canvas.t_of(p.x) - grab_s;
+            let wanted = anchor + canvas.key_t(p.x) - grab_s;
             let delta = snap_key_time(wanted, &others, canvas.px_per_s, fps, shot.duration_s) - anchor;
             let moves: Vec<(KeyRef, f32)> = origin.iter().map(|(k, t)| (k.clone(), t + delta)).collect();
             // Apply to the shot as it was when the drag began (so keys never merge mid-drag).
@@ -380,13 +428,19 @@ fn finish_drag(pointer: Option<Pos2>, rects: &[(KeyRef, Rect)], state: &mut Edit
 /// A click on the ruler moves the playhead; on a key it selects it (Shift adds); elsewhere
 /// it clears the selection (unless Shift). A right-click on an unselected key selects it
 /// alone, for its context menu.
-fn click(response: &egui::Response, canvas: &Canvas, rects: &[(KeyRef, Rect)], shot: &Shot, state: &mut EditorState) {
+fn click(
+    response: &egui::Response,
+    canvas: &Canvas,
+    rects: &[(KeyRef, Rect)],
+    span: TimelineSpan,
+    state: &mut EditorState,
+) {
     let shift = response.ctx.input(|i| i.modifiers.shift);
     if response.clicked()
         && let Some(p) = response.interact_pointer_pos()
     {
         if canvas.ruler.contains(p) {
-            set_time(state, snap_to_frame(canvas.t_of(p.x), shot.frame_rate, shot.duration_s));
+            set_time(state, snap_to_frame(canvas.t_of(p.x), span.frame_rate, span.duration_s));
         } else if let Some(key) = key_at(rects, p) {
             if !shift {
                 state.timeline.selection.clear();

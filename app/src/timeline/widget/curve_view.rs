@@ -43,7 +43,7 @@ pub(super) fn curve_view_ui(ui: &mut egui::Ui, state: &mut EditorState) {
         hi = hi.max(k.value);
     }
     let pad = ((hi - lo) * 0.15).max(0.05 * hi.abs().max(1.0));
-    let playhead = state.playback.time_s;
+    let playhead = state.shot_time_s();
     // As tall as the panel has room for, within reason (the panel scrolls below that).
     let height = (ui.available_height() - 8.0).clamp(90.0, 240.0);
     let response = Plot::new("timeline curves")
