@@ -46,6 +46,11 @@ if command -v montage >/dev/null; then
   echo screenshots/story-sequence-contact-sheet.png
 fi
 
+# The story room's look volumes in the volumes view: the warm corner's box (red) and its
+# blend band over the staircase; the cold doorway (green) lies behind the camera's edge.
+"$bin" render --scene story --volumes presets/story.volumes.ron --view volumes --size 1280x720 --out screenshots/story-volumes.png
+echo screenshots/story-volumes.png
+
 if ! command -v xvfb-run >/dev/null || ! command -v import >/dev/null || ! command -v xdotool >/dev/null; then
   echo "skipping the editor screenshots: install xvfb, xdotool and imagemagick" >&2
   exit 0
@@ -92,6 +97,25 @@ editor_shot "presets/story-dolly-rack-focus.shot.ron" screenshots/editor-story.p
     sleep 8
     xdotool key Up
     sleep 12"
+# The shipped sequence: the sequence track above the rows (three cuts), the playhead moved
+# on to the second cut (Up jumps to the edited shot's next key, 3 s: in the side push).
+editor_shot "presets/story-sequence.sequence.ron" screenshots/editor-sequence.png "
+    wid=\$(xdotool search --name lookdev | head -n 1)
+    xdotool windowfocus --sync \$wid
+    xdotool mousemove 1000 300 key Up
+    sleep 12"
+# The story room's look volumes, the warm corner selected (the Scene tab scrolled one notch
+# to its volumes): its box and blend band with the handles in the viewport, the Look tab on
+# its overrides; the camera stands in the cold doorway, so the picture is cold.
+editor_shot "story --volumes presets/story.volumes.ron" screenshots/editor-volumes.png "
+    wid=\$(xdotool search --name lookdev | head -n 1)
+    xdotool windowfocus --sync \$wid
+    xdotool mousemove 90 437 click 1
+    sleep 2
+    xdotool mousemove 250 540 click 5
+    sleep 2
+    xdotool mousemove 50 546 click 1
+    sleep 8"
 # The story scene in the heatmap view (the View tab's Debug view box, then heatmap), measured
 # once (Stats > Measure): the debug view pass costs what the view reads.
 editor_shot story screenshots/editor-heatmap.png "

@@ -5,7 +5,9 @@
 #                        Vulkan loader and the X11/xkbcommon libraries the editor window
 #                        opens with
 #   setup_machine test   the same, plus Xvfb and xdotool: one test runs the editor in a
-#                        real window on a virtual X server and types into it
+#                        real window on a virtual X server and types into it; and Slurm
+#                        with munge (slurmctld slurmd slurm-client munge): the farm test
+#                        runs a one-machine cluster (scripts/slurm-local.sh)
 #
 # Where something is missing and the machine has apt-get (as root, or with sudo), it says
 # what it installs and installs it; elsewhere it prints the exact command for that system
@@ -20,6 +22,11 @@ lookdev_have_lib() {
     ls "$dir/$1"* >/dev/null 2>&1 && return 0
   done
   return 1
+}
+
+lookdev_have_command() {
+  # A program on the PATH, or in the sbin folders (daemons live there, outside some PATHs).
+  command -v "$1" >/dev/null 2>&1 || [ -x "/usr/sbin/$1" ] || [ -x "/sbin/$1" ]
 }
 
 lookdev_have_vulkan_driver() {
@@ -53,6 +60,10 @@ setup_machine() {
   if [ "$purpose" = test ]; then
     command -v Xvfb >/dev/null 2>&1 || missing+=(xvfb)
     command -v xdotool >/dev/null 2>&1 || missing+=(xdotool)
+    lookdev_have_command munged || missing+=(munge)
+    lookdev_have_command slurmctld || missing+=(slurmctld)
+    lookdev_have_command slurmd || missing+=(slurmd)
+    lookdev_have_command sbatch || missing+=(slurm-client)
   fi
   if [ "$purpose" = run ] || [ "$purpose" = test ]; then
     lookdev_have_lib libX11.so.6 || missing+=(libx11-6)
@@ -90,17 +101,17 @@ setup_machine() {
   # Not Debian: the exact command for this system, then stop.
   local cmd
   if command -v dnf >/dev/null 2>&1; then
-    cmd="sudo dnf install -y xorg-x11-server-Xvfb xdotool mesa-vulkan-drivers vulkan-loader libX11 libX11-xcb libxkbcommon libxkbcommon-x11 libXcursor libXrandr libXi"
+    cmd="sudo dnf install -y xorg-x11-server-Xvfb xdotool mesa-vulkan-drivers vulkan-loader libX11 libX11-xcb libxkbcommon libxkbcommon-x11 libXcursor libXrandr libXi slurm slurm-slurmctld slurm-slurmd munge"
   elif command -v pacman >/dev/null 2>&1; then
-    cmd="sudo pacman -S --needed xorg-server-xvfb xdotool vulkan-swrast vulkan-icd-loader libx11 libxkbcommon libxkbcommon-x11 libxcursor libxrandr libxi"
+    cmd="sudo pacman -S --needed xorg-server-xvfb xdotool vulkan-swrast vulkan-icd-loader libx11 libxkbcommon libxkbcommon-x11 libxcursor libxrandr libxi slurm-llnl munge"
   elif command -v zypper >/dev/null 2>&1; then
-    cmd="sudo zypper install -y xvfb-run xdotool libvulkan_lvp libvulkan1 libX11-6 libX11-xcb1 libxkbcommon0 libxkbcommon-x11-0 libXcursor1 libXrandr2 libXi6"
+    cmd="sudo zypper install -y xvfb-run xdotool libvulkan_lvp libvulkan1 libX11-6 libX11-xcb1 libxkbcommon0 libxkbcommon-x11-0 libXcursor1 libXrandr2 libXi6 slurm munge"
   elif command -v apk >/dev/null 2>&1; then
     cmd="sudo apk add xvfb xdotool mesa-vulkan-swrast vulkan-loader libx11 libxkbcommon libxcursor libxrandr libxi"
   else
     cmd="install a Vulkan driver (Mesa's lavapipe on a machine without a GPU), the Vulkan loader and the X11/xkbcommon libraries with this system's package manager"
   fi
-  echo "lookdev: this machine lacks a Vulkan driver or the window libraries (Debian names: ${missing[*]})." >&2
+  echo "lookdev: this machine lacks a Vulkan driver, the window libraries or the test tools (Debian names: ${missing[*]})." >&2
   echo "  $cmd" >&2
   return 1
 }

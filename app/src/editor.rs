@@ -43,14 +43,15 @@ pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
     egui_wgpu::WgpuSetup::CreateNew(setup)
 }
 
-/// Open the editor window on `file` (game, story, a .gltf/.glb path or a .look.ron; the
-/// default scene when None), starting from the look preset `look` when given and comparing
-/// with `compare`, and run until it is closed. A scene or look that cannot be loaded is
+/// Open the editor window on `file` (game, story, a .gltf/.glb path, a .look.ron, a shot or
+/// a sequence; the default scene when None), starting from the look preset `look` when given,
+/// comparing with `compare` and with the look volumes `volumes`, and run until it is closed. A scene or look that cannot be loaded is
 /// reported before any window opens.
 pub fn run(
     file: Option<&str>,
     look: Option<&std::path::Path>,
     compare: Option<&std::path::Path>,
+    volumes: Option<&std::path::Path>,
 ) -> anyhow::Result<()> {
     // `lookdev FILE.look.ron` opens the look on the default scene; a shot or a sequence
     // opens on its own.
@@ -80,6 +81,12 @@ pub fn run(
         for warning in &warnings {
             eprintln!("lookdev: warning: {warning}");
         }
+    }
+    if let Some(path) = volumes {
+        for warning in state.session.open_volumes(path)? {
+            eprintln!("lookdev: warning: {warning}");
+        }
+        state.sync_shown();
     }
     if let Some(path) = compare {
         let loaded = lookdev_renderer::LookSettings::read(path)?;
@@ -458,6 +465,10 @@ impl eframe::App for EditorApp {
         for path in ui::KeyButtons::take_clicked(&ctx) {
             self.state.toggle_param_key(path);
         }
+        for path in ui::ParamRows::take_override_toggles(&ctx) {
+            self.state.toggle_override(path);
+            self.state.mark_changed();
+        }
         for path in ui::ParamRows::take_resets(&ctx) {
             let mut look = self.state.look().clone();
             if let Some(default) = lookdev_renderer::LookSettings::default().get(path) {
@@ -589,6 +600,7 @@ impl Tabs<'_> {
             Tab::Scene => self.changed |= ui::scene_panel::scene_ui(ui, state),
             Tab::View => self.changed |= ui::view_panel::view_ui(ui, state),
             Tab::Stats => {
+                self.files.render.progress_ui(ui);
                 let memory = self.viewport.renderer().target_memory();
                 self.changed |= ui::stats_panel::stats_ui(ui, state, &memory);
             }

@@ -10,9 +10,12 @@ pub mod document;
 pub mod editor;
 pub mod export;
 pub mod import_shot;
+pub mod render_job;
 pub mod scene_loading;
 pub mod state;
 pub mod timeline;
+pub mod volumes;
+pub mod watch;
 pub mod ui;
 pub mod viewport;
 

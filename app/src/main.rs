@@ -29,6 +29,11 @@ fn main() {
                     .map(|pair| print!("{}", cli::lights_pair::format_pair(&pair)))
             }
             None if bench.tiers => cli::bench_tiers(bench).map(|table| print!("{table}")),
+            None if bench.env_cost => cli::bench_environment(bench).map(|table| print!("{table}")),
+            None if bench.throughput.is_some() => {
+                let shot = bench.throughput.as_deref().unwrap_or(std::path::Path::new(""));
+                cli::bench_throughput(bench, shot).map(|table| print!("{table}"))
+            }
             None if bench.interactive => cli::bench_interactive(bench).map(|table| print!("{table}")),
             None if bench.view == cli::ALL_VIEWS => cli::bench_views(bench).map(|table| print!("{table}")),
             None => cli::bench(bench).map(|report| print!("{}", cli::format_report(&report))),
@@ -54,10 +59,18 @@ fn main() {
             Err(e) => Err(e),
         },
         Some(Command::Export(export)) => lookdev::export::export_command(export),
+        Some(Command::Farm(farm)) => cli::farm::farm(farm).map(|text| print!("{text}")),
+        Some(Command::LookAt(args)) => cli::look_at::look_at(args),
+        Some(Command::Turntable(turntable)) => cli::turntable::turntable(turntable).map(|text| print!("{text}")),
         Some(Command::ImportShot(import)) => {
             lookdev::import_shot::import_shot_command(import).map(|line| print!("{line}"))
         }
-        None => lookdev::editor::run(args.file.as_deref(), args.look.as_deref(), args.compare.as_deref()),
+        None => lookdev::editor::run(
+            args.file.as_deref(),
+            args.look.as_deref(),
+            args.compare.as_deref(),
+            args.volumes.as_deref(),
+        ),
     };
     if let Err(error) = result {
         eprintln!("lookdev: {error:#}");

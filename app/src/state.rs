@@ -267,6 +267,14 @@ pub struct EditorState {
     /// What the viewport shows and the panels edit: the document's look and free camera,
     /// or in story mode the shot sampled at the playhead (see [`EditorState::sync_shown`]).
     shown: (LookSettings, Camera),
+    /// What the viewport renders: the shown look with the volumes blended at the camera.
+    rendered: LookSettings,
+    /// With a volume selected: the look the panels show and edit (the shown look with the
+    /// volume's overrides at full strength).
+    volume_look: Option<LookSettings>,
+    /// The look volume the Scene tab selected: the viewport draws its handles and the Look
+    /// tab edits its overrides.
+    pub selected_volume: Option<usize>,
     /// Counts changes of what is drawn besides the document (the debug view).
     view_revision: u64,
     seen_view: DebugView,
@@ -318,6 +326,9 @@ impl EditorState {
             game_mode: false,
             game_camera: GameCamera::for_scene(&scene),
             shown: (LookSettings::default(), camera),
+            rendered: LookSettings::default(),
+            volume_look: None,
+            selected_volume: None,
             scene,
             view_revision: 0,
             seen_view: DebugView::Final,
@@ -331,10 +342,22 @@ impl EditorState {
         self
     }
 
-    /// The look the panels show and the viewport renders: the document's look, or in story
-    /// mode that look with the shot's keyed parameters at the playhead.
+    /// The look the panels show and edit: the document's look, or in story mode that look
+    /// with the shot's keyed parameters at the playhead; with a volume selected, that look
+    /// with the volume's overrides.
     pub fn look(&self) -> &LookSettings {
-        &self.shown.0
+        self.volume_look.as_ref().unwrap_or(&self.shown.0)
+    }
+
+    /// The look the viewport renders: [`EditorState::look`]'s (the volume's aside) with the
+    /// look volumes blended at the camera.
+    pub fn rendered_look(&self) -> &LookSettings {
+        &self.rendered
+    }
+
+    /// The selected volume, if any.
+    pub fn volume(&self) -> Option<&crate::volumes::LookVolume> {
+        self.selected_volume.and_then(|i| self.session.document().volumes.volumes.get(i))
     }
 
     /// The camera the viewport looks through: the free camera, or in story mode the shot's
@@ -433,6 +456,7 @@ impl EditorState {
     /// editor also calls it once per frame (the session can be edited directly).
     pub fn sync_shown(&mut self) {
         let doc = self.session.document();
+        let mut keyed = Vec::new();
         self.shown = if self.game_mode {
             (doc.look.clone(), self.game_camera.camera())
         } else if self.playback.story_mode {
@@ -441,16 +465,28 @@ impl EditorState {
                 None => doc.shot.sample(self.playback.time_s, &doc.story_look, &doc.camera),
             };
             let camera = if self.through_shot_camera() { sample.camera } else { doc.camera };
+            keyed = sample.keyed;
             (sample.look, camera)
         } else {
             (doc.look.clone(), doc.camera)
         };
+        let volumes = &doc.volumes.volumes;
+        // A shot may key the volumes' weights (`volumes.NAME.weight`).
+        let weighted = crate::volumes::with_keyed_weights(volumes, &keyed);
+        self.rendered = crate::volumes::blend(&self.shown.0, &weighted, self.shown.1.eye);
+        if self.selected_volume.is_some_and(|i| i >= volumes.len()) {
+            self.selected_volume = None;
+        }
+        self.volume_look = self.selected_volume.map(|i| crate::volumes::with_overrides(&self.shown.0, &volumes[i]));
     }
 
     /// Replace the shown look (an undo step named after what changed). In story mode a
     /// keyable parameter that is animated (or any keyable one with auto-key on) gets a key
     /// at the playhead; everything else edits the look the shot starts from.
     pub fn set_look(&mut self, look: LookSettings) -> bool {
+        if let Some(i) = self.selected_volume {
+            return self.set_volume_look(i, &look);
+        }
         let shown = self.shown.0.clone();
         let diffs = shown.diff(&look);
         if diffs.is_empty() {
@@ -477,6 +513,68 @@ impl EditorState {
         };
         self.sync_shown();
         changed
+    }
+
+    /// A volume's look edited: every overridden parameter that changed takes its new value
+    /// (one undo step per gesture); parameters it does not override stay as they are.
+    fn set_volume_look(&mut self, i: usize, look: &LookSettings) -> bool {
+        let before = self.look().clone();
+        let diffs = before.diff(look);
+        let Some(volume) = self.session.document().volumes.volumes.get(i) else { return false };
+        let name = format!("Edit volume {}: {}", volume.name, crate::document::look_change_name(&before, look));
+        let changed = self.session.edit_volumes(&name, |set| {
+            let volume = &mut set.volumes[i];
+            for d in &diffs {
+                if let Some(value) = volume.overrides.get_mut(d.param.path) {
+                    *value = crate::volumes::Override::of(&d.theirs);
+                }
+            }
+        });
+        self.sync_shown();
+        changed
+    }
+
+    /// Override `path` in the selected volume with its value now (or stop overriding it).
+    pub fn toggle_override(&mut self, path: &str) -> bool {
+        let Some(i) = self.selected_volume else { return false };
+        let Some(value) = self.look().get(path) else { return false };
+        let Some(volume) = self.session.document().volumes.volumes.get(i) else { return false };
+        let overridden = volume.overrides.contains_key(path);
+        let label = LookSettings::param(path).map(crate::document::param_step_name).unwrap_or_default();
+        let verb = if overridden { "Stop overriding" } else { "Override" };
+        let name = format!("{verb} {label} in {}", volume.name);
+        self.session.end_gesture();
+        let changed = self.session.edit_volumes(&name, |set| {
+            let overrides = &mut set.volumes[i].overrides;
+            if overridden {
+                overrides.remove(path);
+            } else {
+                overrides.insert(path.to_string(), crate::volumes::Override::of(&value));
+            }
+        });
+        self.session.end_gesture();
+        self.sync_shown();
+        changed
+    }
+
+    /// Story mode: key volume `name`'s weight at the playhead (the shot's track
+    /// `volumes.NAME.weight`), so the look changes over the shot's time too.
+    pub fn key_volume_weight(&mut self, name: &str, weight: f32) -> bool {
+        self.edit_cut_under_playhead();
+        let (path, t) = (crate::timeline::shot::volume_weight_path(name), self.shot_time_s());
+        self.session.end_gesture();
+        let step = format!("Key {name} weight");
+        let changed = self.session.edit_shot(&step, |shot| shot.set_param_key(&path, t, weight.clamp(0.0, 1.0)));
+        self.session.end_gesture();
+        self.playback.story_mode = true;
+        self.sync_shown();
+        changed
+    }
+
+    /// Each volume's influence at the camera now.
+    pub fn volume_influences(&self) -> Vec<f32> {
+        let eye = self.shown.1.eye;
+        self.session.document().volumes.volumes.iter().map(|v| v.influence(eye)).collect()
     }
 
     /// Set one parameter (clamped into its range) as [`EditorState::set_look`] would.
@@ -591,6 +689,41 @@ impl EditorState {
         self.scene = scene;
         self.scene_error = None;
         self.scene_revision += 1;
+    }
+
+    /// Load the scene again from its files (another program rewrote one), keeping the
+    /// camera and the selection. On failure the scene stays and the error is returned.
+    pub fn reload_scene(&mut self) -> Result<(), String> {
+        let name = self.scene_name().to_string();
+        let mut parts = name.split(lookdev_renderer::scene::SCENE_SEPARATOR);
+        let (mut scene, _) = self.load_or_keep(parts.next().unwrap_or_default())?;
+        for part in parts {
+            scene.merge(self.load_or_keep(part)?.0);
+        }
+        let camera = self.session.document().camera;
+        self.install_scene(&name, scene, camera);
+        if self.selected_light.is_some_and(|i| i >= self.scene.lights.len()) {
+            self.selected_light = None;
+        }
+        Ok(())
+    }
+
+    /// The files the scene was read from: each glTF part with its external buffers and
+    /// images (none for the built-in scenes).
+    pub fn scene_files(&self) -> Vec<std::path::PathBuf> {
+        let mut files = Vec::new();
+        for part in self.scene_name().split(lookdev_renderer::scene::SCENE_SEPARATOR) {
+            let lower = part.to_ascii_lowercase();
+            if !(lower.ends_with(".gltf") || lower.ends_with(".glb")) {
+                continue;
+            }
+            let path = std::path::PathBuf::from(part);
+            if let Ok(external) = lookdev_renderer::scene::gltf_import::external_files(&path) {
+                files.extend(external.into_iter().map(|f| f.path));
+            }
+            files.push(path);
+        }
+        files
     }
 
     /// Add a glTF file's contents to the scene, in the same world frame (a multi-part

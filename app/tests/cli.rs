@@ -385,9 +385,11 @@ fn a_look_with_missing_fields_loads_with_warnings_and_typos_are_named() {
     assert!(err.ends_with("unknown field `foacl_depth_m` in `dof`; did you mean `focal_depth_m`?"), "{err}");
 
     let newer = dir.join("newer.look.ron");
-    std::fs::write(&newer, text.replace("version: 4", "version: 9")).unwrap();
+    let current = format!("version: {},", lookdev_renderer::settings::LOOK_VERSION);
+    std::fs::write(&newer, text.replace(&current, "version: 9,")).unwrap();
     let err = run_err(lookdev().args(["diff"]).arg(&newer).arg(&newer));
-    assert!(err.contains("version = 9 is newer than this build of lookdev, which reads look versions 1 to 4"), "{err}");
+    let said = format!("which reads look versions 1 to {}", lookdev_renderer::settings::LOOK_VERSION);
+    assert!(err.contains("version = 9 is newer than this build of lookdev") && err.contains(&said), "{err}");
 }
 
 #[test]

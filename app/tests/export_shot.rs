@@ -67,7 +67,7 @@ fn bad_arguments_are_one_sentence() {
     let look = Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets/warm-dusk.look.ron");
     let line =
         run_err(lookdev().args(["export", "--shot"]).arg(story_shot()).arg("--look").arg(&look).arg("--out").arg(&out));
-    assert_eq!(line, "lookdev: give either --look or --shot to export, not both");
+    assert_eq!(line, "lookdev: give only one of --look, --shot and --sequence to export");
 
     let line = run_err(lookdev().args(["export", "--shot"]).arg(dir.join("missing.shot.ron")).arg("--out").arg(&out));
     assert!(line.contains("missing.shot.ron"), "{line}");

@@ -1,7 +1,9 @@
 //! Renders that survive a kill (issue 29): a 60-frame sequence render SIGKILLed at 20
 //! moments and resumed after each ends as a folder equal, byte for byte, to an uninterrupted
 //! render's (frames and frames.jsonl), with no frame rendered more than twice; `--chunk K/N`
-//! parts together render the range once; `--format exr` frames hold the scene-linear HDR.
+//! parts together render the range once; `--format exr` frames hold the scene-linear HDR, as
+//! half floats unless `--exr-depth float` asks (recorded, so a resume at the other depth
+//! renders the frames again).
 
 mod common;
 
@@ -169,5 +171,69 @@ fn exr_frames_hold_the_scene_linear_image_of_a_single_render() {
     assert_eq!(std::fs::read(dir.join("frame-00005.exr")).unwrap(), std::fs::read(&single).unwrap());
     let record = std::fs::read_to_string(dir.join("frames.jsonl")).unwrap();
     assert!(record.contains("\"format\":\"exr\"") && record.contains("frame-00004.exr"), "{record}");
+    // A single render takes --exr-depth too: float holds the same values in twice the bytes.
+    let float = dir.join("single-float.exr");
+    let single_args = ["render", "--shot", &shot, "--time", "0.5", "--size", "64x36"];
+    run_ok(lookdev().args(single_args).args(["--exr-depth", "float", "--out"]).arg(&float));
+    assert!(std::fs::read(&float).unwrap().len() > std::fs::read(&single).unwrap().len());
+    let decoded = |path: &Path| image::open(path).unwrap().to_rgba32f().into_raw();
+    for (h, f) in decoded(&single).iter().zip(decoded(&float)) {
+        assert!((h - f).abs() <= 1e-3 * f.abs().max(6.1e-5), "half {h} against float {f}");
+    }
+    // Equal, with depth of field off too (read from the HDR target) and in the lighting view.
+    for (i, extra) in [["--tier", "low"], ["--view", "lighting"]].into_iter().enumerate() {
+        let at = |depth: &str| {
+            let out = dir.join(format!("other-{i}-{depth}.exr"));
+            let args = ["render", "--scene", "game", "--size", "48x32", "--exr-depth", depth];
+            run_ok(lookdev().args(args).args(extra).arg("--out").arg(&out));
+            decoded(&out)
+        };
+        assert_eq!(at("half"), at("float"), "{extra:?}");
+    }
+    let err = run_err(lookdev().args(single_args).args(["--exr-depth", "half", "--out"]).arg(dir.join("x.png")));
+    assert!(err.contains("--exr-depth") && err.contains("is a PNG"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn exr_depth_is_recorded_and_a_resume_at_the_other_depth_renders_again() {
+    let dir = out_dir("exr-depth");
+    let log = dir.with_extension("log");
+    let _ = std::fs::remove_file(&log);
+    let mut args = render_args(&dir);
+    args[4] = "2..3".into();
+    args.extend(["--format", "exr"].map(String::from));
+    let frame = dir.join("frame-00002.exr");
+    let rendered = || std::fs::read_to_string(&log).unwrap_or_default();
+    // The final view's EXR frames are half floats unless asked otherwise.
+    run_ok(lookdev().args(&args).env("LOOKDEV_RENDER_LOG", &log));
+    let record = std::fs::read_to_string(dir.join("frames.jsonl")).unwrap();
+    assert_eq!(record.matches("\"exr_depth\":\"half\"").count(), 2, "{record}");
+    let half_bytes = std::fs::read(&frame).unwrap().len();
+    let half = image::open(&frame).unwrap().to_rgba32f().into_raw();
+    run_ok(lookdev().args(&args).arg("--resume").env("LOOKDEV_RENDER_LOG", &log));
+    assert_eq!(rendered(), "2\n3\n", "a resume at the same depth keeps the frames");
+    // At the other depth every frame is rendered again.
+    let float_args: Vec<&str> = ["--exr-depth", "float", "--resume"].to_vec();
+    run_ok(lookdev().args(&args).args(&float_args).env("LOOKDEV_RENDER_LOG", &log));
+    assert_eq!(rendered(), "2\n3\n2\n3\n", "a resume at another depth renders them again");
+    let record = std::fs::read_to_string(dir.join("frames.jsonl")).unwrap();
+    assert_eq!(record.matches("\"exr_depth\":\"float\"").count(), 2, "{record}");
+    let float = image::open(&frame).unwrap().to_rgba32f().into_raw();
+    assert!(std::fs::read(&frame).unwrap().len() > half_bytes, "float frames are the larger");
+    assert_eq!(half.len(), float.len());
+    let worst = half.iter().zip(&float).map(|(h, f)| (h - f).abs() / f.abs().max(6.1e-5)).fold(0.0f32, f32::max);
+    assert!(worst <= 1e-3, "the half frame is within half precision of the float one (worst {worst})");
+    // In fact equal: the renderer holds the HDR image in half floats, and the half frame is
+    // read straight from it while the float one comes through the data pass.
+    assert_eq!(half, float, "the half frame holds exactly the float frame's values");
+    // A record from before depths were recorded (no exr_depth) was a float frame.
+    std::fs::write(dir.join("frames.jsonl"), record.replace(",\"exr_depth\":\"float\"", "")).unwrap();
+    run_ok(lookdev().args(&args).args(&float_args).env("LOOKDEV_RENDER_LOG", &log));
+    assert_eq!(rendered(), "2\n3\n2\n3\n", "an older EXR record counts as float");
+    // --exr-depth needs EXR frames.
+    let err = run_err(lookdev().args(&args[..args.len() - 2]).args(["--exr-depth", "half"]));
+    assert!(err.contains("--exr-depth") && err.contains("--format exr"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+    let _ = std::fs::remove_file(&log);
 }

@@ -56,6 +56,25 @@ struct Tone {
     _pad2: u32,
 };
 
+// Image-based lighting (uniforms.rs `EnvironmentUniform`, environment_read.wgsl).
+struct Environment {
+    // 1 = the environment lights the frame; 0 = the flat ambient (`ambient`).
+    on: f32,
+    // 2^environment.intensity_ev.
+    intensity: f32,
+    // The HDRI's rotation about +Y (environment.rotation_deg), as its cosine and sine.
+    rotation_cos: f32,
+    rotation_sin: f32,
+    // environment_read.wgsl BACKGROUND_*: sharp, blurred or the flat colour.
+    background: u32,
+    // The blurred background's perceptual roughness.
+    background_roughness: f32,
+    // The source cube's mip whose texels are about one screen pixel wide (the sharp background).
+    background_source_lod: f32,
+    // The specular cube's last level, whose roughness is 1.
+    specular_max_lod: f32,
+};
+
 // The per-frame uniform block (uniforms.rs `FrameUniforms`): the view, then the lighting
 // and each effect's block, every member named.
 struct Frame {
@@ -93,6 +112,7 @@ struct Frame {
     shadows: Shadows,
     ao: Ao,
     tone: Tone,
+    environment: Environment,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;

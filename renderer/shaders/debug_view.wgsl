@@ -1,6 +1,6 @@
 // debug_view.wgsl — the debug views that replace the output: G-buffer channels, the
 // position-reconstruction error, the light-overlap heatmap with its legend, the sun's shadow
-// term and the shadow map itself. `debug_display_fs` writes a picture for the sRGB output;
+// term and the shadow map itself, the look volumes' shapes. `debug_display_fs` writes a picture for the sRGB output;
 // `debug_data_fs` writes the view's raw values (metres, vectors, counts) to an RGBA32F target
 // for EXR export and tests.
 
@@ -16,6 +16,33 @@
 @group(2) @binding(6) var<uniform> dof: Dof;
 @group(2) @binding(7) var dof_blurred: texture_2d<f32>;
 @group(2) @binding(8) var dof_hdr: texture_2d<f32>;
+
+// The look volumes' shapes for the `volumes` view (volume_shapes.rs `VolumeShapesUniform`,
+// whose module doc says what the view draws; its functions are the CPU reference).
+struct VolumeShapeData {
+    center: vec3<f32>,
+    // 1 for a sphere (its radius in half_extents_m.x), 0 for a box.
+    is_sphere: f32,
+    half_extents_m: vec3<f32>,
+    blend_distance_m: f32,
+    // World to the box's local axes, a unit quaternion (xyzw).
+    local_from_world: vec4<f32>,
+    // The volume's colour, sRGB-encoded (rgb).
+    color: vec4<f32>,
+};
+
+const MAX_VOLUME_SHAPES: u32 = 16u;
+
+struct VolumeShapes {
+    // How many of `shapes` are set; a band pixel's colour strength at falloff 1.
+    count: u32,
+    band_strength: f32,
+    _pad0: u32,
+    _pad1: u32,
+    shapes: array<VolumeShapeData, MAX_VOLUME_SHAPES>,
+};
+
+@group(2) @binding(9) var<uniform> volumes: VolumeShapes;
 
 // VIEW_* ids: generated from `DebugView::ALL` (views.rs `wgsl_view_ids`), prepended by shader.rs.
 
@@ -52,6 +79,51 @@ fn blurred_ao(uv: vec2<f32>) -> vec3<f32> {
         return reduced_ao(ao_raw, uv);
     }
     return reduced_ao(ao_blurred, uv);
+}
+
+// World position of the surface at screen `uv` with linear `depth` (the position and
+// volumes views).
+fn world_from_depth(uv: vec2<f32>, depth: f32) -> vec3<f32> {
+    return (frame.world_from_view * vec4<f32>(view_position_from_depth(uv, depth), 1.0)).xyz;
+}
+
+// `v` turned by the unit quaternion `q` (xyzw).
+fn rotate_by(q: vec4<f32>, v: vec3<f32>) -> vec3<f32> {
+    let t = 2.0 * cross(q.xyz, v);
+    return v + q.w * t + cross(q.xyz, t);
+}
+
+// A volume's falloff at world position `p` (volume_shapes.rs `VolumeShape::falloff`): 1
+// inside the shape, 1 - d / blend in its blend band, 0 beyond. Both shapes' distances are
+// computed and one chosen by `select` (a software rasteriser would run both branches).
+fn volume_falloff(shape: VolumeShapeData, p: vec3<f32>) -> f32 {
+    let offset = p - shape.center;
+    let local = rotate_by(shape.local_from_world, offset);
+    let box_d = length(max(abs(local) - shape.half_extents_m, vec3<f32>(0.0)));
+    let sphere_d = max(length(offset) - shape.half_extents_m.x, 0.0);
+    let d = select(box_d, sphere_d, shape.is_sphere > 0.5);
+    let blend = shape.blend_distance_m;
+    let band = select(0.0, saturate(1.0 - d / max(blend, 1e-6)), blend > 0.0);
+    return select(band, 1.0, d <= 0.0);
+}
+
+// The `volumes` view's raw values at world position `p` (volume_shapes.rs `shown_volume`):
+// the shown volume's index (-1 none), its falloff, how many volumes reach `p`.
+fn volumes_data(p: vec3<f32>) -> vec4<f32> {
+    var shown = -1;
+    var strength = 0.0;
+    var reaching = 0u;
+    let count = min(volumes.count, MAX_VOLUME_SHAPES);
+    for (var i = 0u; i < count; i++) {
+        let f = volume_falloff(volumes.shapes[i], p);
+        // The largest falloff; the later volume on a tie.
+        let wins = f > 0.0 && f >= strength;
+        shown = select(shown, i32(i), wins);
+        strength = select(strength, f, wins);
+        reaching += select(0u, 1u, f > 0.0);
+    }
+    // Counted as integers: a float index could come out as -0 from one pipeline, +0 from another.
+    return vec4<f32>(f32(shown), strength, f32(reaching), 1.0);
 }
 
 // Raw values of the view at a pixel.
@@ -114,8 +186,11 @@ fn view_data(pixel: vec2<i32>, uv: vec2<f32>) -> vec4<f32> {
         }
         case VIEW_POSITION: {
             if (sky) { return vec4<f32>(0.0); }
-            let world = frame.world_from_view * vec4<f32>(view_position_from_depth(uv, depth), 1.0);
-            return vec4<f32>(world.xyz, 1.0);
+            return vec4<f32>(world_from_depth(uv, depth), 1.0);
+        }
+        case VIEW_VOLUMES: {
+            if (sky) { return vec4<f32>(-1.0, 0.0, 0.0, 1.0); }
+            return volumes_data(world_from_depth(uv, depth));
         }
         case VIEW_SSAO: {
             let ao = textureLoad(gbuf_albedo, pixel, 0).a;
@@ -192,6 +267,26 @@ fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
     return select(pow((c + 0.055) / 1.055, vec3<f32>(2.4)), c / 12.92, c <= vec3<f32>(0.04045));
 }
 
+fn linear_to_srgb(x: f32) -> f32 {
+    return select(1.055 * pow(max(x, 0.0031308), 1.0 / 2.4) - 0.055, x * 12.92, x <= 0.0031308);
+}
+
+// The `volumes` view's picture from its raw values (volume_shapes.rs steps 3 and 4), mixed
+// in sRGB-encoded values so that a volume's hue survives the mix exactly: the lit picture
+// (tone-mapped) as grey at half its brightness where no volume reaches; the shown volume's
+// colour, shaded by that brightness (half to full), over it at full strength inside the
+// shape and at `band_strength` x falloff in the band; black on sky.
+fn volumes_picture(pixel: vec2<i32>, data: vec4<f32>) -> vec3<f32> {
+    let sky = is_sky(textureLoad(gbuf_depth, pixel, 0).r);
+    let lit = tonemap_color(textureLoad(hdr_texture, pixel, 0).rgb);
+    let brightness = saturate(linear_to_srgb(dot(lit, vec3<f32>(0.2126, 0.7152, 0.0722))));
+    let shown = i32(data.r);
+    let hue = volumes.shapes[u32(max(shown, 0))].color.rgb * (0.5 + 0.5 * brightness);
+    let strength = select(volumes.band_strength * data.g, 1.0, data.g >= 1.0);
+    let mixed = mix(vec3<f32>(0.5 * brightness), hue, select(0.0, strength, shown >= 0));
+    return select(srgb_to_linear(mixed), vec3<f32>(0.0), sky);
+}
+
 @fragment
 fn debug_data_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     return view_data(vec2<i32>(in.position.xy), in.uv);
@@ -246,6 +341,9 @@ fn debug_display_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         }
         case VIEW_POSITION: {
             color = srgb_to_linear(fract(data.xyz));
+        }
+        case VIEW_VOLUMES: {
+            color = volumes_picture(pixel, data);
         }
         case VIEW_COC: {
             // Far field orange, near field blue, brightness = CoC.

@@ -1,7 +1,8 @@
 // deferred_sun.wgsl — the first lighting layer, a fullscreen pass into the HDR target:
 // ambient diffuse and specular (times the SSAO term and the material's baked occlusion), the
 // sun through its opaque and translucent shadow maps (shadow_read.wgsl), emissive, and the
-// sky where no geometry was drawn. Local lights are added on top by lights.wgsl.
+// background where no geometry was drawn; with an environment on, the ambient light and the
+// background are the environment's (environment_read.wgsl). Local lights are added on top by lights.wgsl.
 //
 // The SSAO term is upsampled here from the AO-size targets (ssao_upsample.wgsl) rather than
 // read from a full-size map, one full-size pass fewer. HDR alpha carries the term the local
@@ -20,7 +21,7 @@ fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(in.position.xy);
     let depth = textureLoad(gbuf_depth, pixel, 0).r;
     if (is_sky(depth)) {
-        return vec4<f32>(sky_radiance(in.uv), 1.0);
+        return vec4<f32>(background_radiance(in.uv), 1.0);
     }
     let s = load_surface(pixel);
     var ao = 1.0;
@@ -28,8 +29,14 @@ fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
         ao = ssao_term(ao_texels, pixel, depth, s.normal);
     }
     let v = normalize(-s.view_position);
-    // Ambient diffuse and specular, darkened by SSAO and by the material's baked occlusion.
-    var color = (s.albedo * frame.ambient.rgb + ambient_specular(s.normal, v, s.specular, s.gloss)) * (ao * s.occlusion);
+    // Ambient diffuse and specular, darkened by SSAO and by the material's baked occlusion:
+    // the environment's (environment_read.wgsl), or the talk's flat ambient.
+    var color: vec3<f32>;
+    if (environment_on()) {
+        color = environment_ambient(s.normal, v, s.albedo, s.specular, s.gloss, ao * s.occlusion);
+    } else {
+        color = (s.albedo * frame.ambient.rgb + ambient_specular(s.normal, v, s.specular, s.gloss)) * (ao * s.occlusion);
+    }
     color += s.emissive;
     let light_ao = select(1.0, ao, frame.ao.on_lights > 0.5);
     // Surfaces facing away from the sun get nothing from it (`shade` is 0): no shadow lookup.

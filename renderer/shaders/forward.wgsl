@@ -14,7 +14,7 @@
 
 @fragment
 fn forward_sky_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
-    return vec4<f32>(sky_radiance(in.uv), 1.0);
+    return vec4<f32>(background_radiance(in.uv), 1.0);
 }
 
 @fragment
@@ -31,7 +31,12 @@ fn forward_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> @
     let v = normalize(-p);
     let ao = textureLoad(screen_ao, vec2<i32>(in.position.xy), 0).a;
     // What the deferred sun pass adds: ambient (times both occlusion terms), emissive, sun.
-    var color = (albedo * frame.ambient.rgb + ambient_specular(n, v, surface.specular, surface.gloss)) * ao * occlusion;
+    var color: vec3<f32>;
+    if (environment_on()) {
+        color = environment_ambient(n, v, albedo, surface.specular, surface.gloss, ao * occlusion);
+    } else {
+        color = (albedo * frame.ambient.rgb + ambient_specular(n, v, surface.specular, surface.gloss)) * ao * occlusion;
+    }
     color += material.emissive.rgb * texels.emissive.rgb;
     let light_ao = select(1.0, ao, frame.ao.on_lights > 0.5);
     // Facing away from the sun: `shade` is 0, no shadow lookup (as deferred_sun.wgsl).

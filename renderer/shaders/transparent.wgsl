@@ -1,6 +1,7 @@
 // transparent.wgsl — alpha-blended objects, after deferred lighting, sorted back to front,
-// forward-lit with the talk's "alternate, simpler set of lights": ambient, the sun (with its
-// opaque and translucent shadow tests) in `transparent_fs`, and at most four local lights
+// forward-lit with the talk's "alternate, simpler set of lights": ambient (or the
+// environment's light, environment_read.wgsl), the sun (with its opaque and translucent
+// shadow tests) in `transparent_fs`, and at most four local lights
 // chosen per object on the CPU (gpu_scene.rs `lights_that_matter`) in
 // `transparent_lights_fs`, a second draw added over the first (passes/transparent.rs).
 // Output is premultiplied colour over the HDR target. The depth-writing variant also
@@ -56,8 +57,13 @@ fn transparent_surface(in: SceneVaryings, front_facing: bool) -> TransparentSurf
 @fragment
 fn transparent_fs(in: SceneVaryings, @builtin(front_facing) front_facing: bool) -> TransparentTargets {
     let s = transparent_surface(in, front_facing);
-    var color = s.albedo * frame.ambient.rgb * s.occlusion + s.emitted
-        + ambient_specular(s.normal, s.v, s.specular, s.gloss) * s.occlusion;
+    var color: vec3<f32>;
+    if (environment_on()) {
+        color = environment_ambient(s.normal, s.v, s.albedo, s.specular, s.gloss, s.occlusion) + s.emitted;
+    } else {
+        color = s.albedo * frame.ambient.rgb * s.occlusion + s.emitted
+            + ambient_specular(s.normal, s.v, s.specular, s.gloss) * s.occlusion;
+    }
     // Facing away from the sun: `shade` is 0, no shadow lookup (as deferred_sun.wgsl).
     if (frame.sun_dir_view.w > 0.5 && dot(s.normal, frame.sun_dir_view.xyz) > 0.0) {
         let sun = sun_shadow(s.p, s.normal);

@@ -63,6 +63,8 @@ impl RenderPath {
 
 /// Every pass of the frame, in frame order, with the bind groups they share.
 pub(crate) struct FramePasses {
+    /// The environment's prefiltered maps (run when what they hold changes, not per frame).
+    pub environment: passes::environment::EnvironmentPass,
     pub shadow: passes::shadow::ShadowPass,
     pub gbuffer: passes::gbuffer::GbufferPass,
     pub ssao: passes::ssao::SsaoPass,
@@ -100,6 +102,7 @@ impl ScreenBindGroups {
         targets: &ScreenTargets,
         ssao: &passes::ssao::SsaoPass,
         dof: &passes::dof::DofPass,
+        debug: &passes::debug_view::DebugViewPass,
     ) -> ScreenBindGroups {
         fn entries<'a>(views: &[&'a wgpu::TextureView]) -> Vec<wgpu::BindGroupEntry<'a>> {
             views
@@ -130,6 +133,8 @@ impl ScreenBindGroups {
         for (binding, view) in [(7, &dof.targets.blurred_coc_depth.view), (8, &dof.targets.output.view)] {
             debug_entries.push(wgpu::BindGroupEntry { binding, resource: wgpu::BindingResource::TextureView(view) });
         }
+        debug_entries
+            .push(wgpu::BindGroupEntry { binding: 9, resource: debug.volume_shapes_buffer().as_entire_binding() });
         let group = |label: &str, layout: &wgpu::BindGroupLayout, entries: &[wgpu::BindGroupEntry]| {
             device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries })
         };
@@ -330,8 +335,10 @@ impl FramePasses {
         scene: &GpuScene,
     ) -> Result<FramePasses, GpuError> {
         let depth_clamp = device.features().contains(wgpu::Features::DEPTH_CLIP_CONTROL);
+        let environment = passes::environment::EnvironmentPass::new(device);
+        let shadow_map_size = LookSettings::default().lighting.shadow_map_size;
         let shadow =
-            passes::shadow::ShadowPass::new(device, layouts, LookSettings::default().lighting.shadow_map_size)?;
+            passes::shadow::ShadowPass::new(device, layouts, shadow_map_size, environment.bindings().clone())?;
         let shadow_read = shadow.read_layout();
         let ssao = passes::ssao::SsaoPass::new(device, queue, layouts, targets)?;
         let dof = passes::dof::DofPass::new(device, queue, layouts, targets)?;
@@ -346,6 +353,7 @@ impl FramePasses {
             layout: &layouts.frame,
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: frame_uniforms.as_entire_binding() }],
         });
+        let debug = passes::debug_view::DebugViewPass::new(device, layouts, shadow_read)?;
         Ok(FramePasses {
             gbuffer: passes::gbuffer::GbufferPass::new(device, layouts)?,
             sun: passes::deferred_sun::DeferredSunPass::new(device, layouts, &ssao.lighting_layout, shadow_read)?,
@@ -353,10 +361,11 @@ impl FramePasses {
             forward: passes::forward::ForwardPass::new(device, layouts, &shadow, targets)?,
             transparent: passes::transparent::TransparentPass::new(device, layouts, &shadow, scene)?,
             tonemap: passes::tonemap::TonemapPass::new(device, layouts, targets::OUTPUT_FORMAT)?,
-            debug: passes::debug_view::DebugViewPass::new(device, layouts, shadow_read)?,
-            screen: ScreenBindGroups::new(device, layouts, targets, &ssao, &dof),
+            screen: ScreenBindGroups::new(device, layouts, targets, &ssao, &dof, &debug),
+            debug,
             frame_uniforms,
             frame_bind_group,
+            environment,
             shadow,
             ssao,
             dof,
@@ -370,7 +379,7 @@ impl FramePasses {
         self.ssao.resize(device, targets, full_resolution);
         self.forward.resize(device, &self.shadow, targets);
         self.dof.resize(device, targets);
-        self.screen = ScreenBindGroups::new(device, layouts, targets, &self.ssao, &self.dof);
+        self.screen = ScreenBindGroups::new(device, layouts, targets, &self.ssao, &self.dof, &self.debug);
     }
 
     /// Set up one frame before [`FramePasses::record`]: the frame uniforms, then, step by
@@ -380,6 +389,7 @@ impl FramePasses {
         let (device, queue, input, scene) = (s.device, s.queue, s.input, s.gpu_scene);
         let look = input.look;
         let shadow_map_size = look.lighting.shadow_map_size.clamp(256, 8192);
+        let environment = self.environment.wanted(&look.environment, s.sun.map(|sun| sun.direction_to_sun));
 
         // 0. The frame uniforms every pass reads (the view and the Shadows, Ao, Tone blocks),
         //    and the switches they compile out of the specialised pipelines (switches.rs).
@@ -397,6 +407,7 @@ impl FramePasses {
             light_focus: s.light_focus,
             translucent_shadows: scene.draws_translucent_shadows(&look.lighting),
             emissive_target: scene.emissive_target,
+            environment: environment.is_some(),
         });
         queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
         let switches = s.specialise.then(|| ShaderSwitches::of(&uniforms, &look.ssao));
@@ -405,7 +416,18 @@ impl FramePasses {
         // 1. Shadow maps: the sun's at the look's size (the lighting passes that read them
         //    rebind), and both lights' projections.
         let shadow_maps_reallocated = self.shadow.resize(device, shadow_map_size);
-        if shadow_maps_reallocated {
+        // The environment's maps, allocated when first asked for, sit in the same group 3.
+        let environment_allocated = match self.environment.prepare(device, queue, environment) {
+            Ok(allocated) => allocated,
+            Err(e) => {
+                log::error!("{e}");
+                false
+            }
+        };
+        if environment_allocated {
+            self.shadow.set_environment(device, self.environment.bindings().clone());
+        }
+        if shadow_maps_reallocated || environment_allocated {
             self.forward.resize(device, &self.shadow, s.targets);
             self.transparent.resize(device, &self.shadow, scene);
         }
@@ -417,11 +439,12 @@ impl FramePasses {
         // 3. SSAO at the look's AO resolution, with its parameters.
         let (_, full_resolution, _) = look.ssao.effective();
         if self.ssao.resize(device, s.targets, full_resolution) {
-            self.screen = ScreenBindGroups::new(device, s.layouts, s.targets, &self.ssao, &self.dof);
+            self.screen = ScreenBindGroups::new(device, s.layouts, s.targets, &self.ssao, &self.dof, &self.debug);
         }
         self.ssao.prepare(queue, &look.ssao, input.camera.fov_y_rad);
         self.ssao.specialise(switches);
-        // 4. Lighting: the ambient + sun pass's pipeline.
+        // 4. Lighting: the environment's prefilter (when what it holds changed), the ambient +
+        //    sun pass's pipeline.
         self.sun.specialise(switches);
         // 5. Transparencies: their local lights in view space.
         scene.write_transparent_lights(queue, input.camera.view_from_world());
@@ -468,9 +491,11 @@ impl FramePasses {
         if view == DebugView::SsaoReference && plan.runs(Stage::GBuffer) {
             self.ssao.record_reference(ctx);
         }
-        // 4. Lighting into HDR: ambient + sun fullscreen, then the local lights' volumes; on
-        //    the forward path instead, each object lit by all of its lights.
+        // 4. Lighting into HDR: the environment prefiltered when what it holds changed, then
+        //    ambient + sun fullscreen, then the local lights' volumes; on the forward path
+        //    instead, each object lit by all of its lights.
         if plan.runs(Stage::Lighting) {
+            self.environment.record(ctx.encoder, ctx.timer);
             match plan.path {
                 RenderPath::Deferred => {
                     let (_, _, blur_passes) = input.look.ssao.effective();

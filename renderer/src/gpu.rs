@@ -220,11 +220,22 @@ fn bytes_per_texel(format: wgpu::TextureFormat) -> u32 {
 
 /// Copy a 2D texture (mip 0, layer 0) to the CPU, tightly packed rows, top row first.
 pub fn read_texture(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::Texture) -> Result<Vec<u8>, GpuError> {
+    read_texture_as(device, queue, texture)
+}
+
+/// [`read_texture`] into values of `T` (`u8` for bytes, `f32` for a 32-bit float format,
+/// `u16` for a half float one's bits): the rows are copied once, from the mapped buffer
+/// straight into the result.
+pub fn read_texture_as<T: bytemuck::Pod>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Result<Vec<T>, GpuError> {
     let width = texture.width();
     let height = texture.height();
     let texel = bytes_per_texel(texture.format());
-    let unpadded = width * texel;
-    let padded = unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let unpadded = (width * texel) as usize;
+    let padded = (width * texel).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("readback"),
         size: (padded * height) as u64,
@@ -250,12 +261,13 @@ pub fn read_texture(device: &wgpu::Device, queue: &wgpu::Queue, texture: &wgpu::
         wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
     );
     queue.submit([encoder.finish()]);
-    let bytes = map_buffer(device, &buffer)?;
-    let mut out = Vec::with_capacity((unpadded * height) as usize);
-    for row in 0..height as usize {
-        let start = row * padded as usize;
-        out.extend_from_slice(&bytes[start..start + unpadded as usize]);
-    }
+    let mut out = vec![T::zeroed(); unpadded * height as usize / std::mem::size_of::<T>()];
+    map_buffer_with(device, &buffer, |bytes| {
+        let rows = bytemuck::cast_slice_mut::<T, u8>(&mut out).chunks_exact_mut(unpadded);
+        for (row, mapped) in rows.zip(bytes.chunks(padded as usize)) {
+            row.copy_from_slice(&mapped[..unpadded]);
+        }
+    })?;
     Ok(out)
 }
 
@@ -274,6 +286,15 @@ pub fn device_works(device: &wgpu::Device) -> bool {
 
 /// Map a MAP_READ buffer and copy its contents out.
 pub fn map_buffer(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
+    map_buffer_with(device, buffer, <[u8]>::to_vec)
+}
+
+/// Map a MAP_READ buffer, wait for it, and hand its contents to `read`.
+fn map_buffer_with<R>(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+    read: impl FnOnce(&[u8]) -> R,
+) -> Result<R, GpuError> {
     let slice = buffer.slice(..);
     let (sender, receiver) = std::sync::mpsc::channel();
     slice.map_async(wgpu::MapMode::Read, move |result| {
@@ -281,9 +302,9 @@ pub fn map_buffer(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8
     });
     device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| GpuError::Readback(e.to_string()))?;
     receiver.recv().map_err(|e| GpuError::Readback(e.to_string()))?.map_err(|e| GpuError::Readback(e.to_string()))?;
-    let data = slice.get_mapped_range().map_err(|e| GpuError::Readback(e.to_string()))?.to_vec();
+    let value = read(&slice.get_mapped_range().map_err(|e| GpuError::Readback(e.to_string()))?);
     buffer.unmap();
-    Ok(data)
+    Ok(value)
 }
 
 /// Read back one texel (`x`, `y`) of a single-channel 32-bit float texture (R32Float).
@@ -329,6 +350,5 @@ pub fn read_texture_f32(
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
 ) -> Result<Vec<f32>, GpuError> {
-    let bytes = read_texture(device, queue, texture)?;
-    Ok(bytemuck::pod_collect_to_vec(&bytes))
+    read_texture_as(device, queue, texture)
 }

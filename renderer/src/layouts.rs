@@ -126,6 +126,8 @@ impl Layouts {
                     entry(6, F, uniform_buffer()),
                     entry(7, F, unfiltered_texture()),
                     entry(8, F, unfiltered_texture()),
+                    // The look volumes' shapes (volume_shapes.rs `VolumeShapesUniform`).
+                    entry(9, F, uniform_buffer()),
                 ],
             ),
         }

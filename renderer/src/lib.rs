@@ -8,6 +8,7 @@
 //! volumes -> transparencies -> depth of field -> tone map + grade into the sRGB output, or
 //! a debug view instead. Only the passes from the earliest stage an edit affects run again.
 
+pub mod environment;
 pub mod frame;
 pub mod gpu;
 pub mod gpu_scene;
@@ -23,6 +24,7 @@ pub mod targets;
 pub mod timing;
 pub mod uniforms;
 pub mod views;
+pub mod volume_shapes;
 
 pub use frame::RenderPath;
 pub use gpu::{Gpu, GpuError};
@@ -30,6 +32,7 @@ pub use scene::{Camera, Scene};
 pub use settings::LookSettings;
 pub use timing::PassTime;
 pub use views::DebugView;
+pub use volume_shapes::{VolumeShape, VolumeShapeKind};
 
 pub use frame::FrameInput;
 
@@ -189,7 +192,8 @@ impl Renderer {
     }
 
     /// GPU memory of every render target, bytes, by name: the screen targets, SSAO's and
-    /// DoF's, and the shadow maps (what the editor's Stats tab lists).
+    /// DoF's, the shadow maps, and the environment's maps once an environment was used (what
+    /// the editor's Stats tab lists).
     pub fn target_memory(&self) -> Vec<(&'static str, u64)> {
         let p = &self.passes;
         self.targets
@@ -199,6 +203,7 @@ impl Renderer {
             .chain(p.dof.targets.named())
             .chain(p.shadow.named_targets())
             .map(|(name, target)| (name, target.bytes()))
+            .chain((p.environment.bytes() > 0).then(|| ("environment maps", p.environment.bytes())))
             .collect()
     }
 
@@ -227,6 +232,67 @@ impl Renderer {
 
     pub fn light_focus(&self) -> Option<usize> {
         self.light_focus
+    }
+
+    /// The look volumes' shapes the `volumes` debug view draws ([`DebugView::Volumes`]),
+    /// kept until set again (none at first). At most
+    /// [`volume_shapes::MAX_VOLUME_SHAPES`] are drawn: the first ones; the rest are left out
+    /// with a warning (once per renderer). Uploaded here, only when they differ from those
+    /// held: nothing per frame. No kept target depends on them, so the next frame reuses
+    /// everything it would have (only the view pass, which re-runs anyway, reads them).
+    pub fn set_volume_shapes(&mut self, shapes: &[VolumeShape]) {
+        self.passes.debug.set_volume_shapes(&self.queue, shapes);
+    }
+
+    /// The shapes last set ([`Renderer::set_volume_shapes`]), the ones past the cap too.
+    pub fn volume_shapes(&self) -> &[VolumeShape] {
+        self.passes.debug.volume_shapes()
+    }
+
+    /// The panorama a look with an HDRI environment (`environment.source = Hdri`) lights
+    /// with, read by [`environment::hdri::load`] from the file the look names (resolved with
+    /// [`settings::EnvironmentSettings::resolved_file`]); None: such a look falls back to
+    /// the flat ambient. Kept until set again. A new image is prefiltered by the next frame
+    /// that asks for it, which is a whole frame (the shadow maps stay cached).
+    pub fn set_environment_image(&mut self, image: Option<std::sync::Arc<environment::Panorama>>) {
+        let before = self.passes.environment.image().cloned();
+        self.passes.environment.set_image(image);
+        let same = match (&before, self.passes.environment.image()) {
+            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
+            (a, b) => a.is_none() && b.is_none(),
+        };
+        if !same {
+            self.held = None;
+        }
+    }
+
+    /// The panorama set by [`Renderer::set_environment_image`].
+    pub fn environment_image(&self) -> Option<&std::sync::Arc<environment::Panorama>> {
+        self.passes.environment.image()
+    }
+
+    /// Prefilter the environment again at the next frame with one (the bench measures it).
+    pub fn invalidate_environment(&mut self) {
+        self.passes.environment.invalidate();
+        self.held = None;
+    }
+
+    /// How many times the environment was prefiltered (it runs when what the maps hold
+    /// changes: another image or kind, the sky's sun; never for a rotation or intensity edit).
+    pub fn environment_prefilters(&self) -> u64 {
+        self.passes.environment.prefilters()
+    }
+
+    /// Level `level` of the last prefiltered specular cube (level 0 mirror-like, the last
+    /// of roughness 1); None before a frame lit by an environment.
+    pub fn read_environment_specular(&self, level: u32) -> Result<Option<passes::environment::CubeLevel>, GpuError> {
+        self.passes.environment.read_specular(&self.device, &self.queue, level)
+    }
+
+    /// The last prefiltered irradiance SH9 (band factors folded in: `environment::sh::eval`
+    /// gives the irradiance).
+    pub fn read_environment_sh(&self) -> Result<environment::sh::Sh9, GpuError> {
+        self.passes.environment.read_sh(&self.device, &self.queue)
     }
 
     /// Light the frame with the talk's deferred passes (the default) or the forward
@@ -572,6 +638,27 @@ impl Renderer {
         self.submit(input, true);
         let rgba = gpu::read_texture_f32(&self.device, &self.queue, &self.targets.view_data.texture)?;
         Ok(ViewData { width: self.targets.width, height: self.targets.height, rgba })
+    }
+
+    /// Render the frame as [`Renderer::render`] does (timed when profiling) and read back its
+    /// scene-linear HDR image: for the `final` and `lighting` views, the values
+    /// [`Renderer::render_view_data`] gives (RGB radiance after depth of field, before
+    /// exposure and tone mapping; alpha 1), in the half floats the renderer holds them in
+    /// (the HDR and DoF output targets are RGBA16F, so nothing is rounded): half the bytes,
+    /// and no data pass. Each half's bits, RGBA, top row first; None for another view.
+    pub fn render_hdr_half(&mut self, input: &FrameInput) -> Result<Option<Vec<u16>>, GpuError> {
+        if !input.view.is_tonemapped() {
+            return Ok(None);
+        }
+        self.render(input);
+        // The fused DoF composite keeps its HDR image; without DoF the tone map reads the HDR target.
+        let hdr = if frame::runs_dof(input) { &self.passes.dof.targets.output } else { &self.targets.hdr };
+        let mut rgba: Vec<u16> = gpu::read_texture_as(&self.device, &self.queue, &hdr.texture)?;
+        const HALF_ONE: u16 = 0x3c00;
+        for texel in rgba.chunks_exact_mut(4) {
+            texel[3] = HALF_ONE;
+        }
+        Ok(Some(rgba))
     }
 
     /// The linear depth (metres along the view axis) of the last rendered frame at output

@@ -10,6 +10,11 @@ pub const SCENE_DATA: &str = include_str!("../shaders/scene_data.wgsl");
 pub const GBUFFER_READ: &str = include_str!("../shaders/gbuffer_read.wgsl");
 pub const SHADOW_READ: &str = include_str!("../shaders/shadow_read.wgsl");
 pub const TONEMAP_CURVES: &str = include_str!("../shaders/tonemap_curves.wgsl");
+/// The environment's conventions (cube faces, the equirectangular mapping, the SH basis,
+/// the procedural sky), shared by the prefilter and the passes that light with it.
+const ENVIRONMENT_SHARED: &str = include_str!("../shaders/environment_shared.wgsl");
+/// Image-based lighting and the background, in group 3 of every pass that lights.
+const ENVIRONMENT_READ: &str = include_str!("../shaders/environment_read.wgsl");
 
 /// One WGSL module: common.wgsl, then `parts` in order. Every module the renderer compiles is
 /// one of the constants below, listed in [`ALL`], so a test can validate each with naga
@@ -69,6 +74,8 @@ pub const DEFERRED_SUN: Source = Source {
     parts: &[
         GBUFFER_READ,
         SHADOW_READ,
+        ENVIRONMENT_SHARED,
+        ENVIRONMENT_READ,
         SSAO_UNIFORM,
         AO_TEXEL,
         SSAO_UPSAMPLE,
@@ -88,23 +95,49 @@ pub const LIGHTS_SHADOWED: Source = Source {
 };
 pub const FORWARD: Source = Source {
     label: "forward",
-    parts: &[SCENE_DATA, SHADOW_READ, LIGHT_FALLOFF, OPAQUE_SURFACE, include_str!("../shaders/forward.wgsl")],
+    parts: &[
+        SCENE_DATA,
+        SHADOW_READ,
+        ENVIRONMENT_SHARED,
+        ENVIRONMENT_READ,
+        LIGHT_FALLOFF,
+        OPAQUE_SURFACE,
+        include_str!("../shaders/forward.wgsl"),
+    ],
 };
 pub const TRANSPARENT: Source = Source {
     label: "transparent",
-    parts: &[SCENE_DATA, SHADOW_READ, LIGHT_FALLOFF, include_str!("../shaders/transparent.wgsl")],
+    parts: &[
+        SCENE_DATA,
+        SHADOW_READ,
+        ENVIRONMENT_SHARED,
+        ENVIRONMENT_READ,
+        LIGHT_FALLOFF,
+        include_str!("../shaders/transparent.wgsl"),
+    ],
 };
+/// The environment prefilter's compute entry points.
+pub const ENVIRONMENT: Source =
+    Source { label: "environment", parts: &[ENVIRONMENT_SHARED, include_str!("../shaders/environment.wgsl")] };
 pub const DOF: Source =
     Source { label: "dof", parts: &[DOF_SHARED, TONEMAP_CURVES, include_str!("../shaders/dof.wgsl")] };
 pub const TONEMAP: Source =
     Source { label: "tonemap", parts: &[TONEMAP_CURVES, include_str!("../shaders/tonemap.wgsl")] };
 pub const DEBUG_VIEW: Source = Source {
     label: "debug view",
-    parts: &[GBUFFER_READ, SHADOW_READ, DOF_SHARED, AO_TEXEL, include_str!("../shaders/debug_view.wgsl")],
+    parts: &[
+        GBUFFER_READ,
+        SHADOW_READ,
+        DOF_SHARED,
+        AO_TEXEL,
+        TONEMAP_CURVES,
+        include_str!("../shaders/debug_view.wgsl"),
+    ],
 };
 
 /// Every module, in frame order.
 pub const ALL: &[&Source] = &[
+    &ENVIRONMENT,
     &SHADOW,
     &GBUFFER,
     &SSAO,
@@ -180,14 +213,17 @@ mod tests {
     #[test]
     fn every_uniform_and_storage_struct_matches_its_rust_twin() {
         let size = |s: &Source, name: &str| struct_layout(&validated(s).0, name).0 as usize;
-        let twins: [(&Source, &str, usize); 7] = [
+        let twins: [(&Source, &str, usize); 10] = [
             (&GBUFFER, "Frame", std::mem::size_of::<crate::uniforms::FrameUniforms>()),
+            (&ENVIRONMENT, "Prefilter", std::mem::size_of::<crate::passes::environment::PrefilterUniform>()),
             (&GBUFFER, "ObjectData", crate::gpu_scene::OBJECT_DATA_BYTES),
             (&GBUFFER, "MaterialData", crate::gpu_scene::MATERIAL_DATA_BYTES),
             (&TRANSPARENT, "LightData", std::mem::size_of::<crate::gpu_scene::LightInstance>()),
             (&SHADOW, "ShadowView", crate::passes::shadow::SHADOW_VIEW_BYTES),
             (&SSAO, "Ssao", crate::passes::ssao::SSAO_UNIFORM_BYTES),
             (&DOF, "Dof", std::mem::size_of::<crate::passes::dof::DofUniform>()),
+            (&DEBUG_VIEW, "VolumeShapeData", std::mem::size_of::<crate::volume_shapes::VolumeShapeData>()),
+            (&DEBUG_VIEW, "VolumeShapes", std::mem::size_of::<crate::volume_shapes::VolumeShapesUniform>()),
         ];
         for (source, name, rust) in twins {
             assert_eq!(size(source, name), rust, "{}: WGSL struct {name} vs its Rust twin", source.label);
@@ -210,7 +246,8 @@ mod tests {
     fn every_named_blocks_members_sit_where_rust_puts_them() {
         use crate::gpu_scene::{LightInstance, MaterialData};
         use crate::passes::dof::DofUniform;
-        use crate::uniforms::{AoUniform, FrameUniforms, ShadowUniform, ToneUniform};
+        use crate::uniforms::{AoUniform, EnvironmentUniform, FrameUniforms, ShadowUniform, ToneUniform};
+        use crate::volume_shapes::{VolumeShapeData, VolumeShapesUniform};
         use std::mem::offset_of;
         let frame = [
             ("view_from_world", offset_of!(FrameUniforms, view_from_world)),
@@ -234,6 +271,17 @@ mod tests {
             ("shadows", offset_of!(FrameUniforms, shadows)),
             ("ao", offset_of!(FrameUniforms, ao)),
             ("tone", offset_of!(FrameUniforms, tone)),
+            ("environment", offset_of!(FrameUniforms, environment)),
+        ];
+        let environment = [
+            ("on", offset_of!(EnvironmentUniform, on)),
+            ("intensity", offset_of!(EnvironmentUniform, intensity)),
+            ("rotation_cos", offset_of!(EnvironmentUniform, rotation_cos)),
+            ("rotation_sin", offset_of!(EnvironmentUniform, rotation_sin)),
+            ("background", offset_of!(EnvironmentUniform, background)),
+            ("background_roughness", offset_of!(EnvironmentUniform, background_roughness)),
+            ("background_source_lod", offset_of!(EnvironmentUniform, background_source_lod)),
+            ("specular_max_lod", offset_of!(EnvironmentUniform, specular_max_lod)),
         ];
         let shadows = [
             ("sun_clip_from_view", offset_of!(ShadowUniform, sun_clip_from_view)),
@@ -306,15 +354,31 @@ mod tests {
             ("shadowed", offset_of!(LightInstance, shadowed)),
             ("is_spot", offset_of!(LightInstance, is_spot)),
         ];
+        let volume_shape = [
+            ("center", offset_of!(VolumeShapeData, center)),
+            ("is_sphere", offset_of!(VolumeShapeData, is_sphere)),
+            ("half_extents_m", offset_of!(VolumeShapeData, half_extents_m)),
+            ("blend_distance_m", offset_of!(VolumeShapeData, blend_distance_m)),
+            ("local_from_world", offset_of!(VolumeShapeData, local_from_world)),
+            ("color", offset_of!(VolumeShapeData, color)),
+        ];
+        let volume_shapes = [
+            ("count", offset_of!(VolumeShapesUniform, count)),
+            ("band_strength", offset_of!(VolumeShapesUniform, band_strength)),
+            ("shapes", offset_of!(VolumeShapesUniform, shapes)),
+        ];
         type Block<'a> = (&'a Source, &'a str, &'a [(&'a str, usize)], usize);
-        let blocks: [Block; 7] = [
+        let blocks: [Block; 10] = [
             (&GBUFFER, "Frame", &frame, std::mem::size_of::<FrameUniforms>()),
+            (&GBUFFER, "Environment", &environment, std::mem::size_of::<EnvironmentUniform>()),
             (&GBUFFER, "Shadows", &shadows, std::mem::size_of::<ShadowUniform>()),
             (&GBUFFER, "Ao", &ao, std::mem::size_of::<AoUniform>()),
             (&GBUFFER, "Tone", &tone, std::mem::size_of::<ToneUniform>()),
             (&DOF, "Dof", &dof, std::mem::size_of::<DofUniform>()),
             (&GBUFFER, "MaterialData", &material, std::mem::size_of::<MaterialData>()),
             (&TRANSPARENT, "LightData", &light, std::mem::size_of::<LightInstance>()),
+            (&DEBUG_VIEW, "VolumeShapeData", &volume_shape, std::mem::size_of::<VolumeShapeData>()),
+            (&DEBUG_VIEW, "VolumeShapes", &volume_shapes, std::mem::size_of::<VolumeShapesUniform>()),
         ];
         for (source, name, rust, rust_size) in blocks {
             let module = validated(source).0;

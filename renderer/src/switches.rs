@@ -61,6 +61,9 @@ pub struct ShaderSwitches {
     /// ssao.wgsl `SSAO_SET_TERMS`: the blur also blurs the wide and tight sets' terms
     /// (`debug_view` is `ssao-wide` or `ssao-tight`, the views that show them).
     pub ssao_set_terms: bool,
+    /// environment_read.wgsl `ENVIRONMENT`: the environment lights the frame
+    /// (`environment.on`), not the flat ambient.
+    pub environment: bool,
 }
 
 impl ShaderSwitches {
@@ -87,11 +90,12 @@ impl ShaderSwitches {
             ssao_set_terms: [crate::DebugView::SsaoWide, crate::DebugView::SsaoTight]
                 .iter()
                 .any(|v| v.shader_id() == frame.debug_view),
+            environment: frame.environment.on > 0.5,
         }
     }
 
     /// The WGSL override names, in [`ShaderSwitches::constants`] order.
-    pub const NAMES: [&'static str; 14] = [
+    pub const NAMES: [&'static str; 15] = [
         "SUN_SHADOWS",
         "SUN_PCF_KERNEL",
         "SPOT_PCF_KERNEL",
@@ -106,10 +110,11 @@ impl ShaderSwitches {
         "SSAO_FALLOFF_POWER",
         "EMISSIVE_TARGET",
         "SSAO_SET_TERMS",
+        "ENVIRONMENT",
     ];
 
     /// Every switch as (WGSL override name, value).
-    pub fn constants(&self) -> [(&'static str, i32); 14] {
+    pub fn constants(&self) -> [(&'static str, i32); 15] {
         let b = i32::from;
         let values = [
             b(self.sun_shadows),
@@ -126,6 +131,7 @@ impl ShaderSwitches {
             b(self.ssao_falloff_power),
             b(self.emissive_target),
             b(self.ssao_set_terms),
+            b(self.environment),
         ];
         std::array::from_fn(|i| (Self::NAMES[i], values[i]))
     }

@@ -87,6 +87,16 @@ impl GpuTimer {
         self.writes(Some(slot * 2), Some(slot * 2 + 1))
     }
 
+    /// Time one whole compute pass as `label`.
+    pub fn compute_scope(&self, label: &'static str) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+        let slot = self.reserve(label)?;
+        Some(wgpu::ComputePassTimestampWrites {
+            query_set: &self.query_set,
+            beginning_of_pass_write_index: Some(slot * 2),
+            end_of_pass_write_index: Some(slot * 2 + 1),
+        })
+    }
+
     /// The start of a span of passes timed together as `label`, ended by
     /// [`GpuTimer::span_end`] on a later pass.
     pub fn span_begin(&self, label: &'static str) -> Option<wgpu::RenderPassTimestampWrites<'_>> {

@@ -1,7 +1,7 @@
 //! The per-frame uniform block every pass reads (WGSL `Frame` in shaders/common.wgsl), built
 //! on the CPU from the camera, the scene's sun and the [`LookSettings`]: the view, then one
-//! named block per effect ([`ShadowUniform`], [`AoUniform`], [`ToneUniform`]), each built by
-//! a pure function of its settings. Field order and layout mirror the WGSL structs exactly
+//! named block per effect ([`ShadowUniform`], [`AoUniform`], [`ToneUniform`],
+//! [`EnvironmentUniform`]), each built by a pure function of its settings. Field order and layout mirror the WGSL structs exactly
 //! (members in groups of four 4-byte scalars, `vec4` or `mat4`, so no padding rules apply);
 //! a test in shader.rs checks every member's offset against naga's layout.
 
@@ -10,7 +10,8 @@ use glam::{Mat4, Vec3, Vec4};
 use crate::reference::tonemap::white_balance_matrix;
 use crate::scene::{Camera, Scene};
 use crate::settings::{
-    AoApply, GradingSettings, LightingSettings, LookSettings, SsaoSettings, ToneMapSettings, ToneOperator,
+    AoApply, EnvironmentBackground, EnvironmentSettings, EnvironmentSource, GradingSettings, LightingSettings,
+    LookSettings, SsaoSettings, ToneMapSettings, ToneOperator,
 };
 use crate::views::DebugView;
 
@@ -41,6 +42,7 @@ pub struct FrameUniforms {
     pub shadows: ShadowUniform,
     pub ao: AoUniform,
     pub tone: ToneUniform,
+    pub environment: EnvironmentUniform,
 }
 
 /// WGSL `Shadows`: the shadow maps' projections and filtering.
@@ -162,6 +164,49 @@ impl ToneUniform {
     }
 }
 
+/// WGSL `Environment`: how the prefiltered environment lights the frame.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct EnvironmentUniform {
+    pub on: f32,
+    pub intensity: f32,
+    pub rotation_cos: f32,
+    pub rotation_sin: f32,
+    pub background: u32,
+    pub background_roughness: f32,
+    pub background_source_lod: f32,
+    pub specular_max_lod: f32,
+}
+
+impl EnvironmentUniform {
+    /// `on`: the environment's maps are ready for this frame (the look asks for one and,
+    /// for an HDRI, the renderer has its image). `pixel_angle_rad`: the angle one screen
+    /// pixel spans (the sharp background's mip).
+    pub fn new(environment: &EnvironmentSettings, on: bool, pixel_angle_rad: f32) -> EnvironmentUniform {
+        use crate::passes::environment::{SOURCE_SIZE, SPECULAR_LEVELS};
+        // The sky follows the sun: the rotation turns only an HDRI.
+        let rotation = match environment.source {
+            EnvironmentSource::Hdri => environment.rotation_deg.to_radians(),
+            _ => 0.0,
+        };
+        let source_texel_rad = std::f32::consts::FRAC_PI_2 / SOURCE_SIZE as f32;
+        EnvironmentUniform {
+            on: flag(on),
+            intensity: 2f32.powf(environment.intensity_ev),
+            rotation_cos: rotation.cos(),
+            rotation_sin: rotation.sin(),
+            background: match environment.background {
+                EnvironmentBackground::Sharp => 0,
+                EnvironmentBackground::Blurred => 1,
+                EnvironmentBackground::Flat => 2,
+            },
+            background_roughness: environment.background_blur,
+            background_source_lod: (pixel_angle_rad / source_texel_rad).log2().max(0.0),
+            specular_max_lod: (SPECULAR_LEVELS - 1) as f32,
+        }
+    }
+}
+
 /// The id tonemap.wgsl switches on.
 pub fn tone_operator_id(operator: ToneOperator) -> u32 {
     match operator {
@@ -212,6 +257,8 @@ pub struct FrameParams<'a> {
     /// Some opaque material writes the G-buffer's emissive target
     /// ([`crate::gpu_scene::GpuScene::emissive_target`]).
     pub emissive_target: bool,
+    /// The environment's maps light this frame ([`EnvironmentUniform::new`]).
+    pub environment: bool,
 }
 
 impl FrameUniforms {
@@ -264,6 +311,11 @@ impl FrameUniforms {
             shadows: ShadowUniform::new(lighting, &maps),
             ao: AoUniform::new(&look.ssao),
             tone: ToneUniform::new(&look.tonemap, &look.grading),
+            environment: EnvironmentUniform::new(
+                &look.environment,
+                p.environment,
+                p.camera.fov_y_rad / p.height.max(1) as f32,
+            ),
         }
     }
 }

@@ -42,10 +42,13 @@ pub enum DebugView {
     Emissive,
     /// The materials' baked ambient occlusion (glTF occlusion texture x strength).
     Occlusion,
+    /// Which look volume's shape or blend band each pixel lies in
+    /// ([`crate::Renderer::set_volume_shapes`], [`crate::volume_shapes`]).
+    Volumes,
 }
 
 impl DebugView {
-    pub const ALL: [DebugView; 23] = [
+    pub const ALL: [DebugView; 24] = [
         DebugView::Final,
         DebugView::Depth,
         DebugView::Normals,
@@ -69,6 +72,7 @@ impl DebugView {
         DebugView::TranslucentShadow,
         DebugView::Emissive,
         DebugView::Occlusion,
+        DebugView::Volumes,
     ];
 
     /// The id the shaders switch on (debug_view.wgsl's VIEW_* constants).
@@ -106,6 +110,7 @@ impl DebugView {
             DebugView::TranslucentShadow => "translucent-shadow",
             DebugView::Emissive => "emissive",
             DebugView::Occlusion => "occlusion",
+            DebugView::Volumes => "volumes",
         }
     }
 
@@ -153,6 +158,9 @@ impl DebugView {
             DebugView::Occlusion => {
                 "the materials' baked ambient occlusion (glTF occlusion texture): white open, dark occluded"
             }
+            DebugView::Volumes => {
+                "look volumes: each volume's colour inside its shape, fainter in its blend band (the later volume wins where they overlap); the lit picture in grey elsewhere"
+            }
         }
     }
 
@@ -191,6 +199,9 @@ impl DebugView {
             }
             DebugView::Emissive => "RGB emitted radiance (scene-linear, before exposure)",
             DebugView::Occlusion => "baked occlusion in [0, 1], 1 = unoccluded (all channels; 1 on sky)",
+            DebugView::Volumes => {
+                "R: index of the volume shown (-1 where none reaches), G: its falloff (1 inside its shape, 1 - d / blend distance in its band), B: how many volumes reach the pixel (falloff > 0); -1, 0, 0 on sky"
+            }
         }
     }
 

@@ -5,10 +5,10 @@
 //! of the uniform would change the picture.
 
 use lookdev_renderer::scene::builtin;
-use lookdev_renderer::settings::ToneOperator;
+use lookdev_renderer::settings::{EnvironmentBackground, EnvironmentSource, ToneOperator};
 use lookdev_renderer::switches::ShaderSwitches;
 use lookdev_renderer::uniforms::FrameUniforms;
-use lookdev_renderer::{DebugView, FrameInput, LookSettings};
+use lookdev_renderer::{DebugView, FrameInput, LookSettings, VolumeShape};
 use lookdev_tests::{differing_bytes, gpu, renderer};
 
 type Edit = fn(&mut LookSettings);
@@ -36,6 +36,12 @@ const LOOKS: &[(&str, Edit)] = &[
     }),
     ("gain alone", |l| l.grading.gain = [1.0, 1.0, 0.9]),
     ("Linear", |l| l.tonemap.operator = ToneOperator::Linear),
+    ("procedural sky environment", |l| l.environment.source = EnvironmentSource::Sky),
+    ("sky, blurred background, no ambient specular", |l| {
+        l.environment.source = EnvironmentSource::Sky;
+        l.environment.background = EnvironmentBackground::Blurred;
+        l.lighting.ambient_specular = 0.0;
+    }),
 ];
 
 #[test]
@@ -86,6 +92,7 @@ fn switches_follow_the_uniforms() {
     assert!(!off.ssao_falloff_power, "the default falloff is linear");
     assert!(!off.emissive_target, "no material writes the emissive target");
     assert!(!off.ssao_set_terms, "the final view shows no SSAO set alone");
+    assert!(!off.environment, "the flat ambient");
     frame.shadows.sun_on = 1.0;
     frame.shadows.translucent = 1.0;
     frame.shadows.sun_pcf_texels = 1.5;
@@ -100,8 +107,9 @@ fn switches_follow_the_uniforms() {
     frame.tone.gain = glam::Vec4::ONE;
     frame.emissive_target = 1.0;
     frame.debug_view = DebugView::SsaoTight.shader_id();
+    frame.environment.on = 1.0;
     let on = ShaderSwitches::of(&frame, &ssao);
-    assert!(on.emissive_target && on.ssao_set_terms);
+    assert!(on.emissive_target && on.ssao_set_terms && on.environment);
     assert!(on.sun_shadows && on.translucent_shadows && on.sun_pcf_kernel && on.ssao && on.ambient_specular);
     assert!(!on.tone_contrast && !on.tone_gamma);
     assert!(!on.tone_white_balance && !on.tone_lift_gain, "the identity and a neutral lift and gain");
@@ -165,6 +173,18 @@ fn every_view_drawn_by_its_own_pipeline_gives_the_general_pipelines_pixels_and_v
     let mut general = renderer(&gpu, &scene, 128, 64);
     general.set_specialised(false);
     let mut specialised = renderer(&gpu, &scene, 128, 64);
+    // Look volumes for the `volumes` view: a turned box and a sphere with blend bands.
+    let volumes = [
+        VolumeShape::oriented_box(
+            glam::Vec3::new(-1.9, 0.6, -2.0),
+            glam::Vec3::new(1.0, 0.7, 0.8),
+            glam::Quat::from_rotation_y(0.4),
+            0.4,
+        ),
+        VolumeShape::sphere(glam::Vec3::new(1.0, 0.2, 0.2), 0.7, 0.5),
+    ];
+    general.set_volume_shapes(&volumes);
+    specialised.set_volume_shapes(&volumes);
     for focus in [None, Some(0)] {
         general.set_light_focus(focus);
         specialised.set_light_focus(focus);

@@ -5,7 +5,7 @@
 //!    the file's size and SHA-256. The file is therefore always a true record of what is on
 //!    disk: a line exists only for a frame whose file was complete.
 //! 2. `--resume` keeps a frame whose file exists, has the recorded size and hash, and was
-//!    rendered with the same settings (size, view, format); every other frame of the range
+//!    rendered with the same settings (size, view, format, EXR depth); every other frame of the range
 //!    is rendered again. Partial temporary files a kill left behind are removed first.
 //! 3. `--chunk K/N` renders the K-th of N contiguous parts of the range ([`chunk_range`]),
 //!    so N processes share one range with no overlap and no gap. They append to the same
@@ -22,8 +22,22 @@ use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 use sha2::Digest;
 
+pub use super::encode::ExrDepth;
+use lookdev_renderer::DebugView;
+
 /// The record's file name inside the output folder.
 pub const RECORD: &str = "frames.jsonl";
+
+/// A file that, put in the output folder, stops a render before its next frame (the
+/// editor's Cancel writes it; so can anyone). The render removes it when it stops.
+pub const STOP_FILE: &str = "lookdev.stop";
+
+/// Whether the folder asks the render to stop ([`STOP_FILE`]); the request is taken (the
+/// file removed) when it does.
+pub fn stop_requested(dir: &Path) -> bool {
+    let stop = dir.join(STOP_FILE);
+    stop.exists() && std::fs::remove_file(&stop).is_ok()
+}
 
 /// What a sequence frame is written as.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
@@ -31,8 +45,8 @@ pub const RECORD: &str = "frames.jsonl";
 pub enum FrameFormat {
     /// The tone-mapped, graded picture (sRGB, 8 bits per channel).
     Png,
-    /// The view's raw values as 32-bit floats: for `final`, the scene-linear HDR radiance
-    /// before exposure and tone mapping, as compositing tools expect.
+    /// The view's raw values as half or 32-bit floats ([`ExrDepth`]): for `final`, the
+    /// scene-linear HDR radiance before exposure and tone mapping, as compositing tools expect.
     Exr,
 }
 
@@ -64,6 +78,9 @@ pub struct FrameRecord {
     pub height: u32,
     pub view: String,
     pub format: FrameFormat,
+    /// An EXR frame's channel depth (absent before it was recorded: those were float).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exr_depth: Option<ExrDepth>,
     /// For a sequence's frame: the cut's shot file (as the sequence names it) and the shot
     /// time it shows.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -101,13 +118,28 @@ pub struct RenderSettings {
     pub height: u32,
     pub view: String,
     pub format: FrameFormat,
+    /// The channel depth of EXR frames (None for PNG: [`RenderSettings::exr_depth_of`]).
+    pub exr_depth: Option<ExrDepth>,
+}
+
+impl RenderSettings {
+    /// The depth of the EXR frames these settings write; None when they write PNG.
+    pub fn exr(&self) -> Option<ExrDepth> {
+        (self.format == FrameFormat::Exr).then(|| self.exr_depth.unwrap_or(ExrDepth::Float))
+    }
+
+    /// The EXR depth a frame of `format` of the view named `view` gets: `asked`
+    /// (`--exr-depth`), else the view's default ([`ExrDepth::default_for`]); None for PNG.
+    pub fn exr_depth_of(format: FrameFormat, view: &str, asked: Option<ExrDepth>) -> Option<ExrDepth> {
+        let default = DebugView::from_name(view).map_or(ExrDepth::Float, ExrDepth::default_for);
+        (format == FrameFormat::Exr).then(|| asked.unwrap_or(default))
+    }
 }
 
 impl FrameRecord {
-    /// The record of `shown`, just written to `dir/file` with `settings`.
-    pub fn of_file(dir: &Path, file: String, shown: Shown, settings: &RenderSettings) -> Result<FrameRecord> {
-        let (bytes, sha256) = file_digest(&dir.join(&file))?;
-        Ok(FrameRecord {
+    /// The record of `shown`, just written to `dir/file` as `content` with `settings`.
+    pub fn of_bytes(file: String, content: &[u8], shown: Shown, settings: &RenderSettings) -> FrameRecord {
+        FrameRecord {
             frame: shown.frame,
             time_s: shown.time_s,
             file,
@@ -119,16 +151,23 @@ impl FrameRecord {
             format: settings.format,
             shot: shown.cut.as_ref().map(|(shot, _)| shot.clone()),
             shot_time_s: shown.cut.map(|(_, t)| t),
-            bytes,
-            sha256,
-        })
+            exr_depth: settings.exr_depth,
+            bytes: content.len() as u64,
+            sha256: sha256_hex(content),
+        }
     }
 
     fn rendered_with(&self, settings: &RenderSettings) -> bool {
+        // An EXR recorded before its depth was is a float one.
+        let exr_depth = match self.format {
+            FrameFormat::Exr => Some(self.exr_depth.unwrap_or(ExrDepth::Float)),
+            FrameFormat::Png => None,
+        };
         self.width == settings.width
             && self.height == settings.height
             && self.view == settings.view
             && self.format == settings.format
+            && exr_depth == settings.exr_depth
     }
 }
 
@@ -188,13 +227,20 @@ pub fn kept_frames(dir: &Path, settings: &RenderSettings) -> BTreeMap<u32, Frame
 }
 
 /// Remove the temporary files an interrupted frame write left in `dir`
-/// (`.frame-00012.png.<pid>-<n>.partial.png`, see `files::write_atomic_with`).
-pub fn remove_partial_files(dir: &Path) -> Result<usize> {
+/// (`.frame-00012.png.<pid>-<n>.partial.png`, see `files::write_atomic_with`): all of them,
+/// or with `only`, those of the frames `only.0..=only.1` (a chunk's: the chunks beside it
+/// may be writing theirs).
+pub fn remove_partial_files(dir: &Path, only: Option<(u32, u32)>) -> Result<usize> {
     let mut removed = 0;
     for entry in std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))? {
         let name = entry?.file_name();
         let name = name.to_string_lossy();
-        let ours = name.starts_with(".frame-") || name.starts_with(&format!(".{RECORD}"));
+        let digits = name.strip_prefix(".frame-").map(|rest| rest.split(|c: char| !c.is_ascii_digit()).next());
+        let frame = digits.flatten().and_then(|n| n.parse::<u32>().ok());
+        let ours = match only {
+            None => frame.is_some() || name.starts_with(&format!(".{RECORD}")),
+            Some((first, last)) => frame.is_some_and(|n| (first..=last).contains(&n)),
+        };
         if ours && name.contains(".partial.") {
             std::fs::remove_file(dir.join(name.as_ref()))
                 .with_context(|| format!("cannot remove the partial file {name} in {}", dir.display()))?;
@@ -285,7 +331,8 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("lookdev-frames-record-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        let settings = RenderSettings { width: 64, height: 36, view: "final".into(), format: FrameFormat::Png };
+        let settings =
+            RenderSettings { width: 64, height: 36, view: "final".into(), format: FrameFormat::Png, exr_depth: None };
         let record = |n: u32, content: &[u8]| FrameRecord {
             frame: n,
             time_s: n as f32 / 10.0,
@@ -298,6 +345,7 @@ mod tests {
             format: FrameFormat::Png,
             shot: None,
             shot_time_s: None,
+            exr_depth: None,
             bytes: content.len() as u64,
             sha256: sha256_hex(content),
         };
@@ -317,7 +365,9 @@ mod tests {
         std::fs::write(dir.join(".frame-00005.png.77-0.partial.png"), b"half").unwrap();
         let kept: Vec<u32> = kept_frames(&dir, &settings).into_keys().collect();
         assert_eq!(kept, [0, 4]);
-        assert_eq!(remove_partial_files(&dir).unwrap(), 1);
+        std::fs::write(dir.join(".frame-00009.png.78-0.partial.png"), b"another chunk's").unwrap();
+        assert_eq!(remove_partial_files(&dir, Some((4, 5))).unwrap(), 1, "a chunk removes its own frames' only");
+        assert_eq!(remove_partial_files(&dir, None).unwrap(), 1);
         assert!(
             !finish_records(&dir, (0, 4), &kept_frames(&dir, &settings)).unwrap(),
             "frames 1 to 3 are not on disk as recorded"

@@ -4,14 +4,18 @@
 //! what every command shares (loading looks, the render setup, atomic output; scenes load
 //! through [`crate::scene_loading`], which the editor uses too);
 //! `render.rs` and `bench.rs` are those two commands, `sweep.rs` is `bench --sweep`,
-//! `lights_pair.rs` is `bench --lights-pair`.
+//! `lights_pair.rs` is `bench --lights-pair`, `farm/` is `lookdev farm` (render's frames
+//! as a Slurm job array; it uses render.rs, never the other way round), `turntable.rs` is
+//! `lookdev turntable` (a shot made, rendered through render's parser, `contact_sheet.rs`).
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use anyhow::{Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
 use glam::Vec3;
-use lookdev_renderer::settings::FrameTier;
+use lookdev_renderer::environment::Panorama;
+use lookdev_renderer::settings::{EnvironmentSettings, EnvironmentSource, FrameTier};
 use lookdev_renderer::{Camera, DebugView, Gpu, LookSettings, RenderPath, Renderer, Scene, scene};
 
 use crate::document::files;
@@ -19,16 +23,26 @@ use crate::scene_loading::{load_scene, load_scene_timed};
 use crate::timeline::shot::Shot;
 
 mod bench;
+mod env_bench;
+pub mod contact_sheet;
+pub mod encode;
+pub mod farm;
+mod frame_writer;
 pub mod frames;
 pub mod lights_pair;
+pub mod look_at;
 mod render;
 pub mod sweep;
+mod throughput;
+pub mod turntable;
 
 pub use bench::{
     ALL_VIEWS, BenchReport, EditReport, Measured, PassStats, bench, bench_interactive, bench_tiers, bench_views,
     check_frames, format_report, measure_frames, require_timestamps,
 };
+pub use env_bench::bench_environment;
 pub use render::render;
+pub use throughput::bench_throughput;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -47,6 +61,10 @@ pub struct Cli {
     /// A second look to compare with (the compare panel and the A/B wipe).
     #[arg(long)]
     pub compare: Option<PathBuf>,
+    /// Look volumes (.volumes.ron) for the editor: looks placed in the scene, blended at the
+    /// camera.
+    #[arg(long)]
+    pub volumes: Option<PathBuf>,
     /// Print the full text of GPU errors (and other details) as they happen.
     #[arg(short, long, global = true)]
     pub verbose: bool,
@@ -67,10 +85,19 @@ pub enum Command {
     Params(ParamsArgs),
     /// The parameters (or shot keys) that differ between two looks or shots (exit 1 when any differ).
     Diff(DiffArgs),
-    /// Write a look (or a shot) resolved for a game runtime (`*.game.ron`).
+    /// Write a look (or a shot, or a sequence) resolved for a game runtime (`*.game.ron`).
     Export(crate::export::ExportArgs),
     /// Import a glTF camera animation as a story-mode shot (`*.shot.ron`).
     ImportShot(crate::import_shot::ImportShotArgs),
+    /// Render a sequence's or a shot's frames on a Slurm cluster as a job array of chunks:
+    /// plan, submit, status, resume, cancel (and task, what each array task runs).
+    Farm(farm::FarmArgs),
+    /// What the look volumes do at a camera position: each volume's influence, and the
+    /// blended parameters that differ from the global look (`--json`: every parameter).
+    LookAt(look_at::LookAtArgs),
+    /// An asset's turntable: the camera orbiting its bounds (or the environment turning),
+    /// written as a shot, rendered as its frames, and a contact sheet of them.
+    Turntable(turntable::TurntableArgs),
 }
 
 #[derive(Args, Debug)]
@@ -151,6 +178,21 @@ pub struct SceneArgs {
     /// off compiled out (the same pixels; for measuring what specialising saves).
     #[arg(long)]
     pub general_pipelines: bool,
+    /// Look volumes (.volumes.ron) blended at the camera, each frame's (default: the ones
+    /// the shot or sequence names, if any).
+    #[arg(long)]
+    pub volumes: Option<PathBuf>,
+    /// The environment that lights the frame instead of the look's: an equirectangular HDRI
+    /// (.hdr or .exr, relative to the working folder), `sky` (the procedural sky, its sun
+    /// the frame's) or `none` (the flat ambient).
+    #[arg(long, value_name = "FILE.hdr|FILE.exr|sky|none")]
+    pub environment: Option<String>,
+    /// The environment's rotation about the vertical, degrees, instead of the look's.
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub env_rotation: Option<f32>,
+    /// The environment's intensity, EV, instead of the look's.
+    #[arg(long, value_name = "EV", allow_hyphen_values = true)]
+    pub env_intensity: Option<f32>,
 }
 
 /// `--tier`: [`FrameTier`] on the command line.
@@ -220,10 +262,16 @@ pub struct RenderArgs {
     /// N processes can share one range with no overlap and no gap.
     #[arg(long, value_parser = frames::parse_chunk, value_name = "K/N")]
     pub chunk: Option<(u32, u32)>,
-    /// With --frames: png (the tone-mapped picture) or exr (the view's raw 32-bit float
-    /// values; for final, the scene-linear HDR before exposure and tone mapping).
+    /// With --frames: png (the tone-mapped picture) or exr (the view's raw float values, see
+    /// --exr-depth; for final, the scene-linear HDR before exposure and tone mapping).
     #[arg(long, value_enum, default_value_t = frames::FrameFormat::Png)]
     pub format: frames::FrameFormat,
+    /// EXR channels (--format exr, or --out FILE.exr): half (16-bit) or float (32-bit).
+    /// Default: half for final and lighting, the scene-linear HDR, which the renderer holds
+    /// in half floats (so half loses nothing, and is what compositing tools expect); float
+    /// for the data views (depth in metres, positions, exact counts).
+    #[arg(long, value_enum, value_name = "DEPTH")]
+    pub exr_depth: Option<encode::ExrDepth>,
     /// Debug view name (see `lookdev views`).
     #[arg(long, default_value = "final")]
     pub view: String,
@@ -270,6 +318,11 @@ pub struct BenchArgs {
     /// high, ultra) and print their costs.
     #[arg(long)]
     pub tiers: bool,
+    /// Instead of one measurement, time the frames of `render --shot FILE --frames` (PNG,
+    /// and EXR) against bench's untimed frame, at 1280x720 and 1920x1080 (or --size), in
+    /// rounds taken in turn; prints ms per frame and the ratios.
+    #[arg(long, value_name = "FILE.shot.ron")]
+    pub throughput: Option<PathBuf>,
     /// Instead of one measurement, time what the editor does after a slider moves (a sun
     /// intensity edit: lighting on): from the change to new pixels, at the render scale
     /// (full size) and at the interactive scale used while dragging (half size).
@@ -280,6 +333,11 @@ pub struct BenchArgs {
     /// the tone map's, in one run.
     #[arg(long, default_value = "final")]
     pub view: String,
+    /// Instead of one measurement, time the environment: prefiltering it (the look's or
+    /// --environment's HDRI, else a synthetic 2048x1024 one), and the frame it lights
+    /// against the flat ambient's, a frame of each in turn.
+    #[arg(long)]
+    pub env_cost: bool,
     /// Redraw the chart of an earlier sweep from its CSV (written beside it as .svg).
     #[arg(long)]
     pub sweep_redraw: Option<PathBuf>,
@@ -548,6 +606,32 @@ pub(crate) struct Setup {
     shot: Option<Shot>,
     /// Seconds the scene took to load.
     load_s: f64,
+    /// The look volumes blended at the camera (without a shot, `look` is already blended).
+    pub volumes: Vec<crate::volumes::LookVolume>,
+    /// The HDRI the look's environment names, read (None for the flat ambient or the sky).
+    pub environment: Option<Arc<Panorama>>,
+}
+
+impl Setup {
+    /// `look` (a shot's sample at some time, with its `keyed` values) with the volumes
+    /// blended at `eye`, the shot's keyed volume weights applied.
+    pub fn blended(&self, look: LookSettings, keyed: &[(String, f32)], eye: Vec3) -> LookSettings {
+        if self.volumes.is_empty() {
+            return look;
+        }
+        crate::volumes::blend(&look, &crate::volumes::with_keyed_weights(&self.volumes, keyed), eye)
+    }
+}
+
+/// The volumes `args` names, else the shot's (resolved against its folder).
+fn volumes_for(args: &SceneArgs, shot: Option<(&Shot, &Path)>) -> Result<Vec<crate::volumes::LookVolume>> {
+    let path = args.volumes.clone().or_else(|| shot.and_then(|(s, p)| s.volumes_path(p)));
+    let Some(path) = path else { return Ok(Vec::new()) };
+    let loaded = crate::volumes::VolumeSet::read(&path)?;
+    for w in &loaded.warnings {
+        eprintln!("lookdev: warning: {w}");
+    }
+    Ok(loaded.value.volumes)
 }
 
 pub(crate) fn setup(args: &SceneArgs, shot_path: Option<&Path>) -> Result<Setup> {
@@ -588,8 +672,53 @@ pub(crate) fn setup(args: &SceneArgs, shot_path: Option<&Path>) -> Result<Setup>
     if let Some(tier) = args.tier {
         look = FrameTier::from(tier).apply(&look);
     }
+    let environment = environment_for(args, &mut look, look_path.as_deref())?;
     let camera = camera_for(args, &scene)?;
-    Ok(Setup { scene, look, camera, shot, load_s })
+    let volumes = volumes_for(args, shot.as_ref().zip(shot_path))?;
+    if shot.is_none() {
+        look = crate::volumes::blend(&look, &volumes, camera.eye);
+    }
+    Ok(Setup { scene, look, camera, shot, load_s, volumes, environment })
+}
+
+/// The look's environment with `--environment`, `--env-rotation` and `--env-intensity`
+/// applied, and its HDRI read (a file named on the command line is relative to the working
+/// folder, one the look names to the look file); the reader's repairs go to stderr.
+pub fn environment_for(
+    args: &SceneArgs,
+    look: &mut LookSettings,
+    look_path: Option<&Path>,
+) -> Result<Option<Arc<Panorama>>> {
+    let env = &mut look.environment;
+    match args.environment.as_deref() {
+        None => {}
+        Some("none") => env.source = EnvironmentSource::Flat,
+        Some("sky") => env.source = EnvironmentSource::Sky,
+        Some(file) => {
+            env.source = EnvironmentSource::Hdri;
+            env.file = std::path::absolute(file).unwrap_or_else(|_| file.into()).display().to_string();
+        }
+    }
+    for (value, param, field) in [
+        (args.env_rotation, EnvironmentSettings::ROTATION_DEG, &mut env.rotation_deg),
+        (args.env_intensity, EnvironmentSettings::INTENSITY_EV, &mut env.intensity_ev),
+    ] {
+        if let Some(value) = value {
+            if !param.contains(value) {
+                let flag = if param.key == "rotation_deg" { "--env-rotation" } else { "--env-intensity" };
+                bail!("{flag} {value} is outside {} to {} {}", param.min, param.max, param.unit);
+            }
+            *field = value;
+        }
+    }
+    if env.source == EnvironmentSource::Hdri && env.file.trim().is_empty() {
+        bail!("the look's environment is an HDRI but it names no file (environment.file); give --environment FILE.hdr");
+    }
+    let Some(loaded) = lookdev_renderer::environment::load_for_look(env, look_path)? else { return Ok(None) };
+    for warning in &loaded.warnings {
+        eprintln!("lookdev: warning: {warning}");
+    }
+    Ok(Some(Arc::new(loaded.panorama)))
 }
 
 /// `lookdev cameras FILE`: one line per camera, in the order a bare `--camera N` counts:

@@ -4,9 +4,11 @@
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
-use lookdev_renderer::{Camera, DebugView, FrameInput, LookSettings, PassTime, Renderer};
+use lookdev_renderer::{Camera, DebugView, FrameInput, LookSettings, PassTime};
 
-use super::{RenderArgs, SceneArgs, Setup, frames, gpu_errors, headless_renderer, progress_bar, setup, write_atomic};
+use super::encode::{self, ExrDepth};
+use super::frame_writer::{self, FrameShown};
+use super::{RenderArgs, SceneArgs, Setup, frames, headless_renderer, progress_bar, setup};
 use crate::document::files;
 use crate::timeline::sequence::Sequence;
 use crate::timeline::shot::Shot;
@@ -21,7 +23,8 @@ fn frame_at(setup: &Setup, args: &SceneArgs, time_s: f32) -> (Camera, LookSettin
             if let Some(fov) = args.fov {
                 camera.fov_y_rad = fov.to_radians();
             }
-            (camera, sample.look, sample.keyed)
+            let look = setup.blended(sample.look, &sample.keyed, camera.eye);
+            (camera, look, sample.keyed)
         }
         None => (setup.camera, setup.look.clone(), Vec::new()),
     }
@@ -32,32 +35,6 @@ pub(super) fn view_named(name: &str) -> Result<DebugView> {
         let names: Vec<&str> = DebugView::ALL.iter().map(|v| v.name()).collect();
         anyhow!("unknown view \"{name}\": the views are {}", names.join(", "))
     })
-}
-
-/// Render `input` and write it to `out` (.png picture or .exr raw data) atomically.
-fn write_frame(renderer: &mut Renderer, input: &FrameInput, out: &Path, exr: bool) -> Result<()> {
-    let (width, height) = renderer.size();
-    if exr {
-        let data = renderer.render_view_data(input)?;
-        gpu_errors("rendering")?;
-        let image = image::Rgba32FImage::from_raw(width, height, data.rgba)
-            .ok_or_else(|| anyhow!("the GPU returned the wrong amount of data"))?;
-        write_atomic(out, |tmp| {
-            image::DynamicImage::ImageRgba32F(image)
-                .save_with_format(tmp, image::ImageFormat::OpenExr)
-                .with_context(|| format!("cannot write the EXR file {}", out.display()))
-        })
-    } else {
-        let rgba = renderer.render_rgba8(input)?;
-        gpu_errors("rendering")?;
-        let image = image::RgbaImage::from_raw(width, height, rgba)
-            .ok_or_else(|| anyhow!("the GPU returned the wrong amount of data"))?;
-        write_atomic(out, |tmp| {
-            image
-                .save_with_format(tmp, image::ImageFormat::Png)
-                .with_context(|| format!("cannot write the PNG file {}", out.display()))
-        })
-    }
 }
 
 pub fn render(args: &RenderArgs) -> Result<()> {
@@ -77,11 +54,19 @@ pub fn render(args: &RenderArgs) -> Result<()> {
         Some("exr") => true,
         _ => bail!("--out {} must end in .png or .exr", args.out.display()),
     };
+    if args.exr_depth.is_some() && !exr {
+        bail!("--exr-depth sets the channels of an EXR, and --out {} is a PNG", args.out.display());
+    }
     files::check_writable(&args.out)?;
     let setup = setup(&args.scene, args.shot.as_deref())?;
     let (camera, look, _) = frame_at(&setup, &args.scene, args.time.unwrap_or(0.0));
     let (_gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
-    write_frame(&mut renderer, &FrameInput { camera: &camera, look: &look, view }, &args.out, exr)
+    renderer.set_volume_shapes(&crate::volumes::render_shapes(&setup.volumes));
+    renderer.set_environment_image(setup.environment.clone());
+    let depth = args.exr_depth.unwrap_or(ExrDepth::default_for(view));
+    let pixels =
+        encode::read_frame(&mut renderer, &FrameInput { camera: &camera, look: &look, view }, exr.then_some(depth))?;
+    frame_writer::write_encoded(&args.out, &pixels.encode()?)
 }
 
 /// `render --shot FILE --frames A..B --fps N --out DIR/`: frame N rendered at N/fps (the
@@ -91,6 +76,31 @@ pub fn render(args: &RenderArgs) -> Result<()> {
 /// one part of the range; `timing.csv` (each pass's GPU time per frame, [`timing_csv`]) is
 /// written once the last frame is, and a progress bar shows the time left.
 fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Result<()> {
+    render_frames(args, view, range, None)
+}
+
+/// One part of a `render --frames` range rendered beside the others into a shared folder
+/// (`--chunk K/N`, or a farm chunk): its frames, and that it is part `k` of `n`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Chunk {
+    pub frames: (u32, u32),
+    pub k: u32,
+    pub n: u32,
+}
+
+/// `lookdev farm task`'s render: the frames `chunk.frames` of `args`' range (which must
+/// hold them), as `--chunk` renders its part (resuming when `args.resume`; the shared
+/// record is appended to, never rewritten).
+pub(crate) fn render_chunk(args: &RenderArgs, chunk: Chunk) -> Result<()> {
+    let range = args.frames.ok_or_else(|| anyhow!("a chunk is part of a --frames range"))?;
+    if chunk.frames.0 < range.0 || chunk.frames.1 > range.1 || chunk.frames.0 > chunk.frames.1 {
+        bail!("chunk frames {}..{} are not inside the range {}..{}", chunk.frames.0, chunk.frames.1, range.0, range.1);
+    }
+    render_frames(args, view_named(&args.view)?, range, Some(chunk))
+}
+
+/// [`render_sequence`] of `range`, or of the given chunk of it (else `--chunk`'s, if any).
+fn render_frames(args: &RenderArgs, view: DebugView, range: (u32, u32), chunk: Option<Chunk>) -> Result<()> {
     if args.time.is_some() {
         bail!("--time and --frames do not go together: --frames sets each frame's time");
     }
@@ -107,51 +117,49 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
         bail!("--fps {fps} must be more than 0 and at most 1000");
     }
     source.check_range(range, fps)?;
+    if args.exr_depth.is_some() && args.format != frames::FrameFormat::Exr {
+        bail!("--exr-depth sets the channels of EXR frames: give it with --format exr");
+    }
     let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
+    renderer.set_volume_shapes(&crate::volumes::render_shapes(&setup.volumes));
+    renderer.set_environment_image(setup.environment.clone());
     let (width, height) = renderer.size();
-    let settings = frames::RenderSettings { width, height, view: view.name().to_string(), format: args.format };
-    let Some(FramesToRender { part, todo, mut kept }) = frames_to_render(args, range, &settings)? else {
+    let settings = frames::RenderSettings {
+        width,
+        height,
+        view: view.name().to_string(),
+        format: args.format,
+        exr_depth: frames::RenderSettings::exr_depth_of(args.format, view.name(), args.exr_depth),
+    };
+    let Some(FramesToRender { chunk, todo, mut kept }) = frames_to_render(args, range, chunk, &settings)? else {
         return Ok(());
     };
     renderer.set_profiling(renderer.can_profile());
     let bar = progress_bar(todo.len() as u64, "frames");
-    let mut timings = Vec::new();
-    for &n in &todo {
+    // Frame N is encoded and written on a thread of its own while N+1 renders.
+    let written = frame_writer::render_and_write(&mut renderer, (dir, &settings, view), &todo, &bar, |n| {
         let time_s = n as f32 / fps;
         let (camera, look, keyed, cut) = source.frame_at(&setup, &args.scene, time_s);
-        let file = args.format.file_name(n);
-        let out = dir.join(&file);
-        write_frame(
-            &mut renderer,
-            &FrameInput { camera: &camera, look: &look, view },
-            &out,
-            args.format == frames::FrameFormat::Exr,
-        )?;
-        log_frame_written(n);
-        let q = crate::timeline::shot::orientation_of(&camera);
-        let camera = frames::CameraRecord {
-            position: camera.eye.into(),
-            orientation: [q.x, q.y, q.z, q.w],
-            fov_y_deg: camera.fov_y_rad.to_degrees(),
-        };
-        let shown = frames::Shown { frame: n, time_s, camera, keyed, cut };
-        let record = frames::FrameRecord::of_file(dir, file, shown, &settings)?;
-        frames::append_record(dir, &record)?;
-        kept.insert(n, record);
-        timings.push(FrameTimes { frame: n, time_s, passes: renderer.last_timings().to_vec() });
-        bar.inc(1);
-    }
+        FrameShown { time_s, camera, look, keyed, cut }
+    })?;
     bar.finish_and_clear();
-    let timing_name = match args.chunk {
-        Some((k, n)) => format!("timing.chunk-{k}-of-{n}.csv"),
+    kept.extend(written.records.into_iter().map(|record| (record.frame, record)));
+    let timings: Vec<FrameTimes> = written
+        .timings
+        .into_iter()
+        .map(|(frame, passes)| FrameTimes { frame, time_s: frame as f32 / fps, passes })
+        .collect();
+    let timing_name = match chunk {
+        Some(Chunk { k, n, .. }) => format!("timing.chunk-{k}-of-{n}.csv"),
         None => "timing.csv".to_string(),
     };
     if !timings.is_empty() {
         files::write_atomic(&dir.join(timing_name), timing_csv(&timings).as_bytes())?;
     }
-    if args.chunk.is_none() {
+    if chunk.is_none() {
         frames::finish_records(dir, range, &kept)?;
     }
+    let part = chunk.map_or(range, |c| c.frames);
     let kept_here = (part.1 - part.0 + 1) as usize - todo.len();
     eprintln!(
         "lookdev: wrote {} frames to {}{} ({})",
@@ -163,39 +171,44 @@ fn render_sequence(args: &RenderArgs, view: DebugView, range: (u32, u32)) -> Res
     Ok(())
 }
 
-/// The part of `range` this render covers (its chunk) and the frames of it to render (with
-/// `--resume`, those not on disk as recorded); None for an empty chunk. Prepares the folder:
-/// partial files removed, the record started afresh unless resuming or a chunk.
+/// The chunk of `range` this render covers (`chunk`, else `--chunk K/N`'s; None: all of it)
+/// and the frames of it to render (with `--resume`, those not on disk as recorded); None for
+/// an empty chunk. Prepares the folder: partial files removed (a chunk's own frames' only:
+/// the other chunks may be writing theirs), the record started afresh unless resuming or a
+/// chunk.
 fn frames_to_render(
     args: &RenderArgs,
     range: (u32, u32),
+    chunk: Option<Chunk>,
     settings: &frames::RenderSettings,
 ) -> Result<Option<FramesToRender>> {
     let dir = &args.out;
-    let part = match args.chunk {
-        Some((k, n)) => match frames::chunk_range(range, k, n) {
-            Some(part) => part,
+    let chunk = match (chunk, args.chunk) {
+        (Some(chunk), _) => Some(chunk),
+        (None, Some((k, n))) => match frames::chunk_range(range, k, n) {
+            Some(frames) => Some(Chunk { frames, k, n }),
             None => {
                 eprintln!("lookdev: chunk {k}/{n} of frames {}..{} is empty: nothing to render", range.0, range.1);
                 return Ok(None);
             }
         },
-        None => range,
+        (None, None) => None,
     };
+    let part = chunk.map_or(range, |c| c.frames);
     // Chunks share the record: only a whole render that does not resume starts it afresh.
-    frames::remove_partial_files(dir)?;
-    if !args.resume && args.chunk.is_none() {
+    frames::remove_partial_files(dir, chunk.map(|c| c.frames))?;
+    if !args.resume && chunk.is_none() {
         frames::clear_records(dir)?;
     }
     let kept = if args.resume { frames::kept_frames(dir, settings) } else { Default::default() };
     let todo: Vec<u32> = (part.0..=part.1).filter(|n| !kept.contains_key(n)).collect();
-    Ok(Some(FramesToRender { part, todo, kept }))
+    Ok(Some(FramesToRender { chunk, todo, kept }))
 }
 
-/// [`frames_to_render`]: the frames of this render's part of the range, and those of them
-/// to render.
+/// [`frames_to_render`]: the chunk this render covers (None: the whole range), and the
+/// frames of it to render.
 struct FramesToRender {
-    part: (u32, u32),
+    chunk: Option<Chunk>,
     todo: Vec<u32>,
     /// The frames a resume keeps, by number (the written ones join them).
     kept: std::collections::BTreeMap<u32, frames::FrameRecord>,
@@ -249,7 +262,8 @@ impl FrameSource {
         let (shot, look) = &cuts[at.cut];
         let sample = shot.sample(at.shot_time_s, look, &setup.camera);
         let name = sequence.cuts[at.cut].shot.display().to_string();
-        (sample.camera, sample.look, sample.keyed, Some((name, at.shot_time_s)))
+        let look = setup.blended(sample.look, &sample.keyed, sample.camera.eye);
+        (sample.camera, look, sample.keyed, Some((name, at.shot_time_s)))
     }
 }
 
@@ -260,7 +274,10 @@ type Keyed = Vec<(String, f32)>;
 fn sequence_setup(args: &SceneArgs, sequence_path: &Path) -> Result<(Setup, FrameSource)> {
     let sequence = Sequence::read(sequence_path)?.value;
     let first_shot = sequence.shot_path(0, sequence_path);
-    let setup = setup(args, Some(&first_shot))?;
+    let mut setup = setup(args, Some(&first_shot))?;
+    if let (None, Some(path)) = (&args.volumes, sequence.volumes_path(sequence_path)) {
+        setup.volumes = crate::volumes::VolumeSet::read(&path)?.value.volumes;
+    }
     let first_scene = setup.shot.as_ref().map(|s| s.scene_ref(&first_shot));
     let mut cuts = Vec::new();
     for i in 0..sequence.cuts.len() {
@@ -304,24 +321,6 @@ fn output_folder(dir: &Path) -> Result<()> {
         std::fs::create_dir(dir).with_context(|| format!("cannot create the folder {}", dir.display()))?;
     }
     Ok(())
-}
-
-/// `LOOKDEV_RENDER_LOG=FILE`: append each sequence frame's number to FILE once its file is
-/// written, before it is recorded (one write a line), so a test can count how often a frame
-/// was rendered across killed and resumed runs: a kill between the two renders it again.
-fn log_frame_written(n: u32) {
-    let Some(path) = std::env::var_os("LOOKDEV_RENDER_LOG") else {
-        return;
-    };
-    let line = format!("{n}\n");
-    let written = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&path)
-        .and_then(|mut f| std::io::Write::write_all(&mut f, line.as_bytes()));
-    if let Err(e) = written {
-        eprintln!("lookdev: warning: cannot append to LOOKDEV_RENDER_LOG {}: {e}", Path::new(&path).display());
-    }
 }
 
 /// One frame of a sequence as `timing.csv` records it.

@@ -21,6 +21,8 @@ use crate::timeline::sequence::Sequence;
 use crate::timeline::shot::Shot;
 use sequence_doc::SequenceDoc;
 
+use crate::volumes::VolumeSet;
+
 /// What the user owns and saves.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Document {
@@ -37,6 +39,9 @@ pub struct Document {
     pub shot: Shot,
     /// The open sequence, if any: its cuts and every shot and look they name.
     pub sequence: Option<SequenceDoc>,
+    /// The scene's look volumes (`*.volumes.ron`): looks placed in space, blended at the
+    /// camera.
+    pub volumes: VolumeSet,
 }
 
 impl Document {
@@ -50,6 +55,7 @@ impl Document {
             camera,
             shot: Shot::new(&format!("{name} shot"), scene, 10.0, 24.0),
             sequence: None,
+            volumes: VolumeSet { scene: scene.to_string(), ..VolumeSet::default() },
         }
     }
 }
@@ -138,6 +144,13 @@ pub struct ShotFile {
     pub saved: Shot,
 }
 
+/// Where the volumes are saved and what was saved there last.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VolumesFile {
+    pub path: Option<PathBuf>,
+    pub saved: VolumeSet,
+}
+
 /// Where the sequence is saved and its files as last saved or opened, by path (None: not on
 /// disk). Kept out of the document, so undo never changes what is on disk.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -155,6 +168,18 @@ impl SequenceFile {
 
     fn saved_look(&self, path: &Path) -> Option<&LookSettings> {
         self.saved_looks.iter().find(|(p, _)| p == path).and_then(|(_, l)| l.as_ref())
+    }
+
+    /// Whether both say the same of the same files (in whatever order they list them).
+    fn same_as(&self, other: &SequenceFile) -> bool {
+        let sorted = |f: &SequenceFile| {
+            let mut shots: Vec<String> = f.saved_shots.iter().map(|(p, s)| format!("{p:?}{s:?}")).collect();
+            let mut looks: Vec<String> = f.saved_looks.iter().map(|(p, l)| format!("{p:?}{l:?}")).collect();
+            shots.sort();
+            looks.sort();
+            (shots, looks)
+        };
+        self.path == other.path && self.saved == other.saved && sorted(self) == sorted(other)
     }
 
     /// Remember `doc`'s files as they are on disk now (`path`: the sequence's file).
@@ -185,6 +210,8 @@ pub struct Session {
     pub story_look_file: LookFile,
     /// The open sequence's files.
     pub sequence_file: SequenceFile,
+    /// Where the volumes are saved and what was saved there last.
+    pub volumes_file: VolumesFile,
     /// Goes up with every change of the document.
     revision: u64,
     /// [`Session::revision`] at the last autosave or save.
@@ -196,6 +223,7 @@ impl Session {
         let saved = document.look.clone();
         let shot_file = ShotFile { path: None, saved: document.shot.clone() };
         let story_look_file = LookFile { path: None, saved: document.story_look.clone() };
+        let volumes_file = VolumesFile { path: None, saved: document.volumes.clone() };
         Session {
             document,
             history: History::default(),
@@ -203,6 +231,7 @@ impl Session {
             shot_file,
             story_look_file,
             sequence_file: SequenceFile::default(),
+            volumes_file,
             revision: 0,
             autosaved_revision: 0,
         }
@@ -330,7 +359,37 @@ impl Session {
 
     /// Whether the look or the shot differs from the one last saved or opened.
     pub fn is_dirty(&self) -> bool {
-        self.look_dirty() || self.shot_dirty() || self.story_look_dirty() || self.sequence_dirty()
+        self.look_dirty()
+            || self.shot_dirty()
+            || self.story_look_dirty()
+            || self.sequence_dirty()
+            || self.volumes_dirty()
+    }
+
+    /// Whether the volumes differ from their file (or, never saved, from none).
+    pub fn volumes_dirty(&self) -> bool {
+        self.document.volumes.volumes != self.volumes_file.saved.volumes
+    }
+
+    /// Edit the volumes as the step `name` (one step per gesture).
+    pub fn edit_volumes(&mut self, name: &str, change: impl FnOnce(&mut VolumeSet)) -> bool {
+        self.edit(name, |doc| change(&mut doc.volumes))
+    }
+
+    /// Open the volumes file at `path` (an undo step); returns the reader's warnings.
+    pub fn open_volumes(&mut self, path: &Path) -> anyhow::Result<Vec<String>> {
+        let loaded = VolumeSet::read(path)?;
+        self.edit("Open volumes", |doc| doc.volumes = loaded.value.clone());
+        self.volumes_file = VolumesFile { path: Some(path.to_path_buf()), saved: loaded.value };
+        Ok(loaded.warnings)
+    }
+
+    /// Save the volumes to `path` atomically (`.bak` kept).
+    pub fn save_volumes_to(&mut self, path: &Path) -> anyhow::Result<()> {
+        let path = with_extension(path, ".volumes.ron");
+        files::write_atomic(&path, self.document.volumes.to_ron_string().as_bytes())?;
+        self.volumes_file = VolumesFile { path: Some(path), saved: self.document.volumes.clone() };
+        Ok(())
     }
 
     /// Whether the open sequence, or any shot or look it names, differs from its file.
@@ -555,6 +614,98 @@ impl Session {
         self.story_look_file = LookFile { path: look_path.exists().then_some(look_path), saved };
     }
 
+    /// Read the look file again (another program rewrote it): an undo step, unless it holds
+    /// what was last saved or opened there (lookdev's own save). Returns whether it changed
+    /// the document's look. On failure nothing changes.
+    pub fn reload_look(&mut self, path: &Path) -> anyhow::Result<bool> {
+        let loaded = LookSettings::read(path)?.value;
+        if loaded == self.file.saved {
+            return Ok(false);
+        }
+        self.edit("Reload look", |doc| doc.look = loaded.clone());
+        self.file.saved = loaded;
+        Ok(true)
+    }
+
+    /// Read story mode's look file again (see [`Session::reload_look`]).
+    pub fn reload_story_look(&mut self, path: &Path) -> anyhow::Result<bool> {
+        if self.document.sequence.is_some() {
+            return self.reload_sequence();
+        }
+        let loaded = LookSettings::read(path)?.value;
+        if loaded == self.story_look_file.saved {
+            return Ok(false);
+        }
+        self.edit("Reload story look", |doc| doc.story_look = loaded.clone());
+        self.story_look_file.saved = loaded;
+        Ok(true)
+    }
+
+    /// Read the shot file again (see [`Session::reload_look`]); with a sequence open, the
+    /// whole sequence.
+    pub fn reload_shot(&mut self, path: &Path) -> anyhow::Result<bool> {
+        if self.document.sequence.is_some() {
+            return self.reload_sequence();
+        }
+        let loaded = Shot::read(path)?.value;
+        if loaded == self.shot_file.saved {
+            return Ok(false);
+        }
+        self.edit("Reload shot", |doc| doc.shot = loaded.clone());
+        self.shot_file.saved = loaded;
+        Ok(true)
+    }
+
+    /// Read the open sequence, its shots and looks again, the same cut edited (an undo
+    /// step), unless they hold what was last saved or opened.
+    pub fn reload_sequence(&mut self) -> anyhow::Result<bool> {
+        let (Some(path), Some(doc)) = (self.sequence_file.path.clone(), &self.document.sequence) else {
+            return Ok(false);
+        };
+        let editing = doc.editing;
+        let mut opened = SequenceDoc::read(&path)?.doc;
+        let mut on_disk = SequenceFile::default();
+        on_disk.remember(Some(&path), &opened);
+        if on_disk.same_as(&self.sequence_file) {
+            return Ok(false);
+        }
+        opened.editing = editing.min(opened.sequence.cuts.len() - 1);
+        self.sequence_file = on_disk;
+        self.edit("Reload sequence", |doc| {
+            doc.shot = opened.cut_shot(opened.editing).clone();
+            doc.story_look = opened.cut_look(opened.editing).clone();
+            doc.sequence = Some(opened);
+        });
+        self.resync_files();
+        Ok(true)
+    }
+
+    /// Read the volumes file again (see [`Session::reload_look`]).
+    pub fn reload_volumes(&mut self, path: &Path) -> anyhow::Result<bool> {
+        let loaded = crate::volumes::VolumeSet::read(path)?.value;
+        if loaded == self.volumes_file.saved {
+            return Ok(false);
+        }
+        self.edit("Reload volumes", |doc| doc.volumes = loaded.clone());
+        self.volumes_file.saved = loaded;
+        Ok(true)
+    }
+
+    /// The files the document was read from or saved to: what live reload watches.
+    pub fn document_files(&self) -> Vec<PathBuf> {
+        let mut files: Vec<PathBuf> = [&self.file.path, &self.shot_file.path, &self.story_look_file.path]
+            .into_iter()
+            .chain([&self.sequence_file.path, &self.volumes_file.path])
+            .flatten()
+            .cloned()
+            .collect();
+        if let Some(doc) = &self.document.sequence {
+            files.extend(doc.shots.iter().map(|s| s.path.clone()));
+            files.extend(doc.looks.iter().map(|l| l.path.clone()));
+        }
+        files
+    }
+
     /// The document's name for the title bar: the look file's name (or "untitled"), after
     /// the shot's file when one is open.
     pub fn display_name(&self) -> String {
@@ -641,6 +792,16 @@ impl Session {
         self.edit("Recover", |doc| *doc = document);
         let saved = recovered.look_file.as_deref().and_then(|p| LookSettings::load(p).ok()).unwrap_or_default();
         self.file = LookFile { path: recovered.look_file.clone(), saved };
+        if let Some(sequence) = &recovered.sequence {
+            // What is on disk now is what the recovered sequence differs from.
+            let mut file = SequenceFile::default();
+            let on_disk = sequence.file.as_deref().and_then(|p| SequenceDoc::read(p).ok());
+            if let (Some(path), Some(opened)) = (&sequence.file, &on_disk) {
+                file.remember(Some(path), &opened.doc);
+            }
+            self.sequence_file = file;
+            self.resync_files();
+        }
     }
 }
 
@@ -771,6 +932,41 @@ mod tests {
         other.open_shot(&dir.join("pan.shot.ron")).unwrap();
         assert_eq!(other.document().story_look.dof.focal_depth_m, 4.0);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_sequence_keeps_every_cuts_edits_through_cut_switches_undo_and_recovery() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets/story-sequence.sequence.ron");
+        let mut s = session();
+        let (warnings, scene) = s.open_sequence(&path).unwrap();
+        assert!(warnings.is_empty() && scene == "story", "{warnings:?}");
+        assert!(!s.is_dirty(), "opened: nothing to save");
+        assert!(s.display_name().starts_with("story-sequence.sequence.ron › story-dolly-rack-focus.shot.ron"));
+        // Edit the first cut's shot, switch to the second cut and edit its look.
+        s.edit_shot("Shot timing", |shot| shot.duration_s = 6.5);
+        s.edit_sequence("Edit cut 2", |q| q.editing = 1);
+        assert_eq!(s.shot().duration_s, 4.0, "the second cut's shot is the document's now");
+        s.edit("Edit story look", |doc| doc.story_look.tonemap.exposure_ev = 2.0);
+        let doc = s.document().sequence.clone().unwrap();
+        assert_eq!(doc.cut_shot(0).duration_s, 6.5, "the first cut kept its edit");
+        assert_eq!(doc.cut_shot(2).duration_s, 6.5, "and the third, the same shot");
+        assert_eq!(doc.cut_look(1).tonemap.exposure_ev, 2.0);
+        assert!(s.sequence_dirty());
+        // The recovery file brings the whole sequence back, dirty against its files.
+        let recovery = recovery::Recovery::with_sequence_file(s.document(), None, Some(&path));
+        let text = recovery.to_ron_string();
+        let back: recovery::Recovery = ron::from_str(&text).unwrap();
+        let mut other = session();
+        other.recover(&back);
+        assert_eq!(other.document().sequence, s.document().sequence);
+        assert_eq!(other.sequence_file.path.as_deref(), Some(path.as_path()));
+        assert!(other.sequence_dirty(), "recovered edits are unsaved");
+        // Undo walks back through the cut switch to the first cut's edit.
+        assert_eq!(s.undo().as_deref(), Some("Edit story look"));
+        assert_eq!(s.undo().as_deref(), Some("Edit cut 2"));
+        assert_eq!(s.shot().duration_s, 6.5, "back on the first cut, with its edit");
+        assert_eq!(s.undo().as_deref(), Some("Shot timing"));
+        assert!(!s.is_dirty(), "all undone: as opened");
     }
 
     #[test]

@@ -21,9 +21,10 @@ pub const AUTOSAVE_INTERVAL_SECS: f64 = 30.0;
 /// The recovery-file format version.
 pub const RECOVERY_VERSION: u32 = 1;
 
-/// How deep a recovery file's brackets nest: the recovery, `Some(` and the shot, which
-/// nests [`SHOT_NESTING`](crate::timeline::shot::SHOT_NESTING) in itself.
-pub const RECOVERY_NESTING: usize = 2 + crate::timeline::shot::SHOT_NESTING;
+/// How deep a recovery file's brackets nest: the recovery, `Some(`, the recovered sequence,
+/// the sequence, its list of shots, one loaded shot and the shot, which nests
+/// [`SHOT_NESTING`](crate::timeline::shot::SHOT_NESTING) in itself.
+pub const RECOVERY_NESTING: usize = 6 + crate::timeline::shot::SHOT_NESTING;
 
 /// The camera as the recovery file stores it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -79,10 +80,30 @@ pub struct Recovery {
     /// Story mode's look, when it differs from the look.
     #[serde(default)]
     pub story_look: Option<LookSettings>,
+    /// The open sequence, whole (every shot and look it names, as edited), and its file.
+    #[serde(default)]
+    pub sequence: Option<RecoveredSequence>,
+    /// The look volumes, when there are any.
+    #[serde(default)]
+    pub volumes: Option<crate::volumes::VolumeSet>,
+}
+
+/// A sequence as the recovery file keeps it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecoveredSequence {
+    /// The sequence's file, once saved or opened.
+    pub file: Option<PathBuf>,
+    pub doc: super::sequence_doc::SequenceDoc,
 }
 
 impl Recovery {
     pub fn of(document: &Document, look_file: Option<&Path>) -> Recovery {
+        Recovery::with_sequence_file(document, look_file, None)
+    }
+
+    /// [`Recovery::of`], the open sequence's file named.
+    pub fn with_sequence_file(document: &Document, look_file: Option<&Path>, sequence_file: Option<&Path>) -> Recovery {
         Recovery {
             version: RECOVERY_VERSION,
             scene: document.scene.clone(),
@@ -92,6 +113,11 @@ impl Recovery {
             shot: (!document.shot.camera.keys.is_empty() || !document.shot.tracks.is_empty())
                 .then(|| document.shot.clone()),
             story_look: (document.story_look != document.look).then(|| document.story_look.clone()),
+            sequence: document
+                .sequence
+                .as_ref()
+                .map(|doc| RecoveredSequence { file: sequence_file.map(Path::to_path_buf), doc: doc.clone() }),
+            volumes: (!document.volumes.volumes.is_empty()).then(|| document.volumes.clone()),
         }
     }
 
@@ -102,6 +128,10 @@ impl Recovery {
         }
         if let Some(story_look) = &self.story_look {
             doc.story_look = story_look.clone();
+        }
+        doc.sequence = self.sequence.as_ref().map(|s| s.doc.clone());
+        if let Some(volumes) = &self.volumes {
+            doc.volumes = volumes.clone();
         }
         doc
     }
@@ -215,6 +245,14 @@ mod tests {
         let mut doc = Document::new("story", LookSettings::default(), scene.default_camera());
         doc.shot.set_param_key("dof.focal_depth_m", 0.0, 2.0);
         doc.shot.tracks[0].keys[0] = ScalarKey { tangents: Some((0.5, 0.5)), ..doc.shot.tracks[0].keys[0] };
+        // ...and the same shot in an open sequence.
+        let shot_path = std::path::PathBuf::from("/s/a.shot.ron");
+        doc.sequence = Some(super::super::sequence_doc::SequenceDoc::of_shot(
+            &shot_path,
+            &doc.shot,
+            None,
+            &LookSettings::default(),
+        ));
         let text = Recovery::of(&doc, None).to_ron_string();
         assert_eq!(nesting_depth(&text, MAX_NESTING), Ok(RECOVERY_NESTING));
         let dir = crate::temp_dir("recovery-deep");
@@ -224,7 +262,7 @@ mod tests {
         let err = Recovery::read(&path).unwrap_err().to_string();
         assert_eq!(
             err,
-            format!("{}:1:129: nesting deeper than 128 levels; a recovery file needs at most 9", path.display())
+            format!("{}:1:129: nesting deeper than 128 levels; a recovery file needs at most 13", path.display())
         );
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -20,26 +20,27 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
 use lookdev_renderer::{Camera, LookSettings};
+use serde::{Deserialize, Serialize};
 
 use crate::timeline::sequence::{Cut, CutTime, Sequence};
 use crate::timeline::shot::{Shot, ShotSample};
 
 /// One shot file a cut names, loaded.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LoadedShot {
     pub path: PathBuf,
     pub shot: Shot,
 }
 
 /// One look file a cut shows, loaded (the defaults for a look not yet on disk).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LoadedLook {
     pub path: PathBuf,
     pub look: LookSettings,
 }
 
-/// The open sequence.
-#[derive(Clone, Debug, PartialEq)]
+/// The open sequence (the recovery file keeps it whole, as it is).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SequenceDoc {
     /// The cut list, its paths resolved.
     pub sequence: Sequence,
@@ -83,6 +84,7 @@ impl SequenceDoc {
             sequence.cuts[i].shot = shot_path;
             sequence.cuts[i].look = look_path;
         }
+        sequence.volumes = sequence.volumes.as_ref().map(|v| path.parent().unwrap_or(Path::new(".")).join(v));
         let mut doc = SequenceDoc { sequence, shots: Vec::new(), looks: Vec::new(), editing: 0 };
         let mut scene: Option<String> = None;
         for i in 0..doc.sequence.cuts.len() {
@@ -113,8 +115,13 @@ impl SequenceDoc {
     pub fn of_shot(shot_path: &Path, shot: &Shot, look_path: Option<&Path>, look: &LookSettings) -> SequenceDoc {
         let name = shot.name.clone();
         let cut = Cut { shot: shot_path.to_path_buf(), in_s: 0.0, out_s: None, look: None };
-        let sequence =
-            Sequence { version: 1, name: format!("{name} sequence"), frame_rate: shot.frame_rate, cuts: vec![cut] };
+        let sequence = Sequence {
+            version: 1,
+            name: format!("{name} sequence"),
+            frame_rate: shot.frame_rate,
+            cuts: vec![cut],
+            volumes: None,
+        };
         let look_path = look_path.map(Path::to_path_buf).unwrap_or_else(|| look_beside(shot_path));
         SequenceDoc {
             sequence,
@@ -300,6 +307,7 @@ impl SequenceDoc {
             cut.shot = relative_to(&cut.shot, folder);
             cut.look = cut.look.as_ref().map(|l| relative_to(l, folder));
         }
+        sequence.volumes = sequence.volumes.as_ref().map(|v| relative_to(v, folder));
         sequence
     }
 

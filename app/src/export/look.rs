@@ -42,6 +42,7 @@ pub fn look_export(look: &LookSettings, source: &str) -> GameExport {
             dof: game_dof(&look.dof),
         },
         shots: Vec::new(),
+        sequences: Vec::new(),
     }
 }
 

@@ -14,8 +14,14 @@
 //! runtime evaluates the curves with no clamping logic of its own), or baked at a fixed
 //! rate with [`Shot::sample`], the function `lookdev render --shot --time` renders with.
 //!
+//! A sequence export (`lookdev export --sequence`, format version 3) adds the sequence: its
+//! cuts in order, each with its span of sequence time, the part of its shot it shows, its
+//! look, and its shot's keys or samples trimmed to that part ([`sequence_export`]), so that a
+//! runtime never interpolates across a cut.
+//!
 //! Versioning: [`GAME_FORMAT_VERSION`] goes up with every change to the fields or to what a
-//! value means. A field added later (`shots`, in version 2) carries `#[serde(default)]`, so
+//! value means. A field added later (`shots` in version 2, `sequences` in version 3) carries
+//! `#[serde(default)]`, so
 //! that this build's reader keeps reading every older file; a file of a newer version is
 //! refused, naming both versions.
 //!
@@ -26,12 +32,13 @@
 //! [`Shot::sample`]: crate::timeline::shot::Shot::sample
 //!
 //! This file holds the format's types and reading and writing it; `look.rs` resolves a
-//! look, `shot.rs` a shot.
+//! look, `shot.rs` a shot, `sequence.rs` a sequence; `lut.rs` is `export --look --lut`, the
+//! look's tone map and grading as a 3D LUT (`.cube`).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use lookdev_renderer::LookSettings;
 use lookdev_renderer::settings::ron_scan::{check_nesting, ron_options};
 use serde::{Deserialize, Serialize};
@@ -39,25 +46,30 @@ use serde::{Deserialize, Serialize};
 use crate::document::files;
 
 mod look;
+pub mod lut;
+mod sequence;
+#[cfg(test)]
+mod sequence_tests;
 mod shot;
 #[cfg(test)]
 mod tests;
 
 pub use look::look_export;
+pub use sequence::{CutSource, cut_bake_times, read_sequence_export, sequence_export, sequence_name};
 pub use shot::{MAX_BAKE_FPS, bake_times, check_bake_fps, game_shot, read_shot_export, shot_export, shot_name};
 
 /// The `format` field of every game export.
 pub const GAME_FORMAT: &str = "lookdev.game";
 
 /// The format version this build writes (and the newest it reads).
-pub const GAME_FORMAT_VERSION: u32 = 2;
+pub const GAME_FORMAT_VERSION: u32 = 3;
 
 /// How a game export's file name ends.
 pub const GAME_EXTENSION: &str = ".game.ron";
 
-/// How deep a game export's brackets nest: the export, its shots, a shot, its animation's
-/// `Keys(`, its tracks, a track, its keys, a key.
-pub const GAME_NESTING: usize = 8;
+/// How deep a game export's brackets nest: the export, its sequences, a sequence, its cuts,
+/// a cut, its shot, the shot's animation's `Keys(`, its tracks, a track, its keys, a key.
+pub const GAME_NESTING: usize = 11;
 
 /// A game export file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -68,14 +80,58 @@ pub struct GameExport {
     /// [`GAME_FORMAT_VERSION`] when written by this build.
     pub format_version: u32,
     /// The look's name: its file name without `.look.ron` (`warm-dusk`); for a shot export
-    /// the shot's file name without `.shot.ron`. Informative only.
+    /// the shot's file name without `.shot.ron`, for a sequence export the sequence's without
+    /// `.sequence.ron`. Informative only.
     pub source: String,
-    /// The look, resolved for a runtime (a shot export: the look the shot starts from).
+    /// The look, resolved for a runtime (a shot export: the look the shot starts from; a
+    /// sequence export: the look its first cut starts from).
     pub look: GameLook,
-    /// The shots (version 2; absent in version 1, so empty there): none in a look export,
-    /// one in a shot export.
+    /// The shots (version 2; absent in version 1, so empty there): none in a look or
+    /// sequence export, one in a shot export.
     #[serde(default)]
     pub shots: Vec<GameShot>,
+    /// The sequences (version 3; absent before, so empty there): one in a sequence export,
+    /// none in the others.
+    #[serde(default)]
+    pub sequences: Vec<GameSequence>,
+}
+
+/// A sequence resolved for a runtime (format version 3): its cuts, one after another.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GameSequence {
+    /// The sequence's name, as its file gives it.
+    pub name: String,
+    /// Frames per second of its renders: frame N shows sequence time N / frame_rate.
+    pub frame_rate: f32,
+    /// Seconds: the last cut's `end_s`.
+    pub duration_s: f32,
+    /// In order; at least one. Each starts where the one before ends.
+    pub cuts: Vec<GameCut>,
+}
+
+/// One cut of a sequence: a part of a shot, shown from `start_s` to `end_s` of sequence time.
+/// At sequence time `t` with `start_s <= t < end_s` it shows shot time
+/// `in_s + (t - start_s)`, the mapping `lookdev render --sequence` renders with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GameCut {
+    /// The shot file as the sequence names it (relative to the sequence file). Informative.
+    pub shot_file: String,
+    /// Sequence time the cut starts, seconds (0 for the first; the cut before's `end_s`).
+    pub start_s: f32,
+    /// Sequence time it ends, seconds: the next cut's `start_s`, which owns that instant.
+    pub end_s: f32,
+    /// Shot time shown at `start_s`, seconds.
+    pub in_s: f32,
+    /// Shot time the cut leaves at `end_s`, seconds.
+    pub out_s: f32,
+    /// The look the cut starts from (the cut's own, else its shot's, else the defaults).
+    pub look: GameLook,
+    /// The cut's shot, resolved as a shot export's is but only the part the cut shows: its
+    /// keys that shape the curves from `in_s` to `out_s`, or its samples from `in_s` to
+    /// `out_s`. Times are shot times; `base_values` are the cut's look's.
+    pub shot: GameShot,
 }
 
 /// A look resolved for a runtime.
@@ -288,7 +344,8 @@ pub enum GameAnimation {
         /// exactly these.
         paths: Vec<String>,
         /// At `n / fps` for n = 0..=floor(duration_s * fps), then at `duration_s` when that
-        /// is not on the grid.
+        /// is not on the grid; in a sequence's cut, at the shot times of the sequence's grid
+        /// inside the cut, from `in_s` to `out_s` ([`cut_bake_times`]).
         samples: Vec<GameSample>,
     },
 }
@@ -399,8 +456,14 @@ pub fn from_ron_str(text: &str, file_label: &str) -> Result<GameExport> {
 
 /// The look's name from its file name: `presets/warm-dusk.look.ron` gives `warm-dusk`.
 pub fn look_name(path: &Path) -> String {
+    file_name_without(path, ".look.ron")
+}
+
+/// A file's name without `suffix` (else without `.ron`), as exports name their source:
+/// `presets/warm-dusk.look.ron` less `.look.ron` is `warm-dusk`.
+fn file_name_without(path: &Path, suffix: &str) -> String {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    match name.strip_suffix(".look.ron").or_else(|| name.strip_suffix(".ron")) {
+    match name.strip_suffix(suffix).or_else(|| name.strip_suffix(".ron")) {
         Some(stem) if !stem.is_empty() => stem.to_string(),
         _ => name,
     }
@@ -433,8 +496,8 @@ pub fn write_look_export_with_source(look: &LookSettings, source: &str, path: &P
     files::write_atomic(path, text.as_bytes())
 }
 
-/// `lookdev export`: a look, or a shot and the look it starts from, resolved for a game
-/// runtime.
+/// `lookdev export`: a look, a shot and the look it starts from, or a sequence's cuts with
+/// their looks, resolved for a game runtime.
 #[derive(clap::Args, Debug)]
 pub struct ExportArgs {
     /// The look preset to export (.look.ron).
@@ -443,47 +506,72 @@ pub struct ExportArgs {
     /// The story-mode shot to export (.shot.ron).
     #[arg(long)]
     pub shot: Option<PathBuf>,
-    /// Bake a shot's camera and tracks at this many samples per second (more than 0, at
-    /// most 1000) instead of writing its keys.
+    /// The sequence to export (.sequence.ron): each cut's look and the part of its shot it
+    /// shows, placed in sequence time.
+    #[arg(long)]
+    pub sequence: Option<PathBuf>,
+    /// Bake a shot's (or each cut's) camera and tracks at this many samples per second (more
+    /// than 0, at most 1000) instead of writing its keys.
     #[arg(long, value_name = "FPS")]
     pub bake: Option<f32>,
     /// Where to write the export (.game.ron).
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required_unless_present = "lut")]
+    pub out: Option<PathBuf>,
+    /// Instead of a game export, write the look's exposure, tone map and grading as a 3D LUT
+    /// in the .cube format, over a log2 shaper of the scene-linear input (`lut.rs`).
+    #[arg(long, value_name = "FILE.cube")]
+    pub lut: Option<PathBuf>,
+    /// The LUT's points per axis, 2 to 65 (default 33).
+    #[arg(long = "size", value_name = "N", requires = "lut")]
+    pub lut_size: Option<u32>,
 }
 
 /// Runs `lookdev export`; the readers' warnings go to stderr.
 pub fn export_command(args: &ExportArgs) -> Result<()> {
-    let look_path = match (&args.look, &args.shot) {
-        (Some(_), Some(_)) => bail!("give either --look or --shot to export, not both"),
-        (None, None) => bail!("give --look FILE.look.ron (or --shot FILE.shot.ron) to export"),
-        (None, Some(shot)) => return export_shot_command(shot, args.bake, &args.out),
-        (Some(look), None) => look,
+    if let Some(lut_path) = &args.lut {
+        return lut::lut_export_command(args, lut_path);
+    }
+    let out = args.out.as_deref().ok_or_else(|| anyhow!("give --out FILE.game.ron: where the export goes"))?;
+    let look_path = match (&args.look, &args.shot, &args.sequence) {
+        (None, None, None) => {
+            bail!("give --look FILE.look.ron (or --shot FILE.shot.ron, or --sequence FILE.sequence.ron) to export")
+        }
+        (None, Some(shot), None) => return export_timed_command(shot, args.bake, out, read_shot_export),
+        (None, None, Some(sequence)) => {
+            return export_timed_command(sequence, args.bake, out, read_sequence_export);
+        }
+        (Some(look), None, None) => look,
+        _ => bail!("give only one of --look, --shot and --sequence to export"),
     };
     if args.bake.is_some() {
-        bail!("--bake applies to shot exports only, and --look exports a look");
+        bail!("--bake applies to shot and sequence exports, and --look exports a look");
     }
-    check_export_path(&args.out)?;
-    files::check_writable(&args.out)?;
+    check_export_path(out)?;
+    files::check_writable(out)?;
     let loaded = LookSettings::read(look_path)?;
     for warning in &loaded.warnings {
         eprintln!("lookdev: warning: {warning}");
     }
-    write_look_export_with_source(&loaded.value, &look_name(look_path), &args.out)
+    write_look_export_with_source(&loaded.value, &look_name(look_path), out)
         .with_context(|| format!("cannot export {}", look_path.display()))
 }
 
-/// `lookdev export --shot FILE [--bake FPS] --out FILE.game.ron`.
-fn export_shot_command(shot_path: &Path, bake: Option<f32>, out: &Path) -> Result<()> {
+/// A reader of a shot or sequence file and a `--bake` rate into its export and the readers'
+/// warnings ([`read_shot_export`], [`read_sequence_export`]).
+type ReadTimed = fn(&Path, Option<f32>) -> Result<(GameExport, Vec<String>)>;
+
+/// `lookdev export --shot FILE` or `--sequence FILE`, `[--bake FPS] --out FILE.game.ron`:
+/// `read` resolves the file into its export and the readers' warnings.
+fn export_timed_command(path: &Path, bake: Option<f32>, out: &Path, read: ReadTimed) -> Result<()> {
     if let Some(fps) = bake {
         check_bake_fps(fps)?;
     }
     check_export_path(out)?;
     files::check_writable(out)?;
-    let (export, warnings) = read_shot_export(shot_path, bake)?;
+    let (export, warnings) = read(path, bake)?;
     for warning in &warnings {
         eprintln!("lookdev: warning: {warning}");
     }
     files::write_atomic(out, to_ron_string(&export).as_bytes())
-        .with_context(|| format!("cannot export {}", shot_path.display()))
+        .with_context(|| format!("cannot export {}", path.display()))
 }

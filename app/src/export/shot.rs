@@ -1,5 +1,6 @@
 //! A shot resolved for a runtime ([`game_shot`]): its camera and keyed look parameters as
-//! keys with the slopes they actually have, or baked at a fixed rate with [`Shot::sample`].
+//! keys with the slopes they actually have, or baked at a fixed rate with [`Shot::sample`];
+//! for a sequence's cut, only the part of them the cut shows ([`Animate`]).
 
 use std::path::Path;
 
@@ -87,16 +88,32 @@ pub fn check_bake_fps(fps: f32) -> Result<()> {
     Ok(())
 }
 
+/// How a shot's animation is exported: as keys (all of them, or those that shape the curves
+/// over a cut's part `(in_s, out_s)` of the shot), or baked at these shot times.
+pub(super) enum Animate {
+    Keys { trim: Option<(f32, f32)> },
+    Baked { fps: f32, times_s: Vec<f32> },
+}
+
 /// A shot resolved for a runtime: its keys with the slopes they have, or, with `bake`
 /// (samples per second, see [`check_bake_fps`]), samples of [`Shot::sample`]. `base` is the
 /// look the shot starts from and `fallback` the camera it uses when it has no camera keys
 /// (the scene's, as `lookdev render --shot` uses).
 pub fn game_shot(shot: &Shot, base: &LookSettings, fallback: &Camera, bake: Option<f32>) -> GameShot {
+    let animate = match bake {
+        None => Animate::Keys { trim: None },
+        Some(fps) => Animate::Baked { fps, times_s: bake_times(shot.duration_s, fps) },
+    };
+    resolved_shot(shot, base, fallback, animate)
+}
+
+/// [`game_shot`] with the animation exported as `animate` says.
+pub(super) fn resolved_shot(shot: &Shot, base: &LookSettings, fallback: &Camera, animate: Animate) -> GameShot {
     let (keys, near_m, far_m) = camera_keys(shot, fallback);
     let tracks = sampled_tracks(shot);
-    let animation = match bake {
-        None => keys_animation(&keys, &tracks),
-        Some(fps) => baked_animation(shot, &keys, &tracks, base, fallback, fps),
+    let animation = match animate {
+        Animate::Keys { trim } => keys_animation(&keys, &tracks, trim),
+        Animate::Baked { fps, times_s } => baked_animation(shot, &keys, &tracks, (base, fallback), fps, times_s),
     };
     let base_values = LookSettings::params()
         .iter()
@@ -115,7 +132,32 @@ pub fn game_shot(shot: &Shot, base: &LookSettings, fallback: &Camera, bake: Opti
     }
 }
 
-fn keys_animation(keys: &[CameraKey], tracks: &[SampledTrack<'_>]) -> GameAnimation {
+/// The keys (time-sorted) that shape a curve between shot times `in_s` and `out_s`: those
+/// inside, the last at or before `in_s` and the first at or after `out_s` (a curve holds its
+/// end keys outside them), and `context` more keys on either side.
+fn trim_keys<K>(keys: Vec<K>, time_s: impl Fn(&K) -> f32, (in_s, out_s): (f32, f32), context: usize) -> Vec<K> {
+    let last = keys.len().saturating_sub(1);
+    let first = keys.iter().rposition(|k| time_s(k) <= in_s).unwrap_or(0).saturating_sub(context);
+    let end = keys.iter().position(|k| time_s(k) >= out_s).unwrap_or(last).saturating_add(context).min(last);
+    keys.into_iter().skip(first).take((end + 1).saturating_sub(first)).collect()
+}
+
+/// The keys with their slopes; with `trim`, only those that shape the curves over that part
+/// of the shot ([`trim_keys`]): the camera keeps one more key either side, which the
+/// `Smooth` orientation's control points at the kept end keys are computed from.
+fn keys_animation(keys: &[CameraKey], tracks: &[SampledTrack<'_>], trim: Option<(f32, f32)>) -> GameAnimation {
+    let (camera, tracks) = all_keys(keys, tracks);
+    let Some(span) = trim else {
+        return GameAnimation::Keys { camera, tracks };
+    };
+    GameAnimation::Keys {
+        camera: trim_keys(camera, |k| k.time_s, span, 1),
+        tracks: tracks.into_iter().map(|t| GameTrack { keys: trim_keys(t.keys, |k| k.time_s, span, 0), ..t }).collect(),
+    }
+}
+
+/// Every camera key and track key with the slopes it has on its curve.
+fn all_keys(keys: &[CameraKey], tracks: &[SampledTrack<'_>]) -> (Vec<GameCameraKey>, Vec<GameTrack>) {
     let curves = CameraCurves::new(keys);
     let mut orientations: Vec<Quat> = keys.iter().map(CameraKey::quat).collect();
     curve::make_sign_continuous(&mut orientations);
@@ -163,21 +205,23 @@ fn keys_animation(keys: &[CameraKey], tracks: &[SampledTrack<'_>]) -> GameAnimat
             GameTrack { path: track.path.clone(), unit: param.unit.to_string(), min, max, keys }
         })
         .collect();
-    GameAnimation::Keys { camera, tracks }
+    (camera, tracks)
 }
 
+/// The shot sampled at `times_s` (shot time) with [`Shot::sample`] from `base` and `fallback`
+/// (the look it starts from and its camera without keys); `fps` is the rate the file names.
 fn baked_animation(
     shot: &Shot,
     keys: &[CameraKey],
     tracks: &[SampledTrack<'_>],
-    base: &LookSettings,
-    fallback: &Camera,
+    (base, fallback): (&LookSettings, &Camera),
     fps: f32,
+    times_s: Vec<f32>,
 ) -> GameAnimation {
     let curves = CameraCurves::new(keys);
     let paths: Vec<String> = tracks.iter().map(|(t, _)| t.path.clone()).collect();
     let mut previous: Option<Quat> = None;
-    let samples = bake_times(shot.duration_s, fps)
+    let samples = times_s
         .into_iter()
         .map(|time_s| {
             let sample = shot.sample(time_s, base, fallback);
@@ -203,10 +247,17 @@ pub fn shot_export(shot: &Shot, base: &LookSettings, fallback: &Camera, source: 
 
 /// The shot's name from its file name: `presets/game-flyover.shot.ron` gives `game-flyover`.
 pub fn shot_name(path: &Path) -> String {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    match name.strip_suffix(".shot.ron").or_else(|| name.strip_suffix(".ron")) {
-        Some(stem) if !stem.is_empty() => stem.to_string(),
-        _ => name,
+    super::file_name_without(path, ".shot.ron")
+}
+
+/// The camera a shot shows when it has no camera keys: its scene's default camera, as
+/// `lookdev render --shot` uses (the scene is loaded only then).
+pub(super) fn fallback_camera(shot: &Shot, shot_path: &Path) -> Result<Camera> {
+    if shot.camera.keys.is_empty() {
+        Ok(crate::scene_loading::load_scene(&shot.scene_ref(shot_path))?.default_camera())
+    } else {
+        // Not used: the shot's own keys give the camera.
+        Ok(Camera::framing((glam::Vec3::splat(-1.0), glam::Vec3::splat(1.0)), 45f32.to_radians()))
     }
 }
 
@@ -228,11 +279,6 @@ pub fn read_shot_export(shot_path: &Path, bake: Option<f32>) -> Result<(GameExpo
         }
         None => LookSettings::default(),
     };
-    let fallback = if shot.camera.keys.is_empty() {
-        crate::scene_loading::load_scene(&shot.scene_ref(shot_path))?.default_camera()
-    } else {
-        // Not used: the shot's own keys give the camera.
-        Camera::framing((glam::Vec3::splat(-1.0), glam::Vec3::splat(1.0)), 45f32.to_radians())
-    };
+    let fallback = fallback_camera(&shot, shot_path)?;
     Ok((shot_export(&shot, &base, &fallback, &shot_name(shot_path), bake), warnings))
 }

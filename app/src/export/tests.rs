@@ -9,7 +9,7 @@ use crate::timeline::curve::{self, Interpolation, ScalarKey};
 use crate::timeline::shot::{CameraKey, ParamTrack, Shot, orientation_of};
 use lookdev_renderer::settings::{DofSettings, ToneOperator};
 
-fn workspace() -> PathBuf {
+pub(super) fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
 }
 
@@ -134,28 +134,31 @@ fn ron_round_trips_with_stable_bytes() {
     assert_eq!(text, to_ron_string(&look_export(&look, "default")));
     assert!(text.starts_with("// lookdev game export"));
     assert!(text.contains("format: \"lookdev.game\""), "{text}");
-    assert!(text.contains("format_version: 2,"), "{text}");
-    assert!(text.contains("    shots: [],\n"), "{text}");
+    assert!(text.contains("format_version: 3,"), "{text}");
+    assert!(text.contains("    shots: [],\n    sequences: [],\n"), "{text}");
     assert_eq!(from_ron_str(&text, "x.game.ron").unwrap(), export);
 }
 
 #[test]
-fn version_1_files_still_read() {
+fn version_1_and_2_files_still_read() {
     let export = look_export(&LookSettings::default(), "d");
-    let v2 = to_ron_string(&export);
+    let v3 = to_ron_string(&export);
+    // Version 2 had no `sequences`, version 1 no `shots` either.
+    let v2 = v3.replace("format_version: 3,", "format_version: 2,").replace("    sequences: [],\n", "");
     let v1 = v2.replace("format_version: 2,", "format_version: 1,").replace("    shots: [],\n", "");
-    assert!(!v1.contains("shots"), "{v1}");
-    let read = from_ron_str(&v1, "old.game.ron").unwrap();
-    assert_eq!(read.format_version, 1);
-    assert_eq!(read, GameExport { format_version: 1, ..export });
+    assert!(!v2.contains("sequences") && !v1.contains("shots"), "{v1}");
+    for (version, text) in [(2, v2), (1, v1)] {
+        let read = from_ron_str(&text, "old.game.ron").unwrap();
+        assert_eq!(read, GameExport { format_version: version, ..export.clone() });
+    }
 }
 
 #[test]
 fn reading_refuses_newer_versions_other_formats_and_unknown_fields() {
     let text = to_ron_string(&look_export(&LookSettings::default(), "d"));
-    let newer = text.replace("format_version: 2,", "format_version: 3,");
+    let newer = text.replace("format_version: 3,", "format_version: 4,");
     let err = from_ron_str(&newer, "x.game.ron").unwrap_err().to_string();
-    assert_eq!(err, "x.game.ron is lookdev.game version 3, and this build reads versions 1 to 2");
+    assert_eq!(err, "x.game.ron is lookdev.game version 4, and this build reads versions 1 to 3");
     let other = text.replace("\"lookdev.game\"", "\"other\"");
     assert!(from_ron_str(&other, "x").unwrap_err().to_string().contains("not \"lookdev.game\""));
     let typo = text.replace("sun_multiplier", "sun_multiplyer");
@@ -185,13 +188,18 @@ fn shipped_exports_are_up_to_date() {
             stale.push(path.display().to_string());
         }
     }
-    // The shipped story shot, as keys and baked at 24 samples per second.
+    // The shipped story shot and sequence, as keys and baked at 24 samples per second.
     let shot = workspace().join("presets/story-dolly-rack-focus.shot.ron");
-    for (bake, file) in
-        [(None, "story-dolly-rack-focus.game.ron"), (Some(24.0), "story-dolly-rack-focus.baked-24.game.ron")]
-    {
-        let (export, warnings) = read_shot_export(&shot, bake).unwrap();
-        assert!(warnings.is_empty(), "{}: {warnings:?}", shot.display());
+    let sequence = workspace().join("presets/story-sequence.sequence.ron");
+    let timed: [(&Path, ReadTimed, Option<f32>, &str); 4] = [
+        (&shot, read_shot_export, None, "story-dolly-rack-focus.game.ron"),
+        (&shot, read_shot_export, Some(24.0), "story-dolly-rack-focus.baked-24.game.ron"),
+        (&sequence, read_sequence_export, None, "story-sequence.game.ron"),
+        (&sequence, read_sequence_export, Some(24.0), "story-sequence.baked-24.game.ron"),
+    ];
+    for (source, read, bake, file) in timed {
+        let (export, warnings) = read(source, bake).unwrap();
+        assert!(warnings.is_empty(), "{}: {warnings:?}", source.display());
         let text = to_ron_string(&export);
         let path = dir.join(file);
         expected_names.push(file.to_string());
@@ -216,13 +224,15 @@ fn shipped_exports_are_up_to_date() {
 #[test]
 fn an_export_nests_as_deep_as_it_says_and_deeper_is_refused() {
     use lookdev_renderer::settings::ron_scan::{MAX_NESTING, nesting_depth};
-    // The deepest an export goes: a key of a track of a keyed shot.
-    let (export, _) = read_shot_export(&workspace().join("presets/story-dolly-rack-focus.shot.ron"), None).unwrap();
+    // The deepest an export goes: a key of a track of a keyed shot of a sequence's cut.
+    let (export, _) = read_sequence_export(&workspace().join("presets/story-sequence.sequence.ron"), None).unwrap();
     let text = to_ron_string(&export);
     assert_eq!(nesting_depth(&text, MAX_NESTING), Ok(GAME_NESTING));
-    let deep = text.replace("format_version: 2", &format!("format_version: {}", "(".repeat(200)));
+    let (export, _) = read_shot_export(&workspace().join("presets/story-dolly-rack-focus.shot.ron"), None).unwrap();
+    assert_eq!(nesting_depth(&to_ron_string(&export), MAX_NESTING), Ok(GAME_NESTING - 3), "a shot export: 3 less");
+    let deep = text.replace("format_version: 3", &format!("format_version: {}", "(".repeat(200)));
     let err = from_ron_str(&deep, "d.game.ron").unwrap_err().to_string();
-    assert_eq!(err, "d.game.ron:4:148: nesting deeper than 128 levels; a game export needs at most 8");
+    assert_eq!(err, "d.game.ron:4:148: nesting deeper than 128 levels; a game export needs at most 11");
 }
 
 #[test]
@@ -241,8 +251,16 @@ fn write_look_export_needs_the_extension_and_writes_a_readable_file() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-fn args(look: Option<&Path>, shot: Option<&Path>, bake: Option<f32>, out: &Path) -> ExportArgs {
-    ExportArgs { look: look.map(Path::to_path_buf), shot: shot.map(Path::to_path_buf), bake, out: out.to_path_buf() }
+pub(super) fn args(look: Option<&Path>, shot: Option<&Path>, bake: Option<f32>, out: &Path) -> ExportArgs {
+    ExportArgs {
+        look: look.map(Path::to_path_buf),
+        shot: shot.map(Path::to_path_buf),
+        sequence: None,
+        bake,
+        out: Some(out.to_path_buf()),
+        lut: None,
+        lut_size: None,
+    }
 }
 
 #[test]
@@ -254,7 +272,7 @@ fn export_command_checks_its_arguments() {
     let msg = |a: ExportArgs| export_command(&a).unwrap_err().to_string();
 
     assert!(msg(args(None, Some(&shot), None, &out)).contains("a.shot.ron"));
-    assert!(msg(args(Some(&preset), Some(&shot), None, &out)).contains("not both"));
+    assert!(msg(args(Some(&preset), Some(&shot), None, &out)).contains("only one of"));
     assert!(msg(args(None, None, None, &out)).contains("--look"));
     assert!(msg(args(Some(&preset), None, Some(24.0), &out)).contains("--bake"));
     assert!(msg(args(Some(&preset), None, None, &dir.join("x.ron"))).contains("must end in .game.ron"));
@@ -281,7 +299,7 @@ fn look_names() {
 
 // ---- shots ----
 
-fn story_camera() -> Camera {
+pub(super) fn story_camera() -> Camera {
     lookdev_renderer::scene::builtin::by_name("story").unwrap().default_camera()
 }
 
@@ -338,19 +356,19 @@ fn grid_shot() -> Shot {
 }
 
 /// `q` and `-q` are the same rotation.
-fn same_rotation(a: [f32; 4], b: [f32; 4], tolerance: f32) -> bool {
+pub(super) fn same_rotation(a: [f32; 4], b: [f32; 4], tolerance: f32) -> bool {
     let close = |s: f32| (0..4).all(|i| (a[i] - s * b[i]).abs() <= tolerance);
     close(1.0) || close(-1.0)
 }
 
-fn baked(export: &GameShot) -> (f32, &[String], &[GameSample]) {
+pub(super) fn baked(export: &GameShot) -> (f32, &[String], &[GameSample]) {
     match &export.animation {
         GameAnimation::Baked { fps, paths, samples } => (*fps, paths, samples),
         other => panic!("not baked: {other:?}"),
     }
 }
 
-fn keyed(export: &GameShot) -> (&[GameCameraKey], &[GameTrack]) {
+pub(super) fn keyed(export: &GameShot) -> (&[GameCameraKey], &[GameTrack]) {
     match &export.animation {
         GameAnimation::Keys { camera, tracks } => (camera, tracks),
         other => panic!("not keys: {other:?}"),
@@ -622,6 +640,58 @@ fn doc_orientation(keys: &[GameCameraKey], t: f32) -> Quat {
     }
 }
 
+/// The camera at `t` from exported keys evaluated as docs/game-export.md says: the eye,
+/// the vertical FOV in degrees and the orientation.
+pub(super) fn doc_camera(camera: &[GameCameraKey], t: f32) -> (glam::Vec3, f32, Quat) {
+    let axis = |a: usize| {
+        let keys: Vec<_> = camera
+            .iter()
+            .map(|k| {
+                (k.time_s, k.position[a], k.interpolation.as_str(), k.position_in_slope[a], k.position_out_slope[a])
+            })
+            .collect();
+        doc_scalar(&keys, t)
+    };
+    let fov: Vec<_> = camera
+        .iter()
+        .map(|k| (k.time_s, k.fov_y_deg, k.interpolation.as_str(), k.fov_in_slope, k.fov_out_slope))
+        .collect();
+    (glam::Vec3::new(axis(0), axis(1), axis(2)), doc_scalar(&fov, t), doc_orientation(camera, t))
+}
+
+/// A track's value at `t` evaluated as docs/game-export.md says.
+pub(super) fn doc_track(track: &GameTrack, t: f32) -> f32 {
+    let keys: Vec<_> =
+        track.keys.iter().map(|k| (k.time_s, k.value, k.interpolation.as_str(), k.in_slope, k.out_slope)).collect();
+    doc_scalar(&keys, t).clamp(track.min, track.max)
+}
+
+/// The exported keys evaluated at `t` as documented give `expected`'s camera and keyed
+/// values (`what` names the case in messages).
+pub(super) fn assert_keys_give(
+    (camera, tracks): (&[GameCameraKey], &[GameTrack]),
+    t: f32,
+    expected: &crate::timeline::shot::ShotSample,
+    what: &str,
+) {
+    let (eye, fov_deg, q) = doc_camera(camera, t);
+    let want_eye = expected.camera.eye;
+    for a in 0..3 {
+        assert!(
+            (eye[a] - want_eye[a]).abs() <= 1e-4 * (1.0 + want_eye[a].abs()),
+            "{what} axis {a} at {t}: {eye} vs {want_eye}"
+        );
+    }
+    let want_fov = expected.camera.fov_y_rad.to_degrees();
+    assert!((fov_deg - want_fov).abs() < 1e-3, "{what} fov at {t}: {fov_deg} vs {want_fov}");
+    let want = orientation_of(&expected.camera);
+    assert!(q.dot(want).abs() > 1.0 - 1e-6, "{what} orientation at {t}: {q:?} vs {want:?}");
+    for track in tracks {
+        let (v, e) = (doc_track(track, t), expected.look.get(&track.path).unwrap().as_f32().unwrap());
+        assert!((v - e).abs() <= 1e-5 * (1.0 + e.abs()), "{what} {} at {t}: {v} vs {e}", track.path);
+    }
+}
+
 #[test]
 fn keys_evaluated_as_documented_match_the_shot() {
     let presets = workspace().join("presets");
@@ -632,53 +702,9 @@ fn keys_evaluated_as_documented_match_the_shot() {
     for shot in [grid_shot()].iter().chain(&shipped) {
         let base = LookSettings::default();
         let export = game_shot(shot, &base, &story_camera(), None);
-        let (camera, tracks) = keyed(&export);
         for n in 0..=400 {
             let t = shot.duration_s * n as f32 / 400.0;
-            let expected = shot.sample(t, &base, &story_camera());
-            let axis = |a: usize| {
-                let keys: Vec<_> = camera
-                    .iter()
-                    .map(|k| {
-                        (
-                            k.time_s,
-                            k.position[a],
-                            k.interpolation.as_str(),
-                            k.position_in_slope[a],
-                            k.position_out_slope[a],
-                        )
-                    })
-                    .collect();
-                doc_scalar(&keys, t)
-            };
-            let eye = expected.camera.eye;
-            for (a, e) in [eye.x, eye.y, eye.z].into_iter().enumerate() {
-                assert!(
-                    (axis(a) - e).abs() <= 1e-4 * (1.0 + e.abs()),
-                    "{} axis {a} at {t}: {} vs {e}",
-                    shot.name,
-                    axis(a)
-                );
-            }
-            let fov: Vec<_> = camera
-                .iter()
-                .map(|k| (k.time_s, k.fov_y_deg, k.interpolation.as_str(), k.fov_in_slope, k.fov_out_slope))
-                .collect();
-            let fov_deg = expected.camera.fov_y_rad.to_degrees();
-            assert!((doc_scalar(&fov, t) - fov_deg).abs() < 1e-3, "{} fov at {t}", shot.name);
-            let q = doc_orientation(camera, t);
-            let want = orientation_of(&expected.camera);
-            assert!(q.dot(want).abs() > 1.0 - 1e-6, "{} orientation at {t}: {q:?} vs {want:?}", shot.name);
-            for track in tracks {
-                let keys: Vec<_> = track
-                    .keys
-                    .iter()
-                    .map(|k| (k.time_s, k.value, k.interpolation.as_str(), k.in_slope, k.out_slope))
-                    .collect();
-                let v = doc_scalar(&keys, t).clamp(track.min, track.max);
-                let e = expected.look.get(&track.path).unwrap().as_f32().unwrap();
-                assert!((v - e).abs() <= 1e-5 * (1.0 + e.abs()), "{} {} at {t}: {v} vs {e}", shot.name, track.path);
-            }
+            assert_keys_give(keyed(&export), t, &shot.sample(t, &base, &story_camera()), &shot.name);
         }
     }
 }

@@ -48,6 +48,10 @@ pub struct Sequence {
     /// Frames per second of the sequence's renders (frame N shows time N / frame_rate).
     pub frame_rate: f32,
     pub cuts: Vec<Cut>,
+    /// The look volumes every cut is seen through (a `.volumes.ron` relative to the
+    /// sequence); None: the first cut's shot's, if it names any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub volumes: Option<PathBuf>,
 }
 
 /// One shot of a sequence, trimmed.
@@ -85,17 +89,27 @@ impl Sequence {
             .collect()
     }
 
+    /// Where each cut starts and ends in sequence time, seconds: the lengths summed in f32
+    /// in order, so that a cut's end is exactly the next cut's start (the game export
+    /// writes these, and [`Sequence::at`] compares against them).
+    pub fn cut_spans_s(&self, shot_durations_s: &[f32]) -> Vec<(f32, f32)> {
+        let mut start = 0.0f32;
+        self.cut_lengths_s(shot_durations_s)
+            .into_iter()
+            .map(|length| {
+                let span = (start, start + length);
+                start = span.1;
+                span
+            })
+            .collect()
+    }
+
     /// The cut and shot time at sequence time `time_s` (a cut owns its first instant, the
     /// next cut its last: a cut switches at once), or None past the end.
     pub fn at(&self, time_s: f32, shot_durations_s: &[f32]) -> Option<CutTime> {
-        let mut start = 0.0f32;
-        for (cut, (c, length)) in self.cuts.iter().zip(self.cut_lengths_s(shot_durations_s)).enumerate() {
-            if time_s >= start && time_s < start + length {
-                return Some(CutTime { cut, shot_time_s: c.in_s + (time_s - start) });
-            }
-            start += length;
-        }
-        None
+        let spans = self.cut_spans_s(shot_durations_s);
+        let cut = spans.iter().position(|&(start, end)| time_s >= start && time_s < end)?;
+        Some(CutTime { cut, shot_time_s: self.cuts[cut].in_s + (time_s - spans[cut].0) })
     }
 
     /// The sequence's length in seconds.
@@ -106,6 +120,12 @@ impl Sequence {
     /// The shot file of cut `i`, resolved against the sequence's folder.
     pub fn shot_path(&self, i: usize, sequence_path: &Path) -> PathBuf {
         sequence_path.parent().unwrap_or(Path::new(".")).join(&self.cuts[i].shot)
+    }
+
+    /// The look volumes file it names, resolved against the sequence's folder.
+    pub fn volumes_path(&self, sequence_path: &Path) -> Option<PathBuf> {
+        let volumes = self.volumes.as_ref()?;
+        Some(sequence_path.parent().unwrap_or(Path::new(".")).join(volumes))
     }
 
     /// The look file that replaces cut `i`'s shot's look, resolved against the sequence's
@@ -195,6 +215,7 @@ mod tests {
         Sequence {
             version: 1,
             name: "three".into(),
+            volumes: None,
             frame_rate: 24.0,
             cuts: vec![
                 cut("a.shot.ron", 1.0, Some(3.0)),

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use glam::{Quat, Vec3};
 use lookdev_renderer::settings::file::{Loaded, SettingsError, echo, nearest, read_text_file};
-use lookdev_renderer::settings::{ParamValue, RangeIssue};
+use lookdev_renderer::settings::{ParamDesc, ParamKind, ParamValue, RangeIssue, Stage};
 use lookdev_renderer::{Camera, LookSettings};
 use serde::{Deserialize, Serialize};
 
@@ -147,10 +147,38 @@ pub struct Shot {
     /// default look.
     #[serde(default)]
     pub look: Option<String>,
+    /// The look volumes it is seen through: a `.volumes.ron` path relative to the shot file
+    /// (blended at the shot's camera; `--volumes` replaces them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub volumes: Option<String>,
     #[serde(default)]
     pub camera: CameraTrack,
     #[serde(default)]
     pub tracks: Vec<ParamTrack>,
+}
+
+/// A look volume's weight as a shot keys it: the track `volumes.NAME.weight`, 0 to 1 (the
+/// look changes over the shot's time as well as across space).
+pub const VOLUME_WEIGHT: ParamDesc = ParamDesc {
+    path: "volumes.NAME.weight",
+    section: "volumes",
+    key: "weight",
+    label: "Volume weight",
+    unit: "",
+    help: "A look volume's influence inside its shape, keyed over the shot",
+    keyable: true,
+    stage: Stage::Shadows,
+    kind: ParamKind::Float { min: 0.0, max: 1.0, default: 1.0, logarithmic: false },
+};
+
+/// The volume whose weight the track `path` keys (`volumes.NAME.weight`), if it is one.
+pub fn volume_weight_track(path: &str) -> Option<&str> {
+    path.strip_prefix("volumes.")?.strip_suffix(".weight").filter(|name| !name.is_empty())
+}
+
+/// The track path that keys volume `name`'s weight.
+pub fn volume_weight_path(name: &str) -> String {
+    format!("volumes.{name}.weight")
 }
 
 /// What a shot gives at one moment.
@@ -172,6 +200,7 @@ impl Shot {
             frame_rate,
             scene: scene.to_string(),
             look: None,
+            volumes: None,
             camera: CameraTrack::default(),
             tracks: Vec::new(),
         }
@@ -227,6 +256,13 @@ impl Shot {
         let mut look = base.clone();
         let mut keyed = Vec::new();
         for track in &self.tracks {
+            if volume_weight_track(&track.path).is_some()
+                && let Some(value) = curve::sample_scalar(&track.keys, t)
+            {
+                // A volume's weight: the look blends it where the camera is.
+                keyed.push((track.path.clone(), value.clamp(0.0, 1.0)));
+                continue;
+            }
             let (Some(param), Some(value)) = (LookSettings::param(&track.path), curve::sample_scalar(&track.keys, t))
             else {
                 continue;
@@ -370,7 +406,8 @@ impl Shot {
     fn validate_track(&self, i: usize, track: &ParamTrack, issues: &mut Vec<RangeIssue>) {
         let end = self.duration_s;
         let tpath = format!("tracks[{i}]");
-        let Some(param) = LookSettings::param(&track.path) else {
+        let volume_weight = volume_weight_track(&track.path).map(|_| &VOLUME_WEIGHT);
+        let Some(param) = LookSettings::param(&track.path).or(volume_weight) else {
             let keyable = LookSettings::params().iter().filter(|p| p.keyable).map(|p| p.path);
             let hint = nearest(&track.path, keyable).map(|n| format!("; did you mean `{n}`?")).unwrap_or_default();
             issues.push(RangeIssue {
@@ -405,7 +442,7 @@ impl Shot {
                     message: format!(
                         "{kpath}.value = {} is outside {}'s range {}{}",
                         k.value,
-                        param.path,
+                        track.path,
                         param.range_text(),
                         if param.unit.is_empty() { String::new() } else { format!(" {}", param.unit) }
                     ),
@@ -443,6 +480,12 @@ impl Shot {
         let mut s = ron::ser::to_string_pretty(self, config).expect("a shot always serialises");
         s.push('\n');
         s
+    }
+
+    /// The look volumes file it names, resolved against the shot's folder.
+    pub fn volumes_path(&self, shot_path: &Path) -> Option<PathBuf> {
+        let volumes = self.volumes.as_ref()?;
+        Some(shot_path.parent().unwrap_or(Path::new(".")).join(volumes))
     }
 
     /// The look file a shot starts from, resolved against the shot's folder.

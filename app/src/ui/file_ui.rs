@@ -33,10 +33,12 @@ pub enum PathPurpose {
     OpenSequence,
     SaveSequenceAs,
     AddCut,
+    OpenVolumes,
+    SaveVolumesAs,
 }
 
 impl PathPurpose {
-    fn title(self) -> &'static str {
+    pub(super) fn title(self) -> &'static str {
         match self {
             PathPurpose::Open => "Open look",
             PathPurpose::SaveAs => "Save look as",
@@ -46,12 +48,17 @@ impl PathPurpose {
             PathPurpose::OpenSequence => "Open sequence",
             PathPurpose::SaveSequenceAs => "Save sequence as",
             PathPurpose::AddCut => "Add a shot to the sequence",
+            PathPurpose::OpenVolumes => "Open look volumes",
+            PathPurpose::SaveVolumesAs => "Save look volumes as",
         }
     }
-    fn button(self) -> &'static str {
+    pub(super) fn button(self) -> &'static str {
         match self {
-            PathPurpose::Open | PathPurpose::OpenSequence => "Open",
-            PathPurpose::SaveAs | PathPurpose::SaveShotAs | PathPurpose::SaveSequenceAs => "Save",
+            PathPurpose::Open | PathPurpose::OpenSequence | PathPurpose::OpenVolumes => "Open",
+            PathPurpose::SaveAs
+            | PathPurpose::SaveShotAs
+            | PathPurpose::SaveSequenceAs
+            | PathPurpose::SaveVolumesAs => "Save",
             PathPurpose::ExportGame => "Export",
             PathPurpose::Compare => "Compare",
             PathPurpose::AddCut => "Add",
@@ -59,10 +66,14 @@ impl PathPurpose {
     }
 
     /// Whether the dialog names a file to write (else one to read).
-    fn saves(self) -> bool {
+    pub(super) fn saves(self) -> bool {
         matches!(
             self,
-            PathPurpose::SaveAs | PathPurpose::SaveShotAs | PathPurpose::ExportGame | PathPurpose::SaveSequenceAs
+            PathPurpose::SaveAs
+                | PathPurpose::SaveShotAs
+                | PathPurpose::ExportGame
+                | PathPurpose::SaveSequenceAs
+                | PathPurpose::SaveVolumesAs
         )
     }
 }
@@ -138,6 +149,10 @@ pub struct FileUi {
     title: String,
     /// A native dialog running on its own thread, and what its answer is for.
     native: Option<(PathPurpose, std::sync::mpsc::Receiver<Option<PathBuf>>)>,
+    /// File > Render…: its dialog and the render running in the background.
+    pub render: super::render_ui::RenderUi,
+    /// Live reload: the watched files ([`super::live_reload`]).
+    pub live: super::live_reload::LiveReload,
 }
 
 /// Whether the desktop can show a native file dialog: a D-Bus session (the XDG portal) or
@@ -183,6 +198,8 @@ impl FileUi {
             remembered_revision: None,
             title: String::new(),
             native: None,
+            render: Default::default(),
+            live: Default::default(),
         }
     }
 
@@ -234,6 +251,9 @@ impl FileUi {
         }
         if name.ends_with(".sequence.ron") {
             return self.open_sequence_path(state, path);
+        }
+        if name.ends_with(".volumes.ron") {
+            return self.open_volumes_path(state, path).is_ok();
         }
         match state.session.open(path) {
             Ok(warnings) => {
@@ -368,7 +388,7 @@ impl FileUi {
             (_, None) => std::env::current_dir().map(|d| format!("{}/", d.display())).unwrap_or_default(),
         };
         if self.native_dialogs && self.native.is_none() {
-            self.native = Some((purpose, spawn_native_dialog(purpose, &text)));
+            self.native = Some((purpose, super::path_dialog::spawn_native_dialog(purpose, &text)));
         } else {
             self.dialog = Some(PathDialog { purpose, text, error: None });
         }
@@ -409,6 +429,8 @@ impl FileUi {
             }
             PathPurpose::SaveSequenceAs => self.save_sequence_to(state, path),
             PathPurpose::AddCut => self.add_cut_path(state, path),
+            PathPurpose::OpenVolumes => self.open_volumes_path(state, path),
+            PathPurpose::SaveVolumesAs => self.save_volumes_to(state, path),
         }
     }
 
@@ -505,6 +527,10 @@ impl FileUi {
         }
         ui.separator();
         self.sequence_menu_ui(ui, state);
+        ui.separator();
+        self.volumes_menu_ui(ui, state);
+        ui.separator();
+        self.render_menu_ui(ui, state);
         let can_revert = state.session.file.path.is_some() && state.session.is_dirty();
         if ui
             .add_enabled(can_revert, egui::Button::new("Revert"))
@@ -611,6 +637,14 @@ impl FileUi {
         if let Some(wait) = self.autosave(state, self.clock.now()) {
             ctx.request_repaint_after(wait);
         }
+        self.live_reload(ctx, state);
+        if self.render.running() {
+            if let Some((kind, message)) = self.render.poll() {
+                self.say(kind, message);
+            }
+            // Keep the progress moving while nothing else wakes the editor.
+            ctx.request_repaint_after(Duration::from_millis(250));
+        }
         let title = state.session.title();
         if title != self.title {
             ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
@@ -656,7 +690,12 @@ impl FileUi {
     }
 
     fn recovery_of(&self, state: &EditorState) -> Recovery {
-        Recovery::of(state.session.document(), state.session.file.path.as_deref())
+        let session = &state.session;
+        Recovery::with_sequence_file(
+            session.document(),
+            session.file.path.as_deref(),
+            session.sequence_file.path.as_deref(),
+        )
     }
 
     /// A clean exit: nothing to recover next time.
@@ -673,6 +712,8 @@ impl FileUi {
             self.unsaved_modal(ctx, state, pending);
         } else if let Some(dialog) = self.dialog.clone() {
             self.path_modal(ctx, state, dialog);
+        } else {
+            self.render_dialog_ui(ctx, state);
         }
     }
 
@@ -764,70 +805,20 @@ impl FileUi {
         }
     }
 
-    /// The path dialog for open, save as, import and export: a path field with Tab
-    /// completion and the matching files, the error of the last try, Enter or the button to
-    /// go, Escape to cancel.
-    fn path_modal(&mut self, ctx: &egui::Context, state: &mut EditorState, mut dialog: PathDialog) {
-        let mut action = None;
-        egui::Modal::new(egui::Id::unique("lookdev path dialog")).show(ctx, |ui| {
-            ui.heading(dialog.purpose.title());
-            // Enter confirms (taken before the text field sees it, so it keeps the focus).
-            let enter = ui.input_mut(|i| i.consume_key(Modifiers::NONE, Key::Enter));
-            let label = ui.label(PATH_FIELD_LABEL);
-            let edit = ui
-                .add(
-                    egui::TextEdit::singleline(&mut dialog.text)
-                        .desired_width(420.0)
-                        .id(egui::Id::unique("lookdev path field")),
-                )
-                .labelled_by(label.id);
-            if !edit.has_focus() && !ui.memory(|m| m.focused().is_some()) {
-                edit.request_focus();
-            }
-            if edit.has_focus() && ui.input_mut(|i| i.consume_key(Modifiers::NONE, Key::Tab)) {
-                dialog.text = complete(&dialog.text);
-            }
-            let matches = completions(&dialog.text);
-            if !matches.is_empty() {
-                egui::ScrollArea::vertical().max_height(120.0).show(ui, |ui| {
-                    for m in matches.iter().take(8) {
-                        if ui.selectable_label(false, m).clicked() {
-                            dialog.text = m.clone();
-                        }
-                    }
-                });
-            }
-            if let Some(error) = &dialog.error {
-                ui.colored_label(Color32::from_rgb(255, 110, 90), error);
-            }
-            ui.horizontal(|ui| {
-                if ui.button(dialog.purpose.button()).clicked() || enter {
-                    action = Some(true);
-                }
-                if ui.button("Cancel").clicked() || ui.input(|i| i.key_pressed(Key::Escape)) {
-                    action = Some(false);
-                }
+    /// The status line at the bottom of the window (with a running render's progress at
+    /// its right).
+    pub fn status_ui(&mut self, ui: &mut egui::Ui) {
+        if let Some(line) = self.render.progress_line() {
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                ui.label(line);
+                ui.with_layout(egui::Layout::left_to_right(egui::Align::Center), |ui| self.status_line_ui(ui));
             });
-        });
-        match action {
-            Some(true) => {
-                let path = PathBuf::from(dialog.text.trim());
-                let result = self.perform(state, dialog.purpose, &path);
-                match result {
-                    Ok(()) => self.dialog = None,
-                    Err(e) => {
-                        dialog.error = Some(e);
-                        self.dialog = Some(dialog);
-                    }
-                }
-            }
-            Some(false) => self.dialog = None,
-            None => self.dialog = Some(dialog),
+        } else {
+            self.status_line_ui(ui);
         }
     }
 
-    /// The status line at the bottom of the window.
-    pub fn status_ui(&self, ui: &mut egui::Ui) {
+    fn status_line_ui(&self, ui: &mut egui::Ui) {
         match &self.status {
             Some((kind, message)) => {
                 let color = match kind {
@@ -846,9 +837,12 @@ impl FileUi {
 
 /// Open a shot: its look, its scene, story mode at its start looking through its camera.
 pub fn open_shot(state: &mut EditorState, path: &Path) -> Result<Vec<String>, String> {
-    let (warnings, scene) = state.session.open_shot(path).map_err(|e| format!("{e:#}"))?;
+    let (mut warnings, scene) = state.session.open_shot(path).map_err(|e| format!("{e:#}"))?;
     if scene != state.scene_name() {
         state.load_scene(&scene)?;
+    }
+    if let Some(volumes) = state.session.shot().volumes_path(path) {
+        warnings.extend(state.session.open_volumes(&volumes).map_err(|e| format!("{e:#}"))?);
     }
     state.playback.story_mode = true;
     state.playback.through_shot_camera = true;
@@ -857,113 +851,4 @@ pub fn open_shot(state: &mut EditorState, path: &Path) -> Result<Vec<String>, St
     state.timeline.fit_pending = true;
     state.sync_shown();
     Ok(warnings)
-}
-
-/// Show the native dialog for `purpose` on its own thread (the UI keeps drawing); the
-/// answer (None: cancelled) arrives on the channel.
-fn spawn_native_dialog(purpose: PathPurpose, start: &str) -> std::sync::mpsc::Receiver<Option<PathBuf>> {
-    let (tx, rx) = std::sync::mpsc::channel();
-    let start = PathBuf::from(start);
-    let (dir, name) = if start.is_dir() {
-        (start.clone(), None)
-    } else {
-        (
-            start.parent().map(Path::to_path_buf).unwrap_or_default(),
-            start.file_name().map(|n| n.to_string_lossy().into_owned()),
-        )
-    };
-    let show = move || {
-        let mut dialog = rfd::FileDialog::new().set_title(purpose.title());
-        if dir.is_dir() {
-            dialog = dialog.set_directory(&dir);
-        }
-        dialog = match purpose {
-            PathPurpose::ExportGame => dialog.add_filter("Game export", &["ron"]),
-            PathPurpose::OpenSequence | PathPurpose::SaveSequenceAs => dialog.add_filter("Sequence", &["ron"]),
-            PathPurpose::AddCut => dialog.add_filter("Shot", &["ron"]),
-            _ => dialog.add_filter("Look preset", &["ron"]).add_filter("glTF scene", &["gltf", "glb"]),
-        };
-        if let Some(name) = &name {
-            dialog = dialog.set_file_name(name);
-        }
-        let answer = if purpose.saves() { dialog.save_file() } else { dialog.pick_file() };
-        let _ = tx.send(answer);
-    };
-    if cfg!(target_os = "macos") {
-        // macOS dialogs must run on the main thread.
-        show();
-    } else {
-        std::thread::spawn(show);
-    }
-    rx
-}
-
-/// The folder part and the file-name prefix of a typed path.
-fn split_typed(text: &str) -> (PathBuf, String) {
-    if text.ends_with('/') || text.is_empty() {
-        return (PathBuf::from(if text.is_empty() { "." } else { text }), String::new());
-    }
-    let path = Path::new(text);
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .map(Path::to_path_buf)
-        .unwrap_or_else(|| PathBuf::from("."));
-    (dir, path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default())
-}
-
-/// Entries of the typed folder whose names start with the typed prefix (folders end in
-/// `/`), sorted; hidden files only when the prefix starts with a dot.
-pub fn completions(text: &str) -> Vec<String> {
-    let (dir, prefix) = split_typed(text);
-    let Ok(entries) = std::fs::read_dir(&dir) else { return Vec::new() };
-    let base = if text.ends_with('/') || text.is_empty() {
-        text.to_string()
-    } else {
-        text[..text.len() - prefix.len()].to_string()
-    };
-    let mut out: Vec<String> = entries
-        .filter_map(|e| e.ok())
-        .filter_map(|e| {
-            let name = e.file_name().to_string_lossy().into_owned();
-            if !name.starts_with(&prefix) || (name.starts_with('.') && !prefix.starts_with('.')) {
-                return None;
-            }
-            let folder = e.file_type().map(|t| t.is_dir()).unwrap_or(false);
-            Some(format!("{base}{name}{}", if folder { "/" } else { "" }))
-        })
-        .collect();
-    out.sort();
-    out.truncate(200);
-    out
-}
-
-/// The typed path extended by the longest prefix every completion shares.
-pub fn complete(text: &str) -> String {
-    let matches = completions(text);
-    let Some(first) = matches.first() else { return text.to_string() };
-    let mut common = first.clone();
-    for m in &matches[1..] {
-        let n = common.chars().zip(m.chars()).take_while(|(a, b)| a == b).count();
-        common = common.chars().take(n).collect();
-    }
-    if common.len() > text.len() { common } else { text.to_string() }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn tab_completes_the_common_prefix() {
-        let dir = crate::temp_dir("complete");
-        std::fs::create_dir_all(dir.join("looks")).unwrap();
-        std::fs::write(dir.join("warm-dusk.look.ron"), "").unwrap();
-        std::fs::write(dir.join("warm-day.look.ron"), "").unwrap();
-        let base = format!("{}/", dir.display());
-        assert_eq!(complete(&format!("{base}wa")), format!("{base}warm-d"));
-        assert_eq!(complete(&format!("{base}lo")), format!("{base}looks/"));
-        assert_eq!(completions(&format!("{base}warm-d")).len(), 2);
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
 }

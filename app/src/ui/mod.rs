@@ -15,8 +15,11 @@ pub mod compare_panel;
 pub mod dof_panel;
 pub mod file_ui;
 pub mod lighting_panel;
+pub mod live_reload;
 pub mod log_panel;
 pub mod pass_costs;
+pub mod path_dialog;
+pub mod render_ui;
 pub mod scene_panel;
 pub mod sequence_menu;
 pub mod ssao_panel;
@@ -24,6 +27,7 @@ pub mod stats_panel;
 pub mod timing_panel;
 pub mod tonemap_panel;
 pub mod view_panel;
+pub mod volumes_panel;
 
 use lookdev_renderer::settings::{BoolParam, Choice, ChoiceParam, Float3Param, FloatParam, UIntParam};
 
@@ -326,6 +330,7 @@ pub fn look_tab(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         }
     });
     ParamRows::set_query(ui.ctx(), &query);
+    changed |= volume_header_ui(ui, state);
     let searching = !query.trim().is_empty();
     for panel in LOOK_SECTIONS {
         let matches = || {
@@ -355,6 +360,10 @@ pub struct ParamRows {
     pub not_default: std::collections::HashSet<&'static str>,
     pub query: String,
     pub reset_clicked: Vec<&'static str>,
+    /// With a look volume selected: its name and the parameters it overrides (the rows get
+    /// an override switch, and only overridden rows are editable).
+    pub volume: Option<(String, std::collections::HashSet<String>)>,
+    pub override_toggled: Vec<&'static str>,
 }
 
 impl ParamRows {
@@ -369,11 +378,14 @@ impl ParamRows {
         let defaults = lookdev_renderer::LookSettings::default();
         let changed_since_saved = look.diff(saved).iter().map(|d| d.param.path).collect();
         let not_default = look.diff(&defaults).iter().map(|d| d.param.path).collect();
+        let volume = state.volume().map(|v| (v.name.clone(), v.overrides.keys().cloned().collect()));
         ctx.data_mut(|d| {
             let rows = d.get_temp_mut_or_default::<ParamRows>(Self::id());
             rows.changed_since_saved = changed_since_saved;
             rows.not_default = not_default;
             rows.reset_clicked.clear();
+            rows.volume = volume;
+            rows.override_toggled.clear();
         });
     }
 
@@ -385,6 +397,11 @@ impl ParamRows {
         ctx.data_mut(|d| d.get_temp_mut_or_default::<ParamRows>(Self::id()).query = query.to_string());
     }
 
+    /// The parameters whose override switches were clicked this frame.
+    pub fn take_override_toggles(ctx: &egui::Context) -> Vec<&'static str> {
+        ctx.data_mut(|d| d.get_temp_mut_or_default::<ParamRows>(Self::id()).override_toggled.drain(..).collect())
+    }
+
     /// The parameters whose reset buttons were clicked this frame.
     pub fn take_resets(ctx: &egui::Context) -> Vec<&'static str> {
         ctx.data_mut(|d| d.get_temp_mut_or_default::<ParamRows>(Self::id()).reset_clicked.drain(..).collect())
@@ -393,6 +410,26 @@ impl ParamRows {
     fn get(ctx: &egui::Context) -> ParamRows {
         ctx.data(|d| d.get_temp::<ParamRows>(Self::id())).unwrap_or_default()
     }
+}
+
+/// With a look volume selected: which volume the rows edit, and the way back to the global
+/// look.
+fn volume_header_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+    let Some(volume) = state.volume() else { return false };
+    let (name, count) = (volume.name.clone(), volume.overrides.len());
+    let mut back = false;
+    egui::Frame::group(ui.style()).fill(egui::Color32::from_rgb(40, 58, 78)).show(ui, |ui| {
+        ui.horizontal_wrapped(|ui| {
+            ui.strong(format!("Editing the volume \"{name}\""));
+            ui.weak(format!("{count} override(s): tick a row to override it"));
+            back = ui.button("Edit the global look").on_hover_text("Deselect the volume").clicked();
+        });
+    });
+    if back {
+        state.selected_volume = None;
+        state.sync_shown();
+    }
+    back
 }
 
 /// Whether a parameter row matches the search query (its label, path or unit), so it is shown.
@@ -450,9 +487,38 @@ fn param_row(
         return false;
     }
     ui.horizontal(|ui| {
+        if let Some((volume, overrides)) = &rows.volume {
+            let mut overridden = overrides.contains(path);
+            let toggle =
+                ui.checkbox(&mut overridden, "").on_hover_text(format!("Override {label} in the volume \"{volume}\""));
+            toggle.widget_info(|| egui::WidgetInfo::labeled(egui::Role::CheckBox, true, override_label(path)));
+            if toggle.clicked() {
+                ui.ctx()
+                    .data_mut(|d| d.get_temp_mut_or_default::<ParamRows>(ParamRows::id()).override_toggled.push(path));
+            }
+            return ui.add_enabled_ui(overrides.contains(path), |ui| row_widgets(ui, path, &rows, add)).inner;
+        }
         if keyable {
             key_button(ui, path);
         }
+        row_widgets(ui, path, &rows, add)
+    })
+    .inner
+}
+
+/// The accessible name of a row's override switch (tests find it by this).
+pub fn override_label(path: &str) -> String {
+    format!("override {path}")
+}
+
+/// A row's changed marker, reset button and widget.
+fn row_widgets(
+    ui: &mut egui::Ui,
+    path: &'static str,
+    rows: &ParamRows,
+    add: impl FnOnce(&mut egui::Ui) -> bool,
+) -> bool {
+    {
         let (rect, marker) = ui.allocate_exact_size(egui::Vec2::new(8.0, 14.0), egui::Sense::hover());
         if rows.changed_since_saved.contains(path) {
             marker.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Label, true, changed_marker_label(path)));
@@ -471,6 +537,5 @@ fn param_row(
             }
         }
         add(ui)
-    })
-    .inner
+    }
 }

@@ -1,17 +1,24 @@
 //! The scene panel: pick a built-in scene or open a glTF file, and put the camera back; the
+//! look volumes ([`super::volumes_panel`]); "Turntable shot", which makes the document's shot
+//! the scene's turntable ([`crate::timeline::turntable`], as `lookdev turntable` does); the
 //! scene's objects and local lights listed, a light selectable (its volume is outlined in
 //! the viewport).
 //! A file that cannot be loaded leaves the current scene in place and shows the error as one
 //! red sentence.
 
-use lookdev_renderer::DebugView;
 use lookdev_renderer::scene::builtin;
+use lookdev_renderer::{DebugView, LookSettings};
 
 use crate::state::EditorState;
+use crate::timeline::turntable::{ENVIRONMENT_ROTATION, MAX_FRAMES, TurntableMode, turntable_shot};
 
 pub fn scene_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = choose_scene_ui(ui, state);
     changed |= scene_facts_ui(ui, state);
+    changed |= turntable_ui(ui, state);
+    ui.separator();
+    changed |= super::volumes_panel::volumes_ui(ui, state);
+    ui.separator();
     contents_ui(ui, state);
     changed
 }
@@ -122,6 +129,72 @@ fn scene_facts_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
         });
     }
     changed
+}
+
+/// The Scene tab's button that makes the turntable shot.
+pub const TURNTABLE_LABEL: &str = "Turntable shot";
+
+/// "Turntable shot" with its frame count and mode (kept in egui's memory): the document's
+/// shot becomes the scene's turntable. Returns whether the shot changed.
+fn turntable_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
+    let id = ui.make_persistent_id("turntable settings");
+    let (mut frames, mut mode) = ui.data_mut(|d| *d.get_temp_mut_or(id, (36u32, TurntableMode::Camera)));
+    let has_environment = LookSettings::param(ENVIRONMENT_ROTATION).is_some();
+    let in_sequence = state.session.document().sequence.is_some();
+    let mut clicked = false;
+    ui.horizontal(|ui| {
+        clicked = ui
+            .add_enabled(!in_sequence, egui::Button::new(TURNTABLE_LABEL))
+            .on_hover_text(
+                "Make the shot a turntable of the scene: the camera orbits its bounds (or the environment \
+                 turns), one key per frame, the last frame one step short of the first (an undo step)",
+            )
+            .on_disabled_hover_text("Close the sequence first: a turntable is a shot of its own")
+            .clicked();
+        ui.add(egui::DragValue::new(&mut frames).range(2..=MAX_FRAMES).suffix(" frames"));
+        egui::ComboBox::new("turntable mode", "mode")
+            .selected_text(if mode == TurntableMode::Camera { "camera orbits" } else { "environment turns" })
+            .show_ui(ui, |ui| {
+                ui.selectable_value(&mut mode, TurntableMode::Camera, "camera orbits");
+                ui.add_enabled_ui(has_environment, |ui| {
+                    ui.selectable_value(&mut mode, TurntableMode::Environment, "environment turns")
+                        .on_disabled_hover_text("Needs the look's environment section");
+                });
+            });
+    });
+    ui.data_mut(|d| d.insert_temp(id, (frames, mode)));
+    if !clicked {
+        return false;
+    }
+    match make_turntable_shot(state, frames, mode) {
+        Ok(changed) => changed,
+        Err(message) => {
+            state.scene_error = Some(message);
+            false
+        }
+    }
+}
+
+/// The document's shot made the scene's turntable of `frames` frames ([`turntable_shot`]
+/// over the loaded scene's bounds; the shot keeps its name, scene and look), as one undo
+/// step, then story mode at its start through its camera with the timeline fitted to it.
+pub fn make_turntable_shot(state: &mut EditorState, frames: u32, mode: TurntableMode) -> Result<bool, String> {
+    let made = turntable_shot(state.scene.bounds(), state.scene_name(), frames, mode)?;
+    state.session.end_gesture();
+    let changed = state.session.edit_shot(TURNTABLE_LABEL, |shot| {
+        shot.duration_s = made.duration_s;
+        shot.frame_rate = made.frame_rate;
+        shot.camera = made.camera;
+        shot.tracks = made.tracks;
+    });
+    state.session.end_gesture();
+    state.playback.story_mode = true;
+    state.playback.through_shot_camera = true;
+    state.playback.time_s = 0.0;
+    state.timeline.selection.clear();
+    state.timeline.fit_pending = true;
+    state.sync_shown();
+    Ok(changed)
 }
 
 /// The combo box's text: the built-in name, or a file's name without its folders.

@@ -165,9 +165,15 @@ fn start_sequence(state: &mut EditorState) {
 
 /// Open a sequence: every shot and look of it, its scene, story mode at its start.
 pub fn open_sequence(state: &mut EditorState, path: &Path) -> Result<Vec<String>, String> {
-    let (warnings, scene) = state.session.open_sequence(path).map_err(|e| format!("{e:#}"))?;
+    let (mut warnings, scene) = state.session.open_sequence(path).map_err(|e| format!("{e:#}"))?;
     if scene != state.scene_name() {
         state.load_scene(&scene)?;
+    }
+    // The volumes the sequence (else its first shot) is seen through.
+    let doc = state.session.document().sequence.as_ref().expect("just opened");
+    let volumes = doc.sequence.volumes.clone().or_else(|| doc.cut_shot(0).volumes_path(&doc.sequence.cuts[0].shot));
+    if let Some(volumes) = volumes {
+        warnings.extend(state.session.open_volumes(&volumes).map_err(|e| format!("{e:#}"))?);
     }
     start_sequence(state);
     Ok(warnings)

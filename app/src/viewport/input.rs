@@ -23,6 +23,9 @@ impl Viewport {
             Self::game_input(ui, response, state);
             return;
         }
+        if self.volume_gizmo_input(ui, response, state) {
+            return;
+        }
         let mode = state.controller.mode;
         let mut camera = *state.camera();
         let mut step = Self::drag_gesture(ui, response, state, &mut camera);

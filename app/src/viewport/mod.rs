@@ -25,6 +25,7 @@
 mod focus;
 mod input;
 mod overlays;
+pub mod volume_gizmo;
 
 use egui::{Align2, Color32, Pos2, Rect, Sense, Vec2};
 use lookdev_renderer::{DebugView, FrameInput, GpuError, LookSettings, Renderer};
@@ -99,6 +100,8 @@ pub struct Viewport {
     /// Draw every debug view once at the first idle moment after the first picture
     /// ([`Viewport::warm_views_after_start`]).
     warm_views_pending: bool,
+    /// A drag on the selected look volume's handle, while it lasts.
+    volume_drag: Option<volume_gizmo::VolumeDrag>,
 }
 
 /// The output pixel under `pos` (points) of a picture `size` pixels large stretched over
@@ -144,6 +147,7 @@ impl Viewport {
             rolling: false,
             roll_moved: false,
             warm_views_pending: false,
+            volume_drag: None,
         })
     }
 
@@ -207,7 +211,7 @@ impl Viewport {
         let size = Self::size_px(rect, ui.ctx().pixels_per_point() * scale);
         // One measurement per finished gesture: not while a mouse button is held.
         let gesture = ui.input(|i| i.pointer.any_down());
-        if !gesture && state.profiling.auto_wants(state.look(), state.view, size) {
+        if !gesture && state.profiling.auto_wants(state.rendered_look(), state.view, size) {
             state.profiling.measure_now = true;
         }
         if self.render_if_needed(state, size, scale, render_state) {
@@ -230,8 +234,9 @@ impl Viewport {
             camera_path_gizmo(&painter, rect, state);
         }
         light_volume_outline(&painter, rect, state);
+        volume_gizmo::draw_selected_volume(&painter, rect, state);
         if state.view == DebugView::Heatmap {
-            self.heatmap_legend(&painter, rect, state.look().heatmap.budget);
+            self.heatmap_legend(&painter, rect, state.rendered_look().heatmap.budget);
         }
         overlay_text(&painter, rect.left_top() + Vec2::new(8.0, 6.0), Align2::LEFT_TOP, state.controller.mode.hint());
         let focus_hint = if state.focus.wheel_sets_focus {
@@ -260,6 +265,8 @@ impl Viewport {
             self.scene_revision = state.scene_revision();
             state.scene_texture_bytes = self.renderer.texture_bytes();
         }
+        // The volumes view's shapes (the renderer uploads them only when they change).
+        self.renderer.set_volume_shapes(&crate::volumes::render_shapes(&state.session.document().volumes.volumes));
         let heatmap_focus = state.selected_light.filter(|_| state.view == DebugView::Heatmap);
         self.renderer.set_light_focus(heatmap_focus);
         let want = Rendered { revision: state.revision(), scene_revision: self.scene_revision, size, heatmap_focus };
@@ -271,7 +278,7 @@ impl Viewport {
         if self.rendered == Some(want) && !state.profiling.measure_now && !wipe_stale {
             if std::mem::take(&mut self.warm_views_pending) {
                 // Idle, with the picture up to date: the output shows the same view after.
-                self.renderer.warm_views(&FrameInput { camera: state.camera(), look: state.look(), view: state.view });
+                self.renderer.warm_views(&FrameInput { camera: state.camera(), look: state.rendered_look(), view: state.view });
                 let _ = self.renderer.device().poll(wgpu::PollType::wait_indefinitely());
             }
             return false;
@@ -283,7 +290,7 @@ impl Viewport {
         // otherwise (shadow-map settings, SSAO on in one only) B gets a frame of its own. Either way A is rendered last, so the output
         // (and every read-back) is the document's look.
         let wipe_look = wipe_look.filter(|_| wipe_stale);
-        let resume = wipe_look.as_ref().and_then(|b| Renderer::resume_stage(state.look(), b));
+        let resume = wipe_look.as_ref().and_then(|b| Renderer::resume_stage(state.rendered_look(), b));
         let resumed = resume.is_some();
         if let Some(theirs) = &wipe_look
             && !resumed
@@ -295,13 +302,13 @@ impl Viewport {
         let a_fresh = self.rendered == Some(want) && resumed && !measure && !state.profiling.measure_now;
         self.renderer.set_profiling(measure);
         if !a_fresh {
-            self.renderer.render(&FrameInput { camera: state.camera(), look: state.look(), view: state.view });
+            self.renderer.render(&FrameInput { camera: state.camera(), look: state.rendered_look(), view: state.view });
         }
         if measure {
             self.renderer.set_profiling(false);
             state.profiling.last = self.renderer.last_timings().to_vec();
             state.profiling.last_frame = Some(state.frames_rendered);
-            state.profiling.measured = Some(Measured { look: state.look().clone(), view: state.view, size });
+            state.profiling.measured = Some(Measured { look: state.rendered_look().clone(), view: state.view, size });
         }
         if let Some(theirs) = &wipe_look
             && resumed
@@ -310,7 +317,7 @@ impl Viewport {
             self.renderer.render_from(stage, &FrameInput { camera: state.camera(), look: theirs, view: state.view });
             self.copy_output_to_wipe(render_state, size);
             self.renderer
-                .render_from(stage, &FrameInput { camera: state.camera(), look: state.look(), view: state.view });
+                .render_from(stage, &FrameInput { camera: state.camera(), look: state.rendered_look(), view: state.view });
         }
         if let Some(theirs) = wipe_look
             && let Some(w) = self.wipe.as_mut()

@@ -14,7 +14,7 @@ const LEGEND_CELL_PX: f32 = 18.0;
 const LEGEND_MARGIN_PX: f32 = 8.0;
 
 /// Where a world point lands in `rect` through `camera` (None behind the camera).
-fn screen_projector(rect: Rect, camera: &Camera) -> impl Fn(glam::Vec3) -> Option<Pos2> {
+pub(super) fn screen_projector(rect: Rect, camera: &Camera) -> impl Fn(glam::Vec3) -> Option<Pos2> {
     let clip_from_world = camera.clip_from_view(rect.width() / rect.height().max(1.0)) * camera.view_from_world();
     move |p: glam::Vec3| {
         let c = clip_from_world * p.extend(1.0);

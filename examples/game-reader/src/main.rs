@@ -4,23 +4,28 @@
 //!
 //! ```text
 //! lookdev-game-reader presets/exports/warm-dusk.game.ron
+//! lookdev-game-reader presets/exports/story-sequence.game.ron --at 2.0
 //! ```
 //!
 //! It checks the `format` name and refuses a `format_version` newer than it knows (before
-//! the strict parse, so the message says why), then prints a summary: the look, and each
-//! shot's length, keys or samples and camera path. It reads versions 1 (a look) and 2 (a
-//! look and, from a shot export, a shot).
+//! the strict parse, so the message says why), then prints a summary: the look, each
+//! shot's length, keys or samples and camera path, and a sequence's cuts. It reads versions
+//! 1 (a look), 2 (a look and, from a shot export, a shot) and 3 (from a sequence export, a
+//! sequence). With `--at SECONDS` it plays the export back at that time instead
+//! ([`sample`]): a sequence at sequence time (the cut there, and its shot), else the shot.
 
 use std::collections::BTreeMap;
 use std::process::ExitCode;
 
 use serde::Deserialize;
 
+mod sample;
+
 /// The format name this reader understands.
 const FORMAT: &str = "lookdev.game";
 
 /// The newest format version this reader understands.
-const FORMAT_VERSION: u32 = 2;
+const FORMAT_VERSION: u32 = 3;
 
 /// Just enough to check the format and version: every other field is ignored here.
 #[derive(Deserialize)]
@@ -40,6 +45,31 @@ struct GameExport {
     /// Version 2; a version-1 file has none.
     #[serde(default)]
     shots: Vec<Shot>,
+    /// Version 3; older files have none.
+    #[serde(default)]
+    sequences: Vec<Sequence>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Sequence {
+    name: String,
+    frame_rate: f32,
+    duration_s: f32,
+    cuts: Vec<Cut>,
+}
+
+/// One cut: `shot` from `in_s` to `out_s`, shown from `start_s` to `end_s` of sequence time.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Cut {
+    shot_file: String,
+    start_s: f32,
+    end_s: f32,
+    in_s: f32,
+    out_s: f32,
+    look: Look,
+    shot: Shot,
 }
 
 #[derive(Debug, Deserialize)]
@@ -276,7 +306,7 @@ fn ron_options() -> ron::Options {
 fn too_deep(path: &str, e: &ron::error::SpannedError) -> Option<String> {
     matches!(e.code, ron::Error::ExceededRecursionLimit).then(|| {
         format!(
-            "{path}:{}:{}: nested too deep for a game export, which nests 8 levels (ron's recursion limit)",
+            "{path}:{}:{}: nested too deep for a game export, which nests 11 levels (ron's recursion limit)",
             e.span.start.line, e.span.start.col
         )
     })
@@ -318,7 +348,14 @@ fn summary(e: &GameExport) -> String {
         out.push_str(&s);
         out.push('\n');
     };
-    if e.shots.is_empty() {
+    if let Some(sequence) = e.sequences.first() {
+        line(format!(
+            "{FORMAT} version {}: sequence export \"{}\" ({} cuts, and the look the first starts from)",
+            e.format_version,
+            e.source,
+            sequence.cuts.len()
+        ));
+    } else if e.shots.is_empty() {
         line(format!("{FORMAT} version {}: look \"{}\"", e.format_version, e.source));
     } else {
         line(format!(
@@ -400,6 +437,22 @@ fn summary(e: &GameExport) -> String {
             line(format!("  camera path: {} -> {}", fmt3(start), fmt3(end)));
         }
     }
+    for sequence in &e.sequences {
+        line(format!("sequence \"{}\": {} s at {} fps", sequence.name, sequence.duration_s, sequence.frame_rate));
+        for (i, cut) in sequence.cuts.iter().enumerate() {
+            line(format!(
+                "  cut {i}: {} to {} s, {} from {} to {} s, tone mapping {} at {:+} EV",
+                cut.start_s,
+                cut.end_s,
+                cut.shot_file,
+                cut.in_s,
+                cut.out_s,
+                cut.look.tonemap.operator,
+                cut.look.tonemap.exposure_ev
+            ));
+            line(format!("    {}", cut.shot.contents()));
+        }
+    }
     out
 }
 
@@ -420,14 +473,38 @@ fn check(e: &GameExport) -> Result<(), String> {
         ));
     }
     for shot in &e.shots {
-        check_shot(shot).map_err(|m| format!("shot \"{}\": {m}", shot.name))?;
+        check_shot(shot, (0.0, shot.duration_s)).map_err(|m| format!("shot \"{}\": {m}", shot.name))?;
+    }
+    for sequence in &e.sequences {
+        check_sequence(sequence).map_err(|m| format!("sequence \"{}\": {m}", sequence.name))?;
     }
     Ok(())
 }
 
-/// Checks a shot's keys or samples are what the format promises: sorted, inside the shot,
-/// known interpolations, unit orientations, every baked value present.
-fn check_shot(shot: &Shot) -> Result<(), String> {
+/// Checks a sequence's cuts follow one another from 0 to its end, each with a checked shot
+/// whose samples (when baked) run from the cut's `in_s` to its `out_s`.
+fn check_sequence(sequence: &Sequence) -> Result<(), String> {
+    let mut start_s = 0.0;
+    for (i, cut) in sequence.cuts.iter().enumerate() {
+        if cut.start_s != start_s || cut.end_s < cut.start_s || cut.out_s < cut.in_s {
+            return Err(format!(
+                "cut {i} spans {} to {} s where {start_s} s was expected first",
+                cut.start_s, cut.end_s
+            ));
+        }
+        check_shot(&cut.shot, (cut.in_s, cut.out_s)).map_err(|m| format!("cut {i}: {m}"))?;
+        start_s = cut.end_s;
+    }
+    if sequence.cuts.is_empty() || start_s != sequence.duration_s {
+        return Err(format!("its cuts end at {start_s} s, not at its duration {} s", sequence.duration_s));
+    }
+    Ok(())
+}
+
+/// Checks a shot's keys or samples are what the format promises: sorted, known
+/// interpolations, unit orientations, every baked value present, the samples running over
+/// `span_s` (the whole shot, or a cut's part of it).
+fn check_shot(shot: &Shot, span_s: (f32, f32)) -> Result<(), String> {
     let sorted = |times: &[f32]| times.windows(2).all(|w| w[0] <= w[1]);
     let unit = |q: [f32; 4]| ((q.iter().map(|c| c * c).sum::<f32>()).sqrt() - 1.0).abs() < 1e-4;
     let known = |i: &str| {
@@ -463,8 +540,8 @@ fn check_shot(shot: &Shot) -> Result<(), String> {
                 return Err(format!("it is baked at {fps} samples/s into {} samples", samples.len()));
             }
             let times: Vec<f32> = samples.iter().map(|s| s.time_s).collect();
-            if !sorted(&times) || times.last() != Some(&shot.duration_s) {
-                return Err("its samples are not sorted, or do not end at the shot's end".to_string());
+            if !sorted(&times) || times.first() != Some(&span_s.0) || times.last() != Some(&span_s.1) {
+                return Err(format!("its samples are not sorted, or do not run from {} to {} s", span_s.0, span_s.1));
             }
             for s in samples {
                 if !unit(s.orientation)
@@ -482,15 +559,28 @@ fn check_shot(shot: &Shot) -> Result<(), String> {
     Ok(())
 }
 
+/// The file and, with `--at SECONDS`, the time to play it at.
+fn parse_args(args: &[String]) -> Option<(&str, Option<f32>)> {
+    match args {
+        [path] => Some((path, None)),
+        [path, flag, at] if flag == "--at" => Some((path, Some(at.parse().ok().filter(|t: &f32| t.is_finite())?))),
+        _ => None,
+    }
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let [path] = args.as_slice() else {
-        eprintln!("usage: lookdev-game-reader FILE.game.ron");
+    let Some((path, at)) = parse_args(&args) else {
+        eprintln!("usage: lookdev-game-reader FILE.game.ron [--at SECONDS]");
         return ExitCode::from(2);
     };
-    match read(path).and_then(|e| check(&e).map(|()| e)) {
-        Ok(export) => {
-            print!("{}", summary(&export));
+    let shown = read(path).and_then(|e| check(&e).map(|()| e)).and_then(|export| match at {
+        None => Ok(summary(&export)),
+        Some(time_s) => sample::played_at(&export, time_s),
+    });
+    match shown {
+        Ok(text) => {
+            print!("{text}");
             ExitCode::SUCCESS
         }
         Err(message) => {

@@ -1,11 +1,23 @@
-//! The reader reads every committed export (`presets/exports/*.game.ron`, looks and shots),
-//! a version-1 file, and refuses what it must refuse.
+//! The reader reads every committed export (`presets/exports/*.game.ron`, looks, shots and
+//! sequences), version-1 and version-2 files, and refuses what it must refuse; played back at
+//! a sequence time it picks the cut there and never blends across a cut.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn reader(file: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_lookdev-game-reader")).arg(file).output().expect("the reader runs")
+}
+
+/// The reader's output playing `file` back at `time_s` (`--at`), which must succeed.
+fn played_at(file: &Path, time_s: &str) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_lookdev-game-reader"))
+        .arg(file)
+        .args(["--at", time_s])
+        .output()
+        .expect("the reader runs");
+    assert!(out.status.success(), "{}: {}", file.display(), String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
 fn exports() -> Vec<PathBuf> {
@@ -30,7 +42,7 @@ fn scratch(name: &str, text: &str) -> PathBuf {
 #[test]
 fn reads_every_committed_export() {
     let files = exports();
-    assert!(files.len() >= 6, "expected the shipped presets' and story shot's exports, found {files:?}");
+    assert!(files.len() >= 9, "expected the shipped presets', story shot's and sequence's exports, found {files:?}");
     for file in files {
         let out = reader(&file);
         let stdout = String::from_utf8_lossy(&out.stdout);
@@ -38,14 +50,18 @@ fn reads_every_committed_export() {
         assert!(out.status.success(), "{}: {}\n{stderr}", file.display(), out.status);
         let name = file.file_name().unwrap().to_string_lossy().trim_end_matches(".game.ron").to_string();
         let first = stdout.lines().next().unwrap_or_default();
-        let shot_export = first.starts_with("lookdev.game version 2: shot export \"");
-        if shot_export {
+        let shot_export = first.starts_with("lookdev.game version 3: shot export \"");
+        let sequence_export = first.starts_with("lookdev.game version 3: sequence export \"");
+        if sequence_export {
+            assert!(name.starts_with(first.split('"').nth(1).unwrap()), "{}: {first}", file.display());
+            assert!(stdout.contains("\nsequence \"") && stdout.contains("\n  cut 0: 0 to "), "{stdout}");
+        } else if shot_export {
             // The source is the shot's name; the file may add `.baked-24`.
             let source = first.split('"').nth(1).unwrap();
             assert!(name.starts_with(source), "{}: {first}", file.display());
             assert!(stdout.contains("\nshot \"") && stdout.contains("  camera path: ("), "{stdout}");
         } else {
-            assert_eq!(first, format!("lookdev.game version 2: look \"{name}\""), "{stdout}");
+            assert_eq!(first, format!("lookdev.game version 3: look \"{name}\""), "{stdout}");
             assert!(!stdout.contains("\nshot \""), "{stdout}");
         }
         for expected in
@@ -86,7 +102,7 @@ fn the_summary_shows_the_story_shot() {
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "{file}: {}", String::from_utf8_lossy(&out.stderr));
         assert!(
-            stdout.starts_with("lookdev.game version 2: shot export \"story-dolly-rack-focus\" (1 shot, "),
+            stdout.starts_with("lookdev.game version 3: shot export \"story-dolly-rack-focus\" (1 shot, "),
             "{stdout}"
         );
         // The look it starts from: story-closeup's.
@@ -98,20 +114,78 @@ fn the_summary_shows_the_story_shot() {
 }
 
 #[test]
-fn reads_version_1_files() {
+fn reads_version_1_and_2_files() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
     let text = std::fs::read_to_string(dir.join("default.game.ron")).unwrap();
-    assert!(text.contains("format_version: 2,") && text.contains("    shots: [],\n"));
-    // A version-1 file is a version-2 look export without `shots`.
-    let v1 = scratch(
-        "v1.game.ron",
-        &text.replace("format_version: 2,", "format_version: 1,").replace("    shots: [],\n", ""),
-    );
-    let out = reader(&v1);
+    assert!(text.contains("format_version: 3,") && text.contains("    shots: [],\n    sequences: [],\n"));
+    // A version-2 file is a version-3 look export without `sequences`, a version-1 file
+    // one without `shots` either.
+    let v2 = text.replace("format_version: 3,", "format_version: 2,").replace("    sequences: [],\n", "");
+    let v1 = v2.replace("format_version: 2,", "format_version: 1,").replace("    shots: [],\n", "");
+    for (version, text) in [(2, v2), (1, v1)] {
+        let out = reader(&scratch(&format!("v{version}.game.ron"), &text));
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(stdout.starts_with(&format!("lookdev.game version {version}: look \"default\"\n")), "{stdout}");
+        assert!(stdout.contains("far blur from 40.00 m (full at 76.00 m)"), "{stdout}");
+    }
+}
+
+#[test]
+fn the_summary_shows_the_sequences_cuts() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
+    let out = reader(&dir.join("story-sequence.game.ron"));
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.starts_with("lookdev.game version 1: look \"default\"\n"), "{stdout}");
-    assert!(stdout.contains("far blur from 40.00 m (full at 76.00 m)"), "{stdout}");
+    assert!(stdout.starts_with("lookdev.game version 3: sequence export \"story-sequence\" (3 cuts, "), "{stdout}");
+    for cut in [
+        "  cut 0: 0 to 2 s, story-dolly-rack-focus.shot.ron from 0 to 2 s, tone mapping AcesFitted at +0 EV\n",
+        "  cut 1: 2 to 5 s, story-side-push.shot.ron from 0 to 3 s, tone mapping Filmic at +0.5 EV\n",
+        "  cut 2: 5 to 7 s, story-dolly-rack-focus.shot.ron from 4 to 6 s, tone mapping AcesFitted at +0 EV\n",
+    ] {
+        assert!(stdout.contains(cut), "{cut:?} in\n{stdout}");
+    }
+}
+
+#[test]
+fn a_sequence_played_back_switches_at_the_cut_and_never_blends_across_it() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
+    for file in ["story-sequence.game.ron", "story-sequence.baked-24.game.ron"] {
+        let file = dir.join(file);
+        // Frame 47 at 24 fps: the dolly's last frame of the first cut.
+        let before = played_at(&file, &(47.0f32 / 24.0).to_string());
+        assert!(before.contains(": cut 0 (story-dolly-rack-focus.shot.ron) at shot time 1.9583"), "{before}");
+        assert!(before.contains("camera: position (2.448, 2.067, 2.391)") && before.contains("AcesFitted"), "{before}");
+        // Just before the cut: still the dolly, near its 2 s position, nothing of the next cut's.
+        let just_before = played_at(&file, "1.9999");
+        assert!(
+            just_before.contains(": cut 0 ") && just_before.contains("position (2.437, 2.059, 2.378)"),
+            "{just_before}"
+        );
+        // On the cut (frame 48): the side push's first key and the warm-dusk look, at once.
+        let on = played_at(&file, "2");
+        assert!(on.contains(": cut 1 (story-side-push.shot.ron) at shot time 0 s"), "{on}");
+        assert!(on.contains("camera: position (2.600, 1.200, 0.400)") && on.contains("fov 38.000 deg"), "{on}");
+        assert!(on.contains("look: tone mapping Filmic at +0.5 EV"), "{on}");
+        assert!(on.contains("values: dof.focal_depth_m = 3.6000\n"), "{on}");
+        // The third cut starts 4 s into the dolly.
+        let third = played_at(&file, "5");
+        assert!(third.contains(": cut 2 (story-dolly-rack-focus.shot.ron) at shot time 4 s"), "{third}");
+        assert!(third.contains("dof.focal_depth_m = 3.1120"), "{third}");
+    }
+    // Keys and samples agree at another frame (78).
+    let keys = played_at(&dir.join("story-sequence.game.ron"), "3.25");
+    let baked = played_at(&dir.join("story-sequence.baked-24.game.ron"), "3.25");
+    let camera = |text: &str| text.lines().nth(1).unwrap().split(", orientation").next().unwrap().to_string();
+    assert_eq!(camera(&keys), camera(&baked));
+    // Past the end, one sentence.
+    let out = Command::new(env!("CARGO_BIN_EXE_lookdev-game-reader"))
+        .arg(dir.join("story-sequence.game.ron"))
+        .args(["--at", "7"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && stderr.contains("7 s is outside the sequence"), "{stderr}");
 }
 
 #[test]
@@ -119,22 +193,22 @@ fn refuses_a_newer_version_and_another_format() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
     let text = std::fs::read_to_string(dir.join("default.game.ron")).unwrap();
 
-    let newer = scratch("newer.game.ron", &text.replace("format_version: 2,", "format_version: 7,"));
+    let newer = scratch("newer.game.ron", &text.replace("format_version: 3,", "format_version: 7,"));
     let out = reader(&newer);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    assert!(stderr.contains("is lookdev.game version 7, newer than the version 2 this reader knows"), "{stderr}");
+    assert!(stderr.contains("is lookdev.game version 7, newer than the version 3 this reader knows"), "{stderr}");
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
 
     // A newer file may have fields this reader does not know: still the version message.
     let newer_fields = scratch(
         "newer-fields.game.ron",
         &text
-            .replace("format_version: 2,", "format_version: 3,")
+            .replace("format_version: 3,", "format_version: 4,")
             .replace("    look: (", "    lights: [],\n    look: ("),
     );
     let stderr = String::from_utf8_lossy(&reader(&newer_fields).stderr).into_owned();
-    assert!(stderr.contains("version 3, newer than"), "{stderr}");
+    assert!(stderr.contains("version 4, newer than"), "{stderr}");
 
     let other = scratch("other.game.ron", &text.replace("\"lookdev.game\"", "\"something.else\""));
     let out = reader(&other);

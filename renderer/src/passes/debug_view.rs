@@ -16,8 +16,14 @@
 //!    views never waits for a compile). The general pipelines, where the uniform
 //!    decides, are built with the pass and draw a view whose own pipeline failed to build:
 //!    the same pixels, at the old price.
+//! 3. The `volumes` view reads the look volumes' shapes from a uniform block the pass owns
+//!    ([`crate::volume_shapes::VolumeShapesUniform`]), written only when the shapes change
+//!    ([`DebugViewPass::set_volume_shapes`]): nothing per frame, and no earlier stage's
+//!    targets are touched, so a change redraws only this pass.
 
 use std::sync::mpsc;
+
+use wgpu::util::DeviceExt;
 
 use crate::DebugView;
 use crate::frame::FrameCtx;
@@ -26,6 +32,7 @@ use crate::layouts::Layouts;
 use crate::passes::fullscreen_pipeline_with;
 use crate::shader;
 use crate::targets::{OUTPUT_FORMAT, VIEW_DATA_FORMAT};
+use crate::volume_shapes::{MAX_VOLUME_SHAPES, VolumeShape, VolumeShapesUniform};
 
 /// The picture (sRGB output) or the raw values (RGBA32F view data).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -84,6 +91,55 @@ pub struct DebugViewPass {
     /// The picture pipelines a background thread is building
     /// ([`DebugViewPass::build_all_in_background`]), as they come.
     building: Option<mpsc::Receiver<(DebugView, Option<wgpu::RenderPipeline>)>>,
+    /// The `volumes` view's shapes (binding 9 of the debug inputs) and what it holds.
+    volumes: VolumeShapesBuffer,
+}
+
+/// The look volumes' shapes on the GPU, and the shapes they were written from.
+struct VolumeShapesBuffer {
+    buffer: wgpu::Buffer,
+    /// What the buffer holds.
+    uploaded: VolumeShapesUniform,
+    /// Every shape last set, the ones past [`MAX_VOLUME_SHAPES`] too (not drawn).
+    shapes: Vec<VolumeShape>,
+    /// More than [`MAX_VOLUME_SHAPES`] shapes were set once already (warned).
+    warned_over_cap: bool,
+}
+
+impl VolumeShapesBuffer {
+    fn new(device: &wgpu::Device) -> VolumeShapesBuffer {
+        let uploaded = VolumeShapesUniform::new(&[]);
+        let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("volume shapes"),
+            contents: bytemuck::bytes_of(&uploaded),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        VolumeShapesBuffer { buffer, uploaded, shapes: Vec::new(), warned_over_cap: false }
+    }
+
+    /// Keep `shapes`, and write the block when it differs from the one held (compared by
+    /// bytes, so a NaN does not count as a change); whether it did.
+    fn set(&mut self, queue: &wgpu::Queue, shapes: &[VolumeShape]) -> bool {
+        if shapes == self.shapes.as_slice() {
+            return false;
+        }
+        if shapes.len() > MAX_VOLUME_SHAPES && !self.warned_over_cap {
+            self.warned_over_cap = true;
+            log::warn!(
+                "{} look volumes: the volumes view draws the first {MAX_VOLUME_SHAPES} and leaves out the rest",
+                shapes.len()
+            );
+        }
+        self.shapes.clear();
+        self.shapes.extend_from_slice(shapes);
+        let block = VolumeShapesUniform::new(shapes);
+        if bytemuck::bytes_of(&block) == bytemuck::bytes_of(&self.uploaded) {
+            return false;
+        }
+        queue.write_buffer(&self.buffer, 0, bytemuck::bytes_of(&block));
+        self.uploaded = block;
+        true
+    }
 }
 
 impl DebugViewPass {
@@ -105,7 +161,33 @@ impl DebugViewPass {
             Ok(ViewPipelines { output, general, per_view: vec![None; views], failed: vec![false; views] })
         };
         let (display, data) = (general(Output::Picture)?, general(Output::RawData)?);
-        Ok(DebugViewPass { device: device.clone(), layout, module, display, data, selected: None, building: None })
+        Ok(DebugViewPass {
+            device: device.clone(),
+            layout,
+            module,
+            display,
+            data,
+            selected: None,
+            building: None,
+            volumes: VolumeShapesBuffer::new(device),
+        })
+    }
+
+    /// The shapes the `volumes` view draws from the next frame on (the first
+    /// [`MAX_VOLUME_SHAPES`]; more are left out with a warning, once). Uploads only when what
+    /// is drawn differs from what the buffer holds; says whether it did.
+    pub fn set_volume_shapes(&mut self, queue: &wgpu::Queue, shapes: &[VolumeShape]) -> bool {
+        self.volumes.set(queue, shapes)
+    }
+
+    /// The shapes last set ([`DebugViewPass::set_volume_shapes`]).
+    pub fn volume_shapes(&self) -> &[VolumeShape] {
+        &self.volumes.shapes
+    }
+
+    /// The uniform block the `volumes` view reads (binding 9 of the debug inputs).
+    pub fn volume_shapes_buffer(&self) -> &wgpu::Buffer {
+        &self.volumes.buffer
     }
 
     /// Timestamp label.

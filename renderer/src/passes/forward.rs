@@ -46,7 +46,9 @@ impl ForwardPass {
             "forward",
             &[&layouts.frame, &layouts.scene, &layouts.material, &read_layout],
         );
-        let sky_layout = Layouts::pipeline_layout(device, "forward sky", &[&layouts.frame]);
+        // The sky reads the environment (group 3) for the background.
+        let sky_layout =
+            Layouts::pipeline_layout_with_gaps(device, "forward sky", &[Some(&layouts.frame), None, None, Some(&read_layout)]);
         let targets_hdr = [Some(HDR_FORMAT.into())];
         let (sky, pipelines) = capture_errors(device, "creating the forward pipelines", || {
             let pipeline = |v: (bool, bool, bool)| {
@@ -97,7 +99,7 @@ impl ForwardPass {
     pub fn record(&self, ctx: &mut FrameCtx) {
         let (targets, scene) = (ctx.targets, ctx.scene);
         let timestamps = ctx.span_begin(Self::LABEL);
-        ctx.fullscreen("forward sky", &self.sky, &[], &[&targets.hdr.view], timestamps);
+        ctx.fullscreen("forward sky", &self.sky, &[(3, &self.read_bind_group)], &[&targets.hdr.view], timestamps);
         let timestamps = ctx.span_end(Self::LABEL);
         let mut pass = crate::frame::over_read_only_depth(
             ctx.encoder,

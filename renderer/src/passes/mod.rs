@@ -7,6 +7,7 @@
 pub mod debug_view;
 pub mod deferred_sun;
 pub mod dof;
+pub mod environment;
 pub mod forward;
 pub mod gbuffer;
 pub mod lights;

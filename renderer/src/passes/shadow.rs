@@ -19,6 +19,7 @@ use crate::frame::FrameCtx;
 use crate::frame::color_attachment;
 use crate::gpu::{GpuError, capture_errors};
 use crate::layouts::{Layouts, depth_texture, uniform_buffer};
+use crate::passes::environment::EnvironmentBindings;
 use crate::passes::{ScenePipeline, scene_pipeline};
 use crate::scene::{LocalLightKind, Scene};
 use crate::shader;
@@ -103,10 +104,12 @@ pub struct ShadowPass {
     pub sun: ShadowMaps,
     pub spot: ShadowMaps,
     read_layout: wgpu::BindGroupLayout,
-    /// Group 3 of every lighting pass (shadow_read.wgsl).
+    /// Group 3 of every lighting pass (shadow_read.wgsl), with the environment's maps
+    /// (environment_read.wgsl) at bindings 9 to 13.
     pub read_bind_group: wgpu::BindGroup,
     compare_sampler: wgpu::Sampler,
     linear_sampler: wgpu::Sampler,
+    environment: EnvironmentBindings,
 }
 
 /// The shadowed spot light's projection: a square frustum over its outer cone, from 1% of
@@ -132,7 +135,12 @@ pub fn shadowed_spot(scene: &Scene) -> Option<(usize, Mat4, f32)> {
 }
 
 impl ShadowPass {
-    pub fn new(device: &wgpu::Device, layouts: &Layouts, sun_size: u32) -> Result<ShadowPass, GpuError> {
+    pub fn new(
+        device: &wgpu::Device,
+        layouts: &Layouts,
+        sun_size: u32,
+        environment: EnvironmentBindings,
+    ) -> Result<ShadowPass, GpuError> {
         let module = shader::module(device, &shader::SHADOW)?;
         let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow view"),
@@ -153,7 +161,8 @@ impl ShadowPass {
         let linear_sampler = super::linear_clamp_sampler(device, "shadow colour", None);
         let sun = ShadowMaps::new(device, "sun", sun_size);
         let spot = ShadowMaps::new(device, "spot", SPOT_SHADOW_SIZE);
-        let read_bind_group = Self::read_group(device, &read_layout, &sun, &spot, &compare_sampler, &linear_sampler);
+        let samplers = (&compare_sampler, &linear_sampler);
+        let read_bind_group = Self::read_group(device, &read_layout, &sun, &spot, samplers, &environment);
         Ok(ShadowPass {
             depth_pipelines,
             color_pipelines,
@@ -165,6 +174,7 @@ impl ShadowPass {
             read_bind_group,
             compare_sampler,
             linear_sampler,
+            environment,
         })
     }
 
@@ -274,7 +284,7 @@ impl ShadowPass {
             view_dimension: wgpu::TextureViewDimension::D2,
             multisampled: false,
         };
-        vec![
+        let mut entries = vec![
             entry(0, depth_texture()),
             entry(1, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison)),
             entry(2, depth_texture()),
@@ -283,12 +293,14 @@ impl ShadowPass {
             entry(5, depth_texture()),
             entry(6, depth_texture()),
             entry(7, color),
-        ]
+        ];
+        entries.extend(EnvironmentBindings::layout_entries());
+        entries
     }
 
     /// The resources of [`ShadowPass::read_layout_entries`], as bind group entries.
     pub fn read_entries(&self) -> Vec<wgpu::BindGroupEntry<'_>> {
-        Self::entries(&self.sun, &self.spot, &self.compare_sampler, &self.linear_sampler)
+        Self::entries(&self.sun, &self.spot, (&self.compare_sampler, &self.linear_sampler), &self.environment)
     }
 
     /// A pass's own group 3: the shadow-read bindings plus one of its own at binding 8 (the
@@ -320,8 +332,8 @@ impl ShadowPass {
     fn entries<'a>(
         sun: &'a ShadowMaps,
         spot: &'a ShadowMaps,
-        compare: &'a wgpu::Sampler,
-        linear: &'a wgpu::Sampler,
+        (compare, linear): (&'a wgpu::Sampler, &'a wgpu::Sampler),
+        environment: &'a EnvironmentBindings,
     ) -> Vec<wgpu::BindGroupEntry<'a>> {
         fn tv(t: &Target) -> wgpu::BindingResource<'_> {
             wgpu::BindingResource::TextureView(&t.view)
@@ -336,11 +348,13 @@ impl ShadowPass {
             tv(&spot.translucent_depth),
             tv(&spot.translucent_color),
         ];
-        resources
+        let mut entries: Vec<_> = resources
             .into_iter()
             .enumerate()
             .map(|(i, resource)| wgpu::BindGroupEntry { binding: i as u32, resource })
-            .collect()
+            .collect();
+        entries.extend(environment.entries());
+        entries
     }
 
     fn read_group(
@@ -348,10 +362,10 @@ impl ShadowPass {
         layout: &wgpu::BindGroupLayout,
         sun: &ShadowMaps,
         spot: &ShadowMaps,
-        compare: &wgpu::Sampler,
-        linear: &wgpu::Sampler,
+        samplers: (&wgpu::Sampler, &wgpu::Sampler),
+        environment: &EnvironmentBindings,
     ) -> wgpu::BindGroup {
-        let entries = Self::entries(sun, spot, compare, linear);
+        let entries = Self::entries(sun, spot, samplers, environment);
         device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("shadow read"), layout, entries: &entries })
     }
 
@@ -362,15 +376,21 @@ impl ShadowPass {
             return false;
         }
         self.sun = ShadowMaps::new(device, "sun", size);
-        self.read_bind_group = Self::read_group(
-            device,
-            &self.read_layout,
-            &self.sun,
-            &self.spot,
-            &self.compare_sampler,
-            &self.linear_sampler,
-        );
+        self.rebind(device);
         true
+    }
+
+    /// Bind the environment's maps in group 3 from now on (they were allocated anew); the
+    /// passes with a group 3 of their own rebind too.
+    pub fn set_environment(&mut self, device: &wgpu::Device, environment: EnvironmentBindings) {
+        self.environment = environment;
+        self.rebind(device);
+    }
+
+    fn rebind(&mut self, device: &wgpu::Device) {
+        let samplers = (&self.compare_sampler, &self.linear_sampler);
+        self.read_bind_group =
+            Self::read_group(device, &self.read_layout, &self.sun, &self.spot, samplers, &self.environment);
     }
 
     /// Upload the lights' shadow projections.

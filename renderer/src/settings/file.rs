@@ -300,7 +300,7 @@ pub fn version_issue(version: u32) -> RangeIssue {
 pub type Migration = fn(&mut LookSettings, &mut Vec<String>);
 
 /// `MIGRATIONS[i]` migrates version `i + 1` to `i + 2`.
-pub const MIGRATIONS: &[Migration] = &[migrate_v1_to_v2, migrate_v2_to_v3, migrate_v3_to_v4];
+pub const MIGRATIONS: &[Migration] = &[migrate_v1_to_v2, migrate_v2_to_v3, migrate_v3_to_v4, migrate_v4_to_v5];
 
 /// The parameters each version added: an older file does not have them, and that is no
 /// cause for a warning (they take their defaults).
@@ -315,12 +315,26 @@ pub const ADDED_IN_VERSION: &[(u32, &[&str])] = &[
         ],
     ),
     (4, &["lighting.ambient_specular"]),
+    (
+        5,
+        &[
+            "environment.source",
+            "environment.rotation_deg",
+            "environment.intensity_ev",
+            "environment.background",
+            "environment.background_blur",
+        ],
+    ),
 ];
 
 /// The version that added the parameter at `path` (1: the first format).
 fn added_in(path: &str) -> u32 {
     ADDED_IN_VERSION.iter().find(|(_, paths)| paths.contains(&path)).map_or(1, |(v, _)| *v)
 }
+
+/// Version 5 added the environment (image-based lighting); an older look keeps the flat
+/// ambient light it was made with (the section's default).
+fn migrate_v4_to_v5(_look: &mut LookSettings, _notes: &mut Vec<String>) {}
 
 /// Version 4 added ambient specular (the reflection of the ambient light); an older look
 /// takes its default, as a new one does, like the default sun of version 3.
@@ -356,6 +370,11 @@ fn missing_field_warnings(present: &ValuePositions, file_label: &str, version: u
         warnings.push(format!("{file_label}: no `version` field; read as version {LOOK_VERSION}"));
     }
     for section in LookSettings::section_keys() {
+        let in_version = LookSettings::params().iter().any(|p| p.section == section && added_in(p.path) <= version);
+        if !has(section) && !in_version {
+            // A section later versions added: an older file has no cause to name it.
+            continue;
+        }
         if !has(section) {
             warnings.push(format!("{file_label}: section `{section}` is missing; it takes its defaults"));
             continue;
@@ -533,7 +552,10 @@ mod tests {
         // A whole section, and an empty file body.
         let loaded = LookSettings::parse("(version: 4)", "e").unwrap();
         assert_eq!(loaded.value, LookSettings::default());
-        assert_eq!(loaded.warnings.len(), 6, "{:?}", loaded.warnings);
+        assert_eq!(loaded.warnings.len(), 6, "a version-4 file has no environment: {:?}", loaded.warnings);
+        let loaded = LookSettings::parse("(version: 5)", "e").unwrap();
+        assert_eq!(loaded.warnings.len(), 7, "{:?}", loaded.warnings);
+        assert!(loaded.warnings.iter().any(|w| w.contains("section `environment` is missing")));
     }
 
     #[test]
@@ -551,12 +573,12 @@ mod tests {
     #[test]
     fn newer_version_is_refused_naming_both() {
         let text =
-            default_text().replace("version: 4", "version: 5").replace("budget: 8", "budget: 8, future_thing: 3");
+            default_text().replace("version: 5", "version: 6").replace("budget: 8", "budget: 8, future_thing: 3");
         let err = LookSettings::from_ron_str(&text, "new.look.ron").unwrap_err();
         let msg = err.to_string();
         assert!(msg.starts_with(&format!("new.look.ron:{}:", line_of(&text, "version"))), "{msg}");
         assert!(
-            msg.contains("version = 5 is newer than this build of lookdev, which reads look versions 1 to 4"),
+            msg.contains("version = 6 is newer than this build of lookdev, which reads look versions 1 to 5"),
             "{msg}"
         );
         let named = format!("LookSettings{text}");
@@ -571,7 +593,7 @@ mod tests {
     fn version_1_migrates_the_ssao_tier_into_its_fields() {
         // Version 1 rendered Medium at quarter size whatever full_resolution said.
         let text = default_text()
-            .replace("version: 4", "version: 1")
+            .replace("version: 5", "version: 1")
             .replace("full_resolution: false", "full_resolution: true")
             .replace("sample_count: 16", "sample_count: 30");
         let loaded = LookSettings::parse(&text, "old.look.ron").unwrap();
@@ -584,7 +606,7 @@ mod tests {
         // Later versions' parameters take their defaults without a word.
         assert_eq!(loaded.value.lighting.ambient_specular, 1.0);
         // The same fields in a version-2 file are used, and the tier becomes Custom.
-        let text = text.replace("version: 1", "version: 4");
+        let text = text.replace("version: 1", "version: 5");
         let loaded = LookSettings::parse(&text, "new.look.ron").unwrap();
         assert_eq!(loaded.value.ssao.effective(), (30, true, 2));
         assert_eq!(loaded.value.ssao.quality, SsaoQuality::Custom);

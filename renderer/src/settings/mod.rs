@@ -14,8 +14,9 @@
 //!
 //! ```text
 //! (
-//!     version: 4,
+//!     version: 5,
 //!     lighting: ( ambient_color: (0.55, 0.62, 0.75), ambient_intensity: 0.35, ... ),
+//!     environment: ( source: Flat, rotation_deg: 0.0, ..., file: "" ),
 //!     heatmap: ( budget: 8 ),
 //!     tonemap: ( operator: AcesFitted, exposure_ev: 0.0, filmic_white_point: 11.2 ),
 //!     grading: ( temperature: 0.0, tint: 0.0, ..., gain: (1.0, 1.0, 1.0) ),
@@ -33,12 +34,14 @@ pub mod param;
 pub mod ron_scan;
 
 mod dof;
+mod environment;
 mod lighting;
 mod ssao;
 mod tier;
 mod tonemap;
 
 pub use dof::DofSettings;
+pub use environment::{EnvironmentBackground, EnvironmentSettings, EnvironmentSource};
 pub use file::{Loaded, LocatedIssue, Location, SettingsError, TextPos};
 pub use lighting::{HeatmapSettings, LightingSettings};
 pub use param::{
@@ -51,8 +54,9 @@ pub use tonemap::{GradingSettings, ToneMapSettings, ToneOperator};
 
 /// The look-file format version this build reads and writes. Version 2: a quality tier's
 /// values are written into the SSAO fields (version 1 let the tier override them).
-/// Version 3: the default sun for scenes with no lights of their own.
-pub const LOOK_VERSION: u32 = 4;
+/// Version 3: the default sun for scenes with no lights of their own. Version 4: ambient
+/// specular. Version 5: the environment (image-based lighting).
+pub const LOOK_VERSION: u32 = 5;
 
 /// Everything a look preset holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,6 +66,8 @@ pub struct LookSettings {
     pub version: u32,
     /// Ambient, sun, local lights and shadows.
     pub lighting: LightingSettings,
+    /// Image-based lighting: none, the procedural sky or an HDRI.
+    pub environment: EnvironmentSettings,
     /// Light-overlap heatmap debug view.
     pub heatmap: HeatmapSettings,
     /// Exposure and tone curve.
@@ -79,6 +85,7 @@ impl Default for LookSettings {
         LookSettings {
             version: LOOK_VERSION,
             lighting: LightingSettings::default(),
+            environment: EnvironmentSettings::default(),
             heatmap: HeatmapSettings::default(),
             tonemap: ToneMapSettings::default(),
             grading: GradingSettings::default(),
@@ -89,9 +96,10 @@ impl Default for LookSettings {
 }
 
 /// The sections of a look in file order: key, Rust type name, parameters.
-fn sections() -> [(&'static str, &'static str, Vec<ParamDesc>); 6] {
+fn sections() -> [(&'static str, &'static str, Vec<ParamDesc>); 7] {
     [
         (LightingSettings::SECTION, LightingSettings::TYPE_NAME, LightingSettings::params()),
+        (EnvironmentSettings::SECTION, EnvironmentSettings::TYPE_NAME, EnvironmentSettings::params()),
         (HeatmapSettings::SECTION, HeatmapSettings::TYPE_NAME, HeatmapSettings::params()),
         (ToneMapSettings::SECTION, ToneMapSettings::TYPE_NAME, ToneMapSettings::params()),
         (GradingSettings::SECTION, GradingSettings::TYPE_NAME, GradingSettings::params()),
@@ -116,7 +124,7 @@ impl LookSettings {
     }
 
     /// The section keys, in file order.
-    pub fn section_keys() -> [&'static str; 6] {
+    pub fn section_keys() -> [&'static str; 7] {
         let s = sections();
         std::array::from_fn(|i| s[i].0)
     }
@@ -136,6 +144,7 @@ impl LookSettings {
         let (section, key) = path.split_once('.')?;
         match section {
             LightingSettings::SECTION => self.lighting.get(key),
+            EnvironmentSettings::SECTION => self.environment.get(key),
             HeatmapSettings::SECTION => self.heatmap.get(key),
             ToneMapSettings::SECTION => self.tonemap.get(key),
             GradingSettings::SECTION => self.grading.get(key),
@@ -151,6 +160,7 @@ impl LookSettings {
         let Some((section, key)) = path.split_once('.') else { return false };
         match section {
             LightingSettings::SECTION => self.lighting.set(key, value),
+            EnvironmentSettings::SECTION => self.environment.set(key, value),
             HeatmapSettings::SECTION => self.heatmap.set(key, value),
             ToneMapSettings::SECTION => self.tonemap.set(key, value),
             GradingSettings::SECTION => self.grading.set(key, value),

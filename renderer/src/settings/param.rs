@@ -576,6 +576,10 @@ impl<T: Choice> ChoiceParam<T> {
 ///     }
 /// }
 /// ```
+///
+/// After the fields, an optional `extra { name: Type = default, ... }` block adds fields
+/// that are saved with the section but are not parameters (no descriptor, not keyable, not
+/// in the table: the environment's file path).
 macro_rules! look_section {
     (
         $(#[$meta:meta])*
@@ -585,6 +589,14 @@ macro_rules! look_section {
                 $field:ident : $fty:ty = $konst:ident : $dty:ident $(<$dgen:ty>)? { $($body:tt)* }
             ),* $(,)?
         }
+        $(
+            extra {
+                $(
+                    $(#[$xmeta:meta])*
+                    $xfield:ident : $xty:ty = $xdefault:expr
+                ),* $(,)?
+            }
+        )?
     ) => {
         $(#[$meta])*
         #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -595,6 +607,10 @@ macro_rules! look_section {
                 #[doc = concat!("\n\nDescriptor: [`", stringify!($name), "::", stringify!($konst), "`].")]
                 pub $field: $fty,
             )*
+            $($(
+                $(#[$xmeta])*
+                pub $xfield: $xty,
+            )*)?
         }
 
         impl $name {
@@ -640,7 +656,7 @@ macro_rules! look_section {
 
         impl Default for $name {
             fn default() -> Self {
-                $name { $($field: Self::$konst.default),* }
+                $name { $($field: Self::$konst.default,)* $($($xfield: $xdefault,)*)? }
             }
         }
     };

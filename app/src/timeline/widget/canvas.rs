@@ -232,27 +232,23 @@ fn paint_rows(
     rects
 }
 
-/// With a sequence open: a cut line at every cut, and the rows outside the edited cut
-/// shaded (its keys there are not seen in the sequence).
+/// With a sequence open: a cut line at every cut, and the edited cut's span lit on the rows
+/// (its keys outside it are not seen in the sequence).
 fn paint_cuts(painter: &egui::Painter, canvas: &Canvas, state: &EditorState) {
     let Some(sequence) = &state.session.document().sequence else { return };
     let rows = Rect::from_min_max(Pos2::new(canvas.area.left(), canvas.ruler.bottom()), canvas.area.max);
     let spans = sequence.cut_spans_s();
     let (start, length) = spans[sequence.editing];
-    let shade = Color32::from_black_alpha(90);
-    let (a, b) = (
-        canvas.x_of(start).clamp(rows.left(), rows.right()),
-        canvas.x_of(start + length).clamp(rows.left(), rows.right()),
-    );
-    painter.rect_filled(Rect::from_min_max(rows.min, Pos2::new(a, rows.bottom())), 0.0, shade);
-    painter.rect_filled(Rect::from_min_max(Pos2::new(b, rows.top()), rows.max), 0.0, shade);
+    let (a, b) = (canvas.x_of(start).max(rows.left()), canvas.x_of(start + length).min(rows.right()));
+    if b > a {
+        let lit = Rect::from_min_max(Pos2::new(a, rows.top()), Pos2::new(b, rows.bottom()));
+        painter.rect_filled(lit, 0.0, Color32::from_rgba_unmultiplied(120, 200, 255, 22));
+    }
     for (start, length) in spans {
         for x in [canvas.x_of(start), canvas.x_of(start + length)] {
             if x >= rows.left() && x <= rows.right() {
-                painter.line_segment(
-                    [Pos2::new(x, canvas.area.top()), Pos2::new(x, rows.bottom())],
-                    Stroke::new(1.5, CUT_COLOR),
-                );
+                let line = [Pos2::new(x, canvas.area.top()), Pos2::new(x, rows.bottom())];
+                painter.line_segment(line, Stroke::new(1.5, CUT_COLOR));
             }
         }
     }

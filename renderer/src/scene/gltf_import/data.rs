@@ -55,29 +55,34 @@ pub(super) fn read_uri(uri: &str, base_dir: Option<&Path>, max: u64) -> Result<V
         let (header, data) = (&rest[..comma], &rest[comma + 1..]);
         return if header.ends_with(";base64") { decode_base64(data) } else { Ok(percent_decode(data)) };
     }
-    let path = if let Some(rest) = uri.strip_prefix("file://").or_else(|| uri.strip_prefix("file:")) {
-        std::path::PathBuf::from(String::from_utf8_lossy(&percent_decode(rest)).into_owned())
-    } else {
-        let scheme_end = uri.find(':');
-        let slash = uri.find('/').unwrap_or(uri.len());
-        if let Some(colon) = scheme_end
-            && colon < slash
-            && colon > 1
-        {
-            return Err(format!(
-                "the URI scheme \"{}\" is not supported (only relative paths and data: URIs)",
-                &uri[..colon]
-            ));
-        }
-        let Some(base) = base_dir else {
-            return Err("external files cannot be read when loading from memory".into());
-        };
-        base.join(String::from_utf8_lossy(&percent_decode(uri)).into_owned())
-    };
+    let path = uri_path(uri, base_dir)?;
     read_limited(&path, max).map_err(|e| match e {
         ReadError::NotFound => format!("{} does not exist", path.display()),
         ReadError::Other(message) => message,
     })
+}
+
+/// The file an external (not `data:`) URI names: a `file:` URI's path, or a relative path
+/// (percent-decoded) resolved against `base_dir`; other schemes are refused.
+pub(super) fn uri_path(uri: &str, base_dir: Option<&Path>) -> Result<std::path::PathBuf, String> {
+    if let Some(rest) = uri.strip_prefix("file://").or_else(|| uri.strip_prefix("file:")) {
+        return Ok(std::path::PathBuf::from(String::from_utf8_lossy(&percent_decode(rest)).into_owned()));
+    }
+    let scheme_end = uri.find(':');
+    let slash = uri.find('/').unwrap_or(uri.len());
+    if let Some(colon) = scheme_end
+        && colon < slash
+        && colon > 1
+    {
+        return Err(format!(
+            "the URI scheme \"{}\" is not supported (only relative paths and data: URIs)",
+            &uri[..colon]
+        ));
+    }
+    let Some(base) = base_dir else {
+        return Err("external files cannot be read when loading from memory".into());
+    };
+    Ok(base.join(String::from_utf8_lossy(&percent_decode(uri)).into_owned()))
 }
 
 pub(super) fn percent_decode(s: &str) -> Vec<u8> {

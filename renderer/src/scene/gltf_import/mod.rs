@@ -33,13 +33,15 @@
 //! every failure is a [`SceneError`] whose message is one sentence naming the file.
 //!
 //! This file reads and checks the file and its JSON and drives the import; `data.rs` reads
-//! buffers and accessors, `images.rs` finds and decodes the images, and `importer.rs` walks
-//! the document into the [`Scene`].
+//! buffers and accessors, `images.rs` finds and decodes the images, `importer.rs` walks
+//! the document into the [`Scene`], and `files.rs` lists the files a scene reads besides
+//! itself (for `lookdev farm plan`).
 
 use std::path::Path;
 
 use data::load_buffers;
 pub(crate) use data::read_floats;
+pub use files::{ExternalFile, ExternalKind, external_files};
 use importer::Importer;
 
 use super::Scene;
@@ -354,6 +356,7 @@ pub(crate) fn root_nodes(document: &gltf::Document) -> Vec<gltf::Node<'_>> {
 }
 
 mod data;
+mod files;
 mod images;
 mod importer;
 #[cfg(test)]

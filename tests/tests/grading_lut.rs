@@ -1,0 +1,108 @@
+//! The grading LUT (`lookdev export --look FILE --lut OUT.cube`) against the renderer: the
+//! `.cube` file applied trilinearly, through its log2 shaper, to a rendered frame's
+//! scene-linear HDR (the `final` view's EXR values) gives that frame's PNG.
+//!
+//! Over every channel of every pixel whose three values lie inside the shaper's range
+//! (2^-10 to 2^6; all of the story frame), for the default look and every shipped preset:
+//! 2/255 at the 99th percentile at the default size 33 and at 65, and 4/255 at most at 65.
+//! What is left is the trilinear interpolation between lattice points (half a stop apart at
+//! 33, a quarter at 65) and the 8-bit rounding: the tone-map pass has no dither or vignette,
+//! nothing that depends on the pixel's position, and the LUT's lattice values are the CPU
+//! reference's, which matches the pass within 1/255 (tests/tests/deferred.rs). Interpolation
+//! is worst where a channel clips to black inside a lattice cell (a kink, at the foot of the
+//! sRGB curve, where it is steepest): the default look's saturated sky (red) reaches 5.5/255
+//! at 33, night-ops' cool white balance clips red in more of the frame (13/255 at 33, 9.2 at
+//! 65); those maxima are bounds of their own below. Depth of field is off, so the pass
+//! tone-maps the HDR as it is.
+
+use std::path::{Path, PathBuf};
+
+use lookdev::export::lut::{CubeLut, SHAPER_LOG2_MIN, SHAPER_STOPS, cube_text, shaper};
+use lookdev::export::{ExportArgs, export_command};
+use lookdev_renderer::settings::LookSettings;
+use lookdev_renderer::{DebugView, FrameInput, scene};
+use lookdev_tests::*;
+
+const W: u32 = 256;
+const H: u32 = 128;
+
+fn preset(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets").join(format!("{name}.look.ron"))
+}
+
+/// Each channel's error in 1/255 between `lut` on `hdr` (clamped to [0, 1], as a UNORM
+/// target clamps) and the PNG `rgba`, over the pixels whose values are inside the shaper's
+/// range, sorted; and how many pixels that is.
+fn errors(lut: &CubeLut, hdr: &[f32], rgba: &[u8]) -> (Vec<f32>, usize) {
+    let (low, high) = (SHAPER_LOG2_MIN.exp2(), (SHAPER_LOG2_MIN + SHAPER_STOPS).exp2());
+    let mut errors = Vec::new();
+    let mut pixels = 0;
+    for (v, png) in hdr.chunks(4).zip(rgba.chunks(4)) {
+        if !v[..3].iter().all(|v| (low..=high).contains(v)) {
+            continue;
+        }
+        pixels += 1;
+        let out = lut.sample([shaper(v[0]), shaper(v[1]), shaper(v[2])]).map(|o| o.clamp(0.0, 1.0));
+        errors.extend((0..3).map(|c| (out[c] * 255.0 - f32::from(png[c])).abs()));
+    }
+    errors.sort_by(f32::total_cmp);
+    (errors, pixels)
+}
+
+#[test]
+fn the_lut_on_a_frames_hdr_gives_its_png() {
+    // (look, the most error at size 33 and at 65, in 1/255; see the module doc).
+    let looks = [
+        ("default", 6.0, 4.0),
+        ("warm-dusk", 5.0, 4.0),
+        ("asset-review", 4.0, 4.0),
+        ("story-closeup", 6.0, 4.0),
+        ("night-ops", 14.0, 10.0),
+    ];
+    let gpu = gpu();
+    let scene = scene::builtin::story();
+    let camera = scene.default_camera();
+    let mut r = renderer(&gpu, &scene, W, H);
+    for (name, max_33, max_65) in looks {
+        let mut look = LookSettings::read(&preset(name)).unwrap().value;
+        look.dof.enabled = false;
+        let input = FrameInput { camera: &camera, look: &look, view: DebugView::Final };
+        let hdr = r.render_view_data(&input).unwrap().rgba;
+        let rgba = r.render_rgba8(&input).unwrap();
+        for (size, max_allowed) in [(33, max_33), (65, max_65)] {
+            let lut = CubeLut::parse(&cube_text(&look, size, name), name).unwrap();
+            let (errors, pixels) = errors(&lut, &hdr, &rgba);
+            assert!(pixels > (W * H) as usize * 3 / 4, "{name}: only {pixels} pixels inside the shaper's range");
+            let (p99, max) = (errors[errors.len() * 99 / 100], errors[errors.len() - 1]);
+            println!("{name}: LUT {size} vs PNG over {pixels} pixels: p99 {p99:.2}/255, max {max:.2}/255");
+            assert!(p99 <= 2.0, "{name} at {size}: p99 {p99}/255");
+            assert!(max <= max_allowed, "{name} at {size}: max {max}/255, over {max_allowed}");
+        }
+    }
+}
+
+#[test]
+fn export_writes_the_lut_file_that_reads_back() {
+    let dir = temp_dir("grading-lut");
+    let preset = preset("warm-dusk");
+    let out = dir.join("warm-dusk.cube");
+    let args = |size: Option<u32>, out: &Path| ExportArgs {
+        look: Some(preset.clone()),
+        shot: None,
+        sequence: None,
+        bake: None,
+        out: None,
+        lut: Some(out.to_path_buf()),
+        lut_size: size,
+    };
+    export_command(&args(Some(17), &out)).unwrap();
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.starts_with('#') && text.contains("x = clamp((log2(v) + 10) / 16, 0, 1)"), "{text:.400}");
+    let lut = CubeLut::read(&out).unwrap();
+    assert_eq!((lut.size, lut.table.len()), (17, 17 * 17 * 17));
+    let look = LookSettings::read(&preset).unwrap().value;
+    assert_eq!(lut, CubeLut::parse(&cube_text(&look, 17, "warm-dusk"), "x").unwrap());
+    let error = |size, out: &Path| export_command(&args(size, out)).unwrap_err().to_string();
+    assert_eq!(error(Some(1), &out), "--size 1 is outside 2 to 65 points per axis");
+    assert_eq!(error(None, &dir.join("a.png")), format!("--lut {} must end in .cube", dir.join("a.png").display()));
+}
