@@ -337,8 +337,7 @@ impl FramePasses {
         let depth_clamp = device.features().contains(wgpu::Features::DEPTH_CLIP_CONTROL);
         let environment = passes::environment::EnvironmentPass::new(device);
         let shadow_map_size = LookSettings::default().lighting.shadow_map_size;
-        let shadow =
-            passes::shadow::ShadowPass::new(device, layouts, shadow_map_size, environment.bindings().clone())?;
+        let shadow = passes::shadow::ShadowPass::new(device, layouts, shadow_map_size, environment.bindings().clone())?;
         let shadow_read = shadow.read_layout();
         let ssao = passes::ssao::SsaoPass::new(device, queue, layouts, targets)?;
         let dof = passes::dof::DofPass::new(device, queue, layouts, targets)?;

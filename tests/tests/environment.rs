@@ -40,7 +40,14 @@ fn spheres(materials: [Material; 3]) -> Scene {
 }
 
 fn camera() -> Camera {
-    Camera { eye: Vec3::new(0.0, 0.0, 7.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_rad: 40f32.to_radians(), near_m: 0.1, far_m: 50.0 }
+    Camera {
+        eye: Vec3::new(0.0, 0.0, 7.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_rad: 40f32.to_radians(),
+        near_m: 0.1,
+        far_m: 50.0,
+    }
 }
 
 /// A look lit by nothing but the HDRI environment: no sun, SSAO, DoF or shadows.
@@ -56,12 +63,7 @@ fn environment_look() -> LookSettings {
 }
 
 fn material(albedo: f32, specular: f32, gloss: f32) -> Material {
-    Material {
-        base_color: [albedo, albedo, albedo, 1.0],
-        specular_color: [specular; 3],
-        gloss,
-        ..Default::default()
-    }
+    Material { base_color: [albedo, albedo, albedo, 1.0], specular_color: [specular; 3], gloss, ..Default::default() }
 }
 
 /// The HDR radiance of the pixels whose centre sees sphere `i` within 80 % of its radius:
@@ -228,7 +230,11 @@ fn the_prefiltered_maps_match_the_cpu_reference() {
                 n += 1;
             }
         }
-        report.push(format!("level {level} (roughness {roughness:.1}): mean {:.2} %, max {:.2} %", 100.0 * sum / n as f32, 100.0 * worst));
+        report.push(format!(
+            "level {level} (roughness {roughness:.1}): mean {:.2} %, max {:.2} %",
+            100.0 * sum / n as f32,
+            100.0 * worst
+        ));
         assert!(sum / n as f32 <= 0.015 && worst <= 0.04, "level {level}: mean {} max {worst}", sum / n as f32);
     }
     // The irradiance SH9 against the CPU projection of the panorama.
@@ -266,7 +272,93 @@ fn an_intensity_edit_relights_without_prefiltering_and_the_default_look_allocate
     // The same pixels as a whole frame.
     let resumed = lookdev_renderer::gpu::read_texture(r.device(), r.queue(), r.output_texture()).unwrap();
     let mut whole = renderer(&gpu, &scene, 64, 64);
-    let expected = whole.render_rgba8(&FrameInput { camera: &camera, look: &brighter, view: DebugView::Final }).unwrap();
+    let expected =
+        whole.render_rgba8(&FrameInput { camera: &camera, look: &brighter, view: DebugView::Final }).unwrap();
     assert_eq!(lookdev_tests::differing_bytes(&resumed, &expected), 0);
     assert!(r.target_memory().iter().any(|(name, bytes)| *name == "environment maps" && *bytes > 0));
+}
+
+/// A glTF material with a base colour, metallic and roughness.
+fn pbr(name: &str, color: [f32; 3], metallic: f32, roughness: f32) -> String {
+    let [r, g, b] = color;
+    format!(
+        r#"{{"name": "{name}", "pbrMetallicRoughness": {{"baseColorFactor": [{r}, {g}, {b}, 1], "metallicFactor": {metallic}, "roughnessFactor": {roughness}}}}}"#
+    )
+}
+
+/// Model 1: six spheres, dielectric in front and metal behind, rough to smooth left to
+/// right, on a grey floor.
+fn spheres_model(dir: &std::path::Path) -> std::path::PathBuf {
+    let mut parts = vec![(shapes::plane(8.0, 6.0, 1), 0, [0.0, 0.0, 0.0])];
+    let mut materials = vec![pbr("floor", [0.45, 0.45, 0.45], 0.0, 0.8)];
+    for (row, metallic) in [(0, 0.0), (1, 1.0)] {
+        for (col, roughness) in [0.9, 0.5, 0.15].into_iter().enumerate() {
+            let color = if metallic > 0.5 { [0.95, 0.75, 0.45] } else { [0.8, 0.2, 0.15] };
+            materials.push(pbr(&format!("m{row}{col}"), color, metallic, roughness));
+            let at = [-2.2 + 2.2 * col as f32, 0.8, 1.0 - 2.0 * row as f32];
+            parts.push((shapes::uv_sphere(0.8, 48, 24), materials.len() - 1, at));
+        }
+    }
+    lookdev_tests::gltf_quad::GltfScene { parts, materials, images: Vec::new(), samplers: Vec::new() }
+        .write(dir, "ibl-spheres")
+}
+
+/// Model 2: a gold torus, a red rounded box and a polished steel cylinder on a floor.
+fn shapes_model(dir: &std::path::Path) -> std::path::PathBuf {
+    let parts = vec![
+        (shapes::plane(8.0, 8.0, 1), 0, [0.0, 0.0, 0.0]),
+        (shapes::torus(0.7, 0.25, 48, 24), 1, [-1.8, 0.25, 0.0]),
+        (shapes::rounded_box(Vec3::new(1.2, 1.2, 1.2), 0.15, 4), 2, [0.0, 0.6, -0.5]),
+        (shapes::cylinder(0.5, 1.6, 48), 3, [1.8, 0.0, 0.3]),
+    ];
+    let materials = vec![
+        pbr("floor", [0.5, 0.5, 0.5], 0.0, 0.7),
+        pbr("gold", [1.0, 0.77, 0.34], 1.0, 0.3),
+        pbr("red", [0.7, 0.08, 0.06], 0.0, 0.45),
+        pbr("steel", [0.8, 0.8, 0.82], 1.0, 0.08),
+    ];
+    lookdev_tests::gltf_quad::GltfScene { parts, materials, images: Vec::new(), samplers: Vec::new() }
+        .write(dir, "ibl-shapes")
+}
+
+/// Goldens of two glTF models this test writes (no sample models ship with lookdev): lit
+/// by a studio HDRI read from a `.hdr` file (turned 30°) and by the procedural sky (blurred
+/// background), 256x256 on lavapipe, the default look otherwise (the default sun, SSAO).
+/// Tolerance as in golden.rs: every channel within 6/255, at most 0.5 % of pixels may
+/// fail. `LOOKDEV_BLESS=1 cargo test -p lookdev-tests --test environment` re-blesses.
+#[test]
+fn two_generated_gltf_models_under_an_hdri_and_the_sky_match_their_goldens() {
+    let dir = lookdev_tests::temp_dir("environment-goldens");
+    let hdr = dir.join("studio.hdr");
+    std::fs::write(&hdr, lookdev_renderer::environment::hdri::encode_hdr(&studio_panorama(512, 256))).unwrap();
+    let gpu = gpu();
+    let camera = Camera {
+        eye: Vec3::new(0.0, 3.0, 7.5),
+        target: Vec3::new(0.0, 0.6, 0.0),
+        up: Vec3::Y,
+        fov_y_rad: 45f32.to_radians(),
+        near_m: 0.1,
+        far_m: 60.0,
+    };
+    let mut hdri = LookSettings::default();
+    hdri.environment.source = EnvironmentSource::Hdri;
+    hdri.environment.file = "studio.hdr".into();
+    hdri.environment.rotation_deg = 30.0;
+    let mut sky = LookSettings::default();
+    sky.environment.source = EnvironmentSource::Sky;
+    sky.environment.background = lookdev_renderer::settings::EnvironmentBackground::Blurred;
+    sky.environment.background_blur = 0.3;
+    let look_file = dir.join("studio.look.ron");
+    for (model, name) in [(spheres_model(&dir), "ibl-spheres"), (shapes_model(&dir), "ibl-shapes")] {
+        let scene = lookdev_renderer::scene::gltf_import::load(&model).unwrap_or_else(|e| panic!("{e}"));
+        let mut r = renderer(&gpu, &scene, 256, 256);
+        let loaded = lookdev_renderer::environment::load_for_look(&hdri.environment, Some(&look_file)).unwrap();
+        r.set_environment_image(loaded.map(|l| Arc::new(l.panorama)));
+        for (look, lit) in [(&hdri, "hdri"), (&sky, "sky")] {
+            let rgba = r.render_rgba8(&FrameInput { camera: &camera, look, view: DebugView::Final }).unwrap();
+            lookdev_tests::check_golden(&format!("{name}-{lit}-final"), 256, 256, &rgba, 6, 0.005);
+        }
+    }
+    assert!(lookdev_renderer::gpu::take_uncaptured_errors().is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -17,6 +17,7 @@
 
 use std::path::{Path, PathBuf};
 
+use clap::Parser;
 use lookdev::export::lut::{CubeLut, SHAPER_LOG2_MIN, SHAPER_STOPS, cube_text, shaper};
 use lookdev::export::{ExportArgs, export_command};
 use lookdev_renderer::settings::LookSettings;
@@ -86,14 +87,15 @@ fn export_writes_the_lut_file_that_reads_back() {
     let dir = temp_dir("grading-lut");
     let preset = preset("warm-dusk");
     let out = dir.join("warm-dusk.cube");
-    let args = |size: Option<u32>, out: &Path| ExportArgs {
-        look: Some(preset.clone()),
-        shot: None,
-        sequence: None,
-        bake: None,
-        out: None,
-        lut: Some(out.to_path_buf()),
-        lut_size: size,
+    // The arguments as the command line parses them (`export --look FILE --lut OUT [--size N]`).
+    let args = |size: Option<u32>, out: &Path| -> ExportArgs {
+        let mut line = vec!["lookdev".to_string(), "export".into(), "--look".into(), preset.display().to_string()];
+        line.extend(["--lut".into(), out.display().to_string()]);
+        line.extend(size.map(|n| ["--size".to_string(), n.to_string()]).into_iter().flatten());
+        match lookdev::cli::Cli::try_parse_from(line).unwrap().command {
+            Some(lookdev::cli::Command::Export(args)) => args,
+            other => panic!("not an export: {other:?}"),
+        }
     };
     export_command(&args(Some(17), &out)).unwrap();
     let text = std::fs::read_to_string(&out).unwrap();

@@ -5,13 +5,15 @@
 //! or image). The tables give each fixture's outcome: the words its refusal must contain,
 //! or the warnings it must load with. Deeply nested files (issue 28: 100,000 brackets grew
 //! past 8 GB) are made when the test runs, 100 KB each, and must be refused at the bracket
-//! that passes 128 levels, in memory linear in their size.
+//! that passes 128 levels, in memory linear in their size. HDRIs (`hdri-*.hdr`) are read
+//! as an environment is: their size from the header, checked before any pixel is decoded.
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use lookdev::timeline::shot::Shot;
 use lookdev_renderer::LookSettings;
+use lookdev_renderer::environment::{Panorama, hdri};
 use lookdev_renderer::scene::gltf_import;
 
 fn fixture(name: &str) -> PathBuf {
@@ -44,12 +46,22 @@ const REFUSED: &[(&str, &str)] = &[
     ("shot-truncated.shot.ron", "the file ends unexpectedly (is it truncated?)"),
     ("shot-misspelt-interpolation.shot.ron", "unknown value `Smoth`"),
     ("shot-negative-fov.shot.ron", "camera.keys[0].fov_y_deg = -10 is outside 1 to 170 degrees"),
+    // HDRIs (issue 31): sizes come from the header, checked before anything is decoded.
+    ("hdri-truncated.hdr", "could not be decoded, truncated or corrupt"),
+    ("hdri-wrong-header.hdr", "is not a Radiance HDR file"),
+    ("hdri-zero-size.hdr", "is 0x0: an environment needs pixels"),
+    ("hdri-100000x1.hdr", "is 100000x1; an equirectangular panorama is twice as wide as it is tall"),
+    (
+        "hdri-16k.hdr",
+        "is 16384x8192, which would take 1536 MiB to decode, over the 512 MiB limit; scale it down to 8192x4096",
+    ),
 ];
 
 /// (file, warnings it must give) for the files that load.
 const ACCEPTED: &[(&str, &[&str])] = &[
     ("byte-order-mark.gltf", &[]),
     ("look-byte-order-mark.look.ron", &[]),
+    ("hdri-too-bright.hdr", &["32 texels were brighter than 65504, the most the environment's half floats hold"]),
     (
         "accepted-with-warnings.gltf",
         &[
@@ -69,6 +81,8 @@ fn read(path: &std::path::Path) -> Result<Vec<String>, String> {
         LookSettings::read(path).map(|l| l.warnings).map_err(|e| e.to_string())
     } else if name.ends_with(".shot.ron") {
         Shot::read(path).map(|l| l.warnings).map_err(|e| e.to_string())
+    } else if name.ends_with(".hdr") || name.ends_with(".exr") {
+        hdri::load(path).map(|l| l.warnings).map_err(|e| e.to_string())
     } else if name.ends_with(".game.ron") {
         let text = lookdev_renderer::settings::file::read_text_file(path).map_err(|e| e.to_string())?;
         lookdev::export::from_ron_str(&text, &name).map(|_| Vec::new()).map_err(|e| e.to_string())
@@ -152,7 +166,7 @@ fn deep_refused() -> Vec<(String, String, String)> {
             "game.ron",
             "presets/exports/story-dolly-rack-focus.game.ron",
             "sun_multiplier",
-            "a game export needs at most 8",
+            "a game export needs at most 11",
             "",
         ),
     ];
@@ -355,4 +369,31 @@ fn a_destroyed_device_is_reported_lost_and_nothing_panics() {
     let upload = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| renderer.try_set_scene(&scene)));
     assert!(matches!(upload, Ok(Err(lookdev_renderer::GpuError::Lost))), "so is uploading a scene");
     lookdev_renderer::gpu::take_uncaptured_errors();
+}
+
+/// HDRIs made when the test runs (issue 31): an EXR with NaN and infinite texels loads with
+/// them repaired to black, and a panorama wider than the environment keeps is scaled down,
+/// each with one warning.
+#[test]
+fn hostile_hdris_made_here_are_repaired_with_a_warning() {
+    let dir = lookdev_tests::temp_dir("hostile-hdri");
+    let exr = dir.join("nan-inf.exr");
+    let mut rgb = vec![0.5f32; 16 * 8 * 3];
+    rgb[0] = f32::NAN;
+    rgb[4] = f32::INFINITY;
+    rgb[8] = -3.0;
+    let image = image::Rgb32FImage::from_raw(16, 8, rgb).unwrap();
+    image::DynamicImage::ImageRgb32F(image).save(&exr).unwrap();
+    let loaded = hdri::load(&exr).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert!(loaded.warnings[0].contains("3 texels were NaN, infinite or negative"), "{:?}", loaded.warnings);
+    assert!(loaded.panorama.rgb.iter().flatten().all(|c| c.is_finite() && *c >= 0.0));
+    let wide = dir.join("wide.hdr");
+    std::fs::write(&wide, hdri::encode_hdr(&Panorama::uniform(2560, 1280, [0.25; 3]))).unwrap();
+    let start = Instant::now();
+    let loaded = hdri::load(&wide).unwrap_or_else(|e| panic!("{e}"));
+    assert!(start.elapsed() < Duration::from_secs(20), "{:?}", start.elapsed());
+    assert_eq!((loaded.panorama.width, loaded.panorama.height), (1280, 640));
+    assert!(loaded.warnings[0].contains("the 2560x1280 panorama is scaled down to 1280x640"), "{:?}", loaded.warnings);
+    let _ = std::fs::remove_dir_all(&dir);
 }

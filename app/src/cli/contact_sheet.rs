@@ -2,7 +2,8 @@
 //! tile at most [`MAX_TILE_WIDTH`] pixels wide (its aspect kept) with its frame number in
 //! its lower-left corner, in rows of `ceil(sqrt(n))`, [`GAP`] pixels apart on a dark grey
 //! ground (what `montage -geometry +4+4 -background '#202020'` made in
-//! `scripts/screenshots.sh`). `lookdev turntable` writes one of its frames.
+//! `scripts/screenshots.sh`). A sheet shows at most [`MAX_FRAMES`] frames, evenly spaced
+//! ([`sheet_frames`]). `lookdev turntable` writes one of its frames.
 
 use image::{Rgba, RgbaImage, imageops};
 
@@ -11,6 +12,16 @@ pub const MAX_TILE_WIDTH: u32 = 256;
 
 /// Pixels between tiles and round the edge.
 pub const GAP: u32 = 4;
+
+/// The most frames a sheet shows.
+pub const MAX_FRAMES: u32 = 64;
+
+/// The frames of `0..count` a sheet shows: all of them up to [`MAX_FRAMES`], else every
+/// `ceil(count / MAX_FRAMES)`-th from the first.
+pub fn sheet_frames(count: u32) -> Vec<u32> {
+    let step = count.div_ceil(MAX_FRAMES).max(1);
+    (0..count).step_by(step as usize).collect()
+}
 
 /// The ground between the tiles.
 const BACKGROUND: Rgba<u8> = Rgba([0x20, 0x20, 0x20, 0xff]);
@@ -28,7 +39,8 @@ pub fn grid(count: u32) -> (u32, u32) {
     (columns, count.max(1).div_ceil(columns))
 }
 
-/// The sheet of `frames` (number, picture; all of one size), in the order given.
+/// The sheet of `frames` (number, picture; all of one size, or already tiles of
+/// [`tile_size`]), in the order given.
 pub fn contact_sheet(frames: &[(u32, RgbaImage)]) -> RgbaImage {
     let size = frames.first().map_or((1, 1), |(_, f)| f.dimensions());
     let (tile_width, tile_height) = tile_size(size);
@@ -107,6 +119,10 @@ mod tests {
         assert_eq!(grid(2), (2, 1));
         assert_eq!(tile_size((128, 72)), (128, 72));
         assert_eq!(tile_size((1280, 720)), (256, 144));
+        assert_eq!(sheet_frames(8), (0..8).collect::<Vec<_>>());
+        assert_eq!(sheet_frames(64).len(), 64);
+        let many = sheet_frames(3600);
+        assert_eq!((many.len(), many[1], many[many.len() - 1]), (64, 57, 3591));
         let frames: Vec<(u32, RgbaImage)> =
             (0..8).map(|n| (n, RgbaImage::from_pixel(128, 72, Rgba([200, 100, 50, 255])))).collect();
         let sheet = contact_sheet(&frames);

@@ -56,7 +56,8 @@ pub fn bench_environment(args: &BenchArgs) -> Result<String> {
         args.frames,
         gpu.adapter_description()
     );
-    let _ = writeln!(out, "prefilter (GPU, median of {}): {:.2} ms (p95 {:.2} ms)", args.frames, prefilter.0, prefilter.1);
+    let _ =
+        writeln!(out, "prefilter (GPU, median of {}): {:.2} ms (p95 {:.2} ms)", args.frames, prefilter.0, prefilter.1);
     if let Some((with, without)) = new_image {
         let _ = writeln!(
             out,

@@ -23,9 +23,9 @@ use crate::scene_loading::{load_scene, load_scene_timed};
 use crate::timeline::shot::Shot;
 
 mod bench;
-mod env_bench;
 pub mod contact_sheet;
 pub mod encode;
+mod env_bench;
 pub mod farm;
 mod frame_writer;
 pub mod frames;

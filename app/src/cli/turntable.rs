@@ -9,7 +9,8 @@
 //!    --frames 0..N-1 --out DIR/frames` (with `--size`), parsed by the command line's own
 //!    parser and run by [`super::render`], so the frames, `frames.jsonl` and `timing.csv`
 //!    are a shot render's in every way.
-//! 3. The contact sheet of the frames, `DIR/contact-sheet.png` ([`contact_sheet`]).
+//! 3. The contact sheet of the frames (at most 64 of them, evenly spaced),
+//!    `DIR/contact-sheet.png` ([`contact_sheet`]).
 
 use std::path::{Path, PathBuf};
 
@@ -17,7 +18,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Parser};
 use lookdev_renderer::scene::builtin;
 
-use super::contact_sheet::contact_sheet;
+use super::contact_sheet::{contact_sheet, sheet_frames, tile_size};
 use super::frames::FrameFormat;
 use super::{Cli, Command, parse_size, write_atomic};
 use crate::scene_loading::load_scene;
@@ -77,11 +78,14 @@ pub fn turntable(args: &TurntableArgs) -> Result<String> {
     let Some(Command::Render(render)) = cli.command else { unreachable!("the command line says render") };
     super::render(&render)?;
 
-    let frames = (0..args.frames)
+    // Each frame downscaled to its tile as it is read: the sheet never holds whole frames.
+    let frames = sheet_frames(args.frames)
+        .into_iter()
         .map(|n| {
             let path = frames_dir.join(FrameFormat::Png.file_name(n));
             let frame = image::open(&path).with_context(|| format!("cannot read the frame {}", path.display()))?;
-            Ok((n, frame.to_rgba8()))
+            let (width, height) = tile_size((frame.width(), frame.height()));
+            Ok((n, frame.resize_exact(width, height, image::imageops::FilterType::Triangle).to_rgba8()))
         })
         .collect::<Result<Vec<_>>>()?;
     let sheet_path = dir.join(CONTACT_SHEET);

@@ -43,6 +43,7 @@ pub fn look_export(look: &LookSettings, source: &str) -> GameExport {
         },
         shots: Vec::new(),
         sequences: Vec::new(),
+        volumes: None,
     }
 }
 

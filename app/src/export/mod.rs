@@ -53,6 +53,7 @@ mod sequence_tests;
 mod shot;
 #[cfg(test)]
 mod tests;
+pub mod volumes;
 
 pub use look::look_export;
 pub use sequence::{CutSource, cut_bake_times, read_sequence_export, sequence_export, sequence_name};
@@ -62,7 +63,7 @@ pub use shot::{MAX_BAKE_FPS, bake_times, check_bake_fps, game_shot, read_shot_ex
 pub const GAME_FORMAT: &str = "lookdev.game";
 
 /// The format version this build writes (and the newest it reads).
-pub const GAME_FORMAT_VERSION: u32 = 3;
+pub const GAME_FORMAT_VERSION: u32 = 4;
 
 /// How a game export's file name ends.
 pub const GAME_EXTENSION: &str = ".game.ron";
@@ -94,6 +95,10 @@ pub struct GameExport {
     /// none in the others.
     #[serde(default)]
     pub sequences: Vec<GameSequence>,
+    /// The look volumes to blend `look` by at the camera (version 4; absent before, and in
+    /// an export without them): [`volumes::GameVolumes`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub volumes: Option<volumes::GameVolumes>,
 }
 
 /// A sequence resolved for a runtime (format version 3): its cuts, one after another.
@@ -521,6 +526,10 @@ pub struct ExportArgs {
     /// in the .cube format, over a log2 shaper of the scene-linear input (`lut.rs`).
     #[arg(long, value_name = "FILE.cube")]
     pub lut: Option<PathBuf>,
+    /// With --look: the look volumes (.volumes.ron) to export with it, for a runtime to
+    /// blend the look by at its camera (format version 4).
+    #[arg(long, requires = "look")]
+    pub volumes: Option<PathBuf>,
     /// The LUT's points per axis, 2 to 65 (default 33).
     #[arg(long = "size", value_name = "N", requires = "lut")]
     pub lut_size: Option<u32>,
@@ -551,6 +560,16 @@ pub fn export_command(args: &ExportArgs) -> Result<()> {
     let loaded = LookSettings::read(look_path)?;
     for warning in &loaded.warnings {
         eprintln!("lookdev: warning: {warning}");
+    }
+    if let Some(volumes_path) = &args.volumes {
+        let set = crate::volumes::VolumeSet::read(volumes_path)?;
+        for warning in &set.warnings {
+            eprintln!("lookdev: warning: {warning}");
+        }
+        let mut export = look_export(&loaded.value, &look_name(look_path));
+        export.volumes = Some(volumes::volumes_export(&set.value, &loaded.value));
+        return files::write_atomic(out, to_ron_string(&export).as_bytes())
+            .with_context(|| format!("cannot export {}", look_path.display()));
     }
     write_look_export_with_source(&loaded.value, &look_name(look_path), out)
         .with_context(|| format!("cannot export {}", look_path.display()))

@@ -134,7 +134,7 @@ fn ron_round_trips_with_stable_bytes() {
     assert_eq!(text, to_ron_string(&look_export(&look, "default")));
     assert!(text.starts_with("// lookdev game export"));
     assert!(text.contains("format: \"lookdev.game\""), "{text}");
-    assert!(text.contains("format_version: 3,"), "{text}");
+    assert!(text.contains(&format!("format_version: {GAME_FORMAT_VERSION},")), "{text}");
     assert!(text.contains("    shots: [],\n    sequences: [],\n"), "{text}");
     assert_eq!(from_ron_str(&text, "x.game.ron").unwrap(), export);
 }
@@ -142,12 +142,15 @@ fn ron_round_trips_with_stable_bytes() {
 #[test]
 fn version_1_and_2_files_still_read() {
     let export = look_export(&LookSettings::default(), "d");
-    let v3 = to_ron_string(&export);
-    // Version 2 had no `sequences`, version 1 no `shots` either.
+    let v4 = to_ron_string(&export);
+    // Version 3 had no `volumes` (a look export without them writes none either), version 2
+    // no `sequences`, version 1 no `shots` either.
+    let v3 = v4.replace(&format!("format_version: {GAME_FORMAT_VERSION},"), "format_version: 3,");
+    assert!(!v3.contains("volumes"), "{v3}");
     let v2 = v3.replace("format_version: 3,", "format_version: 2,").replace("    sequences: [],\n", "");
     let v1 = v2.replace("format_version: 2,", "format_version: 1,").replace("    shots: [],\n", "");
     assert!(!v2.contains("sequences") && !v1.contains("shots"), "{v1}");
-    for (version, text) in [(2, v2), (1, v1)] {
+    for (version, text) in [(3, v3), (2, v2), (1, v1)] {
         let read = from_ron_str(&text, "old.game.ron").unwrap();
         assert_eq!(read, GameExport { format_version: version, ..export.clone() });
     }
@@ -156,9 +159,10 @@ fn version_1_and_2_files_still_read() {
 #[test]
 fn reading_refuses_newer_versions_other_formats_and_unknown_fields() {
     let text = to_ron_string(&look_export(&LookSettings::default(), "d"));
-    let newer = text.replace("format_version: 3,", "format_version: 4,");
+    let v = GAME_FORMAT_VERSION;
+    let newer = text.replace(&format!("format_version: {v},"), &format!("format_version: {},", v + 1));
     let err = from_ron_str(&newer, "x.game.ron").unwrap_err().to_string();
-    assert_eq!(err, "x.game.ron is lookdev.game version 4, and this build reads versions 1 to 3");
+    assert_eq!(err, format!("x.game.ron is lookdev.game version {}, and this build reads versions 1 to {v}", v + 1));
     let other = text.replace("\"lookdev.game\"", "\"other\"");
     assert!(from_ron_str(&other, "x").unwrap_err().to_string().contains("not \"lookdev.game\""));
     let typo = text.replace("sun_multiplier", "sun_multiplyer");
@@ -197,6 +201,18 @@ fn shipped_exports_are_up_to_date() {
         (&sequence, read_sequence_export, None, "story-sequence.game.ron"),
         (&sequence, read_sequence_export, Some(24.0), "story-sequence.baked-24.game.ron"),
     ];
+    // The story room's look volumes over the default look (format version 4).
+    let volumes = crate::volumes::VolumeSet::read(&workspace().join("presets/story.volumes.ron")).unwrap().value;
+    let mut with_volumes = look_export(&LookSettings::default(), "default");
+    with_volumes.volumes = Some(super::volumes::volumes_export(&volumes, &LookSettings::default()));
+    let text = to_ron_string(&with_volumes);
+    let path = dir.join("story-volumes.game.ron");
+    expected_names.push("story-volumes.game.ron".to_string());
+    if bless {
+        std::fs::write(&path, &text).unwrap();
+    } else if std::fs::read_to_string(&path).ok().as_deref() != Some(text.as_str()) {
+        stale.push(path.display().to_string());
+    }
     for (source, read, bake, file) in timed {
         let (export, warnings) = read(source, bake).unwrap();
         assert!(warnings.is_empty(), "{}: {warnings:?}", source.display());
@@ -230,7 +246,7 @@ fn an_export_nests_as_deep_as_it_says_and_deeper_is_refused() {
     assert_eq!(nesting_depth(&text, MAX_NESTING), Ok(GAME_NESTING));
     let (export, _) = read_shot_export(&workspace().join("presets/story-dolly-rack-focus.shot.ron"), None).unwrap();
     assert_eq!(nesting_depth(&to_ron_string(&export), MAX_NESTING), Ok(GAME_NESTING - 3), "a shot export: 3 less");
-    let deep = text.replace("format_version: 3", &format!("format_version: {}", "(".repeat(200)));
+    let deep = text.replace(&format!("format_version: {GAME_FORMAT_VERSION}"), &format!("format_version: {}", "(".repeat(200)));
     let err = from_ron_str(&deep, "d.game.ron").unwrap_err().to_string();
     assert_eq!(err, "d.game.ron:4:148: nesting deeper than 128 levels; a game export needs at most 11");
 }
@@ -256,6 +272,7 @@ pub(super) fn args(look: Option<&Path>, shot: Option<&Path>, bake: Option<f32>, 
         look: look.map(Path::to_path_buf),
         shot: shot.map(Path::to_path_buf),
         sequence: None,
+        volumes: None,
         bake,
         out: Some(out.to_path_buf()),
         lut: None,

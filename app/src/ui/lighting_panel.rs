@@ -1,8 +1,9 @@
 //! The lighting panel: ambient colour, strength and specular, sun and local-light
 //! multipliers, the sun's shadow map (on/off, bias, softness, resolution), and the default
-//! sun that lights a scene with no lights of its own. Reset restores the defaults.
+//! sun that lights a scene with no lights of its own, and the environment (image-based
+//! lighting, `environment_panel.rs`). Reset restores the defaults.
 
-use lookdev_renderer::settings::LightingSettings;
+use lookdev_renderer::settings::{EnvironmentSettings, LightingSettings};
 
 use crate::state::EditorState;
 use crate::ui::{checkbox, commit_look, float_slider, float3, section_header, uint_choice};
@@ -11,10 +12,13 @@ pub fn lighting_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     let mut changed = false;
     let mut look = state.look().clone();
     let mut step = None;
-    if section_header(ui, "Lighting", "Reset ambient, sun, local lights and shadows to their defaults") {
+    if section_header(ui, "Lighting", "Reset ambient, environment, sun, local lights and shadows to their defaults") {
         look.lighting = LightingSettings::default();
+        look.environment = EnvironmentSettings::default();
         step = Some("Reset lighting");
     }
+    let look_dir =
+        super::environment_panel::look_file(state).and_then(std::path::Path::parent).map(std::path::Path::to_path_buf);
     let has_sun = state.scene.sun.is_some();
     let light_count = state.scene.lights.len();
     let lighting = &mut look.lighting;
@@ -30,6 +34,11 @@ pub fn lighting_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
     if light_count == 0 {
         ui.weak("This scene has no point or spot lights.");
     }
+
+    ui.separator();
+    ui.strong("Environment");
+    changed |= super::environment_panel::environment_rows(ui, &mut look.environment, look_dir.as_deref());
+    let lighting = &mut look.lighting;
 
     ui.separator();
     ui.strong("Shadows");

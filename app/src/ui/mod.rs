@@ -13,6 +13,7 @@
 pub mod bindings;
 pub mod compare_panel;
 pub mod dof_panel;
+pub mod environment_panel;
 pub mod file_ui;
 pub mod lighting_panel;
 pub mod live_reload;
@@ -54,7 +55,12 @@ pub const LOOK_SECTIONS: &[Panel] = &[
         open: true,
         sections: &["tonemap", "grading"],
     },
-    Panel { title: "Lighting & shadows", show: lighting_panel::lighting_ui, open: true, sections: &["lighting"] },
+    Panel {
+        title: "Lighting & shadows",
+        show: lighting_panel::lighting_ui,
+        open: true,
+        sections: &["lighting", "environment"],
+    },
     Panel { title: "Ambient occlusion (SSAO)", show: ssao_panel::ssao_ui, open: true, sections: &["ssao"] },
     Panel { title: "Depth of field", show: dof_panel::dof_ui, open: true, sections: &["dof"] },
 ];

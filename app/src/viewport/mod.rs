@@ -20,8 +20,10 @@
 //! output on resize; the viewport then registers the new texture's view under the same id.
 //!
 //! Input handling is in `input.rs`, the focus tools' read-backs in `focus.rs`, what is
-//! painted over the picture in `overlays.rs`.
+//! painted over the picture in `overlays.rs`, the look's HDRI read for the renderer in
+//! `environment.rs`.
 
+mod environment;
 mod focus;
 mod input;
 mod overlays;
@@ -102,6 +104,8 @@ pub struct Viewport {
     warm_views_pending: bool,
     /// A drag on the selected look volume's handle, while it lasts.
     volume_drag: Option<volume_gizmo::VolumeDrag>,
+    /// The HDRI the rendered look names, read when its path changes.
+    environment: environment::EnvironmentImage,
 }
 
 /// The output pixel under `pos` (points) of a picture `size` pixels large stretched over
@@ -148,6 +152,7 @@ impl Viewport {
             roll_moved: false,
             warm_views_pending: false,
             volume_drag: None,
+            environment: environment::EnvironmentImage::default(),
         })
     }
 
@@ -245,6 +250,9 @@ impl Viewport {
             state.focus.hint().to_string()
         };
         overlay_text(&painter, rect.left_top() + Vec2::new(8.0, 22.0), Align2::LEFT_TOP, &focus_hint);
+        if let Some(message) = &self.environment.message {
+            overlay_text(&painter, rect.left_top() + Vec2::new(8.0, 38.0), Align2::LEFT_TOP, message);
+        }
         if state.focus.lock_live {
             self.lock_live_badge(&painter, rect, state);
         }
@@ -284,6 +292,7 @@ impl Viewport {
             return false;
         }
         let started = std::time::Instant::now();
+        self.environment.sync(&mut self.renderer, state);
         self.renderer.resize(size.0, size.1);
         // Look B of an A/B wipe: only the passes from the earliest stage the two looks differ
         // in run again for B (Renderer::resume_stage; A's earlier targets are reused);

@@ -5,13 +5,15 @@
 //! ```text
 //! lookdev-game-reader presets/exports/warm-dusk.game.ron
 //! lookdev-game-reader presets/exports/story-sequence.game.ron --at 2.0
+//! lookdev-game-reader presets/exports/story-volumes.game.ron --check-blend presets/exports/story-volumes.blend-check.ron
 //! ```
 //!
 //! It checks the `format` name and refuses a `format_version` newer than it knows (before
 //! the strict parse, so the message says why), then prints a summary: the look, each
 //! shot's length, keys or samples and camera path, and a sequence's cuts. It reads versions
-//! 1 (a look), 2 (a look and, from a shot export, a shot) and 3 (from a sequence export, a
-//! sequence). With `--at SECONDS` it plays the export back at that time instead
+//! 1 (a look), 2 (a look and, from a shot export, a shot), 3 (from a sequence export, a
+//! sequence) and 4 (a look's volumes, [`volumes`]: `--check-blend` blends them as lookdev
+//! does). With `--at SECONDS` it plays the export back at that time instead
 //! ([`sample`]): a sequence at sequence time (the cut there, and its shot), else the shot.
 
 use std::collections::BTreeMap;
@@ -20,12 +22,13 @@ use std::process::ExitCode;
 use serde::Deserialize;
 
 mod sample;
+mod volumes;
 
 /// The format name this reader understands.
 const FORMAT: &str = "lookdev.game";
 
 /// The newest format version this reader understands.
-const FORMAT_VERSION: u32 = 3;
+const FORMAT_VERSION: u32 = 4;
 
 /// Just enough to check the format and version: every other field is ignored here.
 #[derive(Deserialize)]
@@ -48,6 +51,9 @@ struct GameExport {
     /// Version 3; older files have none.
     #[serde(default)]
     sequences: Vec<Sequence>,
+    /// Version 4: the look volumes, in a look export that has them.
+    #[serde(default)]
+    volumes: Option<volumes::Volumes>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -427,6 +433,28 @@ fn summary(e: &GameExport) -> String {
     } else {
         line("dof: off".to_string());
     }
+    for timed in timed_lines(e) {
+        line(timed);
+    }
+    if let Some(v) = &e.volumes {
+        line(format!("look volumes: {} in the scene \"{}\", applied in this order:", v.volumes.len(), v.scene));
+        for volume in &v.volumes {
+            line(format!(
+                "  {}: weight {:.2}, blend {} m, {} override(s)",
+                volume.name,
+                volume.weight,
+                volume.blend_distance_m,
+                volume.overrides.len()
+            ));
+        }
+    }
+    out
+}
+
+/// The summary's lines for the export's shots and sequence cuts.
+fn timed_lines(e: &GameExport) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = |s: String| lines.push(s);
     for shot in &e.shots {
         line(format!(
             "shot \"{}\": {} s at {} fps on scene {}, clip {} to {} m",
@@ -453,7 +481,7 @@ fn summary(e: &GameExport) -> String {
             line(format!("    {}", cut.shot.contents()));
         }
     }
-    out
+    lines
 }
 
 /// Checks the counts agree with the lists (what a runtime would assert before uploading).
@@ -559,24 +587,44 @@ fn check_shot(shot: &Shot, span_s: (f32, f32)) -> Result<(), String> {
     Ok(())
 }
 
-/// The file and, with `--at SECONDS`, the time to play it at.
-fn parse_args(args: &[String]) -> Option<(&str, Option<f32>)> {
+/// What to do with the file.
+enum Mode<'a> {
+    Summary,
+    /// `--at SECONDS`: play it back then.
+    At(f32),
+    /// `--check-blend FILE`: blend its volumes at a check file's positions.
+    CheckBlend(&'a str),
+}
+
+/// The file and what to do with it.
+fn parse_args(args: &[String]) -> Option<(&str, Mode<'_>)> {
     match args {
-        [path] => Some((path, None)),
-        [path, flag, at] if flag == "--at" => Some((path, Some(at.parse().ok().filter(|t: &f32| t.is_finite())?))),
+        [path] => Some((path, Mode::Summary)),
+        [path, flag, at] if flag == "--at" => Some((path, Mode::At(at.parse().ok().filter(|t: &f32| t.is_finite())?))),
+        [path, flag, check] if flag == "--check-blend" => Some((path, Mode::CheckBlend(check))),
         _ => None,
     }
 }
 
+/// `--check-blend`: the export's volumes blended at the check file's positions, against
+/// lookdev's values there (within 1e-5).
+fn check_blend(export: &GameExport, check_path: &str) -> Result<String, String> {
+    let volumes = export.volumes.as_ref().ok_or("the export has no look volumes (version 4, --volumes)")?;
+    let text = std::fs::read_to_string(check_path).map_err(|e| format!("{check_path}: {e}"))?;
+    let check: volumes::BlendCheck = ron_options().from_str(&text).map_err(|e| format!("{check_path}: {e}"))?;
+    volumes::check_blend(volumes, &check, 1e-5)
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let Some((path, at)) = parse_args(&args) else {
-        eprintln!("usage: lookdev-game-reader FILE.game.ron [--at SECONDS]");
+    let Some((path, mode)) = parse_args(&args) else {
+        eprintln!("usage: lookdev-game-reader FILE.game.ron [--at SECONDS | --check-blend FILE.blend-check.ron]");
         return ExitCode::from(2);
     };
-    let shown = read(path).and_then(|e| check(&e).map(|()| e)).and_then(|export| match at {
-        None => Ok(summary(&export)),
-        Some(time_s) => sample::played_at(&export, time_s),
+    let shown = read(path).and_then(|e| check(&e).map(|()| e)).and_then(|export| match mode {
+        Mode::Summary => Ok(summary(&export)),
+        Mode::At(time_s) => sample::played_at(&export, time_s),
+        Mode::CheckBlend(check_path) => check_blend(&export, check_path),
     });
     match shown {
         Ok(text) => {

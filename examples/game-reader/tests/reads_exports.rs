@@ -50,8 +50,8 @@ fn reads_every_committed_export() {
         assert!(out.status.success(), "{}: {}\n{stderr}", file.display(), out.status);
         let name = file.file_name().unwrap().to_string_lossy().trim_end_matches(".game.ron").to_string();
         let first = stdout.lines().next().unwrap_or_default();
-        let shot_export = first.starts_with("lookdev.game version 3: shot export \"");
-        let sequence_export = first.starts_with("lookdev.game version 3: sequence export \"");
+        let shot_export = first.starts_with("lookdev.game version 4: shot export \"");
+        let sequence_export = first.starts_with("lookdev.game version 4: sequence export \"");
         if sequence_export {
             assert!(name.starts_with(first.split('"').nth(1).unwrap()), "{}: {first}", file.display());
             assert!(stdout.contains("\nsequence \"") && stdout.contains("\n  cut 0: 0 to "), "{stdout}");
@@ -60,8 +60,12 @@ fn reads_every_committed_export() {
             let source = first.split('"').nth(1).unwrap();
             assert!(name.starts_with(source), "{}: {first}", file.display());
             assert!(stdout.contains("\nshot \"") && stdout.contains("  camera path: ("), "{stdout}");
+        } else if stdout.contains("\nlook volumes: ") {
+            // A look with the volumes it blends by: the source is the look's name.
+            assert!(first.starts_with("lookdev.game version 4: look \""), "{stdout}");
+            assert!(stdout.contains("\n  warm corner: weight 1.00"), "{stdout}");
         } else {
-            assert_eq!(first, format!("lookdev.game version 3: look \"{name}\""), "{stdout}");
+            assert_eq!(first, format!("lookdev.game version 4: look \"{name}\""), "{stdout}");
             assert!(!stdout.contains("\nshot \""), "{stdout}");
         }
         for expected in
@@ -102,7 +106,7 @@ fn the_summary_shows_the_story_shot() {
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "{file}: {}", String::from_utf8_lossy(&out.stderr));
         assert!(
-            stdout.starts_with("lookdev.game version 3: shot export \"story-dolly-rack-focus\" (1 shot, "),
+            stdout.starts_with("lookdev.game version 4: shot export \"story-dolly-rack-focus\" (1 shot, "),
             "{stdout}"
         );
         // The look it starts from: story-closeup's.
@@ -117,12 +121,13 @@ fn the_summary_shows_the_story_shot() {
 fn reads_version_1_and_2_files() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
     let text = std::fs::read_to_string(dir.join("default.game.ron")).unwrap();
-    assert!(text.contains("format_version: 3,") && text.contains("    shots: [],\n    sequences: [],\n"));
-    // A version-2 file is a version-3 look export without `sequences`, a version-1 file
-    // one without `shots` either.
-    let v2 = text.replace("format_version: 3,", "format_version: 2,").replace("    sequences: [],\n", "");
+    assert!(text.contains("format_version: 4,") && text.contains("    shots: [],\n    sequences: [],\n"));
+    // A look export without volumes is a version-3 one as well; a version-2 file is one
+    // without `sequences`, a version-1 file one without `shots` either.
+    let v3 = text.replace("format_version: 4,", "format_version: 3,");
+    let v2 = v3.replace("format_version: 3,", "format_version: 2,").replace("    sequences: [],\n", "");
     let v1 = v2.replace("format_version: 2,", "format_version: 1,").replace("    shots: [],\n", "");
-    for (version, text) in [(2, v2), (1, v1)] {
+    for (version, text) in [(3, v3), (2, v2), (1, v1)] {
         let out = reader(&scratch(&format!("v{version}.game.ron"), &text));
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -137,7 +142,7 @@ fn the_summary_shows_the_sequences_cuts() {
     let out = reader(&dir.join("story-sequence.game.ron"));
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.starts_with("lookdev.game version 3: sequence export \"story-sequence\" (3 cuts, "), "{stdout}");
+    assert!(stdout.starts_with("lookdev.game version 4: sequence export \"story-sequence\" (3 cuts, "), "{stdout}");
     for cut in [
         "  cut 0: 0 to 2 s, story-dolly-rack-focus.shot.ron from 0 to 2 s, tone mapping AcesFitted at +0 EV\n",
         "  cut 1: 2 to 5 s, story-side-push.shot.ron from 0 to 3 s, tone mapping Filmic at +0.5 EV\n",
@@ -193,22 +198,22 @@ fn refuses_a_newer_version_and_another_format() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
     let text = std::fs::read_to_string(dir.join("default.game.ron")).unwrap();
 
-    let newer = scratch("newer.game.ron", &text.replace("format_version: 3,", "format_version: 7,"));
+    let newer = scratch("newer.game.ron", &text.replace("format_version: 4,", "format_version: 7,"));
     let out = reader(&newer);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    assert!(stderr.contains("is lookdev.game version 7, newer than the version 3 this reader knows"), "{stderr}");
+    assert!(stderr.contains("is lookdev.game version 7, newer than the version 4 this reader knows"), "{stderr}");
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
 
     // A newer file may have fields this reader does not know: still the version message.
     let newer_fields = scratch(
         "newer-fields.game.ron",
         &text
-            .replace("format_version: 3,", "format_version: 4,")
+            .replace("format_version: 4,", "format_version: 5,")
             .replace("    look: (", "    lights: [],\n    look: ("),
     );
     let stderr = String::from_utf8_lossy(&reader(&newer_fields).stderr).into_owned();
-    assert!(stderr.contains("version 4, newer than"), "{stderr}");
+    assert!(stderr.contains("version 5, newer than"), "{stderr}");
 
     let other = scratch("other.game.ron", &text.replace("\"lookdev.game\"", "\"something.else\""));
     let out = reader(&other);
@@ -247,4 +252,26 @@ fn refuses_deep_nesting_in_one_sentence() {
         assert!(stderr.contains(&path.display().to_string()) && stderr.contains(says), "{name}: {stderr}");
         assert_eq!(stderr.lines().count(), 1, "{name}: {stderr}");
     }
+}
+
+#[test]
+fn the_volumes_blend_as_lookdevs_at_a_thousand_positions() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
+    let out = Command::new(env!("CARGO_BIN_EXE_lookdev-game-reader"))
+        .arg(dir.join("story-volumes.game.ron"))
+        .arg("--check-blend")
+        .arg(dir.join("story-volumes.blend-check.ron"))
+        .output()
+        .expect("the reader runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.starts_with("1000 positions agree with lookdev's blend"), "{stdout}");
+    // An export without volumes says so in one sentence.
+    let out = Command::new(env!("CARGO_BIN_EXE_lookdev-game-reader"))
+        .arg(dir.join("default.game.ron"))
+        .arg("--check-blend")
+        .arg(dir.join("story-volumes.blend-check.ron"))
+        .output()
+        .expect("the reader runs");
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("has no look volumes"));
 }

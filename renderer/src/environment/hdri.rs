@@ -13,7 +13,7 @@
 //!    it; a panorama wider than [`MAX_WIDTH`] is box-filtered down to it (the source cube's
 //!    512² faces hold no more detail than that).
 
-use std::io::{BufReader, Read, Seek};
+use std::io::{BufReader, Seek};
 use std::path::Path;
 
 use image::ImageDecoder;
@@ -100,13 +100,16 @@ pub fn check_size(width: u32, height: u32, bytes_per_texel: u64, copies: u64) ->
     }
     let bytes = width as u64 * height as u64 * bytes_per_texel * copies;
     if bytes > MAX_DECODED_BYTES {
-        let largest = ((MAX_DECODED_BYTES / (bytes_per_texel * copies) / 2) as f64).sqrt() as u64;
+        let mut largest = 1u64 << 16;
+        while largest * (largest / 2) * bytes_per_texel * copies > MAX_DECODED_BYTES {
+            largest /= 2;
+        }
         return Err(format!(
-            "is {width}x{height}, which would take {} MiB to decode, over the {} MiB limit; scale it down to at most about {}x{}",
+            "is {width}x{height}, which would take {} MiB to decode, over the {} MiB limit; scale it down to {}x{}",
             bytes >> 20,
             MAX_DECODED_BYTES >> 20,
-            largest * 2,
-            largest
+            largest,
+            largest / 2
         ));
     }
     Ok(())
@@ -118,7 +121,7 @@ fn limits() -> image::Limits {
     limits
 }
 
-fn decode_hdr(reader: impl Read + std::io::BufRead) -> Result<(u32, u32, Vec<[f32; 3]>), String> {
+fn decode_hdr(reader: impl std::io::BufRead) -> Result<(u32, u32, Vec<[f32; 3]>), String> {
     let mut decoder = image::codecs::hdr::HdrDecoder::new(reader)
         .map_err(|e| format!("is not a Radiance HDR file ({})", one_line(&e.to_string())))?;
     let (width, height) = decoder.dimensions();
@@ -128,7 +131,11 @@ fn decode_hdr(reader: impl Read + std::io::BufRead) -> Result<(u32, u32, Vec<[f3
     decoder
         .read_image(&mut bytes)
         .map_err(|e| format!("could not be decoded, truncated or corrupt ({})", one_line(&e.to_string())))?;
-    Ok((width, height, bytemuck::pod_collect_to_vec::<u8, f32>(&bytes).chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()))
+    Ok((
+        width,
+        height,
+        bytemuck::pod_collect_to_vec::<u8, f32>(&bytes).chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+    ))
 }
 
 fn decode_exr(reader: impl std::io::BufRead + Seek) -> Result<(u32, u32, Vec<[f32; 3]>), String> {
@@ -142,7 +149,11 @@ fn decode_exr(reader: impl std::io::BufRead + Seek) -> Result<(u32, u32, Vec<[f3
     decoder
         .read_image(&mut bytes)
         .map_err(|e| format!("could not be decoded, truncated or corrupt ({})", one_line(&e.to_string())))?;
-    Ok((width, height, bytemuck::pod_collect_to_vec::<u8, f32>(&bytes).chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()))
+    Ok((
+        width,
+        height,
+        bytemuck::pod_collect_to_vec::<u8, f32>(&bytes).chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
+    ))
 }
 
 /// A decoder's message on one line, cut short.
@@ -226,7 +237,7 @@ mod tests {
         assert!(check_size(0, 0, 12, 1).unwrap_err().contains("needs pixels"));
         assert!(check_size(100_000, 1, 12, 1).unwrap_err().contains("twice as wide"));
         let huge = check_size(16384, 8192, 12, 1).unwrap_err();
-        assert!(huge.contains("16384x8192") && huge.contains("scale it down"), "{huge}");
+        assert!(huge.contains("16384x8192") && huge.contains("scale it down to 8192x4096"), "{huge}");
     }
 
     #[test]

@@ -34,7 +34,10 @@ impl Panorama {
 
     /// Each texel the radiance `f` gives in the direction through its centre.
     pub fn from_fn(width: u32, height: u32, f: impl Fn(Vec3) -> [f32; 3]) -> Panorama {
-        let rgb = (0..height).flat_map(|y| (0..width).map(move |x| (x, y))).map(|(x, y)| f(texel_direction(width, height, x, y))).collect();
+        let rgb = (0..height)
+            .flat_map(|y| (0..width).map(move |x| (x, y)))
+            .map(|(x, y)| f(texel_direction(width, height, x, y)))
+            .collect();
         Panorama { width, height, rgb }
     }
 

@@ -233,8 +233,13 @@ impl EnvironmentPass {
         });
         let cube = cube_view(&texture(device, "environment placeholder", 1, 6, 1));
         let brdf = texture(device, "environment brdf placeholder", 1, 1, 1).create_view(&Default::default());
-        let bindings =
-            EnvironmentBindings { specular: cube.clone(), source: cube, brdf, sampler: sampler.clone(), sh: sh.clone() };
+        let bindings = EnvironmentBindings {
+            specular: cube.clone(),
+            source: cube,
+            brdf,
+            sampler: sampler.clone(),
+            sh: sh.clone(),
+        };
         EnvironmentPass {
             sampler,
             sh,
@@ -427,7 +432,11 @@ impl EnvironmentPass {
     pub fn bytes(&self) -> u64 {
         let cube = |size: u64, mips: u32| (0..mips).map(|m| (size >> m).max(1).pow(2) * 6 * 8).sum::<u64>();
         match &self.maps {
-            Some(_) => cube(SOURCE_SIZE as u64, SOURCE_MIPS) + cube(SPECULAR_SIZE as u64, SPECULAR_LEVELS) + (BRDF_SIZE as u64).pow(2) * 8,
+            Some(_) => {
+                cube(SOURCE_SIZE as u64, SOURCE_MIPS)
+                    + cube(SPECULAR_SIZE as u64, SPECULAR_LEVELS)
+                    + (BRDF_SIZE as u64).pow(2) * 8
+            }
             None => 0,
         }
     }
@@ -492,7 +501,12 @@ fn read_cube_level(
     });
     let mut encoder = device.create_command_encoder(&Default::default());
     encoder.copy_texture_to_buffer(
-        wgpu::TexelCopyTextureInfo { texture, mip_level: level, origin: wgpu::Origin3d::ZERO, aspect: Default::default() },
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: level,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: Default::default(),
+        },
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
             layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(row), rows_per_image: Some(size) },
@@ -571,7 +585,12 @@ impl Pipelines {
 }
 
 impl Prefilter {
-    fn new(device: &wgpu::Device, maps: &Maps, sampler: &wgpu::Sampler, sh: &wgpu::Buffer) -> Result<Prefilter, GpuError> {
+    fn new(
+        device: &wgpu::Device,
+        maps: &Maps,
+        sampler: &wgpu::Sampler,
+        sh: &wgpu::Buffer,
+    ) -> Result<Prefilter, GpuError> {
         let pipelines = Pipelines::new(device)?;
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("environment prefilter"),
@@ -598,7 +617,8 @@ impl Groups {
         let downsample = (1..SOURCE_MIPS)
             .map(|mip| {
                 let (above, this) = (mip_view(&maps.source, mip - 1), mip_view(&maps.source, mip));
-                let entries = [(1, slot(uniforms, mip as u64)), (2, R::TextureView(&this)), (4, R::TextureView(&above))];
+                let entries =
+                    [(1, slot(uniforms, mip as u64)), (2, R::TextureView(&this)), (4, R::TextureView(&above))];
                 group(device, &pipelines.downsample, &entries)
             })
             .collect();
@@ -658,8 +678,10 @@ fn group(
     pipeline: &wgpu::ComputePipeline,
     entries: &[(u32, wgpu::BindingResource<'_>)],
 ) -> wgpu::BindGroup {
-    let entries: Vec<wgpu::BindGroupEntry> =
-        entries.iter().map(|(binding, resource)| wgpu::BindGroupEntry { binding: *binding, resource: resource.clone() }).collect();
+    let entries: Vec<wgpu::BindGroupEntry> = entries
+        .iter()
+        .map(|(binding, resource)| wgpu::BindGroupEntry { binding: *binding, resource: resource.clone() })
+        .collect();
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("environment prefilter"),
         layout: &pipeline.get_bind_group_layout(0),
@@ -704,7 +726,7 @@ mod tests {
 
     #[test]
     fn half_floats_round_trip() {
-        for x in [0.0, 1.0, 0.5, 0.1, 3.14159, 65504.0, 1e-5, 6.1e-5, 1234.5] {
+        for x in [0.0, 1.0, 0.5, 0.1, 3.25, 65504.0, 1e-5, 6.1e-5, 1234.5] {
             let back = f16_to_f32(f16_bits(x));
             assert!((back - x).abs() <= x * 1e-3 + 1e-7, "{x} -> {back}");
         }

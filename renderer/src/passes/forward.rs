@@ -47,8 +47,11 @@ impl ForwardPass {
             &[&layouts.frame, &layouts.scene, &layouts.material, &read_layout],
         );
         // The sky reads the environment (group 3) for the background.
-        let sky_layout =
-            Layouts::pipeline_layout_with_gaps(device, "forward sky", &[Some(&layouts.frame), None, None, Some(&read_layout)]);
+        let sky_layout = Layouts::pipeline_layout_with_gaps(
+            device,
+            "forward sky",
+            &[Some(&layouts.frame), None, None, Some(&read_layout)],
+        );
         let targets_hdr = [Some(HDR_FORMAT.into())];
         let (sky, pipelines) = capture_errors(device, "creating the forward pipelines", || {
             let pipeline = |v: (bool, bool, bool)| {

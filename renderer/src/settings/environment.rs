@@ -22,7 +22,8 @@ pub enum EnvironmentSource {
 }
 
 impl Choice for EnvironmentSource {
-    const ALL: &'static [EnvironmentSource] = &[EnvironmentSource::Flat, EnvironmentSource::Sky, EnvironmentSource::Hdri];
+    const ALL: &'static [EnvironmentSource] =
+        &[EnvironmentSource::Flat, EnvironmentSource::Sky, EnvironmentSource::Hdri];
     const VARIANTS: &'static [ChoiceVariant] = &[
         ChoiceVariant {
             name: "Flat",

@@ -258,6 +258,12 @@ pub fn parameters_markdown() -> String {
                 p.help.replace('|', "\\|"),
             ));
         }
+        if key == EnvironmentSettings::SECTION {
+            out.push_str(
+                "\nBeside these, `environment.file` names the HDRI (`.hdr` or `.exr`) for `source: Hdri`, \
+                 relative to the look file; it is saved with the look but is no parameter (no key, no diff).\n",
+            );
+        }
     }
     out
 }

@@ -1,0 +1,123 @@
+//! The environment's rows in the lighting panel: the source (flat ambient, procedural sky,
+//! HDRI file), the HDRI's file (a text field, applied on Enter or when it loses focus, and
+//! an Open… button with the native dialog on a thread of its own; a file inside the look's
+//! folder is kept relative to it, as the look saves it), rotation, intensity and the
+//! background. The viewport reads the file (viewport/environment.rs) and shows its error.
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+
+use lookdev_renderer::settings::{EnvironmentBackground, EnvironmentSettings, EnvironmentSource};
+
+use crate::state::EditorState;
+use crate::ui::{choice, float_slider};
+
+/// The accessible label of the HDRI file field (tests find it by this).
+pub const FILE_FIELD_LABEL: &str = "HDRI file";
+
+/// The file of the look the panels edit (story mode's look in story mode), if it has one:
+/// what its environment's file is relative to.
+pub fn look_file(state: &EditorState) -> Option<&Path> {
+    let file = if state.playback.story_mode { &state.session.story_look_file } else { &state.session.file };
+    file.path.as_deref()
+}
+
+/// The rows; `look_dir` is the folder of the look's file, if it has one.
+pub fn environment_rows(ui: &mut egui::Ui, env: &mut EnvironmentSettings, look_dir: Option<&Path>) -> bool {
+    let mut changed = choice(ui, &mut env.source, &EnvironmentSettings::SOURCE);
+    ui.add_enabled_ui(env.source == EnvironmentSource::Hdri, |ui| {
+        changed |= file_row(ui, &mut env.file, look_dir);
+        changed |= float_slider(ui, &mut env.rotation_deg, &EnvironmentSettings::ROTATION_DEG);
+    });
+    ui.add_enabled_ui(env.is_on(), |ui| {
+        changed |= float_slider(ui, &mut env.intensity_ev, &EnvironmentSettings::INTENSITY_EV);
+        changed |= choice(ui, &mut env.background, &EnvironmentSettings::BACKGROUND);
+        ui.add_enabled_ui(env.background == EnvironmentBackground::Blurred, |ui| {
+            changed |= float_slider(ui, &mut env.background_blur, &EnvironmentSettings::BACKGROUND_BLUR);
+        });
+    })
+    .response
+    .on_disabled_hover_text("The flat ambient: choose the procedural sky or an HDRI file");
+    changed
+}
+
+/// What the native dialog answered, polled each frame (None inside: cancelled).
+type Answer = Arc<Mutex<Option<Option<PathBuf>>>>;
+
+fn file_row(ui: &mut egui::Ui, file: &mut String, look_dir: Option<&Path>) -> bool {
+    let text_id = egui::Id::unique("lookdev environment file text");
+    let answer_id = egui::Id::unique("lookdev environment file dialog");
+    let mut text = ui.data(|d| d.get_temp::<String>(text_id)).unwrap_or_else(|| file.clone());
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        let label = ui.label(FILE_FIELD_LABEL);
+        let edit = ui
+            .add(egui::TextEdit::singleline(&mut text).hint_text("studio.hdr").desired_width(170.0))
+            .labelled_by(label.id)
+            .on_hover_text("An equirectangular .hdr or .exr panorama, relative to the look file (Enter applies)");
+        if edit.lost_focus() && text.trim() != file.trim() {
+            *file = text.trim().to_string();
+            changed = true;
+        }
+        if !edit.has_focus() {
+            text = file.clone();
+        }
+        let native = std::env::var_os("LOOKDEV_NO_NATIVE_DIALOGS").is_none();
+        if ui.add_enabled(native, egui::Button::new("Open…")).on_hover_text("Choose an HDRI file").clicked() {
+            let answer = spawn_dialog(look_dir);
+            ui.data_mut(|d| d.insert_temp(answer_id, answer));
+        }
+    });
+    let answer: Option<Answer> = ui.data(|d| d.get_temp(answer_id));
+    if let Some(picked) = answer.and_then(|a| a.lock().ok().and_then(|mut a| a.take())) {
+        ui.data_mut(|d| d.remove::<Answer>(answer_id));
+        if let Some(path) = picked {
+            *file = relative_to(&path, look_dir);
+            text = file.clone();
+            changed = true;
+        }
+    }
+    ui.data_mut(|d| d.insert_temp(text_id, text));
+    changed
+}
+
+/// `path` relative to `dir` when it lies inside it (as the look saves it), else as it is.
+pub fn relative_to(path: &Path, dir: Option<&Path>) -> String {
+    let inside = dir.and_then(|dir| path.strip_prefix(dir).ok());
+    inside.unwrap_or(path).to_string_lossy().replace('\\', "/")
+}
+
+/// The native open dialog for an HDRI on a thread of its own (macOS: on this one).
+fn spawn_dialog(look_dir: Option<&Path>) -> Answer {
+    let answer: Answer = Arc::new(Mutex::new(None));
+    let (reply, dir) = (answer.clone(), look_dir.map(Path::to_path_buf));
+    let show = move || {
+        let mut dialog = rfd::FileDialog::new().set_title("Open HDRI").add_filter("HDRI", &["hdr", "exr"]);
+        if let Some(dir) = dir.filter(|d| d.is_dir()) {
+            dialog = dialog.set_directory(dir);
+        }
+        let picked = dialog.pick_file();
+        if let Ok(mut slot) = reply.lock() {
+            *slot = Some(picked);
+        }
+    };
+    if cfg!(target_os = "macos") {
+        show();
+    } else {
+        std::thread::spawn(show);
+    }
+    answer
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_inside_the_looks_folder_is_kept_relative() {
+        let dir = Path::new("/looks");
+        assert_eq!(relative_to(Path::new("/looks/hdri/a.hdr"), Some(dir)), "hdri/a.hdr");
+        assert_eq!(relative_to(Path::new("/elsewhere/a.hdr"), Some(dir)), "/elsewhere/a.hdr");
+        assert_eq!(relative_to(Path::new("/elsewhere/a.hdr"), None), "/elsewhere/a.hdr");
+    }
+}
