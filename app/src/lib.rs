@@ -14,10 +14,10 @@ pub mod render_job;
 pub mod scene_loading;
 pub mod state;
 pub mod timeline;
-pub mod volumes;
-pub mod watch;
 pub mod ui;
 pub mod viewport;
+pub mod volumes;
+pub mod watch;
 
 /// A fresh, empty folder for unit test `name` (`lookdev-NAME-PID` in the system's temporary
 /// folder; whatever an earlier run left there is removed). The command-line tests have

@@ -258,10 +258,24 @@ impl VolumeSet {
         issues
     }
 
+    /// Read a volumes file's text (`file_label` names it in messages); a volume missing an
+    /// optional field gets its default, with a warning naming it.
     pub fn parse(text: &str, file_label: &str) -> Result<Loaded<VolumeSet>, SettingsError> {
         let mut set: VolumeSet = versioned::parse(text, file_label, &VOLUMES_FORMAT, VolumeSet::validate)?;
         set.version = VOLUMES_VERSION;
-        Ok(Loaded { value: set, warnings: Vec::new(), migrated_from: None })
+        let present = lookdev_renderer::settings::ron_scan::value_positions(text);
+        let mut warnings = Vec::new();
+        for (i, v) in set.volumes.iter().enumerate() {
+            for (field, default) in [("blend_distance_m", "0 m"), ("weight", "1"), ("priority", "0")] {
+                if !present.contains(&format!("volumes[{i}].{field}")) {
+                    warnings.push(format!(
+                        "{file_label}: `volumes[{i}].{field}` (\"{}\") is missing; it takes its default {default}",
+                        v.name
+                    ));
+                }
+            }
+        }
+        Ok(Loaded { value: set, warnings, migrated_from: None })
     }
 
     pub fn read(path: &Path) -> Result<Loaded<VolumeSet>, SettingsError> {
@@ -472,6 +486,20 @@ mod tests {
         let typo = text.replace("blend_distance_m", "blend_distanse_m");
         let err = VolumeSet::parse(&typo, "s.volumes.ron").unwrap_err().to_string();
         assert!(err.contains("s.volumes.ron:8:") && err.contains("blend_distance_m"), "{err}");
+    }
+
+    #[test]
+    fn a_missing_field_is_its_default_with_a_warning() {
+        let text = r#"(version: 1, scene: "story", volumes: [(name: "a", shape: Sphere(center: (0.0, 0.0, 0.0), radius_m: 1.0), weight: 0.5)])"#;
+        let loaded = VolumeSet::parse(text, "a.volumes.ron").unwrap();
+        assert_eq!(loaded.value.volumes[0].blend_distance_m, 0.0);
+        assert_eq!(
+            loaded.warnings,
+            [
+                "a.volumes.ron: `volumes[0].blend_distance_m` (\"a\") is missing; it takes its default 0 m",
+                "a.volumes.ron: `volumes[0].priority` (\"a\") is missing; it takes its default 0"
+            ]
+        );
     }
 
     #[test]

@@ -30,7 +30,9 @@ impl FilterAccess for notify::Result<notify::Event> {
     fn filter_access(self) -> Option<notify::Event> {
         let event = self.ok()?;
         match event.kind {
-            notify::EventKind::Access(notify::event::AccessKind::Close(notify::event::AccessMode::Write)) => Some(event),
+            notify::EventKind::Access(notify::event::AccessKind::Close(notify::event::AccessMode::Write)) => {
+                Some(event)
+            }
             notify::EventKind::Access(_) => None,
             _ => Some(event),
         }

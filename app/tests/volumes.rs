@@ -17,11 +17,15 @@ fn story_volumes() -> std::path::PathBuf {
 
 #[test]
 fn look_at_reports_the_influences_and_the_blended_look() {
-    let text = run_ok(lookdev().args(["look-at", "--scene", "story", "--eye", "2.8,2.3,2.8", "--volumes"]).arg(story_volumes()));
+    let text = run_ok(
+        lookdev().args(["look-at", "--scene", "story", "--eye", "2.8,2.3,2.8", "--volumes"]).arg(story_volumes()),
+    );
     assert!(text.contains("cold doorway") && text.contains("influence 0.900"), "{text}");
     assert!(text.contains("grading.temperature = -31.5"), "{text}");
     let json = run_ok(
-        lookdev().args(["look-at", "--scene", "story", "--eye", "-2,1.2,-2", "--json", "--volumes"]).arg(story_volumes()),
+        lookdev()
+            .args(["look-at", "--scene", "story", "--eye", "-2,1.2,-2", "--json", "--volumes"])
+            .arg(story_volumes()),
     );
     let report: serde_json::Value = serde_json::from_str(&json).expect("one JSON object");
     let warm = &report["volumes"][0];
@@ -29,7 +33,8 @@ fn look_at_reports_the_influences_and_the_blended_look() {
     assert_eq!(warm["shape"]["kind"], "box");
     assert_eq!(report["look"]["grading.temperature"].as_f64(), Some(40.0));
     assert_eq!(report["look"].as_object().unwrap().len(), LookSettings::params().len());
-    let err = run_err(lookdev().args(["look-at", "--scene", "game", "--eye", "0,0,0", "--volumes"]).arg(story_volumes()));
+    let err =
+        run_err(lookdev().args(["look-at", "--scene", "game", "--eye", "0,0,0", "--volumes"]).arg(story_volumes()));
     assert!(err.contains("places its volumes in the scene \"story\", not \"game\""), "{err}");
 }
 
@@ -64,10 +69,18 @@ fn a_shot_renders_through_the_volumes_it_names() {
     let shot = dir.join("story-dolly-rack-focus.shot.ron");
     let text = std::fs::read_to_string(&shot).unwrap();
     let named = dir.join("named.shot.ron");
-    std::fs::write(&named, text.replacen("look: Some(", "volumes: Some(\"story.volumes.ron\"),\n    look: Some(", 1)).unwrap();
+    std::fs::write(&named, text.replacen("look: Some(", "volumes: Some(\"story.volumes.ron\"),\n    look: Some(", 1))
+        .unwrap();
     let render = |shot: &std::path::Path, extra: &[&str], out: &str| {
         let out = dir.join(out);
-        run_ok(lookdev().args(["render", "--size", "128x72", "--time", "0", "--shot"]).arg(shot).args(extra).arg("--out").arg(&out));
+        run_ok(
+            lookdev()
+                .args(["render", "--size", "128x72", "--time", "0", "--shot"])
+                .arg(shot)
+                .args(extra)
+                .arg("--out")
+                .arg(&out),
+        );
         image::open(&out).unwrap().to_rgba8().into_raw()
     };
     let named_png = render(&named, &[], "named.png");
@@ -81,8 +94,18 @@ fn a_shot_renders_through_the_volumes_it_names() {
 fn hostile_volume_files_get_one_sentence_each() {
     let dir = out_dir("volumes-hostile");
     let cases: [(&str, String, &str); 4] = [
-        ("typo", std::fs::read_to_string(story_volumes()).unwrap().replace("blend_distance_m: 1.2", "blend_distanse_m: 1.2"), "did you mean"),
-        ("range", std::fs::read_to_string(story_volumes()).unwrap().replace("\"ssao.strength\": 0.6", "\"ssao.strength\": 7.0"), "ssao.strength = 7 is out of its range"),
+        (
+            "typo",
+            std::fs::read_to_string(story_volumes()).unwrap().replace("blend_distance_m: 1.2", "blend_distanse_m: 1.2"),
+            "did you mean",
+        ),
+        (
+            "range",
+            std::fs::read_to_string(story_volumes())
+                .unwrap()
+                .replace("\"ssao.strength\": 0.6", "\"ssao.strength\": 7.0"),
+            "ssao.strength = 7 is out of its range",
+        ),
         ("deep", format!("({}", "[".repeat(50_000)), "nesting deeper than"),
         ("binary", "\u{0}\u{1}\u{2}garbage".to_string(), "hostile-binary.volumes.ron"),
     ];

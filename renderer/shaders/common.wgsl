@@ -58,13 +58,13 @@ struct Tone {
 
 // Image-based lighting (uniforms.rs `EnvironmentUniform`, environment_read.wgsl).
 struct Environment {
+    // The environment maps' frame from view space: the camera's rotation to world space,
+    // then the HDRI's rotation about +Y (environment.rotation_deg) undone.
+    maps_from_view: mat3x3<f32>,
     // 1 = the environment lights the frame; 0 = the flat ambient (`ambient`).
     on: f32,
     // 2^environment.intensity_ev.
     intensity: f32,
-    // The HDRI's rotation about +Y (environment.rotation_deg), as its cosine and sine.
-    rotation_cos: f32,
-    rotation_sin: f32,
     // environment_read.wgsl BACKGROUND_*: sharp, blurred or the flat colour.
     background: u32,
     // The blurred background's perceptual roughness.
@@ -73,6 +73,8 @@ struct Environment {
     background_source_lod: f32,
     // The specular cube's last level, whose roughness is 1.
     specular_max_lod: f32,
+    _pad0: f32,
+    _pad1: f32,
 };
 
 // The per-frame uniform block (uniforms.rs `FrameUniforms`): the view, then the lighting

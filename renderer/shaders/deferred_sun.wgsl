@@ -21,7 +21,11 @@ fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
     let pixel = vec2<i32>(in.position.xy);
     let depth = textureLoad(gbuf_depth, pixel, 0).r;
     if (is_sky(depth)) {
-        return vec4<f32>(background_radiance(in.uv), 1.0);
+        // With an environment, `environment_background_fs` draws the sky after this pass.
+        if (environment_on()) {
+            return vec4<f32>(0.0, 0.0, 0.0, 1.0);
+        }
+        return vec4<f32>(sky_radiance(in.uv), 1.0);
     }
     let s = load_surface(pixel);
     var ao = 1.0;
@@ -46,4 +50,22 @@ fn deferred_sun_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
                                     s.albedo, s.specular, s.gloss);
     }
     return vec4<f32>(color, light_ao);
+}
+
+// The environment's background, drawn after `deferred_sun_fs` over the pixels no geometry
+// covers: a triangle at the far plane, depth test equal against the G-buffer's z-buffer, so
+// only those pixels pay for its cube lookup (lavapipe would run it for every pixel behind
+// the sky branch above).
+@vertex
+fn environment_background_vs(@builtin(vertex_index) index: u32) -> FullscreenOut {
+    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    var out: FullscreenOut;
+    out.position = vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 1.0, 1.0);
+    out.uv = uv;
+    return out;
+}
+
+@fragment
+fn environment_background_fs(in: FullscreenOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(background_radiance(in.uv), 1.0);
 }

@@ -15,32 +15,36 @@ struct EnvironmentSh {
 };
 @group(3) @binding(13) var<uniform> env_sh: EnvironmentSh;
 
-// Switch (renderer/src/switches.rs): false compiles the environment out (the flat ambient).
-override ENVIRONMENT: bool = true;
+// Switch (renderer/src/switches.rs): 2 (the general pipeline) leaves it to the uniform;
+// a specialised pipeline has 0 (the flat ambient alone: the environment compiled out) or 1
+// (the environment alone: the flat ambient compiled out; lavapipe runs both sides of a
+// branch, a uniform one too).
+override ENVIRONMENT: u32 = 2u;
 
+// Side of the split-sum BRDF table (passes/environment.rs `BRDF_SIZE`).
+const BRDF_TABLE_SIZE: f32 = 64.0;
 const BACKGROUND_SHARP: u32 = 0u;
 const BACKGROUND_BLURRED: u32 = 1u;
 
 fn environment_on() -> bool {
-    return ENVIRONMENT && frame.environment.on > 0.5;
+    return ENVIRONMENT == 1u || (ENVIRONMENT == 2u && frame.environment.on > 0.5);
 }
 
 // A view-space direction in the environment maps' own frame: to world space, then turned
-// back by the look's rotation about +Y.
+// back by the look's rotation about +Y (one matrix, made on the CPU).
 fn environment_direction(view_dir: vec3<f32>) -> vec3<f32> {
-    let w = (frame.world_from_view * vec4<f32>(view_dir, 0.0)).xyz;
-    let c = frame.environment.rotation_cos;
-    let s = frame.environment.rotation_sin;
-    return vec3<f32>(w.x * c - w.z * s, w.y, w.x * s + w.z * c);
+    return frame.environment.maps_from_view * view_dir;
 }
 
 // The irradiance over pi at normal d (maps' frame): a white Lambertian's reflected radiance.
+// The basis of environment_shared.wgsl `sh_basis`, written out term by term: no array
+// indexed per pixel (lavapipe keeps such an array in memory).
 fn environment_diffuse(d: vec3<f32>) -> vec3<f32> {
-    var basis = sh_basis(d);
-    var e = vec3<f32>(0.0);
-    for (var k = 0u; k < 9u; k++) {
-        e += env_sh.coefficients[k].rgb * basis[k];
-    }
+    let c = env_sh.coefficients;
+    var e = c[0].rgb * 0.282095;
+    e += (c[1].rgb * d.y + c[2].rgb * d.z + c[3].rgb * d.x) * 0.488603;
+    e += (c[4].rgb * (d.x * d.y) + c[5].rgb * (d.y * d.z) + c[7].rgb * (d.x * d.z)) * 1.092548;
+    e += c[6].rgb * (0.315392 * (3.0 * d.z * d.z - 1.0)) + c[8].rgb * (0.546274 * (d.x * d.x - d.y * d.y));
     return max(e, vec3<f32>(0.0)) / PI;
 }
 
@@ -61,7 +65,9 @@ fn environment_ambient(n: vec3<f32>, v: vec3<f32>, albedo: vec3<f32>, spec_color
         let r = environment_direction(reflect(-v, n));
         let lod = roughness * frame.environment.specular_max_lod;
         let prefiltered = textureSampleLevel(env_specular, env_sampler, r, lod).rgb;
-        let ab = textureSampleLevel(env_brdf, env_sampler, vec2<f32>(n_dot_v, roughness), 0.0).rg;
+        // The table's nearest texel (64², smooth): one fetch, where filtering takes four.
+        let texel = min(vec2<i32>(vec2<f32>(n_dot_v, roughness) * BRDF_TABLE_SIZE), vec2<i32>(i32(BRDF_TABLE_SIZE) - 1));
+        let ab = textureLoad(env_brdf, texel, 0).rg;
         let single = spec_color * ab.x + ab.y;
         let e_ms = 1.0 - (ab.x + ab.y);
         let f_avg = spec_color + (1.0 - spec_color) / 21.0;

@@ -498,7 +498,7 @@ impl FramePasses {
             match plan.path {
                 RenderPath::Deferred => {
                     let (_, _, blur_passes) = input.look.ssao.effective();
-                    self.sun.record(ctx, self.ssao.lighting_bind_group(blur_passes));
+                    self.sun.record(ctx, self.ssao.lighting_bind_group(blur_passes), self.environment.active());
                     self.lights.record(ctx);
                 }
                 RenderPath::Forward => self.forward.record(ctx),

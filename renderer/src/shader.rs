@@ -274,10 +274,9 @@ mod tests {
             ("environment", offset_of!(FrameUniforms, environment)),
         ];
         let environment = [
+            ("maps_from_view", offset_of!(EnvironmentUniform, maps_from_view)),
             ("on", offset_of!(EnvironmentUniform, on)),
             ("intensity", offset_of!(EnvironmentUniform, intensity)),
-            ("rotation_cos", offset_of!(EnvironmentUniform, rotation_cos)),
-            ("rotation_sin", offset_of!(EnvironmentUniform, rotation_sin)),
             ("background", offset_of!(EnvironmentUniform, background)),
             ("background_roughness", offset_of!(EnvironmentUniform, background_roughness)),
             ("background_source_lod", offset_of!(EnvironmentUniform, background_source_lod)),

@@ -62,7 +62,8 @@ pub struct ShaderSwitches {
     /// (`debug_view` is `ssao-wide` or `ssao-tight`, the views that show them).
     pub ssao_set_terms: bool,
     /// environment_read.wgsl `ENVIRONMENT`: the environment lights the frame
-    /// (`environment.on`), not the flat ambient.
+    /// (`environment.on`), not the flat ambient. Specialised both ways: 1 compiles the flat
+    /// ambient out, 0 the environment (the general pipeline's 2 tests the uniform).
     pub environment: bool,
 }
 

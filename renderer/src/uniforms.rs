@@ -168,21 +168,27 @@ impl ToneUniform {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct EnvironmentUniform {
+    /// WGSL `mat3x3<f32>`: three columns, each padded to 16 bytes.
+    pub maps_from_view: [Vec4; 3],
     pub on: f32,
     pub intensity: f32,
-    pub rotation_cos: f32,
-    pub rotation_sin: f32,
     pub background: u32,
     pub background_roughness: f32,
     pub background_source_lod: f32,
     pub specular_max_lod: f32,
+    pub _pad: [f32; 2],
 }
 
 impl EnvironmentUniform {
     /// `on`: the environment's maps are ready for this frame (the look asks for one and,
     /// for an HDRI, the renderer has its image). `pixel_angle_rad`: the angle one screen
     /// pixel spans (the sharp background's mip).
-    pub fn new(environment: &EnvironmentSettings, on: bool, pixel_angle_rad: f32) -> EnvironmentUniform {
+    pub fn new(
+        environment: &EnvironmentSettings,
+        on: bool,
+        world_from_view: Mat4,
+        pixel_angle_rad: f32,
+    ) -> EnvironmentUniform {
         use crate::passes::environment::{SOURCE_SIZE, SPECULAR_LEVELS};
         // The sky follows the sun: the rotation turns only an HDRI.
         let rotation = match environment.source {
@@ -190,11 +196,12 @@ impl EnvironmentUniform {
             _ => 0.0,
         };
         let source_texel_rad = std::f32::consts::FRAC_PI_2 / SOURCE_SIZE as f32;
+        let maps_from_view = glam::Mat3::from_rotation_y(-rotation) * glam::Mat3::from_mat4(world_from_view);
         EnvironmentUniform {
+            maps_from_view: [maps_from_view.x_axis, maps_from_view.y_axis, maps_from_view.z_axis]
+                .map(|c| c.extend(0.0)),
             on: flag(on),
             intensity: 2f32.powf(environment.intensity_ev),
-            rotation_cos: rotation.cos(),
-            rotation_sin: rotation.sin(),
             background: match environment.background {
                 EnvironmentBackground::Sharp => 0,
                 EnvironmentBackground::Blurred => 1,
@@ -203,6 +210,7 @@ impl EnvironmentUniform {
             background_roughness: environment.background_blur,
             background_source_lod: (pixel_angle_rad / source_texel_rad).log2().max(0.0),
             specular_max_lod: (SPECULAR_LEVELS - 1) as f32,
+            _pad: [0.0; 2],
         }
     }
 }
@@ -314,6 +322,7 @@ impl FrameUniforms {
             environment: EnvironmentUniform::new(
                 &look.environment,
                 p.environment,
+                view_from_world.inverse(),
                 p.camera.fov_y_rad / p.height.max(1) as f32,
             ),
         }

@@ -89,8 +89,11 @@ fn a_gltf_texture_rewritten_reloads_the_scene_and_keeps_the_camera() {
     let material = r#"{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0}}"#;
     let gltf = GltfQuad::new(material).image("albedo.png", uniform(4, 4, [200, 40, 40, 255])).write(&dir);
     let state = lookdev::state::EditorState::new(Some(&gltf.display().to_string())).unwrap();
-    let mut harness =
-        lookdev_tests::editor::editor_on(state, Vec2::new(1200.0, 800.0), &lookdev_tests::editor::state_dir("reload-gltf"));
+    let mut harness = lookdev_tests::editor::editor_on(
+        state,
+        Vec2::new(1200.0, 800.0),
+        &lookdev_tests::editor::state_dir("reload-gltf"),
+    );
     let (revision, camera) = (harness.state().state.scene_revision(), *harness.state().state.camera());
     let red = lookdev_tests::editor::mean_rgb(&lookdev_tests::editor::pixels(&harness));
     let mut png = Vec::new();

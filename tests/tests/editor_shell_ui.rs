@@ -113,6 +113,9 @@ fn the_dock_closes_reopens_moves_and_keeps_its_layout() {
     harness.run();
     let first = harness.state().state.scene.lights[0].name.clone();
     let before = harness.render().expect("the window renders");
+    // The list sits below the scene's other sections: scroll the tab to it first.
+    harness.get_all_by_label_contains(&format!("{first} ·")).next().expect("the first light is listed").scroll_to_me();
+    harness.run();
     harness.get_all_by_label_contains(&format!("{first} ·")).next().expect("the first light is listed").click();
     harness.run();
     assert_eq!(harness.state().state.selected_light, Some(0), "clicking a light selects it");

@@ -34,6 +34,8 @@ fn undo_name(h: &Harness<'_, EditorApp>) -> Option<String> {
 #[test]
 fn add_a_box_drag_its_handle_override_exposure_and_see_it_inside() {
     let mut harness = editor();
+    harness.get_by_label("Add box").scroll_to_me();
+    harness.run();
     harness.get_by_label("Add box").click();
     harness.run();
     assert_eq!(harness.state().state.selected_volume, Some(0), "the new box is selected");

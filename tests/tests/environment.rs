@@ -362,3 +362,24 @@ fn two_generated_gltf_models_under_an_hdri_and_the_sky_match_their_goldens() {
     assert!(lookdev_renderer::gpu::take_uncaptured_errors().is_empty());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The forward path lights with the environment as the deferred one does: the same
+/// picture within what the G-buffer's 8-bit material quantises (as tests/forward.rs).
+#[test]
+fn the_forward_path_lights_with_the_environment_as_the_deferred_path_does() {
+    let gpu = gpu();
+    let scene = spheres([material(0.8, 0.04, 0.4), material(0.1, 0.9, 0.85), material(0.5, 0.2, 0.1)]);
+    let camera = camera();
+    let mut look = LookSettings::default();
+    look.environment.source = EnvironmentSource::Sky;
+    let input = FrameInput { camera: &camera, look: &look, view: DebugView::Final };
+    let mut deferred = renderer(&gpu, &scene, W, H);
+    let a = deferred.render_rgba8(&input).unwrap();
+    let mut forward = renderer(&gpu, &scene, W, H);
+    forward.set_path(lookdev_renderer::RenderPath::Forward);
+    let b = forward.render_rgba8(&input).unwrap();
+    let worst = a.iter().zip(&b).map(|(x, y)| x.abs_diff(*y)).max().unwrap();
+    let over = a.chunks(4).zip(b.chunks(4)).filter(|(x, y)| x.iter().zip(*y).any(|(p, q)| p.abs_diff(*q) > 2)).count();
+    println!("forward vs deferred under the sky: largest difference {worst}/255, {over} pixels over 2/255");
+    assert!(worst <= 2, "{over} pixels differ by more than 2/255 (largest {worst})");
+}

@@ -7,7 +7,9 @@
 use std::io::Cursor;
 
 use anyhow::{Context, Result, anyhow};
-use exr::prelude::{SpecificChannels, WritableImage, f16};
+use exr::prelude::{
+    AnyChannel, AnyChannels, Blocks, Compression, Encoding, FlatSamples, Image, LineOrder, SmallVec, WritableImage, f16,
+};
 use lookdev_renderer::{DebugView, FrameInput, Renderer};
 use serde::{Deserialize, Serialize};
 
@@ -97,42 +99,45 @@ pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// RGBA values as EXR bytes with `depth` channels: one layer, run-length encoded in 64x64
-/// tiles (the `exr` crate's default, as `image` saves an EXR). Floats written as half are
-/// rounded to the nearest half (beyond its range, to infinity); halves written as float
-/// are exact.
+/// RGBA values as EXR bytes with `depth` channels: one layer, the channels planar,
+/// run-length encoded scan line by scan line in increasing order (lossless; a rendered
+/// frame's flat areas and constant alpha shrink to about a third, for less time than the
+/// `exr` crate's tiled default). Floats written as half are rounded to the nearest half
+/// (beyond its range, to infinity); halves written as float are exact.
 pub fn encode_exr(width: u32, height: u32, samples: &Samples, depth: ExrDepth) -> Result<Vec<u8>> {
-    let size = (width as usize, height as usize);
-    let texel = |values: &[f32], i: usize| [values[i * 4], values[i * 4 + 1], values[i * 4 + 2], values[i * 4 + 3]];
-    let bits = |values: &[u16], i: usize| [values[i * 4], values[i * 4 + 1], values[i * 4 + 2], values[i * 4 + 3]];
-    match (samples, depth) {
-        (Samples::F32(v), ExrDepth::Float) => exr_bytes(size, v.len(), |i| texel(v, i)),
-        (Samples::F32(v), ExrDepth::Half) => exr_bytes(size, v.len(), |i| texel(v, i).map(f16::from_f32)),
-        (Samples::F16(v), ExrDepth::Half) => exr_bytes(size, v.len(), |i| bits(v, i).map(f16::from_bits)),
-        (Samples::F16(v), ExrDepth::Float) => {
-            exr_bytes(size, v.len(), |i| bits(v, i).map(|b| f16::from_bits(b).to_f32()))
-        }
-    }
+    let values = match samples {
+        Samples::F32(v) => v.len(),
+        Samples::F16(v) => v.len(),
+    };
+    check_len(values / 4, width, height)?;
+    let [r, g, b, a] = match (samples, depth) {
+        (Samples::F32(v), ExrDepth::Float) => planes(v, |x| x).map(FlatSamples::F32),
+        (Samples::F32(v), ExrDepth::Half) => planes(v, f16::from_f32).map(FlatSamples::F16),
+        (Samples::F16(v), ExrDepth::Half) => planes(v, f16::from_bits).map(FlatSamples::F16),
+        (Samples::F16(v), ExrDepth::Float) => planes(v, |b| f16::from_bits(b).to_f32()).map(FlatSamples::F32),
+    };
+    let channels = [("R", r), ("G", g), ("B", b), ("A", a)].map(|(name, plane)| AnyChannel::new(name, plane));
+    let encoding =
+        Encoding { compression: Compression::RLE, blocks: Blocks::ScanLines, line_order: LineOrder::Increasing };
+    let image = Image::from_encoded_channels(
+        (width as usize, height as usize),
+        encoding,
+        AnyChannels::sort(SmallVec::from_vec(channels.into())),
+    );
+    let mut bytes = Cursor::new(Vec::new());
+    image.write().to_buffered(&mut bytes).map_err(|e| anyhow!("cannot encode the frame as EXR: {e}"))?;
+    Ok(bytes.into_inner())
 }
 
-/// The EXR of a `size` image whose texel `i` (row-major) is `texel(i)`, from `values`
-/// channel values.
-fn exr_bytes<T: exr::image::IntoSample>(
-    size: (usize, usize),
-    values: usize,
-    texel: impl Fn(usize) -> [T; 4] + Sync,
-) -> Result<Vec<u8>> {
-    check_len(values / 4, size.0 as u32, size.1 as u32)?;
-    let channels = SpecificChannels::rgba(|p: exr::math::Vec2<usize>| {
-        let [r, g, b, a] = texel(p.y() * size.0 + p.x());
-        (r, g, b, a)
-    });
-    let mut bytes = Cursor::new(Vec::new());
-    exr::prelude::Image::from_channels(size, channels)
-        .write()
-        .to_buffered(&mut bytes)
-        .map_err(|e| anyhow!("cannot encode the frame as EXR: {e}"))?;
-    Ok(bytes.into_inner())
+/// Interleaved RGBA `values` as four planes, each value converted.
+fn planes<S: Copy, T>(values: &[S], convert: impl Fn(S) -> T) -> [Vec<T>; 4] {
+    let mut planes: [Vec<T>; 4] = std::array::from_fn(|_| Vec::with_capacity(values.len() / 4));
+    for texel in values.chunks_exact(4) {
+        for (plane, &value) in planes.iter_mut().zip(texel) {
+            plane.push(convert(value));
+        }
+    }
+    planes
 }
 
 fn check_len(pixels: usize, width: u32, height: u32) -> Result<()> {
@@ -188,17 +193,12 @@ mod tests {
     }
 
     #[test]
-    fn float_exr_is_the_bytes_image_writes() {
+    fn float_exr_holds_the_values_and_png_is_the_bytes_image_writes() {
         let (width, height) = (40, 24);
         let rgba = values(width, height);
-        let mut expected = Cursor::new(Vec::new());
-        image::DynamicImage::ImageRgba32F(image::Rgba32FImage::from_raw(width, height, rgba.clone()).unwrap())
-            .write_to(&mut expected, image::ImageFormat::OpenExr)
-            .unwrap();
-        assert_eq!(
-            encode_exr(width, height, &Samples::F32(rgba.clone()), ExrDepth::Float).unwrap(),
-            expected.into_inner()
-        );
+        let exr = encode_exr(width, height, &Samples::F32(rgba.clone()), ExrDepth::Float).unwrap();
+        let decoded = image::load_from_memory_with_format(&exr, image::ImageFormat::OpenExr).unwrap();
+        assert_eq!(decoded.to_rgba32f().into_raw(), rgba);
         let bytes: Vec<u8> = (0..width * height * 4).map(|i| (i * 7 % 256) as u8).collect();
         let mut png = Cursor::new(Vec::new());
         image::RgbaImage::from_raw(width, height, bytes.clone())

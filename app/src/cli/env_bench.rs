@@ -150,6 +150,13 @@ fn format_in_turn(flat: &PassSamples, lit: &PassSamples) -> String {
     }
     let (a, b) = (flat.gpu_frame().median_ms, lit.gpu_frame().median_ms);
     let _ = writeln!(out, "{:<28} {a:>12.3} {b:>14.3}", "frame (GPU, sum of passes)");
-    let _ = writeln!(out, "environment / flat ambient: {:.3}x (goal at most 1.1x)", b / a.max(1e-9));
+    // Each round's two frames back to back: the machine's drift falls on both.
+    let ratios: Vec<f64> = lit.gpu_totals().iter().zip(flat.gpu_totals()).map(|(l, f)| l / f.max(1e-9)).collect();
+    let per_round = stats("", ratios).median_ms;
+    let _ = writeln!(
+        out,
+        "environment / flat ambient: {:.3}x the medians, {per_round:.3}x the median of the rounds' ratios (goal at most 1.1x)",
+        b / a.max(1e-9)
+    );
     out
 }

@@ -189,3 +189,58 @@ fn log_frame_written(n: u32) {
         eprintln!("lookdev: warning: cannot append to LOOKDEV_RENDER_LOG {}: {e}", PathBuf::from(&path).display());
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::frames::FrameFormat;
+
+    fn job(n: u32) -> FrameJob {
+        let camera = CameraRecord { position: [0.0; 3], orientation: [0.0, 0.0, 0.0, 1.0], fov_y_deg: 40.0 };
+        FrameJob {
+            file: FrameFormat::Png.file_name(n),
+            pixels: Pixels::Rgba8 { width: 4, height: 2, rgba: vec![n as u8; 32] },
+            shown: Shown { frame: n, time_s: n as f32 / 24.0, camera, keyed: Vec::new(), cut: None },
+        }
+    }
+
+    fn settings() -> RenderSettings {
+        RenderSettings { width: 4, height: 2, view: "final".into(), format: FrameFormat::Png, exr_depth: None }
+    }
+
+    #[test]
+    fn frames_are_written_then_recorded_in_the_order_sent() {
+        let dir = crate::temp_dir("frame-writer");
+        let mut writer = FrameWriter::start(&dir, &settings(), &indicatif::ProgressBar::hidden());
+        for n in [3, 1, 2] {
+            writer.send(job(n)).unwrap();
+        }
+        let written = writer.finish().unwrap();
+        assert_eq!(written.iter().map(|(r, _)| r.frame).collect::<Vec<_>>(), [3, 1, 2]);
+        let lines: Vec<FrameRecord> = std::fs::read_to_string(dir.join(frames::RECORD))
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        assert_eq!(lines, written.iter().map(|(r, _)| r.clone()).collect::<Vec<_>>(), "one line a frame, in order");
+        for (record, _) in &written {
+            let (bytes, sha256) = frames::file_digest(&dir.join(&record.file)).unwrap();
+            assert_eq!((bytes, sha256), (record.bytes, record.sha256.clone()), "the record is the file's");
+        }
+        assert!(written.windows(2).all(|w| w[0].1 <= w[1].1));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn a_writer_that_fails_says_why_and_records_nothing_after() {
+        let dir = crate::temp_dir("frame-writer-fails");
+        let missing = dir.join("missing");
+        let mut writer = FrameWriter::start(&missing, &settings(), &indicatif::ProgressBar::hidden());
+        // The first send is taken; the failure shows at a later send or at the end.
+        let sent: Result<()> = (0..3).try_for_each(|n| writer.send(job(n)));
+        let err = sent.and_then(|()| writer.finish().map(|_| ())).unwrap_err().to_string();
+        assert!(err.contains("missing") && err.contains("does not exist"), "{err}");
+        assert!(!missing.exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

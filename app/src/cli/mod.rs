@@ -320,7 +320,8 @@ pub struct BenchArgs {
     pub tiers: bool,
     /// Instead of one measurement, time the frames of `render --shot FILE --frames` (PNG,
     /// and EXR) against bench's untimed frame, at 1280x720 and 1920x1080 (or --size), in
-    /// rounds taken in turn; prints ms per frame and the ratios.
+    /// 8 rounds taken in turn of --frames frames each (3 keeps it to a few minutes on
+    /// lavapipe); prints ms per frame and the ratios.
     #[arg(long, value_name = "FILE.shot.ron")]
     pub throughput: Option<PathBuf>,
     /// Instead of one measurement, time what the editor does after a slider moves (a sun

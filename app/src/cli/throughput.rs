@@ -47,9 +47,16 @@ impl Row {
         median(self.rounds.iter().map(|r| r[i]).collect())
     }
 
-    /// The median over the rounds of measurement `i` against the round's untimed frame.
-    fn ratio(&self, i: usize) -> f64 {
-        median(self.rounds.iter().map(|r| r[i] / r[0]).collect())
+    /// Measurement `i` against the round's untimed frame, each round's.
+    fn ratios(&self, i: usize) -> Vec<f64> {
+        self.rounds.iter().map(|r| r[i] / r[0]).collect()
+    }
+
+    /// The median of [`Row::ratios`] and their range: `0.98 (0.91-1.04)`.
+    fn ratio_text(&self, i: usize) -> String {
+        let ratios = self.ratios(i);
+        let (low, high) = ratios.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &r| (l.min(r), h.max(r)));
+        format!("{:.2} ({low:.2}-{high:.2})", median(ratios))
     }
 }
 
@@ -67,36 +74,39 @@ pub fn bench_throughput(args: &BenchArgs, shot_path: &Path) -> Result<String> {
     let _ = std::fs::remove_dir_all(&scratch);
     let rows = rows?;
     super::gpu_errors("measuring the throughput")?;
+    Ok(table(shot_path, args.frames, &gpu.adapter_description(), &rows))
+}
+
+/// The report: per size the medians in ms and the median ratio, with the rounds' range.
+fn table(shot_path: &Path, frames: u32, adapter: &str, rows: &[Row]) -> String {
     let exr_depth = frames::ExrDepth::default_for(DebugView::Final).name();
     let mut out = format!(
-        "lookdev bench --throughput {}: {} frames a measurement, medians of {ROUNDS} rounds taken in turn, {}\n{:<10} {:>12} {:>12} {:>10} {:>12} {:>10}\n",
+        "lookdev bench --throughput {}: {frames} frames a measurement, medians of {ROUNDS} rounds taken in turn, {adapter}\n{:<10} {:>11} {:>9} {:>22} {:>12} {:>22}\n",
         shot_path.display(),
-        args.frames,
-        gpu.adapter_description(),
         "size",
         "untimed ms",
         "PNG ms",
-        "x untimed",
+        "x untimed (rounds)",
         format!("EXR {exr_depth} ms"),
-        "x untimed"
+        "x untimed (rounds)"
     );
-    for row in &rows {
+    for row in rows {
         out.push_str(&format!(
-            "{:<10} {:>12.1} {:>12.1} {:>10.2} {:>12.1} {:>10.2}\n",
+            "{:<10} {:>11.1} {:>9.1} {:>22} {:>12.1} {:>22}\n",
             format!("{}x{}", row.size.0, row.size.1),
             row.ms(0),
             row.ms(1),
-            row.ratio(1),
+            row.ratio_text(1),
             row.ms(2),
-            row.ratio(2)
+            row.ratio_text(2)
         ));
     }
     out.push_str(
         "untimed: bench's whole frame without timestamps (shadow maps redrawn) of the shot's first frame; \
          PNG, EXR: a frame of `render --shot --frames` in the steady state (rendered, read back, encoded on the \
-         writer thread, written atomically and recorded)\n",
+         writer thread, written atomically and recorded); x untimed: the median of the rounds' ratios (their range)\n",
     );
-    Ok(out)
+    out
 }
 
 /// [`ROUNDS`] rounds of the untimed frame, the PNG frames and the EXR frames at `size`.

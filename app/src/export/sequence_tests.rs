@@ -134,7 +134,10 @@ fn sequence_exports_round_trip_and_the_command_writes_them() {
     export_command(&sequence_args(Some(24.0))).unwrap();
     let read = from_ron_str(&std::fs::read_to_string(&out).unwrap(), "story.game.ron").unwrap();
     assert_eq!(read, read_sequence_export(&story_sequence(), Some(24.0)).unwrap().0);
-    assert_eq!((read.source.as_str(), read.format_version, read.shots.len()), ("story-sequence", crate::export::GAME_FORMAT_VERSION, 0));
+    assert_eq!(
+        (read.source.as_str(), read.format_version, read.shots.len()),
+        ("story-sequence", crate::export::GAME_FORMAT_VERSION, 0)
+    );
     assert_eq!(read.sequences[0].name, "story: three cuts");
     let msg = |a: ExportArgs| export_command(&a).unwrap_err().to_string();
     let shot = workspace().join("presets/story-side-push.shot.ron");

@@ -246,7 +246,8 @@ fn an_export_nests_as_deep_as_it_says_and_deeper_is_refused() {
     assert_eq!(nesting_depth(&text, MAX_NESTING), Ok(GAME_NESTING));
     let (export, _) = read_shot_export(&workspace().join("presets/story-dolly-rack-focus.shot.ron"), None).unwrap();
     assert_eq!(nesting_depth(&to_ron_string(&export), MAX_NESTING), Ok(GAME_NESTING - 3), "a shot export: 3 less");
-    let deep = text.replace(&format!("format_version: {GAME_FORMAT_VERSION}"), &format!("format_version: {}", "(".repeat(200)));
+    let deep = text
+        .replace(&format!("format_version: {GAME_FORMAT_VERSION}"), &format!("format_version: {}", "(".repeat(200)));
     let err = from_ron_str(&deep, "d.game.ron").unwrap_err().to_string();
     assert_eq!(err, "d.game.ron:4:148: nesting deeper than 128 levels; a game export needs at most 11");
 }

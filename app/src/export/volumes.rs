@@ -54,8 +54,15 @@ impl GameValue {
 #[serde(deny_unknown_fields)]
 pub enum GameShape {
     /// `rotation` is a unit quaternion (x, y, z, w) turning the box's axes into the world's.
-    Box { center: [f32; 3], half_extents_m: [f32; 3], rotation: [f32; 4] },
-    Sphere { center: [f32; 3], radius_m: f32 },
+    Box {
+        center: [f32; 3],
+        half_extents_m: [f32; 3],
+        rotation: [f32; 4],
+    },
+    Sphere {
+        center: [f32; 3],
+        radius_m: f32,
+    },
 }
 
 /// One volume.
@@ -84,7 +91,10 @@ pub struct GameVolumes {
 
 /// Every parameter of `look` by path.
 pub fn parameters(look: &LookSettings) -> BTreeMap<String, GameValue> {
-    LookSettings::params().iter().filter_map(|p| Some((p.path.to_string(), GameValue::of(&look.get(p.path)?)))).collect()
+    LookSettings::params()
+        .iter()
+        .filter_map(|p| Some((p.path.to_string(), GameValue::of(&look.get(p.path)?))))
+        .collect()
 }
 
 fn game_volume(v: &LookVolume) -> GameVolume {
@@ -196,7 +206,10 @@ mod tests {
         let back = from_ron_str(&to_ron_string(&export), "v.game.ron").unwrap();
         assert_eq!(back, export);
         let section = back.volumes.unwrap();
-        assert_eq!(section.volumes.iter().map(|v| v.name.as_str()).collect::<Vec<_>>(), ["warm corner", "cold doorway"]);
+        assert_eq!(
+            section.volumes.iter().map(|v| v.name.as_str()).collect::<Vec<_>>(),
+            ["warm corner", "cold doorway"]
+        );
         assert_eq!(section.global.len(), LookSettings::params().len());
         assert_eq!(section.volumes[1].overrides["grading.temperature"], GameValue::Number(-35.0));
     }
@@ -205,17 +218,25 @@ mod tests {
     /// (re-bless with LOOKDEV_BLESS=1 when the presets change).
     #[test]
     fn the_shipped_blend_check_is_lookdevs_blend() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets/exports/story-volumes.blend-check.ron");
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets/exports/story-volumes.blend-check.ron");
         let check = blend_check(&story(), &LookSettings::default(), 1000);
         let mut global = parameters(&LookSettings::default());
         global.retain(|path, _| check.samples[0].look.contains_key(path));
         let inside = check.samples.iter().filter(|s| s.look != global).count();
-        assert!(inside > 200 && inside < 900, "the positions reach in and out of the volumes ({inside} of 1000 blended)");
+        assert!(
+            inside > 200 && inside < 900,
+            "the positions reach in and out of the volumes ({inside} of 1000 blended)"
+        );
         let config = ron::ser::PrettyConfig::new().depth_limit(3);
         let text = ron::ser::to_string_pretty(&check, config).unwrap() + "\n";
         if std::env::var_os("LOOKDEV_BLESS").is_some_and(|v| v == "1") {
             std::fs::write(&path, &text).unwrap();
         }
-        assert!(std::fs::read_to_string(&path).ok() == Some(text), "{} is stale: re-bless with LOOKDEV_BLESS=1", path.display());
+        assert!(
+            std::fs::read_to_string(&path).ok() == Some(text),
+            "{} is stale: re-bless with LOOKDEV_BLESS=1",
+            path.display()
+        );
     }
 }

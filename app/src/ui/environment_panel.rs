@@ -47,7 +47,9 @@ type Answer = Arc<Mutex<Option<Option<PathBuf>>>>;
 fn file_row(ui: &mut egui::Ui, file: &mut String, look_dir: Option<&Path>) -> bool {
     let text_id = egui::Id::unique("lookdev environment file text");
     let answer_id = egui::Id::unique("lookdev environment file dialog");
-    let mut text = ui.data(|d| d.get_temp::<String>(text_id)).unwrap_or_else(|| file.clone());
+    // The text being typed, and whether the field had the focus last frame: leaving it
+    // (Enter, a click elsewhere) applies the text.
+    let (mut text, mut editing) = ui.data(|d| d.get_temp::<(String, bool)>(text_id)).unwrap_or((file.clone(), false));
     let mut changed = false;
     ui.horizontal(|ui| {
         let label = ui.label(FILE_FIELD_LABEL);
@@ -55,11 +57,15 @@ fn file_row(ui: &mut egui::Ui, file: &mut String, look_dir: Option<&Path>) -> bo
             .add(egui::TextEdit::singleline(&mut text).hint_text("studio.hdr").desired_width(170.0))
             .labelled_by(label.id)
             .on_hover_text("An equirectangular .hdr or .exr panorama, relative to the look file (Enter applies)");
-        if edit.lost_focus() && text.trim() != file.trim() {
-            *file = text.trim().to_string();
-            changed = true;
-        }
-        if !edit.has_focus() {
+        if edit.has_focus() {
+            editing = true;
+        } else if editing {
+            editing = false;
+            if text.trim() != file.trim() {
+                *file = text.trim().to_string();
+                changed = true;
+            }
+        } else {
             text = file.clone();
         }
         let native = std::env::var_os("LOOKDEV_NO_NATIVE_DIALOGS").is_none();
@@ -77,7 +83,7 @@ fn file_row(ui: &mut egui::Ui, file: &mut String, look_dir: Option<&Path>) -> bo
             changed = true;
         }
     }
-    ui.data_mut(|d| d.insert_temp(text_id, text));
+    ui.data_mut(|d| d.insert_temp(text_id, (text, editing)));
     changed
 }
 

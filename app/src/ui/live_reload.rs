@@ -71,7 +71,10 @@ impl FileUi {
                 self.live.reloads += 1;
                 state.sync_shown();
                 state.mark_changed();
-                self.say(StatusKind::Info, format!("Reloaded {}: it changed on disk (undo goes back).", path.display()));
+                self.say(
+                    StatusKind::Info,
+                    format!("Reloaded {}: it changed on disk (undo goes back).", path.display()),
+                );
             }
             Ok(false) => {}
             Err(e) => self.say(

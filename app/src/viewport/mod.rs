@@ -286,7 +286,11 @@ impl Viewport {
         if self.rendered == Some(want) && !state.profiling.measure_now && !wipe_stale {
             if std::mem::take(&mut self.warm_views_pending) {
                 // Idle, with the picture up to date: the output shows the same view after.
-                self.renderer.warm_views(&FrameInput { camera: state.camera(), look: state.rendered_look(), view: state.view });
+                self.renderer.warm_views(&FrameInput {
+                    camera: state.camera(),
+                    look: state.rendered_look(),
+                    view: state.view,
+                });
                 let _ = self.renderer.device().poll(wgpu::PollType::wait_indefinitely());
             }
             return false;
@@ -325,8 +329,10 @@ impl Viewport {
             let stage = resume.expect("resumed means a resume stage");
             self.renderer.render_from(stage, &FrameInput { camera: state.camera(), look: theirs, view: state.view });
             self.copy_output_to_wipe(render_state, size);
-            self.renderer
-                .render_from(stage, &FrameInput { camera: state.camera(), look: state.rendered_look(), view: state.view });
+            self.renderer.render_from(
+                stage,
+                &FrameInput { camera: state.camera(), look: state.rendered_look(), view: state.view },
+            );
         }
         if let Some(theirs) = wipe_look
             && let Some(w) = self.wipe.as_mut()

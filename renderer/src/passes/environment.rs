@@ -177,6 +177,8 @@ pub struct EnvironmentPass {
     recorded: Cell<bool>,
     /// How many prefilters were recorded.
     prefilters: Cell<u64>,
+    /// The maps light this frame ([`EnvironmentPass::prepare`] was asked for a source).
+    active: bool,
 }
 
 /// A 2D-array view of one mip of a cube texture's six faces (storage writes, textureLoad).
@@ -254,6 +256,7 @@ impl EnvironmentPass {
             brdf_ready: false,
             recorded: Cell::new(false),
             prefilters: Cell::new(0),
+            active: false,
         }
     }
 
@@ -309,6 +312,7 @@ impl EnvironmentPass {
             self.brdf_ready = true;
         }
         self.pending = None;
+        self.active = wanted.is_some();
         let Some(source) = wanted else { return Ok(false) };
         let allocated = self.maps.is_none();
         if allocated {
@@ -421,6 +425,11 @@ impl EnvironmentPass {
         drop(pass);
         self.recorded.set(true);
         self.prefilters.set(self.prefilters.get() + 1);
+    }
+
+    /// Whether the environment lights the frame being prepared and recorded.
+    pub fn active(&self) -> bool {
+        self.active
     }
 
     /// How many prefilters this pass has recorded (a test's and the bench's count).
