@@ -489,7 +489,9 @@ impl EditorState {
         }
         let shown = self.shown.0.clone();
         let diffs = shown.diff(&look);
-        if diffs.is_empty() {
+        // The environment's file is saved with the look but is no parameter (no diff row).
+        let file = (shown.environment.file != look.environment.file).then(|| look.environment.file.clone());
+        if diffs.is_empty() && file.is_none() {
             return false;
         }
         let changed = if self.playback.story_mode {
@@ -497,6 +499,9 @@ impl EditorState {
             let name = crate::document::look_change_name(&shown, &look);
             let (t, auto) = (self.shot_time_s(), self.playback.auto_key);
             self.session.edit(&name, |doc| {
+                if let Some(file) = file {
+                    doc.story_look.environment.file = file;
+                }
                 for d in &diffs {
                     let animated = doc.shot.track(d.param.path).is_some();
                     match d.theirs.as_f32() {

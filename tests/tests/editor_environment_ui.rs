@@ -30,14 +30,9 @@ fn typing_an_hdri_path_lights_the_viewport_with_it() {
         .get_by_role_and_label(Role::TextInput, lookdev::ui::environment_panel::FILE_FIELD_LABEL)
         .type_text(&bright.display().to_string());
     harness.run();
-    let node = harness.get_by_role_and_label(Role::TextInput, lookdev::ui::environment_panel::FILE_FIELD_LABEL);
-    eprintln!("DEBUG value {:?} focused {:?}", node.value(), node.is_focused());
     harness.key_press(Key::Enter);
-    for _ in 0..3 {
-        harness.run();
-        let node = harness.get_by_role_and_label(Role::TextInput, lookdev::ui::environment_panel::FILE_FIELD_LABEL);
-        eprintln!("DEBUG after enter: value {:?} focused {:?} file {:?}", node.value(), node.is_focused(), harness.state().state.look().environment.file);
-    }
+    harness.run();
+    harness.run();
     assert_eq!(harness.state().state.look().environment.file, bright.display().to_string());
     let lit = mean(&harness);
     assert!(lit > flat + 10.0, "the bright HDRI lights the room: {flat:.1} -> {lit:.1}");

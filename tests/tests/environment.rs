@@ -3,14 +3,18 @@
 //! for the GPU:
 //! - The white furnace: under a uniform environment of radiance 1 a white Lambertian sphere
 //!   reflects 1 (within 1 %), a rough and a smooth white metal 1 (within 3 %; the split sum
-//!   with multiple-scattering compensation).
+//!   with multiple-scattering compensation). The background is the environment, 1.
 //! - Rotation: turning the HDRI by 90° turns a bright patch's reflection in a mirror
-//!   sphere by 90° about the vertical.
-//! - The prefilter against the CPU: the specular levels against a quadrature of the GGX
-//!   lobe over the panorama ([`reference::environment::prefiltered_radiance`]), the
-//!   irradiance SH9 against the CPU projection ([`environment::sh`]).
-//! - Reuse: an intensity edit re-runs the lighting only and prefilters nothing; the default
-//!   look (no environment) allocates no maps.
+//!   sphere by 90° about the vertical (within 1°), its elevation unchanged.
+//! - The prefilter against the CPU: every specular level at 36 texels against a quadrature
+//!   of the GGX lobe over the panorama (`reference::environment::prefiltered_radiance`):
+//!   mean error within 1.5 %, worst within 4 %; the irradiance SH9 against the CPU
+//!   projection (`environment::sh`) within 1 %.
+//! - Reuse: an intensity edit re-runs the lighting only and prefilters nothing, with a
+//!   whole frame's pixels; the default look allocates no maps.
+//! - The forward path lights as the deferred one does (within 2/255).
+//! - Goldens of two glTF models the test writes (no sample models ship with lookdev)
+//!   under a studio HDRI file and the procedural sky.
 
 use std::sync::Arc;
 

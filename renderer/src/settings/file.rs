@@ -522,6 +522,34 @@ mod tests {
     }
 
     #[test]
+    fn the_environment_and_its_file_round_trip_and_a_version_4_look_keeps_the_flat_ambient() {
+        use crate::settings::EnvironmentSource;
+        let mut s = LookSettings::default();
+        s.environment.source = EnvironmentSource::Hdri;
+        s.environment.file = "hdri/studio hall.exr".into();
+        s.environment.rotation_deg = -90.0;
+        let text = s.to_ron_string();
+        assert!(text.contains("file: \"hdri/studio hall.exr\""), "{text}");
+        let loaded = LookSettings::parse(&text, "e.look.ron").unwrap();
+        assert_eq!(loaded.value, s);
+        assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+        // A version-4 look (no environment section) migrates without a word to the flat ambient.
+        let old: String = default_text()
+            .replace("version: 5", "version: 4")
+            .split("    environment: (")
+            .enumerate()
+            .map(|(i, part)| if i == 0 { part.to_string() } else { part.split_once("    ),\n").unwrap().1.to_string() })
+            .collect();
+        let loaded = LookSettings::parse(&old, "old.look.ron").unwrap();
+        assert_eq!(loaded.migrated_from, Some(4));
+        assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+        assert_eq!(loaded.value.environment.source, EnvironmentSource::Flat);
+        // A typo in the new section is named.
+        let msg = LookSettings::from_ron_str(&text.replace("background_blur", "backgroud_blur"), "t").unwrap_err();
+        assert!(msg.to_string().contains("did you mean `background_blur`?"), "{msg}");
+    }
+
+    #[test]
     fn unknown_field_names_the_nearest_with_position() {
         let text = default_text().replace("focal_depth_m:", "foacl_depth_m:");
         let line = line_of(&text, "foacl_depth_m:");
