@@ -94,7 +94,9 @@ fn a_background_render_leaves_the_editor_usable_and_gives_the_command_lines_fram
     let out = dir.join("renders/done");
     open_render_dialog(&mut harness, (44, 51), &out, false);
     harness.get_by_role_and_label(Role::Button, "Render").click();
-    harness.run();
+    // Steps, not run(): a running render keeps the editor repainting (its progress).
+    harness.step();
+    harness.step();
     assert!(harness.state().files.render.running(), "{:?}", harness.state().files.status);
 
     // The editor keeps working: an edit is made and drawn while the render runs.
@@ -123,7 +125,9 @@ fn cancel_stops_after_the_frame_in_flight_and_resume_completes_the_folder() {
     let out = dir.join("renders/cancelled");
     open_render_dialog(&mut harness, (0, 11), &out, false);
     harness.get_by_role_and_label(Role::Button, "Render").click();
-    harness.run();
+    // Steps, not run(): a running render keeps the editor repainting (its progress).
+    harness.step();
+    harness.step();
     let start = Instant::now();
     while lookdev::cli::frames::read_records(&out).is_empty() {
         assert!(start.elapsed() < Duration::from_secs(120), "no frame came");
@@ -131,7 +135,8 @@ fn cancel_stops_after_the_frame_in_flight_and_resume_completes_the_folder() {
         std::thread::sleep(Duration::from_millis(20));
     }
     harness.get_by_label("Cancel render").click();
-    harness.run();
+    harness.step();
+    harness.step();
     let status = wait_for_render(&mut harness, Duration::from_secs(120));
     let done = lookdev::cli::frames::read_records(&out).len();
     println!("cancelled: {status}");
@@ -143,7 +148,9 @@ fn cancel_stops_after_the_frame_in_flight_and_resume_completes_the_folder() {
     let kept: Vec<_> = frame_files(&out);
     open_render_dialog(&mut harness, (0, 11), &out, true);
     harness.get_by_role_and_label(Role::Button, "Render").click();
-    harness.run();
+    // Steps, not run(): a running render keeps the editor repainting (its progress).
+    harness.step();
+    harness.step();
     let status = wait_for_render(&mut harness, Duration::from_secs(240));
     assert!(status.starts_with("Rendered 12 frames"), "{status}");
     let all = frame_files(&out);
