@@ -139,3 +139,31 @@ pub fn cost_bars(harness: &Harness<'_, EditorApp>, title: &str) -> Vec<String> {
 pub fn cost_figures(harness: &Harness<'_, EditorApp>, title: &str) -> Vec<f64> {
     cost_bars(harness, title).iter().filter_map(|v| v.strip_suffix(" ms")?.trim().parse().ok()).collect()
 }
+
+/// The shipped sequence's files: the sequence first, then its shots and looks.
+pub const SEQUENCE_FILES: [&str; 5] = [
+    "story-sequence.sequence.ron",
+    "story-dolly-rack-focus.shot.ron",
+    "story-side-push.shot.ron",
+    "story-closeup.look.ron",
+    "warm-dusk.look.ron",
+];
+
+/// The shipped sequence and its files, copied into a fresh folder (saving writes them).
+pub fn sequence_folder(name: &str) -> std::path::PathBuf {
+    let dir = crate::temp_dir(name);
+    let presets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets");
+    for file in SEQUENCE_FILES {
+        std::fs::copy(presets.join(file), dir.join(file)).unwrap();
+    }
+    dir
+}
+
+/// The editor on the story scene with the copied sequence in `dir` open (its state in
+/// [`state_dir`]`(state)`).
+pub fn sequence_editor(dir: &Path, state: &str) -> Harness<'static, EditorApp> {
+    let mut editor_state = story();
+    lookdev::ui::sequence_menu::open_sequence(&mut editor_state, &dir.join(SEQUENCE_FILES[0]))
+        .expect("the sequence opens");
+    editor_on(editor_state, egui::Vec2::new(1400.0, 1000.0), &state_dir(state))
+}

@@ -10,33 +10,20 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use clap::Parser;
-use egui::{Role, Vec2};
+use egui::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use lookdev::editor::EditorApp;
 use lookdev_renderer::settings::ParamValue;
 
-const FILES: [&str; 5] = [
-    "story-sequence.sequence.ron",
-    "story-dolly-rack-focus.shot.ron",
-    "story-side-push.shot.ron",
-    "story-closeup.look.ron",
-    "warm-dusk.look.ron",
-];
+const FILES: [&str; 5] = lookdev_tests::editor::SEQUENCE_FILES;
 
 fn sequence_folder(name: &str) -> PathBuf {
-    let dir = lookdev_tests::temp_dir(name);
-    let presets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets");
-    for file in FILES {
-        std::fs::copy(presets.join(file), dir.join(file)).unwrap();
-    }
-    dir
+    lookdev_tests::editor::sequence_folder(name)
 }
 
 fn editor(dir: &Path) -> Harness<'static, EditorApp> {
-    let mut state = lookdev_tests::editor::story();
-    lookdev::ui::sequence_menu::open_sequence(&mut state, &dir.join(FILES[0])).expect("the sequence opens");
-    lookdev_tests::editor::editor_on(state, Vec2::new(1400.0, 1000.0), &lookdev_tests::editor::state_dir("render"))
+    lookdev_tests::editor::sequence_editor(dir, "render")
 }
 
 /// File > Render…, then the dialog set to frames `first..=last` at 128x72 into `out`.

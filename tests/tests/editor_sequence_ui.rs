@@ -20,28 +20,14 @@ use lookdev::timeline::shot::Shot;
 use lookdev_renderer::LookSettings;
 use lookdev_renderer::settings::ParamValue;
 
-const FILES: [&str; 5] = [
-    "story-sequence.sequence.ron",
-    "story-dolly-rack-focus.shot.ron",
-    "story-side-push.shot.ron",
-    "story-closeup.look.ron",
-    "warm-dusk.look.ron",
-];
+const FILES: [&str; 5] = lookdev_tests::editor::SEQUENCE_FILES;
 
-/// The shipped sequence and its files, copied into a fresh folder (saving writes them).
 fn sequence_folder(name: &str) -> PathBuf {
-    let dir = lookdev_tests::temp_dir(name);
-    let presets = Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets");
-    for file in FILES {
-        std::fs::copy(presets.join(file), dir.join(file)).unwrap();
-    }
-    dir
+    lookdev_tests::editor::sequence_folder(name)
 }
 
 fn editor(dir: &Path) -> Harness<'static, EditorApp> {
-    let mut state = lookdev_tests::editor::story();
-    lookdev::ui::sequence_menu::open_sequence(&mut state, &dir.join(FILES[0])).expect("the sequence opens");
-    lookdev_tests::editor::editor_on(state, Vec2::new(1400.0, 1000.0), &lookdev_tests::editor::state_dir("sequence"))
+    lookdev_tests::editor::sequence_editor(dir, "sequence")
 }
 
 fn sequence(h: &Harness<'_, EditorApp>) -> SequenceDoc {
