@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates every picture in screenshots/: each built-in scene (final and heatmap) and the
 # game scene at --props 300 --lights 128 through `lookdev render`, a contact sheet of the
-# shipped story shot and of the shipped sequence, and the editor window under Xvfb in its default docked layout (the
+# shipped story shot and of the shipped sequence, the DamagedHelmet under three environments,
+# the story room through the example creative LUT, and the editor window under Xvfb in its default docked layout (the
 # game scene as it opens, with the Stats tab; the story scene after the depth-of-field
 # "lock once" focus tool was used on the torus; the File menu; the compare panel with its
 # A/B wipe; story mode with the timeline and the curve view; the Log tab after an F12
@@ -50,6 +51,28 @@ fi
 # blend band over the staircase; the cold doorway (green) lies behind the camera's edge.
 "$bin" render --scene story --volumes presets/story.volumes.ron --view volumes --size 1280x720 --out screenshots/story-volumes.png
 echo screenshots/story-volumes.png
+
+# Image-based lighting: the DamagedHelmet (assets/models/) under the flat ambient, the
+# synthetic studio HDRI (`lookdev hdri studio`) and the procedural sky, side by side.
+envs="$(mktemp -d)"
+"$bin" hdri studio --out "$envs/studio.hdr"
+for env in none "$envs/studio.hdr" sky; do
+  "$bin" render --scene assets/models/DamagedHelmet.glb --look presets/asset-review.look.ron --eye 0.6,0.3,3.0 \
+    --target 0,0,0 --size 512x512 --environment "$env" --out "$envs/helmet-$(basename "$env" .hdr).png"
+done
+if command -v convert >/dev/null; then
+  convert "$envs"/helmet-none.png "$envs"/helmet-studio.png "$envs"/helmet-sky.png +append screenshots/helmet-environments.png
+  echo screenshots/helmet-environments.png
+fi
+# The creative LUT: the story room graded as the default look, and through
+# presets/luts/teal-orange.cube (grading.lut_file) beside it.
+sed 's|lut_file: ""|lut_file: "'"$PWD"'/presets/luts/teal-orange.cube"|' presets/default.look.ron >"$envs/lut.look.ron"
+"$bin" render --scene story --size 640x360 --out "$envs/story-plain.png"
+"$bin" render --scene story --size 640x360 --look "$envs/lut.look.ron" --out "$envs/story-lut.png"
+if command -v convert >/dev/null; then
+  convert "$envs/story-plain.png" "$envs/story-lut.png" +append screenshots/story-creative-lut.png
+  echo screenshots/story-creative-lut.png
+fi
 
 if ! command -v xvfb-run >/dev/null || ! command -v import >/dev/null || ! command -v xdotool >/dev/null; then
   echo "skipping the editor screenshots: install xvfb, xdotool and imagemagick" >&2

@@ -237,8 +237,10 @@ impl EditorApp {
             files::write_atomic_with(&png, false, |tmp| {
                 image.save_with_format(tmp, image::ImageFormat::Png).map_err(anyhow::Error::from)
             })?;
-            let text = self.state.look().to_ron_string();
-            files::write_atomic(&look, text.as_bytes())
+            // Beside the picture, the look names its files (the HDRI) from there.
+            let mut saved = self.state.look().clone();
+            saved.rebase_files(crate::ui::environment_panel::look_file(&self.state), &look);
+            files::write_atomic(&look, saved.to_ron_string().as_bytes())
         });
         match result {
             Ok(()) => {
@@ -312,6 +314,12 @@ impl EditorApp {
     /// The viewport's last rendered picture as sRGB RGBA8 (top row first), with its size.
     pub fn viewport_pixels(&self) -> Option<Vec<u8>> {
         self.viewport.pixels()
+    }
+
+    /// The lines the viewport shows over the picture about the look's files (an HDRI or a
+    /// creative LUT that could not be read, or what was repaired).
+    pub fn viewport_messages(&self) -> Vec<String> {
+        self.viewport.file_messages()
     }
 
     /// Look B's picture while the compare panel's A/B wipe is shown (sRGB RGBA8).

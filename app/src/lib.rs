@@ -10,6 +10,7 @@ pub mod document;
 pub mod editor;
 pub mod export;
 pub mod import_shot;
+pub mod look_files;
 pub mod render_job;
 pub mod scene_loading;
 pub mod state;

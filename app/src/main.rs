@@ -61,6 +61,7 @@ fn main() {
         Some(Command::Export(export)) => lookdev::export::export_command(export),
         Some(Command::Farm(farm)) => cli::farm::farm(farm).map(|text| print!("{text}")),
         Some(Command::LookAt(args)) => cli::look_at::look_at(args),
+        Some(Command::Hdri(args)) => cli::hdri::write_hdri(args).map(|text| print!("{text}")),
         Some(Command::Turntable(turntable)) => cli::turntable::turntable(turntable).map(|text| print!("{text}")),
         Some(Command::ImportShot(import)) => {
             lookdev::import_shot::import_shot_command(import).map(|line| print!("{line}"))

@@ -489,9 +489,11 @@ impl EditorState {
         }
         let shown = self.shown.0.clone();
         let diffs = shown.diff(&look);
-        // The environment's file is saved with the look but is no parameter (no diff row).
-        let file = (shown.environment.file != look.environment.file).then(|| look.environment.file.clone());
-        if diffs.is_empty() && file.is_none() {
+        // The files a look names (the HDRI, the creative LUT) are saved with it but are no
+        // parameters (no diff row): each one edited is copied as it is.
+        let files: Vec<(&'static str, String)> =
+            look.file_fields().into_iter().zip(shown.file_fields()).filter(|(a, b)| a.1 != b.1).map(|(a, _)| a).collect();
+        if diffs.is_empty() && files.is_empty() {
             return false;
         }
         let changed = if self.playback.story_mode {
@@ -499,8 +501,10 @@ impl EditorState {
             let name = crate::document::look_change_name(&shown, &look);
             let (t, auto) = (self.shot_time_s(), self.playback.auto_key);
             self.session.edit(&name, |doc| {
-                if let Some(file) = file {
-                    doc.story_look.environment.file = file;
+                for (path, file) in &files {
+                    if let Some((_, field)) = doc.story_look.file_fields_mut().into_iter().find(|(p, _)| p == path) {
+                        *field = file.clone();
+                    }
                 }
                 for d in &diffs {
                     let animated = doc.shot.track(d.param.path).is_some();

@@ -11,11 +11,14 @@
 //! 3. A report is only a change when the file's content differs from what the editor last
 //!    read or wrote there ([`Watcher::remember`]): lookdev's own saves never trigger a
 //!    reload, nor does a `touch`.
-//! 4. The watcher thread wakes the UI (`wake`) so that an idle editor notices.
+//! 4. The watcher thread wakes the UI (`wake`) so that an idle editor notices, and only for
+//!    an event naming a followed file ([`followed_paths`]): other files written into the
+//!    same folders (renders, logs, an exporter's temporary files) cost no repaint.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, channel};
+use std::sync::{Arc, RwLock};
 use std::time::{Duration, Instant};
 
 use notify::Watcher as _;
@@ -39,6 +42,17 @@ impl FilterAccess for notify::Result<notify::Event> {
     }
 }
 
+/// The paths of `event` that are followed files (`followed` holds them as [`key`] makes
+/// them): empty for an event about other files of a watched folder. A rename names both
+/// ends, so a temporary file renamed onto a followed file counts; an event that says events
+/// were lost (a rescan) counts for every followed file.
+pub fn followed_paths(event: &notify::Event, followed: &BTreeSet<PathBuf>) -> Vec<PathBuf> {
+    if event.need_rescan() {
+        return followed.iter().cloned().collect();
+    }
+    event.paths.iter().map(|p| key(p)).filter(|p| followed.contains(p)).collect()
+}
+
 /// How long a file must stay quiet after its last event before it is reported.
 pub const SETTLE: Duration = Duration::from_millis(150);
 
@@ -55,6 +69,8 @@ pub struct Watcher {
     pending: BTreeMap<PathBuf, Instant>,
     /// Why watching is off, when it is (one sentence).
     pub error: Option<String>,
+    /// The files followed, as the watcher thread filters its events by them.
+    followed: Arc<RwLock<BTreeSet<PathBuf>>>,
 }
 
 fn digest(path: &Path) -> Option<[u8; 32]> {
@@ -70,20 +86,36 @@ impl Watcher {
     /// A watcher whose thread calls `wake` after each event it queues.
     pub fn new(wake: impl Fn() + Send + 'static) -> Watcher {
         let (tx, events) = channel();
+        let followed: Arc<RwLock<BTreeSet<PathBuf>>> = Arc::default();
+        let filter = followed.clone();
         let handler = move |result: notify::Result<notify::Event>| {
             // Reading a file (the digest below among others) is no change.
-            if let Some(event) = result.filter_access() {
-                for path in event.paths {
-                    let _ = tx.send(path);
-                }
-                wake();
+            let Some(event) = result.filter_access() else { return };
+            let paths = match filter.read() {
+                Ok(followed) => followed_paths(&event, &followed),
+                Err(_) => return,
+            };
+            if paths.is_empty() {
+                return;
             }
+            for path in paths {
+                let _ = tx.send(path);
+            }
+            wake();
         };
         let (inner, error) = match notify::recommended_watcher(handler) {
             Ok(w) => (Some(w), None),
             Err(e) => (None, Some(format!("files are not watched for changes: {e}"))),
         };
-        Watcher { inner, events, folders: BTreeSet::new(), files: BTreeMap::new(), pending: BTreeMap::new(), error }
+        Watcher {
+            inner,
+            events,
+            folders: BTreeSet::new(),
+            files: BTreeMap::new(),
+            pending: BTreeMap::new(),
+            error,
+            followed,
+        }
     }
 
     /// Follow exactly `paths` from now on (their content as it is now is the known one,
@@ -97,6 +129,9 @@ impl Watcher {
             }
         }
         let folders: BTreeSet<PathBuf> = wanted.iter().filter_map(|p| p.parent().map(Path::to_path_buf)).collect();
+        if let Ok(mut followed) = self.followed.write() {
+            followed.clone_from(&wanted);
+        }
         let Some(inner) = self.inner.as_mut() else { return };
         for gone in self.folders.difference(&folders) {
             let _ = inner.unwatch(gone);
@@ -162,6 +197,63 @@ mod tests {
             }
             std::thread::sleep(Duration::from_millis(20));
         }
+    }
+
+    fn event(kind: notify::EventKind, paths: &[&Path]) -> notify::Event {
+        paths.iter().fold(notify::Event::new(kind), |e, p| e.add_path(p.to_path_buf()))
+    }
+
+    #[test]
+    fn only_events_naming_a_followed_file_count() {
+        use notify::event::{CreateKind, DataChange, EventKind, Flag, ModifyKind, RenameMode};
+        let dir = std::path::absolute(Path::new("watched-folder")).unwrap();
+        let (look, buffer) = (dir.join("a.look.ron"), dir.join("scene.bin"));
+        let followed: BTreeSet<PathBuf> = [key(&look), key(&buffer)].into();
+        let write = EventKind::Modify(ModifyKind::Data(DataChange::Any));
+        // Another file written into the same folder: nothing.
+        let other = dir.join("render-0001.exr");
+        assert!(followed_paths(&event(write, &[&other]), &followed).is_empty());
+        assert!(
+            followed_paths(&event(EventKind::Create(CreateKind::File), &[&dir.join(".tmp")]), &followed).is_empty()
+        );
+        // A followed file (the look, a scene's buffer) written: it.
+        assert_eq!(followed_paths(&event(write, &[&look]), &followed), [key(&look)]);
+        assert_eq!(followed_paths(&event(write, &[&buffer]), &followed), [key(&buffer)]);
+        // A temporary file renamed onto a followed one, as editors save: the followed end.
+        let tmp = dir.join(".a.look.ron.tmp");
+        let both = EventKind::Modify(ModifyKind::Name(RenameMode::Both));
+        assert_eq!(followed_paths(&event(both, &[&tmp, &look]), &followed), [key(&look)]);
+        let to = EventKind::Modify(ModifyKind::Name(RenameMode::To));
+        assert_eq!(followed_paths(&event(to, &[&look]), &followed), [key(&look)]);
+        // A rename of other files only: nothing.
+        assert!(followed_paths(&event(both, &[&tmp, &other]), &followed).is_empty());
+        // Lost events: every followed file is looked at again.
+        let rescan = notify::Event::new(EventKind::Other).set_flag(Flag::Rescan);
+        assert_eq!(followed_paths(&rescan, &followed).len(), 2);
+    }
+
+    #[test]
+    fn a_write_of_another_file_in_the_folder_does_not_wake_the_editor() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let dir = crate::temp_dir("watch-wake");
+        let file = dir.join("a.look.ron");
+        std::fs::write(&file, "one").unwrap();
+        let wakes = Arc::new(AtomicUsize::new(0));
+        let counter = wakes.clone();
+        let mut w = Watcher::new(move || {
+            counter.fetch_add(1, Ordering::SeqCst);
+        });
+        w.follow(std::slice::from_ref(&file));
+        for i in 0..5 {
+            std::fs::write(dir.join(format!("frame-{i}.png")), "x").unwrap();
+        }
+        std::thread::sleep(Duration::from_millis(400));
+        assert_eq!(wakes.load(Ordering::SeqCst), 0, "unrelated files woke the editor");
+        assert!(w.changed(Instant::now()).is_empty() && !w.waiting());
+        std::fs::write(&file, "two").unwrap();
+        assert_eq!(wait_for(&mut w, Duration::from_secs(2)), [key(&file)]);
+        assert!(wakes.load(Ordering::SeqCst) > 0, "the followed file woke it");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

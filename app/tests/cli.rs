@@ -361,6 +361,32 @@ fn diff_prints_what_differs_and_exits_1() {
 }
 
 #[test]
+fn diff_reports_a_different_hdri_file() {
+    use lookdev_renderer::LookSettings;
+    let dir = out_dir("diff-hdri");
+    std::fs::create_dir_all(dir.join("shots")).unwrap();
+    let write = |name: &str, file: &str| {
+        let mut look = LookSettings::default();
+        look.environment.source = lookdev_renderer::settings::EnvironmentSource::Hdri;
+        look.environment.file = file.into();
+        let path = dir.join(name);
+        std::fs::write(&path, look.to_ron_string()).unwrap();
+        path
+    };
+    let studio = write("studio.look.ron", "hdri/studio.hdr");
+    let night = write("night.look.ron", "hdri/night.hdr");
+    let out = lookdev().arg("diff").arg(&studio).arg(&night).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "only the HDRI differs, and that is a difference: {text}");
+    assert_eq!(text, "environment.file: \"hdri/studio.hdr\" -> \"hdri/night.hdr\"\n");
+    // The same HDRI named from another folder is the same look.
+    let moved = write("shots/studio.look.ron", "../hdri/studio.hdr");
+    let out = lookdev().arg("diff").arg(&studio).arg(&moved).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stdout));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn a_look_with_missing_fields_loads_with_warnings_and_typos_are_named() {
     let dir = out_dir("warnings");
     let text = std::fs::read_to_string(repo("presets/default.look.ron")).unwrap();

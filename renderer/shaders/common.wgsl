@@ -51,9 +51,13 @@ struct Tone {
     contrast: f32,
     // The tone curve: OP_* in tonemap_curves.wgsl.
     curve: u32,
-    _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
+    // The creative LUT (tonemap_curves.wgsl `creative_lut`): how much of it, 0 = off; its
+    // points per axis; its DOMAIN_MIN and 1 / (DOMAIN_MAX - DOMAIN_MIN).
+    lut_mix: f32,
+    lut_size: f32,
+    _pad0: f32,
+    lut_domain_min: vec4<f32>,
+    lut_domain_scale: vec4<f32>,
 };
 
 // Image-based lighting (uniforms.rs `EnvironmentUniform`, environment_read.wgsl).

@@ -278,7 +278,7 @@ fn linear_to_srgb(x: f32) -> f32 {
 // shape and at `band_strength` x falloff in the band; black on sky.
 fn volumes_picture(pixel: vec2<i32>, data: vec4<f32>) -> vec3<f32> {
     let sky = is_sky(textureLoad(gbuf_depth, pixel, 0).r);
-    let lit = tonemap_color(textureLoad(hdr_texture, pixel, 0).rgb);
+    let lit = tonemap_graded(textureLoad(hdr_texture, pixel, 0).rgb);
     let brightness = saturate(linear_to_srgb(dot(lit, vec3<f32>(0.2126, 0.7152, 0.0722))));
     let shown = i32(data.r);
     let hue = volumes.shapes[u32(max(shown, 0))].color.rgb * (0.5 + 0.5 * brightness);

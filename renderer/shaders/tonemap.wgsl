@@ -1,5 +1,5 @@
 // tonemap.wgsl — the tone-mapping pass: the HDR target through `tonemap_color`
-// (tonemap_curves.wgsl) into the sRGB output (the hardware encodes).
+// (tonemap_curves.wgsl, tonemap_lut.wgsl) into the sRGB output (the hardware encodes).
 
 @group(1) @binding(0) var hdr_texture: texture_2d<f32>;
 

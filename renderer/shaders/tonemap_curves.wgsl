@@ -1,5 +1,5 @@
 // tonemap_curves.wgsl — HDR to display: exposure, white balance, tone curve, then colour
-// grading (`tonemap_color`). The order and every formula match the CPU reference in
+// grading (`tonemap_graded`; tonemap_lut.wgsl's `tonemap_color` adds the creative LUT). The order and every formula match the CPU reference in
 // renderer/src/reference/tonemap.rs, which the tests compare against. Used by the tone-mapping
 // pass and by the depth-of-field composite when it writes the output directly.
 
@@ -54,8 +54,9 @@ override TONE_CONTRAST: bool = true;
 override TONE_GAMMA: bool = true;
 override TONE_WHITE_BALANCE: bool = true;
 override TONE_LIFT_GAIN: bool = true;
-
-fn tonemap_color(hdr: vec3<f32>) -> vec3<f32> {
+// Exposure, white balance, the tone curve and the grade: linear display RGB in [0, 1]
+// (tonemap_lut.wgsl's `tonemap_color` adds the creative LUT).
+fn tonemap_graded(hdr: vec3<f32>) -> vec3<f32> {
     var c = max(hdr, vec3<f32>(0.0)) * frame.tone.exposure_scale;
     if (TONE_WHITE_BALANCE) {
         c = vec3<f32>(dot(frame.tone.white_balance_row0.xyz, c), dot(frame.tone.white_balance_row1.xyz, c), dot(frame.tone.white_balance_row2.xyz, c));

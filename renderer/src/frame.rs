@@ -359,7 +359,7 @@ impl FramePasses {
             lights: passes::lights::LightsPass::new(device, layouts, shadow_read, depth_clamp)?,
             forward: passes::forward::ForwardPass::new(device, layouts, &shadow, targets)?,
             transparent: passes::transparent::TransparentPass::new(device, layouts, &shadow, scene)?,
-            tonemap: passes::tonemap::TonemapPass::new(device, layouts, targets::OUTPUT_FORMAT)?,
+            tonemap: passes::tonemap::TonemapPass::new(device, queue, layouts, targets::OUTPUT_FORMAT)?,
             screen: ScreenBindGroups::new(device, layouts, targets, &ssao, &dof, &debug),
             debug,
             frame_uniforms,
@@ -392,7 +392,7 @@ impl FramePasses {
 
         // 0. The frame uniforms every pass reads (the view and the Shadows, Ao, Tone blocks),
         //    and the switches they compile out of the specialised pipelines (switches.rs).
-        let uniforms = FrameUniforms::new(&FrameParams {
+        let mut uniforms = FrameUniforms::new(&FrameParams {
             camera: input.camera,
             width: s.targets.width,
             height: s.targets.height,
@@ -408,6 +408,7 @@ impl FramePasses {
             emissive_target: scene.emissive_target,
             environment: environment.is_some(),
         });
+        uniforms.tone.set_creative_lut(self.tonemap.creative_lut.lut().map(|lut| &**lut), look.grading.lut_mix);
         queue.write_buffer(&self.frame_uniforms, 0, bytemuck::bytes_of(&uniforms));
         let switches = s.specialise.then(|| ShaderSwitches::of(&uniforms, &look.ssao));
         let switches = switches.as_ref();
@@ -516,7 +517,7 @@ impl FramePasses {
         let dof = runs_dof(&input);
         let fused = dof && view.is_tonemapped() && !plan.raw_view_data;
         if dof && plan.runs(Stage::Dof) {
-            self.dof.record(ctx, fused.then_some(&targets.output.view));
+            self.dof.record(ctx, fused.then_some((&targets.output.view, self.tonemap.creative_lut.bind_group())));
         }
         // 7. The output: tone map + grade, or a debug view, or a debug view's raw values.
         if plan.raw_view_data {

@@ -9,6 +9,9 @@ pub struct Layouts {
     pub gbuffer_read: wgpu::BindGroupLayout,
     pub hdr_input: wgpu::BindGroupLayout,
     pub debug: wgpu::BindGroupLayout,
+    /// The tone map's creative 3D LUT (passes/tonemap.rs `CreativeLut`): the table and its
+    /// trilinear sampler, group 2 of the tone-map pass and the fused DoF composite.
+    pub creative_lut: wgpu::BindGroupLayout,
 }
 
 const VF: wgpu::ShaderStages = wgpu::ShaderStages::VERTEX_FRAGMENT;
@@ -128,6 +131,21 @@ impl Layouts {
                     entry(8, F, unfiltered_texture()),
                     // The look volumes' shapes (volume_shapes.rs `VolumeShapesUniform`).
                     entry(9, F, uniform_buffer()),
+                ],
+            ),
+            creative_lut: layout(
+                "creative lut",
+                &[
+                    entry(
+                        0,
+                        F,
+                        wgpu::BindingType::Texture {
+                            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                            view_dimension: wgpu::TextureViewDimension::D3,
+                            multisampled: false,
+                        },
+                    ),
+                    entry(1, F, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
                 ],
             ),
         }

@@ -8,6 +8,7 @@
 //! volumes -> transparencies -> depth of field -> tone map + grade into the sRGB output, or
 //! a debug view instead. Only the passes from the earliest stage an edit affects run again.
 
+pub mod cube_lut;
 pub mod environment;
 pub mod frame;
 pub mod gpu;
@@ -264,6 +265,27 @@ impl Renderer {
         if !same {
             self.held = None;
         }
+    }
+
+    /// The creative LUT a look with `grading.lut_file` grades with, read by
+    /// [`cube_lut::CubeLut::read`] from the file the look names (resolved with
+    /// [`settings::GradingSettings::resolved_lut_file`]); None: no LUT step (a look naming
+    /// one that could not be read renders without it). Kept until set again, and uploaded
+    /// only when it differs from the table held; a new one re-runs the tone map alone.
+    pub fn set_creative_lut(&mut self, lut: Option<std::sync::Arc<cube_lut::CubeLut>>) {
+        if self.passes.tonemap.creative_lut.set(&self.device, &self.queue, lut) {
+            self.held = None;
+        }
+    }
+
+    /// The creative LUT set by [`Renderer::set_creative_lut`].
+    pub fn creative_lut(&self) -> Option<&std::sync::Arc<cube_lut::CubeLut>> {
+        self.passes.tonemap.creative_lut.lut()
+    }
+
+    /// How many creative LUTs were uploaded (each new table once).
+    pub fn creative_lut_uploads(&self) -> u64 {
+        self.passes.tonemap.creative_lut.uploads()
     }
 
     /// The panorama set by [`Renderer::set_environment_image`].

@@ -10,6 +10,8 @@ pub const SCENE_DATA: &str = include_str!("../shaders/scene_data.wgsl");
 pub const GBUFFER_READ: &str = include_str!("../shaders/gbuffer_read.wgsl");
 pub const SHADOW_READ: &str = include_str!("../shaders/shadow_read.wgsl");
 pub const TONEMAP_CURVES: &str = include_str!("../shaders/tonemap_curves.wgsl");
+/// The creative LUT after the grade (`tonemap_color`), bound at group 2.
+const TONEMAP_LUT: &str = include_str!("../shaders/tonemap_lut.wgsl");
 /// The environment's conventions (cube faces, the equirectangular mapping, the SH basis,
 /// the procedural sky), shared by the prefilter and the passes that light with it.
 const ENVIRONMENT_SHARED: &str = include_str!("../shaders/environment_shared.wgsl");
@@ -120,9 +122,9 @@ pub const TRANSPARENT: Source = Source {
 pub const ENVIRONMENT: Source =
     Source { label: "environment", parts: &[ENVIRONMENT_SHARED, include_str!("../shaders/environment.wgsl")] };
 pub const DOF: Source =
-    Source { label: "dof", parts: &[DOF_SHARED, TONEMAP_CURVES, include_str!("../shaders/dof.wgsl")] };
+    Source { label: "dof", parts: &[DOF_SHARED, TONEMAP_CURVES, TONEMAP_LUT, include_str!("../shaders/dof.wgsl")] };
 pub const TONEMAP: Source =
-    Source { label: "tonemap", parts: &[TONEMAP_CURVES, include_str!("../shaders/tonemap.wgsl")] };
+    Source { label: "tonemap", parts: &[TONEMAP_CURVES, TONEMAP_LUT, include_str!("../shaders/tonemap.wgsl")] };
 pub const DEBUG_VIEW: Source = Source {
     label: "debug view",
     parts: &[
@@ -311,6 +313,10 @@ mod tests {
             ("exposure_scale", offset_of!(ToneUniform, exposure_scale)),
             ("white_point", offset_of!(ToneUniform, white_point)),
             ("saturation", offset_of!(ToneUniform, saturation)),
+            ("lut_mix", offset_of!(ToneUniform, lut_mix)),
+            ("lut_size", offset_of!(ToneUniform, lut_size)),
+            ("lut_domain_min", offset_of!(ToneUniform, lut_domain_min)),
+            ("lut_domain_scale", offset_of!(ToneUniform, lut_domain_scale)),
             ("contrast", offset_of!(ToneUniform, contrast)),
             ("curve", offset_of!(ToneUniform, curve)),
         ];

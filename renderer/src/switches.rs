@@ -53,6 +53,9 @@ pub struct ShaderSwitches {
     /// tonemap_curves.wgsl `TONE_LIFT_GAIN`: the lift and gain grade (`tone.lift` not 0 or
     /// `tone.gain` not 1).
     pub tone_lift_gain: bool,
+    /// tonemap_curves.wgsl `TONE_CREATIVE_LUT`: the creative LUT (`tone.lut_mix` above 0,
+    /// which it is only while the renderer holds a LUT).
+    pub tone_creative_lut: bool,
     /// ssao.wgsl `SSAO_FALLOFF_POWER`: the falloff's `pow` (exponent not 1).
     pub ssao_falloff_power: bool,
     /// gbuffer_read.wgsl `EMISSIVE_TARGET`: the G-buffer's emissive target is fetched
@@ -86,6 +89,7 @@ impl ShaderSwitches {
             tone_white_balance: [tone.white_balance_row0, tone.white_balance_row1, tone.white_balance_row2]
                 != [glam::Vec4::X, glam::Vec4::Y, glam::Vec4::Z],
             tone_lift_gain: tone.lift.truncate() != glam::Vec3::ZERO || tone.gain.truncate() != glam::Vec3::ONE,
+            tone_creative_lut: tone.lut_mix > 0.0,
             ssao_falloff_power: ssao.falloff_exponent != 1.0,
             emissive_target: !at_most(frame.emissive_target, 0.5),
             ssao_set_terms: [crate::DebugView::SsaoWide, crate::DebugView::SsaoTight]
@@ -96,7 +100,7 @@ impl ShaderSwitches {
     }
 
     /// The WGSL override names, in [`ShaderSwitches::constants`] order.
-    pub const NAMES: [&'static str; 15] = [
+    pub const NAMES: [&'static str; 16] = [
         "SUN_SHADOWS",
         "SUN_PCF_KERNEL",
         "SPOT_PCF_KERNEL",
@@ -108,6 +112,7 @@ impl ShaderSwitches {
         "TONE_GAMMA",
         "TONE_WHITE_BALANCE",
         "TONE_LIFT_GAIN",
+        "TONE_CREATIVE_LUT",
         "SSAO_FALLOFF_POWER",
         "EMISSIVE_TARGET",
         "SSAO_SET_TERMS",
@@ -115,7 +120,7 @@ impl ShaderSwitches {
     ];
 
     /// Every switch as (WGSL override name, value).
-    pub fn constants(&self) -> [(&'static str, i32); 15] {
+    pub fn constants(&self) -> [(&'static str, i32); 16] {
         let b = i32::from;
         let values = [
             b(self.sun_shadows),
@@ -129,6 +134,7 @@ impl ShaderSwitches {
             b(self.tone_gamma),
             b(self.tone_white_balance),
             b(self.tone_lift_gain),
+            b(self.tone_creative_lut),
             b(self.ssao_falloff_power),
             b(self.emissive_target),
             b(self.ssao_set_terms),

@@ -141,7 +141,16 @@ pub struct ToneUniform {
     pub saturation: f32,
     pub contrast: f32,
     pub curve: u32,
-    pub _pad: [u32; 3],
+    /// How much of the creative LUT is mixed in (`grading.lut_mix`); 0 when the renderer
+    /// holds none ([`ToneUniform::set_creative_lut`]).
+    pub lut_mix: f32,
+    /// The creative LUT's points per axis.
+    pub lut_size: f32,
+    pub _pad: f32,
+    /// The creative LUT's `DOMAIN_MIN` (xyz).
+    pub lut_domain_min: Vec4,
+    /// `1 / (DOMAIN_MAX - DOMAIN_MIN)` per channel (xyz).
+    pub lut_domain_scale: Vec4,
 }
 
 impl ToneUniform {
@@ -159,8 +168,26 @@ impl ToneUniform {
             saturation: grading.saturation,
             contrast: grading.contrast,
             curve: tone_operator_id(tonemap.operator),
-            _pad: [0; 3],
+            lut_mix: 0.0,
+            lut_size: 2.0,
+            _pad: 0.0,
+            lut_domain_min: Vec4::ZERO,
+            lut_domain_scale: Vec4::ONE,
         }
+    }
+
+    /// The creative LUT the tone map applies, with `mix` of it (None: none is held, and
+    /// the LUT step is off).
+    pub fn set_creative_lut(&mut self, lut: Option<&crate::cube_lut::CubeLut>, mix: f32) {
+        let Some(lut) = lut else {
+            self.lut_mix = 0.0;
+            return;
+        };
+        self.lut_mix = mix.clamp(0.0, 1.0);
+        self.lut_size = lut.size as f32;
+        self.lut_domain_min = Vec3::from(lut.domain_min).extend(0.0);
+        self.lut_domain_scale =
+            Vec3::from(std::array::from_fn::<f32, 3, _>(|c| 1.0 / (lut.domain_max[c] - lut.domain_min[c]))).extend(0.0);
     }
 }
 

@@ -2,7 +2,8 @@
 //! `EditorApp`: Save As and Open through the File menu with a typed path, the dirty marker
 //! in the title, undo of a camera drag by name, a failed Save As that keeps the document,
 //! the recovery offer after a crash, and the compare panel (take theirs as one undo step,
-//! the A/B wipe showing A left and B right of the line).
+//! the A/B wipe showing A left and B right of the line), and a look saved to another folder
+//! that still names its HDRI from there.
 //!
 //! A missing graphics adapter fails the test with what to install; it is never skipped.
 
@@ -295,5 +296,58 @@ fn an_opened_look_is_not_dirtied_by_drawing_it() {
     }
     assert!(!harness.state().state.session.is_dirty(), "{}", title(&harness));
     assert!(!title(&harness).contains('*'), "{}", title(&harness));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Save As into another folder rewrites the look's relative HDRI path so that it names the
+/// same file from there: the saved file, the editor after saving, and an editor opening the
+/// saved file from its new folder all light the scene with it.
+#[test]
+fn save_as_to_another_folder_keeps_the_looks_hdri() {
+    use lookdev_renderer::environment::{Panorama, hdri};
+    use lookdev_renderer::settings::EnvironmentSource;
+    let dir = lookdev_tests::temp_dir("doc-ui-save-as-hdri");
+    let (looks, other) = (dir.join("looks"), dir.join("other"));
+    std::fs::create_dir_all(looks.join("hdri")).unwrap();
+    std::fs::create_dir_all(&other).unwrap();
+    let bright = looks.join("hdri/bright.hdr");
+    std::fs::write(&bright, hdri::encode_hdr(&Panorama::uniform(64, 32, [6.0; 3]))).unwrap();
+    let mut look = LookSettings::default();
+    look.environment.source = EnvironmentSource::Hdri;
+    look.environment.file = "hdri/bright.hdr".into();
+    let from = looks.join("lit.look.ron");
+    std::fs::write(&from, look.to_ron_string()).unwrap();
+    let mean = |h: &Harness<'_, EditorApp>| lookdev_tests::editor::mean_rgb(&h.state().viewport_pixels().unwrap());
+
+    let mut harness = editor(&dir.join("state"));
+    let flat = mean(&harness);
+    click_menu(&mut harness, "File", "Open…");
+    type_path(&mut harness, &from);
+    let lit = mean(&harness);
+    assert!(lit > flat + 10.0, "the look's HDRI lights the room: {flat:.1} -> {lit:.1}");
+
+    let to = other.join("moved.look.ron");
+    click_menu(&mut harness, "File", "Save As…");
+    type_path(&mut harness, &to);
+    assert!(harness.state().files.dialog.is_none(), "saved: {:?}", harness.state().files.status);
+    let saved = LookSettings::load(&to).unwrap();
+    assert_eq!(saved.environment.file, "../looks/hdri/bright.hdr", "relative to the new folder");
+    assert_eq!(
+        saved.environment.resolved_file(Some(&to)).unwrap().canonicalize().unwrap(),
+        bright.canonicalize().unwrap()
+    );
+    assert_eq!(LookSettings::load(&from).unwrap().environment.file, "hdri/bright.hdr", "the old file is kept");
+    harness.run();
+    assert!((mean(&harness) - lit).abs() < 1.0, "still lit by it after saving: {lit:.1} vs {:.1}", mean(&harness));
+    assert!(!title(&harness).contains('*'), "{}", title(&harness));
+    drop(harness);
+
+    // Opened from its new folder, the look finds the same HDRI.
+    let mut reopened = editor(&dir.join("state-2"));
+    click_menu(&mut reopened, "File", "Open…");
+    type_path(&mut reopened, &to);
+    assert_eq!(reopened.state().state.session.file.path.as_deref(), Some(to.as_path()));
+    let relit = mean(&reopened);
+    assert!((relit - lit).abs() < 1.0, "reopened from the new folder, lit as before: {lit:.1} vs {relit:.1}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

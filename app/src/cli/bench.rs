@@ -76,10 +76,10 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         files::check_writable(path)?;
     }
     let view = super::render::view_named(&args.view)?;
-    let Setup { scene, look, camera, load_s, environment, .. } = setup(&args.scene, None)?;
+    let Setup { scene, look, camera, load_s, files, .. } = setup(&args.scene, None)?;
     let upload = std::time::Instant::now();
     let (gpu, mut renderer) = headless_renderer(&scene, args.scene.output_size(&scene), &args.scene)?;
-    renderer.set_environment_image(environment);
+    files.give(&mut renderer, &look, None);
     let upload_s = upload.elapsed().as_secs_f64();
     require_timestamps(&gpu, &renderer)?;
     renderer.set_profiling(true);
@@ -128,7 +128,7 @@ pub fn bench_interactive(args: &BenchArgs) -> Result<String> {
     let setup = setup(&args.scene, None)?;
     let (width, height) = args.scene.output_size(&setup.scene);
     let (gpu, mut renderer) = headless_renderer(&setup.scene, (width, height), &args.scene)?;
-    renderer.set_environment_image(setup.environment.clone());
+    setup.files.give(&mut renderer, &setup.look, None);
     let mut rows = Vec::new();
     let bar = progress_bar(2 * u64::from(args.frames + 2), "slider steps (full size, then half)");
     for (name, scale) in [("render scale 100 %", 1.0f32), ("interactive scale 50 %", 0.5)] {
@@ -189,7 +189,7 @@ pub fn bench_views(args: &BenchArgs) -> Result<String> {
     check_frames(args.frames)?;
     let setup = setup(&args.scene, None)?;
     let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
-    renderer.set_environment_image(setup.environment.clone());
+    setup.files.give(&mut renderer, &setup.look, None);
     require_timestamps(&gpu, &renderer)?;
     renderer.set_profiling(true);
     // As the editor does while it starts.
@@ -306,7 +306,7 @@ pub fn bench_tiers(args: &BenchArgs) -> Result<String> {
     check_frames(args.frames)?;
     let setup = setup(&args.scene, None)?;
     let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
-    renderer.set_environment_image(setup.environment.clone());
+    setup.files.give(&mut renderer, &setup.look, None);
     require_timestamps(&gpu, &renderer)?;
     renderer.set_profiling(true);
     let mut rows = Vec::new();

@@ -29,7 +29,7 @@ pub fn bench_environment(args: &BenchArgs) -> Result<String> {
     let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
     require_timestamps(&gpu, &renderer)?;
     let mut lit = setup.look.clone();
-    let (image, what) = match (lit.environment.source, setup.environment.clone()) {
+    let (image, what) = match (lit.environment.source, setup.files.hdri(&setup.look, None)) {
         (EnvironmentSource::Flat, _) | (EnvironmentSource::Hdri, None) => {
             lit.environment.source = EnvironmentSource::Hdri;
             (Some(Arc::new(studio_panorama(2048, 1024))), "a synthetic 2048x1024 HDRI".to_string())

@@ -51,6 +51,7 @@ pub fn render_and_write(
     (dir, settings, view): (&Path, &RenderSettings, DebugView),
     todo: &[u32],
     bar: &indicatif::ProgressBar,
+    files: &crate::look_files::LookFiles,
     mut shown_at: impl FnMut(u32) -> FrameShown,
 ) -> Result<Written> {
     let mut writer = FrameWriter::start(dir, settings, bar);
@@ -61,6 +62,8 @@ pub fn render_and_write(
             break;
         }
         let FrameShown { time_s, camera, look, keyed, cut } = shown_at(n);
+        // A sequence's cuts may name other HDRIs and LUTs: each frame gets its look's.
+        files.give(renderer, &look, None);
         let input = FrameInput { camera: &camera, look: &look, view };
         let pixels = encode::read_frame(renderer, &input, settings.exr())?;
         let q = crate::timeline::shot::orientation_of(&camera);

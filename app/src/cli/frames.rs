@@ -228,8 +228,9 @@ pub fn kept_frames(dir: &Path, settings: &RenderSettings) -> BTreeMap<u32, Frame
 
 /// Remove the temporary files an interrupted frame write left in `dir`
 /// (`.frame-00012.png.<pid>-<n>.partial.png`, see `files::write_atomic_with`): all of them,
-/// or with `only`, those of the frames `only.0..=only.1` (a chunk's: the chunks beside it
-/// may be writing theirs).
+/// the record's and the timing table's too (`.timing.csv.<pid>-<n>.partial.csv`, a kill
+/// while it was written), or with `only`, those of the frames `only.0..=only.1` (a chunk's:
+/// the chunks beside it may be writing theirs).
 pub fn remove_partial_files(dir: &Path, only: Option<(u32, u32)>) -> Result<usize> {
     let mut removed = 0;
     for entry in std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))? {
@@ -238,7 +239,7 @@ pub fn remove_partial_files(dir: &Path, only: Option<(u32, u32)>) -> Result<usiz
         let digits = name.strip_prefix(".frame-").map(|rest| rest.split(|c: char| !c.is_ascii_digit()).next());
         let frame = digits.flatten().and_then(|n| n.parse::<u32>().ok());
         let ours = match only {
-            None => frame.is_some() || name.starts_with(&format!(".{RECORD}")),
+            None => frame.is_some() || name.starts_with(&format!(".{RECORD}")) || name.starts_with(".timing."),
             Some((first, last)) => frame.is_some_and(|n| (first..=last).contains(&n)),
         };
         if ours && name.contains(".partial.") {
@@ -366,8 +367,10 @@ mod tests {
         let kept: Vec<u32> = kept_frames(&dir, &settings).into_keys().collect();
         assert_eq!(kept, [0, 4]);
         std::fs::write(dir.join(".frame-00009.png.78-0.partial.png"), b"another chunk's").unwrap();
+        // The timing table, cut short by a kill while it was written.
+        std::fs::write(dir.join(".timing.csv.79-3.partial.csv"), b"frame,").unwrap();
         assert_eq!(remove_partial_files(&dir, Some((4, 5))).unwrap(), 1, "a chunk removes its own frames' only");
-        assert_eq!(remove_partial_files(&dir, None).unwrap(), 1);
+        assert_eq!(remove_partial_files(&dir, None).unwrap(), 2, "the other chunk's frame and the timing table");
         assert!(
             !finish_records(&dir, (0, 4), &kept_frames(&dir, &settings)).unwrap(),
             "frames 1 to 3 are not on disk as recorded"

@@ -64,7 +64,7 @@ pub fn lights_pair(args: &BenchArgs, counts: [usize; 2]) -> Result<LightsPair> {
         scene_args.lights = Some(lights);
         let setup = setup(&scene_args, None)?;
         let mut renderer = renderer_on(&gpu, &setup.scene, scene_args.output_size(&setup.scene), &args.scene)?;
-        renderer.set_environment_image(setup.environment.clone());
+        setup.files.give(&mut renderer, &setup.look, None);
         require_timestamps(&gpu, &renderer)?;
         renderer.set_profiling(true);
         sides.push((lights, setup, renderer));

@@ -9,12 +9,11 @@
 //! `lookdev turntable` (a shot made, rendered through render's parser, `contact_sheet.rs`).
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use anyhow::{Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
 use glam::Vec3;
-use lookdev_renderer::environment::Panorama;
+use crate::look_files::LookFiles;
 use lookdev_renderer::settings::{EnvironmentSettings, EnvironmentSource, FrameTier};
 use lookdev_renderer::{Camera, DebugView, Gpu, LookSettings, RenderPath, Renderer, Scene, scene};
 
@@ -28,6 +27,7 @@ pub mod encode;
 mod env_bench;
 pub mod farm;
 mod frame_writer;
+pub mod hdri;
 pub mod frames;
 pub mod lights_pair;
 pub mod look_at;
@@ -98,6 +98,9 @@ pub enum Command {
     /// An asset's turntable: the camera orbiting its bounds (or the environment turning),
     /// written as a shot, rendered as its frames, and a contact sheet of them.
     Turntable(turntable::TurntableArgs),
+    /// Write a built-in environment (the synthetic studio, or a uniform radiance) as a
+    /// Radiance .hdr, to try image-based lighting without an HDRI of one's own.
+    Hdri(hdri::HdriArgs),
 }
 
 #[derive(Args, Debug)]
@@ -478,12 +481,8 @@ pub fn diff(args: &DiffArgs) -> Result<(String, bool)> {
     }
     let a = load_look(Some(&args.a))?;
     let b = load_look(Some(&args.b))?;
-    let diffs = a.diff(&b);
-    let mut out = String::new();
-    for d in &diffs {
-        let unit = if d.param.unit.is_empty() { String::new() } else { format!(" {}", d.param.unit) };
-        out.push_str(&format!("{}: {}{unit} -> {}{unit}\n", d.param.path, d.mine, d.theirs));
-    }
+    let diffs = crate::compare::look_diff_lines(&a, Some(&args.a), &b, Some(&args.b));
+    let mut out: String = diffs.iter().map(|d| format!("{d}\n")).collect();
     if diffs.is_empty() {
         out.push_str(&format!("{} and {} are the same look\n", args.a.display(), args.b.display()));
     }
@@ -609,8 +608,10 @@ pub(crate) struct Setup {
     load_s: f64,
     /// The look volumes blended at the camera (without a shot, `look` is already blended).
     pub volumes: Vec<crate::volumes::LookVolume>,
-    /// The HDRI the look's environment names, read (None for the flat ambient or the sky).
-    pub environment: Option<Arc<Panorama>>,
+    /// The HDRI and the creative LUT `look` names (its paths anchored: absolute), read,
+    /// with those of a sequence's cuts' looks; [`LookFiles::give`] hands a frame's to the
+    /// renderer.
+    pub files: LookFiles,
 }
 
 impl Setup {
@@ -673,23 +674,27 @@ pub(crate) fn setup(args: &SceneArgs, shot_path: Option<&Path>) -> Result<Setup>
     if let Some(tier) = args.tier {
         look = FrameTier::from(tier).apply(&look);
     }
-    let environment = environment_for(args, &mut look, look_path.as_deref())?;
+    let mut files = LookFiles::default();
+    look_files_for(args, &mut look, look_path.as_deref(), &mut files)?;
     let camera = camera_for(args, &scene)?;
     let volumes = volumes_for(args, shot.as_ref().zip(shot_path))?;
     if shot.is_none() {
         look = crate::volumes::blend(&look, &volumes, camera.eye);
     }
-    Ok(Setup { scene, look, camera, shot, load_s, volumes, environment })
+    Ok(Setup { scene, look, camera, shot, load_s, volumes, files })
 }
 
 /// The look's environment with `--environment`, `--env-rotation` and `--env-intensity`
-/// applied, and its HDRI read (a file named on the command line is relative to the working
-/// folder, one the look names to the look file); the reader's repairs go to stderr.
-pub fn environment_for(
+/// applied (a file named on the command line is relative to the working folder, one the
+/// look names to the look file at `look_path`), the look's file paths anchored (made
+/// absolute), and its HDRI and creative LUT read into `files`; the readers' repairs go to
+/// stderr.
+pub fn look_files_for(
     args: &SceneArgs,
     look: &mut LookSettings,
     look_path: Option<&Path>,
-) -> Result<Option<Arc<Panorama>>> {
+    files: &mut LookFiles,
+) -> Result<()> {
     let env = &mut look.environment;
     match args.environment.as_deref() {
         None => {}
@@ -715,11 +720,11 @@ pub fn environment_for(
     if env.source == EnvironmentSource::Hdri && env.file.trim().is_empty() {
         bail!("the look's environment is an HDRI but it names no file (environment.file); give --environment FILE.hdr");
     }
-    let Some(loaded) = lookdev_renderer::environment::load_for_look(env, look_path)? else { return Ok(None) };
-    for warning in &loaded.warnings {
+    crate::look_files::anchor(look, look_path);
+    for warning in files.load(look, None)? {
         eprintln!("lookdev: warning: {warning}");
     }
-    Ok(Some(Arc::new(loaded.panorama)))
+    Ok(())
 }
 
 /// `lookdev cameras FILE`: one line per camera, in the order a bare `--camera N` counts:

@@ -62,7 +62,7 @@ pub fn render(args: &RenderArgs) -> Result<()> {
     let (camera, look, _) = frame_at(&setup, &args.scene, args.time.unwrap_or(0.0));
     let (_gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
     renderer.set_volume_shapes(&crate::volumes::render_shapes(&setup.volumes));
-    renderer.set_environment_image(setup.environment.clone());
+    setup.files.give(&mut renderer, &setup.look, None);
     let depth = args.exr_depth.unwrap_or(ExrDepth::default_for(view));
     let pixels =
         encode::read_frame(&mut renderer, &FrameInput { camera: &camera, look: &look, view }, exr.then_some(depth))?;
@@ -122,7 +122,7 @@ fn render_frames(args: &RenderArgs, view: DebugView, range: (u32, u32), chunk: O
     }
     let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
     renderer.set_volume_shapes(&crate::volumes::render_shapes(&setup.volumes));
-    renderer.set_environment_image(setup.environment.clone());
+    setup.files.give(&mut renderer, &setup.look, None);
     let (width, height) = renderer.size();
     let settings = frames::RenderSettings {
         width,
@@ -137,7 +137,7 @@ fn render_frames(args: &RenderArgs, view: DebugView, range: (u32, u32), chunk: O
     renderer.set_profiling(renderer.can_profile());
     let bar = progress_bar(todo.len() as u64, "frames");
     // Frame N is encoded and written on a thread of its own while N+1 renders.
-    let written = frame_writer::render_and_write(&mut renderer, (dir, &settings, view), &todo, &bar, |n| {
+    let written = frame_writer::render_and_write(&mut renderer, (dir, &settings, view), &todo, &bar, &setup.files, |n| {
         let time_s = n as f32 / fps;
         let (camera, look, keyed, cut) = source.frame_at(&setup, &args.scene, time_s);
         FrameShown { time_s, camera, look, keyed, cut }
@@ -298,6 +298,8 @@ fn sequence_setup(args: &SceneArgs, sequence_path: &Path) -> Result<(Setup, Fram
         if let Some(tier) = args.tier {
             look = lookdev_renderer::settings::FrameTier::from(tier).apply(&look);
         }
+        // `--environment` and the rest apply to every cut; each cut's files are read once.
+        super::look_files_for(args, &mut look, look_path.as_deref(), &mut setup.files)?;
         cuts.push((shot, look));
     }
     let durations_s: Vec<f32> = cuts.iter().map(|(shot, _)| shot.duration_s).collect();

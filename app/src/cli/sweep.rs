@@ -62,7 +62,7 @@ pub fn sweep(args: &BenchArgs, counts: &[usize]) -> Result<(Vec<SweepRow>, Strin
         require_timestamps(&gpu, r)?;
         r.resize(width, height);
         r.try_set_scene(&setup.scene)?;
-        r.set_environment_image(setup.environment.clone());
+        setup.files.give(r, &setup.look, None);
         r.set_profiling(true);
         let input = FrameInput { camera: &setup.camera, look: &setup.look, view: DebugView::Final };
         let mut time = |path: RenderPath| {

@@ -112,7 +112,7 @@ fn table(shot_path: &Path, frames: u32, adapter: &str, rows: &[Row]) -> String {
 /// [`ROUNDS`] rounds of the untimed frame, the PNG frames and the EXR frames at `size`.
 fn measure_size(gpu: &Gpu, setup: &Setup, args: &BenchArgs, size: (u32, u32), scratch: &Path) -> Result<Row> {
     let mut renderer = renderer_on(gpu, &setup.scene, size, &args.scene)?;
-    renderer.set_environment_image(setup.environment.clone());
+    setup.files.give(&mut renderer, &setup.look, None);
     super::bench::require_timestamps(gpu, &renderer)?;
     let shot = setup.shot.as_ref().expect("bench --throughput sets up a shot");
     let first = shot.sample(0.0, &setup.look, &setup.camera);
@@ -156,7 +156,7 @@ fn frames_ms(
     renderer.set_reuse(true);
     let todo: Vec<u32> = (0..=frames).collect();
     let bar = progress_bar(todo.len() as u64, &format!("{} frames", format.extension()));
-    let written = render_and_write(renderer, (dir, &settings, view), &todo, &bar, |n| {
+    let written = render_and_write(renderer, (dir, &settings, view), &todo, &bar, &setup.files, |n| {
         let time_s = n as f32 / shot.frame_rate;
         let sample = shot.sample(time_s, &setup.look, &setup.camera);
         FrameShown { time_s, camera: sample.camera, look: sample.look, keyed: sample.keyed, cut: None }

@@ -89,12 +89,25 @@ pub fn param_step_name(param: &ParamDesc) -> String {
 pub fn look_change_name(before: &LookSettings, after: &LookSettings) -> String {
     let diff = before.diff(after);
     match diff.as_slice() {
-        [] => "Edit look".to_string(),
+        // No parameter: a file the look names (the HDRI, the creative LUT), or nothing.
+        [] => match before.file_fields().into_iter().zip(after.file_fields()).find(|(a, b)| a.1 != b.1) {
+            Some(((path, _), _)) => format!("Set {}", file_field_title(path)),
+            None => "Edit look".to_string(),
+        },
         [one] => param_step_name(one.param),
         [first, rest @ ..] if rest.iter().all(|d| d.param.section == first.param.section) => {
             format!("Edit {}", section_title(first.param.section))
         }
         _ => "Edit look".to_string(),
+    }
+}
+
+/// What a look's file field (`LookSettings::file_fields`) is called in an undo step.
+fn file_field_title(path: &str) -> &'static str {
+    match path {
+        "environment.file" => "HDRI file",
+        "grading.lut_file" => "creative LUT",
+        _ => "a file",
     }
 }
 
@@ -441,8 +454,17 @@ impl Session {
                 .unwrap_or_default();
             folder.join(format!("{stem}.look.ron"))
         });
-        if self.story_look_dirty() || !look_path.exists() {
-            files::write_atomic(&look_path, self.document.story_look.to_ron_string().as_bytes())?;
+        // A story look without a file of its own names its files from the working folder.
+        let new_look_file = self.story_look_file.path.is_none();
+        let mut story_look = self.document.story_look.clone();
+        if new_look_file {
+            story_look.rebase_files(None, &look_path);
+        }
+        if story_look != self.story_look_file.saved || !look_path.exists() {
+            files::write_atomic(&look_path, story_look.to_ron_string().as_bytes())?;
+        }
+        if new_look_file {
+            self.rebase_new_story_look(&look_path);
         }
         self.story_look_file = LookFile { path: Some(look_path.clone()), saved: self.document.story_look.clone() };
         // The shot names its look relative to its own folder where it can.
@@ -560,9 +582,19 @@ impl Session {
         for l in &doc.looks {
             let saved = self.sequence_file.saved_look(&l.path);
             if saved != Some(&l.look) && (saved.is_some() || l.look != LookSettings::default()) {
-                files::write_atomic(&l.path, l.look.to_ron_string().as_bytes())?;
+                // A look not on disk yet names its files from the working folder.
+                let new_file = !l.path.exists();
+                let mut look = l.look.clone();
+                if new_file {
+                    look.rebase_files(None, &l.path);
+                }
+                files::write_atomic(&l.path, look.to_ron_string().as_bytes())?;
+                if new_file {
+                    self.rebase_new_story_look(&l.path);
+                }
             }
         }
+        let doc = self.document.sequence.clone().expect("still open");
         for s in &doc.shots {
             if self.sequence_file.saved_shot(&s.path) != Some(&s.shot) {
                 files::write_atomic(&s.path, s.shot.to_ron_string().as_bytes())?;
@@ -755,11 +787,45 @@ impl Session {
 
     /// Save the look to `path` atomically (the previous file kept as `.bak`). On failure
     /// the document and the old file are left as they were, and the error is one sentence.
+    /// A look saved to another folder names the same files from there: its relative paths
+    /// are rebased ([`LookSettings::rebase_files`]), in the document and in every undo step.
     pub fn save_to(&mut self, path: &Path) -> anyhow::Result<()> {
         let path = with_look_extension(path);
-        files::write_atomic(&path, self.document.look.to_ron_string().as_bytes())?;
+        let from = self.file.path.clone();
+        let mut look = self.document.look.clone();
+        look.rebase_files(from.as_deref(), &path);
+        files::write_atomic(&path, look.to_ron_string().as_bytes())?;
+        self.rebase_everywhere(|doc| {
+            doc.look.rebase_files(from.as_deref(), &path);
+        });
         self.saved(&path);
         Ok(())
+    }
+
+    /// Apply `rebase` to the document and to every undo and redo step's, so that undoing
+    /// past a save that moved a look still names the same files. Not an undo step itself.
+    fn rebase_everywhere(&mut self, rebase: impl Fn(&mut Document)) {
+        rebase(&mut self.document);
+        for step in self.history.undo.iter_mut().chain(self.history.redo.iter_mut()) {
+            rebase(&mut step.document);
+        }
+    }
+
+    /// Story mode's look (or a sequence's look) that had no file yet, its files relative
+    /// to the working folder, was written to `to`: rebase its files over there, wherever
+    /// the document holds it.
+    fn rebase_new_story_look(&mut self, to: &Path) {
+        self.rebase_everywhere(|doc| {
+            let editing = doc.sequence.as_ref().map(|s| s.look_path_of_cut(s.editing));
+            if editing.as_deref().is_none_or(|p| p == to) {
+                doc.story_look.rebase_files(None, to);
+            }
+            if let Some(sequence) = &mut doc.sequence {
+                for l in sequence.looks.iter_mut().filter(|l| l.path == to) {
+                    l.look.rebase_files(None, to);
+                }
+            }
+        });
     }
 
     /// Open the look file at `path`; returns the reader's warnings (defaults filled in,
@@ -967,6 +1033,112 @@ mod tests {
         assert_eq!(s.shot().duration_s, 6.5, "back on the first cut, with its edit");
         assert_eq!(s.undo().as_deref(), Some("Shot timing"));
         assert!(!s.is_dirty(), "all undone: as opened");
+    }
+
+    /// `path` with `dir/..` folded (the disk not read), to compare where two paths lead.
+    fn lexical(path: &Path) -> PathBuf {
+        let mut out = PathBuf::new();
+        for c in std::path::absolute(path).unwrap().components() {
+            match c {
+                std::path::Component::ParentDir => {
+                    out.pop();
+                }
+                std::path::Component::CurDir => {}
+                c => out.push(c),
+            }
+        }
+        out
+    }
+
+    fn hdri_look(file: &str) -> LookSettings {
+        let mut look = LookSettings::default();
+        look.environment.source = lookdev_renderer::settings::EnvironmentSource::Hdri;
+        look.environment.file = file.into();
+        look
+    }
+
+    #[test]
+    fn save_as_to_another_folder_names_the_same_hdri_and_undo_does_too() {
+        let dir = crate::temp_dir("doc-rebase");
+        let (looks, other) = (dir.join("looks"), dir.join("other"));
+        std::fs::create_dir_all(&looks).unwrap();
+        std::fs::create_dir_all(&other).unwrap();
+        let hdri = looks.join("hdri/studio.hdr");
+        let from = looks.join("a.look.ron");
+        std::fs::write(&from, hdri_look("hdri/studio.hdr").to_ron_string()).unwrap();
+        let mut s = session();
+        s.open(&from).unwrap();
+        s.set_param("tonemap.exposure_ev", ParamValue::Float(1.0));
+        s.end_gesture();
+        let to = other.join("b.look.ron");
+        s.save_to(&to).unwrap();
+        let saved = LookSettings::load(&to).unwrap();
+        assert_eq!(saved.environment.file, "../looks/hdri/studio.hdr");
+        assert_eq!(lexical(&saved.environment.resolved_file(Some(&to)).unwrap()), lexical(&hdri));
+        assert_eq!(s.look(), &saved, "the document's look is the file's: the same HDRI from its new file");
+        assert!(!s.is_dirty());
+        // Undo past the save still names the same HDRI from the look's file now.
+        assert_eq!(s.undo().as_deref(), Some("Tone mapping exposure"));
+        assert_eq!(s.look().environment.file, "../looks/hdri/studio.hdr");
+        // Saved again to the same file: nothing is rewritten.
+        s.save_to(&to).unwrap();
+        assert_eq!(LookSettings::load(&to).unwrap().environment.file, "../looks/hdri/studio.hdr");
+        // A failed save to another folder leaves the document as it was.
+        assert!(s.save_to(&dir.join("none/x.look.ron")).is_err());
+        assert_eq!(s.look().environment.file, "../looks/hdri/studio.hdr");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_new_story_look_saved_beside_its_shot_names_the_hdri_it_named_from_the_working_folder() {
+        let dir = crate::temp_dir("shot-rebase");
+        let mut s = session();
+        s.edit("Edit story look", |doc| doc.story_look = hdri_look("hdri/studio.hdr"));
+        s.save_shot_to(&dir.join("pan")).unwrap();
+        let look_path = dir.join("pan.look.ron");
+        let saved = LookSettings::load(&look_path).unwrap();
+        let wanted = lexical(Path::new("hdri/studio.hdr"));
+        assert_eq!(lexical(&saved.environment.resolved_file(Some(&look_path)).unwrap()), wanted);
+        assert_eq!(s.document().story_look, saved);
+        assert!(!s.story_look_dirty());
+        // The recovery keeps a story look without its file: it names the HDRI from the
+        // working folder, as a recovered look of no file is read.
+        let recovery = recovery::Recovery::of_session(&s);
+        let kept = recovery.story_look.as_ref().expect("the story look differs from the look");
+        assert_eq!(lexical(&kept.environment.resolved_file(None).unwrap()), wanted);
+        let mut other = session();
+        other.recover(&recovery);
+        assert_eq!(other.story_look_file.path, None);
+        let recovered = other.document().story_look.environment.resolved_file(None).unwrap();
+        assert_eq!(lexical(&recovered), wanted);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_sequence_look_written_for_the_first_time_names_the_hdri_it_named() {
+        let dir = crate::temp_dir("sequence-rebase");
+        // Two shots; the second's look file is not on disk yet.
+        let mut s = session();
+        s.save_shot_to(&dir.join("b")).unwrap();
+        std::fs::remove_file(dir.join("b.look.ron")).unwrap();
+        let mut s = session();
+        s.save_shot_to(&dir.join("a")).unwrap();
+        s.new_sequence().unwrap();
+        s.edit_sequence("Add cut", |q| {
+            q.add_cut(&dir.join("b.shot.ron")).unwrap();
+            q.editing = 1;
+        });
+        assert_eq!(s.story_look_file.path, None, "a look not on disk names its files from the working folder");
+        s.edit("Edit story look", |doc| doc.story_look = hdri_look("hdri/studio.hdr"));
+        s.save_sequence_to(&dir.join("cuts")).unwrap();
+        let look_path = dir.join("b.look.ron");
+        let saved = LookSettings::load(&look_path).unwrap();
+        let resolved = saved.environment.resolved_file(Some(&look_path)).unwrap();
+        assert_eq!(lexical(&resolved), lexical(Path::new("hdri/studio.hdr")));
+        assert_eq!(s.document().story_look, saved, "the edited cut's look is the file's");
+        assert_eq!(s.story_look_file.path.as_deref(), Some(look_path.as_path()));
+        assert!(!s.is_dirty(), "{}", s.title());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -121,6 +121,24 @@ impl Recovery {
         }
     }
 
+    /// The recovery of `session`: its document, its look's file and its sequence's file.
+    /// Story mode's look is kept without its file, and a recovered look of no file names
+    /// its files from the working folder, so its relative files are rebased to there.
+    pub fn of_session(session: &super::Session) -> Recovery {
+        let mut recovery = Recovery::with_sequence_file(
+            session.document(),
+            session.file.path.as_deref(),
+            session.sequence_file.path.as_deref(),
+        );
+        // With a sequence, recovering finds the edited cut's look file again.
+        if recovery.sequence.is_none()
+            && let (Some(look), Some(from)) = (&mut recovery.story_look, &session.story_look_file.path)
+        {
+            look.rebase_files(Some(from), Path::new("recovered.look.ron"));
+        }
+        recovery
+    }
+
     pub fn document(&self) -> Document {
         let mut doc = Document::new(&self.scene, self.look.clone(), Camera::from(&self.camera));
         if let Some(shot) = &self.shot {
@@ -160,6 +178,7 @@ impl Recovery {
     /// defaults when it was never saved), one line each: "path: saved → recovered".
     pub fn differences(&self) -> Vec<String> {
         let saved = self.look_file.as_deref().and_then(|p| LookSettings::load(p).ok()).unwrap_or_default();
+        let file = self.look_file.as_deref();
         saved
             .diff(&self.look)
             .iter()
@@ -167,6 +186,7 @@ impl Recovery {
                 let unit = if d.param.unit.is_empty() { String::new() } else { format!(" {}", d.param.unit) };
                 format!("{}: {}{unit} → {}{unit}", d.param.path, d.mine, d.theirs)
             })
+            .chain(saved.file_diffs(file, &self.look, file).iter().map(|d| d.to_string().replace(" -> ", " → ")))
             .collect()
     }
 }

@@ -8,6 +8,7 @@ use lookdev_renderer::settings::{
     Choice, DofSettings, GradingSettings, LightingSettings, SsaoSettings, ToneMapSettings,
 };
 
+use super::environment;
 use super::{
     GAME_FORMAT, GAME_FORMAT_VERSION, GameCocCurve, GameDof, GameExport, GameGrading, GameLighting, GameLook, GameSsao,
     GameToneMap,
@@ -24,11 +25,14 @@ fn coc_curve(amount: f32, focal_m: f32, no_blur_m: f32, max_blur_m: f32, sign: f
 }
 
 /// A choice's name as look files spell it (`AcesFitted`).
-fn choice_name<T: Choice>(value: T) -> String {
+pub(super) fn choice_name<T: Choice>(value: T) -> String {
     value.variant().name.to_string()
 }
 
 /// The look resolved for a runtime. `source` names where it came from (the look's name).
+/// Its environment is resolved without reading a file: a sky lit by the look's default sun;
+/// an HDRI with the path as the look names it and no coefficients. The exports lookdev
+/// writes read the HDRI ([`super::resolved_look_export`]).
 pub fn look_export(look: &LookSettings, source: &str) -> GameExport {
     GameExport {
         format: GAME_FORMAT.to_string(),
@@ -40,6 +44,7 @@ pub fn look_export(look: &LookSettings, source: &str) -> GameExport {
             grading: game_grading(&look.grading),
             ssao: game_ssao(&look.ssao),
             dof: game_dof(&look.dof),
+            environment: Some(environment::game_environment(look, environment::default_sky_sun(look), None)),
         },
         shots: Vec::new(),
         sequences: Vec::new(),
@@ -84,6 +89,8 @@ fn game_grading(g: &GradingSettings) -> GameGrading {
         gamma: g.gamma,
         inv_gamma: g.gamma.map(|x| 1.0 / x),
         gain: g.gain,
+        creative_lut: (!g.lut_file.trim().is_empty())
+            .then(|| super::GameCreativeLut { file: g.lut_file.trim().replace('\\', "/"), mix: g.lut_mix }),
     }
 }
 

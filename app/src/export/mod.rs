@@ -19,8 +19,14 @@
 //! look, and its shot's keys or samples trimmed to that part ([`sequence_export`]), so that a
 //! runtime never interpolates across a cut.
 //!
+//! Every look (the export's and each cut's) carries its environment (format version 5,
+//! `environment.rs`): the source, the HDRI's path relative to the export file, rotation,
+//! intensity, background, and the diffuse irradiance as nine SH coefficients projected by
+//! the renderer's own [`sh::irradiance_of`].
+//!
 //! Versioning: [`GAME_FORMAT_VERSION`] goes up with every change to the fields or to what a
-//! value means. A field added later (`shots` in version 2, `sequences` in version 3) carries
+//! value means. A field added later (`shots` in version 2, `sequences` in version 3,
+//! `volumes` in version 4, a look's `environment` in version 5) carries
 //! `#[serde(default)]`, so
 //! that this build's reader keeps reading every older file; a file of a newer version is
 //! refused, naming both versions.
@@ -30,10 +36,11 @@
 //! [`ssao::noise_texture`]: lookdev_renderer::reference::ssao::noise_texture
 //! [`dof::level_sigmas_px`]: lookdev_renderer::reference::dof::level_sigmas_px
 //! [`Shot::sample`]: crate::timeline::shot::Shot::sample
+//! [`sh::irradiance_of`]: lookdev_renderer::environment::sh::irradiance_of
 //!
 //! This file holds the format's types and reading and writing it; `look.rs` resolves a
-//! look, `shot.rs` a shot, `sequence.rs` a sequence; `lut.rs` is `export --look --lut`, the
-//! look's tone map and grading as a 3D LUT (`.cube`).
+//! look, `environment.rs` its environment, `shot.rs` a shot, `sequence.rs` a sequence;
+//! `lut.rs` is `export --look --lut`, the look's tone map and grading as a 3D LUT (`.cube`).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -45,6 +52,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::document::files;
 
+pub mod environment;
 mod look;
 pub mod lut;
 mod sequence;
@@ -63,7 +71,7 @@ pub use shot::{MAX_BAKE_FPS, bake_times, check_bake_fps, game_shot, read_shot_ex
 pub const GAME_FORMAT: &str = "lookdev.game";
 
 /// The format version this build writes (and the newest it reads).
-pub const GAME_FORMAT_VERSION: u32 = 4;
+pub const GAME_FORMAT_VERSION: u32 = 5;
 
 /// How a game export's file name ends.
 pub const GAME_EXTENSION: &str = ".game.ron";
@@ -148,6 +156,10 @@ pub struct GameLook {
     pub grading: GameGrading,
     pub ssao: GameSsao,
     pub dof: GameDof,
+    /// The look's environment (version 5; absent before, so None there):
+    /// [`environment::GameEnvironment`].
+    #[serde(default)]
+    pub environment: Option<environment::GameEnvironment>,
 }
 
 /// Ambient, sun, local lights and shadows.
@@ -208,6 +220,24 @@ pub struct GameGrading {
     pub inv_gamma: [f32; 3],
     /// Per-channel gain.
     pub gain: [f32; 3],
+    /// The creative LUT applied after the grade (version 5; absent before, and None when
+    /// the look names none): [`GameCreativeLut`].
+    #[serde(default)]
+    pub creative_lut: Option<GameCreativeLut>,
+}
+
+/// A look's creative LUT (`grading.lut_file`): a 3D `.cube` whose input and output are
+/// display-encoded sRGB. After the grade and its clamp to [0, 1]: `e = srgb_encode(c)`;
+/// `e = clamp(mix(e, lut(e), mix), 0, 1)`, `lut` sampled trilinearly over the file's
+/// `DOMAIN_MIN`..`DOMAIN_MAX`; the display shows `e`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GameCreativeLut {
+    /// The `.cube` file, relative to the export file's folder (absolute where no relative
+    /// path reaches it).
+    pub file: String,
+    /// How much of the LUT's answer is blended in (`grading.lut_mix`, 0..1).
+    pub mix: f32,
 }
 
 /// Screen-space ambient occlusion.
@@ -488,17 +518,62 @@ fn check_export_path(path: &Path) -> Result<String> {
 }
 
 /// Writes `look` as a game export to `path` (which must end in `.game.ron`), atomically;
-/// the source is the export's own name (the editor names it after the look file).
+/// the source is the export's own name (the editor names it after the look file). An HDRI
+/// path relative to a look file is resolved against the working folder here: give the look
+/// file with [`write_look_export_for`].
 pub fn write_look_export(look: &LookSettings, path: &Path) -> Result<()> {
-    let name = check_export_path(path)?;
-    write_look_export_with_source(look, &name, path)
+    write_look_export_for(look, None, path)
 }
 
-/// [`write_look_export`] with the `source` given.
+/// [`write_look_export`] of a look read from (or saved to) `look_path`, which its
+/// environment's HDRI path is relative to.
+pub fn write_look_export_for(look: &LookSettings, look_path: Option<&Path>, path: &Path) -> Result<()> {
+    let name = check_export_path(path)?;
+    let mut resolver = environment::EnvironmentResolver::default();
+    let export = resolved_look_export(look, look_path, &name, &mut resolver)?;
+    write_export(export, path)
+}
+
+/// [`write_look_export`] with the `source` given (the look not from a file).
 pub fn write_look_export_with_source(look: &LookSettings, source: &str, path: &Path) -> Result<()> {
     check_export_path(path)?;
-    let text = to_ron_string(&look_export(look, source));
-    files::write_atomic(path, text.as_bytes())
+    let mut resolver = environment::EnvironmentResolver::default();
+    write_export(resolved_look_export(look, None, source, &mut resolver)?, path)
+}
+
+/// [`look_export`] with the look's environment resolved ([`environment::EnvironmentResolver`]):
+/// its HDRI read from the file the look at `look_path` names, the sky lit by the look's
+/// default sun.
+pub fn resolved_look_export(
+    look: &LookSettings,
+    look_path: Option<&Path>,
+    source: &str,
+    resolver: &mut environment::EnvironmentResolver,
+) -> Result<GameExport> {
+    // The files the look names, absolute (relative_files makes them relative to the export).
+    let mut look = look.clone();
+    crate::look_files::anchor(&mut look, look_path);
+    let look = &look;
+    let mut export = look_export(look, source);
+    export.look.environment = Some(resolver.resolve(look, look_path, environment::default_sky_sun(look))?);
+    Ok(export)
+}
+
+/// Writes `export` to `path` atomically, its HDRI paths made relative to the file's folder.
+fn write_export(mut export: GameExport, path: &Path) -> Result<()> {
+    check_creative_luts(&export)?;
+    environment::relative_files(&mut export, path);
+    files::write_atomic(path, to_ron_string(&export).as_bytes())
+}
+
+/// Every creative LUT an export names reads as a `.cube` (one sentence naming the file and
+/// line where it does not), so a runtime is never handed a broken one.
+fn check_creative_luts(export: &GameExport) -> Result<()> {
+    let looks = std::iter::once(&export.look).chain(export.sequences.iter().flat_map(|s| s.cuts.iter().map(|c| &c.look)));
+    for lut in looks.filter_map(|look| look.grading.creative_lut.as_ref()) {
+        lookdev_renderer::cube_lut::CubeLut::read(Path::new(&lut.file)).map_err(|e| anyhow::anyhow!("{e}"))?;
+    }
+    Ok(())
 }
 
 /// `lookdev export`: a look, a shot and the look it starts from, or a sequence's cuts with
@@ -561,18 +636,20 @@ pub fn export_command(args: &ExportArgs) -> Result<()> {
     for warning in &loaded.warnings {
         eprintln!("lookdev: warning: {warning}");
     }
+    let mut resolver = environment::EnvironmentResolver::default();
+    let mut export = resolved_look_export(&loaded.value, Some(look_path), &look_name(look_path), &mut resolver)
+        .with_context(|| format!("cannot export {}", look_path.display()))?;
+    for warning in &resolver.warnings {
+        eprintln!("lookdev: warning: {warning}");
+    }
     if let Some(volumes_path) = &args.volumes {
         let set = crate::volumes::VolumeSet::read(volumes_path)?;
         for warning in &set.warnings {
             eprintln!("lookdev: warning: {warning}");
         }
-        let mut export = look_export(&loaded.value, &look_name(look_path));
         export.volumes = Some(volumes::volumes_export(&set.value, &loaded.value));
-        return files::write_atomic(out, to_ron_string(&export).as_bytes())
-            .with_context(|| format!("cannot export {}", look_path.display()));
     }
-    write_look_export_with_source(&loaded.value, &look_name(look_path), out)
-        .with_context(|| format!("cannot export {}", look_path.display()))
+    write_export(export, out).with_context(|| format!("cannot export {}", look_path.display()))
 }
 
 /// A reader of a shot or sequence file and a `--bake` rate into its export and the readers'
@@ -591,6 +668,5 @@ fn export_timed_command(path: &Path, bake: Option<f32>, out: &Path, read: ReadTi
     for warning in &warnings {
         eprintln!("lookdev: warning: {warning}");
     }
-    files::write_atomic(out, to_ron_string(&export).as_bytes())
-        .with_context(|| format!("cannot export {}", path.display()))
+    write_export(export, out).with_context(|| format!("cannot export {}", path.display()))
 }

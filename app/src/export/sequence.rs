@@ -10,17 +10,32 @@ use std::path::Path;
 use anyhow::{Result, bail};
 use lookdev_renderer::{Camera, LookSettings};
 
-use super::shot::{Animate, fallback_camera, resolved_shot};
-use super::{GameCut, GameExport, GameSequence, check_bake_fps, look_export};
+use super::environment::{EnvironmentResolver, GameEnvironment};
+use super::shot::{Animate, fallback_camera, resolved_shot, sky_sun};
+use super::{GameCut, GameExport, GameLook, GameSequence, check_bake_fps, look_export};
 use crate::timeline::sequence::Sequence;
 use crate::timeline::shot::Shot;
 
 /// What one cut of a sequence shows: its shot, the look it starts from (the cut's own, else
-/// the shot's, else the defaults) and the camera its shot falls back to without camera keys.
+/// the shot's, else the defaults), that look's environment resolved (None: as
+/// [`look_export`] resolves it, reading no file) and the camera its shot falls back to
+/// without camera keys.
 pub struct CutSource {
     pub shot: Shot,
     pub look: LookSettings,
+    pub environment: Option<GameEnvironment>,
     pub fallback: Camera,
+}
+
+impl CutSource {
+    /// The cut's look resolved for a runtime, with its environment.
+    fn game_look(&self) -> GameLook {
+        let mut look = look_export(&self.look, "").look;
+        if let Some(environment) = &self.environment {
+            look.environment = Some(environment.clone());
+        }
+        look
+    }
 }
 
 /// The sequence's name from its file name: `presets/story-sequence.sequence.ron` gives
@@ -79,12 +94,16 @@ pub fn sequence_export(sequence: &Sequence, cuts: &[CutSource], source: &str, ba
                 end_s,
                 in_s: cut.in_s,
                 out_s,
-                look: look_export(&shown.look, "").look,
+                look: shown.game_look(),
                 shot: resolved_shot(&shown.shot, &shown.look, &shown.fallback, animate),
             }
         })
         .collect();
     let first_look = cuts.first().map_or_else(LookSettings::default, |c| c.look.clone());
+    let mut export = look_export(&first_look, source);
+    if let Some(first) = cuts.first() {
+        export.look = first.game_look();
+    }
     GameExport {
         sequences: vec![GameSequence {
             name: sequence.name.clone(),
@@ -92,7 +111,7 @@ pub fn sequence_export(sequence: &Sequence, cuts: &[CutSource], source: &str, ba
             duration_s: spans.last().map_or(0.0, |s| s.1),
             cuts: game_cuts,
         }],
-        ..look_export(&first_look, source)
+        ..export
     }
 }
 
@@ -108,22 +127,28 @@ pub fn read_sequence_export(sequence_path: &Path, bake: Option<f32>) -> Result<(
     let mut warnings = loaded.warnings;
     let sequence = loaded.value;
     let mut cuts = Vec::new();
+    let mut resolver = EnvironmentResolver::default();
     for i in 0..sequence.cuts.len() {
         let shot_path = sequence.shot_path(i, sequence_path);
         let loaded = Shot::read(&shot_path)?;
         warnings.extend(loaded.warnings);
         let shot = loaded.value;
-        let look = match sequence.look_path(i, sequence_path).or_else(|| shot.look_path(&shot_path)) {
+        let look_path = sequence.look_path(i, sequence_path).or_else(|| shot.look_path(&shot_path));
+        let mut look = match &look_path {
             Some(look_path) => {
-                let look = LookSettings::read(&look_path)?;
+                let look = LookSettings::read(look_path)?;
                 warnings.extend(look.warnings);
                 look.value
             }
             None => LookSettings::default(),
         };
+        crate::look_files::anchor(&mut look, look_path.as_deref());
         let fallback = fallback_camera(&shot, &shot_path)?;
-        cuts.push(CutSource { shot, look, fallback });
+        let sun = sky_sun(&shot, &shot_path, &look)?;
+        let environment = Some(resolver.resolve(&look, look_path.as_deref(), sun)?);
+        cuts.push(CutSource { shot, look, environment, fallback });
     }
+    warnings.extend(resolver.warnings);
     let durations_s: Vec<f32> = cuts.iter().map(|c| c.shot.duration_s).collect();
     if let Some(first) = sequence.check_trims(&durations_s).first() {
         bail!("{}: {first}", sequence_path.display());

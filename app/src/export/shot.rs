@@ -6,9 +6,10 @@ use std::path::Path;
 
 use anyhow::{Result, bail};
 use glam::Quat;
-use lookdev_renderer::settings::{ParamDesc, ParamKind};
+use lookdev_renderer::settings::{EnvironmentSource, ParamDesc, ParamKind};
 use lookdev_renderer::{Camera, LookSettings};
 
+use super::environment::EnvironmentResolver;
 use super::{GameAnimation, GameCameraKey, GameExport, GameSample, GameScalarKey, GameShot, GameTrack, look_export};
 use crate::timeline::curve::{self, Interpolation, ScalarKey};
 use crate::timeline::shot::{CameraKey, ParamTrack, Shot, orientation_of};
@@ -271,14 +272,37 @@ pub fn read_shot_export(shot_path: &Path, bake: Option<f32>) -> Result<(GameExpo
     let loaded = Shot::read(shot_path)?;
     let mut warnings = loaded.warnings;
     let shot = loaded.value;
-    let base = match shot.look_path(shot_path) {
+    let look_path = shot.look_path(shot_path);
+    let mut base = match &look_path {
         Some(look_path) => {
-            let look = LookSettings::read(&look_path)?;
+            let look = LookSettings::read(look_path)?;
             warnings.extend(look.warnings);
             look.value
         }
         None => LookSettings::default(),
     };
+    crate::look_files::anchor(&mut base, look_path.as_deref());
     let fallback = fallback_camera(&shot, shot_path)?;
-    Ok((shot_export(&shot, &base, &fallback, &shot_name(shot_path), bake), warnings))
+    let mut export = shot_export(&shot, &base, &fallback, &shot_name(shot_path), bake);
+    let mut resolver = EnvironmentResolver::default();
+    let sun = sky_sun(&shot, shot_path, &base)?;
+    export.look.environment = Some(resolver.resolve(&base, look_path.as_deref(), sun)?);
+    warnings.extend(resolver.warnings);
+    Ok((export, warnings))
+}
+
+/// The sun a sky look follows in `shot`: its scene's frame sun (the scene's own; else, for a
+/// scene with no lights, the look's default sun; else none), as lookdev renders the shot.
+/// The scene is loaded only for a look whose environment is the sky.
+pub(super) fn sky_sun(shot: &Shot, shot_path: &Path, look: &LookSettings) -> Result<Option<glam::Vec3>> {
+    if look.environment.source != EnvironmentSource::Sky {
+        return Ok(None);
+    }
+    let scene = crate::scene_loading::load_scene(&shot.scene_ref(shot_path))?;
+    let sun = match scene.sun {
+        Some(sun) => Some(sun),
+        None if scene.lights.is_empty() => Some(look.lighting.default_sun()),
+        None => None,
+    };
+    Ok(sun.map(|s| s.direction_to_sun))
 }

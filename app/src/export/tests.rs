@@ -139,20 +139,34 @@ fn ron_round_trips_with_stable_bytes() {
     assert_eq!(from_ron_str(&text, "x.game.ron").unwrap(), export);
 }
 
+/// The look's environment block of an export's text, from its `environment:` line to its
+/// closing one.
+pub(super) fn environment_block(text: &str) -> &str {
+    let start = text.find("        environment: Some((\n").expect("a version-5 look has its environment");
+    let end = start + text[start..].find("\n        )),\n").unwrap() + "\n        )),\n".len();
+    &text[start..end]
+}
+
 #[test]
-fn version_1_and_2_files_still_read() {
+fn version_1_to_4_files_still_read() {
     let export = look_export(&LookSettings::default(), "d");
-    let v4 = to_ron_string(&export);
-    // Version 3 had no `volumes` (a look export without them writes none either), version 2
-    // no `sequences`, version 1 no `shots` either.
-    let v3 = v4.replace(&format!("format_version: {GAME_FORMAT_VERSION},"), "format_version: 3,");
+    let v5 = to_ron_string(&export);
+    // Version 4 had no look `environment`, version 3 no `volumes` (a look export without
+    // them writes none either), version 2 no `sequences`, version 1 no `shots` either.
+    let v4 = v5
+        .replace(&format!("format_version: {GAME_FORMAT_VERSION},"), "format_version: 4,")
+        .replace(environment_block(&v5), "");
+    assert!(!v4.contains("environment") && !v4.contains("irradiance_sh"), "{v4}");
+    let v3 = v4.replace("format_version: 4,", "format_version: 3,");
     assert!(!v3.contains("volumes"), "{v3}");
     let v2 = v3.replace("format_version: 3,", "format_version: 2,").replace("    sequences: [],\n", "");
     let v1 = v2.replace("format_version: 2,", "format_version: 1,").replace("    shots: [],\n", "");
     assert!(!v2.contains("sequences") && !v1.contains("shots"), "{v1}");
-    for (version, text) in [(3, v3), (2, v2), (1, v1)] {
+    let mut old = export.clone();
+    old.look.environment = None;
+    for (version, text) in [(4, v4), (3, v3), (2, v2), (1, v1)] {
         let read = from_ron_str(&text, "old.game.ron").unwrap();
-        assert_eq!(read, GameExport { format_version: version, ..export.clone() });
+        assert_eq!(read, GameExport { format_version: version, ..old.clone() });
     }
 }
 

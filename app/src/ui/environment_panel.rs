@@ -26,7 +26,7 @@ pub fn look_file(state: &EditorState) -> Option<&Path> {
 pub fn environment_rows(ui: &mut egui::Ui, env: &mut EnvironmentSettings, look_dir: Option<&Path>) -> bool {
     let mut changed = choice(ui, &mut env.source, &EnvironmentSettings::SOURCE);
     ui.add_enabled_ui(env.source == EnvironmentSource::Hdri, |ui| {
-        changed |= file_row(ui, &mut env.file, look_dir);
+        changed |= file_row(ui, &HDRI_FIELD, &mut env.file, look_dir);
         changed |= float_slider(ui, &mut env.rotation_deg, &EnvironmentSettings::ROTATION_DEG);
     });
     ui.add_enabled_ui(env.is_on(), |ui| {
@@ -44,19 +44,43 @@ pub fn environment_rows(ui: &mut egui::Ui, env: &mut EnvironmentSettings, look_d
 /// What the native dialog answered, polled each frame (None inside: cancelled).
 type Answer = Arc<Mutex<Option<Option<PathBuf>>>>;
 
-fn file_row(ui: &mut egui::Ui, file: &mut String, look_dir: Option<&Path>) -> bool {
-    let text_id = egui::Id::unique("lookdev environment file text");
-    let answer_id = egui::Id::unique("lookdev environment file dialog");
+/// A file field of the look (the HDRI, the creative LUT): its label (also its accessible
+/// name), the hint and tooltip of its text, and what its Open… dialog offers.
+pub struct FileField {
+    pub label: &'static str,
+    pub hint: &'static str,
+    pub help: &'static str,
+    pub dialog_title: &'static str,
+    pub filter_name: &'static str,
+    pub extensions: &'static [&'static str],
+}
+
+/// The HDRI's file field.
+const HDRI_FIELD: FileField = FileField {
+    label: FILE_FIELD_LABEL,
+    hint: "studio.hdr",
+    help: "An equirectangular .hdr or .exr panorama, relative to the look file (Enter applies)",
+    dialog_title: "Open HDRI",
+    filter_name: "HDRI",
+    extensions: &["hdr", "exr"],
+};
+
+/// A text field with an Open… button for one of the look's files: typing applies on Enter
+/// or when the field loses the focus; a file picked inside `look_dir` is kept relative to
+/// it, as the look saves it. True when `file` changed.
+pub fn file_row(ui: &mut egui::Ui, field: &FileField, file: &mut String, look_dir: Option<&Path>) -> bool {
+    let text_id = egui::Id::unique(("lookdev look file text", field.label));
+    let answer_id = egui::Id::unique(("lookdev look file dialog", field.label));
     // The text being typed, and whether the field had the focus last frame: leaving it
     // (Enter, a click elsewhere) applies the text.
     let (mut text, mut editing) = ui.data(|d| d.get_temp::<(String, bool)>(text_id)).unwrap_or((file.clone(), false));
     let mut changed = false;
     ui.horizontal(|ui| {
-        let label = ui.label(FILE_FIELD_LABEL);
+        let label = ui.label(field.label);
         let edit = ui
-            .add(egui::TextEdit::singleline(&mut text).hint_text("studio.hdr").desired_width(170.0))
+            .add(egui::TextEdit::singleline(&mut text).hint_text(field.hint).desired_width(170.0))
             .labelled_by(label.id)
-            .on_hover_text("An equirectangular .hdr or .exr panorama, relative to the look file (Enter applies)");
+            .on_hover_text(field.help);
         if edit.has_focus() {
             editing = true;
         } else if editing {
@@ -69,8 +93,9 @@ fn file_row(ui: &mut egui::Ui, file: &mut String, look_dir: Option<&Path>) -> bo
             text = file.clone();
         }
         let native = std::env::var_os("LOOKDEV_NO_NATIVE_DIALOGS").is_none();
-        if ui.add_enabled(native, egui::Button::new("Open…")).on_hover_text("Choose an HDRI file").clicked() {
-            let answer = spawn_dialog(look_dir);
+        let open = ui.add_enabled(native, egui::Button::new("Open…")).on_hover_text(field.dialog_title);
+        if open.clicked() {
+            let answer = spawn_dialog(field, look_dir);
             ui.data_mut(|d| d.insert_temp(answer_id, answer));
         }
     });
@@ -93,12 +118,13 @@ pub fn relative_to(path: &Path, dir: Option<&Path>) -> String {
     inside.unwrap_or(path).to_string_lossy().replace('\\', "/")
 }
 
-/// The native open dialog for an HDRI on a thread of its own (macOS: on this one).
-fn spawn_dialog(look_dir: Option<&Path>) -> Answer {
+/// The native open dialog for `field` on a thread of its own (macOS: on this one).
+fn spawn_dialog(field: &FileField, look_dir: Option<&Path>) -> Answer {
     let answer: Answer = Arc::new(Mutex::new(None));
     let (reply, dir) = (answer.clone(), look_dir.map(Path::to_path_buf));
+    let (title, filter_name, extensions) = (field.dialog_title, field.filter_name, field.extensions);
     let show = move || {
-        let mut dialog = rfd::FileDialog::new().set_title("Open HDRI").add_filter("HDRI", &["hdr", "exr"]);
+        let mut dialog = rfd::FileDialog::new().set_title(title).add_filter(filter_name, extensions);
         if let Some(dir) = dir.filter(|d| d.is_dir()) {
             dialog = dialog.set_directory(dir);
         }

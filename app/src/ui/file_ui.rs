@@ -282,6 +282,8 @@ impl FileUi {
     pub fn save_to(&mut self, state: &mut EditorState, path: &Path) -> Result<(), String> {
         match state.session.save_to(path) {
             Ok(()) => {
+                // The look's files may have been rebased to its new folder.
+                state.sync_shown();
                 let saved = state.session.file.path.clone().unwrap_or_else(|| path.to_path_buf());
                 self.recent.add(&saved);
                 self.say(StatusKind::Info, format!("Saved {}.", saved.display()));
@@ -325,7 +327,7 @@ impl FileUi {
 
     /// Export the look for a game runtime to `path`.
     pub fn export_to(&mut self, state: &EditorState, path: &Path) -> Result<(), String> {
-        match crate::export::write_look_export(state.session.look(), path) {
+        match crate::export::write_look_export_for(state.session.look(), state.session.file.path.as_deref(), path) {
             Ok(()) => {
                 self.say(StatusKind::Info, format!("Exported {}.", path.display()));
                 Ok(())
@@ -407,6 +409,7 @@ impl FileUi {
             PathPurpose::SaveAs => self.save_to(state, path),
             PathPurpose::SaveShotAs => match state.session.save_shot_to(path) {
                 Ok(()) => {
+                    state.sync_shown();
                     let saved = state.session.shot_file.path.clone().unwrap_or_else(|| path.to_path_buf());
                     self.recent.add(&saved);
                     self.say(StatusKind::Info, format!("Saved the shot {}.", saved.display()));
@@ -690,12 +693,7 @@ impl FileUi {
     }
 
     fn recovery_of(&self, state: &EditorState) -> Recovery {
-        let session = &state.session;
-        Recovery::with_sequence_file(
-            session.document(),
-            session.file.path.as_deref(),
-            session.sequence_file.path.as_deref(),
-        )
+        Recovery::of_session(&state.session)
     }
 
     /// A clean exit: nothing to recover next time.

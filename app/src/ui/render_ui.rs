@@ -100,6 +100,7 @@ impl RenderUi {
                 Source::Shot(path) => state.session.save_shot_to(path),
             };
             saved.map_err(|e| format!("{e:#}"))?;
+            state.sync_shown();
         }
         if !request.out.is_dir() {
             std::fs::create_dir_all(&request.out)

@@ -128,6 +128,8 @@ impl FileUi {
     pub fn save_sequence_to(&mut self, state: &mut EditorState, path: &Path) -> Result<(), String> {
         match state.session.save_sequence_to(path) {
             Ok(()) => {
+                // A new look's files may have been rebased to its folder.
+                state.sync_shown();
                 let saved = state.session.sequence_file.path.clone().unwrap_or_else(|| path.to_path_buf());
                 self.recent.add(&saved);
                 self.say(StatusKind::Info, format!("Saved the sequence {}.", saved.display()));

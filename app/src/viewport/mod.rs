@@ -20,10 +20,10 @@
 //! output on resize; the viewport then registers the new texture's view under the same id.
 //!
 //! Input handling is in `input.rs`, the focus tools' read-backs in `focus.rs`, what is
-//! painted over the picture in `overlays.rs`, the look's HDRI read for the renderer in
-//! `environment.rs`.
+//! painted over the picture in `overlays.rs`, the look's HDRI and creative LUT read for the
+//! renderer in `look_files.rs`.
 
-mod environment;
+mod look_files;
 mod focus;
 mod input;
 mod overlays;
@@ -105,7 +105,7 @@ pub struct Viewport {
     /// A drag on the selected look volume's handle, while it lasts.
     volume_drag: Option<volume_gizmo::VolumeDrag>,
     /// The HDRI the rendered look names, read when its path changes.
-    environment: environment::EnvironmentImage,
+    look_files: look_files::LookFileSync,
 }
 
 /// The output pixel under `pos` (points) of a picture `size` pixels large stretched over
@@ -152,7 +152,7 @@ impl Viewport {
             roll_moved: false,
             warm_views_pending: false,
             volume_drag: None,
-            environment: environment::EnvironmentImage::default(),
+            look_files: look_files::LookFileSync::default(),
         })
     }
 
@@ -181,6 +181,11 @@ impl Viewport {
     /// Where the picture was painted last frame, in points.
     pub fn rect(&self) -> Option<Rect> {
         self.rect
+    }
+
+    /// The overlay's lines about the look's files (look_files.rs).
+    pub fn file_messages(&self) -> Vec<String> {
+        self.look_files.messages().map(str::to_string).collect()
     }
 
     /// The output of the last render as sRGB RGBA8 bytes (top row first), or None before the
@@ -250,8 +255,9 @@ impl Viewport {
             state.focus.hint().to_string()
         };
         overlay_text(&painter, rect.left_top() + Vec2::new(8.0, 22.0), Align2::LEFT_TOP, &focus_hint);
-        if let Some(message) = &self.environment.message {
-            overlay_text(&painter, rect.left_top() + Vec2::new(8.0, 38.0), Align2::LEFT_TOP, message);
+        for (i, message) in self.look_files.messages().enumerate() {
+            let at = rect.left_top() + Vec2::new(8.0, 38.0 + 16.0 * i as f32);
+            overlay_text(&painter, at, Align2::LEFT_TOP, message);
         }
         if state.focus.lock_live {
             self.lock_live_badge(&painter, rect, state);
@@ -296,7 +302,7 @@ impl Viewport {
             return false;
         }
         let started = std::time::Instant::now();
-        self.environment.sync(&mut self.renderer, state);
+        self.look_files.sync(&mut self.renderer, state);
         self.renderer.resize(size.0, size.1);
         // Look B of an A/B wipe: only the passes from the earliest stage the two looks differ
         // in run again for B (Renderer::resume_stage; A's earlier targets are reused);

@@ -6,14 +6,16 @@
 //! lookdev-game-reader presets/exports/warm-dusk.game.ron
 //! lookdev-game-reader presets/exports/story-sequence.game.ron --at 2.0
 //! lookdev-game-reader presets/exports/story-volumes.game.ron --check-blend presets/exports/story-volumes.blend-check.ron
+//! lookdev-game-reader presets/exports/warm-dusk.game.ron --irradiance 0,1,0
 //! ```
 //!
 //! It checks the `format` name and refuses a `format_version` newer than it knows (before
 //! the strict parse, so the message says why), then prints a summary: the look, each
 //! shot's length, keys or samples and camera path, and a sequence's cuts. It reads versions
 //! 1 (a look), 2 (a look and, from a shot export, a shot), 3 (from a sequence export, a
-//! sequence) and 4 (a look's volumes, [`volumes`]: `--check-blend` blends them as lookdev
-//! does). With `--at SECONDS` it plays the export back at that time instead
+//! sequence), 4 (a look's volumes, [`volumes`]: `--check-blend` blends them as lookdev
+//! does) and 5 (each look's environment, [`environment`]: `--irradiance X,Y,Z` evaluates its
+//! SH at that normal). With `--at SECONDS` it plays the export back at that time instead
 //! ([`sample`]): a sequence at sequence time (the cut there, and its shot), else the shot.
 
 use std::collections::BTreeMap;
@@ -21,6 +23,7 @@ use std::process::ExitCode;
 
 use serde::Deserialize;
 
+mod environment;
 mod sample;
 mod volumes;
 
@@ -28,7 +31,7 @@ mod volumes;
 const FORMAT: &str = "lookdev.game";
 
 /// The newest format version this reader understands.
-const FORMAT_VERSION: u32 = 4;
+const FORMAT_VERSION: u32 = 5;
 
 /// Just enough to check the format and version: every other field is ignored here.
 #[derive(Deserialize)]
@@ -192,6 +195,9 @@ struct Look {
     grading: Grading,
     ssao: Ssao,
     dof: Dof,
+    /// Version 5: the look's environment; older files have none.
+    #[serde(default)]
+    environment: Option<environment::Environment>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -229,6 +235,16 @@ struct Grading {
     gamma: [f32; 3],
     inv_gamma: [f32; 3],
     gain: [f32; 3],
+    /// The creative LUT (version 5): a display-encoded `.cube` and how much of it.
+    #[serde(default)]
+    creative_lut: Option<CreativeLut>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CreativeLut {
+    file: String,
+    mix: f32,
 }
 
 #[derive(Debug, Deserialize)]
@@ -403,6 +419,9 @@ fn summary(e: &GameExport) -> String {
         fmt3(g.gamma),
         fmt3(g.gain)
     ));
+    if let Some(lut) = &g.creative_lut {
+        line(format!("creative LUT: {} at mix {}", lut.file, lut.mix));
+    }
     let s = &l.ssao;
     if s.enabled {
         line(format!(
@@ -432,6 +451,9 @@ fn summary(e: &GameExport) -> String {
         line(format!("dof coc: {}", samples.join(", ")));
     } else {
         line("dof: off".to_string());
+    }
+    if let Some(env) = &l.environment {
+        line(env.summary());
     }
     for timed in timed_lines(e) {
         line(timed);
@@ -594,6 +616,8 @@ enum Mode<'a> {
     At(f32),
     /// `--check-blend FILE`: blend its volumes at a check file's positions.
     CheckBlend(&'a str),
+    /// `--irradiance X,Y,Z`: the look's irradiance at that normal.
+    Irradiance([f32; 3]),
 }
 
 /// The file and what to do with it.
@@ -602,6 +626,7 @@ fn parse_args(args: &[String]) -> Option<(&str, Mode<'_>)> {
         [path] => Some((path, Mode::Summary)),
         [path, flag, at] if flag == "--at" => Some((path, Mode::At(at.parse().ok().filter(|t: &f32| t.is_finite())?))),
         [path, flag, check] if flag == "--check-blend" => Some((path, Mode::CheckBlend(check))),
+        [path, flag, n] if flag == "--irradiance" => Some((path, Mode::Irradiance(environment::parse_normal(n)?))),
         _ => None,
     }
 }
@@ -618,13 +643,16 @@ fn check_blend(export: &GameExport, check_path: &str) -> Result<String, String> 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some((path, mode)) = parse_args(&args) else {
-        eprintln!("usage: lookdev-game-reader FILE.game.ron [--at SECONDS | --check-blend FILE.blend-check.ron]");
+        eprintln!(
+            "usage: lookdev-game-reader FILE.game.ron [--at SECONDS | --check-blend FILE.blend-check.ron | --irradiance X,Y,Z]"
+        );
         return ExitCode::from(2);
     };
     let shown = read(path).and_then(|e| check(&e).map(|()| e)).and_then(|export| match mode {
         Mode::Summary => Ok(summary(&export)),
         Mode::At(time_s) => sample::played_at(&export, time_s),
         Mode::CheckBlend(check_path) => check_blend(&export, check_path),
+        Mode::Irradiance(n) => environment::irradiance_at(export.look.environment.as_ref(), n),
     });
     match shown {
         Ok(text) => {

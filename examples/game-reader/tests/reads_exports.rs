@@ -1,5 +1,5 @@
 //! The reader reads every committed export (`presets/exports/*.game.ron`, looks, shots and
-//! sequences), version-1 and version-2 files, and refuses what it must refuse; played back at
+//! sequences), version-1 to version-4 files and a version-5 environment, and refuses what it must refuse; played back at
 //! a sequence time it picks the cut there and never blends across a cut.
 
 use std::path::{Path, PathBuf};
@@ -50,8 +50,8 @@ fn reads_every_committed_export() {
         assert!(out.status.success(), "{}: {}\n{stderr}", file.display(), out.status);
         let name = file.file_name().unwrap().to_string_lossy().trim_end_matches(".game.ron").to_string();
         let first = stdout.lines().next().unwrap_or_default();
-        let shot_export = first.starts_with("lookdev.game version 4: shot export \"");
-        let sequence_export = first.starts_with("lookdev.game version 4: sequence export \"");
+        let shot_export = first.starts_with("lookdev.game version 5: shot export \"");
+        let sequence_export = first.starts_with("lookdev.game version 5: sequence export \"");
         if sequence_export {
             assert!(name.starts_with(first.split('"').nth(1).unwrap()), "{}: {first}", file.display());
             assert!(stdout.contains("\nsequence \"") && stdout.contains("\n  cut 0: 0 to "), "{stdout}");
@@ -62,10 +62,10 @@ fn reads_every_committed_export() {
             assert!(stdout.contains("\nshot \"") && stdout.contains("  camera path: ("), "{stdout}");
         } else if stdout.contains("\nlook volumes: ") {
             // A look with the volumes it blends by: the source is the look's name.
-            assert!(first.starts_with("lookdev.game version 4: look \""), "{stdout}");
+            assert!(first.starts_with("lookdev.game version 5: look \""), "{stdout}");
             assert!(stdout.contains("\n  warm corner: weight 1.00"), "{stdout}");
         } else {
-            assert_eq!(first, format!("lookdev.game version 4: look \"{name}\""), "{stdout}");
+            assert_eq!(first, format!("lookdev.game version 5: look \"{name}\""), "{stdout}");
             assert!(!stdout.contains("\nshot \""), "{stdout}");
         }
         for expected in
@@ -106,7 +106,7 @@ fn the_summary_shows_the_story_shot() {
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "{file}: {}", String::from_utf8_lossy(&out.stderr));
         assert!(
-            stdout.starts_with("lookdev.game version 4: shot export \"story-dolly-rack-focus\" (1 shot, "),
+            stdout.starts_with("lookdev.game version 5: shot export \"story-dolly-rack-focus\" (1 shot, "),
             "{stdout}"
         );
         // The look it starts from: story-closeup's.
@@ -117,23 +117,100 @@ fn the_summary_shows_the_story_shot() {
     }
 }
 
+/// The look's environment block of an export's text, from its `environment:` line to its
+/// closing one.
+fn environment_block(text: &str) -> &str {
+    let start = text.find("        environment: Some((\n").expect("a version-5 look has its environment");
+    let end = start + text[start..].find("\n        )),\n").unwrap() + "\n        )),\n".len();
+    &text[start..end]
+}
+
 #[test]
-fn reads_version_1_and_2_files() {
+fn reads_version_1_to_4_files() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
     let text = std::fs::read_to_string(dir.join("default.game.ron")).unwrap();
-    assert!(text.contains("format_version: 4,") && text.contains("    shots: [],\n    sequences: [],\n"));
-    // A look export without volumes is a version-3 one as well; a version-2 file is one
-    // without `sequences`, a version-1 file one without `shots` either.
-    let v3 = text.replace("format_version: 4,", "format_version: 3,");
+    assert!(text.contains("format_version: 5,") && text.contains("    shots: [],\n    sequences: [],\n"));
+    // A version-4 file is one without the look's `environment`; a look export without
+    // volumes is a version-3 one as well; a version-2 file is one without `sequences`, a
+    // version-1 file one without `shots` either.
+    let v4 = text.replace("format_version: 5,", "format_version: 4,").replace(environment_block(&text), "");
+    assert!(!v4.contains("environment"), "{v4}");
+    let v3 = v4.replace("format_version: 4,", "format_version: 3,");
     let v2 = v3.replace("format_version: 3,", "format_version: 2,").replace("    sequences: [],\n", "");
     let v1 = v2.replace("format_version: 2,", "format_version: 1,").replace("    shots: [],\n", "");
-    for (version, text) in [(3, v3), (2, v2), (1, v1)] {
+    for (version, text) in [(4, v4), (3, v3), (2, v2), (1, v1)] {
         let out = reader(&scratch(&format!("v{version}.game.ron"), &text));
         let stdout = String::from_utf8_lossy(&out.stdout);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         assert!(stdout.starts_with(&format!("lookdev.game version {version}: look \"default\"\n")), "{stdout}");
         assert!(stdout.contains("far blur from 40.00 m (full at 76.00 m)"), "{stdout}");
+        assert!(!stdout.contains("environment:"), "{stdout}");
     }
+}
+
+/// A version-5 look lit by an HDRI whose coefficients are a uniform radiance of 1 (only
+/// `c_0 = pi / Y_0`), at +1 EV: the irradiance is 2 pi at every normal, and a white
+/// Lambertian surface reflects 2.
+#[test]
+fn reads_a_version_5_environment_and_evaluates_its_irradiance() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
+    let text = std::fs::read_to_string(dir.join("default.game.ron")).unwrap();
+    let flat = reader(&dir.join("default.game.ron"));
+    let stdout = String::from_utf8_lossy(&flat.stdout);
+    assert!(stdout.contains("\nenvironment: Flat\n"), "{stdout}");
+    let c0 = std::f32::consts::PI / 0.282095;
+    let mut coefficients = vec![format!("({c0}, {c0}, {c0})")];
+    coefficients.extend(std::iter::repeat_n("(0.0, 0.0, 0.0)".to_string(), 8));
+    let hdri = format!(
+        "        environment: Some((
+            source: \"Hdri\",
+            file: Some(\"../hdri/white.hdr\"),
+            rotation_deg: 90.0,
+            intensity_ev: 1.0,
+            intensity_multiplier: 2.0,
+            background: \"Blurred\",
+            background_blur: 0.25,
+            sky_sun_direction: None,
+            irradiance_sh: Some(({})),
+        )),\n",
+        coefficients.join(", ")
+    );
+    let file = scratch("hdri.game.ron", &text.replace(environment_block(&text), &hdri));
+    let out = reader(&file);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        stdout.contains(
+            "\nenvironment: Hdri \"../hdri/white.hdr\", rotation 90 deg, intensity +1 EV (x2.0000), background Blurred at roughness 0.25, irradiance up (6.283, 6.283, 6.283) down (6.283, 6.283, 6.283)\n"
+        ),
+        "{stdout}"
+    );
+    for normal in ["0,1,0", "1,-2,0.5"] {
+        let out = Command::new(env!("CARGO_BIN_EXE_lookdev-game-reader"))
+            .arg(&file)
+            .args(["--irradiance", normal])
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            stdout.contains(
+                ": (6.283, 6.283, 6.283) (linear RGB); a white Lambertian surface reflects (2.000, 2.000, 2.000)"
+            ),
+            "{stdout}"
+        );
+    }
+    // A flat look has no coefficients: one sentence.
+    let out = Command::new(env!("CARGO_BIN_EXE_lookdev-game-reader"))
+        .arg(dir.join("default.game.ron"))
+        .args(["--irradiance", "0,1,0"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && stderr.contains("the environment is Flat: no irradiance"), "{stderr}");
+    // A typo in the environment is refused as any other field.
+    let typo = scratch("env-typo.game.ron", &text.replace("irradiance_sh:", "irradiance_hs:"));
+    assert!(!reader(&typo).status.success());
 }
 
 #[test]
@@ -142,7 +219,7 @@ fn the_summary_shows_the_sequences_cuts() {
     let out = reader(&dir.join("story-sequence.game.ron"));
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.starts_with("lookdev.game version 4: sequence export \"story-sequence\" (3 cuts, "), "{stdout}");
+    assert!(stdout.starts_with("lookdev.game version 5: sequence export \"story-sequence\" (3 cuts, "), "{stdout}");
     for cut in [
         "  cut 0: 0 to 2 s, story-dolly-rack-focus.shot.ron from 0 to 2 s, tone mapping AcesFitted at +0 EV\n",
         "  cut 1: 2 to 5 s, story-side-push.shot.ron from 0 to 3 s, tone mapping Filmic at +0.5 EV\n",
@@ -198,22 +275,22 @@ fn refuses_a_newer_version_and_another_format() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../presets/exports");
     let text = std::fs::read_to_string(dir.join("default.game.ron")).unwrap();
 
-    let newer = scratch("newer.game.ron", &text.replace("format_version: 4,", "format_version: 7,"));
+    let newer = scratch("newer.game.ron", &text.replace("format_version: 5,", "format_version: 7,"));
     let out = reader(&newer);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    assert!(stderr.contains("is lookdev.game version 7, newer than the version 4 this reader knows"), "{stderr}");
+    assert!(stderr.contains("is lookdev.game version 7, newer than the version 5 this reader knows"), "{stderr}");
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
 
     // A newer file may have fields this reader does not know: still the version message.
     let newer_fields = scratch(
         "newer-fields.game.ron",
         &text
-            .replace("format_version: 4,", "format_version: 5,")
+            .replace("format_version: 5,", "format_version: 6,")
             .replace("    look: (", "    lights: [],\n    look: ("),
     );
     let stderr = String::from_utf8_lossy(&reader(&newer_fields).stderr).into_owned();
-    assert!(stderr.contains("version 5, newer than"), "{stderr}");
+    assert!(stderr.contains("version 6, newer than"), "{stderr}");
 
     let other = scratch("other.game.ron", &text.replace("\"lookdev.game\"", "\"something.else\""));
     let out = reader(&other);

@@ -190,12 +190,14 @@ impl Pipelines {
     fn new(device: &wgpu::Device, layouts: &Layouts, layout: &wgpu::BindGroupLayout) -> Result<Pipelines, GpuError> {
         let module = shader::module(device, &shader::DOF)?;
         let pipeline_layout = Layouts::pipeline_layout(device, "dof", &[&layouts.frame, layout]);
+        let tonemapped_layout =
+            Layouts::pipeline_layout(device, "dof + tonemap", &[&layouts.frame, layout, &layouts.creative_lut]);
         let composite_tonemapped = super::fullscreen_variants(
             device,
             &shader::DOF,
             super::FullscreenDesc {
                 label: "dof composite + tonemap",
-                layout: pipeline_layout.clone(),
+                layout: tonemapped_layout,
                 module: module.clone(),
                 fragment_entry: "dof_composite_tonemapped_fs",
                 targets: vec![Some(crate::targets::OUTPUT_FORMAT.into()), Some(OUTPUT_FORMAT.into())],
@@ -399,7 +401,8 @@ impl DofPass {
     /// tone-mapped straight into that sRGB view and kept in `targets.output` too (then no
     /// tone-mapping pass is needed, and an exposure or grading edit re-runs only the tone
     /// map, over the kept composite).
-    pub fn record(&self, ctx: &mut FrameCtx, tonemapped_output: Option<&wgpu::TextureView>) {
+    /// `tonemapped_output` comes with the tone map's creative-LUT group (passes/tonemap.rs).
+    pub fn record(&self, ctx: &mut FrameCtx, tonemapped_output: Option<(&wgpu::TextureView, &wgpu::BindGroup)>) {
         let (t, g, p) = (&self.targets, &self.bind_groups, &self.pipelines);
         let timestamps = ctx.span_begin(Self::DOWNSAMPLE);
         let half = [&t.half.view, &t.half_coc_depth.view];
@@ -423,12 +426,12 @@ impl DofPass {
         ctx.fullscreen("dof blur quarter y", &p.blur_quarter[1], &[(1, &g.blur_quarter_y)], &levels, timestamps);
         let timestamps = ctx.scope(Self::COMPOSITE);
         match tonemapped_output {
-            Some(output) => {
+            Some((output, creative_lut)) => {
                 let targets = [output, &t.output.view];
                 ctx.fullscreen(
                     "dof composite",
                     p.composite_tonemapped.pipeline(),
-                    &[(1, &g.composite)],
+                    &[(1, &g.composite), (2, creative_lut)],
                     &targets,
                     timestamps,
                 )

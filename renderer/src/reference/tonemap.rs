@@ -22,6 +22,9 @@
 //! 6. Lift / gamma / gain: `c = gain * (c + lift * (1 - c))`; `c = spow(c, 1 / gamma)`.
 //! 7. `c = clamp(c, 0, 1)`: linear display RGB, which is then sRGB-encoded
 //!    ([`srgb_encode`]) by the output format or the shader.
+//! 8. The creative LUT, when the look names one (`grading.lut_file`) and `lut_mix > 0`
+//!    ([`creative_lut`]): `e = srgb_encode(c)`; `e = clamp(mix(e, lut(e), lut_mix), 0, 1)`
+//!    with `lut` the `.cube` table sampled trilinearly over its domain; `c = srgb_decode(e)`.
 //!
 //! With default grading and the `Linear` operator the chain is exactly the identity on
 //! [0, 1] (the white-balance matrix is the identity to f32 precision at 0, 0).
@@ -94,6 +97,20 @@ pub fn spow(x: f32, y: f32) -> f32 {
 /// `x <= 0.0031308 ? 12.92 x : 1.055 x^(1/2.4) - 0.055`.
 pub fn srgb_encode(linear: f32) -> f32 {
     if linear <= 0.003_130_8 { 12.92 * linear } else { 1.055 * linear.powf(1.0 / 2.4) - 0.055 }
+}
+
+/// The inverse of [`srgb_encode`]: `e <= 0.04045 ? e / 12.92 : ((e + 0.055) / 1.055)^2.4`.
+pub fn srgb_decode(encoded: f32) -> f32 {
+    if encoded <= 0.040_45 { encoded / 12.92 } else { ((encoded.max(0.0) + 0.055) / 1.055).powf(2.4) }
+}
+
+/// Step 8 of the chain: the creative LUT on linear display RGB `c` in [0, 1], `mix` of it,
+/// in display-encoded values (the LUT's input and output are sRGB-encoded).
+pub fn creative_lut(c: [f32; 3], lut: &crate::cube_lut::CubeLut, mix: f32) -> [f32; 3] {
+    let encoded = c.map(srgb_encode);
+    let looked_up = lut.sample(encoded);
+    let mixed: [f32; 3] = std::array::from_fn(|i| (encoded[i] + (looked_up[i] - encoded[i]) * mix).clamp(0.0, 1.0));
+    mixed.map(srgb_decode)
 }
 
 /// y of the CIE standard-illuminant (daylight) series at chromaticity x, as Unity's

@@ -143,12 +143,10 @@ impl EnvironmentSettings {
     /// the look came from a file and `file` is relative). None when the source is not an
     /// HDRI or no file is named.
     pub fn resolved_file(&self, look_path: Option<&std::path::Path>) -> Option<std::path::PathBuf> {
-        if self.source != EnvironmentSource::Hdri || self.file.trim().is_empty() {
+        if self.source != EnvironmentSource::Hdri {
             return None;
         }
-        let file = std::path::Path::new(self.file.trim());
-        let folder = look_path.and_then(std::path::Path::parent).filter(|_| file.is_relative());
-        Some(folder.map_or_else(|| file.to_path_buf(), |dir| dir.join(file)))
+        super::resolve_look_relative(&self.file, look_path)
     }
 }
 

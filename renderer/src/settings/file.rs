@@ -300,7 +300,8 @@ pub fn version_issue(version: u32) -> RangeIssue {
 pub type Migration = fn(&mut LookSettings, &mut Vec<String>);
 
 /// `MIGRATIONS[i]` migrates version `i + 1` to `i + 2`.
-pub const MIGRATIONS: &[Migration] = &[migrate_v1_to_v2, migrate_v2_to_v3, migrate_v3_to_v4, migrate_v4_to_v5];
+pub const MIGRATIONS: &[Migration] =
+    &[migrate_v1_to_v2, migrate_v2_to_v3, migrate_v3_to_v4, migrate_v4_to_v5, migrate_v5_to_v6];
 
 /// The parameters each version added: an older file does not have them, and that is no
 /// cause for a warning (they take their defaults).
@@ -325,12 +326,16 @@ pub const ADDED_IN_VERSION: &[(u32, &[&str])] = &[
             "environment.background_blur",
         ],
     ),
+    (6, &["grading.lut_mix"]),
 ];
 
 /// The version that added the parameter at `path` (1: the first format).
 fn added_in(path: &str) -> u32 {
     ADDED_IN_VERSION.iter().find(|(_, paths)| paths.contains(&path)).map_or(1, |(v, _)| *v)
 }
+
+/// Version 6 added the creative LUT; an older look names none (the default).
+fn migrate_v5_to_v6(_look: &mut LookSettings, _notes: &mut Vec<String>) {}
 
 /// Version 5 added the environment (image-based lighting); an older look keeps the flat
 /// ambient light it was made with (the section's default).
@@ -535,7 +540,7 @@ mod tests {
         assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
         // A version-4 look (no environment section) migrates without a word to the flat ambient.
         let old: String = default_text()
-            .replace("version: 5", "version: 4")
+            .replace("version: 6", "version: 4")
             .split("    environment: (")
             .enumerate()
             .map(|(i, part)| if i == 0 { part.to_string() } else { part.split_once("    ),\n").unwrap().1.to_string() })
@@ -547,6 +552,30 @@ mod tests {
         // A typo in the new section is named.
         let msg = LookSettings::from_ron_str(&text.replace("background_blur", "backgroud_blur"), "t").unwrap_err();
         assert!(msg.to_string().contains("did you mean `background_blur`?"), "{msg}");
+    }
+
+    #[test]
+    fn the_creative_lut_round_trips_and_a_version_5_look_names_none() {
+        let mut s = LookSettings::default();
+        s.grading.lut_file = "luts/film print.cube".into();
+        s.grading.lut_mix = 0.4;
+        let text = s.to_ron_string();
+        assert!(text.contains("lut_file: \"luts/film print.cube\"") && text.contains("lut_mix: 0.4"), "{text}");
+        let loaded = LookSettings::parse(&text, "l.look.ron").unwrap();
+        assert_eq!(loaded.value, s);
+        assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+        // A version-5 look (no LUT fields) migrates without a word to no LUT.
+        let old = default_text().replace("version: 6", "version: 5").replace("        lut_mix: 1.0,\n", "").replace("        lut_file: \"\",\n", "");
+        assert!(!old.contains("lut_"), "{old}");
+        let loaded = LookSettings::parse(&old, "old.look.ron").unwrap();
+        assert_eq!((loaded.migrated_from, loaded.warnings.len()), (Some(5), 0), "{:?}", loaded.warnings);
+        assert!(!loaded.value.grading.uses_lut());
+        // A version-6 look that leaves the mix out is told so; out of range is an error.
+        let missing = default_text().replace("        lut_mix: 1.0,\n", "");
+        let warnings = LookSettings::parse(&missing, "m.look.ron").unwrap().warnings;
+        assert!(warnings.iter().any(|w| w.contains("`grading.lut_mix` is missing")), "{warnings:?}");
+        let msg = LookSettings::from_ron_str(&default_text().replace("lut_mix: 1.0", "lut_mix: 1.5"), "r").unwrap_err();
+        assert!(msg.to_string().contains("grading.lut_mix = 1.5 is outside its range 0 to 1"), "{msg}");
     }
 
     #[test]
@@ -601,12 +630,12 @@ mod tests {
     #[test]
     fn newer_version_is_refused_naming_both() {
         let text =
-            default_text().replace("version: 5", "version: 6").replace("budget: 8", "budget: 8, future_thing: 3");
+            default_text().replace("version: 6", "version: 7").replace("budget: 8", "budget: 8, future_thing: 3");
         let err = LookSettings::from_ron_str(&text, "new.look.ron").unwrap_err();
         let msg = err.to_string();
         assert!(msg.starts_with(&format!("new.look.ron:{}:", line_of(&text, "version"))), "{msg}");
         assert!(
-            msg.contains("version = 6 is newer than this build of lookdev, which reads look versions 1 to 5"),
+            msg.contains("version = 7 is newer than this build of lookdev, which reads look versions 1 to 6"),
             "{msg}"
         );
         let named = format!("LookSettings{text}");
@@ -621,7 +650,7 @@ mod tests {
     fn version_1_migrates_the_ssao_tier_into_its_fields() {
         // Version 1 rendered Medium at quarter size whatever full_resolution said.
         let text = default_text()
-            .replace("version: 5", "version: 1")
+            .replace("version: 6", "version: 1")
             .replace("full_resolution: false", "full_resolution: true")
             .replace("sample_count: 16", "sample_count: 30");
         let loaded = LookSettings::parse(&text, "old.look.ron").unwrap();

@@ -14,12 +14,12 @@
 //!
 //! ```text
 //! (
-//!     version: 5,
+//!     version: 6,
 //!     lighting: ( ambient_color: (0.55, 0.62, 0.75), ambient_intensity: 0.35, ... ),
 //!     environment: ( source: Flat, rotation_deg: 0.0, ..., file: "" ),
 //!     heatmap: ( budget: 8 ),
 //!     tonemap: ( operator: AcesFitted, exposure_ev: 0.0, filmic_white_point: 11.2 ),
-//!     grading: ( temperature: 0.0, tint: 0.0, ..., gain: (1.0, 1.0, 1.0) ),
+//!     grading: ( temperature: 0.0, tint: 0.0, ..., lut_mix: 1.0, lut_file: "" ),
 //!     ssao: ( ... ),
 //!     dof: ( ... ),
 //! )
@@ -36,6 +36,7 @@ pub mod ron_scan;
 mod dof;
 mod environment;
 mod lighting;
+mod look_files;
 mod ssao;
 mod tier;
 mod tonemap;
@@ -44,6 +45,7 @@ pub use dof::DofSettings;
 pub use environment::{EnvironmentBackground, EnvironmentSettings, EnvironmentSource};
 pub use file::{Loaded, LocatedIssue, Location, SettingsError, TextPos};
 pub use lighting::{HeatmapSettings, LightingSettings};
+pub use look_files::FileDiff;
 pub use param::{
     BoolParam, Choice, ChoiceParam, ChoiceVariant, Float3Param, FloatParam, ParamDesc, ParamKind, ParamValue,
     RangeIssue, Stage, UIntParam,
@@ -55,8 +57,9 @@ pub use tonemap::{GradingSettings, ToneMapSettings, ToneOperator};
 /// The look-file format version this build reads and writes. Version 2: a quality tier's
 /// values are written into the SSAO fields (version 1 let the tier override them).
 /// Version 3: the default sun for scenes with no lights of their own. Version 4: ambient
-/// specular. Version 5: the environment (image-based lighting).
-pub const LOOK_VERSION: u32 = 5;
+/// specular. Version 5: the environment (image-based lighting). Version 6: the creative LUT
+/// (`grading.lut_file`, `grading.lut_mix`).
+pub const LOOK_VERSION: u32 = 6;
 
 /// Everything a look preset holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -93,6 +96,18 @@ impl Default for LookSettings {
             dof: DofSettings::default(),
         }
     }
+}
+
+/// A file a look names (`environment.file`, `grading.lut_file`): `file` joined to the
+/// folder of the look file `look_path` when it is relative and the look came from a file,
+/// else as it is; None when `file` is empty.
+pub fn resolve_look_relative(file: &str, look_path: Option<&std::path::Path>) -> Option<std::path::PathBuf> {
+    let file = std::path::Path::new(file.trim());
+    if file.as_os_str().is_empty() {
+        return None;
+    }
+    let folder = look_path.and_then(std::path::Path::parent).filter(|_| file.is_relative());
+    Some(folder.map_or_else(|| file.to_path_buf(), |dir| dir.join(file)))
 }
 
 /// The sections of a look in file order: key, Rust type name, parameters.
@@ -258,10 +273,18 @@ pub fn parameters_markdown() -> String {
                 p.help.replace('|', "\\|"),
             ));
         }
+        if key == GradingSettings::SECTION {
+            out.push_str(
+                "\nBeside these, `grading.lut_file` names the creative 3D LUT (`.cube`), relative to the look \
+                 file, applied after grading to the display-encoded (sRGB) values with `grading.lut_mix`; \
+                 it is saved with the look but is no parameter (no key).\n",
+            );
+        }
         if key == EnvironmentSettings::SECTION {
             out.push_str(
                 "\nBeside these, `environment.file` names the HDRI (`.hdr` or `.exr`) for `source: Hdri`, \
-                 relative to the look file; it is saved with the look but is no parameter (no key, no diff).\n",
+                 relative to the look file (rebased when the look is saved to another folder); it is saved \
+                 with the look but is no parameter (no key); `lookdev diff` compares the file it names.\n",
             );
         }
     }

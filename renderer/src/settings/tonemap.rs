@@ -173,5 +173,36 @@ look_section! {
             stage: Stage::ToneMap,
             help: "Scales the highlights per channel",
         },
+        lut_mix: f32 = LUT_MIX: FloatParam {
+            label: "LUT mix",
+            unit: "fraction",
+            min: 0.0,
+            max: 1.0,
+            default: 1.0,
+            logarithmic: false,
+            keyable: true,
+            stage: Stage::ToneMap,
+            help: "How much of the creative LUT (grading.lut_file) the picture takes: 0 none, 1 all of it, blended in display (sRGB) values",
+        },
+    }
+    extra {
+        /// The creative 3D LUT (`.cube`), applied after grading to the display-encoded
+        /// (sRGB) values as Unity's and Godot's colour-grading LUT slots do: relative to the
+        /// look file (as saved), or absolute; empty for none.
+        lut_file: String = String::new(),
+    }
+}
+
+impl GradingSettings {
+    /// The creative LUT's path: `lut_file` joined to the folder of the look file
+    /// `look_path` (when the look came from a file and `lut_file` is relative). None when
+    /// no LUT is named.
+    pub fn resolved_lut_file(&self, look_path: Option<&std::path::Path>) -> Option<std::path::PathBuf> {
+        super::resolve_look_relative(&self.lut_file, look_path)
+    }
+
+    /// Whether a creative LUT is named and mixed in at all.
+    pub fn uses_lut(&self) -> bool {
+        !self.lut_file.trim().is_empty() && self.lut_mix > 0.0
     }
 }
