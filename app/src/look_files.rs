@@ -74,7 +74,6 @@ impl LookFiles {
         renderer.set_environment_image(self.hdri(look, look_path));
         renderer.set_creative_lut(self.lut(look, look_path));
     }
-
 }
 
 #[cfg(test)]

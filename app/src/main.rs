@@ -30,6 +30,7 @@ fn main() {
             }
             None if bench.tiers => cli::bench_tiers(bench).map(|table| print!("{table}")),
             None if bench.env_cost => cli::bench_environment(bench).map(|table| print!("{table}")),
+            None if bench.lut_cost => cli::bench_creative_lut(bench).map(|table| print!("{table}")),
             None if bench.throughput.is_some() => {
                 let shot = bench.throughput.as_deref().unwrap_or(std::path::Path::new(""));
                 cli::bench_throughput(bench, shot).map(|table| print!("{table}"))

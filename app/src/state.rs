@@ -277,6 +277,9 @@ pub struct EditorState {
     pub selected_volume: Option<usize>,
     /// Counts changes of what is drawn besides the document (the debug view).
     view_revision: u64,
+    /// Counts rewrites on disk of the files the rendered look names (its HDRI, its
+    /// creative LUT): the viewport reads them again when it changes.
+    look_files_revision: u64,
     seen_view: DebugView,
     seen_time: f32,
 }
@@ -307,6 +310,7 @@ impl EditorState {
         EditorState {
             session: Session::new(Document::new(name, LookSettings::default(), camera)),
             scene_revision: 0,
+            look_files_revision: 0,
             controller,
             view: DebugView::Final,
             gltf_path: String::new(),
@@ -491,8 +495,13 @@ impl EditorState {
         let diffs = shown.diff(&look);
         // The files a look names (the HDRI, the creative LUT) are saved with it but are no
         // parameters (no diff row): each one edited is copied as it is.
-        let files: Vec<(&'static str, String)> =
-            look.file_fields().into_iter().zip(shown.file_fields()).filter(|(a, b)| a.1 != b.1).map(|(a, _)| a).collect();
+        let files: Vec<(&'static str, String)> = look
+            .file_fields()
+            .into_iter()
+            .zip(shown.file_fields())
+            .filter(|(a, b)| a.1 != b.1)
+            .map(|(a, _)| a)
+            .collect();
         if diffs.is_empty() && files.is_empty() {
             return false;
         }
@@ -760,6 +769,25 @@ impl EditorState {
     /// Counts scene replacements; the viewport uploads the scene when it changes.
     pub fn scene_revision(&self) -> u64 {
         self.scene_revision
+    }
+
+    /// The files the rendered look names (its HDRI, its creative LUT), resolved against the
+    /// look's file: what live reload follows besides the document and the scene.
+    pub fn look_files(&self) -> Vec<std::path::PathBuf> {
+        let look = self.rendered_look();
+        let look_file = crate::ui::environment_panel::look_file(self);
+        look.environment.resolved_file(look_file).into_iter().chain(look.grading.resolved_lut_file(look_file)).collect()
+    }
+
+    /// One of [`EditorState::look_files`] changed on disk: the viewport reads them again.
+    pub fn look_files_changed(&mut self) {
+        self.look_files_revision += 1;
+        self.view_revision += 1;
+    }
+
+    /// Counts [`EditorState::look_files_changed`].
+    pub fn look_files_revision(&self) -> u64 {
+        self.look_files_revision
     }
 
     /// Put the camera back to the scene's own (or a framing one).

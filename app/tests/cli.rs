@@ -174,6 +174,15 @@ fn bench_reports_every_pass() {
     assert!(median > 0.0, "{untimed}");
     // Load time and texture memory are reported (the story scene has one texture).
     assert!(table.contains("scene loaded in") && table.contains("1 textures"), "{table}");
+    // With look volumes, the blend's CPU time a frame is reported too.
+    let volumes = repo("presets/story.volumes.ron");
+    let table = run_ok(
+        lookdev().args(["bench", "--scene", "story", "--size", "64x64", "--frames", "2", "--volumes"]).arg(&volumes),
+    );
+    assert!(table.contains("volume blend (CPU, 2 volumes): median") && table.contains("of the GPU frame"), "{table}");
+    // --lut-cost: frames with and without a creative LUT in turn, and their ratio.
+    let table = run_ok(lookdev().args(["bench", "--scene", "story", "--size", "64x64", "--frames", "2", "--lut-cost"]));
+    assert!(table.contains("a 33³ identity LUT") && table.contains("creative LUT / no LUT:"), "{table}");
     assert!(text.contains("\"load_s\"") && text.contains("\"texture_bytes\""), "{text}");
 }
 

@@ -23,7 +23,9 @@ fn swap_cube() -> String {
 
 fn render(dir: &std::path::Path, name: &str, look: &std::path::Path) -> Vec<u8> {
     let png = dir.join(format!("{name}.png"));
-    run_ok(lookdev().args(["render", "--scene", "story", "--size", "128x64", "--look"]).arg(look).arg("--out").arg(&png));
+    run_ok(
+        lookdev().args(["render", "--scene", "story", "--size", "128x64", "--look"]).arg(look).arg("--out").arg(&png),
+    );
     image::open(&png).expect("a PNG was written").to_rgba8().into_raw()
 }
 
@@ -48,9 +50,10 @@ fn a_look_names_its_lut_beside_it_and_a_broken_one_is_one_sentence() {
     assert!(look.to_ron_string().contains("lut_file: \"luts/swap.cube\""), "saved relative to the look");
     let graded = render(&dir, "graded", &graded_path);
     // Red and blue swapped, within the LUT's interpolation and 8-bit rounding.
-    let swapped = plain.chunks(4).zip(graded.chunks(4)).all(|(p, g)| {
-        p[0].abs_diff(g[2]) <= 3 && p[2].abs_diff(g[0]) <= 3 && p[1].abs_diff(g[1]) <= 3
-    });
+    let swapped = plain
+        .chunks(4)
+        .zip(graded.chunks(4))
+        .all(|(p, g)| p[0].abs_diff(g[2]) <= 3 && p[2].abs_diff(g[0]) <= 3 && p[1].abs_diff(g[1]) <= 3);
     assert!(swapped && plain != graded, "the LUT swaps red and blue");
     look.grading.lut_mix = 0.0;
     write_look(&graded_path, &look);
@@ -61,7 +64,11 @@ fn a_look_names_its_lut_beside_it_and_a_broken_one_is_one_sentence() {
     write_look(&graded_path, &look);
     let png = dir.join("broken.png");
     let err = run_err(
-        lookdev().args(["render", "--scene", "story", "--size", "64x64", "--look"]).arg(&graded_path).arg("--out").arg(&png),
+        lookdev()
+            .args(["render", "--scene", "story", "--size", "64x64", "--look"])
+            .arg(&graded_path)
+            .arg("--out")
+            .arg(&png),
     );
     assert!(err.contains("swap.cube:2: an entry needs 3 finite numbers, not \"0 0\""), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
@@ -139,7 +146,8 @@ fn the_game_export_names_the_creative_lut_relative_to_itself_and_refuses_a_broke
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("file: \"../luts/swap.cube\"") && text.contains("mix: 0.5"), "{text}");
     std::fs::write(dir.join("luts/swap.cube"), "LUT_3D_SIZE 3\n").unwrap();
-    let err = run_err(lookdev().args(["export", "--look"]).arg(&look_path).arg("--out").arg(dir.join("game/x.game.ron")));
+    let err =
+        run_err(lookdev().args(["export", "--look"]).arg(&look_path).arg("--out").arg(dir.join("game/x.game.ron")));
     assert!(err.contains("swap.cube:1: the file ends after 0 entries, and LUT_3D_SIZE 3 needs 27"), "{err}");
     assert!(!dir.join("game/x.game.ron").exists());
     let _ = std::fs::remove_dir_all(&dir);

@@ -18,7 +18,8 @@ fn export_lut_writes_a_cube_file() {
     let text = std::fs::read_to_string(&cube).unwrap();
     assert!(text.lines().next().unwrap().starts_with("# lookdev grading LUT of \"warm-dusk\""), "{text:.200}");
     assert!(text.contains("\nTITLE \"warm-dusk\"\nLUT_3D_SIZE 9\nDOMAIN_MIN 0.0 0.0 0.0\nDOMAIN_MAX 1.0 1.0 1.0\n"));
-    let entries = text.lines().filter(|l| l.starts_with(|c: char| c.is_ascii_digit())).count();
+    // Entry lines: three numbers, which may be negative (a channel continued past its clamp).
+    let entries = text.lines().filter(|l| l.starts_with(|c: char| c.is_ascii_digit() || c == '-')).count();
     assert_eq!(entries, 9 * 9 * 9);
     let lut = lookdev::export::lut::CubeLut::read(&cube).unwrap();
     assert_eq!(lut.size, 9);

@@ -1,7 +1,7 @@
 //! `lookdev turntable` end to end: the real binary writes the shot (its camera keys on a
 //! circle round the asset's bounds, or the environment's rotation keyed under a fixed
-//! camera), renders its frames and writes the contact sheet; and what it refuses, in one
-//! sentence.
+//! camera, lit by `--environment`'s HDRI), renders its frames and writes the contact sheet;
+//! and what it refuses, in one sentence.
 
 mod common;
 use std::path::{Path, PathBuf};
@@ -105,6 +105,8 @@ fn what_a_turntable_refuses_is_one_sentence() {
 fn environment_mode_turns_the_environment_under_a_fixed_camera() {
     let dir = out_dir("turntable-environment");
     let out = dir.join("turntable");
+    let studio = dir.join("studio.hdr");
+    run_ok(lookdev().args(["hdri", "studio", "--size", "256x128", "--out"]).arg(&studio));
     run_ok(
         lookdev()
             .args([
@@ -117,8 +119,10 @@ fn environment_mode_turns_the_environment_under_a_fixed_camera() {
                 "4",
                 "--size",
                 "64x36",
-                "--out",
+                "--environment",
             ])
+            .arg(&studio)
+            .arg("--out")
             .arg(&out),
     );
     let shot = Shot::read(&out.join("turntable.shot.ron")).unwrap().value;
@@ -134,4 +138,13 @@ fn environment_mode_turns_the_environment_under_a_fixed_camera() {
     }
     let sheet = image::open(out.join("contact-sheet.png")).unwrap();
     assert_eq!((sheet.width(), sheet.height()), (2 * 64 + 3 * 4, 2 * 36 + 3 * 4));
+    // --environment lit the frames with the studio HDRI, and it turned between them.
+    let frame = |n: u32| std::fs::read(out.join(format!("frames/frame-{n:05}.png"))).unwrap();
+    assert_ne!(frame(0), frame(1), "the HDRI turned between frames 0 and 1");
+    let refused = run_err(
+        lookdev()
+            .args(["turntable", "--scene", "story", "--mode", "environment", "--env-rotation", "30", "--out"])
+            .arg(dir.join("refused")),
+    );
+    assert!(refused.contains("--env-rotation goes with --mode camera"), "{refused}");
 }

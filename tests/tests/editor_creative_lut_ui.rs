@@ -39,7 +39,8 @@ fn typing_a_lut_path_grades_the_viewport_with_it() {
     type_into_lut_field(&mut harness, &invert.display().to_string());
     assert_eq!(harness.state().state.look().grading.lut_file, invert.display().to_string());
     let inverted = pixels(&harness);
-    let is_negative = plain.chunks(4).zip(inverted.chunks(4)).all(|(p, i)| (0..3).all(|c| (255 - p[c]).abs_diff(i[c]) <= 2));
+    let is_negative =
+        plain.chunks(4).zip(inverted.chunks(4)).all(|(p, i)| (0..3).all(|c| (255 - p[c]).abs_diff(i[c]) <= 2));
     assert!(is_negative, "the inverting LUT makes the viewport its negative");
 
     harness.state_mut().state.undo();

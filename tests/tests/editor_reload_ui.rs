@@ -2,7 +2,7 @@
 //! open look (by a rename, as editors save) and the editor has it within a second as an undo
 //! step, the camera kept; a rewrite that does not parse keeps the last good look and says
 //! why; lookdev's own save is no reload; a glTF scene's texture rewritten reloads the scene
-//! with the camera kept.
+//! with the camera kept; the look's creative LUT rewritten regrades the viewport.
 //!
 //! A missing graphics adapter fails the test with what to install; it is never skipped.
 
@@ -110,4 +110,51 @@ fn a_gltf_texture_rewritten_reloads_the_scene_and_keeps_the_camera() {
     let (r, g) = after.chunks_exact(4).fold((0u64, 0u64), |(r, g), p| (r + u64::from(p[0]), g + u64::from(p[1])));
     assert!(g > r, "the quad is green now (mean before {red:.1}; r {r} g {g})");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A `.cube` at 2 points: the identity, or (`invert`) every colour's negative.
+fn two_point_cube(invert: bool) -> String {
+    let mut text = String::from("LUT_3D_SIZE 2\n");
+    for i in 0..8 {
+        let bits = [i & 1, (i >> 1) & 1, (i >> 2) & 1].map(|b| if invert { 1 - b } else { b });
+        text.push_str(&format!("{} {} {}\n", bits[0], bits[1], bits[2]));
+    }
+    text
+}
+
+#[test]
+fn a_creative_lut_rewritten_by_another_program_regrades_the_viewport() {
+    let dir = lookdev_tests::editor::state_dir("reload-lut");
+    let cube = dir.join("grade.cube");
+    std::fs::write(&cube, two_point_cube(true)).unwrap();
+    let mut h = lookdev_tests::editor::story_editor(Vec2::new(1100.0, 800.0), &dir);
+    let plain = h.state().viewport_pixels().unwrap();
+    let mut look = h.state().state.look().clone();
+    look.grading.lut_file = cube.display().to_string();
+    h.state_mut().state.set_look(look);
+    h.run();
+    let inverted = h.state().viewport_pixels().unwrap();
+    let near = |a: &[u8], b: &[u8], negative: bool| {
+        a.chunks(4).zip(b.chunks(4)).all(|(p, q)| {
+            (0..3).all(|c| {
+                let expected = if negative { 255 - p[c] } else { p[c] };
+                expected.abs_diff(q[c]) <= 2
+            })
+        })
+    };
+    assert!(near(&plain, &inverted, true), "the inverting LUT grades the viewport");
+    assert_eq!(h.state().state.session.history().undo_name(), Some("Set creative LUT"));
+
+    rewrite(&cube, two_point_cube(false).as_bytes());
+    let took = step_until(&mut h, Duration::from_secs(5), |app| {
+        app.viewport_pixels().is_some_and(|now| near(&plain, &now, false))
+    });
+    let took = took.expect("the rewritten (identity) LUT regrades the viewport within 5 s");
+    println!("the rewritten LUT was in the viewport after {:.2} s", took.as_secs_f64());
+    assert_eq!(
+        h.state().state.session.history().undo_name(),
+        Some("Set creative LUT"),
+        "no undo step: the look is the same"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -3,17 +3,20 @@
 //! scene-linear HDR (the `final` view's EXR values) gives that frame's PNG.
 //!
 //! Over every channel of every pixel whose three values lie inside the shaper's range
-//! (2^-10 to 2^6; all of the story frame), for the default look and every shipped preset:
-//! 2/255 at the 99th percentile at the default size 33 and at 65, and 4/255 at most at 65.
-//! What is left is the trilinear interpolation between lattice points (half a stop apart at
-//! 33, a quarter at 65) and the 8-bit rounding: the tone-map pass has no dither or vignette,
-//! nothing that depends on the pixel's position, and the LUT's lattice values are the CPU
-//! reference's, which matches the pass within 1/255 (tests/tests/deferred.rs). Interpolation
-//! is worst where a channel clips to black inside a lattice cell (a kink, at the foot of the
-//! sRGB curve, where it is steepest): the default look's saturated sky (red) reaches 5.5/255
-//! at 33, night-ops' cool white balance clips red in more of the frame (13/255 at 33, 9.2 at
-//! 65); those maxima are bounds of their own below. Depth of field is off, so the pass
-//! tone-maps the HDR as it is.
+//! (2^-10 to 2^6; all of the story frame), for the default look and every shipped preset, at
+//! the default size 33 and at 65: 2/255 at the 99th percentile and 4/255 at most (the issue's
+//! bounds), except night-ops at 33 (7/255, below). What is left is the trilinear
+//! interpolation between lattice points (half a stop apart at 33, a quarter at 65) and the
+//! 8-bit rounding: the tone-map pass has no dither or vignette, nothing that depends on the
+//! pixel's position, and the LUT is fitted to the CPU reference, which matches the pass
+//! within 1/255 (tests/tests/deferred.rs). Interpolation is worst where a channel leaves 0
+//! inside a lattice cell, at the foot of the sRGB curve, where it is steepest; the export
+//! continues clamped channels past the clamp and fits the lattice by least squares there
+//! (app/src/export/lut.rs), which takes the default look's saturated sky (red) from 5.5/255
+//! to 1.1/255 at 33. Night-ops' cool white balance leaves a blue sky whose red rises from 0
+//! to 50/255 within one cell at 33, along a diagonal of the lattice: 6.4/255 at 33 (13 with
+//! the tone map's values at the lattice points), 3.3/255 at 65. Depth of field is off, so the
+//! pass tone-maps the HDR as it is.
 
 use std::path::{Path, PathBuf};
 
@@ -53,25 +56,37 @@ fn errors(lut: &CubeLut, hdr: &[f32], rgba: &[u8]) -> (Vec<f32>, usize) {
 #[test]
 fn the_lut_on_a_frames_hdr_gives_its_png() {
     // (look, the most error at size 33 and at 65, in 1/255; see the module doc).
+    // The last: the warm-dusk look through the example creative LUT (grading.lut_file),
+    // which the export bakes in as the pass applies it.
     let looks = [
-        ("default", 6.0, 4.0),
-        ("warm-dusk", 5.0, 4.0),
-        ("asset-review", 4.0, 4.0),
-        ("story-closeup", 6.0, 4.0),
-        ("night-ops", 14.0, 10.0),
+        ("default", false, 4.0, 4.0),
+        ("warm-dusk", false, 4.0, 4.0),
+        ("asset-review", false, 4.0, 4.0),
+        ("story-closeup", false, 4.0, 4.0),
+        ("night-ops", false, 7.0, 4.0),
+        ("warm-dusk", true, 4.0, 4.0),
     ];
     let gpu = gpu();
     let scene = scene::builtin::story();
     let camera = scene.default_camera();
     let mut r = renderer(&gpu, &scene, W, H);
-    for (name, max_33, max_65) in looks {
+    let teal_orange = Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets/luts/teal-orange.cube");
+    let creative = std::sync::Arc::new(CubeLut::read(&teal_orange).unwrap());
+    for (name, with_lut, max_33, max_65) in looks {
         let mut look = LookSettings::read(&preset(name)).unwrap().value;
         look.dof.enabled = false;
+        if with_lut {
+            look.grading.lut_file = teal_orange.display().to_string();
+            look.grading.lut_mix = 0.8;
+        }
+        let creative = with_lut.then(|| creative.clone());
+        r.set_creative_lut(creative.clone());
+        let name = if with_lut { format!("{name} + teal-orange.cube at 0.8") } else { name.to_string() };
         let input = FrameInput { camera: &camera, look: &look, view: DebugView::Final };
         let hdr = r.render_view_data(&input).unwrap().rgba;
         let rgba = r.render_rgba8(&input).unwrap();
         for (size, max_allowed) in [(33, max_33), (65, max_65)] {
-            let lut = CubeLut::parse(&cube_text(&look, size, name), name).unwrap();
+            let lut = CubeLut::parse(&cube_text(&look, creative.as_deref(), size, &name), &name).unwrap();
             let (errors, pixels) = errors(&lut, &hdr, &rgba);
             assert!(pixels > (W * H) as usize * 3 / 4, "{name}: only {pixels} pixels inside the shaper's range");
             let (p99, max) = (errors[errors.len() * 99 / 100], errors[errors.len() - 1]);
@@ -103,7 +118,7 @@ fn export_writes_the_lut_file_that_reads_back() {
     let lut = CubeLut::read(&out).unwrap();
     assert_eq!((lut.size, lut.table.len()), (17, 17 * 17 * 17));
     let look = LookSettings::read(&preset).unwrap().value;
-    assert_eq!(lut, CubeLut::parse(&cube_text(&look, 17, "warm-dusk"), "x").unwrap());
+    assert_eq!(lut, CubeLut::parse(&cube_text(&look, None, 17, "warm-dusk"), "x").unwrap());
     let error = |size, out: &Path| export_command(&args(size, out)).unwrap_err().to_string();
     assert_eq!(error(Some(1), &out), "--size 1 is outside 2 to 65 points per axis");
     assert_eq!(error(None, &dir.join("a.png")), format!("--lut {} must end in .cube", dir.join("a.png").display()));

@@ -55,6 +55,10 @@ pub struct BenchReport {
     /// The same without timestamp queries (see [`measure_frames`]).
     pub untimed_frame: Option<PassStats>,
     pub edit: Option<EditReport>,
+    /// With `--volumes`: the look volumes' blend at a camera position on the CPU, what each
+    /// frame of a render with volumes runs before it renders (its median over as many
+    /// positions as frames, along a line through the volumes).
+    pub volume_blend: Option<PassStats>,
 }
 
 pub(super) fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -76,7 +80,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         files::check_writable(path)?;
     }
     let view = super::render::view_named(&args.view)?;
-    let Setup { scene, look, camera, load_s, files, .. } = setup(&args.scene, None)?;
+    let Setup { scene, look, camera, load_s, files, volumes, .. } = setup(&args.scene, None)?;
     let upload = std::time::Instant::now();
     let (gpu, mut renderer) = headless_renderer(&scene, args.scene.output_size(&scene), &args.scene)?;
     files.give(&mut renderer, &look, None);
@@ -86,6 +90,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
     let input = FrameInput { camera: &camera, look: &look, view };
     let measured = measure_frames(&mut renderer, &input, args.frames, 3, true);
     let edit = args.edit.map(|edit| bench_edit(&mut renderer, edit, &look, &camera, args.frames));
+    let volume_blend = (!volumes.is_empty()).then(|| time_volume_blend(&look, &volumes, args.frames));
     gpu_errors("benchmarking")?;
     let report = BenchReport {
         scene: match (args.scene.props.is_some() || args.scene.lights.is_some(), args.scene.scene.is_empty()) {
@@ -109,6 +114,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         wall_frame: measured.wall_frame,
         untimed_frame: measured.untimed_frame,
         edit,
+        volume_blend,
     };
     if let Some(path) = &args.json {
         let text = serde_json_string(&report);
@@ -117,6 +123,28 @@ pub fn bench(args: &BenchArgs) -> Result<BenchReport> {
         })?;
     }
     Ok(report)
+}
+
+/// The CPU time of [`crate::volumes::blend`] over `volumes` at `frames` camera positions on
+/// the line through the first and last volume's centres (and a volume's length beyond), each
+/// timed alone: the work a render with volumes adds to each frame.
+fn time_volume_blend(look: &LookSettings, volumes: &[crate::volumes::LookVolume], frames: u32) -> PassStats {
+    let (first, last) = (volumes[0].shape.center(), volumes[volumes.len() - 1].shape.center());
+    let mut samples: Vec<f64> = (0..frames.max(1))
+        .map(|i| {
+            let t = i as f32 / frames.max(2).saturating_sub(1) as f32 * 1.4 - 0.2;
+            let eye = first.lerp(last, t) + glam::Vec3::Y * 0.1;
+            let start = std::time::Instant::now();
+            std::hint::black_box(crate::volumes::blend(look, volumes, std::hint::black_box(eye)));
+            start.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    PassStats {
+        pass: format!("volume blend (CPU, {} volumes)", volumes.len()),
+        median_ms: percentile(&samples, 0.5),
+        p95_ms: percentile(&samples, 0.95),
+    }
 }
 
 /// `lookdev bench --interactive`: the wall-clock time from a slider change (the sun
@@ -544,6 +572,15 @@ pub fn format_report(report: &BenchReport) -> String {
     );
     for p in report.passes.iter().chain([&report.gpu_frame, &report.wall_frame]).chain(&report.untimed_frame) {
         out.push_str(&format!("{:<28} {:>11.3} {:>11.3}\n", p.pass, p.median_ms, p.p95_ms));
+    }
+    if let Some(blend) = &report.volume_blend {
+        out.push_str(&format!(
+            "{}: median {:.1} µs, p95 {:.1} µs a frame on the CPU ({:.4} % of the GPU frame)\n",
+            blend.pass,
+            blend.median_ms * 1e3,
+            blend.p95_ms * 1e3,
+            100.0 * blend.median_ms / report.gpu_frame.median_ms.max(1e-9)
+        ));
     }
     if let Some(edit) = &report.edit {
         out.push_str(&format!(

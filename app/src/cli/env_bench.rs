@@ -8,11 +8,17 @@
 //!
 //! The environment is the look's (or `--environment`'s); with none, a synthetic 2048x1024
 //! HDRI (`environment::studio_panorama`, since none ships with lookdev).
+//!
+//! `lookdev bench --lut-cost` the same way times the creative LUT: whole frames at the
+//! look's `lut_mix` (1 if it is 0) and at mix 0 (the step compiled out, as with no LUT: the
+//! table stays uploaded), one of each in turn. The LUT is the look's, else a 33³ identity
+//! (its cost does not depend on what the table holds).
 
 use std::fmt::Write as _;
 use std::sync::Arc;
 
 use anyhow::Result;
+use lookdev_renderer::cube_lut::CubeLut;
 use lookdev_renderer::environment::studio_panorama;
 use lookdev_renderer::passes::environment::EnvironmentPass;
 use lookdev_renderer::settings::EnvironmentSource;
@@ -65,7 +71,42 @@ pub fn bench_environment(args: &BenchArgs) -> Result<String> {
             with - without
         );
     }
-    out.push_str(&format_in_turn(&flat_samples, &lit_samples));
+    out.push_str(&format_in_turn(&flat_samples, &lit_samples, ["flat ambient", "environment"]));
+    Ok(out)
+}
+
+/// `lookdev bench --lut-cost`'s table (see the module doc).
+pub fn bench_creative_lut(args: &BenchArgs) -> Result<String> {
+    check_frames(args.frames)?;
+    let view = super::render::view_named(&args.view)?;
+    let setup = setup(&args.scene, None)?;
+    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
+    require_timestamps(&gpu, &renderer)?;
+    setup.files.give(&mut renderer, &setup.look, None);
+    let (lut, what) = match setup.files.lut(&setup.look, None) {
+        Some(lut) => (lut.clone(), format!("the {0}³ LUT {1}", lut.size, setup.look.grading.lut_file)),
+        None => (Arc::new(CubeLut::identity(33)), "a 33³ identity LUT".to_string()),
+    };
+    renderer.set_creative_lut(Some(lut));
+    let mut graded = setup.look.clone();
+    if graded.grading.lut_mix <= 0.0 {
+        graded.grading.lut_mix = 1.0;
+    }
+    let mut plain = graded.clone();
+    plain.grading.lut_mix = 0.0;
+    let camera = setup.camera;
+    let (plain_input, graded_input) =
+        (FrameInput { camera: &camera, look: &plain, view }, FrameInput { camera: &camera, look: &graded, view });
+    let (plain_samples, graded_samples) = time_in_turn(&mut renderer, [&plain_input, &graded_input], args.frames);
+    gpu_errors("benchmarking the creative LUT")?;
+    let (width, height) = renderer.size();
+    let mut out = format!(
+        "creative LUT cost: {what} at mix {}, {width}x{height}, {} frames each, {}\n",
+        graded.grading.lut_mix,
+        args.frames,
+        gpu.adapter_description()
+    );
+    out.push_str(&format_in_turn(&plain_samples, &graded_samples, ["no LUT", "creative LUT"]));
     Ok(out)
 }
 
@@ -141,9 +182,11 @@ fn time_in_turn(renderer: &mut Renderer, inputs: [&FrameInput; 2], frames: u32) 
 }
 
 /// Each pass's median with the flat ambient and with the environment, and the frames'.
-fn format_in_turn(flat: &PassSamples, lit: &PassSamples) -> String {
+/// The two in-turn measurements side by side, `names` heading their columns: each pass's
+/// median, the frames', and their ratio (goal: the second at most 1.1x the first).
+fn format_in_turn(flat: &PassSamples, lit: &PassSamples, names: [&str; 2]) -> String {
     let (flat_passes, lit_passes) = (flat.passes(), lit.passes());
-    let mut out = format!("{:<28} {:>12} {:>14}\n", "pass (median ms)", "flat ambient", "environment");
+    let mut out = format!("{:<28} {:>12} {:>14}\n", "pass (median ms)", names[0], names[1]);
     for pass in &lit_passes {
         let before = flat_passes.iter().find(|p| p.pass == pass.pass).map_or(0.0, |p| p.median_ms);
         let _ = writeln!(out, "{:<28} {before:>12.3} {:>14.3}", pass.pass, pass.median_ms);
@@ -155,7 +198,9 @@ fn format_in_turn(flat: &PassSamples, lit: &PassSamples) -> String {
     let per_round = stats("", ratios).median_ms;
     let _ = writeln!(
         out,
-        "environment / flat ambient: {:.3}x the medians, {per_round:.3}x the median of the rounds' ratios (goal at most 1.1x)",
+        "{} / {}: {:.3}x the medians, {per_round:.3}x the median of the rounds' ratios (goal at most 1.1x)",
+        names[1],
+        names[0],
         b / a.max(1e-9)
     );
     out

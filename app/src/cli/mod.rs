@@ -10,10 +10,10 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::look_files::LookFiles;
 use anyhow::{Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
 use glam::Vec3;
-use crate::look_files::LookFiles;
 use lookdev_renderer::settings::{EnvironmentSettings, EnvironmentSource, FrameTier};
 use lookdev_renderer::{Camera, DebugView, Gpu, LookSettings, RenderPath, Renderer, Scene, scene};
 
@@ -27,8 +27,8 @@ pub mod encode;
 mod env_bench;
 pub mod farm;
 mod frame_writer;
-pub mod hdri;
 pub mod frames;
+pub mod hdri;
 pub mod lights_pair;
 pub mod look_at;
 mod render;
@@ -40,7 +40,7 @@ pub use bench::{
     ALL_VIEWS, BenchReport, EditReport, Measured, PassStats, bench, bench_interactive, bench_tiers, bench_views,
     check_frames, format_report, measure_frames, require_timestamps,
 };
-pub use env_bench::bench_environment;
+pub use env_bench::{bench_creative_lut, bench_environment};
 pub use render::render;
 pub use throughput::bench_throughput;
 
@@ -185,6 +185,14 @@ pub struct SceneArgs {
     /// the shot or sequence names, if any).
     #[arg(long)]
     pub volumes: Option<PathBuf>,
+    #[command(flatten)]
+    pub environment: EnvironmentArgs,
+}
+
+/// `--environment`, `--env-rotation` and `--env-intensity`: the environment instead of the
+/// look's (render, bench, turntable).
+#[derive(Args, Debug, Clone, Default)]
+pub struct EnvironmentArgs {
     /// The environment that lights the frame instead of the look's: an equirectangular HDRI
     /// (.hdr or .exr, relative to the working folder), `sky` (the procedural sky, its sun
     /// the frame's) or `none` (the flat ambient).
@@ -196,6 +204,23 @@ pub struct SceneArgs {
     /// The environment's intensity, EV, instead of the look's.
     #[arg(long, value_name = "EV", allow_hyphen_values = true)]
     pub env_intensity: Option<f32>,
+}
+
+impl EnvironmentArgs {
+    /// The same options as command-line words (for a render the turntable runs).
+    pub fn to_args(&self) -> Vec<String> {
+        let mut words = Vec::new();
+        if let Some(environment) = &self.environment {
+            words.extend(["--environment".to_string(), environment.clone()]);
+        }
+        if let Some(deg) = self.env_rotation {
+            words.extend(["--env-rotation".to_string(), deg.to_string()]);
+        }
+        if let Some(ev) = self.env_intensity {
+            words.extend(["--env-intensity".to_string(), ev.to_string()]);
+        }
+        words
+    }
 }
 
 /// `--tier`: [`FrameTier`] on the command line.
@@ -342,6 +367,10 @@ pub struct BenchArgs {
     /// against the flat ambient's, a frame of each in turn.
     #[arg(long)]
     pub env_cost: bool,
+    /// Instead of one measurement, time the creative LUT: frames with it (the look's
+    /// `grading.lut_file`, else a 33³ identity) and without it, a frame of each in turn.
+    #[arg(long)]
+    pub lut_cost: bool,
     /// Redraw the chart of an earlier sweep from its CSV (written beside it as .svg).
     #[arg(long)]
     pub sweep_redraw: Option<PathBuf>,
@@ -696,6 +725,7 @@ pub fn look_files_for(
     files: &mut LookFiles,
 ) -> Result<()> {
     let env = &mut look.environment;
+    let args = &args.environment;
     match args.environment.as_deref() {
         None => {}
         Some("none") => env.source = EnvironmentSource::Flat,

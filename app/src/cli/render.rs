@@ -137,11 +137,12 @@ fn render_frames(args: &RenderArgs, view: DebugView, range: (u32, u32), chunk: O
     renderer.set_profiling(renderer.can_profile());
     let bar = progress_bar(todo.len() as u64, "frames");
     // Frame N is encoded and written on a thread of its own while N+1 renders.
-    let written = frame_writer::render_and_write(&mut renderer, (dir, &settings, view), &todo, &bar, &setup.files, |n| {
-        let time_s = n as f32 / fps;
-        let (camera, look, keyed, cut) = source.frame_at(&setup, &args.scene, time_s);
-        FrameShown { time_s, camera, look, keyed, cut }
-    })?;
+    let written =
+        frame_writer::render_and_write(&mut renderer, (dir, &settings, view), &todo, &bar, &setup.files, |n| {
+            let time_s = n as f32 / fps;
+            let (camera, look, keyed, cut) = source.frame_at(&setup, &args.scene, time_s);
+            FrameShown { time_s, camera, look, keyed, cut }
+        })?;
     bar.finish_and_clear();
     kept.extend(written.records.into_iter().map(|record| (record.frame, record)));
     let timings: Vec<FrameTimes> = written

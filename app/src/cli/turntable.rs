@@ -56,11 +56,18 @@ pub struct TurntableArgs {
     /// missing (not its parents).
     #[arg(long)]
     pub out: PathBuf,
+    /// The environment instead of the look's (in environment mode the shot keys the
+    /// rotation, so --env-rotation goes with camera mode).
+    #[command(flatten)]
+    pub environment: super::EnvironmentArgs,
 }
 
 /// Runs `lookdev turntable`; returns the line that says what it wrote.
 pub fn turntable(args: &TurntableArgs) -> Result<String> {
     let dir = &args.out;
+    if args.mode == TurntableMode::Environment && args.environment.env_rotation.is_some() {
+        bail!("--env-rotation goes with --mode camera: in environment mode the turntable keys the rotation itself");
+    }
     make_folder(dir)?;
     let scene = load_scene(&args.scene)?;
     let mut shot = turntable_shot(scene.bounds(), &scene_reference(&args.scene)?, args.frames, args.mode)
@@ -73,8 +80,9 @@ pub fn turntable(args: &TurntableArgs) -> Result<String> {
     write_atomic(&shot_path, |tmp| Ok(std::fs::write(tmp, shot.to_ron_string())?))?;
 
     let frames_dir = dir.join(FRAMES_FOLDER);
-    let cli = Cli::try_parse_from(render_command_line(&shot_path, args.frames, args.size, &frames_dir))
-        .map_err(|e| anyhow!("{}", e.to_string().trim()))?;
+    let mut line = render_command_line(&shot_path, args.frames, args.size, &frames_dir);
+    line.extend(args.environment.to_args());
+    let cli = Cli::try_parse_from(line).map_err(|e| anyhow!("{}", e.to_string().trim()))?;
     let Some(Command::Render(render)) = cli.command else { unreachable!("the command line says render") };
     super::render(&render)?;
 

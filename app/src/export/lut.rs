@@ -10,21 +10,35 @@
 //! 2. Output: the renderer's tone-map pass on that `v`, computed by its CPU reference
 //!    ([`tonemap_pixel_with_white_balance`]: exposure, white balance, curve, saturation,
 //!    contrast, lift / gamma / gain, clamp), then sRGB-encoded ([`srgb_encode`]): the
-//!    display values the PNG holds, before its rounding to 8 bits. The pass has nothing that
-//!    depends on the pixel's position (no dither, no vignette), so one LUT is the whole pass.
-//! 3. File: `#` comments stating the shaper, `TITLE`, `LUT_3D_SIZE N`, `DOMAIN_MIN 0 0 0`,
+//!    display values the PNG holds, before its rounding to 8 bits (`display_value` in
+//!    [`lut_table`], the one function the LUT bakes). The pass has nothing that depends on
+//!    the pixel's position (no dither, no vignette), so one LUT is the whole pass.
+//! 3. Entries ([`fit_lattice`]): not the display values at the lattice points but the values
+//!    whose trilinear interpolation, clamped to [0, 1] as a consumer clamps it (a UNORM
+//!    target does), is closest to them between the points. Where a channel clamps (0 or 1)
+//!    inside a cell, point values put the kink at the lattice point and the steep foot of the
+//!    sRGB curve turns that into several 1/255: so a clamped channel is continued past its
+//!    clamp along each lattice edge that leaves it, to the line through the clamp's edge
+//!    (found by bisection) and the neighbour's value ([`continue_past_clamps`]): such entries
+//!    lie below 0 or above 1, which the `.cube` format allows and the clamp after
+//!    interpolation reads as the clamp. Then, around lattice points where the values are not
+//!    smooth (a second difference above 1/255), a least-squares fit against samples inside
+//!    the cells ([`refine`]). Where the function is smooth the entries are its values.
+//! 4. File: `#` comments stating the shaper, `TITLE`, `LUT_3D_SIZE N`, `DOMAIN_MIN 0 0 0`,
 //!    `DOMAIN_MAX 1 1 1`, then `N³` lines `R G B`, red changing fastest, then green, then
 //!    blue (`docs/game-export.md`).
 //!
-//! [`CubeLut`] reads `.cube` files back (3D only, each problem one sentence with file:line)
-//! and samples them trilinearly, as a LUT slot does.
+//! [`CubeLut`] (`lookdev_renderer::cube_lut`) reads `.cube` files back and samples them
+//! trilinearly, as a LUT slot does.
 
 use std::path::Path;
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Context, Result, bail};
 use lookdev_renderer::LookSettings;
-use lookdev_renderer::reference::tonemap::{srgb_encode, tonemap_pixel_with_white_balance, white_balance_matrix};
-use lookdev_renderer::settings::file::read_text_file;
+pub use lookdev_renderer::cube_lut::CubeLut;
+use lookdev_renderer::reference::tonemap::{
+    creative_lut_encoded, srgb_encode, tonemap_pixel_with_white_balance, white_balance_matrix,
+};
 
 use crate::document::files;
 
@@ -40,9 +54,6 @@ pub const DEFAULT_SIZE: u32 = 33;
 /// The sizes a written LUT may have (65 is the largest Resolve and most engines read).
 pub const SIZES: std::ops::RangeInclusive<u32> = 2..=65;
 
-/// The largest `LUT_3D_SIZE` a `.cube` file may declare when read (Adobe's limit).
-pub const MAX_READ_SIZE: usize = 256;
-
 /// The shaper: scene-linear `v` to the LUT's input coordinate in [0, 1]. Zero, negative and
 /// NaN values read as the bottom of the range.
 pub fn shaper(v: f32) -> f32 {
@@ -55,21 +66,215 @@ pub fn shaper_inverse(x: f32) -> f32 {
 }
 
 /// The LUT's entries for `look` at `size` points per axis, red fastest: entry
-/// `r + size (g + size b)` is the display value of lattice point (r, g, b).
-pub fn lut_table(look: &LookSettings, size: u32) -> Vec<[f32; 3]> {
+/// `r + size (g + size b)` belongs to lattice point (r, g, b). They are fitted ([`fit_lattice`])
+/// to `display_value`, the function the LUT bakes: scene-linear `v` to the display value the
+/// PNG holds. A stage added to the pass goes into `display_value`, nowhere else.
+///
+/// `creative` is the look's creative LUT (`grading.lut_file`, read), applied last with
+/// `grading.lut_mix` as the pass applies it (step 8 of `reference::tonemap`); None: none.
+pub fn lut_table(look: &LookSettings, creative: Option<&CubeLut>, size: u32) -> Vec<[f32; 3]> {
     let white_balance = white_balance_matrix(look.grading.temperature, look.grading.tint);
-    let n = size as usize;
-    let axis: Vec<f32> = (0..n).map(|i| shaper_inverse(i as f32 / (n - 1) as f32)).collect();
-    (0..n * n * n)
-        .map(|i| {
-            let v = [axis[i % n], axis[i / n % n], axis[i / (n * n)]];
-            tonemap_pixel_with_white_balance(v, &look.tonemap, &look.grading, &white_balance).map(srgb_encode)
-        })
-        .collect()
+    let creative = creative.filter(|_| look.grading.lut_mix > 0.0);
+    let display_value = |v: [f32; 3]| -> [f32; 3] {
+        let encoded =
+            tonemap_pixel_with_white_balance(v, &look.tonemap, &look.grading, &white_balance).map(srgb_encode);
+        match creative {
+            Some(lut) => creative_lut_encoded(encoded, lut, look.grading.lut_mix),
+            None => encoded,
+        }
+    };
+    fit_lattice(&|x: [f32; 3]| display_value(x.map(shaper_inverse)), size as usize)
 }
 
-/// The `.cube` text of `look`'s LUT at `size` points per axis; `title` names it (its look).
-pub fn cube_text(look: &LookSettings, size: u32, title: &str) -> String {
+/// A second difference along an axis above this (1/255) marks a lattice point as rough: the
+/// interpolation error there may exceed about a quarter of it, so [`refine`] fits it.
+const ROUGH: f32 = 1.0 / 255.0;
+
+/// Samples per axis in each cell that [`refine`] fits against, at `(k + 1/2) / samples`: 3 up
+/// to 33 points per axis, 2 above (8 times as many cells), which bounds the export's time.
+fn samples_per_axis(n: usize) -> usize {
+    if n <= 33 { 3 } else { 2 }
+}
+
+/// Iterations of [`refine`].
+const ITERATIONS: usize = 30;
+
+/// The lattice of `n` points per axis whose trilinear interpolation, clamped to [0, 1] as a
+/// consumer clamps it, is closest to `f` (shaper coordinates in [0, 1]³ to display values in
+/// [0, 1]): the values of `f` at the lattice points ([`point_values`]), then the clamped
+/// channels continued past their clamp ([`continue_past_clamps`]), then a least-squares fit
+/// where the function is not smooth ([`refine`]).
+fn fit_lattice(f: &(dyn Fn([f32; 3]) -> [f32; 3] + Sync), n: usize) -> Vec<[f32; 3]> {
+    let mut table = point_values(f, n);
+    continue_past_clamps(f, &mut table, n);
+    refine(f, &mut table, n);
+    table
+}
+
+/// Lattice point `i` (red fastest) of `n` per axis, in shaper coordinates.
+fn lattice_point(i: usize, n: usize) -> [f32; 3] {
+    [i % n, i / n % n, i / (n * n)].map(|k| k as f32 / (n - 1) as f32)
+}
+
+/// `f` at `points`, on the machine's cores.
+fn evaluate(f: &(dyn Fn([f32; 3]) -> [f32; 3] + Sync), points: &[[f32; 3]]) -> Vec<[f32; 3]> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(16);
+    let chunk = points.len().div_ceil(threads).max(1024);
+    let mut out = vec![[0.0; 3]; points.len()];
+    std::thread::scope(|scope| {
+        for (points, out) in points.chunks(chunk).zip(out.chunks_mut(chunk)) {
+            scope.spawn(move || points.iter().zip(out).for_each(|(p, o)| *o = f(*p)));
+        }
+    });
+    out
+}
+
+/// `f` at every lattice point.
+fn point_values(f: &(dyn Fn([f32; 3]) -> [f32; 3] + Sync), n: usize) -> Vec<[f32; 3]> {
+    let points: Vec<[f32; 3]> = (0..n * n * n).map(|i| lattice_point(i, n)).collect();
+    evaluate(f, &points)
+}
+
+/// Where a channel is clamped (0 or 1) at a lattice point and not at an axis neighbour, the
+/// clamp's edge lies between them: found by bisection at `t` (0 at the point, 1 at the
+/// neighbour), the point gets the value of the line through (t, clamp) and the neighbour's
+/// value, so that interpolation along the edge, clamped, crosses into the clamp where `f`
+/// does instead of bending early (the mean over such neighbours). The consumer's clamp makes
+/// the values outside [0, 1] read as the clamp: only the kink moves to where it belongs.
+fn continue_past_clamps(f: &(dyn Fn([f32; 3]) -> [f32; 3] + Sync), table: &mut [[f32; 3]], n: usize) {
+    let point = table.to_vec();
+    let h = 1.0 / (n - 1) as f32;
+    let clamped = |v: f32| v <= 0.0 || v >= 1.0;
+    for (i, entry) in table.iter_mut().enumerate() {
+        let at = [i % n, i / n % n, i / (n * n)];
+        for c in 0..3 {
+            let bound = point[i][c].clamp(0.0, 1.0);
+            if !clamped(point[i][c]) {
+                continue;
+            }
+            let (mut sum, mut count) = (0.0, 0);
+            for axis in 0..3 {
+                for step in [-1i64, 1] {
+                    let k = at[axis] as i64 + step;
+                    if !(0..n as i64).contains(&k) {
+                        continue;
+                    }
+                    let mut next = at;
+                    next[axis] = k as usize;
+                    let neighbour = point[next[0] + n * (next[1] + n * next[2])][c];
+                    if clamped(neighbour) {
+                        continue;
+                    }
+                    let origin = at.map(|k| k as f32 * h);
+                    let (mut inside, mut outside) = (0.0f32, 1.0f32);
+                    for _ in 0..14 {
+                        let t = 0.5 * (inside + outside);
+                        let mut x = origin;
+                        x[axis] += step as f32 * t * h;
+                        if clamped(f(x)[c]) { inside = t } else { outside = t }
+                    }
+                    // At most 8 times the neighbour's distance from the clamp (t <= 8/9).
+                    let t = (0.5 * (inside + outside)).min(8.0 / 9.0);
+                    sum += bound - (neighbour - bound) * t / (1.0 - t);
+                    count += 1;
+                }
+            }
+            if count > 0 {
+                entry[c] = sum / count as f32;
+            }
+        }
+    }
+}
+
+/// Least squares over samples inside the cells: the lattice points near a rough one (a second
+/// difference above [`ROUGH`] along an axis) move to minimise the sum of squared differences
+/// between the interpolation and `f` at [`samples_per_axis`]³ points in each cell around them, a
+/// difference counting as none where `f` is clamped and the interpolation lies beyond the
+/// clamp (the consumer clamps it). [`ITERATIONS`] simultaneous (Jacobi) steps, each lattice
+/// value moving by the weighted mean of the differences it takes part in (which never
+/// overshoots: the weights of a sample sum to 1).
+fn refine(f: &(dyn Fn([f32; 3]) -> [f32; 3] + Sync), table: &mut [[f32; 3]], n: usize) {
+    let index = |p: [usize; 3]| p[0] + n * (p[1] + n * p[2]);
+    let mut free = vec![false; table.len()];
+    for i in 0..table.len() {
+        let at = [i % n, i / n % n, i / (n * n)];
+        let rough = (0..3).any(|axis| {
+            if at[axis] == 0 || at[axis] == n - 1 {
+                return false;
+            }
+            let (mut below, mut above) = (at, at);
+            below[axis] -= 1;
+            above[axis] += 1;
+            let (b, h, a) = (table[index(below)], table[i], table[index(above)]);
+            (0..3).any(|c| (b[c] - 2.0 * h[c] + a[c]).abs() > ROUGH)
+        });
+        if rough {
+            // It and its 26 neighbours move.
+            for d in 0..27 {
+                let p: [usize; 3] = std::array::from_fn(|axis| (at[axis] + d / [1, 3, 9][axis] % 3).wrapping_sub(1));
+                if p.iter().all(|&k| k < n) {
+                    free[index(p)] = true;
+                }
+            }
+        }
+    }
+    let cells = n - 1;
+    let corner = |cell: [usize; 3], k: usize| index([cell[0] + (k & 1), cell[1] + (k >> 1 & 1), cell[2] + (k >> 2)]);
+    let fitted: Vec<[usize; 3]> = (0..cells * cells * cells)
+        .map(|i| [i % cells, i / cells % cells, i / (cells * cells)])
+        .filter(|&cell| (0..8).any(|k| free[corner(cell, k)]))
+        .collect();
+    if fitted.is_empty() {
+        return;
+    }
+    // The samples' offsets in a cell and their trilinear weights on its 8 corners.
+    let m = samples_per_axis(n);
+    let offsets: Vec<[f32; 3]> =
+        (0..m * m * m).map(|s| [s % m, s / m % m, s / (m * m)].map(|k| (k as f32 + 0.5) / m as f32)).collect();
+    let weights: Vec<[f32; 8]> = offsets
+        .iter()
+        .map(|o| std::array::from_fn(|k| (0..3).map(|c| if k >> c & 1 == 1 { o[c] } else { 1.0 - o[c] }).product()))
+        .collect();
+    let h = 1.0 / cells as f32;
+    let points: Vec<[f32; 3]> = fitted
+        .iter()
+        .flat_map(|cell| offsets.iter().map(move |o| std::array::from_fn(|c| (cell[c] as f32 + o[c]) * h)))
+        .collect();
+    let targets = evaluate(f, &points);
+    let corners: Vec<[usize; 8]> = fitted.iter().map(|&cell| std::array::from_fn(|k| corner(cell, k))).collect();
+    // Each lattice value's total weight over the samples (the step's denominator).
+    let mut total = vec![0.0f32; table.len()];
+    for cs in &corners {
+        for w in &weights {
+            (0..8).for_each(|k| total[cs[k]] += w[k]);
+        }
+    }
+    let mut sum = vec![[0.0f32; 3]; table.len()];
+    for _ in 0..ITERATIONS {
+        sum.iter_mut().for_each(|s| *s = [0.0; 3]);
+        for (cs, targets) in corners.iter().zip(targets.chunks(offsets.len())) {
+            let values: [[f32; 3]; 8] = std::array::from_fn(|k| table[cs[k]]);
+            for (w, target) in weights.iter().zip(targets) {
+                for c in 0..3 {
+                    let y: f32 = (0..8).map(|k| w[k] * values[k][c]).sum();
+                    let t = target[c];
+                    let beyond = (t <= 0.0 && y <= 0.0) || (t >= 1.0 && y >= 1.0);
+                    let difference = if beyond { 0.0 } else { y - t };
+                    (0..8).for_each(|k| sum[cs[k]][c] += w[k] * difference);
+                }
+            }
+        }
+        for ((entry, sum), (&free, &total)) in table.iter_mut().zip(&sum).zip(free.iter().zip(&total)) {
+            if free && total > 0.0 {
+                (0..3).for_each(|c| entry[c] -= sum[c] / total);
+            }
+        }
+    }
+}
+
+/// The `.cube` text of `look`'s LUT (with its read creative LUT, if any: [`lut_table`]) at
+/// `size` points per axis; `title` names it (its look).
+pub fn cube_text(look: &LookSettings, creative: Option<&CubeLut>, size: u32, title: &str) -> String {
     use std::fmt::Write as _;
     // One line, no quote inside the quotes.
     let title: String = title.chars().map(|c| if c == '"' || c.is_control() { '\'' } else { c }).collect();
@@ -77,10 +282,11 @@ pub fn cube_text(look: &LookSettings, size: u32, title: &str) -> String {
         "# lookdev grading LUT of \"{title}\": exposure, white balance, tone curve and grading.\n\
          # Input: scene-linear Rec. 709 RGB v (the final view's EXR values, before exposure), per channel\n\
          # through the log2 shaper x = clamp((log2(v) + 10) / 16, 0, 1): 2^-10 to 2^6, 16 stops.\n\
-         # Output: display-encoded sRGB in [0, 1], as lookdev's PNGs hold it. Red changes fastest.\n\
+         # Output: display-encoded sRGB, as lookdev's PNGs hold it; clamp it to [0, 1] after interpolation\n\
+         # (entries past a clamp lie outside [0, 1]). Red changes fastest.\n\
          TITLE \"{title}\"\nLUT_3D_SIZE {size}\nDOMAIN_MIN 0.0 0.0 0.0\nDOMAIN_MAX 1.0 1.0 1.0\n"
     );
-    for [r, g, b] in lut_table(look, size) {
+    for [r, g, b] in lut_table(look, creative, size) {
         let _ = writeln!(text, "{r:.6} {g:.6} {b:.6}");
     }
     text
@@ -106,145 +312,12 @@ pub fn lut_export_command(args: &super::ExportArgs, out: &Path) -> Result<()> {
     for warning in &loaded.warnings {
         eprintln!("lookdev: warning: {warning}");
     }
-    let text = cube_text(&loaded.value, size, &super::look_name(look_path));
+    // The creative LUT the look names, relative to it: baked in as the pass applies it.
+    let mut look_files = crate::look_files::LookFiles::default();
+    look_files.load(&loaded.value, Some(look_path))?;
+    let creative = look_files.lut(&loaded.value, Some(look_path));
+    let text = cube_text(&loaded.value, creative.as_deref(), size, &super::look_name(look_path));
     files::write_atomic(out, text.as_bytes()).with_context(|| format!("cannot write the LUT {}", out.display()))
-}
-
-/// A 3D LUT read from a `.cube` file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CubeLut {
-    /// Points per axis.
-    pub size: usize,
-    /// The input that maps to the first and the last lattice point, per channel.
-    pub domain_min: [f32; 3],
-    pub domain_max: [f32; 3],
-    /// `size³` entries, red fastest.
-    pub table: Vec<[f32; 3]>,
-}
-
-impl CubeLut {
-    /// Reads a `.cube` file (the text-file size limit applies).
-    pub fn read(path: &Path) -> Result<CubeLut> {
-        let text = read_text_file(path)?;
-        CubeLut::parse(&text, &path.display().to_string()).map_err(|e| anyhow!(e))
-    }
-
-    /// Parses `.cube` text; `file` names it in messages. Err: one sentence, `file:line: ...`.
-    pub fn parse(text: &str, file: &str) -> Result<CubeLut, String> {
-        let mut lut = CubeLut { size: 0, domain_min: [0.0; 3], domain_max: [1.0; 3], table: Vec::new() };
-        let mut last_line = 0;
-        for (i, line) in text.lines().enumerate() {
-            last_line = i + 1;
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            lut.parse_line(line).map_err(|e| format!("{file}:{}: {e}", i + 1))?;
-        }
-        if lut.size == 0 {
-            return Err(format!("{file}: no LUT_3D_SIZE line: a 3D .cube file says its size before its entries"));
-        }
-        let expected = lut.size.pow(3);
-        if lut.table.len() != expected {
-            return Err(format!(
-                "{file}:{last_line}: the file ends after {} entries, and LUT_3D_SIZE {} needs {expected}",
-                lut.table.len(),
-                lut.size
-            ));
-        }
-        if (0..3).any(|c| lut.domain_max[c] <= lut.domain_min[c]) {
-            return Err(format!("{file}: DOMAIN_MAX must be above DOMAIN_MIN in every channel"));
-        }
-        Ok(lut)
-    }
-
-    /// One line that is neither empty nor a comment.
-    fn parse_line(&mut self, line: &str) -> Result<(), String> {
-        let (keyword, rest) = line.split_once(char::is_whitespace).unwrap_or((line, ""));
-        let keyword_line = keyword.starts_with(|c: char| c.is_ascii_alphabetic());
-        if keyword_line && !self.table.is_empty() {
-            return Err(format!("{keyword} comes after the entries; keywords go before them"));
-        }
-        match keyword {
-            "TITLE" => Ok(()),
-            "LUT_3D_SIZE" => {
-                let size = rest
-                    .trim()
-                    .parse::<usize>()
-                    .map_err(|_| format!("LUT_3D_SIZE \"{}\" is not a whole number", rest.trim()))?;
-                if !(2..=MAX_READ_SIZE).contains(&size) {
-                    return Err(format!("LUT_3D_SIZE {size} is outside 2 to {MAX_READ_SIZE}"));
-                }
-                self.size = size;
-                Ok(())
-            }
-            "LUT_1D_SIZE" => Err("this is a 1D LUT, and a look takes a 3D one (LUT_3D_SIZE)".to_string()),
-            "DOMAIN_MIN" => {
-                self.domain_min = three_numbers(rest, "DOMAIN_MIN")?;
-                Ok(())
-            }
-            "DOMAIN_MAX" => {
-                self.domain_max = three_numbers(rest, "DOMAIN_MAX")?;
-                Ok(())
-            }
-            "LUT_3D_INPUT_RANGE" => {
-                let range = numbers(rest, 2, "LUT_3D_INPUT_RANGE")?;
-                (self.domain_min, self.domain_max) = ([range[0]; 3], [range[1]; 3]);
-                Ok(())
-            }
-            _ if keyword_line => Err(format!("unknown keyword \"{}\"", keyword.chars().take(40).collect::<String>())),
-            _ => {
-                if self.size == 0 {
-                    return Err("an entry comes before LUT_3D_SIZE".to_string());
-                }
-                if self.table.len() == self.size.pow(3) {
-                    return Err(format!("more entries than LUT_3D_SIZE {} holds ({})", self.size, self.size.pow(3)));
-                }
-                self.table.push(three_numbers(line, "an entry")?);
-                Ok(())
-            }
-        }
-    }
-
-    /// The LUT at input `rgb`, trilinear between the eight lattice points round it (inputs
-    /// outside the domain are clamped into it).
-    pub fn sample(&self, rgb: [f32; 3]) -> [f32; 3] {
-        let n = self.size;
-        let scaled: [f32; 3] = std::array::from_fn(|c| {
-            let t = (rgb[c] - self.domain_min[c]) / (self.domain_max[c] - self.domain_min[c]);
-            if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) * (n - 1) as f32 }
-        });
-        let base = scaled.map(|s| (s.floor() as usize).min(n - 2));
-        let frac: [f32; 3] = std::array::from_fn(|c| scaled[c] - base[c] as f32);
-        let mut out = [0.0f32; 3];
-        for corner in 0..8usize {
-            let bit = |c: usize| (corner >> c) & 1;
-            let weight: f32 = (0..3).map(|c| if bit(c) == 1 { frac[c] } else { 1.0 - frac[c] }).product();
-            let index = (base[0] + bit(0)) + n * ((base[1] + bit(1)) + n * (base[2] + bit(2)));
-            let entry = self.table[index];
-            (0..3).for_each(|c| out[c] += weight * entry[c]);
-        }
-        out
-    }
-}
-
-/// `count` finite numbers separated by white space, for `what`.
-fn numbers(text: &str, count: usize, what: &str) -> Result<Vec<f32>, String> {
-    let values: Vec<&str> = text.split_whitespace().collect();
-    let parsed: Option<Vec<f32>> =
-        values.iter().map(|v| v.parse::<f32>().ok().filter(|v| v.is_finite())).collect::<Option<_>>();
-    match parsed {
-        Some(parsed) if parsed.len() == count => Ok(parsed),
-        _ => Err(format!(
-            "{what} needs {count} finite numbers, not \"{}\"",
-            text.trim().chars().take(60).collect::<String>()
-        )),
-    }
-}
-
-fn three_numbers(text: &str, what: &str) -> Result<[f32; 3], String> {
-    let v = numbers(text, 3, what)?;
-    Ok([v[0], v[1], v[2]])
 }
 
 #[cfg(test)]
@@ -263,69 +336,88 @@ mod tests {
         }
     }
 
+    /// The most error (in 1/255) of `lut`, clamped as a consumer clamps it, against `look`'s
+    /// display values over a grid of 24³ points that are not lattice points.
+    fn most_error(lut: &CubeLut, look: &LookSettings) -> f32 {
+        let mut most = 0.0f32;
+        for i in 0..24 * 24 * 24 {
+            let x = [i % 24, i / 24 % 24, i / 576].map(|k| (k as f32 + 0.37) / 24.0);
+            let expected = tonemap_pixel(x.map(shaper_inverse), &look.tonemap, &look.grading).map(srgb_encode);
+            let got = lut.sample(x).map(|v| v.clamp(0.0, 1.0));
+            most = (0..3).map(|c| (got[c] - expected[c]).abs() * 255.0).fold(most, f32::max);
+        }
+        most
+    }
+
     #[test]
-    fn a_written_lut_reads_back_and_its_lattice_is_the_tone_map() {
+    fn a_written_lut_reads_back_and_is_fitted_to_the_tone_map() {
         let mut look = LookSettings::default();
         look.tonemap.exposure_ev = 0.7;
-        look.grading.temperature = 30.0;
+        look.grading.temperature = -30.0;
         look.grading.saturation = 1.2;
-        let text = cube_text(&look, 5, "warm \"test\"");
+        let text = cube_text(&look, None, 5, "cool \"test\"");
         assert!(text.starts_with("# lookdev grading LUT") && text.contains("x = clamp((log2(v) + 10) / 16, 0, 1)"));
-        assert!(text.contains("TITLE \"warm 'test'\"\nLUT_3D_SIZE 5\n"));
+        assert!(text.contains("TITLE \"cool 'test'\"\nLUT_3D_SIZE 5\n"));
         let lut = CubeLut::parse(&text, "t.cube").unwrap();
         assert_eq!((lut.size, lut.table.len()), (5, 125));
-        // Entry (r, g, b) = (1, 3, 2) is lattice point r + 5 (g + 5 b).
-        let v = [shaper_inverse(0.25), shaper_inverse(0.75), shaper_inverse(0.5)];
-        let expected = tonemap_pixel(v, &look.tonemap, &look.grading).map(srgb_encode);
+        // Sampling at a lattice point gives its entry (r, g, b) = (1, 3, 2), line r + 5 (g + 5 b);
+        // between two, their mean.
         let entry = lut.table[1 + 5 * (3 + 5 * 2)];
-        assert!((0..3).all(|c| (entry[c] - expected[c]).abs() < 1e-6), "{entry:?} {expected:?}");
-        // Sampling at a lattice point gives its entry; between two, their mean.
         assert_eq!(lut.sample([0.25, 0.75, 0.5]), entry);
         let (a, b) = (lut.table[0], lut.table[1]);
         let mid = lut.sample([0.125, 0.0, 0.0]);
         assert!((0..3).all(|c| (mid[c] - (a[c] + b[c]) / 2.0).abs() < 1e-6));
+
+        for size in [9, 17] {
+            let fitted = CubeLut::parse(&cube_text(&look, None, size, "t"), "t.cube").unwrap();
+            let n = size as usize;
+            let mut sampled = CubeLut::identity(n);
+            sampled.table = (0..n * n * n)
+                .map(|i| lattice_point(i, n).map(shaper_inverse))
+                .map(|v| tonemap_pixel(v, &look.tonemap, &look.grading).map(srgb_encode))
+                .collect();
+            // The entries move from the tone map's values by little, except past a clamp (below
+            // 0 or above 1), where the consumer clamps (where it is smooth they stay: below).
+            for (got, point) in fitted.table.iter().zip(&sampled.table) {
+                for c in 0..3 {
+                    let past_clamp = (got[c] < 0.0 && point[c] == 0.0) || (got[c] > 1.0 && point[c] == 1.0);
+                    assert!(past_clamp || (got[c] - point[c]).abs() < 0.1, "{size}: {got:?} for {point:?}");
+                }
+            }
+            assert!(fitted.table.iter().flatten().any(|&v| v < 0.0), "{size}: no entry continues past 0");
+            // Between lattice points the fitted LUT is closer to the tone map than its values are.
+            let (fitted, sampled) = (most_error(&fitted, &look), most_error(&sampled, &look));
+            assert!(fitted < 0.75 * sampled, "{size}: fitted {fitted}/255, point values {sampled}/255");
+        }
     }
 
     #[test]
-    fn bad_cube_files_are_one_sentence_with_their_line() {
-        let ok = "LUT_3D_SIZE 2\n".to_string() + &"0 0 0\n".repeat(8);
-        assert!(CubeLut::parse(&ok, "a.cube").is_ok());
-        let cases = [
-            ("0 0 0\n", "a.cube:1: an entry comes before LUT_3D_SIZE"),
-            ("LUT_3D_SIZE 2\n0 0 0\n", "a.cube:2: the file ends after 1 entries, and LUT_3D_SIZE 2 needs 8"),
-            ("LUT_3D_SIZE 99999999999\n", "a.cube:1: LUT_3D_SIZE 99999999999 is outside 2 to 256"),
-            ("LUT_3D_SIZE 1\n", "a.cube:1: LUT_3D_SIZE 1 is outside 2 to 256"),
-            ("LUT_3D_SIZE two\n", "a.cube:1: LUT_3D_SIZE \"two\" is not a whole number"),
-            ("LUT_1D_SIZE 1024\n", "a.cube:1: this is a 1D LUT, and a look takes a 3D one (LUT_3D_SIZE)"),
-            ("# c\nLUT_3D_SIZE 2\n0 0 nan\n", "a.cube:3: an entry needs 3 finite numbers, not \"0 0 nan\""),
-            ("LUT_3D_SIZE 2\n0 0\n", "a.cube:2: an entry needs 3 finite numbers, not \"0 0\""),
-            ("LUT_3D_SIZE 2\nDOMAIN_MIN 0 0 0 0\n", "a.cube:2: DOMAIN_MIN needs 3 finite numbers, not \"0 0 0 0\""),
-            ("GAMMA 2.2\n", "a.cube:1: unknown keyword \"GAMMA\""),
-            ("", "a.cube: no LUT_3D_SIZE line: a 3D .cube file says its size before its entries"),
-        ];
-        for (text, message) in cases {
-            assert_eq!(CubeLut::parse(text, "a.cube").unwrap_err(), message, "{text:?}");
+    fn a_smooth_function_keeps_its_values() {
+        // Nothing clamps and nothing is rough: the lattice is the function's values.
+        let f = |x: [f32; 3]| [0.2 + 0.5 * x[0], 0.3 + 0.2 * x[1] * x[2], 0.1 + 0.1 * (x[0] + x[2])];
+        let table = fit_lattice(&f, 9);
+        for (i, entry) in table.iter().enumerate() {
+            assert_eq!(*entry, f(lattice_point(i, 9)));
         }
-        let more = ok.clone() + "1 1 1\n";
-        assert_eq!(
-            CubeLut::parse(&more, "a.cube").unwrap_err(),
-            "a.cube:10: more entries than LUT_3D_SIZE 2 holds (8)"
-        );
-        let late = ok.clone() + "TITLE \"x\"\n";
-        assert_eq!(
-            CubeLut::parse(&late, "a.cube").unwrap_err(),
-            "a.cube:10: TITLE comes after the entries; keywords go before them"
-        );
-        let flat = ok.replace("LUT_3D_SIZE 2\n", "LUT_3D_SIZE 2\nDOMAIN_MIN 1 0 0\n");
-        assert_eq!(
-            CubeLut::parse(&flat, "a.cube").unwrap_err(),
-            "a.cube: DOMAIN_MAX must be above DOMAIN_MIN in every channel"
-        );
+    }
+
+    #[test]
+    fn a_clamp_inside_a_cell_is_continued_past_it() {
+        // max(0, x - 0.3): between lattice points 0.25 and 0.5 (at 5 per axis) the point
+        // values would interpolate to a bend at 0.25; continued, the kink is at 0.3.
+        let f = |x: [f32; 3]| [(x[0] - 0.3).max(0.0), 0.5, 0.5];
+        let table = fit_lattice(&f, 5);
+        let lut = CubeLut { table, ..CubeLut::identity(5) };
+        for k in 0..=100 {
+            let x = k as f32 / 100.0;
+            let got = lut.sample([x, 0.5, 0.5])[0].clamp(0.0, 1.0);
+            assert!((got - f([x, 0.5, 0.5])[0]).abs() < 1e-3, "{x}: {got}");
+        }
     }
 
     #[test]
     fn mutated_cube_files_never_panic_and_fail_in_one_line() {
-        let text = cube_text(&LookSettings::default(), 3, "m");
+        let text = cube_text(&LookSettings::default(), None, 3, "m");
         let bytes = text.as_bytes();
         for i in (0..bytes.len()).step_by(7) {
             for byte in [b'\n', b'x', b'-', b'9', b' ', 0xff] {

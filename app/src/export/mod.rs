@@ -569,7 +569,8 @@ fn write_export(mut export: GameExport, path: &Path) -> Result<()> {
 /// Every creative LUT an export names reads as a `.cube` (one sentence naming the file and
 /// line where it does not), so a runtime is never handed a broken one.
 fn check_creative_luts(export: &GameExport) -> Result<()> {
-    let looks = std::iter::once(&export.look).chain(export.sequences.iter().flat_map(|s| s.cuts.iter().map(|c| &c.look)));
+    let looks =
+        std::iter::once(&export.look).chain(export.sequences.iter().flat_map(|s| s.cuts.iter().map(|c| &c.look)));
     for lut in looks.filter_map(|look| look.grading.creative_lut.as_ref()) {
         lookdev_renderer::cube_lut::CubeLut::read(Path::new(&lut.file)).map_err(|e| anyhow::anyhow!("{e}"))?;
     }

@@ -2,7 +2,7 @@
 //! watched ([`crate::watch::Watcher`]), and one another program rewrote comes back within a
 //! second: a look, shot, sequence or volumes file as an undo step (its own edits stay
 //! reachable by undo), the glTF scene (or one of its buffers and images) reloaded with the
-//! camera and selection kept. A file that no longer reads keeps the last good version, and
+//! camera and selection kept, the look's HDRI or creative LUT read again by the viewport. A file that no longer reads keeps the last good version, and
 //! the status line says why. lookdev's own saves are no change: the file then holds what was
 //! saved.
 
@@ -31,6 +31,7 @@ impl FileUi {
         let watcher = self.live.watcher.get_or_insert_with(|| Watcher::new(move || wake.request_repaint()));
         let mut files = state.session.document_files();
         files.extend(state.scene_files());
+        files.extend(state.look_files());
         files.sort();
         files.dedup();
         if files != self.live.followed {
@@ -53,7 +54,13 @@ impl FileUi {
         let in_sequence = session.document().sequence.as_ref().is_some_and(|doc| {
             doc.shots.iter().any(|s| same_file(&s.path, path)) || doc.looks.iter().any(|l| same_file(&l.path, path))
         });
-        let result = if is(&session.sequence_file.path) || in_sequence {
+        let look_file = state.look_files().iter().any(|p| same_file(p, path));
+        let result = if look_file {
+            // The HDRI or the creative LUT: the viewport reads it again (and says why, over
+            // the picture, if it no longer reads). No undo step: the look did not change.
+            state.look_files_changed();
+            Ok(true)
+        } else if is(&session.sequence_file.path) || in_sequence {
             state.session.reload_sequence().map_err(|e| format!("{e:#}"))
         } else if is(&session.file.path) {
             state.session.reload_look(path).map_err(|e| format!("{e:#}"))

@@ -21,7 +21,8 @@ const LUT_FIELD: super::environment_panel::FileField = super::environment_panel:
 };
 
 pub fn tonemap_ui(ui: &mut egui::Ui, state: &mut EditorState) -> bool {
-    let look_dir = super::environment_panel::look_file(state).and_then(std::path::Path::parent).map(std::path::Path::to_path_buf);
+    let look_dir =
+        super::environment_panel::look_file(state).and_then(std::path::Path::parent).map(std::path::Path::to_path_buf);
     let mut look = state.look().clone();
     let mut step = None;
     if section_header(ui, "Tone mapping", "Reset exposure and tone curve to their defaults") {

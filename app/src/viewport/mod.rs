@@ -23,9 +23,9 @@
 //! painted over the picture in `overlays.rs`, the look's HDRI and creative LUT read for the
 //! renderer in `look_files.rs`.
 
-mod look_files;
 mod focus;
 mod input;
+mod look_files;
 mod overlays;
 pub mod volume_gizmo;
 

@@ -107,10 +107,13 @@ pub fn srgb_decode(encoded: f32) -> f32 {
 /// Step 8 of the chain: the creative LUT on linear display RGB `c` in [0, 1], `mix` of it,
 /// in display-encoded values (the LUT's input and output are sRGB-encoded).
 pub fn creative_lut(c: [f32; 3], lut: &crate::cube_lut::CubeLut, mix: f32) -> [f32; 3] {
-    let encoded = c.map(srgb_encode);
+    creative_lut_encoded(c.map(srgb_encode), lut, mix).map(srgb_decode)
+}
+
+/// Step 8 on display-encoded values `encoded` (what the LUT reads and answers).
+pub fn creative_lut_encoded(encoded: [f32; 3], lut: &crate::cube_lut::CubeLut, mix: f32) -> [f32; 3] {
     let looked_up = lut.sample(encoded);
-    let mixed: [f32; 3] = std::array::from_fn(|i| (encoded[i] + (looked_up[i] - encoded[i]) * mix).clamp(0.0, 1.0));
-    mixed.map(srgb_decode)
+    std::array::from_fn(|i| (encoded[i] + (looked_up[i] - encoded[i]) * mix).clamp(0.0, 1.0))
 }
 
 /// y of the CIE standard-illuminant (daylight) series at chromaticity x, as Unity's

@@ -565,7 +565,10 @@ mod tests {
         assert_eq!(loaded.value, s);
         assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
         // A version-5 look (no LUT fields) migrates without a word to no LUT.
-        let old = default_text().replace("version: 6", "version: 5").replace("        lut_mix: 1.0,\n", "").replace("        lut_file: \"\",\n", "");
+        let old = default_text()
+            .replace("version: 6", "version: 5")
+            .replace("        lut_mix: 1.0,\n", "")
+            .replace("        lut_file: \"\",\n", "");
         assert!(!old.contains("lut_"), "{old}");
         let loaded = LookSettings::parse(&old, "old.look.ron").unwrap();
         assert_eq!((loaded.migrated_from, loaded.warnings.len()), (Some(5), 0), "{:?}", loaded.warnings);
