@@ -775,8 +775,15 @@ impl EditorState {
     /// look's file: what live reload follows besides the document and the scene.
     pub fn look_files(&self) -> Vec<std::path::PathBuf> {
         let look = self.rendered_look();
-        let look_file = crate::ui::environment_panel::look_file(self);
+        let look_file = self.look_file_path();
         look.environment.resolved_file(look_file).into_iter().chain(look.grading.resolved_lut_file(look_file)).collect()
+    }
+
+    /// The file of the look the panels edit (story mode's look in story mode), if it has
+    /// one: what the files it names (`environment.file`, `grading.lut_file`) are relative to.
+    pub fn look_file_path(&self) -> Option<&std::path::Path> {
+        let file = if self.playback.story_mode { &self.session.story_look_file } else { &self.session.file };
+        file.path.as_deref()
     }
 
     /// One of [`EditorState::look_files`] changed on disk: the viewport reads them again.

@@ -18,8 +18,7 @@ pub const FILE_FIELD_LABEL: &str = "HDRI file";
 /// The file of the look the panels edit (story mode's look in story mode), if it has one:
 /// what its environment's file is relative to.
 pub fn look_file(state: &EditorState) -> Option<&Path> {
-    let file = if state.playback.story_mode { &state.session.story_look_file } else { &state.session.file };
-    file.path.as_deref()
+    state.look_file_path()
 }
 
 /// The rows; `look_dir` is the folder of the look's file, if it has one.
