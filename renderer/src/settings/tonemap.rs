@@ -175,7 +175,7 @@ look_section! {
         },
         lut_mix: f32 = LUT_MIX: FloatParam {
             label: "LUT mix",
-            unit: "fraction",
+            unit: "",
             min: 0.0,
             max: 1.0,
             default: 1.0,
