@@ -227,3 +227,13 @@ fn ambient_specular(n: vec3<f32>, v: vec3<f32>, spec_color: vec3<f32>, gloss: f3
     let env = frame.ambient.rgb * mix(hemisphere, 1.0, roughness * roughness);
     return env * brdf * frame.ambient_specular;
 }
+
+// The IEC 61966-2-1 sRGB transfer function and its inverse, per channel (the CPU
+// reference's srgb_encode / srgb_decode): the creative LUT and the debug views' colours.
+fn linear_to_srgb(x: vec3<f32>) -> vec3<f32> {
+    return select(1.055 * pow(max(x, vec3<f32>(0.0031308)), vec3<f32>(1.0 / 2.4)) - 0.055, x * 12.92, x <= vec3<f32>(0.0031308));
+}
+
+fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
+    return select(pow((c + 0.055) / 1.055, vec3<f32>(2.4)), c / 12.92, c <= vec3<f32>(0.04045));
+}

@@ -263,14 +263,6 @@ fn heat_color(count: f32, budget: f32) -> vec3<f32> {
     return select(over_budget, vec3<f32>(0.0), count < 0.5);
 }
 
-fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
-    return select(pow((c + 0.055) / 1.055, vec3<f32>(2.4)), c / 12.92, c <= vec3<f32>(0.04045));
-}
-
-fn linear_to_srgb(x: f32) -> f32 {
-    return select(1.055 * pow(max(x, 0.0031308), 1.0 / 2.4) - 0.055, x * 12.92, x <= 0.0031308);
-}
-
 // The `volumes` view's picture from its raw values (volume_shapes.rs steps 3 and 4), mixed
 // in sRGB-encoded values so that a volume's hue survives the mix exactly: the lit picture
 // (tone-mapped) as grey at half its brightness where no volume reaches; the shown volume's
@@ -279,7 +271,7 @@ fn linear_to_srgb(x: f32) -> f32 {
 fn volumes_picture(pixel: vec2<i32>, data: vec4<f32>) -> vec3<f32> {
     let sky = is_sky(textureLoad(gbuf_depth, pixel, 0).r);
     let lit = tonemap_graded(textureLoad(hdr_texture, pixel, 0).rgb);
-    let brightness = saturate(linear_to_srgb(dot(lit, vec3<f32>(0.2126, 0.7152, 0.0722))));
+    let brightness = saturate(linear_to_srgb(vec3<f32>(dot(lit, vec3<f32>(0.2126, 0.7152, 0.0722)))).x);
     let shown = i32(data.r);
     let hue = volumes.shapes[u32(max(shown, 0))].color.rgb * (0.5 + 0.5 * brightness);
     let strength = select(volumes.band_strength * data.g, 1.0, data.g >= 1.0);

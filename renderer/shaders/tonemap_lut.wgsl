@@ -10,25 +10,16 @@ override TONE_CREATIVE_LUT: bool = true;
 @group(2) @binding(0) var creative_lut_texture: texture_3d<f32>;
 @group(2) @binding(1) var creative_lut_sampler: sampler;
 
-// IEC 61966-2-1 sRGB encoding and decoding, per channel (the CPU reference's srgb_encode).
-fn srgb_encode3(c: vec3<f32>) -> vec3<f32> {
-    return select(1.055 * pow(max(c, vec3<f32>(1e-30)), vec3<f32>(1.0 / 2.4)) - 0.055, 12.92 * c, c <= vec3<f32>(0.0031308));
-}
-
-fn srgb_decode3(e: vec3<f32>) -> vec3<f32> {
-    return select(pow((max(e, vec3<f32>(0.0)) + 0.055) / 1.055, vec3<f32>(2.4)), e / 12.92, e <= vec3<f32>(0.04045));
-}
-
 // The creative LUT on linear display RGB `c` in [0, 1]: encoded to sRGB, into the LUT's
 // domain, sampled trilinearly between its lattice points (texel centres: (t (N - 1) + 0.5) / N),
 // mixed with the input by `lut_mix`, and decoded again for the sRGB output's encoding.
 fn creative_lut(c: vec3<f32>) -> vec3<f32> {
-    let encoded = srgb_encode3(c);
+    let encoded = linear_to_srgb(c);
     let t = clamp((encoded - frame.tone.lut_domain_min.xyz) * frame.tone.lut_domain_scale.xyz, vec3<f32>(0.0), vec3<f32>(1.0));
     let n = frame.tone.lut_size;
     let looked_up = textureSampleLevel(creative_lut_texture, creative_lut_sampler, (t * (n - 1.0) + 0.5) / n, 0.0).rgb;
     let mixed = clamp(mix(encoded, looked_up, frame.tone.lut_mix), vec3<f32>(0.0), vec3<f32>(1.0));
-    return srgb_decode3(mixed);
+    return srgb_to_linear(mixed);
 }
 
 // The whole chain: the grade, then the creative LUT where one is held and mixed in.

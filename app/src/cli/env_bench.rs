@@ -27,13 +27,22 @@ use lookdev_renderer::{FrameInput, Renderer};
 use super::bench::{PassSamples, stats};
 use super::{BenchArgs, check_frames, gpu_errors, headless_renderer, progress_bar, require_timestamps, setup};
 
-/// `lookdev bench --env-cost`'s table.
-pub fn bench_environment(args: &BenchArgs) -> Result<String> {
+/// What both measurements start from: `args`' view, its setup, and a renderer of its scene
+/// that has timestamp queries.
+fn timed_setup(
+    args: &BenchArgs,
+) -> Result<(lookdev_renderer::DebugView, super::Setup, lookdev_renderer::Gpu, Renderer)> {
     check_frames(args.frames)?;
     let view = super::render::view_named(&args.view)?;
     let setup = setup(&args.scene, None)?;
-    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
+    let (gpu, renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
     require_timestamps(&gpu, &renderer)?;
+    Ok((view, setup, gpu, renderer))
+}
+
+/// `lookdev bench --env-cost`'s table.
+pub fn bench_environment(args: &BenchArgs) -> Result<String> {
+    let (view, setup, gpu, mut renderer) = timed_setup(args)?;
     let mut lit = setup.look.clone();
     let (image, what) = match (lit.environment.source, setup.files.hdri(&setup.look, None)) {
         (EnvironmentSource::Flat, _) | (EnvironmentSource::Hdri, None) => {
@@ -77,11 +86,7 @@ pub fn bench_environment(args: &BenchArgs) -> Result<String> {
 
 /// `lookdev bench --lut-cost`'s table (see the module doc).
 pub fn bench_creative_lut(args: &BenchArgs) -> Result<String> {
-    check_frames(args.frames)?;
-    let view = super::render::view_named(&args.view)?;
-    let setup = setup(&args.scene, None)?;
-    let (gpu, mut renderer) = headless_renderer(&setup.scene, args.scene.output_size(&setup.scene), &args.scene)?;
-    require_timestamps(&gpu, &renderer)?;
+    let (view, setup, gpu, mut renderer) = timed_setup(args)?;
     setup.files.give(&mut renderer, &setup.look, None);
     let (lut, what) = match setup.files.lut(&setup.look, None) {
         Some(lut) => (lut.clone(), format!("the {0}³ LUT {1}", lut.size, setup.look.grading.lut_file)),

@@ -122,28 +122,25 @@ fn limits() -> image::Limits {
 }
 
 fn decode_hdr(reader: impl std::io::BufRead) -> Result<(u32, u32, Vec<[f32; 3]>), String> {
-    let mut decoder = image::codecs::hdr::HdrDecoder::new(reader)
+    let decoder = image::codecs::hdr::HdrDecoder::new(reader)
         .map_err(|e| format!("is not a Radiance HDR file ({})", one_line(&e.to_string())))?;
     let (width, height) = decoder.dimensions();
     check_size(width, height, 12, 1)?;
-    decoder.set_limits(limits()).map_err(|e| one_line(&e.to_string()))?;
-    let mut bytes = vec![0u8; width as usize * height as usize * 12];
-    decoder
-        .read_image(&mut bytes)
-        .map_err(|e| format!("could not be decoded, truncated or corrupt ({})", one_line(&e.to_string())))?;
-    Ok((
-        width,
-        height,
-        bytemuck::pod_collect_to_vec::<u8, f32>(&bytes).chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
-    ))
+    read_rgb_f32(decoder)
 }
 
 fn decode_exr(reader: impl std::io::BufRead + Seek) -> Result<(u32, u32, Vec<[f32; 3]>), String> {
-    let mut decoder = image::codecs::openexr::OpenExrDecoder::with_alpha_preference(reader, Some(false))
+    let decoder = image::codecs::openexr::OpenExrDecoder::with_alpha_preference(reader, Some(false))
         .map_err(|e| format!("is not an OpenEXR file with RGB channels ({})", one_line(&e.to_string())))?;
     let (width, height) = decoder.dimensions();
     // The decoder builds its own RGB copy before it fills ours.
     check_size(width, height, 12, 2)?;
+    read_rgb_f32(decoder)
+}
+
+/// The image of `decoder` (its size checked already) as RGB texels, with lookdev's limits.
+fn read_rgb_f32(mut decoder: impl image::ImageDecoder) -> Result<(u32, u32, Vec<[f32; 3]>), String> {
+    let (width, height) = decoder.dimensions();
     decoder.set_limits(limits()).map_err(|e| one_line(&e.to_string()))?;
     let mut bytes = vec![0u8; width as usize * height as usize * 12];
     decoder

@@ -572,7 +572,7 @@ mod tests {
         assert!(!old.contains("lut_"), "{old}");
         let loaded = LookSettings::parse(&old, "old.look.ron").unwrap();
         assert_eq!((loaded.migrated_from, loaded.warnings.len()), (Some(5), 0), "{:?}", loaded.warnings);
-        assert!(!loaded.value.grading.uses_lut());
+        assert!(loaded.value.grading.lut_file.is_empty(), "no creative LUT");
         // A version-6 look that leaves the mix out is told so; out of range is an error.
         let missing = default_text().replace("        lut_mix: 1.0,\n", "");
         let warnings = LookSettings::parse(&missing, "m.look.ron").unwrap().warnings;

@@ -200,9 +200,4 @@ impl GradingSettings {
     pub fn resolved_lut_file(&self, look_path: Option<&std::path::Path>) -> Option<std::path::PathBuf> {
         super::resolve_look_relative(&self.lut_file, look_path)
     }
-
-    /// Whether a creative LUT is named and mixed in at all.
-    pub fn uses_lut(&self) -> bool {
-        !self.lut_file.trim().is_empty() && self.lut_mix > 0.0
-    }
 }
