@@ -15,8 +15,14 @@
 //! (app/src/export/lut.rs), which takes the default look's saturated sky (red) from 5.5/255
 //! to 1.1/255 at 33. Night-ops' cool white balance leaves a blue sky whose red rises from 0
 //! to 50/255 within one cell at 33, along a diagonal of the lattice: 6.4/255 at 33 (13 with
-//! the tone map's values at the lattice points), 3.3/255 at 65. Depth of field is off, so the
-//! pass tone-maps the HDR as it is.
+//! the tone map's values at the lattice points), 3.3/255 at 65. No LUT of size 33 with this
+//! shaper can do 4/255 over all inputs for night-ops: along the lattice line (red, 1/2, 1/2)
+//! the least largest difference any function linear between 33 knots can have is 5.0/255
+//! (`no_lut_of_33_points_holds_night_ops_within_4_255_everywhere` in app/src/export/lut.rs
+//! computes it). A minimax fit of the whole cube (tried: the sum of the differences' 64th
+//! powers, by Newton's method) takes the cube's worst from about 16 to 8.3/255 but this
+//! frame's from 6.4 to 9.7, so the export keeps its least-squares fit, which serves the
+//! colours frames hold. Depth of field is off, so the pass tone-maps the HDR as it is.
 
 use std::path::{Path, PathBuf};
 

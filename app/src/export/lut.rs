@@ -415,6 +415,95 @@ mod tests {
         }
     }
 
+    /// The least largest difference (in 1/255), at `m` samples per cell, between `g` on
+    /// [0, 1] and any function that is linear between `n` evenly spaced knots, clamped to
+    /// [0, 1] as a consumer clamps it: a LUT of size `n` along one of its lattice lines. The
+    /// knots are coupled only pairwise, so whether a difference `e` is possible is found by
+    /// carrying the interval of feasible values from knot to knot (each cell's constraints cut
+    /// a convex polygon of the two values, whose extent in the second is the next interval);
+    /// bisection on `e` gives the least. A lower bound for any LUT along that line.
+    fn least_max_along_a_line(g: &dyn Fn(f32) -> f32, n: usize, m: usize) -> f32 {
+        let cells: Vec<Vec<(f64, f64)>> = (0..n - 1)
+            .map(|k| {
+                (0..=m)
+                    .map(|s| (s as f64 / m as f64, f64::from(g((k as f32 + s as f32 / m as f32) / (n - 1) as f32))))
+                    .collect()
+            })
+            .collect();
+        let possible = |e: f64| -> bool {
+            let mut interval = (-10.0f64, 10.0f64);
+            for samples in &cells {
+                // (a, b): the cell's two knot values, a inside the interval.
+                let mut polygon =
+                    vec![(interval.0, -10.0), (interval.1, -10.0), (interval.1, 10.0), (interval.0, 10.0)];
+                for &(u, t) in samples {
+                    let t = t.clamp(0.0, 1.0);
+                    // clamp((1 - u) a + u b) within e of t: below t + e where that is under 1,
+                    // above t - e where that is over 0.
+                    let mut sides = Vec::new();
+                    if t + e < 1.0 {
+                        sides.push((1.0 - u, u, t + e));
+                    }
+                    if t - e > 0.0 {
+                        sides.push((u - 1.0, -u, e - t));
+                    }
+                    for (pa, pb, bound) in sides {
+                        let over = |p: (f64, f64)| pa * p.0 + pb * p.1 - bound;
+                        let mut cut = Vec::new();
+                        for (i, &p) in polygon.iter().enumerate() {
+                            let q = polygon[(i + 1) % polygon.len()];
+                            if over(p) <= 0.0 {
+                                cut.push(p);
+                            }
+                            if (over(p) <= 0.0) != (over(q) <= 0.0) {
+                                let s = over(p) / (over(p) - over(q));
+                                cut.push((p.0 + s * (q.0 - p.0), p.1 + s * (q.1 - p.1)));
+                            }
+                        }
+                        polygon = cut;
+                        if polygon.is_empty() {
+                            return false;
+                        }
+                    }
+                }
+                let b = polygon.iter().map(|p| p.1);
+                interval = (b.clone().fold(f64::INFINITY, f64::min), b.fold(f64::NEG_INFINITY, f64::max));
+            }
+            true
+        };
+        let (mut impossible, mut possible_e) = (0.0f64, 0.1f64);
+        for _ in 0..30 {
+            let e = 0.5 * (impossible + possible_e);
+            if possible(e) { possible_e = e } else { impossible = e }
+        }
+        (impossible * 255.0) as f32
+    }
+
+    #[test]
+    fn no_lut_of_33_points_holds_night_ops_within_4_255_everywhere() {
+        // Night-ops' cool white balance and ACES's output matrix clamp red to 0 for cyan and
+        // blue colours, and the sRGB curve rises steeply from there (12.92 times the linear
+        // value, then its 1/2.4 power): along the lattice line (red, 1/2, 1/2) no function
+        // linear between 33 knots, so no LUT of size 33 with this shaper, stays within 4/255 of
+        // it (tests/tests/grading_lut.rs measures 6.4 on a frame). At 65 it can, barely (3.8).
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../presets/night-ops.look.ron");
+        let look = LookSettings::read(&path).unwrap().value;
+        let red =
+            |t: f32| tonemap_pixel([t, 0.5, 0.5].map(shaper_inverse), &look.tonemap, &look.grading).map(srgb_encode)[0];
+        let (at_33, at_65) = (least_max_along_a_line(&red, 33, 16), least_max_along_a_line(&red, 65, 16));
+        println!("the least largest difference along (red, 1/2, 1/2): {at_33:.2}/255 at 33, {at_65:.2}/255 at 65");
+        assert!(at_33 > 4.5, "{at_33}/255 at 33");
+        assert!(at_65 < 4.0, "{at_65}/255 at 65");
+        // The export's own LUT is no better along that line than the least (so the bound holds).
+        let lut = CubeLut::parse(&cube_text(&look, None, 33, "night-ops"), "n.cube").unwrap();
+        let most = (0..=32 * 16)
+            .map(|k| k as f32 / (32 * 16) as f32)
+            .map(|t| (lut.sample([t, 0.5, 0.5])[0].clamp(0.0, 1.0) - red(t)).abs() * 255.0)
+            .fold(0.0, f32::max);
+        assert!(most >= at_33 - 1e-3, "the export's LUT is within {most}/255 along the line, the least is {at_33}");
+        println!("the export's LUT along it: {most:.2}/255");
+    }
+
     #[test]
     fn mutated_cube_files_never_panic_and_fail_in_one_line() {
         let text = cube_text(&LookSettings::default(), None, 3, "m");
