@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates every picture in screenshots/: each built-in scene (final and heatmap) and the
 # game scene at --props 300 --lights 128 through `lookdev render`, a contact sheet of the
-# shipped story shot and of the shipped sequence, the DamagedHelmet under three environments,
+# shipped story shot and of the shipped sequence, the DamagedHelmet and the WaterBottle under three environments,
 # the story room through the example creative LUT, and the editor window under Xvfb in its default docked layout (the
 # game scene as it opens, with the Stats tab; the story scene after the depth-of-field
 # "lock once" focus tool was used on the torus; the File menu; the compare panel with its
@@ -52,17 +52,23 @@ fi
 "$bin" render --scene story --volumes presets/story.volumes.ron --view volumes --size 1280x720 --out screenshots/story-volumes.png
 echo screenshots/story-volumes.png
 
-# Image-based lighting: the DamagedHelmet (assets/models/) under the flat ambient, the
-# synthetic studio HDRI (`lookdev hdri studio`) and the procedural sky, side by side.
+# Image-based lighting: the DamagedHelmet and the WaterBottle (assets/models/) under the
+# flat ambient, the synthetic studio HDRI (`lookdev hdri studio`) and the procedural sky,
+# side by side, a row each.
 envs="$(mktemp -d)"
 "$bin" hdri studio --out "$envs/studio.hdr"
 for env in none "$envs/studio.hdr" sky; do
   "$bin" render --scene assets/models/DamagedHelmet.glb --look presets/asset-review.look.ron --eye 0.6,0.3,3.0 \
     --target 0,0,0 --size 512x512 --environment "$env" --out "$envs/helmet-$(basename "$env" .hdr).png"
+  "$bin" render --scene assets/models/WaterBottle.glb --look presets/asset-review.look.ron --eye 0.1,0.04,0.42 \
+    --target 0,0,0 --size 512x512 --environment "$env" --out "$envs/bottle-$(basename "$env" .hdr).png"
 done
 if command -v convert >/dev/null; then
-  convert "$envs"/helmet-none.png "$envs"/helmet-studio.png "$envs"/helmet-sky.png +append screenshots/helmet-environments.png
-  echo screenshots/helmet-environments.png
+  for model in helmet bottle; do
+    convert "$envs/$model-none.png" "$envs/$model-studio.png" "$envs/$model-sky.png" +append "$envs/$model-row.png"
+  done
+  convert "$envs/helmet-row.png" "$envs/bottle-row.png" -append screenshots/sample-models-environments.png
+  echo screenshots/sample-models-environments.png
 fi
 # The creative LUT: the story room graded as the default look, and through
 # presets/luts/teal-orange.cube (grading.lut_file) beside it.

@@ -1,8 +1,8 @@
-//! A Khronos glTF sample model (assets/models/, see its README for its author and licence)
-//! under the flat ambient, the synthetic studio HDRI and the procedural sky, against
+//! Two Khronos glTF sample models (assets/models/, see its README for their authors and
+//! licences) under the flat ambient, the synthetic studio HDRI and the procedural sky, against
 //! goldens (issue 31's "goldens on glTF sample models"; the two generated models of
-//! tests/tests/environment.rs are the others): the DamagedHelmet's metal and visor reflect
-//! the environment.
+//! tests/tests/environment.rs are others): the DamagedHelmet's metal and visor and the
+//! WaterBottle's painted metal reflect the environment.
 //!
 //! Tolerance: at most 0.5 % of the pixels may differ by more than 6/255 in a channel, the
 //! goldens' rule elsewhere (lavapipe's rasteriser and its texture filtering are exact
@@ -58,4 +58,12 @@ fn the_damaged_helmet_under_the_flat_ambient_an_hdri_and_the_sky() {
     let scene = model("DamagedHelmet.glb");
     assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
     check_under_environments("damaged-helmet", &scene, &camera(Vec3::new(0.6, 0.3, 3.0)));
+}
+
+#[test]
+fn the_water_bottle_under_the_flat_ambient_an_hdri_and_the_sky() {
+    // 0.11 m wide and 0.26 m tall: the camera 0.43 m away frames it.
+    let scene = model("WaterBottle.glb");
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    check_under_environments("water-bottle", &scene, &camera(Vec3::new(0.1, 0.04, 0.42)));
 }

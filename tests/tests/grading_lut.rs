@@ -20,7 +20,7 @@
 //! the least largest difference any function linear between 33 knots can have is 5.0/255
 //! (`no_lut_of_33_points_holds_night_ops_within_4_255_everywhere` in app/src/export/lut.rs
 //! computes it). A minimax fit of the whole cube (tried: the sum of the differences' 64th
-//! powers, by Newton's method) takes the cube's worst from about 16 to 8.3/255 but this
+//! powers, by Newton's method) takes the cube's worst from about 16 to 10/255 but this
 //! frame's from 6.4 to 9.7, so the export keeps its least-squares fit, which serves the
 //! colours frames hold. Depth of field is off, so the pass tone-maps the HDR as it is.
 
