@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Renders screenshots/real-model.png and screenshots/real-interior.png: two real, public glTF 2.0
+# Renders screenshots/real-model.png, screenshots/real-interior.png and
+# screenshots/sponza-environments.png: two real, public glTF 2.0
 # assets through `lookdev render` at 1280x720 with the asset-review look (presets/asset-review.look.ron: brighter ambient, a high sun, no DoF), to show that
 # textured PBR files (base colour, metallic-roughness, normal, occlusion, emissive maps, alpha
 # MASK foliage) render right. The models are NOT in this repository and this script does not
 # download them (CI has no internet): fetch them once, then point the script at the folders.
+# sponza-environments.png is Sponza under the flat ambient, the synthetic studio HDRI
+# (`lookdev hdri studio`) and the procedural sky, side by side (needs imagemagick's convert).
 #
-#   usage: bash scripts/real-assets.sh WATERBOTTLE_DIR SPONZA_DIR
+#   usage: bash scripts/real-assets.sh WATERBOTTLE_DIR SPONZA_DIR   (either may be -: not rendered)
 #      or: WATERBOTTLE_DIR=... SPONZA_DIR=... bash scripts/real-assets.sh
 #   optional environment:
 #     OUT_DIR=dir     where the two PNGs go (default: screenshots/)
@@ -48,8 +51,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 WATERBOTTLE_DIR=${1:-${WATERBOTTLE_DIR:-}}
 SPONZA_DIR=${2:-${SPONZA_DIR:-}}
-if [[ -z $WATERBOTTLE_DIR || -z $SPONZA_DIR ]]; then
-  sed -n '2,16p' "$0" >&2
+if [[ -z $WATERBOTTLE_DIR || -z $SPONZA_DIR || ($WATERBOTTLE_DIR == - && $SPONZA_DIR == -) ]]; then
+  sed -n '2,19p' "$0" >&2
   exit 2
 fi
 OUT_DIR=${OUT_DIR:-screenshots}
@@ -75,15 +78,21 @@ check_real() { # file...
 }
 
 # --- the water bottle -------------------------------------------------------------------------
+model_args=()
+if [[ $WATERBOTTLE_DIR != - ]]; then
 bottle=$WATERBOTTLE_DIR/PF_WaterBottle_MR.gltf
 [[ -f $bottle ]] || bottle=$WATERBOTTLE_DIR/WaterBottle.gltf
 check_real "$bottle" "${bottle%.gltf}.bin" "${bottle%.gltf}"_*.png
 # A 3/4 view from the front left, the "CLIMB HIGHER" label facing the camera, the bottle filling
 # the frame's height; the default sun comes from the right (azimuth 35 deg, elevation 50 deg).
 model_args=(--scene "$bottle" --look presets/asset-review.look.ron --size 1280x720 --eye -0.40,0.30,1.00 --target 0,0,0 --fov 30)
+fi
 
 # --- Sponza -----------------------------------------------------------------------------------
-if [[ -f $SPONZA_DIR/Sponza.gltf && -s $SPONZA_DIR/Sponza.bin ]]; then
+interior_args=()
+if [[ $SPONZA_DIR == - ]]; then
+  :
+elif [[ -f $SPONZA_DIR/Sponza.gltf && -s $SPONZA_DIR/Sponza.bin ]]; then
   check_real "$SPONZA_DIR/Sponza.bin"
   sponza=(--scene "$SPONZA_DIR/Sponza.gltf")
 else
@@ -165,22 +174,38 @@ fi
 # Standing in the courtyard near its west end (1.8 m eye height), looking east along the atrium
 # and a little up: the banners, hanging lamps and alpha-masked ivy on both arcades, the lion head
 # at the far end, the sky slot and the sun-lit upper wall on the left.
-interior_args=("${sponza[@]}" --look presets/asset-review.look.ron --size 1280x720 --eye -8.5,1.8,0.6 --target 6,5.5,-1.5 --fov 62)
+if [[ $SPONZA_DIR != - ]]; then
+  interior_view=("${sponza[@]}" --look presets/asset-review.look.ron --eye -8.5,1.8,0.6 --target 6,5.5,-1.5 --fov 62)
+  interior_args=("${interior_view[@]}" --size 1280x720)
+fi
 
-"$LOOKDEV" render "${model_args[@]}" --out "$OUT_DIR/real-model.png"
-echo "$OUT_DIR/real-model.png"
-"$LOOKDEV" render "${interior_args[@]}" --out "$OUT_DIR/real-interior.png"
-echo "$OUT_DIR/real-interior.png"
+if [[ ${#model_args[@]} -gt 0 ]]; then
+  "$LOOKDEV" render "${model_args[@]}" --out "$OUT_DIR/real-model.png"
+  echo "$OUT_DIR/real-model.png"
+fi
+if [[ ${#interior_args[@]} -gt 0 ]]; then
+  "$LOOKDEV" render "${interior_args[@]}" --out "$OUT_DIR/real-interior.png"
+  echo "$OUT_DIR/real-interior.png"
+  # Image-based lighting: the same view under the flat ambient, the studio HDRI and the sky.
+  if command -v convert >/dev/null; then
+    "$LOOKDEV" hdri studio --out "$tmp/studio.hdr"
+    for env in none "$tmp/studio.hdr" sky; do
+      "$LOOKDEV" render "${interior_view[@]}" --size 512x288 --environment "$env" --out "$tmp/sponza-$(basename "$env" .hdr).png"
+    done
+    convert "$tmp"/sponza-none.png "$tmp"/sponza-studio.png "$tmp"/sponza-sky.png +append "$OUT_DIR/sponza-environments.png"
+    echo "$OUT_DIR/sponza-environments.png"
+  fi
+fi
 
 if [[ -n ${VIEWS_DIR:-} ]]; then
   mkdir -p "$VIEWS_DIR"
   for view in albedo normals occlusion emissive; do
-    "$LOOKDEV" render "${model_args[@]}" --view "$view" --out "$VIEWS_DIR/real-model-$view.png"
-    "$LOOKDEV" render "${interior_args[@]}" --view "$view" --out "$VIEWS_DIR/real-interior-$view.png"
+    [[ ${#model_args[@]} -eq 0 ]] || "$LOOKDEV" render "${model_args[@]}" --view "$view" --out "$VIEWS_DIR/real-model-$view.png"
+    [[ ${#interior_args[@]} -eq 0 ]] || "$LOOKDEV" render "${interior_args[@]}" --view "$view" --out "$VIEWS_DIR/real-interior-$view.png"
   done
   echo "$VIEWS_DIR/real-{model,interior}-{albedo,normals,occlusion,emissive}.png"
 fi
 if [[ -n ${BENCH:-} ]]; then
-  "$LOOKDEV" bench "${model_args[@]}" --frames 3
-  "$LOOKDEV" bench "${interior_args[@]}" --frames 3
+  [[ ${#model_args[@]} -eq 0 ]] || "$LOOKDEV" bench "${model_args[@]}" --frames 3
+  [[ ${#interior_args[@]} -eq 0 ]] || "$LOOKDEV" bench "${interior_args[@]}" --frames 3
 fi
