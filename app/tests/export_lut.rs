@@ -24,10 +24,19 @@ fn export_lut_writes_a_cube_file() {
     let lut = lookdev::export::lut::CubeLut::read(&cube).unwrap();
     assert_eq!(lut.size, 9);
 
-    // The default size is 33.
+    // The default size is 33; the command says how close the LUT is to the look between the
+    // lattice points (app/src/export/lut.rs `accuracy`; 0.5/255 and 6.8/255 for the default look).
     let default = dir.join("default.cube");
-    run_ok(lookdev().args(["export", "--look"]).arg(repo("presets/default.look.ron")).arg("--lut").arg(&default));
+    let said =
+        run_ok(lookdev().args(["export", "--look"]).arg(repo("presets/default.look.ron")).arg("--lut").arg(&default));
     assert_eq!(lookdev::export::lut::CubeLut::read(&default).unwrap().size, 33);
+    let figure = |after: &str| -> f32 {
+        let rest = &said[said.find(after).unwrap_or_else(|| panic!("{said}")) + after.len()..];
+        rest[..rest.find("/255").unwrap()].parse().unwrap()
+    };
+    assert!(said.starts_with(&format!("wrote {}: 33³ entries;", default.display())), "{said}");
+    let (p99, largest) = (figure("99 % within "), figure("at most "));
+    assert!(p99 <= 1.0 && largest >= p99 && largest < 10.0, "{said}");
 }
 
 #[test]

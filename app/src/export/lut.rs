@@ -73,17 +73,55 @@ pub fn shaper_inverse(x: f32) -> f32 {
 /// `creative` is the look's creative LUT (`grading.lut_file`, read), applied last with
 /// `grading.lut_mix` as the pass applies it (step 8 of `reference::tonemap`); None: none.
 pub fn lut_table(look: &LookSettings, creative: Option<&CubeLut>, size: u32) -> Vec<[f32; 3]> {
+    fit_lattice(&baked_function(look, creative), size as usize)
+}
+
+/// The function a LUT of `look` bakes, from shaper coordinates: scene-linear `v` (the shaper's
+/// inverse) to `display_value`, the display value the PNG holds. A stage added to the pass
+/// goes here, nowhere else.
+fn baked_function<'a>(
+    look: &'a LookSettings,
+    creative: Option<&'a CubeLut>,
+) -> impl Fn([f32; 3]) -> [f32; 3] + Sync + 'a {
     let white_balance = white_balance_matrix(look.grading.temperature, look.grading.tint);
     let creative = creative.filter(|_| look.grading.lut_mix > 0.0);
-    let display_value = |v: [f32; 3]| -> [f32; 3] {
-        let encoded =
+    move |x: [f32; 3]| -> [f32; 3] {
+        let v = x.map(shaper_inverse);
+        let display_value =
             tonemap_pixel_with_white_balance(v, &look.tonemap, &look.grading, &white_balance).map(srgb_encode);
         match creative {
-            Some(lut) => creative_lut_encoded(encoded, lut, look.grading.lut_mix),
-            None => encoded,
+            Some(lut) => creative_lut_encoded(display_value, lut, look.grading.lut_mix),
+            None => display_value,
         }
-    };
-    fit_lattice(&|x: [f32; 3]| display_value(x.map(shaper_inverse)), size as usize)
+    }
+}
+
+/// How close `table` (a LUT of `look` at `size` points per axis) is to the look: the largest
+/// difference and its 99th percentile, in 1/255, between its trilinear interpolation, clamped to
+/// [0, 1], and the look's display values over every channel at 8 points in each lattice cell
+/// (at 0.3 and 0.7 of it along each axis: not where the fit samples).
+pub fn accuracy(look: &LookSettings, creative: Option<&CubeLut>, table: &[[f32; 3]], size: u32) -> (f32, f32) {
+    let n = size as usize;
+    let cells = n - 1;
+    let lut = CubeLut { table: table.to_vec(), ..CubeLut::identity(n) };
+    let points: Vec<[f32; 3]> = (0..cells * cells * cells * 8)
+        .map(|i| {
+            let (cell, corner) = (i / 8, i % 8);
+            let at = [cell % cells, cell / cells % cells, cell / (cells * cells)];
+            std::array::from_fn(|c| (at[c] as f32 + if corner >> c & 1 == 1 { 0.7 } else { 0.3 }) / cells as f32)
+        })
+        .collect();
+    let expected = evaluate(&baked_function(look, creative), &points);
+    let mut differences: Vec<f32> = points
+        .iter()
+        .zip(&expected)
+        .flat_map(|(&x, e)| {
+            let got = lut.sample(x);
+            (0..3).map(move |c| (got[c].clamp(0.0, 1.0) - e[c].clamp(0.0, 1.0)).abs() * 255.0)
+        })
+        .collect();
+    differences.sort_by(f32::total_cmp);
+    (differences[differences.len() - 1], differences[differences.len() * 99 / 100])
 }
 
 /// A second difference along an axis above this (1/255) marks a lattice point as rough: the
@@ -275,6 +313,11 @@ fn refine(f: &(dyn Fn([f32; 3]) -> [f32; 3] + Sync), table: &mut [[f32; 3]], n: 
 /// The `.cube` text of `look`'s LUT (with its read creative LUT, if any: [`lut_table`]) at
 /// `size` points per axis; `title` names it (its look).
 pub fn cube_text(look: &LookSettings, creative: Option<&CubeLut>, size: u32, title: &str) -> String {
+    cube_file(&lut_table(look, creative, size), size, title)
+}
+
+/// The `.cube` text of `table`, a LUT at `size` points per axis, named `title`.
+fn cube_file(table: &[[f32; 3]], size: u32, title: &str) -> String {
     use std::fmt::Write as _;
     // One line, no quote inside the quotes.
     let title: String = title.chars().map(|c| if c == '"' || c.is_control() { '\'' } else { c }).collect();
@@ -286,7 +329,7 @@ pub fn cube_text(look: &LookSettings, creative: Option<&CubeLut>, size: u32, tit
          # (entries past a clamp lie outside [0, 1]). Red changes fastest.\n\
          TITLE \"{title}\"\nLUT_3D_SIZE {size}\nDOMAIN_MIN 0.0 0.0 0.0\nDOMAIN_MAX 1.0 1.0 1.0\n"
     );
-    for [r, g, b] in lut_table(look, creative, size) {
+    for [r, g, b] in table {
         let _ = writeln!(text, "{r:.6} {g:.6} {b:.6}");
     }
     text
@@ -316,8 +359,16 @@ pub fn lut_export_command(args: &super::ExportArgs, out: &Path) -> Result<()> {
     let mut look_files = crate::look_files::LookFiles::default();
     look_files.load(&loaded.value, Some(look_path))?;
     let creative = look_files.lut(&loaded.value, Some(look_path));
-    let text = cube_text(&loaded.value, creative.as_deref(), size, &super::look_name(look_path));
-    files::write_atomic(out, text.as_bytes()).with_context(|| format!("cannot write the LUT {}", out.display()))
+    let table = lut_table(&loaded.value, creative.as_deref(), size);
+    let text = cube_file(&table, size, &super::look_name(look_path));
+    files::write_atomic(out, text.as_bytes()).with_context(|| format!("cannot write the LUT {}", out.display()))?;
+    let (largest, p99) = accuracy(&loaded.value, creative.as_deref(), &table, size);
+    println!(
+        "wrote {}: {size}³ entries; between the lattice points 99 % within {p99:.1}/255 of the look, at most \
+         {largest:.1}/255 (where a channel rises steeply out of black: a larger --size comes closer)",
+        out.display()
+    );
+    Ok(())
 }
 
 #[cfg(test)]
