@@ -2,8 +2,8 @@
 //! `EditorApp`: Save As and Open through the File menu with a typed path, the dirty marker
 //! in the title, undo of a camera drag by name, a failed Save As that keeps the document,
 //! the recovery offer after a crash, and the compare panel (take theirs as one undo step,
-//! the A/B wipe showing A left and B right of the line), and a look saved to another folder
-//! that still names its HDRI from there.
+//! the A/B wipe showing A left and B right of the line), a look saved to another folder
+//! that still names its HDRI from there, and File > Export Grading LUT….
 //!
 //! A missing graphics adapter fails the test with what to install; it is never skipped.
 
@@ -350,4 +350,36 @@ fn save_as_to_another_folder_keeps_the_looks_hdri() {
     let relit = mean(&reopened);
     assert!((relit - lit).abs() < 1.0, "reopened from the new folder, lit as before: {lit:.1} vs {relit:.1}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn export_grading_lut_through_the_file_menu_writes_the_looks_cube() {
+    use lookdev::export::lut::{CubeLut, cube_text};
+    let dir = lookdev_tests::temp_dir("doc-ui-export-lut");
+    let mut harness = editor(&dir.join("state"));
+    let state = &mut harness.state_mut().state;
+    state.session.set_param("grading.temperature", ParamValue::Float(-30.0));
+    state.session.end_gesture();
+    harness.run();
+
+    let cube = dir.join("cool.cube");
+    click_menu(&mut harness, "File", "Export Grading LUT…");
+    type_path(&mut harness, &cube);
+    let status = harness.state().files.status.clone().map(|(_, m)| m).unwrap_or_default();
+    let said =
+        format!("Exported the grading LUT {}: 33³ entries; between the lattice points 99 % within", cube.display());
+    assert!(status.starts_with(&said), "{status}");
+    // The unsaved look as it is in the editor, the table `lookdev export --lut` writes.
+    let look = harness.state().state.session.look().clone();
+    assert_eq!(look.grading.temperature, -30.0);
+    let written = CubeLut::read(&cube).unwrap();
+    assert_eq!(written.table, CubeLut::parse(&cube_text(&look, None, 33, "t"), "t.cube").unwrap().table);
+
+    // Not a .cube: one sentence, nothing written.
+    let png = dir.join("cool.png");
+    click_menu(&mut harness, "File", "Export Grading LUT…");
+    type_path(&mut harness, &png);
+    let status = harness.state().files.status.clone().map(|(_, m)| m).unwrap_or_default();
+    assert_eq!(status, format!("the LUT {} must end in .cube", png.display()));
+    assert!(!png.exists());
 }

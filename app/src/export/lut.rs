@@ -350,25 +350,54 @@ pub fn lut_export_command(args: &super::ExportArgs, out: &Path) -> Result<()> {
     if !out.extension().is_some_and(|e| e.eq_ignore_ascii_case("cube")) {
         bail!("--lut {} must end in .cube", out.display());
     }
-    files::check_writable(out)?;
     let loaded = LookSettings::read(look_path)?;
     for warning in &loaded.warnings {
         eprintln!("lookdev: warning: {warning}");
     }
+    let written = write_lut(&loaded.value, Some(look_path), size, out)?;
+    println!("wrote {}: {written}", out.display());
+    Ok(())
+}
+
+/// How close a written LUT is to its look between the lattice points ([`accuracy`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WrittenLut {
+    pub size: u32,
+    /// The largest difference, in 1/255.
+    pub largest: f32,
+    /// The 99th percentile of the differences, in 1/255.
+    pub p99: f32,
+}
+
+impl std::fmt::Display for WrittenLut {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}³ entries; between the lattice points 99 % within {:.1}/255 of the look, at most {:.1}/255 \
+             (where a channel rises steeply out of black: a larger size comes closer)",
+            self.size, self.p99, self.largest
+        )
+    }
+}
+
+/// Writes `look`'s LUT at `size` points per axis to `out` (atomically), named after `look_path`
+/// (the look's file, against which its creative LUT is read; None: an unsaved look, "look"):
+/// what `lookdev export --lut` and the editor's File > Export Grading LUT… write.
+pub fn write_lut(look: &LookSettings, look_path: Option<&Path>, size: u32, out: &Path) -> Result<WrittenLut> {
+    if !out.extension().is_some_and(|e| e.eq_ignore_ascii_case("cube")) {
+        bail!("the LUT {} must end in .cube", out.display());
+    }
+    files::check_writable(out)?;
     // The creative LUT the look names, relative to it: baked in as the pass applies it.
     let mut look_files = crate::look_files::LookFiles::default();
-    look_files.load(&loaded.value, Some(look_path))?;
-    let creative = look_files.lut(&loaded.value, Some(look_path));
-    let table = lut_table(&loaded.value, creative.as_deref(), size);
-    let text = cube_file(&table, size, &super::look_name(look_path));
-    files::write_atomic(out, text.as_bytes()).with_context(|| format!("cannot write the LUT {}", out.display()))?;
-    let (largest, p99) = accuracy(&loaded.value, creative.as_deref(), &table, size);
-    println!(
-        "wrote {}: {size}³ entries; between the lattice points 99 % within {p99:.1}/255 of the look, at most \
-         {largest:.1}/255 (where a channel rises steeply out of black: a larger --size comes closer)",
-        out.display()
-    );
-    Ok(())
+    look_files.load(look, look_path)?;
+    let creative = look_files.lut(look, look_path);
+    let title = look_path.map_or_else(|| "look".to_string(), super::look_name);
+    let table = lut_table(look, creative.as_deref(), size);
+    files::write_atomic(out, cube_file(&table, size, &title).as_bytes())
+        .with_context(|| format!("cannot write the LUT {}", out.display()))?;
+    let (largest, p99) = accuracy(look, creative.as_deref(), &table, size);
+    Ok(WrittenLut { size, largest, p99 })
 }
 
 #[cfg(test)]

@@ -1,8 +1,8 @@
 //! The File and Edit menus and everything around keeping the artist's work: New, Open…,
-//! Save, Save As…, Revert, Open Recent, Export for Game…, drag-and-drop of files onto the
-//! window, the "unsaved changes" question before anything that would drop them, the
-//! recovery offer after a crash, autosave, the title bar, and a status line that says what
-//! happened.
+//! Save, Save As…, Revert, Open Recent, Export for Game…, Export Grading LUT…, drag-and-drop
+//! of files onto the window, the "unsaved changes" question before anything that would drop
+//! them, the recovery offer after a crash, autosave, the title bar, and a status line that
+//! says what happened.
 //!
 //! Paths come from the desktop's native file dialog (rfd: the XDG desktop portal, or
 //! zenity) where the desktop has a dialog service; elsewhere, or when the native dialog
@@ -29,6 +29,7 @@ pub enum PathPurpose {
     SaveAs,
     SaveShotAs,
     ExportGame,
+    ExportLut,
     Compare,
     OpenSequence,
     SaveSequenceAs,
@@ -44,6 +45,7 @@ impl PathPurpose {
             PathPurpose::SaveAs => "Save look as",
             PathPurpose::SaveShotAs => "Save shot as",
             PathPurpose::ExportGame => "Export for game",
+            PathPurpose::ExportLut => "Export grading LUT",
             PathPurpose::Compare => "Compare with look",
             PathPurpose::OpenSequence => "Open sequence",
             PathPurpose::SaveSequenceAs => "Save sequence as",
@@ -59,7 +61,7 @@ impl PathPurpose {
             | PathPurpose::SaveShotAs
             | PathPurpose::SaveSequenceAs
             | PathPurpose::SaveVolumesAs => "Save",
-            PathPurpose::ExportGame => "Export",
+            PathPurpose::ExportGame | PathPurpose::ExportLut => "Export",
             PathPurpose::Compare => "Compare",
             PathPurpose::AddCut => "Add",
         }
@@ -72,6 +74,7 @@ impl PathPurpose {
             PathPurpose::SaveAs
                 | PathPurpose::SaveShotAs
                 | PathPurpose::ExportGame
+                | PathPurpose::ExportLut
                 | PathPurpose::SaveSequenceAs
                 | PathPurpose::SaveVolumesAs
         )
@@ -340,6 +343,23 @@ impl FileUi {
         }
     }
 
+    /// Bake the look's exposure, white balance, tone curve and grading (with its creative LUT)
+    /// into a `.cube` LUT of the default size at `path`, as `lookdev export --lut` does.
+    pub fn export_lut_to(&mut self, state: &EditorState, path: &Path) -> Result<(), String> {
+        let look_path = state.session.file.path.as_deref();
+        match crate::export::lut::write_lut(state.session.look(), look_path, crate::export::lut::DEFAULT_SIZE, path) {
+            Ok(written) => {
+                self.say(StatusKind::Info, format!("Exported the grading LUT {}: {written}.", path.display()));
+                Ok(())
+            }
+            Err(e) => {
+                let message = format!("{e:#}");
+                self.say(StatusKind::Error, message.clone());
+                Err(message)
+            }
+        }
+    }
+
     /// Compare the document's look with the look file at `path` (A/B).
     pub fn compare_with(&mut self, state: &mut EditorState, path: &Path) -> Result<(), String> {
         match lookdev_renderer::LookSettings::read(path) {
@@ -386,6 +406,9 @@ impl FileUi {
                     p.file_name().map(|n| n.to_string_lossy().replace(".look.ron", ".game.ron")).unwrap_or_default();
                 p.with_file_name(name).display().to_string()
             }
+            (PathPurpose::ExportLut, Some(p)) => {
+                p.with_file_name(format!("{}.cube", crate::export::look_name(p))).display().to_string()
+            }
             (_, Some(p)) => p.parent().map(|d| format!("{}/", d.display())).unwrap_or_default(),
             (_, None) => std::env::current_dir().map(|d| format!("{}/", d.display())).unwrap_or_default(),
         };
@@ -422,6 +445,7 @@ impl FileUi {
                 }
             },
             PathPurpose::ExportGame => self.export_to(state, path),
+            PathPurpose::ExportLut => self.export_lut_to(state, path),
             PathPurpose::Compare => self.compare_with(state, path),
             PathPurpose::OpenSequence => {
                 if self.open_sequence_path(state, path) {
@@ -494,7 +518,8 @@ impl FileUi {
         ui.menu_button("Edit", |ui| Self::edit_menu_ui(ui, state));
     }
 
-    /// New, Open, Open Recent; Save, Save As, Save Shot As, Revert; Export for Game,
+    /// New, Open, Open Recent; Save, Save As, Save Shot As, Revert; Export for Game, Export
+    /// Grading LUT,
     /// Compare with; Quit. What would lose unsaved work asks first.
     fn file_menu_ui(&mut self, ui: &mut egui::Ui, state: &mut EditorState) {
         let ctx = ui.ctx().clone();
@@ -552,6 +577,16 @@ impl FileUi {
             .clicked()
         {
             self.ask_path(state, PathPurpose::ExportGame);
+        }
+        if ui
+            .button("Export Grading LUT…")
+            .on_hover_text(
+                "Bake exposure, white balance, tone curve and grading (and the creative LUT) into a 33-point .cube LUT \
+                 over a log2 shaper (docs/game-export.md), for an engine's or a grading tool's LUT slot",
+            )
+            .clicked()
+        {
+            self.ask_path(state, PathPurpose::ExportLut);
         }
         if ui
             .button("Compare with…")

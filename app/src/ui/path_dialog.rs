@@ -93,6 +93,7 @@ pub(super) fn spawn_native_dialog(purpose: PathPurpose, start: &str) -> std::syn
         }
         dialog = match purpose {
             PathPurpose::ExportGame => dialog.add_filter("Game export", &["ron"]),
+            PathPurpose::ExportLut => dialog.add_filter("3D LUT", &["cube"]),
             PathPurpose::OpenSequence | PathPurpose::SaveSequenceAs => dialog.add_filter("Sequence", &["ron"]),
             PathPurpose::AddCut => dialog.add_filter("Shot", &["ron"]),
             _ => dialog.add_filter("Look preset", &["ron"]).add_filter("glTF scene", &["gltf", "glb"]),
