@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates every picture in screenshots/: each built-in scene (final and heatmap) and the
 # game scene at --props 300 --lights 128 through `lookdev render`, a contact sheet of the
-# shipped story shot and of the shipped sequence, the DamagedHelmet and the WaterBottle under three environments,
-# the story room through the example creative LUT, and the editor window under Xvfb in its default docked layout (the
+# shipped story shot and of the shipped sequence, the DamagedHelmet and the WaterBottle under
+# three environments, the helmet's turntable contact sheet, the story room through the
+# example creative LUT, and the editor window under Xvfb in its default docked layout (the
 # game scene as it opens, with the Stats tab; the story scene after the depth-of-field
 # "lock once" focus tool was used on the torus; the File menu; the compare panel with its
 # A/B wipe; story mode with the timeline and the curve view; the Log tab after an F12
@@ -70,6 +71,11 @@ if command -v convert >/dev/null; then
   convert "$envs/helmet-row.png" "$envs/bottle-row.png" -append screenshots/sample-models-environments.png
   echo screenshots/sample-models-environments.png
 fi
+# A turntable of the DamagedHelmet under the studio HDRI: its contact sheet.
+"$bin" turntable --scene assets/models/DamagedHelmet.glb --frames 12 --look presets/asset-review.look.ron \
+  --environment "$envs/studio.hdr" --size 384x384 --out "$envs/turntable"
+cp "$envs/turntable/contact-sheet.png" screenshots/helmet-turntable-contact-sheet.png
+echo screenshots/helmet-turntable-contact-sheet.png
 # The creative LUT: the story room graded as the default look, and through
 # presets/luts/teal-orange.cube (grading.lut_file) beside it.
 sed 's|lut_file: ""|lut_file: "'"$PWD"'/presets/luts/teal-orange.cube"|' presets/default.look.ron >"$envs/lut.look.ron"
