@@ -91,12 +91,31 @@ fn sample_material(uvs: MaterialUvs) -> MaterialTexels {
         let white = vec4<f32>(1.0);
         return MaterialTexels(white, white, vec4<f32>(0.5, 0.5, 1.0, 1.0), white, white);
     }
-    t.base = textureSample(base_color_texture, base_color_sampler, uvs.base_metal_rough.xy);
-    t.metal_rough = textureSample(metal_rough_texture, metal_rough_sampler, uvs.base_metal_rough.zw);
-    t.normal = textureSample(normal_texture, normal_sampler, uvs.normal_occlusion.xy);
-    t.occlusion = textureSample(occlusion_texture, occlusion_sampler, uvs.normal_occlusion.zw);
-    t.emissive = textureSample(emissive_texture, emissive_sampler, uvs.emissive);
+    t.base = textureSample(base_color_texture, base_color_sampler, bounded_uv(base_color_texture, uvs.base_metal_rough.xy));
+    t.metal_rough = textureSample(metal_rough_texture, metal_rough_sampler, bounded_uv(metal_rough_texture, uvs.base_metal_rough.zw));
+    t.normal = textureSample(normal_texture, normal_sampler, bounded_uv(normal_texture, uvs.normal_occlusion.xy));
+    t.occlusion = textureSample(occlusion_texture, occlusion_sampler, bounded_uv(occlusion_texture, uvs.normal_occlusion.zw));
+    t.emissive = textureSample(emissive_texture, emissive_sampler, bounded_uv(emissive_texture, uvs.emissive));
     return t;
+}
+
+// The material samplers' anisotropy (gpu_textures.rs `MATERIAL_ANISOTROPY`; a test keeps
+// them equal).
+const MATERIAL_ANISOTROPY: f32 = 4.0;
+
+// `uv`, or where a pixel's footprint in `texture` is longer than MATERIAL_ANISOTROPY times the
+// texture (a texture repeated many times inside one pixel: a tiled street at a thumbnail's
+// size), `uv` scaled towards 0 by the same factor over the 2x2 pixel quad so that the
+// footprint is that long. lavapipe's anisotropic filter visits every texel of the footprint at
+// the level it picks, which cost such frames up to seconds. The sample is the same: a
+// footprint that long already puts the level of detail at the last mip level (the longest
+// gradient over the anisotropy covers the whole texture), where every coordinate reads the
+// same texels. Elsewhere `uv` is returned as it is.
+fn bounded_uv(texture: texture_2d<f32>, uv: vec2<f32>) -> vec2<f32> {
+    let texels = vec2<f32>(textureDimensions(texture));
+    let longest = max(length(dpdxCoarse(uv) * texels), length(dpdyCoarse(uv) * texels));
+    let bound = MATERIAL_ANISOTROPY * max(texels.x, texels.y);
+    return select(uv, uv * (bound / longest), longest > bound);
 }
 
 // What the G-buffer (and the forward transparent pass) need of a surface.

@@ -30,7 +30,7 @@ struct ShadowVaryings {
 fn caster_base(in: ShadowVaryings) -> vec4<f32> {
     var texel = vec4<f32>(1.0);
     if (TEXTURED) {
-        texel = textureSample(base_color_texture, base_color_sampler, in.uv);
+        texel = textureSample(base_color_texture, base_color_sampler, bounded_uv(base_color_texture, in.uv));
     }
     return in.base_color * texel * in.color;
 }

@@ -21,6 +21,11 @@ pub struct TextureViews {
     pub bytes: u64,
 }
 
+/// The material samplers' anisotropy (where every filter is linear). scene_data.wgsl's
+/// `bounded_uv` shortens a pixel's footprint to this many times the texture, so the two must
+/// agree (a test checks).
+pub const MATERIAL_ANISOTROPY: u16 = 4;
+
 /// Number of mip levels of a full chain down to 1x1.
 pub fn mip_level_count(width: u32, height: u32) -> u32 {
     32 - width.max(height).max(1).leading_zeros()
@@ -161,7 +166,7 @@ impl Samplers {
                     lod_max_clamp: if sampler.mip == MipFilter::None { 0.0 } else { 32.0 },
                     // Anisotropic filtering needs every filter linear (WebGPU's rule).
                     anisotropy_clamp: if sampler.mag_linear && sampler.min_linear && sampler.mip == MipFilter::Linear {
-                        4
+                        MATERIAL_ANISOTROPY
                     } else {
                         1
                     },
@@ -179,6 +184,8 @@ mod tests {
     #[test]
     fn level_counts() {
         assert_eq!(mip_level_count(1, 1), 1);
+        let wgsl = format!("const MATERIAL_ANISOTROPY: f32 = {MATERIAL_ANISOTROPY}.0;");
+        assert!(crate::shader::SCENE_DATA.contains(&wgsl), "scene_data.wgsl lacks {wgsl}");
         assert_eq!(mip_level_count(2, 2), 2);
         assert_eq!(mip_level_count(1024, 1024), 11);
         assert_eq!(mip_level_count(1024, 1), 11);

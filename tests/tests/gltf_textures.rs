@@ -32,13 +32,17 @@ fn render(name: &str, quad: &GltfQuad, view: DebugView, look: &LookSettings) -> 
 }
 
 fn render_from(name: &str, quad: &GltfQuad, view: DebugView, look: &LookSettings, eye_z: f32) -> ViewData {
+    render_with(name, quad, view, look, &camera(eye_z))
+}
+
+fn render_with(name: &str, quad: &GltfQuad, view: DebugView, look: &LookSettings, camera: &Camera) -> ViewData {
     let dir = lookdev_tests::temp_dir(&format!("gltf-textures-{name}"));
     let path = quad.write(&dir);
     let scene = gltf_import::load(&path).unwrap_or_else(|e| panic!("{e}"));
     assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
     let gpu = gpu();
     let mut r = renderer(&gpu, &scene, SIZE, SIZE);
-    let data = r.render_view_data(&FrameInput { camera: &camera(eye_z), look, view }).unwrap();
+    let data = r.render_view_data(&FrameInput { camera, look, view }).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
     data
 }
@@ -404,4 +408,37 @@ fn one_image_file_is_decoded_and_uploaded_once() {
     assert_eq!(scene.textures.len(), 1);
     assert_eq!(scene.materials[1].base_color_texture.map(|s| s.texture), Some(0));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A texture repeated 4096 times across the quad, so that a pixel's footprint covers dozens
+/// of copies of it: every pixel reads the texture's last mip level (its mean, averaged in
+/// linear light), face-on and at a grazing angle. Such footprints are where scene_data.wgsl's
+/// `bounded_uv` shortens them to the samplers' anisotropy times the texture: lavapipe's
+/// anisotropic filter visits every texel of a footprint, which cost an imported VirtualCity
+/// camera 500 ms of G-buffer at 32x18 and 14 s at 48x27 (a benchmark's figures, README's
+/// "Tiny frames"). This checks that the shortened footprint samples what the long one does.
+#[test]
+fn a_texture_repeated_thousands_of_times_in_a_pixel_reads_its_last_mip_level() {
+    let (a, b) = ([230u8, 40, 20, 255], [20, 60, 200, 255]);
+    let checker = image::RgbaImage::from_fn(64, 64, |x, y| image::Rgba(if (x / 8 + y / 8) % 2 == 0 { a } else { b }));
+    let chain = lookdev_renderer::gpu_textures::mip_chain(checker.as_raw(), 64, 64, true);
+    let last = &chain[chain.len() - 4..];
+    let mean = Vec3::new(srgb_to_linear(last[0]), srgb_to_linear(last[1]), srgb_to_linear(last[2]));
+    let material = r#"{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0}}"#;
+    let mut quad = GltfQuad::new(material).image("checker.png", checker);
+    let n = 4096.0;
+    quad.uvs = Some([[0.0, n], [n, n], [n, 0.0], [0.0, 0.0]]);
+    let look = LookSettings::default();
+    let grazing = Camera { eye: Vec3::new(0.0, -2.6, 1.2), ..camera(3.0) };
+    for (name, camera, half) in [("face-on", camera(3.0), 16), ("grazing", grazing, 8)] {
+        let data = render_with(&format!("repeated-{name}"), &quad, DebugView::Albedo, &look, &camera);
+        let mut worst = 0.0f32;
+        for y in 64 - half..64 + half {
+            for x in 64 - half..64 + half {
+                worst = worst.max((texel(&data, x, y).truncate() - mean).abs().max_element());
+            }
+        }
+        println!("{name}: albedo within {worst:.5} of the last mip level {mean:?}");
+        assert!(worst < 1.0 / 255.0, "{name}: {worst} from the last mip level {mean:?}");
+    }
 }
