@@ -210,6 +210,13 @@ impl FileUi {
         recovery::recovery_path(&self.state_dir)
     }
 
+    /// Says `e` (with its causes: `{e:#}`) as an error, and returns it for the path dialog.
+    pub(crate) fn failed(&mut self, e: impl std::fmt::Display) -> Result<(), String> {
+        let message = format!("{e:#}");
+        self.say(StatusKind::Error, message.clone());
+        Err(message)
+    }
+
     pub fn say(&mut self, kind: StatusKind, message: impl Into<String>) {
         let message = message.into();
         match kind {
@@ -292,11 +299,7 @@ impl FileUi {
                 self.say(StatusKind::Info, format!("Saved {}.", saved.display()));
                 Ok(())
             }
-            Err(e) => {
-                let message = format!("{e:#}");
-                self.say(StatusKind::Error, message.clone());
-                Err(message)
-            }
+            Err(e) => self.failed(e),
         }
     }
 
@@ -335,11 +338,7 @@ impl FileUi {
                 self.say(StatusKind::Info, format!("Exported {}.", path.display()));
                 Ok(())
             }
-            Err(e) => {
-                let message = format!("{e:#}");
-                self.say(StatusKind::Error, message.clone());
-                Err(message)
-            }
+            Err(e) => self.failed(e),
         }
     }
 
@@ -352,11 +351,7 @@ impl FileUi {
                 self.say(StatusKind::Info, format!("Exported the grading LUT {}: {written}.", path.display()));
                 Ok(())
             }
-            Err(e) => {
-                let message = format!("{e:#}");
-                self.say(StatusKind::Error, message.clone());
-                Err(message)
-            }
+            Err(e) => self.failed(e),
         }
     }
 
@@ -373,11 +368,7 @@ impl FileUi {
                 self.say(StatusKind::Info, format!("Comparing with {}: {n} parameter(s) differ.", path.display()));
                 Ok(())
             }
-            Err(e) => {
-                let message = format!("{e:#}");
-                self.say(StatusKind::Error, message.clone());
-                Err(message)
-            }
+            Err(e) => self.failed(e),
         }
     }
 
@@ -438,11 +429,7 @@ impl FileUi {
                     self.say(StatusKind::Info, format!("Saved the shot {}.", saved.display()));
                     Ok(())
                 }
-                Err(e) => {
-                    let message = format!("{e:#}");
-                    self.say(StatusKind::Error, message.clone());
-                    Err(message)
-                }
+                Err(e) => self.failed(e),
             },
             PathPurpose::ExportGame => self.export_to(state, path),
             PathPurpose::ExportLut => self.export_lut_to(state, path),

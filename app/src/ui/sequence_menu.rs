@@ -135,11 +135,7 @@ impl FileUi {
                 self.say(StatusKind::Info, format!("Saved the sequence {}.", saved.display()));
                 Ok(())
             }
-            Err(e) => {
-                let message = format!("{e:#}");
-                self.say(StatusKind::Error, message.clone());
-                Err(message)
-            }
+            Err(e) => self.failed(e),
         }
     }
 

@@ -258,11 +258,7 @@ impl FileUi {
                 self.say(StatusKind::Info, format!("Opened {count} look volume(s) from {}.", path.display()));
                 Ok(())
             }
-            Err(e) => {
-                let message = format!("{e:#}");
-                self.say(StatusKind::Error, message.clone());
-                Err(message)
-            }
+            Err(e) => self.failed(e),
         }
     }
 
@@ -274,11 +270,7 @@ impl FileUi {
                 self.say(StatusKind::Info, format!("Saved the look volumes {}.", saved.display()));
                 Ok(())
             }
-            Err(e) => {
-                let message = format!("{e:#}");
-                self.say(StatusKind::Error, message.clone());
-                Err(message)
-            }
+            Err(e) => self.failed(e),
         }
     }
 }
