@@ -100,7 +100,7 @@ fn baked_function<'a>(
 /// difference and its 99th percentile, in 1/255, between its trilinear interpolation, clamped to
 /// [0, 1], and the look's display values over every channel at 8 points in each lattice cell
 /// (at 0.3 and 0.7 of it along each axis: not where the fit samples).
-pub fn accuracy(look: &LookSettings, creative: Option<&CubeLut>, table: &[[f32; 3]], size: u32) -> (f32, f32) {
+fn accuracy(look: &LookSettings, creative: Option<&CubeLut>, table: &[[f32; 3]], size: u32) -> (f32, f32) {
     let n = size as usize;
     let cells = n - 1;
     let lut = CubeLut { table: table.to_vec(), ..CubeLut::identity(n) };
@@ -359,7 +359,7 @@ pub fn lut_export_command(args: &super::ExportArgs, out: &Path) -> Result<()> {
     Ok(())
 }
 
-/// How close a written LUT is to its look between the lattice points ([`accuracy`]).
+/// How close a written LUT is to its look between the lattice points (`accuracy`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WrittenLut {
     pub size: u32,
